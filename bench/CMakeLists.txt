@@ -1,0 +1,12 @@
+# Benchmarks: not tests. Run with scripts/bench.sh; results go to docs/benchmarks.md.
+file(GLOB HAIRMESH_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src ${HAIRMESH_BENCHES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE hairmesh TBB::tbb)
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endforeach()
+file(GLOB HAIRMESH_BENCH_MODULES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/bench.cmake)
+foreach(module ${HAIRMESH_BENCH_MODULES})
+    include(${module})
+endforeach()

@@ -1,0 +1,281 @@
+#include "core/mesh_data.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cstring>
+#include <sstream>
+
+namespace hairmesh {
+namespace internal {
+
+void MeshData::rebuildOffsets()
+{
+    const std::size_t B = arity.size();
+    cornerOffset.assign(B + 1, 0);
+    faceOffset.assign(B + 1, 0);
+    for (std::size_t b = 0; b < B; ++b) {
+        cornerOffset[b + 1] = cornerOffset[b] + int64_t(arity[b]) * (int64_t(tip[b]) + 1);
+        faceOffset[b + 1] = faceOffset[b] + tip[b] + 1;
+    }
+    if (std::size_t(cornerOffset[B]) != corners.size()) {
+        std::ostringstream s;
+        s << "bundles need " << cornerOffset[B] << " corners but " << corners.size() << " are given";
+        throw Error(ErrorCode::InvalidMesh, s.str());
+    }
+}
+
+bool MeshData::rebuildLayers()
+{
+    const std::size_t V = parent.size();
+    layer.assign(V, -1);
+    std::vector<int32_t> stack;
+    for (std::size_t v0 = 0; v0 < V; ++v0) {
+        if (layer[v0] >= 0) continue;
+        // Walk up to a vertex of known layer, then assign on the way back.
+        stack.clear();
+        int32_t v = int32_t(v0);
+        while (v >= 0 && layer[v] < 0) {
+            if (stack.size() > V) return false;  // cycle
+            stack.push_back(v);
+            int32_t p = parent[v];
+            if (p < -1 || p >= int32_t(V)) return false;
+            v = p;
+        }
+        int32_t l = v < 0 ? -1 : layer[v];
+        for (auto it = stack.rbegin(); it != stack.rend(); ++it) layer[*it] = ++l;
+    }
+    return true;
+}
+
+void MeshData::compactVertices(std::vector<int32_t>* oldToNewOut)
+{
+    const std::size_t V = positions.size();
+    std::vector<uint8_t> used(V, 0);
+    for (int32_t c : corners) used[c] = 1;
+    // A used vertex keeps its ancestors alive (they are used by the bundle's lower faces
+    // anyway, but a stray parent chain must not dangle).
+    std::vector<int32_t> map(V, -1);
+    int32_t next = 0;
+    for (std::size_t v = 0; v < V; ++v)
+        if (used[v]) map[v] = next++;
+    if (std::size_t(next) != V) {
+        std::vector<Vec3> pos(next);
+        std::vector<int32_t> par(next), lay(next);
+        for (std::size_t v = 0; v < V; ++v) {
+            if (map[v] < 0) continue;
+            pos[map[v]] = positions[v];
+            par[map[v]] = parent[v] < 0 ? -1 : map[parent[v]];
+            lay[map[v]] = layer.empty() ? 0 : layer[v];
+        }
+        positions.swap(pos);
+        parent.swap(par);
+        layer.swap(lay);
+        for (int32_t& c : corners) c = map[c];
+    }
+    if (oldToNewOut) oldToNewOut->swap(map);
+}
+
+} // namespace internal
+
+using internal::MeshData;
+
+static std::atomic<uint64_t> gRevision{1};
+static uint64_t nextRevision() { return gRevision.fetch_add(1); }
+
+HairMesh::HairMesh() : mData(std::make_unique<MeshData>()) { mData->rebuildOffsets(); }
+HairMesh::~HairMesh() = default;
+HairMesh::HairMesh(const HairMesh& o) : mData(std::make_unique<MeshData>(*o.mData)) {}
+HairMesh& HairMesh::operator=(const HairMesh& o)
+{
+    if (this != &o) mData = std::make_unique<MeshData>(*o.mData);
+    return *this;
+}
+HairMesh::HairMesh(HairMesh&&) noexcept = default;
+HairMesh& HairMesh::operator=(HairMesh&&) noexcept = default;
+HairMesh::HairMesh(std::unique_ptr<MeshData> d) : mData(std::move(d)) {}
+
+static void throwInvalid(const std::vector<std::string>& errors, const char* what)
+{
+    std::ostringstream s;
+    s << what << ": " << errors.size() << (errors.size() == 1 ? " violation" : " violations");
+    for (std::size_t i = 0; i < errors.size() && i < 10; ++i) s << "\n  " << errors[i];
+    if (errors.size() > 10) s << "\n  ...";
+    throw Error(ErrorCode::InvalidMesh, s.str());
+}
+
+HairMesh HairMesh::fromDescriptor(const MeshDescriptor& desc)
+{
+    auto d = std::make_unique<MeshData>();
+    if (desc.parents.size() != desc.positions.size())
+        throw Error(ErrorCode::InvalidArgument, "descriptor: " + std::to_string(desc.parents.size()) +
+                    " parents for " + std::to_string(desc.positions.size()) + " vertices");
+    if (desc.bundleArity.size() != desc.bundleTip.size())
+        throw Error(ErrorCode::InvalidArgument, "descriptor: bundle arity and tip arrays differ in length");
+    if (desc.positions.size() > size_t(INT32_MAX) || desc.corners.size() > size_t(INT32_MAX) * 8)
+        throw Error(ErrorCode::InvalidArgument, "descriptor: too many vertices or corners");
+    int64_t need = 0;
+    for (std::size_t b = 0; b < desc.bundleArity.size(); ++b) {
+        if (desc.bundleArity[b] < 3)
+            throw Error(ErrorCode::InvalidMesh, "bundle " + std::to_string(b) + " has arity " +
+                        std::to_string(desc.bundleArity[b]) + " (a face needs at least 3 corners)");
+        if (desc.bundleTip[b] < 0)
+            throw Error(ErrorCode::InvalidMesh, "bundle " + std::to_string(b) + " has a negative tip layer");
+        need += int64_t(desc.bundleArity[b]) * (int64_t(desc.bundleTip[b]) + 1);
+    }
+    if (need != int64_t(desc.corners.size()))
+        throw Error(ErrorCode::InvalidMesh, "descriptor: bundles need " + std::to_string(need) +
+                    " corners but " + std::to_string(desc.corners.size()) + " are given");
+    d->positions = desc.positions;
+    d->parent = desc.parents;
+    d->arity = desc.bundleArity;
+    d->tip = desc.bundleTip;
+    d->corners = desc.corners;
+    d->rebuildOffsets();
+    if (!d->rebuildLayers()) {
+        // validate() names the bad parents; keep layers defined for it.
+        for (auto& l : d->layer) if (l < 0) l = 0;
+    }
+    auto errors = internal::validate(*d);
+    if (!errors.empty()) throwInvalid(errors, "invalid hair mesh");
+    d->topologyRevision = nextRevision();
+    return HairMesh(std::move(d));
+}
+
+HairMesh HairMesh::fromPolygons(Span<const Vec3> positions, Span<const int32_t> faceSizes,
+                                Span<const int32_t> faceIndices)
+{
+    MeshDescriptor desc;
+    std::size_t total = 0;
+    for (int32_t s : faceSizes) {
+        if (s < 3) throw Error(ErrorCode::InvalidArgument, "a face has " + std::to_string(s) + " corners (at least 3 needed)");
+        total += std::size_t(s);
+    }
+    if (total != faceIndices.size())
+        throw Error(ErrorCode::InvalidArgument, "face sizes sum to " + std::to_string(total) +
+                    " but " + std::to_string(faceIndices.size()) + " indices are given");
+    std::vector<uint8_t> used(positions.size(), 0);
+    for (int32_t i : faceIndices) {
+        if (i < 0 || std::size_t(i) >= positions.size())
+            throw Error(ErrorCode::InvalidArgument, "face index " + std::to_string(i) + " is out of range");
+        used[i] = 1;
+    }
+    // Used vertices keep their input order.
+    std::vector<int32_t> map(positions.size(), -1);
+    for (std::size_t i = 0; i < positions.size(); ++i)
+        if (used[i]) { map[i] = int32_t(desc.positions.size()); desc.positions.push_back(positions[i]); }
+    desc.parents.assign(desc.positions.size(), -1);
+    for (int32_t s : faceSizes) { desc.bundleArity.push_back(s); desc.bundleTip.push_back(0); }
+    desc.corners.reserve(faceIndices.size());
+    for (int32_t i : faceIndices) desc.corners.push_back(map[i]);
+    return fromDescriptor(desc);
+}
+
+MeshDescriptor HairMesh::descriptor() const
+{
+    MeshDescriptor d;
+    d.positions = mData->positions;
+    d.parents = mData->parent;
+    d.bundleArity = mData->arity;
+    d.bundleTip = mData->tip;
+    d.corners = mData->corners;
+    return d;
+}
+
+std::size_t HairMesh::vertexCount() const { return mData->positions.size(); }
+std::size_t HairMesh::bundleCount() const { return mData->arity.size(); }
+std::size_t HairMesh::faceCount() const { return std::size_t(mData->faceOffset.back()); }
+std::size_t HairMesh::cornerCount() const { return mData->corners.size(); }
+int32_t HairMesh::layerCount() const
+{
+    int32_t m = -1;
+    for (int32_t t : mData->tip) m = std::max(m, t);
+    return m + 1;
+}
+
+Span<const Vec3> HairMesh::positions() const { return {mData->positions.data(), mData->positions.size()}; }
+Span<Vec3> HairMesh::positions() { return {mData->positions.data(), mData->positions.size()}; }
+Span<const int32_t> HairMesh::vertexLayers() const { return {mData->layer.data(), mData->layer.size()}; }
+Span<const int32_t> HairMesh::vertexParents() const { return {mData->parent.data(), mData->parent.size()}; }
+
+static void checkVertex(const MeshData& d, int32_t v)
+{
+    if (v < 0 || std::size_t(v) >= d.positions.size())
+        throw Error(ErrorCode::InvalidArgument, "vertex " + std::to_string(v) + " does not exist (the mesh has " +
+                    std::to_string(d.positions.size()) + " vertices)");
+}
+static void checkBundle(const MeshData& d, int32_t b)
+{
+    if (b < 0 || std::size_t(b) >= d.arity.size())
+        throw Error(ErrorCode::InvalidArgument, "bundle " + std::to_string(b) + " does not exist (the mesh has " +
+                    std::to_string(d.arity.size()) + " bundles)");
+}
+
+int32_t HairMesh::rootVertex(int32_t v) const
+{
+    checkVertex(*mData, v);
+    std::size_t guard = 0;
+    while (mData->parent[v] >= 0 && guard++ < mData->parent.size()) v = mData->parent[v];
+    return v;
+}
+
+int32_t HairMesh::bundleArity(int32_t b) const { checkBundle(*mData, b); return mData->arity[b]; }
+int32_t HairMesh::bundleTip(int32_t b) const { checkBundle(*mData, b); return mData->tip[b]; }
+Span<const int32_t> HairMesh::bundleFace(int32_t b, int32_t k) const
+{
+    checkBundle(*mData, b);
+    if (k < 0 || k > mData->tip[b])
+        throw Error(ErrorCode::InvalidArgument, "bundle " + std::to_string(b) + " has no face on layer " +
+                    std::to_string(k) + " (its tip layer is " + std::to_string(mData->tip[b]) + ")");
+    return {mData->face(b, k), std::size_t(mData->arity[b])};
+}
+int32_t HairMesh::faceId(int32_t b, int32_t k) const
+{
+    bundleFace(b, k);
+    return mData->faceOffset[b] + k;
+}
+FaceRef HairMesh::face(int32_t f) const
+{
+    const auto& off = mData->faceOffset;
+    if (f < 0 || f >= off.back())
+        throw Error(ErrorCode::InvalidArgument, "face " + std::to_string(f) + " does not exist (the mesh has " +
+                    std::to_string(off.back()) + " faces)");
+    auto it = std::upper_bound(off.begin(), off.end(), f);
+    int32_t b = int32_t(it - off.begin()) - 1;
+    return {b, f - off[b]};
+}
+Span<const int32_t> HairMesh::faceCorners(int32_t f) const
+{
+    FaceRef r = face(f);
+    return bundleFace(r.bundle, r.layer);
+}
+bool HairMesh::isTipFace(int32_t f) const
+{
+    FaceRef r = face(f);
+    return r.layer == mData->tip[r.bundle];
+}
+std::vector<int32_t> HairMesh::tipFaces() const
+{
+    std::vector<int32_t> out(mData->arity.size());
+    for (std::size_t b = 0; b < out.size(); ++b) out[b] = mData->faceOffset[b] + mData->tip[b];
+    return out;
+}
+
+std::vector<std::string> HairMesh::validate() const { return internal::validate(*mData); }
+uint64_t HairMesh::topologyRevision() const { return mData->topologyRevision; }
+uint64_t HairMesh::topologyHash() const { return internal::topologyHash(*mData); }
+uint64_t HairMesh::hash() const { return internal::fullHash(*mData); }
+bool HairMesh::operator==(const HairMesh& o) const
+{
+    const MeshData &a = *mData, &b = *o.mData;
+    if (a.parent != b.parent || a.arity != b.arity || a.tip != b.tip || a.corners != b.corners) return false;
+    if (a.positions.size() != b.positions.size()) return false;
+    return std::equal(a.positions.begin(), a.positions.end(), b.positions.begin(), [](const Vec3& x, const Vec3& y) {
+        return std::memcmp(&x, &y, sizeof(Vec3)) == 0;
+    });
+}
+
+namespace internal {
+uint64_t newTopologyRevision() { return nextRevision(); }
+}
+
+} // namespace hairmesh

@@ -1,0 +1,63 @@
+// The private structure-of-arrays core of a hair mesh. Topology operations build a new
+// MeshData and swap it in, which makes every one of them transactional.
+#pragma once
+
+#include <hairmesh/mesh.hpp>
+
+#include <string>
+#include <vector>
+
+namespace hairmesh {
+namespace internal {
+
+struct MeshData {
+    // Per vertex.
+    std::vector<Vec3> positions;
+    std::vector<int32_t> layer;   // derived from parent, kept for O(1) queries
+    std::vector<int32_t> parent;  // -1 on the root layer
+    // Per bundle (one per root face).
+    std::vector<int32_t> arity;
+    std::vector<int32_t> tip;
+    std::vector<int64_t> cornerOffset;  // bundles + 1; bundle b's corners start here
+    std::vector<int32_t> faceOffset;    // bundles + 1; face id = faceOffset[b] + layer
+    // Corners, bundle by bundle, layer by layer, arity[b] per face.
+    std::vector<int32_t> corners;
+
+    uint64_t topologyRevision = 0;
+
+    std::size_t vertexCount() const { return positions.size(); }
+    std::size_t bundleCount() const { return arity.size(); }
+    const int32_t* face(int32_t b, int32_t k) const {
+        return corners.data() + cornerOffset[b] + int64_t(k) * arity[b];
+    }
+    int32_t* face(int32_t b, int32_t k) {
+        return corners.data() + cornerOffset[b] + int64_t(k) * arity[b];
+    }
+
+    // Recompute cornerOffset and faceOffset from arity and tip. Throws if corners has the
+    // wrong length.
+    void rebuildOffsets();
+    // Recompute layer from parent; returns false (and leaves layer partial) on a parent cycle
+    // or an out-of-range parent.
+    bool rebuildLayers();
+    // Drop vertices no face uses, renumbering corners and parents. Fills oldToNew (-1: removed)
+    // when given.
+    void compactVertices(std::vector<int32_t>* oldToNew = nullptr);
+};
+
+// All violations of the paper's constraints (implemented in validate.cpp).
+std::vector<std::string> validate(const MeshData& m, std::size_t maxMessages = 1000);
+
+// FNV-1a style hashes (hash.cpp).
+uint64_t topologyHash(const MeshData& m);
+uint64_t fullHash(const MeshData& m);
+
+} // namespace internal
+} // namespace hairmesh
+
+namespace hairmesh {
+namespace internal {
+// A fresh, process-wide unique topology revision number.
+uint64_t newTopologyRevision();
+} // namespace internal
+} // namespace hairmesh

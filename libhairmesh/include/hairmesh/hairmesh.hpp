@@ -1,0 +1,10 @@
+// The C++ API of libhairmesh in one include.
+#pragma once
+
+#include <hairmesh/common.hpp>
+#include <hairmesh/geometry.hpp>
+#include <hairmesh/io.hpp>
+#include <hairmesh/mesh.hpp>
+#include <hairmesh/strands.hpp>
+#include <hairmesh/threads.hpp>
+#include <hairmesh/version.h>

@@ -1,0 +1,36 @@
+// Files: scalp OBJ in, the native hair-mesh format (docs/native-format.md) both ways, and
+// Cem Yuksel's .hair strand format both ways. Every reader rejects malformed input with an
+// Error naming the file and where; every writer is atomic (temporary file, fsync, rename).
+#pragma once
+
+#include <hairmesh/mesh.hpp>
+#include <hairmesh/strands.hpp>
+
+#include <string>
+#include <vector>
+
+namespace hairmesh {
+
+struct ObjOptions {
+    // Only faces in one of these groups ('g' or 'o' names) form the root layer; empty: all.
+    std::vector<std::string> groups;
+};
+
+// A root-layer hair mesh from a polygon OBJ: n-gons kept, relative (negative) indices resolved,
+// texture/normal indices ignored. Errors name the file and line.
+HAIRMESH_API HairMesh readObj(const std::string& path, const ObjOptions& options = {});
+// The same from text in memory (name is used in messages).
+HAIRMESH_API HairMesh parseObj(const std::string& text, const std::string& name, const ObjOptions& options = {});
+
+// Native format (.hmesh): exact round trip of topology and positions.
+HAIRMESH_API HairMesh loadMesh(const std::string& path);
+HAIRMESH_API void saveMesh(const HairMesh& mesh, const std::string& path);
+HAIRMESH_API std::vector<unsigned char> encodeMesh(const HairMesh& mesh);
+HAIRMESH_API HairMesh decodeMesh(const unsigned char* data, std::size_t size, const std::string& name);
+
+// .hair: points and per-point thickness (the strand widths). Reading gives strands without an
+// embedding. Strands with more than 65,536 points or more than 2^32 points in all are refused.
+HAIRMESH_API void writeHair(const Strands& strands, const std::string& path);
+HAIRMESH_API Strands readHair(const std::string& path);
+
+} // namespace hairmesh

@@ -1,0 +1,125 @@
+// The hair mesh of Yuksel et al. 2009, section 3.1: polygon layers stacked on a scalp.
+//
+// Vertices carry a position, a layer and a parent on the previous layer (-1 on the root layer),
+// so the vertex map between consecutive layers is one-to-many by construction. Each root face
+// starts a bundle; bundle b has one face per layer 0..tip(b), all with arity(b) corners, and
+// corner i of its face on layer k+1 is a child of corner i on layer k.
+//
+// Faces are numbered bundle-major: face id = faceOffset(b) + layer. Ids change with topology;
+// operations that change topology bump topologyRevision().
+#pragma once
+
+#include <hairmesh/common.hpp>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace hairmesh {
+
+namespace internal { struct MeshData; }
+
+struct FaceRef {
+    int32_t bundle = -1;
+    int32_t layer = -1;
+};
+
+// Plain description of a whole hair mesh (counts and arrays), as read from a file or a host.
+struct MeshDescriptor {
+    std::vector<Vec3> positions;        // one per vertex
+    std::vector<int32_t> parents;       // one per vertex; -1 for root-layer vertices
+    std::vector<int32_t> bundleArity;   // corners per face, one per bundle (>= 3)
+    std::vector<int32_t> bundleTip;     // tip layer n_j, one per bundle (>= 0)
+    std::vector<int32_t> corners;       // bundle by bundle, layer by layer, arity(b) per face
+};
+
+enum class VertexClass : uint8_t { Root = 0, External = 1, Internal = 2 };
+
+// How Face Extrude places the new tip vertices.
+struct ExtrudeOptions {
+    enum class Mode : int { Normal = 0, Translate = 1, Explicit = 2 };
+    Mode mode = Mode::Normal;
+    double distance = 1.0;            // Normal: offset along the (area-weighted) vertex normal
+    Vec3 translation{0.0};            // Translate: offset of every new vertex
+    std::vector<Vec3> positions;      // Explicit: one per new vertex, in newVertices order
+    // A tip vertex that already has exactly one child (a neighbour was extruded before) reuses
+    // it, so extruding faces one at a time gives the same topology as extruding them together.
+    bool connectToExisting = true;
+};
+
+struct ExtrudeResult {
+    std::vector<int32_t> newFaces;     // face id of each new tip face, in selection order
+    std::vector<int32_t> newVertices;  // the vertices created, ascending
+};
+
+class HAIRMESH_API HairMesh {
+public:
+    HairMesh();
+    ~HairMesh();
+    HairMesh(const HairMesh& other);             // deep copy: a snapshot for undo
+    HairMesh& operator=(const HairMesh& other);
+    HairMesh(HairMesh&&) noexcept;
+    HairMesh& operator=(HairMesh&&) noexcept;
+
+    // A mesh from a descriptor; throws Error(InvalidMesh) listing every violation.
+    static HairMesh fromDescriptor(const MeshDescriptor& desc);
+    // A mesh with only a root layer from polygons (faceSizes[i] corners each, faceIndices
+    // concatenated). Vertices not used by a face are dropped.
+    static HairMesh fromPolygons(Span<const Vec3> positions, Span<const int32_t> faceSizes,
+                                 Span<const int32_t> faceIndices);
+    MeshDescriptor descriptor() const;
+
+    std::size_t vertexCount() const;
+    std::size_t bundleCount() const;
+    std::size_t faceCount() const;
+    std::size_t cornerCount() const;
+    int32_t layerCount() const;  // 1 + the highest tip layer; 0 for an empty mesh
+
+    Span<const Vec3> positions() const;
+    // Writable positions: geometry edits that keep topology (strands can be re-synthesised).
+    Span<Vec3> positions();
+    Span<const int32_t> vertexLayers() const;
+    Span<const int32_t> vertexParents() const;
+    // The ancestor on the root layer of a vertex.
+    int32_t rootVertex(int32_t v) const;
+
+    int32_t bundleArity(int32_t bundle) const;
+    int32_t bundleTip(int32_t bundle) const;
+    // Corners of the bundle's face on one layer (0 <= layer <= tip).
+    Span<const int32_t> bundleFace(int32_t bundle, int32_t layer) const;
+    int32_t faceId(int32_t bundle, int32_t layer) const;
+    FaceRef face(int32_t faceId) const;
+    Span<const int32_t> faceCorners(int32_t faceId) const;
+    bool isTipFace(int32_t faceId) const;
+    std::vector<int32_t> tipFaces() const;
+
+    // Every violation of the paper's constraints as a readable message; empty when valid.
+    std::vector<std::string> validate() const;
+    // Root-layer, external (on the volume's outer surface, paper 3.3) or internal, per vertex.
+    std::vector<VertexClass> classifyVertices() const;
+    std::vector<uint8_t> externalMask() const;  // 1 for Root and External vertices
+
+    // Face Extrude (paper 3.2) of tip faces. Transactional: on error nothing changes.
+    ExtrudeResult extrude(Span<const int32_t> faceIds, const ExtrudeOptions& options = {});
+    // Extrude every tip face.
+    ExtrudeResult extrudeAll(const ExtrudeOptions& options = {});
+
+    // Changes whenever topology changes (not when only positions move).
+    uint64_t topologyRevision() const;
+    // Hash of topology only (parents, arities, tips, corners): equal meshes give equal values.
+    uint64_t topologyHash() const;
+    // Hash of topology and the exact bytes of the positions.
+    uint64_t hash() const;
+    bool operator==(const HairMesh& other) const;  // same topology and bitwise positions
+    bool operator!=(const HairMesh& other) const { return !(*this == other); }
+
+    // The private structure-of-arrays core, for the library's own modules.
+    internal::MeshData& data() { return *mData; }
+    const internal::MeshData& data() const { return *mData; }
+    explicit HairMesh(std::unique_ptr<internal::MeshData> data);
+
+private:
+    std::unique_ptr<internal::MeshData> mData;
+};
+
+} // namespace hairmesh

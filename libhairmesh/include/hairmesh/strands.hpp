@@ -1,0 +1,76 @@
+// Strands traced through a hair mesh (paper 3.1): roots sampled on the root faces, mean value
+// coordinates in the root face, the weighted face point on every layer of the bundle, joined
+// by a C1 Catmull-Rom spline.
+//
+// Storage is CSR in structure-of-arrays form (Blender's curves): the points of strand i are
+// [offsets[i], offsets[i+1]); attributes are parallel arrays.
+#pragma once
+
+#include <hairmesh/common.hpp>
+#include <hairmesh/geometry.hpp>
+
+#include <vector>
+
+namespace hairmesh {
+
+class HairMesh;
+
+// How layer points become strand points; kept with the strands for re-synthesis.
+struct SynthesisOptions {
+    SplineType spline = SplineType::Centripetal;
+    // Points per strand: samplesPerSegment per layer span plus the tip (n * s + 1 points), so
+    // every layer point is a strand point. pointsPerStrand > 0 instead spreads exactly that many
+    // points evenly in the spline's segment parameter (layer points are hit when
+    // (pointsPerStrand - 1) is a multiple of the bundle's span count).
+    int32_t samplesPerSegment = 4;
+    int32_t pointsPerStrand = 0;
+    // Widths are diameters in mesh units, tapering linearly from root to tip.
+    float rootWidth = 0.008f;
+    float tipWidth = 0.002f;
+};
+
+struct GrowOptions {
+    // Either a total count, or a density in strands per unit of root area (count wins when > 0).
+    int64_t count = 0;
+    double density = 0.0;
+    uint64_t seed = 0;
+    // Poisson-disk spacing of the roots (greedy dart throwing over seeded candidates, in a
+    // fixed order, so it is deterministic). radius 0 picks one from the count and area.
+    bool poisson = false;
+    double poissonRadius = 0.0;
+    SynthesisOptions synthesis;
+    ProgressFn progress;
+};
+
+struct HAIRMESH_API Strands {
+    std::vector<int64_t> offsets{0};   // strandCount + 1
+    std::vector<float> points;         // 3 per point: x, y, z
+    std::vector<float> widths;         // 1 per point (diameter)
+    std::vector<int32_t> bundleIds;    // 1 per strand: the root face / bundle it grows from
+    std::vector<int32_t> groupIds;     // 1 per strand (0 unless hair groups are used)
+
+    // Embedding: what re-synthesis needs. Weights of strand i are
+    // [weightOffsets[i], weightOffsets[i+1]) (arity of its bundle).
+    std::vector<int64_t> weightOffsets{0};
+    std::vector<double> weights;
+    std::vector<double> rootPoints;    // 3 per strand, on the root face
+    SynthesisOptions synthesis;
+    uint64_t topologyHash = 0;          // of the mesh the embedding belongs to
+
+    std::size_t strandCount() const { return offsets.empty() ? 0 : offsets.size() - 1; }
+    std::size_t pointCount() const { return points.size() / 3; }
+    bool hasEmbedding() const { return weightOffsets.size() == offsets.size() && !bundleIds.empty(); }
+};
+
+// Sample roots and trace strands. Deterministic for a seed whatever the thread count.
+// Bundles with tip layer 0 grow no strands. Throws Error on bad options or an invalid mesh.
+HAIRMESH_API Strands grow(const HairMesh& mesh, const GrowOptions& options);
+
+// Re-trace the strands from their embedding after vertex positions changed (same topology):
+// no root is resampled. Throws Error(InvalidArgument) when the topology differs.
+HAIRMESH_API void resynthesize(Strands& strands, const HairMesh& mesh, const ProgressFn& progress = {});
+
+// The points of one strand on the layers of its bundle (sum of w_i V_i^k), tip + 1 of them.
+HAIRMESH_API std::vector<Vec3> layerPoints(const Strands& strands, std::size_t strand, const HairMesh& mesh);
+
+} // namespace hairmesh

@@ -1,0 +1,174 @@
+// Scalp OBJ reader: positions and polygon faces; groups select the scalp region.
+#include "io/atomic_file.hpp"
+
+#include <hairmesh/io.hpp>
+
+#include <charconv>
+#include <cmath>
+#include <string_view>
+
+namespace hairmesh {
+
+namespace {
+
+constexpr std::size_t kMaxObjBytes = std::size_t(4) << 30;  // 4 GiB
+constexpr std::size_t kMaxFaceCorners = 65536;
+
+struct ObjParser {
+    const std::string& name;
+    std::size_t line = 0;
+
+    [[noreturn]] void fail(const std::string& what) const
+    {
+        throw Error(ErrorCode::Parse, name + ":" + std::to_string(line) + ": " + what);
+    }
+
+    static bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+
+    static std::string_view token(std::string_view& s)
+    {
+        std::size_t i = 0;
+        while (i < s.size() && isSpace(s[i])) ++i;
+        std::size_t j = i;
+        while (j < s.size() && !isSpace(s[j])) ++j;
+        std::string_view t = s.substr(i, j - i);
+        s.remove_prefix(j);
+        return t;
+    }
+
+    double number(std::string_view t, const char* what) const
+    {
+        if (t.empty()) fail(std::string("missing ") + what + " (truncated line?)");
+        double v = 0.0;
+        const char* b = t.data();
+        if (*b == '+') ++b;
+        auto r = std::from_chars(b, t.data() + t.size(), v);
+        if (r.ec != std::errc() || r.ptr != t.data() + t.size())
+            fail("'" + std::string(t) + "' is not a number (" + what + ")");
+        if (!std::isfinite(v)) fail(std::string(what) + " is not finite");
+        return v;
+    }
+};
+
+} // namespace
+
+HairMesh parseObj(const std::string& text, const std::string& name, const ObjOptions& opt)
+{
+    ObjParser P{name};
+    std::vector<Vec3> positions;
+    std::vector<int32_t> faceSizes, faceIndices;
+    std::vector<std::size_t> faceLines;
+    std::vector<std::string> current{"default"};
+    auto wanted = [&]() {
+        if (opt.groups.empty()) return true;
+        for (const auto& g : current)
+            for (const auto& w : opt.groups)
+                if (g == w) return true;
+        return false;
+    };
+    bool active = wanted();
+    bool anyGroupSeen = false;
+
+    std::size_t pos = 0;
+    std::string joined;
+    while (pos < text.size()) {
+        std::size_t end = text.find('\n', pos);
+        if (end == std::string::npos) end = text.size();
+        std::string_view ln(text.data() + pos, end - pos);
+        ++P.line;
+        const std::size_t startLine = P.line;
+        pos = end + 1;
+        // Backslash continuation joins physical lines.
+        if (!ln.empty() && (ln.back() == '\\' || (ln.size() > 1 && ln.back() == '\r' && ln[ln.size() - 2] == '\\'))) {
+            joined.assign(ln.data(), ln.size());
+            while (!joined.empty() && (joined.back() == '\\' || joined.back() == '\r')) {
+                if (joined.back() == '\\') joined.back() = ' ';
+                else { joined.pop_back(); continue; }
+                if (pos >= text.size()) break;
+                std::size_t e2 = text.find('\n', pos);
+                if (e2 == std::string::npos) e2 = text.size();
+                joined.append(text, pos, e2 - pos);
+                pos = e2 + 1;
+                ++P.line;
+            }
+            ln = joined;
+        }
+        std::size_t hash = ln.find('#');
+        if (hash != std::string_view::npos) ln = ln.substr(0, hash);
+        std::string_view rest = ln;
+        std::string_view kw = ObjParser::token(rest);
+        if (kw.empty()) continue;
+        const std::size_t saveLine = P.line;
+        P.line = startLine;
+        if (kw == "v") {
+            if (positions.size() >= std::size_t(INT32_MAX)) P.fail("too many vertices");
+            Vec3 p;
+            p.x = P.number(ObjParser::token(rest), "x coordinate");
+            p.y = P.number(ObjParser::token(rest), "y coordinate");
+            p.z = P.number(ObjParser::token(rest), "z coordinate");
+            positions.push_back(p);
+        } else if (kw == "f") {
+            int32_t count = 0;
+            std::size_t first = faceIndices.size();
+            for (std::string_view t = ObjParser::token(rest); !t.empty(); t = ObjParser::token(rest)) {
+                std::string_view idx = t.substr(0, t.find('/'));
+                long long v = 0;
+                auto r = std::from_chars(idx.data(), idx.data() + idx.size(), v);
+                if (idx.empty() || r.ec != std::errc() || r.ptr != idx.data() + idx.size())
+                    P.fail("'" + std::string(t) + "' is not a vertex index");
+                if (v == 0) P.fail("vertex index 0 is invalid (OBJ indices start at 1)");
+                long long resolved = v > 0 ? v - 1 : (long long)positions.size() + v;  // negative: relative
+                if (v < 0 && resolved < 0)
+                    P.fail("relative index " + std::to_string(v) + " points before the first vertex (" +
+                           std::to_string(positions.size()) + " defined so far)");
+                if (resolved >= INT32_MAX) P.fail("vertex index " + std::to_string(v) + " is out of range");
+                if (++count > int32_t(kMaxFaceCorners)) P.fail("a face with more than 65536 corners");
+                if (active) faceIndices.push_back(int32_t(resolved));
+            }
+            if (count < 3) P.fail("a face needs at least 3 vertices, this one has " + std::to_string(count));
+            if (active) { faceSizes.push_back(count); faceLines.push_back(P.line); }
+            (void)first;
+        } else if (kw == "g" || kw == "o") {
+            current.clear();
+            for (std::string_view t = ObjParser::token(rest); !t.empty(); t = ObjParser::token(rest))
+                current.emplace_back(t);
+            if (current.empty()) current.push_back("default");
+            anyGroupSeen = true;
+            active = wanted();
+        }
+        // Other statements (vt, vn, s, usemtl, mtllib, l, ...) carry nothing for a scalp.
+        P.line = saveLine;
+    }
+    (void)anyGroupSeen;
+    // Positive indices may name vertices defined later; check them now against the total.
+    std::size_t k = 0;
+    for (std::size_t f = 0; f < faceSizes.size(); ++f)
+        for (int32_t c = 0; c < faceSizes[f]; ++c, ++k)
+            if (std::size_t(faceIndices[k]) >= positions.size()) {
+                P.line = faceLines[f];
+                P.fail("vertex index " + std::to_string(faceIndices[k] + 1) + " is out of range (the file has " +
+                       std::to_string(positions.size()) + " vertices)");
+            }
+    if (faceSizes.empty()) {
+        std::string g;
+        for (const auto& s : opt.groups) g += (g.empty() ? "" : ", ") + s;
+        throw Error(ErrorCode::Parse, name + ": no faces" + (g.empty() ? std::string() : " in groups " + g));
+    }
+    try {
+        return HairMesh::fromPolygons({positions.data(), positions.size()}, {faceSizes.data(), faceSizes.size()},
+                                      {faceIndices.data(), faceIndices.size()});
+    } catch (const Error& e) {
+        throw Error(e.code() == ErrorCode::InvalidArgument ? ErrorCode::Parse : e.code(), name + ": " + e.what());
+    }
+}
+
+HairMesh readObj(const std::string& path, const ObjOptions& opt)
+{
+    auto bytes = internal::readFile(path, kMaxObjBytes);
+    std::string text(bytes.begin(), bytes.end());
+    bytes.clear();
+    bytes.shrink_to_fit();
+    return parseObj(text, path, opt);
+}
+
+} // namespace hairmesh

@@ -1,0 +1,223 @@
+// Root sampling and grow(): roots spread over the root faces by area, uniform inside each
+// (ear-clipped) polygon, optionally Poisson-disk spaced; mean value coordinates in the face.
+#include "strands/strands_internal.hpp"
+#include "util/random.hpp"
+
+#include <hairmesh/mesh.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <unordered_map>
+
+namespace hairmesh {
+namespace internal {
+namespace {
+
+// Random streams: one per use, so changing one sampler never shifts another.
+enum Stream : uint64_t { kStratum = 1, kTriangle = 2, kBary1 = 3, kBary2 = 4, kShuffle = 5 };
+
+struct FaceSampler {
+    std::vector<int32_t> bundles;        // eligible bundles (tip >= 1, positive area)
+    std::vector<double> cdf;             // cumulative area over bundles, normalised to 1
+    std::vector<int64_t> triOffset;      // per eligible bundle, into tris / triCdf
+    std::vector<int32_t> tris;           // local corner triples
+    std::vector<double> triCdf;          // cumulative area within the bundle, normalised
+    double totalArea = 0.0;
+
+    void build(const MeshData& m)
+    {
+        std::vector<Vec3> c;
+        std::vector<Vec2> p;
+        std::vector<int32_t> t;
+        triOffset.push_back(0);
+        std::vector<double> areas;
+        for (std::size_t b = 0; b < m.arity.size(); ++b) {
+            if (m.tip[b] < 1) continue;
+            const int32_t a = m.arity[b];
+            const int32_t* f = m.face(int32_t(b), 0);
+            c.resize(a);
+            p.resize(a);
+            for (int32_t i = 0; i < a; ++i) c[i] = m.positions[f[i]];
+            PolygonPlane pl = polygonPlane(c.data(), c.size());
+            for (int32_t i = 0; i < a; ++i) p[i] = pl.project(c[i]);
+            triangulatePolygon(t, p.data(), p.size());
+            double sum = 0.0;
+            std::size_t first = triCdf.size();
+            for (std::size_t k = 0; k + 2 < t.size() + 0; k += 3) {
+                Vec3 tri[3] = {c[t[k]], c[t[k + 1]], c[t[k + 2]]};
+                sum += polygonArea(tri, 3);
+                triCdf.push_back(sum);
+                tris.insert(tris.end(), {t[k], t[k + 1], t[k + 2]});
+            }
+            if (!(sum > 0.0) || !std::isfinite(sum)) {  // degenerate: no roots here
+                triCdf.resize(first);
+                tris.resize(first * 3);
+                continue;
+            }
+            for (std::size_t k = first; k < triCdf.size(); ++k) triCdf[k] /= sum;
+            triCdf.back() = 1.0;
+            triOffset.push_back(int64_t(triCdf.size()));
+            bundles.push_back(int32_t(b));
+            totalArea += sum;
+            cdf.push_back(totalArea);
+        }
+        for (double& x : cdf) x /= totalArea;
+        if (!cdf.empty()) cdf.back() = 1.0;
+    }
+
+    // Root point of sample s of count: stratified over the area CDF, then uniform in a triangle.
+    void sample(const MeshData& m, uint64_t seed, uint64_t stream0, uint64_t s, uint64_t count,
+                int32_t& bundleOut, Vec3& pointOut) const
+    {
+        double u = (double(s) + uniform01(seed, stream0 + kStratum, s)) / double(count);
+        std::size_t e = std::size_t(std::upper_bound(cdf.begin(), cdf.end(), u) - cdf.begin());
+        if (e >= bundles.size()) e = bundles.size() - 1;
+        const int32_t b = bundles[e];
+        const double* tc = triCdf.data() + triOffset[e];
+        const std::size_t nt = std::size_t(triOffset[e + 1] - triOffset[e]);
+        double r = uniform01(seed, stream0 + kTriangle, s);
+        std::size_t k = std::size_t(std::upper_bound(tc, tc + nt, r) - tc);
+        if (k >= nt) k = nt - 1;
+        const int32_t* tri = tris.data() + 3 * (triOffset[e] + int64_t(k));
+        const int32_t* f = m.face(b, 0);
+        double r1 = std::sqrt(uniform01(seed, stream0 + kBary1, s));
+        double r2 = uniform01(seed, stream0 + kBary2, s);
+        const Vec3& A = m.positions[f[tri[0]]];
+        const Vec3& B = m.positions[f[tri[1]]];
+        const Vec3& C = m.positions[f[tri[2]]];
+        pointOut = (1.0 - r1) * A + r1 * (1.0 - r2) * B + r1 * r2 * C;
+        bundleOut = b;
+    }
+};
+
+// Greedy dart throwing over candidates visited in a seeded random order: deterministic, and
+// the accepted set is kept in candidate (bundle-coherent) order.
+std::vector<uint64_t> poissonSelect(const std::vector<Vec3>& cand, uint64_t want, double radius, uint64_t seed)
+{
+    const std::size_t M = cand.size();
+    std::vector<uint64_t> order(M);
+    std::iota(order.begin(), order.end(), 0);
+    std::vector<uint64_t> key(M);
+    for (std::size_t i = 0; i < M; ++i) key[i] = hash3(seed, kShuffle, i);
+    std::sort(order.begin(), order.end(), [&](uint64_t a, uint64_t b) { return key[a] < key[b] || (key[a] == key[b] && a < b); });
+
+    const double cell = radius;
+    const double r2 = radius * radius;
+    auto cellKey = [&](int64_t x, int64_t y, int64_t z) {
+        return uint64_t(x * 73856093) ^ uint64_t(y * 19349663) ^ uint64_t(z * 83492791);
+    };
+    std::unordered_map<uint64_t, std::vector<uint32_t>> grid;
+    grid.reserve(std::size_t(want) * 2);
+    std::vector<uint8_t> taken(M, 0);
+    uint64_t accepted = 0;
+    for (std::size_t oi = 0; oi < M && accepted < want; ++oi) {
+        const uint64_t c = order[oi];
+        const Vec3& p = cand[c];
+        int64_t gx = int64_t(std::floor(p.x / cell)), gy = int64_t(std::floor(p.y / cell)), gz = int64_t(std::floor(p.z / cell));
+        bool ok = true;
+        for (int64_t dx = -1; dx <= 1 && ok; ++dx)
+            for (int64_t dy = -1; dy <= 1 && ok; ++dy)
+                for (int64_t dz = -1; dz <= 1 && ok; ++dz) {
+                    auto it = grid.find(cellKey(gx + dx, gy + dy, gz + dz));
+                    if (it == grid.end()) continue;
+                    for (uint32_t q : it->second) {
+                        Vec3 d = cand[q] - p;
+                        if (d.x * d.x + d.y * d.y + d.z * d.z < r2) { ok = false; break; }
+                    }
+                }
+        if (!ok) continue;
+        grid[cellKey(gx, gy, gz)].push_back(uint32_t(c));
+        taken[c] = 1;
+        ++accepted;
+    }
+    // Too few fit at this radius: top up in the same order so the count stays exact.
+    for (std::size_t oi = 0; oi < M && accepted < want; ++oi)
+        if (!taken[order[oi]]) { taken[order[oi]] = 1; ++accepted; }
+    std::vector<uint64_t> out;
+    out.reserve(std::size_t(want));
+    for (std::size_t i = 0; i < M; ++i)
+        if (taken[i]) out.push_back(i);
+    return out;
+}
+
+} // namespace
+} // namespace internal
+
+Strands grow(const HairMesh& mesh, const GrowOptions& opt)
+{
+    using namespace internal;
+    const MeshData& m = mesh.data();
+    checkSynthesisOptions(opt.synthesis);
+    if (opt.count < 0) throw Error(ErrorCode::InvalidArgument, "grow: the strand count is negative");
+    if (!std::isfinite(opt.density) || opt.density < 0.0)
+        throw Error(ErrorCode::InvalidArgument, "grow: the density must be finite and non-negative");
+    if (opt.poisson && (!std::isfinite(opt.poissonRadius) || opt.poissonRadius < 0.0))
+        throw Error(ErrorCode::InvalidArgument, "grow: the Poisson radius must be finite and non-negative");
+    for (const Vec3& p : m.positions)
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+            throw Error(ErrorCode::InvalidArgument, "grow: the mesh has non-finite vertex positions");
+
+    FaceSampler fs;
+    fs.build(m);
+    Strands st;
+    st.synthesis = opt.synthesis;
+    st.topologyHash = mesh.topologyHash();
+    uint64_t N = opt.count > 0 ? uint64_t(opt.count) : uint64_t(std::llround(std::min(opt.density * fs.totalArea, 4e18)));
+    if (fs.bundles.empty() || N == 0) return st;
+    // Points are float32 x3 + width: refuse what could never fit rather than die in the allocator.
+    const uint64_t perStrand = opt.synthesis.pointsPerStrand > 0 ? uint64_t(opt.synthesis.pointsPerStrand) : 0;
+    if (N > (uint64_t(1) << 31) || (perStrand && N * perStrand > (uint64_t(1) << 36)))
+        throw Error(ErrorCode::InvalidArgument, "grow: " + std::to_string(N) + " strands is more than this library grows in one call");
+
+    st.bundleIds.resize(N);
+    st.rootPoints.resize(3 * N);
+    if (!opt.poisson) {
+        parallelChunks(N, 4096, opt.progress, 0.0, 0.2, [&](std::size_t b, std::size_t e) {
+            for (std::size_t s = b; s < e; ++s) {
+                Vec3 p;
+                fs.sample(m, opt.seed, 0, s, N, st.bundleIds[s], p);
+                st.rootPoints[3 * s] = p.x; st.rootPoints[3 * s + 1] = p.y; st.rootPoints[3 * s + 2] = p.z;
+            }
+        });
+    } else {
+        const uint64_t M = N * 8;
+        std::vector<Vec3> cand(M);
+        std::vector<int32_t> candBundle(M);
+        parallelChunks(M, 4096, opt.progress, 0.0, 0.1, [&](std::size_t b, std::size_t e) {
+            for (std::size_t s = b; s < e; ++s) fs.sample(m, opt.seed, 16, s, M, candBundle[s], cand[s]);
+        });
+        // Random sequential packing jams near 0.55 coverage; 0.75 sqrt(A/N) leaves margin.
+        double radius = opt.poissonRadius > 0.0 ? opt.poissonRadius : 0.75 * std::sqrt(fs.totalArea / double(N));
+        auto pick = poissonSelect(cand, N, radius, opt.seed);
+        for (std::size_t s = 0; s < N; ++s) {
+            st.bundleIds[s] = candBundle[pick[s]];
+            const Vec3& p = cand[pick[s]];
+            st.rootPoints[3 * s] = p.x; st.rootPoints[3 * s + 1] = p.y; st.rootPoints[3 * s + 2] = p.z;
+        }
+        if (opt.progress && !opt.progress(0.2)) throw Error(ErrorCode::Cancelled, "cancelled");
+    }
+
+    st.weightOffsets.assign(N + 1, 0);
+    for (std::size_t s = 0; s < N; ++s) st.weightOffsets[s + 1] = st.weightOffsets[s] + m.arity[st.bundleIds[s]];
+    st.weights.resize(std::size_t(st.weightOffsets[N]));
+    st.groupIds.assign(N, 0);
+    parallelChunks(N, 4096, {}, 0.0, 0.0, [&](std::size_t b, std::size_t e) {
+        std::vector<Vec3> c;
+        for (std::size_t s = b; s < e; ++s) {
+            const int32_t bundle = st.bundleIds[s];
+            const int32_t a = m.arity[bundle];
+            const int32_t* f = m.face(bundle, 0);
+            c.resize(a);
+            for (int32_t i = 0; i < a; ++i) c[i] = m.positions[f[i]];
+            Vec3 x(st.rootPoints[3 * s], st.rootPoints[3 * s + 1], st.rootPoints[3 * s + 2]);
+            meanValueCoordinates3(st.weights.data() + st.weightOffsets[s], c.data(), c.size(), x);
+        }
+    });
+    ProgressFn sub;
+    if (opt.progress) sub = [&](double f) { return opt.progress(0.2 + 0.8 * f); };
+    synthesize(st, m, sub);
+    return st;
+}
+
+} // namespace hairmesh

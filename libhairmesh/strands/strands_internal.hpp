@@ -1,0 +1,27 @@
+// Internals shared by root sampling and synthesis.
+#pragma once
+
+#include <hairmesh/strands.hpp>
+
+#include "core/mesh_data.hpp"
+
+namespace hairmesh {
+namespace internal {
+
+// Fill offsets, points and widths of s from its embedding (bundleIds, weights) and the mesh.
+// Runs in parallel; reports progress and throws Error(Cancelled) when it returns false.
+void synthesize(Strands& s, const MeshData& m, const ProgressFn& progress);
+
+// Run body(begin, end) over [0, n) in parallel chunks, calling progress between waves from the
+// calling thread. Throws Error(Cancelled) when progress returns false.
+void parallelChunks(std::size_t n, std::size_t grain, const ProgressFn& progress, double progressFrom,
+                    double progressTo, const std::function<void(std::size_t, std::size_t)>& body);
+
+} // namespace internal
+} // namespace hairmesh
+
+namespace hairmesh {
+namespace internal {
+void checkSynthesisOptions(const SynthesisOptions& o);
+} // namespace internal
+} // namespace hairmesh

@@ -1,0 +1,232 @@
+// Strand synthesis from the embedding: layer points, then a C1 Catmull-Rom through them.
+#include "strands/strands_internal.hpp"
+
+#include <hairmesh/mesh.hpp>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace hairmesh {
+namespace internal {
+
+void parallelChunks(std::size_t n, std::size_t grain, const ProgressFn& progress, double from, double to,
+                    const std::function<void(std::size_t, std::size_t)>& body)
+{
+    // Waves let the calling thread report progress and cancel between them.
+    const std::size_t waves = progress ? std::max<std::size_t>(1, std::min<std::size_t>(32, n / (grain * 4) + 1)) : 1;
+    const std::size_t perWave = (n + waves - 1) / waves;
+    for (std::size_t w = 0; w < waves; ++w) {
+        std::size_t b = w * perWave, e = std::min(n, b + perWave);
+        if (b < e) {
+            tbb::parallel_for(tbb::blocked_range<std::size_t>(b, e, grain),
+                              [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
+        }
+        if (progress && !progress(from + (to - from) * double(w + 1) / double(waves)))
+            throw Error(ErrorCode::Cancelled, "cancelled");
+    }
+}
+
+namespace {
+
+struct Scratch {
+    std::vector<Vec3> P;     // layer points
+    std::vector<double> t;   // knots
+    std::vector<Vec3> m;     // tangents, d/dt
+};
+
+inline double knotStep(const Vec3& a, const Vec3& b, double alpha)
+{
+    Vec3 d = b - a;
+    double len2 = d.x * d.x + d.y * d.y + d.z * d.z;
+    double s = alpha == 0.0 ? 1.0 : (alpha == 0.5 ? std::sqrt(std::sqrt(len2)) : std::sqrt(len2));
+    return s > 1e-12 ? s : 1e-12;
+}
+
+// Same construction as CatmullRom::build, without allocation.
+void buildSpline(Scratch& s, std::size_t n, double alpha)
+{
+    s.t.resize(n);
+    s.m.resize(n);
+    s.t[0] = 0.0;
+    if (n < 2) { s.m[0] = Vec3(0.0); return; }
+    for (std::size_t i = 1; i < n; ++i) s.t[i] = s.t[i - 1] + knotStep(s.P[i - 1], s.P[i], alpha);
+    s.m[0] = (s.P[1] - s.P[0]) / (s.t[1] - s.t[0]);
+    s.m[n - 1] = (s.P[n - 1] - s.P[n - 2]) / (s.t[n - 1] - s.t[n - 2]);
+    for (std::size_t i = 1; i + 1 < n; ++i) {
+        double t0 = s.t[i - 1], t1 = s.t[i], t2 = s.t[i + 1];
+        s.m[i] = (s.P[i] - s.P[i - 1]) / (t1 - t0) - (s.P[i + 1] - s.P[i - 1]) / (t2 - t0) +
+                 (s.P[i + 1] - s.P[i]) / (t2 - t1);
+    }
+}
+
+} // namespace
+
+void synthesize(Strands& st, const MeshData& m, const ProgressFn& progress)
+{
+    const std::size_t N = st.bundleIds.size();
+    const SynthesisOptions& opt = st.synthesis;
+    const double alpha = splineAlpha(opt.spline);
+    const bool fixedCount = opt.pointsPerStrand > 0;
+    const int32_t sps = std::max(1, opt.samplesPerSegment);
+
+    // Offsets: the point count of a strand depends only on its bundle's tip.
+    st.offsets.assign(N + 1, 0);
+    for (std::size_t i = 0; i < N; ++i) {
+        int32_t n = m.tip[st.bundleIds[i]];
+        int64_t c = fixedCount ? opt.pointsPerStrand : int64_t(n) * sps + 1;
+        st.offsets[i + 1] = st.offsets[i] + c;
+    }
+    const std::size_t P = std::size_t(st.offsets[N]);
+    st.points.resize(3 * P);
+    st.widths.resize(P);
+
+    // Hermite basis of the samples inside a span: the same for every strand.
+    std::vector<float> basis(4 * std::size_t(sps));
+    for (int32_t j = 0; j < sps; ++j) {
+        double u = double(j) / sps, u2 = u * u, u3 = u2 * u;
+        basis[4 * j + 0] = float(2 * u3 - 3 * u2 + 1);
+        basis[4 * j + 1] = float(u3 - 2 * u2 + u);
+        basis[4 * j + 2] = float(-2 * u3 + 3 * u2);
+        basis[4 * j + 3] = float(u3 - u2);
+    }
+
+    const float w0 = opt.rootWidth, w1 = opt.tipWidth;
+    parallelChunks(N, 1024, progress, 0.0, 1.0, [&](std::size_t begin, std::size_t end) {
+        Scratch s;
+        for (std::size_t i = begin; i < end; ++i) {
+            const int32_t b = st.bundleIds[i];
+            const int32_t a = m.arity[b];
+            const int32_t n = m.tip[b];
+            const double* w = st.weights.data() + st.weightOffsets[i];
+            s.P.resize(std::size_t(n) + 1);
+            for (int32_t k = 0; k <= n; ++k) {
+                const int32_t* f = m.face(b, k);
+                Vec3 p(0.0);
+                for (int32_t c = 0; c < a; ++c) p += w[c] * m.positions[f[c]];
+                s.P[k] = p;
+            }
+            buildSpline(s, std::size_t(n) + 1, alpha);
+            float* out = st.points.data() + 3 * st.offsets[i];
+            float* wid = st.widths.data() + st.offsets[i];
+            const int64_t count = st.offsets[i + 1] - st.offsets[i];
+            if (n == 0) {
+                for (int64_t q = 0; q < count; ++q) {
+                    out[3 * q] = float(s.P[0].x); out[3 * q + 1] = float(s.P[0].y); out[3 * q + 2] = float(s.P[0].z);
+                    wid[q] = w0;
+                }
+                continue;
+            }
+            if (!fixedCount) {
+                for (int32_t seg = 0; seg < n; ++seg) {
+                    const double h = s.t[seg + 1] - s.t[seg];
+                    const Vec3 p0 = s.P[seg], p1 = s.P[seg + 1];
+                    const Vec3 m0 = s.m[seg] * h, m1 = s.m[seg + 1] * h;
+                    const float c[12] = {float(p0.x), float(p0.y), float(p0.z), float(m0.x), float(m0.y), float(m0.z),
+                                         float(p1.x), float(p1.y), float(p1.z), float(m1.x), float(m1.y), float(m1.z)};
+                    float* o = out + 3 * std::size_t(seg) * sps;
+                    for (int32_t j = 0; j < sps; ++j) {
+                        const float* h4 = basis.data() + 4 * j;
+                        for (int d = 0; d < 3; ++d)
+                            o[3 * j + d] = h4[0] * c[d] + h4[1] * c[3 + d] + h4[2] * c[6 + d] + h4[3] * c[9 + d];
+                    }
+                }
+                // The layer points exactly (basis rounding must not move them).
+                for (int32_t k = 0; k <= n; ++k) {
+                    float* o = out + 3 * std::size_t(k) * sps;
+                    o[0] = float(s.P[k].x); o[1] = float(s.P[k].y); o[2] = float(s.P[k].z);
+                }
+            } else {
+                for (int64_t q = 0; q < count; ++q) {
+                    double g = count > 1 ? double(q) * n / double(count - 1) : 0.0;
+                    int32_t seg = std::min<int32_t>(n - 1, int32_t(g));
+                    double u = g - seg;
+                    const double h = s.t[seg + 1] - s.t[seg];
+                    double u2 = u * u, u3 = u2 * u;
+                    Vec3 p = (2 * u3 - 3 * u2 + 1) * s.P[seg] + (u3 - 2 * u2 + u) * h * s.m[seg] +
+                             (-2 * u3 + 3 * u2) * s.P[seg + 1] + (u3 - u2) * h * s.m[seg + 1];
+                    if (u == 0.0) p = s.P[seg];
+                    else if (u == 1.0) p = s.P[seg + 1];
+                    out[3 * q] = float(p.x); out[3 * q + 1] = float(p.y); out[3 * q + 2] = float(p.z);
+                }
+            }
+            const float inv = count > 1 ? 1.0f / float(count - 1) : 0.0f;
+            for (int64_t q = 0; q < count; ++q) {
+                float f = float(q) * inv;
+                wid[q] = w0 + (w1 - w0) * f;
+            }
+        }
+    });
+}
+
+} // namespace internal
+
+static void checkSynthesis(const SynthesisOptions& o)
+{
+    if (o.samplesPerSegment < 1 || o.samplesPerSegment > 1024)
+        throw Error(ErrorCode::InvalidArgument, "samples per segment must be in [1, 1024], not " + std::to_string(o.samplesPerSegment));
+    if (o.pointsPerStrand < 0 || o.pointsPerStrand == 1 || o.pointsPerStrand > 65536)
+        throw Error(ErrorCode::InvalidArgument, "points per strand must be 0 (use samples per segment) or in [2, 65536], not " +
+                    std::to_string(o.pointsPerStrand));
+    if (!std::isfinite(o.rootWidth) || !std::isfinite(o.tipWidth) || o.rootWidth < 0 || o.tipWidth < 0)
+        throw Error(ErrorCode::InvalidArgument, "strand widths must be finite and non-negative");
+    int s = int(o.spline);
+    if (s < 0 || s > 2) throw Error(ErrorCode::InvalidArgument, "unknown spline type " + std::to_string(s));
+}
+
+void resynthesize(Strands& strands, const HairMesh& mesh, const ProgressFn& progress)
+{
+    const internal::MeshData& m = mesh.data();
+    if (!strands.hasEmbedding())
+        throw Error(ErrorCode::InvalidArgument, "resynthesize: these strands have no embedding (read from a file?)");
+    if (strands.topologyHash != mesh.topologyHash())
+        throw Error(ErrorCode::InvalidArgument, "resynthesize: the mesh's topology differs from the one the strands were grown on");
+    checkSynthesis(strands.synthesis);
+    for (const Vec3& p : m.positions)
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+            throw Error(ErrorCode::InvalidArgument, "resynthesize: the mesh has non-finite vertex positions");
+    Strands next;
+    next.bundleIds.swap(strands.bundleIds);
+    next.weightOffsets.swap(strands.weightOffsets);
+    next.weights.swap(strands.weights);
+    next.synthesis = strands.synthesis;
+    try {
+        internal::synthesize(next, m, progress);
+    } catch (...) {
+        strands.bundleIds.swap(next.bundleIds);
+        strands.weightOffsets.swap(next.weightOffsets);
+        strands.weights.swap(next.weights);
+        throw;
+    }
+    strands.bundleIds.swap(next.bundleIds);
+    strands.weightOffsets.swap(next.weightOffsets);
+    strands.weights.swap(next.weights);
+    strands.offsets.swap(next.offsets);
+    strands.points.swap(next.points);
+    strands.widths.swap(next.widths);
+}
+
+std::vector<Vec3> layerPoints(const Strands& st, std::size_t i, const HairMesh& mesh)
+{
+    const internal::MeshData& m = mesh.data();
+    if (i >= st.bundleIds.size() || !st.hasEmbedding())
+        throw Error(ErrorCode::InvalidArgument, "layerPoints: strand " + std::to_string(i) + " has no embedding");
+    const int32_t b = st.bundleIds[i];
+    if (b < 0 || std::size_t(b) >= m.arity.size() || st.weightOffsets[i + 1] - st.weightOffsets[i] != m.arity[b])
+        throw Error(ErrorCode::InvalidArgument, "layerPoints: the strand does not belong to this mesh");
+    std::vector<Vec3> out(std::size_t(m.tip[b]) + 1, Vec3(0.0));
+    const double* w = st.weights.data() + st.weightOffsets[i];
+    for (int32_t k = 0; k <= m.tip[b]; ++k) {
+        const int32_t* f = m.face(b, k);
+        for (int32_t c = 0; c < m.arity[b]; ++c) out[k] += w[c] * m.positions[f[c]];
+    }
+    return out;
+}
+
+namespace internal {
+void checkSynthesisOptions(const SynthesisOptions& o) { checkSynthesis(o); }
+}
+
+} // namespace hairmesh

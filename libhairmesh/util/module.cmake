@@ -1,0 +1,1 @@
+target_sources(hairmesh PRIVATE ${CMAKE_CURRENT_LIST_DIR}/threads.cpp)
