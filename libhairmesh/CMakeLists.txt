@@ -32,7 +32,9 @@ foreach(module ${HAIRMESH_MODULES})
 endforeach()
 
 # The CLI: build/bin/hairmesh.
-add_executable(hairmesh_cli cli/main.cpp)
+file(GLOB HAIRMESH_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(hairmesh_cli ${HAIRMESH_CLI_SOURCES})
+target_include_directories(hairmesh_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(hairmesh_cli PROPERTIES OUTPUT_NAME hairmesh)
 target_link_libraries(hairmesh_cli PRIVATE hairmesh)
 

@@ -1,0 +1,121 @@
+// Shared pieces of the hairmesh command: argument parsing and the command registry.
+// A command lives in its own cmd_*.cpp and registers itself with a static Command object.
+#pragma once
+
+#include <hairmesh/hairmesh.hpp>
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace hairmesh {
+namespace cli {
+
+struct Usage : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+// Parsed "--name value" / "--flag" arguments plus positionals.
+struct Args {
+    std::vector<std::string> positional;
+    std::map<std::string, std::string> opts;
+    bool has(const std::string& k) const { return opts.count(k) != 0; }
+    std::string str(const std::string& k, const std::string& def = "") const
+    {
+        auto it = opts.find(k);
+        return it == opts.end() ? def : it->second;
+    }
+    double num(const std::string& k, double def) const
+    {
+        if (!has(k)) return def;
+        const std::string& s = opts.at(k);
+        char* end = nullptr;
+        double v = std::strtod(s.c_str(), &end);
+        if (s.empty() || *end != '\0') throw Usage("--" + k + " expects a number, not '" + s + "'");
+        return v;
+    }
+    long long integer(const std::string& k, long long def) const
+    {
+        if (!has(k)) return def;
+        const std::string& s = opts.at(k);
+        char* end = nullptr;
+        long long v = std::strtoll(s.c_str(), &end, 10);
+        if (s.empty() || *end != '\0') throw Usage("--" + k + " expects an integer, not '" + s + "'");
+        return v;
+    }
+};
+
+inline Args parse(int argc, char** argv, int first, const std::vector<std::string>& flags, const std::vector<std::string>& valued)
+{
+    Args a;
+    for (int i = first; i < argc; ++i) {
+        std::string s = argv[i];
+        if (s == "-o") s = "--output";
+        if (s == "-h") s = "--help";
+        if (s.rfind("--", 0) == 0 && s.size() > 2) {
+            std::string k = s.substr(2), v;
+            auto eq = k.find('=');
+            if (eq != std::string::npos) { v = k.substr(eq + 1); k = k.substr(0, eq); }
+            bool isFlag = k == "help";
+            for (auto& f : flags) isFlag = isFlag || f == k;
+            bool isValued = false;
+            for (auto& f : valued) isValued = isValued || f == k;
+            if (!isFlag && !isValued) throw Usage("unknown option --" + k);
+            if (isValued && eq == std::string::npos) {
+                if (i + 1 >= argc) throw Usage("--" + k + " needs a value");
+                v = argv[++i];
+            }
+            a.opts[k] = v;
+        } else {
+            a.positional.push_back(s);
+        }
+    }
+    return a;
+}
+
+inline bool endsWith(const std::string& s, const std::string& e)
+{
+    return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
+}
+
+inline HairMesh openMesh(const std::string& path, const std::vector<std::string>& groups = {})
+{
+    if (endsWith(path, ".obj") || endsWith(path, ".OBJ")) {
+        ObjOptions o;
+        o.groups = groups;
+        return readObj(path, o);
+    }
+    return loadMesh(path);
+}
+
+inline ProgressFn terminalProgress(const char* what)
+{
+    if (!isatty(STDERR_FILENO)) return {};
+    return [what, last = -1](double f) mutable {
+        int pct = int(f * 100.0);
+        if (pct != last) {
+            std::fprintf(stderr, "\r%s: %3d%%", what, pct);
+            if (pct >= 100) std::fprintf(stderr, "\n");
+            last = pct;
+        }
+        return true;
+    };
+}
+
+
+using CommandFn = int (*)(int argc, char** argv);
+
+// A sub-command: "hairmesh <name> ...". summary is one line for "hairmesh --help".
+struct Command {
+    Command(const char* name, const char* summary, CommandFn fn);
+};
+
+} // namespace cli
+} // namespace hairmesh

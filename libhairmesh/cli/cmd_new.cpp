@@ -1,0 +1,37 @@
+#include "cli/cli.hpp"
+
+#include <glm/common.hpp>
+
+#include <chrono>
+
+using namespace hairmesh;
+using namespace hairmesh::cli;
+
+namespace {
+
+int cmdNew(int argc, char** argv)
+{
+    Args a = parse(argc, argv, 2, {}, {"group", "extrude", "distance", "output"});
+    if (a.has("help")) {
+        std::printf("usage: hairmesh new SCALP.obj [--group NAME] [--extrude LAYERS] [--distance D] -o OUT.hmesh\n"
+                    "  Root layer from the OBJ's faces (in group NAME only, if given), then LAYERS extrusions\n"
+                    "  of every tip face by D (default 1) along the vertex normals.\n");
+        return 0;
+    }
+    if (a.positional.size() != 1 || !a.has("output")) throw Usage("new needs SCALP.obj and -o OUT");
+    ObjOptions o;
+    if (a.has("group")) o.groups.push_back(a.str("group"));
+    HairMesh m = readObj(a.positional[0], o);
+    long long layers = a.integer("extrude", 0);
+    if (layers < 0 || layers > 10000) throw Usage("--extrude must be in [0, 10000]");
+    ExtrudeOptions ex;
+    ex.distance = a.num("distance", 1.0);
+    for (long long i = 0; i < layers; ++i) m.extrudeAll(ex);
+    saveMesh(m, a.str("output"));
+    std::printf("wrote %s: %zu vertices, %zu bundles, %d layers\n", a.str("output").c_str(), m.vertexCount(), m.bundleCount(), m.layerCount());
+    return 0;
+}
+
+Command registration("new", "make a hair mesh from a scalp OBJ, optionally extruded", cmdNew);
+
+} // namespace
