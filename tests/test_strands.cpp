@@ -1,0 +1,305 @@
+// strands.hpp: root sampling, strand tracing, re-synthesis.
+#include <catch2/catch.hpp>
+
+#include <hairmesh/geometry.hpp>
+#include <hairmesh/io.hpp>
+#include <hairmesh/mesh.hpp>
+#include <hairmesh/strands.hpp>
+#include <hairmesh/threads.hpp>
+
+#include <glm/geometric.hpp>
+
+#include <cmath>
+#include <limits>
+
+using namespace hairmesh;
+
+namespace {
+
+HairMesh shortCut() { return loadMesh(std::string(HAIRMESH_TEST_DATA) + "/short_cut.hmesh"); }
+HairMesh ponytail() { return loadMesh(std::string(HAIRMESH_TEST_DATA) + "/ponytail.hmesh"); }
+
+Vec3 point(const Strands& s, int64_t p) { return Vec3(s.points[3 * p], s.points[3 * p + 1], s.points[3 * p + 2]); }
+
+bool inside2(const std::vector<Vec2>& p, Vec2 x, double eps)
+{
+    // Inside or within eps of the boundary.
+    bool in = false;
+    for (std::size_t i = 0, j = p.size() - 1; i < p.size(); j = i++) {
+        Vec2 a = p[j], b = p[i];
+        Vec2 ab = b - a;
+        double t = glm::clamp(glm::dot(x - a, ab) / glm::dot(ab, ab), 0.0, 1.0);
+        if (glm::length(x - (a + t * ab)) <= eps) return true;
+        if ((b.y > x.y) != (a.y > x.y) && x.x < (a.x - b.x) * (x.y - b.y) / (a.y - b.y) + b.x) in = !in;
+    }
+    return in;
+}
+
+} // namespace
+
+TEST_CASE("strands: every root lies in its root face", "[strands]")
+{
+    for (HairMesh m : {shortCut(), ponytail()}) {
+        GrowOptions o;
+        o.count = 5000;
+        o.seed = 11;
+        Strands s = grow(m, o);
+        REQUIRE(s.strandCount() == 5000);
+        for (std::size_t i = 0; i < s.strandCount(); ++i) {
+            int32_t b = s.bundleIds[i];
+            auto f = m.bundleFace(b, 0);
+            std::vector<Vec3> c;
+            for (int32_t v : f) c.push_back(m.positions()[v]);
+            PolygonPlane pl = polygonPlane(c.data(), c.size());
+            std::vector<Vec2> p2;
+            for (auto& q : c) p2.push_back(pl.project(q));
+            Vec3 x(s.rootPoints[3 * i], s.rootPoints[3 * i + 1], s.rootPoints[3 * i + 2]);
+            CHECK(inside2(p2, pl.project(x), 1e-9));
+            // Planar root faces here: on the face's plane.
+            CHECK(std::fabs(glm::dot(x - pl.origin, pl.normal)) < 1e-9);
+        }
+    }
+}
+
+TEST_CASE("strands: pass exactly through the weighted face point on every layer", "[strands]")
+{
+    HairMesh m = ponytail();
+    GrowOptions o;
+    o.count = 2000;
+    o.seed = 5;
+    o.synthesis.samplesPerSegment = 5;
+    Strands s = grow(m, o);
+    for (std::size_t i = 0; i < s.strandCount(); ++i) {
+        int32_t b = s.bundleIds[i];
+        int32_t n = m.bundleTip(b);
+        REQUIRE(s.offsets[i + 1] - s.offsets[i] == n * 5 + 1);
+        // Independent weighted face point from the stored weights.
+        const double* w = s.weights.data() + s.weightOffsets[i];
+        for (int32_t k = 0; k <= n; ++k) {
+            Vec3 ref(0.0);
+            auto f = m.bundleFace(b, k);
+            for (std::size_t c = 0; c < f.size(); ++c) ref += w[c] * m.positions()[f[c]];
+            Vec3 got = point(s, s.offsets[i] + k * 5);
+            CHECK(got.x == float(ref.x));
+            CHECK(got.y == float(ref.y));
+            CHECK(got.z == float(ref.z));
+        }
+        // Weights: partition of unity and the root point reproduced on layer 0.
+        double sum = 0;
+        for (std::size_t c = 0; c < m.bundleFace(b, 0).size(); ++c) sum += w[c];
+        CHECK(sum == Approx(1.0).margin(1e-12));
+        Vec3 root(s.rootPoints[3 * i], s.rootPoints[3 * i + 1], s.rootPoints[3 * i + 2]);
+        CHECK(glm::length(layerPoints(s, i, m)[0] - root) < 1e-9);
+    }
+}
+
+TEST_CASE("strands: the spline is C1 at the layer points", "[strands]")
+{
+    // Measured on the output alone: one-sided differences on both sides of each layer point,
+    // divided by the knot spacing of each span, agree as the sampling gets finer.
+    HairMesh m = ponytail();
+    for (SplineType type : {SplineType::Centripetal, SplineType::Uniform, SplineType::Chordal}) {
+        GrowOptions o;
+        o.count = 50;
+        o.seed = 2;
+        o.synthesis.samplesPerSegment = 400;
+        o.synthesis.spline = type;
+        Strands s = grow(m, o);
+        const double alpha = splineAlpha(type);
+        double worst = 0.0;
+        for (std::size_t i = 0; i < s.strandCount(); ++i) {
+            auto L = layerPoints(s, i, m);
+            const int64_t base = s.offsets[i];
+            for (std::size_t k = 1; k + 1 < L.size(); ++k) {
+                double hl = std::pow(glm::length(L[k] - L[k - 1]), alpha);
+                double hr = std::pow(glm::length(L[k + 1] - L[k]), alpha);
+                int64_t p = base + int64_t(k) * 400;
+                // Second-order one-sided differences in the knot parameter.
+                Vec3 dl = (3.0 * point(s, p) - 4.0 * point(s, p - 1) + point(s, p - 2)) / (2.0 * hl / 400);
+                Vec3 dr = (-3.0 * point(s, p) + 4.0 * point(s, p + 1) - point(s, p + 2)) / (2.0 * hr / 400);
+                double rel = glm::length(dl - dr) / std::max(1e-9, glm::length(dl) + glm::length(dr));
+                worst = std::max(worst, rel);
+            }
+        }
+        INFO("spline type " << int(type));
+        CHECK(worst < 2e-3);  // float32 output limits this; a C0 kink would give O(1)
+    }
+}
+
+TEST_CASE("strands: identical output for 1 and 2 threads, and for the same seed", "[strands]")
+{
+    HairMesh m = shortCut();
+    GrowOptions o;
+    o.count = 20000;
+    o.seed = 99;
+    setMaxThreads(1);
+    Strands a = grow(m, o);
+    GrowOptions p = o;
+    p.poisson = true;
+    p.count = 3000;
+    Strands pa = grow(m, p);
+    setMaxThreads(2);
+    Strands b = grow(m, o);
+    Strands pb = grow(m, p);
+    setMaxThreads(0);
+    CHECK(a.points == b.points);
+    CHECK(a.widths == b.widths);
+    CHECK(a.bundleIds == b.bundleIds);
+    CHECK(a.weights == b.weights);
+    CHECK(pa.points == pb.points);
+    GrowOptions q = o;
+    q.seed = 100;
+    CHECK(grow(m, q).points != a.points);
+}
+
+TEST_CASE("strands: re-synthesis after moving vertices equals fresh tracing", "[strands]")
+{
+    HairMesh m = shortCut();
+    GrowOptions o;
+    o.count = 3000;
+    o.seed = 4;
+    Strands s = grow(m, o);
+    // Move every vertex above the root: roots (sampled on the root layer) do not change.
+    for (std::size_t v = 0; v < m.vertexCount(); ++v)
+        if (m.vertexLayers()[v] > 0) m.positions()[v] += Vec3(0.1 * std::sin(double(v)), -0.5, 0.2);
+    resynthesize(s, m);
+    Strands fresh = grow(m, o);
+    CHECK(s.points == fresh.points);
+    CHECK(s.offsets == fresh.offsets);
+    // Moving root vertices too: the embedding is kept (no resampling) and layer points follow.
+    m.positions()[0] += Vec3(0.05, 0, 0);
+    resynthesize(s, m);
+    for (std::size_t i = 0; i < s.strandCount(); i += 97) {
+        auto L = layerPoints(s, i, m);
+        int32_t sps = s.synthesis.samplesPerSegment;
+        for (std::size_t k = 0; k < L.size(); ++k) CHECK(point(s, s.offsets[i] + int64_t(k) * sps).x == float(L[k].x));
+    }
+    // A topology change is refused, and the strands stay as they were.
+    Strands before = s;
+    m.extrudeAll();
+    CHECK_THROWS_WITH(resynthesize(s, m), Catch::Contains("topology differs"));
+    CHECK(s.points == before.points);
+}
+
+TEST_CASE("strands: roots spread by area, uniform inside concave polygons", "[strands][sampling]")
+{
+    // Faces of areas 1, 2 and 3 (the last an L-shaped hexagon), extruded once.
+    std::vector<Vec3> q = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {3, 0, 0}, {3, 1, 0},
+                           {5, 0, 0}, {5, 2, 0}, {4, 2, 0}, {4, 1, 0}};
+    std::vector<int32_t> sizes = {4, 4, 6};
+    // Unit square, a 2 x 1 rectangle, and the L (3,0) (5,0) (5,2) (4,2) (4,1) (3,1) of area 3.
+    std::vector<int32_t> idx = {0, 1, 2, 3, 1, 4, 5, 2, 4, 6, 7, 8, 9, 5};
+    HairMesh m = HairMesh::fromPolygons({q.data(), q.size()}, {sizes.data(), sizes.size()}, {idx.data(), idx.size()});
+    m.extrudeAll();
+    GrowOptions o;
+    o.count = 60000;
+    o.seed = 1;
+    Strands s = grow(m, o);
+    int counts[3] = {0, 0, 0};
+    int inTopSquare = 0;  // the L's part (4..5, 1..2), area 1 of its 3
+    for (std::size_t i = 0; i < s.strandCount(); ++i) {
+        counts[s.bundleIds[i]]++;
+        if (s.bundleIds[i] == 2 && s.rootPoints[3 * i + 1] > 1.0) inTopSquare++;
+    }
+    // Stratified over the area CDF: each face within 2 of its exact share.
+    CHECK(std::abs(counts[0] - 10000) <= 2);
+    CHECK(std::abs(counts[1] - 20000) <= 2);
+    CHECK(std::abs(counts[2] - 30000) <= 2);
+    // Uniform in the L: a third of its roots in the top square (binomial sd ~ 82).
+    CHECK(std::abs(inTopSquare - 10000) < 400);
+    // Density: strands per unit area (6 units).
+    GrowOptions d;
+    d.density = 500.0;
+    CHECK(grow(m, d).strandCount() == 3000);
+}
+
+TEST_CASE("strands: Poisson-disk roots keep their distance", "[strands][sampling]")
+{
+    HairMesh m = shortCut();
+    GrowOptions o;
+    o.count = 2000;
+    o.seed = 3;
+    o.poisson = true;
+    o.poissonRadius = 0.25;
+    Strands s = grow(m, o);
+    REQUIRE(s.strandCount() == 2000);
+    auto minDist = [](const Strands& st) {
+        double best = 1e300;
+        for (std::size_t i = 0; i < st.strandCount(); ++i)
+            for (std::size_t j = i + 1; j < st.strandCount(); ++j) {
+                Vec3 a(st.rootPoints[3 * i], st.rootPoints[3 * i + 1], st.rootPoints[3 * i + 2]);
+                Vec3 b(st.rootPoints[3 * j], st.rootPoints[3 * j + 1], st.rootPoints[3 * j + 2]);
+                best = std::min(best, glm::length(a - b));
+            }
+        return best;
+    };
+    CHECK(minDist(s) >= 0.25);
+    GrowOptions r = o;
+    r.poisson = false;
+    CHECK(minDist(grow(m, r)) < 0.05);  // plain random roots clump
+}
+
+TEST_CASE("strands: layout, widths, fixed point counts and bundles without layers", "[strands]")
+{
+    HairMesh m = loadMesh(std::string(HAIRMESH_TEST_DATA) + "/two_locks.hmesh");
+    GrowOptions o;
+    o.count = 1000;
+    o.synthesis.pointsPerStrand = 32;
+    o.synthesis.rootWidth = 0.01f;
+    o.synthesis.tipWidth = 0.003f;
+    Strands s = grow(m, o);
+    REQUIRE(s.offsets.size() == 1001);
+    CHECK(s.offsets[0] == 0);
+    for (std::size_t i = 0; i < s.strandCount(); ++i) {
+        REQUIRE(s.offsets[i + 1] - s.offsets[i] == 32);
+        CHECK(s.widths[s.offsets[i]] == 0.01f);
+        CHECK(s.widths[s.offsets[i + 1] - 1] == Approx(0.003f).margin(1e-7));
+        auto L = layerPoints(s, i, m);
+        CHECK(glm::length(point(s, s.offsets[i]) - L.front()) < 1e-5);
+        CHECK(glm::length(point(s, s.offsets[i + 1] - 1) - L.back()) < 1e-5);
+    }
+    CHECK(s.points.size() == 3 * 32000);
+    CHECK(s.bundleIds.size() == 1000);
+    CHECK(s.groupIds.size() == 1000);
+}
+
+TEST_CASE("strands: bad options, cancellation", "[strands][errors]")
+{
+    HairMesh m = shortCut();
+    GrowOptions o;
+    o.count = -1;
+    CHECK_THROWS_WITH(grow(m, o), Catch::Contains("negative"));
+    o.count = 0;
+    o.density = std::numeric_limits<double>::quiet_NaN();
+    CHECK_THROWS_WITH(grow(m, o), Catch::Contains("density"));
+    o.density = 0;
+    o.count = 10;
+    o.synthesis.samplesPerSegment = 0;
+    CHECK_THROWS_WITH(grow(m, o), Catch::Contains("samples per segment"));
+    o.synthesis.samplesPerSegment = 4;
+    o.synthesis.pointsPerStrand = 1;
+    CHECK_THROWS_WITH(grow(m, o), Catch::Contains("points per strand"));
+    o.synthesis.pointsPerStrand = 0;
+    o.count = int64_t(1) << 40;
+    CHECK_THROWS_WITH(grow(m, o), Catch::Contains("more than"));
+    o.count = 200000;
+    int calls = 0;
+    o.progress = [&](double f) { ++calls; return f < 0.3; };
+    try {
+        grow(m, o);
+        FAIL("not cancelled");
+    } catch (const Error& e) {
+        CHECK(e.code() == ErrorCode::Cancelled);
+    }
+    CHECK(calls > 1);
+    // A mesh with only a root layer grows nothing, and says so by an empty result.
+    HairMesh root = readObj(std::string(HAIRMESH_TEST_DATA) + "/head.obj");
+    GrowOptions g;
+    g.count = 100;
+    CHECK(grow(root, g).strandCount() == 0);
+    // Non-finite vertex positions are refused.
+    m.positions()[5].x = std::numeric_limits<double>::infinity();
+    CHECK_THROWS_WITH(grow(m, g), Catch::Contains("non-finite"));
+    Strands fromFile;
+    CHECK_THROWS_WITH(resynthesize(fromFile, m), Catch::Contains("no embedding"));
+}
