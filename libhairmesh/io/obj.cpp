@@ -158,7 +158,9 @@ HairMesh parseObj(const std::string& text, const std::string& name, const ObjOpt
         return HairMesh::fromPolygons({positions.data(), positions.size()}, {faceSizes.data(), faceSizes.size()},
                                       {faceIndices.data(), faceIndices.size()});
     } catch (const Error& e) {
-        throw Error(e.code() == ErrorCode::InvalidArgument ? ErrorCode::Parse : e.code(), name + ": " + e.what());
+        // The file's content is at fault: a parse error to the caller.
+        bool content = e.code() == ErrorCode::InvalidArgument || e.code() == ErrorCode::InvalidMesh;
+        throw Error(content ? ErrorCode::Parse : e.code(), name + ": " + e.what());
     }
 }
 

@@ -1,0 +1,333 @@
+// io.hpp: scalp OBJ, the native .hmesh format, .hair strands, atomic saves.
+#include <catch2/catch.hpp>
+
+#include <hairmesh/io.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <dirent.h>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+using namespace hairmesh;
+
+namespace {
+
+std::string tmp(const std::string& name) { return std::string(HAIRMESH_TEST_TMP) + "/io_" + name; }
+std::string data(const std::string& name) { return std::string(HAIRMESH_TEST_DATA) + "/" + name; }
+
+void writeText(const std::string& path, const std::string& text)
+{
+    std::ofstream f(path, std::ios::binary);
+    f << text;
+}
+std::vector<unsigned char> readBytes(const std::string& path)
+{
+    std::ifstream f(path, std::ios::binary);
+    return std::vector<unsigned char>(std::istreambuf_iterator<char>(f), {});
+}
+void writeBytes(const std::string& path, const std::vector<unsigned char>& b)
+{
+    std::ofstream f(path, std::ios::binary);
+    f.write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
+}
+
+// Bitwise CRC-32 (IEEE), written independently of the library's table version.
+uint32_t crc32Ref(const unsigned char* p, std::size_t n)
+{
+    uint32_t c = 0xFFFFFFFFu;
+    for (std::size_t i = 0; i < n; ++i) {
+        c ^= p[i];
+        for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+    }
+    return ~c;
+}
+
+std::string objError(const std::string& text, const ObjOptions& o = {})
+{
+    try {
+        parseObj(text, "scalp.obj", o);
+    } catch (const Error& e) {
+        CHECK(e.code() == ErrorCode::Parse);
+        return e.what();
+    }
+    return "(no error)";
+}
+
+int tempFilesIn(const std::string& dir)
+{
+    int n = 0;
+    if (DIR* d = opendir(dir.c_str())) {
+        while (dirent* e = readdir(d))
+            if (std::strstr(e->d_name, ".tmp.")) ++n;
+        closedir(d);
+    }
+    return n;
+}
+
+} // namespace
+
+TEST_CASE("OBJ: n-gons, groups, relative indices, texture/normal indices", "[io][obj]")
+{
+    const std::string text =
+        "# a scalp\n"
+        "mtllib x.mtl\n"
+        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
+        "vt 0 0\nvn 0 0 1\n"
+        "g scalp top\n"
+        "f 1/1/1 2/1/1 3/1/1 4/1/1\n"
+        "g face\n"
+        "f 2//1 5//1 6//1 \\\n  3//1\n"
+        "v 3 0 0\nv 3 1 0\n"
+        "g scalp\n"
+        "f -4 -2 -1 6 # a quad by relative indices: 5 7 8 6\n"
+        "s off\nusemtl hair\n";
+    HairMesh all = parseObj(text, "scalp.obj");
+    CHECK(all.bundleCount() == 3);
+    CHECK(all.vertexCount() == 8);
+    ObjOptions o;
+    o.groups = {"scalp"};
+    HairMesh scalp = parseObj(text, "scalp.obj", o);
+    CHECK(scalp.bundleCount() == 2);
+    CHECK(scalp.vertexCount() == 8);  // faces 1 2 3 4 and 5 7 8 6 use every vertex
+    auto f = scalp.bundleFace(1, 0);
+    CHECK(scalp.positions()[f[0]] == Vec3(2, 0, 0));
+    CHECK(scalp.positions()[f[1]] == Vec3(3, 0, 0));
+    CHECK(scalp.positions()[f[2]] == Vec3(3, 1, 0));
+    CHECK(scalp.positions()[f[3]] == Vec3(2, 1, 0));
+    o.groups = {"top"};
+    CHECK(parseObj(text, "scalp.obj", o).bundleCount() == 1);
+    o.groups = {"face"};
+    HairMesh face = parseObj(text, "scalp.obj", o);
+    CHECK(face.bundleCount() == 1);
+    CHECK(face.bundleArity(0) == 4);  // the continuation line joined
+    o.groups = {"nothere"};
+    CHECK(objError(text, o).find("no faces in groups nothere") != std::string::npos);
+    // The file reader gives the same as parsing the text.
+    writeText(tmp("scalp.obj"), text);
+    CHECK(readObj(tmp("scalp.obj")) == all);
+    HairMesh head = readObj(data("head.obj"), ObjOptions{{"scalp"}});
+    CHECK(head.bundleCount() == 288);
+}
+
+TEST_CASE("OBJ: malformed input is an error naming file and line", "[io][obj]")
+{
+    const std::string v = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    CHECK(objError(v + "f 1 2 4\n") == "scalp.obj:4: vertex index 4 is out of range (the file has 3 vertices)");
+    CHECK(objError(v + "f 1 2 -4\n").find("scalp.obj:4: relative index -4 points before the first vertex") == 0);
+    CHECK(objError(v + "f 0 1 2\n").find("scalp.obj:4: vertex index 0 is invalid") == 0);
+    CHECK(objError("v 0 0 nan\n").find("scalp.obj:1: z coordinate is not finite") == 0);
+    CHECK(objError("v 0 0 0\nv 1 inf 0\n").find("scalp.obj:2: y coordinate is not finite") == 0);
+    CHECK(objError("v 0 0\n").find("scalp.obj:1: missing z coordinate (truncated line?)") == 0);
+    CHECK(objError("v 0 0 0x\n").find("scalp.obj:1: '0x' is not a number") == 0);
+    CHECK(objError(v + "f 1 2\n").find("scalp.obj:4: a face needs at least 3 vertices, this one has 2") == 0);
+    CHECK(objError(v + "f 1 a 2\n").find("scalp.obj:4: 'a' is not a vertex index") == 0);
+    CHECK(objError(v + "f 1 2 99999999999\n").find("scalp.obj:4: vertex index 99999999999 is out of range") == 0);
+    std::string huge = v + "f";
+    for (int i = 0; i < 70000; ++i) huge += " 1";
+    CHECK(objError(huge + "\n").find("scalp.obj:4: a face with more than 65536 corners") == 0);
+    CHECK(objError("# nothing\n").find("scalp.obj: no faces") == 0);
+    CHECK(objError(v + "f 1 2 2\n").find("repeated") != std::string::npos);
+    CHECK_THROWS_WITH(readObj(tmp("does-not-exist.obj")), Catch::Contains("does-not-exist.obj: cannot open"));
+}
+
+TEST_CASE("native format: exact round trip and atomic save", "[io][native]")
+{
+    for (const char* name : {"short_cut.hmesh", "two_locks.hmesh", "ponytail.hmesh"}) {
+        HairMesh m = loadMesh(data(name));
+        CHECK(m.validate().empty());
+        saveMesh(m, tmp(name));
+        HairMesh back = loadMesh(tmp(name));
+        CHECK(back == m);
+        CHECK(back.hash() == m.hash());
+        CHECK(readBytes(tmp(name)) == readBytes(data(name)));  // the encoding is canonical
+    }
+    CHECK(tempFilesIn(HAIRMESH_TEST_TMP) == 0);
+    // Saving over a file replaces it whole; a failed save leaves the old file as it was.
+    HairMesh a = loadMesh(data("two_locks.hmesh"));
+    saveMesh(a, tmp("target.hmesh"));
+    auto before = readBytes(tmp("target.hmesh"));
+    HairMesh bad = a;
+    bad.positions()[3].x = std::numeric_limits<double>::quiet_NaN();
+    CHECK_THROWS_WITH(saveMesh(bad, tmp("target.hmesh")), Catch::Contains("refusing to save an invalid mesh"));
+    CHECK(readBytes(tmp("target.hmesh")) == before);
+    CHECK_THROWS_AS(saveMesh(a, tmp("no/such/dir/x.hmesh")), Error);
+    CHECK(tempFilesIn(HAIRMESH_TEST_TMP) == 0);
+}
+
+TEST_CASE("native format: the layout documented in docs/native-format.md", "[io][native]")
+{
+    HairMesh m = loadMesh(data("two_locks.hmesh"));
+    auto b = encodeMesh(m);
+    REQUIRE(b.size() >= 64);
+    CHECK(std::memcmp(b.data(), "HMESH\0\r\n", 8) == 0);
+    uint32_t major, minor, hsize;
+    uint64_t V, B, C, payload;
+    std::memcpy(&major, &b[8], 4);
+    std::memcpy(&minor, &b[12], 4);
+    std::memcpy(&hsize, &b[20], 4);
+    std::memcpy(&V, &b[24], 8);
+    std::memcpy(&B, &b[32], 8);
+    std::memcpy(&C, &b[40], 8);
+    std::memcpy(&payload, &b[48], 8);
+    CHECK(major == 1);
+    CHECK(minor == 0);
+    CHECK(hsize == 64);
+    CHECK(V == m.vertexCount());
+    CHECK(B == m.bundleCount());
+    CHECK(C == m.cornerCount());
+    CHECK(payload == V * 28 + B * 8 + C * 4);
+    CHECK(b.size() == 64 + payload);
+    uint32_t pcrc, hcrc;
+    std::memcpy(&pcrc, &b[56], 4);
+    std::memcpy(&hcrc, &b[60], 4);
+    CHECK(pcrc == crc32Ref(b.data() + 64, payload));
+    CHECK(hcrc == crc32Ref(b.data(), 60));
+    double x;
+    std::memcpy(&x, &b[64 + 24 * 5], 8);  // vertex 5's x
+    CHECK(x == m.positions()[5].x);
+    int32_t parent;
+    std::memcpy(&parent, &b[64 + 24 * V + 4 * (V - 1)], 4);
+    CHECK(parent == m.vertexParents()[V - 1]);
+}
+
+TEST_CASE("native format: malformed and truncated files are rejected", "[io][native]")
+{
+    HairMesh m = loadMesh(data("two_locks.hmesh"));
+    auto b = encodeMesh(m);
+    // Every truncation.
+    for (std::size_t n = 0; n < b.size(); ++n) {
+        try {
+            decodeMesh(b.data(), n, "cut.hmesh");
+            FAIL("truncated file of " << n << " bytes accepted");
+        } catch (const Error& e) {
+            CHECK(e.code() == ErrorCode::Parse);
+            CHECK(std::string(e.what()).rfind("cut.hmesh: ", 0) == 0);
+        }
+    }
+    // Every single-byte corruption of the header and a sample of the payload.
+    for (std::size_t i = 0; i < b.size(); i += (i < 64 ? 1 : 37)) {
+        auto c = b;
+        c[i] ^= 0x5A;
+        CHECK_THROWS_AS(decodeMesh(c.data(), c.size(), "flip.hmesh"), Error);
+    }
+    auto extra = b;
+    extra.push_back(0);
+    CHECK_THROWS_WITH(decodeMesh(extra.data(), extra.size(), "x"), Catch::Contains("1 unexpected bytes"));
+    // Absurd counts with a valid header checksum: refused before allocating anything.
+    auto huge = b;
+    uint64_t V = uint64_t(1) << 40;
+    std::memcpy(&huge[24], &V, 8);
+    uint32_t hcrc = crc32Ref(huge.data(), 60);
+    std::memcpy(&huge[60], &hcrc, 4);
+    CHECK_THROWS_WITH(decodeMesh(huge.data(), huge.size(), "huge.hmesh"), Catch::Contains("counts exceed the file's size"));
+    // A structurally valid file holding an invalid mesh: the validator's message.
+    auto inv = b;
+    int32_t badParent = 0;
+    std::memcpy(&inv[64 + 24 * m.vertexCount() + 4 * 20], &badParent, 4);
+    uint32_t pcrc = crc32Ref(inv.data() + 64, inv.size() - 64);
+    std::memcpy(&inv[56], &pcrc, 4);
+    hcrc = crc32Ref(inv.data(), 60);
+    std::memcpy(&inv[60], &hcrc, 4);
+    CHECK_THROWS_WITH(decodeMesh(inv.data(), inv.size(), "inv.hmesh"), Catch::Contains("inv.hmesh: invalid hair mesh"));
+    auto ver = b;
+    uint32_t two = 2;
+    std::memcpy(&ver[8], &two, 4);
+    CHECK_THROWS_WITH(decodeMesh(ver.data(), ver.size(), "v.hmesh"), Catch::Contains("format version 2.0 is not supported"));
+    CHECK_THROWS_WITH(loadMesh(data("head.obj")), Catch::Contains("not a hair-mesh file"));
+}
+
+TEST_CASE(".hair: round trip and the header of formats.md", "[io][hair]")
+{
+    HairMesh m = loadMesh(data("ponytail.hmesh"));
+    GrowOptions o;
+    o.count = 500;
+    o.seed = 8;
+    Strands s = grow(m, o);
+    writeHair(s, tmp("p.hair"));
+    auto b = readBytes(tmp("p.hair"));
+    REQUIRE(b.size() >= 128);
+    CHECK(std::memcmp(b.data(), "HAIR", 4) == 0);
+    uint32_t N, P, flags, dseg;
+    std::memcpy(&N, &b[4], 4);
+    std::memcpy(&P, &b[8], 4);
+    std::memcpy(&flags, &b[12], 4);
+    std::memcpy(&dseg, &b[16], 4);
+    CHECK(N == 500);
+    CHECK(P == s.pointCount());
+    // All bundles of the ponytail have 12 layers: uniform segments, no segments array.
+    CHECK(flags == (2u | 4u));
+    CHECK(dseg == 48);
+    CHECK(b.size() == 128 + 12 * std::size_t(P) + 4 * std::size_t(P));
+    float x0;
+    std::memcpy(&x0, &b[128], 4);
+    CHECK(x0 == s.points[0]);
+    Strands r = readHair(tmp("p.hair"));
+    CHECK(r.offsets == s.offsets);
+    CHECK(r.points == s.points);
+    CHECK(r.widths == s.widths);
+    CHECK_FALSE(r.hasEmbedding());
+
+    // Varying point counts write a segments array.
+    HairMesh locks = loadMesh(data("two_locks.hmesh"));
+    Strands mixed = grow(m, o);
+    mixed.offsets = {0, 3, 8};
+    mixed.points.resize(3 * 8);
+    mixed.widths.resize(8);
+    writeHair(mixed, tmp("m.hair"));
+    b = readBytes(tmp("m.hair"));
+    std::memcpy(&flags, &b[12], 4);
+    CHECK((flags & 1u) == 1u);
+    uint16_t seg0, seg1;
+    std::memcpy(&seg0, &b[128], 2);
+    std::memcpy(&seg1, &b[130], 2);
+    CHECK(seg0 == 2);
+    CHECK(seg1 == 4);
+    CHECK(readHair(tmp("m.hair")).offsets == mixed.offsets);
+}
+
+TEST_CASE(".hair: the reader checks counts against the file length", "[io][hair]")
+{
+    HairMesh m = loadMesh(data("ponytail.hmesh"));
+    GrowOptions o;
+    o.count = 20;
+    Strands s = grow(m, o);
+    writeHair(s, tmp("g.hair"));
+    auto good = readBytes(tmp("g.hair"));
+    auto expectBad = [&](std::vector<unsigned char> b, const std::string& text) {
+        writeBytes(tmp("bad.hair"), b);
+        try {
+            readHair(tmp("bad.hair"));
+            FAIL("accepted: " << text);
+        } catch (const Error& e) {
+            CHECK(e.code() == ErrorCode::Parse);
+            CHECK(std::string(e.what()).find(text) != std::string::npos);
+        }
+    };
+    for (std::size_t n : {std::size_t(0), std::size_t(100), std::size_t(128), good.size() - 1})
+        expectBad(std::vector<unsigned char>(good.begin(), good.begin() + std::ptrdiff_t(n)), "truncated");
+    auto b = good;
+    b.push_back(1);
+    expectBad(b, "unexpected bytes");
+    b = good;
+    b[0] = 'X';
+    expectBad(b, "not a .hair file");
+    b = good;
+    uint32_t bigN = 0xFFFFFFFFu;
+    std::memcpy(&b[8], &bigN, 4);
+    expectBad(b, "truncated");
+    b = good;
+    uint32_t flags = 2u | 4u | 64u;
+    std::memcpy(&b[12], &flags, 4);
+    expectBad(b, "unknown array flags");
+    b = good;
+    uint32_t dseg = 47;
+    std::memcpy(&b[16], &dseg, 4);
+    expectBad(b, "does not match the segments");
+    b = good;
+    float nan = std::numeric_limits<float>::quiet_NaN();
+    std::memcpy(&b[128 + 12 * 3 + 4], &nan, 4);
+    expectBad(b, "point 3 has a non-finite coordinate");
+}
