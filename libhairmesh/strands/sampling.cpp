@@ -23,6 +23,9 @@ struct FaceSampler {
     std::vector<int64_t> triOffset;      // per eligible bundle, into tris / triCdf
     std::vector<int32_t> tris;           // local corner triples
     std::vector<double> triCdf;          // cumulative area within the bundle, normalised
+    std::vector<PolygonPlane> planes;    // per bundle (all bundles): the best-fit plane
+    std::vector<int64_t> cornerOffset;   // per bundle + 1, into corners2
+    std::vector<Vec2> corners2;          // root corners projected on the plane
     double totalArea = 0.0;
 
     void build(const MeshData& m)
@@ -31,16 +34,21 @@ struct FaceSampler {
         std::vector<Vec2> p;
         std::vector<int32_t> t;
         triOffset.push_back(0);
-        std::vector<double> areas;
+        planes.resize(m.arity.size());
+        cornerOffset.assign(m.arity.size() + 1, 0);
+        for (std::size_t b = 0; b < m.arity.size(); ++b) cornerOffset[b + 1] = cornerOffset[b] + m.arity[b];
+        corners2.resize(std::size_t(cornerOffset.back()));
         for (std::size_t b = 0; b < m.arity.size(); ++b) {
-            if (m.tip[b] < 1) continue;
             const int32_t a = m.arity[b];
             const int32_t* f = m.face(int32_t(b), 0);
             c.resize(a);
-            p.resize(a);
             for (int32_t i = 0; i < a; ++i) c[i] = m.positions[f[i]];
-            PolygonPlane pl = polygonPlane(c.data(), c.size());
-            for (int32_t i = 0; i < a; ++i) p[i] = pl.project(c[i]);
+            PolygonPlane& pl = planes[b];
+            pl = polygonPlane(c.data(), c.size());
+            Vec2* p2 = corners2.data() + cornerOffset[b];
+            for (int32_t i = 0; i < a; ++i) p2[i] = pl.project(c[i]);
+            if (m.tip[b] < 1) continue;
+            p.assign(p2, p2 + a);
             triangulatePolygon(t, p.data(), p.size());
             double sum = 0.0;
             std::size_t first = triCdf.size();
@@ -202,16 +210,14 @@ Strands grow(const HairMesh& mesh, const GrowOptions& opt)
     for (std::size_t s = 0; s < N; ++s) st.weightOffsets[s + 1] = st.weightOffsets[s] + m.arity[st.bundleIds[s]];
     st.weights.resize(std::size_t(st.weightOffsets[N]));
     st.groupIds.assign(N, 0);
+    // Mean value coordinates in the root face's best-fit plane (as meanValueCoordinates3, with
+    // the projection done once per face).
     parallelChunks(N, 4096, {}, 0.0, 0.0, [&](std::size_t b, std::size_t e) {
-        std::vector<Vec3> c;
         for (std::size_t s = b; s < e; ++s) {
             const int32_t bundle = st.bundleIds[s];
-            const int32_t a = m.arity[bundle];
-            const int32_t* f = m.face(bundle, 0);
-            c.resize(a);
-            for (int32_t i = 0; i < a; ++i) c[i] = m.positions[f[i]];
             Vec3 x(st.rootPoints[3 * s], st.rootPoints[3 * s + 1], st.rootPoints[3 * s + 2]);
-            meanValueCoordinates3(st.weights.data() + st.weightOffsets[s], c.data(), c.size(), x);
+            meanValueCoordinates(st.weights.data() + st.weightOffsets[s], fs.corners2.data() + fs.cornerOffset[bundle],
+                                 std::size_t(m.arity[bundle]), fs.planes[bundle].project(x));
         }
     });
     ProgressFn sub;

@@ -93,6 +93,42 @@ void synthesize(Strands& st, const MeshData& m, const ProgressFn& progress)
         basis[4 * j + 3] = float(u3 - u2);
     }
 
+    // pointsPerStrand mode: the points' segments and bases depend only on the span count.
+    struct FixedTable {
+        std::vector<int32_t> segment;
+        std::vector<float> basis;
+        std::vector<int32_t> exact;  // layer index when the point is a layer point, else -1
+    };
+    std::vector<FixedTable> fixedTables;
+    if (fixedCount) {
+        int32_t maxTip = 0;
+        for (int32_t t : m.tip) maxTip = std::max(maxTip, t);
+        fixedTables.resize(std::size_t(maxTip) + 1);
+        std::vector<uint8_t> used(fixedTables.size(), 0);
+        for (int32_t t : m.tip) used[t] = 1;
+        const int64_t count = opt.pointsPerStrand;
+        for (int32_t n = 1; n <= maxTip; ++n) {
+            if (!used[n]) continue;
+            FixedTable& tab = fixedTables[n];
+            tab.segment.resize(count);
+            tab.basis.resize(4 * count);
+            tab.exact.assign(count, -1);
+            for (int64_t q = 0; q < count; ++q) {
+                // Exact rational position q * n / (count - 1), split into segment and fraction.
+                int64_t num = q * n, den = count - 1;
+                int32_t seg = int32_t(std::min<int64_t>(n - 1, num / den));
+                double u = double(num - int64_t(seg) * den) / double(den);
+                if (num % den == 0) tab.exact[q] = int32_t(num / den);
+                double u2 = u * u, u3 = u2 * u;
+                tab.segment[q] = seg;
+                tab.basis[4 * q + 0] = float(2 * u3 - 3 * u2 + 1);
+                tab.basis[4 * q + 1] = float(u3 - 2 * u2 + u);
+                tab.basis[4 * q + 2] = float(-2 * u3 + 3 * u2);
+                tab.basis[4 * q + 3] = float(u3 - u2);
+            }
+        }
+    }
+
     const float w0 = opt.rootWidth, w1 = opt.tipWidth;
     parallelChunks(N, 1024, progress, 0.0, 1.0, [&](std::size_t begin, std::size_t end) {
         Scratch s;
@@ -139,17 +175,21 @@ void synthesize(Strands& st, const MeshData& m, const ProgressFn& progress)
                     o[0] = float(s.P[k].x); o[1] = float(s.P[k].y); o[2] = float(s.P[k].z);
                 }
             } else {
+                // Precomputed per span count: segment and Hermite basis of every point.
+                const FixedTable& tab = fixedTables[n];
                 for (int64_t q = 0; q < count; ++q) {
-                    double g = count > 1 ? double(q) * n / double(count - 1) : 0.0;
-                    int32_t seg = std::min<int32_t>(n - 1, int32_t(g));
-                    double u = g - seg;
+                    const int32_t seg = tab.segment[q];
+                    const float* h4 = tab.basis.data() + 4 * q;
                     const double h = s.t[seg + 1] - s.t[seg];
-                    double u2 = u * u, u3 = u2 * u;
-                    Vec3 p = (2 * u3 - 3 * u2 + 1) * s.P[seg] + (u3 - 2 * u2 + u) * h * s.m[seg] +
-                             (-2 * u3 + 3 * u2) * s.P[seg + 1] + (u3 - u2) * h * s.m[seg + 1];
-                    if (u == 0.0) p = s.P[seg];
-                    else if (u == 1.0) p = s.P[seg + 1];
-                    out[3 * q] = float(p.x); out[3 * q + 1] = float(p.y); out[3 * q + 2] = float(p.z);
+                    const Vec3 p0 = s.P[seg], p1 = s.P[seg + 1];
+                    const Vec3 m0 = s.m[seg] * h, m1 = s.m[seg + 1] * h;
+                    out[3 * q] = float(h4[0] * p0.x + h4[1] * m0.x + h4[2] * p1.x + h4[3] * m1.x);
+                    out[3 * q + 1] = float(h4[0] * p0.y + h4[1] * m0.y + h4[2] * p1.y + h4[3] * m1.y);
+                    out[3 * q + 2] = float(h4[0] * p0.z + h4[1] * m0.z + h4[2] * p1.z + h4[3] * m1.z);
+                    if (tab.exact[q] >= 0) {  // a layer point: exactly, as in the other mode
+                        const Vec3& e = s.P[tab.exact[q]];
+                        out[3 * q] = float(e.x); out[3 * q + 1] = float(e.y); out[3 * q + 2] = float(e.z);
+                    }
                 }
             }
             const float inv = count > 1 ? 1.0f / float(count - 1) : 0.0f;
