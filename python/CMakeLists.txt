@@ -1,0 +1,71 @@
+# The hairmesh Python package: a pybind11 module over libhairmesh, built by scikit-build-core
+# (pip install ./python). By default the library is built from this checkout (../) and copied
+# into the package; HAIRMESH_PREBUILT=<build tree> links an existing build instead (what
+# scripts/test-python.sh does, so the library is not compiled twice).
+cmake_minimum_required(VERSION 3.20)
+project(hairmesh_python LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+find_package(Python 3.8 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG REQUIRED)
+
+get_filename_component(HAIRMESH_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/.. ABSOLUTE)
+set(HAIRMESH_PREBUILT "" CACHE PATH "An existing libhairmesh build tree to link (empty: build the library)")
+
+if(HAIRMESH_PREBUILT)
+    find_package(glm REQUIRED)
+    file(REAL_PATH ${HAIRMESH_PREBUILT}/lib/libhairmesh.so HAIRMESH_LIBRARY_FILE)
+    if(NOT EXISTS ${HAIRMESH_LIBRARY_FILE} OR NOT EXISTS ${HAIRMESH_PREBUILT}/libhairmesh/include/hairmesh/version.h)
+        message(FATAL_ERROR "HAIRMESH_PREBUILT=${HAIRMESH_PREBUILT} is not a built libhairmesh tree")
+    endif()
+    add_library(hairmesh SHARED IMPORTED)
+    set_target_properties(hairmesh PROPERTIES
+        IMPORTED_LOCATION ${HAIRMESH_LIBRARY_FILE}
+        IMPORTED_SONAME libhairmesh.so.0
+        INTERFACE_INCLUDE_DIRECTORIES "${HAIRMESH_ROOT}/libhairmesh/include;${HAIRMESH_PREBUILT}/libhairmesh/include"
+        INTERFACE_LINK_LIBRARIES glm::glm)
+    set(HAIRMESH_PLUGIN_FILES "")
+    if(EXISTS ${HAIRMESH_PREBUILT}/lib/hairmesh/plugins)
+        file(GLOB HAIRMESH_PLUGIN_FILES ${HAIRMESH_PREBUILT}/lib/hairmesh/plugins/*.so)
+    endif()
+    install(FILES ${HAIRMESH_LIBRARY_FILE} DESTINATION hairmesh RENAME libhairmesh.so.0 COMPONENT python)
+    if(HAIRMESH_PLUGIN_FILES)
+        install(FILES ${HAIRMESH_PLUGIN_FILES} DESTINATION hairmesh/hairmesh/plugins COMPONENT python)
+    endif()
+else()
+    set(HAIRMESH_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+    set(HAIRMESH_BUILD_BENCH OFF CACHE BOOL "" FORCE)
+    add_subdirectory(${HAIRMESH_ROOT} hairmesh-build EXCLUDE_FROM_ALL)
+    install(FILES $<TARGET_FILE:hairmesh> DESTINATION hairmesh RENAME libhairmesh.so.0 COMPONENT python)
+    # Plugins the library's build defines (hairmesh_plugin_* targets) go to the folder the
+    # registry searches next to the library: <libdir>/hairmesh/plugins.
+    if(TARGET hairmesh_povray)
+        install(FILES $<TARGET_FILE:hairmesh_povray> DESTINATION hairmesh/hairmesh/plugins COMPONENT python)
+    endif()
+endif()
+
+file(GLOB HAIRMESH_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+pybind11_add_module(_hairmesh MODULE ${HAIRMESH_PY_SOURCES})
+target_include_directories(_hairmesh PRIVATE ${HAIRMESH_ROOT}/libhairmesh ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(_hairmesh PRIVATE hairmesh)
+if(NOT HAIRMESH_PREBUILT)
+    add_dependencies(_hairmesh hairmesh)
+endif()
+
+# Operations that landed after the foundation are bound when their module is in this checkout.
+set(HAIRMESH_PY_FEATURES "")
+foreach(feature topology subdiv solve style plugin)
+    if(EXISTS ${HAIRMESH_ROOT}/libhairmesh/${feature}/module.cmake)
+        string(TOUPPER ${feature} upper)
+        target_compile_definitions(_hairmesh PRIVATE HAIRMESH_PY_HAS_${upper}=1)
+        list(APPEND HAIRMESH_PY_FEATURES ${feature})
+    endif()
+endforeach()
+message(STATUS "hairmesh python: binding ${HAIRMESH_PY_FEATURES}")
+
+set_target_properties(_hairmesh PROPERTIES INSTALL_RPATH "$ORIGIN" BUILD_WITH_INSTALL_RPATH OFF)
+install(TARGETS _hairmesh LIBRARY DESTINATION hairmesh COMPONENT python)

@@ -1,0 +1,188 @@
+// Shared pieces of the Python bindings: the wrapped objects, zero-copy numpy views that can
+// never dangle, progress callbacks that re-acquire the GIL, and busy guards for threads.
+#pragma once
+
+#include <hairmesh/hairmesh.hpp>
+#include <hairmesh/topology.hpp>
+
+#include "core/mesh_data.hpp"
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace hairmesh {
+namespace python {
+
+namespace py = pybind11;
+
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "positions are exposed as (V, 3) float64");
+
+// The base object of every numpy view the bindings hand out (Python type hairmesh._Buffer).
+// While attached, it holds a reference to the Python object whose memory the views use, so
+// that object lives as long as any view. When an operation must reallocate that memory, the
+// anchor takes the old buffer over (the views stay valid), drops the reference, and makes the
+// arrays it handed out read-only: a stale view can be read but never silently written.
+struct ViewAnchor {
+    py::object owner;                 // None once detached
+    std::shared_ptr<void> detached;   // a std::vector<T> holding the old buffer once detached
+    std::vector<py::weakref> arrays;  // arrays created with this anchor as base
+    bool writable = true;
+};
+
+// One exposed std::vector<T> of a wrapped object.
+template <typename T>
+class ViewSlot {
+public:
+    // A C-contiguous numpy array of the given dtype and shape on vec's memory (the caller
+    // makes the shape match the bytes). Its base is this slot's anchor.
+    py::array view(py::handle owner, std::vector<T>& vec, const py::dtype& dtype,
+                   std::vector<py::ssize_t> shape, bool writable);
+    // Before an operation that may reallocate vec: when views exist, their buffer moves into
+    // the anchor and vec gets a copy of it, so the operation can do what it likes with vec.
+    void detach(std::vector<T>& vec);
+    // After the operation (vec as it is now): when keep is true and the size is unchanged, the
+    // new values are copied into the views' buffer and that buffer goes back into vec, so the
+    // views keep following the object. Otherwise the views stay detached and read-only.
+    void settle(std::vector<T>& vec, bool keep);
+    // True when the slot has live views (used to skip work when nobody looks).
+    bool hasViews() const;
+
+private:
+    ViewAnchor* anchor(py::object& holder) const;
+    py::object mAnchor;      // a weakref to the current anchor (None when there is none)
+    bool mPending = false;   // detach() moved the buffer out; settle() must run
+};
+
+// Readers and writers of one wrapped object. Long operations release the GIL, so another
+// Python thread could touch the object meanwhile; it gets a RuntimeError instead of a race.
+struct BusyState {
+    int readers = 0;
+    bool writer = false;
+};
+class ReadGuard {
+public:
+    ReadGuard(BusyState& s, const char* what);
+    ~ReadGuard() { --mState.readers; }
+    ReadGuard(const ReadGuard&) = delete;
+    ReadGuard& operator=(const ReadGuard&) = delete;
+
+private:
+    BusyState& mState;
+};
+class WriteGuard {
+public:
+    WriteGuard(BusyState& s, const char* what);
+    ~WriteGuard() { mState.writer = false; }
+    WriteGuard(const WriteGuard&) = delete;
+    WriteGuard& operator=(const WriteGuard&) = delete;
+
+private:
+    BusyState& mState;
+};
+// Raises RuntimeError when a writer is running (for quick accessors).
+void checkNotWriting(const BusyState& s, const char* what);
+
+// The Python hairmesh.HairMesh.
+struct PyMesh {
+    HairMesh mesh;
+    ViewSlot<Vec3> positions;
+    BusyState busy;
+
+    PyMesh() = default;
+    explicit PyMesh(HairMesh m) : mesh(std::move(m)) {}
+    std::vector<Vec3>& positionVector() { return mesh.data().positions; }
+};
+
+// The Python hairmesh.Strands.
+struct PyStrands {
+    Strands strands;
+    ViewSlot<float> points;
+    ViewSlot<float> widths;
+    ViewSlot<int64_t> offsets;
+    ViewSlot<int32_t> bundleIds;
+    ViewSlot<int32_t> groupIds;
+    BusyState busy;
+
+    PyStrands() = default;
+    explicit PyStrands(Strands s) : strands(std::move(s)) {}
+    void detachAll();
+    void settleAll(bool keep);
+};
+
+// Runs a mesh operation that may reallocate the positions: views are detached before it and
+// re-attached after it when the topology revision did not change (geometry-only edits, refused
+// operations), else left detached and read-only.
+template <typename Fn>
+auto editMesh(PyMesh& m, Fn&& fn) -> decltype(fn())
+{
+    const uint64_t revision = m.mesh.topologyRevision();
+    m.positions.detach(m.positionVector());
+    struct Settle {
+        PyMesh& m;
+        uint64_t revision;
+        ~Settle() { m.positions.settle(m.positionVector(), m.mesh.topologyRevision() == revision); }
+    } settle{m, revision};
+    return fn();
+}
+
+// A Python progress callback (or None) as a ProgressFn. The callback runs with the GIL held,
+// gets a fraction in [0, 1], and cancels by returning False; an exception it raises cancels
+// too and is re-raised afterwards. Ctrl-C (a pending KeyboardInterrupt) also cancels.
+class Progress {
+public:
+    explicit Progress(py::object callback) : mCallback(std::move(callback)) {}
+    ProgressFn fn();
+    // Call after the operation threw: re-raises the callback's own exception if there was one.
+    void rethrowCallbackError();
+
+private:
+    py::object mCallback;
+    std::shared_ptr<std::optional<py::error_already_set>> mError =
+        std::make_shared<std::optional<py::error_already_set>>();
+};
+
+// Runs fn() with the GIL released, turning a cancellation caused by a callback exception into
+// that exception.
+template <typename Fn>
+auto withoutGil(Progress& progress, Fn&& fn) -> decltype(fn())
+{
+    try {
+        py::gil_scoped_release release;
+        return fn();
+    } catch (const Error& e) {
+        if (e.code() == ErrorCode::Cancelled) progress.rethrowCallbackError();
+        throw;
+    }
+}
+
+// Numpy helpers.
+py::array readOnly(py::array a);
+template <typename T>
+py::array_t<T> copyArray(const T* data, std::size_t n)
+{
+    py::array_t<T> a(static_cast<py::ssize_t>(n));
+    if (n) std::memcpy(a.mutable_data(), data, n * sizeof(T));
+    return a;
+}
+std::vector<Vec3> toVec3List(py::handle obj, const char* what);
+std::vector<int32_t> toIndexList(py::handle obj, const char* what);
+std::string pathString(py::handle path);
+
+// Module parts.
+void bindErrors(py::module_& m);
+void bindViews(py::module_& m);
+void bindMesh(py::module_& m);
+void bindStrands(py::module_& m);
+void bindExtensions(py::module_& m);  // operations that landed after the foundation
+void applyStyleOption(GrowOptions& options, py::object style);
+
+} // namespace python
+} // namespace hairmesh
+
+#include "views_impl.hpp"

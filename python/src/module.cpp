@@ -1,0 +1,250 @@
+// The hairmesh._hairmesh extension module: errors, guards, progress callbacks, version, threads.
+#include "bindings.hpp"
+
+#include <cmath>
+
+namespace hairmesh {
+namespace python {
+
+namespace {
+
+// Python exception type per ErrorCode (index = code value).
+PyObject* gErrorTypes[9] = {};
+PyObject* gBaseError = nullptr;
+
+PyObject* newError(py::module_& m, const char* name, const char* doc, PyObject* pyBase)
+{
+    std::string qualified = std::string("hairmesh.") + name;
+    py::tuple bases = pyBase ? py::tuple(py::make_tuple(py::handle(gBaseError), py::handle(pyBase)))
+                             : py::tuple(py::make_tuple(py::handle(PyExc_Exception)));
+    PyObject* type = PyErr_NewExceptionWithDoc(qualified.c_str(), doc, bases.ptr(), nullptr);
+    if (!type) throw py::error_already_set();
+    m.attr(name) = py::handle(type);
+    return type;
+}
+
+// Sets the Python error for a library error: the mapped type, the library's message, .code.
+void setLibraryError(const Error& e)
+{
+    int code = int(e.code());
+    PyObject* type = (code >= 1 && code < 9 && gErrorTypes[code]) ? gErrorTypes[code] : gErrorTypes[1];
+    try {
+        py::object exc = py::reinterpret_borrow<py::object>(type)(e.what());
+        exc.attr("code") = py::cast(e.code());
+        PyErr_SetObject(type, exc.ptr());
+    } catch (py::error_already_set& pe) {
+        pe.restore();
+    }
+}
+
+} // namespace
+
+void bindErrors(py::module_& m)
+{
+    py::enum_<ErrorCode>(m, "ErrorCode",
+                         "The library's error categories (shared with the C API); each "
+                         "hairmesh.Error carries one in its ``code`` attribute.")
+        .value("NONE", ErrorCode::None)
+        .value("UNKNOWN", ErrorCode::Unknown, "an unexpected failure inside the library")
+        .value("INVALID_ARGUMENT", ErrorCode::InvalidArgument, "a bad value: NaN, out-of-range index, ...")
+        .value("INVALID_OPERATION", ErrorCode::InvalidOperation,
+               "the operation's preconditions do not hold on this mesh")
+        .value("IO", ErrorCode::Io, "the file system refused (open, write, rename)")
+        .value("PARSE", ErrorCode::Parse, "a file's content is malformed or truncated")
+        .value("OUT_OF_MEMORY", ErrorCode::OutOfMemory, "memory ran out")
+        .value("CANCELLED", ErrorCode::Cancelled, "a progress callback returned False")
+        .value("INVALID_MESH", ErrorCode::InvalidMesh, "the mesh violates the hair-mesh constraints");
+
+    gBaseError = newError(m, "Error",
+                          "Base class of every error the library raises; ``code`` is its "
+                          "hairmesh.ErrorCode and the message is the library's.",
+                          nullptr);
+    gErrorTypes[0] = gBaseError;
+    gErrorTypes[1] = newError(m, "InternalError", "An unexpected failure inside the library (RuntimeError).",
+                              PyExc_RuntimeError);
+    gErrorTypes[2] = newError(m, "InvalidArgumentError",
+                              "A bad argument value: NaN, an index out of range, a bad option (ValueError).",
+                              PyExc_ValueError);
+    gErrorTypes[3] = newError(m, "InvalidOperationError",
+                              "The operation's preconditions do not hold on this mesh, e.g. extruding "
+                              "a face that is not a tip face (RuntimeError).",
+                              PyExc_RuntimeError);
+    gErrorTypes[4] = newError(m, "IoError", "The file system refused: open, write or rename (OSError).",
+                              PyExc_OSError);
+    gErrorTypes[5] = newError(m, "ParseError", "A file's content is malformed or truncated (ValueError).",
+                              PyExc_ValueError);
+    gErrorTypes[6] = newError(m, "OutOfMemoryError", "The library ran out of memory (MemoryError).",
+                              PyExc_MemoryError);
+    gErrorTypes[7] = newError(m, "CancelledError",
+                              "A progress callback returned False; nothing was changed (RuntimeError).",
+                              PyExc_RuntimeError);
+    gErrorTypes[8] = newError(m, "InvalidMeshError",
+                              "The mesh violates the hair-mesh constraints of the paper (ValueError).",
+                              PyExc_ValueError);
+    py::setattr(py::handle(gBaseError), "code", py::cast(ErrorCode::Unknown));
+
+    py::register_exception_translator([](std::exception_ptr p) {
+        try {
+            if (p) std::rethrow_exception(p);
+        } catch (const Error& e) {
+            setLibraryError(e);
+        }
+    });
+}
+
+// --- guards --------------------------------------------------------------------------------
+
+ReadGuard::ReadGuard(BusyState& s, const char* what) : mState(s)
+{
+    if (s.writer)
+        throw std::runtime_error(std::string(what) + ": another thread is changing this object right now");
+    ++s.readers;
+}
+
+WriteGuard::WriteGuard(BusyState& s, const char* what) : mState(s)
+{
+    if (s.writer || s.readers)
+        throw std::runtime_error(std::string(what) + ": another thread is using this object right now");
+    s.writer = true;
+}
+
+void checkNotWriting(const BusyState& s, const char* what)
+{
+    if (s.writer)
+        throw std::runtime_error(std::string(what) + ": another thread is changing this object right now");
+}
+
+// --- progress ------------------------------------------------------------------------------
+
+ProgressFn Progress::fn()
+{
+    // The lambda may outlive nothing here, but it must not touch Python objects without the GIL.
+    py::object* callback = &mCallback;
+    auto error = mError;
+    return [callback, error](double fraction) -> bool {
+        py::gil_scoped_acquire gil;
+        if (error->has_value()) return false;
+        try {
+            if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // Ctrl-C cancels
+            if (!callback->is_none()) {
+                py::object r = (*callback)(fraction);
+                if (!r.is_none() && !r.cast<bool>()) return false;
+            }
+            return true;
+        } catch (py::error_already_set& e) {
+            error->emplace(std::move(e));
+            return false;
+        } catch (const py::cast_error&) {
+            PyErr_SetString(PyExc_TypeError, "progress callback must return a bool or None");
+            error->emplace(py::error_already_set());
+            return false;
+        }
+    };
+}
+
+void Progress::rethrowCallbackError()
+{
+    if (mError->has_value()) {
+        py::error_already_set e = std::move(**mError);
+        mError->reset();
+        throw e;
+    }
+}
+
+// --- helpers -------------------------------------------------------------------------------
+
+py::array readOnly(py::array a)
+{
+    a.attr("flags").attr("writeable") = false;
+    return a;
+}
+
+std::vector<Vec3> toVec3List(py::handle obj, const char* what)
+{
+    auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
+    if (!a || !(a.ndim() == 2 && a.shape(1) == 3) && !(a.ndim() == 1 && a.shape(0) == 3))
+        throw py::value_error(std::string(what) + " must be an array of shape (n, 3)");
+    std::size_t n = a.ndim() == 2 ? std::size_t(a.shape(0)) : 1;
+    std::vector<Vec3> out(n);
+    if (n) std::memcpy(out.data(), a.data(), n * sizeof(Vec3));
+    return out;
+}
+
+std::vector<int32_t> toIndexList(py::handle obj, const char* what)
+{
+    py::array arr = py::array::ensure(obj);
+    if (!arr) throw py::value_error(std::string(what) + " must be a sequence of integers");
+    if (arr.size() > 0 && arr.dtype().kind() != 'i' && arr.dtype().kind() != 'u')
+        throw py::type_error(std::string(what) + " must hold integers, not " + std::string(py::str(arr.dtype())));
+    auto a = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(arr);
+    if (a.ndim() > 1) throw py::value_error(std::string(what) + " must be one-dimensional");
+    std::vector<int32_t> out(std::size_t(a.size()));
+    const int64_t* d = a.data();
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        if (d[i] < INT32_MIN || d[i] > INT32_MAX)
+            throw py::value_error(std::string(what) + ": index " + std::to_string(d[i]) + " is out of range");
+        out[i] = int32_t(d[i]);
+    }
+    return out;
+}
+
+std::string pathString(py::handle path)
+{
+    py::object os = py::module_::import("os");
+    py::object p = os.attr("fspath")(path);
+    if (py::isinstance<py::bytes>(p)) return p.cast<std::string>();
+    return p.cast<std::string>();
+}
+
+void PyStrands::detachAll()
+{
+    points.detach(strands.points);
+    widths.detach(strands.widths);
+    offsets.detach(strands.offsets);
+    bundleIds.detach(strands.bundleIds);
+    groupIds.detach(strands.groupIds);
+}
+
+void PyStrands::settleAll(bool keep)
+{
+    points.settle(strands.points, keep);
+    widths.settle(strands.widths, keep);
+    offsets.settle(strands.offsets, keep);
+    bundleIds.settle(strands.bundleIds, keep);
+    groupIds.settle(strands.groupIds, keep);
+}
+
+void bindViews(py::module_& m)
+{
+    py::class_<ViewAnchor>(m, "_Buffer",
+                           "Owner of the memory behind the numpy views hairmesh hands out (the "
+                           "views' ``base``). It keeps the mesh or strands alive while a view "
+                           "exists; after an edit that reallocates their memory it keeps the old "
+                           "buffer and the views become read-only snapshots.")
+        .def_property_readonly("attached", [](const ViewAnchor& a) { return a.owner && !a.owner.is_none(); },
+                               "True while the views follow their object; False once detached.")
+        .def_property_readonly("owner", [](const ViewAnchor& a) { return a.owner ? a.owner : py::none(); },
+                               "The HairMesh or Strands the views belong to, or None once detached.");
+}
+
+} // namespace python
+} // namespace hairmesh
+
+using namespace hairmesh;
+using namespace hairmesh::python;
+
+PYBIND11_MODULE(_hairmesh, m)
+{
+    m.doc() = "Compiled core of the hairmesh package (pybind11 bindings of libhairmesh).";
+    m.attr("version") = HM_VERSION_STRING;
+    m.attr("version_info") = py::make_tuple(HM_VERSION_MAJOR, HM_VERSION_MINOR, HM_VERSION_PATCH);
+    bindErrors(m);
+    bindViews(m);
+    m.def("set_max_threads", &setMaxThreads, py::arg("count"),
+          "Limit the library's worker threads for every later call (0 restores the default: all "
+          "cores). Results never depend on it.");
+    m.def("max_threads", &maxThreads, "The current worker-thread limit (the number of cores when unlimited).");
+    bindMesh(m);
+    bindStrands(m);
+    bindExtensions(m);
+}

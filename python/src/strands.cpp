@@ -1,0 +1,223 @@
+// hairmesh.Strands and HairMesh.grow: strands in CSR form with zero-copy numpy views.
+#include "bindings.hpp"
+
+#include <sstream>
+
+namespace hairmesh {
+namespace python {
+
+namespace {
+
+std::unique_ptr<PyStrands> wrap(Strands s) { return std::make_unique<PyStrands>(std::move(s)); }
+
+SplineType splineType(const std::string& s)
+{
+    if (s == "centripetal") return SplineType::Centripetal;
+    if (s == "uniform") return SplineType::Uniform;
+    if (s == "chordal") return SplineType::Chordal;
+    throw py::value_error("spline must be 'centripetal', 'uniform' or 'chordal', not '" + s + "'");
+}
+
+const char* splineName(SplineType t)
+{
+    switch (t) {
+    case SplineType::Uniform: return "uniform";
+    case SplineType::Chordal: return "chordal";
+    default: return "centripetal";
+    }
+}
+
+std::string describe(const Strands& s)
+{
+    std::ostringstream o;
+    o << "<hairmesh.Strands: " << s.strandCount() << " strands, " << s.pointCount() << " points"
+      << (s.hasEmbedding() ? "" : ", no embedding") << ">";
+    return o.str();
+}
+
+template <typename T>
+py::array vectorView(py::handle self, ViewSlot<T>& slot, std::vector<T>& v, int columns, bool writable)
+{
+    std::vector<py::ssize_t> shape;
+    if (columns > 0)
+        shape = {py::ssize_t(v.size() / std::size_t(columns)), py::ssize_t(columns)};
+    else
+        shape = {py::ssize_t(v.size())};
+    return slot.view(self, v, py::dtype::of<T>(), shape, writable);
+}
+
+} // namespace
+
+void bindStrands(py::module_& m)
+{
+    py::class_<PyStrands> cls(m, "Strands",
+                              "Strands in CSR form (Blender's curves): the points of strand i are "
+                              "points[offsets[i]:offsets[i+1]]. Grown strands carry their embedding "
+                              "in the mesh (root face and weights), so resynthesize() re-traces them "
+                              "after the mesh moved. Arrays are numpy views on the strands' own memory.");
+    cls.def(py::init<>(), "No strands.")
+        .def_static(
+            "load",
+            [](py::object path) {
+                std::string p = pathString(path);
+                py::gil_scoped_release release;
+                return wrap(readHair(p));
+            },
+            py::arg("path"),
+            "Read Cem Yuksel's .hair file (points and thickness; no embedding). Raises IoError "
+            "(OSError) or ParseError (ValueError) with the reason.")
+        .def(
+            "save",
+            [](PyStrands& s, py::object path) {
+                std::string p = pathString(path);
+                ReadGuard g(s.busy, "Strands.save");
+                py::gil_scoped_release release;
+                writeHair(s.strands, p);
+            },
+            py::arg("path"), "Write Cem Yuksel's .hair format (points, widths as thickness), atomically.")
+        .def_property_readonly("strand_count", [](PyStrands& s) { return s.strands.strandCount(); },
+                               "Number of strands.")
+        .def_property_readonly("point_count", [](PyStrands& s) { return s.strands.pointCount(); },
+                               "Number of points of all strands.")
+        .def("__len__", [](PyStrands& s) { return s.strands.strandCount(); }, "Number of strands.")
+        .def("__repr__", [](PyStrands& s) { return describe(s.strands); })
+        .def_property_readonly("has_embedding", [](PyStrands& s) { return s.strands.hasEmbedding(); },
+                               "True for grown strands (they can be re-synthesised); False for read ones.")
+        .def_property_readonly("topology_hash", [](PyStrands& s) { return s.strands.topologyHash; },
+                               "HairMesh.topology_hash() of the mesh the embedding belongs to.")
+        .def_property_readonly(
+            "points",
+            [](py::object self) {
+                PyStrands& s = self.cast<PyStrands&>();
+                checkNotWriting(s.busy, "Strands.points");
+                return vectorView(self, s.points, s.strands.points, 3, true);
+            },
+            "All points, strand by strand, root to tip: a (P, 3) float32 view on the strands' own "
+            "memory (no copy; writes go through; the view keeps the strands alive).")
+        .def_property_readonly(
+            "widths",
+            [](py::object self) {
+                PyStrands& s = self.cast<PyStrands&>();
+                checkNotWriting(s.busy, "Strands.widths");
+                return vectorView(self, s.widths, s.strands.widths, 0, true);
+            },
+            "Width (diameter, mesh units) of every point: a (P,) float32 view, writable.")
+        .def_property_readonly(
+            "offsets",
+            [](py::object self) {
+                PyStrands& s = self.cast<PyStrands&>();
+                checkNotWriting(s.busy, "Strands.offsets");
+                return vectorView(self, s.offsets, s.strands.offsets, 0, false);
+            },
+            "CSR offsets: a (N + 1,) int64 read-only view; strand i is points[offsets[i]:offsets[i+1]].")
+        .def_property_readonly(
+            "bundle_ids",
+            [](py::object self) {
+                PyStrands& s = self.cast<PyStrands&>();
+                checkNotWriting(s.busy, "Strands.bundle_ids");
+                return vectorView(self, s.bundleIds, s.strands.bundleIds, 0, false);
+            },
+            "Bundle (root face) each strand grows from: a (N,) int32 read-only view (empty for read strands).")
+        .def_property_readonly(
+            "group_ids",
+            [](py::object self) {
+                PyStrands& s = self.cast<PyStrands&>();
+                checkNotWriting(s.busy, "Strands.group_ids");
+                return vectorView(self, s.groupIds, s.strands.groupIds, 0, false);
+            },
+            "Hair group of each strand (0 unless groups are used): a (N,) int32 read-only view.")
+        .def_property_readonly("spline", [](PyStrands& s) { return splineName(s.strands.synthesis.spline); },
+                               "Catmull-Rom parameterisation the strands were traced with.")
+        .def_property_readonly("samples_per_segment", [](PyStrands& s) { return s.strands.synthesis.samplesPerSegment; },
+                               "Points per layer span used when tracing.")
+        .def(
+            "strand",
+            [](py::object self, int64_t i) {
+                PyStrands& s = self.cast<PyStrands&>();
+                checkNotWriting(s.busy, "Strands.strand");
+                int64_t n = int64_t(s.strands.strandCount());
+                if (i < 0) i += n;
+                if (i < 0 || i >= n)
+                    throw py::index_error("strand " + std::to_string(i) + " does not exist (" + std::to_string(n) +
+                                          " strands)");
+                py::array all = vectorView(self, s.points, s.strands.points, 3, true);
+                py::slice sl(py::int_(s.strands.offsets[i]), py::int_(s.strands.offsets[i + 1]), py::none());
+                return py::array(all[sl]);
+            },
+            py::arg("index"), "Points of one strand: a (n, 3) float32 view, root to tip.")
+        .def(
+            "resynthesize",
+            [](PyStrands& s, PyMesh& mesh, py::object progress) {
+                WriteGuard g(s.busy, "Strands.resynthesize");
+                ReadGuard mg(mesh.busy, "Strands.resynthesize");
+                Progress p(progress);
+                ProgressFn fn = p.fn();
+                // The library swaps in new arrays; keep views attached when the sizes match.
+                s.detachAll();
+                struct Settle {
+                    PyStrands& s;
+                    ~Settle() { s.settleAll(true); }
+                } settle{s};
+                withoutGil(p, [&] { resynthesize(s.strands, mesh.mesh, fn); });
+            },
+            py::arg("mesh"), py::arg("progress") = py::none(),
+            "Re-trace the strands through the mesh after its vertices moved (same topology), without "
+            "resampling roots. Views of points/widths stay attached. The GIL is released; progress(f) "
+            "is called with f in [0, 1] and cancels by returning False (the strands are then "
+            "unchanged). Raises InvalidArgumentError when the mesh's topology differs.")
+        .def(
+            "layer_points",
+            [](PyStrands& s, int64_t strand, PyMesh& mesh) {
+                ReadGuard g(s.busy, "Strands.layer_points");
+                ReadGuard mg(mesh.busy, "Strands.layer_points");
+                if (strand < 0 || uint64_t(strand) >= s.strands.strandCount())
+                    throw py::index_error("strand " + std::to_string(strand) + " does not exist");
+                auto pts = layerPoints(s.strands, std::size_t(strand), mesh.mesh);
+                py::array_t<double> a({py::ssize_t(pts.size()), py::ssize_t(3)});
+                if (!pts.empty()) std::memcpy(a.mutable_data(), pts.data(), pts.size() * sizeof(Vec3));
+                return a;
+            },
+            py::arg("strand"), py::arg("mesh"),
+            "The points of one strand on the layers of its bundle (sum of w_i V_i^k): (tip + 1, 3) float64.")
+        .def(
+            "copy", [](PyStrands& s) { ReadGuard g(s.busy, "Strands.copy"); return wrap(s.strands); },
+            "A deep copy (its own memory).");
+
+    py::class_<PyMesh> mesh = m.attr("HairMesh");
+    mesh.def(
+        "grow",
+        [](PyMesh& s, int64_t count, double density, uint64_t seed, int32_t samplesPerSegment, int32_t pointsPerStrand,
+           const std::string& spline, float rootWidth, float tipWidth, bool poisson, double poissonRadius,
+           py::object style, py::object progress) {
+            ReadGuard g(s.busy, "HairMesh.grow");
+            GrowOptions o;
+            o.count = count;
+            o.density = density;
+            o.seed = seed;
+            o.poisson = poisson;
+            o.poissonRadius = poissonRadius;
+            o.synthesis.spline = splineType(spline);
+            o.synthesis.samplesPerSegment = samplesPerSegment;
+            o.synthesis.pointsPerStrand = pointsPerStrand;
+            o.synthesis.rootWidth = rootWidth;
+            o.synthesis.tipWidth = tipWidth;
+            if (!style.is_none()) applyStyleOption(o, style);
+            Progress p(progress);
+            o.progress = p.fn();
+            return wrap(withoutGil(p, [&] { return grow(s.mesh, o); }));
+        },
+        py::kw_only(), py::arg("count") = 0, py::arg("density") = 0.0, py::arg("seed") = 0,
+        py::arg("samples_per_segment") = 4, py::arg("points_per_strand") = 0, py::arg("spline") = "centripetal",
+        py::arg("root_width") = 0.008f, py::arg("tip_width") = 0.002f, py::arg("poisson") = false,
+        py::arg("poisson_radius") = 0.0, py::arg("style") = py::none(), py::arg("progress") = py::none(),
+        "Sample roots on the root faces and trace strands through the bundles (paper 3.1). Give "
+        "count (strands in all, spread by area) or density (strands per unit of root area); seed "
+        "makes it deterministic for any thread count. samples_per_segment points per layer span "
+        "(or exactly points_per_strand points), spline 'centripetal' | 'uniform' | 'chordal', widths "
+        "as diameters tapering from root_width to tip_width, poisson for Poisson-disk roots. style: "
+        "see hairmesh.Style (None: unstyled). The GIL is released; progress(f) gets f in [0, 1] and "
+        "cancels by returning False (CancelledError). Bundles with tip layer 0 grow nothing.");
+}
+
+} // namespace python
+} // namespace hairmesh
