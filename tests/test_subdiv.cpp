@@ -6,6 +6,9 @@
 #include <hairmesh/subdiv.hpp>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
 #include <map>
 #include <set>
 #include <utility>
@@ -537,4 +540,34 @@ TEST_CASE("the scheme names parse")
     CHECK(parseSubdivScheme("catmull-clark") == SubdivScheme::CatmullClark);
     CHECK(parseSubdivScheme("loop") == SubdivScheme::Loop);
     CHECK_THROWS_AS(parseSubdivScheme("butterfly"), Error);
+}
+
+TEST_CASE("the CLI subdivides a mesh file")
+{
+    HairMesh m = cubeMesh();
+    addLayers(m, 2);
+    const std::string in = std::string(HAIRMESH_TEST_TMP) + "/subdiv_cube.hmesh";
+    const std::string out = std::string(HAIRMESH_TEST_TMP) + "/subdiv_cube_cc.hmesh";
+    saveMesh(m, in);
+    std::remove(out.c_str());
+    const std::string cli = HAIRMESH_CLI;
+    REQUIRE(std::system((cli + " subdivide " + in + " --scheme catmull-clark --levels 2 -o " + out +
+                         " > /dev/null").c_str()) == 0);
+    HairMesh expect = m;
+    subdivideAll(expect, SubdivScheme::CatmullClark, 2);
+    HairMesh got = loadMesh(out);
+    CHECK(got.topologyHash() == expect.topologyHash());
+    CHECK(got.bundleCount() == 6 * 16);
+    for (std::size_t v = 0; v < got.vertexCount(); ++v) CHECK(dist(got.positions()[v], expect.positions()[v]) < 1e-12);
+    // Partial, and the refusals exit with a status and write nothing.
+    REQUIRE(std::system((cli + " subdivide " + in + " --scheme cc --bundles 0,2 -o " + out + " > /dev/null").c_str()) == 0);
+    CHECK(loadMesh(out).bundleCount() == 4 + 8);
+    const std::string bad = std::string(HAIRMESH_TEST_TMP) + "/subdiv_bad.hmesh";
+    std::remove(bad.c_str());
+    CHECK(std::system((cli + " subdivide " + in + " --scheme loop -o " + bad + " 2> /dev/null").c_str()) != 0);
+    CHECK(std::system((cli + " subdivide " + in + " --scheme cc --bundles 9 -o " + bad + " 2> /dev/null").c_str()) != 0);
+    CHECK(std::system((cli + " subdivide " + in + " --scheme butterfly -o " + bad + " 2> /dev/null").c_str()) != 0);
+    FILE* f = std::fopen(bad.c_str(), "rb");
+    CHECK(f == nullptr);
+    if (f) std::fclose(f);
 }

@@ -50,6 +50,16 @@ uint64_t edgeKey(int32_t a, int32_t b)
     return (uint64_t(uint32_t(a)) << 32) | uint32_t(b);
 }
 
+// Layers that are relabelled copies of the layer below (same bundles, every vertex below with
+// exactly one child) have the same refinement; one OpenSubdiv refiner serves such a run.
+struct Run {
+    int32_t k0 = 0, k1 = 0;  // layers k0..k1
+    std::unique_ptr<Far::TopologyRefiner> refiner;
+    int32_t localCount = 0;
+    int32_t edgeBase = 0;    // this run's slice of edgeVertex: (k - k0) * edges + e
+    int32_t edges = 0;
+};
+
 // One level of subdivision of the selected bundles of m.
 LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, SubdivScheme scheme)
 {
@@ -59,6 +69,9 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
     const bool loop = scheme == SubdivScheme::Loop;
     bool all = true;
     for (int32_t b = 0; b < B; ++b) all = all && sel[b];
+    int32_t maxTip = 0;
+    for (int32_t b = 0; b < B; ++b) maxTip = std::max(maxTip, m.tip[b]);
+    const int32_t L = maxTip + 1;
 
     // Edges to split, per bundle edge (edge i joins corners i and i+1): all edges of selected
     // bundles, and edges of other bundles that descend from the same root edges.
@@ -117,40 +130,107 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
         }
     }
 
-    // OpenSubdiv's input: included faces in face-id order, vertices renumbered compactly in
-    // ascending id order (the identity when everything is included).
+    // Vertices by layer (ascending ids within a layer), and which layers copy the one below.
+    std::vector<int32_t> layerStart(L + 1, 0), byLayer(V);
+    for (int32_t v = 0; v < V; ++v) ++layerStart[m.layer[v] + 1];
+    for (int32_t k = 0; k < L; ++k) layerStart[k + 1] += layerStart[k];
+    {
+        std::vector<int32_t> fill(layerStart.begin(), layerStart.end() - 1);
+        for (int32_t v = 0; v < V; ++v) byLayer[fill[m.layer[v]]++] = v;
+    }
+    std::vector<uint8_t> copiesBelow(L, 0);
+    {
+        std::vector<int32_t> children(V, 0);
+        for (int32_t v = 0; v < V; ++v)
+            if (m.parent[v] >= 0) ++children[m.parent[v]];
+        std::vector<uint8_t> onlyChildren(L, 1), endsHere(L, 0);
+        for (int32_t v = 0; v < V; ++v)
+            if (children[v] != 1) onlyChildren[m.layer[v]] = 0;
+        for (int32_t b = 0; b < B; ++b) endsHere[m.tip[b]] = 1;
+        for (int32_t k = 1; k < L; ++k)
+            copiesBelow[k] = onlyChildren[k - 1] && !endsHere[k - 1] &&
+                             layerStart[k + 1] - layerStart[k] == layerStart[k] - layerStart[k - 1];
+        if (!all)
+            for (int32_t b = 0; b < B; ++b)
+                for (int32_t k = 1; k <= m.tip[b]; ++k)
+                    if (included[m.faceOffset[b] + k] != included[m.faceOffset[b] + k - 1]) copiesBelow[k] = 0;
+    }
+    std::vector<Run> runs;
+    std::vector<int32_t> runOf(L);
+    for (int32_t k = 0; k < L; ++k) {
+        if (k == 0 || !copiesBelow[k]) {
+            runs.emplace_back();
+            runs.back().k0 = k;
+        }
+        runs.back().k1 = k;
+        runOf[k] = int32_t(runs.size()) - 1;
+    }
+
+    // OpenSubdiv's input per run: the included faces of its first layer in face-id order, their
+    // vertices numbered compactly in ascending id order; higher layers of the run reuse the
+    // numbering through the parent relation.
     std::vector<int32_t> local(V, -1);
     std::vector<int32_t> descFace(F, -1);
-    std::vector<int32_t> vertsPerFace;
-    std::vector<int32_t> faceVerts;
-    vertsPerFace.reserve(all ? F : 0);
-    faceVerts.reserve(all ? m.corners.size() : 0);
-    for (int32_t b = 0; b < B; ++b)
-        for (int32_t k = 0; k <= m.tip[b]; ++k)
-            if (included[m.faceOffset[b] + k]) {
-                const int32_t* f = m.face(b, k);
-                for (int32_t i = 0; i < m.arity[b]; ++i) local[f[i]] = 0;
-            }
-    int32_t localCount = 0;
-    std::vector<int32_t> localToVertex;
-    localToVertex.reserve(all ? V : 0);
-    for (int32_t v = 0; v < V; ++v)
-        if (local[v] == 0) {
-            const Vec3& p = m.positions[v];
-            if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-                throw Error(ErrorCode::InvalidArgument,
-                            "subdivide: vertex " + std::to_string(v) + " has a non-finite position");
-            local[v] = localCount++;
-            localToVertex.push_back(v);
+    std::vector<int32_t> vertsPerFace, faceVerts;
+    Sdc::Options sdcOptions;
+    sdcOptions.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
+    using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
+    const Factory::Options options(loop ? Sdc::SCHEME_LOOP : Sdc::SCHEME_CATMARK, sdcOptions);
+    int32_t edgeTotal = 0;
+    for (Run& run : runs) {
+        const int32_t k0 = run.k0;
+        vertsPerFace.clear();
+        faceVerts.clear();
+        for (int32_t b = 0; b < B; ++b) {
+            if (m.tip[b] < k0 || !included[m.faceOffset[b] + k0]) continue;
+            const int32_t* f = m.face(b, k0);
+            for (int32_t i = 0; i < m.arity[b]; ++i) local[f[i]] = 0;
         }
-    for (int32_t b = 0; b < B; ++b)
-        for (int32_t k = 0; k <= m.tip[b]; ++k)
-            if (included[m.faceOffset[b] + k]) {
-                descFace[m.faceOffset[b] + k] = int32_t(vertsPerFace.size());
-                vertsPerFace.push_back(m.arity[b]);
-                const int32_t* f = m.face(b, k);
-                for (int32_t i = 0; i < m.arity[b]; ++i) faceVerts.push_back(local[f[i]]);
+        for (int32_t j = layerStart[k0]; j < layerStart[k0 + 1]; ++j) {
+            const int32_t v = byLayer[j];
+            if (local[v] < 0) continue;
+            local[v] = run.localCount++;
+        }
+        for (int32_t b = 0; b < B; ++b) {
+            if (m.tip[b] < k0 || !included[m.faceOffset[b] + k0]) continue;
+            const int32_t df = int32_t(vertsPerFace.size());
+            for (int32_t k = k0; k <= std::min(run.k1, m.tip[b]); ++k) descFace[m.faceOffset[b] + k] = df;
+            vertsPerFace.push_back(m.arity[b]);
+            const int32_t* f = m.face(b, k0);
+            for (int32_t i = 0; i < m.arity[b]; ++i) faceVerts.push_back(local[f[i]]);
+        }
+        for (int32_t k = k0 + 1; k <= run.k1; ++k)
+            for (int32_t j = layerStart[k]; j < layerStart[k + 1]; ++j) {
+                const int32_t v = byLayer[j];
+                local[v] = local[m.parent[v]];
             }
+        for (int32_t k = k0; k <= run.k1; ++k)
+            for (int32_t j = layerStart[k]; j < layerStart[k + 1]; ++j) {
+                const int32_t v = byLayer[j];
+                if (local[v] < 0) continue;
+                const Vec3& p = m.positions[v];
+                if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+                    throw Error(ErrorCode::InvalidArgument,
+                                "subdivide: vertex " + std::to_string(v) + " has a non-finite position");
+            }
+        if (vertsPerFace.empty()) continue;  // nothing of this run is refined
+        Far::TopologyDescriptor desc;
+        desc.numVertices = run.localCount;
+        desc.numFaces = int(vertsPerFace.size());
+        desc.numVertsPerFace = vertsPerFace.data();
+        desc.vertIndicesPerFace = faceVerts.data();
+        run.refiner.reset(Factory::Create(desc, options));
+        if (!run.refiner)
+            throw Error(ErrorCode::InvalidOperation, "subdivide: OpenSubdiv refused the topology of layer " +
+                                                         std::to_string(k0));
+        run.refiner->RefineUniform(Far::TopologyRefiner::UniformOptions(1));
+        run.edges = run.refiner->GetLevel(0).GetNumEdges();
+        run.edgeBase = edgeTotal;
+        const int64_t total = int64_t(edgeTotal) + int64_t(run.k1 - k0 + 1) * run.edges;
+        if (total > std::numeric_limits<int32_t>::max())
+            throw Error(ErrorCode::InvalidArgument, "subdivide: the result would have too many vertices");
+        edgeTotal = int32_t(total);
+    }
 
     // Size of the result, checked before anything large is allocated.
     int64_t newCornerCount = 0, newBundleCount = 0;
@@ -166,71 +246,52 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
         }
     }
 
-    Far::TopologyDescriptor desc;
-    desc.numVertices = localCount;
-    desc.numFaces = int(vertsPerFace.size());
-    desc.numVertsPerFace = vertsPerFace.data();
-    desc.vertIndicesPerFace = faceVerts.data();
-    Sdc::Options sdcOptions;
-    sdcOptions.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
-    using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
-    Factory::Options options(loop ? Sdc::SCHEME_LOOP : Sdc::SCHEME_CATMARK, sdcOptions);
-    std::unique_ptr<Far::TopologyRefiner> refiner(Factory::Create(desc, options));
-    if (!refiner)
-        throw Error(ErrorCode::InvalidOperation, "subdivide: OpenSubdiv refused the topology of the layers");
-    refiner->RefineUniform(Far::TopologyRefiner::UniformOptions(1));
-    const Far::TopologyLevel& base = refiner->GetLevel(0);
-
-    // Split edges on each layer: one new vertex per OpenSubdiv edge, numbered layer by layer.
-    const int32_t baseEdges = base.GetNumEdges();
-    std::vector<int32_t> edgeVertex(baseEdges, -1);
-    std::vector<uint8_t> edgeSmooth(baseEdges, 0);  // used by a selected face: smoothed point
+    // New vertices, layer by layer: face points and split-edge points in bundle order.
+    std::vector<int32_t> edgeVertex(edgeTotal, -1);
+    std::vector<uint8_t> edgeSmooth(edgeTotal, 0);  // used by a selected face: smoothed point
     std::vector<int32_t> facePoint(loop ? 0 : F, -1);
-    std::vector<int32_t> newParent;
-    std::vector<int32_t> newLayer;
-    std::vector<int32_t> newSource;  // OpenSubdiv child vertex, or -1 - edge for a midpoint
-    int32_t maxTip = 0;
-    for (int32_t b = 0; b < B; ++b) maxTip = std::max(maxTip, m.tip[b]);
-    std::vector<int32_t> activeBundles;
+    std::vector<int32_t> newParent, newSource;  // source: run child vertex, or -1 - run edge
+    std::vector<int32_t> newStart(L + 1, V);
+    std::vector<int32_t> active;
     for (int32_t b = 0; b < B; ++b)
-        if (splitCount[b] > 0) activeBundles.push_back(b);
-    for (int32_t k = 0; k <= maxTip; ++k) {
-        for (int32_t b : activeBundles) {
+        if (splitCount[b] > 0) active.push_back(b);
+    for (int32_t k = 0; k < L; ++k) {
+        const Run& run = runs[runOf[k]];
+        newStart[k] = V + int32_t(newParent.size());
+        if (!run.refiner) continue;
+        const Far::TopologyLevel& base = run.refiner->GetLevel(0);
+        const int32_t slice = run.edgeBase + (k - run.k0) * run.edges;
+        const Run* below = k > 0 ? &runs[runOf[k - 1]] : nullptr;
+        const int32_t sliceBelow = below ? below->edgeBase + (k - 1 - below->k0) * below->edges : 0;
+        const bool sameRun = below == &run;
+        for (int32_t b : active) {
             if (m.tip[b] < k) continue;
             const int32_t fid = m.faceOffset[b] + k;
             const int32_t df = descFace[fid];
             Far::ConstIndexArray fe = base.GetFaceEdges(df);
-            Far::ConstIndexArray feBelow;
-            if (k > 0) feBelow = base.GetFaceEdges(descFace[fid - 1]);
+            Far::ConstIndexArray feBelow = fe;
+            if (k > 0 && !sameRun) feBelow = below->refiner->GetLevel(0).GetFaceEdges(descFace[fid - 1]);
             if (sel[b] && !loop) {
                 facePoint[fid] = V + int32_t(newParent.size());
                 newParent.push_back(k > 0 ? facePoint[fid - 1] : -1);
-                newLayer.push_back(k);
                 newSource.push_back(base.GetFaceChildVertex(df));
             }
             for (int32_t i = 0; i < m.arity[b]; ++i) {
                 if (!split[edgeOffset[b] + i]) continue;
-                const int32_t e = fe[i];
+                const int32_t e = slice + fe[i];
                 if (sel[b]) edgeSmooth[e] = 1;
                 if (edgeVertex[e] >= 0) continue;
                 edgeVertex[e] = V + int32_t(newParent.size());
-                newParent.push_back(k > 0 ? edgeVertex[feBelow[i]] : -1);
-                newLayer.push_back(k);
-                newSource.push_back(-1 - e);
+                newParent.push_back(k > 0 ? edgeVertex[sliceBelow + feBelow[i]] : -1);
+                newSource.push_back(-1 - fe[i]);
             }
         }
     }
+    newStart[L] = V + int32_t(newParent.size());
     const int64_t newVertexCount = V + int64_t(newParent.size());
     if (newVertexCount > std::numeric_limits<int32_t>::max() || newCornerCount > (int64_t(1) << 40) ||
         newBundleCount > std::numeric_limits<int32_t>::max())
         throw Error(ErrorCode::InvalidArgument, "subdivide: the result would have too many vertices or faces");
-
-    // Positions: one interpolation of all layers at once.
-    std::vector<Point> src(localCount);
-    for (int32_t l = 0; l < localCount; ++l) src[l].p = m.positions[localToVertex[l]];
-    const Far::TopologyLevel& fine = refiner->GetLevel(1);
-    std::vector<Point> dst(fine.GetNumVertices());
-    Far::PrimvarRefinerReal<double>(*refiner).Interpolate(1, src, dst);
 
     auto d = std::make_unique<MeshData>();
     const int32_t newV = int32_t(newVertexCount);
@@ -240,65 +301,89 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
     std::copy(m.parent.begin(), m.parent.end(), d->parent.begin());
     std::copy(m.layer.begin(), m.layer.end(), d->layer.begin());
     std::copy(newParent.begin(), newParent.end(), d->parent.begin() + V);
-    std::copy(newLayer.begin(), newLayer.end(), d->layer.begin() + V);
-    if (all) {
-        for (int32_t v = 0; v < V; ++v) d->positions[v] = dst[base.GetVertexChildVertex(local[v])].p;
-    } else {
-        for (int32_t v = 0; v < V; ++v)
-            d->positions[v] = touched[v] ? dst[base.GetVertexChildVertex(local[v])].p : m.positions[v];
-    }
-    for (std::size_t j = 0; j < newSource.size(); ++j) {
-        Vec3& out = d->positions[V + j];
-        const int32_t s = newSource[j];
-        if (s >= 0) { out = dst[s].p; continue; }
-        const int32_t e = -1 - s;
-        if (edgeSmooth[e]) {
-            out = dst[base.GetEdgeChildVertex(e)].p;
-        } else {
-            Far::ConstIndexArray ev = base.GetEdgeVertices(e);
-            out = 0.5 * (src[ev[0]].p + src[ev[1]].p);
+    for (int32_t k = 0; k < L; ++k) std::fill(d->layer.begin() + newStart[k], d->layer.begin() + newStart[k + 1], k);
+
+    // Positions, one layer at a time through its run's refiner.
+    std::vector<Point> src, dst;
+    for (int32_t k = 0; k < L; ++k) {
+        const Run& run = runs[runOf[k]];
+        const int32_t lo = layerStart[k], hi = layerStart[k + 1];
+        if (!run.refiner) {
+            for (int32_t j = lo; j < hi; ++j) d->positions[byLayer[j]] = m.positions[byLayer[j]];
+            continue;
+        }
+        const Far::TopologyLevel& base = run.refiner->GetLevel(0);
+        const int32_t slice = run.edgeBase + (k - run.k0) * run.edges;
+        src.resize(run.localCount);
+        for (int32_t j = lo; j < hi; ++j) {
+            const int32_t v = byLayer[j];
+            if (local[v] >= 0) src[local[v]].p = m.positions[v];
+        }
+        dst.resize(run.refiner->GetLevel(1).GetNumVertices());
+        Far::PrimvarRefinerReal<double>(*run.refiner).Interpolate(1, src, dst);
+        for (int32_t j = lo; j < hi; ++j) {
+            const int32_t v = byLayer[j];
+            d->positions[v] = (all || touched[v]) ? dst[base.GetVertexChildVertex(local[v])].p : m.positions[v];
+        }
+        for (int32_t v = newStart[k]; v < newStart[k + 1]; ++v) {
+            const int32_t s = newSource[v - V];
+            Vec3& out = d->positions[v];
+            if (s >= 0) {
+                out = dst[s].p;
+            } else if (edgeSmooth[slice - 1 - s]) {
+                out = dst[base.GetEdgeChildVertex(-1 - s)].p;
+            } else {
+                Far::ConstIndexArray ev = base.GetEdgeVertices(-1 - s);
+                out = 0.5 * (src[ev[0]].p + src[ev[1]].p);
+            }
         }
     }
 
-    // Bundles and corners.
+    // Bundles and corners. Child c of a selected bundle has its layers contiguous.
     LevelResult r;
     r.bundleOffsets.assign(B + 1, 0);
     d->arity.reserve(newBundleCount);
     d->tip.reserve(newBundleCount);
     d->corners.resize(newCornerCount);
     int32_t* out = d->corners.data();
+    std::vector<int32_t> ev;
     for (int32_t b = 0; b < B; ++b) {
         const int32_t a = m.arity[b];
         const int32_t n = m.tip[b];
         if (sel[b]) {
             const int32_t children = loop ? 4 : a;
-            r.bundleOffsets[b + 1] = r.bundleOffsets[b] + children;
             const int32_t ca = loop ? 3 : 4;
+            r.bundleOffsets[b + 1] = r.bundleOffsets[b] + children;
             for (int32_t c = 0; c < children; ++c) {
                 d->arity.push_back(ca);
                 d->tip.push_back(n);
-                for (int32_t k = 0; k <= n; ++k) {
-                    const int32_t fid = m.faceOffset[b] + k;
-                    const int32_t* f = m.face(b, k);
-                    Far::ConstIndexArray fe = base.GetFaceEdges(descFace[fid]);
+            }
+            ev.resize(a);
+            for (int32_t k = 0; k <= n; ++k) {
+                const int32_t fid = m.faceOffset[b] + k;
+                const Run& run = runs[runOf[k]];
+                const int32_t slice = run.edgeBase + (k - run.k0) * run.edges;
+                Far::ConstIndexArray fe = run.refiner->GetLevel(0).GetFaceEdges(descFace[fid]);
+                for (int32_t i = 0; i < a; ++i) ev[i] = edgeVertex[slice + fe[i]];
+                const int32_t* f = m.face(b, k);
+                for (int32_t c = 0; c < children; ++c) {
+                    int32_t* o = out + (int64_t(c) * (n + 1) + k) * ca;
                     if (loop) {
-                        const int32_t e0 = edgeVertex[fe[0]], e1 = edgeVertex[fe[1]], e2 = edgeVertex[fe[2]];
                         switch (c) {
-                        case 0: out[0] = f[0]; out[1] = e0; out[2] = e2; break;
-                        case 1: out[0] = f[1]; out[1] = e1; out[2] = e0; break;
-                        case 2: out[0] = f[2]; out[1] = e2; out[2] = e1; break;
-                        default: out[0] = e0; out[1] = e1; out[2] = e2; break;
+                        case 0: o[0] = f[0]; o[1] = ev[0]; o[2] = ev[2]; break;
+                        case 1: o[0] = f[1]; o[1] = ev[1]; o[2] = ev[0]; break;
+                        case 2: o[0] = f[2]; o[1] = ev[2]; o[2] = ev[1]; break;
+                        default: o[0] = ev[0]; o[1] = ev[1]; o[2] = ev[2]; break;
                         }
-                        out += 3;
                     } else {
-                        out[0] = f[c];
-                        out[1] = edgeVertex[fe[c]];
-                        out[2] = facePoint[fid];
-                        out[3] = edgeVertex[fe[(c + a - 1) % a]];
-                        out += 4;
+                        o[0] = f[c];
+                        o[1] = ev[c];
+                        o[2] = facePoint[fid];
+                        o[3] = ev[(c + a - 1) % a];
                     }
                 }
             }
+            out += int64_t(children) * (n + 1) * ca;
         } else {
             r.bundleOffsets[b + 1] = r.bundleOffsets[b] + 1;
             d->arity.push_back(a + splitCount[b]);
@@ -310,10 +395,12 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
                     out = std::copy(f, f + a, out);
                     continue;
                 }
-                Far::ConstIndexArray fe = base.GetFaceEdges(descFace[fid]);
+                const Run& run = runs[runOf[k]];
+                const int32_t slice = run.edgeBase + (k - run.k0) * run.edges;
+                Far::ConstIndexArray fe = run.refiner->GetLevel(0).GetFaceEdges(descFace[fid]);
                 for (int32_t i = 0; i < a; ++i) {
                     *out++ = f[i];
-                    if (split[edgeOffset[b] + i]) *out++ = edgeVertex[fe[i]];
+                    if (split[edgeOffset[b] + i]) *out++ = edgeVertex[slice + fe[i]];
                 }
             }
         }
