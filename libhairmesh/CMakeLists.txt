@@ -24,6 +24,11 @@ set_target_properties(hairmesh PROPERTIES
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     target_compile_options(hairmesh PRIVATE -Wall -Wextra -Wno-unused-parameter)
 endif()
+# Export only the C API (hm*) and the C++ API (hairmesh::); SONAME is libhairmesh.so.MAJOR.
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+    target_link_options(hairmesh PRIVATE "LINKER:--version-script=${PROJECT_SOURCE_DIR}/cmake/hairmesh.map")
+    set_property(TARGET hairmesh APPEND PROPERTY LINK_DEPENDS ${PROJECT_SOURCE_DIR}/cmake/hairmesh.map)
+endif()
 
 file(GLOB HAIRMESH_MODULES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/module.cmake)
 list(SORT HAIRMESH_MODULES)

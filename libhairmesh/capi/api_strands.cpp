@@ -1,0 +1,172 @@
+// C API: growing, re-synthesising, reading and viewing strands.
+#include "capi/handles.hpp"
+
+using namespace hairmesh;
+using namespace hairmesh::capi;
+
+namespace {
+
+HMStrands wrapStrands(HMContextTy* c, Strands s) { return publish(std::make_unique<HMStrandsTy>(c, std::move(s))); }
+
+template <typename T>
+void setBuffer(const void** data, size_t* count, size_t* stride, const std::vector<T>& v, std::size_t n,
+               std::size_t s)
+{
+    *data = n ? static_cast<const void*>(v.data()) : nullptr;
+    *count = n;
+    if (stride) *stride = s;
+}
+
+} // namespace
+
+extern "C" {
+
+HM_API HMStrands hmGrowStrands(HMMesh mesh, const HMGrowArguments* args)
+{
+    HM_CATCH_BEGIN
+    Use<HMMeshTy> m(mesh, "hmGrowStrands: mesh");
+    HM_SET_CONTEXT(m->context);
+    needArguments(args, sizeof(HMGrowArguments), "hmGrowStrands: args");
+    GrowOptions g;
+    if (args->count < 0) fail(HM_ERROR_INVALID_ARGUMENT, "hmGrowStrands: count is negative");
+    if (!std::isfinite(args->density) || args->density < 0.0)
+        fail(HM_ERROR_INVALID_ARGUMENT, "hmGrowStrands: density must be finite and >= 0");
+    if (!std::isfinite(args->poissonRadius) || args->poissonRadius < 0.0)
+        fail(HM_ERROR_INVALID_ARGUMENT, "hmGrowStrands: poissonRadius must be finite and >= 0");
+    g.count = args->count;
+    g.density = args->density;
+    g.seed = args->seed;
+    g.poisson = args->poisson != 0;
+    g.poissonRadius = args->poissonRadius;
+    switch (args->spline) {
+    case HM_SPLINE_CENTRIPETAL: g.synthesis.spline = SplineType::Centripetal; break;
+    case HM_SPLINE_UNIFORM: g.synthesis.spline = SplineType::Uniform; break;
+    case HM_SPLINE_CHORDAL: g.synthesis.spline = SplineType::Chordal; break;
+    default: fail(HM_ERROR_INVALID_ARGUMENT, "hmGrowStrands: unknown spline type " + std::to_string(int(args->spline)));
+    }
+    g.synthesis.samplesPerSegment = args->samplesPerSegment;
+    g.synthesis.pointsPerStrand = args->pointsPerStrand;
+    g.synthesis.rootWidth = args->rootWidth;
+    g.synthesis.tipWidth = args->tipWidth;
+    g.progress = progressFn(args->progress, args->progressUserData);
+    return wrapStrands(m->context, grow(m->mesh, g));
+    HM_CATCH_END
+    return nullptr;
+}
+
+HM_API HMError hmResynthesizeStrands(HMStrands strands, HMMesh mesh, HMProgressFunction progress, void* progressUserData)
+{
+    HM_CATCH_BEGIN
+    Use<HMStrandsTy> s(strands, "hmResynthesizeStrands: strands");
+    HM_SET_CONTEXT(s->context);
+    Use<HMMeshTy> m(mesh, "hmResynthesizeStrands: mesh");
+    resynthesize(s->strands, m->mesh, progressFn(progress, progressUserData));
+    return HM_ERROR_NONE;
+    HM_CATCH_END
+    return HM_FAILED_CODE;
+}
+
+HM_API HMStrands hmReadHair(HMContext context, const char* path)
+{
+    HM_CATCH_BEGIN
+    Use<HMContextTy> c(context, "hmReadHair: context");
+    HM_SET_CONTEXT(c.get());
+    needString(path, "hmReadHair: path");
+    return wrapStrands(c.get(), readHair(path));
+    HM_CATCH_END
+    return nullptr;
+}
+
+HM_API HMStrands hmCopyStrands(HMStrands strands)
+{
+    HM_CATCH_BEGIN
+    Use<HMStrandsTy> s(strands, "hmCopyStrands: strands");
+    HM_SET_CONTEXT(s->context);
+    return wrapStrands(s->context, s->strands);
+    HM_CATCH_END
+    return nullptr;
+}
+
+HM_API HMError hmRetainStrands(HMStrands strands)
+{
+    HM_CATCH_BEGIN
+    retain(strands, Kind::Strands, "hmRetainStrands: strands");
+    return HM_ERROR_NONE;
+    HM_CATCH_END
+    return HM_FAILED_CODE;
+}
+
+HM_API HMError hmReleaseStrands(HMStrands strands)
+{
+    HM_CATCH_BEGIN
+    release(strands, Kind::Strands, "hmReleaseStrands: strands");
+    return HM_ERROR_NONE;
+    HM_CATCH_END
+    return HM_FAILED_CODE;
+}
+
+HM_API HMError hmGetStrandsInfo(HMStrands strands, HMStrandsInfo* info)
+{
+    HM_CATCH_BEGIN
+    Use<HMStrandsTy> s(strands, "hmGetStrandsInfo: strands");
+    HM_SET_CONTEXT(s->context);
+    needArguments(info, sizeof(HMStrandsInfo), "hmGetStrandsInfo: info");
+    info->strandCount = s->strands.strandCount();
+    info->pointCount = s->strands.pointCount();
+    info->hasEmbedding = s->strands.hasEmbedding() ? 1 : 0;
+    info->topologyHash = s->strands.topologyHash;
+    return HM_ERROR_NONE;
+    HM_CATCH_END
+    return HM_FAILED_CODE;
+}
+
+HM_API HMError hmGetStrandsBuffer(HMStrands strands, HMStrandsBuffer buffer, const void** data, size_t* count,
+                                  size_t* stride)
+{
+    HM_CATCH_BEGIN
+    Use<HMStrandsTy> s(strands, "hmGetStrandsBuffer: strands");
+    HM_SET_CONTEXT(s->context);
+    needPointer(data, "hmGetStrandsBuffer: data");
+    needPointer(count, "hmGetStrandsBuffer: count");
+    const Strands& t = s->strands;
+    switch (buffer) {
+    case HM_STRANDS_BUFFER_OFFSETS: setBuffer(data, count, stride, t.offsets, t.offsets.size(), sizeof(int64_t)); break;
+    case HM_STRANDS_BUFFER_POINTS: setBuffer(data, count, stride, t.points, t.points.size() / 3, 3 * sizeof(float)); break;
+    case HM_STRANDS_BUFFER_WIDTHS: setBuffer(data, count, stride, t.widths, t.widths.size(), sizeof(float)); break;
+    case HM_STRANDS_BUFFER_BUNDLE_IDS: setBuffer(data, count, stride, t.bundleIds, t.bundleIds.size(), sizeof(int32_t)); break;
+    case HM_STRANDS_BUFFER_GROUP_IDS: setBuffer(data, count, stride, t.groupIds, t.groupIds.size(), sizeof(int32_t)); break;
+    case HM_STRANDS_BUFFER_ROOT_POINTS: setBuffer(data, count, stride, t.rootPoints, t.rootPoints.size() / 3, 3 * sizeof(double)); break;
+    case HM_STRANDS_BUFFER_WEIGHT_OFFSETS: setBuffer(data, count, stride, t.weightOffsets, t.weightOffsets.size(), sizeof(int64_t)); break;
+    case HM_STRANDS_BUFFER_WEIGHTS: setBuffer(data, count, stride, t.weights, t.weights.size(), sizeof(double)); break;
+    default: fail(HM_ERROR_INVALID_ARGUMENT, "hmGetStrandsBuffer: unknown buffer " + std::to_string(int(buffer)));
+    }
+    return HM_ERROR_NONE;
+    HM_CATCH_END
+    return HM_FAILED_CODE;
+}
+
+HM_API HMError hmGetStrandsLayerPoints(HMStrands strands, size_t strand, HMMesh mesh, double* xyz, size_t capacity,
+                                       size_t* count)
+{
+    HM_CATCH_BEGIN
+    Use<HMStrandsTy> s(strands, "hmGetStrandsLayerPoints: strands");
+    HM_SET_CONTEXT(s->context);
+    Use<HMMeshTy> m(mesh, "hmGetStrandsLayerPoints: mesh");
+    needPointer(count, "hmGetStrandsLayerPoints: count");
+    if (capacity && !xyz) fail(HM_ERROR_INVALID_ARGUMENT, "hmGetStrandsLayerPoints: xyz is NULL with a capacity");
+    if (strand >= s->strands.strandCount())
+        fail(HM_ERROR_INVALID_ARGUMENT, "hmGetStrandsLayerPoints: strand " + std::to_string(strand) + " of " +
+                                            std::to_string(s->strands.strandCount()));
+    auto p = layerPoints(s->strands, strand, m->mesh);
+    for (std::size_t i = 0; i < p.size() && i < capacity; ++i) {
+        xyz[3 * i] = p[i].x;
+        xyz[3 * i + 1] = p[i].y;
+        xyz[3 * i + 2] = p[i].z;
+    }
+    *count = p.size();
+    return HM_ERROR_NONE;
+    HM_CATCH_END
+    return HM_FAILED_CODE;
+}
+
+} // extern "C"

@@ -1,0 +1,164 @@
+// The C API's objects, the registry of live handles and the catch-all wrapper of every entry
+// point. Handles are looked up by address in a process-wide set before use, so a NULL, released,
+// garbage or wrong-type handle is reported and never dereferenced.
+#pragma once
+
+#include <hairmesh/hairmesh.h>
+#include <hairmesh/hairmesh.hpp>
+#include <hairmesh/plugins.hpp>
+#include <hairmesh/topology.hpp>
+
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace hairmesh {
+namespace capi {
+
+enum class Kind : uint32_t {
+    Context = 0x48434f4e,  // 'HCON'
+    Mesh = 0x484d5348,
+    Strands = 0x48535452,
+    EditResult = 0x48454454,
+    Plugin = 0x48504c47,
+    Style = 0x48535459,
+};
+const char* kindName(Kind k);
+
+// Common header of every handle. Counts are changed under the registry's lock only.
+struct Object {
+    explicit Object(Kind k, HMContextTy* ctx);
+    virtual ~Object();
+    Kind kind;
+    long refs = 1;
+    HMContextTy* context;  // retained; null only for the context itself
+};
+
+// An error raised by the C layer itself (bad handle, bad argument) with its code.
+struct CError {
+    HMError code;
+    std::string message;
+};
+[[noreturn]] void fail(HMError code, const std::string& message);
+
+// Registers a freshly created object (refs = 1) and returns it as its handle type.
+template <typename T>
+T* publish(std::unique_ptr<T> p);
+void registerObject(Object* o);
+
+// Looks a handle up, checks its kind and takes a temporary reference for the call.
+Object* acquire(const void* handle, Kind kind, const char* what);
+void retain(const void* handle, Kind kind, const char* what);
+void release(const void* handle, Kind kind, const char* what);
+void drop(Object* o);  // drops one reference, destroying at zero (outside the lock)
+
+template <typename T>
+class Use {
+public:
+    Use(const void* h, const char* what) : mP(static_cast<T*>(acquire(h, T::kKind, what))) {}
+    ~Use() { drop(mP); }
+    Use(const Use&) = delete;
+    Use& operator=(const Use&) = delete;
+    T* operator->() const { return mP; }
+    T& operator*() const { return *mP; }
+    T* get() const { return mP; }
+
+private:
+    T* mP;
+};
+
+// Per-call error state: the constructor clears the thread's last error, fail() (called from the
+// catch-all) classifies the exception in flight and reports it to the thread and the context.
+class CallScope {
+public:
+    CallScope() noexcept;
+    ~CallScope();
+    CallScope(const CallScope&) = delete;
+    CallScope& operator=(const CallScope&) = delete;
+    // The context whose error function hears of a failure; retained until the call returns.
+    void setContext(HMContextTy* c) noexcept;
+    void fail() noexcept;
+    HMError code() const noexcept;
+
+private:
+    HMContextTy* mContext = nullptr;
+};
+
+template <typename T>
+T* publish(std::unique_ptr<T> p)
+{
+    registerObject(p.get());
+    return p.release();
+}
+
+// Argument checks shared by the entry points.
+inline void needPointer(const void* p, const char* what)
+{
+    if (!p) fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + " is NULL");
+}
+inline void needString(const char* s, const char* what)
+{
+    if (!s) fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + " is NULL");
+    if (!*s) fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + " is empty");
+}
+// Checks that an argument struct is present (or NULL when allowed) and at least as large as the
+// first version of it, so fields a caller's older header lacks are never read.
+void needArguments(const void* args, std::size_t minSize, const char* what);
+inline bool finite3(const double* p) { return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]); }
+inline ProgressFn progressFn(HMProgressFunction f, void* user)
+{
+    if (!f) return {};
+    return [f, user](double x) { return f(user, x) != 0; };
+}
+
+} // namespace capi
+} // namespace hairmesh
+
+struct HMContextTy : hairmesh::capi::Object {
+    static constexpr hairmesh::capi::Kind kKind = hairmesh::capi::Kind::Context;
+    HMContextTy() : Object(kKind, nullptr) {}
+    std::mutex mutex;  // errorFunction and rejections
+    HMErrorFunction errorFunction = nullptr;
+    void* errorUserData = nullptr;
+    hairmesh::PluginRegistry registry;
+    std::vector<std::string> rejections;
+};
+
+struct HMMeshTy : hairmesh::capi::Object {
+    static constexpr hairmesh::capi::Kind kKind = hairmesh::capi::Kind::Mesh;
+    HMMeshTy(HMContextTy* c, hairmesh::HairMesh m) : Object(kKind, c), mesh(std::move(m)) {}
+    hairmesh::HairMesh mesh;
+    std::vector<std::string> violations;
+};
+
+struct HMStrandsTy : hairmesh::capi::Object {
+    static constexpr hairmesh::capi::Kind kKind = hairmesh::capi::Kind::Strands;
+    HMStrandsTy(HMContextTy* c, hairmesh::Strands s) : Object(kKind, c), strands(std::move(s)) {}
+    hairmesh::Strands strands;
+};
+
+struct HMEditResultTy : hairmesh::capi::Object {
+    static constexpr hairmesh::capi::Kind kKind = hairmesh::capi::Kind::EditResult;
+    HMEditResultTy(HMContextTy* c) : Object(kKind, c) {}
+    hairmesh::EditResult result;
+};
+
+struct HMPluginTy : hairmesh::capi::Object {
+    static constexpr hairmesh::capi::Kind kKind = hairmesh::capi::Kind::Plugin;
+    HMPluginTy(HMContextTy* c, hairmesh::PluginRef r) : Object(kKind, c), ref(std::move(r)) {}
+    hairmesh::PluginRef ref;  // keeps the plugin's library loaded
+};
+
+// The one catch-all wrapper of every entry point: nothing escapes into the host.
+#define HM_CATCH_BEGIN                     \
+    hairmesh::capi::CallScope hmScope_;    \
+    try {
+#define HM_CATCH_END                       \
+    }                                      \
+    catch (...) {                          \
+        hmScope_.fail();                   \
+    }
+#define HM_SET_CONTEXT(c) hmScope_.setContext(c)
+#define HM_FAILED_CODE hmScope_.code()

@@ -1,0 +1,1 @@
+hairmesh_add_plugin(hairmesh_povray povray povray.cpp)
