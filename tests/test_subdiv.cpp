@@ -439,6 +439,59 @@ TEST_CASE("partial subdivision of a short bundle puts midpoints on its neighbour
     }
 }
 
+TEST_CASE("Catmull-Clark where two bundles separate above layer 1 keeps a one-to-many vertex map")
+{
+    // Two quads sharing an edge on layers 0 and 1; on layer 2 each has its own copies of it.
+    MeshDescriptor d;
+    const Vec3 base[6] = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0}, {1, 1, 0}, {2, 1, 0}};
+    for (int i = 0; i < 6; ++i) { d.positions.push_back(base[i] + jitter(i + 300, 0.2)); d.parents.push_back(-1); }
+    for (int i = 0; i < 6; ++i) { d.positions.push_back(base[i] + Vec3(0, 0, 1) + jitter(i + 310, 0.2)); d.parents.push_back(i); }
+    const int32_t a2[4] = {6, 7, 10, 9}, b2[4] = {7, 8, 11, 10};
+    for (int i = 0; i < 4; ++i) {
+        d.positions.push_back(d.positions[a2[i]] + Vec3(-0.1, 0, 1) + jitter(i + 320, 0.2));
+        d.parents.push_back(a2[i]);
+    }
+    for (int i = 0; i < 4; ++i) {
+        d.positions.push_back(d.positions[b2[i]] + Vec3(0.1, 0, 1) + jitter(i + 330, 0.2));
+        d.parents.push_back(b2[i]);
+    }
+    d.bundleArity = {4, 4};
+    d.bundleTip = {2, 2};
+    d.corners = {0, 1, 4, 3, 6, 7, 10, 9, 12, 13, 14, 15, 1, 2, 5, 4, 7, 8, 11, 10, 16, 17, 18, 19};
+    HairMesh m = HairMesh::fromDescriptor(d);
+    requireValid(m);
+    const HairMesh before = m;
+    SubdivBundleMap bmap;
+    subdivideAll(m, SubdivScheme::CatmullClark, 1, &bmap);
+    requireValid(m);  // includes corner i on layer k+1 being a child of corner i on layer k
+    std::vector<Vec3> P(before.positions().begin(), before.positions().end());
+    const auto pos = m.positions();
+    std::set<int32_t> sharedEdgePointChildren;
+    for (int32_t k = 0; k < 3; ++k) {
+        LayerMesh l = layerMesh(before, k);
+        CatmullClarkRef ref = catmullClark(P, l);
+        for (std::size_t fi = 0; fi < 2; ++fi) {
+            const auto& c = l.faces[fi];
+            for (int32_t i = 0; i < 4; ++i) {
+                auto cf = m.bundleFace(bmap.offsets[l.bundles[fi]] + i, k);
+                CHECK(dist(pos[cf[0]], ref.vertexPoints[c[i]]) < kTol);
+                CHECK(dist(pos[cf[1]], ref.edgePoints[edge(c[i], c[(i + 1) % 4])]) < kTol);
+                CHECK(dist(pos[cf[2]], ref.facePoints[fi]) < kTol);
+                CHECK(dist(pos[cf[3]], ref.edgePoints[edge(c[(i + 3) % 4], c[i])]) < kTol);
+            }
+        }
+    }
+    // The point of the shared edge on layer 1 has two children on layer 2, one per side.
+    auto a1 = m.bundleFace(bmap.offsets[0] + 1, 1);  // child 1 of A: corner 1 then edge (1, 2)
+    auto a2c = m.bundleFace(bmap.offsets[0] + 1, 2);
+    auto b2c = m.bundleFace(bmap.offsets[1] + 0, 2);  // child 0 of B: edge (3, 0) last
+    auto b1c = m.bundleFace(bmap.offsets[1] + 0, 1);
+    REQUIRE(a1[1] == b1c[3]);  // one vertex on layer 1
+    CHECK(a2c[1] != b2c[3]);   // two on layer 2
+    CHECK(m.vertexParents()[a2c[1]] == a1[1]);
+    CHECK(m.vertexParents()[b2c[3]] == a1[1]);
+}
+
 TEST_CASE("strands grown on a subdivided mesh pass through the layer points")
 {
     HairMesh m = cubeMesh();
