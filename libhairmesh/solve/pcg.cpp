@@ -1,0 +1,276 @@
+// Block preconditioned conjugate gradients: C independent CG recurrences (one per coordinate,
+// each with its own alpha and beta, so each column follows exactly the iterates of a
+// single-column CG) advanced in lockstep, so that one sweep over the matrix serves all of them.
+//
+// Per iteration three passes over the rows, in fixed chunks of kSolveChunk rows:
+//   A: Q = A P and the partial sums of P.Q
+//   B: R -= alpha Q and the partial sums of R.R and R.Z, with Z = D^-1 R never stored
+//   C: X += alpha P and P = Z + beta P
+// Partial sums are kept per chunk and added in chunk order, so every result is independent of
+// the number of threads. A column leaves the recurrence once it converges; convergence is
+// confirmed with the true residual B - A X (a restart if the recurrence drifted).
+#include "solve/system.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace hairmesh {
+namespace internal {
+
+namespace {
+
+template <typename F>
+void forChunks(std::size_t n, F&& f)
+{
+    const std::size_t nChunks = (n + kSolveChunk - 1) / kSolveChunk;
+    if (nChunks <= 1) {
+        if (n) f(std::size_t(0), std::size_t(0), n);
+        return;
+    }
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, nChunks, 1),
+        [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t c = r.begin(); c != r.end(); ++c)
+                f(c, c * kSolveChunk, std::min(n, (c + 1) * kSolveChunk));
+        },
+        tbb::static_partitioner());
+}
+
+// Sum per-chunk partials (K values per chunk) in chunk order.
+template <int K>
+void reduce(const std::vector<double>& partial, std::size_t nChunks, double* out)
+{
+    for (int j = 0; j < K; ++j) out[j] = 0.0;
+    for (std::size_t c = 0; c < nChunks; ++c)
+        for (int j = 0; j < K; ++j) out[j] += partial[c * K + j];
+}
+
+template <int C, typename V>
+inline void rowTimes(const int64_t* rowPtr, const int32_t* cols, const V* vals, const double* P,
+                     std::size_t i, double* s)
+{
+    for (int c = 0; c < C; ++c) s[c] = 0.0;
+    for (int64_t k = rowPtr[i], e = rowPtr[i + 1]; k < e; ++k) {
+        const double a = double(vals[k]);
+        const double* p = P + std::size_t(cols[k]) * C;
+        for (int c = 0; c < C; ++c) s[c] += a * p[c];
+    }
+}
+
+template <int C, typename V>
+SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X,
+               const bool* solve, const PcgControl& ctl)
+{
+    const std::size_t n = sys.rows();
+    const std::size_t nChunks = (n + kSolveChunk - 1) / kSolveChunk;
+    const int64_t* rowPtr = sys.rowPtr.data();
+    const int32_t* cols = sys.cols.data();
+    const double* dinv = sys.invDiag.data();
+    const bool jacobi = ctl.jacobi;
+    std::vector<double> Rv(n * C), Pv(n * C), Qv(n * C);
+    double* R = Rv.data();
+    double* P = Pv.data();
+    double* Q = Qv.data();
+    std::vector<double> partial(nChunks * 3 * C);
+
+    double bb[C], rr[C], rz[C], pq[C], alpha[C], beta[C], zeta[C];
+    bool active[C], converged[C];
+    SolveState state;
+    const double tol2 = ctl.tolerance * ctl.tolerance;
+
+    // R = B - A X, P = Z; partial sums of B.B, R.R, R.Z. Also the final true residual.
+    auto restart = [&]() {
+        forChunks(n, [&](std::size_t c, std::size_t i0, std::size_t i1) {
+            double acc[3 * C] = {};
+            for (std::size_t i = i0; i < i1; ++i) {
+                double ax[C];
+                rowTimes<C>(rowPtr, cols, vals, X, i, ax);
+                const double d = jacobi ? dinv[i] : 1.0;
+                for (int k = 0; k < C; ++k) {
+                    const double b = B[i * C + k], r = b - ax[k];
+                    R[i * C + k] = r;
+                    P[i * C + k] = d * r;
+                    acc[k] += b * b;
+                    acc[C + k] += r * r;
+                    acc[2 * C + k] += d * r * r;
+                }
+            }
+            std::copy(acc, acc + 3 * C, &partial[c * 3 * C]);
+        });
+        double sums[3 * C];
+        reduce<3 * C>(partial, nChunks, sums);
+        for (int k = 0; k < C; ++k) {
+            bb[k] = sums[k];
+            rr[k] = sums[C + k];
+            rz[k] = sums[2 * C + k];
+        }
+    };
+
+    auto finish = [&]() {
+        state.success = true;
+        state.relativeError = state.absoluteError = 0.0;
+        for (int k = 0; k < C; ++k) {
+            if (!solve[k]) continue;
+            const double rel = bb[k] > 0.0 ? std::sqrt(rr[k] / bb[k]) : 0.0;
+            state.relativeError = std::max(state.relativeError, rel);
+            state.absoluteError = std::max(state.absoluteError, std::sqrt(rr[k]));
+            if (!(rr[k] <= tol2 * bb[k])) state.success = false;
+        }
+        return state;
+    };
+
+    restart();
+    // A zero right-hand side has the exact solution zero.
+    bool zeroed = false;
+    for (int k = 0; k < C; ++k)
+        if (solve[k] && bb[k] == 0.0) {
+            for (std::size_t i = 0; i < n; ++i) X[i * C + k] = 0.0;
+            zeroed = true;
+        }
+    if (zeroed) restart();
+
+    const double rr0Log = [&] {
+        double worst = 1.0;
+        for (int k = 0; k < C; ++k)
+            if (solve[k] && bb[k] > 0.0) worst = std::max(worst, std::sqrt(rr[k] / (tol2 * bb[k])));
+        return std::log(worst);
+    }();
+    double lastFraction = 0.0;
+
+    for (;;) {
+        bool any = false;
+        for (int k = 0; k < C; ++k) {
+            converged[k] = !solve[k] || rr[k] <= tol2 * bb[k];
+            active[k] = !converged[k];
+            any = any || active[k];
+        }
+        if (!any || state.iterations >= ctl.maxIterations) return finish();
+
+        // Inner CG until every active column converges by its recurrence.
+        for (;;) {
+            // A: Q = A P, P.Q
+            forChunks(n, [&](std::size_t c, std::size_t i0, std::size_t i1) {
+                double acc[C] = {};
+                for (std::size_t i = i0; i < i1; ++i) {
+                    double q[C];
+                    rowTimes<C>(rowPtr, cols, vals, P, i, q);
+                    for (int k = 0; k < C; ++k) {
+                        Q[i * C + k] = q[k];
+                        acc[k] += P[i * C + k] * q[k];
+                    }
+                }
+                std::copy(acc, acc + C, &partial[c * C]);
+            });
+            reduce<C>(partial, nChunks, pq);
+            bool broke = false;
+            for (int k = 0; k < C; ++k) {
+                alpha[k] = 0.0;
+                if (!active[k]) continue;
+                if (!(pq[k] > 0.0) || !std::isfinite(pq[k])) {
+                    active[k] = false;  // breakdown: leave it to the restart below
+                    broke = true;
+                    continue;
+                }
+                alpha[k] = rz[k] / pq[k];
+            }
+            // B: R -= alpha Q, R.R, R.Z
+            forChunks(n, [&](std::size_t c, std::size_t i0, std::size_t i1) {
+                double acc[2 * C] = {};
+                for (std::size_t i = i0; i < i1; ++i) {
+                    const double d = jacobi ? dinv[i] : 1.0;
+                    for (int k = 0; k < C; ++k) {
+                        const double r = R[i * C + k] - alpha[k] * Q[i * C + k];
+                        R[i * C + k] = r;
+                        acc[k] += r * r;
+                        acc[C + k] += d * r * r;
+                    }
+                }
+                std::copy(acc, acc + 2 * C, &partial[c * 2 * C]);
+            });
+            double sums[2 * C];
+            reduce<2 * C>(partial, nChunks, sums);
+            ++state.iterations;
+            bool stillActive = false;
+            for (int k = 0; k < C; ++k) {
+                zeta[k] = 0.0;
+                beta[k] = 1.0;
+                if (!active[k]) continue;
+                rr[k] = sums[k];
+                if (rr[k] <= tol2 * bb[k]) {
+                    active[k] = false;
+                    continue;
+                }
+                zeta[k] = 1.0;
+                beta[k] = sums[C + k] / rz[k];
+                rz[k] = sums[C + k];
+                stillActive = true;
+            }
+            // C: X += alpha P, P = Z + beta P (columns that just stopped keep P).
+            forChunks(n, [&](std::size_t, std::size_t i0, std::size_t i1) {
+                for (std::size_t i = i0; i < i1; ++i) {
+                    const double d = jacobi ? dinv[i] : 1.0;
+                    for (int k = 0; k < C; ++k) {
+                        const double p = P[i * C + k];
+                        X[i * C + k] += alpha[k] * p;
+                        P[i * C + k] = zeta[k] * d * R[i * C + k] + beta[k] * p;
+                    }
+                }
+            });
+
+            if (ctl.progress && *ctl.progress) {
+                double worst = 0.0;
+                for (int k = 0; k < C; ++k)
+                    if (active[k] && bb[k] > 0.0) worst = std::max(worst, std::sqrt(rr[k] / (tol2 * bb[k])));
+                double f = double(state.iterations) / std::max(1, ctl.maxIterations);
+                if (rr0Log > 0.0 && worst > 0.0) f = std::max(f, 1.0 - std::log(std::max(worst, 1.0)) / rr0Log);
+                lastFraction = std::min(1.0, std::max(lastFraction, f));
+                if (!(*ctl.progress)(lastFraction)) throw Error(ErrorCode::Cancelled, "relax cancelled");
+            }
+            if (!stillActive || broke || state.iterations >= ctl.maxIterations) break;
+        }
+        // Confirm with the true residual (and restart the recurrence from X where needed).
+        restart();
+        if (state.iterations >= ctl.maxIterations) return finish();
+    }
+}
+
+} // namespace
+
+SolveState blockPcg(const SolveSystem& s, const double* B, double* X, uint32_t axes, const PcgControl& ctl)
+{
+    // Solved coordinates go to a contiguous block of 1 or 3 columns; one coordinate gets a
+    // one-column recurrence, so it reads a third of the vector bytes.
+    const std::size_t n = s.rows();
+    int count = 0, only = 0;
+    for (int k = 0; k < 3; ++k)
+        if (axes & (1u << k)) { ++count; only = k; }
+    if (count == 0 || n == 0) return SolveState{true, 0, 0.0, 0.0};
+    if (count == 1) {
+        std::vector<double> b(n), x(n);
+        for (std::size_t i = 0; i < n; ++i) { b[i] = B[i * 3 + only]; x[i] = X[i * 3 + only]; }
+        const bool solve[1] = {true};
+        SolveState st = s.small ? pcg<1>(s, s.vals8.data(), b.data(), x.data(), solve, ctl)
+                                : pcg<1>(s, s.valsF.data(), b.data(), x.data(), solve, ctl);
+        for (std::size_t i = 0; i < n; ++i) X[i * 3 + only] = x[i];
+        return st;
+    }
+    const bool solve[3] = {(axes & 1u) != 0, (axes & 2u) != 0, (axes & 4u) != 0};
+    return s.small ? pcg<3>(s, s.vals8.data(), B, X, solve, ctl) : pcg<3>(s, s.valsF.data(), B, X, solve, ctl);
+}
+
+void multiply(const SolveSystem& s, const double* X, double* Y)
+{
+    forChunks(s.rows(), [&](std::size_t, std::size_t i0, std::size_t i1) {
+        for (std::size_t i = i0; i < i1; ++i) {
+            if (s.small) rowTimes<3>(s.rowPtr.data(), s.cols.data(), s.vals8.data(), X, i, Y + 3 * i);
+            else rowTimes<3>(s.rowPtr.data(), s.cols.data(), s.valsF.data(), X, i, Y + 3 * i);
+        }
+    });
+}
+
+} // namespace internal
+} // namespace hairmesh

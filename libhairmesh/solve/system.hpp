@@ -1,0 +1,73 @@
+// Internals of the internal-vertex solve: the assembled system and the block PCG.
+#pragma once
+
+#include <hairmesh/solve.hpp>
+
+#include "core/mesh_data.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace hairmesh {
+namespace internal {
+
+// Rows per reduction chunk. Fixed (never derived from the thread count), so the order of every
+// floating-point sum is the same however many threads run: results are bitwise reproducible.
+constexpr std::size_t kSolveChunk = 1024;
+
+// The assembled system for one topology revision, pin set and rule. Entries of A are small
+// integers (sums of +-1 per side quad), so they are stored exactly as int8 when they fit (the
+// usual case) or as float otherwise; that keeps the matrix read of an iteration small.
+struct SolveSystem {
+    // Cache key.
+    uint64_t revision = 0;
+    std::size_t vertexCount = 0;
+    std::vector<int32_t> pins;  // sorted, unique
+    UnderConstrainedRule rule = UnderConstrainedRule::Fail;
+
+    std::vector<int32_t> freeVertices;  // row -> vertex, ascending
+    std::size_t fixedCount = 0;
+    std::vector<int32_t> anchored;
+
+    // A over the free vertices (diagonal included), CSR.
+    std::vector<int64_t> rowPtr;
+    std::vector<int32_t> cols;
+    std::vector<int8_t> vals8;  // used when small
+    std::vector<float> valsF;   // used otherwise
+    bool small = true;
+    std::vector<double> invDiag;
+
+    // Coupling to the fixed vertices: b = -sum_j A_ij x_j over fixed j.
+    std::vector<int64_t> fixPtr;
+    std::vector<int32_t> fixCols;  // vertex ids
+    std::vector<float> fixVals;
+    std::vector<int32_t> coupledFixed;  // the fixed vertices that appear in fixCols, ascending
+
+    std::size_t rows() const { return freeVertices.size(); }
+    std::size_t bytes() const;
+};
+
+// Assemble the system. Throws Error(InvalidArgument) on a bad pin and, under Rule::Fail,
+// Error(InvalidOperation) naming an under-constrained component.
+SolveSystem assemble(const MeshData& m, const std::vector<uint8_t>& externalMask,
+                     const std::vector<int32_t>& sortedPins, UnderConstrainedRule rule);
+
+struct PcgControl {
+    double tolerance = 1e-8;
+    int maxIterations = 1000;
+    bool jacobi = true;
+    const ProgressFn* progress = nullptr;
+};
+
+// Solve A X = B for the given columns (a subset of x, y, z) of interleaved n x 3 arrays.
+// X holds the start and receives the result; columns not in axes are untouched. Throws
+// Error(Cancelled) when progress returns false (X is then partly updated: callers work on a
+// copy).
+SolveState blockPcg(const SolveSystem& s, const double* B, double* X, uint32_t axes,
+                    const PcgControl& control);
+
+// Y = A X for all three columns (used for the true residual and by tests of the kernels).
+void multiply(const SolveSystem& s, const double* X, double* Y);
+
+} // namespace internal
+} // namespace hairmesh

@@ -1,0 +1,542 @@
+// solve.hpp: internal vertex placement (paper 3.3) checked against the energy itself (its
+// gradient), an independent assembly solved by Eigen's SimplicialLDLT, and the 2D picture of
+// Figure 2a; warm starts, bad input, caching and thread-count determinism.
+#include <catch2/catch.hpp>
+
+#include <hairmesh/hairmesh.hpp>
+#include <hairmesh/solve.hpp>
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+
+#include <tbb/task_arena.h>
+
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <string>
+
+using namespace hairmesh;
+
+namespace {
+
+// An nx x nz grid of unit quads on y = 0, extruded `layers` times by +y.
+HairMesh extrudedGrid(int nx, int nz, int layers)
+{
+    std::vector<Vec3> p;
+    for (int z = 0; z <= nz; ++z)
+        for (int x = 0; x <= nx; ++x) p.push_back(Vec3(x, 0.0, z));
+    std::vector<int32_t> sizes, idx;
+    for (int z = 0; z < nz; ++z)
+        for (int x = 0; x < nx; ++x) {
+            int a = z * (nx + 1) + x;
+            sizes.push_back(4);
+            idx.insert(idx.end(), {a, a + nx + 1, a + nx + 2, a + 1});  // normal +y
+        }
+    HairMesh m = HairMesh::fromPolygons({p.data(), p.size()}, {sizes.data(), sizes.size()}, {idx.data(), idx.size()});
+    ExtrudeOptions up;
+    up.mode = ExtrudeOptions::Mode::Translate;
+    up.translation = Vec3(0, 1, 0);
+    for (int k = 0; k < layers; ++k) m.extrudeAll(up);
+    return m;
+}
+
+// Bend and twist the external vertices so the straight internal ones are far from optimal.
+void deformExternal(HairMesh& m)
+{
+    auto cls = m.classifyVertices();
+    Span<Vec3> p = m.positions();
+    for (std::size_t v = 0; v < p.size(); ++v) {
+        if (cls[v] != VertexClass::External) continue;
+        const double y = p[v].y;
+        p[v].x += 0.15 * y * y + 0.3 * std::sin(0.7 * p[v].z + y);
+        p[v].z += 0.2 * std::cos(0.5 * p[v].x) * y;
+        p[v].y += 0.05 * p[v].x * y;
+    }
+}
+
+// A closed cube scalp grown three layers: layers 1 and 2 touch no external vertex.
+HairMesh cubeMesh()
+{
+    std::vector<Vec3> p;
+    for (int i = 0; i < 8; ++i) p.push_back(Vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1));
+    std::vector<int32_t> sizes(6, 4), idx = {0, 2, 3, 1, 4, 5, 7, 6, 0, 1, 5, 4, 2, 6, 7, 3, 0, 4, 6, 2, 1, 3, 7, 5};
+    HairMesh m = HairMesh::fromPolygons({p.data(), p.size()}, {sizes.data(), sizes.size()}, {idx.data(), idx.size()});
+    ExtrudeOptions ex;
+    ex.distance = 0.5;
+    for (int k = 0; k < 3; ++k) m.extrudeAll(ex);
+    return m;
+}
+
+double bboxDiagonal(const HairMesh& m)
+{
+    Vec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+    for (const Vec3& p : m.positions()) {
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    }
+    return glm::length(hi - lo);
+}
+
+std::vector<uint8_t> freeMask(const HairMesh& m, const std::vector<int32_t>& pins = {})
+{
+    auto cls = m.classifyVertices();
+    std::vector<uint8_t> f(cls.size());
+    for (std::size_t v = 0; v < cls.size(); ++v) f[v] = cls[v] == VertexClass::Internal;
+    for (int32_t p : pins) f[p] = 0;
+    return f;
+}
+
+// Visit every term of the paper's sum: the side quads of every bundle's prisms, with
+// c = (+1 at V_i^{k+1}, -1 at V_i^k, -1 at V_{i+1}^{k+1}, +1 at V_{i+1}^k).
+template <typename F>
+void forEachQuad(const HairMesh& m, F&& f)
+{
+    for (int32_t b = 0; b < int32_t(m.bundleCount()); ++b)
+        for (int32_t k = 0; k < m.bundleTip(b); ++k) {
+            Span<const int32_t> lo = m.bundleFace(b, k), hi = m.bundleFace(b, k + 1);
+            const int32_t a = m.bundleArity(b);
+            for (int32_t i = 0; i < a; ++i) {
+                const int32_t j = (i + 1) % a;
+                const int32_t v[4] = {hi[i], lo[i], hi[j], lo[j]};
+                const double c[4] = {1, -1, -1, 1};
+                f(v, c);
+            }
+        }
+}
+
+double energy(const HairMesh& m)
+{
+    Span<const Vec3> p = m.positions();
+    double e = 0.0;
+    forEachQuad(m, [&](const int32_t* v, const double* c) {
+        Vec3 d = c[0] * p[v[0]] + c[1] * p[v[1]] + c[2] * p[v[2]] + c[3] * p[v[3]];
+        e += glm::dot(d, d);
+    });
+    return e;
+}
+
+// Max over free vertices of |dE/dV|.
+double maxFreeGradient(const HairMesh& m, const std::vector<uint8_t>& isFree)
+{
+    Span<const Vec3> p = m.positions();
+    std::vector<Vec3> g(p.size(), Vec3(0.0));
+    forEachQuad(m, [&](const int32_t* v, const double* c) {
+        Vec3 d = c[0] * p[v[0]] + c[1] * p[v[1]] + c[2] * p[v[2]] + c[3] * p[v[3]];
+        for (int r = 0; r < 4; ++r) g[v[r]] += 2.0 * c[r] * d;
+    });
+    double worst = 0.0;
+    for (std::size_t v = 0; v < p.size(); ++v)
+        if (isFree[v]) worst = std::max(worst, glm::length(g[v]));
+    return worst;
+}
+
+// The minimiser by an independent assembly of the same sum, solved directly.
+std::vector<Vec3> directSolve(const HairMesh& m, const std::vector<uint8_t>& isFree)
+{
+    Span<const Vec3> p = m.positions();
+    std::vector<int> local(p.size(), -1);
+    int n = 0;
+    for (std::size_t v = 0; v < p.size(); ++v)
+        if (isFree[v]) local[v] = n++;
+    std::vector<Eigen::Triplet<double>> trips;
+    Eigen::MatrixXd b = Eigen::MatrixXd::Zero(n, 3);
+    forEachQuad(m, [&](const int32_t* v, const double* c) {
+        for (int r = 0; r < 4; ++r) {
+            if (local[v[r]] < 0) continue;
+            for (int s = 0; s < 4; ++s) {
+                if (local[v[s]] >= 0) trips.emplace_back(local[v[r]], local[v[s]], c[r] * c[s]);
+                else
+                    for (int k = 0; k < 3; ++k) b(local[v[r]], k) -= c[r] * c[s] * p[v[s]][k];
+            }
+        }
+    });
+    Eigen::SparseMatrix<double> A(n, n);
+    A.setFromTriplets(trips.begin(), trips.end());
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
+    REQUIRE(ldlt.info() == Eigen::Success);
+    Eigen::MatrixXd x = ldlt.solve(b);
+    std::vector<Vec3> out(p.begin(), p.end());
+    for (std::size_t v = 0; v < p.size(); ++v)
+        if (local[v] >= 0) out[v] = Vec3(x(local[v], 0), x(local[v], 1), x(local[v], 2));
+    return out;
+}
+
+double maxDeviation(const HairMesh& m, const std::vector<Vec3>& ref)
+{
+    double d = 0.0;
+    Span<const Vec3> p = m.positions();
+    for (std::size_t v = 0; v < p.size(); ++v) d = std::max(d, glm::length(p[v] - ref[v]));
+    return d;
+}
+
+std::vector<Vec3> positionsOf(const HairMesh& m) { return {m.positions().begin(), m.positions().end()}; }
+
+ErrorCode errorOf(const std::function<void()>& f, std::string* message = nullptr)
+{
+    try {
+        f();
+    } catch (const Error& e) {
+        if (message) *message = e.what();
+        return e.code();
+    }
+    return ErrorCode::None;
+}
+
+} // namespace
+
+TEST_CASE("solve: the gradient of the energy vanishes at the free vertices", "[solve]")
+{
+    HairMesh m = extrudedGrid(9, 7, 6);
+    deformExternal(m);
+    auto isFree = freeMask(m);
+    const double g0 = maxFreeGradient(m, isFree), e0 = energy(m);
+    REQUIRE(g0 > 1.0);  // the straight internal vertices are far from optimal
+    SolveOptions o;
+    o.tolerance = 1e-12;
+    SolveResult r = relaxInternal(m, o);
+    CHECK(r.state.success);
+    CHECK(r.freeVertices == std::size_t(8 * 6 * 5));
+    CHECK(r.state.relativeError <= 1e-12);
+    CHECK(maxFreeGradient(m, isFree) <= 1e-9 * g0);
+    CHECK(energy(m) < e0);
+    REQUIRE(m.validate().empty());
+}
+
+TEST_CASE("solve: agrees with Eigen's SimplicialLDLT on an independent assembly", "[solve]")
+{
+    std::vector<std::pair<std::string, HairMesh>> meshes;
+    {
+        HairMesh g = extrudedGrid(12, 10, 7);
+        deformExternal(g);
+        meshes.emplace_back("deformed grid", g);
+    }
+    for (const char* name : {"short_cut", "two_locks", "ponytail"})
+        meshes.emplace_back(name, loadMesh(std::string(HAIRMESH_TEST_DATA) + "/" + name + ".hmesh"));
+    for (auto& [name, m] : meshes) {
+        INFO(name);
+        auto isFree = freeMask(m);
+        if (std::count(isFree.begin(), isFree.end(), 1) == 0) continue;
+        auto ref = directSolve(m, isFree);
+        SolveResult r = relaxInternal(m, SolveOptions{});
+        CHECK(r.state.success);
+        const double diag = bboxDiagonal(m);
+        CHECK(maxDeviation(m, ref) <= 1e-6 * diag);
+        // Fixed vertices did not move.
+        auto cls = m.classifyVertices();
+        for (std::size_t v = 0; v < cls.size(); ++v)
+            if (!isFree[v]) REQUIRE(m.positions()[v] == ref[v]);
+    }
+}
+
+TEST_CASE("solve: the exported system is the paper's sum over the free vertices", "[solve]")
+{
+    HairMesh m = extrudedGrid(5, 4, 4);
+    deformExternal(m);
+    auto isFree = freeMask(m);
+    InternalSystem s = internalSystem(m);
+    const int n = int(s.freeVertices.size());
+    REQUIRE(n == 4 * 3 * 3);
+    std::vector<int> local(m.vertexCount(), -1);
+    for (int i = 0; i < n; ++i) local[s.freeVertices[i]] = i;
+    Eigen::MatrixXd ref = Eigen::MatrixXd::Zero(n, n), ours = Eigen::MatrixXd::Zero(n, n);
+    forEachQuad(m, [&](const int32_t* v, const double* c) {
+        for (int r = 0; r < 4; ++r)
+            for (int q = 0; q < 4; ++q)
+                if (local[v[r]] >= 0 && local[v[q]] >= 0) ref(local[v[r]], local[v[q]]) += c[r] * c[q];
+    });
+    for (int i = 0; i < n; ++i)
+        for (int64_t k = s.rowOffsets[i]; k < s.rowOffsets[i + 1]; ++k) ours(i, s.columns[k]) += s.values[k];
+    CHECK((ours - ref).cwiseAbs().maxCoeff() == 0.0);
+    CHECK((ours - ours.transpose()).cwiseAbs().maxCoeff() == 0.0);
+    // b + (A x at the solution) = 0 in the exported frame.
+    HairMesh solved = m;
+    SolveOptions o;
+    o.tolerance = 1e-13;
+    relaxInternal(solved, o);
+    double worst = 0.0, scale = 0.0;
+    for (int i = 0; i < n; ++i) {
+        Vec3 ax(0.0);
+        for (int64_t k = s.rowOffsets[i]; k < s.rowOffsets[i + 1]; ++k)
+            ax += s.values[k] * (solved.positions()[s.freeVertices[s.columns[k]]] - s.origin);
+        worst = std::max(worst, glm::length(ax - s.rhs[i]));
+        scale = std::max(scale, glm::length(s.rhs[i]));
+        CHECK(s.start[i] == m.positions()[s.freeVertices[i]] - s.origin);
+    }
+    CHECK(worst <= 1e-9 * scale);
+}
+
+TEST_CASE("solve: a 2D case like Figure 2a puts internal vertices between their external neighbours", "[solve]")
+{
+    // A strip two quads deep in z: the middle row z = 1 of layers 1..5 is internal; the rows
+    // z = 0 and z = 2 are external. Bend the two sides differently in the x-y plane.
+    const int nx = 6, layers = 6;
+    HairMesh m = extrudedGrid(nx, 2, layers);
+    auto cls = m.classifyVertices();
+    Span<Vec3> p = m.positions();
+    for (std::size_t v = 0; v < p.size(); ++v) {
+        if (cls[v] == VertexClass::Root) continue;
+        const double y = p[v].y;
+        const double left = 0.4 * y * y / layers, right = -0.8 * std::sin(0.5 * y);
+        const double t = p[v].z / 2.0;  // 0 at z = 0, 1 at z = 2
+        if (cls[v] == VertexClass::External) p[v].x += (1.0 - t) * left + t * right;
+    }
+    auto isFree = freeMask(m);
+    REQUIRE(std::count(isFree.begin(), isFree.end(), 1) == (nx - 1) * (layers - 1));
+    relaxInternal(m, SolveOptions{});
+    // Neighbours at the same layer and x index: the vertex ids of the grid layer by layer.
+    auto layer = m.vertexLayers();
+    int checked = 0;
+    for (std::size_t v = 0; v < p.size(); ++v) {
+        if (!isFree[v]) continue;
+        REQUIRE(p[v].z == 1.0);  // stays in its plane
+        // The external vertices of this layer in the same column (same root x).
+        Vec3 r = m.positions()[m.rootVertex(int32_t(v))];
+        double lo = 1e300, hi = -1e300;
+        int found = 0;
+        for (std::size_t w = 0; w < p.size(); ++w) {
+            if (isFree[w] || layer[w] != layer[v]) continue;
+            Vec3 rw = m.positions()[m.rootVertex(int32_t(w))];
+            if (rw.x != r.x || std::abs(rw.z - r.z) != 1.0) continue;
+            lo = std::min({lo, p[w].x}), hi = std::max({hi, p[w].x});
+            ++found;
+        }
+        REQUIRE(found == 2);
+        CHECK(p[v].x > lo);
+        CHECK(p[v].x < hi);
+        CHECK(std::abs(p[v].y - double(layer[v])) < 1e-9);  // nothing pulls it vertically
+        ++checked;
+    }
+    CHECK(checked == (nx - 1) * (layers - 1));
+}
+
+TEST_CASE("solve: a warm start after a small move takes fewer iterations than a cold start", "[solve]")
+{
+    HairMesh m = extrudedGrid(16, 16, 6);
+    deformExternal(m);
+    InternalSolver solver;
+    SolveResult first = solver.relax(m);
+    REQUIRE(first.state.success);
+    CHECK_FALSE(first.reusedSystem);
+    // Move a few external vertices a little, through the API that re-solves.
+    auto cls = m.classifyVertices();
+    std::vector<int32_t> ids;
+    std::vector<Vec3> to;
+    for (std::size_t v = 0; v < cls.size() && ids.size() < 12; v += 7)
+        if (cls[v] == VertexClass::External) {
+            ids.push_back(int32_t(v));
+            to.push_back(m.positions()[v] + Vec3(0.05, -0.02, 0.03));
+        }
+    HairMesh cold = m;
+    Span<Vec3> cp = cold.positions();
+    for (std::size_t i = 0; i < ids.size(); ++i) cp[ids[i]] = to[i];
+    SolveResult warm = solver.moveExternal(m, {ids.data(), ids.size()}, {to.data(), to.size()});
+    CHECK(warm.reusedSystem);
+    for (std::size_t i = 0; i < ids.size(); ++i) CHECK(m.positions()[ids[i]] == to[i]);
+    SolveOptions co;
+    co.warmStart = false;
+    SolveResult coldResult = solver.relax(cold, co);
+    CHECK(warm.state.success);
+    CHECK(coldResult.state.success);
+    CHECK(warm.state.iterations < coldResult.state.iterations);
+    CHECK(maxDeviation(m, positionsOf(cold)) <= 1e-6 * bboxDiagonal(m));
+}
+
+TEST_CASE("solve: bad input is refused and leaves the mesh unchanged", "[solve]")
+{
+    HairMesh m = extrudedGrid(4, 4, 4);
+    deformExternal(m);
+    const HairMesh before = m;
+    std::string msg;
+
+    SECTION("NaN position") {
+        m.positions()[3].y = std::numeric_limits<double>::quiet_NaN();
+        HairMesh nanMesh = m;
+        CHECK(errorOf([&] { relaxInternal(m); }, &msg) == ErrorCode::InvalidArgument);
+        CHECK(msg.find("vertex 3") != std::string::npos);
+        CHECK(std::isnan(m.positions()[3].y));
+        for (std::size_t v = 0; v < m.vertexCount(); ++v)
+            if (v != 3) CHECK(m.positions()[v] == nanMesh.positions()[v]);
+    }
+    SECTION("NaN or bad id in a move") {
+        int32_t ext = -1;
+        auto cls = m.classifyVertices();
+        for (std::size_t v = 0; v < cls.size(); ++v)
+            if (cls[v] == VertexClass::External) { ext = int32_t(v); break; }
+        int32_t ids[2] = {ext, ext};
+        Vec3 to[2] = {Vec3(1, 2, 3), Vec3(std::numeric_limits<double>::infinity(), 0, 0)};
+        CHECK(errorOf([&] { moveExternalVertices(m, {ids, 2}, {to, 2}); }) == ErrorCode::InvalidArgument);
+        ids[1] = int32_t(m.vertexCount());
+        to[1] = Vec3(0.0);
+        CHECK(errorOf([&] { moveExternalVertices(m, {ids, 2}, {to, 2}); }) == ErrorCode::InvalidArgument);
+        int32_t internal = -1;
+        for (std::size_t v = 0; v < cls.size(); ++v)
+            if (cls[v] == VertexClass::Internal) { internal = int32_t(v); break; }
+        ids[1] = internal;
+        CHECK(errorOf([&] { moveExternalVertices(m, {ids, 2}, {to, 2}); }, &msg) == ErrorCode::InvalidArgument);
+        CHECK(msg.find("internal") != std::string::npos);
+        CHECK(errorOf([&] { moveExternalVertices(m, {ids, 1}, {to, 2}); }) == ErrorCode::InvalidArgument);
+        CHECK(m == before);
+    }
+    SECTION("bad options") {
+        SolveOptions o;
+        o.pins = {int32_t(m.vertexCount())};
+        CHECK(errorOf([&] { relaxInternal(m, o); }) == ErrorCode::InvalidArgument);
+        o = SolveOptions{};
+        o.tolerance = std::numeric_limits<double>::quiet_NaN();
+        CHECK(errorOf([&] { relaxInternal(m, o); }) == ErrorCode::InvalidArgument);
+        o = SolveOptions{};
+        o.axes = 0;
+        CHECK(errorOf([&] { relaxInternal(m, o); }) == ErrorCode::InvalidArgument);
+        o = SolveOptions{};
+        o.maxIterations = -1;
+        CHECK(errorOf([&] { relaxInternal(m, o); }) == ErrorCode::InvalidArgument);
+        CHECK(m == before);
+    }
+    SECTION("empty free set") {
+        SolveOptions o;
+        auto isFree = freeMask(m);
+        for (std::size_t v = 0; v < isFree.size(); ++v)
+            if (isFree[v]) o.pins.push_back(int32_t(v));
+        CHECK(errorOf([&] { relaxInternal(m, o); }, &msg) == ErrorCode::InvalidOperation);
+        CHECK(msg.find("nothing to solve") != std::string::npos);
+        CHECK(m == before);
+        // One layer: no internal vertex at all. A move still moves.
+        HairMesh flat = extrudedGrid(3, 3, 1);
+        CHECK(errorOf([&] { relaxInternal(flat); }) == ErrorCode::InvalidOperation);
+        int32_t id = int32_t(flat.vertexCount() - 1);
+        Vec3 to(5, 5, 5);
+        SolveResult r = moveExternalVertices(flat, {&id, 1}, {&to, 1});
+        CHECK(r.freeVertices == 0);
+        CHECK(flat.positions()[id] == to);
+    }
+    SECTION("cancel") {
+        SolveOptions o;
+        int calls = 0;
+        o.progress = [&](double f) {
+            CHECK(f >= 0.0);
+            CHECK(f <= 1.0);
+            return ++calls < 3;
+        };
+        CHECK(errorOf([&] { relaxInternal(m, o); }) == ErrorCode::Cancelled);
+        CHECK(calls == 3);
+        CHECK(m == before);
+    }
+}
+
+TEST_CASE("solve: under-constrained components are named or anchored, never NaN", "[solve]")
+{
+    HairMesh m = cubeMesh();
+    // Layers 1 and 2 of a closed scalp: every vertex is internal, none is fixed.
+    auto cls = m.classifyVertices();
+    auto layer = m.vertexLayers();
+    for (std::size_t v = 0; v < cls.size(); ++v)
+        CHECK((cls[v] == VertexClass::Internal) == (layer[v] == 1 || layer[v] == 2));
+    // Disturb the internal layers so there is something to solve.
+    for (std::size_t v = 0; v < cls.size(); ++v)
+        if (cls[v] == VertexClass::Internal) m.positions()[v] += Vec3(0.1 * std::sin(double(v)), 0.05, -0.07 * double(v % 3));
+    const HairMesh before = m;
+    std::string msg;
+    CHECK(errorOf([&] { relaxInternal(m); }, &msg) == ErrorCode::InvalidOperation);
+    CHECK(msg.find("16 free vertices in 2 layer component") != std::string::npos);
+    CHECK(msg.find("layer 1: vertices 8 9 10") != std::string::npos);
+    CHECK(m == before);
+
+    SolveOptions o;
+    o.underConstrained = UnderConstrainedRule::AnchorLowest;
+    o.tolerance = 1e-12;
+    SolveResult r = relaxInternal(m, o);
+    REQUIRE(r.anchored.size() == 2);
+    CHECK(layer[r.anchored[0]] == 1);
+    CHECK(layer[r.anchored[1]] == 2);
+    CHECK(r.state.success);
+    for (int32_t a : r.anchored) CHECK(m.positions()[a] == before.positions()[a]);
+    for (const Vec3& p : m.positions()) REQUIRE((std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)));
+    CHECK(maxFreeGradient(m, freeMask(m, r.anchored)) <= 1e-9);
+    // A pin in each component does the same.
+    HairMesh pinned = before;
+    SolveOptions po;
+    po.pins = r.anchored;
+    po.tolerance = 1e-12;
+    relaxInternal(pinned, po);
+    CHECK(maxDeviation(pinned, positionsOf(m)) <= 1e-9);
+}
+
+TEST_CASE("solve: results are identical for any thread count", "[solve]")
+{
+    HairMesh base = extrudedGrid(33, 33, 6);  // 5120 free vertices: several reduction chunks
+    deformExternal(base);
+    std::vector<std::vector<Vec3>> results;
+    std::vector<int> iterations;
+    for (int threads : {1, 2, 3}) {
+        HairMesh m = base;
+        tbb::task_arena arena(threads);
+        SolveResult r;
+        arena.execute([&] { r = InternalSolver().relax(m); });
+        results.push_back(positionsOf(m));
+        iterations.push_back(r.state.iterations);
+    }
+    {
+        HairMesh m = base;
+        setMaxThreads(1);
+        relaxInternal(m);
+        setMaxThreads(0);
+        results.push_back(positionsOf(m));
+    }
+    for (std::size_t i = 1; i < results.size(); ++i) CHECK(results[i] == results[0]);
+    CHECK(iterations[1] == iterations[0]);
+    CHECK(iterations[2] == iterations[0]);
+}
+
+TEST_CASE("solve: one coordinate at a time matches the block solve; the cache follows topology", "[solve]")
+{
+    HairMesh m = extrudedGrid(8, 8, 5);
+    deformExternal(m);
+    HairMesh all = m, onlyY = m;
+    relaxInternal(all);
+    SolveOptions o;
+    o.axes = AxisY;
+    SolveResult ry = relaxInternal(onlyY, o);
+    CHECK(ry.state.success);
+    for (std::size_t v = 0; v < m.vertexCount(); ++v) {
+        CHECK(onlyY.positions()[v].x == m.positions()[v].x);
+        CHECK(onlyY.positions()[v].z == m.positions()[v].z);
+        CHECK(onlyY.positions()[v].y == all.positions()[v].y);  // same recurrence, same sums
+    }
+
+    InternalSolver solver;
+    CHECK_FALSE(solver.relax(m).reusedSystem);
+    CHECK(solver.relax(m).reusedSystem);
+    SolveOptions pin;
+    pin.pins = {int32_t(m.vertexCount() / 2)};
+    CHECK_FALSE(solver.relax(m, pin).reusedSystem);
+    m.extrudeAll();  // new topology revision
+    SolveResult r = solver.relax(m);
+    CHECK_FALSE(r.reusedSystem);
+    CHECK(r.freeVertices == std::size_t(7 * 7 * 5));
+}
+
+TEST_CASE("solve: hairmesh relax writes what the API computes", "[solve][cli]")
+{
+    const std::string in = std::string(HAIRMESH_TEST_DATA) + "/short_cut.hmesh";
+    const std::string out = std::string(HAIRMESH_TEST_TMP) + "/relaxed_short_cut.hmesh";
+    std::remove(out.c_str());
+    const std::string cmd = std::string(HAIRMESH_CLI) + " relax " + in + " --tolerance 1e-10 -o " + out + " > /dev/null";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    HairMesh viaCli = loadMesh(out);
+    HairMesh viaApi = loadMesh(in);
+    SolveOptions o;
+    o.tolerance = 1e-10;
+    relaxInternal(viaApi, o);
+    CHECK(viaCli == viaApi);
+    // Bad usage and failures exit non-zero.
+    const std::string bad = std::string(HAIRMESH_CLI) + " relax " + in + " --pin 99999999 -o " + out + " 2> /dev/null";
+    CHECK(std::system(bad.c_str()) != 0);
+    const std::string badTol = std::string(HAIRMESH_CLI) + " relax " + in + " --tolerance x -o " + out + " 2> /dev/null";
+    CHECK(std::system(badTol.c_str()) != 0);
+}
