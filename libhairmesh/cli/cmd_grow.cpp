@@ -1,5 +1,7 @@
 #include "cli/cli.hpp"
 
+#include <hairmesh/style.hpp>
+
 #include <glm/common.hpp>
 
 #include <chrono>
@@ -13,7 +15,7 @@ int cmdGrow(int argc, char** argv)
 {
     Args a = parse(argc, argv, 2, {"poisson"},
                    {"count", "density", "seed", "samples-per-segment", "points-per-strand", "spline", "root-width",
-                    "tip-width", "threads", "output", "poisson-radius"});
+                    "tip-width", "threads", "output", "poisson-radius", "style"});
     if (a.has("help")) {
         std::printf(
             "usage: hairmesh grow MESH (--count N | --density D) [options] -o OUT.hair\n"
@@ -26,11 +28,12 @@ int cmdGrow(int argc, char** argv)
             "  --points-per-strand P     exactly P points a strand instead\n"
             "  --spline TYPE             centripetal (default), uniform or chordal\n"
             "  --root-width W, --tip-width W   diameters in mesh units (0.008, 0.002)\n"
-            "  --threads T               worker threads (default: all cores)\n");
+            "  --threads T               worker threads (default: all cores)\n"
+            "  --style FILE.json         style, hair groups, wisps or cylinders (docs/styling.md)\n");
         return 0;
     }
     if (a.positional.size() != 1 || !a.has("output")) throw Usage("grow needs MESH and -o OUT.hair");
-    if (!a.has("count") && !a.has("density")) throw Usage("grow needs --count or --density");
+    if (!a.has("count") && !a.has("density") && !a.has("style")) throw Usage("grow needs --count or --density");
     GrowOptions g;
     g.count = a.integer("count", 0);
     g.density = a.num("density", 0.0);
@@ -54,7 +57,10 @@ int cmdGrow(int argc, char** argv)
 
     HairMesh m = openMesh(a.positional[0]);
     auto t0 = std::chrono::steady_clock::now();
-    Strands s = grow(m, g);
+    // Read the style before growing, so a bad file fails fast.
+    StyleDocument doc;
+    if (a.has("style")) doc = readStyleDocument(a.str("style"));
+    Strands s = a.has("style") ? growWithDocument(m, doc, g) : grow(m, g);
     auto t1 = std::chrono::steady_clock::now();
     if (s.strandCount() == 0) throw std::runtime_error("no strands grown (does the mesh have layers above the root?)");
     std::string out = a.str("output");

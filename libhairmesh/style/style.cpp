@@ -1,0 +1,613 @@
+// The style stack: operations applied strand by strand in the mesh frame (paper 3.4), and
+// hair groups (paper 4).
+#include "style/style_internal.hpp"
+#include "strands/strands_internal.hpp"
+#include "util/random.hpp"
+
+#include <hairmesh/mesh.hpp>
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <numeric>
+
+namespace hairmesh {
+
+double Ramp::evaluate(double x) const
+{
+    if (t.empty()) return 1.0;
+    if (x <= t.front()) return v.front();
+    if (x >= t.back()) return v.back();
+    std::size_t k = std::size_t(std::upper_bound(t.begin(), t.end(), x) - t.begin());
+    const double t0 = t[k - 1], t1 = t[k];
+    const double u = t1 > t0 ? (x - t0) / (t1 - t0) : 1.0;
+    return v[k - 1] + u * (v[k] - v[k - 1]);
+}
+
+namespace {
+
+const char* opName(StyleOpType t)
+{
+    switch (t) {
+    case StyleOpType::Curl: return "curl";
+    case StyleOpType::Wave: return "wave";
+    case StyleOpType::Frizz: return "frizz";
+    case StyleOpType::Noise: return "noise";
+    case StyleOpType::Clump: return "clump";
+    case StyleOpType::Length: return "length";
+    case StyleOpType::Twist: return "twist";
+    case StyleOpType::Strays: return "strays";
+    }
+    return "?";
+}
+
+[[noreturn]] void bad(std::size_t i, const StyleOp& op, const std::string& what)
+{
+    throw Error(ErrorCode::InvalidArgument,
+                "style operation " + std::to_string(i) + " (" + opName(op.type) + "): " + what);
+}
+
+void checkRange(std::size_t i, const StyleOp& op, const char* name, double v, double lo, double hi)
+{
+    if (!std::isfinite(v) || v < lo || v > hi)
+        bad(i, op, std::string(name) + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], not " +
+                       std::to_string(v));
+}
+
+Ramp defaultRamp(StyleOpType t)
+{
+    switch (t) {
+    case StyleOpType::Clump:
+    case StyleOpType::Twist: return Ramp::linear(0.0, 1.0);
+    case StyleOpType::Length: return Ramp::constant(1.0);
+    default: return Ramp{{0.0, 0.1}, {0.0, 1.0}};
+    }
+}
+
+// Random streams of the style (one per use).
+enum Stream : uint64_t {
+    kOpSeed = 101, kRadius = 1, kFrequency = 2, kPhase = 3, kAngle = 4, kNoiseSeed = 5, kCut = 6,
+    kStray = 7, kLeader = 8, kBundleNoise = 9
+};
+
+// Curves a clump or twist pulls towards / turns around, and which one each strand uses.
+struct Centres {
+    Strands curves;
+    std::vector<int32_t> ofStrand;  // per strand; -1: none
+};
+
+struct Prepared {
+    const StyleOp* op = nullptr;
+    uint64_t seed = 0;
+    Ramp ramp;
+    std::vector<double> bundleWeight;  // per bundle
+    std::vector<int32_t> groups;       // sorted
+    bool invert = false;
+    std::shared_ptr<Centres> centres;
+};
+
+double maskWeight(const Prepared& p, const Strands& st, std::size_t i)
+{
+    double w = p.bundleWeight[std::size_t(st.bundleIds[i])];
+    if (!p.groups.empty()) {
+        const int32_t g = st.groupIds.empty() ? 0 : st.groupIds[i];
+        if (!std::binary_search(p.groups.begin(), p.groups.end(), g)) w = 0.0;
+    }
+    return p.invert ? 1.0 - w : w;
+}
+
+inline bool inGroup(const Strands& st, std::size_t i, int32_t onlyGroup)
+{
+    return onlyGroup < 0 || (st.groupIds.empty() ? 0 : st.groupIds[i]) == onlyGroup;
+}
+
+// The strand's root from its embedding (not its first point, which a style may have moved).
+Vec3 embeddedRoot(const Strands& st, const internal::MeshData& m, std::size_t i)
+{
+    const int32_t b = st.bundleIds[i];
+    const int32_t* f = m.face(b, 0);
+    const double* w = st.weights.data() + st.weightOffsets[i];
+    Vec3 p(0.0);
+    for (int32_t c = 0; c < m.arity[b]; ++c) p += w[c] * m.positions[f[c]];
+    return p;
+}
+
+// Centre curves for the strands of onlyGroup (all when < 0); leaders come from that group too.
+std::shared_ptr<Centres> makeCentres(const Strands& st, const internal::MeshData& m, int32_t clumps, uint64_t seed,
+                                     int32_t onlyGroup)
+{
+    using namespace internal;
+    auto c = std::make_shared<Centres>();
+    const std::size_t N = st.strandCount();
+    c->ofStrand.assign(N, -1);
+    if (clumps == 0) {
+        c->curves = bundleCentres(m, st.synthesis);
+        for (std::size_t i = 0; i < N; ++i) c->ofStrand[i] = st.bundleIds[i];
+        return c;
+    }
+    // Leaders: per bundle the `clumps` strands with the smallest keys (counting sort by bundle).
+    const std::size_t B = m.bundleCount();
+    std::vector<int64_t> start(B + 1, 0);
+    for (std::size_t i = 0; i < N; ++i)
+        if (inGroup(st, i, onlyGroup)) ++start[std::size_t(st.bundleIds[i]) + 1];
+    for (std::size_t b = 0; b < B; ++b) start[b + 1] += start[b];
+    std::vector<int64_t> order(static_cast<std::size_t>(start[B])), fill(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < N; ++i)
+        if (inGroup(st, i, onlyGroup)) order[std::size_t(fill[std::size_t(st.bundleIds[i])]++)] = int64_t(i);
+    std::vector<int64_t> leaders;
+    std::vector<int64_t> leaderStart(B + 1, 0);
+    for (std::size_t b = 0; b < B; ++b) {
+        auto first = order.begin() + start[b], last = order.begin() + start[b + 1];
+        const std::size_t k = std::min<std::size_t>(std::size_t(clumps), std::size_t(last - first));
+        auto key = [&](int64_t i) { return hash3(seed, kLeader, uint64_t(i)); };
+        std::partial_sort(first, first + std::ptrdiff_t(k), last, [&](int64_t a, int64_t bb) {
+            const uint64_t ka = key(a), kb = key(bb);
+            return ka < kb || (ka == kb && a < bb);
+        });
+        leaders.insert(leaders.end(), first, first + std::ptrdiff_t(k));
+        leaderStart[b + 1] = int64_t(leaders.size());
+    }
+    Strands& L = c->curves;
+    L.synthesis = st.synthesis;
+    L.weightOffsets.assign(leaders.size() + 1, 0);
+    for (std::size_t l = 0; l < leaders.size(); ++l) {
+        const std::size_t i = std::size_t(leaders[l]);
+        L.bundleIds.push_back(st.bundleIds[i]);
+        L.weights.insert(L.weights.end(), st.weights.begin() + st.weightOffsets[i], st.weights.begin() + st.weightOffsets[i + 1]);
+        L.weightOffsets[l + 1] = int64_t(L.weights.size());
+    }
+    L.groupIds.assign(leaders.size(), 0);
+    synthesize(L, m, {});
+    std::vector<Vec3> leaderRoot(leaders.size());
+    for (std::size_t l = 0; l < leaders.size(); ++l) leaderRoot[l] = embeddedRoot(st, m, std::size_t(leaders[l]));
+    // Nearest leader of the same bundle, by root position.
+    parallelChunks(N, 4096, {}, 0.0, 0.0, [&](std::size_t b0, std::size_t e0) {
+        for (std::size_t i = b0; i < e0; ++i) {
+            if (!inGroup(st, i, onlyGroup)) continue;
+            const std::size_t b = std::size_t(st.bundleIds[i]);
+            const Vec3 r = embeddedRoot(st, m, i);
+            double best = std::numeric_limits<double>::infinity();
+            for (int64_t l = leaderStart[b]; l < leaderStart[b + 1]; ++l) {
+                const Vec3 d = r - leaderRoot[std::size_t(l)];
+                const double d2 = d.x * d.x + d.y * d.y + d.z * d.z;
+                if (d2 < best) { best = d2; c->ofStrand[i] = int32_t(l); }
+            }
+        }
+    });
+    return c;
+}
+
+// Per-thread buffers for one strand.
+struct Work {
+    std::vector<Vec3> base, P, C;
+    internal::StrandFrame frame;
+    std::vector<double> a, nx, ny, nz, x;
+};
+
+// Fill w.C with the centre curve samples (interpolated at the cut tip) for strand i.
+bool loadCentre(Work& w, const Centres& c, std::size_t i, std::size_t n, double tipIndex)
+{
+    const int32_t k = c.ofStrand[i];
+    if (k < 0) return false;
+    const Strands& L = c.curves;
+    const float* q = L.points.data() + 3 * L.offsets[std::size_t(k)];
+    const std::size_t m = std::size_t(L.offsets[std::size_t(k) + 1] - L.offsets[std::size_t(k)]);
+    w.C.resize(n);
+    for (std::size_t j = 0; j < n; ++j) {
+        double g = j + 1 == n ? tipIndex : double(j);
+        std::size_t j0 = std::min(m - 1, std::size_t(g));
+        std::size_t j1 = std::min(m - 1, j0 + 1);
+        double u = g - double(j0);
+        Vec3 a(q[3 * j0], q[3 * j0 + 1], q[3 * j0 + 2]), b(q[3 * j1], q[3 * j1 + 1], q[3 * j1 + 2]);
+        w.C[j] = a + u * (b - a);
+    }
+    return true;
+}
+
+void validateOp(std::size_t i, const StyleOp& op)
+{
+    const int t = int(op.type);
+    if (t < 0 || t > 7) throw Error(ErrorCode::InvalidArgument, "style operation " + std::to_string(i) + ": unknown type " + std::to_string(t));
+    const double big = 1e12;
+    checkRange(i, op, "amount", op.amount, 0.0, big);
+    checkRange(i, op, "radius", op.radius, 0.0, big);
+    checkRange(i, op, "amplitude", op.amplitude, 0.0, big);
+    checkRange(i, op, "frequency", op.frequency, 0.0, big);
+    checkRange(i, op, "variation", op.variation, 0.0, 1.0);
+    checkRange(i, op, "angle", op.angle, -big, big);
+    checkRange(i, op, "angleVariation", op.angleVariation, 0.0, 360.0);
+    checkRange(i, op, "octaves", op.octaves, 1, 16);
+    checkRange(i, op, "lacunarity", op.lacunarity, 1e-3, 1e3);
+    checkRange(i, op, "gain", op.gain, 0.0, 1.0);
+    checkRange(i, op, "correlation", op.correlation, 0.0, 1.0);
+    checkRange(i, op, "tightness", op.tightness, 0.0, 1.0);
+    checkRange(i, op, "tipSpread", op.tipSpread, 0.0, 1.0);
+    checkRange(i, op, "clumps", op.clumps, 0, 65536);
+    checkRange(i, op, "fraction", op.fraction, 0.0, 1.0);
+    checkRange(i, op, "turns", op.turns, -big, big);
+    const Ramp& r = op.ramp;
+    if (r.t.size() != r.v.size()) bad(i, op, "the ramp needs as many values as positions");
+    for (std::size_t k = 0; k < r.t.size(); ++k) {
+        if (!std::isfinite(r.t[k]) || r.t[k] < 0.0 || r.t[k] > 1.0) bad(i, op, "ramp positions must be in [0, 1]");
+        if (!std::isfinite(r.v[k])) bad(i, op, "ramp values must be finite");
+        if (k > 0 && r.t[k] < r.t[k - 1]) bad(i, op, "ramp positions must be ascending");
+    }
+    for (double v : op.mask.bundleValues)
+        if (!std::isfinite(v) || v < 0.0 || v > 1.0) bad(i, op, "mask bundle values must be in [0, 1]");
+}
+
+} // namespace
+
+void validateStyle(const Style& style)
+{
+    for (std::size_t i = 0; i < style.operations.size(); ++i) validateOp(i, style.operations[i]);
+}
+
+namespace internal {
+
+// Apply one style to the strands whose group is onlyGroup (all when < 0), transactionally.
+void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32_t onlyGroup, const ProgressFn& progress)
+{
+    const MeshData& m = mesh.data();
+    validateStyle(style);
+    checkEmbedding(st, m, mesh.topologyHash(), false, "applyStyle");
+    // Only the strands this pass styles need their synthesis layout (other groups may be cut).
+    for (std::size_t i = 0; i < st.strandCount(); ++i)
+        if (inGroup(st, i, onlyGroup) && st.offsets[i + 1] - st.offsets[i] != layoutCount(st.synthesis, m.tip[st.bundleIds[i]]))
+            throw Error(ErrorCode::InvalidOperation,
+                        "applyStyle: strand " + std::to_string(i) + " does not have the point count of its synthesis layout "
+                        "(cut by a length operation?): resynthesize the strands before styling them again");
+    const std::size_t N = st.strandCount();
+    const std::size_t B = m.bundleCount();
+    if (N == 0 || style.operations.empty()) return;
+
+    // Prepare every operation: seed, ramp, mask tables, centre curves.
+    std::vector<Prepared> ops(style.operations.size());
+    bool anyCut = false;
+    for (std::size_t k = 0; k < ops.size(); ++k) {
+        const StyleOp& op = style.operations[k];
+        Prepared& p = ops[k];
+        p.op = &op;
+        p.seed = hash3(style.seed, kOpSeed + k, op.seed);
+        p.ramp = op.ramp.empty() ? defaultRamp(op.type) : op.ramp;
+        p.bundleWeight.assign(B, 1.0);
+        if (!op.mask.bundles.empty()) {
+            std::vector<double> in(B, 0.0);
+            for (int32_t b : op.mask.bundles) {
+                if (b < 0 || std::size_t(b) >= B)
+                    bad(k, op, "mask bundle " + std::to_string(b) + " is not a bundle of this mesh (" + std::to_string(B) + " bundles)");
+                in[std::size_t(b)] = 1.0;
+            }
+            for (std::size_t b = 0; b < B; ++b) p.bundleWeight[b] *= in[b];
+        }
+        if (!op.mask.rootFaces.empty()) {
+            std::vector<double> in(B, 0.0);
+            for (int32_t f : op.mask.rootFaces) {
+                FaceRef r{-1, -1};
+                if (f >= 0 && f < m.faceOffset.back()) r = mesh.face(f);
+                if (r.layer != 0) bad(k, op, "mask root face " + std::to_string(f) + " is not a root face of this mesh");
+                in[std::size_t(r.bundle)] = 1.0;
+            }
+            for (std::size_t b = 0; b < B; ++b) p.bundleWeight[b] *= in[b];
+        }
+        if (!op.mask.bundleValues.empty()) {
+            if (op.mask.bundleValues.size() != B)
+                bad(k, op, "the mask has " + std::to_string(op.mask.bundleValues.size()) + " bundle values for " +
+                               std::to_string(B) + " bundles");
+            for (std::size_t b = 0; b < B; ++b) p.bundleWeight[b] *= op.mask.bundleValues[b];
+        }
+        p.groups = op.mask.groups;
+        std::sort(p.groups.begin(), p.groups.end());
+        p.invert = op.mask.invert;
+        if (op.type == StyleOpType::Length) anyCut = true;
+        if (op.type == StyleOpType::Clump || op.type == StyleOpType::Twist) {
+            // Operations with the same leader count share the curves.
+            for (std::size_t q = 0; q < k && !p.centres; ++q)
+                if (ops[q].centres && ops[q].op->clumps == op.clumps && (op.clumps == 0 || ops[q].op->seed == op.seed))
+                    p.centres = ops[q].centres;
+            if (!p.centres) p.centres = makeCentres(st, m, op.clumps, hash3(style.seed, kLeader, op.seed), onlyGroup);
+        }
+    }
+    const FaceFrames ff = buildFaceFrames(m);
+
+    std::vector<float> outPoints(st.points.size());
+    std::vector<float> outWidths(st.widths.size());
+    std::vector<int64_t> counts(N);
+    parallelChunks(N, 256, progress, 0.0, anyCut ? 0.9 : 1.0, [&](std::size_t b0, std::size_t e0) {
+        Work w;
+        for (std::size_t i = b0; i < e0; ++i) {
+            const int64_t off = st.offsets[i];
+            std::size_t n = std::size_t(st.offsets[i + 1] - off);
+            const float* src = st.points.data() + 3 * off;
+            const float* srcW = st.widths.data() + off;
+            float* dst = outPoints.data() + 3 * off;
+            float* dstW = outWidths.data() + off;
+            counts[i] = int64_t(n);
+            const bool mine = inGroup(st, i, onlyGroup);
+            if (!mine || n < 2) {
+                std::copy(src, src + 3 * n, dst);
+                std::copy(srcW, srcW + n, dstW);
+                continue;
+            }
+            w.base.resize(n);
+            for (std::size_t j = 0; j < n; ++j) w.base[j] = Vec3(src[3 * j], src[3 * j + 1], src[3 * j + 2]);
+            w.P = w.base;
+            std::copy(srcW, srcW + n, dstW);
+            strandFrame(w.frame, ff, m, st.bundleIds[i], st.synthesis, w.base.data(), n);
+            StrandFrame& F = w.frame;
+            double tipIndex = double(n - 1);  // base index of the (possibly cut) tip
+            for (const Prepared& p : ops) {
+                const StyleOp& op = *p.op;
+                const double weight = op.amount * maskWeight(p, st, i);
+                if (weight == 0.0) continue;
+                const uint64_t sd = p.seed;
+                w.a.resize(n);
+                for (std::size_t j = 0; j < n; ++j) w.a[j] = weight * p.ramp.evaluate(F.t[j]);
+                switch (op.type) {
+                case StyleOpType::Curl: {
+                    const double r = op.radius * (1.0 + op.variation * (2.0 * uniform01(sd, kRadius, i) - 1.0));
+                    const double f = op.frequency * (1.0 + op.variation * (2.0 * uniform01(sd, kFrequency, i) - 1.0));
+                    const double ph = kTwoPi * uniform01(sd, kPhase, i);
+                    for (std::size_t j = 0; j < n; ++j) {
+                        const double th = kTwoPi * f * F.s[j] + ph;
+                        const double ar = w.a[j] * r;
+                        w.P[j] += ar * (std::cos(th) * F.N[j] + std::sin(th) * F.B[j]);
+                    }
+                    break;
+                }
+                case StyleOpType::Wave: {
+                    const double A = op.amplitude * (1.0 + op.variation * (2.0 * uniform01(sd, kRadius, i) - 1.0));
+                    const double f = op.frequency * (1.0 + op.variation * (2.0 * uniform01(sd, kFrequency, i) - 1.0));
+                    const double ph = kTwoPi * uniform01(sd, kPhase, i);
+                    const double psi = (op.angle + op.angleVariation * (2.0 * uniform01(sd, kAngle, i) - 1.0)) * (kTwoPi / 360.0);
+                    const double cp = std::cos(psi), sp = std::sin(psi);
+                    for (std::size_t j = 0; j < n; ++j) {
+                        const double d = w.a[j] * A * std::sin(kTwoPi * f * F.s[j] + ph);
+                        w.P[j] += d * (cp * F.N[j] + sp * F.B[j]);
+                    }
+                    break;
+                }
+                case StyleOpType::Frizz:
+                case StyleOpType::Strays:
+                case StyleOpType::Noise: {
+                    if (op.type == StyleOpType::Strays && !(uniform01(sd, kStray, i) < op.fraction)) break;
+                    const bool three = op.type == StyleOpType::Noise;
+                    w.x.resize(n);
+                    for (std::size_t j = 0; j < n; ++j) w.x[j] = F.s[j] * op.frequency;
+                    w.nx.assign(n, 0.0);
+                    w.ny.assign(n, 0.0);
+                    w.nz.assign(n, 0.0);
+                    const uint64_t ss = hash3(sd, kNoiseSeed, i);
+                    const double c = three ? op.correlation : 0.0;
+                    const double own = std::sqrt(1.0 - c), shared = std::sqrt(c);
+                    double* axes[3] = {w.nx.data(), w.ny.data(), w.nz.data()};
+                    for (int ax = 0; ax < (three ? 3 : 2); ++ax) {
+                        if (own > 0.0) addFractalNoise(axes[ax], w.x.data(), n, ss, uint64_t(ax), op.octaves, op.lacunarity, op.gain, own);
+                        if (shared > 0.0)
+                            addFractalNoise(axes[ax], w.x.data(), n, hash3(sd, kBundleNoise, uint64_t(st.bundleIds[i])), uint64_t(ax),
+                                            op.octaves, op.lacunarity, op.gain, shared);
+                    }
+                    for (std::size_t j = 0; j < n; ++j) {
+                        const double A = w.a[j] * op.amplitude;
+                        w.P[j] += A * (w.nx[j] * F.N[j] + w.ny[j] * F.B[j] + w.nz[j] * F.T[j]);
+                    }
+                    break;
+                }
+                case StyleOpType::Clump: {
+                    if (!loadCentre(w, *p.centres, i, n, tipIndex)) break;
+                    for (std::size_t j = 0; j < n; ++j) {
+                        double c = std::min(1.0, w.a[j] * op.tightness) * (1.0 - op.tipSpread * F.t[j]);
+                        w.P[j] += c * (w.C[j] - w.P[j]);
+                    }
+                    break;
+                }
+                case StyleOpType::Twist: {
+                    if (!loadCentre(w, *p.centres, i, n, tipIndex)) break;
+                    for (std::size_t j = 0; j < n; ++j) {
+                        Vec3 d = w.C[std::min(n - 1, j + 1)] - w.C[j > 0 ? j - 1 : 0];
+                        double dl = std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
+                        if (!(dl > 0.0)) continue;
+                        const double th = kTwoPi * op.turns * w.a[j];
+                        w.P[j] = w.C[j] + rotateAbout(w.P[j] - w.C[j], d / dl, th);
+                    }
+                    break;
+                }
+                case StyleOpType::Length: {
+                    double keep = op.fraction * (1.0 - op.variation * uniform01(sd, kCut, i));
+                    keep = 1.0 - std::min(1.0, weight) * (1.0 - keep);
+                    if (keep >= 1.0) break;
+                    double L = 0.0;
+                    for (std::size_t j = 1; j < n; ++j) L += glm::length(w.P[j] - w.P[j - 1]);
+                    const double target = keep * L;
+                    double acc = 0.0;
+                    std::size_t j = 1;
+                    double u = 1.0;
+                    for (; j < n; ++j) {
+                        const double seg = glm::length(w.P[j] - w.P[j - 1]);
+                        if (acc + seg >= target) { u = seg > 0.0 ? (target - acc) / seg : 0.0; break; }
+                        acc += seg;
+                    }
+                    if (j >= n) break;  // rounding: nothing to cut
+                    // The new tip lies u of the way along segment (j-1, j); every per-point
+                    // quantity of the tip is interpolated the same way.
+                    auto lerp = [u](const auto& a, const auto& b) { return a + u * (b - a); };
+                    w.P[j] = lerp(w.P[j - 1], w.P[j]);
+                    F.T[j] = glm::normalize(lerp(F.T[j - 1], F.T[j]));
+                    F.N[j] = lerp(F.N[j - 1], F.N[j]);
+                    F.N[j] = glm::normalize(F.N[j] - glm::dot(F.N[j], F.T[j]) * F.T[j]);
+                    F.B[j] = glm::cross(F.T[j], F.N[j]);
+                    F.s[j] = lerp(F.s[j - 1], F.s[j]);
+                    F.t[j] = lerp(F.t[j - 1], F.t[j]);
+                    const double prevIndex = double(j - 1);
+                    const double jIndex = j + 1 == n ? tipIndex : double(j);
+                    tipIndex = prevIndex + u * (jIndex - prevIndex);
+                    dstW[j] = float(dstW[j - 1] + u * (dstW[j] - dstW[j - 1]));
+                    n = j + 1;
+                    break;
+                }
+                }
+            }
+            counts[i] = int64_t(n);
+            for (std::size_t j = 0; j < n; ++j) {
+                dst[3 * j] = float(w.P[j].x);
+                dst[3 * j + 1] = float(w.P[j].y);
+                dst[3 * j + 2] = float(w.P[j].z);
+            }
+        }
+    });
+
+    bool cut = false;
+    for (std::size_t i = 0; i < N && !cut; ++i) cut = counts[i] != st.offsets[i + 1] - st.offsets[i];
+    if (!cut) {
+        st.points.swap(outPoints);
+        st.widths.swap(outWidths);
+        return;
+    }
+    std::vector<int64_t> offsets(N + 1, 0);
+    for (std::size_t i = 0; i < N; ++i) offsets[i + 1] = offsets[i] + counts[i];
+    std::vector<float> points(3 * std::size_t(offsets[N]));
+    std::vector<float> widths(static_cast<std::size_t>(offsets[N]));
+    parallelChunks(N, 4096, {}, 0.0, 0.0, [&](std::size_t b0, std::size_t e0) {
+        for (std::size_t i = b0; i < e0; ++i) {
+            const int64_t so = st.offsets[i], d = offsets[i];
+            std::copy(outPoints.data() + 3 * so, outPoints.data() + 3 * (so + counts[i]), points.data() + 3 * d);
+            std::copy(outWidths.data() + so, outWidths.data() + so + counts[i], widths.data() + d);
+        }
+    });
+    st.offsets.swap(offsets);
+    st.points.swap(points);
+    st.widths.swap(widths);
+    if (progress) progress(1.0);  // done: a cancel this late changes nothing
+}
+
+} // namespace internal
+
+void applyStyle(Strands& strands, const HairMesh& mesh, const Style& style, const ProgressFn& progress)
+{
+    internal::applyStyleImpl(strands, mesh, style, -1, progress);
+}
+
+Strands growStyled(const HairMesh& mesh, const GrowOptions& options, const Style& style)
+{
+    validateStyle(style);
+    ProgressFn growPart, stylePart;
+    if (options.progress) {
+        growPart = [&](double f) { return options.progress(0.5 * f); };
+        stylePart = [&](double f) { return options.progress(0.5 + 0.5 * f); };
+    }
+    GrowOptions g = options;
+    g.progress = growPart;
+    Strands s = grow(mesh, g);
+    applyStyle(s, mesh, style, stylePart);
+    return s;
+}
+
+namespace {
+void checkGroups(const std::vector<HairGroup>& groups)
+{
+    for (std::size_t k = 0; k < groups.size(); ++k) {
+        const SynthesisOptions& a = groups[0].grow.synthesis;
+        const SynthesisOptions& b = groups[k].grow.synthesis;
+        if (a.spline != b.spline || a.samplesPerSegment != b.samplesPerSegment || a.pointsPerStrand != b.pointsPerStrand ||
+            a.rootWidth != b.rootWidth || a.tipWidth != b.tipWidth)
+            throw Error(ErrorCode::InvalidArgument, "hair group " + std::to_string(groups[k].id) +
+                                                        ": all groups must use the same synthesis options");
+        for (std::size_t q = 0; q < k; ++q)
+            if (groups[q].id == groups[k].id)
+                throw Error(ErrorCode::InvalidArgument, "hair group id " + std::to_string(groups[k].id) + " is used twice");
+        try {
+            validateStyle(groups[k].style);
+        } catch (const Error& e) {
+            throw Error(e.code(), "hair group " + std::to_string(groups[k].id) + ": " + e.what());
+        }
+    }
+}
+} // namespace
+
+void applyGroupStyles(Strands& strands, const HairMesh& mesh, const std::vector<HairGroup>& groups, const ProgressFn& progress)
+{
+    checkGroups(groups);
+    internal::checkEmbedding(strands, mesh.data(), mesh.topologyHash(), true, "applyGroupStyles");
+    // Each pass is transactional on its own; run them on a copy so a failure in a later
+    // group leaves the caller's strands untouched.
+    Strands work = strands;
+    for (std::size_t k = 0; k < groups.size(); ++k) {
+        ProgressFn sub;
+        if (progress) {
+            const double a = double(k) / groups.size(), b = double(k + 1) / groups.size();
+            sub = [&, a, b](double f) { return progress(a + (b - a) * f); };
+        }
+        internal::applyStyleImpl(work, mesh, groups[k].style, groups[k].id, sub);
+    }
+    strands = std::move(work);
+}
+
+Strands growGroups(const HairMesh& mesh, const std::vector<HairGroup>& groups, const ProgressFn& progress)
+{
+    checkGroups(groups);
+    Strands all;
+    if (groups.empty()) return all;
+    all.synthesis = groups[0].grow.synthesis;
+    all.topologyHash = mesh.topologyHash();
+    for (std::size_t k = 0; k < groups.size(); ++k) {
+        GrowOptions g = groups[k].grow;
+        if (progress) {
+            const double a = 0.5 * k / groups.size(), b = 0.5 * (k + 1) / groups.size();
+            g.progress = [&, a, b](double f) { return progress(a + (b - a) * f); };
+        } else {
+            g.progress = {};
+        }
+        Strands s = grow(mesh, g);
+        const int64_t p0 = all.offsets.back(), w0 = all.weightOffsets.back();
+        for (std::size_t i = 1; i < s.offsets.size(); ++i) all.offsets.push_back(s.offsets[i] + p0);
+        for (std::size_t i = 1; i < s.weightOffsets.size(); ++i) all.weightOffsets.push_back(s.weightOffsets[i] + w0);
+        all.points.insert(all.points.end(), s.points.begin(), s.points.end());
+        all.widths.insert(all.widths.end(), s.widths.begin(), s.widths.end());
+        all.bundleIds.insert(all.bundleIds.end(), s.bundleIds.begin(), s.bundleIds.end());
+        all.groupIds.insert(all.groupIds.end(), s.bundleIds.size(), groups[k].id);
+        all.weights.insert(all.weights.end(), s.weights.begin(), s.weights.end());
+        all.rootPoints.insert(all.rootPoints.end(), s.rootPoints.begin(), s.rootPoints.end());
+    }
+    if (all.strandCount() == 0) return all;
+    ProgressFn sub;
+    if (progress) sub = [&](double f) { return progress(0.5 + 0.5 * f); };
+    applyGroupStyles(all, mesh, groups, sub);
+    return all;
+}
+
+Strands growWithDocument(const HairMesh& mesh, const StyleDocument& d, const GrowOptions& defaults)
+{
+    switch (d.kind) {
+    case StyleDocument::Kind::Style:
+        if (defaults.count <= 0 && !(defaults.density > 0.0))
+            throw Error(ErrorCode::InvalidArgument, "a style needs a strand count or density to grow");
+        return growStyled(mesh, defaults, d.style);
+    case StyleDocument::Kind::Groups: {
+        std::vector<HairGroup> groups = d.groups;
+        for (std::size_t k = 0; k < groups.size(); ++k) {
+            groups[k].grow.synthesis = defaults.synthesis;
+            if (k >= d.groupHasCount.size() || !d.groupHasCount[k]) {
+                groups[k].grow.count = defaults.count;
+                groups[k].grow.density = defaults.density;
+            }
+        }
+        return growGroups(mesh, groups, defaults.progress);
+    }
+    case StyleDocument::Kind::Wisps: {
+        WispOptions w = d.wisps;
+        w.synthesis = defaults.synthesis;
+        return generateWisps(mesh, w).strands;
+    }
+    case StyleDocument::Kind::Cylinders: {
+        CylinderOptions c = d.cylinders;
+        c.synthesis = defaults.synthesis;
+        return generateCylinders(mesh, c).strands;
+    }
+    }
+    throw Error(ErrorCode::InvalidArgument, "unknown style document kind");
+}
+
+} // namespace hairmesh

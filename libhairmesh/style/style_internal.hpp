@@ -1,0 +1,77 @@
+// Internals shared by styling, wisps and cylinders: the mesh frame along a strand, fractal
+// noise, and the checks every entry point makes on strands and meshes.
+#pragma once
+
+#include <hairmesh/style.hpp>
+
+#include "core/mesh_data.hpp"
+
+#include <cmath>
+#include <vector>
+
+namespace hairmesh {
+namespace internal {
+
+constexpr double kTwoPi = 6.283185307179586476925286766559;
+
+// Per face id: the unit direction from the face centroid to the middle of its first edge (the
+// in-face reference of the frame), the centroid, the unit Newell normal and the area.
+struct FaceFrames {
+    std::vector<Vec3> ref;
+    std::vector<Vec3> centroid;
+    std::vector<Vec3> normal;
+    std::vector<double> area;
+};
+FaceFrames buildFaceFrames(const MeshData& m);
+
+// The layer parameter (0 at the root face, tip at the tip face) of point q of count points of
+// a strand in a bundle with tip layer n, for the synthesis layout.
+inline double layerParam(const SynthesisOptions& o, int32_t n, int64_t q, int64_t count)
+{
+    if (o.pointsPerStrand > 0) return count > 1 ? double(q) * n / double(count - 1) : 0.0;
+    return double(q) / double(std::max(1, o.samplesPerSegment));
+}
+// Points per strand of a bundle with tip n under the layout.
+inline int64_t layoutCount(const SynthesisOptions& o, int32_t n)
+{
+    return o.pointsPerStrand > 0 ? o.pointsPerStrand : int64_t(n) * std::max(1, o.samplesPerSegment) + 1;
+}
+
+// The frame along one strand. T from central differences of the points, N the interpolated
+// face reference made orthogonal to T, B = T x N; s the arc length, t = s / length.
+struct StrandFrame {
+    std::vector<Vec3> T, N, B;
+    std::vector<double> s, t;
+    double length = 0.0;
+};
+void strandFrame(StrandFrame& f, const FaceFrames& ff, const MeshData& m, int32_t bundle,
+                 const SynthesisOptions& o, const Vec3* points, std::size_t count);
+
+// Rotate v about the unit axis a by angle (Rodrigues).
+inline Vec3 rotateAbout(const Vec3& v, const Vec3& a, double angle)
+{
+    const double c = std::cos(angle), s = std::sin(angle);
+    const double d = v.x * a.x + v.y * a.y + v.z * a.z;
+    const Vec3 x(a.y * v.z - a.z * v.y, a.z * v.x - a.x * v.z, a.x * v.y - a.y * v.x);
+    return v * c + x * s + a * (d * (1.0 - c));
+}
+
+// Variance of one octave of the value noise below at a uniformly random position: lattice
+// values uniform in [-1, 1] (variance 1/3), quintic fade f: (2/3) * integral of f^2 = 181/693.
+constexpr double kValueNoiseVariance = 181.0 / 693.0;
+
+// Fractal (fBm) value noise along a strand: out[j] += scale * sum_o gain^o n_o(x_j * lac^o),
+// with the sum normalised to unit RMS. Each octave has its own random stream and offset.
+void addFractalNoise(double* out, const double* x, std::size_t count, uint64_t seed, uint64_t stream,
+                     int32_t octaves, double lacunarity, double gain, double scale);
+
+// Checks that strands carry an embedding of this mesh; throws Error(InvalidArgument) naming
+// what. With layout, also that every strand has its synthesis layout's point count.
+void checkEmbedding(const Strands& s, const MeshData& m, uint64_t topologyHash, bool layout, const char* what);
+
+// Curves through the centroids of each bundle's faces (the bundle centre curves), one per
+// bundle in bundle order, in the synthesis layout.
+Strands bundleCentres(const MeshData& m, const SynthesisOptions& o);
+
+} // namespace internal
+} // namespace hairmesh
