@@ -297,6 +297,46 @@ HM_API uint32_t hmGetPluginFlags(HMPlugin plugin)
     return 0;
 }
 
+} // extern "C"
+
+namespace {
+
+ExportOptions exportOptions(const HMExportArguments* args)
+{
+    ExportOptions o;
+    if (!args) return o;
+    needArguments(args, sizeof(HMExportArguments), "export: args");
+    if (args->pluginId) o.pluginId = args->pluginId;
+    if (args->optionCount > 4096) fail(HM_ERROR_INVALID_ARGUMENT, "export: optionCount " + std::to_string(args->optionCount) + " is absurd");
+    if (args->optionCount && (!args->optionKeys || !args->optionValues))
+        fail(HM_ERROR_INVALID_ARGUMENT, "export: optionKeys or optionValues is NULL");
+    for (std::size_t i = 0; i < args->optionCount; ++i) {
+        if (!args->optionKeys[i] || !args->optionValues[i])
+            fail(HM_ERROR_INVALID_ARGUMENT, "export: option " + std::to_string(i) + " has a NULL key or value");
+        o.options.emplace_back(args->optionKeys[i], args->optionValues[i]);
+    }
+    o.progress = progressFn(args->progress, args->progressUserData);
+    return o;
+}
+
+// Temporary references to the optional inputs of an export.
+struct ExportInputs {
+    ExportInputs(HMStrands strands, HMMesh mesh)
+    {
+        if (!strands && !mesh) fail(HM_ERROR_INVALID_ARGUMENT, "export: both strands and mesh are NULL");
+        if (strands) s = std::make_unique<Use<HMStrandsTy>>(strands, "export: strands");
+        if (mesh) m = std::make_unique<Use<HMMeshTy>>(mesh, "export: mesh");
+    }
+    const Strands* strands() const { return s ? &(*s)->strands : nullptr; }
+    const HairMesh* mesh() const { return m ? &(*m)->mesh : nullptr; }
+    std::unique_ptr<Use<HMStrandsTy>> s;
+    std::unique_ptr<Use<HMMeshTy>> m;
+};
+
+} // namespace
+
+extern "C" {
+
 HM_API HMError hmExport(HMContext context, const char* path, HMStrands strands, HMMesh mesh,
                         const HMExportArguments* args)
 {
@@ -304,26 +344,22 @@ HM_API HMError hmExport(HMContext context, const char* path, HMStrands strands, 
     Use<HMContextTy> c(context, "hmExport: context");
     HM_SET_CONTEXT(c.get());
     needString(path, "hmExport: path");
-    if (!strands && !mesh) fail(HM_ERROR_INVALID_ARGUMENT, "hmExport: both strands and mesh are NULL");
-    std::unique_ptr<Use<HMStrandsTy>> s;
-    std::unique_ptr<Use<HMMeshTy>> m;
-    if (strands) s = std::make_unique<Use<HMStrandsTy>>(strands, "hmExport: strands");
-    if (mesh) m = std::make_unique<Use<HMMeshTy>>(mesh, "hmExport: mesh");
-    ExportOptions o;
-    if (args) {
-        needArguments(args, sizeof(HMExportArguments), "hmExport: args");
-        if (args->pluginId) o.pluginId = args->pluginId;
-        if (args->optionCount > 4096) fail(HM_ERROR_INVALID_ARGUMENT, "hmExport: optionCount " + std::to_string(args->optionCount) + " is absurd");
-        if (args->optionCount && (!args->optionKeys || !args->optionValues))
-            fail(HM_ERROR_INVALID_ARGUMENT, "hmExport: optionKeys or optionValues is NULL");
-        for (std::size_t i = 0; i < args->optionCount; ++i) {
-            if (!args->optionKeys[i] || !args->optionValues[i])
-                fail(HM_ERROR_INVALID_ARGUMENT, "hmExport: option " + std::to_string(i) + " has a NULL key or value");
-            o.options.emplace_back(args->optionKeys[i], args->optionValues[i]);
-        }
-        o.progress = progressFn(args->progress, args->progressUserData);
-    }
-    c->registry.exportFile(path, s ? &(*s)->strands : nullptr, m ? &(*m)->mesh : nullptr, o);
+    ExportInputs in(strands, mesh);
+    c->registry.exportFile(path, in.strands(), in.mesh(), exportOptions(args));
+    return HM_ERROR_NONE;
+    HM_CATCH_END
+    return HM_FAILED_CODE;
+}
+
+HM_API HMError hmExportWithPlugin(HMPlugin plugin, const char* path, HMStrands strands, HMMesh mesh,
+                                  const HMExportArguments* args)
+{
+    HM_CATCH_BEGIN
+    Use<HMPluginTy> p(plugin, "hmExportWithPlugin: plugin");
+    HM_SET_CONTEXT(p->context);
+    needString(path, "hmExportWithPlugin: path");
+    ExportInputs in(strands, mesh);
+    exportFile(p->ref, path, in.strands(), in.mesh(), exportOptions(args));
     return HM_ERROR_NONE;
     HM_CATCH_END
     return HM_FAILED_CODE;

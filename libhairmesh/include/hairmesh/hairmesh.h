@@ -450,6 +450,10 @@ HM_INLINE void hmInitExportArguments(HMExportArguments* a)
  * the exporter does not need it). args may be NULL. */
 HM_API HMError hmExport(HMContext context, const char* path, HMStrands strands, HMMesh mesh,
                         const HMExportArguments* args);
+/* The same through one plugin handle (args->pluginId is ignored). Works even after the plugin
+ * was unregistered: a handle keeps its library loaded. */
+HM_API HMError hmExportWithPlugin(HMPlugin plugin, const char* path, HMStrands strands, HMMesh mesh,
+                                  const HMExportArguments* args);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,70 @@
+# C API and plugin tests (docs/c-api.md, docs/plugins.md):
+# - test_capi_c: tests/test_capi.c compiled as strict C99, walking every entry point and error path;
+# - capi:exports: the library's dynamic symbols are only hm* and hairmesh:: (nm -D);
+# - plugin-loader fixtures (fixtures/fixture.c, one variant each) for test_capi_c and test_plugin;
+# - capi:sanitizers: test_capi_c again in a separate ASan+UBSan build (sanitize.cmake).
+set(HM_FIXTURE_DIR ${CMAKE_CURRENT_BINARY_DIR}/plugin-fixtures)
+set(HM_PLUGIN_DIR ${PROJECT_BINARY_DIR}/lib/hairmesh/plugins)
+set(HM_FIXTURES good:a_good nosymbol:nosymbol abi:abi duplicate:dup initfail:initfail size:size)
+set(HM_FIXTURE_TARGETS)
+foreach(entry ${HM_FIXTURES})
+    string(REPLACE ":" ";" parts ${entry})
+    list(GET parts 0 kind)
+    list(GET parts 1 file)
+    string(TOUPPER ${kind} KIND)
+    add_library(hm_fixture_${kind} MODULE ${CMAKE_CURRENT_LIST_DIR}/fixtures/fixture.c)
+    target_compile_definitions(hm_fixture_${kind} PRIVATE FIXTURE_${KIND})
+    # The SDK header only: fixtures are plain C plugins like a third party would write.
+    target_include_directories(hm_fixture_${kind} PRIVATE ${PROJECT_SOURCE_DIR}/libhairmesh/include)
+    set_target_properties(hm_fixture_${kind} PROPERTIES
+        PREFIX "" OUTPUT_NAME fixture_${file}
+        LIBRARY_OUTPUT_DIRECTORY ${HM_FIXTURE_DIR}
+        C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
+        C_VISIBILITY_PRESET hidden)
+    list(APPEND HM_FIXTURE_TARGETS hm_fixture_${kind})
+endforeach()
+
+add_executable(test_capi_c ${PROJECT_SOURCE_DIR}/tests/test_capi.c)
+set_target_properties(test_capi_c PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(test_capi_c PRIVATE -Wall -Wextra -pedantic-errors -Werror)
+endif()
+target_link_libraries(test_capi_c PRIVATE hairmesh m)
+add_dependencies(test_capi_c ${HM_FIXTURE_TARGETS})
+if(TARGET hairmesh_povray)
+    add_dependencies(test_capi_c hairmesh_povray)
+endif()
+add_test(NAME capi:c_api
+    COMMAND test_capi_c ${HAIRMESH_TEST_DATA} ${CMAKE_CURRENT_BINARY_DIR}/tmp ${HM_FIXTURE_DIR} ${HM_PLUGIN_DIR})
+set_tests_properties(capi:c_api PROPERTIES TIMEOUT 120)
+
+add_test(NAME capi:exports
+    COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:hairmesh> -DNM=${CMAKE_NM}
+            -DHEADER=${PROJECT_SOURCE_DIR}/libhairmesh/include/hairmesh/hairmesh.h
+            -P ${CMAKE_CURRENT_LIST_DIR}/check_exports.cmake)
+
+foreach(t test_plugin test_povray)
+    if(TARGET ${t})
+        target_compile_definitions(${t} PRIVATE
+            HM_FIXTURE_DIR="${HM_FIXTURE_DIR}" HM_PLUGIN_DIR="${HM_PLUGIN_DIR}" HM_POVRAY="/usr/bin/povray")
+        add_dependencies(${t} ${HM_FIXTURE_TARGETS})
+        if(TARGET hairmesh_povray)
+            add_dependencies(${t} hairmesh_povray)
+        endif()
+    endif()
+endforeach()
+
+# ASan + UBSan: configures this source tree again in build/capi-sanitize with the sanitizers on
+# and builds only the library, the plugins and test_capi_c (the whole library compiles once more,
+# at -O1 without debug info: the cost of this test on CI, see docs/c-api.md). HAIRMESH_SANITIZE_INNER
+# keeps the inner build from registering itself again. Skip with HAIRMESH_SKIP_SANITIZE=1.
+option(HAIRMESH_SANITIZE_INNER "Inside the sanitizer test's own build" OFF)
+if(NOT HAIRMESH_SANITIZE_INNER AND CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+    add_test(NAME capi:sanitizers
+        COMMAND ${CMAKE_COMMAND}
+            -DSOURCE=${PROJECT_SOURCE_DIR} -DBINARY=${PROJECT_BINARY_DIR}/capi-sanitize
+            -DGENERATOR=${CMAKE_GENERATOR} -DC_COMPILER=${CMAKE_C_COMPILER} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+            -DDATA=${HAIRMESH_TEST_DATA} -DTMP=${CMAKE_CURRENT_BINARY_DIR}/tmp
+            -P ${CMAKE_CURRENT_LIST_DIR}/sanitize.cmake)
+    set_tests_properties(capi:sanitizers PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE)
+endif()

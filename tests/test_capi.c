@@ -1,0 +1,988 @@
+/* The C API from C99 (compiled with -std=c99 -pedantic-errors -Werror): a walk over every entry
+ * point, its results checked against values computed here by hand, and every error path (NULL,
+ * released, garbage and wrong-type handles, SIZE_MAX, NaN, byteSize 0) checked to return the
+ * documented code without crashing. Also runs under ASan+UBSan (tests/capi/tests.cmake).
+ *
+ * usage: test_capi_c DATA_DIR TMP_DIR FIXTURE_DIR PLUGIN_DIR */
+#define _POSIX_C_SOURCE 200112L /* setenv */
+#include <hairmesh/hairmesh.h>
+#include <hairmesh/hairmesh_plugin.h>
+
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static int gFailures = 0;
+static int gChecks = 0;
+
+#define CHECK(cond)                                                                 \
+    do {                                                                            \
+        ++gChecks;                                                                  \
+        if (!(cond)) {                                                              \
+            ++gFailures;                                                            \
+            fprintf(stderr, "%s:%d: CHECK failed: %s (last error %s: %s)\n", __FILE__, \
+                    __LINE__, #cond, hmGetErrorString(hmGetLastError()),            \
+                    hmGetLastErrorMessage());                                       \
+        }                                                                           \
+    } while (0)
+
+/* A call that must fail with a code, leaving that code and a message on the thread. */
+#define EXPECT_CODE(call, code)                                                        \
+    do {                                                                               \
+        HMError got_ = (call);                                                         \
+        ++gChecks;                                                                     \
+        if (got_ != (code) || hmGetLastError() != (code) ||                            \
+            strlen(hmGetLastErrorMessage()) == 0) {                                    \
+            ++gFailures;                                                               \
+            fprintf(stderr, "%s:%d: %s returned %s (last %s: '%s'), expected %s\n",    \
+                    __FILE__, __LINE__, #call, hmGetErrorString(got_),                 \
+                    hmGetErrorString(hmGetLastError()), hmGetLastErrorMessage(), #code); \
+        }                                                                              \
+    } while (0)
+
+/* A call returning a pointer or a count that must fail (NULL / 0) with a code. */
+#define EXPECT_NULL(call, code)                                                        \
+    do {                                                                               \
+        int isNull_ = (call) == 0;                                                     \
+        ++gChecks;                                                                     \
+        if (!isNull_ || hmGetLastError() != (code) || strlen(hmGetLastErrorMessage()) == 0) { \
+            ++gFailures;                                                               \
+            fprintf(stderr, "%s:%d: %s: null=%d, last %s '%s', expected %s\n", __FILE__, \
+                    __LINE__, #call, isNull_, hmGetErrorString(hmGetLastError()),      \
+                    hmGetLastErrorMessage(), #code);                                   \
+        }                                                                              \
+    } while (0)
+
+#define OK(call) CHECK((call) == HM_ERROR_NONE)
+
+static const char* gData;
+static const char* gTmp;
+static const char* gFixtures;
+static const char* gPlugins;
+
+static char* joinPath(char* buf, size_t size, const char* dir, const char* name)
+{
+    snprintf(buf, size, "%s/%s", dir, name);
+    return buf;
+}
+
+/* ---- error callback ------------------------------------------------------------------------ */
+
+typedef struct ErrorLog {
+    int count;
+    HMError last;
+    char message[256];
+} ErrorLog;
+
+static void onError(void* user, HMError code, const char* message)
+{
+    ErrorLog* log = (ErrorLog*)user;
+    ++log->count;
+    log->last = code;
+    snprintf(log->message, sizeof(log->message), "%s", message);
+}
+
+static int cancelAt(void* user, double fraction)
+{
+    (void)user;
+    return fraction < 0.25;
+}
+
+static int gProgressCalls = 0;
+static int countProgress(void* user, double fraction)
+{
+    (void)user;
+    CHECK(fraction >= 0.0 && fraction <= 1.0);
+    ++gProgressCalls;
+    return 1;
+}
+
+/* ---- every entry point with one bad handle of a kind ------------------------------------------ */
+
+static void badContext(HMContext c, HMError code)
+{
+    size_t n;
+    double p[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    int32_t sizes[1] = {3}, idx[3] = {0, 1, 2};
+    EXPECT_CODE(hmRetainContext(c), code);
+    EXPECT_CODE(hmReleaseContext(c), code);
+    EXPECT_CODE(hmSetContextErrorFunction(c, NULL, NULL), code);
+    EXPECT_NULL(hmLoadPlugin(c, "x.so"), code);
+    EXPECT_CODE(hmLoadPluginFolder(c, ".", &n, &n), code);
+    EXPECT_NULL(hmGetPluginRejectionCount(c), code);
+    EXPECT_NULL(hmGetPluginRejection(c, 0), code);
+    EXPECT_NULL(hmGetPluginCount(c), code);
+    EXPECT_NULL(hmGetPlugin(c, 0), code);
+    EXPECT_NULL(hmFindPlugin(c, "hair"), code);
+    EXPECT_NULL(hmFindPluginForPath(c, "a.hair"), code);
+    EXPECT_CODE(hmUnregisterPlugin(c, "hair"), code);
+    EXPECT_NULL(hmNewMesh(c, NULL), code);
+    EXPECT_NULL(hmNewMeshFromPolygons(c, p, 3, sizes, 1, idx, 3), code);
+    EXPECT_NULL(hmReadMeshObj(c, "x.obj", NULL), code);
+    EXPECT_NULL(hmLoadMesh(c, "x.hmesh"), code);
+    EXPECT_NULL(hmReadHair(c, "x.hair"), code);
+    EXPECT_CODE(hmExport(c, "x.hair", NULL, NULL, NULL), code);
+}
+
+static void badMesh(HMMesh m, HMError code)
+{
+    HMMeshInfo info;
+    const void* data;
+    const int32_t* corners;
+    size_t n, stride;
+    int32_t a, b;
+    int tip;
+    uint8_t classes[4];
+    double xyz[3] = {0, 0, 0};
+    HMGrowArguments g;
+    HMEditResult e = NULL;
+    hmInitMeshInfo(&info);
+    hmInitGrowArguments(&g);
+    g.count = 1;
+    EXPECT_CODE(hmRetainMesh(m), code);
+    EXPECT_CODE(hmReleaseMesh(m), code);
+    EXPECT_CODE(hmSaveMesh(m, "x.hmesh"), code);
+    EXPECT_NULL(hmCopyMesh(m), code);
+    EXPECT_CODE(hmGetMeshInfo(m, &info), code);
+    EXPECT_CODE(hmGetMeshBuffer(m, HM_MESH_BUFFER_POSITIONS, &data, &n, &stride), code);
+    EXPECT_CODE(hmSetMeshPositions(m, 0, 1, xyz, 0), code);
+    EXPECT_CODE(hmGetMeshFace(m, 0, &a, &b), code);
+    EXPECT_CODE(hmGetMeshFaceId(m, 0, 0, &a), code);
+    EXPECT_CODE(hmGetMeshFaceCorners(m, 0, &corners, &n), code);
+    EXPECT_CODE(hmIsMeshTipFace(m, 0, &tip), code);
+    EXPECT_CODE(hmGetMeshRootVertex(m, 0, &a), code);
+    EXPECT_CODE(hmGetMeshTipFaces(m, NULL, 0, &n), code);
+    EXPECT_CODE(hmValidateMesh(m, &n), code);
+    EXPECT_NULL(hmGetMeshViolation(m, 0), code);
+    EXPECT_CODE(hmClassifyMeshVertices(m, classes, 4), code);
+    EXPECT_CODE(hmExtrudeMeshFaces(m, NULL, 0, NULL, &e), code);
+    CHECK(e == NULL);
+    EXPECT_CODE(hmExtrudeMeshTips(m, NULL, NULL), code);
+    EXPECT_NULL(hmGrowStrands(m, &g), code);
+}
+
+static void badStrands(HMStrands s, HMMesh goodMesh, HMContext goodContext, HMError code)
+{
+    HMStrandsInfo info;
+    const void* data;
+    size_t n, stride;
+    double xyz[9];
+    hmInitStrandsInfo(&info);
+    EXPECT_CODE(hmRetainStrands(s), code);
+    EXPECT_CODE(hmReleaseStrands(s), code);
+    EXPECT_NULL(hmCopyStrands(s), code);
+    EXPECT_CODE(hmGetStrandsInfo(s, &info), code);
+    EXPECT_CODE(hmGetStrandsBuffer(s, HM_STRANDS_BUFFER_POINTS, &data, &n, &stride), code);
+    EXPECT_CODE(hmGetStrandsLayerPoints(s, 0, goodMesh, xyz, 3, &n), code);
+    EXPECT_CODE(hmResynthesizeStrands(s, goodMesh, NULL, NULL), code);
+    /* NULL strands mean "no strands" to hmExport (it then needs a mesh): not a handle error. */
+    if (s) EXPECT_CODE(hmExport(goodContext, "x.hair", s, NULL, NULL), code);
+}
+
+static void badPlugin(HMPlugin p, HMStrands goodStrands, HMError code)
+{
+    EXPECT_CODE(hmRetainPlugin(p), code);
+    EXPECT_CODE(hmReleasePlugin(p), code);
+    EXPECT_NULL(hmGetPluginId(p), code);
+    EXPECT_NULL(hmGetPluginName(p), code);
+    EXPECT_NULL(hmGetPluginPath(p), code);
+    EXPECT_NULL(hmGetPluginOptionHelp(p), code);
+    EXPECT_NULL(hmGetPluginExtensionCount(p), code);
+    EXPECT_NULL(hmGetPluginExtension(p, 0), code);
+    EXPECT_NULL(hmGetPluginFlags(p), code);
+    EXPECT_CODE(hmExportWithPlugin(p, "x.hair", goodStrands, NULL, NULL), code);
+}
+
+static void badEditResult(HMEditResult r, HMError code)
+{
+    const int32_t* data;
+    size_t n;
+    uint64_t rev;
+    EXPECT_CODE(hmRetainEditResult(r), code);
+    EXPECT_CODE(hmReleaseEditResult(r), code);
+    EXPECT_CODE(hmGetEditResultBuffer(r, HM_EDIT_BUFFER_NEW_FACES, &data, &n), code);
+    EXPECT_CODE(hmGetEditResultRevision(r, &rev), code);
+}
+
+/* ---- a small hair mesh built by hand ------------------------------------------------------- */
+
+/* A unit square root face in the xz plane, extruded twice by +1 in y: 12 vertices, 1 bundle,
+ * faces 0 (root), 1 and 2 (tip). */
+static HMMesh makeColumn(HMContext c)
+{
+    double p[12] = {0, 0, 0, 1, 0, 0, 1, 0, 1, 0, 0, 1};
+    int32_t sizes[1] = {4}, idx[4] = {0, 1, 2, 3};
+    HMExtrudeArguments x;
+    HMMesh m = hmNewMeshFromPolygons(c, p, 4, sizes, 1, idx, 4);
+    CHECK(m != NULL);
+    hmInitExtrudeArguments(&x);
+    x.mode = HM_EXTRUDE_MODE_TRANSLATE;
+    x.translation[1] = 1.0;
+    OK(hmExtrudeMeshTips(m, &x, NULL));
+    OK(hmExtrudeMeshTips(m, &x, NULL));
+    return m;
+}
+
+static uint64_t meshHash(HMMesh m)
+{
+    HMMeshInfo info;
+    hmInitMeshInfo(&info);
+    if (hmGetMeshInfo(m, &info) != HM_ERROR_NONE) return 0;
+    return info.hash;
+}
+
+static void testVersionAndErrors(void)
+{
+    int major = -1, minor = -1, patch = -1;
+    CHECK(hmGetVersion(&major, &minor, &patch) == HM_VERSION_NUMBER);
+    CHECK(major == HM_VERSION_MAJOR && minor == HM_VERSION_MINOR && patch == HM_VERSION_PATCH);
+    CHECK(hmGetVersion(NULL, NULL, NULL) == HM_VERSION_NUMBER);
+    CHECK(strcmp(hmGetVersionString(), HM_VERSION_STRING) == 0);
+    CHECK(strcmp(hmGetErrorString(HM_ERROR_INVALID_HANDLE), "HM_ERROR_INVALID_HANDLE") == 0);
+    CHECK(strcmp(hmGetErrorString((HMError)12345), "HM_ERROR_?") == 0);
+    /* The numbers are part of the ABI. */
+    CHECK(HM_ERROR_INVALID_ARGUMENT == 2 && HM_ERROR_INVALID_MESH == 8 && HM_ERROR_INVALID_HANDLE == 64);
+    CHECK((int)HM_PLUGIN_ERROR_IO == (int)HM_ERROR_IO && (int)HM_PLUGIN_ERROR_CANCELLED == (int)HM_ERROR_CANCELLED);
+    EXPECT_CODE(hmSetMaxThreads(-1), HM_ERROR_INVALID_ARGUMENT);
+    OK(hmSetMaxThreads(0));
+    CHECK(hmGetLastError() == HM_ERROR_NONE && hmGetLastErrorMessage()[0] == '\0');
+    CHECK(hmGetMaxThreads() >= 1);
+}
+
+static void testContexts(void)
+{
+    HMContextArguments a;
+    ErrorLog log;
+    HMContext c;
+    HMMesh m;
+    memset(&log, 0, sizeof(log));
+
+    /* byteSize 0 (not initialised) and unknown flags are refused. */
+    memset(&a, 0, sizeof(a));
+    EXPECT_NULL(hmNewContext(&a), HM_ERROR_INVALID_ARGUMENT);
+    hmInitContextArguments(&a);
+    a.flags = 1u << 30;
+    EXPECT_NULL(hmNewContext(&a), HM_ERROR_INVALID_ARGUMENT);
+
+    hmInitContextArguments(&a);
+    a.flags = HM_CONTEXT_FLAG_NO_DEFAULT_PLUGINS;
+    a.errorFunction = onError;
+    a.errorUserData = &log;
+    c = hmNewContext(&a);
+    CHECK(c != NULL);
+    /* The error function hears of errors raised on the context's objects. */
+    EXPECT_NULL(hmLoadMesh(c, "/nonexistent/file.hmesh"), HM_ERROR_IO);
+    CHECK(log.count == 1 && log.last == HM_ERROR_IO && strstr(log.message, "nonexistent") != NULL);
+    OK(hmSetContextErrorFunction(c, NULL, NULL));
+    EXPECT_NULL(hmLoadMesh(c, "/nonexistent/file.hmesh"), HM_ERROR_IO);
+    CHECK(log.count == 1);
+
+    /* Objects keep their context alive. */
+    m = hmNewMesh(c, NULL);
+    CHECK(m != NULL);
+    OK(hmRetainContext(c));
+    OK(hmReleaseContext(c));
+    OK(hmReleaseContext(c));
+    CHECK(meshHash(m) != 0);
+    OK(hmReleaseMesh(m));
+    /* Now both are gone. */
+    badContext(c, HM_ERROR_INVALID_HANDLE);
+    badMesh(m, HM_ERROR_INVALID_HANDLE);
+
+    /* A context with the default folders loads without crashing whatever they hold. */
+    c = hmNewContext(NULL);
+    CHECK(c != NULL);
+    CHECK(hmGetPluginCount(c) >= 2);
+    OK(hmReleaseContext(c));
+}
+
+static void testMeshes(HMContext c)
+{
+    HMMesh m, copy, fromDesc;
+    HMMeshInfo info;
+    HMMeshDescriptor d;
+    const void* data;
+    const double* pos;
+    const int32_t* corners;
+    size_t n, stride, i, violations;
+    int32_t bundle, layer, face, root, tips[4];
+    int tip;
+    uint8_t classes[12];
+    uint64_t h;
+    double nanPos[3];
+    double moved[3] = {0.5, 0.0, 0.5};
+    int32_t badParents[12];
+    char path[1024];
+
+    m = makeColumn(c);
+    hmInitMeshInfo(&info);
+    OK(hmGetMeshInfo(m, &info));
+    CHECK(info.vertexCount == 12 && info.bundleCount == 1 && info.faceCount == 3);
+    CHECK(info.cornerCount == 12 && info.layerCount == 3);
+    info.byteSize = 0;
+    EXPECT_CODE(hmGetMeshInfo(m, &info), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmGetMeshInfo(m, NULL), HM_ERROR_INVALID_ARGUMENT);
+
+    /* Buffers are views into the mesh: positions of layer 2 are the root square moved up by 2. */
+    OK(hmGetMeshBuffer(m, HM_MESH_BUFFER_POSITIONS, &data, &n, &stride));
+    CHECK(n == 12 && stride == 3 * sizeof(double));
+    pos = (const double*)data;
+    {
+        const void* layers;
+        size_t ln;
+        OK(hmGetMeshBuffer(m, HM_MESH_BUFFER_LAYERS, &layers, &ln, NULL));
+        CHECK(ln == 12);
+        for (i = 0; i < 12; ++i) CHECK(pos[3 * i + 1] == (double)((const int32_t*)layers)[i]);
+    }
+    OK(hmGetMeshBuffer(m, HM_MESH_BUFFER_FACE_OFFSETS, &data, &n, &stride));
+    CHECK(n == 2 && ((const int32_t*)data)[0] == 0 && ((const int32_t*)data)[1] == 3);
+    OK(hmGetMeshBuffer(m, HM_MESH_BUFFER_CORNER_OFFSETS, &data, &n, &stride));
+    CHECK(n == 2 && stride == 8 && ((const int64_t*)data)[1] == 12);
+    EXPECT_CODE(hmGetMeshBuffer(m, (HMMeshBuffer)99, &data, &n, &stride), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmGetMeshBuffer(m, HM_MESH_BUFFER_PARENTS, NULL, &n, &stride), HM_ERROR_INVALID_ARGUMENT);
+
+    OK(hmGetMeshFace(m, 2, &bundle, &layer));
+    CHECK(bundle == 0 && layer == 2);
+    OK(hmGetMeshFaceId(m, 0, 1, &face));
+    CHECK(face == 1);
+    EXPECT_CODE(hmGetMeshFaceId(m, 0, 3, &face), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmGetMeshFace(m, -1, &bundle, &layer), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmGetMeshFace(m, INT32_MAX, &bundle, &layer), HM_ERROR_INVALID_ARGUMENT);
+    OK(hmGetMeshFaceCorners(m, 2, &corners, &n));
+    CHECK(n == 4);
+    for (i = 0; i < n; ++i) CHECK(pos[3 * (size_t)corners[i] + 1] == 2.0);
+    OK(hmIsMeshTipFace(m, 2, &tip));
+    CHECK(tip == 1);
+    OK(hmIsMeshTipFace(m, 1, &tip));
+    CHECK(tip == 0);
+    OK(hmGetMeshRootVertex(m, corners[0], &root));
+    CHECK(root >= 0 && root < 4 && pos[3 * (size_t)root] == pos[3 * (size_t)corners[0]]);
+    EXPECT_CODE(hmGetMeshRootVertex(m, 12, &root), HM_ERROR_INVALID_ARGUMENT);
+    OK(hmGetMeshTipFaces(m, NULL, 0, &n));
+    CHECK(n == 1);
+    OK(hmGetMeshTipFaces(m, tips, 4, &n));
+    CHECK(n == 1 && tips[0] == 2);
+    EXPECT_CODE(hmGetMeshTipFaces(m, NULL, 4, &n), HM_ERROR_INVALID_ARGUMENT);
+
+    /* Validation and classification. */
+    OK(hmValidateMesh(m, &violations));
+    CHECK(violations == 0);
+    EXPECT_NULL(hmGetMeshViolation(m, 0), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_NULL(hmGetMeshViolation(m, SIZE_MAX), HM_ERROR_INVALID_ARGUMENT);
+    OK(hmClassifyMeshVertices(m, classes, 12));
+    {
+        const void* layers;
+        size_t ln;
+        OK(hmGetMeshBuffer(m, HM_MESH_BUFFER_LAYERS, &layers, &ln, NULL));
+        for (i = 0; i < 12; ++i) {
+            int32_t l = ((const int32_t*)layers)[i];
+            /* One bundle: every vertex above the root lies on the volume's outer surface. */
+            CHECK(classes[i] == (l == 0 ? HM_VERTEX_CLASS_ROOT : HM_VERTEX_CLASS_EXTERNAL));
+        }
+    }
+    EXPECT_CODE(hmClassifyMeshVertices(m, classes, 11), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmClassifyMeshVertices(m, NULL, SIZE_MAX), HM_ERROR_INVALID_ARGUMENT);
+
+    /* Round trip through a descriptor made of the mesh's own buffers. */
+    hmInitMeshDescriptor(&d);
+    OK(hmGetMeshBuffer(m, HM_MESH_BUFFER_POSITIONS, &data, &d.vertexCount, &d.positionStride));
+    d.positions = (const double*)data;
+    OK(hmGetMeshBuffer(m, HM_MESH_BUFFER_PARENTS, &data, &n, NULL));
+    d.parents = (const int32_t*)data;
+    OK(hmGetMeshBuffer(m, HM_MESH_BUFFER_BUNDLE_ARITY, &data, &d.bundleCount, NULL));
+    d.bundleArity = (const int32_t*)data;
+    OK(hmGetMeshBuffer(m, HM_MESH_BUFFER_BUNDLE_TIP, &data, &n, NULL));
+    d.bundleTip = (const int32_t*)data;
+    OK(hmGetMeshBuffer(m, HM_MESH_BUFFER_CORNERS, &data, &d.cornerCount, NULL));
+    d.corners = (const int32_t*)data;
+    fromDesc = hmNewMesh(c, &d);
+    CHECK(fromDesc != NULL && meshHash(fromDesc) == meshHash(m));
+    OK(hmReleaseMesh(fromDesc));
+
+    /* Invalid descriptors: a parent cycle, NULL arrays, absurd sizes, NaN, byteSize 0. */
+    memcpy(badParents, d.parents, sizeof(badParents));
+    badParents[0] = 4; /* a root vertex with a parent on layer 1: a cycle */
+    {
+        HMMeshDescriptor bad = d;
+        bad.parents = badParents;
+        EXPECT_NULL(hmNewMesh(c, &bad), HM_ERROR_INVALID_MESH);
+        bad = d;
+        bad.parents = NULL;
+        EXPECT_NULL(hmNewMesh(c, &bad), HM_ERROR_INVALID_ARGUMENT);
+        bad = d;
+        bad.vertexCount = SIZE_MAX;
+        EXPECT_NULL(hmNewMesh(c, &bad), HM_ERROR_INVALID_ARGUMENT);
+        bad = d;
+        bad.cornerCount = SIZE_MAX / 2;
+        EXPECT_NULL(hmNewMesh(c, &bad), HM_ERROR_INVALID_ARGUMENT);
+        bad = d;
+        bad.positionStride = 8;
+        EXPECT_NULL(hmNewMesh(c, &bad), HM_ERROR_INVALID_ARGUMENT);
+        bad = d;
+        bad.byteSize = 0;
+        EXPECT_NULL(hmNewMesh(c, &bad), HM_ERROR_INVALID_ARGUMENT);
+    }
+    nanPos[0] = nan("");
+    nanPos[1] = 0.0;
+    nanPos[2] = 0.0;
+    {
+        double p[12] = {0, 0, 0, 1, 0, 0, 1, 0, 1, 0, 0, 1};
+        int32_t sizes[1] = {4}, idx[4] = {0, 1, 2, 3}, badIdx[4] = {0, 1, 2, 7}, twoSizes[1] = {2};
+        p[4] = nan("");
+        EXPECT_NULL(hmNewMeshFromPolygons(c, p, 4, sizes, 1, idx, 4), HM_ERROR_INVALID_ARGUMENT);
+        p[4] = INFINITY;
+        EXPECT_NULL(hmNewMeshFromPolygons(c, p, 4, sizes, 1, idx, 4), HM_ERROR_INVALID_ARGUMENT);
+        p[4] = 0.0;
+        EXPECT_NULL(hmNewMeshFromPolygons(c, p, SIZE_MAX, sizes, 1, idx, 4), HM_ERROR_INVALID_ARGUMENT);
+        EXPECT_NULL(hmNewMeshFromPolygons(c, p, 4, sizes, SIZE_MAX, idx, 4), HM_ERROR_INVALID_ARGUMENT);
+        EXPECT_NULL(hmNewMeshFromPolygons(c, p, 4, sizes, 1, idx, SIZE_MAX), HM_ERROR_INVALID_ARGUMENT);
+        EXPECT_NULL(hmNewMeshFromPolygons(c, p, 4, sizes, 1, idx, 3), HM_ERROR_INVALID_ARGUMENT);
+        EXPECT_NULL(hmNewMeshFromPolygons(c, p, 4, sizes, 1, badIdx, 4), HM_ERROR_INVALID_ARGUMENT);
+        EXPECT_NULL(hmNewMeshFromPolygons(c, p, 4, twoSizes, 1, idx, 2), HM_ERROR_INVALID_ARGUMENT);
+        EXPECT_NULL(hmNewMeshFromPolygons(c, NULL, 4, sizes, 1, idx, 4), HM_ERROR_INVALID_ARGUMENT);
+    }
+
+    /* Position edits are all or nothing. */
+    h = meshHash(m);
+    EXPECT_CODE(hmSetMeshPositions(m, 0, 1, nanPos, 0), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmSetMeshPositions(m, SIZE_MAX, 1, moved, 0), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmSetMeshPositions(m, 1, SIZE_MAX, moved, 0), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmSetMeshPositions(m, 11, 2, moved, 0), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmSetMeshPositions(m, 0, 1, NULL, 0), HM_ERROR_INVALID_ARGUMENT);
+    CHECK(meshHash(m) == h);
+
+    /* Copies are independent snapshots. */
+    copy = hmCopyMesh(m);
+    CHECK(copy != NULL && meshHash(copy) == h);
+    OK(hmSetMeshPositions(copy, 8, 1, moved, 0));
+    CHECK(meshHash(copy) != h && meshHash(m) == h);
+    OK(hmGetMeshBuffer(copy, HM_MESH_BUFFER_POSITIONS, &data, &n, &stride));
+    CHECK(((const double*)data)[24] == 0.5 && ((const double*)data)[26] == 0.5);
+
+    /* Extrude: a new tip face, transactional on bad input. */
+    {
+        HMExtrudeArguments x;
+        HMEditResult r = NULL;
+        const int32_t* nf;
+        size_t nn;
+        uint64_t rev;
+        int32_t tipFace = 2, rootFace = 0;
+        hmInitExtrudeArguments(&x);
+        x.distance = nan("");
+        EXPECT_CODE(hmExtrudeMeshFaces(m, &tipFace, 1, &x, &r), HM_ERROR_INVALID_ARGUMENT);
+        CHECK(r == NULL && meshHash(m) == h);
+        hmInitExtrudeArguments(&x);
+        x.mode = (HMExtrudeMode)7;
+        EXPECT_CODE(hmExtrudeMeshFaces(m, &tipFace, 1, &x, &r), HM_ERROR_INVALID_ARGUMENT);
+        hmInitExtrudeArguments(&x);
+        x.translation[2] = INFINITY;
+        EXPECT_CODE(hmExtrudeMeshFaces(m, &tipFace, 1, &x, &r), HM_ERROR_INVALID_ARGUMENT);
+        EXPECT_CODE(hmExtrudeMeshFaces(m, NULL, 1, NULL, &r), HM_ERROR_INVALID_ARGUMENT);
+        EXPECT_CODE(hmExtrudeMeshFaces(m, &tipFace, SIZE_MAX, NULL, &r), HM_ERROR_INVALID_ARGUMENT);
+        /* Only tip faces can be extruded. */
+        CHECK(hmExtrudeMeshFaces(m, &rootFace, 1, NULL, &r) != HM_ERROR_NONE);
+        CHECK(r == NULL && meshHash(m) == h);
+        hmInitExtrudeArguments(&x);
+        x.mode = HM_EXTRUDE_MODE_EXPLICIT;
+        x.positions = moved;
+        x.positionCount = 1; /* 4 are needed */
+        CHECK(hmExtrudeMeshFaces(copy, &tipFace, 1, &x, &r) != HM_ERROR_NONE);
+        CHECK(r == NULL);
+
+        hmInitExtrudeArguments(&x);
+        x.mode = HM_EXTRUDE_MODE_TRANSLATE;
+        x.translation[1] = 1.0;
+        OK(hmExtrudeMeshFaces(copy, &tipFace, 1, &x, &r));
+        CHECK(r != NULL);
+        OK(hmGetEditResultBuffer(r, HM_EDIT_BUFFER_NEW_FACES, &nf, &nn));
+        CHECK(nn == 1 && nf[0] == 3);
+        OK(hmGetEditResultBuffer(r, HM_EDIT_BUFFER_NEW_VERTICES, &nf, &nn));
+        CHECK(nn == 4 && nf[0] == 12 && nf[3] == 15);
+        OK(hmGetEditResultBuffer(r, HM_EDIT_BUFFER_VERTEX_MAP, &nf, &nn));
+        EXPECT_CODE(hmGetEditResultBuffer(r, (HMEditBuffer)42, &nf, &nn), HM_ERROR_INVALID_ARGUMENT);
+        OK(hmGetEditResultRevision(r, &rev));
+        hmInitMeshInfo(&info);
+        OK(hmGetMeshInfo(copy, &info));
+        CHECK(rev == info.topologyRevision && info.layerCount == 4 && info.vertexCount == 16);
+        OK(hmRetainEditResult(r));
+        OK(hmReleaseEditResult(r));
+        OK(hmReleaseEditResult(r));
+        badEditResult(r, HM_ERROR_INVALID_HANDLE);
+    }
+
+    /* Native files: save, load, compare; bad files fail cleanly. */
+    joinPath(path, sizeof(path), gTmp, "capi_column.hmesh");
+    OK(hmSaveMesh(m, path));
+    {
+        HMMesh loaded = hmLoadMesh(c, path);
+        CHECK(loaded != NULL && meshHash(loaded) == h);
+        OK(hmReleaseMesh(loaded));
+    }
+    EXPECT_CODE(hmSaveMesh(m, "/nonexistent-dir/x.hmesh"), HM_ERROR_IO);
+    EXPECT_CODE(hmSaveMesh(m, NULL), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmSaveMesh(m, ""), HM_ERROR_INVALID_ARGUMENT);
+    {
+        FILE* f;
+        joinPath(path, sizeof(path), gTmp, "capi_garbage.hmesh");
+        f = fopen(path, "wb");
+        CHECK(f != NULL);
+        if (f) {
+            fputs("HMESH\0\r\n but not really", f);
+            fclose(f);
+        }
+        EXPECT_NULL(hmLoadMesh(c, path), HM_ERROR_PARSE);
+    }
+    /* OBJ: the example head; groups select faces. */
+    {
+        HMObjArguments o;
+        const char* groups[1] = {"no-such-group"};
+        HMMesh head = hmReadMeshObj(c, joinPath(path, sizeof(path), gData, "head.obj"), NULL);
+        CHECK(head != NULL);
+        hmInitMeshInfo(&info);
+        OK(hmGetMeshInfo(head, &info));
+        CHECK(info.bundleCount > 0 && info.layerCount == 1);
+        OK(hmReleaseMesh(head));
+        hmInitObjArguments(&o);
+        o.groups = groups;
+        o.groupCount = SIZE_MAX;
+        EXPECT_NULL(hmReadMeshObj(c, path, &o), HM_ERROR_INVALID_ARGUMENT);
+        o.groupCount = 1;
+        o.groups = NULL;
+        EXPECT_NULL(hmReadMeshObj(c, path, &o), HM_ERROR_INVALID_ARGUMENT);
+        EXPECT_NULL(hmReadMeshObj(c, "/nonexistent.obj", NULL), HM_ERROR_IO);
+        EXPECT_NULL(hmReadMeshObj(c, NULL, NULL), HM_ERROR_INVALID_ARGUMENT);
+    }
+
+    OK(hmRetainMesh(m));
+    OK(hmReleaseMesh(m));
+    OK(hmReleaseMesh(copy));
+    badMesh(copy, HM_ERROR_INVALID_HANDLE);
+    OK(hmReleaseMesh(m));
+    badMesh(m, HM_ERROR_INVALID_HANDLE);
+}
+
+static void testStrands(HMContext c)
+{
+    HMMesh m = makeColumn(c), other;
+    HMGrowArguments g;
+    HMStrands s, s2, s1thread;
+    HMStrandsInfo info;
+    const void* data;
+    const float* pts;
+    const int64_t* off;
+    size_t n, stride, np, i;
+    double layer[9];
+    char path[1024];
+
+    hmInitGrowArguments(&g);
+    g.count = 50;
+    g.seed = 7;
+    g.progress = countProgress;
+    s = hmGrowStrands(m, &g);
+    CHECK(s != NULL);
+    CHECK(gProgressCalls > 0);
+    hmInitStrandsInfo(&info);
+    OK(hmGetStrandsInfo(s, &info));
+    CHECK(info.strandCount == 50 && info.hasEmbedding == 1);
+    /* samplesPerSegment 4 over 2 layer spans: 9 points a strand. */
+    CHECK(info.pointCount == 50 * 9);
+    OK(hmGetStrandsBuffer(s, HM_STRANDS_BUFFER_OFFSETS, &data, &n, &stride));
+    off = (const int64_t*)data;
+    CHECK(n == 51 && stride == 8 && off[0] == 0 && off[50] == (int64_t)info.pointCount);
+    OK(hmGetStrandsBuffer(s, HM_STRANDS_BUFFER_POINTS, &data, &np, &stride));
+    pts = (const float*)data;
+    CHECK(np == info.pointCount && stride == 12);
+    /* The column is straight: every strand stays inside the unit square and rises 0..2. */
+    for (i = 0; i < 50; ++i) {
+        const float* root = pts + 3 * off[i];
+        const float* tip = pts + 3 * (off[i + 1] - 1);
+        CHECK(root[0] >= 0.0f && root[0] <= 1.0f && root[2] >= 0.0f && root[2] <= 1.0f);
+        CHECK(fabsf(root[1]) < 1e-6f && fabsf(tip[1] - 2.0f) < 1e-5f);
+        CHECK(fabsf(root[0] - tip[0]) < 1e-5f && fabsf(root[2] - tip[2]) < 1e-5f);
+    }
+    OK(hmGetStrandsBuffer(s, HM_STRANDS_BUFFER_WIDTHS, &data, &n, &stride));
+    CHECK(n == np && fabsf(((const float*)data)[0] - 0.008f) < 1e-7f);
+    OK(hmGetStrandsBuffer(s, HM_STRANDS_BUFFER_BUNDLE_IDS, &data, &n, &stride));
+    CHECK(n == 50 && ((const int32_t*)data)[49] == 0);
+    OK(hmGetStrandsBuffer(s, HM_STRANDS_BUFFER_WEIGHTS, &data, &n, &stride));
+    CHECK(n == 200);
+    {
+        double sum = 0;
+        for (i = 0; i < 4; ++i) sum += ((const double*)data)[i];
+        CHECK(fabs(sum - 1.0) < 1e-12);
+    }
+    OK(hmGetStrandsBuffer(s, HM_STRANDS_BUFFER_GROUP_IDS, &data, &n, &stride));
+    OK(hmGetStrandsBuffer(s, HM_STRANDS_BUFFER_ROOT_POINTS, &data, &n, &stride));
+    CHECK(n == 50 && stride == 24);
+    OK(hmGetStrandsBuffer(s, HM_STRANDS_BUFFER_WEIGHT_OFFSETS, &data, &n, &stride));
+    CHECK(n == 51);
+    EXPECT_CODE(hmGetStrandsBuffer(s, (HMStrandsBuffer)-1, &data, &n, &stride), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmGetStrandsBuffer(s, HM_STRANDS_BUFFER_POINTS, &data, NULL, &stride), HM_ERROR_INVALID_ARGUMENT);
+
+    /* Layer points: tip + 1 of them, at heights 0, 1, 2, above the strand's root. */
+    OK(hmGetStrandsLayerPoints(s, 3, m, NULL, 0, &n));
+    CHECK(n == 3);
+    OK(hmGetStrandsLayerPoints(s, 3, m, layer, 3, &n));
+    CHECK(fabs(layer[1]) < 1e-12 && fabs(layer[4] - 1.0) < 1e-12 && fabs(layer[7] - 2.0) < 1e-12);
+    CHECK(fabs(layer[0] - pts[3 * off[3]]) < 1e-6);
+    EXPECT_CODE(hmGetStrandsLayerPoints(s, SIZE_MAX, m, layer, 3, &n), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmGetStrandsLayerPoints(s, 0, m, NULL, 3, &n), HM_ERROR_INVALID_ARGUMENT);
+
+    /* Same seed, same strands, whatever the thread count. */
+    s2 = hmGrowStrands(m, &g);
+    OK(hmSetMaxThreads(1));
+    s1thread = hmGrowStrands(m, &g);
+    OK(hmSetMaxThreads(0));
+    {
+        const void* d2;
+        const void* d1;
+        size_t n2, n1;
+        OK(hmGetStrandsBuffer(s2, HM_STRANDS_BUFFER_POINTS, &d2, &n2, NULL));
+        OK(hmGetStrandsBuffer(s1thread, HM_STRANDS_BUFFER_POINTS, &d1, &n1, NULL));
+        CHECK(n2 == np && n1 == np && memcmp(d2, pts, np * 12) == 0 && memcmp(d1, pts, np * 12) == 0);
+    }
+    OK(hmReleaseStrands(s1thread));
+
+    /* Bad grow arguments. */
+    {
+        HMGrowArguments b = g;
+        b.byteSize = 0;
+        EXPECT_NULL(hmGrowStrands(m, &b), HM_ERROR_INVALID_ARGUMENT);
+        EXPECT_NULL(hmGrowStrands(m, NULL), HM_ERROR_INVALID_ARGUMENT);
+        b = g;
+        b.count = 0;
+        b.density = nan("");
+        EXPECT_NULL(hmGrowStrands(m, &b), HM_ERROR_INVALID_ARGUMENT);
+        b = g;
+        b.count = -5;
+        EXPECT_NULL(hmGrowStrands(m, &b), HM_ERROR_INVALID_ARGUMENT);
+        b = g;
+        b.poisson = 1;
+        b.poissonRadius = nan("");
+        EXPECT_NULL(hmGrowStrands(m, &b), HM_ERROR_INVALID_ARGUMENT);
+        b = g;
+        b.rootWidth = nanf("");
+        EXPECT_NULL(hmGrowStrands(m, &b), HM_ERROR_INVALID_ARGUMENT);
+        b = g;
+        b.spline = (HMSplineType)9;
+        EXPECT_NULL(hmGrowStrands(m, &b), HM_ERROR_INVALID_ARGUMENT);
+        b = g;
+        b.progress = cancelAt;
+        b.count = 20000;
+        EXPECT_NULL(hmGrowStrands(m, &b), HM_ERROR_CANCELLED);
+    }
+
+    /* Re-synthesis follows moved vertices: shift the tip layer by +0.25 in x. */
+    {
+        const void* pd;
+        const double* p;
+        double shifted[12];
+        int k;
+        OK(hmGetMeshBuffer(m, HM_MESH_BUFFER_POSITIONS, &pd, &n, &stride));
+        p = (const double*)pd;
+        for (k = 0; k < 4; ++k) {
+            shifted[3 * k] = p[3 * (8 + k)] + 0.25;
+            shifted[3 * k + 1] = p[3 * (8 + k) + 1];
+            shifted[3 * k + 2] = p[3 * (8 + k) + 2];
+        }
+        OK(hmSetMeshPositions(m, 8, 4, shifted, 0));
+        OK(hmResynthesizeStrands(s2, m, NULL, NULL));
+        OK(hmGetStrandsBuffer(s2, HM_STRANDS_BUFFER_POINTS, &pd, &n, NULL));
+        for (i = 0; i < 50; ++i) {
+            const float* a = pts + 3 * (off[i + 1] - 1);
+            const float* b = (const float*)pd + 3 * (off[i + 1] - 1);
+            CHECK(fabsf(b[0] - a[0] - 0.25f) < 1e-5f && fabsf(b[1] - a[1]) < 1e-5f);
+        }
+    }
+    /* Another topology refuses and leaves the strands as they were. */
+    other = hmNewMesh(c, NULL);
+    {
+        const void* before;
+        OK(hmGetStrandsBuffer(s2, HM_STRANDS_BUFFER_POINTS, &before, &n, NULL));
+        CHECK(hmResynthesizeStrands(s2, other, NULL, NULL) == HM_ERROR_INVALID_ARGUMENT);
+        OK(hmGetStrandsBuffer(s2, HM_STRANDS_BUFFER_POINTS, &data, &np, NULL));
+        CHECK(data == before && np == n);
+    }
+    /* A mesh handle passed as strands and the other way round. */
+    badStrands((HMStrands)m, m, c, HM_ERROR_INVALID_HANDLE);
+    badMesh((HMMesh)s, HM_ERROR_INVALID_HANDLE);
+    badContext((HMContext)s, HM_ERROR_INVALID_HANDLE);
+    EXPECT_CODE(hmResynthesizeStrands(s2, (HMMesh)s, NULL, NULL), HM_ERROR_INVALID_HANDLE);
+
+    /* .hair export through the registry and back. */
+    joinPath(path, sizeof(path), gTmp, "capi_strands.hair");
+    OK(hmExport(c, path, s, NULL, NULL));
+    {
+        HMStrands back = hmReadHair(c, path);
+        const void* bd;
+        size_t bn;
+        CHECK(back != NULL);
+        OK(hmGetStrandsBuffer(back, HM_STRANDS_BUFFER_POINTS, &bd, &bn, NULL));
+        CHECK(bn == 450 && memcmp(bd, pts, bn * 12) == 0);
+        hmInitStrandsInfo(&info);
+        OK(hmGetStrandsInfo(back, &info));
+        CHECK(info.hasEmbedding == 0);
+        /* No embedding: cannot be re-synthesised. */
+        CHECK(hmResynthesizeStrands(back, m, NULL, NULL) != HM_ERROR_NONE);
+        OK(hmReleaseStrands(back));
+    }
+    EXPECT_NULL(hmReadHair(c, "/nonexistent.hair"), HM_ERROR_IO);
+    EXPECT_NULL(hmReadHair(c, joinPath(path, sizeof(path), gData, "head.obj")), HM_ERROR_PARSE);
+
+    {
+        HMStrands cp = hmCopyStrands(s);
+        CHECK(cp != NULL);
+        OK(hmRetainStrands(cp));
+        OK(hmReleaseStrands(cp));
+        OK(hmReleaseStrands(cp));
+        badStrands(cp, m, c, HM_ERROR_INVALID_HANDLE);
+    }
+    OK(hmReleaseStrands(s2));
+    OK(hmReleaseStrands(s));
+    OK(hmReleaseMesh(other));
+    OK(hmReleaseMesh(m));
+    badStrands(s, NULL, c, HM_ERROR_INVALID_HANDLE);
+}
+
+static void testExportAndPlugins(HMContext c)
+{
+    HMMesh m = makeColumn(c);
+    HMGrowArguments g;
+    HMStrands s;
+    HMPlugin p, good;
+    HMExportArguments x;
+    const char* keys[2] = {"mode", "primitive"};
+    const char* values[2] = {"scene", "cones"};
+    char path[1024], lib[1024], marker[1024];
+    size_t i, count, loaded, rejected;
+    FILE* f;
+    char line[256];
+
+    hmInitGrowArguments(&g);
+    g.count = 20;
+    s = hmGrowStrands(m, &g);
+    CHECK(s != NULL);
+
+    /* The built-ins, through the same registry. */
+    CHECK(hmGetPluginCount(c) == 2);
+    p = hmGetPlugin(c, 0);
+    CHECK(p != NULL && strcmp(hmGetPluginId(p), "hair") == 0);
+    CHECK((hmGetPluginFlags(p) & HM_PLUGIN_BUILT_IN) != 0);
+    CHECK((hmGetPluginFlags(p) & HM_PLUGIN_FLAG_NEEDS_STRANDS) != 0);
+    CHECK(strcmp(hmGetPluginPath(p), "") == 0 && strlen(hmGetPluginName(p)) > 0);
+    CHECK(hmGetPluginExtensionCount(p) == 1 && strcmp(hmGetPluginExtension(p, 0), ".hair") == 0);
+    EXPECT_NULL(hmGetPluginExtension(p, 1), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_NULL(hmGetPluginExtension(p, SIZE_MAX), HM_ERROR_INVALID_ARGUMENT);
+    CHECK(hmGetPluginOptionHelp(p) != NULL);
+    OK(hmReleasePlugin(p));
+    EXPECT_NULL(hmGetPlugin(c, 2), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_NULL(hmGetPlugin(c, SIZE_MAX), HM_ERROR_INVALID_ARGUMENT);
+    p = hmFindPluginForPath(c, "/some/dir/Groom.HMESH");
+    CHECK(p != NULL && strcmp(hmGetPluginId(p), "hmesh") == 0);
+    OK(hmReleasePlugin(p));
+    EXPECT_NULL(hmFindPluginForPath(c, "groom.xyz"), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_NULL(hmFindPlugin(c, "nope"), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_NULL(hmFindPlugin(c, NULL), HM_ERROR_INVALID_ARGUMENT);
+
+    /* Export errors: no exporter, wrong inputs, bad arguments. */
+    joinPath(path, sizeof(path), gTmp, "capi_export.xyz");
+    EXPECT_CODE(hmExport(c, path, s, NULL, NULL), HM_ERROR_INVALID_ARGUMENT);
+    joinPath(path, sizeof(path), gTmp, "capi_export.hmesh");
+    EXPECT_CODE(hmExport(c, path, s, NULL, NULL), HM_ERROR_INVALID_ARGUMENT); /* needs a mesh */
+    EXPECT_CODE(hmExport(c, path, NULL, NULL, NULL), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmExport(c, NULL, s, m, NULL), HM_ERROR_INVALID_ARGUMENT);
+    hmInitExportArguments(&x);
+    x.pluginId = "no-such-plugin";
+    EXPECT_CODE(hmExport(c, path, s, m, &x), HM_ERROR_INVALID_ARGUMENT);
+    hmInitExportArguments(&x);
+    x.optionCount = SIZE_MAX;
+    x.optionKeys = keys;
+    x.optionValues = values;
+    EXPECT_CODE(hmExport(c, path, s, m, &x), HM_ERROR_INVALID_ARGUMENT);
+    x.optionCount = 1;
+    x.optionValues = NULL;
+    EXPECT_CODE(hmExport(c, path, s, m, &x), HM_ERROR_INVALID_ARGUMENT);
+    x.byteSize = 0;
+    EXPECT_CODE(hmExport(c, path, s, m, &x), HM_ERROR_INVALID_ARGUMENT);
+    /* The native exporter writes the mesh exactly. */
+    OK(hmExport(c, path, NULL, m, NULL));
+    {
+        HMMesh back = hmLoadMesh(c, path);
+        CHECK(back != NULL && meshHash(back) == meshHash(m));
+        OK(hmReleaseMesh(back));
+    }
+    /* By id, whatever the extension. */
+    hmInitExportArguments(&x);
+    x.pluginId = "hair";
+    joinPath(path, sizeof(path), gTmp, "capi_by_id.strands");
+    OK(hmExport(c, path, s, NULL, &x));
+    {
+        HMStrands back = hmReadHair(c, path);
+        CHECK(back != NULL);
+        OK(hmReleaseStrands(back));
+    }
+
+    /* Loader fixtures: each rejection names its cause. */
+    {
+        struct {
+            const char* file;
+            const char* needle;
+        } cases[] = {
+            {"fixture_nosymbol.so", "entry symbol"},
+            {"fixture_abi.so", "ABI version mismatch"},
+            {"fixture_size.so", "size mismatch"},
+            {"fixture_initfail.so", "licence server"},
+            {"no_such_plugin.so", "cannot load"},
+        };
+        for (i = 0; i < sizeof(cases) / sizeof(cases[0]); ++i) {
+            HMError code = strstr(cases[i].file, "no_such") ? HM_ERROR_IO : HM_ERROR_INVALID_OPERATION;
+            EXPECT_NULL(hmLoadPlugin(c, joinPath(lib, sizeof(lib), gFixtures, cases[i].file)), code);
+            CHECK(strstr(hmGetLastErrorMessage(), cases[i].needle) != NULL);
+            CHECK(strstr(hmGetLastErrorMessage(), cases[i].file) != NULL);
+        }
+        CHECK(hmGetPluginCount(c) == 2);
+    }
+    joinPath(marker, sizeof(marker), gTmp, "capi_fixture_shutdown.txt");
+    remove(marker);
+    CHECK(setenv("HM_FIXTURE_SHUTDOWN_FILE", marker, 1) == 0);
+    good = hmLoadPlugin(c, joinPath(lib, sizeof(lib), gFixtures, "fixture_a_good.so"));
+    CHECK(good != NULL);
+    CHECK(hmGetPluginCount(c) == 3);
+    CHECK(strcmp(hmGetPluginId(good), "fixture-good") == 0 && strcmp(hmGetPluginPath(good), lib) == 0);
+    CHECK((hmGetPluginFlags(good) & HM_PLUGIN_BUILT_IN) == 0);
+    EXPECT_NULL(hmLoadPlugin(c, joinPath(lib, sizeof(lib), gFixtures, "fixture_dup.so")), HM_ERROR_INVALID_OPERATION);
+    CHECK(strstr(hmGetLastErrorMessage(), "duplicate plugin id 'fixture-good'") != NULL);
+    EXPECT_NULL(hmLoadPlugin(c, joinPath(lib, sizeof(lib), gFixtures, "fixture_a_good.so")), HM_ERROR_INVALID_OPERATION);
+    /* The folder: the good one is already there, so every file is refused. */
+    OK(hmLoadPluginFolder(c, gFixtures, &loaded, &rejected));
+    CHECK(loaded == 0 && rejected == 6);
+    count = hmGetPluginRejectionCount(c);
+    CHECK(count == 6);
+    for (i = 0; i < count; ++i) CHECK(strlen(hmGetPluginRejection(c, i)) > 0);
+    EXPECT_NULL(hmGetPluginRejection(c, count), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmLoadPluginFolder(c, "/nonexistent-folder", NULL, NULL), HM_ERROR_IO);
+
+    /* Export by extension through the loaded plugin, with options; its failure comes back. */
+    joinPath(path, sizeof(path), gTmp, "capi_out.fixture");
+    hmInitExportArguments(&x);
+    x.optionKeys = keys;
+    x.optionValues = values;
+    x.optionCount = 2;
+    OK(hmExport(c, path, s, NULL, &x));
+    f = fopen(path, "r");
+    CHECK(f != NULL);
+    if (f) {
+        CHECK(fgets(line, sizeof(line), f) != NULL && strcmp(line, "fixture strands=20 points=180\n") == 0);
+        CHECK(fgets(line, sizeof(line), f) != NULL && strcmp(line, "option mode=scene\n") == 0);
+        fclose(f);
+    }
+    {
+        const char* fk[1] = {"fail"};
+        const char* fv[1] = {"on purpose"};
+        x.optionKeys = fk;
+        x.optionValues = fv;
+        x.optionCount = 1;
+        EXPECT_CODE(hmExport(c, path, s, NULL, &x), HM_ERROR_INVALID_ARGUMENT);
+        CHECK(strstr(hmGetLastErrorMessage(), "asked to fail: on purpose") != NULL);
+    }
+
+    /* Unregistered but still held: the library stays loaded and usable through the handle. */
+    OK(hmUnregisterPlugin(c, "fixture-good"));
+    EXPECT_CODE(hmUnregisterPlugin(c, "fixture-good"), HM_ERROR_INVALID_ARGUMENT);
+    CHECK(hmGetPluginCount(c) == 2);
+    joinPath(path, sizeof(path), gTmp, "capi_out2.fixture");
+    EXPECT_CODE(hmExport(c, path, s, NULL, NULL), HM_ERROR_INVALID_ARGUMENT);
+    OK(hmExportWithPlugin(good, path, s, NULL, NULL));
+    f = fopen(marker, "r");
+    CHECK(f == NULL); /* not shut down yet */
+    if (f) fclose(f);
+    OK(hmReleasePlugin(good));
+    f = fopen(marker, "r");
+    CHECK(f != NULL); /* the last reference went: shutdown ran, then dlclose */
+    if (f) fclose(f);
+    badPlugin(good, s, HM_ERROR_INVALID_HANDLE);
+    badPlugin((HMPlugin)m, s, HM_ERROR_INVALID_HANDLE);
+
+    /* The POV-Ray plugin from the build's plugin folder. */
+    OK(hmLoadPluginFolder(c, gPlugins, &loaded, &rejected));
+    CHECK(loaded == 1 && rejected == 0);
+    joinPath(path, sizeof(path), gTmp, "capi_groom.pov");
+    OK(hmExport(c, path, s, m, NULL));
+    f = fopen(path, "r");
+    CHECK(f != NULL);
+    if (f) {
+        CHECK(fgets(line, sizeof(line), f) != NULL && strncmp(line, "// POV-Ray 3.7 scene", 20) == 0);
+        fclose(f);
+    }
+    {
+        const char* bk[1] = {"strand-step"};
+        const char* bv[1] = {"0"};
+        hmInitExportArguments(&x);
+        x.optionKeys = bk;
+        x.optionValues = bv;
+        x.optionCount = 1;
+        EXPECT_CODE(hmExport(c, path, s, m, &x), HM_ERROR_INVALID_ARGUMENT);
+        CHECK(strstr(hmGetLastErrorMessage(), "strand-step") != NULL);
+    }
+
+    OK(hmReleaseStrands(s));
+    OK(hmReleaseMesh(m));
+}
+
+static void testGarbageHandles(HMContext c)
+{
+    /* Never dereferenced: addresses that are not live handles, a stack buffer dressed as one. */
+    unsigned char fake[256];
+    void* garbage[4];
+    size_t i;
+    memset(fake, 0xAB, sizeof(fake));
+    garbage[0] = NULL;
+    garbage[1] = fake;
+    garbage[2] = (void*)(uintptr_t)0x10;
+    garbage[3] = (void*)(uintptr_t)UINTPTR_MAX;
+    for (i = 0; i < 4; ++i) {
+        badContext((HMContext)garbage[i], HM_ERROR_INVALID_HANDLE);
+        badMesh((HMMesh)garbage[i], HM_ERROR_INVALID_HANDLE);
+        badStrands((HMStrands)garbage[i], NULL, c, HM_ERROR_INVALID_HANDLE);
+        badPlugin((HMPlugin)garbage[i], NULL, HM_ERROR_INVALID_HANDLE);
+        badEditResult((HMEditResult)garbage[i], HM_ERROR_INVALID_HANDLE);
+    }
+    /* A context handle in the place of every other kind. */
+    badMesh((HMMesh)c, HM_ERROR_INVALID_HANDLE);
+    badPlugin((HMPlugin)c, NULL, HM_ERROR_INVALID_HANDLE);
+    badEditResult((HMEditResult)c, HM_ERROR_INVALID_HANDLE);
+    CHECK(strstr(hmGetLastErrorMessage(), "context handle, not a edit result") != NULL ||
+          strstr(hmGetLastErrorMessage(), "context") != NULL);
+}
+
+int main(int argc, char** argv)
+{
+    HMContextArguments a;
+    HMContext c;
+    if (argc != 5) {
+        fprintf(stderr, "usage: %s DATA_DIR TMP_DIR FIXTURE_DIR PLUGIN_DIR\n", argv[0]);
+        return 2;
+    }
+    gData = argv[1];
+    gTmp = argv[2];
+    gFixtures = argv[3];
+    gPlugins = argv[4];
+
+    testVersionAndErrors();
+    testContexts();
+    hmInitContextArguments(&a);
+    a.flags = HM_CONTEXT_FLAG_NO_DEFAULT_PLUGINS;
+    c = hmNewContext(&a);
+    CHECK(c != NULL);
+    testMeshes(c);
+    testStrands(c);
+    testExportAndPlugins(c);
+    testGarbageHandles(c);
+    OK(hmReleaseContext(c));
+    badContext(c, HM_ERROR_INVALID_HANDLE);
+
+    printf("test_capi_c: %d checks, %d failures\n", gChecks, gFailures);
+    return gFailures == 0 ? 0 : 1;
+}
