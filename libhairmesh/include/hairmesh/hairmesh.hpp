@@ -7,4 +7,5 @@
 #include <hairmesh/mesh.hpp>
 #include <hairmesh/strands.hpp>
 #include <hairmesh/threads.hpp>
+#include <hairmesh/topology.hpp>
 #include <hairmesh/version.h>

@@ -1,0 +1,311 @@
+// hairmesh edit: scripted topology edits (paper 3.2), from flags and/or an operations file,
+// applied in command-line order. The syntax is in docs/topology.md. An operation is one entry
+// of the table in editOps(): a name, a usage line, its key=value options and a function.
+#include "cli/cli.hpp"
+
+#include <hairmesh/topology.hpp>
+
+#include <algorithm>
+#include <cerrno>
+#include <fstream>
+#include <sstream>
+
+using namespace hairmesh;
+using namespace hairmesh::cli;
+
+namespace {
+
+// One operation as written: "NAME ITEM[,ITEM...] [ITEM...] [key=value ...]".
+struct OpArgs {
+    std::string name;
+    std::string where;  // "op 3 (delete 1:tip)" or "ops.txt:4 (delete 1:tip)", for messages
+    std::vector<std::string> items;
+    std::map<std::string, std::string> opts;
+
+    [[noreturn]] void usage(const std::string& msg) const { throw Usage(where + ": " + msg); }
+
+    int32_t integer(const std::string& s) const
+    {
+        errno = 0;
+        char* end = nullptr;
+        long long v = std::strtoll(s.c_str(), &end, 10);
+        if (s.empty() || *end != '\0' || errno || v < INT32_MIN || v > INT32_MAX)
+            usage("'" + s + "' is not an integer");
+        return int32_t(v);
+    }
+    double number(const std::string& key, double def) const
+    {
+        auto it = opts.find(key);
+        if (it == opts.end()) return def;
+        char* end = nullptr;
+        double v = std::strtod(it->second.c_str(), &end);
+        if (it->second.empty() || *end != '\0') usage(key + "= expects a number, not '" + it->second + "'");
+        return v;
+    }
+    Vec3 vec3(const std::string& key) const
+    {
+        std::vector<double> c;
+        std::stringstream s(opts.at(key));
+        std::string part;
+        while (std::getline(s, part, ',')) {
+            char* end = nullptr;
+            double v = std::strtod(part.c_str(), &end);
+            if (part.empty() || *end != '\0') usage(key + "= expects X,Y,Z, not '" + opts.at(key) + "'");
+            c.push_back(v);
+        }
+        if (c.size() != 3) usage(key + "= expects X,Y,Z, not '" + opts.at(key) + "'");
+        return {c[0], c[1], c[2]};
+    }
+    // A face: an id, BUNDLE:LAYER, or BUNDLE:tip.
+    int32_t face(const HairMesh& m, const std::string& s) const
+    {
+        auto colon = s.find(':');
+        if (colon == std::string::npos) return integer(s);
+        int32_t b = integer(s.substr(0, colon));
+        std::string l = s.substr(colon + 1);
+        if (b < 0 || std::size_t(b) >= m.bundleCount())
+            throw Error(ErrorCode::InvalidArgument, "bundle " + std::to_string(b) + " does not exist (the mesh has " +
+                                                        std::to_string(m.bundleCount()) + " bundles)");
+        return m.faceId(b, l == "tip" ? m.bundleTip(b) : integer(l));
+    }
+    // Faces from every item; "all" (where allowed) is every tip face.
+    std::vector<int32_t> faces(const HairMesh& m, bool allowAll) const
+    {
+        if (items.empty()) usage(name + " needs faces");
+        if (allowAll && items.size() == 1 && items[0] == "all") return m.tipFaces();
+        std::vector<int32_t> out;
+        for (const auto& s : items) out.push_back(face(m, s));
+        return out;
+    }
+    std::vector<int32_t> integers(const std::vector<std::string>& list) const
+    {
+        std::vector<int32_t> out;
+        for (const auto& s : list) out.push_back(integer(s));
+        return out;
+    }
+    std::vector<Edge> edges() const
+    {
+        std::vector<Edge> out;
+        for (const auto& s : items) {
+            auto dash = s.find('-');
+            if (dash == std::string::npos || dash == 0) usage("'" + s + "' is not an edge (write A-B)");
+            out.push_back({integer(s.substr(0, dash)), integer(s.substr(dash + 1))});
+        }
+        return out;
+    }
+    std::vector<std::string> list(const std::string& key) const
+    {
+        std::vector<std::string> out;
+        auto it = opts.find(key);
+        if (it == opts.end()) return out;
+        std::stringstream s(it->second);
+        std::string part;
+        while (std::getline(s, part, ','))
+            if (!part.empty()) out.push_back(part);
+        return out;
+    }
+    void count(std::size_t lo, std::size_t hi, const char* what) const
+    {
+        if (items.size() < lo || items.size() > hi) usage(name + " needs " + what);
+    }
+    WeldPosition weldPosition() const
+    {
+        std::string at = opts.count("at") ? opts.at("at") : "mean";
+        if (at == "mean") return WeldPosition::Mean;
+        if (at == "first") return WeldPosition::First;
+        usage("at= must be mean or first, not '" + at + "'");
+    }
+};
+
+template <typename T>
+Span<const T> sp(const std::vector<T>& v) { return {v.data(), v.size()}; }
+
+using ApplyFn = EditResult (*)(HairMesh&, const OpArgs&);
+struct EditOp {
+    const char* name;
+    const char* usage;
+    std::vector<std::string> keys;  // allowed key=value options
+    ApplyFn apply;
+};
+
+EditResult applyExtrude(HairMesh& m, const OpArgs& a)
+{
+    ExtrudeOptions o;
+    if (a.opts.count("translate") && a.opts.count("distance")) a.usage("give distance= or translate=, not both");
+    if (a.opts.count("translate")) {
+        o.mode = ExtrudeOptions::Mode::Translate;
+        o.translation = a.vec3("translate");
+    } else {
+        o.distance = a.number("distance", 1.0);
+    }
+    return faceExtrude(m, sp(a.faces(m, true)), o);
+}
+EditResult applyDelete(HairMesh& m, const OpArgs& a) { return faceDelete(m, sp(a.faces(m, true))); }
+EditResult applyInsertLayer(HairMesh& m, const OpArgs& a)
+{
+    LayerInsertOptions o;
+    o.t = a.number("t", 0.5);
+    return layerInsert(m, sp(a.faces(m, false)), o);
+}
+EditResult applyRemoveLayer(HairMesh& m, const OpArgs& a) { return layerRemove(m, sp(a.faces(m, false))); }
+EditResult applySeparateVertex(HairMesh& m, const OpArgs& a)
+{
+    a.count(1, 1, "one VERTEX");
+    std::vector<int32_t> faces;
+    for (const auto& s : a.list("faces")) faces.push_back(a.face(m, s));
+    return vertexSeparate(m, a.integer(a.items[0]), sp(faces));
+}
+EditResult applySeparateEdge(HairMesh& m, const OpArgs& a)
+{
+    a.count(1, SIZE_MAX, "edges A-B");
+    return edgeSeparate(m, sp(a.edges()));
+}
+EditResult applyWeldVertex(HairMesh& m, const OpArgs& a)
+{
+    a.count(2, SIZE_MAX, "two or more vertices");
+    return vertexWeld(m, sp(a.integers(a.items)), a.weldPosition());
+}
+EditResult applyWeldEdge(HairMesh& m, const OpArgs& a)
+{
+    a.count(2, SIZE_MAX, "two or more edges A-B");
+    return edgeWeld(m, sp(a.edges()), a.weldPosition());
+}
+EditResult applyDivideFace(HairMesh& m, const OpArgs& a)
+{
+    a.count(3, 3, "FACE CORNER CORNER");
+    return faceDivide(m, a.face(m, a.items[0]), a.integer(a.items[1]), a.integer(a.items[2]));
+}
+EditResult applyDivideEdge(HairMesh& m, const OpArgs& a)
+{
+    a.count(1, 1, "one edge A-B");
+    return edgeDivide(m, a.edges()[0], a.number("t", 0.5));
+}
+
+const std::vector<EditOp>& editOps()
+{
+    static const std::vector<EditOp> ops = {
+        {"extrude", "extrude FACES|all [distance=D | translate=X,Y,Z]", {"distance", "translate"}, applyExtrude},
+        {"delete", "delete FACES|all            (tip faces)", {}, applyDelete},
+        {"insert-layer", "insert-layer FACES [t=T]   (a layer below theirs)", {"t"}, applyInsertLayer},
+        {"remove-layer", "remove-layer FACES", {}, applyRemoveLayer},
+        {"separate-vertex", "separate-vertex V [faces=F,F...]", {"faces"}, applySeparateVertex},
+        {"separate-edge", "separate-edge A-B [A-B...]", {}, applySeparateEdge},
+        {"weld-vertex", "weld-vertex V V [V...] [at=mean|first]", {"at"}, applyWeldVertex},
+        {"weld-edge", "weld-edge A-B A-B [A-B...] [at=mean|first]", {"at"}, applyWeldEdge},
+        {"divide-face", "divide-face FACE CORNER CORNER", {}, applyDivideFace},
+        {"divide-edge", "divide-edge A-B [t=T]", {"t"}, applyDivideEdge},
+        // Further operations (subdivision) add one entry here and one apply function.
+    };
+    return ops;
+}
+
+const EditOp* findOp(const std::string& name)
+{
+    for (const auto& op : editOps())
+        if (name == op.name) return &op;
+    return nullptr;
+}
+
+struct Planned {
+    const EditOp* op;
+    OpArgs args;
+};
+
+// "NAME ARGS..." -> a planned op; where names it in messages.
+Planned plan(const std::string& name, const std::string& text, const std::string& where)
+{
+    Planned p{findOp(name), {}};
+    p.args.name = name;
+    p.args.where = where + " (" + name + (text.empty() ? "" : " " + text) + ")";
+    if (!p.op) p.args.usage("unknown operation '" + name + "' (hairmesh edit --help lists them)");
+    std::stringstream s(text);
+    std::string tok;
+    while (s >> tok) {
+        auto eq = tok.find('=');
+        if (eq != std::string::npos) {
+            std::string k = tok.substr(0, eq);
+            if (std::find(p.op->keys.begin(), p.op->keys.end(), k) == p.op->keys.end())
+                p.args.usage("unknown option '" + k + "=' for " + name);
+            p.args.opts[k] = tok.substr(eq + 1);
+            continue;
+        }
+        std::stringstream items(tok);
+        std::string item;
+        while (std::getline(items, item, ','))
+            if (!item.empty()) p.args.items.push_back(item);
+    }
+    return p;
+}
+
+void readOpsFile(const std::string& path, std::vector<Planned>& out)
+{
+    std::ifstream f(path);
+    if (!f) throw Error(ErrorCode::Io, "cannot open the operations file " + path);
+    std::string line;
+    for (int n = 1; std::getline(f, line); ++n) {
+        auto hash = line.find('#');
+        if (hash != std::string::npos) line.resize(hash);
+        std::stringstream s(line);
+        std::string name, rest;
+        if (!(s >> name)) continue;
+        std::getline(s, rest);
+        out.push_back(plan(name, rest, path + ":" + std::to_string(n)));
+    }
+}
+
+void printHelp()
+{
+    std::printf("usage: hairmesh edit MESH [--OP ARGS | --ops FILE]... -o OUT.hmesh\n"
+                "  Applies topology operations in command-line order; each sees the mesh as the ones\n"
+                "  before left it (ids shift: BUNDLE:LAYER and BUNDLE:tip name faces stably).\n"
+                "  --ops FILE reads one operation a line ('#' comments). Lists take commas or spaces:\n"
+                "  --delete 3,4 is 'delete 3 4' in a file. On any error nothing is written.\n\noperations:\n");
+    for (const auto& op : editOps()) std::printf("  %s\n", op.usage);
+    std::printf("\nFACES: ids, BUNDLE:LAYER or BUNDLE:tip. See docs/topology.md.\n");
+}
+
+int cmdEdit(int argc, char** argv)
+{
+    std::vector<Planned> ops;
+    std::vector<std::string> positional;
+    std::string output;
+    for (int i = 2; i < argc; ++i) {
+        std::string s = argv[i];
+        if (s == "-h" || s == "--help") { printHelp(); return 0; }
+        if (s.rfind("--", 0) != 0 && s != "-o") { positional.push_back(s); continue; }
+        std::string key = s == "-o" ? "output" : s.substr(2), value;
+        auto eq = key.find('=');
+        bool inline_ = eq != std::string::npos;
+        if (inline_) { value = key.substr(eq + 1); key = key.substr(0, eq); }
+        if (key != "output" && key != "ops" && !findOp(key)) throw Usage("unknown option --" + key);
+        if (!inline_) {
+            if (i + 1 >= argc) throw Usage("--" + key + " needs a value");
+            value = argv[++i];
+        }
+        if (key == "output") output = value;
+        else if (key == "ops") readOpsFile(value, ops);
+        else ops.push_back(plan(key, value, "op " + std::to_string(ops.size() + 1)));
+    }
+    if (positional.size() != 1 || output.empty()) throw Usage("edit needs MESH and -o OUT.hmesh");
+    if (ops.empty()) throw Usage("edit needs at least one operation (--help lists them)");
+
+    HairMesh m = openMesh(positional[0]);
+    for (auto& p : ops) {
+        const std::size_t v0 = m.vertexCount(), f0 = m.faceCount();
+        try {
+            p.op->apply(m, p.args);
+        } catch (const Error& e) {
+            throw Error(e.code(), p.args.where + ": " + e.what());
+        }
+        std::printf("%s: %zu -> %zu vertices, %zu -> %zu faces\n", p.args.where.c_str(), v0, m.vertexCount(), f0,
+                    m.faceCount());
+    }
+    saveMesh(m, output);
+    std::printf("wrote %s: %zu vertices, %zu bundles, %d layers\n", output.c_str(), m.vertexCount(), m.bundleCount(),
+                m.layerCount());
+    return 0;
+}
+
+Command registration("edit", "topology edits (extrude, delete, layers, separate, weld, divide)", cmdEdit);
+
+} // namespace

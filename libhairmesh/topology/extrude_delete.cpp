@@ -1,0 +1,76 @@
+// Face Extrude (as an EditResult) and Face Delete (paper 3.2).
+#include "topology/topo_internal.hpp"
+
+#include <algorithm>
+
+namespace hairmesh {
+
+using internal::MeshData;
+using namespace internal::topo;
+
+EditResult faceExtrude(HairMesh& mesh, Span<const int32_t> tipFaces, const ExtrudeOptions& options)
+{
+    const std::vector<int32_t> oldTip = mesh.data().tip;
+    const std::size_t oldV = mesh.vertexCount();
+    ExtrudeResult x = mesh.extrude(tipFaces, options);  // transactional on its own
+    const MeshData& d = mesh.data();
+    EditResult r;
+    r.vertexMap.resize(oldV);
+    for (std::size_t v = 0; v < oldV; ++v) r.vertexMap[v] = int32_t(v);
+    for (std::size_t b = 0; b < oldTip.size(); ++b)
+        for (int32_t k = 0; k <= oldTip[b]; ++k) r.faceMap.push_back(d.faceOffset[b] + k);
+    r.newVertices = x.newVertices;
+    r.newFaces = x.newFaces;
+    std::sort(r.newFaces.begin(), r.newFaces.end());
+    r.vertexOrigin.assign(d.positions.size(), -1);
+    for (std::size_t v = 0; v < oldV; ++v) r.vertexOrigin[v] = int32_t(v);
+    r.faceOrigin.assign(std::size_t(d.faceOffset.back()), -1);
+    for (std::size_t o = 0; o < r.faceMap.size(); ++o) r.faceOrigin[r.faceMap[o]] = int32_t(o);
+    r.topologyRevision = mesh.topologyRevision();
+    return r;
+}
+
+EditResult faceDelete(HairMesh& mesh, Span<const int32_t> tipFaces)
+{
+    static const char* op = "face delete";
+    const MeshData& m = mesh.data();
+    const std::size_t B = m.arity.size();
+    if (tipFaces.empty()) failArg(op, "no faces selected");
+    std::vector<uint8_t> sel(B, 0);
+    for (int32_t f : tipFaces) {
+        FaceRef r = faceRef(m, f, op);
+        if (r.layer != m.tip[r.bundle])
+            failOp(op, "face " + str(f) + " is not a tip face (bundle " + str(r.bundle) + " continues to layer " +
+                           str(m.tip[r.bundle]) + ")");
+        if (sel[r.bundle]) failArg(op, "face " + str(f) + " is selected twice");
+        sel[r.bundle] = 1;
+    }
+
+    auto d = std::make_unique<MeshData>();
+    d->positions = m.positions;
+    d->parent = m.parent;
+    d->layer = m.layer;
+    std::vector<int32_t> bundleMap(B, -1);
+    d->corners.reserve(m.corners.size());
+    for (std::size_t b = 0; b < B; ++b) {
+        if (sel[b] && m.tip[b] == 0) continue;  // the root face goes, and the bundle with it
+        int32_t tip = m.tip[b] - sel[b];
+        bundleMap[b] = int32_t(d->arity.size());
+        d->arity.push_back(m.arity[b]);
+        d->tip.push_back(tip);
+        auto first = m.corners.begin() + m.cornerOffset[b];
+        d->corners.insert(d->corners.end(), first, first + int64_t(m.arity[b]) * (tip + 1));
+    }
+    d->rebuildOffsets();
+    EditResult r;
+    d->compactVertices(&r.vertexMap);
+    r.faceMap.reserve(std::size_t(m.faceOffset.back()));
+    for (std::size_t b = 0; b < B; ++b) {
+        int32_t nb = bundleMap[b];
+        for (int32_t k = 0; k <= m.tip[b]; ++k)
+            r.faceMap.push_back(nb < 0 || k > d->tip[nb] ? -1 : d->faceOffset[nb] + k);
+    }
+    return commit(mesh, std::move(d), std::move(r));
+}
+
+} // namespace hairmesh

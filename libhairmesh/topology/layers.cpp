@@ -1,0 +1,139 @@
+// Layer Insert and Layer Remove (paper 3.2). Both act on every face of the selected layer that
+// is topologically connected to the selection: vertices of that layer and above used by those
+// bundles are used by no other bundle (a sharing bundle would share on layer k too), so the
+// bundles can gain or lose a layer without breaking the one-to-many vertex map.
+#include "topology/topo_internal.hpp"
+
+#include <cmath>
+
+namespace hairmesh {
+
+using internal::MeshData;
+using namespace internal::topo;
+
+std::vector<int32_t> connectedLayerFaces(const HairMesh& mesh, Span<const int32_t> faces)
+{
+    const MeshData& m = mesh.data();
+    std::vector<int32_t> seeds;
+    int32_t k = commonLayer(m, faces, "connected faces", seeds);
+    std::vector<uint8_t> in = connectedBundles(m, k, seeds);
+    std::vector<int32_t> out;
+    for (std::size_t b = 0; b < in.size(); ++b)
+        if (in[b]) out.push_back(m.faceOffset[b] + k);
+    return out;
+}
+
+EditResult layerInsert(HairMesh& mesh, Span<const int32_t> faces, const LayerInsertOptions& options)
+{
+    static const char* op = "layer insert";
+    const MeshData& m = mesh.data();
+    std::vector<int32_t> seeds;
+    int32_t k = commonLayer(m, faces, op, seeds);
+    if (k == 0)
+        failOp(op, "face " + str(faces[0]) + " is on the root layer; a layer is inserted below the selected "
+                   "layer, and nothing can go below the root");
+    if (!std::isfinite(options.t) || options.t < 0.0 || options.t > 1.0)
+        failArg(op, "t must be in [0, 1] (0: on the layer below, 1: on the selected layer), not " +
+                        std::to_string(options.t));
+    const double t = options.t;
+    const std::vector<uint8_t> in = connectedBundles(m, k, seeds);
+    const std::size_t B = m.arity.size();
+    const std::size_t V = m.positions.size();
+
+    auto d = std::make_unique<MeshData>();
+    d->positions = m.positions;
+    d->parent = m.parent;
+    d->arity = m.arity;
+    d->tip = m.tip;
+    std::vector<int32_t> mid(V, -1);  // layer-k vertex -> its new parent on the new layer
+    for (std::size_t b = 0; b < B; ++b) {
+        if (!in[b]) continue;
+        const int32_t* f = m.face(int32_t(b), k);
+        for (int32_t i = 0; i < m.arity[b]; ++i) {
+            int32_t u = f[i];
+            if (mid[u] >= 0) continue;
+            int32_t p = m.parent[u];
+            mid[u] = int32_t(d->positions.size());
+            d->positions.push_back((1.0 - t) * m.positions[p] + t * m.positions[u]);
+            d->parent.push_back(p);
+            d->parent[u] = mid[u];
+        }
+    }
+    d->corners.reserve(m.corners.size() + (d->positions.size() - V) * 4);
+    for (std::size_t b = 0; b < B; ++b) {
+        auto first = m.corners.begin() + m.cornerOffset[b];
+        if (!in[b]) {
+            d->corners.insert(d->corners.end(), first, m.corners.begin() + m.cornerOffset[b + 1]);
+            continue;
+        }
+        const int64_t a = m.arity[b];
+        d->corners.insert(d->corners.end(), first, first + a * k);
+        const int32_t* f = m.face(int32_t(b), k);
+        for (int64_t i = 0; i < a; ++i) d->corners.push_back(mid[f[i]]);
+        d->corners.insert(d->corners.end(), first + a * k, m.corners.begin() + m.cornerOffset[b + 1]);
+        d->tip[b] += 1;
+    }
+    d->layer.resize(d->positions.size());
+    d->rebuildOffsets();
+
+    EditResult r;
+    r.vertexMap.resize(V);
+    for (std::size_t v = 0; v < V; ++v) r.vertexMap[v] = int32_t(v);
+    r.faceMap.reserve(std::size_t(m.faceOffset.back()));
+    for (std::size_t b = 0; b < B; ++b)
+        for (int32_t l = 0; l <= m.tip[b]; ++l)
+            r.faceMap.push_back(d->faceOffset[b] + (in[b] && l >= k ? l + 1 : l));
+    return commit(mesh, std::move(d), std::move(r));
+}
+
+EditResult layerRemove(HairMesh& mesh, Span<const int32_t> faces)
+{
+    static const char* op = "layer remove";
+    const MeshData& m = mesh.data();
+    std::vector<int32_t> seeds;
+    int32_t k = commonLayer(m, faces, op, seeds);
+    if (k == 0)
+        failOp(op, "face " + str(faces[0]) + " is on the root layer, which cannot be removed (it is the scalp); "
+                   "use face delete to remove root faces");
+    const std::vector<uint8_t> in = connectedBundles(m, k, seeds);
+    const std::size_t B = m.arity.size();
+
+    auto d = std::make_unique<MeshData>();
+    d->positions = m.positions;
+    d->parent = m.parent;
+    d->layer = m.layer;
+    d->arity = m.arity;
+    d->tip = m.tip;
+    d->corners.reserve(m.corners.size());
+    for (std::size_t b = 0; b < B; ++b) {
+        auto first = m.corners.begin() + m.cornerOffset[b];
+        auto last = m.corners.begin() + m.cornerOffset[b + 1];
+        if (!in[b]) {
+            d->corners.insert(d->corners.end(), first, last);
+            continue;
+        }
+        const int64_t a = m.arity[b];
+        d->corners.insert(d->corners.end(), first, first + a * k);
+        d->corners.insert(d->corners.end(), first + a * (k + 1), last);
+        if (m.tip[b] > k) {
+            // Layer k+1 hangs from layer k-1 now (each vertex once: parent of parent).
+            const int32_t* above = m.face(int32_t(b), k + 1);
+            for (int64_t i = 0; i < a; ++i) d->parent[above[i]] = m.parent[m.parent[above[i]]];
+        }
+        d->tip[b] -= 1;
+    }
+    d->rebuildOffsets();
+    EditResult r;
+    // The layer-k vertices of these bundles are used by nothing now; compaction drops them
+    // (their children were re-parented first, so no parent dangles).
+    d->compactVertices(&r.vertexMap);
+    r.faceMap.reserve(std::size_t(m.faceOffset.back()));
+    for (std::size_t b = 0; b < B; ++b)
+        for (int32_t l = 0; l <= m.tip[b]; ++l) {
+            int32_t nl = !in[b] || l < k ? l : l == k ? -1 : l - 1;
+            r.faceMap.push_back(nl < 0 ? -1 : d->faceOffset[b] + nl);
+        }
+    return commit(mesh, std::move(d), std::move(r));
+}
+
+} // namespace hairmesh

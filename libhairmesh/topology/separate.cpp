@@ -1,0 +1,255 @@
+// Vertex and Edge Separate (paper 3.2): split a vertex shared by faces of one layer into
+// coincident copies, propagated to every layer above so the vertex map stays one-to-many.
+#include "topology/topo_internal.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <unordered_map>
+#include <unordered_set>
+
+namespace hairmesh {
+
+using internal::MeshData;
+using namespace internal::topo;
+
+namespace internal {
+namespace topo {
+
+static uint64_t key(int32_t v, int32_t g) { return (uint64_t(uint32_t(v)) << 32) | uint32_t(g); }
+
+EditResult separate(HairMesh& mesh, int32_t k, const std::vector<SeparateSeed>& seeds)
+{
+    const MeshData& m = mesh.data();
+    const std::size_t V = m.positions.size();
+    auto d = std::make_unique<MeshData>(m);
+    EditResult r;
+    r.vertexOrigin.assign(V, -2);
+
+    // One track per (bundle, corner) that uses a seed vertex on layer k, with its group; the
+    // track follows the corner up the bundle. A vertex on layer m keeps its id for the lowest
+    // group using it there; each other group gets a copy whose parent is that group's vertex
+    // on layer m - 1.
+    struct Track {
+        int32_t bundle, corner, group;
+    };
+    std::vector<Track> tracks;
+    for (const SeparateSeed& s : seeds)
+        for (std::size_t i = 0; i < s.uses.size(); ++i) tracks.push_back({s.uses[i].bundle, s.uses[i].corner, s.group[i]});
+
+    std::unordered_map<uint64_t, int32_t> below, here;  // (old vertex, group) -> copy
+    std::unordered_map<int32_t, int32_t> keeper;
+    auto groupVertex = [&](int32_t v, int32_t g) {
+        auto it = below.find(key(v, g));
+        return it == below.end() ? v : it->second;
+    };
+    for (int32_t layer = k; !tracks.empty(); ++layer) {
+        keeper.clear();
+        here.clear();
+        for (const Track& t : tracks) {
+            int32_t v = m.face(t.bundle, layer)[t.corner];
+            auto [it, fresh] = keeper.emplace(v, t.group);
+            if (!fresh) it->second = std::min(it->second, t.group);
+        }
+        for (const Track& t : tracks) {
+            int32_t v = m.face(t.bundle, layer)[t.corner];
+            int32_t p = m.parent[v];
+            int32_t newParent = layer == k || p < 0 ? p : groupVertex(p, t.group);
+            int32_t nv = v;
+            if (keeper[v] == t.group) {
+                d->parent[v] = newParent;
+            } else {
+                auto [it, fresh] = here.emplace(key(v, t.group), 0);
+                if (fresh) {
+                    it->second = int32_t(d->positions.size());
+                    d->positions.push_back(m.positions[v]);
+                    d->parent.push_back(newParent);
+                    d->layer.push_back(layer);
+                    r.vertexOrigin.push_back(v);
+                }
+                nv = it->second;
+            }
+            d->face(t.bundle, layer)[t.corner] = nv;
+        }
+        below.swap(here);
+        tracks.erase(std::remove_if(tracks.begin(), tracks.end(),
+                                    [&](const Track& t) { return m.tip[t.bundle] <= layer; }),
+                     tracks.end());
+    }
+    r.vertexMap.resize(V);
+    std::iota(r.vertexMap.begin(), r.vertexMap.end(), 0);
+    r.faceMap.resize(std::size_t(m.faceOffset.back()));
+    std::iota(r.faceMap.begin(), r.faceMap.end(), 0);
+    return commit(mesh, std::move(d), std::move(r));
+}
+
+} // namespace topo
+} // namespace internal
+
+EditResult vertexSeparate(HairMesh& mesh, int32_t v, Span<const int32_t> faces)
+{
+    static const char* op = "vertex separate";
+    const MeshData& m = mesh.data();
+    checkVertex(m, v, op);
+    const int32_t k = m.layer[v];
+    if (k == 0)
+        failOp(op, "vertex " + str(v) + " is on the root layer, which matches the scalp and is not separated; "
+                   "separate on layer 1 or above");
+    SeparateSeed s{v, usesOf(m, v, k), {}};
+    if (s.uses.size() < 2)
+        failOp(op, "vertex " + str(v) + " is used by only one face on layer " + str(k) + "; there is nothing to separate");
+    s.group.assign(s.uses.size(), 0);
+    if (faces.empty()) {
+        std::iota(s.group.begin(), s.group.end(), 0);
+    } else {
+        for (int32_t f : faces) {
+            FaceRef fr = faceRef(m, f, op);
+            auto it = std::find_if(s.uses.begin(), s.uses.end(), [&](const Use& u) { return u.bundle == fr.bundle; });
+            if (fr.layer != k || it == s.uses.end())
+                failOp(op, "face " + str(f) + " is not one of the faces using vertex " + str(v) + " on layer " + str(k));
+            int32_t& g = s.group[std::size_t(it - s.uses.begin())];
+            if (g) failArg(op, "face " + str(f) + " is selected twice");
+            g = 1;
+        }
+        if (faces.size() == s.uses.size())
+            failOp(op, "all " + str(faces.size()) + " faces using vertex " + str(v) +
+                           " are selected; select the faces that get the copy, not all of them");
+    }
+    return separate(mesh, k, {s});
+}
+
+namespace {
+// Faces of one layer using each vertex (CSR), built once for edge separate.
+struct LayerUses {
+    std::vector<int32_t> offset;
+    std::vector<Use> uses;
+    LayerUses(const MeshData& m, int32_t k)
+    {
+        const std::size_t B = m.arity.size();
+        offset.assign(m.positions.size() + 1, 0);
+        for (std::size_t b = 0; b < B; ++b)
+            if (m.tip[b] >= k)
+                for (int32_t i = 0; i < m.arity[b]; ++i) ++offset[m.face(int32_t(b), k)[i] + 1];
+        std::partial_sum(offset.begin(), offset.end(), offset.begin());
+        uses.resize(std::size_t(offset.back()));
+        std::vector<int32_t> fill(offset.begin(), offset.end() - 1);
+        for (std::size_t b = 0; b < B; ++b)  // ascending bundles: each vertex's list is sorted
+            if (m.tip[b] >= k)
+                for (int32_t i = 0; i < m.arity[b]; ++i) uses[fill[m.face(int32_t(b), k)[i]]++] = {int32_t(b), i};
+    }
+    Span<const Use> of(int32_t v) const { return {uses.data() + offset[v], std::size_t(offset[v + 1] - offset[v])}; }
+};
+
+uint64_t edgeKey(int32_t a, int32_t b)
+{
+    if (a > b) std::swap(a, b);
+    return (uint64_t(uint32_t(a)) << 32) | uint32_t(b);
+}
+
+int32_t findSet(std::vector<int32_t>& p, int32_t x)
+{
+    while (p[x] != x) { p[x] = p[p[x]]; x = p[x]; }
+    return x;
+}
+} // namespace
+
+EditResult edgeSeparate(HairMesh& mesh, Span<const Edge> edges)
+{
+    static const char* op = "edge separate";
+    const MeshData& m = mesh.data();
+    if (edges.empty()) failArg(op, "no edges selected");
+    int32_t k = -1;
+    std::unordered_set<uint64_t> cut;
+    for (const Edge& e : edges) {
+        checkVertex(m, e.a, op);
+        checkVertex(m, e.b, op);
+        if (e.a == e.b) failArg(op, "edge " + edgeName(e.a, e.b) + " has the same vertex at both ends");
+        if (m.layer[e.a] != m.layer[e.b])
+            failOp(op, "vertices " + str(e.a) + " and " + str(e.b) + " lie on different layers (" + str(m.layer[e.a]) +
+                           " and " + str(m.layer[e.b]) + "), so they form no edge");
+        if (k < 0) k = m.layer[e.a];
+        else if (m.layer[e.a] != k)
+            failOp(op, "edge " + edgeName(e.a, e.b) + " is on layer " + str(m.layer[e.a]) + " but edge " +
+                           edgeName(edges[0].a, edges[0].b) + " is on layer " + str(k) + "; cut one layer at a time");
+        if (!cut.insert(edgeKey(e.a, e.b)).second) failArg(op, "edge " + edgeName(e.a, e.b) + " is listed twice");
+    }
+    if (k == 0)
+        failOp(op, "edge " + edgeName(edges[0].a, edges[0].b) +
+                       " is on the root layer, which matches the scalp and is not separated; separate on layer 1 or above");
+
+    const LayerUses lu(m, k);
+    // The faces on each cut edge.
+    std::vector<std::vector<int32_t>> edgeFaces(edges.size());
+    for (std::size_t e = 0; e < edges.size(); ++e) {
+        for (const Use& u : lu.of(edges[e].a))
+            if (edgeCorner(m, u.bundle, k, edges[e].a, edges[e].b) >= 0) edgeFaces[e].push_back(u.bundle);
+        const std::string name = "edge " + edgeName(edges[e].a, edges[e].b);
+        if (edgeFaces[e].empty()) failOp(op, name + " is not an edge of any face on layer " + str(k));
+        if (edgeFaces[e].size() == 1)
+            failOp(op, name + " is used by only one face on layer " + str(k) + "; it is a boundary edge already");
+    }
+
+    // Each end vertex: group the faces around it by what stays connected through uncut edges.
+    std::vector<SeparateSeed> seeds;
+    std::unordered_map<int32_t, std::size_t> seedOf;
+    std::vector<int32_t> ends;
+    for (const Edge& e : edges) { ends.push_back(e.a); ends.push_back(e.b); }
+    std::sort(ends.begin(), ends.end());
+    ends.erase(std::unique(ends.begin(), ends.end()), ends.end());
+    for (int32_t x : ends) {
+        Span<const Use> uses = lu.of(x);
+        const std::size_t n = uses.size();
+        std::vector<int32_t> set(n);
+        std::iota(set.begin(), set.end(), 0);
+        std::vector<uint8_t> touches(n, 0);
+        std::unordered_map<int32_t, int32_t> viaNeighbour;  // neighbour y -> a face with edge {x, y}
+        for (std::size_t j = 0; j < n; ++j) {
+            const int32_t a = m.arity[uses[j].bundle];
+            const int32_t* f = m.face(uses[j].bundle, k);
+            for (int32_t y : {f[(uses[j].corner + 1) % a], f[(uses[j].corner + a - 1) % a]}) {
+                if (cut.count(edgeKey(x, y))) { touches[j] = 1; continue; }
+                auto [it, fresh] = viaNeighbour.emplace(y, int32_t(j));
+                if (!fresh) {
+                    int32_t p = findSet(set, it->second), q = findSet(set, int32_t(j));
+                    if (p != q) set[std::max(p, q)] = std::min(p, q);
+                }
+            }
+        }
+        // Components touching a cut edge, in order of their lowest bundle; the first of them and
+        // every untouched component keep x.
+        std::vector<int32_t> compGroup(n, -1), group(n, 0);
+        std::vector<uint8_t> compTouches(n, 0);
+        for (std::size_t j = 0; j < n; ++j)
+            if (touches[j]) compTouches[findSet(set, int32_t(j))] = 1;
+        int32_t next = 0;
+        for (std::size_t j = 0; j < n; ++j) {
+            int32_t c = findSet(set, int32_t(j));
+            if (compTouches[c] && compGroup[c] < 0) compGroup[c] = next++;
+            group[j] = compTouches[c] ? compGroup[c] : 0;
+        }
+        if (next <= 1) continue;
+        seedOf[x] = seeds.size();
+        seeds.push_back({x, std::vector<Use>(uses.begin(), uses.end()), group});
+    }
+
+    auto groupAt = [&](int32_t x, int32_t bundle) {
+        auto it = seedOf.find(x);
+        if (it == seedOf.end()) return 0;
+        const SeparateSeed& s = seeds[it->second];
+        for (std::size_t j = 0; j < s.uses.size(); ++j)
+            if (s.uses[j].bundle == bundle) return s.group[j];
+        return 0;
+    };
+    for (std::size_t e = 0; e < edges.size(); ++e) {
+        const auto& fs = edgeFaces[e];
+        for (std::size_t i = 0; i < fs.size(); ++i)
+            for (std::size_t j = i + 1; j < fs.size(); ++j)
+                if (groupAt(edges[e].a, fs[i]) == groupAt(edges[e].a, fs[j]) &&
+                    groupAt(edges[e].b, fs[i]) == groupAt(edges[e].b, fs[j]))
+                    failOp(op, "edge " + edgeName(edges[e].a, edges[e].b) + " on layer " + str(k) +
+                                   " cannot be separated: the faces around both of its ends stay connected; cut a path of "
+                                   "edges that reaches the boundary or closes a loop, or separate a vertex");
+    }
+    return separate(mesh, k, seeds);
+}
+
+} // namespace hairmesh

@@ -1,0 +1,80 @@
+// Shared pieces of the topology operations: argument checks with readable messages, layer
+// incidence, and the commit step that fills an EditResult and swaps the new core in.
+#pragma once
+
+#include "core/mesh_data.hpp"
+
+#include <hairmesh/topology.hpp>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace hairmesh {
+namespace internal {
+namespace topo {
+
+inline std::string str(int64_t v) { return std::to_string(v); }
+inline std::string edgeName(int32_t a, int32_t b) { return str(a) + "-" + str(b); }
+
+[[noreturn]] inline void failArg(const char* op, const std::string& msg)
+{
+    throw Error(ErrorCode::InvalidArgument, std::string(op) + ": " + msg);
+}
+[[noreturn]] inline void failOp(const char* op, const std::string& msg)
+{
+    throw Error(ErrorCode::InvalidOperation, std::string(op) + ": " + msg);
+}
+
+// Bundle and layer of a face id; throws InvalidArgument naming op for a bad id.
+FaceRef faceRef(const MeshData& m, int32_t face, const char* op);
+void checkVertex(const MeshData& m, int32_t v, const char* op);
+int32_t rootOf(const MeshData& m, int32_t v);
+// The layer all faces lie on (throws when they differ or the list is empty); bundles out.
+int32_t commonLayer(const MeshData& m, Span<const int32_t> faces, const char* op,
+                    std::vector<int32_t>& bundles);
+
+// A face of bundle b on layer k using vertex v, at corner index corner.
+struct Use {
+    int32_t bundle;
+    int32_t corner;
+};
+// Every face on layer k that uses v, ascending bundle.
+std::vector<Use> usesOf(const MeshData& m, int32_t v, int32_t k);
+// Index of vertex v in bundle b's face on layer k, or -1.
+int32_t cornerOf(const MeshData& m, int32_t b, int32_t k, int32_t v);
+// Corner index i such that corners i, i+1 (cyclic) of bundle b's face on layer k are the
+// edge {a, b} in either order, or -1.
+int32_t edgeCorner(const MeshData& m, int32_t b, int32_t k, int32_t a, int32_t v2);
+
+// Bundles connected to the seed bundles through shared vertices on layer k (mask out, 1 = in).
+std::vector<uint8_t> connectedBundles(const MeshData& m, int32_t k,
+                                      const std::vector<int32_t>& seeds);
+
+// Root-face area test of validate(): false when the polygon would be rejected as degenerate.
+bool rootFaceHasArea(const Vec3* corners, std::size_t n);
+
+// Fills origins, newVertices/newFaces and the revision from the maps (the caller sets maps and
+// any explicit origins, -1 for "created"), recomputes layers, and swaps d into the mesh.
+// vertexOrigin/faceOrigin may be pre-sized with explicit entries (copies, parts); entries left
+// at -2 are derived from the maps.
+EditResult commit(HairMesh& mesh, std::unique_ptr<MeshData> d, EditResult r);
+
+// Separation engine shared by vertex and edge separate: seeds on layer k, each a vertex with
+// a group per using face (group 0 keeps the vertex id), propagated to every layer above.
+struct SeparateSeed {
+    int32_t vertex;
+    std::vector<Use> uses;
+    std::vector<int32_t> group;  // per use, 0 = keeps the vertex
+};
+EditResult separate(HairMesh& mesh, int32_t k, const std::vector<SeparateSeed>& seeds);
+
+// Weld engine shared by vertex and edge weld: each set (vertices on one layer, one root
+// vertex) becomes one vertex; ancestors merged on every layer below. anchors: per set, the
+// vertex whose position wins under WeldPosition::First.
+EditResult weld(HairMesh& mesh, const std::vector<std::vector<int32_t>>& sets,
+                const std::vector<int32_t>& anchors, WeldPosition position);
+
+} // namespace topo
+} // namespace internal
+} // namespace hairmesh

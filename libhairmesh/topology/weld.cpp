@@ -1,0 +1,184 @@
+// Vertex and Edge Weld (paper 3.2): merge vertices of one layer that descend from the same root
+// vertex, and their ancestors on every layer below, so each vertex keeps a single parent.
+// Corners of one face descend from distinct root vertices, so no face gets a repeated corner.
+#include "topology/topo_internal.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <numeric>
+
+namespace hairmesh {
+
+using internal::MeshData;
+using namespace internal::topo;
+
+namespace internal {
+namespace topo {
+
+namespace {
+int32_t findSet(std::vector<int32_t>& p, int32_t x)
+{
+    while (p[x] != x) { p[x] = p[p[x]]; x = p[x]; }
+    return x;
+}
+void unite(std::vector<int32_t>& p, int32_t x, int32_t y)
+{
+    x = findSet(p, x);
+    y = findSet(p, y);
+    if (x != y) p[std::max(x, y)] = std::min(x, y);  // the lowest id represents the set
+}
+} // namespace
+
+EditResult weld(HairMesh& mesh, const std::vector<std::vector<int32_t>>& sets,
+                const std::vector<int32_t>& anchors, WeldPosition position)
+{
+    const MeshData& m = mesh.data();
+    const std::size_t V = m.positions.size();
+    std::vector<int32_t> set(V);
+    std::iota(set.begin(), set.end(), 0);
+    std::vector<uint8_t> anchored(V, 0);
+    for (int32_t a : anchors)
+        for (int32_t v = a; v >= 0; v = m.parent[v]) anchored[v] = 1;
+    std::vector<int32_t> touched;
+    for (const auto& s : sets) {
+        // Merge this layer, then the distinct parents one layer down, until they agree.
+        std::vector<int32_t> cur = s;
+        while (cur.size() > 1) {
+            std::vector<int32_t> next;
+            for (int32_t v : cur) {
+                unite(set, cur[0], v);
+                touched.push_back(v);
+                if (m.parent[v] >= 0) next.push_back(m.parent[v]);
+            }
+            std::sort(next.begin(), next.end());
+            next.erase(std::unique(next.begin(), next.end()), next.end());
+            cur.swap(next);
+        }
+    }
+
+    EditResult r;
+    r.vertexMap.assign(V, -1);
+    int32_t count = 0;
+    for (std::size_t v = 0; v < V; ++v)
+        if (findSet(set, int32_t(v)) == int32_t(v)) r.vertexMap[v] = count++;
+    for (std::size_t v = 0; v < V; ++v) r.vertexMap[v] = r.vertexMap[findSet(set, int32_t(v))];
+
+    auto d = std::make_unique<MeshData>();
+    d->positions.resize(std::size_t(count));
+    d->parent.resize(std::size_t(count));
+    d->layer.resize(std::size_t(count));
+    for (std::size_t v = 0; v < V; ++v) {
+        if (findSet(set, int32_t(v)) != int32_t(v)) continue;
+        int32_t n = r.vertexMap[v];
+        d->positions[n] = m.positions[v];
+        d->parent[n] = m.parent[v] < 0 ? -1 : r.vertexMap[m.parent[v]];
+    }
+    // Positions of merged sets: the mean (bitwise the common value when all coincide), or the
+    // anchor's position.
+    std::sort(touched.begin(), touched.end());
+    touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+    std::vector<Vec3> sum(std::size_t(count), Vec3(0.0));
+    std::vector<int32_t> members(std::size_t(count), 0);
+    std::vector<uint8_t> differ(std::size_t(count), 0), fixed(std::size_t(count), 0);
+    for (int32_t v : touched) {
+        int32_t n = r.vertexMap[v];
+        const Vec3& p = m.positions[v];
+        if (std::memcmp(&p, &d->positions[n], sizeof(Vec3)) != 0) differ[n] = 1;
+        sum[n] += p;
+        ++members[n];
+        if (position == WeldPosition::First && anchored[v]) { d->positions[n] = p; fixed[n] = 1; }
+    }
+    for (int32_t v : touched) {
+        int32_t n = r.vertexMap[v];
+        if (fixed[n] || !differ[n] || members[n] == 0) continue;
+        d->positions[n] = sum[n] / double(members[n]);
+        members[n] = 0;  // once
+    }
+
+    d->arity = m.arity;
+    d->tip = m.tip;
+    d->corners.resize(m.corners.size());
+    for (std::size_t c = 0; c < m.corners.size(); ++c) d->corners[c] = r.vertexMap[m.corners[c]];
+    d->rebuildOffsets();
+    r.faceMap.resize(std::size_t(m.faceOffset.back()));
+    std::iota(r.faceMap.begin(), r.faceMap.end(), 0);
+    return commit(mesh, std::move(d), std::move(r));
+}
+
+} // namespace topo
+} // namespace internal
+
+EditResult vertexWeld(HairMesh& mesh, Span<const int32_t> vertices, WeldPosition position)
+{
+    static const char* op = "vertex weld";
+    const MeshData& m = mesh.data();
+    if (vertices.size() < 2) failArg(op, "select at least two vertices");
+    if (position != WeldPosition::Mean && position != WeldPosition::First) failArg(op, "unknown position mode");
+    const int32_t first = vertices[0];
+    checkVertex(m, first, op);
+    const int32_t root = rootOf(m, first);
+    std::vector<int32_t> set;
+    for (int32_t v : vertices) {
+        checkVertex(m, v, op);
+        if (std::find(set.begin(), set.end(), v) != set.end()) failArg(op, "vertex " + str(v) + " is listed twice");
+        if (m.layer[v] != m.layer[first])
+            failOp(op, "vertices " + str(first) + " and " + str(v) + " lie on different layers (" + str(m.layer[first]) +
+                           " and " + str(m.layer[v]) + "); only vertices of one layer can be welded");
+        int32_t rv = rootOf(m, v);
+        if (rv != root)
+            failOp(op, "vertices " + str(first) + " and " + str(v) + " descend from different root vertices (" +
+                           str(root) + " and " + str(rv) + "); only vertices of the same root vertex can be welded");
+        set.push_back(v);
+    }
+    return weld(mesh, {set}, {first}, position);
+}
+
+EditResult edgeWeld(HairMesh& mesh, Span<const Edge> edges, WeldPosition position)
+{
+    static const char* op = "edge weld";
+    const MeshData& m = mesh.data();
+    if (edges.size() < 2) failArg(op, "select at least two edges");
+    if (position != WeldPosition::Mean && position != WeldPosition::First) failArg(op, "unknown position mode");
+    std::vector<int32_t> ends[2];
+    int32_t rootA = -1, rootB = -1, k = -1;
+    const Edge& e0 = edges[0];
+    for (const Edge& e : edges) {
+        checkVertex(m, e.a, op);
+        checkVertex(m, e.b, op);
+        const std::string name = "edge " + edgeName(e.a, e.b);
+        if (e.a == e.b) failArg(op, name + " has the same vertex at both ends");
+        if (m.layer[e.a] != m.layer[e.b])
+            failOp(op, "vertices " + str(e.a) + " and " + str(e.b) + " lie on different layers, so they form no edge");
+        if (k < 0) k = m.layer[e.a];
+        else if (m.layer[e.a] != k)
+            failOp(op, name + " is on layer " + str(m.layer[e.a]) + " but edge " + edgeName(e0.a, e0.b) +
+                           " is on layer " + str(k) + "; only edges of one layer can be welded");
+        bool isEdge = false;
+        for (std::size_t b = 0; b < m.arity.size() && !isEdge; ++b)
+            isEdge = m.tip[b] >= k && edgeCorner(m, int32_t(b), k, e.a, e.b) >= 0;
+        if (!isEdge) failOp(op, name + " is not an edge of any face on layer " + str(k));
+        int32_t ra = rootOf(m, e.a), rb = rootOf(m, e.b);
+        if (rootA < 0) { rootA = ra; rootB = rb; }
+        int32_t x = e.a, y = e.b;
+        if (ra == rootB && rb == rootA) std::swap(x, y);
+        else if (!(ra == rootA && rb == rootB))
+            failOp(op, "edges " + edgeName(e0.a, e0.b) + " and " + edgeName(e.a, e.b) +
+                           " descend from different root edges (" + edgeName(rootA, rootB) + " and " + edgeName(ra, rb) +
+                           "); only edges of the same root edge can be welded");
+        for (std::size_t i = 0; i < ends[0].size(); ++i)
+            if (ends[0][i] == x && ends[1][i] == y) failArg(op, name + " is listed twice");
+        ends[0].push_back(x);
+        ends[1].push_back(y);
+    }
+    std::vector<std::vector<int32_t>> sets;
+    std::vector<int32_t> anchors;
+    for (auto& s : ends) {
+        int32_t anchor = s[0];
+        std::sort(s.begin(), s.end());
+        s.erase(std::unique(s.begin(), s.end()), s.end());
+        if (s.size() > 1) { sets.push_back(s); anchors.push_back(anchor); }
+    }
+    return weld(mesh, sets, anchors, position);
+}
+
+} // namespace hairmesh
