@@ -126,7 +126,8 @@ int main(int argc, char** argv)
     const int reps = 7;
     std::printf("mesh: %zu bundles, %d layers, %zu vertices, %zu faces; one Catmull-Clark level; median of %d\n\n",
                 mesh.bundleCount(), mesh.layerCount(), mesh.vertexCount(), mesh.faceCount(), reps);
-    std::vector<double> ours, peerFull, peerInterp, partial;
+    const int threads = maxThreads();
+    std::vector<double> ours, ours1, peerFull, peerInterp, partial;
     std::size_t resultVertices = 0, peerVertices = 0;
     std::vector<int32_t> some;
     for (int32_t b = 0; b < int32_t(mesh.bundleCount()); b += 100) some.push_back(b);
@@ -140,6 +141,15 @@ int main(int argc, char** argv)
             resultVertices = m.vertexCount();
         }
         if (oursOnly) continue;
+        {
+            setMaxThreads(1);
+            HairMesh m = mesh;
+            auto t0 = Clock::now();
+            subdivideAll(m, SubdivScheme::CatmullClark, 1);
+            auto t1 = Clock::now();
+            ours1.push_back(ms(t0, t1));
+            setMaxThreads(threads);
+        }
         {
             Peer peer;
             auto t0 = Clock::now();
@@ -169,12 +179,17 @@ int main(int argc, char** argv)
         std::printf("vertex counts differ: ours %zu, OpenSubdiv %zu\n", resultVertices, peerVertices);
         return 1;
     }
-    const double o = median(ours), p = median(peerFull), i = median(peerInterp);
-    std::printf("| operation | time (ms) | ours / this |\n|---|---:|---:|\n");
-    std::printf("| subdivideAll, Catmull-Clark, 1 level (ours, new hair mesh) | %.1f | |\n", o);
-    std::printf("| OpenSubdiv alone: per layer refiner + RefineUniform(1) + PrimvarRefiner | %.1f | %.2f |\n", p, o / p);
-    std::printf("| OpenSubdiv PrimvarRefiner::Interpolate only (refiners prebuilt) | %.1f | %.2f |\n", i, o / i);
-    std::printf("| subdivide 1%% of the bundles (%zu), Catmull-Clark, 1 level (ours) | %.1f | |\n", some.size(),
+    const double o = median(ours), o1 = median(ours1), p = median(peerFull), i = median(peerInterp);
+    std::printf("| operation | time (ms) | ours 1 thread / this | ours %d threads / this |\n|---|---:|---:|---:|\n",
+                threads);
+    std::printf("| subdivideAll, Catmull-Clark, 1 level (ours, new hair mesh), 1 thread | %.1f | | |\n", o1);
+    std::printf("| subdivideAll, Catmull-Clark, 1 level (ours, new hair mesh), %d threads | %.1f | | |\n", threads, o);
+    std::printf("| OpenSubdiv alone: per layer refiner + RefineUniform(1) + PrimvarRefiner | %.1f | %.2f | %.2f |\n",
+                p, o1 / p, o / p);
+    std::printf("| OpenSubdiv PrimvarRefiner::Interpolate only (refiners prebuilt) | %.1f | %.2f | %.2f |\n", i,
+                o1 / i, o / i);
+    std::printf("| subdivide 1%% of the bundles (%zu), Catmull-Clark, 1 level (ours, %d threads) | %.1f | | |\n",
+                some.size(), threads,
                 median(partial));
     std::printf("\nresult: %zu vertices (the same count as OpenSubdiv's refined layers)\n", resultVertices);
     return 0;

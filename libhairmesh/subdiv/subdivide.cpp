@@ -16,6 +16,9 @@
 #include <opensubdiv/far/topologyDescriptor.h>
 #include <opensubdiv/far/topologyRefinerFactory.h>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -56,8 +59,13 @@ struct Run {
     int32_t k0 = 0, k1 = 0;  // layers k0..k1
     std::unique_ptr<Far::TopologyRefiner> refiner;
     int32_t localCount = 0;
-    int32_t edgeBase = 0;    // this run's slice of edgeVertex: (k - k0) * edges + e
-    int32_t edges = 0;
+    // The new vertices of each layer of the run, in the same order on every layer: entry j on
+    // layer k has id newStart[k] + j and, above k0, parent newStart[k - 1] + j.
+    std::vector<int32_t> faceEntry;    // per OpenSubdiv face: entry of its face point, or -1
+    std::vector<int32_t> edgeEntry;    // per OpenSubdiv edge: entry of its edge point, or -1
+    std::vector<int32_t> source;       // per entry: OpenSubdiv child vertex, or -1 - edge
+    std::vector<int32_t> parentBelow;  // per entry, on layer k0 > 0: entry on layer k0 - 1
+    std::vector<uint8_t> smooth;       // per edge: used by a selected face (else a midpoint)
 };
 
 // One level of subdivision of the selected bundles of m.
@@ -176,7 +184,6 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
     sdcOptions.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
     using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
     const Factory::Options options(loop ? Sdc::SCHEME_LOOP : Sdc::SCHEME_CATMARK, sdcOptions);
-    int32_t edgeTotal = 0;
     for (Run& run : runs) {
         const int32_t k0 = run.k0;
         vertsPerFace.clear();
@@ -224,12 +231,6 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
             throw Error(ErrorCode::InvalidOperation, "subdivide: OpenSubdiv refused the topology of layer " +
                                                          std::to_string(k0));
         run.refiner->RefineUniform(Far::TopologyRefiner::UniformOptions(1));
-        run.edges = run.refiner->GetLevel(0).GetNumEdges();
-        run.edgeBase = edgeTotal;
-        const int64_t total = int64_t(edgeTotal) + int64_t(run.k1 - k0 + 1) * run.edges;
-        if (total > std::numeric_limits<int32_t>::max())
-            throw Error(ErrorCode::InvalidArgument, "subdivide: the result would have too many vertices");
-        edgeTotal = int32_t(total);
     }
 
     // Size of the result, checked before anything large is allocated.
@@ -246,165 +247,178 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
         }
     }
 
-    // New vertices, layer by layer: face points and split-edge points in bundle order.
-    std::vector<int32_t> edgeVertex(edgeTotal, -1);
-    std::vector<uint8_t> edgeSmooth(edgeTotal, 0);  // used by a selected face: smoothed point
-    std::vector<int32_t> facePoint(loop ? 0 : F, -1);
-    std::vector<int32_t> newParent, newSource;  // source: run child vertex, or -1 - run edge
-    std::vector<int32_t> newStart(L + 1, V);
+    // New vertices: per run, face points and split-edge points in bundle order on its first
+    // layer; every layer of the run repeats that order.
     std::vector<int32_t> active;
     for (int32_t b = 0; b < B; ++b)
         if (splitCount[b] > 0) active.push_back(b);
-    for (int32_t k = 0; k < L; ++k) {
-        const Run& run = runs[runOf[k]];
-        newStart[k] = V + int32_t(newParent.size());
+    for (std::size_t ri = 0; ri < runs.size(); ++ri) {
+        Run& run = runs[ri];
         if (!run.refiner) continue;
+        const int32_t k0 = run.k0;
         const Far::TopologyLevel& base = run.refiner->GetLevel(0);
-        const int32_t slice = run.edgeBase + (k - run.k0) * run.edges;
-        const Run* below = k > 0 ? &runs[runOf[k - 1]] : nullptr;
-        const int32_t sliceBelow = below ? below->edgeBase + (k - 1 - below->k0) * below->edges : 0;
-        const bool sameRun = below == &run;
+        run.faceEntry.assign(base.GetNumFaces(), -1);
+        run.edgeEntry.assign(base.GetNumEdges(), -1);
+        run.smooth.assign(base.GetNumEdges(), 0);
+        const Run* below = k0 > 0 ? &runs[ri - 1] : nullptr;
         for (int32_t b : active) {
-            if (m.tip[b] < k) continue;
-            const int32_t fid = m.faceOffset[b] + k;
+            if (m.tip[b] < k0) continue;
+            const int32_t fid = m.faceOffset[b] + k0;
             const int32_t df = descFace[fid];
             Far::ConstIndexArray fe = base.GetFaceEdges(df);
             Far::ConstIndexArray feBelow = fe;
-            if (k > 0 && !sameRun) feBelow = below->refiner->GetLevel(0).GetFaceEdges(descFace[fid - 1]);
+            if (below) feBelow = below->refiner->GetLevel(0).GetFaceEdges(descFace[fid - 1]);
             if (sel[b] && !loop) {
-                facePoint[fid] = V + int32_t(newParent.size());
-                newParent.push_back(k > 0 ? facePoint[fid - 1] : -1);
-                newSource.push_back(base.GetFaceChildVertex(df));
+                run.faceEntry[df] = int32_t(run.source.size());
+                run.source.push_back(base.GetFaceChildVertex(df));
+                if (below) run.parentBelow.push_back(below->faceEntry[descFace[fid - 1]]);
             }
             for (int32_t i = 0; i < m.arity[b]; ++i) {
                 if (!split[edgeOffset[b] + i]) continue;
-                const int32_t e = slice + fe[i];
-                if (sel[b]) edgeSmooth[e] = 1;
-                if (edgeVertex[e] >= 0) continue;
-                edgeVertex[e] = V + int32_t(newParent.size());
-                newParent.push_back(k > 0 ? edgeVertex[sliceBelow + feBelow[i]] : -1);
-                newSource.push_back(-1 - fe[i]);
+                const int32_t e = fe[i];
+                if (sel[b]) run.smooth[e] = 1;
+                if (run.edgeEntry[e] >= 0) continue;
+                run.edgeEntry[e] = int32_t(run.source.size());
+                run.source.push_back(-1 - e);
+                if (below) run.parentBelow.push_back(below->edgeEntry[feBelow[i]]);
             }
         }
     }
-    newStart[L] = V + int32_t(newParent.size());
-    const int64_t newVertexCount = V + int64_t(newParent.size());
-    if (newVertexCount > std::numeric_limits<int32_t>::max() || newCornerCount > (int64_t(1) << 40) ||
-        newBundleCount > std::numeric_limits<int32_t>::max())
-        throw Error(ErrorCode::InvalidArgument, "subdivide: the result would have too many vertices or faces");
+    std::vector<int32_t> newStart(L + 1, V);
+    for (int32_t k = 0; k < L; ++k) {
+        const int64_t next = int64_t(newStart[k]) + int64_t(runs[runOf[k]].source.size());
+        if (next > std::numeric_limits<int32_t>::max())
+            throw Error(ErrorCode::InvalidArgument, "subdivide: the result would have too many vertices");
+        newStart[k + 1] = int32_t(next);
+    }
+    const int32_t newV = newStart[L];
+    if (newCornerCount > (int64_t(1) << 40) || newBundleCount > std::numeric_limits<int32_t>::max())
+        throw Error(ErrorCode::InvalidArgument, "subdivide: the result would have too many faces");
 
     auto d = std::make_unique<MeshData>();
-    const int32_t newV = int32_t(newVertexCount);
     d->positions.resize(newV);
     d->parent.resize(newV);
     d->layer.resize(newV);
     std::copy(m.parent.begin(), m.parent.end(), d->parent.begin());
     std::copy(m.layer.begin(), m.layer.end(), d->layer.begin());
-    std::copy(newParent.begin(), newParent.end(), d->parent.begin() + V);
-    for (int32_t k = 0; k < L; ++k) std::fill(d->layer.begin() + newStart[k], d->layer.begin() + newStart[k + 1], k);
 
-    // Positions, one layer at a time through its run's refiner.
-    std::vector<Point> src, dst;
-    for (int32_t k = 0; k < L; ++k) {
-        const Run& run = runs[runOf[k]];
-        const int32_t lo = layerStart[k], hi = layerStart[k + 1];
-        if (!run.refiner) {
-            for (int32_t j = lo; j < hi; ++j) d->positions[byLayer[j]] = m.positions[byLayer[j]];
-            continue;
-        }
-        const Far::TopologyLevel& base = run.refiner->GetLevel(0);
-        const int32_t slice = run.edgeBase + (k - run.k0) * run.edges;
-        src.resize(run.localCount);
-        for (int32_t j = lo; j < hi; ++j) {
-            const int32_t v = byLayer[j];
-            if (local[v] >= 0) src[local[v]].p = m.positions[v];
-        }
-        dst.resize(run.refiner->GetLevel(1).GetNumVertices());
-        Far::PrimvarRefinerReal<double>(*run.refiner).Interpolate(1, src, dst);
-        for (int32_t j = lo; j < hi; ++j) {
-            const int32_t v = byLayer[j];
-            d->positions[v] = (all || touched[v]) ? dst[base.GetVertexChildVertex(local[v])].p : m.positions[v];
-        }
-        for (int32_t v = newStart[k]; v < newStart[k + 1]; ++v) {
-            const int32_t s = newSource[v - V];
-            Vec3& out = d->positions[v];
-            if (s >= 0) {
-                out = dst[s].p;
-            } else if (edgeSmooth[slice - 1 - s]) {
-                out = dst[base.GetEdgeChildVertex(-1 - s)].p;
-            } else {
-                Far::ConstIndexArray ev = base.GetEdgeVertices(-1 - s);
-                out = 0.5 * (src[ev[0]].p + src[ev[1]].p);
+    // Parents, layers and positions, one layer at a time through its run's refiner (layers are
+    // independent, so they run in parallel; every write has a fixed place).
+    tbb::parallel_for(tbb::blocked_range<int32_t>(0, L, 1), [&](const tbb::blocked_range<int32_t>& range) {
+        std::vector<Point> src, dst;
+        for (int32_t k = range.begin(); k < range.end(); ++k) {
+            const Run& run = runs[runOf[k]];
+            const int32_t lo = layerStart[k], hi = layerStart[k + 1];
+            const int32_t n = newStart[k + 1] - newStart[k];
+            for (int32_t j = 0; j < n; ++j) {
+                d->layer[newStart[k] + j] = k;
+                d->parent[newStart[k] + j] =
+                    k == 0 ? -1 : newStart[k - 1] + (k > run.k0 ? j : run.parentBelow[j]);
+            }
+            if (!run.refiner) {
+                for (int32_t i = lo; i < hi; ++i) d->positions[byLayer[i]] = m.positions[byLayer[i]];
+                continue;
+            }
+            const Far::TopologyLevel& base = run.refiner->GetLevel(0);
+            src.resize(run.localCount);
+            for (int32_t i = lo; i < hi; ++i) {
+                const int32_t v = byLayer[i];
+                if (local[v] >= 0) src[local[v]].p = m.positions[v];
+            }
+            dst.resize(run.refiner->GetLevel(1).GetNumVertices());
+            Far::PrimvarRefinerReal<double>(*run.refiner).Interpolate(1, src, dst);
+            for (int32_t i = lo; i < hi; ++i) {
+                const int32_t v = byLayer[i];
+                d->positions[v] = (all || touched[v]) ? dst[base.GetVertexChildVertex(local[v])].p : m.positions[v];
+            }
+            for (int32_t j = 0; j < n; ++j) {
+                const int32_t s = run.source[j];
+                Vec3& out = d->positions[newStart[k] + j];
+                if (s >= 0) {
+                    out = dst[s].p;
+                } else if (run.smooth[-1 - s]) {
+                    out = dst[base.GetEdgeChildVertex(-1 - s)].p;
+                } else {
+                    Far::ConstIndexArray ev = base.GetEdgeVertices(-1 - s);
+                    out = 0.5 * (src[ev[0]].p + src[ev[1]].p);
+                }
             }
         }
-    }
+    });
 
-    // Bundles and corners. Child c of a selected bundle has its layers contiguous.
+    // Bundles and corners; child c of a selected bundle has its layers contiguous. Output
+    // places are known up front, so bundles fill in parallel.
     LevelResult r;
     r.bundleOffsets.assign(B + 1, 0);
-    d->arity.reserve(newBundleCount);
-    d->tip.reserve(newBundleCount);
-    d->corners.resize(newCornerCount);
-    int32_t* out = d->corners.data();
-    std::vector<int32_t> ev;
+    std::vector<int64_t> cornerStart(B + 1, 0);
     for (int32_t b = 0; b < B; ++b) {
-        const int32_t a = m.arity[b];
-        const int32_t n = m.tip[b];
-        if (sel[b]) {
-            const int32_t children = loop ? 4 : a;
-            const int32_t ca = loop ? 3 : 4;
-            r.bundleOffsets[b + 1] = r.bundleOffsets[b] + children;
-            for (int32_t c = 0; c < children; ++c) {
-                d->arity.push_back(ca);
-                d->tip.push_back(n);
-            }
-            ev.resize(a);
-            for (int32_t k = 0; k <= n; ++k) {
-                const int32_t fid = m.faceOffset[b] + k;
-                const Run& run = runs[runOf[k]];
-                const int32_t slice = run.edgeBase + (k - run.k0) * run.edges;
-                Far::ConstIndexArray fe = run.refiner->GetLevel(0).GetFaceEdges(descFace[fid]);
-                for (int32_t i = 0; i < a; ++i) ev[i] = edgeVertex[slice + fe[i]];
-                const int32_t* f = m.face(b, k);
+        const int64_t layers = int64_t(m.tip[b]) + 1;
+        const int32_t children = sel[b] ? (loop ? 4 : m.arity[b]) : 1;
+        r.bundleOffsets[b + 1] = r.bundleOffsets[b] + children;
+        cornerStart[b + 1] = cornerStart[b] + (sel[b] ? int64_t(children) * (loop ? 3 : 4) * layers
+                                                       : (int64_t(m.arity[b]) + splitCount[b]) * layers);
+    }
+    d->arity.resize(newBundleCount);
+    d->tip.resize(newBundleCount);
+    d->corners.resize(newCornerCount);
+    tbb::parallel_for(tbb::blocked_range<int32_t>(0, B, 256), [&](const tbb::blocked_range<int32_t>& range) {
+        std::vector<int32_t> ev;
+        for (int32_t b = range.begin(); b < range.end(); ++b) {
+            const int32_t a = m.arity[b];
+            const int32_t n = m.tip[b];
+            int32_t* out = d->corners.data() + cornerStart[b];
+            if (sel[b]) {
+                const int32_t children = loop ? 4 : a;
+                const int32_t ca = loop ? 3 : 4;
                 for (int32_t c = 0; c < children; ++c) {
-                    int32_t* o = out + (int64_t(c) * (n + 1) + k) * ca;
-                    if (loop) {
-                        switch (c) {
-                        case 0: o[0] = f[0]; o[1] = ev[0]; o[2] = ev[2]; break;
-                        case 1: o[0] = f[1]; o[1] = ev[1]; o[2] = ev[0]; break;
-                        case 2: o[0] = f[2]; o[1] = ev[2]; o[2] = ev[1]; break;
-                        default: o[0] = ev[0]; o[1] = ev[1]; o[2] = ev[2]; break;
+                    d->arity[r.bundleOffsets[b] + c] = ca;
+                    d->tip[r.bundleOffsets[b] + c] = n;
+                }
+                ev.resize(a);
+                for (int32_t k = 0; k <= n; ++k) {
+                    const int32_t fid = m.faceOffset[b] + k;
+                    const Run& run = runs[runOf[k]];
+                    const int32_t df = descFace[fid];
+                    Far::ConstIndexArray fe = run.refiner->GetLevel(0).GetFaceEdges(df);
+                    for (int32_t i = 0; i < a; ++i) ev[i] = newStart[k] + run.edgeEntry[fe[i]];
+                    const int32_t fp = loop ? -1 : newStart[k] + run.faceEntry[df];
+                    const int32_t* f = m.face(b, k);
+                    for (int32_t c = 0; c < children; ++c) {
+                        int32_t* o = out + (int64_t(c) * (n + 1) + k) * ca;
+                        if (loop) {
+                            switch (c) {
+                            case 0: o[0] = f[0]; o[1] = ev[0]; o[2] = ev[2]; break;
+                            case 1: o[0] = f[1]; o[1] = ev[1]; o[2] = ev[0]; break;
+                            case 2: o[0] = f[2]; o[1] = ev[2]; o[2] = ev[1]; break;
+                            default: o[0] = ev[0]; o[1] = ev[1]; o[2] = ev[2]; break;
+                            }
+                        } else {
+                            o[0] = f[c];
+                            o[1] = ev[c];
+                            o[2] = fp;
+                            o[3] = ev[(c + a - 1) % a];
                         }
-                    } else {
-                        o[0] = f[c];
-                        o[1] = ev[c];
-                        o[2] = facePoint[fid];
-                        o[3] = ev[(c + a - 1) % a];
+                    }
+                }
+            } else {
+                d->arity[r.bundleOffsets[b]] = a + splitCount[b];
+                d->tip[r.bundleOffsets[b]] = n;
+                for (int32_t k = 0; k <= n; ++k) {
+                    const int32_t* f = m.face(b, k);
+                    if (splitCount[b] == 0) {
+                        out = std::copy(f, f + a, out);
+                        continue;
+                    }
+                    const Run& run = runs[runOf[k]];
+                    Far::ConstIndexArray fe = run.refiner->GetLevel(0).GetFaceEdges(descFace[m.faceOffset[b] + k]);
+                    for (int32_t i = 0; i < a; ++i) {
+                        *out++ = f[i];
+                        if (split[edgeOffset[b] + i]) *out++ = newStart[k] + run.edgeEntry[fe[i]];
                     }
                 }
             }
-            out += int64_t(children) * (n + 1) * ca;
-        } else {
-            r.bundleOffsets[b + 1] = r.bundleOffsets[b] + 1;
-            d->arity.push_back(a + splitCount[b]);
-            d->tip.push_back(n);
-            for (int32_t k = 0; k <= n; ++k) {
-                const int32_t fid = m.faceOffset[b] + k;
-                const int32_t* f = m.face(b, k);
-                if (splitCount[b] == 0) {
-                    out = std::copy(f, f + a, out);
-                    continue;
-                }
-                const Run& run = runs[runOf[k]];
-                const int32_t slice = run.edgeBase + (k - run.k0) * run.edges;
-                Far::ConstIndexArray fe = run.refiner->GetLevel(0).GetFaceEdges(descFace[fid]);
-                for (int32_t i = 0; i < a; ++i) {
-                    *out++ = f[i];
-                    if (split[edgeOffset[b] + i]) *out++ = edgeVertex[slice + fe[i]];
-                }
-            }
         }
-    }
+    });
     d->rebuildOffsets();
 
     r.faceMap.resize(F);
