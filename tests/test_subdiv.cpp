@@ -492,6 +492,44 @@ TEST_CASE("Catmull-Clark where two bundles separate above layer 1 keeps a one-to
     CHECK(m.vertexParents()[b2c[3]] == a1[1]);
 }
 
+TEST_CASE("non-manifold and inconsistently oriented layers still give a valid mesh")
+{
+    // Three quads on one edge (0-1), one of them wound the other way, plus a quad touching the
+    // fan only at vertex 2.
+    std::vector<Vec3> p = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {1, -1, 0}, {0, -1, 0},
+                           {1, 0, 1}, {0, 0, 1}, {2, 1, 0}, {2, 2, 0}, {1, 2, 0}};
+    for (std::size_t i = 0; i < p.size(); ++i) p[i] += jitter(int(i) + 700, 0.1);
+    std::vector<int32_t> idx = {0, 1, 2, 3, 1, 0, 5, 4, 0, 1, 6, 7, 2, 8, 9, 10}, sizes = {4, 4, 4, 4};
+    HairMesh m = HairMesh::fromPolygons(p, sizes, idx);
+    addLayers(m, 2);
+    HairMesh partial = m;
+    SubdivBundleMap bmap;
+    subdivideAll(m, SubdivScheme::CatmullClark, 1, &bmap);
+    requireValid(m);
+    REQUIRE(m.bundleCount() == 16);
+    std::vector<int32_t> sel = {0};
+    subdivide(partial, SubdivScheme::CatmullClark, sel, 1);
+    requireValid(partial);
+    REQUIRE(partial.bundleCount() == 3 + 4);
+    // Bundles 1 and 2 share the split root edge 0-1 and gain its point; bundle 3 only touches.
+    CHECK(partial.bundleArity(4) == 5);
+    CHECK(partial.bundleArity(5) == 5);
+    CHECK(partial.bundleArity(6) == 4);
+}
+
+TEST_CASE("subdivision gives the same mesh with one thread and with all")
+{
+    HairMesh a = gridMesh(12, 9);
+    addLayers(a, 4);
+    HairMesh b = a;
+    const int threads = maxThreads();
+    setMaxThreads(1);
+    subdivideAll(a, SubdivScheme::CatmullClark, 2);
+    setMaxThreads(threads);
+    subdivideAll(b, SubdivScheme::CatmullClark, 2);
+    CHECK(a.hash() == b.hash());
+}
+
 TEST_CASE("strands grown on a subdivided mesh pass through the layer points")
 {
     HairMesh m = cubeMesh();
