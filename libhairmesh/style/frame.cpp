@@ -56,17 +56,11 @@ FaceFrames buildFaceFrames(const MeshData& m)
     return ff;
 }
 
-void strandFrame(StrandFrame& f, const FaceFrames& ff, const MeshData& m, int32_t bundle,
-                 const SynthesisOptions& o, const Vec3* P, std::size_t n)
+void strandArcLength(StrandFrame& f, const Vec3* P, std::size_t n)
 {
-    f.T.resize(n);
-    f.N.resize(n);
-    f.B.resize(n);
     f.s.resize(n);
     f.t.resize(n);
-    if (n == 0) return;
-    const int32_t tip = m.tip[bundle];
-    const int32_t face0 = m.faceOffset[bundle];
+    if (n == 0) { f.length = 0.0; return; }
     f.s[0] = 0.0;
     for (std::size_t j = 1; j < n; ++j) {
         Vec3 d = P[j] - P[j - 1];
@@ -74,24 +68,43 @@ void strandFrame(StrandFrame& f, const FaceFrames& ff, const MeshData& m, int32_
     }
     f.length = f.s[n - 1];
     const double inv = f.length > 0.0 ? 1.0 / f.length : 0.0;
+    for (std::size_t j = 0; j < n; ++j) f.t[j] = f.s[j] * inv;
+}
+
+void strandFrame(StrandFrame& f, const FaceFrames& ff, const MeshData& m, int32_t bundle,
+                 const SynthesisOptions& o, const Vec3* P, std::size_t n)
+{
+    strandArcLength(f, P, n);
+    strandFrameVectors(f, ff, m, bundle, o, P, n);
+}
+
+void strandFrameVectors(StrandFrame& f, const FaceFrames& ff, const MeshData& m, int32_t bundle,
+                        const SynthesisOptions& o, const Vec3* P, std::size_t n)
+{
+    f.T.resize(n);
+    f.N.resize(n);
+    f.B.resize(n);
+    if (n == 0) return;
+    const int32_t tip = m.tip[bundle];
+    const int32_t face0 = m.faceOffset[bundle];
+    const double eps = 1e-12 * (1.0 + f.length);
     Vec3 prevN(0.0);
     for (std::size_t j = 0; j < n; ++j) {
-        f.t[j] = f.length > 0.0 ? f.s[j] * inv : 0.0;
         const double g = layerParam(o, tip, int64_t(j), int64_t(n));
-        int32_t k = std::min<int32_t>(std::max(0, tip - 1), int32_t(g));
-        double u = tip > 0 ? g - k : 0.0;
+        const int32_t k = std::min<int32_t>(std::max(0, tip - 1), int32_t(g));
+        const double u = tip > 0 ? g - k : 0.0;
         const std::size_t fa = std::size_t(face0 + k), fb = std::size_t(face0 + std::min(tip, k + 1));
         // Tangent: central differences, one-sided at the ends, the face normal when degenerate.
-        Vec3 d = P[std::min(n - 1, j + 1)] - P[j > 0 ? j - 1 : 0];
-        double dl = std::sqrt(dot(d, d));
+        const Vec3 d = P[std::min(n - 1, j + 1)] - P[j > 0 ? j - 1 : 0];
+        const double dl2 = dot(d, d);
         Vec3 T;
-        if (dl > 1e-12 * (1.0 + f.length)) T = d / dl;
+        if (dl2 > eps * eps) T = d * (1.0 / std::sqrt(dl2));
         else {
             T = (1.0 - u) * ff.normal[fa] + u * ff.normal[fb];
-            double tl = std::sqrt(dot(T, T));
+            const double tl = std::sqrt(dot(T, T));
             T = tl > 0.0 ? T / tl : Vec3(0, 0, 1);
         }
-        Vec3 R = (1.0 - u) * ff.ref[fa] + u * ff.ref[fb];
+        const Vec3 R = (1.0 - u) * ff.ref[fa] + u * ff.ref[fb];
         Vec3 N = R - dot(R, T) * T;
         double nl = dot(N, N);
         if (nl < 1e-16) {
@@ -100,7 +113,7 @@ void strandFrame(StrandFrame& f, const FaceFrames& ff, const MeshData& m, int32_
             nl = dot(N, N);
             if (nl < 1e-16) { N = anyOrthogonal(T); nl = 1.0; }
         }
-        N /= std::sqrt(nl);
+        N *= 1.0 / std::sqrt(nl);
         f.T[j] = T;
         f.N[j] = N;
         f.B[j] = cross(T, N);
@@ -108,35 +121,64 @@ void strandFrame(StrandFrame& f, const FaceFrames& ff, const MeshData& m, int32_
     }
 }
 
-void addFractalNoise(double* out, const double* x, std::size_t n, uint64_t seed, uint64_t stream,
+void addFractalNoise(double* outA, double* outB, const double* x, std::size_t n, uint64_t seed, uint64_t stream,
                      int32_t octaves, double lacunarity, double gain, double scale)
 {
     double var = 0.0, g = 1.0;
     for (int32_t o = 0; o < octaves; ++o, g *= gain) var += g * g;
     const double norm = scale / std::sqrt(var * kValueNoiseVariance);
+    const double toUnit = 2.0 / 4294967296.0;  // 32 random bits -> [0, 2)
     double freq = 1.0, amp = 1.0;
     for (int32_t o = 0; o < octaves; ++o, freq *= lacunarity, amp *= gain) {
         const uint64_t st = stream * 64 + uint64_t(o);
         // A random offset per octave (and stream) decorrelates octaves and strands and makes
         // the position inside a lattice cell uniform.
         const double offset = 1024.0 + 1024.0 * uniform01(seed, st, ~uint64_t(0));
+        // hash3(seed, st, k) with the part that does not depend on k hoisted out.
+        const uint64_t base = mix64(mix64(seed) ^ (st * 0xd1b54a32d192ed03ull));
         int64_t cached = INT64_MIN;
-        double l0 = 0.0, l1 = 0.0;
+        double a0 = 0.0, a1 = 0.0, b0 = 0.0, b1 = 0.0;
         const double a = amp * norm;
         for (std::size_t j = 0; j < n; ++j) {
-            const double p = x[j] * freq + offset;
-            const double fl = std::floor(p);
-            const int64_t k = int64_t(fl);
+            const double p = x[j] * freq + offset;  // positive: truncation is floor
+            const int64_t k = int64_t(p);
             if (k != cached) {
-                if (k == cached + 1) { l0 = l1; }
-                else { l0 = 2.0 * uniform01(seed, st, uint64_t(k)) - 1.0; }
-                l1 = 2.0 * uniform01(seed, st, uint64_t(k + 1)) - 1.0;
+                if (k == cached + 1) { a0 = a1; b0 = b1; }
+                else {
+                    const uint64_t h = mix64(base ^ uint64_t(k));
+                    a0 = double(h >> 32) * toUnit - 1.0;
+                    b0 = double(h & 0xffffffffull) * toUnit - 1.0;
+                }
+                const uint64_t h = mix64(base ^ uint64_t(k + 1));
+                a1 = double(h >> 32) * toUnit - 1.0;
+                b1 = double(h & 0xffffffffull) * toUnit - 1.0;
                 cached = k;
             }
-            const double u = p - fl;
+            const double u = p - double(k);
             const double fade = u * u * u * (u * (u * 6.0 - 15.0) + 10.0);
-            out[j] += a * (l0 + fade * (l1 - l0));
+            outA[j] += a * (a0 + fade * (a1 - a0));
+            if (outB) outB[j] += a * (b0 + fade * (b1 - b0));
         }
+    }
+}
+
+void evaluateRamp(const Ramp& r, const double* t, std::size_t n, double scale, double* out)
+{
+    if (r.t.size() <= 1) {
+        const double v = scale * (r.t.empty() ? 1.0 : r.v[0]);
+        for (std::size_t j = 0; j < n; ++j) out[j] = v;
+        return;
+    }
+    std::size_t k = 0;  // segment [r.t[k], r.t[k+1]]
+    const std::size_t last = r.t.size() - 1;
+    for (std::size_t j = 0; j < n; ++j) {
+        const double x = t[j];
+        if (x <= r.t[0]) { out[j] = scale * r.v[0]; continue; }
+        if (x >= r.t[last]) { out[j] = scale * r.v[last]; continue; }
+        while (k + 1 < last && x >= r.t[k + 1]) ++k;
+        const double t0 = r.t[k], t1 = r.t[k + 1];
+        const double u = t1 > t0 ? (x - t0) / (t1 - t0) : 1.0;
+        out[j] = scale * (r.v[k] + u * (r.v[k + 1] - r.v[k]));
     }
 }
 

@@ -312,49 +312,77 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
         }
     }
     const FaceFrames ff = buildFaceFrames(m);
+    bool needFrame = false;
+    for (const Prepared& p : ops) needFrame = needFrame || p.op->type <= StyleOpType::Noise || p.op->type == StyleOpType::Strays;
 
-    std::vector<float> outPoints(st.points.size());
-    std::vector<float> outWidths(st.widths.size());
+    // Without a progress callback nothing can interrupt the loop below (every check is done),
+    // so it styles in place; with one, into new arrays swapped in at the end, so a cancel
+    // leaves the strands as they were.
+    const bool inPlace = !progress;
+    std::vector<float> outPoints, outWidths;
+    if (!inPlace) {
+        outPoints.resize(st.points.size());
+        outWidths.resize(st.widths.size());
+    }
+    float* const outP = inPlace ? st.points.data() : outPoints.data();
+    float* const outW = inPlace ? st.widths.data() : outWidths.data();
     std::vector<int64_t> counts(N);
     parallelChunks(N, 256, progress, 0.0, anyCut ? 0.9 : 1.0, [&](std::size_t b0, std::size_t e0) {
         Work w;
         for (std::size_t i = b0; i < e0; ++i) {
             const int64_t off = st.offsets[i];
-            std::size_t n = std::size_t(st.offsets[i + 1] - off);
+            const std::size_t n0 = std::size_t(st.offsets[i + 1] - off);
+            std::size_t n = n0;
             const float* src = st.points.data() + 3 * off;
             const float* srcW = st.widths.data() + off;
-            float* dst = outPoints.data() + 3 * off;
-            float* dstW = outWidths.data() + off;
+            float* dst = outP + 3 * off;
+            float* dstW = outW + off;
             counts[i] = int64_t(n);
-            const bool mine = inGroup(st, i, onlyGroup);
-            if (!mine || n < 2) {
-                std::copy(src, src + 3 * n, dst);
-                std::copy(srcW, srcW + n, dstW);
+            if (!inGroup(st, i, onlyGroup) || n < 2) {
+                if (!inPlace) {
+                    std::copy(src, src + 3 * n, dst);
+                    std::copy(srcW, srcW + n, dstW);
+                }
                 continue;
             }
             w.base.resize(n);
             for (std::size_t j = 0; j < n; ++j) w.base[j] = Vec3(src[3 * j], src[3 * j + 1], src[3 * j + 2]);
             w.P = w.base;
-            std::copy(srcW, srcW + n, dstW);
-            strandFrame(w.frame, ff, m, st.bundleIds[i], st.synthesis, w.base.data(), n);
+            if (!inPlace) std::copy(srcW, srcW + n, dstW);
             StrandFrame& F = w.frame;
+            strandArcLength(F, w.base.data(), n);
+            bool haveFrame = false;
             double tipIndex = double(n - 1);  // base index of the (possibly cut) tip
             for (const Prepared& p : ops) {
                 const StyleOp& op = *p.op;
                 const double weight = op.amount * maskWeight(p, st, i);
                 if (weight == 0.0) continue;
                 const uint64_t sd = p.seed;
+                if (needFrame && !haveFrame && op.type != StyleOpType::Clump && op.type != StyleOpType::Length &&
+                    op.type != StyleOpType::Twist) {
+                    strandFrameVectors(F, ff, m, st.bundleIds[i], st.synthesis, w.base.data(), n0);
+                    if (n < n0) {  // cut before: the tip's frame at its base index
+                        const double u = tipIndex - double(n - 2);
+                        const std::size_t j = n - 1;
+                        F.T[j] = glm::normalize(F.T[j - 1] + u * (F.T[j] - F.T[j - 1]));
+                        Vec3 nn = F.N[j - 1] + u * (F.N[j] - F.N[j - 1]);
+                        F.N[j] = glm::normalize(nn - glm::dot(nn, F.T[j]) * F.T[j]);
+                        F.B[j] = glm::cross(F.T[j], F.N[j]);
+                    }
+                    haveFrame = true;
+                }
                 w.a.resize(n);
-                for (std::size_t j = 0; j < n; ++j) w.a[j] = weight * p.ramp.evaluate(F.t[j]);
+                evaluateRamp(p.ramp, F.t.data(), n, weight, w.a.data());
                 switch (op.type) {
                 case StyleOpType::Curl: {
                     const double r = op.radius * (1.0 + op.variation * (2.0 * uniform01(sd, kRadius, i) - 1.0));
                     const double f = op.frequency * (1.0 + op.variation * (2.0 * uniform01(sd, kFrequency, i) - 1.0));
                     const double ph = kTwoPi * uniform01(sd, kPhase, i);
                     for (std::size_t j = 0; j < n; ++j) {
-                        const double th = kTwoPi * f * F.s[j] + ph;
+                        double sn, cs;
+                        fastSinCos(kTwoPi * f * F.s[j] + ph, sn, cs);
                         const double ar = w.a[j] * r;
-                        w.P[j] += ar * (std::cos(th) * F.N[j] + std::sin(th) * F.B[j]);
+                        w.P[j] += (ar * cs) * F.N[j] + (ar * sn) * F.B[j];
                     }
                     break;
                 }
@@ -365,8 +393,10 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
                     const double psi = (op.angle + op.angleVariation * (2.0 * uniform01(sd, kAngle, i) - 1.0)) * (kTwoPi / 360.0);
                     const double cp = std::cos(psi), sp = std::sin(psi);
                     for (std::size_t j = 0; j < n; ++j) {
-                        const double d = w.a[j] * A * std::sin(kTwoPi * f * F.s[j] + ph);
-                        w.P[j] += d * (cp * F.N[j] + sp * F.B[j]);
+                        double sn, cs;
+                        fastSinCos(kTwoPi * f * F.s[j] + ph, sn, cs);
+                        const double d = w.a[j] * A * sn;
+                        w.P[j] += (d * cp) * F.N[j] + (d * sp) * F.B[j];
                     }
                     break;
                 }
@@ -379,27 +409,32 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
                     for (std::size_t j = 0; j < n; ++j) w.x[j] = F.s[j] * op.frequency;
                     w.nx.assign(n, 0.0);
                     w.ny.assign(n, 0.0);
-                    w.nz.assign(n, 0.0);
+                    if (three) w.nz.assign(n, 0.0);
                     const uint64_t ss = hash3(sd, kNoiseSeed, i);
                     const double c = three ? op.correlation : 0.0;
                     const double own = std::sqrt(1.0 - c), shared = std::sqrt(c);
-                    double* axes[3] = {w.nx.data(), w.ny.data(), w.nz.data()};
-                    for (int ax = 0; ax < (three ? 3 : 2); ++ax) {
-                        if (own > 0.0) addFractalNoise(axes[ax], w.x.data(), n, ss, uint64_t(ax), op.octaves, op.lacunarity, op.gain, own);
-                        if (shared > 0.0)
-                            addFractalNoise(axes[ax], w.x.data(), n, hash3(sd, kBundleNoise, uint64_t(st.bundleIds[i])), uint64_t(ax),
-                                            op.octaves, op.lacunarity, op.gain, shared);
+                    const uint64_t bs = hash3(sd, kBundleNoise, uint64_t(st.bundleIds[i]));
+                    if (own > 0.0) {
+                        addFractalNoise(w.nx.data(), w.ny.data(), w.x.data(), n, ss, 0, op.octaves, op.lacunarity, op.gain, own);
+                        if (three) addFractalNoise(w.nz.data(), nullptr, w.x.data(), n, ss, 1, op.octaves, op.lacunarity, op.gain, own);
+                    }
+                    if (shared > 0.0) {
+                        addFractalNoise(w.nx.data(), w.ny.data(), w.x.data(), n, bs, 0, op.octaves, op.lacunarity, op.gain, shared);
+                        addFractalNoise(w.nz.data(), nullptr, w.x.data(), n, bs, 1, op.octaves, op.lacunarity, op.gain, shared);
                     }
                     for (std::size_t j = 0; j < n; ++j) {
                         const double A = w.a[j] * op.amplitude;
-                        w.P[j] += A * (w.nx[j] * F.N[j] + w.ny[j] * F.B[j] + w.nz[j] * F.T[j]);
+                        w.P[j] += (A * w.nx[j]) * F.N[j] + (A * w.ny[j]) * F.B[j];
                     }
+                    if (three)
+                        for (std::size_t j = 0; j < n; ++j) w.P[j] += (w.a[j] * op.amplitude * w.nz[j]) * F.T[j];
                     break;
                 }
                 case StyleOpType::Clump: {
                     if (!loadCentre(w, *p.centres, i, n, tipIndex)) break;
+                    const double tk = op.tightness, spread = op.tipSpread;
                     for (std::size_t j = 0; j < n; ++j) {
-                        double c = std::min(1.0, w.a[j] * op.tightness) * (1.0 - op.tipSpread * F.t[j]);
+                        const double c = std::min(1.0, w.a[j] * tk) * (1.0 - spread * F.t[j]);
                         w.P[j] += c * (w.C[j] - w.P[j]);
                     }
                     break;
@@ -435,15 +470,16 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
                     // quantity of the tip is interpolated the same way.
                     auto lerp = [u](const auto& a, const auto& b) { return a + u * (b - a); };
                     w.P[j] = lerp(w.P[j - 1], w.P[j]);
-                    F.T[j] = glm::normalize(lerp(F.T[j - 1], F.T[j]));
-                    F.N[j] = lerp(F.N[j - 1], F.N[j]);
-                    F.N[j] = glm::normalize(F.N[j] - glm::dot(F.N[j], F.T[j]) * F.T[j]);
-                    F.B[j] = glm::cross(F.T[j], F.N[j]);
+                    if (haveFrame) {
+                        F.T[j] = glm::normalize(lerp(F.T[j - 1], F.T[j]));
+                        F.N[j] = lerp(F.N[j - 1], F.N[j]);
+                        F.N[j] = glm::normalize(F.N[j] - glm::dot(F.N[j], F.T[j]) * F.T[j]);
+                        F.B[j] = glm::cross(F.T[j], F.N[j]);
+                    }
                     F.s[j] = lerp(F.s[j - 1], F.s[j]);
                     F.t[j] = lerp(F.t[j - 1], F.t[j]);
-                    const double prevIndex = double(j - 1);
                     const double jIndex = j + 1 == n ? tipIndex : double(j);
-                    tipIndex = prevIndex + u * (jIndex - prevIndex);
+                    tipIndex = double(j - 1) + u * (jIndex - double(j - 1));
                     dstW[j] = float(dstW[j - 1] + u * (dstW[j] - dstW[j - 1]));
                     n = j + 1;
                     break;
@@ -462,8 +498,10 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
     bool cut = false;
     for (std::size_t i = 0; i < N && !cut; ++i) cut = counts[i] != st.offsets[i + 1] - st.offsets[i];
     if (!cut) {
-        st.points.swap(outPoints);
-        st.widths.swap(outWidths);
+        if (!inPlace) {
+            st.points.swap(outPoints);
+            st.widths.swap(outWidths);
+        }
         return;
     }
     std::vector<int64_t> offsets(N + 1, 0);
@@ -473,8 +511,8 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
     parallelChunks(N, 4096, {}, 0.0, 0.0, [&](std::size_t b0, std::size_t e0) {
         for (std::size_t i = b0; i < e0; ++i) {
             const int64_t so = st.offsets[i], d = offsets[i];
-            std::copy(outPoints.data() + 3 * so, outPoints.data() + 3 * (so + counts[i]), points.data() + 3 * d);
-            std::copy(outWidths.data() + so, outWidths.data() + so + counts[i], widths.data() + d);
+            std::copy(outP + 3 * so, outP + 3 * (so + counts[i]), points.data() + 3 * d);
+            std::copy(outW + so, outW + so + counts[i], widths.data() + d);
         }
     });
     st.offsets.swap(offsets);

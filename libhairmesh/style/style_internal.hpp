@@ -46,6 +46,10 @@ struct StrandFrame {
 };
 void strandFrame(StrandFrame& f, const FaceFrames& ff, const MeshData& m, int32_t bundle,
                  const SynthesisOptions& o, const Vec3* points, std::size_t count);
+// The two halves of strandFrame: s, t and length; then T, N, B (s and t not needed).
+void strandArcLength(StrandFrame& f, const Vec3* points, std::size_t count);
+void strandFrameVectors(StrandFrame& f, const FaceFrames& ff, const MeshData& m, int32_t bundle,
+                        const SynthesisOptions& o, const Vec3* points, std::size_t count);
 
 // Rotate v about the unit axis a by angle (Rodrigues).
 inline Vec3 rotateAbout(const Vec3& v, const Vec3& a, double angle)
@@ -60,10 +64,35 @@ inline Vec3 rotateAbout(const Vec3& v, const Vec3& a, double angle)
 // values uniform in [-1, 1] (variance 1/3), quintic fade f: (2/3) * integral of f^2 = 181/693.
 constexpr double kValueNoiseVariance = 181.0 / 693.0;
 
-// Fractal (fBm) value noise along a strand: out[j] += scale * sum_o gain^o n_o(x_j * lac^o),
-// with the sum normalised to unit RMS. Each octave has its own random stream and offset.
-void addFractalNoise(double* out, const double* x, std::size_t count, uint64_t seed, uint64_t stream,
+// Fractal (fBm) value noise along a strand: a[j] += scale * sum_o gain^o n_o(x_j * lac^o),
+// with the sum normalised to unit RMS; b (when not null) gets an independent second axis from
+// the other half of the same lattice hashes. Each octave has its own stream and offset.
+// x must be non-negative and ascending.
+void addFractalNoise(double* a, double* b, const double* x, std::size_t count, uint64_t seed, uint64_t stream,
                      int32_t octaves, double lacunarity, double gain, double scale);
+
+// sin and cos to about 1e-11 for |x| < 1e9 (Cody-Waite reduction, Taylor polynomials on
+// [-pi/4, pi/4]); several times faster than libm's, which is used beyond that range.
+inline void fastSinCos(double x, double& s, double& c)
+{
+    if (!(std::abs(x) < 1e9)) { s = std::sin(x); c = std::cos(x); return; }
+    const double q = x * 0.63661977236758134308;
+    const int64_t k = int64_t(q + (q >= 0.0 ? 0.5 : -0.5));
+    const double kd = double(k);
+    const double r = (x - kd * 1.57079632679489655800e+00) - kd * 6.12323399573676603587e-17;
+    const double r2 = r * r;
+    const double sr = r * (1.0 + r2 * (-1.0 / 6 + r2 * (1.0 / 120 + r2 * (-1.0 / 5040 + r2 * (1.0 / 362880 + r2 * (-1.0 / 39916800))))));
+    const double cr = 1.0 + r2 * (-0.5 + r2 * (1.0 / 24 + r2 * (-1.0 / 720 + r2 * (1.0 / 40320 + r2 * (-1.0 / 3628800 + r2 * (1.0 / 479001600))))));
+    switch (k & 3) {
+    case 0: s = sr; c = cr; break;
+    case 1: s = cr; c = -sr; break;
+    case 2: s = -sr; c = -cr; break;
+    default: s = -cr; c = sr; break;
+    }
+}
+
+// out[j] = scale * ramp(t[j]) for ascending t.
+void evaluateRamp(const Ramp& ramp, const double* t, std::size_t count, double scale, double* out);
 
 // Checks that strands carry an embedding of this mesh; throws Error(InvalidArgument) naming
 // what. With layout, also that every strand has its synthesis layout's point count.

@@ -150,8 +150,7 @@ Strands populateWisps(const Strands& curves, const HairMesh& mesh, const WispOpt
                     X.resize(n);
                     for (std::size_t j = 0; j < n; ++j) X[j] = F.s[j] * o.variationFrequency;
                     const uint64_t ss = hash3(o.seed, kWander, i);
-                    addFractalNoise(nx.data(), X.data(), n, ss, 0, 2, 2.0, 0.5, o.variation);
-                    addFractalNoise(ny.data(), X.data(), n, ss, 1, 2, 2.0, 0.5, o.variation);
+                    addFractalNoise(nx.data(), ny.data(), X.data(), n, ss, 0, 2, 2.0, 0.5, o.variation);
                 }
                 Q.resize(n);
                 float* wid = s.widths.data() + s.offsets[i];

@@ -1,0 +1,1 @@
+target_compile_definitions(bench_style PRIVATE HAIRMESH_BENCH_DATA="${PROJECT_SOURCE_DIR}/examples/data")
