@@ -1,5 +1,7 @@
 #include "cli/cli.hpp"
 
+#include <hairmesh/hairmesh_plugin.h>
+#include <hairmesh/plugins.hpp>
 #include <hairmesh/style.hpp>
 
 #include <glm/common.hpp>
@@ -11,14 +13,36 @@ using namespace hairmesh::cli;
 
 namespace {
 
+// "key=value;key=value" (values may hold commas, e.g. color=0.3,0.2,0.1).
+std::vector<std::pair<std::string, std::string>> parseExportOptions(const std::string& text)
+{
+    std::vector<std::pair<std::string, std::string>> out;
+    std::size_t start = 0;
+    while (start < text.size()) {
+        std::size_t end = text.find(';', start);
+        if (end == std::string::npos) end = text.size();
+        std::string item = text.substr(start, end - start);
+        start = end + 1;
+        if (item.empty()) continue;
+        auto eq = item.find('=');
+        if (eq == std::string::npos || eq == 0) throw Usage("--options expects KEY=VALUE items, not '" + item + "'");
+        out.emplace_back(item.substr(0, eq), item.substr(eq + 1));
+    }
+    return out;
+}
+
 int cmdGrow(int argc, char** argv)
 {
     Args a = parse(argc, argv, 2, {"poisson"},
                    {"count", "density", "seed", "samples-per-segment", "points-per-strand", "spline", "root-width",
-                    "tip-width", "threads", "output", "poisson-radius", "style"});
+                    "tip-width", "threads", "output", "poisson-radius", "style", "plugin", "options"});
     if (a.has("help")) {
         std::printf(
-            "usage: hairmesh grow MESH (--count N | --density D) [options] -o OUT.hair\n"
+            "usage: hairmesh grow MESH (--count N | --density D) [options] -o OUT\n"
+            "  -o OUT                    output; the exporter is chosen by extension (.hair, .pov,\n"
+            "                            ... see 'hairmesh plugins') or by --plugin\n"
+            "  --plugin ID               exporter id, whatever the extension\n"
+            "  --options \"K=V;K=V\"       exporter options ('hairmesh plugins --help ID')\n"
             "  --count N                 strands in all, spread over the root faces by area\n"
             "  --density D               strands per unit of root area (mesh units squared)\n"
             "  --seed S                  random seed (default 0); same seed, same output\n"
@@ -32,7 +56,7 @@ int cmdGrow(int argc, char** argv)
             "  --style FILE.json         style, hair groups, wisps or cylinders (docs/styling.md)\n");
         return 0;
     }
-    if (a.positional.size() != 1 || !a.has("output")) throw Usage("grow needs MESH and -o OUT.hair");
+    if (a.positional.size() != 1 || !a.has("output")) throw Usage("grow needs MESH and -o OUT");
     if (!a.has("count") && !a.has("density") && !a.has("style")) throw Usage("grow needs --count or --density");
     GrowOptions g;
     g.count = a.integer("count", 0);
@@ -55,6 +79,22 @@ int cmdGrow(int argc, char** argv)
     if (threads > 0) setMaxThreads(int(threads));
     g.progress = terminalProgress("grow");
 
+    // Choose the exporter before growing, so a bad extension or id fails fast.
+    std::string out = a.str("output");
+    ExportOptions eo;
+    eo.pluginId = a.str("plugin");
+    eo.options = parseExportOptions(a.str("options"));
+    PluginRegistry& reg = PluginRegistry::global();
+    PluginRef exporter = eo.pluginId.empty() ? reg.findByExtension(out) : reg.find(eo.pluginId);
+    if (!exporter) {
+        std::string known;
+        for (auto& p : reg.plugins())
+            for (auto& e : p.info().extensions) known += " " + e;
+        throw Usage(eo.pluginId.empty() ? "no exporter for " + out + " (extensions:" + known + ")"
+                                        : "no exporter with id '" + eo.pluginId + "' (see hairmesh plugins)");
+    }
+    if (!(exporter.info().flags & HM_PLUGIN_FLAG_NEEDS_STRANDS)) throw Usage("exporter '" + exporter.info().id + "' does not write strands");
+
     HairMesh m = openMesh(a.positional[0]);
     auto t0 = std::chrono::steady_clock::now();
     // Read the style before growing, so a bad file fails fast.
@@ -63,14 +103,13 @@ int cmdGrow(int argc, char** argv)
     Strands s = a.has("style") ? growWithDocument(m, doc, g) : grow(m, g);
     auto t1 = std::chrono::steady_clock::now();
     if (s.strandCount() == 0) throw std::runtime_error("no strands grown (does the mesh have layers above the root?)");
-    std::string out = a.str("output");
-    if (!endsWith(out, ".hair")) throw Usage("the output must be a .hair file");
-    writeHair(s, out);
-    std::printf("wrote %s: %zu strands, %zu points (grown in %.1f ms)\n", out.c_str(), s.strandCount(), s.pointCount(),
+    exportFile(exporter, out, &s, &m, eo);
+    std::printf("wrote %s (%s): %zu strands, %zu points (grown in %.1f ms)\n", out.c_str(),
+                exporter.info().id.c_str(), s.strandCount(), s.pointCount(),
                 std::chrono::duration<double, std::milli>(t1 - t0).count());
     return 0;
 }
 
-Command registration("grow", "sample roots and trace strands, write .hair", cmdGrow);
+Command registration("grow", "sample roots and trace strands, export them (.hair, .pov, ...)", cmdGrow);
 
 } // namespace
