@@ -56,6 +56,8 @@ HairMesh makeMesh()
     return m;
 }
 
+double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+
 struct Peer {
     std::vector<std::unique_ptr<Far::TopologyRefiner>> refiners;
     std::vector<std::vector<Point>> src, dst;
@@ -102,13 +104,54 @@ void buildPeer(const HairMesh& m, Peer& peer)
     }
 }
 
+// OpenSubdiv with one refiner for the root layer reused for every layer (valid here: every
+// layer of this mesh is a relabelled copy of the root layer), interpolating all layers.
+double sharedRefiner(const HairMesh& m, std::vector<std::vector<Point>>& out)
+{
+    auto t0 = Clock::now();
+    const auto pos = m.positions();
+    const int32_t L = m.layerCount();
+    const int32_t B = int32_t(m.bundleCount());
+    std::vector<int32_t> counts(B), verts;
+    std::vector<int32_t> local(m.vertexCount(), -1);
+    int32_t n = 0;
+    for (int32_t b = 0; b < B; ++b) {
+        auto f = m.bundleFace(b, 0);
+        counts[b] = int32_t(f.size());
+        for (int32_t v : f) {
+            if (local[v] < 0) local[v] = n++;
+            verts.push_back(local[v]);
+        }
+    }
+    Far::TopologyDescriptor desc;
+    desc.numVertices = n;
+    desc.numFaces = B;
+    desc.numVertsPerFace = counts.data();
+    desc.vertIndicesPerFace = verts.data();
+    Sdc::Options so;
+    so.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
+    using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
+    std::unique_ptr<Far::TopologyRefiner> r(Factory::Create(desc, Factory::Options(Sdc::SCHEME_CATMARK, so)));
+    r->RefineUniform(Far::TopologyRefiner::UniformOptions(1));
+    out.assign(L, {});
+    std::vector<Point> src(n);
+    for (int32_t k = 0; k < L; ++k) {
+        for (int32_t b = 0; b < B; ++b) {
+            auto f0 = m.bundleFace(b, 0);
+            auto fk = m.bundleFace(b, k);
+            for (std::size_t i = 0; i < f0.size(); ++i) src[local[f0[i]]].p = pos[fk[i]];
+        }
+        out[k].resize(r->GetLevel(1).GetNumVertices());
+        Far::PrimvarRefinerReal<double>(*r).Interpolate(1, src, out[k]);
+    }
+    return ms(t0, Clock::now());
+}
+
 void interpolateOnly(Peer& peer)
 {
     for (std::size_t k = 0; k < peer.refiners.size(); ++k)
         Far::PrimvarRefinerReal<double>(*peer.refiners[k]).Interpolate(1, peer.src[k], peer.dst[k]);
 }
-
-double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
 
 double median(std::vector<double> v)
 {
@@ -127,7 +170,7 @@ int main(int argc, char** argv)
     std::printf("mesh: %zu bundles, %d layers, %zu vertices, %zu faces; one Catmull-Clark level; median of %d\n\n",
                 mesh.bundleCount(), mesh.layerCount(), mesh.vertexCount(), mesh.faceCount(), reps);
     const int threads = maxThreads();
-    std::vector<double> ours, ours1, peerFull, peerInterp, partial;
+    std::vector<double> ours, ours1, peerFull, peerInterp, peerShared, partial;
     std::size_t resultVertices = 0, peerVertices = 0;
     std::vector<int32_t> some;
     for (int32_t b = 0; b < int32_t(mesh.bundleCount()); b += 100) some.push_back(b);
@@ -164,6 +207,10 @@ int main(int argc, char** argv)
             for (auto& d : peer.dst) peerVertices += d.size();
         }
         {
+            std::vector<std::vector<Point>> out;
+            peerShared.push_back(sharedRefiner(mesh, out));
+        }
+        {
             HairMesh m = mesh;
             auto t0 = Clock::now();
             subdivide(m, SubdivScheme::CatmullClark, some, 1);
@@ -186,6 +233,9 @@ int main(int argc, char** argv)
     std::printf("| subdivideAll, Catmull-Clark, 1 level (ours, new hair mesh), %d threads | %.1f | | |\n", threads, o);
     std::printf("| OpenSubdiv alone: per layer refiner + RefineUniform(1) + PrimvarRefiner | %.1f | %.2f | %.2f |\n",
                 p, o1 / p, o / p);
+    const double sh = median(peerShared);
+    std::printf("| OpenSubdiv, one refiner for the root layer reused on all 10 layers | %.1f | %.2f | %.2f |\n", sh,
+                o1 / sh, o / sh);
     std::printf("| OpenSubdiv PrimvarRefiner::Interpolate only (refiners prebuilt) | %.1f | %.2f | %.2f |\n", i,
                 o1 / i, o / i);
     std::printf("| subdivide 1%% of the bundles (%zu), Catmull-Clark, 1 level (ours, %d threads) | %.1f | | |\n",

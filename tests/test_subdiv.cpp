@@ -662,3 +662,30 @@ TEST_CASE("the CLI subdivides a mesh file")
     CHECK(f == nullptr);
     if (f) std::fclose(f);
 }
+
+TEST_CASE("hairmesh edit --subdivide runs with the other edits")
+{
+    HairMesh m = cubeMesh();
+    addLayers(m, 1);
+    const std::string in = std::string(HAIRMESH_TEST_TMP) + "/subdiv_edit_in.hmesh";
+    const std::string out = std::string(HAIRMESH_TEST_TMP) + "/subdiv_edit_out.hmesh";
+    saveMesh(m, in);
+    std::remove(out.c_str());
+    const std::string cli = HAIRMESH_CLI;
+    REQUIRE(std::system((cli + " edit " + in + " --subdivide catmull-clark:2 --subdivide 'cc bundles=0,1' -o " + out +
+                         " > /dev/null").c_str()) == 0);
+    HairMesh expect = m;
+    subdivideAll(expect, SubdivScheme::CatmullClark, 2);
+    std::vector<int32_t> sel = {0, 1};
+    subdivide(expect, SubdivScheme::CatmullClark, sel, 1);
+    HairMesh got = loadMesh(out);
+    CHECK(got.topologyHash() == expect.topologyHash());
+    CHECK(got.hash() == expect.hash());
+    const std::string bad = std::string(HAIRMESH_TEST_TMP) + "/subdiv_edit_bad.hmesh";
+    std::remove(bad.c_str());
+    CHECK(std::system((cli + " edit " + in + " --subdivide loop -o " + bad + " 2> /dev/null").c_str()) != 0);
+    CHECK(std::system((cli + " edit " + in + " --subdivide cc:x -o " + bad + " 2> /dev/null").c_str()) != 0);
+    FILE* f = std::fopen(bad.c_str(), "rb");
+    CHECK(f == nullptr);
+    if (f) std::fclose(f);
+}

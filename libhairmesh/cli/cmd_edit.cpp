@@ -3,6 +3,7 @@
 // of the table in editOps(): a name, a usage line, its key=value options and a function.
 #include "cli/cli.hpp"
 
+#include <hairmesh/subdiv.hpp>
 #include <hairmesh/topology.hpp>
 
 #include <algorithm>
@@ -180,6 +181,18 @@ EditResult applyDivideEdge(HairMesh& m, const OpArgs& a)
     a.count(1, 1, "one edge A-B");
     return edgeDivide(m, a.edges()[0], a.number("t", 0.5));
 }
+// "catmull-clark[:LEVELS]" or "loop[:LEVELS]", all bundles unless bundles= (docs/subdivision.md).
+EditResult applySubdivide(HairMesh& m, const OpArgs& a)
+{
+    a.count(1, 1, "catmull-clark or loop, optionally :LEVELS");
+    const std::string& s = a.items[0];
+    const auto colon = s.find(':');
+    const int32_t levels = colon == std::string::npos ? 1 : a.integer(s.substr(colon + 1));
+    const SubdivScheme scheme = parseSubdivScheme(s.substr(0, colon));
+    auto bundles = a.integers(a.list("bundles"));
+    if (!a.opts.count("bundles")) return subdivideAll(m, scheme, levels);
+    return subdivide(m, scheme, sp(bundles), levels);
+}
 
 const std::vector<EditOp>& editOps()
 {
@@ -194,7 +207,7 @@ const std::vector<EditOp>& editOps()
         {"weld-edge", "weld-edge A-B A-B [A-B...] [at=mean|first]", {"at"}, applyWeldEdge},
         {"divide-face", "divide-face FACE CORNER CORNER", {}, applyDivideFace},
         {"divide-edge", "divide-edge A-B [t=T]", {"t"}, applyDivideEdge},
-        // Further operations (subdivision) add one entry here and one apply function.
+        {"subdivide", "subdivide catmull-clark|loop[:LEVELS] [bundles=B,B...]", {"bundles"}, applySubdivide},
     };
     return ops;
 }
