@@ -1,5 +1,5 @@
 // Seeded random sequences mixing subdivision (full and partial, Catmull-Clark and Loop) with
-// extrusion and position edits. After every step: validate(); after a partial subdivision the
+// extrusion, vertex separate, layer insert and position edits. After every step: validate(); after a partial subdivision the
 // selected bundles' children equal those of subdividing everything, and bundles sharing no root
 // vertex with the selection are unchanged; after a refusal the mesh is unchanged. Each sequence
 // ends with a save/load round trip. HAIRMESH_SUBDIV_RANDOM_SEQUENCES=N runs more sequences.
@@ -7,6 +7,7 @@
 
 #include <hairmesh/hairmesh.hpp>
 #include <hairmesh/subdiv.hpp>
+#include <hairmesh/topology.hpp>
 
 #include <cmath>
 #include <cstdlib>
@@ -128,13 +129,13 @@ TEST_CASE("random sequences of subdivision and extrusion keep the hair mesh vali
     int sequences = 120;
     if (const char* e = std::getenv("HAIRMESH_SUBDIV_RANDOM_SEQUENCES")) sequences = std::max(1, std::atoi(e));
     const int maxSteps = 8;
-    int subdivisions = 0, refusals = 0;
+    int subdivisions = 0, refusals = 0, otherEdits = 0;
     for (int seq = 0; seq < sequences; ++seq) {
         const uint64_t seed = 0x5eed0000u + uint64_t(seq);
         std::mt19937 rng{uint32_t(seed)};
         HairMesh m = startMesh(rng);
         for (int step = 0; step < maxSteps; ++step) {
-            const int op = int(rng() % 5);
+            const int op = int(rng() % 7);
             const int32_t B = int32_t(m.bundleCount());
             if (op <= 1 || m.faceCount() > 1500) {
                 // Extrude a random non-empty subset of tip faces.
@@ -147,6 +148,26 @@ TEST_CASE("random sequences of subdivision and extrusion keep the hair mesh vali
                 o.mode = ExtrudeOptions::Mode::Translate;
                 o.translation = Vec3(0.1 * double(int(rng() % 5) - 2), 0.05 * double(rng() % 3), 1.0);
                 m.extrude(pick, o);
+            } else if (op >= 5) {
+                // Separate a vertex above the root (bundles then part on higher layers) or
+                // insert a layer; these may refuse, and must then change nothing.
+                const HairMesh before = m;
+                try {
+                    if (op == 5) {
+                        const int32_t v = int32_t(rng() % m.vertexCount());
+                        if (m.vertexLayers()[v] == 0) continue;
+                        vertexSeparate(m, v);
+                    } else {
+                        const int32_t f = int32_t(rng() % m.faceCount());
+                        if (m.face(f).layer == 0) continue;
+                        std::vector<int32_t> one = {f};
+                        layerInsert(m, one);
+                    }
+                    ++otherEdits;
+                } catch (const Error& e) {
+                    INFO(failure(seed, step, e.what()));
+                    REQUIRE(m.hash() == before.hash());
+                }
             } else if (op == 2) {
                 // Move the vertices of one layer a little.
                 auto pos = m.positions();
@@ -188,4 +209,5 @@ TEST_CASE("random sequences of subdivision and extrusion keep the hair mesh vali
     }
     CHECK(subdivisions > sequences);
     CHECK(refusals > 0);
+    CHECK(otherEdits > sequences / 4);
 }
