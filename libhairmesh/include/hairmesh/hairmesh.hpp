@@ -6,6 +6,7 @@
 #include <hairmesh/io.hpp>
 #include <hairmesh/mesh.hpp>
 #include <hairmesh/strands.hpp>
+#include <hairmesh/subdiv.hpp>
 #include <hairmesh/threads.hpp>
 #include <hairmesh/topology.hpp>
 #include <hairmesh/version.h>
