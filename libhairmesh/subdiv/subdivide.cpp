@@ -484,7 +484,8 @@ EditResult subdivide(HairMesh& mesh, SubdivScheme scheme, Span<const int32_t> bu
     result.vertexMap.resize(V0);
     result.vertexOrigin.assign(V1, -1);
     for (int32_t v = 0; v < V0; ++v) result.vertexMap[v] = result.vertexOrigin[v] = v;
-    for (int32_t v = V0; v < V1; ++v) result.newVertices.push_back(v);
+    result.newVertices.resize(V1 - V0);
+    for (int32_t v = V0; v < V1; ++v) result.newVertices[v - V0] = v;
     result.faceOrigin.assign(F1, -1);
     for (int32_t b = 0; b < B; ++b)
         for (int32_t c = bundleOffsets[b]; c < bundleOffsets[b + 1]; ++c)
@@ -492,6 +493,7 @@ EditResult subdivide(HairMesh& mesh, SubdivScheme scheme, Span<const int32_t> bu
                 result.faceOrigin[current->faceOffset[c] + k] = m0.faceOffset[b] + k;
     std::vector<uint8_t> mappedTo(F1, 0);
     for (int32_t f : faceMap) mappedTo[f] = 1;
+    result.newFaces.reserve(F1 - F0);
     for (int32_t f = 0; f < F1; ++f)
         if (!mappedTo[f]) result.newFaces.push_back(f);
     result.faceMap.swap(faceMap);
