@@ -52,8 +52,8 @@ file(GLOB HAIRMESH_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/
 pybind11_add_module(_hairmesh MODULE ${HAIRMESH_PY_SOURCES})
 target_include_directories(_hairmesh PRIVATE ${HAIRMESH_ROOT}/libhairmesh ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(_hairmesh PRIVATE hairmesh)
-if(NOT HAIRMESH_PREBUILT)
-    add_dependencies(_hairmesh hairmesh)
+if(NOT HAIRMESH_PREBUILT AND TARGET hairmesh_povray)
+    add_dependencies(_hairmesh hairmesh_povray)
 endif()
 
 # Operations that landed after the foundation are bound when their module is in this checkout.

@@ -107,6 +107,9 @@ struct PyStrands {
     ViewSlot<int64_t> offsets;
     ViewSlot<int32_t> bundleIds;
     ViewSlot<int32_t> groupIds;
+    ViewSlot<int64_t> weightOffsets;
+    ViewSlot<double> weights;
+    ViewSlot<double> rootPoints;
     BusyState busy;
 
     PyStrands() = default;
@@ -180,7 +183,10 @@ void bindViews(py::module_& m);
 void bindMesh(py::module_& m);
 void bindStrands(py::module_& m);
 void bindExtensions(py::module_& m);  // operations that landed after the foundation
-void applyStyleOption(GrowOptions& options, py::object style);
+void bindStyle(py::module_& m);
+// grow(), or growStyled() when style is not None (style.cpp converts it with the GIL held);
+// the returned function runs without the GIL.
+std::function<Strands()> prepareGrow(const HairMesh& mesh, const GrowOptions& options, const py::object& style);
 
 } // namespace python
 } // namespace hairmesh

@@ -203,6 +203,9 @@ void PyStrands::detachAll()
     offsets.detach(strands.offsets);
     bundleIds.detach(strands.bundleIds);
     groupIds.detach(strands.groupIds);
+    weightOffsets.detach(strands.weightOffsets);
+    weights.detach(strands.weights);
+    rootPoints.detach(strands.rootPoints);
 }
 
 void PyStrands::settleAll(bool keep)
@@ -212,6 +215,9 @@ void PyStrands::settleAll(bool keep)
     offsets.settle(strands.offsets, keep);
     bundleIds.settle(strands.bundleIds, keep);
     groupIds.settle(strands.groupIds, keep);
+    weightOffsets.settle(strands.weightOffsets, keep);
+    weights.settle(strands.weights, keep);
+    rootPoints.settle(strands.rootPoints, keep);
 }
 
 void bindViews(py::module_& m)
@@ -247,4 +253,5 @@ PYBIND11_MODULE(_hairmesh, m)
     bindMesh(m);
     bindStrands(m);
     bindExtensions(m);
+    bindStyle(m);
 }

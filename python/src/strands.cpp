@@ -126,6 +126,32 @@ void bindStrands(py::module_& m)
                 return vectorView(self, s.groupIds, s.strands.groupIds, 0, false);
             },
             "Hair group of each strand (0 unless groups are used): a (N,) int32 read-only view.")
+        .def_property_readonly(
+            "weight_offsets",
+            [](py::object self) {
+                PyStrands& s = self.cast<PyStrands&>();
+                checkNotWriting(s.busy, "Strands.weight_offsets");
+                return vectorView(self, s.weightOffsets, s.strands.weightOffsets, 0, false);
+            },
+            "Embedding, CSR: the weights of strand i are weights[weight_offsets[i]:weight_offsets[i+1]] "
+            "(one per corner of its bundle). A (N + 1,) int64 read-only view ([0] without embedding).")
+        .def_property_readonly(
+            "weights",
+            [](py::object self) {
+                PyStrands& s = self.cast<PyStrands&>();
+                checkNotWriting(s.busy, "Strands.weights");
+                return vectorView(self, s.weights, s.strands.weights, 0, false);
+            },
+            "Embedding: mean value coordinates of each root in its root face; the strand's point on "
+            "layer k of its bundle is sum_i w_i V_i^k. A float64 read-only view.")
+        .def_property_readonly(
+            "root_points",
+            [](py::object self) {
+                PyStrands& s = self.cast<PyStrands&>();
+                checkNotWriting(s.busy, "Strands.root_points");
+                return vectorView(self, s.rootPoints, s.strands.rootPoints, 3, false);
+            },
+            "Embedding: each strand's sampled root on its root face, a (N, 3) float64 read-only view.")
         .def_property_readonly("spline", [](PyStrands& s) { return splineName(s.strands.synthesis.spline); },
                                "Catmull-Rom parameterisation the strands were traced with.")
         .def_property_readonly("samples_per_segment", [](PyStrands& s) { return s.strands.synthesis.samplesPerSegment; },
@@ -201,10 +227,10 @@ void bindStrands(py::module_& m)
             o.synthesis.pointsPerStrand = pointsPerStrand;
             o.synthesis.rootWidth = rootWidth;
             o.synthesis.tipWidth = tipWidth;
-            if (!style.is_none()) applyStyleOption(o, style);
             Progress p(progress);
             o.progress = p.fn();
-            return wrap(withoutGil(p, [&] { return grow(s.mesh, o); }));
+            auto run = prepareGrow(s.mesh, o, style);
+            return wrap(withoutGil(p, [&] { return run(); }));
         },
         py::kw_only(), py::arg("count") = 0, py::arg("density") = 0.0, py::arg("seed") = 0,
         py::arg("samples_per_segment") = 4, py::arg("points_per_strand") = 0, py::arg("spline") = "centripetal",
