@@ -18,6 +18,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <emmintrin.h>
+
 namespace hairmesh {
 namespace internal {
 
@@ -49,15 +51,101 @@ void reduce(const std::vector<double>& partial, std::size_t nChunks, double* out
         for (int j = 0; j < K; ++j) out[j] += partial[c * K + j];
 }
 
+// s = row i of A times P (C interleaved columns). Two partial sums (even and odd non-zeros)
+// per column break the add latency chain; the one- and three-column kernels add in exactly the
+// same order, so a coordinate solved alone gives the same bits as in the block. Sums stay in
+// registers: writing them through s inside the loop would force a store per non-zero.
 template <int C, typename V>
 inline void rowTimes(const int64_t* rowPtr, const int32_t* cols, const V* vals, const double* P,
                      std::size_t i, double* s)
 {
-    for (int c = 0; c < C; ++c) s[c] = 0.0;
-    for (int64_t k = rowPtr[i], e = rowPtr[i + 1]; k < e; ++k) {
-        const double a = double(vals[k]);
-        const double* p = P + std::size_t(cols[k]) * C;
-        for (int c = 0; c < C; ++c) s[c] += a * p[c];
+    int64_t k = rowPtr[i];
+    const int64_t e = rowPtr[i + 1];
+    if (C == 1) {
+        double a0 = 0.0, a1 = 0.0;
+        for (; k + 1 < e; k += 2) {
+            a0 += double(vals[k]) * P[cols[k]];
+            a1 += double(vals[k + 1]) * P[cols[k + 1]];
+        }
+        if (k < e) a0 += double(vals[k]) * P[cols[k]];
+        s[0] = a0 + a1;
+    } else {
+        // x and y in one SSE2 register, z beside it.
+        __m128d xy0 = _mm_setzero_pd(), xy1 = _mm_setzero_pd();
+        double z0 = 0.0, z1 = 0.0;
+        for (; k + 1 < e; k += 2) {
+            const double v0 = double(vals[k]), v1 = double(vals[k + 1]);
+            const double* p0 = P + std::size_t(cols[k]) * 3;
+            const double* p1 = P + std::size_t(cols[k + 1]) * 3;
+            xy0 = _mm_add_pd(xy0, _mm_mul_pd(_mm_set1_pd(v0), _mm_loadu_pd(p0)));
+            z0 += v0 * p0[2];
+            xy1 = _mm_add_pd(xy1, _mm_mul_pd(_mm_set1_pd(v1), _mm_loadu_pd(p1)));
+            z1 += v1 * p1[2];
+        }
+        if (k < e) {
+            const double v0 = double(vals[k]);
+            const double* p0 = P + std::size_t(cols[k]) * 3;
+            xy0 = _mm_add_pd(xy0, _mm_mul_pd(_mm_set1_pd(v0), _mm_loadu_pd(p0)));
+            z0 += v0 * p0[2];
+        }
+        _mm_storeu_pd(s, _mm_add_pd(xy0, xy1));
+        s[2] = z0 + z1;
+    }
+}
+
+// Pass A over rows [i0, i1): Q = A P and acc = P.Q per column. A plain function with restrict
+// pointers keeps the inner loop free of spills.
+template <int C, typename V>
+void spmvDot(const int64_t* __restrict__ rowPtr, const int32_t* __restrict__ cols, const V* __restrict__ vals,
+             const double* __restrict__ P, double* __restrict__ Q, std::size_t i0, std::size_t i1, double* acc)
+{
+    double dot[C] = {};
+    for (std::size_t i = i0; i < i1; ++i) {
+        double q[C];
+        rowTimes<C>(rowPtr, cols, vals, P, i, q);
+        for (int k = 0; k < C; ++k) {
+            Q[i * C + k] = q[k];
+            dot[k] += P[i * C + k] * q[k];
+        }
+    }
+    for (int k = 0; k < C; ++k) acc[k] = dot[k];
+}
+
+// Pass B: R -= alpha Q; acc = (R.R, R.D^-1 R) per column.
+template <int C>
+void residualDots(const double* __restrict__ dinv, const double* __restrict__ Q, double* __restrict__ R,
+                  const double* alpha, std::size_t i0, std::size_t i1, double* out)
+{
+    double acc[2 * C] = {};
+    double al[C];
+    for (int k = 0; k < C; ++k) al[k] = alpha[k];
+    for (std::size_t i = i0; i < i1; ++i) {
+        const double d = dinv[i];
+        for (int k = 0; k < C; ++k) {
+            const double r = R[i * C + k] - al[k] * Q[i * C + k];
+            R[i * C + k] = r;
+            acc[k] += r * r;
+            acc[C + k] += d * r * r;
+        }
+    }
+    for (int k = 0; k < 2 * C; ++k) out[k] = acc[k];
+}
+
+// Pass C: X += alpha P, P = zeta D^-1 R + beta P.
+template <int C>
+void updateXP(const double* __restrict__ dinv, const double* __restrict__ R, double* __restrict__ P,
+              double* __restrict__ X, const double* alpha, const double* zeta, const double* beta, std::size_t i0,
+              std::size_t i1)
+{
+    double al[C], ze[C], be[C];
+    for (int k = 0; k < C; ++k) al[k] = alpha[k], ze[k] = zeta[k], be[k] = beta[k];
+    for (std::size_t i = i0; i < i1; ++i) {
+        const double d = dinv[i];
+        for (int k = 0; k < C; ++k) {
+            const double p = P[i * C + k];
+            X[i * C + k] += al[k] * p;
+            P[i * C + k] = ze[k] * d * R[i * C + k] + be[k] * p;
+        }
     }
 }
 
@@ -69,8 +157,9 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
     const std::size_t nChunks = (n + kSolveChunk - 1) / kSolveChunk;
     const int64_t* rowPtr = sys.rowPtr.data();
     const int32_t* cols = sys.cols.data();
-    const double* dinv = sys.invDiag.data();
-    const bool jacobi = ctl.jacobi;
+    std::vector<double> ones;
+    if (!ctl.jacobi) ones.assign(n, 1.0);
+    const double* dinv = ctl.jacobi ? sys.invDiag.data() : ones.data();
     std::vector<double> Rv(n * C), Pv(n * C), Qv(n * C);
     double* R = Rv.data();
     double* P = Pv.data();
@@ -89,7 +178,7 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
             for (std::size_t i = i0; i < i1; ++i) {
                 double ax[C];
                 rowTimes<C>(rowPtr, cols, vals, X, i, ax);
-                const double d = jacobi ? dinv[i] : 1.0;
+                const double d = dinv[i];
                 for (int k = 0; k < C; ++k) {
                     const double b = B[i * C + k], r = b - ax[k];
                     R[i * C + k] = r;
@@ -154,16 +243,7 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
         for (;;) {
             // A: Q = A P, P.Q
             forChunks(n, [&](std::size_t c, std::size_t i0, std::size_t i1) {
-                double acc[C] = {};
-                for (std::size_t i = i0; i < i1; ++i) {
-                    double q[C];
-                    rowTimes<C>(rowPtr, cols, vals, P, i, q);
-                    for (int k = 0; k < C; ++k) {
-                        Q[i * C + k] = q[k];
-                        acc[k] += P[i * C + k] * q[k];
-                    }
-                }
-                std::copy(acc, acc + C, &partial[c * C]);
+                spmvDot<C>(rowPtr, cols, vals, P, Q, i0, i1, &partial[c * C]);
             });
             reduce<C>(partial, nChunks, pq);
             bool broke = false;
@@ -179,17 +259,7 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
             }
             // B: R -= alpha Q, R.R, R.Z
             forChunks(n, [&](std::size_t c, std::size_t i0, std::size_t i1) {
-                double acc[2 * C] = {};
-                for (std::size_t i = i0; i < i1; ++i) {
-                    const double d = jacobi ? dinv[i] : 1.0;
-                    for (int k = 0; k < C; ++k) {
-                        const double r = R[i * C + k] - alpha[k] * Q[i * C + k];
-                        R[i * C + k] = r;
-                        acc[k] += r * r;
-                        acc[C + k] += d * r * r;
-                    }
-                }
-                std::copy(acc, acc + 2 * C, &partial[c * 2 * C]);
+                residualDots<C>(dinv, Q, R, alpha, i0, i1, &partial[c * 2 * C]);
             });
             double sums[2 * C];
             reduce<2 * C>(partial, nChunks, sums);
@@ -211,14 +281,7 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
             }
             // C: X += alpha P, P = Z + beta P (columns that just stopped keep P).
             forChunks(n, [&](std::size_t, std::size_t i0, std::size_t i1) {
-                for (std::size_t i = i0; i < i1; ++i) {
-                    const double d = jacobi ? dinv[i] : 1.0;
-                    for (int k = 0; k < C; ++k) {
-                        const double p = P[i * C + k];
-                        X[i * C + k] += alpha[k] * p;
-                        P[i * C + k] = zeta[k] * d * R[i * C + k] + beta[k] * p;
-                    }
-                }
+                updateXP<C>(dinv, R, P, X, alpha, zeta, beta, i0, i1);
             });
 
             if (ctl.progress && *ctl.progress) {
