@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <ctime>
 #include <vector>
 
 using namespace hairmesh;
@@ -25,6 +26,15 @@ static HairMesh makeMesh()
 }
 
 static double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+
+// Process CPU time (all threads): on a shared, oversubscribed machine the work done is steadier
+// than the wall clock.
+static double cpuMs()
+{
+    timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
 
 static double median(std::vector<double> v)
 {
@@ -80,20 +90,28 @@ int main(int argc, char** argv)
         rows.push_back({"all eight operations", s});
     }
 
-    std::printf("| style | grow unstyled (ms) | apply style (ms) | style / grow |\n|---|---:|---:|---:|\n");
+    if (argc > 2) rows.resize(1);  // `bench_style N 1`: the four-operation stack only
+    std::printf("| style | grow unstyled (ms) | apply style (ms) | style / grow | grow CPU (ms) | style CPU (ms) | CPU style / grow |\n"
+                "|---|---:|---:|---:|---:|---:|---:|\n");
     for (const Row& r : rows) {
-        std::vector<double> g, st;
+        std::vector<double> g, st, gc, sc;
         for (int k = 0; k < reps; ++k) {
+            const double c0 = cpuMs();
             auto t0 = Clock::now();
             Strands s = grow(mesh, o);
             auto t1 = Clock::now();
+            const double c1 = cpuMs();
             applyStyle(s, mesh, r.style);
             auto t2 = Clock::now();
+            const double c2 = cpuMs();
             if (s.strandCount() != N) std::abort();
             g.push_back(ms(t0, t1));
             st.push_back(ms(t1, t2));
+            gc.push_back(c1 - c0);
+            sc.push_back(c2 - c1);
         }
-        std::printf("| %s | %.0f | %.0f | %.2f |\n", r.name, median(g), median(st), median(st) / median(g));
+        std::printf("| %s | %.0f | %.0f | %.2f | %.0f | %.0f | %.2f |\n", r.name, median(g), median(st), median(st) / median(g),
+                    median(gc), median(sc), median(sc) / median(gc));
         std::fflush(stdout);
     }
     return 0;

@@ -859,3 +859,91 @@ TEST_CASE("style: the CLI grows with --style and reports file errors with line a
     std::string msg((std::istreambuf_iterator<char>(e)), std::istreambuf_iterator<char>());
     CHECK(msg.find("style_bad.json:3:21: expected ',' or '}' in the object") != std::string::npos);
 }
+
+TEST_CASE("style: with a progress callback: same result; cancelling leaves the strands as they were", "[style]")
+{
+    HairMesh m = shortCut();
+    Strands base = grow(m, growOpts(3000, 0, 9));
+    Strands a = base;
+    applyStyle(a, m, fullStack());  // in place
+    Strands b = base;
+    int calls = 0;
+    double last = -1.0;
+    bool ascending = true;
+    applyStyle(b, m, fullStack(), [&](double f) {
+        ascending = ascending && f >= last;
+        last = f;
+        ++calls;
+        return true;
+    });
+    CHECK(sameStrands(a, b));
+    CHECK(calls > 0);
+    CHECK(ascending);
+    CHECK(last == 1.0);
+    Strands c = base;
+    REQUIRE_THROWS_AS(applyStyle(c, m, fullStack(), [](double f) { return f < 0.3; }), Error);
+    CHECK(sameStrands(c, base));
+    try {
+        applyStyle(c, m, fullStack(), [](double) { return false; });
+    } catch (const Error& e) {
+        CHECK(e.code() == ErrorCode::Cancelled);
+    }
+    CHECK(sameStrands(c, base));
+}
+
+TEST_CASE("style: ramps and invalid operations", "[style]")
+{
+    Ramp r{{0.0, 0.2, 0.2, 1.0}, {0.0, 1.0, 0.5, 0.0}};
+    CHECK(r.evaluate(-1.0) == 0.0);
+    CHECK(r.evaluate(0.1) == Approx(0.5));
+    CHECK(r.evaluate(0.6) == Approx(0.25));
+    CHECK(r.evaluate(2.0) == 0.0);
+    CHECK(Ramp().evaluate(0.3) == 1.0);
+    // A step ramp styles as evaluated: curl radius follows it point by point.
+    HairMesh m = straightMesh();
+    Strands base = grow(m, growOpts(20));
+    StyleOp c = op(StyleOpType::Curl);
+    c.radius = 0.2;
+    c.ramp = r;
+    Strands s = base;
+    applyStyle(s, m, one(c));
+    for (std::size_t i = 0; i < s.strandCount(); ++i)
+        for (int64_t q = 0; q < 65; ++q) {
+            const double t = q / 64.0;
+            if (std::abs(t - 0.2) < 0.01) continue;  // the step itself
+            REQUIRE(glm::length(pt(s, s.offsets[i] + q) - pt(base, base.offsets[i] + q)) == Approx(0.2 * r.evaluate(t)).margin(1e-5));
+        }
+
+    auto rejects = [&](StyleOp o) {
+        Strands t = base;
+        bool threw = false;
+        try {
+            applyStyle(t, m, one(o));
+        } catch (const Error& e) {
+            threw = e.code() == ErrorCode::InvalidArgument;
+        }
+        return threw && sameStrands(t, base);
+    };
+    StyleOp o = op(StyleOpType::Curl);
+    o.radius = std::nan("");
+    CHECK(rejects(o));
+    o = op(StyleOpType::Frizz);
+    o.octaves = 0;
+    CHECK(rejects(o));
+    o = op(StyleOpType::Clump);
+    o.tightness = 1.5;
+    CHECK(rejects(o));
+    o = op(StyleOpType::Wave);
+    o.ramp = Ramp{{0.5, 0.1}, {1.0, 1.0}};
+    CHECK(rejects(o));
+    o = op(StyleOpType::Length);
+    o.type = StyleOpType(42);
+    CHECK(rejects(o));
+    // Strands without an embedding (read from a file) cannot be styled.
+    Strands plain = base;
+    plain.weightOffsets = {0};
+    plain.weights.clear();
+    CHECK_THROWS_AS(applyStyle(plain, m, one(op(StyleOpType::Curl))), Error);
+    // Nor strands of another mesh.
+    CHECK_THROWS_AS(applyStyle(s = grow(shortCut(), growOpts(10)), m, one(op(StyleOpType::Curl))), Error);
+}

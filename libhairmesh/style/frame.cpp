@@ -89,8 +89,11 @@ void strandFrameVectors(StrandFrame& f, const FaceFrames& ff, const MeshData& m,
     const int32_t face0 = m.faceOffset[bundle];
     const double eps = 1e-12 * (1.0 + f.length);
     Vec3 prevN(0.0);
+    // layerParam without a division per point.
+    const double gStep = o.pointsPerStrand > 0 ? (n > 1 ? double(tip) / double(n - 1) : 0.0)
+                                               : 1.0 / double(std::max(1, o.samplesPerSegment));
     for (std::size_t j = 0; j < n; ++j) {
-        const double g = layerParam(o, tip, int64_t(j), int64_t(n));
+        const double g = j + 1 == n && o.pointsPerStrand > 0 ? double(tip) : double(j) * gStep;
         const int32_t k = std::min<int32_t>(std::max(0, tip - 1), int32_t(g));
         const double u = tip > 0 ? g - k : 0.0;
         const std::size_t fa = std::size_t(face0 + k), fb = std::size_t(face0 + std::min(tip, k + 1));
@@ -98,7 +101,8 @@ void strandFrameVectors(StrandFrame& f, const FaceFrames& ff, const MeshData& m,
         const Vec3 d = P[std::min(n - 1, j + 1)] - P[j > 0 ? j - 1 : 0];
         const double dl2 = dot(d, d);
         Vec3 T;
-        if (dl2 > eps * eps) T = d * (1.0 / std::sqrt(dl2));
+        // Unit vectors in float precision (the strands are float32): half the latency.
+        if (dl2 > eps * eps) T = d * double(1.0f / std::sqrt(float(dl2)));
         else {
             T = (1.0 - u) * ff.normal[fa] + u * ff.normal[fb];
             const double tl = std::sqrt(dot(T, T));
@@ -113,7 +117,7 @@ void strandFrameVectors(StrandFrame& f, const FaceFrames& ff, const MeshData& m,
             nl = dot(N, N);
             if (nl < 1e-16) { N = anyOrthogonal(T); nl = 1.0; }
         }
-        N *= 1.0 / std::sqrt(nl);
+        N *= double(1.0f / std::sqrt(float(nl)));
         f.T[j] = T;
         f.N[j] = N;
         f.B[j] = cross(T, N);
@@ -121,45 +125,78 @@ void strandFrameVectors(StrandFrame& f, const FaceFrames& ff, const MeshData& m,
     }
 }
 
-void addFractalNoise(double* outA, double* outB, const double* x, std::size_t n, uint64_t seed, uint64_t stream,
-                     int32_t octaves, double lacunarity, double gain, double scale)
+namespace {
+// One multiply-xorshift round pair on the hoisted stream hash: a lattice value pair costs one
+// 64-bit mix.
+inline uint64_t latticeHash(uint64_t base, int64_t k)
 {
+    uint64_t h = (base ^ uint64_t(k)) * 0xbf58476d1ce4e5b9ull;
+    h ^= h >> 31;
+    h *= 0x94d049bb133111ebull;
+    return h ^ (h >> 29);
+}
+
+template <bool kTwo>
+void fractalNoise(double* outA, double* outB, const double* x, std::size_t n, uint64_t seed, uint64_t stream,
+                  int32_t octaves, double lacunarity, double gain, double scale)
+{
+    struct Octave {
+        double freq, amp, offset;
+        uint64_t base;
+        int64_t cached;
+        double a0, a1, b0, b1;
+    };
+    Octave oc[16];
     double var = 0.0, g = 1.0;
     for (int32_t o = 0; o < octaves; ++o, g *= gain) var += g * g;
     const double norm = scale / std::sqrt(var * kValueNoiseVariance);
-    const double toUnit = 2.0 / 4294967296.0;  // 32 random bits -> [0, 2)
     double freq = 1.0, amp = 1.0;
     for (int32_t o = 0; o < octaves; ++o, freq *= lacunarity, amp *= gain) {
         const uint64_t st = stream * 64 + uint64_t(o);
         // A random offset per octave (and stream) decorrelates octaves and strands and makes
         // the position inside a lattice cell uniform.
-        const double offset = 1024.0 + 1024.0 * uniform01(seed, st, ~uint64_t(0));
-        // hash3(seed, st, k) with the part that does not depend on k hoisted out.
-        const uint64_t base = mix64(mix64(seed) ^ (st * 0xd1b54a32d192ed03ull));
-        int64_t cached = INT64_MIN;
-        double a0 = 0.0, a1 = 0.0, b0 = 0.0, b1 = 0.0;
-        const double a = amp * norm;
-        for (std::size_t j = 0; j < n; ++j) {
-            const double p = x[j] * freq + offset;  // positive: truncation is floor
+        oc[o].offset = 1024.0 + 1024.0 * uniform01(seed, st, ~uint64_t(0));
+        oc[o].base = mix64(mix64(seed) ^ (st * 0xd1b54a32d192ed03ull));
+        oc[o].freq = freq;
+        oc[o].amp = amp * norm;
+        oc[o].cached = INT64_MIN;
+        oc[o].a0 = oc[o].a1 = oc[o].b0 = oc[o].b1 = 0.0;
+    }
+    const double toUnit = 2.0 / 4294967296.0;  // 32 random bits -> [0, 2)
+    for (std::size_t j = 0; j < n; ++j) {
+        double sa = 0.0, sb = 0.0;
+        for (int32_t o = 0; o < octaves; ++o) {
+            Octave& q = oc[o];
+            const double p = x[j] * q.freq + q.offset;  // positive: truncation is floor
             const int64_t k = int64_t(p);
-            if (k != cached) {
-                if (k == cached + 1) { a0 = a1; b0 = b1; }
+            if (k != q.cached) {
+                if (k == q.cached + 1) { q.a0 = q.a1; q.b0 = q.b1; }
                 else {
-                    const uint64_t h = mix64(base ^ uint64_t(k));
-                    a0 = double(h >> 32) * toUnit - 1.0;
-                    b0 = double(h & 0xffffffffull) * toUnit - 1.0;
+                    const uint64_t h = latticeHash(q.base, k);
+                    q.a0 = double(h >> 32) * toUnit - 1.0;
+                    if (kTwo) q.b0 = double(h & 0xffffffffull) * toUnit - 1.0;
                 }
-                const uint64_t h = mix64(base ^ uint64_t(k + 1));
-                a1 = double(h >> 32) * toUnit - 1.0;
-                b1 = double(h & 0xffffffffull) * toUnit - 1.0;
-                cached = k;
+                const uint64_t h = latticeHash(q.base, k + 1);
+                q.a1 = double(h >> 32) * toUnit - 1.0;
+                if (kTwo) q.b1 = double(h & 0xffffffffull) * toUnit - 1.0;
+                q.cached = k;
             }
             const double u = p - double(k);
-            const double fade = u * u * u * (u * (u * 6.0 - 15.0) + 10.0);
-            outA[j] += a * (a0 + fade * (a1 - a0));
-            if (outB) outB[j] += a * (b0 + fade * (b1 - b0));
+            const double f = u * u * u * (u * (u * 6.0 - 15.0) + 10.0);
+            sa += q.amp * (q.a0 + f * (q.a1 - q.a0));
+            if (kTwo) sb += q.amp * (q.b0 + f * (q.b1 - q.b0));
         }
+        outA[j] += sa;
+        if (kTwo) outB[j] += sb;
     }
+}
+} // namespace
+
+void addFractalNoise(double* outA, double* outB, const double* x, std::size_t n, uint64_t seed, uint64_t stream,
+                     int32_t octaves, double lacunarity, double gain, double scale)
+{
+    if (outB) fractalNoise<true>(outA, outB, x, n, seed, stream, octaves, lacunarity, gain, scale);
+    else fractalNoise<false>(outA, nullptr, x, n, seed, stream, octaves, lacunarity, gain, scale);
 }
 
 void evaluateRamp(const Ramp& r, const double* t, std::size_t n, double scale, double* out)
@@ -171,14 +208,17 @@ void evaluateRamp(const Ramp& r, const double* t, std::size_t n, double scale, d
     }
     std::size_t k = 0;  // segment [r.t[k], r.t[k+1]]
     const std::size_t last = r.t.size() - 1;
+    auto slopeOf = [&](std::size_t q) { return r.t[q + 1] > r.t[q] ? (r.v[q + 1] - r.v[q]) / (r.t[q + 1] - r.t[q]) : 0.0; };
+    double slope = slopeOf(0);
     for (std::size_t j = 0; j < n; ++j) {
         const double x = t[j];
         if (x <= r.t[0]) { out[j] = scale * r.v[0]; continue; }
         if (x >= r.t[last]) { out[j] = scale * r.v[last]; continue; }
-        while (k + 1 < last && x >= r.t[k + 1]) ++k;
-        const double t0 = r.t[k], t1 = r.t[k + 1];
-        const double u = t1 > t0 ? (x - t0) / (t1 - t0) : 1.0;
-        out[j] = scale * (r.v[k] + u * (r.v[k + 1] - r.v[k]));
+        if (x >= r.t[k + 1]) {
+            while (k + 1 < last && x >= r.t[k + 1]) ++k;
+            slope = slopeOf(k);
+        }
+        out[j] = scale * (r.v[k] + (x - r.t[k]) * slope);
     }
 }
 

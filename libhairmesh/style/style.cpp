@@ -11,7 +11,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <cstring>
 #include <memory>
+#include <mutex>
 #include <numeric>
 
 namespace hairmesh {
@@ -196,14 +198,13 @@ bool loadCentre(Work& w, const Centres& c, std::size_t i, std::size_t n, double 
     const float* q = L.points.data() + 3 * L.offsets[std::size_t(k)];
     const std::size_t m = std::size_t(L.offsets[std::size_t(k) + 1] - L.offsets[std::size_t(k)]);
     w.C.resize(n);
-    for (std::size_t j = 0; j < n; ++j) {
-        double g = j + 1 == n ? tipIndex : double(j);
-        std::size_t j0 = std::min(m - 1, std::size_t(g));
-        std::size_t j1 = std::min(m - 1, j0 + 1);
-        double u = g - double(j0);
-        Vec3 a(q[3 * j0], q[3 * j0 + 1], q[3 * j0 + 2]), b(q[3 * j1], q[3 * j1 + 1], q[3 * j1 + 2]);
-        w.C[j] = a + u * (b - a);
-    }
+    for (std::size_t j = 0; j + 1 < n; ++j) w.C[j] = Vec3(q[3 * j], q[3 * j + 1], q[3 * j + 2]);
+    // The tip: at its base index (fractional after a cut).
+    const std::size_t j0 = std::min(m - 1, std::size_t(tipIndex));
+    const std::size_t j1 = std::min(m - 1, j0 + 1);
+    const double u = tipIndex - double(j0);
+    const Vec3 a(q[3 * j0], q[3 * j0 + 1], q[3 * j0 + 2]), b(q[3 * j1], q[3 * j1 + 1], q[3 * j1 + 2]);
+    w.C[n - 1] = a + u * (b - a);
     return true;
 }
 
@@ -327,28 +328,35 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
     float* const outP = inPlace ? st.points.data() : outPoints.data();
     float* const outW = inPlace ? st.widths.data() : outWidths.data();
     std::vector<int64_t> counts(N);
+    // In place, each chunk packs its (possibly cut) strands from the chunk's first offset on:
+    // a strand never writes past its own old end, so later strands of the chunk are intact.
+    std::mutex chunkMutex;
+    std::vector<std::pair<std::size_t, std::size_t>> chunks;
     parallelChunks(N, 256, progress, 0.0, anyCut ? 0.9 : 1.0, [&](std::size_t b0, std::size_t e0) {
         Work w;
+        int64_t pos = st.offsets[b0];
         for (std::size_t i = b0; i < e0; ++i) {
             const int64_t off = st.offsets[i];
             const std::size_t n0 = std::size_t(st.offsets[i + 1] - off);
             std::size_t n = n0;
             const float* src = st.points.data() + 3 * off;
             const float* srcW = st.widths.data() + off;
-            float* dst = outP + 3 * off;
-            float* dstW = outW + off;
+            const int64_t at = inPlace ? pos : off;
+            float* dst = outP + 3 * at;
+            float* dstW = outW + at;
             counts[i] = int64_t(n);
             if (!inGroup(st, i, onlyGroup) || n < 2) {
-                if (!inPlace) {
+                if (dst != src) {  // forward copies: dst is never after src
                     std::copy(src, src + 3 * n, dst);
                     std::copy(srcW, srcW + n, dstW);
                 }
+                pos += int64_t(n);
                 continue;
             }
             w.base.resize(n);
             for (std::size_t j = 0; j < n; ++j) w.base[j] = Vec3(src[3 * j], src[3 * j + 1], src[3 * j + 2]);
             w.P = w.base;
-            if (!inPlace) std::copy(srcW, srcW + n, dstW);
+            if (dstW != srcW) std::copy(srcW, srcW + n, dstW);
             StrandFrame& F = w.frame;
             strandArcLength(F, w.base.data(), n);
             bool haveFrame = false;
@@ -454,14 +462,18 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
                     double keep = op.fraction * (1.0 - op.variation * uniform01(sd, kCut, i));
                     keep = 1.0 - std::min(1.0, weight) * (1.0 - keep);
                     if (keep >= 1.0) break;
+                    w.x.resize(n);  // segment lengths, computed once
                     double L = 0.0;
-                    for (std::size_t j = 1; j < n; ++j) L += glm::length(w.P[j] - w.P[j - 1]);
+                    for (std::size_t j = 1; j < n; ++j) {
+                        w.x[j] = glm::length(w.P[j] - w.P[j - 1]);
+                        L += w.x[j];
+                    }
                     const double target = keep * L;
                     double acc = 0.0;
                     std::size_t j = 1;
                     double u = 1.0;
                     for (; j < n; ++j) {
-                        const double seg = glm::length(w.P[j] - w.P[j - 1]);
+                        const double seg = w.x[j];
                         if (acc + seg >= target) { u = seg > 0.0 ? (target - acc) / seg : 0.0; break; }
                         acc += seg;
                     }
@@ -487,11 +499,16 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
                 }
             }
             counts[i] = int64_t(n);
+            pos += int64_t(n);
             for (std::size_t j = 0; j < n; ++j) {
                 dst[3 * j] = float(w.P[j].x);
                 dst[3 * j + 1] = float(w.P[j].y);
                 dst[3 * j + 2] = float(w.P[j].z);
             }
+        }
+        if (inPlace) {
+            std::lock_guard<std::mutex> lock(chunkMutex);
+            chunks.emplace_back(b0, e0);
         }
     });
 
@@ -506,6 +523,21 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
     }
     std::vector<int64_t> offsets(N + 1, 0);
     for (std::size_t i = 0; i < N; ++i) offsets[i + 1] = offsets[i] + counts[i];
+    if (inPlace) {
+        // Slide the packed chunks down in order: each lands before the next one's data.
+        std::sort(chunks.begin(), chunks.end());
+        for (const auto& c : chunks) {
+            const int64_t from = st.offsets[c.first], to = offsets[c.first], len = offsets[c.second] - offsets[c.first];
+            if (from != to) {
+                std::memmove(st.points.data() + 3 * to, st.points.data() + 3 * from, sizeof(float) * 3 * std::size_t(len));
+                std::memmove(st.widths.data() + to, st.widths.data() + from, sizeof(float) * std::size_t(len));
+            }
+        }
+        st.points.resize(3 * std::size_t(offsets[N]));
+        st.widths.resize(std::size_t(offsets[N]));
+        st.offsets.swap(offsets);
+        return;
+    }
     std::vector<float> points(3 * std::size_t(offsets[N]));
     std::vector<float> widths(static_cast<std::size_t>(offsets[N]));
     parallelChunks(N, 4096, {}, 0.0, 0.0, [&](std::size_t b0, std::size_t e0) {

@@ -36,7 +36,7 @@ enum class StyleOpType : int {
 // constant beyond the ends. t is the normalised arc length of the unstyled strand. Empty: the
 // operation's default (docs/styling.md): displacements fade in over the first 10 percent,
 // clump and twist grow linearly from 0 at the root to 1 at the tip.
-struct Ramp {
+struct HAIRMESH_API Ramp {
     std::vector<double> t;
     std::vector<double> v;
     bool empty() const { return t.empty(); }
