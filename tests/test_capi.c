@@ -931,6 +931,423 @@ static void testExportAndPlugins(HMContext c)
     OK(hmReleaseMesh(m));
 }
 
+
+/* ---- topology, subdivision, solve, style ------------------------------------------------ */
+
+static size_t countOf(HMMesh m, int which)
+{
+    HMMeshInfo info;
+    hmInitMeshInfo(&info);
+    if (hmGetMeshInfo(m, &info) != HM_ERROR_NONE) return (size_t)-1;
+    switch (which) {
+    case 0: return info.vertexCount;
+    case 1: return info.bundleCount;
+    case 2: return info.faceCount;
+    default: return (size_t)info.layerCount;
+    }
+}
+
+static int isValid(HMMesh m)
+{
+    size_t n = 1;
+    return hmValidateMesh(m, &n) == HM_ERROR_NONE && n == 0;
+}
+
+/* Two unit squares sharing the edge (1,0,0)-(1,0,1), extruded once by +1 in y. */
+static HMMesh makeTwoColumns(HMContext c)
+{
+    double p[18] = {0, 0, 0, 1, 0, 0, 1, 0, 1, 0, 0, 1, 2, 0, 0, 2, 0, 1};
+    int32_t sizes[2] = {4, 4}, idx[8] = {0, 1, 2, 3, 1, 4, 5, 2};
+    HMExtrudeArguments x;
+    HMMesh m = hmNewMeshFromPolygons(c, p, 6, sizes, 2, idx, 8);
+    CHECK(m != NULL);
+    hmInitExtrudeArguments(&x);
+    x.mode = HM_EXTRUDE_MODE_TRANSLATE;
+    x.translation[1] = 1.0;
+    OK(hmExtrudeMeshTips(m, &x, NULL));
+    return m;
+}
+
+static void testTopology(HMContext c)
+{
+    HMMesh m = makeColumn(c), two;
+    HMEditResult r = NULL, r2 = NULL, both = NULL;
+    const int32_t* map;
+    size_t n, nv;
+    int32_t tip = 2, root = 0, mid = 1, ids[4], out[8];
+    uint64_t h = meshHash(m);
+
+    /* Face delete: the tip prism goes, face 2 maps to -1. */
+    EXPECT_CODE(hmDeleteMeshFaces(m, &root, SIZE_MAX, &r), HM_ERROR_INVALID_ARGUMENT);
+    CHECK(hmDeleteMeshFaces(m, &mid, 1, &r) != HM_ERROR_NONE); /* not a tip face */
+    CHECK(r == NULL && meshHash(m) == h);
+    OK(hmDeleteMeshFaces(m, &tip, 1, &r));
+    CHECK(countOf(m, 3) == 2 && countOf(m, 0) == 8 && isValid(m));
+    OK(hmGetEditResultBuffer(r, HM_EDIT_BUFFER_FACE_MAP, &map, &n));
+    CHECK(n == 3 && map[0] == 0 && map[1] == 1 && map[2] == -1);
+    OK(hmGetEditResultBuffer(r, HM_EDIT_BUFFER_VERTEX_MAP, &map, &n));
+    CHECK(n == 12 && map[11] == -1 && map[3] == 3);
+    ids[0] = 1;
+    ids[1] = 2;
+    ids[2] = 0;
+    OK(hmRemapIds(r, HM_EDIT_BUFFER_FACE_MAP, ids, 3, out, 8, &n));
+    CHECK(n == 2 && out[0] == 1 && out[1] == 0);
+    EXPECT_CODE(hmRemapIds(r, HM_EDIT_BUFFER_NEW_FACES, ids, 3, out, 8, &n), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmRemapIds(r, HM_EDIT_BUFFER_FACE_MAP, NULL, 3, out, 8, &n), HM_ERROR_INVALID_ARGUMENT);
+
+    /* Layer insert below layer 1 at t = 0.25: four new vertices at y = 0.25. */
+    EXPECT_CODE(hmInsertMeshLayer(m, &mid, 1, nan(""), &r2), HM_ERROR_INVALID_ARGUMENT);
+    CHECK(hmInsertMeshLayer(m, &root, 1, 0.5, &r2) != HM_ERROR_NONE); /* layer 0 */
+    OK(hmInsertMeshLayer(m, &mid, 1, 0.25, &r2));
+    CHECK(countOf(m, 3) == 3 && countOf(m, 0) == 12 && isValid(m));
+    OK(hmGetEditResultBuffer(r2, HM_EDIT_BUFFER_NEW_VERTICES, &map, &nv));
+    CHECK(nv == 4);
+    {
+        const void* data;
+        size_t i;
+        OK(hmGetMeshBuffer(m, HM_MESH_BUFFER_POSITIONS, &data, &n, NULL));
+        for (i = 0; i < nv; ++i) CHECK(fabs(((const double*)data)[3 * (size_t)map[i] + 1] - 0.25) < 1e-12);
+    }
+    both = hmComposeEditResults(r, r2);
+    CHECK(both != NULL);
+    OK(hmGetEditResultBuffer(both, HM_EDIT_BUFFER_FACE_MAP, &map, &n));
+    CHECK(n == 3 && map[2] == -1);
+    EXPECT_NULL(hmComposeEditResults(r, (HMEditResult)m), HM_ERROR_INVALID_HANDLE);
+    OK(hmReleaseEditResult(both));
+    OK(hmReleaseEditResult(r));
+    OK(hmReleaseEditResult(r2));
+
+    /* The faces layer ops act on, then layer remove takes the inserted layer away again. */
+    OK(hmGetMeshConnectedLayerFaces(m, &mid, 1, out, 8, &n));
+    CHECK(n == 1 && out[0] == 1);
+    OK(hmRemoveMeshLayer(m, &mid, 1, NULL));
+    CHECK(countOf(m, 3) == 2 && countOf(m, 0) == 8 && isValid(m));
+
+    /* Edge divide on a root edge: the bundle becomes a pentagon on every layer. */
+    EXPECT_CODE(hmDivideMeshEdge(m, 0, 1, nan(""), NULL), HM_ERROR_INVALID_ARGUMENT);
+    CHECK(hmDivideMeshEdge(m, 0, 1, 1.5, NULL) != HM_ERROR_NONE);
+    CHECK(hmDivideMeshEdge(m, 0, 2, 0.5, NULL) != HM_ERROR_NONE); /* a diagonal, not an edge */
+    OK(hmDivideMeshEdge(m, 0, 1, 0.5, NULL));
+    CHECK(countOf(m, 0) == 10 && isValid(m));
+    {
+        const void* ar;
+        OK(hmGetMeshBuffer(m, HM_MESH_BUFFER_BUNDLE_ARITY, &ar, &n, NULL));
+        CHECK(n == 1 && ((const int32_t*)ar)[0] == 5);
+    }
+    /* Face divide of the pentagon by a chord: two bundles, no new vertex. */
+    CHECK(hmDivideMeshFace(m, 0, 0, 1, NULL) != HM_ERROR_NONE); /* neighbours */
+    /* Corners (v0, mid, v1, v2, v3): the chord v0-v1 through mid would leave zero area. */
+    EXPECT_CODE(hmDivideMeshFace(m, 0, 0, 2, NULL), HM_ERROR_INVALID_OPERATION);
+    OK(hmDivideMeshFace(m, 0, 1, 3, NULL));
+    CHECK(countOf(m, 1) == 2 && countOf(m, 0) == 10 && isValid(m));
+
+    /* Separate and weld on two columns sharing an edge on every layer. */
+    two = makeTwoColumns(c);
+    CHECK(countOf(two, 0) == 12);
+    {
+        int32_t shared[2] = {-1, -1}, edge[2], faceOfSecond = -1, v;
+        const int32_t* corners;
+        size_t k, j;
+        const int32_t* f0;
+        size_t n0;
+        OK(hmGetMeshFaceId(two, 0, 1, &v));
+        OK(hmGetMeshFaceCorners(two, v, &f0, &n0));
+        OK(hmGetMeshFaceId(two, 1, 1, &faceOfSecond));
+        OK(hmGetMeshFaceCorners(two, faceOfSecond, &corners, &n));
+        /* The layer-1 vertices both faces use. */
+        j = 0;
+        for (k = 0; k < n0; ++k) {
+            size_t q;
+            for (q = 0; q < n; ++q)
+                if (f0[k] == corners[q] && j < 2) shared[j++] = f0[k];
+        }
+        CHECK(j == 2);
+        OK(hmSeparateMeshVertex(two, shared[0], NULL, 0, &r));
+        CHECK(countOf(two, 0) == 13 && isValid(two));
+        OK(hmGetEditResultBuffer(r, HM_EDIT_BUFFER_NEW_VERTICES, &map, &nv));
+        CHECK(nv == 1);
+        OK(hmGetEditResultBuffer(r, HM_EDIT_BUFFER_VERTEX_ORIGIN, &map, &n));
+        CHECK(n == 13 && map[12] == shared[0]);
+        OK(hmReleaseEditResult(r));
+        ids[0] = shared[0];
+        ids[1] = 12;
+        EXPECT_CODE(hmWeldMeshVertices(two, ids, 2, (HMWeldPosition)5, NULL), HM_ERROR_INVALID_ARGUMENT);
+        OK(hmWeldMeshVertices(two, ids, 2, HM_WELD_POSITION_MEAN, NULL));
+        CHECK(countOf(two, 0) == 12 && isValid(two));
+        /* The shared edge on layer 1 reaches the boundary at both ends: it can be cut. */
+        edge[0] = shared[0];
+        edge[1] = shared[1];
+        EXPECT_CODE(hmSeparateMeshEdges(two, edge, SIZE_MAX, NULL), HM_ERROR_INVALID_ARGUMENT);
+        EXPECT_CODE(hmSeparateMeshEdges(two, NULL, 1, NULL), HM_ERROR_INVALID_ARGUMENT);
+        OK(hmSeparateMeshEdges(two, edge, 1, &r));
+        CHECK(countOf(two, 0) == 14 && isValid(two));
+        {
+            int32_t pair[4];
+            OK(hmGetEditResultBuffer(r, HM_EDIT_BUFFER_VERTEX_ORIGIN, &map, &n));
+            CHECK(n == 14);
+            pair[0] = shared[0];
+            pair[1] = shared[1];
+            pair[2] = map[12] == shared[0] ? 12 : 13;
+            pair[3] = map[12] == shared[0] ? 13 : 12;
+            CHECK(map[pair[2]] == shared[0] && map[pair[3]] == shared[1]);
+            OK(hmReleaseEditResult(r));
+            /* One edge alone cannot be welded. */
+            EXPECT_CODE(hmWeldMeshEdges(two, edge, 1, HM_WELD_POSITION_FIRST, NULL), HM_ERROR_INVALID_ARGUMENT);
+            OK(hmWeldMeshEdges(two, pair, 2, HM_WELD_POSITION_FIRST, NULL));
+        }
+        CHECK(countOf(two, 0) == 12 && isValid(two));
+    }
+    OK(hmReleaseMesh(two));
+    OK(hmReleaseMesh(m));
+    EXPECT_CODE(hmDeleteMeshFaces(m, &tip, 1, NULL), HM_ERROR_INVALID_HANDLE);
+    EXPECT_CODE(hmDivideMeshEdge(m, 0, 1, 0.5, NULL), HM_ERROR_INVALID_HANDLE);
+    EXPECT_CODE(hmSubdivideMesh(m, HM_SUBDIV_SCHEME_LOOP, NULL, 0, 1, NULL), HM_ERROR_INVALID_HANDLE);
+    EXPECT_CODE(hmSolveInternal(m, NULL, NULL), HM_ERROR_INVALID_HANDLE);
+}
+
+static void testSubdivSolveStyle(HMContext c)
+{
+    HMMesh m = makeColumn(c), pony, ref;
+    HMEditResult r = NULL;
+    const int32_t* off;
+    size_t n;
+    char path[1024];
+    int32_t badBundle = 5;
+    uint64_t h = meshHash(m);
+
+    /* Nothing is free in a single column: every vertex is on the outer surface. */
+    EXPECT_CODE(hmSolveInternal(m, NULL, NULL), HM_ERROR_INVALID_OPERATION);
+    /* Catmull-Clark of the quad bundle: four quad bundles, offsets {0, 4}. */
+    EXPECT_CODE(hmSubdivideMesh(m, HM_SUBDIV_SCHEME_CATMULL_CLARK, NULL, 0, 0, &r), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmSubdivideMesh(m, HM_SUBDIV_SCHEME_CATMULL_CLARK, NULL, 0, 7, &r), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmSubdivideMesh(m, (HMSubdivScheme)3, NULL, 0, 1, &r), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmSubdivideMesh(m, HM_SUBDIV_SCHEME_CATMULL_CLARK, &badBundle, 1, 1, &r), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmSubdivideMesh(m, HM_SUBDIV_SCHEME_CATMULL_CLARK, NULL, SIZE_MAX, 1, &r), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmSubdivideMesh(m, HM_SUBDIV_SCHEME_LOOP, NULL, 0, 1, &r), HM_ERROR_INVALID_OPERATION);
+    CHECK(r == NULL && meshHash(m) == h);
+    OK(hmSubdivideMesh(m, HM_SUBDIV_SCHEME_CATMULL_CLARK, NULL, 0, 1, &r));
+    CHECK(countOf(m, 1) == 4 && countOf(m, 3) == 3 && isValid(m));
+    /* 4 corners + 4 edge points + 1 face point per layer. */
+    CHECK(countOf(m, 0) == 27);
+    OK(hmGetEditResultBuffer(r, HM_EDIT_BUFFER_BUNDLE_OFFSETS, &off, &n));
+    CHECK(n == 2 && off[0] == 0 && off[1] == 4);
+    OK(hmReleaseEditResult(r));
+
+    /* Now the face point on layer 1 is internal (the one on the tip layer lies on the top cap).
+     * Displaced, the solve puts it back above the root face point, at (0.5, 1, 0.5): then every
+     * hair direction is (0, 1, 0) and the energy is zero. */
+    {
+        HMSolveResult res;
+        uint8_t classes[27];
+        const void* pd;
+        double far[3] = {3.0, 1.7, -2.0};
+        size_t i, internal = 0;
+        OK(hmClassifyMeshVertices(m, classes, 27));
+        for (i = 0; i < 27; ++i)
+            if (classes[i] == HM_VERTEX_CLASS_INTERNAL) {
+                far[1] = (double)(++internal);
+                OK(hmSetMeshPositions(m, i, 1, far, 0));
+            }
+        CHECK(internal == 1);
+        hmInitSolveResult(&res);
+        OK(hmSolveInternal(m, NULL, &res));
+        CHECK(res.success == 1 && res.freeVertices == 1 && res.fixedVertices == 26);
+        OK(hmGetMeshBuffer(m, HM_MESH_BUFFER_POSITIONS, &pd, &n, NULL));
+        internal = 0;
+        for (i = 0; i < 27; ++i)
+            if (classes[i] == HM_VERTEX_CLASS_INTERNAL) {
+                const double* q = (const double*)pd + 3 * i;
+                ++internal;
+                CHECK(fabs(q[0] - 0.5) < 1e-6 && fabs(q[1] - (double)internal) < 1e-6 && fabs(q[2] - 0.5) < 1e-6);
+            }
+    }
+    OK(hmReleaseMesh(m));
+
+    /* The ponytail has internal vertices: a solve converges; perturbed, it comes back. */
+    pony = hmLoadMesh(c, joinPath(path, sizeof(path), gData, "ponytail.hmesh"));
+    CHECK(pony != NULL);
+    {
+        HMSolveArguments a;
+        HMSolveResult res, bad;
+        uint8_t* classes;
+        size_t nv = countOf(pony, 0), i, internal = 0;
+        const void* pa;
+        const void* pb;
+        double* moved;
+        double maxDiff = 0.0;
+        hmInitSolveArguments(&a);
+        hmInitSolveResult(&res);
+        a.tolerance = 1e-12;
+        OK(hmSolveInternal(pony, &a, &res));
+        CHECK(res.success == 1 && res.iterations > 0 && res.freeVertices > 0 && res.relativeError <= 1e-12);
+        ref = hmCopyMesh(pony);
+        classes = (uint8_t*)malloc(nv);
+        moved = (double*)malloc(nv * 3 * sizeof(double));
+        OK(hmClassifyMeshVertices(pony, classes, nv));
+        OK(hmGetMeshBuffer(pony, HM_MESH_BUFFER_POSITIONS, &pa, &n, NULL));
+        memcpy(moved, pa, nv * 3 * sizeof(double));
+        for (i = 0; i < nv; ++i)
+            if (classes[i] == HM_VERTEX_CLASS_INTERNAL) {
+                moved[3 * i] += 0.3;
+                moved[3 * i + 2] -= 0.2;
+                ++internal;
+            }
+        CHECK(internal == res.freeVertices);
+        OK(hmSetMeshPositions(pony, 0, nv, moved, 0));
+        hmInitSolveResult(&res);
+        OK(hmSolveInternal(pony, &a, &res));
+        CHECK(res.success == 1 && res.reusedSystem == 1);
+        OK(hmGetMeshBuffer(pony, HM_MESH_BUFFER_POSITIONS, &pa, &n, NULL));
+        OK(hmGetMeshBuffer(ref, HM_MESH_BUFFER_POSITIONS, &pb, &n, NULL));
+        for (i = 0; i < 3 * nv; ++i) {
+            double d = fabs(((const double*)pa)[i] - ((const double*)pb)[i]);
+            if (d > maxDiff) maxDiff = d;
+        }
+        CHECK(maxDiff < 1e-6);
+        /* Bad arguments leave the mesh alone. */
+        h = meshHash(pony);
+        a.tolerance = nan("");
+        EXPECT_CODE(hmSolveInternal(pony, &a, NULL), HM_ERROR_INVALID_ARGUMENT);
+        hmInitSolveArguments(&a);
+        a.maxIterations = -1;
+        EXPECT_CODE(hmSolveInternal(pony, &a, NULL), HM_ERROR_INVALID_ARGUMENT);
+        hmInitSolveArguments(&a);
+        a.axes = 1u << 8;
+        EXPECT_CODE(hmSolveInternal(pony, &a, NULL), HM_ERROR_INVALID_ARGUMENT);
+        hmInitSolveArguments(&a);
+        a.pinCount = SIZE_MAX;
+        EXPECT_CODE(hmSolveInternal(pony, &a, NULL), HM_ERROR_INVALID_ARGUMENT);
+        bad = res;
+        bad.byteSize = 0;
+        EXPECT_CODE(hmSolveInternal(pony, NULL, &bad), HM_ERROR_INVALID_ARGUMENT);
+        {
+            int32_t id = 0;
+            double p[3] = {0.0, nan(""), 0.0};
+            EXPECT_CODE(hmMoveExternalVertices(pony, &id, p, 1, NULL, NULL), HM_ERROR_INVALID_ARGUMENT);
+            EXPECT_CODE(hmMoveExternalVertices(pony, &id, NULL, 1, NULL, NULL), HM_ERROR_INVALID_ARGUMENT);
+            EXPECT_CODE(hmMoveExternalVertices(pony, &id, p, SIZE_MAX, NULL, NULL), HM_ERROR_INVALID_ARGUMENT);
+            CHECK(meshHash(pony) == h);
+            /* Move a root vertex by +1 in x: it lands exactly there. */
+            OK(hmGetMeshBuffer(pony, HM_MESH_BUFFER_POSITIONS, &pa, &n, NULL));
+            p[0] = ((const double*)pa)[0] + 1.0;
+            p[1] = ((const double*)pa)[1];
+            p[2] = ((const double*)pa)[2];
+            hmInitSolveResult(&res);
+            OK(hmMoveExternalVertices(pony, &id, p, 1, NULL, &res));
+            OK(hmGetMeshBuffer(pony, HM_MESH_BUFFER_POSITIONS, &pa, &n, NULL));
+            CHECK(((const double*)pa)[0] == p[0] && res.success == 1);
+        }
+        OK(hmReleaseSolverCache());
+        free(classes);
+        free(moved);
+        OK(hmReleaseMesh(ref));
+    }
+
+    /* Styles from JSON: a length cut halves the straight column strands. */
+    m = makeColumn(c);
+    {
+        const char* cut = "{\"operations\": [{\"type\": \"length\", \"fraction\": 0.5}]}";
+        const char* curl = "{\"operations\": [{\"type\": \"curl\", \"radius\": 0.05, \"frequency\": 2}]}";
+        const char* wisps = "{\"wisps\": {\"count\": 5, \"seed\": 3, \"strandsPerWisp\": 4, \"radius\": 0.1}}";
+        const char* broken = "{\"operations\": [";
+        HMStyle st, stCurl, stWisps;
+        HMStyleKind kind;
+        HMGrowArguments g;
+        HMStrands s, sc, w;
+        const void* data;
+        const int64_t* o;
+        const float* p;
+        size_t i, k;
+        int ok = 1;
+        hmInitGrowArguments(&g);
+        g.count = 30;
+        s = hmGrowStrands(m, &g);
+        sc = hmCopyStrands(s);
+        st = hmNewStyleFromJson(c, cut, strlen(cut), "cut.json");
+        CHECK(st != NULL);
+        OK(hmGetStyleKind(st, &kind));
+        CHECK(kind == HM_STYLE_KIND_STYLE);
+        OK(hmApplyStyle(s, m, st, NULL, NULL));
+        OK(hmGetStrandsBuffer(s, HM_STRANDS_BUFFER_OFFSETS, &data, &n, NULL));
+        o = (const int64_t*)data;
+        OK(hmGetStrandsBuffer(s, HM_STRANDS_BUFFER_POINTS, &data, &n, NULL));
+        p = (const float*)data;
+        for (i = 0; i < 30; ++i) ok = ok && fabsf(p[3 * (o[i + 1] - 1) + 1] - 1.0f) < 0.02f;
+        CHECK(ok);
+        /* A curl of radius 0.05 keeps every point within 0.05 of its straight strand. */
+        stCurl = hmNewStyleFromJson(c, curl, strlen(curl), NULL);
+        OK(hmApplyStyle(sc, m, stCurl, NULL, NULL));
+        OK(hmGetStrandsBuffer(sc, HM_STRANDS_BUFFER_OFFSETS, &data, &n, NULL));
+        o = (const int64_t*)data;
+        OK(hmGetStrandsBuffer(sc, HM_STRANDS_BUFFER_POINTS, &data, &n, NULL));
+        p = (const float*)data;
+        {
+            const void* rp;
+            const double* roots;
+            double maxDev = 0.0;
+            OK(hmGetStrandsBuffer(sc, HM_STRANDS_BUFFER_ROOT_POINTS, &rp, &n, NULL));
+            roots = (const double*)rp;
+            for (i = 0; i < 30; ++i)
+                for (k = (size_t)o[i]; k < (size_t)o[i + 1]; ++k) {
+                    double dx = p[3 * k] - roots[3 * i], dz = p[3 * k + 2] - roots[3 * i + 2];
+                    double dev = sqrt(dx * dx + dz * dz);
+                    if (dev > maxDev) maxDev = dev;
+                }
+            CHECK(maxDev > 0.01 && maxDev < 0.05 * 1.001 + 1e-6);
+        }
+        /* Wisps make new strands: count * strandsPerWisp of them. */
+        stWisps = hmNewStyleFromJson(c, wisps, strlen(wisps), "wisps.json");
+        CHECK(stWisps != NULL);
+        OK(hmGetStyleKind(stWisps, &kind));
+        CHECK(kind == HM_STYLE_KIND_WISPS);
+        EXPECT_CODE(hmApplyStyle(sc, m, stWisps, NULL, NULL), HM_ERROR_INVALID_OPERATION);
+        w = hmGrowStyledStrands(m, stWisps, NULL);
+        CHECK(w != NULL);
+        {
+            HMStrandsInfo info;
+            hmInitStrandsInfo(&info);
+            OK(hmGetStrandsInfo(w, &info));
+            CHECK(info.strandCount == 20);
+        }
+        /* Errors: malformed JSON names the place, NULL text, absurd length, styled strands
+         * without an embedding, wrong handle kinds. */
+        EXPECT_NULL(hmNewStyleFromJson(c, broken, strlen(broken), "broken.json"), HM_ERROR_PARSE);
+        CHECK(strstr(hmGetLastErrorMessage(), "broken.json:1:") != NULL);
+        EXPECT_NULL(hmNewStyleFromJson(c, NULL, 4, NULL), HM_ERROR_INVALID_ARGUMENT);
+        EXPECT_NULL(hmNewStyleFromJson(c, cut, SIZE_MAX, NULL), HM_ERROR_INVALID_ARGUMENT);
+        EXPECT_NULL(hmReadStyle(c, "/nonexistent.json"), HM_ERROR_IO);
+        EXPECT_NULL(hmReadStyle(c, NULL), HM_ERROR_INVALID_ARGUMENT);
+        {
+            HMStrands noEmbedding;
+            joinPath(path, sizeof(path), gTmp, "capi_style.hair");
+            OK(hmExport(c, path, s, NULL, NULL));
+            noEmbedding = hmReadHair(c, path);
+            CHECK(hmApplyStyle(noEmbedding, m, stCurl, NULL, NULL) != HM_ERROR_NONE);
+            OK(hmReleaseStrands(noEmbedding));
+        }
+        EXPECT_CODE(hmApplyStyle(s, m, (HMStyle)s, NULL, NULL), HM_ERROR_INVALID_HANDLE);
+        EXPECT_CODE(hmApplyStyle((HMStrands)st, m, st, NULL, NULL), HM_ERROR_INVALID_HANDLE);
+        EXPECT_NULL(hmGrowStyledStrands(m, (HMStyle)m, NULL), HM_ERROR_INVALID_HANDLE);
+        hmInitGrowArguments(&g);
+        g.byteSize = 0;
+        EXPECT_NULL(hmGrowStyledStrands(m, st, &g), HM_ERROR_INVALID_ARGUMENT);
+        OK(hmRetainStyle(st));
+        OK(hmReleaseStyle(st));
+        OK(hmReleaseStyle(st));
+        EXPECT_CODE(hmReleaseStyle(st), HM_ERROR_INVALID_HANDLE);
+        EXPECT_CODE(hmRetainStyle(st), HM_ERROR_INVALID_HANDLE);
+        EXPECT_CODE(hmGetStyleKind(st, &kind), HM_ERROR_INVALID_HANDLE);
+        EXPECT_CODE(hmApplyStyle(s, m, st, NULL, NULL), HM_ERROR_INVALID_HANDLE);
+        OK(hmReleaseStyle(stCurl));
+        OK(hmReleaseStyle(stWisps));
+        OK(hmReleaseStrands(w));
+        OK(hmReleaseStrands(sc));
+        OK(hmReleaseStrands(s));
+    }
+    OK(hmReleaseMesh(m));
+    OK(hmReleaseMesh(pony));
+}
+
 static void testGarbageHandles(HMContext c)
 {
     /* Never dereferenced: addresses that are not live handles, a stack buffer dressed as one. */
@@ -948,6 +1365,19 @@ static void testGarbageHandles(HMContext c)
         badStrands((HMStrands)garbage[i], NULL, c, HM_ERROR_INVALID_HANDLE);
         badPlugin((HMPlugin)garbage[i], NULL, HM_ERROR_INVALID_HANDLE);
         badEditResult((HMEditResult)garbage[i], HM_ERROR_INVALID_HANDLE);
+        {
+            HMStyleKind kind;
+            EXPECT_CODE(hmRetainStyle((HMStyle)garbage[i]), HM_ERROR_INVALID_HANDLE);
+            EXPECT_CODE(hmReleaseStyle((HMStyle)garbage[i]), HM_ERROR_INVALID_HANDLE);
+            EXPECT_CODE(hmGetStyleKind((HMStyle)garbage[i], &kind), HM_ERROR_INVALID_HANDLE);
+            EXPECT_NULL(hmComposeEditResults((HMEditResult)garbage[i], (HMEditResult)garbage[i]),
+                        HM_ERROR_INVALID_HANDLE);
+            EXPECT_CODE(hmDeleteMeshFaces((HMMesh)garbage[i], NULL, 0, NULL), HM_ERROR_INVALID_HANDLE);
+            EXPECT_CODE(hmSubdivideMesh((HMMesh)garbage[i], HM_SUBDIV_SCHEME_LOOP, NULL, 0, 1, NULL),
+                        HM_ERROR_INVALID_HANDLE);
+            EXPECT_CODE(hmSolveInternal((HMMesh)garbage[i], NULL, NULL), HM_ERROR_INVALID_HANDLE);
+            EXPECT_NULL(hmNewStyleFromJson((HMContext)garbage[i], "{}", 2, NULL), HM_ERROR_INVALID_HANDLE);
+        }
     }
     /* A context handle in the place of every other kind. */
     badMesh((HMMesh)c, HM_ERROR_INVALID_HANDLE);
@@ -979,6 +1409,8 @@ int main(int argc, char** argv)
     testMeshes(c);
     testStrands(c);
     testExportAndPlugins(c);
+    testTopology(c);
+    testSubdivSolveStyle(c);
     testGarbageHandles(c);
     OK(hmReleaseContext(c));
     badContext(c, HM_ERROR_INVALID_HANDLE);

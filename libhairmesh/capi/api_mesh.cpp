@@ -49,13 +49,6 @@ void setBuffer(const void** data, size_t* count, size_t* stride, const void* d, 
     if (stride) *stride = s;
 }
 
-HMEditResult newEditResult(HMContextTy* c, EditResult r)
-{
-    auto h = std::make_unique<HMEditResultTy>(c);
-    h->result = std::move(r);
-    return publish(std::move(h));
-}
-
 ExtrudeOptions extrudeOptions(const HMExtrudeArguments* args)
 {
     ExtrudeOptions o;
@@ -82,18 +75,6 @@ ExtrudeOptions extrudeOptions(const HMExtrudeArguments* args)
         o.positions = readPositions(args->positions, args->positionCount, 0, "extrude: positions");
     o.connectToExisting = args->connectToExisting != 0;
     return o;
-}
-
-HMError finishExtrude(HMMeshTy* m, ExtrudeResult r, HMEditResult* result)
-{
-    if (result) {
-        EditResult e;
-        e.newFaces = std::move(r.newFaces);
-        e.newVertices = std::move(r.newVertices);
-        e.topologyRevision = m->mesh.topologyRevision();
-        *result = newEditResult(m->context, std::move(e));
-    }
-    return HM_ERROR_NONE;
 }
 
 } // namespace
@@ -438,6 +419,9 @@ HM_API HMError hmGetEditResultBuffer(HMEditResult result, HMEditBuffer buffer, c
     case HM_EDIT_BUFFER_FACE_MAP: v = &r->result.faceMap; break;
     case HM_EDIT_BUFFER_NEW_VERTICES: v = &r->result.newVertices; break;
     case HM_EDIT_BUFFER_NEW_FACES: v = &r->result.newFaces; break;
+    case HM_EDIT_BUFFER_VERTEX_ORIGIN: v = &r->result.vertexOrigin; break;
+    case HM_EDIT_BUFFER_FACE_ORIGIN: v = &r->result.faceOrigin; break;
+    case HM_EDIT_BUFFER_BUNDLE_OFFSETS: v = &r->bundleOffsets; break;
     default: fail(HM_ERROR_INVALID_ARGUMENT, "hmGetEditResultBuffer: unknown buffer " + std::to_string(int(buffer)));
     }
     *data = v->empty() ? nullptr : v->data();
@@ -468,7 +452,8 @@ HM_API HMError hmExtrudeMeshFaces(HMMesh mesh, const int32_t* faces, size_t face
     needArray(faces, faceCount, "hmExtrudeMeshFaces: faces");
     if (result) *result = nullptr;
     ExtrudeOptions o = extrudeOptions(args);
-    return finishExtrude(m.get(), m->mesh.extrude({faces, faceCount}, o), result);
+    publishEdit(m->context, faceExtrude(m->mesh, {faces, faceCount}, o), result);
+    return HM_ERROR_NONE;
     HM_CATCH_END
     return HM_FAILED_CODE;
 }
@@ -480,7 +465,9 @@ HM_API HMError hmExtrudeMeshTips(HMMesh mesh, const HMExtrudeArguments* args, HM
     HM_SET_CONTEXT(m->context);
     if (result) *result = nullptr;
     ExtrudeOptions o = extrudeOptions(args);
-    return finishExtrude(m.get(), m->mesh.extrudeAll(o), result);
+    std::vector<int32_t> tips = m->mesh.tipFaces();
+    publishEdit(m->context, faceExtrude(m->mesh, {tips.data(), tips.size()}, o), result);
+    return HM_ERROR_NONE;
     HM_CATCH_END
     return HM_FAILED_CODE;
 }

@@ -19,20 +19,18 @@ void setBuffer(const void** data, size_t* count, size_t* stride, const std::vect
 
 } // namespace
 
-extern "C" {
+namespace hairmesh {
+namespace capi {
 
-HM_API HMStrands hmGrowStrands(HMMesh mesh, const HMGrowArguments* args)
+GrowOptions growOptions(const HMGrowArguments* args, const char* what)
 {
-    HM_CATCH_BEGIN
-    Use<HMMeshTy> m(mesh, "hmGrowStrands: mesh");
-    HM_SET_CONTEXT(m->context);
-    needArguments(args, sizeof(HMGrowArguments), "hmGrowStrands: args");
+    needArguments(args, sizeof(HMGrowArguments), what);
     GrowOptions g;
-    if (args->count < 0) fail(HM_ERROR_INVALID_ARGUMENT, "hmGrowStrands: count is negative");
+    if (args->count < 0) fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": count is negative");
     if (!std::isfinite(args->density) || args->density < 0.0)
-        fail(HM_ERROR_INVALID_ARGUMENT, "hmGrowStrands: density must be finite and >= 0");
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": density must be finite and >= 0");
     if (!std::isfinite(args->poissonRadius) || args->poissonRadius < 0.0)
-        fail(HM_ERROR_INVALID_ARGUMENT, "hmGrowStrands: poissonRadius must be finite and >= 0");
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": poissonRadius must be finite and >= 0");
     g.count = args->count;
     g.density = args->density;
     g.seed = args->seed;
@@ -42,13 +40,27 @@ HM_API HMStrands hmGrowStrands(HMMesh mesh, const HMGrowArguments* args)
     case HM_SPLINE_CENTRIPETAL: g.synthesis.spline = SplineType::Centripetal; break;
     case HM_SPLINE_UNIFORM: g.synthesis.spline = SplineType::Uniform; break;
     case HM_SPLINE_CHORDAL: g.synthesis.spline = SplineType::Chordal; break;
-    default: fail(HM_ERROR_INVALID_ARGUMENT, "hmGrowStrands: unknown spline type " + std::to_string(int(args->spline)));
+    default: fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": unknown spline type " + std::to_string(int(args->spline)));
     }
     g.synthesis.samplesPerSegment = args->samplesPerSegment;
     g.synthesis.pointsPerStrand = args->pointsPerStrand;
     g.synthesis.rootWidth = args->rootWidth;
     g.synthesis.tipWidth = args->tipWidth;
     g.progress = progressFn(args->progress, args->progressUserData);
+    return g;
+}
+
+} // namespace capi
+} // namespace hairmesh
+
+extern "C" {
+
+HM_API HMStrands hmGrowStrands(HMMesh mesh, const HMGrowArguments* args)
+{
+    HM_CATCH_BEGIN
+    Use<HMMeshTy> m(mesh, "hmGrowStrands: mesh");
+    HM_SET_CONTEXT(m->context);
+    GrowOptions g = growOptions(args, "hmGrowStrands: args");
     return wrapStrands(m->context, grow(m->mesh, g));
     HM_CATCH_END
     return nullptr;

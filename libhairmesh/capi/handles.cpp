@@ -161,6 +161,21 @@ void drop(Object* o)
     if (dead) destroy(o);
 }
 
+void publishEdit(HMContextTy* c, EditResult r, HMEditResult* out, std::vector<int32_t> bundleOffsets)
+{
+    if (!out) return;
+    auto h = std::make_unique<HMEditResultTy>(c);
+    h->result = std::move(r);
+    h->bundleOffsets = std::move(bundleOffsets);
+    *out = publish(std::move(h));
+}
+
+void needIds(const void* p, std::size_t n, const char* what)
+{
+    if (n > std::size_t(INT32_MAX)) fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": count " + std::to_string(n) + " is too large");
+    if (n && !p) fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + " is NULL with a count of " + std::to_string(n));
+}
+
 void needArguments(const void* args, std::size_t minSize, const char* what)
 {
     if (!args) fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + " is NULL");
@@ -207,7 +222,7 @@ void CallScope::fail() noexcept
         setMessage(e.message.c_str());
     } catch (const Error& e) {
         int c = int(e.code());
-        code = (c >= 1 && c <= 9) ? HMError(c) : HM_ERROR_UNKNOWN;
+        code = (c >= 1 && c <= 8) ? HMError(c) : HM_ERROR_UNKNOWN;
         setMessage(e.what());
     } catch (const std::bad_alloc&) {
         code = HM_ERROR_OUT_OF_MEMORY;
@@ -252,7 +267,6 @@ HM_API const char* hmGetErrorString(HMError code)
     case HM_ERROR_OUT_OF_MEMORY: return "HM_ERROR_OUT_OF_MEMORY";
     case HM_ERROR_CANCELLED: return "HM_ERROR_CANCELLED";
     case HM_ERROR_INVALID_MESH: return "HM_ERROR_INVALID_MESH";
-    case HM_ERROR_NOT_CONVERGED: return "HM_ERROR_NOT_CONVERGED";
     case HM_ERROR_INVALID_HANDLE: return "HM_ERROR_INVALID_HANDLE";
     }
     return "HM_ERROR_?";

@@ -93,6 +93,14 @@ T* publish(std::unique_ptr<T> p)
     return p.release();
 }
 
+// Stores a new edit result in *out when out is not NULL (entry points clear *out first).
+void publishEdit(HMContextTy* c, hairmesh::EditResult r, HMEditResult* out,
+                 std::vector<int32_t> bundleOffsets = {});
+// GrowOptions from C arguments (api_strands.cpp); throws on NULL, byteSize, NaN, bad enums.
+hairmesh::GrowOptions growOptions(const HMGrowArguments* args, const char* what);
+// Checks an id array argument: count below 2^31 and data present when count > 0.
+void needIds(const void* p, std::size_t n, const char* what);
+
 // Argument checks shared by the entry points.
 inline void needPointer(const void* p, const char* what)
 {
@@ -143,6 +151,7 @@ struct HMEditResultTy : hairmesh::capi::Object {
     static constexpr hairmesh::capi::Kind kKind = hairmesh::capi::Kind::EditResult;
     HMEditResultTy(HMContextTy* c) : Object(kKind, c) {}
     hairmesh::EditResult result;
+    std::vector<int32_t> bundleOffsets;  // subdivision only
 };
 
 struct HMPluginTy : hairmesh::capi::Object {

@@ -63,7 +63,6 @@ typedef enum HMError {
     HM_ERROR_OUT_OF_MEMORY = 6,
     HM_ERROR_CANCELLED = 7,         /* a progress function returned 0 */
     HM_ERROR_INVALID_MESH = 8,      /* the mesh violates the hair-mesh constraints */
-    HM_ERROR_NOT_CONVERGED = 9,     /* an iterative solve stopped before its tolerance */
     HM_ERROR_INVALID_HANDLE = 64    /* NULL, released, stale, garbage or wrong-type handle */
 } HMError;
 
@@ -293,7 +292,10 @@ typedef enum HMEditBuffer {
     HM_EDIT_BUFFER_VERTEX_MAP = 0,    /* old vertex id -> new id, -1 when removed (may be empty) */
     HM_EDIT_BUFFER_FACE_MAP = 1,      /* old face id -> new id, -1 when removed (may be empty) */
     HM_EDIT_BUFFER_NEW_VERTICES = 2,
-    HM_EDIT_BUFFER_NEW_FACES = 3
+    HM_EDIT_BUFFER_NEW_FACES = 3,
+    HM_EDIT_BUFFER_VERTEX_ORIGIN = 4, /* new vertex id -> old id it came from, -1 if from several */
+    HM_EDIT_BUFFER_FACE_ORIGIN = 5,   /* new face id -> old id it came from, -1 if from several */
+    HM_EDIT_BUFFER_BUNDLE_OFFSETS = 6 /* subdivision: old bundle b -> new [off[b], off[b+1]) */
 } HMEditBuffer;
 
 HM_API HMError hmRetainEditResult(HMEditResult result);
@@ -330,11 +332,139 @@ HM_INLINE void hmInitExtrudeArguments(HMExtrudeArguments* a)
 }
 
 /* Face Extrude (paper 3.2) of tip faces; transactional. args may be NULL (defaults); result may
- * be NULL, else it receives a new edit result (NEW_FACES, NEW_VERTICES). */
+ * be NULL, else it receives a new edit result (maps, new elements, origins). */
 HM_API HMError hmExtrudeMeshFaces(HMMesh mesh, const int32_t* faces, size_t faceCount,
                                   const HMExtrudeArguments* args, HMEditResult* result);
 /* The same for every tip face. */
 HM_API HMError hmExtrudeMeshTips(HMMesh mesh, const HMExtrudeArguments* args, HMEditResult* result);
+
+/* Composes two edits (first, then second) into a new result, as one edit. */
+HM_API HMEditResult hmComposeEditResults(HMEditResult first, HMEditResult second);
+/* ids mapped through an edit's VERTEX_MAP or FACE_MAP: removed ids dropped, merged ids kept once,
+ * first-seen order. Writes up to capacity; *count receives how many there are. */
+HM_API HMError hmRemapIds(HMEditResult result, HMEditBuffer map, const int32_t* ids, size_t idCount,
+                          int32_t* out, size_t capacity, size_t* count);
+
+/* ---- Topology operations (paper 3.2; docs/topology.md) ------------------------------------- */
+/* All transactional: on error the mesh is unchanged. result may be NULL, else it receives a new
+ * edit result. Edges are pairs of vertex ids (a0, b0, a1, b1, ...), edgeCount pairs. */
+
+HM_API HMError hmDeleteMeshFaces(HMMesh mesh, const int32_t* tipFaces, size_t faceCount,
+                                 HMEditResult* result);
+/* Faces of the selection's layer connected to it (what layer insert/remove act on). */
+HM_API HMError hmGetMeshConnectedLayerFaces(HMMesh mesh, const int32_t* faces, size_t faceCount,
+                                            int32_t* out, size_t capacity, size_t* count);
+/* A new layer below the selected layer k >= 1, at lerp(layer k - 1, layer k, t), 0 < t < 1. */
+HM_API HMError hmInsertMeshLayer(HMMesh mesh, const int32_t* faces, size_t faceCount, double t,
+                                 HMEditResult* result);
+HM_API HMError hmRemoveMeshLayer(HMMesh mesh, const int32_t* faces, size_t faceCount,
+                                 HMEditResult* result);
+/* faces NULL / 0: every face using the vertex gets its own copy. */
+HM_API HMError hmSeparateMeshVertex(HMMesh mesh, int32_t vertex, const int32_t* faces, size_t faceCount,
+                                    HMEditResult* result);
+HM_API HMError hmSeparateMeshEdges(HMMesh mesh, const int32_t* edges, size_t edgeCount,
+                                   HMEditResult* result);
+
+typedef enum HMWeldPosition {
+    HM_WELD_POSITION_MEAN = 0,  /* the mean of the merged vertices */
+    HM_WELD_POSITION_FIRST = 1  /* the first listed vertex's position */
+} HMWeldPosition;
+
+HM_API HMError hmWeldMeshVertices(HMMesh mesh, const int32_t* vertices, size_t vertexCount,
+                                  HMWeldPosition position, HMEditResult* result);
+HM_API HMError hmWeldMeshEdges(HMMesh mesh, const int32_t* edges, size_t edgeCount,
+                               HMWeldPosition position, HMEditResult* result);
+/* A chord between two non-neighbouring corners of a face splits its bundle in two. */
+HM_API HMError hmDivideMeshFace(HMMesh mesh, int32_t face, int32_t cornerA, int32_t cornerB,
+                                HMEditResult* result);
+/* A new vertex at lerp(a, b, t), 0 < t < 1, on the edge (a, b), propagated through bundles. */
+HM_API HMError hmDivideMeshEdge(HMMesh mesh, int32_t a, int32_t b, double t, HMEditResult* result);
+
+/* ---- Subdivision (docs/subdivision.md) ----------------------------------------------------- */
+
+typedef enum HMSubdivScheme {
+    HM_SUBDIV_SCHEME_CATMULL_CLARK = 0,
+    HM_SUBDIV_SCHEME_LOOP = 1
+} HMSubdivScheme;
+
+/* Subdivides the given bundles (NULL / 0: all) levels times (1..6); the result's BUNDLE_OFFSETS
+ * say where each old bundle went. */
+HM_API HMError hmSubdivideMesh(HMMesh mesh, HMSubdivScheme scheme, const int32_t* bundles,
+                               size_t bundleCount, int32_t levels, HMEditResult* result);
+
+/* ---- Internal vertex solve (paper 3.3; docs/solver.md) ------------------------------------- */
+
+typedef enum HMPreconditioner {
+    HM_PRECONDITIONER_NONE = 0,
+    HM_PRECONDITIONER_JACOBI = 1
+} HMPreconditioner;
+
+typedef enum HMUnderConstrainedRule {
+    HM_UNDER_CONSTRAINED_FAIL = 0,          /* HM_ERROR_INVALID_OPERATION naming the vertices */
+    HM_UNDER_CONSTRAINED_ANCHOR_LOWEST = 1  /* pin the lowest vertex of each such component */
+} HMUnderConstrainedRule;
+
+typedef enum HMAxisFlags {
+    HM_AXIS_X = 1 << 0,
+    HM_AXIS_Y = 1 << 1,
+    HM_AXIS_Z = 1 << 2,
+    HM_AXIS_ALL = 7
+} HMAxisFlags;
+
+typedef struct HMSolveArguments {
+    size_t byteSize;
+    double tolerance;             /* relative residual, per coordinate */
+    int32_t maxIterations;
+    const int32_t* pins;          /* extra fixed vertices */
+    size_t pinCount;
+    int warmStart;                /* start from the current positions (default 1) */
+    HMPreconditioner preconditioner;
+    HMUnderConstrainedRule underConstrained;
+    uint32_t axes;                /* HMAxisFlags */
+    HMProgressFunction progress;  /* once per iteration */
+    void* progressUserData;
+} HMSolveArguments;
+
+HM_INLINE void hmInitSolveArguments(HMSolveArguments* a)
+{
+    a->byteSize = sizeof(HMSolveArguments);
+    a->tolerance = 1e-8;
+    a->maxIterations = 5000;
+    a->pins = NULL;
+    a->pinCount = 0;
+    a->warmStart = 1;
+    a->preconditioner = HM_PRECONDITIONER_JACOBI;
+    a->underConstrained = HM_UNDER_CONSTRAINED_FAIL;
+    a->axes = HM_AXIS_ALL;
+    a->progress = NULL;
+    a->progressUserData = NULL;
+}
+
+typedef struct HMSolveResult {
+    size_t byteSize;              /* set by the caller: sizeof(HMSolveResult) */
+    int success;                  /* every coordinate reached the tolerance */
+    int32_t iterations;
+    double relativeError;
+    double absoluteError;
+    size_t freeVertices;
+    size_t fixedVertices;
+    size_t anchoredCount;         /* vertices pinned by HM_UNDER_CONSTRAINED_ANCHOR_LOWEST */
+    int reusedSystem;             /* the assembled system came from the cache */
+} HMSolveResult;
+
+HM_INLINE void hmInitSolveResult(HMSolveResult* r)
+{
+    r->byteSize = sizeof(HMSolveResult);
+}
+
+/* Places the internal vertices (args, result may be NULL). Not reaching the tolerance within
+ * maxIterations is no error: result->success is 0 and the improved positions are written. */
+HM_API HMError hmSolveInternal(HMMesh mesh, const HMSolveArguments* args, HMSolveResult* result);
+/* Moves fixed vertices ids[i] to packed xyz, then solves; all or nothing. */
+HM_API HMError hmMoveExternalVertices(HMMesh mesh, const int32_t* ids, const double* xyz, size_t count,
+                                      const HMSolveArguments* args, HMSolveResult* result);
+/* Drops the process-wide cache of assembled systems. */
+HM_API HMError hmReleaseSolverCache(void);
 
 /* ---- Strands ------------------------------------------------------------------------------ */
 
@@ -422,6 +552,30 @@ HM_API HMError hmGetStrandsBuffer(HMStrands strands, HMStrandsBuffer buffer, con
  * *count receives how many there are (xyz may be NULL with capacity 0 to ask). */
 HM_API HMError hmGetStrandsLayerPoints(HMStrands strands, size_t strand, HMMesh mesh, double* xyz,
                                        size_t capacity, size_t* count);
+
+/* ---- Styles (docs/styling.md) -------------------------------------------------------------- */
+
+typedef enum HMStyleKind {
+    HM_STYLE_KIND_STYLE = 0,      /* a stack of operations */
+    HM_STYLE_KIND_GROUPS = 1,     /* hair groups, each with its own growth and style */
+    HM_STYLE_KIND_WISPS = 2,
+    HM_STYLE_KIND_CYLINDERS = 3
+} HMStyleKind;
+
+/* A style document from JSON text (length bytes; name is used in messages, may be NULL) or a
+ * file. HM_ERROR_PARSE messages read "name:line:column: ...". */
+HM_API HMStyle hmNewStyleFromJson(HMContext context, const char* text, size_t length, const char* name);
+HM_API HMStyle hmReadStyle(HMContext context, const char* path);
+HM_API HMError hmRetainStyle(HMStyle style);
+HM_API HMError hmReleaseStyle(HMStyle style);
+HM_API HMError hmGetStyleKind(HMStyle style, HMStyleKind* kind);
+/* Styles strands in place (STYLE: its operations; GROUPS: each group's style on its strands).
+ * The strands need an embedding of this mesh; on error they are left as they were. */
+HM_API HMError hmApplyStyle(HMStrands strands, HMMesh mesh, HMStyle style, HMProgressFunction progress,
+                            void* progressUserData);
+/* Strands for any style document: a style applied to grown strands, hair groups, wisps or
+ * cylinders; defaults (may be NULL) give the growth and synthesis options the document omits. */
+HM_API HMStrands hmGrowStyledStrands(HMMesh mesh, HMStyle style, const HMGrowArguments* defaults);
 
 /* ---- Export ------------------------------------------------------------------------------- */
 

@@ -1,0 +1,115 @@
+// C API: style documents (style.hpp) parsed from JSON, applied to strands or grown from.
+#include "capi/handles.hpp"
+
+#include <hairmesh/style.hpp>
+
+using namespace hairmesh;
+using namespace hairmesh::capi;
+
+struct HMStyleTy : hairmesh::capi::Object {
+    static constexpr hairmesh::capi::Kind kKind = hairmesh::capi::Kind::Style;
+    HMStyleTy(HMContextTy* c, StyleDocument d) : Object(kKind, c), doc(std::move(d)) {}
+    StyleDocument doc;
+};
+
+namespace {
+
+HMStyle wrapStyle(HMContextTy* c, StyleDocument d)
+{
+    // Checked once here, so a bad operation is reported where the style is made.
+    if (d.kind == StyleDocument::Kind::Style) validateStyle(d.style);
+    return publish(std::make_unique<HMStyleTy>(c, std::move(d)));
+}
+
+} // namespace
+
+extern "C" {
+
+HM_API HMStyle hmNewStyleFromJson(HMContext context, const char* text, size_t length, const char* name)
+{
+    HM_CATCH_BEGIN
+    Use<HMContextTy> c(context, "hmNewStyleFromJson: context");
+    HM_SET_CONTEXT(c.get());
+    if (!text) fail(HM_ERROR_INVALID_ARGUMENT, "hmNewStyleFromJson: text is NULL");
+    if (length > (std::size_t(1) << 30)) fail(HM_ERROR_INVALID_ARGUMENT, "hmNewStyleFromJson: length " + std::to_string(length) + " is absurd");
+    return wrapStyle(c.get(), parseStyleDocument(std::string(text, length), name ? name : "style"));
+    HM_CATCH_END
+    return nullptr;
+}
+
+HM_API HMStyle hmReadStyle(HMContext context, const char* path)
+{
+    HM_CATCH_BEGIN
+    Use<HMContextTy> c(context, "hmReadStyle: context");
+    HM_SET_CONTEXT(c.get());
+    needString(path, "hmReadStyle: path");
+    return wrapStyle(c.get(), readStyleDocument(path));
+    HM_CATCH_END
+    return nullptr;
+}
+
+HM_API HMError hmRetainStyle(HMStyle style)
+{
+    HM_CATCH_BEGIN
+    retain(style, Kind::Style, "hmRetainStyle: style");
+    return HM_ERROR_NONE;
+    HM_CATCH_END
+    return HM_FAILED_CODE;
+}
+
+HM_API HMError hmReleaseStyle(HMStyle style)
+{
+    HM_CATCH_BEGIN
+    release(style, Kind::Style, "hmReleaseStyle: style");
+    return HM_ERROR_NONE;
+    HM_CATCH_END
+    return HM_FAILED_CODE;
+}
+
+HM_API HMError hmGetStyleKind(HMStyle style, HMStyleKind* kind)
+{
+    HM_CATCH_BEGIN
+    Use<HMStyleTy> s(style, "hmGetStyleKind: style");
+    HM_SET_CONTEXT(s->context);
+    needPointer(kind, "hmGetStyleKind: kind");
+    *kind = HMStyleKind(int(s->doc.kind));
+    return HM_ERROR_NONE;
+    HM_CATCH_END
+    return HM_FAILED_CODE;
+}
+
+HM_API HMError hmApplyStyle(HMStrands strands, HMMesh mesh, HMStyle style, HMProgressFunction progress,
+                            void* progressUserData)
+{
+    HM_CATCH_BEGIN
+    Use<HMStrandsTy> s(strands, "hmApplyStyle: strands");
+    HM_SET_CONTEXT(s->context);
+    Use<HMMeshTy> m(mesh, "hmApplyStyle: mesh");
+    Use<HMStyleTy> st(style, "hmApplyStyle: style");
+    ProgressFn p = progressFn(progress, progressUserData);
+    switch (st->doc.kind) {
+    case StyleDocument::Kind::Style: applyStyle(s->strands, m->mesh, st->doc.style, p); break;
+    case StyleDocument::Kind::Groups: applyGroupStyles(s->strands, m->mesh, st->doc.groups, p); break;
+    default:
+        fail(HM_ERROR_INVALID_OPERATION, "hmApplyStyle: a wisps or cylinders document makes new strands: use "
+                                         "hmGrowStyledStrands");
+    }
+    return HM_ERROR_NONE;
+    HM_CATCH_END
+    return HM_FAILED_CODE;
+}
+
+HM_API HMStrands hmGrowStyledStrands(HMMesh mesh, HMStyle style, const HMGrowArguments* defaults)
+{
+    HM_CATCH_BEGIN
+    Use<HMMeshTy> m(mesh, "hmGrowStyledStrands: mesh");
+    HM_SET_CONTEXT(m->context);
+    Use<HMStyleTy> st(style, "hmGrowStyledStrands: style");
+    GrowOptions g;
+    if (defaults) g = growOptions(defaults, "hmGrowStyledStrands: defaults");
+    return publish(std::make_unique<HMStrandsTy>(m->context, growWithDocument(m->mesh, st->doc, g)));
+    HM_CATCH_END
+    return nullptr;
+}
+
+} // extern "C"
