@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# The Python tests: installs the package the way the README says (pip install ./python) into a
+# virtual environment under the build folder, then runs pytest on python/tests. scripts/test.sh
+# calls it after building. For speed it links the library that build already holds
+# (HAIRMESH_PREBUILT) instead of compiling it a second time, and keeps pip's build folder so a
+# re-run only rebuilds what changed. BUILD_DIR=... picks another build tree (default build).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD_DIR=$(cd "${BUILD_DIR:-build}" && pwd)
+PY=${PYTHON:-python3}
+VENV="$BUILD_DIR/python-venv"
+if [ ! -f "$BUILD_DIR/lib/libhairmesh.so" ]; then
+    echo "test-python: $BUILD_DIR/lib/libhairmesh.so is missing; run ./scripts/build.sh first" >&2
+    exit 1
+fi
+# numpy, pytest, scikit-build-core and pybind11 come from the interpreter (install-deps.sh).
+if [ ! -x "$VENV/bin/python" ]; then
+    "$PY" -m venv --system-site-packages "$VENV"
+fi
+echo "test-python: pip install ./python (library from $BUILD_DIR)"
+"$VENV/bin/python" -m pip install -q --no-build-isolation --no-deps \
+    -Cbuild-dir="$BUILD_DIR/python-wheel" \
+    -Ccmake.define.HAIRMESH_PREBUILT="$BUILD_DIR" \
+    ./python
+# Run from outside python/ so that 'import hairmesh' is the installed package.
+cd "$BUILD_DIR"
+"$VENV/bin/python" -m pytest -q -p no:cacheprovider "$OLDPWD/python/tests" "$@"
