@@ -397,6 +397,11 @@ TEST_CASE("partial Catmull-Clark: the selection matches full subdivision, the ri
                     ++inserted;
                     REQUIRE(n[j] >= int32_t(before.vertexCount()));
                     CHECK(m.vertexLayers()[n[j]] == k);
+                    // It is the selection's edge point: a corner of one of its children.
+                    bool shared = false;
+                    for (int32_t c = 0; c < 4; ++c)
+                        for (int32_t x : m.bundleFace(bmap.offsets[selected] + c, k)) shared = shared || x == n[j];
+                    CHECK(shared);
                 }
                 REQUIRE(inserted == 1);
             }

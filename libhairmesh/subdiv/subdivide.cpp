@@ -23,6 +23,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <new>
 #include <string>
 #include <unordered_set>
 
@@ -234,15 +235,17 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
     }
 
     // Size of the result, checked before anything large is allocated.
-    int64_t newCornerCount = 0, newBundleCount = 0;
+    int64_t newCornerCount = 0, newBundleCount = 0, newFaceCount = 0;
     for (int32_t b = 0; b < B; ++b) {
         const int64_t layers = int64_t(m.tip[b]) + 1;
         if (sel[b]) {
             const int64_t children = loop ? 4 : m.arity[b];
             newBundleCount += children;
+            newFaceCount += children * layers;
             newCornerCount += children * (loop ? 3 : 4) * layers;
         } else {
             newBundleCount += 1;
+            newFaceCount += layers;
             newCornerCount += (int64_t(m.arity[b]) + splitCount[b]) * layers;
         }
     }
@@ -292,7 +295,7 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
         newStart[k + 1] = int32_t(next);
     }
     const int32_t newV = newStart[L];
-    if (newCornerCount > (int64_t(1) << 40) || newBundleCount > std::numeric_limits<int32_t>::max())
+    if (newFaceCount > std::numeric_limits<int32_t>::max() || newBundleCount > std::numeric_limits<int32_t>::max())
         throw Error(ErrorCode::InvalidArgument, "subdivide: the result would have too many faces");
 
     auto d = std::make_unique<MeshData>();
@@ -462,7 +465,13 @@ EditResult subdivide(HairMesh& mesh, SubdivScheme scheme, Span<const int32_t> bu
     std::unique_ptr<MeshData> current;
     for (int32_t level = 0; level < levels; ++level) {
         const MeshData& m = current ? *current : m0;
-        LevelResult r = refineOnce(m, sel, scheme);
+        LevelResult r;
+        try {
+            r = refineOnce(m, sel, scheme);
+        } catch (const std::bad_alloc&) {
+            throw Error(ErrorCode::OutOfMemory, "subdivide: out of memory for level " + std::to_string(level + 1) +
+                                                    " of " + std::to_string(levels));
+        }
         for (int32_t& f : faceMap) f = r.faceMap[f];
         for (int32_t& o : bundleOffsets) o = r.bundleOffsets[o];
         // The children of selected bundles are the next level's selection.
