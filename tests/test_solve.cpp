@@ -223,9 +223,17 @@ TEST_CASE("solve: agrees with Eigen's SimplicialLDLT on an independent assembly"
         auto isFree = freeMask(m);
         if (std::count(isFree.begin(), isFree.end(), 1) == 0) continue;
         auto ref = directSolve(m, isFree);
+        const double diag = bboxDiagonal(m);
+        for (Preconditioner pc : {Preconditioner::None, Preconditioner::Strand}) {
+            HairMesh other = m;
+            SolveOptions o;
+            o.preconditioner = pc;
+            SolveResult r = relaxInternal(other, o);
+            CHECK(r.state.success);
+            CHECK(maxDeviation(other, ref) <= 1e-6 * diag);
+        }
         SolveResult r = relaxInternal(m, SolveOptions{});
         CHECK(r.state.success);
-        const double diag = bboxDiagonal(m);
         CHECK(maxDeviation(m, ref) <= 1e-6 * diag);
         // Fixed vertices did not move.
         auto cls = m.classifyVertices();
@@ -344,6 +352,13 @@ TEST_CASE("solve: a warm start after a small move takes fewer iterations than a 
     CHECK(warm.state.success);
     CHECK(coldResult.state.success);
     CHECK(warm.state.iterations < coldResult.state.iterations);
+    // The strand preconditioner needs fewer iterations than Jacobi for the same answer.
+    HairMesh strand = cold;
+    co.preconditioner = Preconditioner::Strand;
+    SolveResult strandResult = solver.relax(strand, co);
+    CHECK(strandResult.state.success);
+    CHECK(strandResult.state.iterations < coldResult.state.iterations);
+    CHECK(maxDeviation(strand, positionsOf(cold)) <= 1e-6 * bboxDiagonal(m));
     CHECK(maxDeviation(m, positionsOf(cold)) <= 1e-6 * bboxDiagonal(m));
 }
 
@@ -481,6 +496,16 @@ TEST_CASE("solve: results are identical for any thread count", "[solve]")
         results.push_back(positionsOf(m));
         iterations.push_back(r.state.iterations);
     }
+    std::vector<std::vector<Vec3>> strand;
+    for (int threads : {1, 3}) {
+        HairMesh m = base;
+        tbb::task_arena arena(threads);
+        SolveOptions o;
+        o.preconditioner = Preconditioner::Strand;
+        arena.execute([&] { InternalSolver().relax(m, o); });
+        strand.push_back(positionsOf(m));
+    }
+    CHECK(strand[1] == strand[0]);
     {
         HairMesh m = base;
         setMaxThreads(1);

@@ -274,6 +274,44 @@ SolveSystem assemble(const MeshData& m, const std::vector<uint8_t>& externalMask
     s.rowPtr[n] = chunkStart[nChunks];
     s.fixPtr[n] = chunkFixStart[nChunks];
 
+    // Strand preconditioner. In the edge variables y = D x the energy is a sum of layer
+    // Laplacians, plus the pull of fixed vertices above a free strand; W is the diagonal of
+    // that: a row's face-edge count plus those of the first fixed vertices above it.
+    s.freeParent.resize(n);
+    s.invWeight.resize(n);
+    {
+        std::vector<double> above(n, 0.0);
+        std::vector<int32_t> order(n);
+        std::iota(order.begin(), order.end(), 0);
+        std::stable_sort(order.begin(), order.end(), [&](int32_t a, int32_t b) {
+            return m.layer[s.freeVertices[a]] < m.layer[s.freeVertices[b]];
+        });
+        s.byLayer = order;
+        s.layerPtr.push_back(0);
+        for (std::size_t j = 1; j <= n; ++j)
+            if (j == n || m.layer[s.freeVertices[order[j]]] != m.layer[s.freeVertices[order[j - 1]]])
+                s.layerPtr.push_back(int64_t(j));
+        for (std::size_t j = n; j-- > 0;) {  // top layers first: children before parents
+            const int32_t i = order[j], v = s.freeVertices[i];
+            double acc = 0.0;
+            for (int32_t ch : children.row(v))
+                acc += localOf[ch] >= 0 ? above[localOf[ch]] : double(adj.row(ch).size());
+            above[i] = acc;
+            s.invWeight[i] = 1.0 / (double(adj.row(v).size()) + acc);
+            s.freeParent[i] = localOf[m.parent[v]];
+        }
+        s.childPtr.assign(n + 1, 0);
+        for (std::size_t i = 0; i < n; ++i) {
+            int64_t c = 0;
+            for (int32_t ch : children.row(s.freeVertices[i])) c += localOf[ch] >= 0;
+            s.childPtr[i + 1] = s.childPtr[i] + c;
+        }
+        s.childRows.reserve(std::size_t(s.childPtr[n]));
+        for (std::size_t i = 0; i < n; ++i)
+            for (int32_t ch : children.row(s.freeVertices[i]))
+                if (localOf[ch] >= 0) s.childRows.push_back(localOf[ch]);
+    }
+
     std::vector<uint8_t> coupled(V, 0);
     for (int32_t j : s.fixCols) coupled[j] = 1;
     for (std::size_t v = 0; v < V; ++v)

@@ -149,6 +149,52 @@ void updateXP(const double* __restrict__ dinv, const double* __restrict__ R, dou
     }
 }
 
+// Pass C with a stored Z: X += alpha P, P = zeta Z + beta P.
+template <int C>
+void updateXPZ(const double* __restrict__ Z, double* __restrict__ P, double* __restrict__ X, const double* alpha,
+               const double* zeta, const double* beta, std::size_t i0, std::size_t i1)
+{
+    for (std::size_t i = i0; i < i1; ++i)
+        for (int k = 0; k < C; ++k) {
+            const double p = P[i * C + k];
+            X[i * C + k] += alpha[k] * p;
+            P[i * C + k] = zeta[k] * Z[i * C + k] + beta[k] * p;
+        }
+}
+
+// Z = D^-1 W^-1 D^-T R, the strand preconditioner: a sweep down the layers (each row gathers
+// its free children: D^T z = r), the scaling, and a sweep up (each row adds its parent's value:
+// D x = y). Rows of one layer are independent, so each sweep is parallel per layer; no sums
+// cross rows in a thread-dependent order.
+template <int C>
+void strandApply(const SolveSystem& s, const double* R, double* Z, double* T)
+{
+    const std::size_t layers = s.layerPtr.size() - 1;
+    const int32_t* order = s.byLayer.data();
+    auto forLayer = [&](std::size_t l, auto&& f) {
+        const int64_t b = s.layerPtr[l], e = s.layerPtr[l + 1];
+        tbb::parallel_for(tbb::blocked_range<int64_t>(b, e, 2048), [&](const tbb::blocked_range<int64_t>& r) {
+            for (int64_t j = r.begin(); j != r.end(); ++j) f(std::size_t(order[j]));
+        });
+    };
+    for (std::size_t l = layers; l-- > 0;)
+        forLayer(l, [&](std::size_t i) {
+            for (int k = 0; k < C; ++k) {
+                double z = R[i * C + k];
+                for (int64_t c = s.childPtr[i]; c < s.childPtr[i + 1]; ++c) z += Z[std::size_t(s.childRows[c]) * C + k];
+                Z[i * C + k] = z;
+            }
+        });
+    // The upward sweep reads the downward values from a copy (T) and finished parents from Z.
+    std::copy(Z, Z + s.rows() * C, T);
+    for (std::size_t l = 0; l < layers; ++l)
+        forLayer(l, [&](std::size_t i) {
+            const int32_t p = s.freeParent[i];
+            for (int k = 0; k < C; ++k)
+                Z[i * C + k] = s.invWeight[i] * T[i * C + k] + (p >= 0 ? Z[std::size_t(p) * C + k] : 0.0);
+        });
+}
+
 template <int C, typename V>
 SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X,
                const bool* solve, const PcgControl& ctl)
@@ -170,6 +216,20 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
     bool active[C], converged[C];
     SolveState state;
     const double tol2 = ctl.tolerance * ctl.tolerance;
+
+    const bool strand = ctl.strand;
+    std::vector<double> Zv(strand ? n * C : 0), Tv(strand ? n * C : 0);
+    double* Z = Zv.data();
+    // out = R.Z per column, in fixed chunks.
+    auto dotRZ = [&](const double* Zp, double* out) {
+        forChunks(n, [&](std::size_t c, std::size_t i0, std::size_t i1) {
+            double acc[C] = {};
+            for (std::size_t i = i0; i < i1; ++i)
+                for (int k = 0; k < C; ++k) acc[k] += R[i * C + k] * Zp[i * C + k];
+            std::copy(acc, acc + C, &partial[c * C]);
+        });
+        reduce<C>(partial, nChunks, out);
+    };
 
     // R = B - A X, P = Z; partial sums of B.B, R.R, R.Z. Also the final true residual.
     auto restart = [&]() {
@@ -196,6 +256,10 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
             bb[k] = sums[k];
             rr[k] = sums[C + k];
             rz[k] = sums[2 * C + k];
+        }
+        if (strand) {
+            strandApply<C>(sys, R, P, Tv.data());
+            dotRZ(P, rz);
         }
     };
 
@@ -263,6 +327,10 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
             });
             double sums[2 * C];
             reduce<2 * C>(partial, nChunks, sums);
+            if (strand) {
+                strandApply<C>(sys, R, Z, Tv.data());
+                dotRZ(Z, sums + C);
+            }
             ++state.iterations;
             bool stillActive = false;
             for (int k = 0; k < C; ++k) {
@@ -281,7 +349,8 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
             }
             // C: X += alpha P, P = Z + beta P (columns that just stopped keep P).
             forChunks(n, [&](std::size_t, std::size_t i0, std::size_t i1) {
-                updateXP<C>(dinv, R, P, X, alpha, zeta, beta, i0, i1);
+                if (strand) updateXPZ<C>(Z, P, X, alpha, zeta, beta, i0, i1);
+                else updateXP<C>(dinv, R, P, X, alpha, zeta, beta, i0, i1);
             });
 
             if (ctl.progress && *ctl.progress) {

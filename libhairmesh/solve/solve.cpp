@@ -34,7 +34,8 @@ std::vector<int32_t> checkOptions(const HairMesh& mesh, const SolveOptions& o)
         throw Error(ErrorCode::InvalidArgument, "relax: maxIterations must be >= 0");
     if (o.axes == 0 || (o.axes & ~uint32_t(AxisAll)) != 0)
         throw Error(ErrorCode::InvalidArgument, "relax: axes must be a non-empty combination of AxisX, AxisY, AxisZ");
-    if (o.preconditioner != Preconditioner::None && o.preconditioner != Preconditioner::Jacobi)
+    if (o.preconditioner != Preconditioner::None && o.preconditioner != Preconditioner::Jacobi &&
+        o.preconditioner != Preconditioner::Strand)
         throw Error(ErrorCode::InvalidArgument, "relax: unknown preconditioner");
     if (o.underConstrained != UnderConstrainedRule::Fail && o.underConstrained != UnderConstrainedRule::AnchorLowest)
         throw Error(ErrorCode::InvalidArgument, "relax: unknown under-constrained rule");
@@ -137,6 +138,7 @@ SolveResult solveWith(const SystemPtr& sys, bool reused, double assembleSeconds,
     ctl.tolerance = o.tolerance;
     ctl.maxIterations = o.maxIterations;
     ctl.jacobi = o.preconditioner == Preconditioner::Jacobi;
+    ctl.strand = o.preconditioner == Preconditioner::Strand;
     ctl.progress = &o.progress;
     res.state = internal::blockPcg(s, B.data(), X.data(), o.axes, ctl);
     for (double v : X)

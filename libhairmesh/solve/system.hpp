@@ -37,6 +37,15 @@ struct SolveSystem {
     bool small = true;
     std::vector<double> invDiag;
 
+    // Strand preconditioner M = D^T W D: D takes positions to the rows' own hair-direction
+    // edges (x_v - x_parent(v), the parent's term dropped when it is fixed), W is diagonal.
+    std::vector<int32_t> freeParent;  // row of the parent, -1 when the parent is fixed
+    std::vector<int32_t> byLayer;     // rows ordered by layer (ascending), then by row
+    std::vector<int64_t> layerPtr;    // byLayer ranges per layer present
+    std::vector<double> invWeight;    // W^-1
+    std::vector<int64_t> childPtr;    // free children of each row, CSR
+    std::vector<int32_t> childRows;
+
     // Coupling to the fixed vertices: b = -sum_j A_ij x_j over fixed j.
     std::vector<int64_t> fixPtr;
     std::vector<int32_t> fixCols;  // vertex ids
@@ -56,6 +65,7 @@ struct PcgControl {
     double tolerance = 1e-8;
     int maxIterations = 1000;
     bool jacobi = true;
+    bool strand = false;
     const ProgressFn* progress = nullptr;
 };
 

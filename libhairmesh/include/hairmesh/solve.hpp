@@ -29,7 +29,7 @@ struct SolveState {
     double absoluteError = 0.0;  // max over coordinates of ||b - A x|| (2-norm, mesh units)
 };
 
-enum class Preconditioner : int { None = 0, Jacobi = 1 };
+enum class Preconditioner : int { None = 0, Jacobi = 1, Strand = 2 };
 
 // What to do with free vertices whose position the energy does not determine. The energy is
 // invariant to translating a whole layer component (vertices of one layer joined by face edges)
