@@ -5,6 +5,7 @@
 #include <hairmesh/geometry.hpp>
 #include <hairmesh/io.hpp>
 #include <hairmesh/mesh.hpp>
+#include <hairmesh/plugins.hpp>
 #include <hairmesh/strands.hpp>
 #include <hairmesh/subdiv.hpp>
 #include <hairmesh/threads.hpp>
