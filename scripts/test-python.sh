@@ -15,13 +15,18 @@ if [ ! -f "$BUILD_DIR/lib/libhairmesh.so" ]; then
 fi
 # numpy, pytest, scikit-build-core and pybind11 come from the interpreter (install-deps.sh).
 if [ ! -x "$VENV/bin/python" ]; then
-    "$PY" -m venv --system-site-packages "$VENV"
+    "$PY" -m venv --system-site-packages "$VENV" || rm -rf "$VENV"
+fi
+VPY="$VENV/bin/python"
+if [ ! -x "$VPY" ]; then
+    echo "test-python: no venv module; installing into $PY itself" >&2
+    VPY="$PY"
 fi
 echo "test-python: pip install ./python (library from $BUILD_DIR)"
-"$VENV/bin/python" -m pip install -q --no-build-isolation --no-deps \
+"$VPY" -m pip install -q --no-build-isolation --no-deps \
     -Cbuild-dir="$BUILD_DIR/python-wheel" \
     -Ccmake.define.HAIRMESH_PREBUILT="$BUILD_DIR" \
     ./python
 # Run from outside python/ so that 'import hairmesh' is the installed package.
 cd "$BUILD_DIR"
-"$VENV/bin/python" -m pytest -q -p no:cacheprovider "$OLDPWD/python/tests" "$@"
+"$VPY" -m pytest -q -p no:cacheprovider "$OLDPWD/python/tests" "$@"

@@ -13,11 +13,16 @@ def test_grow_releases_the_gil(short_cut):
         short_cut.extrude_all(distance=0.5)
     hairmesh.set_max_threads(1)  # leave a core for this thread
     try:
-        start = time.perf_counter()
-        short_cut.grow(count=150_000, seed=1)
-        alone = time.perf_counter() - start
+        count = 50_000
+        while True:  # a call long enough to measure, whatever the machine
+            start = time.perf_counter()
+            short_cut.grow(count=count, seed=1)
+            alone = time.perf_counter() - start
+            if alone > 0.2 or count >= 3_200_000:
+                break
+            count *= 2
         ticks = []
-        worker = threading.Thread(target=lambda: short_cut.grow(count=150_000, seed=1))
+        worker = threading.Thread(target=lambda: short_cut.grow(count=count, seed=1))
         worker.start()
         while worker.is_alive():
             ticks.append(time.perf_counter())
@@ -26,7 +31,6 @@ def test_grow_releases_the_gil(short_cut):
         hairmesh.set_max_threads(0)
     gaps = [b - a for a, b in zip(ticks, ticks[1:])]
     # With the GIL held for the whole call this thread would stall for about `alone` seconds.
-    assert alone > 0.05, "grow too fast to measure"
     assert len(ticks) > 100 and max(gaps) < 0.5 * alone, (alone, max(gaps), len(ticks))
 
 
