@@ -206,19 +206,24 @@ void evaluateRamp(const Ramp& r, const double* t, std::size_t n, double scale, d
         for (std::size_t j = 0; j < n; ++j) out[j] = v;
         return;
     }
-    std::size_t k = 0;  // segment [r.t[k], r.t[k+1]]
+    // Locals: out may alias nothing here, but the compiler cannot know that of r's vectors.
+    const double* rt = r.t.data();
+    const double* rv = r.v.data();
     const std::size_t last = r.t.size() - 1;
-    auto slopeOf = [&](std::size_t q) { return r.t[q + 1] > r.t[q] ? (r.v[q + 1] - r.v[q]) / (r.t[q + 1] - r.t[q]) : 0.0; };
-    double slope = slopeOf(0);
+    const double tFirst = rt[0], tLast = rt[last], vFirst = scale * rv[0], vLast = scale * rv[last];
+    auto slopeOf = [&](std::size_t q) { return rt[q + 1] > rt[q] ? (rv[q + 1] - rv[q]) / (rt[q + 1] - rt[q]) : 0.0; };
+    std::size_t k = 0;  // segment [rt[k], rt[k+1]]
+    double slope = slopeOf(0), t0 = rt[0], t1 = rt[1], v0 = rv[0];
     for (std::size_t j = 0; j < n; ++j) {
         const double x = t[j];
-        if (x <= r.t[0]) { out[j] = scale * r.v[0]; continue; }
-        if (x >= r.t[last]) { out[j] = scale * r.v[last]; continue; }
-        if (x >= r.t[k + 1]) {
-            while (k + 1 < last && x >= r.t[k + 1]) ++k;
+        if (x <= tFirst) { out[j] = vFirst; continue; }
+        if (x >= tLast) { out[j] = vLast; continue; }
+        if (x >= t1) {
+            while (k + 1 < last && x >= rt[k + 1]) ++k;
             slope = slopeOf(k);
+            t0 = rt[k]; t1 = rt[k + 1]; v0 = rv[k];
         }
-        out[j] = scale * (r.v[k] + (x - r.t[k]) * slope);
+        out[j] = scale * (v0 + (x - t0) * slope);
     }
 }
 
