@@ -347,9 +347,17 @@ TEST_CASE("edge separate cuts along edges, splitting ends where the cut disconne
         HairMesh m = grid(3, 3, 1);
         auto v = [](int i, int j) { return gridVertex(3, 3, i, j, 1); };
         std::vector<Edge> path = {{v(1, 0), v(1, 1)}, {v(1, 1), v(1, 2)}, {v(1, 2), v(1, 3)}};
-        edit(m, [&](HairMesh& x) { return edgeSeparate(x, {path.data(), path.size()}); });
+        EditResult r = edit(m, [&](HairMesh& x) { return edgeSeparate(x, {path.data(), path.size()}); });
         CHECK(connectedLayerFaces(m, sp({m.faceId(0, 1)})) == ids({m.faceId(0, 1), m.faceId(3, 1), m.faceId(6, 1)}));
         CHECK(m.vertexCount() == 32 + 4);
+        // One edit welds every copy back to its original: the grid as it was.
+        std::vector<std::vector<int32_t>> sets;
+        for (int32_t c : r.newVertices) sets.push_back({r.vertexOrigin[c], c});
+        CHECK(sets.size() == 4);
+        edit(m, [&](HairMesh& x) { return vertexWeldSets(x, sets); });
+        CHECK(m == grid(3, 3, 1));
+        requireRefused(m, [](HairMesh& x) { vertexWeldSets(x, {}); }, EC::InvalidArgument, "no vertex sets given");
+        requireRefused(m, [](HairMesh& x) { vertexWeldSets(x, {{16, 32}}); }, EC::InvalidArgument, "vertex 32 does not exist");
     }
     SECTION("one edge reaching the boundary: only its boundary end splits")
     {
@@ -643,6 +651,27 @@ TEST_CASE("hairmesh edit applies flags and an ops file in order", "[topology][cl
     CHECK(text.find("face 1 is not a tip face") != std::string::npos);
     CHECK(text.find("op 2 (delete 1)") != std::string::npos);
     CHECK(!std::ifstream(out).good());
+
+    // The example of docs/topology.md, against the same edits through the API.
+    {
+        std::ofstream f(ops);
+        f << "# a 2x1 strip with two layers: cut the shared edge on layer 1, then stitch it back\n"
+             "separate-edge 7-10\n"
+             "weld-edge 13-16 21-20        # the copies on layer 2 (ids printed by the step above)\n"
+             "insert-layer 0:2 t=0.25      # a layer under bundle 0's layer 2 (and everything connected)\n"
+             "extrude all translate=0,0,0.5\n"
+             "delete 1:tip\n";
+    }
+    cmd = std::string(HAIRMESH_CLI) + " edit " + in + " --ops " + ops + " -o " + out + " > " + dir + "/topo_cli.txt 2>&1";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    HairMesh doc = strip(2);
+    layerInsert(doc, sp({2}), LayerInsertOptions{0.25});
+    ExtrudeOptions up;
+    up.mode = ExtrudeOptions::Mode::Translate;
+    up.translation = Vec3(0, 0, 0.5);
+    doc.extrudeAll(up);
+    faceDelete(doc, sp({doc.faceId(1, 4)}));
+    CHECK(loadMesh(out) == doc);
 
     // Bad syntax: exit code 2.
     cmd = std::string(HAIRMESH_CLI) + " edit " + in + " --divide-face 1,2 -o " + out + " > /dev/null 2>&1";

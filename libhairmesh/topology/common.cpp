@@ -144,9 +144,23 @@ static void fillOrigins(const std::vector<int32_t>& map, std::size_t newCount, s
     }
 }
 
-EditResult commit(HairMesh& mesh, std::unique_ptr<MeshData> d, EditResult r)
+void setVertices(MeshData& d, const MeshData& m, const Added& a)
 {
-    if (!d->rebuildLayers())
+    const std::size_t n = m.positions.size() + a.positions.size();
+    auto cat = [n](auto& out, const auto& x, const auto& y) {
+        out.clear();
+        out.reserve(n);
+        out.insert(out.end(), x.begin(), x.end());
+        out.insert(out.end(), y.begin(), y.end());
+    };
+    cat(d.positions, m.positions, a.positions);
+    cat(d.parent, m.parent, a.parent);
+    cat(d.layer, m.layer, a.layer);
+}
+
+EditResult commit(HairMesh& mesh, std::unique_ptr<MeshData> d, EditResult r, bool recomputeLayers)
+{
+    if (recomputeLayers && !d->rebuildLayers())
         throw Error(ErrorCode::Unknown, "internal error: a topology edit produced a parent cycle");
 #ifndef NDEBUG
     auto errors = validate(*d, 5);
@@ -159,6 +173,23 @@ EditResult commit(HairMesh& mesh, std::unique_ptr<MeshData> d, EditResult r)
     r.topologyRevision = d->topologyRevision;
     mesh.data() = std::move(*d);
     return r;
+}
+
+void prepareResult(EditResult& r, std::size_t newVertexCount, std::size_t newFaceCount)
+{
+    fillOrigins(r.vertexMap, newVertexCount, r.vertexOrigin, r.newVertices);
+    fillOrigins(r.faceMap, newFaceCount, r.faceOrigin, r.newFaces);
+    r.topologyRevision = newTopologyRevision();
+}
+
+void finishInPlace(HairMesh& mesh, const EditResult& r)
+{
+    mesh.data().topologyRevision = r.topologyRevision;
+#ifndef NDEBUG
+    auto errors = validate(mesh.data(), 5);
+    if (!errors.empty())
+        throw Error(ErrorCode::Unknown, "internal error: a topology edit broke the mesh: " + errors[0]);
+#endif
 }
 
 } // namespace topo

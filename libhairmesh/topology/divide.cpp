@@ -70,7 +70,7 @@ EditResult faceDivide(HairMesh& mesh, int32_t face, int32_t cornerA, int32_t cor
     std::iota(r.faceMap.begin(), r.faceMap.end(), 0);  // the new bundle comes last
     r.faceOrigin.assign(std::size_t(d->faceOffset.back()), -2);
     for (int32_t l = 0; l <= m.tip[b]; ++l) r.faceOrigin[d->faceOffset[B] + l] = m.faceOffset[b] + l;
-    return commit(mesh, std::move(d), std::move(r));
+    return commit(mesh, std::move(d), std::move(r), false);
 }
 
 EditResult edgeDivide(HairMesh& mesh, Edge edge, double t)
@@ -109,11 +109,10 @@ EditResult edgeDivide(HairMesh& mesh, Edge edge, double t)
         slots.push_back({int32_t(c), i, m.face(int32_t(c), 0)[i] == r1});
     }
     auto d = std::make_unique<MeshData>();
-    d->positions = m.positions;
-    d->parent = m.parent;
-    d->layer = m.layer;
     d->arity = m.arity;
     d->tip = m.tip;
+    Added added;
+    added.base = int32_t(m.positions.size());
     std::unordered_map<uint64_t, int32_t> onEdge;  // vertex pair -> new vertex
     auto key = [](int32_t x, int32_t y) {
         if (x > y) std::swap(x, y);
@@ -128,14 +127,12 @@ EditResult edgeDivide(HairMesh& mesh, Edge edge, double t)
             int32_t x = f[s.corner], y = f[(s.corner + 1) % m.arity[s.bundle]];
             auto [it, fresh] = onEdge.emplace(key(x, y), 0);
             if (!fresh) continue;
-            it->second = int32_t(d->positions.size());
             const Vec3& from = m.positions[s.forward ? x : y];
             const Vec3& to = m.positions[s.forward ? y : x];
-            d->positions.push_back((1.0 - t) * from + t * to);
-            d->parent.push_back(l == 0 ? -1 : onEdge.at(key(m.parent[x], m.parent[y])));
-            d->layer.push_back(l);
+            it->second = added.add((1.0 - t) * from + t * to, l == 0 ? -1 : onEdge.at(key(m.parent[x], m.parent[y])), l);
         }
     }
+    setVertices(*d, m, added);
     d->corners.reserve(m.corners.size() + onEdge.size() * 2);
     for (std::size_t c = 0; c < B; ++c) {
         if (slotOf[c] < 0) {
@@ -158,7 +155,7 @@ EditResult edgeDivide(HairMesh& mesh, Edge edge, double t)
     std::iota(r.vertexMap.begin(), r.vertexMap.end(), 0);
     r.faceMap.resize(std::size_t(m.faceOffset.back()));
     std::iota(r.faceMap.begin(), r.faceMap.end(), 0);
-    return commit(mesh, std::move(d), std::move(r));
+    return commit(mesh, std::move(d), std::move(r), false);
 }
 
 } // namespace hairmesh

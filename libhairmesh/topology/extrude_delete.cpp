@@ -70,7 +70,7 @@ EditResult faceDelete(HairMesh& mesh, Span<const int32_t> tipFaces)
         for (int32_t k = 0; k <= m.tip[b]; ++k)
             r.faceMap.push_back(nb < 0 || k > d->tip[nb] ? -1 : d->faceOffset[nb] + k);
     }
-    return commit(mesh, std::move(d), std::move(r));
+    return commit(mesh, std::move(d), std::move(r), false);
 }
 
 } // namespace hairmesh

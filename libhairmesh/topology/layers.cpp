@@ -41,11 +41,12 @@ EditResult layerInsert(HairMesh& mesh, Span<const int32_t> faces, const LayerIns
     const std::size_t V = m.positions.size();
 
     auto d = std::make_unique<MeshData>();
-    d->positions = m.positions;
-    d->parent = m.parent;
     d->arity = m.arity;
     d->tip = m.tip;
+    Added added;
+    added.base = int32_t(V);
     std::vector<int32_t> mid(V, -1);  // layer-k vertex -> its new parent on the new layer
+    std::vector<int32_t> raised;      // the layer-k vertices, in order
     for (std::size_t b = 0; b < B; ++b) {
         if (!in[b]) continue;
         const int32_t* f = m.face(int32_t(b), k);
@@ -53,13 +54,15 @@ EditResult layerInsert(HairMesh& mesh, Span<const int32_t> faces, const LayerIns
             int32_t u = f[i];
             if (mid[u] >= 0) continue;
             int32_t p = m.parent[u];
-            mid[u] = int32_t(d->positions.size());
-            d->positions.push_back((1.0 - t) * m.positions[p] + t * m.positions[u]);
-            d->parent.push_back(p);
-            d->parent[u] = mid[u];
+            mid[u] = added.add((1.0 - t) * m.positions[p] + t * m.positions[u], p, k);
+            raised.push_back(u);
         }
     }
-    d->corners.reserve(m.corners.size() + (d->positions.size() - V) * 4);
+    setVertices(*d, m, added);
+    for (int32_t u : raised) d->parent[u] = mid[u];
+    std::size_t newFaces = 0;
+    for (std::size_t b = 0; b < B; ++b) newFaces += in[b] ? std::size_t(m.arity[b]) : 0;
+    d->corners.reserve(m.corners.size() + newFaces);
     for (std::size_t b = 0; b < B; ++b) {
         auto first = m.corners.begin() + m.cornerOffset[b];
         if (!in[b]) {
@@ -73,7 +76,6 @@ EditResult layerInsert(HairMesh& mesh, Span<const int32_t> faces, const LayerIns
         d->corners.insert(d->corners.end(), first + a * k, m.corners.begin() + m.cornerOffset[b + 1]);
         d->tip[b] += 1;
     }
-    d->layer.resize(d->positions.size());
     d->rebuildOffsets();
 
     EditResult r;
@@ -83,7 +85,7 @@ EditResult layerInsert(HairMesh& mesh, Span<const int32_t> faces, const LayerIns
     for (std::size_t b = 0; b < B; ++b)
         for (int32_t l = 0; l <= m.tip[b]; ++l)
             r.faceMap.push_back(d->faceOffset[b] + (in[b] && l >= k ? l + 1 : l));
-    return commit(mesh, std::move(d), std::move(r));
+    return commit(mesh, std::move(d), std::move(r), true);
 }
 
 EditResult layerRemove(HairMesh& mesh, Span<const int32_t> faces)
@@ -133,7 +135,7 @@ EditResult layerRemove(HairMesh& mesh, Span<const int32_t> faces)
             int32_t nl = !in[b] || l < k ? l : l == k ? -1 : l - 1;
             r.faceMap.push_back(nl < 0 ? -1 : d->faceOffset[b] + nl);
         }
-    return commit(mesh, std::move(d), std::move(r));
+    return commit(mesh, std::move(d), std::move(r), true);
 }
 
 } // namespace hairmesh

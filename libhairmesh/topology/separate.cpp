@@ -19,11 +19,14 @@ static uint64_t key(int32_t v, int32_t g) { return (uint64_t(uint32_t(v)) << 32)
 
 EditResult separate(HairMesh& mesh, int32_t k, const std::vector<SeparateSeed>& seeds)
 {
-    const MeshData& m = mesh.data();
+    MeshData& m = mesh.data();
     const std::size_t V = m.positions.size();
-    auto d = std::make_unique<MeshData>(m);
-    EditResult r;
-    r.vertexOrigin.assign(V, -2);
+    // Plan (nothing changes yet): the copies, the kept vertices that change parent, and the
+    // corners that switch to a copy.
+    Added added;
+    added.base = int32_t(V);
+    std::vector<std::pair<int32_t, int32_t>> reparent;  // kept vertex -> its group's parent
+    std::vector<std::pair<int64_t, int32_t>> cornerEdits;  // corner index -> copy
 
     // One track per (bundle, corner) that uses a seed vertex on layer k, with its group; the
     // track follows the corner up the bundle. A vertex on layer m keeps its id for the lowest
@@ -54,32 +57,40 @@ EditResult separate(HairMesh& mesh, int32_t k, const std::vector<SeparateSeed>& 
             int32_t v = m.face(t.bundle, layer)[t.corner];
             int32_t p = m.parent[v];
             int32_t newParent = layer == k || p < 0 ? p : groupVertex(p, t.group);
-            int32_t nv = v;
             if (keeper[v] == t.group) {
-                d->parent[v] = newParent;
-            } else {
-                auto [it, fresh] = here.emplace(key(v, t.group), 0);
-                if (fresh) {
-                    it->second = int32_t(d->positions.size());
-                    d->positions.push_back(m.positions[v]);
-                    d->parent.push_back(newParent);
-                    d->layer.push_back(layer);
-                    r.vertexOrigin.push_back(v);
-                }
-                nv = it->second;
+                if (newParent != p) reparent.push_back({v, newParent});
+                continue;
             }
-            d->face(t.bundle, layer)[t.corner] = nv;
+            auto [it, fresh] = here.emplace(key(v, t.group), 0);
+            if (fresh) it->second = added.add(m.positions[v], newParent, layer, v);
+            cornerEdits.push_back({m.cornerOffset[t.bundle] + int64_t(layer) * m.arity[t.bundle] + t.corner, it->second});
         }
         below.swap(here);
         tracks.erase(std::remove_if(tracks.begin(), tracks.end(),
                                     [&](const Track& t) { return m.tip[t.bundle] <= layer; }),
                      tracks.end());
     }
+    EditResult r;
+    r.vertexOrigin.assign(V, -2);
+    r.vertexOrigin.insert(r.vertexOrigin.end(), added.origin.begin(), added.origin.end());
     r.vertexMap.resize(V);
     std::iota(r.vertexMap.begin(), r.vertexMap.end(), 0);
     r.faceMap.resize(std::size_t(m.faceOffset.back()));
     std::iota(r.faceMap.begin(), r.faceMap.end(), 0);
-    return commit(mesh, std::move(d), std::move(r));
+    prepareResult(r, V + added.positions.size(), r.faceMap.size());
+    const std::size_t n = added.positions.size();
+    reserveMore(m.positions, n);
+    reserveMore(m.parent, n);
+    reserveMore(m.layer, n);
+
+    // Apply: nothing below throws.
+    m.positions.insert(m.positions.end(), added.positions.begin(), added.positions.end());
+    m.parent.insert(m.parent.end(), added.parent.begin(), added.parent.end());
+    m.layer.insert(m.layer.end(), added.layer.begin(), added.layer.end());
+    for (auto [v, p] : reparent) m.parent[v] = p;
+    for (auto [c, v] : cornerEdits) m.corners[c] = v;
+    finishInPlace(mesh, r);
+    return r;
 }
 
 } // namespace topo

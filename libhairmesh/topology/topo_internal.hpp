@@ -6,6 +6,7 @@
 
 #include <hairmesh/topology.hpp>
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -54,11 +55,43 @@ std::vector<uint8_t> connectedBundles(const MeshData& m, int32_t k,
 // Root-face area test of validate(): false when the polygon would be rejected as degenerate.
 bool rootFaceHasArea(const Vec3* corners, std::size_t n);
 
+// Vertices an edit creates, gathered apart and appended once, so the big arrays are allocated
+// once at their final size.
+struct Added {
+    int32_t base = 0;  // the id of the first
+    std::vector<Vec3> positions;
+    std::vector<int32_t> parent, layer, origin;
+    int32_t add(const Vec3& p, int32_t par, int32_t lay, int32_t orig = -1)
+    {
+        positions.push_back(p);
+        parent.push_back(par);
+        layer.push_back(lay);
+        origin.push_back(orig);
+        return base + int32_t(positions.size()) - 1;
+    }
+};
+// d's vertex arrays: m's vertices followed by the added ones.
+void setVertices(MeshData& d, const MeshData& m, const Added& a);
+
 // Fills origins, newVertices/newFaces and the revision from the maps (the caller sets maps and
-// any explicit origins, -1 for "created"), recomputes layers, and swaps d into the mesh.
-// vertexOrigin/faceOrigin may be pre-sized with explicit entries (copies, parts); entries left
-// at -2 are derived from the maps.
-EditResult commit(HairMesh& mesh, std::unique_ptr<MeshData> d, EditResult r);
+// any explicit origins, -1 for "created"), recomputes layers when asked (else the op keeps
+// them right), and swaps d into the mesh. vertexOrigin/faceOrigin may be pre-sized with
+// explicit entries (copies, parts); entries left at -2 are derived from the maps.
+EditResult commit(HairMesh& mesh, std::unique_ptr<MeshData> d, EditResult r, bool recomputeLayers);
+
+// Edits that change little apply in place instead, in two phases: first everything that can
+// throw (checks, the plan, the EditResult via prepareResult, reserving room in the live arrays,
+// which leaves their contents alone), then the changes, which cannot throw. finishInPlace sets
+// the revision prepareResult drew.
+void prepareResult(EditResult& r, std::size_t newVertexCount, std::size_t newFaceCount);
+void finishInPlace(HairMesh& mesh, const EditResult& r);
+// Room for n more elements, growing geometrically so repeated edits stay amortised.
+template <typename T>
+void reserveMore(std::vector<T>& v, std::size_t n)
+{
+    const std::size_t need = v.size() + n;
+    if (need > v.capacity()) v.reserve(std::max(need, v.capacity() + v.capacity() / 2));
+}
 
 // Separation engine shared by vertex and edge separate: seeds on layer k, each a vertex with
 // a group per using face (group 0 keeps the vertex id), propagated to every layer above.

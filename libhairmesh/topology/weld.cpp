@@ -32,8 +32,9 @@ void unite(std::vector<int32_t>& p, int32_t x, int32_t y)
 EditResult weld(HairMesh& mesh, const std::vector<std::vector<int32_t>>& sets,
                 const std::vector<int32_t>& anchors, WeldPosition position)
 {
-    const MeshData& m = mesh.data();
+    MeshData& m = mesh.data();
     const std::size_t V = m.positions.size();
+    // Plan (nothing changes yet).
     std::vector<int32_t> set(V);
     std::iota(set.begin(), set.end(), 0);
     std::vector<uint8_t> anchored(V, 0);
@@ -55,7 +56,6 @@ EditResult weld(HairMesh& mesh, const std::vector<std::vector<int32_t>>& sets,
             cur.swap(next);
         }
     }
-
     EditResult r;
     r.vertexMap.assign(V, -1);
     int32_t count = 0;
@@ -63,64 +63,67 @@ EditResult weld(HairMesh& mesh, const std::vector<std::vector<int32_t>>& sets,
         if (findSet(set, int32_t(v)) == int32_t(v)) r.vertexMap[v] = count++;
     for (std::size_t v = 0; v < V; ++v) r.vertexMap[v] = r.vertexMap[findSet(set, int32_t(v))];
 
-    auto d = std::make_unique<MeshData>();
-    d->positions.resize(std::size_t(count));
-    d->parent.resize(std::size_t(count));
-    d->layer.resize(std::size_t(count));
-    for (std::size_t v = 0; v < V; ++v) {
-        if (findSet(set, int32_t(v)) != int32_t(v)) continue;
-        int32_t n = r.vertexMap[v];
-        d->positions[n] = m.positions[v];
-        d->parent[n] = m.parent[v] < 0 ? -1 : r.vertexMap[m.parent[v]];
-    }
     // Positions of merged sets: the mean (bitwise the common value when all coincide), or the
-    // anchor's position.
-    std::sort(touched.begin(), touched.end());
+    // anchor's position. Only the touched vertices are visited, grouped by their new id.
+    std::sort(touched.begin(), touched.end(), [&](int32_t x, int32_t y) {
+        return r.vertexMap[x] != r.vertexMap[y] ? r.vertexMap[x] < r.vertexMap[y] : x < y;
+    });
     touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
-    std::vector<Vec3> sum(std::size_t(count), Vec3(0.0));
-    std::vector<int32_t> members(std::size_t(count), 0);
-    std::vector<uint8_t> differ(std::size_t(count), 0), fixed(std::size_t(count), 0);
-    for (int32_t v : touched) {
-        int32_t n = r.vertexMap[v];
-        const Vec3& p = m.positions[v];
-        if (std::memcmp(&p, &d->positions[n], sizeof(Vec3)) != 0) differ[n] = 1;
-        sum[n] += p;
-        ++members[n];
-        if (position == WeldPosition::First && anchored[v]) { d->positions[n] = p; fixed[n] = 1; }
+    std::vector<std::pair<int32_t, Vec3>> merged;  // new id -> position
+    for (std::size_t i = 0; i < touched.size();) {
+        const int32_t n = r.vertexMap[touched[i]];
+        const Vec3& keep = m.positions[touched[i]];  // the lowest id: the survivor
+        std::size_t j = i;
+        Vec3 sum(0.0);
+        bool differ = false;
+        int32_t anchor = -1;
+        for (; j < touched.size() && r.vertexMap[touched[j]] == n; ++j) {
+            const Vec3& p = m.positions[touched[j]];
+            differ = differ || std::memcmp(&p, &keep, sizeof(Vec3)) != 0;
+            sum += p;
+            if (anchored[touched[j]]) anchor = touched[j];
+        }
+        if (position == WeldPosition::First && anchor >= 0) merged.push_back({n, m.positions[anchor]});
+        else if (differ) merged.push_back({n, sum / double(j - i)});
+        i = j;
     }
-    for (int32_t v : touched) {
-        int32_t n = r.vertexMap[v];
-        if (fixed[n] || !differ[n] || members[n] == 0) continue;
-        d->positions[n] = sum[n] / double(members[n]);
-        members[n] = 0;  // once
-    }
-
-    d->arity = m.arity;
-    d->tip = m.tip;
-    d->corners.resize(m.corners.size());
-    for (std::size_t c = 0; c < m.corners.size(); ++c) d->corners[c] = r.vertexMap[m.corners[c]];
-    d->rebuildOffsets();
     r.faceMap.resize(std::size_t(m.faceOffset.back()));
     std::iota(r.faceMap.begin(), r.faceMap.end(), 0);
-    return commit(mesh, std::move(d), std::move(r));
+    prepareResult(r, std::size_t(count), r.faceMap.size());
+
+    // Apply: compact in place (a survivor's new id is never above its old one), then the
+    // merged positions and the corners. Nothing below throws.
+    for (std::size_t v = 0; v < V; ++v) {
+        const int32_t n = r.vertexMap[v];
+        if (r.vertexOrigin[n] != int32_t(v)) continue;  // merged into a lower id
+        const int32_t p = m.parent[v];
+        m.positions[n] = m.positions[v];
+        m.layer[n] = m.layer[v];
+        m.parent[n] = p < 0 ? -1 : r.vertexMap[p];
+    }
+    m.positions.resize(std::size_t(count));
+    m.parent.resize(std::size_t(count));
+    m.layer.resize(std::size_t(count));
+    for (const auto& [n, p] : merged) m.positions[n] = p;
+    for (int32_t& c : m.corners) c = r.vertexMap[c];
+    finishInPlace(mesh, r);
+    return r;
 }
 
 } // namespace topo
 } // namespace internal
 
-EditResult vertexWeld(HairMesh& mesh, Span<const int32_t> vertices, WeldPosition position)
+static void checkWeldSet(const MeshData& m, Span<const int32_t> vertices, const char* op)
 {
-    static const char* op = "vertex weld";
-    const MeshData& m = mesh.data();
     if (vertices.size() < 2) failArg(op, "select at least two vertices");
-    if (position != WeldPosition::Mean && position != WeldPosition::First) failArg(op, "unknown position mode");
     const int32_t first = vertices[0];
     checkVertex(m, first, op);
     const int32_t root = rootOf(m, first);
-    std::vector<int32_t> set;
-    for (int32_t v : vertices) {
+    for (std::size_t i = 0; i < vertices.size(); ++i) {
+        const int32_t v = vertices[i];
         checkVertex(m, v, op);
-        if (std::find(set.begin(), set.end(), v) != set.end()) failArg(op, "vertex " + str(v) + " is listed twice");
+        if (std::find(vertices.begin(), vertices.begin() + i, v) != vertices.begin() + i)
+            failArg(op, "vertex " + str(v) + " is listed twice");
         if (m.layer[v] != m.layer[first])
             failOp(op, "vertices " + str(first) + " and " + str(v) + " lie on different layers (" + str(m.layer[first]) +
                            " and " + str(m.layer[v]) + "); only vertices of one layer can be welded");
@@ -128,9 +131,33 @@ EditResult vertexWeld(HairMesh& mesh, Span<const int32_t> vertices, WeldPosition
         if (rv != root)
             failOp(op, "vertices " + str(first) + " and " + str(v) + " descend from different root vertices (" +
                            str(root) + " and " + str(rv) + "); only vertices of the same root vertex can be welded");
-        set.push_back(v);
     }
-    return weld(mesh, {set}, {first}, position);
+}
+
+static void checkPosition(WeldPosition position, const char* op)
+{
+    if (position != WeldPosition::Mean && position != WeldPosition::First) failArg(op, "unknown position mode");
+}
+
+EditResult vertexWeld(HairMesh& mesh, Span<const int32_t> vertices, WeldPosition position)
+{
+    static const char* op = "vertex weld";
+    checkPosition(position, op);
+    checkWeldSet(mesh.data(), vertices, op);
+    return weld(mesh, {std::vector<int32_t>(vertices.begin(), vertices.end())}, {vertices[0]}, position);
+}
+
+EditResult vertexWeldSets(HairMesh& mesh, const std::vector<std::vector<int32_t>>& sets, WeldPosition position)
+{
+    static const char* op = "vertex weld";
+    checkPosition(position, op);
+    if (sets.empty()) failArg(op, "no vertex sets given");
+    std::vector<int32_t> anchors;
+    for (const auto& s : sets) {
+        checkWeldSet(mesh.data(), {s.data(), s.size()}, op);
+        anchors.push_back(s[0]);
+    }
+    return weld(mesh, sets, anchors, position);
 }
 
 EditResult edgeWeld(HairMesh& mesh, Span<const Edge> edges, WeldPosition position)
@@ -138,7 +165,7 @@ EditResult edgeWeld(HairMesh& mesh, Span<const Edge> edges, WeldPosition positio
     static const char* op = "edge weld";
     const MeshData& m = mesh.data();
     if (edges.size() < 2) failArg(op, "select at least two edges");
-    if (position != WeldPosition::Mean && position != WeldPosition::First) failArg(op, "unknown position mode");
+    checkPosition(position, op);
     std::vector<int32_t> ends[2];
     int32_t rootA = -1, rootB = -1, k = -1;
     const Edge& e0 = edges[0];
