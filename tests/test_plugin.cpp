@@ -205,14 +205,21 @@ TEST_CASE("plugin lifetime: never unloaded while a reference or an export holds 
         exportFile(ref, tmp("plugin_out2.fixture"), &s, nullptr);
         CHECK(readText(tmp("plugin_out2.fixture")).find("fixture strands=30") == 0);
         CHECK_FALSE(exists(marker));
-        // Re-registering the same id is possible once unregistered.
+        // Re-registering the same id is possible once unregistered; the library (and its init)
+        // is shared with the first registration, so dropping that one shuts nothing down.
         PluginRef again = reg.load(fixture("fixture_a_good.so"));
         CHECK(again.get() != ref.get());
         ref = PluginRef();
-        CHECK(readText(marker) == "shutdown\n");  // the first instance's last owner let go
+        CHECK_FALSE(exists(marker));
+        {
+            // Another registry loading the same file shares it too.
+            PluginRegistry other;
+            other.load(fixture("fixture_a_good.so"));
+        }
+        CHECK_FALSE(exists(marker));
     }
-    // The registry's own reference went with it.
-    CHECK(readText(marker) == "shutdown\nshutdown\n");
+    // The last owner (the registry's registration) let go: shutdown ran exactly once.
+    CHECK(readText(marker) == "shutdown\n");
     unsetenv("HM_FIXTURE_SHUTDOWN_FILE");
 }
 

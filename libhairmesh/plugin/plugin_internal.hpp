@@ -12,14 +12,23 @@
 namespace hairmesh {
 namespace internal {
 
-// One registered exporter. The shared library (null for a built-in) is closed only when the last
-// owner (registry, PluginRef, C handle or running export) lets go, after shutdown().
+// A loaded shared library, shared by every registration of it in the process (several
+// registries may load the same file): init() ran once when it was first loaded, shutdown() and
+// dlclose run once when the last owner lets go.
+struct Library {
+    void* handle = nullptr;
+    const HMPluginDescriptor* desc = nullptr;
+    bool initialised = false;
+    ~Library();
+};
+
+// One registered exporter. Its library (null for a built-in) stays loaded while any owner
+// (registry, PluginRef, C handle or running export) holds it.
 struct Plugin {
     PluginInfo info;
     const HMPluginDescriptor* desc = nullptr;
-    std::shared_ptr<void> library;
+    std::shared_ptr<Library> library;
     std::mutex serial;  // held around exportFile when the plugin asks for HM_PLUGIN_FLAG_SERIAL
-    ~Plugin();
 };
 
 // The built-in exporters' descriptors (builtin.cpp), registered by every PluginRegistry.

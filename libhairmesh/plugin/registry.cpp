@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <map>
 #include <cstdlib>
 #include <cstring>
 
@@ -19,10 +20,23 @@ namespace hairmesh {
 
 namespace internal {
 
-Plugin::~Plugin()
+namespace {
+// Loaded libraries by dlopen handle. The lock also orders init, shutdown and dlclose.
+std::recursive_mutex gLibraryMutex;
+std::map<void*, std::weak_ptr<Library>>& libraries()
 {
-    // Only loaded plugins get shutdown: built-ins live as long as the library.
-    if (library && desc && desc->shutdown) desc->shutdown();
+    static auto* m = new std::map<void*, std::weak_ptr<Library>>();
+    return *m;
+}
+} // namespace
+
+Library::~Library()
+{
+    std::lock_guard<std::recursive_mutex> lock(gLibraryMutex);
+    if (initialised && desc && desc->shutdown) desc->shutdown();
+    auto it = libraries().find(handle);
+    if (it != libraries().end() && it->second.expired()) libraries().erase(it);
+    ::dlclose(handle);
 }
 
 std::string checkDescriptor(const HMPluginDescriptor* d)
@@ -67,7 +81,7 @@ namespace {
 
 using internal::Plugin;
 
-std::shared_ptr<Plugin> makePlugin(const HMPluginDescriptor* d, std::shared_ptr<void> library,
+std::shared_ptr<Plugin> makePlugin(const HMPluginDescriptor* d, std::shared_ptr<internal::Library> library,
                                    const std::string& path)
 {
     auto p = std::make_shared<Plugin>();
@@ -140,21 +154,32 @@ PluginRef PluginRegistry::load(const std::string& path)
     auto fail = [&](const std::string& why) -> PluginRef {
         throw Error(ErrorCode::InvalidOperation, "plugin " + path + ": " + why);
     };
+    std::lock_guard<std::recursive_mutex> libraryLock(internal::gLibraryMutex);
     dlerror();
     void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!handle) {
         const char* e = dlerror();
         throw Error(ErrorCode::Io, "plugin " + path + ": cannot load it: " + (e ? e : "unknown dlopen error"));
     }
-    std::shared_ptr<void> library(handle, [](void* h) { ::dlclose(h); });
-    void* sym = ::dlsym(handle, HM_PLUGIN_ENTRY_SYMBOL);
-    if (!sym) return fail("not a hairmesh plugin: it does not export the entry symbol " HM_PLUGIN_ENTRY_SYMBOL);
-    HMPluginEntryFunction entry;
-    static_assert(sizeof(entry) == sizeof(sym), "function and data pointers differ in size");
-    std::memcpy(&entry, &sym, sizeof(sym));
-    const HMPluginDescriptor* d = entry();
-    std::string why = internal::checkDescriptor(d);
-    if (!why.empty()) return fail(why);
+    // The same file loaded before (here or by another registry) shares its library and init.
+    std::shared_ptr<internal::Library> library;
+    auto known = internal::libraries().find(handle);
+    if (known != internal::libraries().end()) library = known->second.lock();
+    if (library) {
+        ::dlclose(handle);  // the reference this dlopen added
+    } else {
+        library = std::make_shared<internal::Library>();
+        library->handle = handle;
+        void* sym = ::dlsym(handle, HM_PLUGIN_ENTRY_SYMBOL);
+        if (!sym) return fail("not a hairmesh plugin: it does not export the entry symbol " HM_PLUGIN_ENTRY_SYMBOL);
+        HMPluginEntryFunction entry;
+        static_assert(sizeof(entry) == sizeof(sym), "function and data pointers differ in size");
+        std::memcpy(&entry, &sym, sizeof(sym));
+        library->desc = entry();
+        std::string why = internal::checkDescriptor(library->desc);
+        if (!why.empty()) return fail(why);
+    }
+    const HMPluginDescriptor* d = library->desc;
     {
         std::lock_guard<std::mutex> lock(mMutex);
         for (auto& p : mPlugins)
@@ -162,14 +187,18 @@ PluginRef PluginRegistry::load(const std::string& path)
                 return fail(std::string("duplicate plugin id '") + d->id + "': already registered by " +
                             (p->info.builtIn ? std::string("the library (built-in)") : p->info.path));
     }
-    if (d->init) {
-        HMPluginHost host{sizeof(HMPluginHost), HM_PLUGIN_ABI_VERSION, uint32_t(HM_VERSION_NUMBER)};
-        char message[512] = {};
-        int rc = d->init(&host, message, sizeof(message));
-        message[sizeof(message) - 1] = '\0';
-        if (rc != 0)
-            return fail(std::string("init of plugin '") + d->id + "' failed (code " + std::to_string(rc) + ")" +
-                        (message[0] ? std::string(": ") + message : std::string()));
+    if (!library->initialised) {
+        if (d->init) {
+            HMPluginHost host{sizeof(HMPluginHost), HM_PLUGIN_ABI_VERSION, uint32_t(HM_VERSION_NUMBER)};
+            char message[512] = {};
+            int rc = d->init(&host, message, sizeof(message));
+            message[sizeof(message) - 1] = '\0';
+            if (rc != 0)
+                return fail(std::string("init of plugin '") + d->id + "' failed (code " + std::to_string(rc) + ")" +
+                            (message[0] ? std::string(": ") + message : std::string()));
+        }
+        library->initialised = true;
+        internal::libraries()[handle] = library;
     }
     auto p = makePlugin(d, std::move(library), path);
     add(p);
