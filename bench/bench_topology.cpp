@@ -133,6 +133,24 @@ int main()
         {"vertex weld sets at the tip, undoing the whole cut (101 pairs)",
          timeEdit(cutMesh, [&](HairMesh& m) { vertexWeldSets(m, cutSets); })},
     };
+    // Steady state: the same mesh edited back and forth, so its arrays have grown once (a host
+    // editing its mesh and keeping snapshots for undo does this); ms per edit.
+    auto repeated = [&](const HairMesh& start, const std::function<void(HairMesh&)>& there,
+                        const std::function<void(HairMesh&)>& back) {
+        HairMesh m = start;
+        there(m);
+        back(m);  // warm-up: grow the arrays
+        return timeIt([&] { there(m); back(m); }) / 2.0;
+    };
+    rows.push_back({"steady state: vertex separate + vertex weld back, per edit",
+                    repeated(base, [&](HairMesh& m) { vertexSeparate(m, centre); },
+                             [&](HairMesh& m) { vertexWeld(m, {tipSet.data(), tipSet.size()}); })});
+    rows.push_back({"steady state: 100-edge cut + weld sets back, per edit",
+                    repeated(base, [&](HairMesh& m) { edgeSeparate(m, {cut.data(), cut.size()}); },
+                             [&](HairMesh& m) { vertexWeldSets(m, cutSets); })});
+    rows.push_back({"steady state: layer insert + layer remove, per edit",
+                    repeated(base, [&](HairMesh& m) { layerInsert(m, {layer5.data(), 1}); },
+                             [&](HairMesh& m) { std::vector<int32_t> f{m.faceId(0, 5)}; layerRemove(m, {f.data(), 1}); })});
     // The undo really restores the mesh.
     HairMesh undone = separated;
     vertexWeld(undone, {tipSet.data(), tipSet.size()});
@@ -141,6 +159,7 @@ int main()
     std::printf("undo checks: vertex weld restores the mesh: %s; cut weld restores the mesh: %s\n\n",
                 undone == base ? "yes" : "NO", uncut == base ? "yes" : "NO");
 
+    std::printf("(rows without 'steady state': the first edit on a fresh snapshot copy, which also grows its arrays)\n\n");
     std::printf("| operation | median ms | vs snapshot copy |\n|---|---:|---:|\n");
     for (const Row& r : rows) std::printf("| %s | %.2f | %.1fx |\n", r.what, r.ms, r.ms / copy);
     std::printf("| peer: snapshot (HairMesh copy) | %.2f | 1.0x |\n", copy);

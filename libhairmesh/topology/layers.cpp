@@ -4,7 +4,10 @@
 // bundles can gain or lose a layer without breaking the one-to-many vertex map.
 #include "topology/topo_internal.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <numeric>
 
 namespace hairmesh {
 
@@ -26,7 +29,7 @@ std::vector<int32_t> connectedLayerFaces(const HairMesh& mesh, Span<const int32_
 EditResult layerInsert(HairMesh& mesh, Span<const int32_t> faces, const LayerInsertOptions& options)
 {
     static const char* op = "layer insert";
-    const MeshData& m = mesh.data();
+    MeshData& m = mesh.data();  // changed only in the apply phase at the end
     std::vector<int32_t> seeds;
     int32_t k = commonLayer(m, faces, op, seeds);
     if (k == 0)
@@ -40,52 +43,70 @@ EditResult layerInsert(HairMesh& mesh, Span<const int32_t> faces, const LayerIns
     const std::size_t B = m.arity.size();
     const std::size_t V = m.positions.size();
 
-    auto d = std::make_unique<MeshData>();
-    d->arity = m.arity;
-    d->tip = m.tip;
+    // Plan: the new vertices, the layer-k vertices that hang from them, the vertices that move
+    // up a layer (those of the connected bundles on layers >= k), the new offsets.
     Added added;
     added.base = int32_t(V);
     std::vector<int32_t> mid(V, -1);  // layer-k vertex -> its new parent on the new layer
-    std::vector<int32_t> raised;      // the layer-k vertices, in order
+    std::vector<int32_t> raised, lifted;
+    std::vector<uint8_t> seen(V, 0);
+    std::vector<int64_t> cornerOffset(B + 1, 0);
+    std::vector<int32_t> faceOffset(B + 1, 0);
     for (std::size_t b = 0; b < B; ++b) {
+        const int32_t a = m.arity[b], tip = m.tip[b] + (in[b] ? 1 : 0);
+        cornerOffset[b + 1] = cornerOffset[b] + int64_t(a) * (tip + 1);
+        faceOffset[b + 1] = faceOffset[b] + tip + 1;
         if (!in[b]) continue;
         const int32_t* f = m.face(int32_t(b), k);
-        for (int32_t i = 0; i < m.arity[b]; ++i) {
+        for (int32_t i = 0; i < a; ++i) {
             int32_t u = f[i];
             if (mid[u] >= 0) continue;
             int32_t p = m.parent[u];
             mid[u] = added.add((1.0 - t) * m.positions[p] + t * m.positions[u], p, k);
             raised.push_back(u);
         }
+        for (const int32_t* c = f; c != m.corners.data() + m.cornerOffset[b + 1]; ++c)
+            if (!seen[*c]) { seen[*c] = 1; lifted.push_back(*c); }
     }
-    setVertices(*d, m, added);
-    for (int32_t u : raised) d->parent[u] = mid[u];
-    std::size_t newFaces = 0;
-    for (std::size_t b = 0; b < B; ++b) newFaces += in[b] ? std::size_t(m.arity[b]) : 0;
-    d->corners.reserve(m.corners.size() + newFaces);
-    for (std::size_t b = 0; b < B; ++b) {
-        auto first = m.corners.begin() + m.cornerOffset[b];
-        if (!in[b]) {
-            d->corners.insert(d->corners.end(), first, m.corners.begin() + m.cornerOffset[b + 1]);
-            continue;
-        }
-        const int64_t a = m.arity[b];
-        d->corners.insert(d->corners.end(), first, first + a * k);
-        const int32_t* f = m.face(int32_t(b), k);
-        for (int64_t i = 0; i < a; ++i) d->corners.push_back(mid[f[i]]);
-        d->corners.insert(d->corners.end(), first + a * k, m.corners.begin() + m.cornerOffset[b + 1]);
-        d->tip[b] += 1;
-    }
-    d->rebuildOffsets();
-
     EditResult r;
     r.vertexMap.resize(V);
-    for (std::size_t v = 0; v < V; ++v) r.vertexMap[v] = int32_t(v);
+    std::iota(r.vertexMap.begin(), r.vertexMap.end(), 0);
     r.faceMap.reserve(std::size_t(m.faceOffset.back()));
     for (std::size_t b = 0; b < B; ++b)
-        for (int32_t l = 0; l <= m.tip[b]; ++l)
-            r.faceMap.push_back(d->faceOffset[b] + (in[b] && l >= k ? l + 1 : l));
-    return commit(mesh, std::move(d), std::move(r), true);
+        for (int32_t l = 0; l <= m.tip[b]; ++l) r.faceMap.push_back(faceOffset[b] + (in[b] && l >= k ? l + 1 : l));
+    prepareResult(r, V + added.positions.size(), std::size_t(faceOffset[B]));
+    const std::size_t n = added.positions.size();
+    const std::size_t oldCorners = m.corners.size();
+    reserveMore(m.positions, n);
+    reserveMore(m.parent, n);
+    reserveMore(m.layer, n);
+    reserveMore(m.corners, std::size_t(cornerOffset[B]) - oldCorners);
+
+    // Apply: nothing below throws. Corner blocks move up, so go from the last bundle down.
+    m.positions.insert(m.positions.end(), added.positions.begin(), added.positions.end());
+    m.parent.insert(m.parent.end(), added.parent.begin(), added.parent.end());
+    m.layer.insert(m.layer.end(), added.layer.begin(), added.layer.end());
+    for (int32_t v : lifted) ++m.layer[v];
+    for (int32_t u : raised) m.parent[u] = mid[u];
+    m.corners.resize(std::size_t(cornerOffset[B]));
+    int32_t* c = m.corners.data();
+    for (std::size_t b = B; b-- > 0;) {
+        const int64_t from = m.cornerOffset[b], to = cornerOffset[b], a = m.arity[b];
+        const int64_t len = m.cornerOffset[b + 1] - from;
+        if (!in[b]) {
+            std::memmove(c + to, c + from, std::size_t(len) * sizeof(int32_t));
+            continue;
+        }
+        const int64_t low = a * k;  // layers below k stay first
+        std::memmove(c + to + low + a, c + from + low, std::size_t(len - low) * sizeof(int32_t));
+        for (int64_t i = 0; i < a; ++i) c[to + low + i] = mid[c[to + low + a + i]];
+        std::memmove(c + to, c + from, std::size_t(low) * sizeof(int32_t));
+        m.tip[b] += 1;
+    }
+    std::copy(cornerOffset.begin(), cornerOffset.end(), m.cornerOffset.begin());
+    std::copy(faceOffset.begin(), faceOffset.end(), m.faceOffset.begin());
+    finishInPlace(mesh, r);
+    return r;
 }
 
 EditResult layerRemove(HairMesh& mesh, Span<const int32_t> faces)
