@@ -388,6 +388,8 @@ class HairMesh:
         """Edge Separate along vertex pairs (n, 2), propagated up."""
     def vertex_weld(self, vertices: IndexArray, position: str = "mean") -> EditResult:
         """Vertex Weld, propagated down."""
+    def vertex_weld_sets(self, sets: Sequence[IndexArray], position: str = "mean") -> EditResult:
+        """Several vertex welds in one edit."""
     def edge_weld(self, edges: npt.ArrayLike, position: str = "mean") -> EditResult:
         """Edge Weld, propagated down."""
     def face_divide(self, face: int, corner_a: int, corner_b: int) -> EditResult:

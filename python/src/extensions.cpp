@@ -62,7 +62,8 @@ SolveOptions solveOptions(double tolerance, int maxIterations, const py::object&
     o.warmStart = warmStart;
     if (preconditioner == "jacobi") o.preconditioner = Preconditioner::Jacobi;
     else if (preconditioner == "none") o.preconditioner = Preconditioner::None;
-    else throw py::value_error("preconditioner must be 'jacobi' or 'none', not '" + preconditioner + "'");
+    else if (preconditioner == "strand") o.preconditioner = Preconditioner::Strand;
+    else throw py::value_error("preconditioner must be 'jacobi', 'strand' or 'none', not '" + preconditioner + "'");
     if (underConstrained == "fail") o.underConstrained = UnderConstrainedRule::Fail;
     else if (underConstrained == "anchor-lowest") o.underConstrained = UnderConstrainedRule::AnchorLowest;
     else throw py::value_error("under_constrained must be 'fail' or 'anchor-lowest', not '" + underConstrained + "'");
@@ -80,7 +81,7 @@ const char* kSolveArgsDoc =
     "tolerance: stop when ||b - A x|| <= tolerance * ||b|| for every solved coordinate; "
     "max_iterations: cap (reaching it is no error: success is False); pins: extra fixed vertex ids; "
     "warm_start: start from the current positions (False: a cold start); preconditioner 'jacobi' | "
-    "'none'; under_constrained 'fail' (InvalidOperationError naming the vertices) | 'anchor-lowest' "
+    "'strand' (D^T W D in hair-direction variables, docs/solver.md) | 'none'; under_constrained 'fail' (InvalidOperationError naming the vertices) | 'anchor-lowest' "
     "(pin the lowest vertex of each free component nothing fixes); axes: which of 'xyz' to solve; "
     "progress(f) once per iteration, False cancels (positions untouched). The GIL is released.";
 #endif
@@ -220,6 +221,19 @@ void bindExtensions(py::module_& m)
             py::arg("vertices"), py::arg("position") = "mean",
             "Vertex Weld: merge vertices of one layer that descend from the same root vertex (and "
             "their ancestors below), at their 'mean' or the 'first' one's position. Returns an EditResult.")
+        .def(
+            "vertex_weld_sets",
+            [](PyMesh& s, py::object sets, const std::string& position) {
+                std::vector<std::vector<int32_t>> v;
+                for (py::handle set : sets) v.push_back(toIndexList(set, "sets"));
+                WeldPosition p = position == "first" ? WeldPosition::First : WeldPosition::Mean;
+                if (position != "first" && position != "mean")
+                    throw py::value_error("position must be 'mean' or 'first', not '" + position + "'");
+                return topologyEdit(s, "HairMesh.vertex_weld_sets", [&] { return vertexWeldSets(s.mesh, v, p); });
+            },
+            py::arg("sets"), py::arg("position") = "mean",
+            "Several vertex welds in one edit (e.g. undoing a cut along many edges): each set as in "
+            "vertex_weld; sets may lie on different layers. Returns an EditResult.")
         .def(
             "edge_weld",
             [](PyMesh& s, py::object edges, const std::string& position) {

@@ -11,6 +11,7 @@ GATED = {
     "topology": {"remap_ids", "compose_edits", "HairMesh.face_extrude", "HairMesh.face_delete",
                  "HairMesh.connected_layer_faces", "HairMesh.layer_insert", "HairMesh.layer_remove",
                  "HairMesh.vertex_separate", "HairMesh.edge_separate", "HairMesh.vertex_weld",
+                 "HairMesh.vertex_weld_sets",
                  "HairMesh.edge_weld", "HairMesh.face_divide", "HairMesh.edge_divide"},
     "subdiv": {"SubdivideResult", "HairMesh.subdivide"},
     "solve": {"SolveState", "SolveResult", "release_solver_cache", "HairMesh.solve",

@@ -79,8 +79,11 @@ def test_separate_then_weld_restores_the_sharing():
     top = [int(v) for v in np.flatnonzero(mesh.vertex_layer == 2)
            if mesh.positions[v].tolist() == before[grandchild].tolist()]
     assert len(top) == 4
+    twin = mesh.copy()
     mesh.vertex_weld(top)
     assert mesh.validate() == [] and mesh.vertex_count == count
+    twin.vertex_weld_sets([top])  # the same weld as one set of a batch
+    assert twin == mesh
     for f in range(mesh.face_count):
         np.testing.assert_array_equal(mesh.positions[mesh.face_corners(f)], corners[f])
 
