@@ -275,6 +275,16 @@ void runCase(const char* label, int q, const Flags& flags)
         tol = solver.relax(oursSolved, tolOpt);
         return since(t0);
     });
+    HairMesh strandSolved = base;
+    SolveResult strandTol;
+    SolveOptions strandOpt = tolOpt;
+    strandOpt.preconditioner = Preconditioner::Strand;
+    const double strandSecs = median(3, [&] {
+        strandSolved = base;
+        auto t0 = Clock::now();
+        strandTol = solver.relax(strandSolved, strandOpt);
+        return since(t0);
+    });
     Eigen::MatrixXd eigX(n, 3);
     int eigIters[3] = {0, 0, 0};
     double eigErr = 0.0;
@@ -299,6 +309,10 @@ void runCase(const char* label, int q, const Flags& flags)
         return d / diag;
     };
     const double devCg = deviation(eigX);
+    double devStrand = 0.0;
+    for (std::size_t v = 0; v < base.vertexCount(); ++v)
+        devStrand = std::max(devStrand, glm::length(strandSolved.positions()[v] - oursSolved.positions()[v]));
+    devStrand /= diag;
     double ldltFactor = -1, ldltSolve = -1, devLdlt = -1;
     if (flags.ldlt) {
         ColMat Ac(A);
@@ -317,7 +331,9 @@ void runCase(const char* label, int q, const Flags& flags)
                 flags.tolCap > 0 ? " (iterations capped: see the residuals)" : "");
     std::printf("| solver | iterations | time | relative residual | max deviation from ours / bbox diagonal |\n");
     std::printf("|---|---|---|---|---|\n");
-    std::printf("| ours, x,y,z block | %d | %.3f s | %.1e | |\n", tol.state.iterations, oursTol, tol.state.relativeError);
+    std::printf("| ours, x,y,z block, Jacobi | %d | %.3f s | %.1e | |\n", tol.state.iterations, oursTol, tol.state.relativeError);
+    std::printf("| ours, x,y,z block, strand preconditioner | %d | %.3f s | %.1e | %.1e |\n", strandTol.state.iterations,
+                strandSecs, strandTol.state.relativeError, devStrand);
     std::printf("| Eigen CG, x then y then z | %d + %d + %d | %.3f s | %.1e | %.1e |\n", eigIters[0], eigIters[1],
                 eigIters[2], eigTol, eigErr, devCg);
     if (flags.ldlt)
@@ -337,7 +353,7 @@ void runCase(const char* label, int q, const Flags& flags)
     const std::size_t count = std::max<std::size_t>(1, ext.size() / 100);
     std::printf("\nWarm re-solve after moving %zu of %zu external vertices (moveExternal, system cached), "
                 "%d threads:\n\n", count, ext.size(), hw);
-    std::printf("| edit | tolerance | iterations | time | max deviation from converged / bbox diagonal |\n");
+    std::printf("| edit, preconditioner | tolerance | iterations | time | max deviation from converged / bbox diagonal |\n");
     std::printf("|---|---|---|---|---|\n");
     for (int mode = 0; mode < 2; ++mode) {
         std::vector<int32_t> ids;
@@ -366,13 +382,16 @@ void runCase(const char* label, int q, const Flags& flags)
         SolveOptions exactOpt = opt;
         exactOpt.tolerance = 1e-12;
         exactOpt.maxIterations = 20000;
+        exactOpt.preconditioner = Preconditioner::Strand;
         solver.moveExternal(exact, {ids.data(), ids.size()}, {to.data(), to.size()}, exactOpt);
+        for (int pc = 0; pc < 2; ++pc)
         for (double t : {1e-8, 1e-6, 1e-4}) {
             SolveOptions o = opt;
             o.tolerance = t;
+            if (pc) o.preconditioner = Preconditioner::Strand;
             SolveResult last;
             HairMesh m;
-            const double secs = median(5, [&] {
+            const double secs = median(3, [&] {
                 m = oursSolved;
                 auto t0 = Clock::now();
                 last = solver.moveExternal(m, {ids.data(), ids.size()}, {to.data(), to.size()}, o);
@@ -381,7 +400,8 @@ void runCase(const char* label, int q, const Flags& flags)
             double dev = 0.0;
             for (std::size_t v = 0; v < m.vertexCount(); ++v)
                 dev = std::max(dev, glm::length(m.positions()[v] - exact.positions()[v]));
-            std::printf("| %s | %.0e | %d | %.2f ms | %.1e |\n", mode == 0 ? "brush, smooth falloff" : "scattered", t,
+            std::printf("| %s, %s | %.0e | %d | %.2f ms | %.1e |\n", mode == 0 ? "brush, smooth falloff" : "scattered",
+                        pc ? "strand" : "Jacobi", t,
                         last.state.iterations, secs * 1e3, dev / diag);
         }
     }
@@ -391,6 +411,7 @@ void runCase(const char* label, int q, const Flags& flags)
 
 int main()
 {
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);  // lines appear as they are measured
 #ifdef _OPENMP
     const int ompThreads = omp_get_max_threads();
 #else

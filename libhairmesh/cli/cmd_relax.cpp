@@ -33,7 +33,7 @@ std::vector<int32_t> parsePins(const std::string& list)
 
 int cmdRelax(int argc, char** argv)
 {
-    Args a = parse(argc, argv, 2, {"cold", "anchor"}, {"tolerance", "max-iterations", "pin", "threads", "output", "axes"});
+    Args a = parse(argc, argv, 2, {"cold", "anchor"}, {"tolerance", "max-iterations", "pin", "threads", "output", "axes", "preconditioner"});
     if (a.has("help")) {
         std::printf(
             "usage: hairmesh relax MESH [options] -o OUT.hmesh\n"
@@ -44,9 +44,11 @@ int cmdRelax(int argc, char** argv)
             "  --pin LIST           extra fixed vertices, e.g. 3,17,20-25 (repeatable via commas)\n"
             "  --axes XYZ           coordinates to solve, any of x, y, z (default xyz)\n"
             "  --cold               start from the centre instead of the current positions\n"
+            "  --preconditioner P   jacobi (default), strand or none\n"
             "  --anchor             pin one vertex of each under-constrained component instead of\n"
             "                       failing\n"
-            "  --threads T          worker threads (default: all cores)\n");
+            "  --threads T          worker threads (default: all cores)\n"
+            "  Exit status 1 when the tolerance was not reached (the file is still written).\n");
         return 0;
     }
     if (a.positional.size() != 1 || !a.has("output")) throw Usage("relax needs MESH and -o OUT.hmesh");
@@ -59,6 +61,11 @@ int cmdRelax(int argc, char** argv)
     o.maxIterations = int(it);
     if (a.has("pin")) o.pins = parsePins(a.str("pin"));
     o.warmStart = !a.has("cold");
+    const std::string pc = a.str("preconditioner", "jacobi");
+    if (pc == "jacobi") o.preconditioner = Preconditioner::Jacobi;
+    else if (pc == "strand") o.preconditioner = Preconditioner::Strand;
+    else if (pc == "none") o.preconditioner = Preconditioner::None;
+    else throw Usage("--preconditioner must be jacobi, strand or none");
     if (a.has("anchor")) o.underConstrained = UnderConstrainedRule::AnchorLowest;
     if (a.has("axes")) {
         o.axes = 0;
