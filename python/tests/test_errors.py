@@ -171,3 +171,19 @@ def test_progress_cancel_and_callback_errors(short_cut):
     np.testing.assert_array_equal(strands.points, before)
     with pytest.raises(TypeError, match="bool"):
         short_cut.grow(count=20000, seed=1, progress=lambda f: "yes")
+
+
+def test_cancelled_solve_moves_nothing(short_cut):
+    if "solve" not in hairmesh.features:
+        pytest.skip("the solver has not landed in this build")
+    ext = short_cut.external_mask & (short_cut.vertex_layer > 0)
+    short_cut.positions[ext, 1] -= 1.0
+    digest = short_cut.hash()
+    with pytest.raises(hairmesh.CancelledError):
+        short_cut.solve(progress=lambda f: False)
+    assert short_cut.hash() == digest
+    with pytest.raises(ValueError, match="preconditioner"):
+        short_cut.solve(preconditioner="ilu")
+    short_cut.positions[0, 0] = np.nan
+    with pytest.raises(hairmesh.InvalidArgumentError):
+        short_cut.solve()

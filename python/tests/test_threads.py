@@ -71,3 +71,24 @@ def test_progress_callback_may_come_from_worker_threads(short_cut):
     calls = []
     short_cut.grow(count=30000, seed=2, progress=lambda f: calls.append(threading.get_ident()) is None)
     assert calls
+
+
+def test_ctrl_c_cancels_and_changes_nothing(short_cut):
+    import _thread
+
+    import numpy as np
+
+    strands = short_cut.grow(count=20000, seed=1)
+    before = strands.points.copy()
+    short_cut.positions[:] += 1.0
+    calls = []
+
+    def interrupt(fraction):
+        if not calls:
+            _thread.interrupt_main()  # what Ctrl-C does
+        calls.append(fraction)
+        return True
+
+    with pytest.raises(KeyboardInterrupt):
+        strands.resynthesize(short_cut, progress=interrupt)
+    np.testing.assert_array_equal(strands.points, before)
