@@ -14,6 +14,11 @@ find_package(Python 3.8 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
 
 get_filename_component(HAIRMESH_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/.. ABSOLUTE)
+if(NOT EXISTS ${HAIRMESH_ROOT}/libhairmesh/CMakeLists.txt)
+    message(FATAL_ERROR "python/ builds against the libhairmesh checkout around it (${HAIRMESH_ROOT}), "
+                        "which is not there: run 'pip install ./python' in a repository checkout (pip >= 21.3 "
+                        "builds in place)")
+endif()
 set(HAIRMESH_PREBUILT "" CACHE PATH "An existing libhairmesh build tree to link (empty: build the library)")
 
 if(HAIRMESH_PREBUILT)

@@ -84,3 +84,13 @@ def test_style_errors(short_cut, tmp_path):
     with pytest.raises(hairmesh.InvalidArgumentError, match="embedding"):
         read.apply_style(short_cut, {"operations": [{"type": "curl"}]})
     np.testing.assert_array_equal(read.points, before)
+
+
+def test_wisps_document_grows_members(short_cut):
+    doc = {"wisps": {"count": 20, "seed": 3, "strandsPerWisp": 10, "radius": 0.3}}
+    style = hairmesh.Style(doc)
+    assert style.kind == "wisps"
+    members = short_cut.grow(style=style)
+    assert members.strand_count == 200
+    again = short_cut.grow(style=doc)
+    np.testing.assert_array_equal(members.points, again.points)  # deterministic for the seed
