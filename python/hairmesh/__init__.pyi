@@ -428,6 +428,9 @@ class Strands:
     @staticmethod
     def load(path: PathLike) -> "Strands":
         """Read a .hair file."""
+    @staticmethod
+    def from_arrays(points: npt.ArrayLike, offsets: IndexArray, widths: Optional[npt.ArrayLike] = None) -> "Strands":
+        """Strands from plain arrays (copied), without embedding."""
     def save(self, path: PathLike) -> None:
         """Write a .hair file atomically."""
     def export(

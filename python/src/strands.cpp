@@ -1,6 +1,7 @@
 // hairmesh.Strands and HairMesh.grow: strands in CSR form with zero-copy numpy views.
 #include "bindings.hpp"
 
+#include <cmath>
 #include <sstream>
 
 namespace hairmesh {
@@ -66,6 +67,40 @@ void bindStrands(py::module_& m)
             py::arg("path"),
             "Read Cem Yuksel's .hair file (points and thickness; no embedding). Raises IoError "
             "(OSError) or ParseError (ValueError) with the reason.")
+        .def_static(
+            "from_arrays",
+            [](py::object points, py::object offsets, py::object widths) {
+                auto p = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(points);
+                auto o = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(offsets);
+                if (!p || p.ndim() != 2 || p.shape(1) != 3) throw py::value_error("points must have shape (P, 3)");
+                if (!o || o.ndim() != 1 || o.shape(0) < 1) throw py::value_error("offsets must have shape (N + 1,)");
+                const py::ssize_t P = p.shape(0), N = o.shape(0) - 1;
+                const int64_t* od = o.data();
+                if (od[0] != 0 || od[N] != P)
+                    throw py::value_error("offsets must start at 0 and end at the point count " + std::to_string(P));
+                for (py::ssize_t i = 0; i < N; ++i)
+                    if (od[i + 1] <= od[i])
+                        throw py::value_error("strand " + std::to_string(i) + " has no points (offsets must increase)");
+                for (py::ssize_t i = 0; i < 3 * P; ++i)
+                    if (!std::isfinite(p.data()[i]))
+                        throw py::value_error("point " + std::to_string(i / 3) + " has a non-finite coordinate");
+                Strands st;
+                st.offsets.assign(od, od + N + 1);
+                st.points.assign(p.data(), p.data() + 3 * P);
+                if (widths.is_none()) {
+                    st.widths.assign(std::size_t(P), st.synthesis.rootWidth);
+                } else {
+                    auto w = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(widths);
+                    if (!w || w.ndim() != 1 || w.shape(0) != P) throw py::value_error("widths must have shape (P,)");
+                    st.widths.assign(w.data(), w.data() + P);
+                }
+                st.groupIds.assign(std::size_t(N), 0);
+                return wrap(std::move(st));
+            },
+            py::arg("points"), py::arg("offsets"), py::arg("widths") = py::none(),
+            "Strands from plain arrays (copied): points (P, 3), CSR offsets (N + 1,) starting at 0 "
+            "and increasing to P, widths (P,) as diameters (default 0.008). They have no embedding "
+            "(export them; they cannot be re-synthesised or styled).")
         .def(
             "save",
             [](PyStrands& s, py::object path) {

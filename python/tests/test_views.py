@@ -151,3 +151,19 @@ def test_resynthesize_keeps_point_views_attached(short_cut):
     assert pts.base.attached and np.shares_memory(pts, strands.points)
     # Every point is an affine combination of mesh vertices, so scaling the mesh scales it.
     np.testing.assert_allclose(pts, before * 1.5, rtol=1e-5, atol=1e-4)
+
+
+def test_strands_from_arrays_round_trip(tmp_path):
+    pts = np.random.default_rng(1).normal(size=(10, 3)).astype(np.float32)
+    strands = hairmesh.Strands.from_arrays(pts, [0, 4, 10], widths=np.linspace(0.1, 0.2, 10))
+    assert strands.strand_count == 2 and not strands.has_embedding
+    np.testing.assert_array_equal(strands.points, pts)
+    assert not np.shares_memory(strands.points, pts)  # the input is copied in
+    strands.save(tmp_path / "s.hair")
+    back = hairmesh.Strands.load(tmp_path / "s.hair")
+    np.testing.assert_array_equal(back.points, pts)
+    np.testing.assert_array_equal(back.widths, np.linspace(0.1, 0.2, 10).astype(np.float32))
+    with pytest.raises(ValueError, match="increase"):
+        hairmesh.Strands.from_arrays(pts, [0, 4, 4, 10])
+    with pytest.raises(ValueError, match="end at"):
+        hairmesh.Strands.from_arrays(pts, [0, 4, 9])
