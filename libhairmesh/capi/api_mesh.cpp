@@ -54,7 +54,7 @@ ExtrudeOptions extrudeOptions(const HMExtrudeArguments* args)
     ExtrudeOptions o;
     if (!args) return o;
     needArguments(args, sizeof(HMExtrudeArguments), "extrude: args");
-    switch (args->mode) {
+    switch (enumValue(args->mode)) {
     case HM_EXTRUDE_MODE_NORMAL:
         o.mode = ExtrudeOptions::Mode::Normal;
         break;
@@ -65,7 +65,7 @@ ExtrudeOptions extrudeOptions(const HMExtrudeArguments* args)
         o.mode = ExtrudeOptions::Mode::Explicit;
         break;
     default:
-        fail(HM_ERROR_INVALID_ARGUMENT, "extrude: unknown mode " + std::to_string(int(args->mode)));
+        fail(HM_ERROR_INVALID_ARGUMENT, "extrude: unknown mode " + std::to_string(enumValue(args->mode)));
     }
     if (!std::isfinite(args->distance)) fail(HM_ERROR_INVALID_ARGUMENT, "extrude: distance is not finite");
     if (!finite3(args->translation)) fail(HM_ERROR_INVALID_ARGUMENT, "extrude: translation is not finite");
@@ -233,7 +233,7 @@ HM_API HMError hmGetMeshBuffer(HMMesh mesh, HMMeshBuffer buffer, const void** da
     needPointer(data, "hmGetMeshBuffer: data");
     needPointer(count, "hmGetMeshBuffer: count");
     const internal::MeshData& d = m->mesh.data();
-    switch (buffer) {
+    switch (enumValue(buffer)) {
     case HM_MESH_BUFFER_POSITIONS: setBuffer(data, count, stride, d.positions.data(), d.positions.size(), sizeof(Vec3)); break;
     case HM_MESH_BUFFER_PARENTS: setBuffer(data, count, stride, d.parent.data(), d.parent.size(), sizeof(int32_t)); break;
     case HM_MESH_BUFFER_LAYERS: setBuffer(data, count, stride, d.layer.data(), d.layer.size(), sizeof(int32_t)); break;
@@ -242,7 +242,7 @@ HM_API HMError hmGetMeshBuffer(HMMesh mesh, HMMeshBuffer buffer, const void** da
     case HM_MESH_BUFFER_CORNERS: setBuffer(data, count, stride, d.corners.data(), d.corners.size(), sizeof(int32_t)); break;
     case HM_MESH_BUFFER_FACE_OFFSETS: setBuffer(data, count, stride, d.faceOffset.data(), d.faceOffset.size(), sizeof(int32_t)); break;
     case HM_MESH_BUFFER_CORNER_OFFSETS: setBuffer(data, count, stride, d.cornerOffset.data(), d.cornerOffset.size(), sizeof(int64_t)); break;
-    default: fail(HM_ERROR_INVALID_ARGUMENT, "hmGetMeshBuffer: unknown buffer " + std::to_string(int(buffer)));
+    default: fail(HM_ERROR_INVALID_ARGUMENT, "hmGetMeshBuffer: unknown buffer " + std::to_string(enumValue(buffer)));
     }
     return HM_ERROR_NONE;
     HM_CATCH_END
@@ -414,7 +414,7 @@ HM_API HMError hmGetEditResultBuffer(HMEditResult result, HMEditBuffer buffer, c
     needPointer(data, "hmGetEditResultBuffer: data");
     needPointer(count, "hmGetEditResultBuffer: count");
     const std::vector<int32_t>* v = nullptr;
-    switch (buffer) {
+    switch (enumValue(buffer)) {
     case HM_EDIT_BUFFER_VERTEX_MAP: v = &r->result.vertexMap; break;
     case HM_EDIT_BUFFER_FACE_MAP: v = &r->result.faceMap; break;
     case HM_EDIT_BUFFER_NEW_VERTICES: v = &r->result.newVertices; break;
@@ -422,7 +422,7 @@ HM_API HMError hmGetEditResultBuffer(HMEditResult result, HMEditBuffer buffer, c
     case HM_EDIT_BUFFER_VERTEX_ORIGIN: v = &r->result.vertexOrigin; break;
     case HM_EDIT_BUFFER_FACE_ORIGIN: v = &r->result.faceOrigin; break;
     case HM_EDIT_BUFFER_BUNDLE_OFFSETS: v = &r->bundleOffsets; break;
-    default: fail(HM_ERROR_INVALID_ARGUMENT, "hmGetEditResultBuffer: unknown buffer " + std::to_string(int(buffer)));
+    default: fail(HM_ERROR_INVALID_ARGUMENT, "hmGetEditResultBuffer: unknown buffer " + std::to_string(enumValue(buffer)));
     }
     *data = v->empty() ? nullptr : v->data();
     *count = v->size();

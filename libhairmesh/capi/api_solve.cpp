@@ -17,18 +17,19 @@ SolveOptions solveOptions(const HMSolveArguments* a, const char* what)
         fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": tolerance must be finite and >= 0");
     if (a->maxIterations < 0) fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": maxIterations is negative");
     needIds(a->pins, a->pinCount, what);
-    if (a->preconditioner != HM_PRECONDITIONER_NONE && a->preconditioner != HM_PRECONDITIONER_JACOBI)
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": unknown preconditioner " + std::to_string(int(a->preconditioner)));
-    if (a->underConstrained != HM_UNDER_CONSTRAINED_FAIL && a->underConstrained != HM_UNDER_CONSTRAINED_ANCHOR_LOWEST)
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": unknown under-constrained rule " + std::to_string(int(a->underConstrained)));
+    const int pre = enumValue(a->preconditioner), under = enumValue(a->underConstrained);
+    if (pre != HM_PRECONDITIONER_NONE && pre != HM_PRECONDITIONER_JACOBI)
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": unknown preconditioner " + std::to_string(pre));
+    if (under != HM_UNDER_CONSTRAINED_FAIL && under != HM_UNDER_CONSTRAINED_ANCHOR_LOWEST)
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": unknown under-constrained rule " + std::to_string(under));
     if (a->axes & ~uint32_t(HM_AXIS_ALL))
         fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": unknown axis flags " + std::to_string(a->axes));
     o.tolerance = a->tolerance;
     o.maxIterations = a->maxIterations;
     o.pins.assign(a->pins, a->pins + a->pinCount);
     o.warmStart = a->warmStart != 0;
-    o.preconditioner = Preconditioner(int(a->preconditioner));
-    o.underConstrained = UnderConstrainedRule(int(a->underConstrained));
+    o.preconditioner = Preconditioner(pre);
+    o.underConstrained = UnderConstrainedRule(under);
     o.axes = a->axes;
     o.progress = progressFn(a->progress, a->progressUserData);
     return o;

@@ -36,11 +36,11 @@ GrowOptions growOptions(const HMGrowArguments* args, const char* what)
     g.seed = args->seed;
     g.poisson = args->poisson != 0;
     g.poissonRadius = args->poissonRadius;
-    switch (args->spline) {
+    switch (enumValue(args->spline)) {
     case HM_SPLINE_CENTRIPETAL: g.synthesis.spline = SplineType::Centripetal; break;
     case HM_SPLINE_UNIFORM: g.synthesis.spline = SplineType::Uniform; break;
     case HM_SPLINE_CHORDAL: g.synthesis.spline = SplineType::Chordal; break;
-    default: fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": unknown spline type " + std::to_string(int(args->spline)));
+    default: fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": unknown spline type " + std::to_string(enumValue(args->spline)));
     }
     g.synthesis.samplesPerSegment = args->samplesPerSegment;
     g.synthesis.pointsPerStrand = args->pointsPerStrand;
@@ -141,7 +141,7 @@ HM_API HMError hmGetStrandsBuffer(HMStrands strands, HMStrandsBuffer buffer, con
     needPointer(data, "hmGetStrandsBuffer: data");
     needPointer(count, "hmGetStrandsBuffer: count");
     const Strands& t = s->strands;
-    switch (buffer) {
+    switch (enumValue(buffer)) {
     case HM_STRANDS_BUFFER_OFFSETS: setBuffer(data, count, stride, t.offsets, t.offsets.size(), sizeof(int64_t)); break;
     case HM_STRANDS_BUFFER_POINTS: setBuffer(data, count, stride, t.points, t.points.size() / 3, 3 * sizeof(float)); break;
     case HM_STRANDS_BUFFER_WIDTHS: setBuffer(data, count, stride, t.widths, t.widths.size(), sizeof(float)); break;
@@ -150,7 +150,7 @@ HM_API HMError hmGetStrandsBuffer(HMStrands strands, HMStrandsBuffer buffer, con
     case HM_STRANDS_BUFFER_ROOT_POINTS: setBuffer(data, count, stride, t.rootPoints, t.rootPoints.size() / 3, 3 * sizeof(double)); break;
     case HM_STRANDS_BUFFER_WEIGHT_OFFSETS: setBuffer(data, count, stride, t.weightOffsets, t.weightOffsets.size(), sizeof(int64_t)); break;
     case HM_STRANDS_BUFFER_WEIGHTS: setBuffer(data, count, stride, t.weights, t.weights.size(), sizeof(double)); break;
-    default: fail(HM_ERROR_INVALID_ARGUMENT, "hmGetStrandsBuffer: unknown buffer " + std::to_string(int(buffer)));
+    default: fail(HM_ERROR_INVALID_ARGUMENT, "hmGetStrandsBuffer: unknown buffer " + std::to_string(enumValue(buffer)));
     }
     return HM_ERROR_NONE;
     HM_CATCH_END

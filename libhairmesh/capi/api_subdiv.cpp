@@ -17,10 +17,10 @@ HM_API HMError hmSubdivideMesh(HMMesh mesh, HMSubdivScheme scheme, const int32_t
     if (result) *result = nullptr;
     needIds(bundles, bundleCount, "hmSubdivideMesh: bundles");
     SubdivScheme s;
-    switch (scheme) {
+    switch (enumValue(scheme)) {
     case HM_SUBDIV_SCHEME_CATMULL_CLARK: s = SubdivScheme::CatmullClark; break;
     case HM_SUBDIV_SCHEME_LOOP: s = SubdivScheme::Loop; break;
-    default: fail(HM_ERROR_INVALID_ARGUMENT, "hmSubdivideMesh: unknown scheme " + std::to_string(int(scheme)));
+    default: fail(HM_ERROR_INVALID_ARGUMENT, "hmSubdivideMesh: unknown scheme " + std::to_string(enumValue(scheme)));
     }
     SubdivBundleMap map;
     EditResult r = bundleCount ? subdivide(m->mesh, s, {bundles, bundleCount}, levels, &map)

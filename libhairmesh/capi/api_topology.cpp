@@ -15,13 +15,13 @@ std::vector<Edge> readEdges(const int32_t* edges, std::size_t edgeCount, const c
     return out;
 }
 
-WeldPosition weldPosition(HMWeldPosition p, const char* what)
+WeldPosition weldPosition(int p, const char* what)
 {
     switch (p) {
     case HM_WELD_POSITION_MEAN: return WeldPosition::Mean;
     case HM_WELD_POSITION_FIRST: return WeldPosition::First;
     }
-    fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": unknown weld position " + std::to_string(int(p)));
+    fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": unknown weld position " + std::to_string(p));
 }
 
 // The shared shape of every edit entry point: check the mesh, clear *result, run, publish.
@@ -66,8 +66,8 @@ HM_API HMError hmRemapIds(HMEditResult result, HMEditBuffer map, const int32_t* 
     needPointer(count, "hmRemapIds: count");
     if (capacity && !out) fail(HM_ERROR_INVALID_ARGUMENT, "hmRemapIds: out is NULL with a capacity");
     const std::vector<int32_t>* m = nullptr;
-    if (map == HM_EDIT_BUFFER_VERTEX_MAP) m = &r->result.vertexMap;
-    else if (map == HM_EDIT_BUFFER_FACE_MAP) m = &r->result.faceMap;
+    if (enumValue(map) == HM_EDIT_BUFFER_VERTEX_MAP) m = &r->result.vertexMap;
+    else if (enumValue(map) == HM_EDIT_BUFFER_FACE_MAP) m = &r->result.faceMap;
     else fail(HM_ERROR_INVALID_ARGUMENT, "hmRemapIds: map must be HM_EDIT_BUFFER_VERTEX_MAP or HM_EDIT_BUFFER_FACE_MAP");
     std::vector<int32_t> v = remapIds({ids, idCount}, *m);
     std::copy(v.begin(), v.begin() + std::min(capacity, v.size()), out);
@@ -143,7 +143,7 @@ HM_API HMError hmWeldMeshVertices(HMMesh mesh, const int32_t* vertices, size_t v
 {
     return edit(mesh, result, "hmWeldMeshVertices: mesh", [&](HairMesh& m) {
         needIds(vertices, vertexCount, "hmWeldMeshVertices: vertices");
-        return vertexWeld(m, {vertices, vertexCount}, weldPosition(position, "hmWeldMeshVertices"));
+        return vertexWeld(m, {vertices, vertexCount}, weldPosition(enumValue(position), "hmWeldMeshVertices"));
     });
 }
 
@@ -152,7 +152,7 @@ HM_API HMError hmWeldMeshEdges(HMMesh mesh, const int32_t* edges, size_t edgeCou
 {
     return edit(mesh, result, "hmWeldMeshEdges: mesh", [&](HairMesh& m) {
         auto e = readEdges(edges, edgeCount, "hmWeldMeshEdges: edges");
-        return edgeWeld(m, {e.data(), e.size()}, weldPosition(position, "hmWeldMeshEdges"));
+        return edgeWeld(m, {e.data(), e.size()}, weldPosition(enumValue(position), "hmWeldMeshEdges"));
     });
 }
 

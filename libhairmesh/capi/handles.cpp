@@ -257,7 +257,7 @@ HM_API const char* hmGetLastErrorMessage(void) { return tMessage; }
 
 HM_API const char* hmGetErrorString(HMError code)
 {
-    switch (code) {
+    switch (enumValue(code)) {
     case HM_ERROR_NONE: return "HM_ERROR_NONE";
     case HM_ERROR_UNKNOWN: return "HM_ERROR_UNKNOWN";
     case HM_ERROR_INVALID_ARGUMENT: return "HM_ERROR_INVALID_ARGUMENT";

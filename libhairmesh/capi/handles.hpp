@@ -9,7 +9,9 @@
 #include <hairmesh/topology.hpp>
 
 #include <cmath>
+#include <cstring>
 #include <memory>
+#include <type_traits>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -100,6 +102,16 @@ void publishEdit(HMContextTy* c, hairmesh::EditResult r, HMEditResult* out,
 hairmesh::GrowOptions growOptions(const HMGrowArguments* args, const char* what);
 // Checks an id array argument: count below 2^31 and data present when count > 0.
 void needIds(const void* p, std::size_t n, const char* what);
+
+// The value of an enum that came from C, read without an enum-typed load: a host may pass any
+// int, and a C++ enum holding a value outside its range is undefined behaviour.
+template <typename E>
+int enumValue(const E& e)
+{
+    std::underlying_type_t<E> v;
+    std::memcpy(&v, &e, sizeof(v));
+    return int(v);
+}
 
 // Argument checks shared by the entry points.
 inline void needPointer(const void* p, const char* what)

@@ -54,17 +54,19 @@ foreach(t test_plugin test_povray)
     endif()
 endforeach()
 
-# ASan + UBSan: configures this source tree again in build/capi-sanitize with the sanitizers on
-# and builds only the library, the plugins and test_capi_c (the whole library compiles once more,
-# at -O1 without debug info: the cost of this test on CI, see docs/c-api.md). HAIRMESH_SANITIZE_INNER
-# keeps the inner build from registering itself again. Skip with HAIRMESH_SKIP_SANITIZE=1.
+# ASan + UBSan (sanitize.cmake): by default a small separate build (sanitize/CMakeLists.txt) of the
+# C boundary instrumented (C API, plugin loader, POV-Ray plugin, fixtures, test_capi.c) over the
+# regular library: about a minute on 2 cores. HAIRMESH_SANITIZE_FULL=1 instruments the whole
+# library instead (configures this source tree again: ~15 minutes on 2 cores). The inner full
+# build does not register itself again (HAIRMESH_SANITIZE_INNER). Skip with HAIRMESH_SKIP_SANITIZE=1.
 option(HAIRMESH_SANITIZE_INNER "Inside the sanitizer test's own build" OFF)
 if(NOT HAIRMESH_SANITIZE_INNER AND CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
     add_test(NAME capi:sanitizers
         COMMAND ${CMAKE_COMMAND}
             -DSOURCE=${PROJECT_SOURCE_DIR} -DBINARY=${PROJECT_BINARY_DIR}/capi-sanitize
             -DGENERATOR=${CMAKE_GENERATOR} -DC_COMPILER=${CMAKE_C_COMPILER} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+            -DLIBRARY=$<TARGET_FILE:hairmesh> -DGENERATED_INCLUDE=${PROJECT_BINARY_DIR}/libhairmesh/include
             -DDATA=${HAIRMESH_TEST_DATA} -DTMP=${CMAKE_CURRENT_BINARY_DIR}/tmp
             -P ${CMAKE_CURRENT_LIST_DIR}/sanitize.cmake)
-    set_tests_properties(capi:sanitizers PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE)
+    set_tests_properties(capi:sanitizers PROPERTIES TIMEOUT 1800)
 endif()
