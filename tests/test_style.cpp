@@ -947,3 +947,37 @@ TEST_CASE("style: ramps and invalid operations", "[style]")
     // Nor strands of another mesh.
     CHECK_THROWS_AS(applyStyle(s = grow(shortCut(), growOpts(10)), m, one(op(StyleOpType::Curl))), Error);
 }
+
+TEST_CASE("style: wisps and cylinders move rigidly with the mesh", "[style]")
+{
+    HairMesh m = shortCut();
+    WispOptions w;
+    w.wispCount = 30;
+    w.strandsPerWisp = 10;
+    w.synthesis.pointsPerStrand = 12;
+    w.variation = 0.2;
+    w.wispStyle = one(makeStyleOp(StyleOpType::Curl));
+    CylinderOptions c;
+    c.synthesis.pointsPerStrand = 12;
+    c.levels = {CylinderLevel{}};
+    c.strandsPerLeaf = 3;
+    Wisps w0 = generateWisps(m, w);
+    CylinderHierarchy c0 = generateCylinders(m, c);
+    const Vec3 axis = glm::normalize(Vec3(-1, 0.5, 2));
+    const double a = -1.1;
+    auto motion = [&](const Vec3& p) {
+        return p * std::cos(a) + glm::cross(axis, p) * std::sin(a) + axis * glm::dot(axis, p) * (1 - std::cos(a)) +
+               Vec3(-2, 5, 1);
+    };
+    for (Vec3& p : m.positions()) p = motion(p);
+    Wisps w1 = generateWisps(m, w);
+    CylinderHierarchy c1 = generateCylinders(m, c);
+    REQUIRE(w1.strands.offsets == w0.strands.offsets);
+    REQUIRE(c1.strands.offsets == c0.strands.offsets);
+    double worst = 0.0;
+    for (std::size_t p = 0; p < w0.strands.pointCount(); ++p)
+        worst = std::max(worst, glm::length(pt(w1.strands, int64_t(p)) - motion(pt(w0.strands, int64_t(p)))));
+    for (std::size_t p = 0; p < c0.strands.pointCount(); ++p)
+        worst = std::max(worst, glm::length(pt(c1.strands, int64_t(p)) - motion(pt(c0.strands, int64_t(p)))));
+    CHECK(worst < 2e-4);
+}
