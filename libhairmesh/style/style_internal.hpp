@@ -72,7 +72,7 @@ void addFractalNoise(double* a, double* b, const double* x, std::size_t count, u
                      int32_t octaves, double lacunarity, double gain, double scale);
 
 // sin and cos to about 1e-11 for |x| < 1e9 (Cody-Waite reduction, Taylor polynomials on
-// [-pi/4, pi/4]); several times faster than libm's, which is used beyond that range.
+// [-pi/4, pi/4]), inlined in the per-point loops; libm's beyond that range.
 inline void fastSinCos(double x, double& s, double& c)
 {
     if (!(std::abs(x) < 1e9)) { s = std::sin(x); c = std::cos(x); return; }
