@@ -71,11 +71,11 @@ constexpr double kValueNoiseVariance = 181.0 / 693.0;
 void addFractalNoise(double* a, double* b, const double* x, std::size_t count, uint64_t seed, uint64_t stream,
                      int32_t octaves, double lacunarity, double gain, double scale);
 
-// sin and cos to about 1e-11 for |x| < 1e9 (Cody-Waite reduction, Taylor polynomials on
-// [-pi/4, pi/4]), inlined in the per-point loops; libm's beyond that range.
+// sin and cos to about 1e-11 (measured against libm up to |x| = 1e5; Cody-Waite reduction,
+// Taylor polynomials on [-pi/4, pi/4]), inlined in the per-point loops; libm's beyond 1e5.
 inline void fastSinCos(double x, double& s, double& c)
 {
-    if (!(std::abs(x) < 1e9)) { s = std::sin(x); c = std::cos(x); return; }
+    if (!(std::abs(x) < 1e5)) { s = std::sin(x); c = std::cos(x); return; }
     const double q = x * 0.63661977236758134308;
     const int64_t k = int64_t(q + (q >= 0.0 ? 0.5 : -0.5));
     const double kd = double(k);
