@@ -25,7 +25,10 @@ static HairMesh makeMesh()
     return m;
 }
 
-static double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+static double ms(Clock::time_point a, Clock::time_point b)
+{
+    return std::chrono::duration<double, std::milli>(b - a).count();
+}
 
 // Process CPU time (all threads): on a shared, oversubscribed machine the work done is steadier
 // than the wall clock.
@@ -68,30 +71,38 @@ int main(int argc, char** argv)
     o.count = int64_t(N);
     o.seed = 1;
     o.synthesis.pointsPerStrand = 32;
-    std::printf("mesh: %zu bundles, %d layers; %zu strands of 32 points; %d threads; median of %d\n\n",
-                mesh.bundleCount(), mesh.layerCount(), N, maxThreads(), reps);
+    std::printf(
+        "mesh: %zu bundles, %d layers; %zu strands of 32 points; %d threads; median of %d\n\n",
+        mesh.bundleCount(), mesh.layerCount(), N, maxThreads(), reps);
 
-    struct Row { const char* name; Style style; };
+    struct Row {
+        const char* name;
+        Style style;
+    };
     std::vector<Row> rows;
     rows.push_back({"clump (4 leaders a bundle) + curl + frizz + length", stack4()});
-    for (StyleOpType t : {StyleOpType::Curl, StyleOpType::Frizz, StyleOpType::Clump, StyleOpType::Length}) {
+    for (StyleOpType t :
+         {StyleOpType::Curl, StyleOpType::Frizz, StyleOpType::Clump, StyleOpType::Length}) {
         Style s;
         StyleOp op = makeStyleOp(t);
         if (t == StyleOpType::Clump) op.clumps = 4;
         if (t == StyleOpType::Length) op.fraction = 0.9;
         s.operations = {op};
-        static const char* names[] = {"curl alone", "wave", "frizz alone", "noise", "clump alone", "length alone"};
+        static const char* names[] = {"curl alone", "wave",        "frizz alone",
+                                      "noise",      "clump alone", "length alone"};
         rows.push_back({names[int(t)], s});
     }
     {
         Style s = stack4();
-        for (StyleOpType t : {StyleOpType::Wave, StyleOpType::Noise, StyleOpType::Twist, StyleOpType::Strays})
+        for (StyleOpType t :
+             {StyleOpType::Wave, StyleOpType::Noise, StyleOpType::Twist, StyleOpType::Strays})
             s.operations.insert(s.operations.end() - 1, makeStyleOp(t));
         rows.push_back({"all eight operations", s});
     }
 
     if (argc > 2) rows.resize(1);  // `bench_style N 1`: the four-operation stack only
-    std::printf("| style | grow unstyled (ms) | apply style (ms) | style / grow | grow CPU (ms) | style CPU (ms) | CPU style / grow |\n"
+    std::printf("| style | grow unstyled (ms) | apply style (ms) | style / grow | grow CPU (ms) | "
+                "style CPU (ms) | CPU style / grow |\n"
                 "|---|---:|---:|---:|---:|---:|---:|\n");
     for (const Row& r : rows) {
         std::vector<double> g, st, gc, sc;
@@ -110,8 +121,9 @@ int main(int argc, char** argv)
             gc.push_back(c1 - c0);
             sc.push_back(c2 - c1);
         }
-        std::printf("| %s | %.0f | %.0f | %.2f | %.0f | %.0f | %.2f |\n", r.name, median(g), median(st), median(st) / median(g),
-                    median(gc), median(sc), median(sc) / median(gc));
+        std::printf("| %s | %.0f | %.0f | %.2f | %.0f | %.0f | %.2f |\n", r.name, median(g),
+                    median(st), median(st) / median(g), median(gc), median(sc),
+                    median(sc) / median(gc));
         std::fflush(stdout);
     }
     return 0;

@@ -50,7 +50,10 @@ HairMesh straightMesh()
 
 HairMesh shortCut() { return loadMesh(std::string(HAIRMESH_TEST_DATA) + "/short_cut.hmesh"); }
 
-Vec3 pt(const Strands& s, int64_t p) { return Vec3(s.points[3 * p], s.points[3 * p + 1], s.points[3 * p + 2]); }
+Vec3 pt(const Strands& s, int64_t p)
+{
+    return Vec3(s.points[3 * p], s.points[3 * p + 1], s.points[3 * p + 2]);
+}
 
 GrowOptions growOpts(int64_t count, int32_t pps = 65, uint64_t seed = 1)
 {
@@ -96,17 +99,18 @@ Vec3 normalOf(const HairMesh& m, int32_t b)
 double polylineLength(const Strands& s, std::size_t i)
 {
     double L = 0.0;
-    for (int64_t p = s.offsets[i] + 1; p < s.offsets[i + 1]; ++p) L += glm::length(pt(s, p) - pt(s, p - 1));
+    for (int64_t p = s.offsets[i] + 1; p < s.offsets[i + 1]; ++p)
+        L += glm::length(pt(s, p) - pt(s, p - 1));
     return L;
 }
 
 bool sameStrands(const Strands& a, const Strands& b)
 {
-    return a.offsets == b.offsets && a.points == b.points && a.widths == b.widths && a.groupIds == b.groupIds &&
-           a.bundleIds == b.bundleIds;
+    return a.offsets == b.offsets && a.points == b.points && a.widths == b.widths &&
+           a.groupIds == b.groupIds && a.bundleIds == b.bundleIds;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("style: curl is a helix of the set radius and period around the strand", "[style]")
 {
@@ -180,7 +184,8 @@ TEST_CASE("style: wave is planar with the set amplitude and direction", "[style]
             double peak = 0.0;
             for (int64_t p = s.offsets[i]; p < s.offsets[i + 1]; ++p) {
                 Vec3 d = pt(s, p) - pt(base, p);
-                REQUIRE(glm::length(d - glm::dot(d, dir) * dir) < 1e-5);  // along one direction only
+                REQUIRE(glm::length(d - glm::dot(d, dir) * dir) <
+                        1e-5);  // along one direction only
                 peak = std::max(peak, std::abs(glm::dot(d, dir)));
             }
             REQUIRE(peak <= 0.2 + 1e-5);
@@ -203,7 +208,11 @@ TEST_CASE("style: frizz displacement statistics", "[style]")
     for (std::size_t i = 0; i < s.strandCount(); ++i)
         for (int64_t p = s.offsets[i]; p < s.offsets[i + 1]; ++p) {
             Vec3 d = pt(s, p) - pt(base, p);
-            sx += d.x; sz += d.z; sxx += d.x * d.x; szz += d.z * d.z; sxz += d.x * d.z;
+            sx += d.x;
+            sz += d.z;
+            sxx += d.x * d.x;
+            szz += d.z * d.z;
+            sxz += d.x * d.z;
             maxY = std::max(maxY, std::abs(d.y));
             ++n;
         }
@@ -230,7 +239,9 @@ TEST_CASE("style: noise RMS in three axes; correlation 1 moves a bundle together
     std::size_t n = 0;
     for (std::size_t p = 0; p < s.pointCount(); ++p) {
         Vec3 d = pt(s, int64_t(p)) - pt(base, int64_t(p));
-        sxx += d.x * d.x; syy += d.y * d.y; ++n;
+        sxx += d.x * d.x;
+        syy += d.y * d.y;
+        ++n;
     }
     CHECK(std::sqrt(sxx / n) == Approx(0.05).epsilon(0.05));
     CHECK(std::sqrt(syy / n) == Approx(0.05).epsilon(0.05));  // along the strand too
@@ -290,7 +301,8 @@ TEST_CASE("style: clump to leader curves leaves the leaders and pulls the rest",
     std::map<int32_t, int> unchanged, total;
     for (std::size_t i = 0; i < s.strandCount(); ++i) {
         bool same = true;
-        for (int64_t p = s.offsets[i]; p < s.offsets[i + 1]; ++p) same = same && pt(s, p) == pt(base, p);
+        for (int64_t p = s.offsets[i]; p < s.offsets[i + 1]; ++p)
+            same = same && pt(s, p) == pt(base, p);
         unchanged[s.bundleIds[i]] += same ? 1 : 0;
         total[s.bundleIds[i]]++;
         // The root is pulled halfway towards a root of the same bundle: it stays in the face.
@@ -331,7 +343,9 @@ TEST_CASE("style: length cuts to the exact fraction; variation spreads it", "[st
     double sum = 0.0, lo = 1.0, hi = 0.0;
     for (std::size_t i = 0; i < s.strandCount(); ++i) {
         double f = polylineLength(s, i) / 4.0;
-        sum += f; lo = std::min(lo, f); hi = std::max(hi, f);
+        sum += f;
+        lo = std::min(lo, f);
+        hi = std::max(hi, f);
     }
     CHECK(lo >= 0.4 - 1e-5);
     CHECK(hi <= 0.8 + 1e-5);
@@ -355,7 +369,8 @@ TEST_CASE("style: twist turns strands around the bundle centre", "[style]")
             Vec3 b = pt(s, p) - Vec3(cen.x, pt(s, p).y, cen.z);
             REQUIRE(glm::length(b) == Approx(glm::length(a)).margin(1e-5));
             if (glm::length(a) > 0.05) {
-                double ang = std::acos(glm::clamp(glm::dot(a, b) / (glm::length(a) * glm::length(b)), -1.0, 1.0));
+                double ang = std::acos(
+                    glm::clamp(glm::dot(a, b) / (glm::length(a) * glm::length(b)), -1.0, 1.0));
                 REQUIRE(ang == Approx(0.5 * kPi * tt).margin(1e-3));
             }
         }
@@ -401,7 +416,9 @@ TEST_CASE("style: masks by bundle, root face, group and per-bundle value", "[sty
     for (std::size_t i = 0; i < base.strandCount(); ++i) base.groupIds[i] = int32_t(i % 3);
     StyleOp c = op(StyleOpType::Curl);
     c.radius = 0.2;
-    auto radiusOf = [&](const Strands& s, std::size_t i) { return glm::length(pt(s, s.offsets[i] + 10) - pt(base, base.offsets[i] + 10)); };
+    auto radiusOf = [&](const Strands& s, std::size_t i) {
+        return glm::length(pt(s, s.offsets[i] + 10) - pt(base, base.offsets[i] + 10));
+    };
 
     SECTION("bundles and root faces select the same strands")
     {
@@ -481,9 +498,10 @@ Style fullStack()
     st.operations = {k, c, w, f, t, n, s, l};
     return st;
 }
-} // namespace
+}  // namespace
 
-TEST_CASE("style: moving one external vertex a little changes the styled hair a little, locally", "[style]")
+TEST_CASE("style: moving one external vertex a little changes the styled hair a little, locally",
+          "[style]")
 {
     HairMesh m = shortCut();
     GrowOptions g = growOpts(4000, 20, 3);
@@ -606,13 +624,15 @@ TEST_CASE("style: hair groups: counts, ids, own seeds and styles, reapplication"
     CHECK(n7 == int(frizzAlone.strandCount()));
     // The first group equals the group grown and styled alone.
     Strands alone = growStyled(m, base.grow, base.style);
-    for (std::size_t p = 0; p < alone.pointCount() * 3; ++p) REQUIRE(all.points[p] == alone.points[p]);
+    for (std::size_t p = 0; p < alone.pointCount() * 3; ++p)
+        REQUIRE(all.points[p] == alone.points[p]);
     // The second group has its own roots (its own seed) and only its own style.
     for (std::size_t i = 0; i < frizzAlone.strandCount(); ++i)
         REQUIRE(pt(all, all.offsets[2000 + i]) == pt(frizzAlone, frizzAlone.offsets[i]));
     double moved = 0.0;
     for (std::size_t i = 0; i < frizzAlone.strandCount(); ++i)
-        moved += glm::length(pt(all, all.offsets[2000 + i] + 15) - pt(frizzAlone, frizzAlone.offsets[i] + 15));
+        moved += glm::length(pt(all, all.offsets[2000 + i] + 15) -
+                             pt(frizzAlone, frizzAlone.offsets[i] + 15));
     CHECK(moved / frizzAlone.strandCount() > 0.1);
     // Re-application after resynthesis reproduces the union.
     Strands again = all;
@@ -644,7 +664,8 @@ TEST_CASE("style: wisps populate strands around styled wisp curves", "[style]")
         REQUIRE(w.strands.bundleIds[i] == w.curves.bundleIds[k]);
         double ratio = -1.0;
         for (int64_t q = 0; q < 33; ++q) {
-            Vec3 d = pt(w.strands, w.strands.offsets[i] + q) - pt(w.curves, w.curves.offsets[k] + q);
+            Vec3 d =
+                pt(w.strands, w.strands.offsets[i] + q) - pt(w.curves, w.curves.offsets[k] + q);
             // Straight bundles: arc length t = q / 32, radius 0.2 -> 0.1.
             double R = 0.2 + (0.1 - 0.2) * q / 32.0;
             REQUIRE(glm::length(d) <= R + 1e-5);
@@ -663,7 +684,9 @@ TEST_CASE("style: wisps populate strands around styled wisp curves", "[style]")
     inner = 0;
     for (std::size_t i = 0; i < p.strands.strandCount(); ++i) {
         const std::size_t k = std::size_t(p.wispOfStrand[i]);
-        double d = glm::length(pt(p.strands, p.strands.offsets[i]) - pt(p.curves, p.curves.offsets[k])) / 0.2;
+        double d =
+            glm::length(pt(p.strands, p.strands.offsets[i]) - pt(p.curves, p.curves.offsets[k])) /
+            0.2;
         if (d < 0.5) ++inner;
     }
     CHECK(std::abs(double(inner) - 8000.0 * std::sqrt(0.5)) < 170);  // P(u^2 < 0.5), 4 sigma
@@ -682,7 +705,8 @@ TEST_CASE("style: wisps populate strands around styled wisp curves", "[style]")
     for (std::size_t i = 0; i < v.strands.strandCount(); ++i) {
         for (int64_t q = 0; q < 33; ++q) {
             double R = 0.2 + (0.1 - 0.2) * q / 32.0;
-            Vec3 d = pt(v0.strands, v0.strands.offsets[i] + q) - pt(p.strands, p.strands.offsets[i] + q);
+            Vec3 d =
+                pt(v0.strands, v0.strands.offsets[i] + q) - pt(p.strands, p.strands.offsets[i] + q);
             dev += glm::dot(d, d) / (R * R);
             ++n;
         }
@@ -714,14 +738,16 @@ TEST_CASE("style: generalized cylinders from the mesh, children inside parents",
         auto f = m.bundleFace(h.bundle[c], 0);
         std::vector<Vec3> poly;
         for (int32_t v : f) poly.push_back(m.positions()[v]);
-        REQUIRE(h.radii[std::size_t(h.sampleOffsets[c])] == Approx(std::sqrt(polygonArea(poly.data(), poly.size()) / kPi)).epsilon(1e-9));
+        REQUIRE(h.radii[std::size_t(h.sampleOffsets[c])] ==
+                Approx(std::sqrt(polygonArea(poly.data(), poly.size()) / kPi)).epsilon(1e-9));
     }
     for (std::size_t c = B; c < h.cylinderCount(); ++c) {
         const std::size_t p = std::size_t(h.parent[c]);
         REQUIRE(h.level[c] == h.level[p] + 1);
         const double spread = h.level[c] == 1 ? 0.6 : 0.5, scale = h.level[c] == 1 ? 0.4 : 0.5;
         for (int64_t j = 0; j < h.sampleOffsets[c + 1] - h.sampleOffsets[c]; ++j) {
-            const std::size_t a = std::size_t(h.sampleOffsets[c] + j), b = std::size_t(h.sampleOffsets[p] + j);
+            const std::size_t a = std::size_t(h.sampleOffsets[c] + j),
+                              b = std::size_t(h.sampleOffsets[p] + j);
             REQUIRE(glm::length(h.centres[a] - h.centres[b]) <= spread * h.radii[b] + 1e-9);
             REQUIRE(h.radii[a] == Approx(scale * h.radii[b]));
         }
@@ -731,7 +757,8 @@ TEST_CASE("style: generalized cylinders from the mesh, children inside parents",
         REQUIRE(h.level[c] == 2);
         for (int64_t j = 0; j < 12; ++j) {
             const std::size_t a = std::size_t(h.sampleOffsets[c] + j);
-            REQUIRE(glm::length(pt(h.strands, h.strands.offsets[i] + j) - h.centres[a]) <= h.radii[a] * (1 + 1e-5) + 1e-5);
+            REQUIRE(glm::length(pt(h.strands, h.strands.offsets[i] + j) - h.centres[a]) <=
+                    h.radii[a] * (1 + 1e-5) + 1e-5);
         }
     }
     // Grown level 0: radius at the root as set, following the bundle's face area up the length.
@@ -740,7 +767,8 @@ TEST_CASE("style: generalized cylinders from the mesh, children inside parents",
     o.levels.clear();
     CylinderHierarchy g = generateCylinders(m, o);
     REQUIRE(g.cylinderCount() == 50);
-    for (std::size_t c = 0; c < 50; ++c) REQUIRE(g.radii[std::size_t(g.sampleOffsets[c])] == Approx(0.3));
+    for (std::size_t c = 0; c < 50; ++c)
+        REQUIRE(g.radii[std::size_t(g.sampleOffsets[c])] == Approx(0.3));
 }
 
 TEST_CASE("style files: parse, defaults, errors with line and column", "[style]")
@@ -777,31 +805,40 @@ TEST_CASE("style files: parse, defaults, errors with line and column", "[style]"
     };
     CHECK(err("{\n  \"operations\": [\n    {\"type\": \"curl\", \"radius\": -1}\n  ]\n}") ==
           "f.json:3:32: \"radius\" must be in [0, 1e+12], not -1");
-    CHECK(err("{\"operations\": [{\"type\": \"curly\"}]}").find("f.json:1:26: unknown operation type \"curly\"") == 0);
-    CHECK(err("{\"operations\": [{\"type\": \"curl\", \"amplitude\": 1}]}").find("f.json:1:47: unknown key \"amplitude\"") == 0);
-    CHECK(err("{\"operations\": [\n{\"type\": \"curl\",}\n]}") == "f.json:2:17: trailing comma before '}'");
+    CHECK(err("{\"operations\": [{\"type\": \"curly\"}]}")
+              .find("f.json:1:26: unknown operation type \"curly\"") == 0);
+    CHECK(err("{\"operations\": [{\"type\": \"curl\", \"amplitude\": 1}]}")
+              .find("f.json:1:47: unknown key \"amplitude\"") == 0);
+    CHECK(err("{\"operations\": [\n{\"type\": \"curl\",}\n]}") ==
+          "f.json:2:17: trailing comma before '}'");
     CHECK(err("{\"seed\": 1.5}") == "f.json:1:10: \"seed\" must be an integer");
     CHECK(err("{\"seed\": 1, \"seed\": 2}") == "f.json:1:13: duplicate key \"seed\"");
-    CHECK(err("{\"operations\": [\n  {\"type\": \"curl\"}\n") == "f.json:3:1: unexpected end of the file (missing ']')");
+    CHECK(err("{\"operations\": [\n  {\"type\": \"curl\"}\n") ==
+          "f.json:3:1: unexpected end of the file (missing ']')");
     CHECK(err("{\"operations\": \"x\u0001\"}").find("f.json:1:18: control character") == 0);
     CHECK(err("[1, 2]") == "f.json:1:1: a style file must be an object, not an array");
     CHECK(err("{} x") == "f.json:1:4: unexpected text after the JSON value");
-    CHECK(err("{\"groups\": [], \"operations\": []}").find("f.json:1:1: a style file holds exactly one") == 0);
-    CHECK(err("{\"wisps\": {\"distribution\": \"flat\"}}").find("f.json:1:28: unknown distribution") == 0);
-    CHECK(err("{\"operations\": [{\"type\": \"curl\", \"ramp\": [[0.5, 1], [0.2, 0]]}]}").find("f.json:1:54: ramp positions") == 0);
+    CHECK(err("{\"groups\": [], \"operations\": []}")
+              .find("f.json:1:1: a style file holds exactly one") == 0);
+    CHECK(err("{\"wisps\": {\"distribution\": \"flat\"}}")
+              .find("f.json:1:28: unknown distribution") == 0);
+    CHECK(err("{\"operations\": [{\"type\": \"curl\", \"ramp\": [[0.5, 1], [0.2, 0]]}]}")
+              .find("f.json:1:54: ramp positions") == 0);
     CHECK(err("{\"a\": \"\\ud800\"}").find("unpaired surrogate") != std::string::npos);
     CHECK(err("{\"seed\": 01}").find("leading zeros") != std::string::npos);
     CHECK(err("// c\n{}").find("comments") != std::string::npos);
 
     StyleDocument g = parseStyleDocument(
-        R"({"groups": [{"id": 4, "density": 2.5, "seed": 9, "style": {"operations": [{"type": "frizz"}]}}, {"id": 5}]})", "g");
+        R"({"groups": [{"id": 4, "density": 2.5, "seed": 9, "style": {"operations": [{"type": "frizz"}]}}, {"id": 5}]})",
+        "g");
     REQUIRE(g.kind == StyleDocument::Kind::Groups);
     REQUIRE(g.groups.size() == 2);
     CHECK(g.groups[0].id == 4);
     CHECK(g.groups[0].grow.density == 2.5);
     CHECK(g.groups[0].grow.seed == 9);
     CHECK(g.groupHasCount == std::vector<uint8_t>{1, 0});
-    StyleDocument c = parseStyleDocument(R"({"cylinders": {"levels": [{"children": 3}], "strandsPerLeaf": 7}})", "c");
+    StyleDocument c = parseStyleDocument(
+        R"({"cylinders": {"levels": [{"children": 3}], "strandsPerLeaf": 7}})", "c");
     REQUIRE(c.kind == StyleDocument::Kind::Cylinders);
     CHECK(c.cylinders.levels.size() == 1);
     CHECK(c.cylinders.levels[0].children == 3);
@@ -813,7 +850,8 @@ TEST_CASE("style files: every example in examples/styles parses and styles", "[s
     HairMesh m = shortCut();
     for (const char* name : {"curly", "wavy_clumped", "frizz_groups", "wisps", "cylinders"}) {
         INFO(name);
-        StyleDocument d = readStyleDocument(std::string(HAIRMESH_TEST_DATA) + "/../styles/" + name + ".json");
+        StyleDocument d =
+            readStyleDocument(std::string(HAIRMESH_TEST_DATA) + "/../styles/" + name + ".json");
         if (d.kind == StyleDocument::Kind::Style) {
             Strands s = growStyled(m, growOpts(500, 0, 1), d.style);
             CHECK(s.strandCount() == 500);
@@ -829,7 +867,8 @@ TEST_CASE("style files: every example in examples/styles parses and styles", "[s
     }
 }
 
-TEST_CASE("style: the CLI grows with --style and reports file errors with line and column", "[style][cli]")
+TEST_CASE("style: the CLI grows with --style and reports file errors with line and column",
+          "[style][cli]")
 {
     const std::string cli = HAIRMESH_CLI;
     const std::string tmp = HAIRMESH_TEST_TMP;
@@ -837,7 +876,9 @@ TEST_CASE("style: the CLI grows with --style and reports file errors with line a
     const std::string style = std::string(HAIRMESH_TEST_DATA) + "/../styles/curly.json";
     const std::string out = tmp + "/style_cli.hair";
     std::remove(out.c_str());
-    int rc = std::system((cli + " grow " + mesh + " --count 300 --style " + style + " -o " + out + " > /dev/null").c_str());
+    int rc = std::system(
+        (cli + " grow " + mesh + " --count 300 --style " + style + " -o " + out + " > /dev/null")
+            .c_str());
     REQUIRE(rc == 0);
     Strands s = readHair(out);
     CHECK(s.strandCount() == 300);
@@ -853,14 +894,18 @@ TEST_CASE("style: the CLI grows with --style and reports file errors with line a
         f << "{\n  \"operations\": [\n    {\"type\": \"curl\" \"radius\": 1}\n  ]\n}\n";
     }
     const std::string err = tmp + "/style_bad.txt";
-    rc = std::system((cli + " grow " + mesh + " --count 10 --style " + bad + " -o " + out + " 2> " + err + " >/dev/null").c_str());
+    rc = std::system((cli + " grow " + mesh + " --count 10 --style " + bad + " -o " + out + " 2> " +
+                      err + " >/dev/null")
+                         .c_str());
     CHECK(rc != 0);
     std::ifstream e(err);
     std::string msg((std::istreambuf_iterator<char>(e)), std::istreambuf_iterator<char>());
     CHECK(msg.find("style_bad.json:3:21: expected ',' or '}' in the object") != std::string::npos);
 }
 
-TEST_CASE("style: with a progress callback: same result; cancelling leaves the strands as they were", "[style]")
+TEST_CASE(
+    "style: with a progress callback: same result; cancelling leaves the strands as they were",
+    "[style]")
 {
     HairMesh m = shortCut();
     Strands base = grow(m, growOpts(3000, 0, 9));
@@ -911,7 +956,8 @@ TEST_CASE("style: ramps and invalid operations", "[style]")
         for (int64_t q = 0; q < 65; ++q) {
             const double t = q / 64.0;
             if (std::abs(t - 0.2) < 0.01) continue;  // the step itself
-            REQUIRE(glm::length(pt(s, s.offsets[i] + q) - pt(base, base.offsets[i] + q)) == Approx(0.2 * r.evaluate(t)).margin(1e-5));
+            REQUIRE(glm::length(pt(s, s.offsets[i] + q) - pt(base, base.offsets[i] + q)) ==
+                    Approx(0.2 * r.evaluate(t)).margin(1e-5));
         }
 
     auto rejects = [&](StyleOp o) {
@@ -945,7 +991,8 @@ TEST_CASE("style: ramps and invalid operations", "[style]")
     plain.weights.clear();
     CHECK_THROWS_AS(applyStyle(plain, m, one(op(StyleOpType::Curl))), Error);
     // Nor strands of another mesh.
-    CHECK_THROWS_AS(applyStyle(s = grow(shortCut(), growOpts(10)), m, one(op(StyleOpType::Curl))), Error);
+    CHECK_THROWS_AS(applyStyle(s = grow(shortCut(), growOpts(10)), m, one(op(StyleOpType::Curl))),
+                    Error);
 }
 
 TEST_CASE("style: wisps and cylinders move rigidly with the mesh", "[style]")
@@ -966,8 +1013,8 @@ TEST_CASE("style: wisps and cylinders move rigidly with the mesh", "[style]")
     const Vec3 axis = glm::normalize(Vec3(-1, 0.5, 2));
     const double a = -1.1;
     auto motion = [&](const Vec3& p) {
-        return p * std::cos(a) + glm::cross(axis, p) * std::sin(a) + axis * glm::dot(axis, p) * (1 - std::cos(a)) +
-               Vec3(-2, 5, 1);
+        return p * std::cos(a) + glm::cross(axis, p) * std::sin(a) +
+               axis * glm::dot(axis, p) * (1 - std::cos(a)) + Vec3(-2, 5, 1);
     };
     for (Vec3& p : m.positions()) p = motion(p);
     Wisps w1 = generateWisps(m, w);
@@ -976,8 +1023,10 @@ TEST_CASE("style: wisps and cylinders move rigidly with the mesh", "[style]")
     REQUIRE(c1.strands.offsets == c0.strands.offsets);
     double worst = 0.0;
     for (std::size_t p = 0; p < w0.strands.pointCount(); ++p)
-        worst = std::max(worst, glm::length(pt(w1.strands, int64_t(p)) - motion(pt(w0.strands, int64_t(p)))));
+        worst = std::max(
+            worst, glm::length(pt(w1.strands, int64_t(p)) - motion(pt(w0.strands, int64_t(p)))));
     for (std::size_t p = 0; p < c0.strands.pointCount(); ++p)
-        worst = std::max(worst, glm::length(pt(c1.strands, int64_t(p)) - motion(pt(c0.strands, int64_t(p)))));
+        worst = std::max(
+            worst, glm::length(pt(c1.strands, int64_t(p)) - motion(pt(c0.strands, int64_t(p)))));
     CHECK(worst < 2e-4);
 }

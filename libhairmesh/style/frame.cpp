@@ -24,7 +24,7 @@ inline Vec3 anyOrthogonal(const Vec3& t)
     Vec3 n = a - dot(a, t) * t;
     return n / std::sqrt(dot(n, n));
 }
-} // namespace
+}  // namespace
 
 FaceFrames buildFaceFrames(const MeshData& m)
 {
@@ -41,7 +41,10 @@ FaceFrames buildFaceFrames(const MeshData& m)
         for (int32_t k = 0; k <= m.tip[b]; ++k) {
             const int32_t* f = m.face(int32_t(b), k);
             Vec3 cen(0.0);
-            for (int32_t i = 0; i < a; ++i) { c[i] = m.positions[f[i]]; cen += c[i]; }
+            for (int32_t i = 0; i < a; ++i) {
+                c[i] = m.positions[f[i]];
+                cen += c[i];
+            }
             cen /= double(a);
             const std::size_t id = std::size_t(m.faceOffset[b] + k);
             ff.centroid[id] = cen;
@@ -60,7 +63,10 @@ void strandArcLength(StrandFrame& f, const Vec3* P, std::size_t n)
 {
     f.s.resize(n);
     f.t.resize(n);
-    if (n == 0) { f.length = 0.0; return; }
+    if (n == 0) {
+        f.length = 0.0;
+        return;
+    }
     f.s[0] = 0.0;
     for (std::size_t j = 1; j < n; ++j) {
         Vec3 d = P[j] - P[j - 1];
@@ -96,13 +102,15 @@ void strandFrameVectors(StrandFrame& f, const FaceFrames& ff, const MeshData& m,
         const double g = j + 1 == n && o.pointsPerStrand > 0 ? double(tip) : double(j) * gStep;
         const int32_t k = std::min<int32_t>(std::max(0, tip - 1), int32_t(g));
         const double u = tip > 0 ? g - k : 0.0;
-        const std::size_t fa = std::size_t(face0 + k), fb = std::size_t(face0 + std::min(tip, k + 1));
+        const std::size_t fa = std::size_t(face0 + k),
+                          fb = std::size_t(face0 + std::min(tip, k + 1));
         // Tangent: central differences, one-sided at the ends, the face normal when degenerate.
         const Vec3 d = P[std::min(n - 1, j + 1)] - P[j > 0 ? j - 1 : 0];
         const double dl2 = dot(d, d);
         Vec3 T;
         // Unit vectors in float precision (the strands are float32): half the latency.
-        if (dl2 > eps * eps) T = d * double(1.0f / std::sqrt(float(dl2)));
+        if (dl2 > eps * eps)
+            T = d * double(1.0f / std::sqrt(float(dl2)));
         else {
             T = (1.0 - u) * ff.normal[fa] + u * ff.normal[fb];
             const double tl = std::sqrt(dot(T, T));
@@ -115,7 +123,10 @@ void strandFrameVectors(StrandFrame& f, const FaceFrames& ff, const MeshData& m,
             // Reference along the tangent: carry the previous normal over.
             N = j > 0 ? prevN - dot(prevN, T) * T : Vec3(0.0);
             nl = dot(N, N);
-            if (nl < 1e-16) { N = anyOrthogonal(T); nl = 1.0; }
+            if (nl < 1e-16) {
+                N = anyOrthogonal(T);
+                nl = 1.0;
+            }
         }
         N *= double(1.0f / std::sqrt(float(nl)));
         f.T[j] = T;
@@ -137,8 +148,8 @@ inline uint64_t latticeHash(uint64_t base, int64_t k)
 }
 
 template <bool kTwo>
-void fractalNoise(double* outA, double* outB, const double* x, std::size_t n, uint64_t seed, uint64_t stream,
-                  int32_t octaves, double lacunarity, double gain, double scale)
+void fractalNoise(double* outA, double* outB, const double* x, std::size_t n, uint64_t seed,
+                  uint64_t stream, int32_t octaves, double lacunarity, double gain, double scale)
 {
     struct Octave {
         double freq, amp, offset;
@@ -170,8 +181,10 @@ void fractalNoise(double* outA, double* outB, const double* x, std::size_t n, ui
             const double p = x[j] * q.freq + q.offset;  // positive: truncation is floor
             const int64_t k = int64_t(p);
             if (k != q.cached) {
-                if (k == q.cached + 1) { q.a0 = q.a1; q.b0 = q.b1; }
-                else {
+                if (k == q.cached + 1) {
+                    q.a0 = q.a1;
+                    q.b0 = q.b1;
+                } else {
                     const uint64_t h = latticeHash(q.base, k);
                     q.a0 = double(h >> 32) * toUnit - 1.0;
                     if (kTwo) q.b0 = double(h & 0xffffffffull) * toUnit - 1.0;
@@ -190,13 +203,15 @@ void fractalNoise(double* outA, double* outB, const double* x, std::size_t n, ui
         if (kTwo) outB[j] += sb;
     }
 }
-} // namespace
+}  // namespace
 
-void addFractalNoise(double* outA, double* outB, const double* x, std::size_t n, uint64_t seed, uint64_t stream,
-                     int32_t octaves, double lacunarity, double gain, double scale)
+void addFractalNoise(double* outA, double* outB, const double* x, std::size_t n, uint64_t seed,
+                     uint64_t stream, int32_t octaves, double lacunarity, double gain, double scale)
 {
-    if (outB) fractalNoise<true>(outA, outB, x, n, seed, stream, octaves, lacunarity, gain, scale);
-    else fractalNoise<false>(outA, nullptr, x, n, seed, stream, octaves, lacunarity, gain, scale);
+    if (outB)
+        fractalNoise<true>(outA, outB, x, n, seed, stream, octaves, lacunarity, gain, scale);
+    else
+        fractalNoise<false>(outA, nullptr, x, n, seed, stream, octaves, lacunarity, gain, scale);
 }
 
 void evaluateRamp(const Ramp& r, const double* t, std::size_t n, double scale, double* out)
@@ -211,44 +226,64 @@ void evaluateRamp(const Ramp& r, const double* t, std::size_t n, double scale, d
     const double* rv = r.v.data();
     const std::size_t last = r.t.size() - 1;
     const double tFirst = rt[0], tLast = rt[last], vFirst = scale * rv[0], vLast = scale * rv[last];
-    auto slopeOf = [&](std::size_t q) { return rt[q + 1] > rt[q] ? (rv[q + 1] - rv[q]) / (rt[q + 1] - rt[q]) : 0.0; };
+    auto slopeOf = [&](std::size_t q) {
+        return rt[q + 1] > rt[q] ? (rv[q + 1] - rv[q]) / (rt[q + 1] - rt[q]) : 0.0;
+    };
     std::size_t k = 0;  // segment [rt[k], rt[k+1]]
     double slope = slopeOf(0), t0 = rt[0], t1 = rt[1], v0 = rv[0];
     for (std::size_t j = 0; j < n; ++j) {
         const double x = t[j];
-        if (x <= tFirst) { out[j] = vFirst; continue; }
-        if (x >= tLast) { out[j] = vLast; continue; }
+        if (x <= tFirst) {
+            out[j] = vFirst;
+            continue;
+        }
+        if (x >= tLast) {
+            out[j] = vLast;
+            continue;
+        }
         if (x >= t1) {
             while (k + 1 < last && x >= rt[k + 1]) ++k;
             slope = slopeOf(k);
-            t0 = rt[k]; t1 = rt[k + 1]; v0 = rv[k];
+            t0 = rt[k];
+            t1 = rt[k + 1];
+            v0 = rv[k];
         }
         out[j] = scale * (v0 + (x - t0) * slope);
     }
 }
 
-void checkEmbedding(const Strands& s, const MeshData& m, uint64_t hash, bool layout, const char* what)
+void checkEmbedding(const Strands& s, const MeshData& m, uint64_t hash, bool layout,
+                    const char* what)
 {
     const std::string w(what);
     if (!s.hasEmbedding())
-        throw Error(ErrorCode::InvalidArgument, w + ": the strands have no embedding (grow or resynthesize them on this mesh)");
+        throw Error(ErrorCode::InvalidArgument,
+                    w + ": the strands have no embedding (grow or resynthesize them on this mesh)");
     if (s.topologyHash != hash)
-        throw Error(ErrorCode::InvalidArgument, w + ": the strands were grown on a mesh of another topology");
+        throw Error(ErrorCode::InvalidArgument,
+                    w + ": the strands were grown on a mesh of another topology");
     const std::size_t N = s.strandCount();
     if (s.bundleIds.size() != N || s.widths.size() != s.pointCount() || s.points.size() % 3 != 0 ||
-        s.offsets.back() != int64_t(s.pointCount()) || (!s.groupIds.empty() && s.groupIds.size() != N) ||
+        s.offsets.back() != int64_t(s.pointCount()) ||
+        (!s.groupIds.empty() && s.groupIds.size() != N) ||
         s.weightOffsets.back() != int64_t(s.weights.size()))
-        throw Error(ErrorCode::InvalidArgument, w + ": the strands' arrays have inconsistent sizes");
+        throw Error(ErrorCode::InvalidArgument,
+                    w + ": the strands' arrays have inconsistent sizes");
     for (std::size_t i = 0; i < N; ++i) {
         const int32_t b = s.bundleIds[i];
-        if (b < 0 || std::size_t(b) >= m.bundleCount() || s.weightOffsets[i + 1] - s.weightOffsets[i] != m.arity[b])
-            throw Error(ErrorCode::InvalidArgument, w + ": strand " + std::to_string(i) + " does not belong to this mesh");
+        if (b < 0 || std::size_t(b) >= m.bundleCount() ||
+            s.weightOffsets[i + 1] - s.weightOffsets[i] != m.arity[b])
+            throw Error(ErrorCode::InvalidArgument,
+                        w + ": strand " + std::to_string(i) + " does not belong to this mesh");
         const int64_t c = s.offsets[i + 1] - s.offsets[i];
-        if (c < 0) throw Error(ErrorCode::InvalidArgument, w + ": the strands' offsets are not ascending");
+        if (c < 0)
+            throw Error(ErrorCode::InvalidArgument, w + ": the strands' offsets are not ascending");
         if (layout && c != layoutCount(s.synthesis, m.tip[b]))
             throw Error(ErrorCode::InvalidOperation,
-                        w + ": strand " + std::to_string(i) + " does not have the point count of its synthesis layout "
-                        "(cut by a length operation?): resynthesize the strands before styling them again");
+                        w + ": strand " + std::to_string(i) +
+                            " does not have the point count of its synthesis layout "
+                            "(cut by a length operation?): resynthesize the strands before styling "
+                            "them again");
     }
 }
 
@@ -265,11 +300,12 @@ Strands bundleCentres(const MeshData& m, const SynthesisOptions& o)
     }
     c.weights.resize(std::size_t(c.weightOffsets[B]));
     for (std::size_t b = 0; b < B; ++b)
-        for (int32_t i = 0; i < m.arity[b]; ++i) c.weights[std::size_t(c.weightOffsets[b]) + i] = 1.0 / m.arity[b];
+        for (int32_t i = 0; i < m.arity[b]; ++i)
+            c.weights[std::size_t(c.weightOffsets[b]) + i] = 1.0 / m.arity[b];
     c.groupIds.assign(B, 0);
     synthesize(c, m, {});
     return c;
 }
 
-} // namespace internal
-} // namespace hairmesh
+}  // namespace internal
+}  // namespace hairmesh

@@ -54,7 +54,8 @@ private:
 
     [[noreturn]] void failAt(int line, int column, const std::string& msg) const
     {
-        throw Error(ErrorCode::Parse, mName + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " + msg);
+        throw Error(ErrorCode::Parse,
+                    mName + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " + msg);
     }
     [[noreturn]] void fail(const std::string& msg) const { failAt(mLine, column(), msg); }
     int column() const { return int(mPos - mLineStart) + 1; }
@@ -65,18 +66,25 @@ private:
     {
         while (!atEnd()) {
             char c = mText[mPos];
-            if (c == '\n') { ++mPos; ++mLine; mLineStart = mPos; }
-            else if (c == ' ' || c == '\t' || c == '\r') ++mPos;
-            else if (c == '/' && mPos + 1 < mText.size() && (mText[mPos + 1] == '/' || mText[mPos + 1] == '*'))
+            if (c == '\n') {
+                ++mPos;
+                ++mLine;
+                mLineStart = mPos;
+            } else if (c == ' ' || c == '\t' || c == '\r')
+                ++mPos;
+            else if (c == '/' && mPos + 1 < mText.size() &&
+                     (mText[mPos + 1] == '/' || mText[mPos + 1] == '*'))
                 fail("comments are not allowed in JSON");
-            else break;
+            else
+                break;
         }
     }
 
     void expectWord(const char* w)
     {
         for (const char* p = w; *p; ++p, ++mPos)
-            if (atEnd() || mText[mPos] != *p) fail(std::string("invalid literal (expected '") + w + "')");
+            if (atEnd() || mText[mPos] != *p)
+                fail(std::string("invalid literal (expected '") + w + "')");
     }
 
     JsonValue value(int depth)
@@ -87,14 +95,28 @@ private:
         v.column = column();
         if (atEnd()) fail("unexpected end of the file (a value was expected)");
         char c = peek();
-        if (c == '{') object(v, depth);
-        else if (c == '[') array(v, depth);
-        else if (c == '"') { v.type = JsonValue::Type::String; v.string = string(); }
-        else if (c == 't') { expectWord("true"); v.type = JsonValue::Type::Bool; v.boolean = true; }
-        else if (c == 'f') { expectWord("false"); v.type = JsonValue::Type::Bool; v.boolean = false; }
-        else if (c == 'n') { expectWord("null"); v.type = JsonValue::Type::Null; }
-        else if (c == '-' || (c >= '0' && c <= '9')) number(v);
-        else fail(std::string("unexpected character '") + c + "' (a value was expected)");
+        if (c == '{')
+            object(v, depth);
+        else if (c == '[')
+            array(v, depth);
+        else if (c == '"') {
+            v.type = JsonValue::Type::String;
+            v.string = string();
+        } else if (c == 't') {
+            expectWord("true");
+            v.type = JsonValue::Type::Bool;
+            v.boolean = true;
+        } else if (c == 'f') {
+            expectWord("false");
+            v.type = JsonValue::Type::Bool;
+            v.boolean = false;
+        } else if (c == 'n') {
+            expectWord("null");
+            v.type = JsonValue::Type::Null;
+        } else if (c == '-' || (c >= '0' && c <= '9'))
+            number(v);
+        else
+            fail(std::string("unexpected character '") + c + "' (a value was expected)");
         return v;
     }
 
@@ -103,11 +125,16 @@ private:
         v.type = JsonValue::Type::Object;
         ++mPos;
         skipSpace();
-        if (peek() == '}') { ++mPos; return; }
+        if (peek() == '}') {
+            ++mPos;
+            return;
+        }
         std::set<std::string> seen;
         for (;;) {
             skipSpace();
-            if (peek() != '"') fail(peek() == '}' ? "trailing comma before '}'" : "expected a key in double quotes");
+            if (peek() != '"')
+                fail(peek() == '}' ? "trailing comma before '}'"
+                                   : "expected a key in double quotes");
             int kl = mLine, kc = column();
             std::string key = string();
             if (!seen.insert(key).second) failAt(kl, kc, "duplicate key \"" + key + "\"");
@@ -117,8 +144,14 @@ private:
             skipSpace();
             v.members.emplace_back(key, value(depth + 1));
             skipSpace();
-            if (peek() == ',') { ++mPos; continue; }
-            if (peek() == '}') { ++mPos; return; }
+            if (peek() == ',') {
+                ++mPos;
+                continue;
+            }
+            if (peek() == '}') {
+                ++mPos;
+                return;
+            }
             if (atEnd()) fail("unexpected end of the file (missing '}')");
             fail("expected ',' or '}' in the object");
         }
@@ -129,14 +162,23 @@ private:
         v.type = JsonValue::Type::Array;
         ++mPos;
         skipSpace();
-        if (peek() == ']') { ++mPos; return; }
+        if (peek() == ']') {
+            ++mPos;
+            return;
+        }
         for (;;) {
             skipSpace();
             if (peek() == ']') fail("trailing comma before ']'");
             v.items.push_back(value(depth + 1));
             skipSpace();
-            if (peek() == ',') { ++mPos; continue; }
-            if (peek() == ']') { ++mPos; return; }
+            if (peek() == ',') {
+                ++mPos;
+                continue;
+            }
+            if (peek() == ']') {
+                ++mPos;
+                return;
+            }
             if (atEnd()) fail("unexpected end of the file (missing ']')");
             fail("expected ',' or ']' in the array");
         }
@@ -144,13 +186,20 @@ private:
 
     static void appendUtf8(std::string& s, uint32_t cp)
     {
-        if (cp < 0x80) s += char(cp);
-        else if (cp < 0x800) { s += char(0xC0 | (cp >> 6)); s += char(0x80 | (cp & 0x3F)); }
-        else if (cp < 0x10000) {
-            s += char(0xE0 | (cp >> 12)); s += char(0x80 | ((cp >> 6) & 0x3F)); s += char(0x80 | (cp & 0x3F));
+        if (cp < 0x80)
+            s += char(cp);
+        else if (cp < 0x800) {
+            s += char(0xC0 | (cp >> 6));
+            s += char(0x80 | (cp & 0x3F));
+        } else if (cp < 0x10000) {
+            s += char(0xE0 | (cp >> 12));
+            s += char(0x80 | ((cp >> 6) & 0x3F));
+            s += char(0x80 | (cp & 0x3F));
         } else {
-            s += char(0xF0 | (cp >> 18)); s += char(0x80 | ((cp >> 12) & 0x3F));
-            s += char(0x80 | ((cp >> 6) & 0x3F)); s += char(0x80 | (cp & 0x3F));
+            s += char(0xF0 | (cp >> 18));
+            s += char(0x80 | ((cp >> 12) & 0x3F));
+            s += char(0x80 | ((cp >> 6) & 0x3F));
+            s += char(0x80 | (cp & 0x3F));
         }
     }
 
@@ -160,10 +209,14 @@ private:
         for (int i = 0; i < 4; ++i, ++mPos) {
             char h = peek();
             cp <<= 4;
-            if (h >= '0' && h <= '9') cp |= uint32_t(h - '0');
-            else if (h >= 'a' && h <= 'f') cp |= uint32_t(h - 'a' + 10);
-            else if (h >= 'A' && h <= 'F') cp |= uint32_t(h - 'A' + 10);
-            else fail("invalid \\u escape (four hex digits expected)");
+            if (h >= '0' && h <= '9')
+                cp |= uint32_t(h - '0');
+            else if (h >= 'a' && h <= 'f')
+                cp |= uint32_t(h - 'a' + 10);
+            else if (h >= 'A' && h <= 'F')
+                cp |= uint32_t(h - 'A' + 10);
+            else
+                fail("invalid \\u escape (four hex digits expected)");
         }
         return cp;
     }
@@ -175,10 +228,17 @@ private:
         for (;;) {
             if (atEnd()) fail("unterminated string");
             char c = mText[mPos];
-            if (c == '"') { ++mPos; return s; }
+            if (c == '"') {
+                ++mPos;
+                return s;
+            }
             if (c == '\n') fail("unterminated string (a line break inside a string)");
             if (static_cast<unsigned char>(c) < 0x20) fail("control character inside a string");
-            if (c != '\\') { s += c; ++mPos; continue; }
+            if (c != '\\') {
+                s += c;
+                ++mPos;
+                continue;
+            }
             ++mPos;
             char e = peek();
             ++mPos;
@@ -234,7 +294,8 @@ private:
             integral = false;
             ++mPos;
             if (peek() == '+' || peek() == '-') ++mPos;
-            if (!(peek() >= '0' && peek() <= '9')) fail("invalid number (a digit must follow the exponent)");
+            if (!(peek() >= '0' && peek() <= '9'))
+                fail("invalid number (a digit must follow the exponent)");
             while (peek() >= '0' && peek() <= '9') ++mPos;
         }
         double d = 0.0;
@@ -249,12 +310,12 @@ private:
     }
 };
 
-} // namespace
+}  // namespace
 
 JsonValue parseJson(const std::string& text, const std::string& name)
 {
     return Parser(text, name).document();
 }
 
-} // namespace internal
-} // namespace hairmesh
+}  // namespace internal
+}  // namespace hairmesh

@@ -17,10 +17,10 @@ struct JsonValue {
     Type type = Type::Null;
     bool boolean = false;
     double number = 0.0;
-    bool integral = false;   // the number was written without fraction or exponent
+    bool integral = false;  // the number was written without fraction or exponent
     std::string string;
-    std::vector<JsonValue> items;                           // Array
-    std::vector<std::pair<std::string, JsonValue>> members; // Object, in file order
+    std::vector<JsonValue> items;                            // Array
+    std::vector<std::pair<std::string, JsonValue>> members;  // Object, in file order
     int line = 1;
     int column = 1;
 
@@ -32,5 +32,5 @@ struct JsonValue {
 // trailing commas, comments and text after the value are errors; nesting is limited to 64.
 JsonValue parseJson(const std::string& text, const std::string& name);
 
-} // namespace internal
-} // namespace hairmesh
+}  // namespace internal
+}  // namespace hairmesh

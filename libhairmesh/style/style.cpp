@@ -55,8 +55,9 @@ const char* opName(StyleOpType t)
 void checkRange(std::size_t i, const StyleOp& op, const char* name, double v, double lo, double hi)
 {
     if (!std::isfinite(v) || v < lo || v > hi)
-        bad(i, op, std::string(name) + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], not " +
-                       std::to_string(v));
+        bad(i, op,
+            std::string(name) + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                "], not " + std::to_string(v));
 }
 
 Ramp defaultRamp(StyleOpType t)
@@ -71,8 +72,16 @@ Ramp defaultRamp(StyleOpType t)
 
 // Random streams of the style (one per use).
 enum Stream : uint64_t {
-    kOpSeed = 101, kRadius = 1, kFrequency = 2, kPhase = 3, kAngle = 4, kNoiseSeed = 5, kCut = 6,
-    kStray = 7, kLeader = 8, kBundleNoise = 9
+    kOpSeed = 101,
+    kRadius = 1,
+    kFrequency = 2,
+    kPhase = 3,
+    kAngle = 4,
+    kNoiseSeed = 5,
+    kCut = 6,
+    kStray = 7,
+    kLeader = 8,
+    kBundleNoise = 9
 };
 
 // Curves a clump or twist pulls towards / turns around, and which one each strand uses.
@@ -118,8 +127,8 @@ Vec3 embeddedRoot(const Strands& st, const internal::MeshData& m, std::size_t i)
 }
 
 // Centre curves for the strands of onlyGroup (all when < 0); leaders come from that group too.
-std::shared_ptr<Centres> makeCentres(const Strands& st, const internal::MeshData& m, int32_t clumps, uint64_t seed,
-                                     int32_t onlyGroup)
+std::shared_ptr<Centres> makeCentres(const Strands& st, const internal::MeshData& m, int32_t clumps,
+                                     uint64_t seed, int32_t onlyGroup)
 {
     using namespace internal;
     auto c = std::make_shared<Centres>();
@@ -136,9 +145,11 @@ std::shared_ptr<Centres> makeCentres(const Strands& st, const internal::MeshData
     for (std::size_t i = 0; i < N; ++i)
         if (inGroup(st, i, onlyGroup)) ++start[std::size_t(st.bundleIds[i]) + 1];
     for (std::size_t b = 0; b < B; ++b) start[b + 1] += start[b];
-    std::vector<int64_t> order(static_cast<std::size_t>(start[B])), fill(start.begin(), start.end() - 1);
+    std::vector<int64_t> order(static_cast<std::size_t>(start[B])),
+        fill(start.begin(), start.end() - 1);
     for (std::size_t i = 0; i < N; ++i)
-        if (inGroup(st, i, onlyGroup)) order[std::size_t(fill[std::size_t(st.bundleIds[i])]++)] = int64_t(i);
+        if (inGroup(st, i, onlyGroup))
+            order[std::size_t(fill[std::size_t(st.bundleIds[i])]++)] = int64_t(i);
     std::vector<int64_t> leaders;
     std::vector<int64_t> leaderStart(B + 1, 0);
     for (std::size_t b = 0; b < B; ++b) {
@@ -158,13 +169,15 @@ std::shared_ptr<Centres> makeCentres(const Strands& st, const internal::MeshData
     for (std::size_t l = 0; l < leaders.size(); ++l) {
         const std::size_t i = std::size_t(leaders[l]);
         L.bundleIds.push_back(st.bundleIds[i]);
-        L.weights.insert(L.weights.end(), st.weights.begin() + st.weightOffsets[i], st.weights.begin() + st.weightOffsets[i + 1]);
+        L.weights.insert(L.weights.end(), st.weights.begin() + st.weightOffsets[i],
+                         st.weights.begin() + st.weightOffsets[i + 1]);
         L.weightOffsets[l + 1] = int64_t(L.weights.size());
     }
     L.groupIds.assign(leaders.size(), 0);
     synthesize(L, m, {});
     std::vector<Vec3> leaderRoot(leaders.size());
-    for (std::size_t l = 0; l < leaders.size(); ++l) leaderRoot[l] = embeddedRoot(st, m, std::size_t(leaders[l]));
+    for (std::size_t l = 0; l < leaders.size(); ++l)
+        leaderRoot[l] = embeddedRoot(st, m, std::size_t(leaders[l]));
     // Nearest leader of the same bundle, by root position.
     parallelChunks(N, 4096, {}, 0.0, 0.0, [&](std::size_t b0, std::size_t e0) {
         for (std::size_t i = b0; i < e0; ++i) {
@@ -175,7 +188,10 @@ std::shared_ptr<Centres> makeCentres(const Strands& st, const internal::MeshData
             for (int64_t l = leaderStart[b]; l < leaderStart[b + 1]; ++l) {
                 const Vec3 d = r - leaderRoot[std::size_t(l)];
                 const double d2 = d.x * d.x + d.y * d.y + d.z * d.z;
-                if (d2 < best) { best = d2; c->ofStrand[i] = int32_t(l); }
+                if (d2 < best) {
+                    best = d2;
+                    c->ofStrand[i] = int32_t(l);
+                }
             }
         }
     });
@@ -203,7 +219,8 @@ bool loadCentre(Work& w, const Centres& c, std::size_t i, std::size_t n, double 
     const std::size_t j0 = std::min(m - 1, std::size_t(tipIndex));
     const std::size_t j1 = std::min(m - 1, j0 + 1);
     const double u = tipIndex - double(j0);
-    const Vec3 a(q[3 * j0], q[3 * j0 + 1], q[3 * j0 + 2]), b(q[3 * j1], q[3 * j1 + 1], q[3 * j1 + 2]);
+    const Vec3 a(q[3 * j0], q[3 * j0 + 1], q[3 * j0 + 2]),
+        b(q[3 * j1], q[3 * j1 + 1], q[3 * j1 + 2]);
     w.C[n - 1] = a + u * (b - a);
     return true;
 }
@@ -211,7 +228,9 @@ bool loadCentre(Work& w, const Centres& c, std::size_t i, std::size_t n, double 
 void validateOp(std::size_t i, const StyleOp& op)
 {
     const int t = int(op.type);
-    if (t < 0 || t > 7) throw Error(ErrorCode::InvalidArgument, "style operation " + std::to_string(i) + ": unknown type " + std::to_string(t));
+    if (t < 0 || t > 7)
+        throw Error(ErrorCode::InvalidArgument,
+                    "style operation " + std::to_string(i) + ": unknown type " + std::to_string(t));
     const double big = 1e12;
     checkRange(i, op, "amount", op.amount, 0.0, big);
     checkRange(i, op, "radius", op.radius, 0.0, big);
@@ -232,15 +251,17 @@ void validateOp(std::size_t i, const StyleOp& op)
     const Ramp& r = op.ramp;
     if (r.t.size() != r.v.size()) bad(i, op, "the ramp needs as many values as positions");
     for (std::size_t k = 0; k < r.t.size(); ++k) {
-        if (!std::isfinite(r.t[k]) || r.t[k] < 0.0 || r.t[k] > 1.0) bad(i, op, "ramp positions must be in [0, 1]");
+        if (!std::isfinite(r.t[k]) || r.t[k] < 0.0 || r.t[k] > 1.0)
+            bad(i, op, "ramp positions must be in [0, 1]");
         if (!std::isfinite(r.v[k])) bad(i, op, "ramp values must be finite");
         if (k > 0 && r.t[k] < r.t[k - 1]) bad(i, op, "ramp positions must be ascending");
     }
     for (double v : op.mask.bundleValues)
-        if (!std::isfinite(v) || v < 0.0 || v > 1.0) bad(i, op, "mask bundle values must be in [0, 1]");
+        if (!std::isfinite(v) || v < 0.0 || v > 1.0)
+            bad(i, op, "mask bundle values must be in [0, 1]");
 }
 
-} // namespace
+}  // namespace
 
 void validateStyle(const Style& style)
 {
@@ -250,17 +271,21 @@ void validateStyle(const Style& style)
 namespace internal {
 
 // Apply one style to the strands whose group is onlyGroup (all when < 0), transactionally.
-void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32_t onlyGroup, const ProgressFn& progress)
+void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32_t onlyGroup,
+                    const ProgressFn& progress)
 {
     const MeshData& m = mesh.data();
     validateStyle(style);
     checkEmbedding(st, m, mesh.topologyHash(), false, "applyStyle");
     // Only the strands this pass styles need their synthesis layout (other groups may be cut).
     for (std::size_t i = 0; i < st.strandCount(); ++i)
-        if (inGroup(st, i, onlyGroup) && st.offsets[i + 1] - st.offsets[i] != layoutCount(st.synthesis, m.tip[st.bundleIds[i]]))
+        if (inGroup(st, i, onlyGroup) &&
+            st.offsets[i + 1] - st.offsets[i] != layoutCount(st.synthesis, m.tip[st.bundleIds[i]]))
             throw Error(ErrorCode::InvalidOperation,
-                        "applyStyle: strand " + std::to_string(i) + " does not have the point count of its synthesis layout "
-                        "(cut by a length operation?): resynthesize the strands before styling them again");
+                        "applyStyle: strand " + std::to_string(i) +
+                            " does not have the point count of its synthesis layout "
+                            "(cut by a length operation?): resynthesize the strands before styling "
+                            "them again");
     const std::size_t N = st.strandCount();
     const std::size_t B = m.bundleCount();
     if (N == 0 || style.operations.empty()) return;
@@ -279,7 +304,9 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
             std::vector<double> in(B, 0.0);
             for (int32_t b : op.mask.bundles) {
                 if (b < 0 || std::size_t(b) >= B)
-                    bad(k, op, "mask bundle " + std::to_string(b) + " is not a bundle of this mesh (" + std::to_string(B) + " bundles)");
+                    bad(k, op,
+                        "mask bundle " + std::to_string(b) + " is not a bundle of this mesh (" +
+                            std::to_string(B) + " bundles)");
                 in[std::size_t(b)] = 1.0;
             }
             for (std::size_t b = 0; b < B; ++b) p.bundleWeight[b] *= in[b];
@@ -289,15 +316,18 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
             for (int32_t f : op.mask.rootFaces) {
                 FaceRef r{-1, -1};
                 if (f >= 0 && f < m.faceOffset.back()) r = mesh.face(f);
-                if (r.layer != 0) bad(k, op, "mask root face " + std::to_string(f) + " is not a root face of this mesh");
+                if (r.layer != 0)
+                    bad(k, op,
+                        "mask root face " + std::to_string(f) + " is not a root face of this mesh");
                 in[std::size_t(r.bundle)] = 1.0;
             }
             for (std::size_t b = 0; b < B; ++b) p.bundleWeight[b] *= in[b];
         }
         if (!op.mask.bundleValues.empty()) {
             if (op.mask.bundleValues.size() != B)
-                bad(k, op, "the mask has " + std::to_string(op.mask.bundleValues.size()) + " bundle values for " +
-                               std::to_string(B) + " bundles");
+                bad(k, op,
+                    "the mask has " + std::to_string(op.mask.bundleValues.size()) +
+                        " bundle values for " + std::to_string(B) + " bundles");
             for (std::size_t b = 0; b < B; ++b) p.bundleWeight[b] *= op.mask.bundleValues[b];
         }
         p.groups = op.mask.groups;
@@ -307,14 +337,19 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
         if (op.type == StyleOpType::Clump || op.type == StyleOpType::Twist) {
             // Operations with the same leader count share the curves.
             for (std::size_t q = 0; q < k && !p.centres; ++q)
-                if (ops[q].centres && ops[q].op->clumps == op.clumps && (op.clumps == 0 || ops[q].op->seed == op.seed))
+                if (ops[q].centres && ops[q].op->clumps == op.clumps &&
+                    (op.clumps == 0 || ops[q].op->seed == op.seed))
                     p.centres = ops[q].centres;
-            if (!p.centres) p.centres = makeCentres(st, m, op.clumps, hash3(style.seed, kLeader, op.seed), onlyGroup);
+            if (!p.centres)
+                p.centres =
+                    makeCentres(st, m, op.clumps, hash3(style.seed, kLeader, op.seed), onlyGroup);
         }
     }
     const FaceFrames ff = buildFaceFrames(m);
     bool needFrame = false;
-    for (const Prepared& p : ops) needFrame = needFrame || p.op->type <= StyleOpType::Noise || p.op->type == StyleOpType::Strays;
+    for (const Prepared& p : ops)
+        needFrame =
+            needFrame || p.op->type <= StyleOpType::Noise || p.op->type == StyleOpType::Strays;
 
     // Without a progress callback nothing can interrupt the loop below (every check is done),
     // so it styles in place; with one, into new arrays swapped in at the end, so a cancel
@@ -354,7 +389,8 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
                 continue;
             }
             w.base.resize(n);
-            for (std::size_t j = 0; j < n; ++j) w.base[j] = Vec3(src[3 * j], src[3 * j + 1], src[3 * j + 2]);
+            for (std::size_t j = 0; j < n; ++j)
+                w.base[j] = Vec3(src[3 * j], src[3 * j + 1], src[3 * j + 2]);
             w.P = w.base;
             if (dstW != srcW) std::copy(srcW, srcW + n, dstW);
             StrandFrame& F = w.frame;
@@ -366,8 +402,8 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
                 const double weight = op.amount * maskWeight(p, st, i);
                 if (weight == 0.0) continue;
                 const uint64_t sd = p.seed;
-                if (needFrame && !haveFrame && op.type != StyleOpType::Clump && op.type != StyleOpType::Length &&
-                    op.type != StyleOpType::Twist) {
+                if (needFrame && !haveFrame && op.type != StyleOpType::Clump &&
+                    op.type != StyleOpType::Length && op.type != StyleOpType::Twist) {
                     strandFrameVectors(F, ff, m, st.bundleIds[i], st.synthesis, w.base.data(), n0);
                     if (n < n0) {  // cut before: the tip's frame at its base index
                         const double u = tipIndex - double(n - 2);
@@ -383,8 +419,11 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
                 evaluateRamp(p.ramp, F.t.data(), n, weight, w.a.data());
                 switch (op.type) {
                 case StyleOpType::Curl: {
-                    const double r = op.radius * (1.0 + op.variation * (2.0 * uniform01(sd, kRadius, i) - 1.0));
-                    const double f = op.frequency * (1.0 + op.variation * (2.0 * uniform01(sd, kFrequency, i) - 1.0));
+                    const double r =
+                        op.radius * (1.0 + op.variation * (2.0 * uniform01(sd, kRadius, i) - 1.0));
+                    const double f =
+                        op.frequency *
+                        (1.0 + op.variation * (2.0 * uniform01(sd, kFrequency, i) - 1.0));
                     const double ph = kTwoPi * uniform01(sd, kPhase, i);
                     for (std::size_t j = 0; j < n; ++j) {
                         double sn, cs;
@@ -395,10 +434,15 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
                     break;
                 }
                 case StyleOpType::Wave: {
-                    const double A = op.amplitude * (1.0 + op.variation * (2.0 * uniform01(sd, kRadius, i) - 1.0));
-                    const double f = op.frequency * (1.0 + op.variation * (2.0 * uniform01(sd, kFrequency, i) - 1.0));
+                    const double A = op.amplitude *
+                                     (1.0 + op.variation * (2.0 * uniform01(sd, kRadius, i) - 1.0));
+                    const double f =
+                        op.frequency *
+                        (1.0 + op.variation * (2.0 * uniform01(sd, kFrequency, i) - 1.0));
                     const double ph = kTwoPi * uniform01(sd, kPhase, i);
-                    const double psi = (op.angle + op.angleVariation * (2.0 * uniform01(sd, kAngle, i) - 1.0)) * (kTwoPi / 360.0);
+                    const double psi =
+                        (op.angle + op.angleVariation * (2.0 * uniform01(sd, kAngle, i) - 1.0)) *
+                        (kTwoPi / 360.0);
                     const double cp = std::cos(psi), sp = std::sin(psi);
                     for (std::size_t j = 0; j < n; ++j) {
                         double sn, cs;
@@ -411,7 +455,8 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
                 case StyleOpType::Frizz:
                 case StyleOpType::Strays:
                 case StyleOpType::Noise: {
-                    if (op.type == StyleOpType::Strays && !(uniform01(sd, kStray, i) < op.fraction)) break;
+                    if (op.type == StyleOpType::Strays && !(uniform01(sd, kStray, i) < op.fraction))
+                        break;
                     const bool three = op.type == StyleOpType::Noise;
                     w.x.resize(n);
                     for (std::size_t j = 0; j < n; ++j) w.x[j] = F.s[j] * op.frequency;
@@ -423,19 +468,25 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
                     const double own = std::sqrt(1.0 - c), shared = std::sqrt(c);
                     const uint64_t bs = hash3(sd, kBundleNoise, uint64_t(st.bundleIds[i]));
                     if (own > 0.0) {
-                        addFractalNoise(w.nx.data(), w.ny.data(), w.x.data(), n, ss, 0, op.octaves, op.lacunarity, op.gain, own);
-                        if (three) addFractalNoise(w.nz.data(), nullptr, w.x.data(), n, ss, 1, op.octaves, op.lacunarity, op.gain, own);
+                        addFractalNoise(w.nx.data(), w.ny.data(), w.x.data(), n, ss, 0, op.octaves,
+                                        op.lacunarity, op.gain, own);
+                        if (three)
+                            addFractalNoise(w.nz.data(), nullptr, w.x.data(), n, ss, 1, op.octaves,
+                                            op.lacunarity, op.gain, own);
                     }
                     if (shared > 0.0) {
-                        addFractalNoise(w.nx.data(), w.ny.data(), w.x.data(), n, bs, 0, op.octaves, op.lacunarity, op.gain, shared);
-                        addFractalNoise(w.nz.data(), nullptr, w.x.data(), n, bs, 1, op.octaves, op.lacunarity, op.gain, shared);
+                        addFractalNoise(w.nx.data(), w.ny.data(), w.x.data(), n, bs, 0, op.octaves,
+                                        op.lacunarity, op.gain, shared);
+                        addFractalNoise(w.nz.data(), nullptr, w.x.data(), n, bs, 1, op.octaves,
+                                        op.lacunarity, op.gain, shared);
                     }
                     for (std::size_t j = 0; j < n; ++j) {
                         const double A = w.a[j] * op.amplitude;
                         w.P[j] += (A * w.nx[j]) * F.N[j] + (A * w.ny[j]) * F.B[j];
                     }
                     if (three)
-                        for (std::size_t j = 0; j < n; ++j) w.P[j] += (w.a[j] * op.amplitude * w.nz[j]) * F.T[j];
+                        for (std::size_t j = 0; j < n; ++j)
+                            w.P[j] += (w.a[j] * op.amplitude * w.nz[j]) * F.T[j];
                     break;
                 }
                 case StyleOpType::Clump: {
@@ -474,7 +525,10 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
                     double u = 1.0;
                     for (; j < n; ++j) {
                         const double seg = w.x[j];
-                        if (acc + seg >= target) { u = seg > 0.0 ? (target - acc) / seg : 0.0; break; }
+                        if (acc + seg >= target) {
+                            u = seg > 0.0 ? (target - acc) / seg : 0.0;
+                            break;
+                        }
                         acc += seg;
                     }
                     if (j >= n) break;  // rounding: nothing to cut
@@ -513,7 +567,8 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
     });
 
     bool cut = false;
-    for (std::size_t i = 0; i < N && !cut; ++i) cut = counts[i] != st.offsets[i + 1] - st.offsets[i];
+    for (std::size_t i = 0; i < N && !cut; ++i)
+        cut = counts[i] != st.offsets[i + 1] - st.offsets[i];
     if (!cut) {
         if (!inPlace) {
             st.points.swap(outPoints);
@@ -527,10 +582,13 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
         // Slide the packed chunks down in order: each lands before the next one's data.
         std::sort(chunks.begin(), chunks.end());
         for (const auto& c : chunks) {
-            const int64_t from = st.offsets[c.first], to = offsets[c.first], len = offsets[c.second] - offsets[c.first];
+            const int64_t from = st.offsets[c.first], to = offsets[c.first],
+                          len = offsets[c.second] - offsets[c.first];
             if (from != to) {
-                std::memmove(st.points.data() + 3 * to, st.points.data() + 3 * from, sizeof(float) * 3 * std::size_t(len));
-                std::memmove(st.widths.data() + to, st.widths.data() + from, sizeof(float) * std::size_t(len));
+                std::memmove(st.points.data() + 3 * to, st.points.data() + 3 * from,
+                             sizeof(float) * 3 * std::size_t(len));
+                std::memmove(st.widths.data() + to, st.widths.data() + from,
+                             sizeof(float) * std::size_t(len));
             }
         }
         st.points.resize(3 * std::size_t(offsets[N]));
@@ -553,9 +611,10 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
     if (progress) progress(1.0);  // done: a cancel this late changes nothing
 }
 
-} // namespace internal
+}  // namespace internal
 
-void applyStyle(Strands& strands, const HairMesh& mesh, const Style& style, const ProgressFn& progress)
+void applyStyle(Strands& strands, const HairMesh& mesh, const Style& style,
+                const ProgressFn& progress)
 {
     internal::applyStyleImpl(strands, mesh, style, -1, progress);
 }
@@ -581,13 +640,16 @@ void checkGroups(const std::vector<HairGroup>& groups)
     for (std::size_t k = 0; k < groups.size(); ++k) {
         const SynthesisOptions& a = groups[0].grow.synthesis;
         const SynthesisOptions& b = groups[k].grow.synthesis;
-        if (a.spline != b.spline || a.samplesPerSegment != b.samplesPerSegment || a.pointsPerStrand != b.pointsPerStrand ||
-            a.rootWidth != b.rootWidth || a.tipWidth != b.tipWidth)
-            throw Error(ErrorCode::InvalidArgument, "hair group " + std::to_string(groups[k].id) +
-                                                        ": all groups must use the same synthesis options");
+        if (a.spline != b.spline || a.samplesPerSegment != b.samplesPerSegment ||
+            a.pointsPerStrand != b.pointsPerStrand || a.rootWidth != b.rootWidth ||
+            a.tipWidth != b.tipWidth)
+            throw Error(ErrorCode::InvalidArgument,
+                        "hair group " + std::to_string(groups[k].id) +
+                            ": all groups must use the same synthesis options");
         for (std::size_t q = 0; q < k; ++q)
             if (groups[q].id == groups[k].id)
-                throw Error(ErrorCode::InvalidArgument, "hair group id " + std::to_string(groups[k].id) + " is used twice");
+                throw Error(ErrorCode::InvalidArgument,
+                            "hair group id " + std::to_string(groups[k].id) + " is used twice");
         try {
             validateStyle(groups[k].style);
         } catch (const Error& e) {
@@ -595,9 +657,10 @@ void checkGroups(const std::vector<HairGroup>& groups)
         }
     }
 }
-} // namespace
+}  // namespace
 
-void applyGroupStyles(Strands& strands, const HairMesh& mesh, const std::vector<HairGroup>& groups, const ProgressFn& progress)
+void applyGroupStyles(Strands& strands, const HairMesh& mesh, const std::vector<HairGroup>& groups,
+                      const ProgressFn& progress)
 {
     checkGroups(groups);
     internal::checkEmbedding(strands, mesh.data(), mesh.topologyHash(), true, "applyGroupStyles");
@@ -615,7 +678,8 @@ void applyGroupStyles(Strands& strands, const HairMesh& mesh, const std::vector<
     strands = std::move(work);
 }
 
-Strands growGroups(const HairMesh& mesh, const std::vector<HairGroup>& groups, const ProgressFn& progress)
+Strands growGroups(const HairMesh& mesh, const std::vector<HairGroup>& groups,
+                   const ProgressFn& progress)
 {
     checkGroups(groups);
     Strands all;
@@ -633,7 +697,8 @@ Strands growGroups(const HairMesh& mesh, const std::vector<HairGroup>& groups, c
         Strands s = grow(mesh, g);
         const int64_t p0 = all.offsets.back(), w0 = all.weightOffsets.back();
         for (std::size_t i = 1; i < s.offsets.size(); ++i) all.offsets.push_back(s.offsets[i] + p0);
-        for (std::size_t i = 1; i < s.weightOffsets.size(); ++i) all.weightOffsets.push_back(s.weightOffsets[i] + w0);
+        for (std::size_t i = 1; i < s.weightOffsets.size(); ++i)
+            all.weightOffsets.push_back(s.weightOffsets[i] + w0);
         all.points.insert(all.points.end(), s.points.begin(), s.points.end());
         all.widths.insert(all.widths.end(), s.widths.begin(), s.widths.end());
         all.bundleIds.insert(all.bundleIds.end(), s.bundleIds.begin(), s.bundleIds.end());
@@ -653,7 +718,8 @@ Strands growWithDocument(const HairMesh& mesh, const StyleDocument& d, const Gro
     switch (d.kind) {
     case StyleDocument::Kind::Style:
         if (defaults.count <= 0 && !(defaults.density > 0.0))
-            throw Error(ErrorCode::InvalidArgument, "a style needs a strand count or density to grow");
+            throw Error(ErrorCode::InvalidArgument,
+                        "a style needs a strand count or density to grow");
         return growStyled(mesh, defaults, d.style);
     case StyleDocument::Kind::Groups: {
         std::vector<HairGroup> groups = d.groups;
@@ -680,4 +746,4 @@ Strands growWithDocument(const HairMesh& mesh, const StyleDocument& d, const Gro
     throw Error(ErrorCode::InvalidArgument, "unknown style document kind");
 }
 
-} // namespace hairmesh
+}  // namespace hairmesh

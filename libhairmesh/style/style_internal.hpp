@@ -34,7 +34,8 @@ inline double layerParam(const SynthesisOptions& o, int32_t n, int64_t q, int64_
 // Points per strand of a bundle with tip n under the layout.
 inline int64_t layoutCount(const SynthesisOptions& o, int32_t n)
 {
-    return o.pointsPerStrand > 0 ? o.pointsPerStrand : int64_t(n) * std::max(1, o.samplesPerSegment) + 1;
+    return o.pointsPerStrand > 0 ? o.pointsPerStrand
+                                 : int64_t(n) * std::max(1, o.samplesPerSegment) + 1;
 }
 
 // The frame along one strand. T from central differences of the points, N the interpolated
@@ -68,26 +69,50 @@ constexpr double kValueNoiseVariance = 181.0 / 693.0;
 // with the sum normalised to unit RMS; b (when not null) gets an independent second axis from
 // the other half of the same lattice hashes. Each octave has its own stream and offset.
 // x must be non-negative and ascending.
-void addFractalNoise(double* a, double* b, const double* x, std::size_t count, uint64_t seed, uint64_t stream,
-                     int32_t octaves, double lacunarity, double gain, double scale);
+void addFractalNoise(double* a, double* b, const double* x, std::size_t count, uint64_t seed,
+                     uint64_t stream, int32_t octaves, double lacunarity, double gain,
+                     double scale);
 
 // sin and cos to about 1e-11 (measured against libm up to |x| = 1e5; Cody-Waite reduction,
 // Taylor polynomials on [-pi/4, pi/4]), inlined in the per-point loops; libm's beyond 1e5.
 inline void fastSinCos(double x, double& s, double& c)
 {
-    if (!(std::abs(x) < 1e5)) { s = std::sin(x); c = std::cos(x); return; }
+    if (!(std::abs(x) < 1e5)) {
+        s = std::sin(x);
+        c = std::cos(x);
+        return;
+    }
     const double q = x * 0.63661977236758134308;
     const int64_t k = int64_t(q + (q >= 0.0 ? 0.5 : -0.5));
     const double kd = double(k);
     const double r = (x - kd * 1.57079632679489655800e+00) - kd * 6.12323399573676603587e-17;
     const double r2 = r * r;
-    const double sr = r * (1.0 + r2 * (-1.0 / 6 + r2 * (1.0 / 120 + r2 * (-1.0 / 5040 + r2 * (1.0 / 362880 + r2 * (-1.0 / 39916800))))));
-    const double cr = 1.0 + r2 * (-0.5 + r2 * (1.0 / 24 + r2 * (-1.0 / 720 + r2 * (1.0 / 40320 + r2 * (-1.0 / 3628800 + r2 * (1.0 / 479001600))))));
+    const double sr =
+        r * (1.0 + r2 * (-1.0 / 6 +
+                         r2 * (1.0 / 120 +
+                               r2 * (-1.0 / 5040 + r2 * (1.0 / 362880 + r2 * (-1.0 / 39916800))))));
+    const double cr =
+        1.0 +
+        r2 * (-0.5 + r2 * (1.0 / 24 +
+                           r2 * (-1.0 / 720 + r2 * (1.0 / 40320 + r2 * (-1.0 / 3628800 +
+                                                                        r2 * (1.0 / 479001600))))));
     switch (k & 3) {
-    case 0: s = sr; c = cr; break;
-    case 1: s = cr; c = -sr; break;
-    case 2: s = -sr; c = -cr; break;
-    default: s = -cr; c = sr; break;
+    case 0:
+        s = sr;
+        c = cr;
+        break;
+    case 1:
+        s = cr;
+        c = -sr;
+        break;
+    case 2:
+        s = -sr;
+        c = -cr;
+        break;
+    default:
+        s = -cr;
+        c = sr;
+        break;
     }
 }
 
@@ -96,11 +121,12 @@ void evaluateRamp(const Ramp& ramp, const double* t, std::size_t count, double s
 
 // Checks that strands carry an embedding of this mesh; throws Error(InvalidArgument) naming
 // what. With layout, also that every strand has its synthesis layout's point count.
-void checkEmbedding(const Strands& s, const MeshData& m, uint64_t topologyHash, bool layout, const char* what);
+void checkEmbedding(const Strands& s, const MeshData& m, uint64_t topologyHash, bool layout,
+                    const char* what);
 
 // Curves through the centroids of each bundle's faces (the bundle centre curves), one per
 // bundle in bundle order, in the synthesis layout.
 Strands bundleCentres(const MeshData& m, const SynthesisOptions& o);
 
-} // namespace internal
-} // namespace hairmesh
+}  // namespace internal
+}  // namespace hairmesh

@@ -48,11 +48,11 @@ struct HAIRMESH_API Ramp {
 // Which strands an operation affects and how much (a weight in [0, 1] multiplied into the
 // amount). Each non-empty list restricts; the weight is the product of the restrictions.
 struct StyleMask {
-    std::vector<int32_t> bundles;       // bundle indices
-    std::vector<int32_t> rootFaces;     // face ids (HairMesh::faceId(b, 0)) of root faces
-    std::vector<int32_t> groups;        // hair group ids (Strands::groupIds)
-    std::vector<double> bundleValues;   // a weight per bundle (= per root face), in [0, 1]
-    bool invert = false;                // weight -> 1 - weight
+    std::vector<int32_t> bundles;      // bundle indices
+    std::vector<int32_t> rootFaces;    // face ids (HairMesh::faceId(b, 0)) of root faces
+    std::vector<int32_t> groups;       // hair group ids (Strands::groupIds)
+    std::vector<double> bundleValues;  // a weight per bundle (= per root face), in [0, 1]
+    bool invert = false;               // weight -> 1 - weight
 };
 
 // One operation of a style. Fields a type does not use are ignored (docs/styling.md lists
@@ -60,27 +60,27 @@ struct StyleMask {
 // (unstyled) strand length.
 struct StyleOp {
     StyleOpType type = StyleOpType::Curl;
-    double amount = 1.0;     // scales the effect (displacement, tightness, cut, twist)
+    double amount = 1.0;  // scales the effect (displacement, tightness, cut, twist)
     Ramp ramp;
     StyleMask mask;
-    uint64_t seed = 0;       // mixed with the style's seed and the operation's index
+    uint64_t seed = 0;  // mixed with the style's seed and the operation's index
 
-    double radius = 0.1;     // curl: helix radius
-    double amplitude = 0.1;  // wave: peak; frizz, noise, strays: RMS per axis
-    double frequency = 1.0;  // curl turns, wave cycles, noise base frequency, per unit length
-    double variation = 0.0;  // curl, wave: per-strand random +- fraction of radius/amplitude
-                             // and frequency; length: random extra cut (fraction of length)
-    double angle = 0.0;      // wave: plane angle from the frame normal, degrees
+    double radius = 0.1;          // curl: helix radius
+    double amplitude = 0.1;       // wave: peak; frizz, noise, strays: RMS per axis
+    double frequency = 1.0;       // curl turns, wave cycles, noise base frequency, per unit length
+    double variation = 0.0;       // curl, wave: per-strand random +- fraction of radius/amplitude
+                                  // and frequency; length: random extra cut (fraction of length)
+    double angle = 0.0;           // wave: plane angle from the frame normal, degrees
     double angleVariation = 0.0;  // wave: per-strand random +- degrees
-    int32_t octaves = 3;     // frizz, noise, strays
+    int32_t octaves = 3;          // frizz, noise, strays
     double lacunarity = 2.0;
     double gain = 0.5;
     double correlation = 0.0;  // noise: share of the variance common to a bundle, in [0, 1]
-    double tightness = 0.5;  // clump: fraction of the distance to the centre removed
-    double tipSpread = 0.0;  // clump: tightness lost towards the tip (1: none left at the tip)
-    int32_t clumps = 0;      // clump, twist: leader curves per bundle (0: the bundle centre)
-    double fraction = 1.0;   // length: kept fraction; strays: fraction of strands affected
-    double turns = 1.0;      // twist: turns root to tip
+    double tightness = 0.5;    // clump: fraction of the distance to the centre removed
+    double tipSpread = 0.0;    // clump: tightness lost towards the tip (1: none left at the tip)
+    int32_t clumps = 0;        // clump, twist: leader curves per bundle (0: the bundle centre)
+    double fraction = 1.0;     // length: kept fraction; strays: fraction of strands affected
+    double turns = 1.0;        // twist: turns root to tip
 };
 
 // An operation of the given type with that type's defaults (the JSON reader starts from these):
@@ -106,7 +106,8 @@ HAIRMESH_API void applyStyle(Strands& strands, const HairMesh& mesh, const Style
 HAIRMESH_API void validateStyle(const Style& style);
 
 // grow() followed by applyStyle().
-HAIRMESH_API Strands growStyled(const HairMesh& mesh, const GrowOptions& options, const Style& style);
+HAIRMESH_API Strands growStyled(const HairMesh& mesh, const GrowOptions& options,
+                                const Style& style);
 
 // Hair groups: several sets of strands on one mesh, each with its own count or density, seed
 // and style. All groups must use the same synthesis options (one layout for resynthesize()).
@@ -134,12 +135,12 @@ struct WispOptions {
     int64_t wispCount = 100;
     uint64_t seed = 0;
     SynthesisOptions synthesis;
-    Style wispStyle;               // applied to the wisp curves (no length operations)
+    Style wispStyle;  // applied to the wisp curves (no length operations)
     int32_t strandsPerWisp = 30;
-    double radius = 0.5;           // at the root, mesh units
-    double tipRadius = -1.0;       // at the tip; negative: the same as radius
+    double radius = 0.5;      // at the root, mesh units
+    double tipRadius = -1.0;  // at the tip; negative: the same as radius
     RadialDistribution distribution = RadialDistribution::Uniform;
-    double exponent = 1.0;         // Power distribution
+    double exponent = 1.0;  // Power distribution
     // Statistical variation along the length: each member's offset wanders by smooth noise of
     // this RMS (a fraction of the local radius) and frequency (cycles per unit length).
     double variation = 0.0;
@@ -148,8 +149,8 @@ struct WispOptions {
 };
 
 struct Wisps {
-    Strands curves;                 // wisp curves, with their embedding
-    Strands strands;                // members (no embedding; bundleIds of their wisp)
+    Strands curves;   // wisp curves, with their embedding
+    Strands strands;  // members (no embedding; bundleIds of their wisp)
     std::vector<int32_t> wispOfStrand;
 };
 
@@ -176,7 +177,7 @@ struct CylinderOptions {
     int64_t count = 0;
     uint64_t seed = 0;
     SynthesisOptions synthesis;
-    double radius = 0.5;       // count > 0: level-0 radius at the root
+    double radius = 0.5;  // count > 0: level-0 radius at the root
     std::vector<CylinderLevel> levels;
     int32_t strandsPerLeaf = 20;
     RadialDistribution distribution = RadialDistribution::Uniform;
@@ -193,15 +194,16 @@ struct CylinderHierarchy {
     std::vector<Vec3> normals;
     std::vector<Vec3> binormals;
     std::vector<double> radii;
-    std::vector<int32_t> parent;   // -1 on level 0
+    std::vector<int32_t> parent;  // -1 on level 0
     std::vector<int32_t> level;
-    std::vector<int32_t> bundle;   // the bundle of the level-0 ancestor
-    Strands strands;               // members of the leaf cylinders (no embedding)
+    std::vector<int32_t> bundle;  // the bundle of the level-0 ancestor
+    Strands strands;              // members of the leaf cylinders (no embedding)
     std::vector<int32_t> leafOfStrand;
     std::size_t cylinderCount() const { return parent.size(); }
 };
 
-HAIRMESH_API CylinderHierarchy generateCylinders(const HairMesh& mesh, const CylinderOptions& options);
+HAIRMESH_API CylinderHierarchy generateCylinders(const HairMesh& mesh,
+                                                 const CylinderOptions& options);
 
 // A style file (docs/styling.md): exactly one of a style, hair groups, wisps or cylinders.
 struct StyleDocument {
@@ -227,4 +229,4 @@ HAIRMESH_API StyleDocument readStyleDocument(const std::string& path);
 // The same, requiring a plain style.
 HAIRMESH_API Style parseStyle(const std::string& text, const std::string& name = "style");
 
-} // namespace hairmesh
+}  // namespace hairmesh
