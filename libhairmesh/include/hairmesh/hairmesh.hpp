@@ -6,7 +6,9 @@
 #include <hairmesh/io.hpp>
 #include <hairmesh/mesh.hpp>
 #include <hairmesh/plugins.hpp>
+#include <hairmesh/solve.hpp>
 #include <hairmesh/strands.hpp>
+#include <hairmesh/style.hpp>
 #include <hairmesh/subdiv.hpp>
 #include <hairmesh/threads.hpp>
 #include <hairmesh/topology.hpp>
