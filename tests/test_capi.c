@@ -17,42 +17,41 @@
 static int gFailures = 0;
 static int gChecks = 0;
 
-#define CHECK(cond)                                                                 \
-    do {                                                                            \
-        ++gChecks;                                                                  \
-        if (!(cond)) {                                                              \
-            ++gFailures;                                                            \
-            fprintf(stderr, "%s:%d: CHECK failed: %s (last error %s: %s)\n", __FILE__, \
-                    __LINE__, #cond, hmGetErrorString(hmGetLastError()),            \
-                    hmGetLastErrorMessage());                                       \
-        }                                                                           \
+#define CHECK(cond)                                                                                \
+    do {                                                                                           \
+        ++gChecks;                                                                                 \
+        if (!(cond)) {                                                                             \
+            ++gFailures;                                                                           \
+            fprintf(stderr, "%s:%d: CHECK failed: %s (last error %s: %s)\n", __FILE__, __LINE__,   \
+                    #cond, hmGetErrorString(hmGetLastError()), hmGetLastErrorMessage());           \
+        }                                                                                          \
     } while (0)
 
 /* A call that must fail with a code, leaving that code and a message on the thread. */
-#define EXPECT_CODE(call, code)                                                        \
-    do {                                                                               \
-        HMError got_ = (call);                                                         \
-        ++gChecks;                                                                     \
-        if (got_ != (code) || hmGetLastError() != (code) ||                            \
-            strlen(hmGetLastErrorMessage()) == 0) {                                    \
-            ++gFailures;                                                               \
-            fprintf(stderr, "%s:%d: %s returned %s (last %s: '%s'), expected %s\n",    \
-                    __FILE__, __LINE__, #call, hmGetErrorString(got_),                 \
-                    hmGetErrorString(hmGetLastError()), hmGetLastErrorMessage(), #code); \
-        }                                                                              \
+#define EXPECT_CODE(call, code)                                                                    \
+    do {                                                                                           \
+        HMError got_ = (call);                                                                     \
+        ++gChecks;                                                                                 \
+        if (got_ != (code) || hmGetLastError() != (code) ||                                        \
+            strlen(hmGetLastErrorMessage()) == 0) {                                                \
+            ++gFailures;                                                                           \
+            fprintf(stderr, "%s:%d: %s returned %s (last %s: '%s'), expected %s\n", __FILE__,      \
+                    __LINE__, #call, hmGetErrorString(got_), hmGetErrorString(hmGetLastError()),   \
+                    hmGetLastErrorMessage(), #code);                                               \
+        }                                                                                          \
     } while (0)
 
 /* A call returning a pointer or a count that must fail (NULL / 0) with a code. */
-#define EXPECT_NULL(call, code)                                                        \
-    do {                                                                               \
-        int isNull_ = (call) == 0;                                                     \
-        ++gChecks;                                                                     \
-        if (!isNull_ || hmGetLastError() != (code) || strlen(hmGetLastErrorMessage()) == 0) { \
-            ++gFailures;                                                               \
-            fprintf(stderr, "%s:%d: %s: null=%d, last %s '%s', expected %s\n", __FILE__, \
-                    __LINE__, #call, isNull_, hmGetErrorString(hmGetLastError()),      \
-                    hmGetLastErrorMessage(), #code);                                   \
-        }                                                                              \
+#define EXPECT_NULL(call, code)                                                                    \
+    do {                                                                                           \
+        int isNull_ = (call) == 0;                                                                 \
+        ++gChecks;                                                                                 \
+        if (!isNull_ || hmGetLastError() != (code) || strlen(hmGetLastErrorMessage()) == 0) {      \
+            ++gFailures;                                                                           \
+            fprintf(stderr, "%s:%d: %s: null=%d, last %s '%s', expected %s\n", __FILE__, __LINE__, \
+                    #call, isNull_, hmGetErrorString(hmGetLastError()), hmGetLastErrorMessage(),   \
+                    #code);                                                                        \
+        }                                                                                          \
     } while (0)
 
 #define OK(call) CHECK((call) == HM_ERROR_NONE)
@@ -99,7 +98,8 @@ static int countProgress(void* user, double fraction)
     return 1;
 }
 
-/* ---- every entry point with one bad handle of a kind ------------------------------------------ */
+/* ---- every entry point with one bad handle of a kind ------------------------------------------
+ */
 
 static void badContext(HMContext c, HMError code)
 {
@@ -243,8 +243,10 @@ static void testVersionAndErrors(void)
     CHECK(strcmp(hmGetErrorString(HM_ERROR_INVALID_HANDLE), "HM_ERROR_INVALID_HANDLE") == 0);
     CHECK(strcmp(hmGetErrorString((HMError)12345), "HM_ERROR_?") == 0);
     /* The numbers are part of the ABI. */
-    CHECK(HM_ERROR_INVALID_ARGUMENT == 2 && HM_ERROR_INVALID_MESH == 8 && HM_ERROR_INVALID_HANDLE == 64);
-    CHECK((int)HM_PLUGIN_ERROR_IO == (int)HM_ERROR_IO && (int)HM_PLUGIN_ERROR_CANCELLED == (int)HM_ERROR_CANCELLED);
+    CHECK(HM_ERROR_INVALID_ARGUMENT == 2 && HM_ERROR_INVALID_MESH == 8 &&
+          HM_ERROR_INVALID_HANDLE == 64);
+    CHECK((int)HM_PLUGIN_ERROR_IO == (int)HM_ERROR_IO &&
+          (int)HM_PLUGIN_ERROR_CANCELLED == (int)HM_ERROR_CANCELLED);
     EXPECT_CODE(hmSetMaxThreads(-1), HM_ERROR_INVALID_ARGUMENT);
     OK(hmSetMaxThreads(0));
     CHECK(hmGetLastError() == HM_ERROR_NONE && hmGetLastErrorMessage()[0] == '\0');
@@ -340,8 +342,10 @@ static void testMeshes(HMContext c)
     CHECK(n == 2 && ((const int32_t*)data)[0] == 0 && ((const int32_t*)data)[1] == 3);
     OK(hmGetMeshBuffer(m, HM_MESH_BUFFER_CORNER_OFFSETS, &data, &n, &stride));
     CHECK(n == 2 && stride == 8 && ((const int64_t*)data)[1] == 12);
-    EXPECT_CODE(hmGetMeshBuffer(m, (HMMeshBuffer)99, &data, &n, &stride), HM_ERROR_INVALID_ARGUMENT);
-    EXPECT_CODE(hmGetMeshBuffer(m, HM_MESH_BUFFER_PARENTS, NULL, &n, &stride), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmGetMeshBuffer(m, (HMMeshBuffer)99, &data, &n, &stride),
+                HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmGetMeshBuffer(m, HM_MESH_BUFFER_PARENTS, NULL, &n, &stride),
+                HM_ERROR_INVALID_ARGUMENT);
 
     OK(hmGetMeshFace(m, 2, &bundle, &layer));
     CHECK(bundle == 0 && layer == 2);
@@ -435,9 +439,12 @@ static void testMeshes(HMContext c)
         p[4] = INFINITY;
         EXPECT_NULL(hmNewMeshFromPolygons(c, p, 4, sizes, 1, idx, 4), HM_ERROR_INVALID_ARGUMENT);
         p[4] = 0.0;
-        EXPECT_NULL(hmNewMeshFromPolygons(c, p, SIZE_MAX, sizes, 1, idx, 4), HM_ERROR_INVALID_ARGUMENT);
-        EXPECT_NULL(hmNewMeshFromPolygons(c, p, 4, sizes, SIZE_MAX, idx, 4), HM_ERROR_INVALID_ARGUMENT);
-        EXPECT_NULL(hmNewMeshFromPolygons(c, p, 4, sizes, 1, idx, SIZE_MAX), HM_ERROR_INVALID_ARGUMENT);
+        EXPECT_NULL(hmNewMeshFromPolygons(c, p, SIZE_MAX, sizes, 1, idx, 4),
+                    HM_ERROR_INVALID_ARGUMENT);
+        EXPECT_NULL(hmNewMeshFromPolygons(c, p, 4, sizes, SIZE_MAX, idx, 4),
+                    HM_ERROR_INVALID_ARGUMENT);
+        EXPECT_NULL(hmNewMeshFromPolygons(c, p, 4, sizes, 1, idx, SIZE_MAX),
+                    HM_ERROR_INVALID_ARGUMENT);
         EXPECT_NULL(hmNewMeshFromPolygons(c, p, 4, sizes, 1, idx, 3), HM_ERROR_INVALID_ARGUMENT);
         EXPECT_NULL(hmNewMeshFromPolygons(c, p, 4, sizes, 1, badIdx, 4), HM_ERROR_INVALID_ARGUMENT);
         EXPECT_NULL(hmNewMeshFromPolygons(c, p, 4, twoSizes, 1, idx, 2), HM_ERROR_INVALID_ARGUMENT);
@@ -501,7 +508,8 @@ static void testMeshes(HMContext c)
         OK(hmGetEditResultBuffer(r, HM_EDIT_BUFFER_NEW_VERTICES, &nf, &nn));
         CHECK(nn == 4 && nf[0] == 12 && nf[3] == 15);
         OK(hmGetEditResultBuffer(r, HM_EDIT_BUFFER_VERTEX_MAP, &nf, &nn));
-        EXPECT_CODE(hmGetEditResultBuffer(r, (HMEditBuffer)42, &nf, &nn), HM_ERROR_INVALID_ARGUMENT);
+        EXPECT_CODE(hmGetEditResultBuffer(r, (HMEditBuffer)42, &nf, &nn),
+                    HM_ERROR_INVALID_ARGUMENT);
         OK(hmGetEditResultRevision(r, &rev));
         hmInitMeshInfo(&info);
         OK(hmGetMeshInfo(copy, &info));
@@ -618,8 +626,10 @@ static void testStrands(HMContext c)
     CHECK(n == 50 && stride == 24);
     OK(hmGetStrandsBuffer(s, HM_STRANDS_BUFFER_WEIGHT_OFFSETS, &data, &n, &stride));
     CHECK(n == 51);
-    EXPECT_CODE(hmGetStrandsBuffer(s, (HMStrandsBuffer)-1, &data, &n, &stride), HM_ERROR_INVALID_ARGUMENT);
-    EXPECT_CODE(hmGetStrandsBuffer(s, HM_STRANDS_BUFFER_POINTS, &data, NULL, &stride), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmGetStrandsBuffer(s, (HMStrandsBuffer)-1, &data, &n, &stride),
+                HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmGetStrandsBuffer(s, HM_STRANDS_BUFFER_POINTS, &data, NULL, &stride),
+                HM_ERROR_INVALID_ARGUMENT);
 
     /* Layer points: tip + 1 of them, at heights 0, 1, 2, above the strand's root. */
     OK(hmGetStrandsLayerPoints(s, 3, m, NULL, 0, &n));
@@ -641,7 +651,8 @@ static void testStrands(HMContext c)
         size_t n2, n1;
         OK(hmGetStrandsBuffer(s2, HM_STRANDS_BUFFER_POINTS, &d2, &n2, NULL));
         OK(hmGetStrandsBuffer(s1thread, HM_STRANDS_BUFFER_POINTS, &d1, &n1, NULL));
-        CHECK(n2 == np && n1 == np && memcmp(d2, pts, np * 12) == 0 && memcmp(d1, pts, np * 12) == 0);
+        CHECK(n2 == np && n1 == np && memcmp(d2, pts, np * 12) == 0 &&
+              memcmp(d1, pts, np * 12) == 0);
     }
     OK(hmReleaseStrands(s1thread));
 
@@ -830,15 +841,15 @@ static void testExportAndPlugins(HMContext c)
             const char* file;
             const char* needle;
         } cases[] = {
-            {"fixture_nosymbol.so", "entry symbol"},
-            {"fixture_abi.so", "ABI version mismatch"},
-            {"fixture_size.so", "size mismatch"},
-            {"fixture_initfail.so", "licence server"},
+            {"fixture_nosymbol.so", "entry symbol"}, {"fixture_abi.so", "ABI version mismatch"},
+            {"fixture_size.so", "size mismatch"},    {"fixture_initfail.so", "licence server"},
             {"no_such_plugin.so", "cannot load"},
         };
         for (i = 0; i < sizeof(cases) / sizeof(cases[0]); ++i) {
-            HMError code = strstr(cases[i].file, "no_such") ? HM_ERROR_IO : HM_ERROR_INVALID_OPERATION;
-            EXPECT_NULL(hmLoadPlugin(c, joinPath(lib, sizeof(lib), gFixtures, cases[i].file)), code);
+            HMError code =
+                strstr(cases[i].file, "no_such") ? HM_ERROR_IO : HM_ERROR_INVALID_OPERATION;
+            EXPECT_NULL(hmLoadPlugin(c, joinPath(lib, sizeof(lib), gFixtures, cases[i].file)),
+                        code);
             CHECK(strstr(hmGetLastErrorMessage(), cases[i].needle) != NULL);
             CHECK(strstr(hmGetLastErrorMessage(), cases[i].file) != NULL);
         }
@@ -850,11 +861,14 @@ static void testExportAndPlugins(HMContext c)
     good = hmLoadPlugin(c, joinPath(lib, sizeof(lib), gFixtures, "fixture_a_good.so"));
     CHECK(good != NULL);
     CHECK(hmGetPluginCount(c) == 3);
-    CHECK(strcmp(hmGetPluginId(good), "fixture-good") == 0 && strcmp(hmGetPluginPath(good), lib) == 0);
+    CHECK(strcmp(hmGetPluginId(good), "fixture-good") == 0 &&
+          strcmp(hmGetPluginPath(good), lib) == 0);
     CHECK((hmGetPluginFlags(good) & HM_PLUGIN_BUILT_IN) == 0);
-    EXPECT_NULL(hmLoadPlugin(c, joinPath(lib, sizeof(lib), gFixtures, "fixture_dup.so")), HM_ERROR_INVALID_OPERATION);
+    EXPECT_NULL(hmLoadPlugin(c, joinPath(lib, sizeof(lib), gFixtures, "fixture_dup.so")),
+                HM_ERROR_INVALID_OPERATION);
     CHECK(strstr(hmGetLastErrorMessage(), "duplicate plugin id 'fixture-good'") != NULL);
-    EXPECT_NULL(hmLoadPlugin(c, joinPath(lib, sizeof(lib), gFixtures, "fixture_a_good.so")), HM_ERROR_INVALID_OPERATION);
+    EXPECT_NULL(hmLoadPlugin(c, joinPath(lib, sizeof(lib), gFixtures, "fixture_a_good.so")),
+                HM_ERROR_INVALID_OPERATION);
     /* The folder: the good one is already there, so every file is refused. */
     OK(hmLoadPluginFolder(c, gFixtures, &loaded, &rejected));
     CHECK(loaded == 0 && rejected == 6);
@@ -874,7 +888,8 @@ static void testExportAndPlugins(HMContext c)
     f = fopen(path, "r");
     CHECK(f != NULL);
     if (f) {
-        CHECK(fgets(line, sizeof(line), f) != NULL && strcmp(line, "fixture strands=20 points=180\n") == 0);
+        CHECK(fgets(line, sizeof(line), f) != NULL &&
+              strcmp(line, "fixture strands=20 points=180\n") == 0);
         CHECK(fgets(line, sizeof(line), f) != NULL && strcmp(line, "option mode=scene\n") == 0);
         fclose(f);
     }
@@ -913,7 +928,8 @@ static void testExportAndPlugins(HMContext c)
     f = fopen(path, "r");
     CHECK(f != NULL);
     if (f) {
-        CHECK(fgets(line, sizeof(line), f) != NULL && strncmp(line, "// POV-Ray 3.7 scene", 20) == 0);
+        CHECK(fgets(line, sizeof(line), f) != NULL &&
+              strncmp(line, "// POV-Ray 3.7 scene", 20) == 0);
         fclose(f);
     }
     {
@@ -930,7 +946,6 @@ static void testExportAndPlugins(HMContext c)
     OK(hmReleaseStrands(s));
     OK(hmReleaseMesh(m));
 }
-
 
 /* ---- topology, subdivision, solve, style ------------------------------------------------ */
 
@@ -992,8 +1007,10 @@ static void testTopology(HMContext c)
     ids[2] = 0;
     OK(hmRemapIds(r, HM_EDIT_BUFFER_FACE_MAP, ids, 3, out, 8, &n));
     CHECK(n == 2 && out[0] == 1 && out[1] == 0);
-    EXPECT_CODE(hmRemapIds(r, HM_EDIT_BUFFER_NEW_FACES, ids, 3, out, 8, &n), HM_ERROR_INVALID_ARGUMENT);
-    EXPECT_CODE(hmRemapIds(r, HM_EDIT_BUFFER_FACE_MAP, NULL, 3, out, 8, &n), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmRemapIds(r, HM_EDIT_BUFFER_NEW_FACES, ids, 3, out, 8, &n),
+                HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmRemapIds(r, HM_EDIT_BUFFER_FACE_MAP, NULL, 3, out, 8, &n),
+                HM_ERROR_INVALID_ARGUMENT);
 
     /* Layer insert below layer 1 at t = 0.25: four new vertices at y = 0.25. */
     EXPECT_CODE(hmInsertMeshLayer(m, &mid, 1, nan(""), &r2), HM_ERROR_INVALID_ARGUMENT);
@@ -1006,7 +1023,8 @@ static void testTopology(HMContext c)
         const void* data;
         size_t i;
         OK(hmGetMeshBuffer(m, HM_MESH_BUFFER_POSITIONS, &data, &n, NULL));
-        for (i = 0; i < nv; ++i) CHECK(fabs(((const double*)data)[3 * (size_t)map[i] + 1] - 0.25) < 1e-12);
+        for (i = 0; i < nv; ++i)
+            CHECK(fabs(((const double*)data)[3 * (size_t)map[i] + 1] - 0.25) < 1e-12);
     }
     both = hmComposeEditResults(r, r2);
     CHECK(both != NULL);
@@ -1071,7 +1089,8 @@ static void testTopology(HMContext c)
         OK(hmReleaseEditResult(r));
         ids[0] = shared[0];
         ids[1] = 12;
-        EXPECT_CODE(hmWeldMeshVertices(two, ids, 2, (HMWeldPosition)5, NULL), HM_ERROR_INVALID_ARGUMENT);
+        EXPECT_CODE(hmWeldMeshVertices(two, ids, 2, (HMWeldPosition)5, NULL),
+                    HM_ERROR_INVALID_ARGUMENT);
         OK(hmWeldMeshVertices(two, ids, 2, HM_WELD_POSITION_MEAN, NULL));
         CHECK(countOf(two, 0) == 12 && isValid(two));
         /* The shared edge on layer 1 reaches the boundary at both ends: it can be cut. */
@@ -1092,7 +1111,8 @@ static void testTopology(HMContext c)
             CHECK(map[pair[2]] == shared[0] && map[pair[3]] == shared[1]);
             OK(hmReleaseEditResult(r));
             /* One edge alone cannot be welded. */
-            EXPECT_CODE(hmWeldMeshEdges(two, edge, 1, HM_WELD_POSITION_FIRST, NULL), HM_ERROR_INVALID_ARGUMENT);
+            EXPECT_CODE(hmWeldMeshEdges(two, edge, 1, HM_WELD_POSITION_FIRST, NULL),
+                        HM_ERROR_INVALID_ARGUMENT);
             OK(hmWeldMeshEdges(two, pair, 2, HM_WELD_POSITION_FIRST, NULL));
         }
         CHECK(countOf(two, 0) == 12 && isValid(two));
@@ -1101,7 +1121,8 @@ static void testTopology(HMContext c)
     OK(hmReleaseMesh(m));
     EXPECT_CODE(hmDeleteMeshFaces(m, &tip, 1, NULL), HM_ERROR_INVALID_HANDLE);
     EXPECT_CODE(hmDivideMeshEdge(m, 0, 1, 0.5, NULL), HM_ERROR_INVALID_HANDLE);
-    EXPECT_CODE(hmSubdivideMesh(m, HM_SUBDIV_SCHEME_LOOP, NULL, 0, 1, NULL), HM_ERROR_INVALID_HANDLE);
+    EXPECT_CODE(hmSubdivideMesh(m, HM_SUBDIV_SCHEME_LOOP, NULL, 0, 1, NULL),
+                HM_ERROR_INVALID_HANDLE);
     EXPECT_CODE(hmSolveInternal(m, NULL, NULL), HM_ERROR_INVALID_HANDLE);
 }
 
@@ -1118,12 +1139,17 @@ static void testSubdivSolveStyle(HMContext c)
     /* Nothing is free in a single column: every vertex is on the outer surface. */
     EXPECT_CODE(hmSolveInternal(m, NULL, NULL), HM_ERROR_INVALID_OPERATION);
     /* Catmull-Clark of the quad bundle: four quad bundles, offsets {0, 4}. */
-    EXPECT_CODE(hmSubdivideMesh(m, HM_SUBDIV_SCHEME_CATMULL_CLARK, NULL, 0, 0, &r), HM_ERROR_INVALID_ARGUMENT);
-    EXPECT_CODE(hmSubdivideMesh(m, HM_SUBDIV_SCHEME_CATMULL_CLARK, NULL, 0, 7, &r), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmSubdivideMesh(m, HM_SUBDIV_SCHEME_CATMULL_CLARK, NULL, 0, 0, &r),
+                HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmSubdivideMesh(m, HM_SUBDIV_SCHEME_CATMULL_CLARK, NULL, 0, 7, &r),
+                HM_ERROR_INVALID_ARGUMENT);
     EXPECT_CODE(hmSubdivideMesh(m, (HMSubdivScheme)3, NULL, 0, 1, &r), HM_ERROR_INVALID_ARGUMENT);
-    EXPECT_CODE(hmSubdivideMesh(m, HM_SUBDIV_SCHEME_CATMULL_CLARK, &badBundle, 1, 1, &r), HM_ERROR_INVALID_ARGUMENT);
-    EXPECT_CODE(hmSubdivideMesh(m, HM_SUBDIV_SCHEME_CATMULL_CLARK, NULL, SIZE_MAX, 1, &r), HM_ERROR_INVALID_ARGUMENT);
-    EXPECT_CODE(hmSubdivideMesh(m, HM_SUBDIV_SCHEME_LOOP, NULL, 0, 1, &r), HM_ERROR_INVALID_OPERATION);
+    EXPECT_CODE(hmSubdivideMesh(m, HM_SUBDIV_SCHEME_CATMULL_CLARK, &badBundle, 1, 1, &r),
+                HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmSubdivideMesh(m, HM_SUBDIV_SCHEME_CATMULL_CLARK, NULL, SIZE_MAX, 1, &r),
+                HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmSubdivideMesh(m, HM_SUBDIV_SCHEME_LOOP, NULL, 0, 1, &r),
+                HM_ERROR_INVALID_OPERATION);
     CHECK(r == NULL && meshHash(m) == h);
     OK(hmSubdivideMesh(m, HM_SUBDIV_SCHEME_CATMULL_CLARK, NULL, 0, 1, &r));
     CHECK(countOf(m, 1) == 4 && countOf(m, 3) == 3 && isValid(m));
@@ -1158,7 +1184,8 @@ static void testSubdivSolveStyle(HMContext c)
             if (classes[i] == HM_VERTEX_CLASS_INTERNAL) {
                 const double* q = (const double*)pd + 3 * i;
                 ++internal;
-                CHECK(fabs(q[0] - 0.5) < 1e-6 && fabs(q[1] - (double)internal) < 1e-6 && fabs(q[2] - 0.5) < 1e-6);
+                CHECK(fabs(q[0] - 0.5) < 1e-6 && fabs(q[1] - (double)internal) < 1e-6 &&
+                      fabs(q[2] - 0.5) < 1e-6);
             }
     }
     OK(hmReleaseMesh(m));
@@ -1179,7 +1206,8 @@ static void testSubdivSolveStyle(HMContext c)
         hmInitSolveResult(&res);
         a.tolerance = 1e-12;
         OK(hmSolveInternal(pony, &a, &res));
-        CHECK(res.success == 1 && res.iterations > 0 && res.freeVertices > 0 && res.relativeError <= 1e-12);
+        CHECK(res.success == 1 && res.iterations > 0 && res.freeVertices > 0 &&
+              res.relativeError <= 1e-12);
         ref = hmCopyMesh(pony);
         classes = (uint8_t*)malloc(nv);
         moved = (double*)malloc(nv * 3 * sizeof(double));
@@ -1223,9 +1251,12 @@ static void testSubdivSolveStyle(HMContext c)
         {
             int32_t id = 0;
             double p[3] = {0.0, nan(""), 0.0};
-            EXPECT_CODE(hmMoveExternalVertices(pony, &id, p, 1, NULL, NULL), HM_ERROR_INVALID_ARGUMENT);
-            EXPECT_CODE(hmMoveExternalVertices(pony, &id, NULL, 1, NULL, NULL), HM_ERROR_INVALID_ARGUMENT);
-            EXPECT_CODE(hmMoveExternalVertices(pony, &id, p, SIZE_MAX, NULL, NULL), HM_ERROR_INVALID_ARGUMENT);
+            EXPECT_CODE(hmMoveExternalVertices(pony, &id, p, 1, NULL, NULL),
+                        HM_ERROR_INVALID_ARGUMENT);
+            EXPECT_CODE(hmMoveExternalVertices(pony, &id, NULL, 1, NULL, NULL),
+                        HM_ERROR_INVALID_ARGUMENT);
+            EXPECT_CODE(hmMoveExternalVertices(pony, &id, p, SIZE_MAX, NULL, NULL),
+                        HM_ERROR_INVALID_ARGUMENT);
             CHECK(meshHash(pony) == h);
             /* Move a root vertex by +1 in x: it lands exactly there. */
             OK(hmGetMeshBuffer(pony, HM_MESH_BUFFER_POSITIONS, &pa, &n, NULL));
@@ -1247,8 +1278,10 @@ static void testSubdivSolveStyle(HMContext c)
     m = makeColumn(c);
     {
         const char* cut = "{\"operations\": [{\"type\": \"length\", \"fraction\": 0.5}]}";
-        const char* curl = "{\"operations\": [{\"type\": \"curl\", \"radius\": 0.05, \"frequency\": 2}]}";
-        const char* wisps = "{\"wisps\": {\"count\": 5, \"seed\": 3, \"strandsPerWisp\": 4, \"radius\": 0.1}}";
+        const char* curl =
+            "{\"operations\": [{\"type\": \"curl\", \"radius\": 0.05, \"frequency\": 2}]}";
+        const char* wisps =
+            "{\"wisps\": {\"count\": 5, \"seed\": 3, \"strandsPerWisp\": 4, \"radius\": 0.1}}";
         const char* broken = "{\"operations\": [";
         HMStyle st, stCurl, stWisps;
         HMStyleKind kind;
@@ -1372,11 +1405,14 @@ static void testGarbageHandles(HMContext c)
             EXPECT_CODE(hmGetStyleKind((HMStyle)garbage[i], &kind), HM_ERROR_INVALID_HANDLE);
             EXPECT_NULL(hmComposeEditResults((HMEditResult)garbage[i], (HMEditResult)garbage[i]),
                         HM_ERROR_INVALID_HANDLE);
-            EXPECT_CODE(hmDeleteMeshFaces((HMMesh)garbage[i], NULL, 0, NULL), HM_ERROR_INVALID_HANDLE);
-            EXPECT_CODE(hmSubdivideMesh((HMMesh)garbage[i], HM_SUBDIV_SCHEME_LOOP, NULL, 0, 1, NULL),
+            EXPECT_CODE(hmDeleteMeshFaces((HMMesh)garbage[i], NULL, 0, NULL),
                         HM_ERROR_INVALID_HANDLE);
+            EXPECT_CODE(
+                hmSubdivideMesh((HMMesh)garbage[i], HM_SUBDIV_SCHEME_LOOP, NULL, 0, 1, NULL),
+                HM_ERROR_INVALID_HANDLE);
             EXPECT_CODE(hmSolveInternal((HMMesh)garbage[i], NULL, NULL), HM_ERROR_INVALID_HANDLE);
-            EXPECT_NULL(hmNewStyleFromJson((HMContext)garbage[i], "{}", 2, NULL), HM_ERROR_INVALID_HANDLE);
+            EXPECT_NULL(hmNewStyleFromJson((HMContext)garbage[i], "{}", 2, NULL),
+                        HM_ERROR_INVALID_HANDLE);
         }
     }
     /* A context handle in the place of every other kind. */

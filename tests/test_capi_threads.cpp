@@ -41,7 +41,9 @@ TEST_CASE("capi threads: the last error is per thread", "[capi]")
                 } else {
                     // This one succeeds: nothing the failing threads do shows up here.
                     HMMesh m = square(c);
-                    if (!m || hmGetLastError() != HM_ERROR_NONE || hmGetLastErrorMessage()[0] != '\0') ++wrong;
+                    if (!m || hmGetLastError() != HM_ERROR_NONE ||
+                        hmGetLastErrorMessage()[0] != '\0')
+                        ++wrong;
                     if (hmReleaseMesh(m) != HM_ERROR_NONE) ++wrong;
                 }
             }
@@ -69,9 +71,12 @@ TEST_CASE("capi threads: releasing while other threads use a handle never crashe
                         HMMeshInfo info;
                         hmInitMeshInfo(&info);
                         HMError e = hmGetMeshInfo(m, &info);
-                        if (e == HM_ERROR_NONE && info.vertexCount == 4) ++ok;
-                        else if (e == HM_ERROR_INVALID_HANDLE) ++invalid;
-                        else ++other;
+                        if (e == HM_ERROR_NONE && info.vertexCount == 4)
+                            ++ok;
+                        else if (e == HM_ERROR_INVALID_HANDLE)
+                            ++invalid;
+                        else
+                            ++other;
                     }
             });
         std::thread releaser([&] {

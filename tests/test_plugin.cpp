@@ -23,8 +23,14 @@ using namespace hairmesh;
 
 namespace {
 
-std::string fixture(const std::string& name) { return std::string(HM_FIXTURE_DIR) + "/" + name; }
-std::string tmp(const std::string& name) { return std::string(HAIRMESH_TEST_TMP) + "/" + name; }
+std::string fixture(const std::string& name)
+{
+    return std::string(HM_FIXTURE_DIR) + "/" + name;
+}
+std::string tmp(const std::string& name)
+{
+    return std::string(HAIRMESH_TEST_TMP) + "/" + name;
+}
 
 std::string readText(const std::string& path)
 {
@@ -34,7 +40,10 @@ std::string readText(const std::string& path)
     return s.str();
 }
 
-bool exists(const std::string& path) { return std::ifstream(path).good(); }
+bool exists(const std::string& path)
+{
+    return std::ifstream(path).good();
+}
 
 Strands someStrands(HairMesh* meshOut = nullptr, int64_t count = 30)
 {
@@ -61,7 +70,8 @@ std::string loadError(PluginRegistry& reg, const std::string& path, ErrorCode ex
 
 } // namespace
 
-TEST_CASE("plugin registry: the built-in exporters come first and write what the readers read", "[plugin]")
+TEST_CASE("plugin registry: the built-in exporters come first and write what the readers read",
+          "[plugin]")
 {
     PluginRegistry reg;
     auto all = reg.plugins();
@@ -110,7 +120,8 @@ TEST_CASE("plugin registry: the built-in exporters come first and write what the
     CHECK(readHair(tmp("plugin_global.hair")).points == s.points);
 }
 
-TEST_CASE("plugin loader: each bad fixture is refused with a clear message, nothing registered", "[plugin]")
+TEST_CASE("plugin loader: each bad fixture is refused with a clear message, nothing registered",
+          "[plugin]")
 {
     PluginRegistry reg;
     std::string e = loadError(reg, fixture("fixture_nosymbol.so"), ErrorCode::InvalidOperation);
@@ -121,8 +132,8 @@ TEST_CASE("plugin loader: each bad fixture is refused with a clear message, noth
     e = loadError(reg, fixture("fixture_size.so"), ErrorCode::InvalidOperation);
     CHECK(e.find("descriptor is 16 bytes") != std::string::npos);
     e = loadError(reg, fixture("fixture_initfail.so"), ErrorCode::InvalidOperation);
-    CHECK(e.find("init of plugin 'fixture-initfail' failed (code 3): the fixture's licence server is unreachable") !=
-          std::string::npos);
+    CHECK(e.find("init of plugin 'fixture-initfail' failed (code 3): the fixture's licence server "
+                 "is unreachable") != std::string::npos);
     e = loadError(reg, fixture("missing.so"), ErrorCode::Io);
     CHECK(e.find("cannot load") != std::string::npos);
     CHECK(reg.plugins().size() == 2);
@@ -133,8 +144,8 @@ TEST_CASE("plugin loader: each bad fixture is refused with a clear message, noth
     CHECK(good.info().extensions == std::vector<std::string>{".fixture"});
     CHECK(good.info().optionHelp.find("fail=") != std::string::npos);
     e = loadError(reg, fixture("fixture_dup.so"), ErrorCode::InvalidOperation);
-    CHECK(e.find("duplicate plugin id 'fixture-good': already registered by " + fixture("fixture_a_good.so")) !=
-          std::string::npos);
+    CHECK(e.find("duplicate plugin id 'fixture-good': already registered by " +
+                 fixture("fixture_a_good.so")) != std::string::npos);
     CHECK(reg.plugins().size() == 3);
 }
 
@@ -193,7 +204,8 @@ TEST_CASE("plugin lifetime: never unloaded while a reference or an export holds 
             FAIL("the fixture did not fail");
         } catch (const Error& e) {
             CHECK(e.code() == ErrorCode::InvalidArgument);
-            CHECK(std::string(e.what()).find("exporter 'fixture-good' failed to write") != std::string::npos);
+            CHECK(std::string(e.what()).find("exporter 'fixture-good' failed to write") !=
+                  std::string::npos);
             CHECK(std::string(e.what()).find("asked to fail: disk on fire") != std::string::npos);
         }
 
@@ -237,7 +249,7 @@ TEST_CASE("plugin registry: concurrent exports while another thread unregisters"
                     reg.exportFile(tmp("plugin_mt_" + std::to_string(t) + ".fixture"), &s, nullptr);
                     ++ok;
                 } catch (const Error&) {
-                    ++refused;  // after the unregister: no exporter for .fixture
+                    ++refused; // after the unregister: no exporter for .fixture
                 }
             }
         });
@@ -276,25 +288,27 @@ TEST_CASE("plugin export: a progress callback can cancel a plugin's export", "[p
 TEST_CASE("plugin CLI: hairmesh plugins lists exporters and refusals", "[plugin][cli]")
 {
     std::string out = tmp("plugin_cli.txt");
-    std::string cmd = std::string("HAIRMESH_PLUGIN_PATH=") + HM_FIXTURE_DIR + " " + HAIRMESH_CLI + " plugins > " + out;
+    std::string cmd = std::string("HAIRMESH_PLUGIN_PATH=") + HM_FIXTURE_DIR + " " + HAIRMESH_CLI +
+                      " plugins > " + out;
     REQUIRE(std::system(cmd.c_str()) == 0);
     std::string text = readText(out);
     CHECK(text.find("hair ") != std::string::npos);
     CHECK(text.find("povray") != std::string::npos);
     CHECK(text.find("fixture-good") != std::string::npos);
-    CHECK(text.find("refused: plugin " + fixture("fixture_abi.so") + ": ABI version mismatch") != std::string::npos);
+    CHECK(text.find("refused: plugin " + fixture("fixture_abi.so") + ": ABI version mismatch") !=
+          std::string::npos);
     cmd = std::string(HAIRMESH_CLI) + " plugins povray > " + out;
     REQUIRE(std::system(cmd.c_str()) == 0);
     CHECK(readText(out).find("max-strands=N") != std::string::npos);
     cmd = std::string(HAIRMESH_CLI) + " plugins nope > " + out + " 2>&1";
     CHECK(std::system(cmd.c_str()) != 0);
     // grow exports by extension or id; an unknown extension is a usage error before growing.
-    cmd = std::string(HAIRMESH_CLI) + " grow " + HAIRMESH_TEST_DATA + "/two_locks.hmesh --count 20 --plugin hair -o " +
-          tmp("plugin_cli.strands") + " > " + out;
+    cmd = std::string(HAIRMESH_CLI) + " grow " + HAIRMESH_TEST_DATA +
+          "/two_locks.hmesh --count 20 --plugin hair -o " + tmp("plugin_cli.strands") + " > " + out;
     REQUIRE(std::system(cmd.c_str()) == 0);
     CHECK(readHair(tmp("plugin_cli.strands")).strandCount() == 20);
-    cmd = std::string(HAIRMESH_CLI) + " grow " + HAIRMESH_TEST_DATA + "/two_locks.hmesh --count 20 -o " +
-          tmp("plugin_cli.xyz") + " > " + out + " 2>&1";
+    cmd = std::string(HAIRMESH_CLI) + " grow " + HAIRMESH_TEST_DATA +
+          "/two_locks.hmesh --count 20 -o " + tmp("plugin_cli.xyz") + " > " + out + " 2>&1";
     int rc = std::system(cmd.c_str());
     CHECK(WEXITSTATUS(rc) == 2);
     CHECK(readText(out).find("no exporter for") != std::string::npos);

@@ -52,7 +52,7 @@ Image readPpm(const std::string& path)
     im.height = next();
     int maxval = next();
     REQUIRE(maxval == 255);
-    f.get();  // the single whitespace before the raster
+    f.get(); // the single whitespace before the raster
     im.rgb.resize(std::size_t(im.width) * im.height * 3);
     f.read(reinterpret_cast<char*>(im.rgb.data()), std::streamsize(im.rgb.size()));
     REQUIRE(f.gcount() == std::streamsize(im.rgb.size()));
@@ -127,19 +127,23 @@ std::string readText(const std::string& path)
     return ss.str();
 }
 
-std::string tmp(const std::string& name) { return std::string(HAIRMESH_TEST_TMP) + "/" + name; }
+std::string tmp(const std::string& name)
+{
+    return std::string(HAIRMESH_TEST_TMP) + "/" + name;
+}
 
 int render(const std::string& pov, const std::string& ppm)
 {
-    std::string cmd = std::string(HM_POVRAY) + " +I" + pov + " +O" + ppm + " +FP +W" + std::to_string(kW) + " +H" +
-                      std::to_string(kH) + " -D +WT2 -V > " + ppm + ".log 2>&1";
+    std::string cmd = std::string(HM_POVRAY) + " +I" + pov + " +O" + ppm + " +FP +W" +
+                      std::to_string(kW) + " +H" + std::to_string(kH) + " -D +WT2 -V > " + ppm +
+                      ".log 2>&1";
     return std::system(cmd.c_str());
 }
 
 struct Projection {
-    std::vector<std::pair<double, double>> samples;  // along every projected segment
-    std::vector<unsigned char> near;                 // pixels within 2 px of a segment
-    int outside = 0;                                 // strand points outside the frame
+    std::vector<std::pair<double, double>> samples; // along every projected segment
+    std::vector<unsigned char> near;                // pixels within 2 px of a segment
+    int outside = 0;                                // strand points outside the frame
 };
 
 Projection projectStrands(const Camera& cam, const Strands& s, bool mirror)
@@ -161,7 +165,8 @@ Projection projectStrands(const Camera& cam, const Strands& s, bool mirror)
                 for (int dy = -2; dy <= 2; ++dy)
                     for (int dx = -2; dx <= 2; ++dx) {
                         int X = int(std::floor(x)) + dx, Y = int(std::floor(y)) + dy;
-                        if (X >= 0 && X < kW && Y >= 0 && Y < kH) pr.near[std::size_t(Y) * kW + X] = 1;
+                        if (X >= 0 && X < kW && Y >= 0 && Y < kH)
+                            pr.near[std::size_t(Y) * kW + X] = 1;
                     }
             }
         }
@@ -215,7 +220,10 @@ Groom ponytail(int64_t count)
     return g;
 }
 
-PluginRef loadPovray(PluginRegistry& reg) { return reg.load(std::string(HM_PLUGIN_DIR) + "/povray.so"); }
+PluginRef loadPovray(PluginRegistry& reg)
+{
+    return reg.load(std::string(HM_PLUGIN_DIR) + "/povray.so");
+}
 
 } // namespace
 
@@ -241,8 +249,10 @@ TEST_CASE("povray: a rendered scene shows hair exactly where the strands project
     double explained = explainedFraction(im, pr, &hair);
     double hits = hitFraction(im, pr);
     INFO("hair pixels " << hair << ", hits " << hits << ", explained " << explained);
-    std::printf("povray render check: %zu hair pixels, %.3f of projected samples on hair, %.3f of hair pixels "
-                "within 2 px of a strand\n", hair, hits, explained);
+    std::printf("povray render check: %zu hair pixels, %.3f of projected samples on hair, %.3f of "
+                "hair pixels "
+                "within 2 px of a strand\n",
+                hair, hits, explained);
     // Not blank, and the camera frames every strand point.
     CHECK(hair > 300);
     CHECK(hair < std::size_t(kW * kH) / 2);
@@ -254,7 +264,8 @@ TEST_CASE("povray: a rendered scene shows hair exactly where the strands project
     Projection mirrored = projectStrands(cam, g.strands, true);
     std::size_t hairM = 0;
     double mirroredExplained = explainedFraction(im, mirrored, &hairM);
-    std::printf("povray render check, mirrored projection: %.3f of hair pixels explained\n", mirroredExplained);
+    std::printf("povray render check, mirrored projection: %.3f of hair pixels explained\n",
+                mirroredExplained);
     CHECK(mirroredExplained < 0.8);
 }
 
@@ -265,8 +276,8 @@ TEST_CASE("povray: sphere sweeps, subsets and the scalp render", "[povray]")
     loadPovray(reg);
     const std::string pov = tmp("povray_sweep.pov"), ppm = tmp("povray_sweep.ppm");
     ExportOptions o;
-    o.options = {{"primitive", "sweep"}, {"max-strands", "40"}, {"point-step", "2"}, {"scalp", "0"},
-                 {"min-radius", "0.12"}, {"azimuth", "70"}};
+    o.options = {{"primitive", "sweep"}, {"max-strands", "40"},  {"point-step", "2"},
+                 {"scalp", "0"},         {"min-radius", "0.12"}, {"azimuth", "70"}};
     reg.exportFile(pov, &g.strands, &g.mesh, o);
     std::ifstream f(pov);
     std::stringstream ss;
@@ -274,7 +285,9 @@ TEST_CASE("povray: sphere sweeps, subsets and the scalp render", "[povray]")
     std::string text = ss.str();
     // 400 strands, at most 40 exported: every 10th.
     std::size_t sweeps = 0;
-    for (std::size_t p = text.find("sphere_sweep"); p != std::string::npos; p = text.find("sphere_sweep", p + 1)) ++sweeps;
+    for (std::size_t p = text.find("sphere_sweep"); p != std::string::npos;
+         p = text.find("sphere_sweep", p + 1))
+        ++sweeps;
     CHECK(sweeps == 40);
     CHECK(text.find("cone {") == std::string::npos);
     REQUIRE(render(pov, ppm) == 0);
@@ -290,7 +303,8 @@ TEST_CASE("povray: sphere sweeps, subsets and the scalp render", "[povray]")
 
     // With the scalp (mesh2 of the root layer).
     const std::string pov2 = tmp("povray_scalp.pov"), ppm2 = tmp("povray_scalp.ppm");
-    o.options = {{"max-strands", "40"}, {"min-radius", "0.12"}, {"azimuth", "70"}, {"elevation", "30"}};
+    o.options = {
+        {"max-strands", "40"}, {"min-radius", "0.12"}, {"azimuth", "70"}, {"elevation", "30"}};
     reg.exportFile(pov2, &g.strands, &g.mesh, o);
     CHECK(readText(pov2).find("#declare HM_Scalp = mesh2") != std::string::npos);
     REQUIRE(render(pov2, ppm2) == 0);
@@ -367,9 +381,13 @@ TEST_CASE("povray: bad options are refused with a message and no file", "[povray
     loadPovray(reg);
     const std::string pov = tmp("povray_bad.pov");
     std::remove(pov.c_str());
-    for (auto opt : std::vector<std::pair<std::string, std::string>>{
-             {"mode", "movie"}, {"strand-step", "0"}, {"point-step", "x"}, {"color", "1,2"}, {"angle", "nan"},
-             {"width-scale", "-1"}, {"colour", "1,1,1"}}) {
+    for (auto opt : std::vector<std::pair<std::string, std::string>>{{"mode", "movie"},
+                                                                     {"strand-step", "0"},
+                                                                     {"point-step", "x"},
+                                                                     {"color", "1,2"},
+                                                                     {"angle", "nan"},
+                                                                     {"width-scale", "-1"},
+                                                                     {"colour", "1,1,1"}}) {
         ExportOptions o;
         o.options = {opt};
         try {
@@ -396,8 +414,9 @@ TEST_CASE("povray: hairmesh grow -o out.pov writes a scene POV-Ray renders", "[p
 {
     const std::string pov = tmp("povray_cli.pov"), ppm = tmp("povray_cli.ppm");
     std::remove(pov.c_str());
-    std::string cmd = std::string(HAIRMESH_CLI) + " grow " + HAIRMESH_TEST_DATA + "/two_locks.hmesh --count 200 -o " +
-                      pov + " --options min-radius=0.1 > " + pov + ".log 2>&1";
+    std::string cmd = std::string(HAIRMESH_CLI) + " grow " + HAIRMESH_TEST_DATA +
+                      "/two_locks.hmesh --count 200 -o " + pov + " --options min-radius=0.1 > " +
+                      pov + ".log 2>&1";
     REQUIRE(std::system(cmd.c_str()) == 0);
     REQUIRE(render(pov, ppm) == 0);
     Image im = readPpm(ppm);

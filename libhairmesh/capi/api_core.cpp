@@ -32,12 +32,17 @@ HM_API int hmGetVersion(int* major, int* minor, int* patch)
     return HM_VERSION_NUMBER;
 }
 
-HM_API const char* hmGetVersionString(void) { return HM_VERSION_STRING; }
+HM_API const char* hmGetVersionString(void)
+{
+    return HM_VERSION_STRING;
+}
 
 HM_API HMError hmSetMaxThreads(int count)
 {
     HM_CATCH_BEGIN
-    if (count < 0) fail(HM_ERROR_INVALID_ARGUMENT, "hmSetMaxThreads: count must be >= 0, not " + std::to_string(count));
+    if (count < 0)
+        fail(HM_ERROR_INVALID_ARGUMENT,
+             "hmSetMaxThreads: count must be >= 0, not " + std::to_string(count));
     setMaxThreads(count);
     return HM_ERROR_NONE;
     HM_CATCH_END
@@ -66,7 +71,8 @@ HM_API HMContext hmNewContext(const HMContextArguments* args)
     auto c = std::make_unique<HMContextTy>();
     c->errorFunction = a.errorFunction;
     c->errorUserData = a.errorUserData;
-    if (!(a.flags & HM_CONTEXT_FLAG_NO_DEFAULT_PLUGINS)) c->rejections = c->registry.loadDefaultFolders();
+    if (!(a.flags & HM_CONTEXT_FLAG_NO_DEFAULT_PLUGINS))
+        c->rejections = c->registry.loadDefaultFolders();
     return publish(std::move(c));
     HM_CATCH_END
     return nullptr;
@@ -90,7 +96,8 @@ HM_API HMError hmReleaseContext(HMContext context)
     return HM_FAILED_CODE;
 }
 
-HM_API HMError hmSetContextErrorFunction(HMContext context, HMErrorFunction function, void* userData)
+HM_API HMError hmSetContextErrorFunction(HMContext context, HMErrorFunction function,
+                                         void* userData)
 {
     HM_CATCH_BEGIN
     Use<HMContextTy> c(context, "hmSetContextErrorFunction: context");
@@ -113,7 +120,8 @@ HM_API HMPlugin hmLoadPlugin(HMContext context, const char* path)
     return nullptr;
 }
 
-HM_API HMError hmLoadPluginFolder(HMContext context, const char* folder, size_t* loadedCount, size_t* rejectedCount)
+HM_API HMError hmLoadPluginFolder(HMContext context, const char* folder, size_t* loadedCount,
+                                  size_t* rejectedCount)
 {
     HM_CATCH_BEGIN
     Use<HMContextTy> c(context, "hmLoadPluginFolder: context");
@@ -146,8 +154,8 @@ HM_API const char* hmGetPluginRejection(HMContext context, size_t index)
     HM_SET_CONTEXT(c.get());
     std::lock_guard<std::mutex> lock(c->mutex);
     if (index >= c->rejections.size())
-        fail(HM_ERROR_INVALID_ARGUMENT, "hmGetPluginRejection: index " + std::to_string(index) + " of " +
-                                            std::to_string(c->rejections.size()));
+        fail(HM_ERROR_INVALID_ARGUMENT, "hmGetPluginRejection: index " + std::to_string(index) +
+                                            " of " + std::to_string(c->rejections.size()));
     // Rejections are only appended, so the string stays put while the context lives.
     return c->rejections[index].c_str();
     HM_CATCH_END
@@ -170,7 +178,8 @@ HM_API HMPlugin hmGetPlugin(HMContext context, size_t index)
     HM_SET_CONTEXT(c.get());
     auto all = c->registry.plugins();
     if (index >= all.size())
-        fail(HM_ERROR_INVALID_ARGUMENT, "hmGetPlugin: index " + std::to_string(index) + " of " + std::to_string(all.size()));
+        fail(HM_ERROR_INVALID_ARGUMENT,
+             "hmGetPlugin: index " + std::to_string(index) + " of " + std::to_string(all.size()));
     return wrap(c.get(), all[index], "");
     HM_CATCH_END
     return nullptr;
@@ -182,7 +191,8 @@ HM_API HMPlugin hmFindPlugin(HMContext context, const char* id)
     Use<HMContextTy> c(context, "hmFindPlugin: context");
     HM_SET_CONTEXT(c.get());
     needString(id, "hmFindPlugin: id");
-    return wrap(c.get(), c->registry.find(id), std::string("hmFindPlugin: no plugin with id '") + id + "'");
+    return wrap(c.get(), c->registry.find(id),
+                std::string("hmFindPlugin: no plugin with id '") + id + "'");
     HM_CATCH_END
     return nullptr;
 }
@@ -205,7 +215,9 @@ HM_API HMError hmUnregisterPlugin(HMContext context, const char* id)
     Use<HMContextTy> c(context, "hmUnregisterPlugin: context");
     HM_SET_CONTEXT(c.get());
     needString(id, "hmUnregisterPlugin: id");
-    if (!c->registry.unregister(id)) fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmUnregisterPlugin: no plugin with id '") + id + "'");
+    if (!c->registry.unregister(id))
+        fail(HM_ERROR_INVALID_ARGUMENT,
+             std::string("hmUnregisterPlugin: no plugin with id '") + id + "'");
     return HM_ERROR_NONE;
     HM_CATCH_END
     return HM_FAILED_CODE;
@@ -281,7 +293,8 @@ HM_API const char* hmGetPluginExtension(HMPlugin plugin, size_t index)
     HM_SET_CONTEXT(p->context);
     const auto& e = p->ref.info().extensions;
     if (index >= e.size())
-        fail(HM_ERROR_INVALID_ARGUMENT, "hmGetPluginExtension: index " + std::to_string(index) + " of " + std::to_string(e.size()));
+        fail(HM_ERROR_INVALID_ARGUMENT, "hmGetPluginExtension: index " + std::to_string(index) +
+                                            " of " + std::to_string(e.size()));
     return e[index].c_str();
     HM_CATCH_END
     return nullptr;
@@ -307,12 +320,15 @@ ExportOptions exportOptions(const HMExportArguments* args)
     if (!args) return o;
     needArguments(args, sizeof(HMExportArguments), "export: args");
     if (args->pluginId) o.pluginId = args->pluginId;
-    if (args->optionCount > 4096) fail(HM_ERROR_INVALID_ARGUMENT, "export: optionCount " + std::to_string(args->optionCount) + " is absurd");
+    if (args->optionCount > 4096)
+        fail(HM_ERROR_INVALID_ARGUMENT,
+             "export: optionCount " + std::to_string(args->optionCount) + " is absurd");
     if (args->optionCount && (!args->optionKeys || !args->optionValues))
         fail(HM_ERROR_INVALID_ARGUMENT, "export: optionKeys or optionValues is NULL");
     for (std::size_t i = 0; i < args->optionCount; ++i) {
         if (!args->optionKeys[i] || !args->optionValues[i])
-            fail(HM_ERROR_INVALID_ARGUMENT, "export: option " + std::to_string(i) + " has a NULL key or value");
+            fail(HM_ERROR_INVALID_ARGUMENT,
+                 "export: option " + std::to_string(i) + " has a NULL key or value");
         o.options.emplace_back(args->optionKeys[i], args->optionValues[i]);
     }
     o.progress = progressFn(args->progress, args->progressUserData);
@@ -323,7 +339,8 @@ ExportOptions exportOptions(const HMExportArguments* args)
 struct ExportInputs {
     ExportInputs(HMStrands strands, HMMesh mesh)
     {
-        if (!strands && !mesh) fail(HM_ERROR_INVALID_ARGUMENT, "export: both strands and mesh are NULL");
+        if (!strands && !mesh)
+            fail(HM_ERROR_INVALID_ARGUMENT, "export: both strands and mesh are NULL");
         if (strands) s = std::make_unique<Use<HMStrandsTy>>(strands, "export: strands");
         if (mesh) m = std::make_unique<Use<HMMeshTy>>(mesh, "export: mesh");
     }

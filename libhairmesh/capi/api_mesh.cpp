@@ -14,35 +14,46 @@ constexpr std::size_t kMaxElements = std::size_t(INT32_MAX);
 
 void needCount(std::size_t n, const char* what)
 {
-    if (n > kMaxElements) fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + " " + std::to_string(n) + " is too large");
+    if (n > kMaxElements)
+        fail(HM_ERROR_INVALID_ARGUMENT,
+             std::string(what) + " " + std::to_string(n) + " is too large");
 }
 
 void needArray(const void* p, std::size_t n, const char* what)
 {
     needCount(n, what);
-    if (n && !p) fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + " is NULL with a count of " + std::to_string(n));
+    if (n && !p)
+        fail(HM_ERROR_INVALID_ARGUMENT,
+             std::string(what) + " is NULL with a count of " + std::to_string(n));
 }
 
-std::vector<Vec3> readPositions(const double* p, std::size_t n, std::size_t stride, const char* what)
+std::vector<Vec3> readPositions(const double* p, std::size_t n, std::size_t stride,
+                                const char* what)
 {
     needArray(p, n, what);
     if (stride == 0) stride = 3 * sizeof(double);
     if (stride < 3 * sizeof(double) || stride > 4096)
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": stride " + std::to_string(stride) + " is not plausible");
+        fail(HM_ERROR_INVALID_ARGUMENT,
+             std::string(what) + ": stride " + std::to_string(stride) + " is not plausible");
     std::vector<Vec3> out(n);
     for (std::size_t i = 0; i < n; ++i) {
         double xyz[3];
         std::memcpy(xyz, reinterpret_cast<const char*>(p) + i * stride, sizeof(xyz));
         if (!finite3(xyz))
-            fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": position " + std::to_string(i) + " is not finite");
+            fail(HM_ERROR_INVALID_ARGUMENT,
+                 std::string(what) + ": position " + std::to_string(i) + " is not finite");
         out[i] = Vec3(xyz[0], xyz[1], xyz[2]);
     }
     return out;
 }
 
-HMMesh wrapMesh(HMContextTy* c, HairMesh m) { return publish(std::make_unique<HMMeshTy>(c, std::move(m))); }
+HMMesh wrapMesh(HMContextTy* c, HairMesh m)
+{
+    return publish(std::make_unique<HMMeshTy>(c, std::move(m)));
+}
 
-void setBuffer(const void** data, size_t* count, size_t* stride, const void* d, std::size_t n, std::size_t s)
+void setBuffer(const void** data, size_t* count, size_t* stride, const void* d, std::size_t n,
+               std::size_t s)
 {
     *data = n ? d : nullptr;
     *count = n;
@@ -55,20 +66,17 @@ ExtrudeOptions extrudeOptions(const HMExtrudeArguments* args)
     if (!args) return o;
     needArguments(args, sizeof(HMExtrudeArguments), "extrude: args");
     switch (enumValue(args->mode)) {
-    case HM_EXTRUDE_MODE_NORMAL:
-        o.mode = ExtrudeOptions::Mode::Normal;
-        break;
-    case HM_EXTRUDE_MODE_TRANSLATE:
-        o.mode = ExtrudeOptions::Mode::Translate;
-        break;
-    case HM_EXTRUDE_MODE_EXPLICIT:
-        o.mode = ExtrudeOptions::Mode::Explicit;
-        break;
+    case HM_EXTRUDE_MODE_NORMAL: o.mode = ExtrudeOptions::Mode::Normal; break;
+    case HM_EXTRUDE_MODE_TRANSLATE: o.mode = ExtrudeOptions::Mode::Translate; break;
+    case HM_EXTRUDE_MODE_EXPLICIT: o.mode = ExtrudeOptions::Mode::Explicit; break;
     default:
-        fail(HM_ERROR_INVALID_ARGUMENT, "extrude: unknown mode " + std::to_string(enumValue(args->mode)));
+        fail(HM_ERROR_INVALID_ARGUMENT,
+             "extrude: unknown mode " + std::to_string(enumValue(args->mode)));
     }
-    if (!std::isfinite(args->distance)) fail(HM_ERROR_INVALID_ARGUMENT, "extrude: distance is not finite");
-    if (!finite3(args->translation)) fail(HM_ERROR_INVALID_ARGUMENT, "extrude: translation is not finite");
+    if (!std::isfinite(args->distance))
+        fail(HM_ERROR_INVALID_ARGUMENT, "extrude: distance is not finite");
+    if (!finite3(args->translation))
+        fail(HM_ERROR_INVALID_ARGUMENT, "extrude: translation is not finite");
     o.distance = args->distance;
     o.translation = Vec3(args->translation[0], args->translation[1], args->translation[2]);
     if (o.mode == ExtrudeOptions::Mode::Explicit)
@@ -89,7 +97,8 @@ HM_API HMMesh hmNewMesh(HMContext context, const HMMeshDescriptor* d)
     if (!d) return wrapMesh(c.get(), HairMesh());
     needArguments(d, sizeof(HMMeshDescriptor), "hmNewMesh: descriptor");
     MeshDescriptor desc;
-    desc.positions = readPositions(d->positions, d->vertexCount, d->positionStride, "hmNewMesh: positions");
+    desc.positions =
+        readPositions(d->positions, d->vertexCount, d->positionStride, "hmNewMesh: positions");
     needArray(d->parents, d->vertexCount, "hmNewMesh: parents");
     needArray(d->bundleArity, d->bundleCount, "hmNewMesh: bundleArity");
     needArray(d->bundleTip, d->bundleCount, "hmNewMesh: bundleTip");
@@ -104,8 +113,8 @@ HM_API HMMesh hmNewMesh(HMContext context, const HMMeshDescriptor* d)
 }
 
 HM_API HMMesh hmNewMeshFromPolygons(HMContext context, const double* positions, size_t vertexCount,
-                                    const int32_t* faceSizes, size_t faceCount, const int32_t* faceIndices,
-                                    size_t indexCount)
+                                    const int32_t* faceSizes, size_t faceCount,
+                                    const int32_t* faceIndices, size_t indexCount)
 {
     HM_CATCH_BEGIN
     Use<HMContextTy> c(context, "hmNewMeshFromPolygons: context");
@@ -116,17 +125,20 @@ HM_API HMMesh hmNewMeshFromPolygons(HMContext context, const double* positions, 
     std::size_t total = 0;
     for (std::size_t i = 0; i < faceCount; ++i) {
         if (faceSizes[i] < 3)
-            fail(HM_ERROR_INVALID_ARGUMENT, "hmNewMeshFromPolygons: face " + std::to_string(i) + " has " +
-                                                std::to_string(faceSizes[i]) + " corners (at least 3 needed)");
+            fail(HM_ERROR_INVALID_ARGUMENT, "hmNewMeshFromPolygons: face " + std::to_string(i) +
+                                                " has " + std::to_string(faceSizes[i]) +
+                                                " corners (at least 3 needed)");
         total += std::size_t(faceSizes[i]);
     }
     if (total != indexCount)
-        fail(HM_ERROR_INVALID_ARGUMENT, "hmNewMeshFromPolygons: the face sizes add up to " + std::to_string(total) +
-                                            " indices, indexCount is " + std::to_string(indexCount));
+        fail(HM_ERROR_INVALID_ARGUMENT, "hmNewMeshFromPolygons: the face sizes add up to " +
+                                            std::to_string(total) + " indices, indexCount is " +
+                                            std::to_string(indexCount));
     for (std::size_t i = 0; i < indexCount; ++i)
         if (faceIndices[i] < 0 || std::size_t(faceIndices[i]) >= vertexCount)
-            fail(HM_ERROR_INVALID_ARGUMENT, "hmNewMeshFromPolygons: index " + std::to_string(faceIndices[i]) +
-                                                " (entry " + std::to_string(i) + ") is not a vertex");
+            fail(HM_ERROR_INVALID_ARGUMENT, "hmNewMeshFromPolygons: index " +
+                                                std::to_string(faceIndices[i]) + " (entry " +
+                                                std::to_string(i) + ") is not a vertex");
     return wrapMesh(c.get(), HairMesh::fromPolygons({p.data(), p.size()}, {faceSizes, faceCount},
                                                     {faceIndices, indexCount}));
     HM_CATCH_END
@@ -142,10 +154,13 @@ HM_API HMMesh hmReadMeshObj(HMContext context, const char* path, const HMObjArgu
     ObjOptions o;
     if (args) {
         needArguments(args, sizeof(HMObjArguments), "hmReadMeshObj: args");
-        if (args->groupCount > 65536) fail(HM_ERROR_INVALID_ARGUMENT, "hmReadMeshObj: groupCount is absurd");
+        if (args->groupCount > 65536)
+            fail(HM_ERROR_INVALID_ARGUMENT, "hmReadMeshObj: groupCount is absurd");
         needArray(args->groups, args->groupCount, "hmReadMeshObj: groups");
         for (std::size_t i = 0; i < args->groupCount; ++i) {
-            if (!args->groups[i]) fail(HM_ERROR_INVALID_ARGUMENT, "hmReadMeshObj: group " + std::to_string(i) + " is NULL");
+            if (!args->groups[i])
+                fail(HM_ERROR_INVALID_ARGUMENT,
+                     "hmReadMeshObj: group " + std::to_string(i) + " is NULL");
             o.groups.emplace_back(args->groups[i]);
         }
     }
@@ -225,7 +240,8 @@ HM_API HMError hmGetMeshInfo(HMMesh mesh, HMMeshInfo* info)
     return HM_FAILED_CODE;
 }
 
-HM_API HMError hmGetMeshBuffer(HMMesh mesh, HMMeshBuffer buffer, const void** data, size_t* count, size_t* stride)
+HM_API HMError hmGetMeshBuffer(HMMesh mesh, HMMeshBuffer buffer, const void** data, size_t* count,
+                               size_t* stride)
 {
     HM_CATCH_BEGIN
     Use<HMMeshTy> m(mesh, "hmGetMeshBuffer: mesh");
@@ -234,30 +250,51 @@ HM_API HMError hmGetMeshBuffer(HMMesh mesh, HMMeshBuffer buffer, const void** da
     needPointer(count, "hmGetMeshBuffer: count");
     const internal::MeshData& d = m->mesh.data();
     switch (enumValue(buffer)) {
-    case HM_MESH_BUFFER_POSITIONS: setBuffer(data, count, stride, d.positions.data(), d.positions.size(), sizeof(Vec3)); break;
-    case HM_MESH_BUFFER_PARENTS: setBuffer(data, count, stride, d.parent.data(), d.parent.size(), sizeof(int32_t)); break;
-    case HM_MESH_BUFFER_LAYERS: setBuffer(data, count, stride, d.layer.data(), d.layer.size(), sizeof(int32_t)); break;
-    case HM_MESH_BUFFER_BUNDLE_ARITY: setBuffer(data, count, stride, d.arity.data(), d.arity.size(), sizeof(int32_t)); break;
-    case HM_MESH_BUFFER_BUNDLE_TIP: setBuffer(data, count, stride, d.tip.data(), d.tip.size(), sizeof(int32_t)); break;
-    case HM_MESH_BUFFER_CORNERS: setBuffer(data, count, stride, d.corners.data(), d.corners.size(), sizeof(int32_t)); break;
-    case HM_MESH_BUFFER_FACE_OFFSETS: setBuffer(data, count, stride, d.faceOffset.data(), d.faceOffset.size(), sizeof(int32_t)); break;
-    case HM_MESH_BUFFER_CORNER_OFFSETS: setBuffer(data, count, stride, d.cornerOffset.data(), d.cornerOffset.size(), sizeof(int64_t)); break;
-    default: fail(HM_ERROR_INVALID_ARGUMENT, "hmGetMeshBuffer: unknown buffer " + std::to_string(enumValue(buffer)));
+    case HM_MESH_BUFFER_POSITIONS:
+        setBuffer(data, count, stride, d.positions.data(), d.positions.size(), sizeof(Vec3));
+        break;
+    case HM_MESH_BUFFER_PARENTS:
+        setBuffer(data, count, stride, d.parent.data(), d.parent.size(), sizeof(int32_t));
+        break;
+    case HM_MESH_BUFFER_LAYERS:
+        setBuffer(data, count, stride, d.layer.data(), d.layer.size(), sizeof(int32_t));
+        break;
+    case HM_MESH_BUFFER_BUNDLE_ARITY:
+        setBuffer(data, count, stride, d.arity.data(), d.arity.size(), sizeof(int32_t));
+        break;
+    case HM_MESH_BUFFER_BUNDLE_TIP:
+        setBuffer(data, count, stride, d.tip.data(), d.tip.size(), sizeof(int32_t));
+        break;
+    case HM_MESH_BUFFER_CORNERS:
+        setBuffer(data, count, stride, d.corners.data(), d.corners.size(), sizeof(int32_t));
+        break;
+    case HM_MESH_BUFFER_FACE_OFFSETS:
+        setBuffer(data, count, stride, d.faceOffset.data(), d.faceOffset.size(), sizeof(int32_t));
+        break;
+    case HM_MESH_BUFFER_CORNER_OFFSETS:
+        setBuffer(data, count, stride, d.cornerOffset.data(), d.cornerOffset.size(),
+                  sizeof(int64_t));
+        break;
+    default:
+        fail(HM_ERROR_INVALID_ARGUMENT,
+             "hmGetMeshBuffer: unknown buffer " + std::to_string(enumValue(buffer)));
     }
     return HM_ERROR_NONE;
     HM_CATCH_END
     return HM_FAILED_CODE;
 }
 
-HM_API HMError hmSetMeshPositions(HMMesh mesh, size_t first, size_t count, const double* xyz, size_t stride)
+HM_API HMError hmSetMeshPositions(HMMesh mesh, size_t first, size_t count, const double* xyz,
+                                  size_t stride)
 {
     HM_CATCH_BEGIN
     Use<HMMeshTy> m(mesh, "hmSetMeshPositions: mesh");
     HM_SET_CONTEXT(m->context);
     const std::size_t n = m->mesh.vertexCount();
     if (first > n || count > n - first)
-        fail(HM_ERROR_INVALID_ARGUMENT, "hmSetMeshPositions: vertices " + std::to_string(first) + " + " + std::to_string(count) +
-                                            " exceed the mesh's " + std::to_string(n));
+        fail(HM_ERROR_INVALID_ARGUMENT, "hmSetMeshPositions: vertices " + std::to_string(first) +
+                                            " + " + std::to_string(count) + " exceed the mesh's " +
+                                            std::to_string(n));
     auto p = readPositions(xyz, count, stride, "hmSetMeshPositions: xyz");
     Span<Vec3> dst = m->mesh.positions();
     std::copy(p.begin(), p.end(), dst.begin() + first);
@@ -291,7 +328,8 @@ HM_API HMError hmGetMeshFaceId(HMMesh mesh, int32_t bundle, int32_t layer, int32
     return HM_FAILED_CODE;
 }
 
-HM_API HMError hmGetMeshFaceCorners(HMMesh mesh, int32_t faceId, const int32_t** corners, size_t* count)
+HM_API HMError hmGetMeshFaceCorners(HMMesh mesh, int32_t faceId, const int32_t** corners,
+                                    size_t* count)
 {
     HM_CATCH_BEGIN
     Use<HMMeshTy> m(mesh, "hmGetMeshFaceCorners: mesh");
@@ -336,7 +374,8 @@ HM_API HMError hmGetMeshTipFaces(HMMesh mesh, int32_t* faces, size_t capacity, s
     Use<HMMeshTy> m(mesh, "hmGetMeshTipFaces: mesh");
     HM_SET_CONTEXT(m->context);
     needPointer(count, "hmGetMeshTipFaces: count");
-    if (capacity && !faces) fail(HM_ERROR_INVALID_ARGUMENT, "hmGetMeshTipFaces: faces is NULL with a capacity");
+    if (capacity && !faces)
+        fail(HM_ERROR_INVALID_ARGUMENT, "hmGetMeshTipFaces: faces is NULL with a capacity");
     auto tips = m->mesh.tipFaces();
     std::copy(tips.begin(), tips.begin() + std::min(capacity, tips.size()), faces);
     *count = tips.size();
@@ -364,8 +403,9 @@ HM_API const char* hmGetMeshViolation(HMMesh mesh, size_t index)
     Use<HMMeshTy> m(mesh, "hmGetMeshViolation: mesh");
     HM_SET_CONTEXT(m->context);
     if (index >= m->violations.size())
-        fail(HM_ERROR_INVALID_ARGUMENT, "hmGetMeshViolation: index " + std::to_string(index) + " of " +
-                                            std::to_string(m->violations.size()) + " (call hmValidateMesh first)");
+        fail(HM_ERROR_INVALID_ARGUMENT, "hmGetMeshViolation: index " + std::to_string(index) +
+                                            " of " + std::to_string(m->violations.size()) +
+                                            " (call hmValidateMesh first)");
     return m->violations[index].c_str();
     HM_CATCH_END
     return nullptr;
@@ -378,8 +418,9 @@ HM_API HMError hmClassifyMeshVertices(HMMesh mesh, uint8_t* classes, size_t capa
     HM_SET_CONTEXT(m->context);
     const std::size_t n = m->mesh.vertexCount();
     if (capacity < n)
-        fail(HM_ERROR_INVALID_ARGUMENT, "hmClassifyMeshVertices: capacity " + std::to_string(capacity) + " for " +
-                                            std::to_string(n) + " vertices");
+        fail(HM_ERROR_INVALID_ARGUMENT, "hmClassifyMeshVertices: capacity " +
+                                            std::to_string(capacity) + " for " + std::to_string(n) +
+                                            " vertices");
     if (n && !classes) fail(HM_ERROR_INVALID_ARGUMENT, "hmClassifyMeshVertices: classes is NULL");
     auto c = m->mesh.classifyVertices();
     for (std::size_t i = 0; i < n; ++i) classes[i] = uint8_t(c[i]);
@@ -406,7 +447,8 @@ HM_API HMError hmReleaseEditResult(HMEditResult result)
     return HM_FAILED_CODE;
 }
 
-HM_API HMError hmGetEditResultBuffer(HMEditResult result, HMEditBuffer buffer, const int32_t** data, size_t* count)
+HM_API HMError hmGetEditResultBuffer(HMEditResult result, HMEditBuffer buffer, const int32_t** data,
+                                     size_t* count)
 {
     HM_CATCH_BEGIN
     Use<HMEditResultTy> r(result, "hmGetEditResultBuffer: result");
@@ -422,7 +464,9 @@ HM_API HMError hmGetEditResultBuffer(HMEditResult result, HMEditBuffer buffer, c
     case HM_EDIT_BUFFER_VERTEX_ORIGIN: v = &r->result.vertexOrigin; break;
     case HM_EDIT_BUFFER_FACE_ORIGIN: v = &r->result.faceOrigin; break;
     case HM_EDIT_BUFFER_BUNDLE_OFFSETS: v = &r->bundleOffsets; break;
-    default: fail(HM_ERROR_INVALID_ARGUMENT, "hmGetEditResultBuffer: unknown buffer " + std::to_string(enumValue(buffer)));
+    default:
+        fail(HM_ERROR_INVALID_ARGUMENT,
+             "hmGetEditResultBuffer: unknown buffer " + std::to_string(enumValue(buffer)));
     }
     *data = v->empty() ? nullptr : v->data();
     *count = v->size();
@@ -443,8 +487,8 @@ HM_API HMError hmGetEditResultRevision(HMEditResult result, uint64_t* topologyRe
     return HM_FAILED_CODE;
 }
 
-HM_API HMError hmExtrudeMeshFaces(HMMesh mesh, const int32_t* faces, size_t faceCount, const HMExtrudeArguments* args,
-                                  HMEditResult* result)
+HM_API HMError hmExtrudeMeshFaces(HMMesh mesh, const int32_t* faces, size_t faceCount,
+                                  const HMExtrudeArguments* args, HMEditResult* result)
 {
     HM_CATCH_BEGIN
     Use<HMMeshTy> m(mesh, "hmExtrudeMeshFaces: mesh");

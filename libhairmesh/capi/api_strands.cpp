@@ -6,11 +6,14 @@ using namespace hairmesh::capi;
 
 namespace {
 
-HMStrands wrapStrands(HMContextTy* c, Strands s) { return publish(std::make_unique<HMStrandsTy>(c, std::move(s))); }
+HMStrands wrapStrands(HMContextTy* c, Strands s)
+{
+    return publish(std::make_unique<HMStrandsTy>(c, std::move(s)));
+}
 
 template <typename T>
-void setBuffer(const void** data, size_t* count, size_t* stride, const std::vector<T>& v, std::size_t n,
-               std::size_t s)
+void setBuffer(const void** data, size_t* count, size_t* stride, const std::vector<T>& v,
+               std::size_t n, std::size_t s)
 {
     *data = n ? static_cast<const void*>(v.data()) : nullptr;
     *count = n;
@@ -30,7 +33,8 @@ GrowOptions growOptions(const HMGrowArguments* args, const char* what)
     if (!std::isfinite(args->density) || args->density < 0.0)
         fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": density must be finite and >= 0");
     if (!std::isfinite(args->poissonRadius) || args->poissonRadius < 0.0)
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": poissonRadius must be finite and >= 0");
+        fail(HM_ERROR_INVALID_ARGUMENT,
+             std::string(what) + ": poissonRadius must be finite and >= 0");
     g.count = args->count;
     g.density = args->density;
     g.seed = args->seed;
@@ -40,7 +44,9 @@ GrowOptions growOptions(const HMGrowArguments* args, const char* what)
     case HM_SPLINE_CENTRIPETAL: g.synthesis.spline = SplineType::Centripetal; break;
     case HM_SPLINE_UNIFORM: g.synthesis.spline = SplineType::Uniform; break;
     case HM_SPLINE_CHORDAL: g.synthesis.spline = SplineType::Chordal; break;
-    default: fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": unknown spline type " + std::to_string(enumValue(args->spline)));
+    default:
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": unknown spline type " +
+                                            std::to_string(enumValue(args->spline)));
     }
     g.synthesis.samplesPerSegment = args->samplesPerSegment;
     g.synthesis.pointsPerStrand = args->pointsPerStrand;
@@ -66,7 +72,8 @@ HM_API HMStrands hmGrowStrands(HMMesh mesh, const HMGrowArguments* args)
     return nullptr;
 }
 
-HM_API HMError hmResynthesizeStrands(HMStrands strands, HMMesh mesh, HMProgressFunction progress, void* progressUserData)
+HM_API HMError hmResynthesizeStrands(HMStrands strands, HMMesh mesh, HMProgressFunction progress,
+                                     void* progressUserData)
 {
     HM_CATCH_BEGIN
     Use<HMStrandsTy> s(strands, "hmResynthesizeStrands: strands");
@@ -132,8 +139,8 @@ HM_API HMError hmGetStrandsInfo(HMStrands strands, HMStrandsInfo* info)
     return HM_FAILED_CODE;
 }
 
-HM_API HMError hmGetStrandsBuffer(HMStrands strands, HMStrandsBuffer buffer, const void** data, size_t* count,
-                                  size_t* stride)
+HM_API HMError hmGetStrandsBuffer(HMStrands strands, HMStrandsBuffer buffer, const void** data,
+                                  size_t* count, size_t* stride)
 {
     HM_CATCH_BEGIN
     Use<HMStrandsTy> s(strands, "hmGetStrandsBuffer: strands");
@@ -142,32 +149,52 @@ HM_API HMError hmGetStrandsBuffer(HMStrands strands, HMStrandsBuffer buffer, con
     needPointer(count, "hmGetStrandsBuffer: count");
     const Strands& t = s->strands;
     switch (enumValue(buffer)) {
-    case HM_STRANDS_BUFFER_OFFSETS: setBuffer(data, count, stride, t.offsets, t.offsets.size(), sizeof(int64_t)); break;
-    case HM_STRANDS_BUFFER_POINTS: setBuffer(data, count, stride, t.points, t.points.size() / 3, 3 * sizeof(float)); break;
-    case HM_STRANDS_BUFFER_WIDTHS: setBuffer(data, count, stride, t.widths, t.widths.size(), sizeof(float)); break;
-    case HM_STRANDS_BUFFER_BUNDLE_IDS: setBuffer(data, count, stride, t.bundleIds, t.bundleIds.size(), sizeof(int32_t)); break;
-    case HM_STRANDS_BUFFER_GROUP_IDS: setBuffer(data, count, stride, t.groupIds, t.groupIds.size(), sizeof(int32_t)); break;
-    case HM_STRANDS_BUFFER_ROOT_POINTS: setBuffer(data, count, stride, t.rootPoints, t.rootPoints.size() / 3, 3 * sizeof(double)); break;
-    case HM_STRANDS_BUFFER_WEIGHT_OFFSETS: setBuffer(data, count, stride, t.weightOffsets, t.weightOffsets.size(), sizeof(int64_t)); break;
-    case HM_STRANDS_BUFFER_WEIGHTS: setBuffer(data, count, stride, t.weights, t.weights.size(), sizeof(double)); break;
-    default: fail(HM_ERROR_INVALID_ARGUMENT, "hmGetStrandsBuffer: unknown buffer " + std::to_string(enumValue(buffer)));
+    case HM_STRANDS_BUFFER_OFFSETS:
+        setBuffer(data, count, stride, t.offsets, t.offsets.size(), sizeof(int64_t));
+        break;
+    case HM_STRANDS_BUFFER_POINTS:
+        setBuffer(data, count, stride, t.points, t.points.size() / 3, 3 * sizeof(float));
+        break;
+    case HM_STRANDS_BUFFER_WIDTHS:
+        setBuffer(data, count, stride, t.widths, t.widths.size(), sizeof(float));
+        break;
+    case HM_STRANDS_BUFFER_BUNDLE_IDS:
+        setBuffer(data, count, stride, t.bundleIds, t.bundleIds.size(), sizeof(int32_t));
+        break;
+    case HM_STRANDS_BUFFER_GROUP_IDS:
+        setBuffer(data, count, stride, t.groupIds, t.groupIds.size(), sizeof(int32_t));
+        break;
+    case HM_STRANDS_BUFFER_ROOT_POINTS:
+        setBuffer(data, count, stride, t.rootPoints, t.rootPoints.size() / 3, 3 * sizeof(double));
+        break;
+    case HM_STRANDS_BUFFER_WEIGHT_OFFSETS:
+        setBuffer(data, count, stride, t.weightOffsets, t.weightOffsets.size(), sizeof(int64_t));
+        break;
+    case HM_STRANDS_BUFFER_WEIGHTS:
+        setBuffer(data, count, stride, t.weights, t.weights.size(), sizeof(double));
+        break;
+    default:
+        fail(HM_ERROR_INVALID_ARGUMENT,
+             "hmGetStrandsBuffer: unknown buffer " + std::to_string(enumValue(buffer)));
     }
     return HM_ERROR_NONE;
     HM_CATCH_END
     return HM_FAILED_CODE;
 }
 
-HM_API HMError hmGetStrandsLayerPoints(HMStrands strands, size_t strand, HMMesh mesh, double* xyz, size_t capacity,
-                                       size_t* count)
+HM_API HMError hmGetStrandsLayerPoints(HMStrands strands, size_t strand, HMMesh mesh, double* xyz,
+                                       size_t capacity, size_t* count)
 {
     HM_CATCH_BEGIN
     Use<HMStrandsTy> s(strands, "hmGetStrandsLayerPoints: strands");
     HM_SET_CONTEXT(s->context);
     Use<HMMeshTy> m(mesh, "hmGetStrandsLayerPoints: mesh");
     needPointer(count, "hmGetStrandsLayerPoints: count");
-    if (capacity && !xyz) fail(HM_ERROR_INVALID_ARGUMENT, "hmGetStrandsLayerPoints: xyz is NULL with a capacity");
+    if (capacity && !xyz)
+        fail(HM_ERROR_INVALID_ARGUMENT, "hmGetStrandsLayerPoints: xyz is NULL with a capacity");
     if (strand >= s->strands.strandCount())
-        fail(HM_ERROR_INVALID_ARGUMENT, "hmGetStrandsLayerPoints: strand " + std::to_string(strand) + " of " +
+        fail(HM_ERROR_INVALID_ARGUMENT, "hmGetStrandsLayerPoints: strand " +
+                                            std::to_string(strand) + " of " +
                                             std::to_string(s->strands.strandCount()));
     auto p = layerPoints(s->strands, strand, m->mesh);
     for (std::size_t i = 0; i < p.size() && i < capacity; ++i) {

@@ -25,13 +25,16 @@ HMStyle wrapStyle(HMContextTy* c, StyleDocument d)
 
 extern "C" {
 
-HM_API HMStyle hmNewStyleFromJson(HMContext context, const char* text, size_t length, const char* name)
+HM_API HMStyle hmNewStyleFromJson(HMContext context, const char* text, size_t length,
+                                  const char* name)
 {
     HM_CATCH_BEGIN
     Use<HMContextTy> c(context, "hmNewStyleFromJson: context");
     HM_SET_CONTEXT(c.get());
     if (!text) fail(HM_ERROR_INVALID_ARGUMENT, "hmNewStyleFromJson: text is NULL");
-    if (length > (std::size_t(1) << 30)) fail(HM_ERROR_INVALID_ARGUMENT, "hmNewStyleFromJson: length " + std::to_string(length) + " is absurd");
+    if (length > (std::size_t(1) << 30))
+        fail(HM_ERROR_INVALID_ARGUMENT,
+             "hmNewStyleFromJson: length " + std::to_string(length) + " is absurd");
     return wrapStyle(c.get(), parseStyleDocument(std::string(text, length), name ? name : "style"));
     HM_CATCH_END
     return nullptr;
@@ -78,8 +81,8 @@ HM_API HMError hmGetStyleKind(HMStyle style, HMStyleKind* kind)
     return HM_FAILED_CODE;
 }
 
-HM_API HMError hmApplyStyle(HMStrands strands, HMMesh mesh, HMStyle style, HMProgressFunction progress,
-                            void* progressUserData)
+HM_API HMError hmApplyStyle(HMStrands strands, HMMesh mesh, HMStyle style,
+                            HMProgressFunction progress, void* progressUserData)
 {
     HM_CATCH_BEGIN
     Use<HMStrandsTy> s(strands, "hmApplyStyle: strands");
@@ -89,10 +92,13 @@ HM_API HMError hmApplyStyle(HMStrands strands, HMMesh mesh, HMStyle style, HMPro
     ProgressFn p = progressFn(progress, progressUserData);
     switch (st->doc.kind) {
     case StyleDocument::Kind::Style: applyStyle(s->strands, m->mesh, st->doc.style, p); break;
-    case StyleDocument::Kind::Groups: applyGroupStyles(s->strands, m->mesh, st->doc.groups, p); break;
+    case StyleDocument::Kind::Groups:
+        applyGroupStyles(s->strands, m->mesh, st->doc.groups, p);
+        break;
     default:
-        fail(HM_ERROR_INVALID_OPERATION, "hmApplyStyle: a wisps or cylinders document makes new strands: use "
-                                         "hmGrowStyledStrands");
+        fail(HM_ERROR_INVALID_OPERATION,
+             "hmApplyStyle: a wisps or cylinders document makes new strands: use "
+             "hmGrowStyledStrands");
     }
     return HM_ERROR_NONE;
     HM_CATCH_END
@@ -107,7 +113,8 @@ HM_API HMStrands hmGrowStyledStrands(HMMesh mesh, HMStyle style, const HMGrowArg
     Use<HMStyleTy> st(style, "hmGrowStyledStrands: style");
     GrowOptions g;
     if (defaults) g = growOptions(defaults, "hmGrowStyledStrands: defaults");
-    return publish(std::make_unique<HMStrandsTy>(m->context, growWithDocument(m->mesh, st->doc, g)));
+    return publish(
+        std::make_unique<HMStrandsTy>(m->context, growWithDocument(m->mesh, st->doc, g)));
     HM_CATCH_END
     return nullptr;
 }

@@ -8,8 +8,8 @@ using namespace hairmesh::capi;
 
 extern "C" {
 
-HM_API HMError hmSubdivideMesh(HMMesh mesh, HMSubdivScheme scheme, const int32_t* bundles, size_t bundleCount,
-                               int32_t levels, HMEditResult* result)
+HM_API HMError hmSubdivideMesh(HMMesh mesh, HMSubdivScheme scheme, const int32_t* bundles,
+                               size_t bundleCount, int32_t levels, HMEditResult* result)
 {
     HM_CATCH_BEGIN
     Use<HMMeshTy> m(mesh, "hmSubdivideMesh: mesh");
@@ -20,7 +20,9 @@ HM_API HMError hmSubdivideMesh(HMMesh mesh, HMSubdivScheme scheme, const int32_t
     switch (enumValue(scheme)) {
     case HM_SUBDIV_SCHEME_CATMULL_CLARK: s = SubdivScheme::CatmullClark; break;
     case HM_SUBDIV_SCHEME_LOOP: s = SubdivScheme::Loop; break;
-    default: fail(HM_ERROR_INVALID_ARGUMENT, "hmSubdivideMesh: unknown scheme " + std::to_string(enumValue(scheme)));
+    default:
+        fail(HM_ERROR_INVALID_ARGUMENT,
+             "hmSubdivideMesh: unknown scheme " + std::to_string(enumValue(scheme)));
     }
     SubdivBundleMap map;
     EditResult r = bundleCount ? subdivide(m->mesh, s, {bundles, bundleCount}, levels, &map)

@@ -8,7 +8,8 @@ namespace {
 
 std::vector<Edge> readEdges(const int32_t* edges, std::size_t edgeCount, const char* what)
 {
-    if (edgeCount > std::size_t(INT32_MAX) / 2) fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": edgeCount is too large");
+    if (edgeCount > std::size_t(INT32_MAX) / 2)
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": edgeCount is too large");
     needIds(edges, 2 * edgeCount, what);
     std::vector<Edge> out(edgeCount);
     for (std::size_t i = 0; i < edgeCount; ++i) out[i] = {edges[2 * i], edges[2 * i + 1]};
@@ -21,7 +22,8 @@ WeldPosition weldPosition(int p, const char* what)
     case HM_WELD_POSITION_MEAN: return WeldPosition::Mean;
     case HM_WELD_POSITION_FIRST: return WeldPosition::First;
     }
-    fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": unknown weld position " + std::to_string(p));
+    fail(HM_ERROR_INVALID_ARGUMENT,
+         std::string(what) + ": unknown weld position " + std::to_string(p));
 }
 
 // The shared shape of every edit entry point: check the mesh, clear *result, run, publish.
@@ -56,19 +58,24 @@ HM_API HMEditResult hmComposeEditResults(HMEditResult first, HMEditResult second
     return nullptr;
 }
 
-HM_API HMError hmRemapIds(HMEditResult result, HMEditBuffer map, const int32_t* ids, size_t idCount, int32_t* out,
-                          size_t capacity, size_t* count)
+HM_API HMError hmRemapIds(HMEditResult result, HMEditBuffer map, const int32_t* ids, size_t idCount,
+                          int32_t* out, size_t capacity, size_t* count)
 {
     HM_CATCH_BEGIN
     Use<HMEditResultTy> r(result, "hmRemapIds: result");
     HM_SET_CONTEXT(r->context);
     needIds(ids, idCount, "hmRemapIds: ids");
     needPointer(count, "hmRemapIds: count");
-    if (capacity && !out) fail(HM_ERROR_INVALID_ARGUMENT, "hmRemapIds: out is NULL with a capacity");
+    if (capacity && !out)
+        fail(HM_ERROR_INVALID_ARGUMENT, "hmRemapIds: out is NULL with a capacity");
     const std::vector<int32_t>* m = nullptr;
-    if (enumValue(map) == HM_EDIT_BUFFER_VERTEX_MAP) m = &r->result.vertexMap;
-    else if (enumValue(map) == HM_EDIT_BUFFER_FACE_MAP) m = &r->result.faceMap;
-    else fail(HM_ERROR_INVALID_ARGUMENT, "hmRemapIds: map must be HM_EDIT_BUFFER_VERTEX_MAP or HM_EDIT_BUFFER_FACE_MAP");
+    if (enumValue(map) == HM_EDIT_BUFFER_VERTEX_MAP)
+        m = &r->result.vertexMap;
+    else if (enumValue(map) == HM_EDIT_BUFFER_FACE_MAP)
+        m = &r->result.faceMap;
+    else
+        fail(HM_ERROR_INVALID_ARGUMENT,
+             "hmRemapIds: map must be HM_EDIT_BUFFER_VERTEX_MAP or HM_EDIT_BUFFER_FACE_MAP");
     std::vector<int32_t> v = remapIds({ids, idCount}, *m);
     std::copy(v.begin(), v.begin() + std::min(capacity, v.size()), out);
     *count = v.size();
@@ -77,7 +84,8 @@ HM_API HMError hmRemapIds(HMEditResult result, HMEditBuffer map, const int32_t* 
     return HM_FAILED_CODE;
 }
 
-HM_API HMError hmDeleteMeshFaces(HMMesh mesh, const int32_t* tipFaces, size_t faceCount, HMEditResult* result)
+HM_API HMError hmDeleteMeshFaces(HMMesh mesh, const int32_t* tipFaces, size_t faceCount,
+                                 HMEditResult* result)
 {
     return edit(mesh, result, "hmDeleteMeshFaces: mesh", [&](HairMesh& m) {
         needIds(tipFaces, faceCount, "hmDeleteMeshFaces: tipFaces");
@@ -85,15 +93,17 @@ HM_API HMError hmDeleteMeshFaces(HMMesh mesh, const int32_t* tipFaces, size_t fa
     });
 }
 
-HM_API HMError hmGetMeshConnectedLayerFaces(HMMesh mesh, const int32_t* faces, size_t faceCount, int32_t* out,
-                                            size_t capacity, size_t* count)
+HM_API HMError hmGetMeshConnectedLayerFaces(HMMesh mesh, const int32_t* faces, size_t faceCount,
+                                            int32_t* out, size_t capacity, size_t* count)
 {
     HM_CATCH_BEGIN
     Use<HMMeshTy> m(mesh, "hmGetMeshConnectedLayerFaces: mesh");
     HM_SET_CONTEXT(m->context);
     needIds(faces, faceCount, "hmGetMeshConnectedLayerFaces: faces");
     needPointer(count, "hmGetMeshConnectedLayerFaces: count");
-    if (capacity && !out) fail(HM_ERROR_INVALID_ARGUMENT, "hmGetMeshConnectedLayerFaces: out is NULL with a capacity");
+    if (capacity && !out)
+        fail(HM_ERROR_INVALID_ARGUMENT,
+             "hmGetMeshConnectedLayerFaces: out is NULL with a capacity");
     std::vector<int32_t> v = connectedLayerFaces(m->mesh, {faces, faceCount});
     std::copy(v.begin(), v.begin() + std::min(capacity, v.size()), out);
     *count = v.size();
@@ -102,18 +112,21 @@ HM_API HMError hmGetMeshConnectedLayerFaces(HMMesh mesh, const int32_t* faces, s
     return HM_FAILED_CODE;
 }
 
-HM_API HMError hmInsertMeshLayer(HMMesh mesh, const int32_t* faces, size_t faceCount, double t, HMEditResult* result)
+HM_API HMError hmInsertMeshLayer(HMMesh mesh, const int32_t* faces, size_t faceCount, double t,
+                                 HMEditResult* result)
 {
     return edit(mesh, result, "hmInsertMeshLayer: mesh", [&](HairMesh& m) {
         needIds(faces, faceCount, "hmInsertMeshLayer: faces");
-        if (!std::isfinite(t)) fail(HM_ERROR_INVALID_ARGUMENT, "hmInsertMeshLayer: t is not finite");
+        if (!std::isfinite(t))
+            fail(HM_ERROR_INVALID_ARGUMENT, "hmInsertMeshLayer: t is not finite");
         LayerInsertOptions o;
         o.t = t;
         return layerInsert(m, {faces, faceCount}, o);
     });
 }
 
-HM_API HMError hmRemoveMeshLayer(HMMesh mesh, const int32_t* faces, size_t faceCount, HMEditResult* result)
+HM_API HMError hmRemoveMeshLayer(HMMesh mesh, const int32_t* faces, size_t faceCount,
+                                 HMEditResult* result)
 {
     return edit(mesh, result, "hmRemoveMeshLayer: mesh", [&](HairMesh& m) {
         needIds(faces, faceCount, "hmRemoveMeshLayer: faces");
@@ -121,8 +134,8 @@ HM_API HMError hmRemoveMeshLayer(HMMesh mesh, const int32_t* faces, size_t faceC
     });
 }
 
-HM_API HMError hmSeparateMeshVertex(HMMesh mesh, int32_t vertex, const int32_t* faces, size_t faceCount,
-                                    HMEditResult* result)
+HM_API HMError hmSeparateMeshVertex(HMMesh mesh, int32_t vertex, const int32_t* faces,
+                                    size_t faceCount, HMEditResult* result)
 {
     return edit(mesh, result, "hmSeparateMeshVertex: mesh", [&](HairMesh& m) {
         needIds(faces, faceCount, "hmSeparateMeshVertex: faces");
@@ -130,7 +143,8 @@ HM_API HMError hmSeparateMeshVertex(HMMesh mesh, int32_t vertex, const int32_t* 
     });
 }
 
-HM_API HMError hmSeparateMeshEdges(HMMesh mesh, const int32_t* edges, size_t edgeCount, HMEditResult* result)
+HM_API HMError hmSeparateMeshEdges(HMMesh mesh, const int32_t* edges, size_t edgeCount,
+                                   HMEditResult* result)
 {
     return edit(mesh, result, "hmSeparateMeshEdges: mesh", [&](HairMesh& m) {
         auto e = readEdges(edges, edgeCount, "hmSeparateMeshEdges: edges");
@@ -138,25 +152,28 @@ HM_API HMError hmSeparateMeshEdges(HMMesh mesh, const int32_t* edges, size_t edg
     });
 }
 
-HM_API HMError hmWeldMeshVertices(HMMesh mesh, const int32_t* vertices, size_t vertexCount, HMWeldPosition position,
-                                  HMEditResult* result)
+HM_API HMError hmWeldMeshVertices(HMMesh mesh, const int32_t* vertices, size_t vertexCount,
+                                  HMWeldPosition position, HMEditResult* result)
 {
     return edit(mesh, result, "hmWeldMeshVertices: mesh", [&](HairMesh& m) {
         needIds(vertices, vertexCount, "hmWeldMeshVertices: vertices");
-        return vertexWeld(m, {vertices, vertexCount}, weldPosition(enumValue(position), "hmWeldMeshVertices"));
+        return vertexWeld(m, {vertices, vertexCount},
+                          weldPosition(enumValue(position), "hmWeldMeshVertices"));
     });
 }
 
-HM_API HMError hmWeldMeshEdges(HMMesh mesh, const int32_t* edges, size_t edgeCount, HMWeldPosition position,
-                               HMEditResult* result)
+HM_API HMError hmWeldMeshEdges(HMMesh mesh, const int32_t* edges, size_t edgeCount,
+                               HMWeldPosition position, HMEditResult* result)
 {
     return edit(mesh, result, "hmWeldMeshEdges: mesh", [&](HairMesh& m) {
         auto e = readEdges(edges, edgeCount, "hmWeldMeshEdges: edges");
-        return edgeWeld(m, {e.data(), e.size()}, weldPosition(enumValue(position), "hmWeldMeshEdges"));
+        return edgeWeld(m, {e.data(), e.size()},
+                        weldPosition(enumValue(position), "hmWeldMeshEdges"));
     });
 }
 
-HM_API HMError hmDivideMeshFace(HMMesh mesh, int32_t face, int32_t cornerA, int32_t cornerB, HMEditResult* result)
+HM_API HMError hmDivideMeshFace(HMMesh mesh, int32_t face, int32_t cornerA, int32_t cornerB,
+                                HMEditResult* result)
 {
     return edit(mesh, result, "hmDivideMeshFace: mesh",
                 [&](HairMesh& m) { return faceDivide(m, face, cornerA, cornerB); });

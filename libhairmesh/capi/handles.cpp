@@ -62,7 +62,8 @@ void destroy(Object* o) noexcept
 [[noreturn]] void badHandle(const void* handle, const char* what)
 {
     if (!handle) fail(HM_ERROR_INVALID_HANDLE, std::string(what) + " is NULL");
-    fail(HM_ERROR_INVALID_HANDLE, std::string(what) + " is not a live handle (released, stale or garbage)");
+    fail(HM_ERROR_INVALID_HANDLE,
+         std::string(what) + " is not a live handle (released, stale or garbage)");
 }
 
 // Finds a live handle of the right kind; call with the registry locked.
@@ -71,8 +72,8 @@ Object* find(Registry& r, const void* handle, Kind kind, const char* what)
     auto it = handle ? r.live.find(handle) : r.live.end();
     if (it == r.live.end()) badHandle(handle, what);
     if (it->second->kind != kind)
-        fail(HM_ERROR_INVALID_HANDLE, std::string(what) + " is a " + kindName(it->second->kind) + " handle, not a " +
-                                          kindName(kind) + " handle");
+        fail(HM_ERROR_INVALID_HANDLE, std::string(what) + " is a " + kindName(it->second->kind) +
+                                          " handle, not a " + kindName(kind) + " handle");
     return it->second;
 }
 
@@ -105,7 +106,10 @@ Object::~Object()
     if (context) drop(context);
 }
 
-void fail(HMError code, const std::string& message) { throw CError{code, message}; }
+void fail(HMError code, const std::string& message)
+{
+    throw CError{code, message};
+}
 
 void registerObject(Object* o)
 {
@@ -128,7 +132,8 @@ void retain(const void* handle, Kind kind, const char* what)
     Registry& r = registry();
     std::lock_guard<std::mutex> lock(r.mutex);
     Object* o = find(r, handle, kind, what);
-    if (o->refs >= (1L << 40)) fail(HM_ERROR_INVALID_OPERATION, std::string(what) + ": reference count overflow");
+    if (o->refs >= (1L << 40))
+        fail(HM_ERROR_INVALID_OPERATION, std::string(what) + ": reference count overflow");
     ++o->refs;
 }
 
@@ -161,7 +166,8 @@ void drop(Object* o)
     if (dead) destroy(o);
 }
 
-void publishEdit(HMContextTy* c, EditResult r, HMEditResult* out, std::vector<int32_t> bundleOffsets)
+void publishEdit(HMContextTy* c, EditResult r, HMEditResult* out,
+                 std::vector<int32_t> bundleOffsets)
 {
     if (!out) return;
     auto h = std::make_unique<HMEditResultTy>(c);
@@ -172,8 +178,12 @@ void publishEdit(HMContextTy* c, EditResult r, HMEditResult* out, std::vector<in
 
 void needIds(const void* p, std::size_t n, const char* what)
 {
-    if (n > std::size_t(INT32_MAX)) fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": count " + std::to_string(n) + " is too large");
-    if (n && !p) fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + " is NULL with a count of " + std::to_string(n));
+    if (n > std::size_t(INT32_MAX))
+        fail(HM_ERROR_INVALID_ARGUMENT,
+             std::string(what) + ": count " + std::to_string(n) + " is too large");
+    if (n && !p)
+        fail(HM_ERROR_INVALID_ARGUMENT,
+             std::string(what) + " is NULL with a count of " + std::to_string(n));
 }
 
 void needArguments(const void* args, std::size_t minSize, const char* what)
@@ -182,7 +192,8 @@ void needArguments(const void* args, std::size_t minSize, const char* what)
     std::size_t size;
     std::memcpy(&size, args, sizeof(size));
     if (size < minSize || size > (std::size_t(1) << 20))
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + "->byteSize is " + std::to_string(size) +
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + "->byteSize is " +
+                                            std::to_string(size) +
                                             " (fill the struct with its hmInit function first)");
 }
 
@@ -210,7 +221,10 @@ void CallScope::setContext(HMContextTy* c) noexcept
     if (old) drop(old);
 }
 
-HMError CallScope::code() const noexcept { return tCode; }
+HMError CallScope::code() const noexcept
+{
+    return tCode;
+}
 
 void CallScope::fail() noexcept
 {
@@ -251,9 +265,15 @@ using namespace hairmesh::capi;
 
 extern "C" {
 
-HM_API HMError hmGetLastError(void) { return tCode; }
+HM_API HMError hmGetLastError(void)
+{
+    return tCode;
+}
 
-HM_API const char* hmGetLastErrorMessage(void) { return tMessage; }
+HM_API const char* hmGetLastErrorMessage(void)
+{
+    return tMessage;
+}
 
 HM_API const char* hmGetErrorString(HMError code)
 {

@@ -20,7 +20,7 @@ namespace hairmesh {
 namespace capi {
 
 enum class Kind : uint32_t {
-    Context = 0x48434f4e,  // 'HCON'
+    Context = 0x48434f4e, // 'HCON'
     Mesh = 0x484d5348,
     Strands = 0x48535452,
     EditResult = 0x48454454,
@@ -35,7 +35,7 @@ struct Object {
     virtual ~Object();
     Kind kind;
     long refs = 1;
-    HMContextTy* context;  // retained; null only for the context itself
+    HMContextTy* context; // retained; null only for the context itself
 };
 
 // An error raised by the C layer itself (bad handle, bad argument) with its code.
@@ -54,7 +54,7 @@ void registerObject(Object* o);
 Object* acquire(const void* handle, Kind kind, const char* what);
 void retain(const void* handle, Kind kind, const char* what);
 void release(const void* handle, Kind kind, const char* what);
-void drop(Object* o);  // drops one reference, destroying at zero (outside the lock)
+void drop(Object* o); // drops one reference, destroying at zero (outside the lock)
 
 template <typename T>
 class Use {
@@ -126,7 +126,10 @@ inline void needString(const char* s, const char* what)
 // Checks that an argument struct is present (or NULL when allowed) and at least as large as the
 // first version of it, so fields a caller's older header lacks are never read.
 void needArguments(const void* args, std::size_t minSize, const char* what);
-inline bool finite3(const double* p) { return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]); }
+inline bool finite3(const double* p)
+{
+    return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
+}
 inline ProgressFn progressFn(HMProgressFunction f, void* user)
 {
     if (!f) return {};
@@ -139,7 +142,7 @@ inline ProgressFn progressFn(HMProgressFunction f, void* user)
 struct HMContextTy : hairmesh::capi::Object {
     static constexpr hairmesh::capi::Kind kKind = hairmesh::capi::Kind::Context;
     HMContextTy() : Object(kKind, nullptr) {}
-    std::mutex mutex;  // errorFunction and rejections
+    std::mutex mutex; // errorFunction and rejections
     HMErrorFunction errorFunction = nullptr;
     void* errorUserData = nullptr;
     hairmesh::PluginRegistry registry;
@@ -163,23 +166,24 @@ struct HMEditResultTy : hairmesh::capi::Object {
     static constexpr hairmesh::capi::Kind kKind = hairmesh::capi::Kind::EditResult;
     HMEditResultTy(HMContextTy* c) : Object(kKind, c) {}
     hairmesh::EditResult result;
-    std::vector<int32_t> bundleOffsets;  // subdivision only
+    std::vector<int32_t> bundleOffsets; // subdivision only
 };
 
 struct HMPluginTy : hairmesh::capi::Object {
     static constexpr hairmesh::capi::Kind kKind = hairmesh::capi::Kind::Plugin;
     HMPluginTy(HMContextTy* c, hairmesh::PluginRef r) : Object(kKind, c), ref(std::move(r)) {}
-    hairmesh::PluginRef ref;  // keeps the plugin's library loaded
+    hairmesh::PluginRef ref; // keeps the plugin's library loaded
 };
 
 // The one catch-all wrapper of every entry point: nothing escapes into the host.
-#define HM_CATCH_BEGIN                     \
-    hairmesh::capi::CallScope hmScope_;    \
+#define HM_CATCH_BEGIN                                                                             \
+    hairmesh::capi::CallScope hmScope_;                                                            \
     try {
-#define HM_CATCH_END                       \
-    }                                      \
-    catch (...) {                          \
-        hmScope_.fail();                   \
+#define HM_CATCH_END                                                                               \
+    }                                                                                              \
+    catch (...)                                                                                    \
+    {                                                                                              \
+        hmScope_.fail();                                                                           \
     }
 #define HM_SET_CONTEXT(c) hmScope_.setContext(c)
 #define HM_FAILED_CODE hmScope_.code()

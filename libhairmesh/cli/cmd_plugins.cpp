@@ -16,7 +16,8 @@ int cmdPlugins(int argc, char** argv)
     if (a.has("help")) {
         std::printf(
             "usage: hairmesh plugins [ID]\n"
-            "  Lists the exporters: the built-in ones and the plugins found in HAIRMESH_PLUGIN_PATH\n"
+            "  Lists the exporters: the built-in ones and the plugins found in "
+            "HAIRMESH_PLUGIN_PATH\n"
             "  (':'-separated folders or .so files) and in the install's plugin folder. With ID,\n"
             "  shows that exporter's options (pass them as grow --options \"K=V;K=V\").\n");
         return 0;
@@ -27,10 +28,11 @@ int cmdPlugins(int argc, char** argv)
         PluginRef p = reg.find(a.positional[0]);
         if (!p) throw Usage("no exporter with id '" + a.positional[0] + "'");
         const PluginInfo& i = p.info();
-        std::printf("id:         %s\nname:       %s\nfile:       %s\nextensions:", i.id.c_str(), i.name.c_str(),
-                    i.builtIn ? "(built in)" : i.path.c_str());
+        std::printf("id:         %s\nname:       %s\nfile:       %s\nextensions:", i.id.c_str(),
+                    i.name.c_str(), i.builtIn ? "(built in)" : i.path.c_str());
         for (auto& e : i.extensions) std::printf(" %s", e.c_str());
-        std::printf("\nwrites:     %s%s\n", (i.flags & HM_PLUGIN_FLAG_NEEDS_STRANDS) ? "strands " : "",
+        std::printf("\nwrites:     %s%s\n",
+                    (i.flags & HM_PLUGIN_FLAG_NEEDS_STRANDS) ? "strands " : "",
                     (i.flags & HM_PLUGIN_FLAG_NEEDS_MESH) ? "hair mesh" : "");
         std::printf("options:\n%s", i.optionHelp.empty() ? "  (none)\n" : "");
         std::size_t start = 0;
@@ -50,11 +52,13 @@ int cmdPlugins(int argc, char** argv)
                     i.builtIn ? "built in" : i.path.c_str());
     }
     std::printf("plugin folder: %s\n", pluginFolder().c_str());
-    if (const char* env = std::getenv("HAIRMESH_PLUGIN_PATH")) std::printf("HAIRMESH_PLUGIN_PATH: %s\n", env);
+    if (const char* env = std::getenv("HAIRMESH_PLUGIN_PATH"))
+        std::printf("HAIRMESH_PLUGIN_PATH: %s\n", env);
     for (auto& r : reg.defaultRejections()) std::printf("refused: %s\n", r.c_str());
     return 0;
 }
 
-Command registration("plugins", "list the exporters (built-in and plugins) and refused plugins", cmdPlugins);
+Command registration("plugins", "list the exporters (built-in and plugins) and refused plugins",
+                     cmdPlugins);
 
 } // namespace

@@ -52,7 +52,8 @@ int exportHair(const HMExportRequest* r, char* message, std::size_t size)
         s.points.resize(3 * v.pointCount);
         s.widths.resize(v.pointCount, 1.0f);
         for (std::size_t i = 0; i < v.pointCount; ++i) {
-            std::memcpy(&s.points[3 * i], &at<float>(v.points, v.pointStride, i), 3 * sizeof(float));
+            std::memcpy(&s.points[3 * i], &at<float>(v.points, v.pointStride, i),
+                        3 * sizeof(float));
             if (v.widths) s.widths[i] = at<float>(v.widths, v.widthStride, i);
         }
         writeHair(s, r->path);
@@ -80,19 +81,37 @@ int exportNative(const HMExportRequest* r, char* message, std::size_t size)
 const char* const kHairExtensions[] = {".hair", nullptr};
 const char* const kNativeExtensions[] = {".hmesh", nullptr};
 
-const HMPluginDescriptor kHair = {
-    sizeof(HMPluginDescriptor), HM_PLUGIN_ABI_VERSION, HM_PLUGIN_FLAG_NEEDS_STRANDS,
-    "hair", "Cem Yuksel's .hair strands (points and thickness)", kHairExtensions, nullptr,
-    nullptr, nullptr, exportHair};
-const HMPluginDescriptor kNative = {
-    sizeof(HMPluginDescriptor), HM_PLUGIN_ABI_VERSION, HM_PLUGIN_FLAG_NEEDS_MESH,
-    "hmesh", "libhairmesh native hair mesh (exact round trip)", kNativeExtensions, nullptr,
-    nullptr, nullptr, exportNative};
+const HMPluginDescriptor kHair = {sizeof(HMPluginDescriptor),
+                                  HM_PLUGIN_ABI_VERSION,
+                                  HM_PLUGIN_FLAG_NEEDS_STRANDS,
+                                  "hair",
+                                  "Cem Yuksel's .hair strands (points and thickness)",
+                                  kHairExtensions,
+                                  nullptr,
+                                  nullptr,
+                                  nullptr,
+                                  exportHair};
+const HMPluginDescriptor kNative = {sizeof(HMPluginDescriptor),
+                                    HM_PLUGIN_ABI_VERSION,
+                                    HM_PLUGIN_FLAG_NEEDS_MESH,
+                                    "hmesh",
+                                    "libhairmesh native hair mesh (exact round trip)",
+                                    kNativeExtensions,
+                                    nullptr,
+                                    nullptr,
+                                    nullptr,
+                                    exportNative};
 
 } // namespace
 
-const HMPluginDescriptor* hairExporter() { return &kHair; }
-const HMPluginDescriptor* nativeExporter() { return &kNative; }
+const HMPluginDescriptor* hairExporter()
+{
+    return &kHair;
+}
+const HMPluginDescriptor* nativeExporter()
+{
+    return &kNative;
+}
 
 } // namespace internal
 } // namespace hairmesh

@@ -28,7 +28,7 @@ struct Plugin {
     PluginInfo info;
     const HMPluginDescriptor* desc = nullptr;
     std::shared_ptr<Library> library;
-    std::mutex serial;  // held around exportFile when the plugin asks for HM_PLUGIN_FLAG_SERIAL
+    std::mutex serial; // held around exportFile when the plugin asks for HM_PLUGIN_FLAG_SERIAL
 };
 
 // The built-in exporters' descriptors (builtin.cpp), registered by every PluginRegistry.

@@ -44,13 +44,16 @@ std::string checkDescriptor(const HMPluginDescriptor* d)
     if (!d) return "the entry function returned no descriptor";
     // byteSize is the first field of every version, so reading it is safe.
     if (d->byteSize < sizeof(HMPluginDescriptor))
-        return "descriptor size mismatch: the plugin's descriptor is " + std::to_string(d->byteSize) +
-               " bytes, this library needs " + std::to_string(sizeof(HMPluginDescriptor)) +
+        return "descriptor size mismatch: the plugin's descriptor is " +
+               std::to_string(d->byteSize) + " bytes, this library needs " +
+               std::to_string(sizeof(HMPluginDescriptor)) +
                " (rebuild it against this hairmesh_plugin.h)";
-    if (d->byteSize > 65536) return "descriptor size " + std::to_string(d->byteSize) + " is not plausible";
+    if (d->byteSize > 65536)
+        return "descriptor size " + std::to_string(d->byteSize) + " is not plausible";
     if (d->abiVersion != HM_PLUGIN_ABI_VERSION)
-        return "ABI version mismatch: the plugin was built for plugin ABI " + std::to_string(d->abiVersion) +
-               ", this library provides ABI " + std::to_string(HM_PLUGIN_ABI_VERSION);
+        return "ABI version mismatch: the plugin was built for plugin ABI " +
+               std::to_string(d->abiVersion) + ", this library provides ABI " +
+               std::to_string(HM_PLUGIN_ABI_VERSION);
     if (!d->id || !*d->id) return "the descriptor has no id";
     std::size_t n = std::strlen(d->id);
     if (n > 64) return "the id is longer than 64 characters";
@@ -62,15 +65,18 @@ std::string checkDescriptor(const HMPluginDescriptor* d)
     if (!d->exportFile) return std::string("plugin '") + d->id + "' has no exportFile callback";
     if (!(d->flags & (HM_PLUGIN_FLAG_NEEDS_STRANDS | HM_PLUGIN_FLAG_NEEDS_MESH)))
         return std::string("plugin '") + d->id + "' declares neither NEEDS_STRANDS nor NEEDS_MESH";
-    if (!d->extensions || !d->extensions[0]) return std::string("plugin '") + d->id + "' lists no file extension";
+    if (!d->extensions || !d->extensions[0])
+        return std::string("plugin '") + d->id + "' lists no file extension";
     for (int i = 0; d->extensions[i]; ++i) {
         if (i >= 64) return std::string("plugin '") + d->id + "' lists more than 64 extensions";
         const char* e = d->extensions[i];
         if (e[0] != '.' || std::strlen(e) < 2 || std::strlen(e) > 32)
-            return std::string("plugin '") + d->id + "': extension '" + e + "' must start with a dot";
+            return std::string("plugin '") + d->id + "': extension '" + e +
+                   "' must start with a dot";
         for (const char* p = e; *p; ++p)
             if (std::isupper(static_cast<unsigned char>(*p)))
-                return std::string("plugin '") + d->id + "': extension '" + e + "' must be lower case";
+                return std::string("plugin '") + d->id + "': extension '" + e +
+                       "' must be lower case";
     }
     return {};
 }
@@ -81,7 +87,8 @@ namespace {
 
 using internal::Plugin;
 
-std::shared_ptr<Plugin> makePlugin(const HMPluginDescriptor* d, std::shared_ptr<internal::Library> library,
+std::shared_ptr<Plugin> makePlugin(const HMPluginDescriptor* d,
+                                   std::shared_ptr<internal::Library> library,
                                    const std::string& path)
 {
     auto p = std::make_shared<Plugin>();
@@ -146,7 +153,10 @@ PluginRegistry& PluginRegistry::global()
     return *registry;
 }
 
-const std::vector<std::string>& PluginRegistry::defaultRejections() const { return mDefaultRejections; }
+const std::vector<std::string>& PluginRegistry::defaultRejections() const
+{
+    return mDefaultRejections;
+}
 
 PluginRef PluginRegistry::load(const std::string& path)
 {
@@ -159,19 +169,22 @@ PluginRef PluginRegistry::load(const std::string& path)
     void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!handle) {
         const char* e = dlerror();
-        throw Error(ErrorCode::Io, "plugin " + path + ": cannot load it: " + (e ? e : "unknown dlopen error"));
+        throw Error(ErrorCode::Io,
+                    "plugin " + path + ": cannot load it: " + (e ? e : "unknown dlopen error"));
     }
     // The same file loaded before (here or by another registry) shares its library and init.
     std::shared_ptr<internal::Library> library;
     auto known = internal::libraries().find(handle);
     if (known != internal::libraries().end()) library = known->second.lock();
     if (library) {
-        ::dlclose(handle);  // the reference this dlopen added
+        ::dlclose(handle); // the reference this dlopen added
     } else {
         library = std::make_shared<internal::Library>();
         library->handle = handle;
         void* sym = ::dlsym(handle, HM_PLUGIN_ENTRY_SYMBOL);
-        if (!sym) return fail("not a hairmesh plugin: it does not export the entry symbol " HM_PLUGIN_ENTRY_SYMBOL);
+        if (!sym)
+            return fail("not a hairmesh plugin: it does not export the entry "
+                        "symbol " HM_PLUGIN_ENTRY_SYMBOL);
         HMPluginEntryFunction entry;
         static_assert(sizeof(entry) == sizeof(sym), "function and data pointers differ in size");
         std::memcpy(&entry, &sym, sizeof(sym));
@@ -184,17 +197,20 @@ PluginRef PluginRegistry::load(const std::string& path)
         std::lock_guard<std::mutex> lock(mMutex);
         for (auto& p : mPlugins)
             if (p->info.id == d->id)
-                return fail(std::string("duplicate plugin id '") + d->id + "': already registered by " +
-                            (p->info.builtIn ? std::string("the library (built-in)") : p->info.path));
+                return fail(
+                    std::string("duplicate plugin id '") + d->id + "': already registered by " +
+                    (p->info.builtIn ? std::string("the library (built-in)") : p->info.path));
     }
     if (!library->initialised) {
         if (d->init) {
-            HMPluginHost host{sizeof(HMPluginHost), HM_PLUGIN_ABI_VERSION, uint32_t(HM_VERSION_NUMBER)};
+            HMPluginHost host{sizeof(HMPluginHost), HM_PLUGIN_ABI_VERSION,
+                              uint32_t(HM_VERSION_NUMBER)};
             char message[512] = {};
             int rc = d->init(&host, message, sizeof(message));
             message[sizeof(message) - 1] = '\0';
             if (rc != 0)
-                return fail(std::string("init of plugin '") + d->id + "' failed (code " + std::to_string(rc) + ")" +
+                return fail(std::string("init of plugin '") + d->id + "' failed (code " +
+                            std::to_string(rc) + ")" +
                             (message[0] ? std::string(": ") + message : std::string()));
         }
         library->initialised = true;
@@ -209,10 +225,13 @@ std::vector<std::string> PluginRegistry::loadDirectory(const std::string& folder
 {
     std::vector<std::string> rejected, files;
     DIR* dir = ::opendir(folder.c_str());
-    if (!dir) throw Error(ErrorCode::Io, "plugin folder " + folder + ": cannot open it: " + std::strerror(errno));
+    if (!dir)
+        throw Error(ErrorCode::Io,
+                    "plugin folder " + folder + ": cannot open it: " + std::strerror(errno));
     while (dirent* e = ::readdir(dir)) {
         std::string n = e->d_name;
-        if (n.size() > 3 && n.compare(n.size() - 3, 3, ".so") == 0) files.push_back(folder + "/" + n);
+        if (n.size() > 3 && n.compare(n.size() - 3, 3, ".so") == 0)
+            files.push_back(folder + "/" + n);
     }
     ::closedir(dir);
     std::sort(files.begin(), files.end());
@@ -249,7 +268,7 @@ std::vector<std::string> PluginRegistry::loadDefaultFolders()
                 auto r = loadDirectory(e);
                 rejected.insert(rejected.end(), r.begin(), r.end());
             } else if (e.size() > 3 && e.compare(e.size() - 3, 3, ".so") == 0) {
-                load(e);  // a file named directly
+                load(e); // a file named directly
             }
             // A folder that does not exist is not an error: the install may have none.
         } catch (const Error& err) {
@@ -284,7 +303,8 @@ PluginRef PluginRegistry::findByExtension(const std::string& path) const
     // The longest matching extension wins; among equals, the first registered.
     for (auto& p : mPlugins)
         for (auto& e : p->info.extensions)
-            if (l.size() > e.size() && l.compare(l.size() - e.size(), e.size(), e) == 0 && e.size() > bestLength) {
+            if (l.size() > e.size() && l.compare(l.size() - e.size(), e.size(), e) == 0 &&
+                e.size() > bestLength) {
                 best = p;
                 bestLength = e.size();
             }
@@ -293,7 +313,7 @@ PluginRef PluginRegistry::findByExtension(const std::string& path) const
 
 bool PluginRegistry::unregister(const std::string& id)
 {
-    std::shared_ptr<Plugin> victim;  // released after the lock, so shutdown never runs under it
+    std::shared_ptr<Plugin> victim; // released after the lock, so shutdown never runs under it
     std::lock_guard<std::mutex> loadLock(gLoadMutex);
     {
         std::lock_guard<std::mutex> lock(mMutex);
@@ -307,8 +327,8 @@ bool PluginRegistry::unregister(const std::string& id)
     return bool(victim);
 }
 
-void PluginRegistry::exportFile(const std::string& path, const Strands* strands, const HairMesh* mesh,
-                                const ExportOptions& options) const
+void PluginRegistry::exportFile(const std::string& path, const Strands* strands,
+                                const HairMesh* mesh, const ExportOptions& options) const
 {
     PluginRef p;
     if (!options.pluginId.empty()) {
@@ -316,7 +336,8 @@ void PluginRegistry::exportFile(const std::string& path, const Strands* strands,
         if (!p) {
             std::string known;
             for (auto& r : plugins()) known += (known.empty() ? "" : ", ") + r.info().id;
-            throw Error(ErrorCode::InvalidArgument, "no exporter with id '" + options.pluginId + "' (known: " + known + ")");
+            throw Error(ErrorCode::InvalidArgument,
+                        "no exporter with id '" + options.pluginId + "' (known: " + known + ")");
         }
     } else {
         p = findByExtension(path);
@@ -324,7 +345,8 @@ void PluginRegistry::exportFile(const std::string& path, const Strands* strands,
             std::string known;
             for (auto& r : plugins())
                 for (auto& e : r.info().extensions) known += (known.empty() ? "" : " ") + e;
-            throw Error(ErrorCode::InvalidArgument, path + ": no exporter handles this extension (known: " + known + ")");
+            throw Error(ErrorCode::InvalidArgument,
+                        path + ": no exporter handles this extension (known: " + known + ")");
         }
     }
     hairmesh::exportFile(p, path, strands, mesh, options);
@@ -335,12 +357,18 @@ namespace {
 void checkStrands(const Strands& s)
 {
     const std::size_t N = s.strandCount(), P = s.pointCount();
-    if (s.offsets.empty() || s.offsets[0] != 0 || s.points.size() % 3 != 0 || std::size_t(s.offsets.back()) != P)
-        throw Error(ErrorCode::InvalidArgument, "export: the strand offsets and points are inconsistent");
+    if (s.offsets.empty() || s.offsets[0] != 0 || s.points.size() % 3 != 0 ||
+        std::size_t(s.offsets.back()) != P)
+        throw Error(ErrorCode::InvalidArgument,
+                    "export: the strand offsets and points are inconsistent");
     for (std::size_t i = 0; i < N; ++i)
-        if (s.offsets[i + 1] < s.offsets[i]) throw Error(ErrorCode::InvalidArgument, "export: strand offsets decrease at strand " + std::to_string(i));
-    if (!s.widths.empty() && s.widths.size() != P) throw Error(ErrorCode::InvalidArgument, "export: widths are not one per point");
-    if (!s.bundleIds.empty() && s.bundleIds.size() != N) throw Error(ErrorCode::InvalidArgument, "export: bundle ids are not one per strand");
+        if (s.offsets[i + 1] < s.offsets[i])
+            throw Error(ErrorCode::InvalidArgument,
+                        "export: strand offsets decrease at strand " + std::to_string(i));
+    if (!s.widths.empty() && s.widths.size() != P)
+        throw Error(ErrorCode::InvalidArgument, "export: widths are not one per point");
+    if (!s.bundleIds.empty() && s.bundleIds.size() != N)
+        throw Error(ErrorCode::InvalidArgument, "export: bundle ids are not one per strand");
 }
 
 std::vector<int32_t> scalpTriangles(const internal::MeshData& d)
@@ -365,10 +393,10 @@ std::vector<int32_t> scalpTriangles(const internal::MeshData& d)
 
 } // namespace
 
-void exportFile(const PluginRef& ref, const std::string& path, const Strands* strands, const HairMesh* mesh,
-                const ExportOptions& options)
+void exportFile(const PluginRef& ref, const std::string& path, const Strands* strands,
+                const HairMesh* mesh, const ExportOptions& options)
 {
-    std::shared_ptr<Plugin> p = ref.get();  // keeps the library loaded for the whole call
+    std::shared_ptr<Plugin> p = ref.get(); // keeps the library loaded for the whole call
     if (!p) throw Error(ErrorCode::InvalidArgument, "export: no plugin given");
     const std::string who = "exporter '" + p->info.id + "'";
     if (path.empty()) throw Error(ErrorCode::InvalidArgument, who + ": empty output path");
@@ -423,7 +451,7 @@ void exportFile(const PluginRef& ref, const std::string& path, const Strands* st
             try {
                 return (*static_cast<const ProgressFn*>(data))(f) ? 1 : 0;
             } catch (...) {
-                return 0;  // a throwing callback cancels; nothing may unwind through the plugin
+                return 0; // a throwing callback cancels; nothing may unwind through the plugin
             }
         };
         req.progressData = const_cast<ProgressFn*>(&options.progress);
@@ -439,11 +467,13 @@ void exportFile(const PluginRef& ref, const std::string& path, const Strands* st
     message[sizeof(message) - 1] = '\0';
     if (rc != HM_PLUGIN_OK) {
         ErrorCode code = (rc >= 1 && rc <= 8) ? ErrorCode(rc) : ErrorCode::Unknown;
-        throw Error(code, who + " failed to write " + path + (message[0] ? std::string(": ") + message : std::string()));
+        throw Error(code, who + " failed to write " + path +
+                              (message[0] ? std::string(": ") + message : std::string()));
     }
 }
 
-void exportFile(const std::string& path, const Strands* strands, const HairMesh* mesh, const ExportOptions& options)
+void exportFile(const std::string& path, const Strands* strands, const HairMesh* mesh,
+                const ExportOptions& options)
 {
     PluginRegistry::global().exportFile(path, strands, mesh, options);
 }
@@ -451,7 +481,8 @@ void exportFile(const std::string& path, const Strands* strands, const HairMesh*
 std::string pluginFolder()
 {
     Dl_info info{};
-    if (::dladdr(reinterpret_cast<void*>(&pluginFolder), &info) && info.dli_fname && info.dli_fname[0]) {
+    if (::dladdr(reinterpret_cast<void*>(&pluginFolder), &info) && info.dli_fname &&
+        info.dli_fname[0]) {
         std::string lib = info.dli_fname;
         char* real = ::realpath(lib.c_str(), nullptr);
         if (real) {

@@ -19,11 +19,26 @@ namespace {
 struct V3 {
     double x, y, z;
 };
-V3 operator+(V3 a, V3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-V3 operator-(V3 a, V3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-V3 operator*(V3 a, double s) { return {a.x * s, a.y * s, a.z * s}; }
-double dot(V3 a, V3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-V3 cross(V3 a, V3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+V3 operator+(V3 a, V3 b)
+{
+    return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+V3 operator-(V3 a, V3 b)
+{
+    return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+V3 operator*(V3 a, double s)
+{
+    return {a.x * s, a.y * s, a.z * s};
+}
+double dot(V3 a, V3 b)
+{
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+V3 cross(V3 a, V3 b)
+{
+    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
 V3 normalize(V3 a)
 {
     double l = std::sqrt(dot(a, a));
@@ -31,19 +46,19 @@ V3 normalize(V3 a)
 }
 
 struct Options {
-    bool scene = true;        // mode=scene|include
-    bool sweep = false;       // primitive=cones|sweep
-    long strandStep = 1;      // strand-step
-    long maxStrands = 0;      // max-strands (0: all)
-    long pointStep = 1;       // point-step
-    double widthScale = 1.0;  // width-scale
-    double minRadius = 0.0;   // min-radius
-    bool scalp = true;        // scalp=1|0
-    double aspect = 4.0 / 3.0;  // aspect (image width / height)
-    double angle = 40.0;      // horizontal field of view, degrees
-    double azimuth = 0.0;     // degrees around the up axis, 0: looking from +z (y up) / -y (z up)
-    double elevation = 10.0;  // degrees above the horizon
-    bool zUp = false;         // up=y|z
+    bool scene = true;         // mode=scene|include
+    bool sweep = false;        // primitive=cones|sweep
+    long strandStep = 1;       // strand-step
+    long maxStrands = 0;       // max-strands (0: all)
+    long pointStep = 1;        // point-step
+    double widthScale = 1.0;   // width-scale
+    double minRadius = 0.0;    // min-radius
+    bool scalp = true;         // scalp=1|0
+    double aspect = 4.0 / 3.0; // aspect (image width / height)
+    double angle = 40.0;       // horizontal field of view, degrees
+    double azimuth = 0.0;      // degrees around the up axis, 0: looking from +z (y up) / -y (z up)
+    double elevation = 10.0;   // degrees above the horizon
+    bool zUp = false;          // up=y|z
     V3 color{0.30, 0.18, 0.10};
     V3 scalpColor{0.85, 0.70, 0.60};
     V3 background{1.0, 1.0, 1.0};
@@ -51,7 +66,8 @@ struct Options {
 
 const char* const kHelp =
     "mode=scene|include: a complete scene (default) or declarations only (HM_Hair, HM_Scalp, ...)\n"
-    "primitive=cones|sweep: cone + joint sphere per segment (default, fast) or one linear sphere_sweep a strand\n"
+    "primitive=cones|sweep: cone + joint sphere per segment (default, fast) or one linear "
+    "sphere_sweep a strand\n"
     "strand-step=N: export every Nth strand (default 1)\n"
     "max-strands=N: at most N strands, evenly spread (default 0: all)\n"
     "point-step=N: keep every Nth point of a strand, and its tip (default 1)\n"
@@ -100,18 +116,22 @@ std::string parseOptions(const HMExportRequest* r, Options& o)
         std::string k = r->options[i].key ? r->options[i].key : "";
         const char* v = r->options[i].value ? r->options[i].value : "";
         double d = 0;
-        auto number = [&](double lo, double hi) {
-            return parseNumber(v, d) && d >= lo && d <= hi;
-        };
+        auto number = [&](double lo, double hi) { return parseNumber(v, d) && d >= lo && d <= hi; };
         auto bad = [&] { return "option " + k + "=" + v + " is out of range or malformed"; };
         if (k == "mode") {
-            if (!std::strcmp(v, "scene")) o.scene = true;
-            else if (!std::strcmp(v, "include")) o.scene = false;
-            else return "mode must be scene or include, not '" + std::string(v) + "'";
+            if (!std::strcmp(v, "scene"))
+                o.scene = true;
+            else if (!std::strcmp(v, "include"))
+                o.scene = false;
+            else
+                return "mode must be scene or include, not '" + std::string(v) + "'";
         } else if (k == "primitive") {
-            if (!std::strcmp(v, "cones")) o.sweep = false;
-            else if (!std::strcmp(v, "sweep")) o.sweep = true;
-            else return "primitive must be cones or sweep, not '" + std::string(v) + "'";
+            if (!std::strcmp(v, "cones"))
+                o.sweep = false;
+            else if (!std::strcmp(v, "sweep"))
+                o.sweep = true;
+            else
+                return "primitive must be cones or sweep, not '" + std::string(v) + "'";
         } else if (k == "strand-step") {
             if (!number(1, 1e9) || d != std::floor(d)) return bad();
             o.strandStep = long(d);
@@ -128,9 +148,12 @@ std::string parseOptions(const HMExportRequest* r, Options& o)
             if (!number(0, 1e30)) return bad();
             o.minRadius = d;
         } else if (k == "scalp") {
-            if (!std::strcmp(v, "1")) o.scalp = true;
-            else if (!std::strcmp(v, "0")) o.scalp = false;
-            else return "scalp must be 1 or 0";
+            if (!std::strcmp(v, "1"))
+                o.scalp = true;
+            else if (!std::strcmp(v, "0"))
+                o.scalp = false;
+            else
+                return "scalp must be 1 or 0";
         } else if (k == "aspect") {
             if (!number(0.01, 100)) return bad();
             o.aspect = d;
@@ -144,9 +167,12 @@ std::string parseOptions(const HMExportRequest* r, Options& o)
             if (!number(-89, 89)) return bad();
             o.elevation = d;
         } else if (k == "up") {
-            if (!std::strcmp(v, "y")) o.zUp = false;
-            else if (!std::strcmp(v, "z")) o.zUp = true;
-            else return "up must be y or z";
+            if (!std::strcmp(v, "y"))
+                o.zUp = false;
+            else if (!std::strcmp(v, "z"))
+                o.zUp = true;
+            else
+                return "up must be y or z";
         } else if (k == "color") {
             if (!parseColor(v, o.color)) return "color must be R,G,B in [0, 1]";
         } else if (k == "scalp-color") {
@@ -154,8 +180,10 @@ std::string parseOptions(const HMExportRequest* r, Options& o)
         } else if (k == "background") {
             if (!parseColor(v, o.background)) return "background must be R,G,B in [0, 1]";
         } else {
-            return "unknown option '" + k + "' (known: mode, primitive, strand-step, max-strands, point-step, "
-                   "width-scale, min-radius, scalp, aspect, angle, azimuth, elevation, up, color, scalp-color, "
+            return "unknown option '" + k +
+                   "' (known: mode, primitive, strand-step, max-strands, point-step, "
+                   "width-scale, min-radius, scalp, aspect, angle, azimuth, elevation, up, color, "
+                   "scalp-color, "
                    "background)";
         }
     }
@@ -204,7 +232,8 @@ int exportPov(const HMExportRequest* r, char* msg, std::size_t msgSize)
     const HMStrandsView* s = r->strands;
     if (!s || !s->offsets || (s->pointCount && !s->points))
         return fail(msg, msgSize, HM_PLUGIN_ERROR_INVALID_ARGUMENT, "no strands to export");
-    const HMMeshView* mesh = (o.scalp && r->mesh && r->mesh->scalpTriangleCount) ? r->mesh : nullptr;
+    const HMMeshView* mesh =
+        (o.scalp && r->mesh && r->mesh->scalpTriangleCount) ? r->mesh : nullptr;
 
     long step = o.strandStep;
     if (o.maxStrands > 0 && s->strandCount / std::size_t(step) > std::size_t(o.maxStrands))
@@ -229,7 +258,8 @@ int exportPov(const HMExportRequest* r, char* msg, std::size_t msgSize)
     for (std::size_t i = 0; i < s->strandCount; i += std::size_t(step)) {
         int64_t a = s->offsets[i], b = s->offsets[i + 1];
         if (a < 0 || b < a || std::size_t(b) > s->pointCount)
-            return fail(msg, msgSize, HM_PLUGIN_ERROR_INVALID_ARGUMENT, "strand offsets are inconsistent");
+            return fail(msg, msgSize, HM_PLUGIN_ERROR_INVALID_ARGUMENT,
+                        "strand offsets are inconsistent");
         for (int64_t k = a; k < b; ++k) {
             V3 p = point(std::size_t(k));
             if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
@@ -248,7 +278,9 @@ int exportPov(const HMExportRequest* r, char* msg, std::size_t msgSize)
 
     const std::string tmp = std::string(r->path) + ".tmp";
     std::FILE* f = std::fopen(tmp.c_str(), "w");
-    if (!f) return fail(msg, msgSize, HM_PLUGIN_ERROR_IO, std::string("cannot create ") + tmp + ": " + std::strerror(errno));
+    if (!f)
+        return fail(msg, msgSize, HM_PLUGIN_ERROR_IO,
+                    std::string("cannot create ") + tmp + ": " + std::strerror(errno));
     std::setvbuf(f, nullptr, _IOFBF, 1 << 20);
     Out out(f);
     auto abandon = [&](int code, const std::string& what) {
@@ -259,8 +291,8 @@ int exportPov(const HMExportRequest* r, char* msg, std::size_t msgSize)
 
     out.printf("// POV-Ray 3.7 %s written by the libhairmesh povray plugin: %zu of %zu strands.\n",
                o.scene ? "scene" : "include file", exported, s->strandCount);
-    out.printf("// Mesh units, %s up. Radii are half the strand widths (diameters)%s.\n", o.zUp ? "z" : "y",
-               o.widthScale != 1.0 ? ", scaled" : "");
+    out.printf("// Mesh units, %s up. Radii are half the strand widths (diameters)%s.\n",
+               o.zUp ? "z" : "y", o.widthScale != 1.0 ? ", scaled" : "");
     out.printf("// Points are dense strand samples joined by straight segments.\n");
     if (o.scene) {
         out.printf("#version 3.7;\nglobal_settings { assumed_gamma 1.0 }\n");
@@ -324,14 +356,16 @@ int exportPov(const HMExportRequest* r, char* msg, std::size_t msgSize)
                 if (k == b - 1) break;
             }
         }
-        if (r->progress && (++done & 1023) == 0 && !r->progress(r->progressData, double(done) / double(exported)))
+        if (r->progress && (++done & 1023) == 0 &&
+            !r->progress(r->progressData, double(done) / double(exported)))
             return abandon(HM_PLUGIN_ERROR_CANCELLED, "cancelled");
     }
     out.printf("  texture { HM_Hair_Texture }\n}\n");
 
     if (mesh) {
         out.printf("#ifndef (HM_Scalp_Texture)\n#declare HM_Scalp_Texture = texture {\n"
-                   "    pigment { color rgb <%.4g,%.4g,%.4g> }\n    finish { ambient 0.08 diffuse 0.8 }\n}\n#end\n",
+                   "    pigment { color rgb <%.4g,%.4g,%.4g> }\n    finish { ambient 0.08 diffuse "
+                   "0.8 }\n}\n#end\n",
                    o.scalpColor.x, o.scalpColor.y, o.scalpColor.z);
         out.printf("#declare HM_Scalp = mesh2 {\n  vertex_vectors { %zu", mesh->vertexCount);
         for (std::size_t v = 0; v < mesh->vertexCount; ++v) {
@@ -344,7 +378,8 @@ int exportPov(const HMExportRequest* r, char* msg, std::size_t msgSize)
             const int32_t* tri = mesh->scalpTriangles + 3 * t;
             for (int c = 0; c < 3; ++c)
                 if (tri[c] < 0 || std::size_t(tri[c]) >= mesh->vertexCount)
-                    return abandon(HM_PLUGIN_ERROR_INVALID_ARGUMENT, "scalp triangle " + std::to_string(t) + " has a bad index");
+                    return abandon(HM_PLUGIN_ERROR_INVALID_ARGUMENT,
+                                   "scalp triangle " + std::to_string(t) + " has a bad index");
             out.printf(t % 6 ? ", <%d,%d,%d>" : ",\n    <%d,%d,%d>", tri[0], tri[1], tri[2]);
         }
         out.printf(" }\n  texture { HM_Scalp_Texture }\n}\n");
@@ -364,8 +399,9 @@ int exportPov(const HMExportRequest* r, char* msg, std::size_t msgSize)
         V3 dir = o.zUp ? V3{std::sin(az) * std::cos(el), -std::cos(az) * std::cos(el), std::sin(el)}
                        : V3{std::sin(az) * std::cos(el), std::sin(el), std::cos(az) * std::cos(el)};
         V3 eye = c + dir * dist;
-        V3 side = normalize(cross(dir * -1.0, up));  // screen right in a right-handed view
-        out.printf("// Right-handed view: 'right -x*aspect' mirrors POV-Ray's left-handed default.\n");
+        V3 side = normalize(cross(dir * -1.0, up)); // screen right in a right-handed view
+        out.printf(
+            "// Right-handed view: 'right -x*aspect' mirrors POV-Ray's left-handed default.\n");
         out.printf("camera {\n  perspective\n  location ");
         out.vec(eye);
         out.printf("\n  sky ");
@@ -378,7 +414,8 @@ int exportPov(const HMExportRequest* r, char* msg, std::size_t msgSize)
         out.printf(" color rgb <1,1,1> }\nlight_source { ");
         out.vec(eye - side * (0.8 * dist));
         out.printf(" color rgb <0.35,0.35,0.4> shadowless }\n");
-        out.printf("background { color rgb <%.4g,%.4g,%.4g> }\n", o.background.x, o.background.y, o.background.z);
+        out.printf("background { color rgb <%.4g,%.4g,%.4g> }\n", o.background.x, o.background.y,
+                   o.background.z);
         out.printf("object { HM_Hair }\n");
         if (mesh) out.printf("object { HM_Scalp }\n");
     }
@@ -386,12 +423,14 @@ int exportPov(const HMExportRequest* r, char* msg, std::size_t msgSize)
     if (std::fclose(f) != 0) bad = true;
     if (bad) {
         std::remove(tmp.c_str());
-        return fail(msg, msgSize, HM_PLUGIN_ERROR_IO, std::string("writing ") + tmp + " failed: " + std::strerror(errno));
+        return fail(msg, msgSize, HM_PLUGIN_ERROR_IO,
+                    std::string("writing ") + tmp + " failed: " + std::strerror(errno));
     }
     if (std::rename(tmp.c_str(), r->path) != 0) {
         int e = errno;
         std::remove(tmp.c_str());
-        return fail(msg, msgSize, HM_PLUGIN_ERROR_IO, std::string("cannot rename to ") + r->path + ": " + std::strerror(e));
+        return fail(msg, msgSize, HM_PLUGIN_ERROR_IO,
+                    std::string("cannot rename to ") + r->path + ": " + std::strerror(e));
     }
     return HM_PLUGIN_OK;
 }
@@ -422,10 +461,20 @@ int init(const HMPluginHost* host, char* msg, std::size_t size)
 const char* const kExtensions[] = {".pov", ".inc", nullptr};
 
 const HMPluginDescriptor kDescriptor = {
-    sizeof(HMPluginDescriptor), HM_PLUGIN_ABI_VERSION, HM_PLUGIN_FLAG_NEEDS_STRANDS,
-    "povray", "POV-Ray 3.7 scene or include file (cones and spheres, mesh2 scalp)", kExtensions, kHelp,
-    init, nullptr, exportFile};
+    sizeof(HMPluginDescriptor),
+    HM_PLUGIN_ABI_VERSION,
+    HM_PLUGIN_FLAG_NEEDS_STRANDS,
+    "povray",
+    "POV-Ray 3.7 scene or include file (cones and spheres, mesh2 scalp)",
+    kExtensions,
+    kHelp,
+    init,
+    nullptr,
+    exportFile};
 
 } // namespace
 
-extern "C" HM_PLUGIN_EXPORT const HMPluginDescriptor* hmPluginEntry(void) { return &kDescriptor; }
+extern "C" HM_PLUGIN_EXPORT const HMPluginDescriptor* hmPluginEntry(void)
+{
+    return &kDescriptor;
+}

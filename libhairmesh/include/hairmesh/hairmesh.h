@@ -122,7 +122,8 @@ HM_INLINE void hmInitContextArguments(HMContextArguments* a)
 HM_API HMContext hmNewContext(const HMContextArguments* args);
 HM_API HMError hmRetainContext(HMContext context);
 HM_API HMError hmReleaseContext(HMContext context);
-HM_API HMError hmSetContextErrorFunction(HMContext context, HMErrorFunction function, void* userData);
+HM_API HMError hmSetContextErrorFunction(HMContext context, HMErrorFunction function,
+                                         void* userData);
 
 /* ---- Plugins (exporters) ------------------------------------------------------------------ */
 
@@ -360,8 +361,8 @@ HM_API HMError hmInsertMeshLayer(HMMesh mesh, const int32_t* faces, size_t faceC
 HM_API HMError hmRemoveMeshLayer(HMMesh mesh, const int32_t* faces, size_t faceCount,
                                  HMEditResult* result);
 /* faces NULL / 0: every face using the vertex gets its own copy. */
-HM_API HMError hmSeparateMeshVertex(HMMesh mesh, int32_t vertex, const int32_t* faces, size_t faceCount,
-                                    HMEditResult* result);
+HM_API HMError hmSeparateMeshVertex(HMMesh mesh, int32_t vertex, const int32_t* faces,
+                                    size_t faceCount, HMEditResult* result);
 HM_API HMError hmSeparateMeshEdges(HMMesh mesh, const int32_t* edges, size_t edgeCount,
                                    HMEditResult* result);
 
@@ -461,8 +462,9 @@ HM_INLINE void hmInitSolveResult(HMSolveResult* r)
  * maxIterations is no error: result->success is 0 and the improved positions are written. */
 HM_API HMError hmSolveInternal(HMMesh mesh, const HMSolveArguments* args, HMSolveResult* result);
 /* Moves fixed vertices ids[i] to packed xyz, then solves; all or nothing. */
-HM_API HMError hmMoveExternalVertices(HMMesh mesh, const int32_t* ids, const double* xyz, size_t count,
-                                      const HMSolveArguments* args, HMSolveResult* result);
+HM_API HMError hmMoveExternalVertices(HMMesh mesh, const int32_t* ids, const double* xyz,
+                                      size_t count, const HMSolveArguments* args,
+                                      HMSolveResult* result);
 /* Drops the process-wide cache of assembled systems. */
 HM_API HMError hmReleaseSolverCache(void);
 
@@ -564,15 +566,16 @@ typedef enum HMStyleKind {
 
 /* A style document from JSON text (length bytes; name is used in messages, may be NULL) or a
  * file. HM_ERROR_PARSE messages read "name:line:column: ...". */
-HM_API HMStyle hmNewStyleFromJson(HMContext context, const char* text, size_t length, const char* name);
+HM_API HMStyle hmNewStyleFromJson(HMContext context, const char* text, size_t length,
+                                  const char* name);
 HM_API HMStyle hmReadStyle(HMContext context, const char* path);
 HM_API HMError hmRetainStyle(HMStyle style);
 HM_API HMError hmReleaseStyle(HMStyle style);
 HM_API HMError hmGetStyleKind(HMStyle style, HMStyleKind* kind);
 /* Styles strands in place (STYLE: its operations; GROUPS: each group's style on its strands).
  * The strands need an embedding of this mesh; on error they are left as they were. */
-HM_API HMError hmApplyStyle(HMStrands strands, HMMesh mesh, HMStyle style, HMProgressFunction progress,
-                            void* progressUserData);
+HM_API HMError hmApplyStyle(HMStrands strands, HMMesh mesh, HMStyle style,
+                            HMProgressFunction progress, void* progressUserData);
 /* Strands for any style document: a style applied to grown strands, hair groups, wisps or
  * cylinders; defaults (may be NULL) give the growth and synthesis options the document omits. */
 HM_API HMStrands hmGrowStyledStrands(HMMesh mesh, HMStyle style, const HMGrowArguments* defaults);

@@ -13,15 +13,17 @@
 
 namespace hairmesh {
 
-namespace internal { struct Plugin; }
+namespace internal {
+struct Plugin;
+}
 
 struct PluginInfo {
     std::string id;
     std::string name;
-    std::string path;                     // the shared library; empty for a built-in
-    std::vector<std::string> extensions;  // lower case with the dot
+    std::string path;                    // the shared library; empty for a built-in
+    std::vector<std::string> extensions; // lower case with the dot
     std::string optionHelp;
-    uint32_t flags = 0;                   // HMPluginFlags
+    uint32_t flags = 0; // HMPluginFlags
     bool builtIn = false;
 };
 
@@ -40,8 +42,8 @@ private:
 };
 
 struct ExportOptions {
-    std::string pluginId;  // empty: choose by the path's extension
-    std::vector<std::pair<std::string, std::string>> options;  // passed to the exporter
+    std::string pluginId; // empty: choose by the path's extension
+    std::vector<std::pair<std::string, std::string>> options; // passed to the exporter
     ProgressFn progress;
 };
 
@@ -68,9 +70,9 @@ public:
     std::vector<std::string> loadDefaultFolders();
     const std::vector<std::string>& defaultRejections() const;
 
-    std::vector<PluginRef> plugins() const;  // registration order, built-ins first
+    std::vector<PluginRef> plugins() const; // registration order, built-ins first
     PluginRef find(const std::string& id) const;
-    PluginRef findByExtension(const std::string& path) const;  // by the path's extension
+    PluginRef findByExtension(const std::string& path) const; // by the path's extension
     // Removes a plugin from the registry; its library stays loaded while a PluginRef or an
     // export holds it. Returns false when no plugin has that id.
     bool unregister(const std::string& id);
@@ -95,7 +97,8 @@ HAIRMESH_API std::string pluginFolder();
 HAIRMESH_API void exportFile(const std::string& path, const Strands* strands, const HairMesh* mesh,
                              const ExportOptions& options = {});
 // Calls one plugin directly (what PluginRegistry::exportFile does once it chose it).
-HAIRMESH_API void exportFile(const PluginRef& plugin, const std::string& path, const Strands* strands,
-                             const HairMesh* mesh, const ExportOptions& options = {});
+HAIRMESH_API void exportFile(const PluginRef& plugin, const std::string& path,
+                             const Strands* strands, const HairMesh* mesh,
+                             const ExportOptions& options = {});
 
 } // namespace hairmesh
