@@ -112,7 +112,7 @@ EditResult layerInsert(HairMesh& mesh, Span<const int32_t> faces, const LayerIns
 EditResult layerRemove(HairMesh& mesh, Span<const int32_t> faces)
 {
     static const char* op = "layer remove";
-    const MeshData& m = mesh.data();
+    MeshData& m = mesh.data();  // changed only in the apply phase at the end
     std::vector<int32_t> seeds;
     int32_t k = commonLayer(m, faces, op, seeds);
     if (k == 0)
@@ -120,43 +120,72 @@ EditResult layerRemove(HairMesh& mesh, Span<const int32_t> faces)
                    "use face delete to remove root faces");
     const std::vector<uint8_t> in = connectedBundles(m, k, seeds);
     const std::size_t B = m.arity.size();
+    const std::size_t V = m.positions.size();
 
-    auto d = std::make_unique<MeshData>();
-    d->positions = m.positions;
-    d->parent = m.parent;
-    d->layer = m.layer;
-    d->arity = m.arity;
-    d->tip = m.tip;
-    d->corners.reserve(m.corners.size());
+    // Plan: the layer-k vertices of these bundles go (no other bundle uses them), layer k+1
+    // hangs from layer k-1, every vertex above moves down a layer.
+    std::vector<uint8_t> state(V, 0);  // 1: removed, 2: moves down
+    std::vector<int32_t> lowered;
+    std::vector<std::pair<int32_t, int32_t>> reparent;
+    std::vector<int64_t> cornerOffset(B + 1, 0);
+    std::vector<int32_t> faceOffset(B + 1, 0);
     for (std::size_t b = 0; b < B; ++b) {
-        auto first = m.corners.begin() + m.cornerOffset[b];
-        auto last = m.corners.begin() + m.cornerOffset[b + 1];
-        if (!in[b]) {
-            d->corners.insert(d->corners.end(), first, last);
-            continue;
-        }
-        const int64_t a = m.arity[b];
-        d->corners.insert(d->corners.end(), first, first + a * k);
-        d->corners.insert(d->corners.end(), first + a * (k + 1), last);
+        const int32_t a = m.arity[b], tip = m.tip[b] - (in[b] ? 1 : 0);
+        cornerOffset[b + 1] = cornerOffset[b] + int64_t(a) * (tip + 1);
+        faceOffset[b + 1] = faceOffset[b] + tip + 1;
+        if (!in[b]) continue;
+        const int32_t* f = m.face(int32_t(b), k);
+        for (int32_t i = 0; i < a; ++i) state[f[i]] = 1;
         if (m.tip[b] > k) {
-            // Layer k+1 hangs from layer k-1 now (each vertex once: parent of parent).
             const int32_t* above = m.face(int32_t(b), k + 1);
-            for (int64_t i = 0; i < a; ++i) d->parent[above[i]] = m.parent[m.parent[above[i]]];
+            for (int32_t i = 0; i < a; ++i) reparent.push_back({above[i], m.parent[m.parent[above[i]]]});
         }
-        d->tip[b] -= 1;
+        for (const int32_t* c = f + a; c != m.corners.data() + m.cornerOffset[b + 1]; ++c)
+            if (!state[*c]) { state[*c] = 2; lowered.push_back(*c); }
     }
-    d->rebuildOffsets();
     EditResult r;
-    // The layer-k vertices of these bundles are used by nothing now; compaction drops them
-    // (their children were re-parented first, so no parent dangles).
-    d->compactVertices(&r.vertexMap);
+    r.vertexMap.assign(V, -1);
+    int32_t count = 0;
+    for (std::size_t v = 0; v < V; ++v)
+        if (state[v] != 1) r.vertexMap[v] = count++;
     r.faceMap.reserve(std::size_t(m.faceOffset.back()));
     for (std::size_t b = 0; b < B; ++b)
         for (int32_t l = 0; l <= m.tip[b]; ++l) {
             int32_t nl = !in[b] || l < k ? l : l == k ? -1 : l - 1;
-            r.faceMap.push_back(nl < 0 ? -1 : d->faceOffset[b] + nl);
+            r.faceMap.push_back(nl < 0 ? -1 : faceOffset[b] + nl);
         }
-    return commit(mesh, std::move(d), std::move(r), true);
+    prepareResult(r, std::size_t(count), std::size_t(faceOffset[B]));
+
+    // Apply: nothing below throws; every array is compacted forward, in place.
+    for (auto [v, p] : reparent) m.parent[v] = p;
+    for (int32_t v : lowered) --m.layer[v];
+    for (std::size_t v = 0; v < V; ++v) {
+        const int32_t n = r.vertexMap[v];
+        if (n < 0) continue;
+        const int32_t p = m.parent[v];
+        m.positions[n] = m.positions[v];
+        m.layer[n] = m.layer[v];
+        m.parent[n] = p < 0 ? -1 : r.vertexMap[p];
+    }
+    m.positions.resize(std::size_t(count));
+    m.parent.resize(std::size_t(count));
+    m.layer.resize(std::size_t(count));
+    int32_t* c = m.corners.data();
+    int64_t w = 0;
+    for (std::size_t b = 0; b < B; ++b) {
+        const int64_t a = m.arity[b];
+        for (int32_t l = 0; l <= m.tip[b]; ++l) {
+            if (in[b] && l == k) continue;
+            const int64_t src = m.cornerOffset[b] + a * l;
+            for (int64_t i = 0; i < a; ++i) c[w++] = r.vertexMap[c[src + i]];
+        }
+        m.tip[b] -= in[b] ? 1 : 0;
+    }
+    m.corners.resize(std::size_t(w));
+    std::copy(cornerOffset.begin(), cornerOffset.end(), m.cornerOffset.begin());
+    std::copy(faceOffset.begin(), faceOffset.end(), m.faceOffset.begin());
+    finishInPlace(mesh, r);
+    return r;
 }
 
 } // namespace hairmesh
