@@ -1,8 +1,8 @@
 // Topology edits (issue 3) on a 10-layer mesh with 20,000 root faces (a 200 x 100 grid of
 // quads): layer insert, vertex/edge separate and weld. Each edit is transactional, so it costs
 // at least one copy of the mesh core; the peer measured in the same run is that floor, a
-// snapshot (HairMesh copy), plus validate() for scale. Median of repeated runs, each on a fresh
-// copy (the copy is not timed).
+// snapshot (HairMesh copy), plus validate() for scale. Median and fastest of repeated runs, each
+// on a fresh copy (the copy is not timed), plus steady-state rows on one mesh edited back and forth.
 #include <hairmesh/hairmesh.hpp>
 
 #include <algorithm>
@@ -43,8 +43,18 @@ HairMesh makeMesh()
     return HairMesh::fromDescriptor(d);
 }
 
-// Median milliseconds of fn over runs, each on a fresh copy of base.
-double timeEdit(const HairMesh& base, const std::function<void(HairMesh&)>& fn, int runs = 15)
+// Median and fastest milliseconds of fn over runs, each on a fresh copy of base. The fastest
+// is the better estimate of the cost itself on a shared, loaded machine.
+struct Ms {
+    double median, best;
+};
+Ms summary(std::vector<double> ms)
+{
+    std::sort(ms.begin(), ms.end());
+    return {ms[ms.size() / 2], ms[0]};
+}
+
+Ms timeEdit(const HairMesh& base, const std::function<void(HairMesh&)>& fn, int runs = 21)
 {
     std::vector<double> ms;
     for (int r = 0; r < runs; ++r) {
@@ -54,11 +64,10 @@ double timeEdit(const HairMesh& base, const std::function<void(HairMesh&)>& fn, 
         ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
         if (!m.validate().empty()) { std::fprintf(stderr, "edit broke the mesh\n"); std::exit(1); }
     }
-    std::sort(ms.begin(), ms.end());
-    return ms[ms.size() / 2];
+    return summary(ms);
 }
 
-double timeIt(const std::function<void()>& fn, int runs = 15)
+Ms timeIt(const std::function<void()>& fn, int runs = 21)
 {
     std::vector<double> ms;
     for (int r = 0; r < runs; ++r) {
@@ -66,8 +75,7 @@ double timeIt(const std::function<void()>& fn, int runs = 15)
         fn();
         ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     }
-    std::sort(ms.begin(), ms.end());
-    return ms[ms.size() / 2];
+    return summary(ms);
 }
 
 } // namespace
@@ -79,8 +87,8 @@ int main()
                 base.layerCount() - 1, base.vertexCount(), base.faceCount(), base.cornerCount());
 
     volatile std::size_t sink = 0;
-    const double copy = timeIt([&] { HairMesh c = base; sink = sink + c.vertexCount(); });
-    const double validate = timeIt([&] { sink = sink + base.validate().size(); }, 5);
+    const Ms copy = timeIt([&] { HairMesh c = base; sink = sink + c.vertexCount(); });
+    const Ms validate = timeIt([&] { sink = sink + base.validate().size(); }, 5);
 
     // The cut: the column of edges at x = 100 on layer 1, boundary to boundary (100 edges).
     std::vector<Edge> cut;
@@ -115,7 +123,7 @@ int main()
 
     struct Row {
         const char* what;
-        double ms;
+        Ms ms;
     };
     std::vector<Row> rows = {
         {"layer insert below layer 5 (all 20,000 faces connected)",
@@ -140,7 +148,8 @@ int main()
         HairMesh m = start;
         there(m);
         back(m);  // warm-up: grow the arrays
-        return timeIt([&] { there(m); back(m); }) / 2.0;
+        Ms t = timeIt([&] { there(m); back(m); });
+        return Ms{t.median / 2.0, t.best / 2.0};
     };
     rows.push_back({"steady state: vertex separate + vertex weld back, per edit",
                     repeated(base, [&](HairMesh& m) { vertexSeparate(m, centre); },
@@ -160,9 +169,11 @@ int main()
                 undone == base ? "yes" : "NO", uncut == base ? "yes" : "NO");
 
     std::printf("(rows without 'steady state': the first edit on a fresh snapshot copy, which also grows its arrays)\n\n");
-    std::printf("| operation | median ms | vs snapshot copy |\n|---|---:|---:|\n");
-    for (const Row& r : rows) std::printf("| %s | %.2f | %.1fx |\n", r.what, r.ms, r.ms / copy);
-    std::printf("| peer: snapshot (HairMesh copy) | %.2f | 1.0x |\n", copy);
-    std::printf("| for scale: validate() | %.2f | %.1fx |\n", validate, validate / copy);
+    std::printf("| operation | median ms | fastest ms | fastest vs snapshot copy |\n|---|---:|---:|---:|\n");
+    for (const Row& r : rows)
+        std::printf("| %s | %.2f | %.2f | %.1fx |\n", r.what, r.ms.median, r.ms.best, r.ms.best / copy.best);
+    std::printf("| peer: snapshot (HairMesh copy) | %.2f | %.2f | 1.0x |\n", copy.median, copy.best);
+    std::printf("| for scale: validate() | %.2f | %.2f | %.1fx |\n", validate.median, validate.best,
+                validate.best / copy.best);
     return 0;
 }
