@@ -253,6 +253,46 @@ static void testVersionAndErrors(void)
     CHECK(hmGetMaxThreads() >= 1);
 }
 
+static void testGeometry(void)
+{
+    /* An L-shaped (concave) hexagon in the plane y = 2: area 3, weights reproduce x. */
+    double l3[18] = {0, 2, 0, 2, 2, 0, 2, 2, 1, 1, 2, 1, 1, 2, 2, 0, 2, 2};
+    double l2[12] = {0, 0, 2, 0, 2, 1, 1, 1, 1, 2, 0, 2};
+    double x[3] = {0.5, 2.0, 1.5}, w[6], area = 0, sum = 0, px = 0, pz = 0, triArea = 0;
+    int32_t t[12];
+    size_t i;
+    OK(hmGetPolygonArea(l3, 6, &area));
+    CHECK(fabs(area - 3.0) < 1e-12);
+    OK(hmGetMeanValueCoordinates(w, l3, 6, x));
+    for (i = 0; i < 6; ++i) {
+        sum += w[i];
+        px += w[i] * l3[3 * i];
+        pz += w[i] * l3[3 * i + 2];
+    }
+    CHECK(fabs(sum - 1.0) < 1e-12 && fabs(px - 0.5) < 1e-12 && fabs(pz - 1.5) < 1e-12);
+    OK(hmTriangulatePolygon(t, l2, 6));
+    for (i = 0; i < 4; ++i) {
+        const double* a = l2 + 2 * t[3 * i];
+        const double* b = l2 + 2 * t[3 * i + 1];
+        const double* c = l2 + 2 * t[3 * i + 2];
+        triArea += fabs((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1])) / 2;
+    }
+    /* The ears tile the polygon: their areas add up to its area (no triangle outside). */
+    CHECK(fabs(triArea - 3.0) < 1e-12);
+    EXPECT_CODE(hmGetPolygonArea(l3, 2, &area), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmGetPolygonArea(l3, SIZE_MAX, &area), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmGetPolygonArea(NULL, 6, &area), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmGetPolygonArea(l3, 6, NULL), HM_ERROR_INVALID_ARGUMENT);
+    x[0] = nan("");
+    EXPECT_CODE(hmGetMeanValueCoordinates(w, l3, 6, x), HM_ERROR_INVALID_ARGUMENT);
+    l3[4] = INFINITY;
+    EXPECT_CODE(hmGetPolygonArea(l3, 6, &area), HM_ERROR_INVALID_ARGUMENT);
+    l2[3] = nan("");
+    EXPECT_CODE(hmTriangulatePolygon(t, l2, 6), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmTriangulatePolygon(t, l2, SIZE_MAX), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmTriangulatePolygon(NULL, l2, 6), HM_ERROR_INVALID_ARGUMENT);
+}
+
 static void testContexts(void)
 {
     HMContextArguments a;
@@ -1437,6 +1477,7 @@ int main(int argc, char** argv)
     gPlugins = argv[4];
 
     testVersionAndErrors();
+    testGeometry();
     testContexts();
     hmInitContextArguments(&a);
     a.flags = HM_CONTEXT_FLAG_NO_DEFAULT_PLUGINS;
