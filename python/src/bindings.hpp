@@ -29,15 +29,14 @@ static_assert(sizeof(Vec3) == 3 * sizeof(double), "positions are exposed as (V, 
 // anchor takes the old buffer over (the views stay valid), drops the reference, and makes the
 // arrays it handed out read-only: a stale view can be read but never silently written.
 struct ViewAnchor {
-    py::object owner;                 // None once detached
-    std::shared_ptr<void> detached;   // a std::vector<T> holding the old buffer once detached
-    std::vector<py::weakref> arrays;  // arrays created with this anchor as base
+    py::object owner;                // None once detached
+    std::shared_ptr<void> detached;  // a std::vector<T> holding the old buffer once detached
+    std::vector<py::weakref> arrays; // arrays created with this anchor as base
     bool writable = true;
 };
 
 // One exposed std::vector<T> of a wrapped object.
-template <typename T>
-class ViewSlot {
+template <typename T> class ViewSlot {
 public:
     // A C-contiguous numpy array of the given dtype and shape on vec's memory (the caller
     // makes the shape match the bytes). Its base is this slot's anchor.
@@ -55,8 +54,8 @@ public:
 
 private:
     ViewAnchor* anchor(py::object& holder) const;
-    py::object mAnchor;      // a weakref to the current anchor (None when there is none)
-    bool mPending = false;   // detach() moved the buffer out; settle() must run
+    py::object mAnchor;    // a weakref to the current anchor (None when there is none)
+    bool mPending = false; // detach() moved the buffer out; settle() must run
 };
 
 // Readers and writers of one wrapped object. Long operations release the GIL, so another
@@ -121,8 +120,7 @@ struct PyStrands {
 // Runs a mesh operation that may reallocate the positions: views are detached before it and
 // re-attached after it when the topology revision did not change (geometry-only edits, refused
 // operations), else left detached and read-only.
-template <typename Fn>
-auto editMesh(PyMesh& m, Fn&& fn) -> decltype(fn())
+template <typename Fn> auto editMesh(PyMesh& m, Fn&& fn) -> decltype(fn())
 {
     const uint64_t revision = m.mesh.topologyRevision();
     m.positions.detach(m.positionVector());
@@ -152,8 +150,7 @@ private:
 
 // Runs fn() with the GIL released, turning a cancellation caused by a callback exception into
 // that exception.
-template <typename Fn>
-auto withoutGil(Progress& progress, Fn&& fn) -> decltype(fn())
+template <typename Fn> auto withoutGil(Progress& progress, Fn&& fn) -> decltype(fn())
 {
     try {
         py::gil_scoped_release release;
@@ -166,8 +163,7 @@ auto withoutGil(Progress& progress, Fn&& fn) -> decltype(fn())
 
 // Numpy helpers.
 py::array readOnly(py::array a);
-template <typename T>
-py::array_t<T> copyArray(const T* data, std::size_t n)
+template <typename T> py::array_t<T> copyArray(const T* data, std::size_t n)
 {
     py::array_t<T> a(static_cast<py::ssize_t>(n));
     if (n) std::memcpy(a.mutable_data(), data, n * sizeof(T));
@@ -182,11 +178,12 @@ void bindErrors(py::module_& m);
 void bindViews(py::module_& m);
 void bindMesh(py::module_& m);
 void bindStrands(py::module_& m);
-void bindExtensions(py::module_& m);  // operations that landed after the foundation
+void bindExtensions(py::module_& m); // operations that landed after the foundation
 void bindStyle(py::module_& m);
 // grow(), or growStyled() when style is not None (style.cpp converts it with the GIL held);
 // the returned function runs without the GIL.
-std::function<Strands()> prepareGrow(const HairMesh& mesh, const GrowOptions& options, const py::object& style);
+std::function<Strands()> prepareGrow(const HairMesh& mesh, const GrowOptions& options,
+                                     const py::object& style);
 
 } // namespace python
 } // namespace hairmesh

@@ -20,10 +20,13 @@ struct PyBundle {
     int32_t arity = 0;
     int32_t tip = 0;
     int32_t firstFace = 0;
-    py::array_t<int32_t> faces;  // (tip + 1, arity)
+    py::array_t<int32_t> faces; // (tip + 1, arity)
 };
 
-std::unique_ptr<PyMesh> wrap(HairMesh m) { return std::make_unique<PyMesh>(std::move(m)); }
+std::unique_ptr<PyMesh> wrap(HairMesh m)
+{
+    return std::make_unique<PyMesh>(std::move(m));
+}
 
 ObjOptions objOptions(const py::object& group)
 {
@@ -32,7 +35,8 @@ ObjOptions objOptions(const py::object& group)
     if (py::isinstance<py::str>(group)) {
         o.groups.push_back(group.cast<std::string>());
     } else {
-        for (py::handle g : group) o.groups.push_back(py::cast<std::string>(g));
+        for (py::handle g : group)
+            o.groups.push_back(py::cast<std::string>(g));
     }
     return o;
 }
@@ -41,7 +45,8 @@ ExtrudeOptions extrudeOptions(const py::object& distance, const py::object& tran
                               const py::object& positions, bool connect)
 {
     int given = int(!distance.is_none()) + int(!translation.is_none()) + int(!positions.is_none());
-    if (given > 1) throw py::value_error("extrude: give at most one of distance, translation and positions");
+    if (given > 1)
+        throw py::value_error("extrude: give at most one of distance, translation and positions");
     ExtrudeOptions o;
     o.connectToExisting = connect;
     if (!translation.is_none()) {
@@ -59,10 +64,12 @@ ExtrudeOptions extrudeOptions(const py::object& distance, const py::object& tran
     return o;
 }
 
-py::array_t<int32_t> indexArray(const std::vector<int32_t>& v) { return copyArray(v.data(), v.size()); }
+py::array_t<int32_t> indexArray(const std::vector<int32_t>& v)
+{
+    return copyArray(v.data(), v.size());
+}
 
-template <typename T>
-py::array constArray(Span<const T> s)
+template <typename T> py::array constArray(Span<const T> s)
 {
     return readOnly(copyArray(s.data(), s.size()));
 }
@@ -70,8 +77,8 @@ py::array constArray(Span<const T> s)
 std::string describe(const HairMesh& m)
 {
     std::ostringstream s;
-    s << "<hairmesh.HairMesh: " << m.vertexCount() << " vertices, " << m.bundleCount() << " bundles, "
-      << m.faceCount() << " faces, " << m.layerCount() << " layers>";
+    s << "<hairmesh.HairMesh: " << m.vertexCount() << " vertices, " << m.bundleCount()
+      << " bundles, " << m.faceCount() << " faces, " << m.layerCount() << " layers>";
     return s.str();
 }
 
@@ -81,69 +88,90 @@ void bindMesh(py::module_& m)
 {
     py::enum_<VertexClass>(m, "VertexClass", "Kind of a vertex in the volume (paper section 3.3).")
         .value("ROOT", VertexClass::Root, "on the root layer (the scalp)")
-        .value("EXTERNAL", VertexClass::External, "on the volume's outer surface; artists move these")
+        .value("EXTERNAL", VertexClass::External,
+               "on the volume's outer surface; artists move these")
         .value("INTERNAL", VertexClass::Internal, "inside the volume; placed by the solver");
 
     py::class_<ExtrudeResult>(m, "ExtrudeResult", "What Face Extrude created.")
-        .def_property_readonly("new_faces", [](const ExtrudeResult& r) { return indexArray(r.newFaces); },
-                               "Face id of each new tip face, in selection order (int32 array).")
-        .def_property_readonly("new_vertices", [](const ExtrudeResult& r) { return indexArray(r.newVertices); },
-                               "The vertices created, ascending (int32 array).")
+        .def_property_readonly(
+            "new_faces", [](const ExtrudeResult& r) { return indexArray(r.newFaces); },
+            "Face id of each new tip face, in selection order (int32 array).")
+        .def_property_readonly(
+            "new_vertices", [](const ExtrudeResult& r) { return indexArray(r.newVertices); },
+            "The vertices created, ascending (int32 array).")
         .def("__repr__", [](const ExtrudeResult& r) {
             return "<hairmesh.ExtrudeResult: " + std::to_string(r.newFaces.size()) + " faces, " +
                    std::to_string(r.newVertices.size()) + " vertices>";
         });
 
-    py::class_<EditResult>(m, "EditResult",
-                           "What a topology operation did: old-to-new index maps (-1 where removed) "
-                           "so selections survive the edit, and what it created.")
-        .def_property_readonly("vertex_map", [](const EditResult& r) { return indexArray(r.vertexMap); },
-                               "Old vertex id -> new id, -1 when removed (int32 array).")
-        .def_property_readonly("face_map", [](const EditResult& r) { return indexArray(r.faceMap); },
-                               "Old face id -> new id, -1 when removed (int32 array).")
-        .def_property_readonly("new_vertices", [](const EditResult& r) { return indexArray(r.newVertices); },
-                               "Vertices the operation created (int32 array).")
-        .def_property_readonly("new_faces", [](const EditResult& r) { return indexArray(r.newFaces); },
-                               "Faces the operation created (int32 array).")
-        .def_property_readonly("vertex_origin", [](const EditResult& r) { return indexArray(r.vertexOrigin); },
-                               "New vertex id -> the old id it came from, -1 when made from several (int32 array).")
-        .def_property_readonly("face_origin", [](const EditResult& r) { return indexArray(r.faceOrigin); },
-                               "New face id -> the old id it came from, -1 when made from several (int32 array).")
-        .def_readonly("topology_revision", &EditResult::topologyRevision, "The mesh's topology revision after the edit.")
+    py::class_<EditResult>(
+        m, "EditResult",
+        "What a topology operation did: old-to-new index maps (-1 where removed) "
+        "so selections survive the edit, and what it created.")
+        .def_property_readonly(
+            "vertex_map", [](const EditResult& r) { return indexArray(r.vertexMap); },
+            "Old vertex id -> new id, -1 when removed (int32 array).")
+        .def_property_readonly(
+            "face_map", [](const EditResult& r) { return indexArray(r.faceMap); },
+            "Old face id -> new id, -1 when removed (int32 array).")
+        .def_property_readonly(
+            "new_vertices", [](const EditResult& r) { return indexArray(r.newVertices); },
+            "Vertices the operation created (int32 array).")
+        .def_property_readonly(
+            "new_faces", [](const EditResult& r) { return indexArray(r.newFaces); },
+            "Faces the operation created (int32 array).")
+        .def_property_readonly(
+            "vertex_origin", [](const EditResult& r) { return indexArray(r.vertexOrigin); },
+            "New vertex id -> the old id it came from, -1 when made from several (int32 array).")
+        .def_property_readonly(
+            "face_origin", [](const EditResult& r) { return indexArray(r.faceOrigin); },
+            "New face id -> the old id it came from, -1 when made from several (int32 array).")
+        .def_readonly("topology_revision", &EditResult::topologyRevision,
+                      "The mesh's topology revision after the edit.")
         .def("__repr__", [](const EditResult& r) {
-            return "<hairmesh.EditResult: " + std::to_string(r.newVertices.size()) + " new vertices, " +
-                   std::to_string(r.newFaces.size()) + " new faces>";
+            return "<hairmesh.EditResult: " + std::to_string(r.newVertices.size()) +
+                   " new vertices, " + std::to_string(r.newFaces.size()) + " new faces>";
         });
 
     py::class_<PySnapshot>(m, "Snapshot",
                            "A frozen copy of a HairMesh (HairMesh.snapshot()) to hand back to "
                            "HairMesh.restore() for undo.")
-        .def_property_readonly("vertex_count", [](const PySnapshot& s) { return s.mesh.vertexCount(); },
-                               "Vertices of the mesh when the snapshot was taken.")
-        .def_property_readonly("topology_revision", [](const PySnapshot& s) { return s.mesh.topologyRevision(); },
-                               "Topology revision of the mesh when the snapshot was taken.")
-        .def("hash", [](const PySnapshot& s) { return s.mesh.hash(); },
-             "Hash of the snapshot's topology and exact positions (equals HairMesh.hash() of the mesh then).")
-        .def("__repr__", [](const PySnapshot& s) { return "<hairmesh.Snapshot of " + describe(s.mesh).substr(1); });
+        .def_property_readonly(
+            "vertex_count", [](const PySnapshot& s) { return s.mesh.vertexCount(); },
+            "Vertices of the mesh when the snapshot was taken.")
+        .def_property_readonly(
+            "topology_revision", [](const PySnapshot& s) { return s.mesh.topologyRevision(); },
+            "Topology revision of the mesh when the snapshot was taken.")
+        .def(
+            "hash", [](const PySnapshot& s) { return s.mesh.hash(); },
+            "Hash of the snapshot's topology and exact positions (equals HairMesh.hash() of the "
+            "mesh then).")
+        .def("__repr__", [](const PySnapshot& s) {
+            return "<hairmesh.Snapshot of " + describe(s.mesh).substr(1);
+        });
 
     py::class_<PyBundle>(m, "Bundle",
                          "One bundle: the prisms grown from one root face. A copy; it does not "
                          "follow later edits.")
-        .def_readonly("index", &PyBundle::index, "The bundle's index (= its root face's bundle number).")
+        .def_readonly("index", &PyBundle::index,
+                      "The bundle's index (= its root face's bundle number).")
         .def_readonly("arity", &PyBundle::arity, "Corners of each of its faces.")
         .def_readonly("tip", &PyBundle::tip, "Its tip layer n_j (0: only the root face).")
-        .def_readonly("first_face", &PyBundle::firstFace, "Face id of its root face; layer k has id first_face + k.")
-        .def_readonly("faces", &PyBundle::faces,
-                      "Its faces layer by layer as vertex indices: int32 array of shape (tip + 1, arity).")
+        .def_readonly("first_face", &PyBundle::firstFace,
+                      "Face id of its root face; layer k has id first_face + k.")
+        .def_readonly(
+            "faces", &PyBundle::faces,
+            "Its faces layer by layer as vertex indices: int32 array of shape (tip + 1, arity).")
         .def("__repr__", [](const PyBundle& b) {
-            return "<hairmesh.Bundle " + std::to_string(b.index) + ": arity " + std::to_string(b.arity) + ", tip " +
-                   std::to_string(b.tip) + ">";
+            return "<hairmesh.Bundle " + std::to_string(b.index) + ": arity " +
+                   std::to_string(b.arity) + ", tip " + std::to_string(b.tip) + ">";
         });
 
-    py::class_<PyMesh> cls(m, "HairMesh",
-                           "A hair mesh (Yuksel et al. 2009): polygon layers stacked on a scalp. "
-                           "Vertices have a position, a layer and a parent on the previous layer; each "
-                           "root face starts a bundle whose face on layer k+1 sits on its face on layer k.");
+    py::class_<PyMesh> cls(
+        m, "HairMesh",
+        "A hair mesh (Yuksel et al. 2009): polygon layers stacked on a scalp. "
+        "Vertices have a position, a layer and a parent on the previous layer; each "
+        "root face starts a bundle whose face on layer k+1 sits on its face on layer k.");
     cls.def(py::init<>(), "An empty mesh.")
         .def_static(
             "from_obj",
@@ -156,7 +184,8 @@ void bindMesh(py::module_& m)
             py::arg("path"), py::arg("group") = py::none(),
             "A root-layer mesh from a polygon OBJ scalp. group: a group/object name, or a list of "
             "them, whose faces form the root layer (None: every face). Raises IoError (OSError) "
-            "when the file cannot be read and ParseError (ValueError) naming the line when it is malformed.")
+            "when the file cannot be read and ParseError (ValueError) naming the line when it is "
+            "malformed.")
         .def_static(
             "parse_obj",
             [](const std::string& text, const std::string& name, py::object group) {
@@ -180,14 +209,16 @@ void bindMesh(py::module_& m)
                 auto p = toVec3List(positions, "positions");
                 auto s = toIndexList(faceSizes, "face_sizes");
                 auto i = toIndexList(faceIndices, "face_indices");
-                return wrap(HairMesh::fromPolygons({p.data(), p.size()}, {s.data(), s.size()}, {i.data(), i.size()}));
+                return wrap(HairMesh::fromPolygons({p.data(), p.size()}, {s.data(), s.size()},
+                                                   {i.data(), i.size()}));
             },
             py::arg("positions"), py::arg("face_sizes"), py::arg("face_indices"),
             "A root-layer mesh from polygons: positions (V, 3), face_sizes (corners per face), "
             "face_indices (all faces' corners concatenated). Unused vertices are dropped.")
         .def_static(
             "from_arrays",
-            [](py::object positions, py::object parents, py::object arity, py::object tip, py::object corners) {
+            [](py::object positions, py::object parents, py::object arity, py::object tip,
+               py::object corners) {
                 MeshDescriptor d;
                 d.positions = toVec3List(positions, "positions");
                 d.parents = toIndexList(parents, "parents");
@@ -196,11 +227,14 @@ void bindMesh(py::module_& m)
                 d.corners = toIndexList(corners, "corners");
                 return wrap(HairMesh::fromDescriptor(d));
             },
-            py::arg("positions"), py::arg("parents"), py::arg("bundle_arity"), py::arg("bundle_tip"),
-            py::arg("corners"),
-            "A whole mesh from plain arrays (the inverse of to_arrays()): positions (V, 3), parents "
-            "(V,; -1 on the root layer), bundle_arity and bundle_tip (one per bundle), corners (bundle "
-            "by bundle, layer by layer, arity per face). Raises InvalidMeshError listing the violations.")
+            py::arg("positions"), py::arg("parents"), py::arg("bundle_arity"),
+            py::arg("bundle_tip"), py::arg("corners"),
+            "A whole mesh from plain arrays (the inverse of to_arrays()): positions (V, 3), "
+            "parents "
+            "(V,; -1 on the root layer), bundle_arity and bundle_tip (one per bundle), corners "
+            "(bundle "
+            "by bundle, layer by layer, arity per face). Raises InvalidMeshError listing the "
+            "violations.")
         .def(
             "to_arrays",
             [](PyMesh& s) {
@@ -208,7 +242,9 @@ void bindMesh(py::module_& m)
                 MeshDescriptor d = s.mesh.descriptor();
                 py::dict out;
                 py::array_t<double> pos({py::ssize_t(d.positions.size()), py::ssize_t(3)});
-                if (!d.positions.empty()) std::memcpy(pos.mutable_data(), d.positions.data(), d.positions.size() * sizeof(Vec3));
+                if (!d.positions.empty())
+                    std::memcpy(pos.mutable_data(), d.positions.data(),
+                                d.positions.size() * sizeof(Vec3));
                 out["positions"] = pos;
                 out["parents"] = indexArray(d.parents);
                 out["bundle_arity"] = indexArray(d.bundleArity);
@@ -227,7 +263,8 @@ void bindMesh(py::module_& m)
                 saveMesh(s.mesh, p);
             },
             py::arg("path"),
-            "Write the native .hmesh format, atomically (a temporary file renamed over the target). "
+            "Write the native .hmesh format, atomically (a temporary file renamed over the "
+            "target). "
             "An invalid mesh is refused with InvalidMeshError.")
         .def(
             "encode",
@@ -241,18 +278,22 @@ void bindMesh(py::module_& m)
             "decode",
             [](py::bytes data, const std::string& name) {
                 std::string b = data;
-                return wrap(decodeMesh(reinterpret_cast<const unsigned char*>(b.data()), b.size(), name));
+                return wrap(
+                    decodeMesh(reinterpret_cast<const unsigned char*>(b.data()), b.size(), name));
             },
-            py::arg("data"), py::arg("name") = "<bytes>", "A mesh from native .hmesh bytes (encode()'s inverse).")
+            py::arg("data"), py::arg("name") = "<bytes>",
+            "A mesh from native .hmesh bytes (encode()'s inverse).")
         .def(py::pickle(
             [](PyMesh& s) {
                 ReadGuard g(s.busy, "pickle");
                 auto bytes = encodeMesh(s.mesh);
-                return py::make_tuple(py::bytes(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+                return py::make_tuple(
+                    py::bytes(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
             },
             [](py::tuple t) {
                 std::string b = t[0].cast<py::bytes>();
-                return wrap(decodeMesh(reinterpret_cast<const unsigned char*>(b.data()), b.size(), "<pickle>"));
+                return wrap(decodeMesh(reinterpret_cast<const unsigned char*>(b.data()), b.size(),
+                                       "<pickle>"));
             }))
         .def(
             "copy",
@@ -261,44 +302,84 @@ void bindMesh(py::module_& m)
                 return wrap(HairMesh(s.mesh));
             },
             "A deep copy (its own memory).")
-        .def("__copy__", [](PyMesh& s) { ReadGuard g(s.busy, "copy"); return wrap(HairMesh(s.mesh)); })
-        .def("__deepcopy__", [](PyMesh& s, py::dict) { ReadGuard g(s.busy, "copy"); return wrap(HairMesh(s.mesh)); },
-             py::arg("memo"))
-        .def("__repr__", [](PyMesh& s) { checkNotWriting(s.busy, "repr"); return describe(s.mesh); })
+        .def("__copy__",
+             [](PyMesh& s) {
+                 ReadGuard g(s.busy, "copy");
+                 return wrap(HairMesh(s.mesh));
+             })
+        .def(
+            "__deepcopy__",
+            [](PyMesh& s, py::dict) {
+                ReadGuard g(s.busy, "copy");
+                return wrap(HairMesh(s.mesh));
+            },
+            py::arg("memo"))
+        .def("__repr__",
+             [](PyMesh& s) {
+                 checkNotWriting(s.busy, "repr");
+                 return describe(s.mesh);
+             })
         .def(
             "__eq__",
             [](PyMesh& a, py::object b) -> py::object {
-                if (!py::isinstance<PyMesh>(b)) return py::reinterpret_borrow<py::object>(Py_NotImplemented);
+                if (!py::isinstance<PyMesh>(b))
+                    return py::reinterpret_borrow<py::object>(Py_NotImplemented);
                 checkNotWriting(a.busy, "==");
                 return py::bool_(a.mesh == b.cast<PyMesh&>().mesh);
             },
             "Same topology and bitwise-equal positions.")
         .def("__ne__",
              [](PyMesh& a, py::object b) -> py::object {
-                 if (!py::isinstance<PyMesh>(b)) return py::reinterpret_borrow<py::object>(Py_NotImplemented);
+                 if (!py::isinstance<PyMesh>(b))
+                     return py::reinterpret_borrow<py::object>(Py_NotImplemented);
                  checkNotWriting(a.busy, "!=");
                  return py::bool_(a.mesh != b.cast<PyMesh&>().mesh);
              })
-        .attr("__hash__") = py::none();  // mutable: not hashable; use hash() for a digest
+        .attr("__hash__") = py::none(); // mutable: not hashable; use hash() for a digest
 
     auto counted = [](std::size_t (HairMesh::*f)() const, const char* name) {
-        return [f, name](PyMesh& s) { checkNotWriting(s.busy, name); return (s.mesh.*f)(); };
+        return [f, name](PyMesh& s) {
+            checkNotWriting(s.busy, name);
+            return (s.mesh.*f)();
+        };
     };
-    cls.def_property_readonly("vertex_count", counted(&HairMesh::vertexCount, "vertex_count"), "Number of vertices.")
+    cls.def_property_readonly("vertex_count", counted(&HairMesh::vertexCount, "vertex_count"),
+                              "Number of vertices.")
         .def_property_readonly("bundle_count", counted(&HairMesh::bundleCount, "bundle_count"),
                                "Number of bundles (= root faces).")
-        .def_property_readonly("face_count", counted(&HairMesh::faceCount, "face_count"), "Number of faces on all layers.")
+        .def_property_readonly("face_count", counted(&HairMesh::faceCount, "face_count"),
+                               "Number of faces on all layers.")
         .def_property_readonly("corner_count", counted(&HairMesh::cornerCount, "corner_count"),
                                "Number of face corners on all layers.")
-        .def_property_readonly("layer_count", [](PyMesh& s) { checkNotWriting(s.busy, "layer_count"); return s.mesh.layerCount(); },
-                               "1 + the highest tip layer; 0 for an empty mesh.")
-        .def_property_readonly("topology_revision",
-                               [](PyMesh& s) { checkNotWriting(s.busy, "topology_revision"); return s.mesh.topologyRevision(); },
-                               "Changes whenever the topology changes (not when only positions move).")
-        .def("hash", [](PyMesh& s) { checkNotWriting(s.busy, "hash"); return s.mesh.hash(); },
-             "Hash of the topology and the exact bytes of the positions (compare before/after an edit).")
-        .def("topology_hash", [](PyMesh& s) { checkNotWriting(s.busy, "topology_hash"); return s.mesh.topologyHash(); },
-             "Hash of the topology only: parents, arities, tips, corners.");
+        .def_property_readonly(
+            "layer_count",
+            [](PyMesh& s) {
+                checkNotWriting(s.busy, "layer_count");
+                return s.mesh.layerCount();
+            },
+            "1 + the highest tip layer; 0 for an empty mesh.")
+        .def_property_readonly(
+            "topology_revision",
+            [](PyMesh& s) {
+                checkNotWriting(s.busy, "topology_revision");
+                return s.mesh.topologyRevision();
+            },
+            "Changes whenever the topology changes (not when only positions move).")
+        .def(
+            "hash",
+            [](PyMesh& s) {
+                checkNotWriting(s.busy, "hash");
+                return s.mesh.hash();
+            },
+            "Hash of the topology and the exact bytes of the positions (compare before/after an "
+            "edit).")
+        .def(
+            "topology_hash",
+            [](PyMesh& s) {
+                checkNotWriting(s.busy, "topology_hash");
+                return s.mesh.topologyHash();
+            },
+            "Hash of the topology only: parents, arities, tips, corners.");
 
     cls.def_property(
         "positions",
@@ -306,7 +387,8 @@ void bindMesh(py::module_& m)
             PyMesh& s = self.cast<PyMesh&>();
             checkNotWriting(s.busy, "HairMesh.positions");
             auto& v = s.positionVector();
-            return s.positions.view(self, v, py::dtype::of<double>(), {py::ssize_t(v.size()), 3}, true);
+            return s.positions.view(self, v, py::dtype::of<double>(), {py::ssize_t(v.size()), 3},
+                                    true);
         },
         [](py::object self, py::object value) {
             PyMesh& s = self.cast<PyMesh&>();
@@ -314,11 +396,13 @@ void bindMesh(py::module_& m)
             auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
             auto& v = s.positionVector();
             if (!a || a.ndim() != 2 || a.shape(1) != 3 || std::size_t(a.shape(0)) != v.size())
-                throw py::value_error("positions must have shape (" + std::to_string(v.size()) + ", 3)");
+                throw py::value_error("positions must have shape (" + std::to_string(v.size()) +
+                                      ", 3)");
             const double* d = a.data();
             for (py::ssize_t i = 0; i < a.size(); ++i)
                 if (!std::isfinite(d[i]))
-                    throw py::value_error("positions: vertex " + std::to_string(i / 3) + " has a non-finite coordinate");
+                    throw py::value_error("positions: vertex " + std::to_string(i / 3) +
+                                          " has a non-finite coordinate");
             if (!v.empty()) std::memmove(v.data(), d, v.size() * sizeof(Vec3));
         },
         "Vertex positions: a (V, 3) float64 numpy view on the mesh's own memory; writes go "
@@ -330,19 +414,27 @@ void bindMesh(py::module_& m)
         "same topology) keep views attached. Assigning an array copies its values in.");
     cls.def_property_readonly(
            "vertex_layer",
-           [](PyMesh& s) { checkNotWriting(s.busy, "vertex_layer"); return constArray(s.mesh.vertexLayers()); },
+           [](PyMesh& s) {
+               checkNotWriting(s.busy, "vertex_layer");
+               return constArray(s.mesh.vertexLayers());
+           },
            "Layer of each vertex (read-only int32 copy, shape (V,)).")
         .def_property_readonly(
             "vertex_parent",
-            [](PyMesh& s) { checkNotWriting(s.busy, "vertex_parent"); return constArray(s.mesh.vertexParents()); },
-            "Parent of each vertex on the previous layer, -1 on the root layer (read-only int32 copy).")
+            [](PyMesh& s) {
+                checkNotWriting(s.busy, "vertex_parent");
+                return constArray(s.mesh.vertexParents());
+            },
+            "Parent of each vertex on the previous layer, -1 on the root layer (read-only int32 "
+            "copy).")
         .def_property_readonly(
             "external_mask",
             [](PyMesh& s) {
                 ReadGuard g(s.busy, "external_mask");
                 auto mask = s.mesh.externalMask();
                 py::array_t<bool> a(py::ssize_t(mask.size()));
-                for (std::size_t i = 0; i < mask.size(); ++i) a.mutable_data()[i] = mask[i] != 0;
+                for (std::size_t i = 0; i < mask.size(); ++i)
+                    a.mutable_data()[i] = mask[i] != 0;
                 return readOnly(a);
             },
             "True for root-layer and external vertices, the ones an artist moves (read-only bool "
@@ -353,7 +445,8 @@ void bindMesh(py::module_& m)
                 ReadGuard g(s.busy, "classify_vertices");
                 auto c = s.mesh.classifyVertices();
                 py::array_t<uint8_t> a(py::ssize_t(c.size()));
-                for (std::size_t i = 0; i < c.size(); ++i) a.mutable_data()[i] = uint8_t(c[i]);
+                for (std::size_t i = 0; i < c.size(); ++i)
+                    a.mutable_data()[i] = uint8_t(c[i]);
                 return a;
             },
             "VertexClass value of each vertex as a uint8 array (0 root, 1 external, 2 internal).")
@@ -368,25 +461,49 @@ void bindMesh(py::module_& m)
                     pb.arity = s.mesh.bundleArity(pb.index);
                     pb.tip = s.mesh.bundleTip(pb.index);
                     pb.firstFace = s.mesh.faceId(pb.index, 0);
-                    pb.faces = py::array_t<int32_t>({py::ssize_t(pb.tip) + 1, py::ssize_t(pb.arity)});
+                    pb.faces =
+                        py::array_t<int32_t>({py::ssize_t(pb.tip) + 1, py::ssize_t(pb.arity)});
                     for (int32_t k = 0; k <= pb.tip; ++k) {
                         auto f = s.mesh.bundleFace(pb.index, k);
-                        std::memcpy(pb.faces.mutable_data(k, 0), f.data(), f.size() * sizeof(int32_t));
+                        std::memcpy(pb.faces.mutable_data(k, 0), f.data(),
+                                    f.size() * sizeof(int32_t));
                     }
                     out.append(py::cast(std::move(pb)));
                 }
                 return out;
             },
-            "Every bundle as a hairmesh.Bundle (its faces layer by layer as vertex indices, its tip "
+            "Every bundle as a hairmesh.Bundle (its faces layer by layer as vertex indices, its "
+            "tip "
             "layer); copies taken now.")
-        .def("validate", [](PyMesh& s) { ReadGuard g(s.busy, "validate"); return s.mesh.validate(); },
-             "Every violation of the paper's constraints as a readable message; an empty list when valid.")
-        .def("root_vertex", [](PyMesh& s, int32_t v) { checkNotWriting(s.busy, "root_vertex"); return s.mesh.rootVertex(v); },
-             py::arg("vertex"), "The ancestor of a vertex on the root layer.")
-        .def("bundle_arity", [](PyMesh& s, int32_t b) { checkNotWriting(s.busy, "bundle_arity"); return s.mesh.bundleArity(b); },
-             py::arg("bundle"), "Corners of each face of a bundle.")
-        .def("bundle_tip", [](PyMesh& s, int32_t b) { checkNotWriting(s.busy, "bundle_tip"); return s.mesh.bundleTip(b); },
-             py::arg("bundle"), "The tip layer of a bundle.")
+        .def(
+            "validate",
+            [](PyMesh& s) {
+                ReadGuard g(s.busy, "validate");
+                return s.mesh.validate();
+            },
+            "Every violation of the paper's constraints as a readable message; an empty list when "
+            "valid.")
+        .def(
+            "root_vertex",
+            [](PyMesh& s, int32_t v) {
+                checkNotWriting(s.busy, "root_vertex");
+                return s.mesh.rootVertex(v);
+            },
+            py::arg("vertex"), "The ancestor of a vertex on the root layer.")
+        .def(
+            "bundle_arity",
+            [](PyMesh& s, int32_t b) {
+                checkNotWriting(s.busy, "bundle_arity");
+                return s.mesh.bundleArity(b);
+            },
+            py::arg("bundle"), "Corners of each face of a bundle.")
+        .def(
+            "bundle_tip",
+            [](PyMesh& s, int32_t b) {
+                checkNotWriting(s.busy, "bundle_tip");
+                return s.mesh.bundleTip(b);
+            },
+            py::arg("bundle"), "The tip layer of a bundle.")
         .def(
             "bundle_face",
             [](PyMesh& s, int32_t b, int32_t k) {
@@ -394,9 +511,15 @@ void bindMesh(py::module_& m)
                 auto f = s.mesh.bundleFace(b, k);
                 return copyArray(f.data(), f.size());
             },
-            py::arg("bundle"), py::arg("layer"), "Corners (vertex indices) of a bundle's face on one layer.")
-        .def("face_id", [](PyMesh& s, int32_t b, int32_t k) { checkNotWriting(s.busy, "face_id"); return s.mesh.faceId(b, k); },
-             py::arg("bundle"), py::arg("layer"), "Face id of a bundle's face on one layer.")
+            py::arg("bundle"), py::arg("layer"),
+            "Corners (vertex indices) of a bundle's face on one layer.")
+        .def(
+            "face_id",
+            [](PyMesh& s, int32_t b, int32_t k) {
+                checkNotWriting(s.busy, "face_id");
+                return s.mesh.faceId(b, k);
+            },
+            py::arg("bundle"), py::arg("layer"), "Face id of a bundle's face on one layer.")
         .def(
             "face",
             [](PyMesh& s, int32_t f) {
@@ -413,18 +536,29 @@ void bindMesh(py::module_& m)
                 return copyArray(c.data(), c.size());
             },
             py::arg("face"), "Corners (vertex indices) of a face.")
-        .def("is_tip_face", [](PyMesh& s, int32_t f) { checkNotWriting(s.busy, "is_tip_face"); return s.mesh.isTipFace(f); },
-             py::arg("face"), "True when the face is the top face of its bundle.")
-        .def("tip_faces", [](PyMesh& s) { checkNotWriting(s.busy, "tip_faces"); return indexArray(s.mesh.tipFaces()); },
-             "Face id of every bundle's tip face, in bundle order.");
+        .def(
+            "is_tip_face",
+            [](PyMesh& s, int32_t f) {
+                checkNotWriting(s.busy, "is_tip_face");
+                return s.mesh.isTipFace(f);
+            },
+            py::arg("face"), "True when the face is the top face of its bundle.")
+        .def(
+            "tip_faces",
+            [](PyMesh& s) {
+                checkNotWriting(s.busy, "tip_faces");
+                return indexArray(s.mesh.tipFaces());
+            },
+            "Face id of every bundle's tip face, in bundle order.");
 
     cls.def(
            "extrude",
-           [](PyMesh& s, py::object faces, py::object distance, py::object translation, py::object positions,
-              bool connect) {
+           [](PyMesh& s, py::object faces, py::object distance, py::object translation,
+              py::object positions, bool connect) {
                WriteGuard g(s.busy, "HairMesh.extrude");
                ExtrudeOptions o = extrudeOptions(distance, translation, positions, connect);
-               std::vector<int32_t> ids = faces.is_none() ? s.mesh.tipFaces() : toIndexList(faces, "faces");
+               std::vector<int32_t> ids =
+                   faces.is_none() ? s.mesh.tipFaces() : toIndexList(faces, "faces");
                return editMesh(s, [&] {
                    py::gil_scoped_release release;
                    return s.mesh.extrude({ids.data(), ids.size()}, o);
@@ -434,13 +568,15 @@ void bindMesh(py::module_& m)
            py::arg("translation") = py::none(), py::arg("positions") = py::none(),
            py::arg("connect_to_existing") = true,
            "Face Extrude (paper 3.2): a new face on top of each selected tip face (None: every tip "
-           "face). New vertices go along the area-weighted vertex normal by distance (default 1.0), "
+           "face). New vertices go along the area-weighted vertex normal by distance (default "
+           "1.0), "
            "or by a translation (3,), or to explicit positions (one row per new vertex, in "
            "new_vertices order). Transactional: when refused (e.g. 'face 3 is not a tip face', "
            "InvalidOperationError) the mesh is unchanged. Returns an ExtrudeResult.")
         .def(
             "extrude_all",
-            [](PyMesh& s, py::object distance, py::object translation, py::object positions, bool connect) {
+            [](PyMesh& s, py::object distance, py::object translation, py::object positions,
+               bool connect) {
                 WriteGuard g(s.busy, "HairMesh.extrude_all");
                 ExtrudeOptions o = extrudeOptions(distance, translation, positions, connect);
                 return editMesh(s, [&] {
@@ -465,8 +601,10 @@ void bindMesh(py::module_& m)
                 editMesh(s, [&] { s.mesh = snap.mesh; });
             },
             py::arg("snapshot"),
-            "Put a snapshot back (topology and positions). Views of positions stay attached when the "
-            "snapshot has the mesh's current topology revision, else they are detached (see positions).");
+            "Put a snapshot back (topology and positions). Views of positions stay attached when "
+            "the "
+            "snapshot has the mesh's current topology revision, else they are detached (see "
+            "positions).");
 }
 
 } // namespace python

@@ -27,7 +27,8 @@ PyObject* newError(py::module_& m, const char* name, const char* doc, PyObject* 
 void setLibraryError(const Error& e)
 {
     int code = int(e.code());
-    PyObject* type = (code >= 1 && code < 9 && gErrorTypes[code]) ? gErrorTypes[code] : gErrorTypes[1];
+    PyObject* type =
+        (code >= 1 && code < 9 && gErrorTypes[code]) ? gErrorTypes[code] : gErrorTypes[1];
     try {
         py::object exc = py::reinterpret_borrow<py::object>(type)(e.what());
         exc.attr("code") = py::cast(e.code());
@@ -46,41 +47,48 @@ void bindErrors(py::module_& m)
                          "hairmesh.Error carries one in its ``code`` attribute.")
         .value("NONE", ErrorCode::None)
         .value("UNKNOWN", ErrorCode::Unknown, "an unexpected failure inside the library")
-        .value("INVALID_ARGUMENT", ErrorCode::InvalidArgument, "a bad value: NaN, out-of-range index, ...")
+        .value("INVALID_ARGUMENT", ErrorCode::InvalidArgument,
+               "a bad value: NaN, out-of-range index, ...")
         .value("INVALID_OPERATION", ErrorCode::InvalidOperation,
                "the operation's preconditions do not hold on this mesh")
         .value("IO", ErrorCode::Io, "the file system refused (open, write, rename)")
         .value("PARSE", ErrorCode::Parse, "a file's content is malformed or truncated")
         .value("OUT_OF_MEMORY", ErrorCode::OutOfMemory, "memory ran out")
         .value("CANCELLED", ErrorCode::Cancelled, "a progress callback returned False")
-        .value("INVALID_MESH", ErrorCode::InvalidMesh, "the mesh violates the hair-mesh constraints");
+        .value("INVALID_MESH", ErrorCode::InvalidMesh,
+               "the mesh violates the hair-mesh constraints");
 
     gBaseError = newError(m, "Error",
                           "Base class of every error the library raises; ``code`` is its "
                           "hairmesh.ErrorCode and the message is the library's.",
                           nullptr);
     gErrorTypes[0] = gBaseError;
-    gErrorTypes[1] = newError(m, "InternalError", "An unexpected failure inside the library (RuntimeError).",
-                              PyExc_RuntimeError);
-    gErrorTypes[2] = newError(m, "InvalidArgumentError",
-                              "A bad argument value: NaN, an index out of range, a bad option (ValueError).",
-                              PyExc_ValueError);
-    gErrorTypes[3] = newError(m, "InvalidOperationError",
-                              "The operation's preconditions do not hold on this mesh, e.g. extruding "
-                              "a face that is not a tip face (RuntimeError).",
-                              PyExc_RuntimeError);
-    gErrorTypes[4] = newError(m, "IoError", "The file system refused: open, write or rename (OSError).",
-                              PyExc_OSError);
-    gErrorTypes[5] = newError(m, "ParseError", "A file's content is malformed or truncated (ValueError).",
-                              PyExc_ValueError);
+    gErrorTypes[1] =
+        newError(m, "InternalError", "An unexpected failure inside the library (RuntimeError).",
+                 PyExc_RuntimeError);
+    gErrorTypes[2] =
+        newError(m, "InvalidArgumentError",
+                 "A bad argument value: NaN, an index out of range, a bad option (ValueError).",
+                 PyExc_ValueError);
+    gErrorTypes[3] =
+        newError(m, "InvalidOperationError",
+                 "The operation's preconditions do not hold on this mesh, e.g. extruding "
+                 "a face that is not a tip face (RuntimeError).",
+                 PyExc_RuntimeError);
+    gErrorTypes[4] = newError(
+        m, "IoError", "The file system refused: open, write or rename (OSError).", PyExc_OSError);
+    gErrorTypes[5] =
+        newError(m, "ParseError", "A file's content is malformed or truncated (ValueError).",
+                 PyExc_ValueError);
     gErrorTypes[6] = newError(m, "OutOfMemoryError", "The library ran out of memory (MemoryError).",
                               PyExc_MemoryError);
-    gErrorTypes[7] = newError(m, "CancelledError",
-                              "A progress callback returned False; nothing was changed (RuntimeError).",
-                              PyExc_RuntimeError);
-    gErrorTypes[8] = newError(m, "InvalidMeshError",
-                              "The mesh violates the hair-mesh constraints of the paper (ValueError).",
-                              PyExc_ValueError);
+    gErrorTypes[7] =
+        newError(m, "CancelledError",
+                 "A progress callback returned False; nothing was changed (RuntimeError).",
+                 PyExc_RuntimeError);
+    gErrorTypes[8] = newError(
+        m, "InvalidMeshError",
+        "The mesh violates the hair-mesh constraints of the paper (ValueError).", PyExc_ValueError);
     py::setattr(py::handle(gBaseError), "code", py::cast(ErrorCode::Unknown));
 
     py::register_exception_translator([](std::exception_ptr p) {
@@ -97,21 +105,24 @@ void bindErrors(py::module_& m)
 ReadGuard::ReadGuard(BusyState& s, const char* what) : mState(s)
 {
     if (s.writer)
-        throw std::runtime_error(std::string(what) + ": another thread is changing this object right now");
+        throw std::runtime_error(std::string(what) +
+                                 ": another thread is changing this object right now");
     ++s.readers;
 }
 
 WriteGuard::WriteGuard(BusyState& s, const char* what) : mState(s)
 {
     if (s.writer || s.readers)
-        throw std::runtime_error(std::string(what) + ": another thread is using this object right now");
+        throw std::runtime_error(std::string(what) +
+                                 ": another thread is using this object right now");
     s.writer = true;
 }
 
 void checkNotWriting(const BusyState& s, const char* what)
 {
     if (s.writer)
-        throw std::runtime_error(std::string(what) + ": another thread is changing this object right now");
+        throw std::runtime_error(std::string(what) +
+                                 ": another thread is changing this object right now");
 }
 
 // --- progress ------------------------------------------------------------------------------
@@ -125,7 +136,7 @@ ProgressFn Progress::fn()
         py::gil_scoped_acquire gil;
         if (error->has_value()) return false;
         try {
-            if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // Ctrl-C cancels
+            if (PyErr_CheckSignals() != 0) throw py::error_already_set(); // Ctrl-C cancels
             if (!callback->is_none()) {
                 py::object r = (*callback)(fraction);
                 if (!r.is_none() && !r.cast<bool>()) return false;
@@ -175,14 +186,16 @@ std::vector<int32_t> toIndexList(py::handle obj, const char* what)
     py::array arr = py::array::ensure(obj);
     if (!arr) throw py::value_error(std::string(what) + " must be a sequence of integers");
     if (arr.size() > 0 && arr.dtype().kind() != 'i' && arr.dtype().kind() != 'u')
-        throw py::type_error(std::string(what) + " must hold integers, not " + std::string(py::str(arr.dtype())));
+        throw py::type_error(std::string(what) + " must hold integers, not " +
+                             std::string(py::str(arr.dtype())));
     auto a = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(arr);
     if (a.ndim() > 1) throw py::value_error(std::string(what) + " must be one-dimensional");
     std::vector<int32_t> out(std::size_t(a.size()));
     const int64_t* d = a.data();
     for (std::size_t i = 0; i < out.size(); ++i) {
         if (d[i] < INT32_MIN || d[i] > INT32_MAX)
-            throw py::value_error(std::string(what) + ": index " + std::to_string(d[i]) + " is out of range");
+            throw py::value_error(std::string(what) + ": index " + std::to_string(d[i]) +
+                                  " is out of range");
         out[i] = int32_t(d[i]);
     }
     return out;
@@ -227,10 +240,12 @@ void bindViews(py::module_& m)
                            "views' ``base``). It keeps the mesh or strands alive while a view "
                            "exists; after an edit that reallocates their memory it keeps the old "
                            "buffer and the views become read-only snapshots.")
-        .def_property_readonly("attached", [](const ViewAnchor& a) { return a.owner && !a.owner.is_none(); },
-                               "True while the views follow their object; False once detached.")
-        .def_property_readonly("owner", [](const ViewAnchor& a) { return a.owner ? a.owner : py::none(); },
-                               "The HairMesh or Strands the views belong to, or None once detached.");
+        .def_property_readonly(
+            "attached", [](const ViewAnchor& a) { return a.owner && !a.owner.is_none(); },
+            "True while the views follow their object; False once detached.")
+        .def_property_readonly(
+            "owner", [](const ViewAnchor& a) { return a.owner ? a.owner : py::none(); },
+            "The HairMesh or Strands the views belong to, or None once detached.");
 }
 
 } // namespace python
@@ -249,7 +264,8 @@ PYBIND11_MODULE(_hairmesh, m)
     m.def("set_max_threads", &setMaxThreads, py::arg("count"),
           "Limit the library's worker threads for every later call (0 restores the default: all "
           "cores). Results never depend on it.");
-    m.def("max_threads", &maxThreads, "The current worker-thread limit (the number of cores when unlimited).");
+    m.def("max_threads", &maxThreads,
+          "The current worker-thread limit (the number of cores when unlimited).");
     bindMesh(m);
     bindStrands(m);
     bindExtensions(m);

@@ -9,7 +9,10 @@ namespace python {
 
 namespace {
 
-std::unique_ptr<PyStrands> wrap(Strands s) { return std::make_unique<PyStrands>(std::move(s)); }
+std::unique_ptr<PyStrands> wrap(Strands s)
+{
+    return std::make_unique<PyStrands>(std::move(s));
+}
 
 SplineType splineType(const std::string& s)
 {
@@ -22,9 +25,12 @@ SplineType splineType(const std::string& s)
 const char* splineName(SplineType t)
 {
     switch (t) {
-    case SplineType::Uniform: return "uniform";
-    case SplineType::Chordal: return "chordal";
-    default: return "centripetal";
+    case SplineType::Uniform:
+        return "uniform";
+    case SplineType::Chordal:
+        return "chordal";
+    default:
+        return "centripetal";
     }
 }
 
@@ -37,7 +43,8 @@ std::string describe(const Strands& s)
 }
 
 template <typename T>
-py::array vectorView(py::handle self, ViewSlot<T>& slot, std::vector<T>& v, int columns, bool writable)
+py::array vectorView(py::handle self, ViewSlot<T>& slot, std::vector<T>& v, int columns,
+                     bool writable)
 {
     std::vector<py::ssize_t> shape;
     if (columns > 0)
@@ -51,11 +58,12 @@ py::array vectorView(py::handle self, ViewSlot<T>& slot, std::vector<T>& v, int 
 
 void bindStrands(py::module_& m)
 {
-    py::class_<PyStrands> cls(m, "Strands",
-                              "Strands in CSR form (Blender's curves): the points of strand i are "
-                              "points[offsets[i]:offsets[i+1]]. Grown strands carry their embedding "
-                              "in the mesh (root face and weights), so resynthesize() re-traces them "
-                              "after the mesh moved. Arrays are numpy views on the strands' own memory.");
+    py::class_<PyStrands> cls(
+        m, "Strands",
+        "Strands in CSR form (Blender's curves): the points of strand i are "
+        "points[offsets[i]:offsets[i+1]]. Grown strands carry their embedding "
+        "in the mesh (root face and weights), so resynthesize() re-traces them "
+        "after the mesh moved. Arrays are numpy views on the strands' own memory.");
     cls.def(py::init<>(), "No strands.")
         .def_static(
             "load",
@@ -70,28 +78,37 @@ void bindStrands(py::module_& m)
         .def_static(
             "from_arrays",
             [](py::object points, py::object offsets, py::object widths) {
-                auto p = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(points);
-                auto o = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(offsets);
-                if (!p || p.ndim() != 2 || p.shape(1) != 3) throw py::value_error("points must have shape (P, 3)");
-                if (!o || o.ndim() != 1 || o.shape(0) < 1) throw py::value_error("offsets must have shape (N + 1,)");
+                auto p =
+                    py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(points);
+                auto o = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(
+                    offsets);
+                if (!p || p.ndim() != 2 || p.shape(1) != 3)
+                    throw py::value_error("points must have shape (P, 3)");
+                if (!o || o.ndim() != 1 || o.shape(0) < 1)
+                    throw py::value_error("offsets must have shape (N + 1,)");
                 const py::ssize_t P = p.shape(0), N = o.shape(0) - 1;
                 const int64_t* od = o.data();
                 if (od[0] != 0 || od[N] != P)
-                    throw py::value_error("offsets must start at 0 and end at the point count " + std::to_string(P));
+                    throw py::value_error("offsets must start at 0 and end at the point count " +
+                                          std::to_string(P));
                 for (py::ssize_t i = 0; i < N; ++i)
                     if (od[i + 1] <= od[i])
-                        throw py::value_error("strand " + std::to_string(i) + " has no points (offsets must increase)");
+                        throw py::value_error("strand " + std::to_string(i) +
+                                              " has no points (offsets must increase)");
                 for (py::ssize_t i = 0; i < 3 * P; ++i)
                     if (!std::isfinite(p.data()[i]))
-                        throw py::value_error("point " + std::to_string(i / 3) + " has a non-finite coordinate");
+                        throw py::value_error("point " + std::to_string(i / 3) +
+                                              " has a non-finite coordinate");
                 Strands st;
                 st.offsets.assign(od, od + N + 1);
                 st.points.assign(p.data(), p.data() + 3 * P);
                 if (widths.is_none()) {
                     st.widths.assign(std::size_t(P), st.synthesis.rootWidth);
                 } else {
-                    auto w = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(widths);
-                    if (!w || w.ndim() != 1 || w.shape(0) != P) throw py::value_error("widths must have shape (P,)");
+                    auto w = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(
+                        widths);
+                    if (!w || w.ndim() != 1 || w.shape(0) != P)
+                        throw py::value_error("widths must have shape (P,)");
                     st.widths.assign(w.data(), w.data() + P);
                 }
                 st.groupIds.assign(std::size_t(N), 0);
@@ -109,17 +126,23 @@ void bindStrands(py::module_& m)
                 py::gil_scoped_release release;
                 writeHair(s.strands, p);
             },
-            py::arg("path"), "Write Cem Yuksel's .hair format (points, widths as thickness), atomically.")
-        .def_property_readonly("strand_count", [](PyStrands& s) { return s.strands.strandCount(); },
-                               "Number of strands.")
-        .def_property_readonly("point_count", [](PyStrands& s) { return s.strands.pointCount(); },
-                               "Number of points of all strands.")
-        .def("__len__", [](PyStrands& s) { return s.strands.strandCount(); }, "Number of strands.")
+            py::arg("path"),
+            "Write Cem Yuksel's .hair format (points, widths as thickness), atomically.")
+        .def_property_readonly(
+            "strand_count", [](PyStrands& s) { return s.strands.strandCount(); },
+            "Number of strands.")
+        .def_property_readonly(
+            "point_count", [](PyStrands& s) { return s.strands.pointCount(); },
+            "Number of points of all strands.")
+        .def(
+            "__len__", [](PyStrands& s) { return s.strands.strandCount(); }, "Number of strands.")
         .def("__repr__", [](PyStrands& s) { return describe(s.strands); })
-        .def_property_readonly("has_embedding", [](PyStrands& s) { return s.strands.hasEmbedding(); },
-                               "True for grown strands (they can be re-synthesised); False for read ones.")
-        .def_property_readonly("topology_hash", [](PyStrands& s) { return s.strands.topologyHash; },
-                               "HairMesh.topology_hash() of the mesh the embedding belongs to.")
+        .def_property_readonly(
+            "has_embedding", [](PyStrands& s) { return s.strands.hasEmbedding(); },
+            "True for grown strands (they can be re-synthesised); False for read ones.")
+        .def_property_readonly(
+            "topology_hash", [](PyStrands& s) { return s.strands.topologyHash; },
+            "HairMesh.topology_hash() of the mesh the embedding belongs to.")
         .def_property_readonly(
             "points",
             [](py::object self) {
@@ -144,7 +167,8 @@ void bindStrands(py::module_& m)
                 checkNotWriting(s.busy, "Strands.offsets");
                 return vectorView(self, s.offsets, s.strands.offsets, 0, false);
             },
-            "CSR offsets: a (N + 1,) int64 read-only view; strand i is points[offsets[i]:offsets[i+1]].")
+            "CSR offsets: a (N + 1,) int64 read-only view; strand i is "
+            "points[offsets[i]:offsets[i+1]].")
         .def_property_readonly(
             "bundle_ids",
             [](py::object self) {
@@ -152,7 +176,8 @@ void bindStrands(py::module_& m)
                 checkNotWriting(s.busy, "Strands.bundle_ids");
                 return vectorView(self, s.bundleIds, s.strands.bundleIds, 0, false);
             },
-            "Bundle (root face) each strand grows from: a (N,) int32 read-only view (empty for read strands).")
+            "Bundle (root face) each strand grows from: a (N,) int32 read-only view (empty for "
+            "read strands).")
         .def_property_readonly(
             "group_ids",
             [](py::object self) {
@@ -168,8 +193,10 @@ void bindStrands(py::module_& m)
                 checkNotWriting(s.busy, "Strands.weight_offsets");
                 return vectorView(self, s.weightOffsets, s.strands.weightOffsets, 0, false);
             },
-            "Embedding, CSR: the weights of strand i are weights[weight_offsets[i]:weight_offsets[i+1]] "
-            "(one per corner of its bundle). A (N + 1,) int64 read-only view ([0] without embedding).")
+            "Embedding, CSR: the weights of strand i are "
+            "weights[weight_offsets[i]:weight_offsets[i+1]] "
+            "(one per corner of its bundle). A (N + 1,) int64 read-only view ([0] without "
+            "embedding).")
         .def_property_readonly(
             "weights",
             [](py::object self) {
@@ -177,7 +204,8 @@ void bindStrands(py::module_& m)
                 checkNotWriting(s.busy, "Strands.weights");
                 return vectorView(self, s.weights, s.strands.weights, 0, false);
             },
-            "Embedding: mean value coordinates of each root in its root face; the strand's point on "
+            "Embedding: mean value coordinates of each root in its root face; the strand's point "
+            "on "
             "layer k of its bundle is sum_i w_i V_i^k. A float64 read-only view.")
         .def_property_readonly(
             "root_points",
@@ -186,11 +214,15 @@ void bindStrands(py::module_& m)
                 checkNotWriting(s.busy, "Strands.root_points");
                 return vectorView(self, s.rootPoints, s.strands.rootPoints, 3, false);
             },
-            "Embedding: each strand's sampled root on its root face, a (N, 3) float64 read-only view.")
-        .def_property_readonly("spline", [](PyStrands& s) { return splineName(s.strands.synthesis.spline); },
-                               "Catmull-Rom parameterisation the strands were traced with.")
-        .def_property_readonly("samples_per_segment", [](PyStrands& s) { return s.strands.synthesis.samplesPerSegment; },
-                               "Points per layer span used when tracing.")
+            "Embedding: each strand's sampled root on its root face, a (N, 3) float64 read-only "
+            "view.")
+        .def_property_readonly(
+            "spline", [](PyStrands& s) { return splineName(s.strands.synthesis.spline); },
+            "Catmull-Rom parameterisation the strands were traced with.")
+        .def_property_readonly(
+            "samples_per_segment",
+            [](PyStrands& s) { return s.strands.synthesis.samplesPerSegment; },
+            "Points per layer span used when tracing.")
         .def(
             "strand",
             [](py::object self, int64_t i) {
@@ -199,10 +231,11 @@ void bindStrands(py::module_& m)
                 int64_t n = int64_t(s.strands.strandCount());
                 if (i < 0) i += n;
                 if (i < 0 || i >= n)
-                    throw py::index_error("strand " + std::to_string(i) + " does not exist (" + std::to_string(n) +
-                                          " strands)");
+                    throw py::index_error("strand " + std::to_string(i) + " does not exist (" +
+                                          std::to_string(n) + " strands)");
                 py::array all = vectorView(self, s.points, s.strands.points, 3, true);
-                py::slice sl(py::int_(s.strands.offsets[i]), py::int_(s.strands.offsets[i + 1]), py::none());
+                py::slice sl(py::int_(s.strands.offsets[i]), py::int_(s.strands.offsets[i + 1]),
+                             py::none());
                 return py::array(all[sl]);
             },
             py::arg("index"), "Points of one strand: a (n, 3) float32 view, root to tip.")
@@ -222,8 +255,10 @@ void bindStrands(py::module_& m)
                 withoutGil(p, [&] { resynthesize(s.strands, mesh.mesh, fn); });
             },
             py::arg("mesh"), py::arg("progress") = py::none(),
-            "Re-trace the strands through the mesh after its vertices moved (same topology), without "
-            "resampling roots. Views of points/widths stay attached. The GIL is released; progress(f) "
+            "Re-trace the strands through the mesh after its vertices moved (same topology), "
+            "without "
+            "resampling roots. Views of points/widths stay attached. The GIL is released; "
+            "progress(f) "
             "is called with f in [0, 1] and cancels by returning False (the strands are then "
             "unchanged). Raises InvalidArgumentError when the mesh's topology differs.")
         .def(
@@ -235,21 +270,27 @@ void bindStrands(py::module_& m)
                     throw py::index_error("strand " + std::to_string(strand) + " does not exist");
                 auto pts = layerPoints(s.strands, std::size_t(strand), mesh.mesh);
                 py::array_t<double> a({py::ssize_t(pts.size()), py::ssize_t(3)});
-                if (!pts.empty()) std::memcpy(a.mutable_data(), pts.data(), pts.size() * sizeof(Vec3));
+                if (!pts.empty())
+                    std::memcpy(a.mutable_data(), pts.data(), pts.size() * sizeof(Vec3));
                 return a;
             },
             py::arg("strand"), py::arg("mesh"),
-            "The points of one strand on the layers of its bundle (sum of w_i V_i^k): (tip + 1, 3) float64.")
+            "The points of one strand on the layers of its bundle (sum of w_i V_i^k): (tip + 1, 3) "
+            "float64.")
         .def(
-            "copy", [](PyStrands& s) { ReadGuard g(s.busy, "Strands.copy"); return wrap(s.strands); },
+            "copy",
+            [](PyStrands& s) {
+                ReadGuard g(s.busy, "Strands.copy");
+                return wrap(s.strands);
+            },
             "A deep copy (its own memory).");
 
     py::class_<PyMesh> mesh = m.attr("HairMesh");
     mesh.def(
         "grow",
-        [](PyMesh& s, int64_t count, double density, uint64_t seed, int32_t samplesPerSegment, int32_t pointsPerStrand,
-           const std::string& spline, float rootWidth, float tipWidth, bool poisson, double poissonRadius,
-           py::object style, py::object progress) {
+        [](PyMesh& s, int64_t count, double density, uint64_t seed, int32_t samplesPerSegment,
+           int32_t pointsPerStrand, const std::string& spline, float rootWidth, float tipWidth,
+           bool poisson, double poissonRadius, py::object style, py::object progress) {
             ReadGuard g(s.busy, "HairMesh.grow");
             GrowOptions o;
             o.count = count;
@@ -268,15 +309,19 @@ void bindStrands(py::module_& m)
             return wrap(withoutGil(p, [&] { return run(); }));
         },
         py::kw_only(), py::arg("count") = 0, py::arg("density") = 0.0, py::arg("seed") = 0,
-        py::arg("samples_per_segment") = 4, py::arg("points_per_strand") = 0, py::arg("spline") = "centripetal",
-        py::arg("root_width") = 0.008f, py::arg("tip_width") = 0.002f, py::arg("poisson") = false,
-        py::arg("poisson_radius") = 0.0, py::arg("style") = py::none(), py::arg("progress") = py::none(),
+        py::arg("samples_per_segment") = 4, py::arg("points_per_strand") = 0,
+        py::arg("spline") = "centripetal", py::arg("root_width") = 0.008f,
+        py::arg("tip_width") = 0.002f, py::arg("poisson") = false, py::arg("poisson_radius") = 0.0,
+        py::arg("style") = py::none(), py::arg("progress") = py::none(),
         "Sample roots on the root faces and trace strands through the bundles (paper 3.1). Give "
         "count (strands in all, spread by area) or density (strands per unit of root area); seed "
         "makes it deterministic for any thread count. samples_per_segment points per layer span "
-        "(or exactly points_per_strand points), spline 'centripetal' | 'uniform' | 'chordal', widths "
-        "as diameters tapering from root_width to tip_width, poisson for Poisson-disk roots. style: "
-        "see hairmesh.Style (None: unstyled). The GIL is released; progress(f) gets f in [0, 1] and "
+        "(or exactly points_per_strand points), spline 'centripetal' | 'uniform' | 'chordal', "
+        "widths "
+        "as diameters tapering from root_width to tip_width, poisson for Poisson-disk roots. "
+        "style: "
+        "see hairmesh.Style (None: unstyled). The GIL is released; progress(f) gets f in [0, 1] "
+        "and "
         "cancels by returning False (CancelledError). Bundles with tip layer 0 grow nothing.");
 }
 

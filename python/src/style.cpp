@@ -20,24 +20,36 @@ struct PyStyle {
 const char* kindName(StyleDocument::Kind k)
 {
     switch (k) {
-    case StyleDocument::Kind::Groups: return "groups";
-    case StyleDocument::Kind::Wisps: return "wisps";
-    case StyleDocument::Kind::Cylinders: return "cylinders";
-    default: return "style";
+    case StyleDocument::Kind::Groups:
+        return "groups";
+    case StyleDocument::Kind::Wisps:
+        return "wisps";
+    case StyleDocument::Kind::Cylinders:
+        return "cylinders";
+    default:
+        return "style";
     }
 }
 
 const char* opName(StyleOpType t)
 {
     switch (t) {
-    case StyleOpType::Curl: return "curl";
-    case StyleOpType::Wave: return "wave";
-    case StyleOpType::Frizz: return "frizz";
-    case StyleOpType::Noise: return "noise";
-    case StyleOpType::Clump: return "clump";
-    case StyleOpType::Length: return "length";
-    case StyleOpType::Twist: return "twist";
-    case StyleOpType::Strays: return "strays";
+    case StyleOpType::Curl:
+        return "curl";
+    case StyleOpType::Wave:
+        return "wave";
+    case StyleOpType::Frizz:
+        return "frizz";
+    case StyleOpType::Noise:
+        return "noise";
+    case StyleOpType::Clump:
+        return "clump";
+    case StyleOpType::Length:
+        return "length";
+    case StyleOpType::Twist:
+        return "twist";
+    case StyleOpType::Strays:
+        return "strays";
     }
     return "?";
 }
@@ -57,12 +69,14 @@ StyleDocument toDocument(const py::object& obj)
         return readStyleDocument(s);
     }
     if (py::hasattr(obj, "__fspath__")) return readStyleDocument(pathString(obj));
-    throw py::type_error("style must be a hairmesh.Style, a dict, JSON text or a path to a style file");
+    throw py::type_error(
+        "style must be a hairmesh.Style, a dict, JSON text or a path to a style file");
 }
 
 } // namespace
 
-std::function<Strands()> prepareGrow(const HairMesh& mesh, const GrowOptions& options, const py::object& style)
+std::function<Strands()> prepareGrow(const HairMesh& mesh, const GrowOptions& options,
+                                     const py::object& style)
 {
     if (style.is_none()) return [&mesh, options] { return grow(mesh, options); };
     auto doc = std::make_shared<StyleDocument>(toDocument(style));
@@ -85,19 +99,27 @@ void bindStyle(py::module_& m)
              "From a dict with the JSON structure of a style file, JSON text, or a path to a .json "
              "file. Raises ParseError naming the line and column of a bad field.")
         .def_static(
-            "load", [](py::object path) { return PyStyle{readStyleDocument(pathString(path))}; }, py::arg("path"),
-            "Read a style file (JSON).")
+            "load", [](py::object path) { return PyStyle{readStyleDocument(pathString(path))}; },
+            py::arg("path"), "Read a style file (JSON).")
         .def_static(
-            "from_json", [](const std::string& text, const std::string& name) { return PyStyle{parseStyleDocument(text, name)}; },
-            py::arg("text"), py::arg("name") = "style", "Parse JSON text (name is used in error messages).")
-        .def_property_readonly("kind", [](const PyStyle& s) { return kindName(s.doc.kind); },
-                               "'style', 'groups', 'wisps' or 'cylinders': what the document holds.")
-        .def_property_readonly("seed", [](const PyStyle& s) { return s.doc.style.seed; }, "The style's seed (kind 'style').")
+            "from_json",
+            [](const std::string& text, const std::string& name) {
+                return PyStyle{parseStyleDocument(text, name)};
+            },
+            py::arg("text"), py::arg("name") = "style",
+            "Parse JSON text (name is used in error messages).")
+        .def_property_readonly(
+            "kind", [](const PyStyle& s) { return kindName(s.doc.kind); },
+            "'style', 'groups', 'wisps' or 'cylinders': what the document holds.")
+        .def_property_readonly(
+            "seed", [](const PyStyle& s) { return s.doc.style.seed; },
+            "The style's seed (kind 'style').")
         .def_property_readonly(
             "operations",
             [](const PyStyle& s) {
                 py::list out;
-                for (const StyleOp& op : s.doc.style.operations) out.append(opName(op.type));
+                for (const StyleOp& op : s.doc.style.operations)
+                    out.append(opName(op.type));
                 return out;
             },
             "The operation types of a plain style, in order.")
@@ -105,14 +127,17 @@ void bindStyle(py::module_& m)
             "group_ids",
             [](const PyStyle& s) {
                 py::list out;
-                for (const HairGroup& g : s.doc.groups) out.append(g.id);
+                for (const HairGroup& g : s.doc.groups)
+                    out.append(g.id);
                 return out;
             },
             "The hair group ids of a groups document, in order.")
         .def("__repr__", [](const PyStyle& s) {
             std::string r = std::string("<hairmesh.Style: ") + kindName(s.doc.kind);
-            if (s.doc.kind == StyleDocument::Kind::Style) r += ", " + std::to_string(s.doc.style.operations.size()) + " operations";
-            if (s.doc.kind == StyleDocument::Kind::Groups) r += ", " + std::to_string(s.doc.groups.size()) + " groups";
+            if (s.doc.kind == StyleDocument::Kind::Style)
+                r += ", " + std::to_string(s.doc.style.operations.size()) + " operations";
+            if (s.doc.kind == StyleDocument::Kind::Groups)
+                r += ", " + std::to_string(s.doc.groups.size()) + " groups";
             return r + ">";
         });
 
@@ -122,7 +147,9 @@ void bindStyle(py::module_& m)
         [](PyStrands& s, PyMesh& mesh, py::object style, py::object progress) {
             StyleDocument doc = toDocument(style);
             if (doc.kind != StyleDocument::Kind::Style && doc.kind != StyleDocument::Kind::Groups)
-                throw py::value_error(std::string("apply_style needs a style or hair groups, not ") + kindName(doc.kind));
+                throw py::value_error(
+                    std::string("apply_style needs a style or hair groups, not ") +
+                    kindName(doc.kind));
             WriteGuard g(s.busy, "Strands.apply_style");
             ReadGuard mg(mesh.busy, "Strands.apply_style");
             Progress p(progress);
@@ -134,21 +161,26 @@ void bindStyle(py::module_& m)
                 ~Settle() { s.settleAll(true); }
             } settle{s};
             withoutGil(p, [&] {
-                if (doc.kind == StyleDocument::Kind::Style) applyStyle(s.strands, mesh.mesh, doc.style, fn);
-                else applyGroupStyles(s.strands, mesh.mesh, doc.groups, fn);
+                if (doc.kind == StyleDocument::Kind::Style)
+                    applyStyle(s.strands, mesh.mesh, doc.style, fn);
+                else
+                    applyGroupStyles(s.strands, mesh.mesh, doc.groups, fn);
             });
         },
         py::arg("mesh"), py::arg("style"), py::arg("progress") = py::none(),
         "Style the strands in place in their mesh frame (they need their embedding in this mesh "
-        "and their synthesis layout: resynthesize() first after a mesh edit). style: a Style, dict, "
+        "and their synthesis layout: resynthesize() first after a mesh edit). style: a Style, "
+        "dict, "
         "JSON text or path. Views stay attached when the point count is unchanged; a length "
         "operation changes it and detaches them. On error the strands are unchanged.");
 }
 #else
-std::function<Strands()> prepareGrow(const HairMesh& mesh, const GrowOptions& options, const py::object& style)
+std::function<Strands()> prepareGrow(const HairMesh& mesh, const GrowOptions& options,
+                                     const py::object& style)
 {
     if (!style.is_none())
-        throw py::type_error("grow(style=...) needs the styling module, which this build does not have");
+        throw py::type_error(
+            "grow(style=...) needs the styling module, which this build does not have");
     return [&mesh, options] { return grow(mesh, options); };
 }
 

@@ -7,17 +7,15 @@
 namespace hairmesh {
 namespace python {
 
-template <typename T>
-ViewAnchor* ViewSlot<T>::anchor(py::object& holder) const
+template <typename T> ViewAnchor* ViewSlot<T>::anchor(py::object& holder) const
 {
     if (!mAnchor || mAnchor.is_none()) return nullptr;
-    holder = mAnchor();  // a weakref: None once the anchor died with its last view
+    holder = mAnchor(); // a weakref: None once the anchor died with its last view
     if (holder.is_none()) return nullptr;
     return holder.cast<ViewAnchor*>();
 }
 
-template <typename T>
-bool ViewSlot<T>::hasViews() const
+template <typename T> bool ViewSlot<T>::hasViews() const
 {
     py::object holder;
     return anchor(holder) != nullptr;
@@ -53,33 +51,31 @@ py::array ViewSlot<T>::view(py::handle owner, std::vector<T>& vec, const py::dty
     return arr;
 }
 
-template <typename T>
-void ViewSlot<T>::detach(std::vector<T>& vec)
+template <typename T> void ViewSlot<T>::detach(std::vector<T>& vec)
 {
     mPending = false;
     py::object holder;
     ViewAnchor* a = anchor(holder);
     if (!a || !a->owner || a->owner.is_none()) return;
     auto keep = std::make_shared<std::vector<T>>();
-    keep->swap(vec);  // the views' buffer now belongs to the anchor
-    vec = *keep;      // the object goes on with a copy the operation may reallocate
+    keep->swap(vec); // the views' buffer now belongs to the anchor
+    vec = *keep;     // the object goes on with a copy the operation may reallocate
     a->detached = keep;
     mPending = true;
 }
 
-template <typename T>
-void ViewSlot<T>::settle(std::vector<T>& vec, bool keep)
+template <typename T> void ViewSlot<T>::settle(std::vector<T>& vec, bool keep)
 {
     if (!mPending) return;
     mPending = false;
     try {
         py::object holder;
         ViewAnchor* a = anchor(holder);
-        if (!a) return;  // every view died meanwhile
+        if (!a) return; // every view died meanwhile
         auto old = std::static_pointer_cast<std::vector<T>>(a->detached);
         if (keep && old && old->size() == vec.size()) {
             std::copy(vec.begin(), vec.end(), old->begin());
-            old->swap(vec);  // the views' buffer is the object's again
+            old->swap(vec); // the views' buffer is the object's again
             a->detached.reset();
             return;
         }
