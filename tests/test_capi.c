@@ -376,7 +376,8 @@ static void testMeshes(HMContext c)
         size_t ln;
         OK(hmGetMeshBuffer(m, HM_MESH_BUFFER_LAYERS, &layers, &ln, NULL));
         CHECK(ln == 12);
-        for (i = 0; i < 12; ++i) CHECK(pos[3 * i + 1] == (double)((const int32_t*)layers)[i]);
+        for (i = 0; i < 12; ++i)
+            CHECK(pos[3 * i + 1] == (double)((const int32_t*)layers)[i]);
     }
     OK(hmGetMeshBuffer(m, HM_MESH_BUFFER_FACE_OFFSETS, &data, &n, &stride));
     CHECK(n == 2 && ((const int32_t*)data)[0] == 0 && ((const int32_t*)data)[1] == 3);
@@ -396,7 +397,8 @@ static void testMeshes(HMContext c)
     EXPECT_CODE(hmGetMeshFace(m, INT32_MAX, &bundle, &layer), HM_ERROR_INVALID_ARGUMENT);
     OK(hmGetMeshFaceCorners(m, 2, &corners, &n));
     CHECK(n == 4);
-    for (i = 0; i < n; ++i) CHECK(pos[3 * (size_t)corners[i] + 1] == 2.0);
+    for (i = 0; i < n; ++i)
+        CHECK(pos[3 * (size_t)corners[i] + 1] == 2.0);
     OK(hmIsMeshTipFace(m, 2, &tip));
     CHECK(tip == 1);
     OK(hmIsMeshTipFace(m, 1, &tip));
@@ -658,7 +660,8 @@ static void testStrands(HMContext c)
     CHECK(n == 200);
     {
         double sum = 0;
-        for (i = 0; i < 4; ++i) sum += ((const double*)data)[i];
+        for (i = 0; i < 4; ++i)
+            sum += ((const double*)data)[i];
         CHECK(fabs(sum - 1.0) < 1e-12);
     }
     OK(hmGetStrandsBuffer(s, HM_STRANDS_BUFFER_GROUP_IDS, &data, &n, &stride));
@@ -914,7 +917,8 @@ static void testExportAndPlugins(HMContext c)
     CHECK(loaded == 0 && rejected == 6);
     count = hmGetPluginRejectionCount(c);
     CHECK(count == 6);
-    for (i = 0; i < count; ++i) CHECK(strlen(hmGetPluginRejection(c, i)) > 0);
+    for (i = 0; i < count; ++i)
+        CHECK(strlen(hmGetPluginRejection(c, i)) > 0);
     EXPECT_NULL(hmGetPluginRejection(c, count), HM_ERROR_INVALID_ARGUMENT);
     EXPECT_CODE(hmLoadPluginFolder(c, "/nonexistent-folder", NULL, NULL), HM_ERROR_IO);
 
@@ -995,10 +999,14 @@ static size_t countOf(HMMesh m, int which)
     hmInitMeshInfo(&info);
     if (hmGetMeshInfo(m, &info) != HM_ERROR_NONE) return (size_t)-1;
     switch (which) {
-    case 0: return info.vertexCount;
-    case 1: return info.bundleCount;
-    case 2: return info.faceCount;
-    default: return (size_t)info.layerCount;
+    case 0:
+        return info.vertexCount;
+    case 1:
+        return info.bundleCount;
+    case 2:
+        return info.faceCount;
+    default:
+        return (size_t)info.layerCount;
     }
 }
 
@@ -1345,7 +1353,8 @@ static void testSubdivSolveStyle(HMContext c)
         o = (const int64_t*)data;
         OK(hmGetStrandsBuffer(s, HM_STRANDS_BUFFER_POINTS, &data, &n, NULL));
         p = (const float*)data;
-        for (i = 0; i < 30; ++i) ok = ok && fabsf(p[3 * (o[i + 1] - 1) + 1] - 1.0f) < 0.02f;
+        for (i = 0; i < 30; ++i)
+            ok = ok && fabsf(p[3 * (o[i + 1] - 1) + 1] - 1.0f) < 0.02f;
         CHECK(ok);
         /* A curl of radius 0.05 keeps every point within 0.05 of its straight strand. */
         stCurl = hmNewStyleFromJson(c, curl, strlen(curl), NULL);

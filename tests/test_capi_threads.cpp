@@ -48,7 +48,8 @@ TEST_CASE("capi threads: the last error is per thread", "[capi]")
                 }
             }
         });
-    for (auto& t : threads) t.join();
+    for (auto& t : threads)
+        t.join();
     CHECK(wrong == 0);
     CHECK(hmReleaseContext(c) == HM_ERROR_NONE);
 }
@@ -59,13 +60,15 @@ TEST_CASE("capi threads: releasing while other threads use a handle never crashe
     REQUIRE(c);
     for (int round = 0; round < 20; ++round) {
         std::vector<HMMesh> meshes;
-        for (int i = 0; i < 16; ++i) meshes.push_back(square(c));
+        for (int i = 0; i < 16; ++i)
+            meshes.push_back(square(c));
         std::atomic<bool> go{false};
         std::atomic<int> ok{0}, invalid{0}, other{0};
         std::vector<std::thread> readers;
         for (int t = 0; t < 3; ++t)
             readers.emplace_back([&] {
-                while (!go) std::this_thread::yield();
+                while (!go)
+                    std::this_thread::yield();
                 for (int k = 0; k < 50; ++k)
                     for (HMMesh m : meshes) {
                         HMMeshInfo info;
@@ -81,14 +84,17 @@ TEST_CASE("capi threads: releasing while other threads use a handle never crashe
             });
         std::thread releaser([&] {
             go = true;
-            for (HMMesh m : meshes) hmReleaseMesh(m);
+            for (HMMesh m : meshes)
+                hmReleaseMesh(m);
         });
         releaser.join();
-        for (auto& t : readers) t.join();
+        for (auto& t : readers)
+            t.join();
         CHECK(other == 0);
         CHECK(ok + invalid == 3 * 50 * 16);
         // Every handle is gone now.
-        for (HMMesh m : meshes) CHECK(hmRetainMesh(m) == HM_ERROR_INVALID_HANDLE);
+        for (HMMesh m : meshes)
+            CHECK(hmRetainMesh(m) == HM_ERROR_INVALID_HANDLE);
     }
     CHECK(hmReleaseContext(c) == HM_ERROR_NONE);
 }

@@ -254,7 +254,8 @@ TEST_CASE("plugin registry: concurrent exports while another thread unregisters"
             }
         });
     threads.emplace_back([&] { reg.unregister("fixture-good"); });
-    for (auto& t : threads) t.join();
+    for (auto& t : threads)
+        t.join();
     CHECK(ok + refused == 100);
     CHECK_FALSE(reg.find("fixture-good"));
 }

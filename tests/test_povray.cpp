@@ -184,7 +184,8 @@ double hitFraction(const Image& im, const Projection& pr)
         ++total;
         bool any = false;
         for (int dy = -1; dy <= 1 && !any; ++dy)
-            for (int dx = -1; dx <= 1 && !any; ++dx) any = isHair(im, X + dx, Y + dy);
+            for (int dx = -1; dx <= 1 && !any; ++dx)
+                any = isHair(im, X + dx, Y + dy);
         hit += any;
     }
     return total ? double(hit) / double(total) : 0.0;
@@ -295,7 +296,8 @@ TEST_CASE("povray: sphere sweeps, subsets and the scalp render", "[povray]")
     Strands subset;
     for (std::size_t i = 0; i < g.strands.strandCount(); i += 10) {
         for (int64_t k = g.strands.offsets[i]; k < g.strands.offsets[i + 1]; ++k)
-            for (int c = 0; c < 3; ++c) subset.points.push_back(g.strands.points[3 * k + c]);
+            for (int c = 0; c < 3; ++c)
+                subset.points.push_back(g.strands.points[3 * k + c]);
         subset.offsets.push_back(int64_t(subset.points.size() / 3));
     }
     Projection pr = projectStrands(parseCamera(pov), subset, false);
@@ -315,7 +317,8 @@ TEST_CASE("povray: sphere sweeps, subsets and the scalp render", "[povray]")
     for (std::size_t b = 0; b < g.mesh.bundleCount(); ++b) {
         auto f = g.mesh.bundleFace(int32_t(b), 0);
         Vec3 c(0.0);
-        for (int32_t v : f) c += g.mesh.positions()[v];
+        for (int32_t v : f)
+            c += g.mesh.positions()[v];
         c /= double(f.size());
         double x, y;
         REQUIRE(project(cam2, c, x, y));
@@ -422,6 +425,7 @@ TEST_CASE("povray: hairmesh grow -o out.pov writes a scene POV-Ray renders", "[p
     Image im = readPpm(ppm);
     std::size_t hair = 0;
     for (int y = 0; y < kH; ++y)
-        for (int x = 0; x < kW; ++x) hair += isHair(im, x, y);
+        for (int x = 0; x < kW; ++x)
+            hair += isHair(im, x, y);
     CHECK(hair > 200);
 }

@@ -11,8 +11,8 @@ namespace {
 std::vector<Vec3> corners3(const double* xyz, std::size_t n, const char* what)
 {
     if (n < 3 || n > (std::size_t(1) << 24))
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": " + std::to_string(n) +
-                                            " corners (3 to 2^24 allowed)");
+        fail(HM_ERROR_INVALID_ARGUMENT,
+             std::string(what) + ": " + std::to_string(n) + " corners (3 to 2^24 allowed)");
     needPointer(xyz, what);
     std::vector<Vec3> c(n);
     for (std::size_t i = 0; i < n; ++i) {

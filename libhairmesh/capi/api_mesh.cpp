@@ -66,9 +66,15 @@ ExtrudeOptions extrudeOptions(const HMExtrudeArguments* args)
     if (!args) return o;
     needArguments(args, sizeof(HMExtrudeArguments), "extrude: args");
     switch (enumValue(args->mode)) {
-    case HM_EXTRUDE_MODE_NORMAL: o.mode = ExtrudeOptions::Mode::Normal; break;
-    case HM_EXTRUDE_MODE_TRANSLATE: o.mode = ExtrudeOptions::Mode::Translate; break;
-    case HM_EXTRUDE_MODE_EXPLICIT: o.mode = ExtrudeOptions::Mode::Explicit; break;
+    case HM_EXTRUDE_MODE_NORMAL:
+        o.mode = ExtrudeOptions::Mode::Normal;
+        break;
+    case HM_EXTRUDE_MODE_TRANSLATE:
+        o.mode = ExtrudeOptions::Mode::Translate;
+        break;
+    case HM_EXTRUDE_MODE_EXPLICIT:
+        o.mode = ExtrudeOptions::Mode::Explicit;
+        break;
     default:
         fail(HM_ERROR_INVALID_ARGUMENT,
              "extrude: unknown mode " + std::to_string(enumValue(args->mode)));
@@ -423,7 +429,8 @@ HM_API HMError hmClassifyMeshVertices(HMMesh mesh, uint8_t* classes, size_t capa
                                             " vertices");
     if (n && !classes) fail(HM_ERROR_INVALID_ARGUMENT, "hmClassifyMeshVertices: classes is NULL");
     auto c = m->mesh.classifyVertices();
-    for (std::size_t i = 0; i < n; ++i) classes[i] = uint8_t(c[i]);
+    for (std::size_t i = 0; i < n; ++i)
+        classes[i] = uint8_t(c[i]);
     return HM_ERROR_NONE;
     HM_CATCH_END
     return HM_FAILED_CODE;
@@ -457,13 +464,27 @@ HM_API HMError hmGetEditResultBuffer(HMEditResult result, HMEditBuffer buffer, c
     needPointer(count, "hmGetEditResultBuffer: count");
     const std::vector<int32_t>* v = nullptr;
     switch (enumValue(buffer)) {
-    case HM_EDIT_BUFFER_VERTEX_MAP: v = &r->result.vertexMap; break;
-    case HM_EDIT_BUFFER_FACE_MAP: v = &r->result.faceMap; break;
-    case HM_EDIT_BUFFER_NEW_VERTICES: v = &r->result.newVertices; break;
-    case HM_EDIT_BUFFER_NEW_FACES: v = &r->result.newFaces; break;
-    case HM_EDIT_BUFFER_VERTEX_ORIGIN: v = &r->result.vertexOrigin; break;
-    case HM_EDIT_BUFFER_FACE_ORIGIN: v = &r->result.faceOrigin; break;
-    case HM_EDIT_BUFFER_BUNDLE_OFFSETS: v = &r->bundleOffsets; break;
+    case HM_EDIT_BUFFER_VERTEX_MAP:
+        v = &r->result.vertexMap;
+        break;
+    case HM_EDIT_BUFFER_FACE_MAP:
+        v = &r->result.faceMap;
+        break;
+    case HM_EDIT_BUFFER_NEW_VERTICES:
+        v = &r->result.newVertices;
+        break;
+    case HM_EDIT_BUFFER_NEW_FACES:
+        v = &r->result.newFaces;
+        break;
+    case HM_EDIT_BUFFER_VERTEX_ORIGIN:
+        v = &r->result.vertexOrigin;
+        break;
+    case HM_EDIT_BUFFER_FACE_ORIGIN:
+        v = &r->result.faceOrigin;
+        break;
+    case HM_EDIT_BUFFER_BUNDLE_OFFSETS:
+        v = &r->bundleOffsets;
+        break;
     default:
         fail(HM_ERROR_INVALID_ARGUMENT,
              "hmGetEditResultBuffer: unknown buffer " + std::to_string(enumValue(buffer)));

@@ -41,9 +41,15 @@ GrowOptions growOptions(const HMGrowArguments* args, const char* what)
     g.poisson = args->poisson != 0;
     g.poissonRadius = args->poissonRadius;
     switch (enumValue(args->spline)) {
-    case HM_SPLINE_CENTRIPETAL: g.synthesis.spline = SplineType::Centripetal; break;
-    case HM_SPLINE_UNIFORM: g.synthesis.spline = SplineType::Uniform; break;
-    case HM_SPLINE_CHORDAL: g.synthesis.spline = SplineType::Chordal; break;
+    case HM_SPLINE_CENTRIPETAL:
+        g.synthesis.spline = SplineType::Centripetal;
+        break;
+    case HM_SPLINE_UNIFORM:
+        g.synthesis.spline = SplineType::Uniform;
+        break;
+    case HM_SPLINE_CHORDAL:
+        g.synthesis.spline = SplineType::Chordal;
+        break;
     default:
         fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": unknown spline type " +
                                             std::to_string(enumValue(args->spline)));

@@ -91,7 +91,9 @@ HM_API HMError hmApplyStyle(HMStrands strands, HMMesh mesh, HMStyle style,
     Use<HMStyleTy> st(style, "hmApplyStyle: style");
     ProgressFn p = progressFn(progress, progressUserData);
     switch (st->doc.kind) {
-    case StyleDocument::Kind::Style: applyStyle(s->strands, m->mesh, st->doc.style, p); break;
+    case StyleDocument::Kind::Style:
+        applyStyle(s->strands, m->mesh, st->doc.style, p);
+        break;
     case StyleDocument::Kind::Groups:
         applyGroupStyles(s->strands, m->mesh, st->doc.groups, p);
         break;

@@ -18,8 +18,12 @@ HM_API HMError hmSubdivideMesh(HMMesh mesh, HMSubdivScheme scheme, const int32_t
     needIds(bundles, bundleCount, "hmSubdivideMesh: bundles");
     SubdivScheme s;
     switch (enumValue(scheme)) {
-    case HM_SUBDIV_SCHEME_CATMULL_CLARK: s = SubdivScheme::CatmullClark; break;
-    case HM_SUBDIV_SCHEME_LOOP: s = SubdivScheme::Loop; break;
+    case HM_SUBDIV_SCHEME_CATMULL_CLARK:
+        s = SubdivScheme::CatmullClark;
+        break;
+    case HM_SUBDIV_SCHEME_LOOP:
+        s = SubdivScheme::Loop;
+        break;
     default:
         fail(HM_ERROR_INVALID_ARGUMENT,
              "hmSubdivideMesh: unknown scheme " + std::to_string(enumValue(scheme)));

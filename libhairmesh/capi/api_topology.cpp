@@ -12,23 +12,25 @@ std::vector<Edge> readEdges(const int32_t* edges, std::size_t edgeCount, const c
         fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": edgeCount is too large");
     needIds(edges, 2 * edgeCount, what);
     std::vector<Edge> out(edgeCount);
-    for (std::size_t i = 0; i < edgeCount; ++i) out[i] = {edges[2 * i], edges[2 * i + 1]};
+    for (std::size_t i = 0; i < edgeCount; ++i)
+        out[i] = {edges[2 * i], edges[2 * i + 1]};
     return out;
 }
 
 WeldPosition weldPosition(int p, const char* what)
 {
     switch (p) {
-    case HM_WELD_POSITION_MEAN: return WeldPosition::Mean;
-    case HM_WELD_POSITION_FIRST: return WeldPosition::First;
+    case HM_WELD_POSITION_MEAN:
+        return WeldPosition::Mean;
+    case HM_WELD_POSITION_FIRST:
+        return WeldPosition::First;
     }
     fail(HM_ERROR_INVALID_ARGUMENT,
          std::string(what) + ": unknown weld position " + std::to_string(p));
 }
 
 // The shared shape of every edit entry point: check the mesh, clear *result, run, publish.
-template <typename F>
-HMError edit(HMMesh mesh, HMEditResult* result, const char* what, F&& op)
+template <typename F> HMError edit(HMMesh mesh, HMEditResult* result, const char* what, F&& op)
 {
     HM_CATCH_BEGIN
     Use<HMMeshTy> m(mesh, what);

@@ -82,12 +82,18 @@ Object* find(Registry& r, const void* handle, Kind kind, const char* what)
 const char* kindName(Kind k)
 {
     switch (k) {
-    case Kind::Context: return "context";
-    case Kind::Mesh: return "mesh";
-    case Kind::Strands: return "strands";
-    case Kind::EditResult: return "edit result";
-    case Kind::Plugin: return "plugin";
-    case Kind::Style: return "style";
+    case Kind::Context:
+        return "context";
+    case Kind::Mesh:
+        return "mesh";
+    case Kind::Strands:
+        return "strands";
+    case Kind::EditResult:
+        return "edit result";
+    case Kind::Plugin:
+        return "plugin";
+    case Kind::Style:
+        return "style";
     }
     return "unknown";
 }
@@ -278,16 +284,26 @@ HM_API const char* hmGetLastErrorMessage(void)
 HM_API const char* hmGetErrorString(HMError code)
 {
     switch (enumValue(code)) {
-    case HM_ERROR_NONE: return "HM_ERROR_NONE";
-    case HM_ERROR_UNKNOWN: return "HM_ERROR_UNKNOWN";
-    case HM_ERROR_INVALID_ARGUMENT: return "HM_ERROR_INVALID_ARGUMENT";
-    case HM_ERROR_INVALID_OPERATION: return "HM_ERROR_INVALID_OPERATION";
-    case HM_ERROR_IO: return "HM_ERROR_IO";
-    case HM_ERROR_PARSE: return "HM_ERROR_PARSE";
-    case HM_ERROR_OUT_OF_MEMORY: return "HM_ERROR_OUT_OF_MEMORY";
-    case HM_ERROR_CANCELLED: return "HM_ERROR_CANCELLED";
-    case HM_ERROR_INVALID_MESH: return "HM_ERROR_INVALID_MESH";
-    case HM_ERROR_INVALID_HANDLE: return "HM_ERROR_INVALID_HANDLE";
+    case HM_ERROR_NONE:
+        return "HM_ERROR_NONE";
+    case HM_ERROR_UNKNOWN:
+        return "HM_ERROR_UNKNOWN";
+    case HM_ERROR_INVALID_ARGUMENT:
+        return "HM_ERROR_INVALID_ARGUMENT";
+    case HM_ERROR_INVALID_OPERATION:
+        return "HM_ERROR_INVALID_OPERATION";
+    case HM_ERROR_IO:
+        return "HM_ERROR_IO";
+    case HM_ERROR_PARSE:
+        return "HM_ERROR_PARSE";
+    case HM_ERROR_OUT_OF_MEMORY:
+        return "HM_ERROR_OUT_OF_MEMORY";
+    case HM_ERROR_CANCELLED:
+        return "HM_ERROR_CANCELLED";
+    case HM_ERROR_INVALID_MESH:
+        return "HM_ERROR_INVALID_MESH";
+    case HM_ERROR_INVALID_HANDLE:
+        return "HM_ERROR_INVALID_HANDLE";
     }
     return "HM_ERROR_?";
 }

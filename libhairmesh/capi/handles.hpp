@@ -46,8 +46,7 @@ struct CError {
 [[noreturn]] void fail(HMError code, const std::string& message);
 
 // Registers a freshly created object (refs = 1) and returns it as its handle type.
-template <typename T>
-T* publish(std::unique_ptr<T> p);
+template <typename T> T* publish(std::unique_ptr<T> p);
 void registerObject(Object* o);
 
 // Looks a handle up, checks its kind and takes a temporary reference for the call.
@@ -56,8 +55,7 @@ void retain(const void* handle, Kind kind, const char* what);
 void release(const void* handle, Kind kind, const char* what);
 void drop(Object* o); // drops one reference, destroying at zero (outside the lock)
 
-template <typename T>
-class Use {
+template <typename T> class Use {
 public:
     Use(const void* h, const char* what) : mP(static_cast<T*>(acquire(h, T::kKind, what))) {}
     ~Use() { drop(mP); }
@@ -88,8 +86,7 @@ private:
     HMContextTy* mContext = nullptr;
 };
 
-template <typename T>
-T* publish(std::unique_ptr<T> p)
+template <typename T> T* publish(std::unique_ptr<T> p)
 {
     registerObject(p.get());
     return p.release();
@@ -105,8 +102,7 @@ void needIds(const void* p, std::size_t n, const char* what);
 
 // The value of an enum that came from C, read without an enum-typed load: a host may pass any
 // int, and a C++ enum holding a value outside its range is undefined behaviour.
-template <typename E>
-int enumValue(const E& e)
+template <typename E> int enumValue(const E& e)
 {
     std::underlying_type_t<E> v;
     std::memcpy(&v, &e, sizeof(v));

@@ -30,7 +30,8 @@ int cmdPlugins(int argc, char** argv)
         const PluginInfo& i = p.info();
         std::printf("id:         %s\nname:       %s\nfile:       %s\nextensions:", i.id.c_str(),
                     i.name.c_str(), i.builtIn ? "(built in)" : i.path.c_str());
-        for (auto& e : i.extensions) std::printf(" %s", e.c_str());
+        for (auto& e : i.extensions)
+            std::printf(" %s", e.c_str());
         std::printf("\nwrites:     %s%s\n",
                     (i.flags & HM_PLUGIN_FLAG_NEEDS_STRANDS) ? "strands " : "",
                     (i.flags & HM_PLUGIN_FLAG_NEEDS_MESH) ? "hair mesh" : "");
@@ -47,14 +48,16 @@ int cmdPlugins(int argc, char** argv)
     for (auto& p : reg.plugins()) {
         const PluginInfo& i = p.info();
         std::string ext;
-        for (auto& e : i.extensions) ext += (ext.empty() ? "" : " ") + e;
+        for (auto& e : i.extensions)
+            ext += (ext.empty() ? "" : " ") + e;
         std::printf("%-14s %-14s %s  [%s]\n", i.id.c_str(), ext.c_str(), i.name.c_str(),
                     i.builtIn ? "built in" : i.path.c_str());
     }
     std::printf("plugin folder: %s\n", pluginFolder().c_str());
     if (const char* env = std::getenv("HAIRMESH_PLUGIN_PATH"))
         std::printf("HAIRMESH_PLUGIN_PATH: %s\n", env);
-    for (auto& r : reg.defaultRejections()) std::printf("refused: %s\n", r.c_str());
+    for (auto& r : reg.defaultRejections())
+        std::printf("refused: %s\n", r.c_str());
     return 0;
 }
 

@@ -20,8 +20,7 @@ int fail(char* message, std::size_t size, int code, const char* what)
 }
 
 // Runs a writer, turning every exception into a status code and message.
-template <typename F>
-int guarded(char* message, std::size_t size, F&& f)
+template <typename F> int guarded(char* message, std::size_t size, F&& f)
 {
     try {
         f();
@@ -37,8 +36,7 @@ int guarded(char* message, std::size_t size, F&& f)
     }
 }
 
-template <typename T>
-const T& at(const void* base, std::size_t stride, std::size_t i)
+template <typename T> const T& at(const void* base, std::size_t stride, std::size_t i)
 {
     return *reinterpret_cast<const T*>(static_cast<const char*>(base) + i * stride);
 }

@@ -96,7 +96,8 @@ std::shared_ptr<Plugin> makePlugin(const HMPluginDescriptor* d,
     p->info.id = d->id;
     p->info.name = d->name ? d->name : d->id;
     p->info.path = path;
-    for (int i = 0; d->extensions[i]; ++i) p->info.extensions.push_back(d->extensions[i]);
+    for (int i = 0; d->extensions[i]; ++i)
+        p->info.extensions.push_back(d->extensions[i]);
     p->info.optionHelp = d->optionHelp ? d->optionHelp : "";
     p->info.flags = d->flags;
     p->info.builtIn = !library;
@@ -106,7 +107,8 @@ std::shared_ptr<Plugin> makePlugin(const HMPluginDescriptor* d,
 
 std::string lower(std::string s)
 {
-    for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+    for (char& c : s)
+        c = char(std::tolower(static_cast<unsigned char>(c)));
     return s;
 }
 
@@ -282,7 +284,8 @@ std::vector<PluginRef> PluginRegistry::plugins() const
 {
     std::lock_guard<std::mutex> lock(mMutex);
     std::vector<PluginRef> out;
-    for (auto& p : mPlugins) out.emplace_back(p);
+    for (auto& p : mPlugins)
+        out.emplace_back(p);
     return out;
 }
 
@@ -335,7 +338,8 @@ void PluginRegistry::exportFile(const std::string& path, const Strands* strands,
         p = find(options.pluginId);
         if (!p) {
             std::string known;
-            for (auto& r : plugins()) known += (known.empty() ? "" : ", ") + r.info().id;
+            for (auto& r : plugins())
+                known += (known.empty() ? "" : ", ") + r.info().id;
             throw Error(ErrorCode::InvalidArgument,
                         "no exporter with id '" + options.pluginId + "' (known: " + known + ")");
         }
@@ -344,7 +348,8 @@ void PluginRegistry::exportFile(const std::string& path, const Strands* strands,
         if (!p) {
             std::string known;
             for (auto& r : plugins())
-                for (auto& e : r.info().extensions) known += (known.empty() ? "" : " ") + e;
+                for (auto& e : r.info().extensions)
+                    known += (known.empty() ? "" : " ") + e;
             throw Error(ErrorCode::InvalidArgument,
                         path + ": no exporter handles this extension (known: " + known + ")");
         }
@@ -380,13 +385,16 @@ std::vector<int32_t> scalpTriangles(const internal::MeshData& d)
         const int32_t n = d.arity[b];
         const int32_t* f = d.face(int32_t(b), 0);
         c3.assign(n, Vec3(0.0));
-        for (int32_t i = 0; i < n; ++i) c3[i] = d.positions[f[i]];
+        for (int32_t i = 0; i < n; ++i)
+            c3[i] = d.positions[f[i]];
         PolygonPlane pl = polygonPlane(c3.data(), c3.size());
         c2.resize(n);
-        for (int32_t i = 0; i < n; ++i) c2[i] = pl.project(c3[i]);
+        for (int32_t i = 0; i < n; ++i)
+            c2[i] = pl.project(c3[i]);
         tri.clear();
         triangulatePolygon(tri, c2.data(), c2.size());
-        for (int32_t t : tri) out.push_back(f[t]);
+        for (int32_t t : tri)
+            out.push_back(f[t]);
     }
     return out;
 }
@@ -438,7 +446,8 @@ void exportFile(const PluginRef& ref, const std::string& path, const Strands* st
         mv.scalpTriangles = triangles.data();
     }
     std::vector<HMPluginOption> opts;
-    for (auto& kv : options.options) opts.push_back({kv.first.c_str(), kv.second.c_str()});
+    for (auto& kv : options.options)
+        opts.push_back({kv.first.c_str(), kv.second.c_str()});
     HMExportRequest req{};
     req.byteSize = sizeof(req);
     req.path = path.c_str();

@@ -190,8 +190,7 @@ std::string parseOptions(const HMExportRequest* r, Options& o)
     return {};
 }
 
-template <typename T>
-const T* element(const void* base, std::size_t stride, std::size_t i)
+template <typename T> const T* element(const void* base, std::size_t stride, std::size_t i)
 {
     return reinterpret_cast<const T*>(static_cast<const char*>(base) + i * stride);
 }
@@ -314,7 +313,8 @@ int exportPov(const HMExportRequest* r, char* msg, std::size_t msgSize)
         // The kept points: every pointStep-th one and always the tip.
         if (o.sweep) {
             std::size_t n = 1;
-            for (std::size_t k = a; k < b - 1; k += std::size_t(o.pointStep)) ++n;
+            for (std::size_t k = a; k < b - 1; k += std::size_t(o.pointStep))
+                ++n;
             out.printf("  sphere_sweep { linear_spline %zu", n);
             for (std::size_t k = a;; k += std::size_t(o.pointStep)) {
                 if (k >= b - 1) k = b - 1;
