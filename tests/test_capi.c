@@ -1141,6 +1141,30 @@ static void testTopology(HMContext c)
                     HM_ERROR_INVALID_ARGUMENT);
         OK(hmWeldMeshVertices(two, ids, 2, HM_WELD_POSITION_MEAN, NULL));
         CHECK(countOf(two, 0) == 12 && isValid(two));
+        /* The same through vertex sets: separate both shared vertices, weld both pairs at once. */
+        {
+            size_t offsets[3] = {0, 2, 4};
+            int32_t sets[4];
+            OK(hmSeparateMeshVertex(two, shared[0], NULL, 0, NULL));
+            OK(hmSeparateMeshVertex(two, shared[1], NULL, 0, NULL));
+            CHECK(countOf(two, 0) == 14);
+            sets[0] = shared[0];
+            sets[1] = 12;
+            sets[2] = shared[1];
+            sets[3] = 13;
+            offsets[1] = 5; /* decreasing offsets are refused */
+            EXPECT_CODE(hmWeldMeshVertexSets(two, sets, offsets, 2, HM_WELD_POSITION_MEAN, NULL),
+                        HM_ERROR_INVALID_ARGUMENT);
+            offsets[1] = 2;
+            EXPECT_CODE(
+                hmWeldMeshVertexSets(two, sets, offsets, SIZE_MAX, HM_WELD_POSITION_MEAN, NULL),
+                HM_ERROR_INVALID_ARGUMENT);
+            EXPECT_CODE(hmWeldMeshVertexSets(two, NULL, offsets, 2, HM_WELD_POSITION_MEAN, NULL),
+                        HM_ERROR_INVALID_ARGUMENT);
+            CHECK(countOf(two, 0) == 14);
+            OK(hmWeldMeshVertexSets(two, sets, offsets, 2, HM_WELD_POSITION_MEAN, NULL));
+            CHECK(countOf(two, 0) == 12 && isValid(two));
+        }
         /* The shared edge on layer 1 reaches the boundary at both ends: it can be cut. */
         edge[0] = shared[0];
         edge[1] = shared[1];

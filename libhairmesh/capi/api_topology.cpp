@@ -164,6 +164,28 @@ HM_API HMError hmWeldMeshVertices(HMMesh mesh, const int32_t* vertices, size_t v
     });
 }
 
+HM_API HMError hmWeldMeshVertexSets(HMMesh mesh, const int32_t* vertices, const size_t* setOffsets,
+                                    size_t setCount, HMWeldPosition position, HMEditResult* result)
+{
+    return edit(mesh, result, "hmWeldMeshVertexSets: mesh", [&](HairMesh& m) {
+        needIds(setOffsets, setCount + (setCount < SIZE_MAX ? 1 : 0),
+                "hmWeldMeshVertexSets: setOffsets");
+        if (setCount == SIZE_MAX || !setOffsets || setOffsets[0] != 0)
+            fail(HM_ERROR_INVALID_ARGUMENT, "hmWeldMeshVertexSets: setOffsets must start at 0");
+        std::vector<std::vector<int32_t>> sets(setCount);
+        for (std::size_t i = 0; i < setCount; ++i) {
+            if (setOffsets[i + 1] < setOffsets[i] || setOffsets[i + 1] > std::size_t(INT32_MAX))
+                fail(HM_ERROR_INVALID_ARGUMENT,
+                     "hmWeldMeshVertexSets: setOffsets decrease or are too large at set " +
+                         std::to_string(i));
+        }
+        needIds(vertices, setOffsets[setCount], "hmWeldMeshVertexSets: vertices");
+        for (std::size_t i = 0; i < setCount; ++i)
+            sets[i].assign(vertices + setOffsets[i], vertices + setOffsets[i + 1]);
+        return vertexWeldSets(m, sets, weldPosition(enumValue(position), "hmWeldMeshVertexSets"));
+    });
+}
+
 HM_API HMError hmWeldMeshEdges(HMMesh mesh, const int32_t* edges, size_t edgeCount,
                                HMWeldPosition position, HMEditResult* result)
 {

@@ -385,6 +385,11 @@ typedef enum HMWeldPosition {
 
 HM_API HMError hmWeldMeshVertices(HMMesh mesh, const int32_t* vertices, size_t vertexCount,
                                   HMWeldPosition position, HMEditResult* result);
+/* Several vertex welds in one edit: set i is vertices[setOffsets[i] .. setOffsets[i+1])
+ * (setCount + 1 offsets, the first 0); sets may lie on different layers. */
+HM_API HMError hmWeldMeshVertexSets(HMMesh mesh, const int32_t* vertices, const size_t* setOffsets,
+                                    size_t setCount, HMWeldPosition position,
+                                    HMEditResult* result);
 HM_API HMError hmWeldMeshEdges(HMMesh mesh, const int32_t* edges, size_t edgeCount,
                                HMWeldPosition position, HMEditResult* result);
 /* A chord between two non-neighbouring corners of a face splits its bundle in two. */
