@@ -30,6 +30,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <functional>
 #include <string>
 #include <vector>
@@ -44,6 +45,23 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// CPU time of the calling thread: with one thread (all work runs on the caller) it is immune to
+// the time slicing of a shared machine, though not to its cache and memory traffic.
+double threadCpu()
+{
+    timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+bool gThreadCpu = false;
+
+// A stopwatch on the wall clock, or on the thread's CPU clock when gThreadCpu is set.
+struct Stopwatch {
+    Clock::time_point wall = Clock::now();
+    double cpu = threadCpu();
+    double seconds() const { return gThreadCpu ? threadCpu() - cpu : since(wall); }
+};
 
 // The fastest of several runs: on a shared machine the others measure the neighbours.
 template <typename F>
@@ -108,9 +126,9 @@ double triadBandwidth(std::size_t bytesTotal)
     const int reps = std::max<int>(3, int(2e9 / double(24 * n)));
     double best = 1e30;
     for (int i = 0; i < reps; ++i) {
-        auto t0 = Clock::now();
+        Stopwatch w;  // the same clock as the iterations it is compared with
         run();
-        best = std::min(best, since(t0));
+        best = std::min(best, w.seconds());
     }
     if (a[n / 2] != 2.0) std::printf("(triad check failed)\n");
     return 24.0 * double(n) / best / 1e9;
@@ -203,21 +221,21 @@ void runCase(const char* label, int q, const Flags& flags)
             o.tolerance = 0.0;
             o.maxIterations = iters;
             o.axes = axes;
-            auto t0 = Clock::now();
+            Stopwatch w;
             solver.relax(m, o);
-            return since(t0);
+            return w.seconds();
         });
     };
     auto eigenFixed = [&](int iters, int ncols) {
         return best(5, [&] {
             cg.setTolerance(0.0);
             cg.setMaxIterations(iters);
-            auto t0 = Clock::now();
+            Stopwatch w;
             for (int k = 0; k < ncols; ++k) {
                 Eigen::VectorXd x = cg.solveWithGuess(cols[k].b, cols[k].x0);
                 if (!std::isfinite(x[0])) std::printf("(eigen nan)\n");
             }
-            return since(t0);
+            return w.seconds();
         });
     };
     struct PerIter { double ours3, ours1, eig1, eig3; };
@@ -245,13 +263,15 @@ void runCase(const char* label, int q, const Flags& flags)
     std::vector<int> threadCounts = {hw};
     if (hw > 1) threadCounts.push_back(1);
     for (int t : threadCounts) {
+        gThreadCpu = t == 1;
         PerIter r = withThreads(t, perIteration);
         const double bw3 = withThreads(t, [&] { return triadBandwidth(std::size_t(bytes3)); });
         const double bw1 = withThreads(t, [&] { return triadBandwidth(std::size_t(bytes1)); });
+        gThreadCpu = false;
         const double floor3 = bytes3 / (bw3 * 1e9), floor1 = bytes1 / (bw1 * 1e9);
-        std::printf("| %d | %.3f ms | %.3f ms | %.3f ms | %.3f ms | %.2fx | %.2fx | %.3f ms (%.1f) | %.2fx | "
+        std::printf("| %s | %.3f ms | %.3f ms | %.3f ms | %.3f ms | %.2fx | %.2fx | %.3f ms (%.1f) | %.2fx | "
                     "%.3f ms (%.1f) | %.2fx |\n",
-                    t, r.ours3 * 1e3, r.ours1 * 1e3, r.eig1 * 1e3, r.eig3 * 1e3, r.eig1 / r.ours1, r.eig3 / r.ours3,
+                    t == 1 ? "1 (thread CPU time)" : std::to_string(t).c_str(), r.ours3 * 1e3, r.ours1 * 1e3, r.eig1 * 1e3, r.eig3 * 1e3, r.eig1 / r.ours1, r.eig3 / r.ours3,
                     floor3 * 1e3, bw3, r.ours3 / floor3, floor1 * 1e3, bw1, r.ours1 / floor1);
     }
     std::printf("\nBytes an iteration moves: x,y,z block %.1f MB, one coordinate %.1f MB (matrix %.1f MB: "
@@ -269,7 +289,7 @@ void runCase(const char* label, int q, const Flags& flags)
     }
     HairMesh oursSolved = base;
     SolveResult tol;
-    const double oursTol = median(3, [&] {
+    const double oursTol = median(1, [&] {
         oursSolved = base;
         auto t0 = Clock::now();
         tol = solver.relax(oursSolved, tolOpt);
@@ -279,7 +299,7 @@ void runCase(const char* label, int q, const Flags& flags)
     SolveResult strandTol;
     SolveOptions strandOpt = tolOpt;
     strandOpt.preconditioner = Preconditioner::Strand;
-    const double strandSecs = median(3, [&] {
+    const double strandSecs = median(1, [&] {
         strandSolved = base;
         auto t0 = Clock::now();
         strandTol = solver.relax(strandSolved, strandOpt);
@@ -288,7 +308,7 @@ void runCase(const char* label, int q, const Flags& flags)
     Eigen::MatrixXd eigX(n, 3);
     int eigIters[3] = {0, 0, 0};
     double eigErr = 0.0;
-    const double eigTol = median(3, [&] {
+    const double eigTol = median(1, [&] {
         auto t0 = Clock::now();
         for (int k = 0; k < 3; ++k) {
             eigX.col(k) = cg.solveWithGuess(cols[k].b, cols[k].x0);
@@ -385,7 +405,7 @@ void runCase(const char* label, int q, const Flags& flags)
         exactOpt.preconditioner = Preconditioner::Strand;
         solver.moveExternal(exact, {ids.data(), ids.size()}, {to.data(), to.size()}, exactOpt);
         for (int pc = 0; pc < 2; ++pc)
-        for (double t : {1e-8, 1e-6, 1e-4}) {
+        for (double t : {1e-8, 1e-4}) {
             SolveOptions o = opt;
             o.tolerance = t;
             if (pc) o.preconditioner = Preconditioner::Strand;
@@ -423,7 +443,7 @@ int main()
         std::fclose(f);
     }
     std::printf("Threads: ours %d (TBB), Eigen %d (OpenMP, Eigen::nbThreads() = %d). Load average at start "
-                "%.1f %.1f %.1f. Per iteration = difference of two fixed-iteration runs, each the best of 5; other times medians.\n",
+                "%.1f %.1f %.1f. Per iteration = difference of two fixed-iteration runs, each the best of 5 (wall clock; thread CPU time for 1 thread); runs to tolerance once; warm edits median of 3.\n",
                 tbb::info::default_concurrency(), ompThreads, Eigen::nbThreads(), load[0], load[1], load[2]);
     Flags f100, f1m;
     f100.quick = f1m.quick = std::getenv("HAIRMESH_BENCH_QUICK") != nullptr;
