@@ -38,7 +38,8 @@ HairMesh makeMesh()
     const int nx = 200, ny = 100;
     std::vector<Vec3> p;
     for (int j = 0; j <= ny; ++j)
-        for (int i = 0; i <= nx; ++i) p.push_back(Vec3(i, j, 0.3 * std::sin(0.1 * i) * std::cos(0.13 * j)));
+        for (int i = 0; i <= nx; ++i)
+            p.push_back(Vec3(i, j, 0.3 * std::sin(0.1 * i) * std::cos(0.13 * j)));
     std::vector<int32_t> idx, sizes;
     for (int j = 0; j < ny; ++j)
         for (int i = 0; i < nx; ++i) {
@@ -56,7 +57,10 @@ HairMesh makeMesh()
     return m;
 }
 
-double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+double ms(Clock::time_point a, Clock::time_point b)
+{
+    return std::chrono::duration<double, std::milli>(b - a).count();
+}
 
 struct Peer {
     std::vector<std::unique_ptr<Far::TopologyRefiner>> refiners;
@@ -84,7 +88,8 @@ void buildPeer(const HairMesh& m, Peer& peer)
             if (m.bundleTip(b) < k) continue;
             auto f = m.bundleFace(b, k);
             counts.push_back(int32_t(f.size()));
-            for (int32_t v : f) verts.push_back(local[v]);
+            for (int32_t v : f)
+                verts.push_back(local[v]);
         }
         Far::TopologyDescriptor desc;
         desc.numVertices = int(src.size());
@@ -94,7 +99,8 @@ void buildPeer(const HairMesh& m, Peer& peer)
         Sdc::Options so;
         so.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
         using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
-        std::unique_ptr<Far::TopologyRefiner> r(Factory::Create(desc, Factory::Options(Sdc::SCHEME_CATMARK, so)));
+        std::unique_ptr<Far::TopologyRefiner> r(
+            Factory::Create(desc, Factory::Options(Sdc::SCHEME_CATMARK, so)));
         r->RefineUniform(Far::TopologyRefiner::UniformOptions(1));
         std::vector<Point> dst(r->GetLevel(1).GetNumVertices());
         Far::PrimvarRefinerReal<double>(*r).Interpolate(1, src, dst);
@@ -131,7 +137,8 @@ double sharedRefiner(const HairMesh& m, std::vector<std::vector<Point>>& out)
     Sdc::Options so;
     so.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
     using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
-    std::unique_ptr<Far::TopologyRefiner> r(Factory::Create(desc, Factory::Options(Sdc::SCHEME_CATMARK, so)));
+    std::unique_ptr<Far::TopologyRefiner> r(
+        Factory::Create(desc, Factory::Options(Sdc::SCHEME_CATMARK, so)));
     r->RefineUniform(Far::TopologyRefiner::UniformOptions(1));
     out.assign(L, {});
     std::vector<Point> src(n);
@@ -139,7 +146,8 @@ double sharedRefiner(const HairMesh& m, std::vector<std::vector<Point>>& out)
         for (int32_t b = 0; b < B; ++b) {
             auto f0 = m.bundleFace(b, 0);
             auto fk = m.bundleFace(b, k);
-            for (std::size_t i = 0; i < f0.size(); ++i) src[local[f0[i]]].p = pos[fk[i]];
+            for (std::size_t i = 0; i < f0.size(); ++i)
+                src[local[f0[i]]].p = pos[fk[i]];
         }
         out[k].resize(r->GetLevel(1).GetNumVertices());
         Far::PrimvarRefinerReal<double>(*r).Interpolate(1, src, out[k]);
@@ -167,13 +175,15 @@ int main(int argc, char** argv)
     const bool oursOnly = argc > 1 && std::string(argv[1]) == "ours";
     const HairMesh mesh = makeMesh();
     const int reps = 7;
-    std::printf("mesh: %zu bundles, %d layers, %zu vertices, %zu faces; one Catmull-Clark level; median of %d\n\n",
+    std::printf("mesh: %zu bundles, %d layers, %zu vertices, %zu faces; one Catmull-Clark level; "
+                "median of %d\n\n",
                 mesh.bundleCount(), mesh.layerCount(), mesh.vertexCount(), mesh.faceCount(), reps);
     const int threads = maxThreads();
     std::vector<double> ours, ours1, peerFull, peerInterp, peerShared, partial;
     std::size_t resultVertices = 0, peerVertices = 0;
     std::vector<int32_t> some;
-    for (int32_t b = 0; b < int32_t(mesh.bundleCount()); b += 100) some.push_back(b);
+    for (int32_t b = 0; b < int32_t(mesh.bundleCount()); b += 100)
+        some.push_back(b);
     for (int r = 0; r < reps; ++r) {
         {
             HairMesh m = mesh;
@@ -204,7 +214,8 @@ int main(int argc, char** argv)
             auto t3 = Clock::now();
             peerInterp.push_back(ms(t2, t3));
             peerVertices = 0;
-            for (auto& d : peer.dst) peerVertices += d.size();
+            for (auto& d : peer.dst)
+                peerVertices += d.size();
         }
         {
             std::vector<std::vector<Point>> out;
@@ -223,24 +234,34 @@ int main(int argc, char** argv)
         return 0;
     }
     if (resultVertices != peerVertices) {
-        std::printf("vertex counts differ: ours %zu, OpenSubdiv %zu\n", resultVertices, peerVertices);
+        std::printf("vertex counts differ: ours %zu, OpenSubdiv %zu\n", resultVertices,
+                    peerVertices);
         return 1;
     }
     const double o = median(ours), o1 = median(ours1), p = median(peerFull), i = median(peerInterp);
-    std::printf("| operation | time (ms) | ours 1 thread / this | ours %d threads / this |\n|---|---:|---:|---:|\n",
+    std::printf("| operation | time (ms) | ours 1 thread / this | ours %d threads / this "
+                "|\n|---|---:|---:|---:|\n",
                 threads);
-    std::printf("| subdivideAll, Catmull-Clark, 1 level (ours, new hair mesh), 1 thread | %.1f | | |\n", o1);
-    std::printf("| subdivideAll, Catmull-Clark, 1 level (ours, new hair mesh), %d threads | %.1f | | |\n", threads, o);
-    std::printf("| OpenSubdiv alone: per layer refiner + RefineUniform(1) + PrimvarRefiner | %.1f | %.2f | %.2f |\n",
+    std::printf(
+        "| subdivideAll, Catmull-Clark, 1 level (ours, new hair mesh), 1 thread | %.1f | | |\n",
+        o1);
+    std::printf(
+        "| subdivideAll, Catmull-Clark, 1 level (ours, new hair mesh), %d threads | %.1f | | |\n",
+        threads, o);
+    std::printf("| OpenSubdiv alone: per layer refiner + RefineUniform(1) + PrimvarRefiner | %.1f "
+                "| %.2f | %.2f |\n",
                 p, o1 / p, o / p);
     const double sh = median(peerShared);
-    std::printf("| OpenSubdiv, one refiner for the root layer reused on all 10 layers | %.1f | %.2f | %.2f |\n", sh,
-                o1 / sh, o / sh);
-    std::printf("| OpenSubdiv PrimvarRefiner::Interpolate only (refiners prebuilt) | %.1f | %.2f | %.2f |\n", i,
-                o1 / i, o / i);
-    std::printf("| subdivide 1%% of the bundles (%zu), Catmull-Clark, 1 level (ours, %d threads) | %.1f | | |\n",
-                some.size(), threads,
-                median(partial));
-    std::printf("\nresult: %zu vertices (the same count as OpenSubdiv's refined layers)\n", resultVertices);
+    std::printf("| OpenSubdiv, one refiner for the root layer reused on all 10 layers | %.1f | "
+                "%.2f | %.2f |\n",
+                sh, o1 / sh, o / sh);
+    std::printf("| OpenSubdiv PrimvarRefiner::Interpolate only (refiners prebuilt) | %.1f | %.2f | "
+                "%.2f |\n",
+                i, o1 / i, o / i);
+    std::printf("| subdivide 1%% of the bundles (%zu), Catmull-Clark, 1 level (ours, %d threads) | "
+                "%.1f | | |\n",
+                some.size(), threads, median(partial));
+    std::printf("\nresult: %zu vertices (the same count as OpenSubdiv's refined layers)\n",
+                resultVertices);
     return 0;
 }

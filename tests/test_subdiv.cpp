@@ -24,7 +24,11 @@ constexpr double kPi = 3.14159265358979323846;
 Vec3 jitter(int i, double amount)
 {
     auto h = [](uint32_t x) {
-        x ^= x >> 16; x *= 0x7feb352dU; x ^= x >> 15; x *= 0x846ca68bU; x ^= x >> 16;
+        x ^= x >> 16;
+        x *= 0x7feb352dU;
+        x ^= x >> 15;
+        x *= 0x846ca68bU;
+        x ^= x >> 16;
         return double(x) / 4294967296.0 - 0.5;
     };
     return amount * Vec3(h(uint32_t(3 * i + 1)), h(uint32_t(3 * i + 2)), h(uint32_t(3 * i + 3)));
@@ -55,7 +59,10 @@ LayerMesh layerMesh(const HairMesh& m, int32_t k)
 }
 
 using EdgeKey = std::pair<int32_t, int32_t>;
-EdgeKey edge(int32_t a, int32_t b) { return a < b ? EdgeKey(a, b) : EdgeKey(b, a); }
+EdgeKey edge(int32_t a, int32_t b)
+{
+    return a < b ? EdgeKey(a, b) : EdgeKey(b, a);
+}
 
 // Catmull-Clark's rules (face, edge and vertex points), with the boundary rule "edges and
 // corners": boundary edges give midpoints, boundary vertices (1/8, 3/4, 1/8) along the boundary,
@@ -88,7 +95,8 @@ CatmullClarkRef catmullClark(const std::vector<Vec3>& P, const LayerMesh& l)
     for (auto& [e, fs] : edgeFaces) {
         Vec3 mid = 0.5 * (P[e.first] + P[e.second]);
         if (fs.size() == 2)
-            r.edgePoints[e] = 0.25 * (P[e.first] + P[e.second] + r.facePoints[fs[0]] + r.facePoints[fs[1]]);
+            r.edgePoints[e] =
+                0.25 * (P[e.first] + P[e.second] + r.facePoints[fs[0]] + r.facePoints[fs[1]]);
         else
             r.edgePoints[e] = mid;
     }
@@ -99,16 +107,19 @@ CatmullClarkRef catmullClark(const std::vector<Vec3>& P, const LayerMesh& l)
         if (boundaryNeighbours.empty()) {
             const double n = double(vertexNeighbours[v].size());
             Vec3 Fa(0.0), Ra(0.0);
-            for (int32_t f : fs) Fa += r.facePoints[f];
+            for (int32_t f : fs)
+                Fa += r.facePoints[f];
             Fa /= double(fs.size());
-            for (int32_t w : vertexNeighbours[v]) Ra += 0.5 * (P[v] + P[w]);
+            for (int32_t w : vertexNeighbours[v])
+                Ra += 0.5 * (P[v] + P[w]);
             Ra /= n;
             r.vertexPoints[v] = (Fa + 2.0 * Ra + (n - 3.0) * P[v]) / n;
         } else if (fs.size() == 1) {
-            r.vertexPoints[v] = P[v];  // a corner
+            r.vertexPoints[v] = P[v]; // a corner
         } else {
             REQUIRE(boundaryNeighbours.size() == 2);
-            r.vertexPoints[v] = 0.75 * P[v] + 0.125 * (P[boundaryNeighbours[0]] + P[boundaryNeighbours[1]]);
+            r.vertexPoints[v] =
+                0.75 * P[v] + 0.125 * (P[boundaryNeighbours[0]] + P[boundaryNeighbours[1]]);
         }
     }
     return r;
@@ -135,7 +146,7 @@ LoopRef loopRules(const std::vector<Vec3>& P, const LayerMesh& l)
         }
     }
     for (auto& [e, o] : opposite) {
-        REQUIRE(o.size() == 2);  // closed
+        REQUIRE(o.size() == 2); // closed
         r.edgePoints[e] = 0.375 * (P[e.first] + P[e.second]) + 0.125 * (P[o[0]] + P[o[1]]);
     }
     for (auto& [v, ns] : nb) {
@@ -143,7 +154,8 @@ LoopRef loopRules(const std::vector<Vec3>& P, const LayerMesh& l)
         const double t = 0.375 + 0.25 * std::cos(2.0 * kPi / n);
         const double beta = (0.625 - t * t) / n;
         Vec3 s(0.0);
-        for (int32_t w : ns) s += P[w];
+        for (int32_t w : ns)
+            s += P[w];
         r.vertexPoints[v] = (1.0 - n * beta) * P[v] + beta * s;
     }
     return r;
@@ -152,9 +164,11 @@ LoopRef loopRules(const std::vector<Vec3>& P, const LayerMesh& l)
 HairMesh cubeMesh()
 {
     std::vector<Vec3> p;
-    for (int i = 0; i < 8; ++i) p.push_back(Vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1) + jitter(i, 0.2));
+    for (int i = 0; i < 8; ++i)
+        p.push_back(Vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1) + jitter(i, 0.2));
     // Outward-facing quads.
-    std::vector<int32_t> idx = {0, 2, 3, 1,  4, 5, 7, 6,  0, 1, 5, 4,  2, 6, 7, 3,  0, 4, 6, 2,  1, 3, 7, 5};
+    std::vector<int32_t> idx = {0, 2, 3, 1, 4, 5, 7, 6, 0, 1, 5, 4,
+                                2, 6, 7, 3, 0, 4, 6, 2, 1, 3, 7, 5};
     std::vector<int32_t> sizes(6, 4);
     return HairMesh::fromPolygons(p, sizes, idx);
 }
@@ -162,8 +176,10 @@ HairMesh cubeMesh()
 HairMesh octahedronMesh()
 {
     std::vector<Vec3> p = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-    for (int i = 0; i < 6; ++i) p[i] += jitter(i + 50, 0.2);
-    std::vector<int32_t> idx = {0, 2, 4,  2, 1, 4,  1, 3, 4,  3, 0, 4,  2, 0, 5,  1, 2, 5,  3, 1, 5,  0, 3, 5};
+    for (int i = 0; i < 6; ++i)
+        p[i] += jitter(i + 50, 0.2);
+    std::vector<int32_t> idx = {0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4,
+                                2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5};
     std::vector<int32_t> sizes(8, 3);
     return HairMesh::fromPolygons(p, sizes, idx);
 }
@@ -173,7 +189,9 @@ HairMesh gridMesh(int nx, int ny)
 {
     std::vector<Vec3> p;
     for (int j = 0; j <= ny; ++j)
-        for (int i = 0; i <= nx; ++i) p.push_back(Vec3(i, j, 0.0) + Vec3(jitter(j * 100 + i, 0.2).x, jitter(j * 100 + i, 0.2).y, 0.0));
+        for (int i = 0; i <= nx; ++i)
+            p.push_back(Vec3(i, j, 0.0) +
+                        Vec3(jitter(j * 100 + i, 0.2).x, jitter(j * 100 + i, 0.2).y, 0.0));
     std::vector<int32_t> idx, sizes;
     for (int j = 0; j < ny; ++j)
         for (int i = 0; i < nx; ++i) {
@@ -227,11 +245,13 @@ TEST_CASE("Catmull-Clark on a closed cube matches the face, edge and vertex rule
     // 8 + 12 + 6 vertices per layer.
     REQUIRE(m.vertexCount() == 4 * 26);
     REQUIRE(r.newVertices.size() == 4 * 18);
-    REQUIRE(r.newFaces.size() == 24 * 4 - 6 * 4);  // the first child of each face is mapped to
+    REQUIRE(r.newFaces.size() == 24 * 4 - 6 * 4); // the first child of each face is mapped to
     REQUIRE(r.vertexOrigin.size() == m.vertexCount());
     REQUIRE(r.faceOrigin.size() == m.faceCount());
-    for (int32_t v = 0; v < 32; ++v) REQUIRE(r.vertexOrigin[v] == v);
-    for (int32_t v = 32; v < int32_t(m.vertexCount()); ++v) REQUIRE(r.vertexOrigin[v] == -1);
+    for (int32_t v = 0; v < 32; ++v)
+        REQUIRE(r.vertexOrigin[v] == v);
+    for (int32_t v = 32; v < int32_t(m.vertexCount()); ++v)
+        REQUIRE(r.vertexOrigin[v] == -1);
 
     std::vector<Vec3> P(before.positions().begin(), before.positions().end());
     for (int32_t k = 0; k < 4; ++k) {
@@ -259,7 +279,8 @@ TEST_CASE("Catmull-Clark on a closed cube matches the face, edge and vertex rule
                 CHECK(dist(pos[cf[1]], ref.edgePoints[edge(c[i], c[(i + 1) % a])]) < kTol);
                 CHECK(dist(pos[cf[2]], ref.facePoints[fi]) < kTol);
                 CHECK(dist(pos[cf[3]], ref.edgePoints[edge(c[(i + a - 1) % a], c[i])]) < kTol);
-                for (int j = 0; j < 4; ++j) CHECK(m.vertexLayers()[cf[j]] == k);
+                for (int j = 0; j < 4; ++j)
+                    CHECK(m.vertexLayers()[cf[j]] == k);
             }
         }
     }
@@ -321,7 +342,8 @@ TEST_CASE("Loop on a closed octahedron matches Loop's edge and vertex rules on e
                 const int32_t child = bmap.offsets[b] + i;
                 REQUIRE(m.bundleArity(child) == 3);
                 auto cf = m.bundleFace(child, k);
-                for (int j = 0; j < 3; ++j) CHECK(dist(pos[cf[j]], expect[i][j]) < kTol);
+                for (int j = 0; j < 3; ++j)
+                    CHECK(dist(pos[cf[j]], expect[i][j]) < kTol);
             }
         }
     }
@@ -339,13 +361,16 @@ TEST_CASE("two levels in one call equal two single levels")
         EditResult r1b = subdivideAll(b, s, 1, &mapB);
         requireValid(a);
         REQUIRE(a == b);
-        for (std::size_t f = 0; f < r1.faceMap.size(); ++f) REQUIRE(r2.faceMap[f] == r1b.faceMap[r1.faceMap[f]]);
-        for (std::size_t i = 0; i < mapA.offsets.size(); ++i) REQUIRE(map2.offsets[i] == mapB.offsets[mapA.offsets[i]]);
+        for (std::size_t f = 0; f < r1.faceMap.size(); ++f)
+            REQUIRE(r2.faceMap[f] == r1b.faceMap[r1.faceMap[f]]);
+        for (std::size_t i = 0; i < mapA.offsets.size(); ++i)
+            REQUIRE(map2.offsets[i] == mapB.offsets[mapA.offsets[i]]);
     }
 }
 
-TEST_CASE("partial Catmull-Clark: the selection matches full subdivision, the ring gains edge points, "
-          "the rest is unchanged")
+TEST_CASE(
+    "partial Catmull-Clark: the selection matches full subdivision, the ring gains edge points, "
+    "the rest is unchanged")
 {
     HairMesh m = gridMesh(5, 5);
     addLayers(m, 2);
@@ -354,7 +379,7 @@ TEST_CASE("partial Catmull-Clark: the selection matches full subdivision, the ri
     SubdivBundleMap fullMap, bmap;
     subdivideAll(full, SubdivScheme::CatmullClark, 1, &fullMap);
 
-    const int32_t selected = 2 * 5 + 2;  // the middle quad
+    const int32_t selected = 2 * 5 + 2; // the middle quad
     std::vector<int32_t> sel = {selected};
     EditResult r = subdivide(m, SubdivScheme::CatmullClark, sel, 1, &bmap);
     requireValid(m);
@@ -370,7 +395,8 @@ TEST_CASE("partial Catmull-Clark: the selection matches full subdivision, the ri
         for (int32_t k = 0; k <= 2; ++k) {
             auto pf = m.bundleFace(bmap.offsets[selected] + c, k);
             auto ff = full.bundleFace(fullMap.offsets[selected] + c, k);
-            for (int j = 0; j < 4; ++j) CHECK(dist(pos[pf[j]], fullPos[ff[j]]) < kTol);
+            for (int j = 0; j < 4; ++j)
+                CHECK(dist(pos[pf[j]], fullPos[ff[j]]) < kTol);
         }
     for (int32_t b = 0; b < 25; ++b) {
         if (b == selected) continue;
@@ -386,21 +412,27 @@ TEST_CASE("partial Catmull-Clark: the selection matches full subdivision, the ri
             auto n = m.bundleFace(nb, k);
             if (!ring) {
                 // Untouched: same corners (vertex ids survive) and bitwise the same positions.
-                REQUIRE(std::vector<int32_t>(o.begin(), o.end()) == std::vector<int32_t>(n.begin(), n.end()));
-                for (int j = 0; j < 4; ++j) REQUIRE(pos[n[j]] == before.positions()[o[j]]);
+                REQUIRE(std::vector<int32_t>(o.begin(), o.end()) ==
+                        std::vector<int32_t>(n.begin(), n.end()));
+                for (int j = 0; j < 4; ++j)
+                    REQUIRE(pos[n[j]] == before.positions()[o[j]]);
             } else if (edgeNeighbour) {
                 // The old corners in order with one edge point inserted, equal to the full
                 // subdivision's edge point of that edge.
                 int inserted = 0;
                 for (int j = 0, oj = 0; j < 5; ++j) {
-                    if (oj < 4 && n[j] == o[oj]) { ++oj; continue; }
+                    if (oj < 4 && n[j] == o[oj]) {
+                        ++oj;
+                        continue;
+                    }
                     ++inserted;
                     REQUIRE(n[j] >= int32_t(before.vertexCount()));
                     CHECK(m.vertexLayers()[n[j]] == k);
                     // It is the selection's edge point: a corner of one of its children.
                     bool shared = false;
                     for (int32_t c = 0; c < 4; ++c)
-                        for (int32_t x : m.bundleFace(bmap.offsets[selected] + c, k)) shared = shared || x == n[j];
+                        for (int32_t x : m.bundleFace(bmap.offsets[selected] + c, k))
+                            shared = shared || x == n[j];
                     CHECK(shared);
                 }
                 REQUIRE(inserted == 1);
@@ -423,9 +455,9 @@ TEST_CASE("partial subdivision of a short bundle puts midpoints on its neighbour
     m.extrude(tip0, o);
     std::vector<int32_t> tip1 = {m.faceId(0, 2)};
     m.extrude(tip1, o);
-    m.positions()[m.bundleFace(0, 3)[2]] += Vec3(0.3, 0.1, 0.2);  // bend the tall bundle
+    m.positions()[m.bundleFace(0, 3)[2]] += Vec3(0.3, 0.1, 0.2); // bend the tall bundle
     const HairMesh before = m;
-    std::vector<int32_t> sel = {1};  // the short bundle (tip 1)
+    std::vector<int32_t> sel = {1}; // the short bundle (tip 1)
     SubdivBundleMap bmap;
     subdivide(m, SubdivScheme::CatmullClark, sel, 1, &bmap);
     requireValid(m);
@@ -439,8 +471,10 @@ TEST_CASE("partial subdivision of a short bundle puts midpoints on its neighbour
         auto of = before.bundleFace(0, k);
         REQUIRE(f[1] == of[1]);
         REQUIRE(f[3] == of[2]);
-        CHECK(dist(pos[f[2]], 0.5 * (before.positions()[of[1]] + before.positions()[of[2]])) < kTol);
-        for (int j = 0; j < 4; ++j) REQUIRE(pos[of[j]] == before.positions()[of[j]]);
+        CHECK(dist(pos[f[2]], 0.5 * (before.positions()[of[1]] + before.positions()[of[2]])) <
+              kTol);
+        for (int j = 0; j < 4; ++j)
+            REQUIRE(pos[of[j]] == before.positions()[of[j]]);
     }
 }
 
@@ -449,8 +483,14 @@ TEST_CASE("Catmull-Clark where two bundles separate above layer 1 keeps a one-to
     // Two quads sharing an edge on layers 0 and 1; on layer 2 each has its own copies of it.
     MeshDescriptor d;
     const Vec3 base[6] = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0}, {1, 1, 0}, {2, 1, 0}};
-    for (int i = 0; i < 6; ++i) { d.positions.push_back(base[i] + jitter(i + 300, 0.2)); d.parents.push_back(-1); }
-    for (int i = 0; i < 6; ++i) { d.positions.push_back(base[i] + Vec3(0, 0, 1) + jitter(i + 310, 0.2)); d.parents.push_back(i); }
+    for (int i = 0; i < 6; ++i) {
+        d.positions.push_back(base[i] + jitter(i + 300, 0.2));
+        d.parents.push_back(-1);
+    }
+    for (int i = 0; i < 6; ++i) {
+        d.positions.push_back(base[i] + Vec3(0, 0, 1) + jitter(i + 310, 0.2));
+        d.parents.push_back(i);
+    }
     const int32_t a2[4] = {6, 7, 10, 9}, b2[4] = {7, 8, 11, 10};
     for (int i = 0; i < 4; ++i) {
         d.positions.push_back(d.positions[a2[i]] + Vec3(-0.1, 0, 1) + jitter(i + 320, 0.2));
@@ -468,7 +508,7 @@ TEST_CASE("Catmull-Clark where two bundles separate above layer 1 keeps a one-to
     const HairMesh before = m;
     SubdivBundleMap bmap;
     subdivideAll(m, SubdivScheme::CatmullClark, 1, &bmap);
-    requireValid(m);  // includes corner i on layer k+1 being a child of corner i on layer k
+    requireValid(m); // includes corner i on layer k+1 being a child of corner i on layer k
     std::vector<Vec3> P(before.positions().begin(), before.positions().end());
     const auto pos = m.positions();
     std::set<int32_t> sharedEdgePointChildren;
@@ -487,12 +527,12 @@ TEST_CASE("Catmull-Clark where two bundles separate above layer 1 keeps a one-to
         }
     }
     // The point of the shared edge on layer 1 has two children on layer 2, one per side.
-    auto a1 = m.bundleFace(bmap.offsets[0] + 1, 1);  // child 1 of A: corner 1 then edge (1, 2)
+    auto a1 = m.bundleFace(bmap.offsets[0] + 1, 1); // child 1 of A: corner 1 then edge (1, 2)
     auto a2c = m.bundleFace(bmap.offsets[0] + 1, 2);
-    auto b2c = m.bundleFace(bmap.offsets[1] + 0, 2);  // child 0 of B: edge (3, 0) last
+    auto b2c = m.bundleFace(bmap.offsets[1] + 0, 2); // child 0 of B: edge (3, 0) last
     auto b1c = m.bundleFace(bmap.offsets[1] + 0, 1);
-    REQUIRE(a1[1] == b1c[3]);  // one vertex on layer 1
-    CHECK(a2c[1] != b2c[3]);   // two on layer 2
+    REQUIRE(a1[1] == b1c[3]); // one vertex on layer 1
+    CHECK(a2c[1] != b2c[3]);  // two on layer 2
     CHECK(m.vertexParents()[a2c[1]] == a1[1]);
     CHECK(m.vertexParents()[b2c[3]] == a1[1]);
 }
@@ -503,8 +543,10 @@ TEST_CASE("non-manifold and inconsistently oriented layers still give a valid me
     // fan only at vertex 2.
     std::vector<Vec3> p = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {1, -1, 0}, {0, -1, 0},
                            {1, 0, 1}, {0, 0, 1}, {2, 1, 0}, {2, 2, 0}, {1, 2, 0}};
-    for (std::size_t i = 0; i < p.size(); ++i) p[i] += jitter(int(i) + 700, 0.1);
-    std::vector<int32_t> idx = {0, 1, 2, 3, 1, 0, 5, 4, 0, 1, 6, 7, 2, 8, 9, 10}, sizes = {4, 4, 4, 4};
+    for (std::size_t i = 0; i < p.size(); ++i)
+        p[i] += jitter(int(i) + 700, 0.1);
+    std::vector<int32_t> idx = {0, 1, 2, 3, 1, 0, 5, 4, 0, 1, 6, 7, 2, 8, 9, 10},
+                         sizes = {4, 4, 4, 4};
     HairMesh m = HairMesh::fromPolygons(p, sizes, idx);
     addLayers(m, 2);
     HairMesh partial = m;
@@ -564,10 +606,11 @@ TEST_CASE("strands grown on a subdivided mesh pass through the layer points")
         // The layer point is the weighted corner combination on the subdivided bundle.
         Vec3 p0(0.0);
         auto f0 = m.bundleFace(b, 0);
-        for (int32_t j = 0; j < m.bundleArity(b); ++j) p0 += s.weights[s.weightOffsets[i] + j] * m.positions()[f0[j]];
+        for (int32_t j = 0; j < m.bundleArity(b); ++j)
+            p0 += s.weights[s.weightOffsets[i] + j] * m.positions()[f0[j]];
         CHECK(dist(p0, lp[0]) < 1e-9);
     }
-    CHECK(bundlesHit.size() == m.bundleCount());  // every bundle grew strands
+    CHECK(bundlesHit.size() == m.bundleCount()); // every bundle grew strands
 }
 
 TEST_CASE("refusals leave the mesh unchanged")
@@ -576,8 +619,8 @@ TEST_CASE("refusals leave the mesh unchanged")
     addLayers(quads, 2);
     HairMesh tris = octahedronMesh();
     addLayers(tris, 2);
-    auto expectRefusal = [](HairMesh& m, SubdivScheme s, std::vector<int32_t> sel, int32_t levels, ErrorCode code,
-                            const std::string& text) {
+    auto expectRefusal = [](HairMesh& m, SubdivScheme s, std::vector<int32_t> sel, int32_t levels,
+                            ErrorCode code, const std::string& text) {
         const uint64_t h = m.hash();
         const uint64_t rev = m.topologyRevision();
         try {
@@ -591,11 +634,16 @@ TEST_CASE("refusals leave the mesh unchanged")
         CHECK(m.hash() == h);
         CHECK(m.topologyRevision() == rev);
     };
-    expectRefusal(quads, SubdivScheme::Loop, {0}, 1, ErrorCode::InvalidOperation, "Loop subdivision needs triangles");
-    expectRefusal(quads, SubdivScheme::CatmullClark, {6}, 1, ErrorCode::InvalidArgument, "bundle 6 does not exist");
-    expectRefusal(quads, SubdivScheme::CatmullClark, {-1}, 1, ErrorCode::InvalidArgument, "does not exist");
-    expectRefusal(quads, SubdivScheme::CatmullClark, {1, 1}, 1, ErrorCode::InvalidArgument, "selected twice");
-    expectRefusal(quads, SubdivScheme::CatmullClark, {}, 1, ErrorCode::InvalidArgument, "no bundles");
+    expectRefusal(quads, SubdivScheme::Loop, {0}, 1, ErrorCode::InvalidOperation,
+                  "Loop subdivision needs triangles");
+    expectRefusal(quads, SubdivScheme::CatmullClark, {6}, 1, ErrorCode::InvalidArgument,
+                  "bundle 6 does not exist");
+    expectRefusal(quads, SubdivScheme::CatmullClark, {-1}, 1, ErrorCode::InvalidArgument,
+                  "does not exist");
+    expectRefusal(quads, SubdivScheme::CatmullClark, {1, 1}, 1, ErrorCode::InvalidArgument,
+                  "selected twice");
+    expectRefusal(quads, SubdivScheme::CatmullClark, {}, 1, ErrorCode::InvalidArgument,
+                  "no bundles");
     expectRefusal(quads, SubdivScheme::CatmullClark, {0}, 0, ErrorCode::InvalidArgument, "levels");
     expectRefusal(quads, SubdivScheme::CatmullClark, {0}, 7, ErrorCode::InvalidArgument, "levels");
     expectRefusal(quads, SubdivScheme(5), {0}, 1, ErrorCode::InvalidArgument, "unknown scheme");
@@ -606,8 +654,10 @@ TEST_CASE("refusals leave the mesh unchanged")
     std::vector<int32_t> idx = {0, 1, 2, 3, 1, 4, 2}, sizes = {4, 3};
     HairMesh mixed = HairMesh::fromPolygons(p, sizes, idx);
     addLayers(mixed, 1);
-    expectRefusal(mixed, SubdivScheme::Loop, {1}, 1, ErrorCode::InvalidOperation, "around the selected bundles");
-    expectRefusal(mixed, SubdivScheme::Loop, {0, 1}, 1, ErrorCode::InvalidOperation, "bundle 0 has faces of 4");
+    expectRefusal(mixed, SubdivScheme::Loop, {1}, 1, ErrorCode::InvalidOperation,
+                  "around the selected bundles");
+    expectRefusal(mixed, SubdivScheme::Loop, {0, 1}, 1, ErrorCode::InvalidOperation,
+                  "bundle 0 has faces of 4");
     // Loop on an all-triangle mesh, but the second level meets the quads the first level left
     // in the ring of a partial selection.
     HairMesh big = octahedronMesh();
@@ -617,13 +667,15 @@ TEST_CASE("refusals leave the mesh unchanged")
         REQUIRE_NOTHROW(subdivide(copy, SubdivScheme::Loop, one, 1));
         requireValid(copy);
     }
-    expectRefusal(big, SubdivScheme::Loop, {0}, 2, ErrorCode::InvalidOperation, "Loop subdivision needs triangles");
+    expectRefusal(big, SubdivScheme::Loop, {0}, 2, ErrorCode::InvalidOperation,
+                  "Loop subdivision needs triangles");
 
     // A non-finite position in the selection's neighbourhood.
     HairMesh nan = cubeMesh();
     addLayers(nan, 1);
     nan.positions()[3].y = std::nan("");
-    expectRefusal(nan, SubdivScheme::CatmullClark, {0, 1, 2, 3, 4, 5}, 1, ErrorCode::InvalidArgument, "non-finite");
+    expectRefusal(nan, SubdivScheme::CatmullClark, {0, 1, 2, 3, 4, 5}, 1,
+                  ErrorCode::InvalidArgument, "non-finite");
 
     HairMesh ok = mixed;
     subdivideAll(ok, SubdivScheme::CatmullClark, 1);
@@ -648,21 +700,30 @@ TEST_CASE("the CLI subdivides a mesh file")
     std::remove(out.c_str());
     const std::string cli = HAIRMESH_CLI;
     REQUIRE(std::system((cli + " subdivide " + in + " --scheme catmull-clark --levels 2 -o " + out +
-                         " > /dev/null").c_str()) == 0);
+                         " > /dev/null")
+                            .c_str()) == 0);
     HairMesh expect = m;
     subdivideAll(expect, SubdivScheme::CatmullClark, 2);
     HairMesh got = loadMesh(out);
     CHECK(got.topologyHash() == expect.topologyHash());
     CHECK(got.bundleCount() == 6 * 16);
-    for (std::size_t v = 0; v < got.vertexCount(); ++v) CHECK(dist(got.positions()[v], expect.positions()[v]) < 1e-12);
+    for (std::size_t v = 0; v < got.vertexCount(); ++v)
+        CHECK(dist(got.positions()[v], expect.positions()[v]) < 1e-12);
     // Partial, and the refusals exit with a status and write nothing.
-    REQUIRE(std::system((cli + " subdivide " + in + " --scheme cc --bundles 0,2 -o " + out + " > /dev/null").c_str()) == 0);
+    REQUIRE(std::system(
+                (cli + " subdivide " + in + " --scheme cc --bundles 0,2 -o " + out + " > /dev/null")
+                    .c_str()) == 0);
     CHECK(loadMesh(out).bundleCount() == 4 + 8);
     const std::string bad = std::string(HAIRMESH_TEST_TMP) + "/subdiv_bad.hmesh";
     std::remove(bad.c_str());
-    CHECK(std::system((cli + " subdivide " + in + " --scheme loop -o " + bad + " 2> /dev/null").c_str()) != 0);
-    CHECK(std::system((cli + " subdivide " + in + " --scheme cc --bundles 9 -o " + bad + " 2> /dev/null").c_str()) != 0);
-    CHECK(std::system((cli + " subdivide " + in + " --scheme butterfly -o " + bad + " 2> /dev/null").c_str()) != 0);
+    CHECK(std::system(
+              (cli + " subdivide " + in + " --scheme loop -o " + bad + " 2> /dev/null").c_str()) !=
+          0);
+    CHECK(std::system(
+              (cli + " subdivide " + in + " --scheme cc --bundles 9 -o " + bad + " 2> /dev/null")
+                  .c_str()) != 0);
+    CHECK(std::system((cli + " subdivide " + in + " --scheme butterfly -o " + bad + " 2> /dev/null")
+                          .c_str()) != 0);
     FILE* f = std::fopen(bad.c_str(), "rb");
     CHECK(f == nullptr);
     if (f) std::fclose(f);
@@ -677,8 +738,10 @@ TEST_CASE("hairmesh edit --subdivide runs with the other edits")
     saveMesh(m, in);
     std::remove(out.c_str());
     const std::string cli = HAIRMESH_CLI;
-    REQUIRE(std::system((cli + " edit " + in + " --subdivide catmull-clark:2 --subdivide 'cc bundles=0,1' -o " + out +
-                         " > /dev/null").c_str()) == 0);
+    REQUIRE(std::system((cli + " edit " + in +
+                         " --subdivide catmull-clark:2 --subdivide 'cc bundles=0,1' -o " + out +
+                         " > /dev/null")
+                            .c_str()) == 0);
     HairMesh expect = m;
     subdivideAll(expect, SubdivScheme::CatmullClark, 2);
     std::vector<int32_t> sel = {0, 1};
@@ -688,8 +751,12 @@ TEST_CASE("hairmesh edit --subdivide runs with the other edits")
     CHECK(got.hash() == expect.hash());
     const std::string bad = std::string(HAIRMESH_TEST_TMP) + "/subdiv_edit_bad.hmesh";
     std::remove(bad.c_str());
-    CHECK(std::system((cli + " edit " + in + " --subdivide loop -o " + bad + " 2> /dev/null").c_str()) != 0);
-    CHECK(std::system((cli + " edit " + in + " --subdivide cc:x -o " + bad + " 2> /dev/null").c_str()) != 0);
+    CHECK(std::system(
+              (cli + " edit " + in + " --subdivide loop -o " + bad + " 2> /dev/null").c_str()) !=
+          0);
+    CHECK(std::system(
+              (cli + " edit " + in + " --subdivide cc:x -o " + bad + " 2> /dev/null").c_str()) !=
+          0);
     FILE* f = std::fopen(bad.c_str(), "rb");
     CHECK(f == nullptr);
     if (f) std::fclose(f);

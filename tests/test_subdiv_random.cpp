@@ -1,8 +1,9 @@
 // Seeded random sequences mixing subdivision (full and partial, Catmull-Clark and Loop) with
-// extrusion, vertex separate, layer insert and position edits. After every step: validate(); after a partial subdivision the
-// selected bundles' children equal those of subdividing everything, and bundles sharing no root
-// vertex with the selection are unchanged; after a refusal the mesh is unchanged. Each sequence
-// ends with a save/load round trip. HAIRMESH_SUBDIV_RANDOM_SEQUENCES=N runs more sequences.
+// extrusion, vertex separate, layer insert and position edits. After every step: validate(); after
+// a partial subdivision the selected bundles' children equal those of subdividing everything, and
+// bundles sharing no root vertex with the selection are unchanged; after a refusal the mesh is
+// unchanged. Each sequence ends with a save/load round trip. HAIRMESH_SUBDIV_RANDOM_SEQUENCES=N
+// runs more sequences.
 #include <catch2/catch.hpp>
 
 #include <hairmesh/hairmesh.hpp>
@@ -26,11 +27,12 @@ HairMesh startMesh(std::mt19937& rng)
     // The same numbers on every standard library (distributions are implementation-defined).
     auto j = [](std::mt19937& r) { return 0.3 * (double(r()) / 4294967296.0 - 0.5); };
     switch (rng() % 3) {
-    case 0: {  // a grid of quads
+    case 0: { // a grid of quads
         const int nx = 2 + int(rng() % 3), ny = 2 + int(rng() % 2);
         std::vector<Vec3> p;
         for (int y = 0; y <= ny; ++y)
-            for (int x = 0; x <= nx; ++x) p.push_back(Vec3(x + j(rng), y + j(rng), j(rng)));
+            for (int x = 0; x <= nx; ++x)
+                p.push_back(Vec3(x + j(rng), y + j(rng), j(rng)));
         std::vector<int32_t> idx, sizes;
         for (int y = 0; y < ny; ++y)
             for (int x = 0; x < nx; ++x) {
@@ -40,11 +42,12 @@ HairMesh startMesh(std::mt19937& rng)
             }
         return HairMesh::fromPolygons(p, sizes, idx);
     }
-    case 1: {  // a triangulated grid
+    case 1: { // a triangulated grid
         const int nx = 2 + int(rng() % 2), ny = 2;
         std::vector<Vec3> p;
         for (int y = 0; y <= ny; ++y)
-            for (int x = 0; x <= nx; ++x) p.push_back(Vec3(x + j(rng), y + j(rng), j(rng)));
+            for (int x = 0; x <= nx; ++x)
+                p.push_back(Vec3(x + j(rng), y + j(rng), j(rng)));
         std::vector<int32_t> idx, sizes;
         for (int y = 0; y < ny; ++y)
             for (int x = 0; x < nx; ++x) {
@@ -54,10 +57,12 @@ HairMesh startMesh(std::mt19937& rng)
             }
         return HairMesh::fromPolygons(p, sizes, idx);
     }
-    default: {  // a strip mixing a pentagon, quads and triangles
-        std::vector<Vec3> p = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}, {0, 1, 0}, {1, 1, 0}, {2, 1, 0}, {3, 1, 0}, {-0.7, 0.5, 0}};
-        for (auto& q : p) q += Vec3(j(rng), j(rng), j(rng));
-        std::vector<int32_t> idx = {0, 1, 5, 4, 8,  1, 2, 6, 5,  2, 3, 7,  2, 7, 6};
+    default: { // a strip mixing a pentagon, quads and triangles
+        std::vector<Vec3> p = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0},     {0, 1, 0},
+                               {1, 1, 0}, {2, 1, 0}, {3, 1, 0}, {-0.7, 0.5, 0}};
+        for (auto& q : p)
+            q += Vec3(j(rng), j(rng), j(rng));
+        std::vector<int32_t> idx = {0, 1, 5, 4, 8, 1, 2, 6, 5, 2, 3, 7, 2, 7, 6};
         std::vector<int32_t> sizes = {5, 4, 3, 3};
         return HairMesh::fromPolygons(p, sizes, idx);
     }
@@ -80,11 +85,13 @@ bool shareRootVertex(const HairMesh& m, int32_t a, int32_t b)
 }
 
 // Checks the partial-subdivision rules of subdiv.hpp; returns an empty string when they hold.
-std::string checkPartial(const HairMesh& before, const HairMesh& after, const std::vector<int32_t>& sel,
-                         const SubdivBundleMap& map, SubdivScheme scheme)
+std::string checkPartial(const HairMesh& before, const HairMesh& after,
+                         const std::vector<int32_t>& sel, const SubdivBundleMap& map,
+                         SubdivScheme scheme)
 {
     bool allTriangles = true;
-    for (int32_t b = 0; b < int32_t(before.bundleCount()); ++b) allTriangles = allTriangles && before.bundleArity(b) == 3;
+    for (int32_t b = 0; b < int32_t(before.bundleCount()); ++b)
+        allTriangles = allTriangles && before.bundleArity(b) == 3;
     if (scheme == SubdivScheme::CatmullClark || allTriangles) {
         HairMesh full = before;
         SubdivBundleMap fullMap;
@@ -97,7 +104,8 @@ std::string checkPartial(const HairMesh& before, const HairMesh& after, const st
                     for (std::size_t i = 0; i < x.size(); ++i) {
                         Vec3 d = after.positions()[x[i]] - full.positions()[y[i]];
                         if (std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z) > 1e-9)
-                            return "a child of bundle " + std::to_string(b) + " differs from full subdivision";
+                            return "a child of bundle " + std::to_string(b) +
+                                   " differs from full subdivision";
                     }
                 }
     }
@@ -105,11 +113,13 @@ std::string checkPartial(const HairMesh& before, const HairMesh& after, const st
     for (int32_t b = 0; b < int32_t(before.bundleCount()); ++b) {
         if (selected.count(b)) continue;
         bool near = false;
-        for (int32_t s : sel) near = near || shareRootVertex(before, b, s);
+        for (int32_t s : sel)
+            near = near || shareRootVertex(before, b, s);
         if (near) continue;
         if (map.offsets[b + 1] - map.offsets[b] != 1) return "an untouched bundle was split";
         const int32_t nb = map.offsets[b];
-        if (after.bundleArity(nb) != before.bundleArity(b) || after.bundleTip(nb) != before.bundleTip(b))
+        if (after.bundleArity(nb) != before.bundleArity(b) ||
+            after.bundleTip(nb) != before.bundleTip(b))
             return "untouched bundle " + std::to_string(b) + " changed shape";
         for (int32_t k = 0; k <= before.bundleTip(b); ++k) {
             auto x = before.bundleFace(b, k);
@@ -127,7 +137,8 @@ std::string checkPartial(const HairMesh& before, const HairMesh& after, const st
 TEST_CASE("random sequences of subdivision and extrusion keep the hair mesh valid")
 {
     int sequences = 120;
-    if (const char* e = std::getenv("HAIRMESH_SUBDIV_RANDOM_SEQUENCES")) sequences = std::max(1, std::atoi(e));
+    if (const char* e = std::getenv("HAIRMESH_SUBDIV_RANDOM_SEQUENCES"))
+        sequences = std::max(1, std::atoi(e));
     const int maxSteps = 8;
     int subdivisions = 0, refusals = 0, otherEdits = 0;
     for (int seq = 0; seq < sequences; ++seq) {
@@ -146,7 +157,8 @@ TEST_CASE("random sequences of subdivision and extrusion keep the hair mesh vali
                 if (pick.empty()) pick.push_back(tips[rng() % tips.size()]);
                 ExtrudeOptions o;
                 o.mode = ExtrudeOptions::Mode::Translate;
-                o.translation = Vec3(0.1 * double(int(rng() % 5) - 2), 0.05 * double(rng() % 3), 1.0);
+                o.translation =
+                    Vec3(0.1 * double(int(rng() % 5) - 2), 0.05 * double(rng() % 3), 1.0);
                 m.extrude(pick, o);
             } else if (op >= 5) {
                 // Separate a vertex above the root (bundles then part on higher layers) or
@@ -174,7 +186,8 @@ TEST_CASE("random sequences of subdivision and extrusion keep the hair mesh vali
                 for (std::size_t v = 0; v < pos.size(); ++v)
                     if (m.vertexLayers()[v] > 0) pos[v] += Vec3(0.0, 0.0, 0.01 * double(rng() % 7));
             } else if (m.faceCount() <= 1500) {
-                const SubdivScheme scheme = op == 3 ? SubdivScheme::CatmullClark : SubdivScheme::Loop;
+                const SubdivScheme scheme =
+                    op == 3 ? SubdivScheme::CatmullClark : SubdivScheme::Loop;
                 std::vector<int32_t> sel;
                 const bool all = rng() % 3 == 0;
                 for (int32_t b = 0; b < B; ++b)
@@ -188,7 +201,7 @@ TEST_CASE("random sequences of subdivision and extrusion keep the hair mesh vali
                 } catch (const Error& e) {
                     ++refusals;
                     INFO(failure(seed, step, e.what()));
-                    REQUIRE(scheme == SubdivScheme::Loop);  // Catmull-Clark takes any bundles
+                    REQUIRE(scheme == SubdivScheme::Loop); // Catmull-Clark takes any bundles
                     REQUIRE(e.code() == ErrorCode::InvalidOperation);
                     REQUIRE(m.hash() == before.hash());
                     continue;

@@ -40,7 +40,8 @@ int cmdSubdivide(int argc, char** argv)
             "                  the new edge vertices (docs/subdivision.md)\n");
         return 0;
     }
-    if (a.positional.size() != 1 || !a.has("output")) throw Usage("subdivide needs MESH and -o OUT.hmesh");
+    if (a.positional.size() != 1 || !a.has("output"))
+        throw Usage("subdivide needs MESH and -o OUT.hmesh");
     if (!a.has("scheme")) throw Usage("subdivide needs --scheme catmull-clark or --scheme loop");
     const SubdivScheme scheme = parseSubdivScheme(a.str("scheme"));
     const long long levels = a.integer("levels", 1);
@@ -60,12 +61,13 @@ int cmdSubdivide(int argc, char** argv)
     }
     auto t1 = std::chrono::steady_clock::now();
     saveMesh(m, out);
-    std::printf("wrote %s: %zu -> %zu bundles, %zu new vertices (subdivided in %.1f ms)\n", out.c_str(),
-                bundlesBefore, m.bundleCount(), r.newVertices.size(),
+    std::printf("wrote %s: %zu -> %zu bundles, %zu new vertices (subdivided in %.1f ms)\n",
+                out.c_str(), bundlesBefore, m.bundleCount(), r.newVertices.size(),
                 std::chrono::duration<double, std::milli>(t1 - t0).count());
     return 0;
 }
 
-Command registration("subdivide", "Catmull-Clark or Loop subdivision of bundles, write .hmesh", cmdSubdivide);
+Command registration("subdivide", "Catmull-Clark or Loop subdivision of bundles, write .hmesh",
+                     cmdSubdivide);
 
 } // namespace

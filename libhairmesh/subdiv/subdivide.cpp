@@ -44,8 +44,8 @@ struct Point {
 
 struct LevelResult {
     std::unique_ptr<MeshData> data;
-    std::vector<int32_t> faceMap;        // old face -> new face
-    std::vector<int32_t> bundleOffsets;  // old bundle b -> new bundles [o[b], o[b+1])
+    std::vector<int32_t> faceMap;       // old face -> new face
+    std::vector<int32_t> bundleOffsets; // old bundle b -> new bundles [o[b], o[b+1])
 };
 
 uint64_t edgeKey(int32_t a, int32_t b)
@@ -57,16 +57,16 @@ uint64_t edgeKey(int32_t a, int32_t b)
 // Layers that are relabelled copies of the layer below (same bundles, every vertex below with
 // exactly one child) have the same refinement; one OpenSubdiv refiner serves such a run.
 struct Run {
-    int32_t k0 = 0, k1 = 0;  // layers k0..k1
+    int32_t k0 = 0, k1 = 0; // layers k0..k1
     std::unique_ptr<Far::TopologyRefiner> refiner;
     int32_t localCount = 0;
     // The new vertices of each layer of the run, in the same order on every layer: entry j on
     // layer k has id newStart[k] + j and, above k0, parent newStart[k - 1] + j.
-    std::vector<int32_t> faceEntry;    // per OpenSubdiv face: entry of its face point, or -1
-    std::vector<int32_t> edgeEntry;    // per OpenSubdiv edge: entry of its edge point, or -1
-    std::vector<int32_t> source;       // per entry: OpenSubdiv child vertex, or -1 - edge
-    std::vector<int32_t> parentBelow;  // per entry, on layer k0 > 0: entry on layer k0 - 1
-    std::vector<uint8_t> smooth;       // per edge: used by a selected face (else a midpoint)
+    std::vector<int32_t> faceEntry;   // per OpenSubdiv face: entry of its face point, or -1
+    std::vector<int32_t> edgeEntry;   // per OpenSubdiv edge: entry of its edge point, or -1
+    std::vector<int32_t> source;      // per entry: OpenSubdiv child vertex, or -1 - edge
+    std::vector<int32_t> parentBelow; // per entry, on layer k0 > 0: entry on layer k0 - 1
+    std::vector<uint8_t> smooth;      // per edge: used by a selected face (else a midpoint)
 };
 
 // One level of subdivision of the selected bundles of m.
@@ -77,21 +77,25 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
     const int32_t F = m.faceOffset[B];
     const bool loop = scheme == SubdivScheme::Loop;
     bool all = true;
-    for (int32_t b = 0; b < B; ++b) all = all && sel[b];
+    for (int32_t b = 0; b < B; ++b)
+        all = all && sel[b];
     int32_t maxTip = 0;
-    for (int32_t b = 0; b < B; ++b) maxTip = std::max(maxTip, m.tip[b]);
+    for (int32_t b = 0; b < B; ++b)
+        maxTip = std::max(maxTip, m.tip[b]);
     const int32_t L = maxTip + 1;
 
     // Edges to split, per bundle edge (edge i joins corners i and i+1): all edges of selected
     // bundles, and edges of other bundles that descend from the same root edges.
     std::vector<int32_t> edgeOffset(B + 1, 0);
-    for (int32_t b = 0; b < B; ++b) edgeOffset[b + 1] = edgeOffset[b] + m.arity[b];
+    for (int32_t b = 0; b < B; ++b)
+        edgeOffset[b + 1] = edgeOffset[b] + m.arity[b];
     std::vector<uint8_t> split(edgeOffset[B], all ? 1 : 0);
     std::vector<int32_t> splitCount(B, 0);
-    std::vector<uint8_t> touched;  // corners of selected faces (all layers)
+    std::vector<uint8_t> touched; // corners of selected faces (all layers)
     std::vector<uint8_t> included(F, all ? 1 : 0);
     if (all) {
-        for (int32_t b = 0; b < B; ++b) splitCount[b] = m.arity[b];
+        for (int32_t b = 0; b < B; ++b)
+            splitCount[b] = m.arity[b];
     } else {
         std::unordered_set<uint64_t> rootEdges;
         touched.assign(V, 0);
@@ -99,8 +103,10 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
             if (!sel[b]) continue;
             const int32_t a = m.arity[b];
             const int32_t* f0 = m.face(b, 0);
-            for (int32_t i = 0; i < a; ++i) rootEdges.insert(edgeKey(f0[i], f0[(i + 1) % a]));
-            for (int64_t c = m.cornerOffset[b]; c < m.cornerOffset[b + 1]; ++c) touched[m.corners[c]] = 1;
+            for (int32_t i = 0; i < a; ++i)
+                rootEdges.insert(edgeKey(f0[i], f0[(i + 1) % a]));
+            for (int64_t c = m.cornerOffset[b]; c < m.cornerOffset[b + 1]; ++c)
+                touched[m.corners[c]] = 1;
         }
         for (int32_t b = 0; b < B; ++b) {
             const int32_t a = m.arity[b];
@@ -116,7 +122,8 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
             for (int32_t k = 0; k <= m.tip[b]; ++k) {
                 bool in = sel[b] || splitCount[b] > 0;
                 const int32_t* f = m.face(b, k);
-                for (int32_t i = 0; i < a && !in; ++i) in = touched[f[i]] != 0;
+                for (int32_t i = 0; i < a && !in; ++i)
+                    in = touched[f[i]] != 0;
                 included[m.faceOffset[b] + k] = in;
             }
         }
@@ -128,24 +135,31 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
             if (m.arity[b] == 3) continue;
             if (sel[b])
                 throw Error(ErrorCode::InvalidOperation,
-                            "subdivide: bundle " + std::to_string(b) + " has faces of " + std::to_string(m.arity[b]) +
+                            "subdivide: bundle " + std::to_string(b) + " has faces of " +
+                                std::to_string(m.arity[b]) +
                                 " corners; Loop subdivision needs triangles (use Catmull-Clark)");
             for (int32_t k = 0; k <= m.tip[b]; ++k)
                 if (included[m.faceOffset[b] + k])
-                    throw Error(ErrorCode::InvalidOperation,
-                                "subdivide: bundle " + std::to_string(b) + " (faces of " + std::to_string(m.arity[b]) +
-                                    " corners) shares a vertex with the selection on layer " + std::to_string(k) +
-                                    "; Loop subdivision needs triangles around the selected bundles");
+                    throw Error(
+                        ErrorCode::InvalidOperation,
+                        "subdivide: bundle " + std::to_string(b) + " (faces of " +
+                            std::to_string(m.arity[b]) +
+                            " corners) shares a vertex with the selection on layer " +
+                            std::to_string(k) +
+                            "; Loop subdivision needs triangles around the selected bundles");
         }
     }
 
     // Vertices by layer (ascending ids within a layer), and which layers copy the one below.
     std::vector<int32_t> layerStart(L + 1, 0), byLayer(V);
-    for (int32_t v = 0; v < V; ++v) ++layerStart[m.layer[v] + 1];
-    for (int32_t k = 0; k < L; ++k) layerStart[k + 1] += layerStart[k];
+    for (int32_t v = 0; v < V; ++v)
+        ++layerStart[m.layer[v] + 1];
+    for (int32_t k = 0; k < L; ++k)
+        layerStart[k + 1] += layerStart[k];
     {
         std::vector<int32_t> fill(layerStart.begin(), layerStart.end() - 1);
-        for (int32_t v = 0; v < V; ++v) byLayer[fill[m.layer[v]]++] = v;
+        for (int32_t v = 0; v < V; ++v)
+            byLayer[fill[m.layer[v]]++] = v;
     }
     std::vector<uint8_t> copiesBelow(L, 0);
     {
@@ -155,14 +169,16 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
         std::vector<uint8_t> onlyChildren(L, 1), endsHere(L, 0);
         for (int32_t v = 0; v < V; ++v)
             if (children[v] != 1) onlyChildren[m.layer[v]] = 0;
-        for (int32_t b = 0; b < B; ++b) endsHere[m.tip[b]] = 1;
+        for (int32_t b = 0; b < B; ++b)
+            endsHere[m.tip[b]] = 1;
         for (int32_t k = 1; k < L; ++k)
             copiesBelow[k] = onlyChildren[k - 1] && !endsHere[k - 1] &&
                              layerStart[k + 1] - layerStart[k] == layerStart[k] - layerStart[k - 1];
         if (!all)
             for (int32_t b = 0; b < B; ++b)
                 for (int32_t k = 1; k <= m.tip[b]; ++k)
-                    if (included[m.faceOffset[b] + k] != included[m.faceOffset[b] + k - 1]) copiesBelow[k] = 0;
+                    if (included[m.faceOffset[b] + k] != included[m.faceOffset[b] + k - 1])
+                        copiesBelow[k] = 0;
     }
     std::vector<Run> runs;
     std::vector<int32_t> runOf(L);
@@ -192,7 +208,8 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
         for (int32_t b = 0; b < B; ++b) {
             if (m.tip[b] < k0 || !included[m.faceOffset[b] + k0]) continue;
             const int32_t* f = m.face(b, k0);
-            for (int32_t i = 0; i < m.arity[b]; ++i) local[f[i]] = 0;
+            for (int32_t i = 0; i < m.arity[b]; ++i)
+                local[f[i]] = 0;
         }
         for (int32_t j = layerStart[k0]; j < layerStart[k0 + 1]; ++j) {
             const int32_t v = byLayer[j];
@@ -202,10 +219,12 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
         for (int32_t b = 0; b < B; ++b) {
             if (m.tip[b] < k0 || !included[m.faceOffset[b] + k0]) continue;
             const int32_t df = int32_t(vertsPerFace.size());
-            for (int32_t k = k0; k <= std::min(run.k1, m.tip[b]); ++k) descFace[m.faceOffset[b] + k] = df;
+            for (int32_t k = k0; k <= std::min(run.k1, m.tip[b]); ++k)
+                descFace[m.faceOffset[b] + k] = df;
             vertsPerFace.push_back(m.arity[b]);
             const int32_t* f = m.face(b, k0);
-            for (int32_t i = 0; i < m.arity[b]; ++i) faceVerts.push_back(local[f[i]]);
+            for (int32_t i = 0; i < m.arity[b]; ++i)
+                faceVerts.push_back(local[f[i]]);
         }
         for (int32_t k = k0 + 1; k <= run.k1; ++k)
             for (int32_t j = layerStart[k]; j < layerStart[k + 1]; ++j) {
@@ -218,10 +237,11 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
                 if (local[v] < 0) continue;
                 const Vec3& p = m.positions[v];
                 if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-                    throw Error(ErrorCode::InvalidArgument,
-                                "subdivide: vertex " + std::to_string(v) + " has a non-finite position");
+                    throw Error(ErrorCode::InvalidArgument, "subdivide: vertex " +
+                                                                std::to_string(v) +
+                                                                " has a non-finite position");
             }
-        if (vertsPerFace.empty()) continue;  // nothing of this run is refined
+        if (vertsPerFace.empty()) continue; // nothing of this run is refined
         Far::TopologyDescriptor desc;
         desc.numVertices = run.localCount;
         desc.numFaces = int(vertsPerFace.size());
@@ -229,8 +249,9 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
         desc.vertIndicesPerFace = faceVerts.data();
         run.refiner.reset(Factory::Create(desc, options));
         if (!run.refiner)
-            throw Error(ErrorCode::InvalidOperation, "subdivide: OpenSubdiv refused the topology of layer " +
-                                                         std::to_string(k0));
+            throw Error(ErrorCode::InvalidOperation,
+                        "subdivide: OpenSubdiv refused the topology of layer " +
+                            std::to_string(k0));
         run.refiner->RefineUniform(Far::TopologyRefiner::UniformOptions(1));
     }
 
@@ -291,11 +312,13 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
     for (int32_t k = 0; k < L; ++k) {
         const int64_t next = int64_t(newStart[k]) + int64_t(runs[runOf[k]].source.size());
         if (next > std::numeric_limits<int32_t>::max())
-            throw Error(ErrorCode::InvalidArgument, "subdivide: the result would have too many vertices");
+            throw Error(ErrorCode::InvalidArgument,
+                        "subdivide: the result would have too many vertices");
         newStart[k + 1] = int32_t(next);
     }
     const int32_t newV = newStart[L];
-    if (newFaceCount > std::numeric_limits<int32_t>::max() || newBundleCount > std::numeric_limits<int32_t>::max())
+    if (newFaceCount > std::numeric_limits<int32_t>::max() ||
+        newBundleCount > std::numeric_limits<int32_t>::max())
         throw Error(ErrorCode::InvalidArgument, "subdivide: the result would have too many faces");
 
     auto d = std::make_unique<MeshData>();
@@ -307,47 +330,51 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
 
     // Parents, layers and positions, one layer at a time through its run's refiner (layers are
     // independent, so they run in parallel; every write has a fixed place).
-    tbb::parallel_for(tbb::blocked_range<int32_t>(0, L, 1), [&](const tbb::blocked_range<int32_t>& range) {
-        std::vector<Point> src, dst;
-        for (int32_t k = range.begin(); k < range.end(); ++k) {
-            const Run& run = runs[runOf[k]];
-            const int32_t lo = layerStart[k], hi = layerStart[k + 1];
-            const int32_t n = newStart[k + 1] - newStart[k];
-            for (int32_t j = 0; j < n; ++j) {
-                d->layer[newStart[k] + j] = k;
-                d->parent[newStart[k] + j] =
-                    k == 0 ? -1 : newStart[k - 1] + (k > run.k0 ? j : run.parentBelow[j]);
-            }
-            if (!run.refiner) {
-                for (int32_t i = lo; i < hi; ++i) d->positions[byLayer[i]] = m.positions[byLayer[i]];
-                continue;
-            }
-            const Far::TopologyLevel& base = run.refiner->GetLevel(0);
-            src.resize(run.localCount);
-            for (int32_t i = lo; i < hi; ++i) {
-                const int32_t v = byLayer[i];
-                if (local[v] >= 0) src[local[v]].p = m.positions[v];
-            }
-            dst.resize(run.refiner->GetLevel(1).GetNumVertices());
-            Far::PrimvarRefinerReal<double>(*run.refiner).Interpolate(1, src, dst);
-            for (int32_t i = lo; i < hi; ++i) {
-                const int32_t v = byLayer[i];
-                d->positions[v] = (all || touched[v]) ? dst[base.GetVertexChildVertex(local[v])].p : m.positions[v];
-            }
-            for (int32_t j = 0; j < n; ++j) {
-                const int32_t s = run.source[j];
-                Vec3& out = d->positions[newStart[k] + j];
-                if (s >= 0) {
-                    out = dst[s].p;
-                } else if (run.smooth[-1 - s]) {
-                    out = dst[base.GetEdgeChildVertex(-1 - s)].p;
-                } else {
-                    Far::ConstIndexArray ev = base.GetEdgeVertices(-1 - s);
-                    out = 0.5 * (src[ev[0]].p + src[ev[1]].p);
+    tbb::parallel_for(
+        tbb::blocked_range<int32_t>(0, L, 1), [&](const tbb::blocked_range<int32_t>& range) {
+            std::vector<Point> src, dst;
+            for (int32_t k = range.begin(); k < range.end(); ++k) {
+                const Run& run = runs[runOf[k]];
+                const int32_t lo = layerStart[k], hi = layerStart[k + 1];
+                const int32_t n = newStart[k + 1] - newStart[k];
+                for (int32_t j = 0; j < n; ++j) {
+                    d->layer[newStart[k] + j] = k;
+                    d->parent[newStart[k] + j] =
+                        k == 0 ? -1 : newStart[k - 1] + (k > run.k0 ? j : run.parentBelow[j]);
+                }
+                if (!run.refiner) {
+                    for (int32_t i = lo; i < hi; ++i)
+                        d->positions[byLayer[i]] = m.positions[byLayer[i]];
+                    continue;
+                }
+                const Far::TopologyLevel& base = run.refiner->GetLevel(0);
+                src.resize(run.localCount);
+                for (int32_t i = lo; i < hi; ++i) {
+                    const int32_t v = byLayer[i];
+                    if (local[v] >= 0) src[local[v]].p = m.positions[v];
+                }
+                dst.resize(run.refiner->GetLevel(1).GetNumVertices());
+                Far::PrimvarRefinerReal<double>(*run.refiner).Interpolate(1, src, dst);
+                for (int32_t i = lo; i < hi; ++i) {
+                    const int32_t v = byLayer[i];
+                    d->positions[v] = (all || touched[v])
+                                          ? dst[base.GetVertexChildVertex(local[v])].p
+                                          : m.positions[v];
+                }
+                for (int32_t j = 0; j < n; ++j) {
+                    const int32_t s = run.source[j];
+                    Vec3& out = d->positions[newStart[k] + j];
+                    if (s >= 0) {
+                        out = dst[s].p;
+                    } else if (run.smooth[-1 - s]) {
+                        out = dst[base.GetEdgeChildVertex(-1 - s)].p;
+                    } else {
+                        Far::ConstIndexArray ev = base.GetEdgeVertices(-1 - s);
+                        out = 0.5 * (src[ev[0]].p + src[ev[1]].p);
+                    }
                 }
             }
-        }
-    });
+        });
 
     // Bundles and corners; child c of a selected bundle has its layers contiguous. Output
     // places are known up front, so bundles fill in parallel.
@@ -358,76 +385,98 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
         const int64_t layers = int64_t(m.tip[b]) + 1;
         const int32_t children = sel[b] ? (loop ? 4 : m.arity[b]) : 1;
         r.bundleOffsets[b + 1] = r.bundleOffsets[b] + children;
-        cornerStart[b + 1] = cornerStart[b] + (sel[b] ? int64_t(children) * (loop ? 3 : 4) * layers
-                                                       : (int64_t(m.arity[b]) + splitCount[b]) * layers);
+        cornerStart[b + 1] =
+            cornerStart[b] + (sel[b] ? int64_t(children) * (loop ? 3 : 4) * layers
+                                     : (int64_t(m.arity[b]) + splitCount[b]) * layers);
     }
     d->arity.resize(newBundleCount);
     d->tip.resize(newBundleCount);
     d->corners.resize(newCornerCount);
-    tbb::parallel_for(tbb::blocked_range<int32_t>(0, B, 256), [&](const tbb::blocked_range<int32_t>& range) {
-        std::vector<int32_t> ev;
-        for (int32_t b = range.begin(); b < range.end(); ++b) {
-            const int32_t a = m.arity[b];
-            const int32_t n = m.tip[b];
-            int32_t* out = d->corners.data() + cornerStart[b];
-            if (sel[b]) {
-                const int32_t children = loop ? 4 : a;
-                const int32_t ca = loop ? 3 : 4;
-                for (int32_t c = 0; c < children; ++c) {
-                    d->arity[r.bundleOffsets[b] + c] = ca;
-                    d->tip[r.bundleOffsets[b] + c] = n;
-                }
-                ev.resize(a);
-                for (int32_t k = 0; k <= n; ++k) {
-                    const int32_t fid = m.faceOffset[b] + k;
-                    const Run& run = runs[runOf[k]];
-                    const int32_t df = descFace[fid];
-                    Far::ConstIndexArray fe = run.refiner->GetLevel(0).GetFaceEdges(df);
-                    for (int32_t i = 0; i < a; ++i) ev[i] = newStart[k] + run.edgeEntry[fe[i]];
-                    const int32_t fp = loop ? -1 : newStart[k] + run.faceEntry[df];
-                    const int32_t* f = m.face(b, k);
+    tbb::parallel_for(
+        tbb::blocked_range<int32_t>(0, B, 256), [&](const tbb::blocked_range<int32_t>& range) {
+            std::vector<int32_t> ev;
+            for (int32_t b = range.begin(); b < range.end(); ++b) {
+                const int32_t a = m.arity[b];
+                const int32_t n = m.tip[b];
+                int32_t* out = d->corners.data() + cornerStart[b];
+                if (sel[b]) {
+                    const int32_t children = loop ? 4 : a;
+                    const int32_t ca = loop ? 3 : 4;
                     for (int32_t c = 0; c < children; ++c) {
-                        int32_t* o = out + (int64_t(c) * (n + 1) + k) * ca;
-                        if (loop) {
-                            switch (c) {
-                            case 0: o[0] = f[0]; o[1] = ev[0]; o[2] = ev[2]; break;
-                            case 1: o[0] = f[1]; o[1] = ev[1]; o[2] = ev[0]; break;
-                            case 2: o[0] = f[2]; o[1] = ev[2]; o[2] = ev[1]; break;
-                            default: o[0] = ev[0]; o[1] = ev[1]; o[2] = ev[2]; break;
+                        d->arity[r.bundleOffsets[b] + c] = ca;
+                        d->tip[r.bundleOffsets[b] + c] = n;
+                    }
+                    ev.resize(a);
+                    for (int32_t k = 0; k <= n; ++k) {
+                        const int32_t fid = m.faceOffset[b] + k;
+                        const Run& run = runs[runOf[k]];
+                        const int32_t df = descFace[fid];
+                        Far::ConstIndexArray fe = run.refiner->GetLevel(0).GetFaceEdges(df);
+                        for (int32_t i = 0; i < a; ++i)
+                            ev[i] = newStart[k] + run.edgeEntry[fe[i]];
+                        const int32_t fp = loop ? -1 : newStart[k] + run.faceEntry[df];
+                        const int32_t* f = m.face(b, k);
+                        for (int32_t c = 0; c < children; ++c) {
+                            int32_t* o = out + (int64_t(c) * (n + 1) + k) * ca;
+                            if (loop) {
+                                switch (c) {
+                                case 0:
+                                    o[0] = f[0];
+                                    o[1] = ev[0];
+                                    o[2] = ev[2];
+                                    break;
+                                case 1:
+                                    o[0] = f[1];
+                                    o[1] = ev[1];
+                                    o[2] = ev[0];
+                                    break;
+                                case 2:
+                                    o[0] = f[2];
+                                    o[1] = ev[2];
+                                    o[2] = ev[1];
+                                    break;
+                                default:
+                                    o[0] = ev[0];
+                                    o[1] = ev[1];
+                                    o[2] = ev[2];
+                                    break;
+                                }
+                            } else {
+                                o[0] = f[c];
+                                o[1] = ev[c];
+                                o[2] = fp;
+                                o[3] = ev[(c + a - 1) % a];
                             }
-                        } else {
-                            o[0] = f[c];
-                            o[1] = ev[c];
-                            o[2] = fp;
-                            o[3] = ev[(c + a - 1) % a];
+                        }
+                    }
+                } else {
+                    d->arity[r.bundleOffsets[b]] = a + splitCount[b];
+                    d->tip[r.bundleOffsets[b]] = n;
+                    for (int32_t k = 0; k <= n; ++k) {
+                        const int32_t* f = m.face(b, k);
+                        if (splitCount[b] == 0) {
+                            out = std::copy(f, f + a, out);
+                            continue;
+                        }
+                        const Run& run = runs[runOf[k]];
+                        Far::ConstIndexArray fe =
+                            run.refiner->GetLevel(0).GetFaceEdges(descFace[m.faceOffset[b] + k]);
+                        for (int32_t i = 0; i < a; ++i) {
+                            *out++ = f[i];
+                            if (split[edgeOffset[b] + i])
+                                *out++ = newStart[k] + run.edgeEntry[fe[i]];
                         }
                     }
                 }
-            } else {
-                d->arity[r.bundleOffsets[b]] = a + splitCount[b];
-                d->tip[r.bundleOffsets[b]] = n;
-                for (int32_t k = 0; k <= n; ++k) {
-                    const int32_t* f = m.face(b, k);
-                    if (splitCount[b] == 0) {
-                        out = std::copy(f, f + a, out);
-                        continue;
-                    }
-                    const Run& run = runs[runOf[k]];
-                    Far::ConstIndexArray fe = run.refiner->GetLevel(0).GetFaceEdges(descFace[m.faceOffset[b] + k]);
-                    for (int32_t i = 0; i < a; ++i) {
-                        *out++ = f[i];
-                        if (split[edgeOffset[b] + i]) *out++ = newStart[k] + run.edgeEntry[fe[i]];
-                    }
-                }
             }
-        }
-    });
+        });
     d->rebuildOffsets();
 
     r.faceMap.resize(F);
     for (int32_t b = 0; b < B; ++b) {
         const int32_t first = d->faceOffset[r.bundleOffsets[b]];
-        for (int32_t k = 0; k <= m.tip[b]; ++k) r.faceMap[m.faceOffset[b] + k] = first + k;
+        for (int32_t k = 0; k <= m.tip[b]; ++k)
+            r.faceMap[m.faceOffset[b] + k] = first + k;
     }
     r.data = std::move(d);
     return r;
@@ -435,13 +484,14 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
 
 } // namespace
 
-EditResult subdivide(HairMesh& mesh, SubdivScheme scheme, Span<const int32_t> bundles, int32_t levels,
-                     SubdivBundleMap* bundleMap)
+EditResult subdivide(HairMesh& mesh, SubdivScheme scheme, Span<const int32_t> bundles,
+                     int32_t levels, SubdivBundleMap* bundleMap)
 {
     const MeshData& m0 = mesh.data();
     const int32_t B = int32_t(m0.arity.size());
     if (scheme != SubdivScheme::CatmullClark && scheme != SubdivScheme::Loop)
-        throw Error(ErrorCode::InvalidArgument, "subdivide: unknown scheme " + std::to_string(int(scheme)));
+        throw Error(ErrorCode::InvalidArgument,
+                    "subdivide: unknown scheme " + std::to_string(int(scheme)));
     if (levels < 1 || levels > 6)
         throw Error(ErrorCode::InvalidArgument,
                     "subdivide: levels must be between 1 and 6, not " + std::to_string(levels));
@@ -450,18 +500,22 @@ EditResult subdivide(HairMesh& mesh, SubdivScheme scheme, Span<const int32_t> bu
     for (int32_t b : bundles) {
         if (b < 0 || b >= B)
             throw Error(ErrorCode::InvalidArgument, "subdivide: bundle " + std::to_string(b) +
-                                                        " does not exist (the mesh has " + std::to_string(B) +
-                                                        " bundles)");
-        if (sel[b]) throw Error(ErrorCode::InvalidArgument, "subdivide: bundle " + std::to_string(b) + " is selected twice");
+                                                        " does not exist (the mesh has " +
+                                                        std::to_string(B) + " bundles)");
+        if (sel[b])
+            throw Error(ErrorCode::InvalidArgument,
+                        "subdivide: bundle " + std::to_string(b) + " is selected twice");
         sel[b] = 1;
     }
 
     // Compose the levels on private copies; the mesh is replaced only at the end.
     const int32_t F0 = m0.faceOffset[B];
     std::vector<int32_t> faceMap(F0);
-    for (int32_t f = 0; f < F0; ++f) faceMap[f] = f;
+    for (int32_t f = 0; f < F0; ++f)
+        faceMap[f] = f;
     std::vector<int32_t> bundleOffsets(B + 1);
-    for (int32_t b = 0; b <= B; ++b) bundleOffsets[b] = b;
+    for (int32_t b = 0; b <= B; ++b)
+        bundleOffsets[b] = b;
     std::unique_ptr<MeshData> current;
     for (int32_t level = 0; level < levels; ++level) {
         const MeshData& m = current ? *current : m0;
@@ -469,16 +523,20 @@ EditResult subdivide(HairMesh& mesh, SubdivScheme scheme, Span<const int32_t> bu
         try {
             r = refineOnce(m, sel, scheme);
         } catch (const std::bad_alloc&) {
-            throw Error(ErrorCode::OutOfMemory, "subdivide: out of memory for level " + std::to_string(level + 1) +
-                                                    " of " + std::to_string(levels));
+            throw Error(ErrorCode::OutOfMemory, "subdivide: out of memory for level " +
+                                                    std::to_string(level + 1) + " of " +
+                                                    std::to_string(levels));
         }
-        for (int32_t& f : faceMap) f = r.faceMap[f];
-        for (int32_t& o : bundleOffsets) o = r.bundleOffsets[o];
+        for (int32_t& f : faceMap)
+            f = r.faceMap[f];
+        for (int32_t& o : bundleOffsets)
+            o = r.bundleOffsets[o];
         // The children of selected bundles are the next level's selection.
         std::vector<uint8_t> next(r.data->arity.size(), 0);
         for (int32_t b = 0; b < int32_t(m.arity.size()); ++b)
             if (sel[b])
-                for (int32_t c = r.bundleOffsets[b]; c < r.bundleOffsets[b + 1]; ++c) next[c] = 1;
+                for (int32_t c = r.bundleOffsets[b]; c < r.bundleOffsets[b + 1]; ++c)
+                    next[c] = 1;
         sel.swap(next);
         current = std::move(r.data);
     }
@@ -492,16 +550,19 @@ EditResult subdivide(HairMesh& mesh, SubdivScheme scheme, Span<const int32_t> bu
     const int32_t F1 = current->faceOffset.back();
     result.vertexMap.resize(V0);
     result.vertexOrigin.assign(V1, -1);
-    for (int32_t v = 0; v < V0; ++v) result.vertexMap[v] = result.vertexOrigin[v] = v;
+    for (int32_t v = 0; v < V0; ++v)
+        result.vertexMap[v] = result.vertexOrigin[v] = v;
     result.newVertices.resize(V1 - V0);
-    for (int32_t v = V0; v < V1; ++v) result.newVertices[v - V0] = v;
+    for (int32_t v = V0; v < V1; ++v)
+        result.newVertices[v - V0] = v;
     result.faceOrigin.assign(F1, -1);
     for (int32_t b = 0; b < B; ++b)
         for (int32_t c = bundleOffsets[b]; c < bundleOffsets[b + 1]; ++c)
             for (int32_t k = 0; k <= m0.tip[b]; ++k)
                 result.faceOrigin[current->faceOffset[c] + k] = m0.faceOffset[b] + k;
     std::vector<uint8_t> mappedTo(F1, 0);
-    for (int32_t f : faceMap) mappedTo[f] = 1;
+    for (int32_t f : faceMap)
+        mappedTo[f] = 1;
     result.newFaces.reserve(F1 - F0);
     for (int32_t f = 0; f < F1; ++f)
         if (!mappedTo[f]) result.newFaces.push_back(f);
@@ -509,23 +570,27 @@ EditResult subdivide(HairMesh& mesh, SubdivScheme scheme, Span<const int32_t> bu
     current->topologyRevision = internal::newTopologyRevision();
     result.topologyRevision = current->topologyRevision;
     if (bundleMap) bundleMap->offsets.swap(bundleOffsets);
-    mesh.data() = std::move(*current);  // no throw from here on
+    mesh.data() = std::move(*current); // no throw from here on
     return result;
 }
 
-EditResult subdivideAll(HairMesh& mesh, SubdivScheme scheme, int32_t levels, SubdivBundleMap* bundleMap)
+EditResult subdivideAll(HairMesh& mesh, SubdivScheme scheme, int32_t levels,
+                        SubdivBundleMap* bundleMap)
 {
     const int32_t B = int32_t(mesh.bundleCount());
     std::vector<int32_t> all(B);
-    for (int32_t b = 0; b < B; ++b) all[b] = b;
+    for (int32_t b = 0; b < B; ++b)
+        all[b] = b;
     return subdivide(mesh, scheme, Span<const int32_t>(all.data(), all.size()), levels, bundleMap);
 }
 
 SubdivScheme parseSubdivScheme(const std::string& name)
 {
-    if (name == "catmull-clark" || name == "catmullclark" || name == "cc") return SubdivScheme::CatmullClark;
+    if (name == "catmull-clark" || name == "catmullclark" || name == "cc")
+        return SubdivScheme::CatmullClark;
     if (name == "loop") return SubdivScheme::Loop;
-    throw Error(ErrorCode::InvalidArgument, "unknown subdivision scheme '" + name + "' (catmull-clark or loop)");
+    throw Error(ErrorCode::InvalidArgument,
+                "unknown subdivision scheme '" + name + "' (catmull-clark or loop)");
 }
 
 } // namespace hairmesh
