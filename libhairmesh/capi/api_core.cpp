@@ -71,8 +71,10 @@ HM_API HMContext hmNewContext(const HMContextArguments* args)
     auto c = std::make_unique<HMContextTy>();
     c->errorFunction = a.errorFunction;
     c->errorUserData = a.errorUserData;
-    if (!(a.flags & HM_CONTEXT_FLAG_NO_DEFAULT_PLUGINS))
-        c->rejections = c->registry.loadDefaultFolders();
+    if (!(a.flags & HM_CONTEXT_FLAG_NO_DEFAULT_PLUGINS)) {
+        auto r = c->registry.loadDefaultFolders();
+        c->rejections.assign(r.begin(), r.end());
+    }
     return publish(std::move(c));
     HM_CATCH_END
     return nullptr;

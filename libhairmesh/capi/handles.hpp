@@ -9,6 +9,7 @@
 #include <hairmesh/topology.hpp>
 
 #include <cmath>
+#include <deque>
 #include <cstring>
 #include <memory>
 #include <type_traits>
@@ -142,7 +143,7 @@ struct HMContextTy : hairmesh::capi::Object {
     HMErrorFunction errorFunction = nullptr;
     void* errorUserData = nullptr;
     hairmesh::PluginRegistry registry;
-    std::vector<std::string> rejections;
+    std::deque<std::string> rejections; // a deque: returned c_str()s must not move
 };
 
 struct HMMeshTy : hairmesh::capi::Object {
