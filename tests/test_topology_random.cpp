@@ -355,14 +355,29 @@ bool genDivideEdge(const HairMesh& m, Rng& rng, Step& s)
     return true;
 }
 
-// Hook for subdivision (libhairmesh/subdiv): fill in a step and return true; while it returns
-// false the operation is never drawn. Set its CornerCheck to None (faces are replaced).
+// Subdivision (libhairmesh/subdiv): one Catmull-Clark or Loop level of a few bundles or all.
+// Faces are replaced, so the corner check is off; Loop on quads is a refusal path.
 bool genSubdivide(const HairMesh& m, Rng& rng, Step& s)
 {
-    (void)m;
-    (void)rng;
-    (void)s;
-    return false;
+    if (m.bundleCount() == 0 || m.bundleCount() > 40 || m.vertexCount() > 250) return false;
+    const bool loop = rng.chance(0.4);
+    const SubdivScheme scheme = loop ? SubdivScheme::Loop : SubdivScheme::CatmullClark;
+    s.corners = CornerCheck::None;
+    s.movesVertices = true;  // old vertices become Catmull-Clark/Loop vertex points
+    s.text = std::string("subdivide ") + (loop ? "loop" : "catmull-clark");
+    if (rng.chance(0.3)) {
+        s.apply = [scheme](HairMesh& x) { return subdivideAll(x, scheme, 1); };
+        return true;
+    }
+    std::vector<int32_t> bundles;
+    const int n = 1 + rng.below(3);
+    for (int i = 0; i < n; ++i) {
+        int32_t b = rng.chance(0.03) ? int32_t(m.bundleCount()) : int32_t(rng.below(m.bundleCount()));
+        if (std::find(bundles.begin(), bundles.end(), b) == bundles.end()) bundles.push_back(b);
+    }
+    s.text += " bundles=" + join(bundles);
+    s.apply = [scheme, bundles](HairMesh& x) { return subdivide(x, scheme, bundles, 1); };
+    return true;
 }
 
 struct OpKind {
@@ -609,7 +624,6 @@ TEST_CASE("random sequences of topology operations keep the mesh valid", "[topol
     CHECK(failures == 0);
     // Every operation must have been exercised both ways, or the sequences prove little.
     for (const auto& k : opKinds()) {
-        if (k.gen == genSubdivide && stats.ok[k.name] + stats.refused[k.name] == 0) continue;  // hook unfilled
         INFO(k.name << ": " << stats.ok[k.name] << " applied, " << stats.refused[k.name] << " refused");
         CHECK(stats.ok[k.name] >= count / 100);
         CHECK(stats.refused[k.name] >= 1);
