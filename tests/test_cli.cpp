@@ -9,6 +9,7 @@
 #include <fstream>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 using namespace hairmesh;
 
@@ -21,7 +22,10 @@ struct Run {
 
 Run run(const std::string& args)
 {
-    std::string errFile = std::string(HAIRMESH_TEST_TMP) + "/cli_stderr.txt";
+    // ctest runs the cases of this file as parallel processes: one stderr file per process.
+    static int counter = 0;
+    std::string errFile = std::string(HAIRMESH_TEST_TMP) + "/cli_stderr_" + std::to_string(getpid()) + "_" +
+                          std::to_string(counter++) + ".txt";
     std::string cmd = std::string(HAIRMESH_CLI) + " " + args + " 2>" + errFile;
     Run r;
     FILE* p = popen(cmd.c_str(), "r");
@@ -32,6 +36,7 @@ Run run(const std::string& args)
     r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
     std::ifstream e(errFile);
     r.err.assign(std::istreambuf_iterator<char>(e), {});
+    std::remove(errFile.c_str());
     return r;
 }
 

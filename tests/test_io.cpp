@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <dirent.h>
+#include <sys/stat.h>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -15,7 +16,14 @@ using namespace hairmesh;
 
 namespace {
 
-std::string tmp(const std::string& name) { return std::string(HAIRMESH_TEST_TMP) + "/io_" + name; }
+// A folder of this file's own: ctest runs test cases of all files in parallel.
+std::string tmpDir()
+{
+    std::string d = std::string(HAIRMESH_TEST_TMP) + "/io";
+    mkdir(d.c_str(), 0755);
+    return d;
+}
+std::string tmp(const std::string& name) { return tmpDir() + "/" + name; }
 std::string data(const std::string& name) { return std::string(HAIRMESH_TEST_DATA) + "/" + name; }
 
 void writeText(const std::string& path, const std::string& text)
@@ -144,7 +152,7 @@ TEST_CASE("native format: exact round trip and atomic save", "[io][native]")
         CHECK(back.hash() == m.hash());
         CHECK(readBytes(tmp(name)) == readBytes(data(name)));  // the encoding is canonical
     }
-    CHECK(tempFilesIn(HAIRMESH_TEST_TMP) == 0);
+    CHECK(tempFilesIn(tmpDir()) == 0);
     // Saving over a file replaces it whole; a failed save leaves the old file as it was.
     HairMesh a = loadMesh(data("two_locks.hmesh"));
     saveMesh(a, tmp("target.hmesh"));
@@ -154,7 +162,7 @@ TEST_CASE("native format: exact round trip and atomic save", "[io][native]")
     CHECK_THROWS_WITH(saveMesh(bad, tmp("target.hmesh")), Catch::Contains("refusing to save an invalid mesh"));
     CHECK(readBytes(tmp("target.hmesh")) == before);
     CHECK_THROWS_AS(saveMesh(a, tmp("no/such/dir/x.hmesh")), Error);
-    CHECK(tempFilesIn(HAIRMESH_TEST_TMP) == 0);
+    CHECK(tempFilesIn(tmpDir()) == 0);
 }
 
 TEST_CASE("native format: the layout documented in docs/native-format.md", "[io][native]")
