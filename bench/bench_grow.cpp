@@ -38,7 +38,7 @@ static HairMesh makeMesh()
 }
 
 // The same arrays grow() fills, written with constants by a parallel loop: the floor.
-static std::size_t plainWrite(std::size_t N, std::size_t perStrand, int arity)
+static std::size_t plainWrite(std::size_t N, std::size_t perStrand, int arity, double* secondPassMs = nullptr)
 {
     const std::size_t P = N * perStrand;
     std::vector<int64_t> offsets(N + 1);
@@ -46,6 +46,7 @@ static std::size_t plainWrite(std::size_t N, std::size_t perStrand, int arity)
     std::vector<int32_t> bundle(N), group(N);
     std::vector<int64_t> woff(N + 1);
     std::vector<double> weights(N * arity), roots(3 * N);
+    auto pass = [&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, N, 1024), [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t i = r.begin(); i < r.end(); ++i) {
             offsets[i + 1] = int64_t((i + 1) * perStrand);
@@ -61,6 +62,13 @@ static std::size_t plainWrite(std::size_t N, std::size_t perStrand, int arity)
             }
         }
     });
+    };
+    pass();
+    if (secondPassMs) {  // the same write again, into memory that is already mapped
+        auto t0 = Clock::now();
+        pass();
+        *secondPassMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    }
     return points.size() + widths.size() + offsets.size() + weights.size();  // keep it alive
 }
 
@@ -94,10 +102,10 @@ int main()
     const int reps = 5;
     std::printf("mesh: %zu bundles, %d layers, %zu vertices; 32 points a strand; %d threads; median of %d\n\n",
                 mesh.bundleCount(), mesh.layerCount(), mesh.vertexCount(), maxThreads(), reps);
-    std::printf("| strands | grow (ms) | strands/s | grow peak RSS (MiB) | plain write (ms) | write peak RSS (MiB) | grow / write |\n");
-    std::printf("|---:|---:|---:|---:|---:|---:|---:|\n");
+    std::printf("| strands | grow (ms) | strands/s | grow peak RSS (MiB) | plain write (ms) | write peak RSS (MiB) | grow / write | write into mapped memory (ms) |\n");
+    std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (std::size_t N : {std::size_t(10000), std::size_t(100000), std::size_t(1000000)}) {
-        std::vector<double> g, w;
+        std::vector<double> g, w, h;
         long gk = 0, wk = 0;
         for (int r = 0; r < reps; ++r) {
             double ms;
@@ -124,12 +132,20 @@ int main()
             }, &ms, &k);
             w.push_back(ms);
             wk = std::max(wk, k);
+            inChild([&] {
+                double second = 0.0;
+                volatile std::size_t keep = plainWrite(N, 32, 4, &second);
+                (void)keep;
+                return second;
+            }, &ms, &k);
+            h.push_back(ms);
         }
         std::sort(g.begin(), g.end());
         std::sort(w.begin(), w.end());
-        double gm = g[reps / 2], wm = w[reps / 2];
-        std::printf("| %zu | %.1f | %.3g | %.0f | %.1f | %.0f | %.2fx |\n", N, gm, double(N) / (gm / 1000.0), gk / 1024.0, wm,
-                    wk / 1024.0, gm / wm);
+        std::sort(h.begin(), h.end());
+        double gm = g[reps / 2], wm = w[reps / 2], hm = h[reps / 2];
+        std::printf("| %zu | %.1f | %.3g | %.0f | %.1f | %.0f | %.2fx | %.1f |\n", N, gm, double(N) / (gm / 1000.0), gk / 1024.0,
+                    wm, wk / 1024.0, gm / wm, hm);
     }
     return 0;
 }
