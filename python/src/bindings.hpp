@@ -132,6 +132,18 @@ template <typename Fn> auto editMesh(PyMesh& m, Fn&& fn) -> decltype(fn())
     return fn();
 }
 
+// The same for strands: every view is detached before fn and re-attached after it when the
+// arrays kept their sizes (re-synthesis, styles that do not cut), else left read-only.
+template <typename Fn> auto editStrands(PyStrands& s, Fn&& fn) -> decltype(fn())
+{
+    s.detachAll();
+    struct Settle {
+        PyStrands& s;
+        ~Settle() { s.settleAll(true); }
+    } settle{s};
+    return fn();
+}
+
 // A Python progress callback (or None) as a ProgressFn. The callback runs with the GIL held,
 // gets a fraction in [0, 1], and cancels by returning False; an exception it raises cancels
 // too and is re-raised afterwards. Ctrl-C (a pending KeyboardInterrupt) also cancels.

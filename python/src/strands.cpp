@@ -247,12 +247,8 @@ void bindStrands(py::module_& m)
                 Progress p(progress);
                 ProgressFn fn = p.fn();
                 // The library swaps in new arrays; keep views attached when the sizes match.
-                s.detachAll();
-                struct Settle {
-                    PyStrands& s;
-                    ~Settle() { s.settleAll(true); }
-                } settle{s};
-                withoutGil(p, [&] { resynthesize(s.strands, mesh.mesh, fn); });
+                editStrands(
+                    s, [&] { withoutGil(p, [&] { resynthesize(s.strands, mesh.mesh, fn); }); });
             },
             py::arg("mesh"), py::arg("progress") = py::none(),
             "Re-trace the strands through the mesh after its vertices moved (same topology), "

@@ -155,16 +155,13 @@ void bindStyle(py::module_& m)
             Progress p(progress);
             ProgressFn fn = p.fn();
             // Length operations change the point layout: views then detach (read-only).
-            s.detachAll();
-            struct Settle {
-                PyStrands& s;
-                ~Settle() { s.settleAll(true); }
-            } settle{s};
-            withoutGil(p, [&] {
-                if (doc.kind == StyleDocument::Kind::Style)
-                    applyStyle(s.strands, mesh.mesh, doc.style, fn);
-                else
-                    applyGroupStyles(s.strands, mesh.mesh, doc.groups, fn);
+            editStrands(s, [&] {
+                withoutGil(p, [&] {
+                    if (doc.kind == StyleDocument::Kind::Style)
+                        applyStyle(s.strands, mesh.mesh, doc.style, fn);
+                    else
+                        applyGroupStyles(s.strands, mesh.mesh, doc.groups, fn);
+                });
             });
         },
         py::arg("mesh"), py::arg("style"), py::arg("progress") = py::none(),
