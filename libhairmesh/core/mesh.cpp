@@ -52,8 +52,8 @@ void MeshData::compactVertices(std::vector<int32_t>* oldToNewOut)
     const std::size_t V = positions.size();
     std::vector<uint8_t> used(V, 0);
     for (int32_t c : corners) used[c] = 1;
-    // A used vertex keeps its ancestors alive (they are used by the bundle's lower faces
-    // anyway, but a stray parent chain must not dangle).
+    // Parents of used vertices are used too (corner/parent agreement: the corner below in the
+    // same bundle), so renumbering parents through the map never loses one on a valid mesh.
     std::vector<int32_t> map(V, -1);
     int32_t next = 0;
     for (std::size_t v = 0; v < V; ++v)
