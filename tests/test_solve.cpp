@@ -565,3 +565,49 @@ TEST_CASE("solve: hairmesh relax writes what the API computes", "[solve][cli]")
     const std::string badTol = std::string(HAIRMESH_CLI) + " relax " + in + " --tolerance x -o " + out + " 2> /dev/null";
     CHECK(std::system(badTol.c_str()) != 0);
 }
+
+TEST_CASE("solve: hairmesh edit --relax places the internal vertices after the edits", "[solve][cli]")
+{
+    const std::string in = std::string(HAIRMESH_TEST_DATA) + "/short_cut.hmesh";
+    const std::string out = std::string(HAIRMESH_TEST_TMP) + "/edit_relax_short_cut.hmesh";
+    std::remove(out.c_str());
+    // Two new layers (the old tip layer becomes internal), then a relax, bare and with options.
+    const std::string cmd = std::string(HAIRMESH_CLI) + " edit " + in +
+                            " --extrude all --extrude \"all distance=0.5\" --relax tolerance=1e-10 -o " + out +
+                            " > /dev/null";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    HairMesh viaCli = loadMesh(out);
+
+    HairMesh viaApi = loadMesh(in);
+    viaApi.extrudeAll();
+    ExtrudeOptions half;
+    half.distance = 0.5;
+    viaApi.extrudeAll(half);
+    HairMesh unrelaxed = viaApi;
+    SolveOptions o;
+    o.tolerance = 1e-10;
+    o.preconditioner = Preconditioner::Strand;
+    relaxInternal(viaApi, o);
+    REQUIRE(viaCli.vertexCount() == viaApi.vertexCount());
+    // The same system and tolerance: equal up to the solver's accuracy, and not the unrelaxed shape.
+    double dev = 0.0, moved = 0.0;
+    for (std::size_t v = 0; v < viaApi.vertexCount(); ++v) {
+        dev = std::max(dev, glm::length(viaCli.positions()[v] - viaApi.positions()[v]));
+        moved = std::max(moved, glm::length(viaCli.positions()[v] - unrelaxed.positions()[v]));
+    }
+    CHECK(dev < 1e-7);
+    CHECK(moved > 1e-3);
+
+    const std::string bare = std::string(HAIRMESH_CLI) + " edit " + in + " --extrude all --relax -o " + out +
+                             " > /dev/null";
+    CHECK(std::system(bare.c_str()) == 0);
+    // Unreachable tolerance in 1 iteration: an error, and nothing written.
+    std::remove(out.c_str());
+    const std::string capped = std::string(HAIRMESH_CLI) + " edit " + in +
+                               " --extrude all --extrude all --relax max-iterations=1 -o " + out + " > /dev/null 2>&1";
+    CHECK(std::system(capped.c_str()) != 0);
+    CHECK_FALSE(std::ifstream(out).good());
+    const std::string badPc = std::string(HAIRMESH_CLI) + " edit " + in + " --relax preconditioner=fast -o " + out +
+                              " 2> /dev/null";
+    CHECK(std::system(badPc.c_str()) != 0);
+}

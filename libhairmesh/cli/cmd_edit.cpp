@@ -3,11 +3,14 @@
 // of the table in editOps(): a name, a usage line, its key=value options and a function.
 #include "cli/cli.hpp"
 
+#include <hairmesh/solve.hpp>
 #include <hairmesh/subdiv.hpp>
 #include <hairmesh/topology.hpp>
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -194,6 +197,40 @@ EditResult applySubdivide(HairMesh& m, const OpArgs& a)
     return subdivide(m, scheme, sp(bundles), levels);
 }
 
+// Not a topology edit: places the internal vertices (paper 3.3, docs/solver.md) where it stands
+// in the sequence, so "--extrude all --relax" gives the new layers their relaxed shape. A
+// relax that does not reach its tolerance is an error here (nothing is written), unlike
+// `hairmesh relax`, because later operations would build on an unfinished shape.
+EditResult applyRelax(HairMesh& m, const OpArgs& a)
+{
+    a.count(0, 0, "only key=value options");
+    SolveOptions o;
+    o.tolerance = a.number("tolerance", 1e-8);
+    const double it = a.number("max-iterations", 5000);
+    if (!(it >= 0 && it <= INT32_MAX) || it != std::floor(it)) a.usage("max-iterations= expects a count");
+    o.maxIterations = int(it);
+    const std::string pc = a.opts.count("preconditioner") ? a.opts.at("preconditioner") : "strand";
+    if (pc == "jacobi") o.preconditioner = Preconditioner::Jacobi;
+    else if (pc == "strand") o.preconditioner = Preconditioner::Strand;
+    else if (pc == "none") o.preconditioner = Preconditioner::None;
+    else a.usage("preconditioner= must be jacobi, strand or none, not '" + pc + "'");
+    const std::string anchor = a.opts.count("anchor") ? a.opts.at("anchor") : "no";
+    if (anchor == "yes") o.underConstrained = UnderConstrainedRule::AnchorLowest;
+    else if (anchor != "no") a.usage("anchor= must be yes or no, not '" + anchor + "'");
+    SolveResult r = relaxInternal(m, o);
+    if (!r.state.success) {
+        char msg[200];
+        std::snprintf(msg, sizeof msg,
+                      "the relax did not reach tolerance %g in %d iterations (relative residual %.3g); "
+                      "raise max-iterations= or tolerance=",
+                      o.tolerance, r.state.iterations, r.state.relativeError);
+        throw Error(ErrorCode::InvalidOperation, msg);
+    }
+    std::printf("%s: %zu free vertices placed in %d iterations, relative residual %.3g\n", a.where.c_str(),
+                r.freeVertices, r.state.iterations, r.state.relativeError);
+    return {};
+}
+
 const std::vector<EditOp>& editOps()
 {
     static const std::vector<EditOp> ops = {
@@ -208,6 +245,9 @@ const std::vector<EditOp>& editOps()
         {"divide-face", "divide-face FACE CORNER CORNER", {}, applyDivideFace},
         {"divide-edge", "divide-edge A-B [t=T]", {"t"}, applyDivideEdge},
         {"subdivide", "subdivide catmull-clark|loop[:LEVELS] [bundles=B,B...]", {"bundles"}, applySubdivide},
+        {"relax", "relax [tolerance=T] [max-iterations=N] [preconditioner=strand|jacobi|none] [anchor=yes]\n"
+                  "                             (place the internal vertices, docs/solver.md)",
+         {"tolerance", "max-iterations", "preconditioner", "anchor"}, applyRelax},
     };
     return ops;
 }
@@ -291,7 +331,9 @@ int cmdEdit(int argc, char** argv)
         bool inline_ = eq != std::string::npos;
         if (inline_) { value = key.substr(eq + 1); key = key.substr(0, eq); }
         if (key != "output" && key != "ops" && !findOp(key)) throw Usage("unknown option --" + key);
-        if (!inline_) {
+        // relax takes only key=value options, so a bare --relax is complete.
+        const bool optional = key == "relax";
+        if (!inline_ && !(optional && (i + 1 >= argc || std::strchr(argv[i + 1], '=') == nullptr))) {
             if (i + 1 >= argc) throw Usage("--" + key + " needs a value");
             value = argv[++i];
         }
@@ -310,6 +352,7 @@ int cmdEdit(int argc, char** argv)
         } catch (const Error& e) {
             throw Error(e.code(), p.args.where + ": " + e.what());
         }
+        if (p.op->apply == applyRelax) continue;  // it printed its own line
         std::printf("%s: %zu -> %zu vertices, %zu -> %zu faces\n", p.args.where.c_str(), v0, m.vertexCount(), f0,
                     m.faceCount());
     }
@@ -319,6 +362,6 @@ int cmdEdit(int argc, char** argv)
     return 0;
 }
 
-Command registration("edit", "topology edits (extrude, delete, layers, separate, weld, divide)", cmdEdit);
+Command registration("edit", "topology edits (extrude, delete, layers, separate, weld, divide), relax", cmdEdit);
 
 } // namespace
