@@ -218,13 +218,27 @@ TEST_CASE("solve: agrees with Eigen's SimplicialLDLT on an independent assembly"
     }
     for (const char* name : {"short_cut", "two_locks", "ponytail"})
         meshes.emplace_back(name, loadMesh(std::string(HAIRMESH_TEST_DATA) + "/" + name + ".hmesh"));
+    {
+        // Layers of different topology (an edge cut from layer 3 up): several layer factors.
+        HairMesh g = extrudedGrid(12, 10, 7);
+        auto at = [&](double x, double z) {  // the layer-3 vertex at (x, 3, z)
+            for (std::size_t v = 0; v < g.vertexCount(); ++v)
+                if (g.positions()[v] == Vec3(x, 3.0, z)) return int32_t(v);
+            return int32_t(-1);
+        };
+        std::vector<Edge> cut;  // along x = 6 from the boundary z = 0 to z = 5
+        for (int z = 0; z < 5; ++z) cut.push_back({at(6, z), at(6, z + 1)});
+        edgeSeparate(g, {cut.data(), cut.size()});
+        deformExternal(g);
+        meshes.emplace_back("grid with a cut", g);
+    }
     for (auto& [name, m] : meshes) {
         INFO(name);
         auto isFree = freeMask(m);
         if (std::count(isFree.begin(), isFree.end(), 1) == 0) continue;
         auto ref = directSolve(m, isFree);
         const double diag = bboxDiagonal(m);
-        for (Preconditioner pc : {Preconditioner::None, Preconditioner::Strand}) {
+        for (Preconditioner pc : {Preconditioner::None, Preconditioner::Jacobi, Preconditioner::Strand}) {
             HairMesh other = m;
             SolveOptions o;
             o.preconditioner = pc;
@@ -348,18 +362,28 @@ TEST_CASE("solve: a warm start after a small move takes fewer iterations than a 
     for (std::size_t i = 0; i < ids.size(); ++i) CHECK(m.positions()[ids[i]] == to[i]);
     SolveOptions co;
     co.warmStart = false;
-    SolveResult coldResult = solver.relax(cold, co);
+    HairMesh jacobi = cold, strand = cold;
+    SolveResult coldResult = solver.relax(cold, co);  // the default: layers
     CHECK(warm.state.success);
     CHECK(coldResult.state.success);
     CHECK(warm.state.iterations < coldResult.state.iterations);
-    // The strand preconditioner needs fewer iterations than Jacobi for the same answer.
-    HairMesh strand = cold;
+    // Layers needs far fewer iterations than strand, which needs fewer than Jacobi, for the
+    // same answer. On this grid every layer has the same topology, so M^-1 A has two
+    // eigenvalues and CG would end in 2 iterations in exact arithmetic (float solves: a few).
+    co.preconditioner = Preconditioner::Jacobi;
+    SolveResult jacobiResult = solver.relax(jacobi, co);
     co.preconditioner = Preconditioner::Strand;
     SolveResult strandResult = solver.relax(strand, co);
+    CHECK(jacobiResult.state.success);
     CHECK(strandResult.state.success);
-    CHECK(strandResult.state.iterations < coldResult.state.iterations);
-    CHECK(maxDeviation(strand, positionsOf(cold)) <= 1e-6 * bboxDiagonal(m));
-    CHECK(maxDeviation(m, positionsOf(cold)) <= 1e-6 * bboxDiagonal(m));
+    CHECK(strandResult.state.iterations < jacobiResult.state.iterations);
+    CHECK(coldResult.state.iterations <= 6);
+    CHECK(coldResult.state.iterations * 10 < strandResult.state.iterations);
+    CHECK(warm.state.iterations <= 3);
+    const double diag = bboxDiagonal(m);
+    CHECK(maxDeviation(strand, positionsOf(jacobi)) <= 1e-6 * diag);
+    CHECK(maxDeviation(cold, positionsOf(jacobi)) <= 1e-6 * diag);
+    CHECK(maxDeviation(m, positionsOf(jacobi)) <= 1e-6 * diag);
 }
 
 TEST_CASE("solve: bad input is refused and leaves the mesh unchanged", "[solve]")
@@ -496,16 +520,18 @@ TEST_CASE("solve: results are identical for any thread count", "[solve]")
         results.push_back(positionsOf(m));
         iterations.push_back(r.state.iterations);
     }
-    std::vector<std::vector<Vec3>> strand;
-    for (int threads : {1, 3}) {
-        HairMesh m = base;
-        tbb::task_arena arena(threads);
-        SolveOptions o;
-        o.preconditioner = Preconditioner::Strand;
-        arena.execute([&] { InternalSolver().relax(m, o); });
-        strand.push_back(positionsOf(m));
+    for (Preconditioner pc : {Preconditioner::Strand, Preconditioner::Jacobi}) {
+        std::vector<std::vector<Vec3>> other;
+        for (int threads : {1, 3}) {
+            HairMesh m = base;
+            tbb::task_arena arena(threads);
+            SolveOptions o;
+            o.preconditioner = pc;
+            arena.execute([&] { InternalSolver().relax(m, o); });
+            other.push_back(positionsOf(m));
+        }
+        CHECK(other[1] == other[0]);
     }
-    CHECK(strand[1] == strand[0]);
     {
         HairMesh m = base;
         setMaxThreads(1);
@@ -610,4 +636,19 @@ TEST_CASE("solve: hairmesh edit --relax places the internal vertices after the e
     const std::string badPc = std::string(HAIRMESH_CLI) + " edit " + in + " --relax preconditioner=fast -o " + out +
                               " 2> /dev/null";
     CHECK(std::system(badPc.c_str()) != 0);
+}
+
+TEST_CASE("solve: the layers preconditioner gives the same bits on the SSE2 and AVX2 paths", "[solve][cli]")
+{
+    // Two processes, one forced to the SSE2 kernels; the relaxed meshes must be identical.
+    const std::string in = std::string(HAIRMESH_TEST_DATA) + "/ponytail.hmesh";
+    const std::string dir = std::string(HAIRMESH_TEST_TMP);
+    const std::string a = dir + "/relax_simd_default.hmesh", b = dir + "/relax_simd_sse2.hmesh";
+    const std::string tail = " --preconditioner layers --tolerance 1e-12 -o ";
+    REQUIRE(std::system((std::string(HAIRMESH_CLI) + " relax " + in + tail + a + " > /dev/null").c_str()) == 0);
+    REQUIRE(std::system(("HAIRMESH_SIMD=sse2 " + std::string(HAIRMESH_CLI) + " relax " + in + tail + b + " > /dev/null")
+                            .c_str()) == 0);
+    HairMesh ma = loadMesh(a), mb = loadMesh(b), orig = loadMesh(in);
+    CHECK(ma == mb);
+    CHECK_FALSE(ma == orig);  // it did move the internal vertices
 }

@@ -19,7 +19,7 @@ SolveOptions solveOptions(const HMSolveArguments* a, const char* what)
         fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": maxIterations is negative");
     needIds(a->pins, a->pinCount, what);
     const int pre = enumValue(a->preconditioner), under = enumValue(a->underConstrained);
-    if (pre != HM_PRECONDITIONER_NONE && pre != HM_PRECONDITIONER_JACOBI)
+    if (pre < HM_PRECONDITIONER_NONE || pre > HM_PRECONDITIONER_LAYERS)
         fail(HM_ERROR_INVALID_ARGUMENT,
              std::string(what) + ": unknown preconditioner " + std::to_string(pre));
     if (under != HM_UNDER_CONSTRAINED_FAIL && under != HM_UNDER_CONSTRAINED_ANCHOR_LOWEST)

@@ -209,11 +209,12 @@ EditResult applyRelax(HairMesh& m, const OpArgs& a)
     const double it = a.number("max-iterations", 5000);
     if (!(it >= 0 && it <= INT32_MAX) || it != std::floor(it)) a.usage("max-iterations= expects a count");
     o.maxIterations = int(it);
-    const std::string pc = a.opts.count("preconditioner") ? a.opts.at("preconditioner") : "strand";
-    if (pc == "jacobi") o.preconditioner = Preconditioner::Jacobi;
+    const std::string pc = a.opts.count("preconditioner") ? a.opts.at("preconditioner") : "layers";
+    if (pc == "layers") o.preconditioner = Preconditioner::Layers;
+    else if (pc == "jacobi") o.preconditioner = Preconditioner::Jacobi;
     else if (pc == "strand") o.preconditioner = Preconditioner::Strand;
     else if (pc == "none") o.preconditioner = Preconditioner::None;
-    else a.usage("preconditioner= must be jacobi, strand or none, not '" + pc + "'");
+    else a.usage("preconditioner= must be layers, jacobi, strand or none, not '" + pc + "'");
     const std::string anchor = a.opts.count("anchor") ? a.opts.at("anchor") : "no";
     if (anchor == "yes") o.underConstrained = UnderConstrainedRule::AnchorLowest;
     else if (anchor != "no") a.usage("anchor= must be yes or no, not '" + anchor + "'");
@@ -245,7 +246,7 @@ const std::vector<EditOp>& editOps()
         {"divide-face", "divide-face FACE CORNER CORNER", {}, applyDivideFace},
         {"divide-edge", "divide-edge A-B [t=T]", {"t"}, applyDivideEdge},
         {"subdivide", "subdivide catmull-clark|loop[:LEVELS] [bundles=B,B...]", {"bundles"}, applySubdivide},
-        {"relax", "relax [tolerance=T] [max-iterations=N] [preconditioner=strand|jacobi|none] [anchor=yes]\n"
+        {"relax", "relax [tolerance=T] [max-iterations=N] [preconditioner=layers|strand|jacobi|none] [anchor=yes]\n"
                   "                             (place the internal vertices, docs/solver.md)",
          {"tolerance", "max-iterations", "preconditioner", "anchor"}, applyRelax},
     };

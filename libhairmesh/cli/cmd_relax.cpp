@@ -44,7 +44,8 @@ int cmdRelax(int argc, char** argv)
             "  --pin LIST           extra fixed vertices, e.g. 3,17,20-25 (repeatable via commas)\n"
             "  --axes XYZ           coordinates to solve, any of x, y, z (default xyz)\n"
             "  --cold               start from the centre instead of the current positions\n"
-            "  --preconditioner P   jacobi (default), strand or none\n"
+            "  --preconditioner P   layers (default: exact layer solves, a few iterations),\n"
+            "                       jacobi, strand or none (docs/solver.md)\n"
             "  --anchor             pin one vertex of each under-constrained component instead of\n"
             "                       failing\n"
             "  --threads T          worker threads (default: all cores)\n"
@@ -61,11 +62,12 @@ int cmdRelax(int argc, char** argv)
     o.maxIterations = int(it);
     if (a.has("pin")) o.pins = parsePins(a.str("pin"));
     o.warmStart = !a.has("cold");
-    const std::string pc = a.str("preconditioner", "jacobi");
-    if (pc == "jacobi") o.preconditioner = Preconditioner::Jacobi;
+    const std::string pc = a.str("preconditioner", "layers");
+    if (pc == "layers") o.preconditioner = Preconditioner::Layers;
+    else if (pc == "jacobi") o.preconditioner = Preconditioner::Jacobi;
     else if (pc == "strand") o.preconditioner = Preconditioner::Strand;
     else if (pc == "none") o.preconditioner = Preconditioner::None;
-    else throw Usage("--preconditioner must be jacobi, strand or none");
+    else throw Usage("--preconditioner must be layers, jacobi, strand or none");
     if (a.has("anchor")) o.underConstrained = UnderConstrainedRule::AnchorLowest;
     if (a.has("axes")) {
         o.axes = 0;

@@ -165,9 +165,11 @@ void updateXPZ(const double* __restrict__ Z, double* __restrict__ P, double* __r
 // Z = D^-1 W^-1 D^-T R, the strand preconditioner: a sweep down the layers (each row gathers
 // its free children: D^T z = r), the scaling, and a sweep up (each row adds its parent's value:
 // D x = y). Rows of one layer are independent, so each sweep is parallel per layer; no sums
-// cross rows in a thread-dependent order.
+// cross rows in a thread-dependent order. With the layer preconditioner the scaling by W^-1 is
+// a solve with the layer Laplacians L (layers.hpp): Z = D^-1 L^-1 D^-T R.
 template <int C>
-void strandApply(const SolveSystem& s, const double* R, double* Z, double* T)
+void strandApply(const SolveSystem& s, const LayerPreconditioner* lp, const double* R, double* Z, double* T,
+                 float* scratch)
 {
     const std::size_t layers = s.layerPtr.size() - 1;
     const int32_t* order = s.byLayer.data();
@@ -185,13 +187,17 @@ void strandApply(const SolveSystem& s, const double* R, double* Z, double* T)
                 Z[i * C + k] = z;
             }
         });
-    // The upward sweep reads the downward values from a copy (T) and finished parents from Z.
-    std::copy(Z, Z + s.rows() * C, T);
+    // The upward sweep reads the scaled downward values from T and finished parents from Z.
+    if (lp) lp->apply(Z, T, C, scratch);
+    else
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.rows(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t i = r.begin(); i != r.end(); ++i)
+                for (int k = 0; k < C; ++k) T[i * C + k] = s.invWeight[i] * Z[i * C + k];
+        });
     for (std::size_t l = 0; l < layers; ++l)
         forLayer(l, [&](std::size_t i) {
             const int32_t p = s.freeParent[i];
-            for (int k = 0; k < C; ++k)
-                Z[i * C + k] = s.invWeight[i] * T[i * C + k] + (p >= 0 ? Z[std::size_t(p) * C + k] : 0.0);
+            for (int k = 0; k < C; ++k) Z[i * C + k] = T[i * C + k] + (p >= 0 ? Z[std::size_t(p) * C + k] : 0.0);
         });
 }
 
@@ -219,6 +225,7 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
 
     const bool strand = ctl.strand;
     std::vector<double> Zv(strand ? n * C : 0), Tv(strand ? n * C : 0);
+    std::vector<float> scratch(ctl.layers ? ctl.layers->scratchSize(C) : 0);
     double* Z = Zv.data();
     // out = R.Z per column, in fixed chunks.
     auto dotRZ = [&](const double* Zp, double* out) {
@@ -232,6 +239,7 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
     };
 
     // R = B - A X, P = Z; partial sums of B.B, R.R, R.Z. Also the final true residual.
+    bool pcPending = false;
     auto restart = [&]() {
         forChunks(n, [&](std::size_t c, std::size_t i0, std::size_t i1) {
             double acc[3 * C] = {};
@@ -257,10 +265,14 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
             rr[k] = sums[C + k];
             rz[k] = sums[2 * C + k];
         }
-        if (strand) {
-            strandApply<C>(sys, R, P, Tv.data());
-            dotRZ(P, rz);
-        }
+        // The strand preconditioner's P = M^-1 R is applied where the recurrence continues
+        // (the loop below): a restart that only confirms convergence never needs it.
+        pcPending = strand;
+    };
+    auto precondition = [&]() {
+        strandApply<C>(sys, ctl.layers, R, P, Tv.data(), scratch.data());
+        dotRZ(P, rz);
+        pcPending = false;
     };
 
     auto finish = [&]() {
@@ -302,6 +314,7 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
             any = any || active[k];
         }
         if (!any || state.iterations >= ctl.maxIterations) return finish();
+        if (pcPending) precondition();
 
         // Inner CG until every active column converges by its recurrence.
         for (;;) {
@@ -327,8 +340,12 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
             });
             double sums[2 * C];
             reduce<2 * C>(partial, nChunks, sums);
-            if (strand) {
-                strandApply<C>(sys, R, Z, Tv.data());
+            // Z = M^-1 R only when some column goes on (the last iteration of an easy solve
+            // then costs no preconditioner application).
+            bool goesOn = false;
+            for (int k = 0; k < C; ++k) goesOn = goesOn || (active[k] && !(sums[k] <= tol2 * bb[k]));
+            if (strand && goesOn) {
+                strandApply<C>(sys, ctl.layers, R, Z, Tv.data(), scratch.data());
                 dotRZ(Z, sums + C);
             }
             ++state.iterations;

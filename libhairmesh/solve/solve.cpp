@@ -35,7 +35,7 @@ std::vector<int32_t> checkOptions(const HairMesh& mesh, const SolveOptions& o)
     if (o.axes == 0 || (o.axes & ~uint32_t(AxisAll)) != 0)
         throw Error(ErrorCode::InvalidArgument, "relax: axes must be a non-empty combination of AxisX, AxisY, AxisZ");
     if (o.preconditioner != Preconditioner::None && o.preconditioner != Preconditioner::Jacobi &&
-        o.preconditioner != Preconditioner::Strand)
+        o.preconditioner != Preconditioner::Strand && o.preconditioner != Preconditioner::Layers)
         throw Error(ErrorCode::InvalidArgument, "relax: unknown preconditioner");
     if (o.underConstrained != UnderConstrainedRule::Fail && o.underConstrained != UnderConstrainedRule::AnchorLowest)
         throw Error(ErrorCode::InvalidArgument, "relax: unknown under-constrained rule");
@@ -138,7 +138,18 @@ SolveResult solveWith(const SystemPtr& sys, bool reused, double assembleSeconds,
     ctl.tolerance = o.tolerance;
     ctl.maxIterations = o.maxIterations;
     ctl.jacobi = o.preconditioner == Preconditioner::Jacobi;
-    ctl.strand = o.preconditioner == Preconditioner::Strand;
+    ctl.strand = o.preconditioner == Preconditioner::Strand || o.preconditioner == Preconditioner::Layers;
+    if (o.preconditioner == Preconditioner::Layers) {
+        internal::LazyLayers& lazy = *s.layers;
+        std::call_once(lazy.once, [&] {
+            auto t = std::chrono::steady_clock::now();
+            lazy.ok = internal::buildLayerPreconditioner(mesh.data(), s, lazy.pc);
+            lazy.buildSeconds = seconds(t, std::chrono::steady_clock::now());
+        });
+        // A layer Laplacian that is not positive definite (ruled out by assemble's checks)
+        // falls back to the diagonal layer scaling of the strand preconditioner.
+        if (lazy.ok) ctl.layers = &lazy.pc;
+    }
     ctl.progress = &o.progress;
     res.state = internal::blockPcg(s, B.data(), X.data(), o.axes, ctl);
     for (double v : X)

@@ -4,8 +4,11 @@
 #include <hairmesh/solve.hpp>
 
 #include "core/mesh_data.hpp"
+#include "solve/layers.hpp"
 
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 namespace hairmesh {
@@ -14,6 +17,15 @@ namespace internal {
 // Rows per reduction chunk. Fixed (never derived from the thread count), so the order of every
 // floating-point sum is the same however many threads run: results are bitwise reproducible.
 constexpr std::size_t kSolveChunk = 1024;
+
+// The layer preconditioner of a system, factorised on first use (a cached system is shared by
+// threads, hence call_once). ok is false when a layer Laplacian was not positive definite.
+struct LazyLayers {
+    std::once_flag once;
+    bool ok = false;
+    LayerPreconditioner pc;
+    double buildSeconds = 0.0;
+};
 
 // The assembled system for one topology revision, pin set and rule. Entries of A are small
 // integers (sums of +-1 per side quad), so they are stored exactly as int8 when they fit (the
@@ -46,6 +58,8 @@ struct SolveSystem {
     std::vector<int64_t> childPtr;    // free children of each row, CSR
     std::vector<int32_t> childRows;
 
+    std::shared_ptr<LazyLayers> layers = std::make_shared<LazyLayers>();
+
     // Coupling to the fixed vertices: b = -sum_j A_ij x_j over fixed j.
     std::vector<int64_t> fixPtr;
     std::vector<int32_t> fixCols;  // vertex ids
@@ -66,6 +80,7 @@ struct PcgControl {
     int maxIterations = 1000;
     bool jacobi = true;
     bool strand = false;
+    const LayerPreconditioner* layers = nullptr;  // with strand: L^-1 instead of W^-1
     const ProgressFn* progress = nullptr;
 };
 

@@ -404,13 +404,13 @@ class HairMesh:
     # feature solve
     def solve(
         self, *, tolerance: float = 1e-8, max_iterations: int = 5000, pins: Optional[IndexArray] = None,
-        warm_start: bool = True, preconditioner: str = "jacobi", under_constrained: str = "fail",
+        warm_start: bool = True, preconditioner: str = "layers", under_constrained: str = "fail",
         axes: str = "xyz", progress: Progress = None,
     ) -> SolveResult:
         """Place the internal vertices (paper 3.3)."""
     def move_external(
         self, ids: IndexArray, positions: npt.ArrayLike, *, tolerance: float = 1e-8, max_iterations: int = 5000,
-        pins: Optional[IndexArray] = None, warm_start: bool = True, preconditioner: str = "jacobi",
+        pins: Optional[IndexArray] = None, warm_start: bool = True, preconditioner: str = "layers",
         under_constrained: str = "fail", axes: str = "xyz", progress: Progress = None,
     ) -> SolveResult:
         """Move fixed vertices, then solve."""

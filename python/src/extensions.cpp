@@ -67,8 +67,10 @@ SolveOptions solveOptions(double tolerance, int maxIterations, const py::object&
         o.preconditioner = Preconditioner::None;
     else if (preconditioner == "strand")
         o.preconditioner = Preconditioner::Strand;
+    else if (preconditioner == "layers")
+        o.preconditioner = Preconditioner::Layers;
     else
-        throw py::value_error("preconditioner must be 'jacobi', 'strand' or 'none', not '" +
+        throw py::value_error("preconditioner must be 'layers', 'jacobi', 'strand' or 'none', not '" +
                               preconditioner + "'");
     if (underConstrained == "fail")
         o.underConstrained = UnderConstrainedRule::Fail;
@@ -95,8 +97,9 @@ const char* kSolveArgsDoc =
     "tolerance: stop when ||b - A x|| <= tolerance * ||b|| for every solved coordinate; "
     "max_iterations: cap (reaching it is no error: success is False); pins: extra fixed vertex "
     "ids; "
-    "warm_start: start from the current positions (False: a cold start); preconditioner 'jacobi' | "
-    "'strand' (D^T W D in hair-direction variables, docs/solver.md) | 'none'; under_constrained "
+    "warm_start: start from the current positions (False: a cold start); preconditioner 'layers' "
+    "(default: exact layer Laplacian solves in hair-direction variables, a few iterations) | 'jacobi' | "
+    "'strand' (D^T W D, diagonal W; docs/solver.md) | 'none'; under_constrained "
     "'fail' (InvalidOperationError naming the vertices) | 'anchor-lowest' "
     "(pin the lowest vertex of each free component nothing fixes); axes: which of 'xyz' to solve; "
     "progress(f) once per iteration, False cancels (positions untouched). The GIL is released.";
@@ -440,7 +443,7 @@ void bindExtensions(py::module_& m)
             },
             py::kw_only(), py::arg("tolerance") = 1e-8, py::arg("max_iterations") = 5000,
             py::arg("pins") = py::none(), py::arg("warm_start") = true,
-            py::arg("preconditioner") = "jacobi", py::arg("under_constrained") = "fail",
+            py::arg("preconditioner") = "layers", py::arg("under_constrained") = "fail",
             py::arg("axes") = "xyz", py::arg("progress") = py::none(),
             (std::string(
                  "Place the internal vertices (paper 3.3): minimise the difference of hair "
@@ -470,7 +473,7 @@ void bindExtensions(py::module_& m)
             },
             py::arg("ids"), py::arg("positions"), py::kw_only(), py::arg("tolerance") = 1e-8,
             py::arg("max_iterations") = 5000, py::arg("pins") = py::none(),
-            py::arg("warm_start") = true, py::arg("preconditioner") = "jacobi",
+            py::arg("warm_start") = true, py::arg("preconditioner") = "layers",
             py::arg("under_constrained") = "fail", py::arg("axes") = "xyz",
             py::arg("progress") = py::none(),
             (std::string("Move fixed vertices (root, external or pinned) to positions (n, 3), then "

@@ -414,7 +414,9 @@ HM_API HMError hmSubdivideMesh(HMMesh mesh, HMSubdivScheme scheme, const int32_t
 
 typedef enum HMPreconditioner {
     HM_PRECONDITIONER_NONE = 0,
-    HM_PRECONDITIONER_JACOBI = 1
+    HM_PRECONDITIONER_JACOBI = 1,
+    HM_PRECONDITIONER_STRAND = 2, /* sweeps along the strands, diagonal layer scaling */
+    HM_PRECONDITIONER_LAYERS = 3  /* the same with exact layer Laplacian solves (default) */
 } HMPreconditioner;
 
 typedef enum HMUnderConstrainedRule {
@@ -451,7 +453,7 @@ HM_INLINE void hmInitSolveArguments(HMSolveArguments* a)
     a->pins = NULL;
     a->pinCount = 0;
     a->warmStart = 1;
-    a->preconditioner = HM_PRECONDITIONER_JACOBI;
+    a->preconditioner = HM_PRECONDITIONER_LAYERS;
     a->underConstrained = HM_UNDER_CONSTRAINED_FAIL;
     a->axes = HM_AXIS_ALL;
     a->progress = NULL;

@@ -29,7 +29,11 @@ struct SolveState {
     double absoluteError = 0.0;  // max over coordinates of ||b - A x|| (2-norm, mesh units)
 };
 
-enum class Preconditioner : int { None = 0, Jacobi = 1, Strand = 2 };
+// None; Jacobi (the diagonal, Eigen's default); Strand (sweeps along the strands with a
+// diagonal layer scaling); Layers (the same sweeps with an exact sparse Cholesky solve of each
+// layer's hair-direction Laplacian, factorised once per cached system: a few iterations where
+// Jacobi needs thousands; the choice for interactive edits). docs/solver.md.
+enum class Preconditioner : int { None = 0, Jacobi = 1, Strand = 2, Layers = 3 };
 
 // What to do with free vertices whose position the energy does not determine. The energy is
 // invariant to translating a whole layer component (vertices of one layer joined by face edges)
@@ -52,7 +56,7 @@ struct SolveOptions {
     // Start from the current positions (true) or with every free vertex at the centre of the
     // fixed vertices' bounding box (false, a cold start).
     bool warmStart = true;
-    Preconditioner preconditioner = Preconditioner::Jacobi;
+    Preconditioner preconditioner = Preconditioner::Layers;
     UnderConstrainedRule underConstrained = UnderConstrainedRule::Fail;
     uint32_t axes = AxisAll;
     // Called once per iteration from the calling thread; returning false cancels (Error

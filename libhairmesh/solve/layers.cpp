@@ -1,0 +1,483 @@
+// The layer preconditioner (layers.hpp): per-layer hair-direction Laplacians, grouped when
+// identical, ordered by nested dissection and factorised by an up-looking sparse Cholesky
+// (T. Davis, Direct Methods for Sparse Linear Systems, ch. 4: elimination tree, row patterns
+// as etree reaches).
+#include "solve/layers.hpp"
+
+#include "solve/system.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+
+
+namespace hairmesh {
+namespace internal {
+
+namespace {
+
+// Pieces this small are ordered as they come: their fill is bounded by a small dense block.
+constexpr std::size_t kLeaf = 48;
+
+struct Dissector {
+    const std::vector<int64_t>& ptr;
+    const std::vector<int32_t>& adj;
+    std::vector<int32_t> part;   // piece id of each node not yet ordered; -1 once ordered
+    std::vector<int32_t> level;  // BFS level in the current piece
+    std::vector<int32_t> seen;   // BFS stamp
+    int32_t stamp = 0, nextId = 1;
+    std::vector<int32_t> order;
+
+    Dissector(int32_t n, const std::vector<int64_t>& p, const std::vector<int32_t>& a)
+        : ptr(p), adj(a), part(std::size_t(n), 0), level(std::size_t(n), 0), seen(std::size_t(n), 0)
+    {
+        order.reserve(std::size_t(n));
+    }
+
+    // Breadth-first search inside piece id from start; out gets the nodes in visiting order.
+    void bfs(int32_t start, int32_t id, std::vector<int32_t>& out)
+    {
+        ++stamp;
+        out.clear();
+        out.push_back(start);
+        seen[start] = stamp;
+        level[start] = 0;
+        for (std::size_t h = 0; h < out.size(); ++h) {
+            const int32_t v = out[h];
+            for (int64_t e = ptr[v]; e < ptr[v + 1]; ++e) {
+                const int32_t w = adj[e];
+                if (part[w] != id || seen[w] == stamp) continue;
+                seen[w] = stamp;
+                level[w] = level[v] + 1;
+                out.push_back(w);
+            }
+        }
+    }
+
+    void emit(const std::vector<int32_t>& nodes)
+    {
+        for (int32_t v : nodes) {
+            part[v] = -1;
+            order.push_back(v);
+        }
+    }
+
+    // Any piece: split it into connected components first.
+    void dissect(const std::vector<int32_t>& nodes, int32_t id)
+    {
+        if (nodes.size() <= kLeaf) return emit(nodes);
+        std::vector<int32_t> comp;
+        std::size_t covered = 0;
+        for (int32_t v : nodes) {
+            if (part[v] != id) continue;  // already in an earlier component
+            bfs(v, id, comp);
+            covered += comp.size();
+            const int32_t cid = nextId++;
+            for (int32_t w : comp) part[w] = cid;
+            connected(comp, cid);
+            if (covered == nodes.size()) break;
+        }
+    }
+
+    // A connected piece: the middle level of a BFS from a pseudo-peripheral node separates it.
+    void connected(std::vector<int32_t> nodes, int32_t id)
+    {
+        if (nodes.size() <= kLeaf) return emit(nodes);
+        std::vector<int32_t> visit;
+        bfs(nodes.back(), id, visit);
+        for (int pass = 0; pass < 2; ++pass) bfs(visit.back(), id, visit);
+        const int32_t levels = level[visit.back()] + 1;
+        if (levels < 3) return emit(visit);
+        std::vector<int32_t> count(std::size_t(levels), 0);
+        for (int32_t v : visit) ++count[level[v]];
+        int32_t mid = 0;
+        for (std::size_t acc = 0; mid < levels; ++mid) {
+            acc += count[mid];
+            if (2 * acc >= visit.size()) break;
+        }
+        mid = std::max(1, std::min(mid, levels - 2));
+        std::vector<int32_t> a, b, sep;
+        for (int32_t v : visit) {
+            const int32_t l = level[v];
+            if (l < mid) a.push_back(v);
+            else if (l > mid) b.push_back(v);
+            else {
+                // A separator node with no neighbour beyond the separator can stay below it.
+                bool touchesB = false;
+                for (int64_t e = ptr[v]; e < ptr[v + 1] && !touchesB; ++e)
+                    touchesB = part[adj[e]] == id && level[adj[e]] == mid + 1;
+                (touchesB ? sep : a).push_back(v);
+            }
+        }
+        const int32_t ia = nextId++, ib = nextId++, is = nextId++;
+        for (int32_t v : a) part[v] = ia;
+        for (int32_t v : b) part[v] = ib;
+        for (int32_t v : sep) part[v] = is;
+        dissect(a, ia);
+        dissect(b, ib);
+        emit(sep);
+    }
+};
+
+} // namespace
+
+std::vector<int32_t> nestedDissection(int32_t n, const std::vector<int64_t>& ptr, const std::vector<int32_t>& adj)
+{
+    Dissector d(n, ptr, adj);
+    std::vector<int32_t> all(static_cast<std::size_t>(n));
+    for (int32_t v = 0; v < n; ++v) all[v] = v;
+    d.dissect(all, 0);
+    return std::move(d.order);
+}
+
+bool SparseCholesky::factor(int32_t size, const std::vector<int64_t>& ptr, const std::vector<int32_t>& cols,
+                            const std::vector<double>& values)
+{
+    n = size;
+    const std::size_t N = std::size_t(n);
+    // Elimination tree (Liu's algorithm with path compression through anc).
+    std::vector<int32_t> parent(N, -1), anc(N, -1), flag(N, -1);
+    for (int32_t k = 0; k < n; ++k)
+        for (int64_t p = ptr[k]; p < ptr[k + 1]; ++p)
+            for (int32_t i = cols[p], next; i != -1 && i < k; i = next) {
+                next = anc[i];
+                anc[i] = k;
+                if (next == -1) parent[i] = k;
+            }
+    // Column counts: row k of L is the set of etree nodes reached from A(k, j < k).
+    std::vector<int64_t> count(N, 1);
+    for (int32_t k = 0; k < n; ++k) {
+        flag[k] = k;
+        for (int64_t p = ptr[k]; p < ptr[k + 1]; ++p)
+            for (int32_t i = cols[p]; i < k && flag[i] != k; i = parent[i]) {
+                flag[i] = k;
+                ++count[i];
+            }
+    }
+    colPtr.assign(N + 1, 0);
+    for (std::size_t j = 0; j < N; ++j) colPtr[j + 1] = colPtr[j] + count[j];
+    rowIdx.assign(std::size_t(colPtr[N]), 0);
+    vals.assign(std::size_t(colPtr[N]), 0.0);
+    std::vector<int64_t> next(colPtr.begin(), colPtr.end() - 1);
+    std::vector<double> x(N, 0.0);
+    std::vector<int32_t> pattern;
+    std::fill(flag.begin(), flag.end(), -1);
+    for (int32_t k = 0; k < n; ++k) {
+        pattern.clear();
+        flag[k] = k;
+        double d = 0.0;
+        for (int64_t p = ptr[k]; p < ptr[k + 1]; ++p) {
+            const int32_t j = cols[p];
+            if (j > k) continue;
+            if (j == k) {
+                d += values[p];
+                continue;
+            }
+            x[j] += values[p];
+            for (int32_t i = j; flag[i] != k; i = parent[i]) {
+                flag[i] = k;
+                pattern.push_back(i);
+            }
+        }
+        // Ascending order is a topological order of the triangular solve L(0:k,0:k) y = a.
+        std::sort(pattern.begin(), pattern.end());
+        for (int32_t j : pattern) {
+            const double y = x[j] / vals[colPtr[j]];
+            x[j] = 0.0;
+            for (int64_t q = colPtr[j] + 1; q < next[j]; ++q) x[rowIdx[q]] -= vals[q] * y;
+            d -= y * y;
+            rowIdx[next[j]] = k;
+            vals[next[j]++] = y;
+        }
+        if (!(d > 0.0) || !std::isfinite(d)) return false;
+        rowIdx[colPtr[k]] = k;
+        vals[colPtr[k]] = std::sqrt(d);
+        next[k] = colPtr[k] + 1;
+    }
+    valsF.resize(vals.size());
+    for (std::size_t q = 0; q < vals.size(); ++q) valsF[q] = float(vals[q]);
+    for (int32_t j = 0; j < n; ++j) valsF[colPtr[j]] = float(1.0 / vals[colPtr[j]]);
+    return true;
+}
+
+namespace {
+
+// Lanes of 4 floats (SSE2, always there) or 8 (AVX2), as GCC vector types: the kernel is
+// written once and compiled for each. No fused multiply-add anywhere (module.cmake builds this
+// file with -ffp-contract=off), so both give the same bits.
+typedef float V4 __attribute__((vector_size(16)));
+typedef float V8 __attribute__((vector_size(32)));
+
+template <typename V>
+__attribute__((always_inline)) inline V loadV(const float* p)
+{
+    V v;
+    __builtin_memcpy(&v, p, sizeof v);
+    return v;
+}
+template <typename V>
+__attribute__((always_inline)) inline void storeV(float* p, V v)
+{
+    __builtin_memcpy(p, &v, sizeof v);
+}
+
+// Forward then backward substitution on COLS columns starting at c0. y_j is held in registers
+// while column j's entries update the rows below (forward) or are gathered into it (backward).
+template <typename V, int COLS>
+__attribute__((always_inline)) inline void substitute(const SparseCholesky& f, float* Y, std::size_t W,
+                                                      std::size_t c0)
+{
+    constexpr int L = int(sizeof(V) / sizeof(float)), NB = COLS / L;
+    const int64_t* cp = f.colPtr.data();
+    const int32_t* ri = f.rowIdx.data();
+    const float* lv = f.valsF.data();
+    for (int32_t j = 0; j < f.n; ++j) {
+        float* yj = Y + std::size_t(j) * W + c0;
+        V y[NB];
+        const float inv = lv[cp[j]];
+        for (int b = 0; b < NB; ++b) {
+            y[b] = loadV<V>(yj + b * L) * inv;
+            storeV(yj + b * L, y[b]);
+        }
+        for (int64_t q = cp[j] + 1; q < cp[j + 1]; ++q) {
+            float* yi = Y + std::size_t(ri[q]) * W + c0;
+            const float l = lv[q];
+            for (int b = 0; b < NB; ++b) storeV(yi + b * L, loadV<V>(yi + b * L) - l * y[b]);
+        }
+    }
+    for (int32_t j = f.n; j-- > 0;) {
+        float* yj = Y + std::size_t(j) * W + c0;
+        V y[NB];
+        for (int b = 0; b < NB; ++b) y[b] = loadV<V>(yj + b * L);
+        for (int64_t q = cp[j] + 1; q < cp[j + 1]; ++q) {
+            const float* yi = Y + std::size_t(ri[q]) * W + c0;
+            const float l = lv[q];
+            for (int b = 0; b < NB; ++b) y[b] = y[b] - l * loadV<V>(yi + b * L);
+        }
+        const float inv = lv[cp[j]];
+        for (int b = 0; b < NB; ++b) storeV(yj + b * L, y[b] * inv);
+    }
+}
+
+template <int COLS>
+__attribute__((target("avx2"))) void substituteAvx(const SparseCholesky& f, float* Y, std::size_t W, std::size_t c0)
+{
+    substitute<V8, COLS>(f, Y, W, c0);
+}
+
+// HAIRMESH_SIMD=sse2 forces the baseline path (the tests compare both paths bit for bit).
+bool haveAvx2()
+{
+    static const bool yes = [] {
+        const char* e = std::getenv("HAIRMESH_SIMD");
+        return !(e && std::strcmp(e, "sse2") == 0) && __builtin_cpu_supports("avx2");
+    }();
+    return yes;
+}
+
+} // namespace
+
+void SparseCholesky::solveF(float* Y, std::size_t W, std::size_t c0, int width) const
+{
+    const bool avx = haveAvx2();
+    if (width == 16) avx ? substituteAvx<16>(*this, Y, W, c0) : substitute<V4, 16>(*this, Y, W, c0);
+    else avx ? substituteAvx<8>(*this, Y, W, c0) : substitute<V4, 8>(*this, Y, W, c0);
+}
+
+void SparseCholesky::solve(double* Y, std::size_t W, std::size_t c0, std::size_t c1) const
+{
+    // Forward L y = b, then backward L^T x = y; every column on its own, so splitting the
+    // columns between threads never changes a result.
+    for (int32_t j = 0; j < n; ++j) {
+        double* __restrict__ yj = Y + std::size_t(j) * W;
+        const double d = vals[colPtr[j]];
+        for (std::size_t c = c0; c < c1; ++c) yj[c] /= d;
+        for (int64_t q = colPtr[j] + 1; q < colPtr[j + 1]; ++q) {
+            double* __restrict__ yi = Y + std::size_t(rowIdx[q]) * W;
+            const double l = vals[q];
+            for (std::size_t c = c0; c < c1; ++c) yi[c] -= l * yj[c];
+        }
+    }
+    for (int32_t j = n; j-- > 0;) {
+        double* __restrict__ yj = Y + std::size_t(j) * W;
+        for (int64_t q = colPtr[j] + 1; q < colPtr[j + 1]; ++q) {
+            const double* __restrict__ yi = Y + std::size_t(rowIdx[q]) * W;
+            const double l = vals[q];
+            for (std::size_t c = c0; c < c1; ++c) yj[c] -= l * yi[c];
+        }
+        const double d = vals[colPtr[j]];
+        for (std::size_t c = c0; c < c1; ++c) yj[c] /= d;
+    }
+}
+
+namespace {
+std::size_t paddedWidth(std::size_t w) { return (w + 7) / 8 * 8; }
+} // namespace
+
+std::size_t LayerPreconditioner::scratchSize(int C) const
+{
+    std::size_t s = 0;
+    for (const Group& g : groups) s = std::max(s, std::size_t(g.chol.n) * paddedWidth(g.rows.size() * std::size_t(C)));
+    return s;
+}
+
+std::size_t LayerPreconditioner::nonZeros() const
+{
+    std::size_t s = 0;
+    for (const Group& g : groups) s += g.chol.nonZeros();
+    return s;
+}
+
+void LayerPreconditioner::apply(const double* T, double* U, int C, float* Y) const
+{
+    const std::size_t Cz = std::size_t(C);
+    for (const Group& g : groups) {
+        const std::size_t nn = std::size_t(g.chol.n), members = g.rows.size(), w = members * Cz;
+        const std::size_t W = paddedWidth(w);
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nn, 2048), [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t p = r.begin(); p != r.end(); ++p) {
+                float* y = Y + p * W;
+                for (std::size_t m = 0; m < members; ++m) {
+                    const double* t = T + std::size_t(g.rows[m][p]) * Cz;
+                    for (std::size_t k = 0; k < Cz; ++k) y[m * Cz + k] = float(t[k]);
+                }
+                for (std::size_t c = w; c < W; ++c) y[c] = 0.0f;
+            }
+        });
+        // Blocks of 16 columns (8 for the last), one task each: columns are independent, so
+        // the split never changes a result.
+        const std::size_t blocks = (W + 15) / 16;
+        tbb::parallel_for(std::size_t(0), blocks, [&](std::size_t b) {
+            const std::size_t c0 = b * 16;
+            g.chol.solveF(Y, W, c0, W - c0 >= 16 ? 16 : 8);
+        });
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nn, 2048), [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t p = r.begin(); p != r.end(); ++p) {
+                const float* y = Y + p * W;
+                for (std::size_t m = 0; m < members; ++m) {
+                    double* u = U + std::size_t(g.rows[m][p]) * Cz;
+                    for (std::size_t k = 0; k < Cz; ++k) u[k] = double(y[m * Cz + k]);
+                }
+            }
+        });
+    }
+}
+
+bool buildLayerPreconditioner(const MeshData& m, const SolveSystem& s, LayerPreconditioner& out)
+{
+    const std::size_t V = m.vertexCount(), n = s.rows();
+    std::vector<int32_t> rowOf(V, -1);
+    for (std::size_t i = 0; i < n; ++i) rowOf[s.freeVertices[i]] = int32_t(i);
+
+    // Hair-direction Laplacian entries per row: the diagonal counts every face-edge occurrence
+    // at the row's vertex; a free neighbour adds -1 per occurrence.
+    std::vector<double> diag(n, 0.0);
+    std::vector<int64_t> ptr(n + 1, 0);
+    auto edges = [&](auto&& f) {
+        for (std::size_t b = 0; b < m.bundleCount(); ++b)
+            for (int32_t k = 1; k <= m.tip[b]; ++k) {
+                const int32_t* c = m.face(int32_t(b), k);
+                for (int32_t i = 0, a = m.arity[b]; i < a; ++i) f(rowOf[c[i]], rowOf[c[(i + 1) % a]]);
+            }
+    };
+    edges([&](int32_t ru, int32_t rw) {
+        if (ru >= 0) diag[ru] += 1.0;
+        if (rw >= 0) diag[rw] += 1.0;
+        if (ru >= 0 && rw >= 0) ++ptr[ru + 1], ++ptr[rw + 1];
+    });
+    for (std::size_t i = 0; i < n; ++i) ptr[i + 1] += ptr[i];
+    std::vector<int32_t> nb(static_cast<std::size_t>(ptr[n]));
+    {
+        std::vector<int64_t> fill(ptr.begin(), ptr.end() - 1);
+        edges([&](int32_t ru, int32_t rw) {
+            if (ru >= 0 && rw >= 0) nb[fill[ru]++] = rw, nb[fill[rw]++] = ru;
+        });
+    }
+
+    // Position of each row inside its layer (rows of a layer are ascending in s.byLayer).
+    std::vector<int32_t> pos(n, 0);
+    const std::size_t layers = s.layerPtr.size() - 1;
+    for (std::size_t l = 0; l < layers; ++l)
+        for (int64_t j = s.layerPtr[l]; j < s.layerPtr[l + 1]; ++j) pos[s.byLayer[j]] = int32_t(j - s.layerPtr[l]);
+
+    struct Local {
+        std::vector<int64_t> ptr;
+        std::vector<int32_t> cols;  // local positions, ascending, diagonal included
+        std::vector<double> vals;
+    };
+    std::vector<Local> reps;  // one per group, for the identity test
+    LayerPreconditioner pc;
+    std::vector<std::pair<int32_t, double>> row;
+    for (std::size_t l = 0; l < layers; ++l) {
+        const int64_t b = s.layerPtr[l], e = s.layerPtr[l + 1];
+        Local L;
+        L.ptr.push_back(0);
+        for (int64_t j = b; j < e; ++j) {
+            const int32_t i = s.byLayer[j];
+            row.clear();
+            row.emplace_back(pos[i], diag[i]);
+            for (int64_t q = ptr[i]; q < ptr[i + 1]; ++q) row.emplace_back(pos[nb[q]], -1.0);
+            std::sort(row.begin(), row.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+            for (std::size_t q = 0; q < row.size(); ++q) {
+                if (!L.cols.empty() && q > 0 && row[q].first == row[q - 1].first) {
+                    L.vals.back() += row[q].second;
+                    continue;
+                }
+                L.cols.push_back(row[q].first);
+                L.vals.push_back(row[q].second);
+            }
+            L.ptr.push_back(int64_t(L.cols.size()));
+        }
+        std::vector<int32_t> rows(s.byLayer.begin() + b, s.byLayer.begin() + e);
+        std::size_t g = 0;
+        while (g < reps.size() && !(reps[g].ptr == L.ptr && reps[g].cols == L.cols && reps[g].vals == L.vals)) ++g;
+        if (g == reps.size()) {
+            const int32_t nl = int32_t(e - b);
+            std::vector<int64_t> aptr(1, 0);
+            std::vector<int32_t> adj;
+            for (int32_t r = 0; r < nl; ++r) {
+                for (int64_t q = L.ptr[r]; q < L.ptr[r + 1]; ++q)
+                    if (L.cols[q] != r) adj.push_back(L.cols[q]);
+                aptr.push_back(int64_t(adj.size()));
+            }
+            const std::vector<int32_t> order = nestedDissection(nl, aptr, adj);
+            std::vector<int32_t> newOf(static_cast<std::size_t>(nl));
+            for (int32_t q = 0; q < nl; ++q) newOf[order[q]] = q;
+            Local P;
+            P.ptr.push_back(0);
+            for (int32_t q = 0; q < nl; ++q) {
+                const int32_t o = order[q];
+                for (int64_t t = L.ptr[o]; t < L.ptr[o + 1]; ++t) {
+                    P.cols.push_back(newOf[L.cols[t]]);
+                    P.vals.push_back(L.vals[t]);
+                }
+                P.ptr.push_back(int64_t(P.cols.size()));
+            }
+            LayerPreconditioner::Group grp;
+            if (!grp.chol.factor(nl, P.ptr, P.cols, P.vals)) return false;
+            pc.groups.push_back(std::move(grp));
+            reps.push_back(std::move(L));
+            // Remember the order through the first member's row list (below).
+            pc.groups.back().rows.push_back({});
+            auto& first = pc.groups.back().rows.back();
+            first.resize(std::size_t(nl));
+            for (int32_t q = 0; q < nl; ++q) first[q] = rows[order[q]];
+            continue;
+        }
+        // A further member: same local matrix, so the same order, through the first member.
+        LayerPreconditioner::Group& grp = pc.groups[g];
+        const std::vector<int32_t>& first = grp.rows.front();
+        std::vector<int32_t> mine(first.size());
+        for (std::size_t q = 0; q < first.size(); ++q) mine[q] = rows[pos[first[q]]];
+        grp.rows.push_back(std::move(mine));
+    }
+    out = std::move(pc);
+    return true;
+}
+
+} // namespace internal
+} // namespace hairmesh

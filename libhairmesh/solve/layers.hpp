@@ -1,0 +1,66 @@
+// The layer preconditioner of the internal-vertex solve: M = D^T L D, with D the hair-direction
+// map of the free vertices (x_v - x_parent(v), the parent's term dropped when it is fixed) and L
+// the layer Laplacians of those hair directions (Dirichlet where a neighbour is fixed), each
+// factorised exactly by a sparse Cholesky. M leaves out only the pull of fixed vertices whose
+// parent is free (the tips of internal strands), so on a mesh whose layers repeat one topology
+// M^-1 A has two eigenvalues (1 and layers + 1) and CG converges in about two iterations.
+#pragma once
+
+#include "core/mesh_data.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace hairmesh {
+namespace internal {
+
+struct SolveSystem;
+
+// Nested dissection order (level-structure separators) of a graph given as CSR adjacency
+// without the diagonal: order[new] = old. Deterministic.
+std::vector<int32_t> nestedDissection(int32_t n, const std::vector<int64_t>& ptr, const std::vector<int32_t>& adj);
+
+// Up-looking sparse Cholesky A = L L^T, L stored by columns with the diagonal first. Factorised
+// in double; solves run in float on many right-hand sides at once (SIMD across them): a
+// preconditioner needs no more, and it halves the bytes and doubles the lanes.
+struct SparseCholesky {
+    int32_t n = 0;
+    std::vector<int64_t> colPtr;
+    std::vector<int32_t> rowIdx;
+    std::vector<double> vals;
+    std::vector<float> valsF;     // vals in float, the diagonal replaced by its reciprocal
+
+    // A symmetric, both triangles, CSR (any column order within a row). Returns false when A is
+    // not positive definite (the factor is then unusable).
+    bool factor(int32_t n, const std::vector<int64_t>& ptr, const std::vector<int32_t>& cols,
+                const std::vector<double>& values);
+    // Solve A Y = B in place for columns [c0, c1) of the row-major n x W array Y (double,
+    // scalar: the reference for tests).
+    void solve(double* Y, std::size_t W, std::size_t c0, std::size_t c1) const;
+    // The same in float for columns [c0, c0 + width), width 8 or 16, W a multiple of 8. AVX2
+    // where the CPU has it, SSE2 otherwise; both do the same operations in the same order
+    // (no fused multiply-add), so the results are bitwise the same.
+    void solveF(float* Y, std::size_t W, std::size_t c0, int width) const;
+    std::size_t nonZeros() const { return rowIdx.size(); }
+};
+
+struct LayerPreconditioner {
+    // Layers whose Laplacians are identical (same free rows in the same relative order, same
+    // entries) share one factor and are solved together as extra right-hand sides.
+    struct Group {
+        SparseCholesky chol;
+        std::vector<std::vector<int32_t>> rows;  // per member layer: factor position -> system row
+    };
+    std::vector<Group> groups;
+    std::size_t scratchSize(int C) const;  // floats apply() needs
+    std::size_t nonZeros() const;
+    // U = L^-1 T for C interleaved columns (every system row belongs to exactly one layer).
+    void apply(const double* T, double* U, int C, float* scratch) const;
+};
+
+// Build it for the system's free rows. Returns false (out untouched) when a layer Laplacian is
+// not positive definite, which the under-constrained checks of assemble() rule out.
+bool buildLayerPreconditioner(const MeshData& m, const SolveSystem& s, LayerPreconditioner& out);
+
+} // namespace internal
+} // namespace hairmesh
