@@ -269,8 +269,10 @@ __attribute__((target("avx2"))) void substituteAvx(const SparseCholesky& f, floa
     substitute<V8, COLS>(f, Y, W, c0);
 }
 
+} // namespace
+
 // HAIRMESH_SIMD=sse2 forces the baseline path (the tests compare both paths bit for bit).
-bool haveAvx2()
+bool simdAvx2()
 {
     static const bool yes = [] {
         const char* e = std::getenv("HAIRMESH_SIMD");
@@ -279,11 +281,9 @@ bool haveAvx2()
     return yes;
 }
 
-} // namespace
-
 void SparseCholesky::solveF(float* Y, std::size_t W, std::size_t c0, int width) const
 {
-    const bool avx = haveAvx2();
+    const bool avx = simdAvx2();
     if (width == 16) avx ? substituteAvx<16>(*this, Y, W, c0) : substitute<V4, 16>(*this, Y, W, c0);
     else avx ? substituteAvx<8>(*this, Y, W, c0) : substitute<V4, 8>(*this, Y, W, c0);
 }
@@ -318,13 +318,6 @@ namespace {
 std::size_t paddedWidth(std::size_t w) { return (w + 7) / 8 * 8; }
 } // namespace
 
-std::size_t LayerPreconditioner::scratchSize(int C) const
-{
-    std::size_t s = 0;
-    for (const Group& g : groups) s = std::max(s, std::size_t(g.chol.n) * paddedWidth(g.rows.size() * std::size_t(C)));
-    return s;
-}
-
 std::size_t LayerPreconditioner::nonZeros() const
 {
     std::size_t s = 0;
@@ -332,39 +325,32 @@ std::size_t LayerPreconditioner::nonZeros() const
     return s;
 }
 
-void LayerPreconditioner::apply(const double* T, double* U, int C, float* Y) const
+void LayerPreconditioner::solve(float* Y, int C) const
 {
-    const std::size_t Cz = std::size_t(C);
-    for (const Group& g : groups) {
-        const std::size_t nn = std::size_t(g.chol.n), members = g.rows.size(), w = members * Cz;
-        const std::size_t W = paddedWidth(w);
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nn, 2048), [&](const tbb::blocked_range<std::size_t>& r) {
-            for (std::size_t p = r.begin(); p != r.end(); ++p) {
-                float* y = Y + p * W;
-                for (std::size_t m = 0; m < members; ++m) {
-                    const double* t = T + std::size_t(g.rows[m][p]) * Cz;
-                    for (std::size_t k = 0; k < Cz; ++k) y[m * Cz + k] = float(t[k]);
-                }
-                for (std::size_t c = w; c < W; ++c) y[c] = 0.0f;
-            }
-        });
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+        const SparseCholesky& chol = groups[g].chol;
+        const std::size_t nn = std::size_t(chol.n), w = groups[g].rows.size() * std::size_t(C), W = width[C][g];
+        float* Yg = Y + base[C][g];
+        if (w < W)
+            for (std::size_t p = 0; p < nn; ++p)
+                for (std::size_t c = w; c < W; ++c) Yg[p * W + c] = 0.0f;
         // Blocks of 16 columns (8 for the last), one task each: columns are independent, so
         // the split never changes a result.
-        const std::size_t blocks = (W + 15) / 16;
-        tbb::parallel_for(std::size_t(0), blocks, [&](std::size_t b) {
+        tbb::parallel_for(std::size_t(0), (W + 15) / 16, [&](std::size_t b) {
             const std::size_t c0 = b * 16;
-            g.chol.solveF(Y, W, c0, W - c0 >= 16 ? 16 : 8);
-        });
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nn, 2048), [&](const tbb::blocked_range<std::size_t>& r) {
-            for (std::size_t p = r.begin(); p != r.end(); ++p) {
-                const float* y = Y + p * W;
-                for (std::size_t m = 0; m < members; ++m) {
-                    double* u = U + std::size_t(g.rows[m][p]) * Cz;
-                    for (std::size_t k = 0; k < Cz; ++k) u[k] = double(y[m * Cz + k]);
-                }
-            }
+            chol.solveF(Yg, W, c0, W - c0 >= 16 ? 16 : 8);
         });
     }
+}
+
+void LayerPreconditioner::apply(const double* T, double* U, int C, float* Y) const
+{
+    const std::size_t n = slot[C].size(), Cz = std::size_t(C);
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t k = 0; k < Cz; ++k) Y[slot[C][i] + int64_t(k)] = float(T[i * Cz + k]);
+    solve(Y, C);
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t k = 0; k < Cz; ++k) U[i * Cz + k] = double(Y[slot[C][i] + int64_t(k)]);
 }
 
 bool buildLayerPreconditioner(const MeshData& m, const SolveSystem& s, LayerPreconditioner& out)
@@ -474,6 +460,20 @@ bool buildLayerPreconditioner(const MeshData& m, const SolveSystem& s, LayerPrec
         std::vector<int32_t> mine(first.size());
         for (std::size_t q = 0; q < first.size(); ++q) mine[q] = rows[pos[first[q]]];
         grp.rows.push_back(std::move(mine));
+    }
+    for (int C : {1, 3}) {
+        pc.slot[C].assign(n, 0);
+        std::size_t at = 0;
+        for (const LayerPreconditioner::Group& g : pc.groups) {
+            const std::size_t W = paddedWidth(g.rows.size() * std::size_t(C));
+            pc.base[C].push_back(at);
+            pc.width[C].push_back(W);
+            for (std::size_t m = 0; m < g.rows.size(); ++m)
+                for (std::size_t p = 0; p < g.rows[m].size(); ++p)
+                    pc.slot[C][g.rows[m][p]] = int64_t(at + p * W + m * std::size_t(C));
+            at += std::size_t(g.chol.n) * W;
+        }
+        pc.total[C] = at;
     }
     out = std::move(pc);
     return true;

@@ -16,6 +16,10 @@ namespace internal {
 
 struct SolveSystem;
 
+// Whether the AVX2 kernels run (the CPU has AVX2 and HAIRMESH_SIMD is not "sse2"). Every AVX2
+// kernel gives the same bits as its SSE2 form.
+bool simdAvx2();
+
 // Nested dissection order (level-structure separators) of a graph given as CSR adjacency
 // without the diagonal: order[new] = old. Deterministic.
 std::vector<int32_t> nestedDissection(int32_t n, const std::vector<int64_t>& ptr, const std::vector<int32_t>& adj);
@@ -52,10 +56,19 @@ struct LayerPreconditioner {
         std::vector<std::vector<int32_t>> rows;  // per member layer: factor position -> system row
     };
     std::vector<Group> groups;
-    std::size_t scratchSize(int C) const;  // floats apply() needs
+    // The float right-hand sides of all groups, for C = 1 or 3 columns a row: group g's rows
+    // are its factor positions, each holding its members' C values side by side, padded to a
+    // multiple of 8 (width[C][g]). System row i's C values sit at slot[C][i].
+    std::vector<std::size_t> base[4], width[4];
+    std::vector<int64_t> slot[4];
+    std::size_t total[4] = {0, 0, 0, 0};
+
+    std::size_t scratchSize(int C) const { return total[C]; }  // floats of Y
     std::size_t nonZeros() const;
-    // U = L^-1 T for C interleaved columns (every system row belongs to exactly one layer).
-    void apply(const double* T, double* U, int C, float* scratch) const;
+    // Y = L^-1 Y in place (slots as above), C = 1 or 3. Padding columns are zeroed first.
+    void solve(float* Y, int C) const;
+    // U = L^-1 T through Y (a reference form of the gather, solve and scatter).
+    void apply(const double* T, double* U, int C, float* Y) const;
 };
 
 // Build it for the system's free rows. Returns false (out untouched) when a layer Laplacian is

@@ -4,5 +4,6 @@ target_sources(hairmesh PRIVATE
     ${CMAKE_CURRENT_LIST_DIR}/layers.cpp
     ${CMAKE_CURRENT_LIST_DIR}/pcg.cpp
     ${CMAKE_CURRENT_LIST_DIR}/solve.cpp)
-# The layer solves must give the same bits on the SSE2 and AVX2 paths: no FMA contraction.
-set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/layers.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-Wno-psabi")
+# The kernels must give the same bits on the SSE2 and AVX2 paths: no FMA contraction.
+set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/layers.cpp ${CMAKE_CURRENT_LIST_DIR}/pcg.cpp
+                            PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-Wno-psabi")

@@ -18,12 +18,22 @@
 #include <algorithm>
 #include <cmath>
 
-#include <emmintrin.h>
+#include <immintrin.h>
 
 namespace hairmesh {
 namespace internal {
 
 namespace {
+
+namespace base {
+#include "solve/kernels.inl"
+} // namespace base
+#pragma GCC push_options
+#pragma GCC target("avx2")
+namespace avx2 {
+#include "solve/kernels.inl"
+} // namespace avx2
+#pragma GCC pop_options
 
 template <typename F>
 void forChunks(std::size_t n, F&& f)
@@ -49,66 +59,6 @@ void reduce(const std::vector<double>& partial, std::size_t nChunks, double* out
     for (int j = 0; j < K; ++j) out[j] = 0.0;
     for (std::size_t c = 0; c < nChunks; ++c)
         for (int j = 0; j < K; ++j) out[j] += partial[c * K + j];
-}
-
-// s = row i of A times P (C interleaved columns). Two partial sums (even and odd non-zeros)
-// per column break the add latency chain; the one- and three-column kernels add in exactly the
-// same order, so a coordinate solved alone gives the same bits as in the block. Sums stay in
-// registers: writing them through s inside the loop would force a store per non-zero.
-template <int C, typename V>
-inline void rowTimes(const int64_t* rowPtr, const int32_t* cols, const V* vals, const double* P,
-                     std::size_t i, double* s)
-{
-    int64_t k = rowPtr[i];
-    const int64_t e = rowPtr[i + 1];
-    if (C == 1) {
-        double a0 = 0.0, a1 = 0.0;
-        for (; k + 1 < e; k += 2) {
-            a0 += double(vals[k]) * P[cols[k]];
-            a1 += double(vals[k + 1]) * P[cols[k + 1]];
-        }
-        if (k < e) a0 += double(vals[k]) * P[cols[k]];
-        s[0] = a0 + a1;
-    } else {
-        // x and y in one SSE2 register, z beside it.
-        __m128d xy0 = _mm_setzero_pd(), xy1 = _mm_setzero_pd();
-        double z0 = 0.0, z1 = 0.0;
-        for (; k + 1 < e; k += 2) {
-            const double v0 = double(vals[k]), v1 = double(vals[k + 1]);
-            const double* p0 = P + std::size_t(cols[k]) * 3;
-            const double* p1 = P + std::size_t(cols[k + 1]) * 3;
-            xy0 = _mm_add_pd(xy0, _mm_mul_pd(_mm_set1_pd(v0), _mm_loadu_pd(p0)));
-            z0 += v0 * p0[2];
-            xy1 = _mm_add_pd(xy1, _mm_mul_pd(_mm_set1_pd(v1), _mm_loadu_pd(p1)));
-            z1 += v1 * p1[2];
-        }
-        if (k < e) {
-            const double v0 = double(vals[k]);
-            const double* p0 = P + std::size_t(cols[k]) * 3;
-            xy0 = _mm_add_pd(xy0, _mm_mul_pd(_mm_set1_pd(v0), _mm_loadu_pd(p0)));
-            z0 += v0 * p0[2];
-        }
-        _mm_storeu_pd(s, _mm_add_pd(xy0, xy1));
-        s[2] = z0 + z1;
-    }
-}
-
-// Pass A over rows [i0, i1): Q = A P and acc = P.Q per column. A plain function with restrict
-// pointers keeps the inner loop free of spills.
-template <int C, typename V>
-void spmvDot(const int64_t* __restrict__ rowPtr, const int32_t* __restrict__ cols, const V* __restrict__ vals,
-             const double* __restrict__ P, double* __restrict__ Q, std::size_t i0, std::size_t i1, double* acc)
-{
-    double dot[C] = {};
-    for (std::size_t i = i0; i < i1; ++i) {
-        double q[C];
-        rowTimes<C>(rowPtr, cols, vals, P, i, q);
-        for (int k = 0; k < C; ++k) {
-            Q[i * C + k] = q[k];
-            dot[k] += P[i * C + k] * q[k];
-        }
-    }
-    for (int k = 0; k < C; ++k) acc[k] = dot[k];
 }
 
 // Pass B: R -= alpha Q; acc = (R.R, R.D^-1 R) per column.
@@ -179,6 +129,27 @@ void strandApply(const SolveSystem& s, const LayerPreconditioner* lp, const doub
             for (int64_t j = r.begin(); j != r.end(); ++j) f(std::size_t(order[j]));
         });
     };
+    if (lp) {
+        // The sweeps write and read the layer solve's float slots directly (no gather/scatter).
+        const int64_t* slot = lp->slot[C].data();
+        for (std::size_t l = layers; l-- > 0;)
+            forLayer(l, [&](std::size_t i) {
+                for (int k = 0; k < C; ++k) {
+                    double z = R[i * C + k];
+                    for (int64_t c = s.childPtr[i]; c < s.childPtr[i + 1]; ++c) z += Z[std::size_t(s.childRows[c]) * C + k];
+                    Z[i * C + k] = z;
+                    scratch[slot[i] + k] = float(z);
+                }
+            });
+        lp->solve(scratch, C);
+        for (std::size_t l = 0; l < layers; ++l)
+            forLayer(l, [&](std::size_t i) {
+                const int32_t p = s.freeParent[i];
+                for (int k = 0; k < C; ++k)
+                    Z[i * C + k] = double(scratch[slot[i] + k]) + (p >= 0 ? Z[std::size_t(p) * C + k] : 0.0);
+            });
+        return;
+    }
     for (std::size_t l = layers; l-- > 0;)
         forLayer(l, [&](std::size_t i) {
             for (int k = 0; k < C; ++k) {
@@ -188,12 +159,10 @@ void strandApply(const SolveSystem& s, const LayerPreconditioner* lp, const doub
             }
         });
     // The upward sweep reads the scaled downward values from T and finished parents from Z.
-    if (lp) lp->apply(Z, T, C, scratch);
-    else
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.rows(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-            for (std::size_t i = r.begin(); i != r.end(); ++i)
-                for (int k = 0; k < C; ++k) T[i * C + k] = s.invWeight[i] * Z[i * C + k];
-        });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.rows(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i)
+            for (int k = 0; k < C; ++k) T[i * C + k] = s.invWeight[i] * Z[i * C + k];
+    });
     for (std::size_t l = 0; l < layers; ++l)
         forLayer(l, [&](std::size_t i) {
             const int32_t p = s.freeParent[i];
@@ -212,11 +181,22 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
     std::vector<double> ones;
     if (!ctl.jacobi) ones.assign(n, 1.0);
     const double* dinv = ctl.jacobi ? sys.invDiag.data() : ones.data();
-    std::vector<double> Rv(n * C), Pv(n * C), Qv(n * C);
+    PcgWorkspace local;
+    PcgWorkspace& ws = ctl.workspace ? *ctl.workspace : local;
+    // The AVX2 product for three columns, where X has its padding double (P gets one below).
+    const bool avx = C == 3 && ctl.paddedX && simdAvx2();
+    // resize() keeps old contents: every array is written before it is read.
+    ws.R.resize(n * C);
+    ws.P.resize(n * C + 1);  // + 1: the AVX2 product reads one double past the last row
+    ws.Q.resize(n * C);
+    std::vector<double>& Rv = ws.R;
+    std::vector<double>& Pv = ws.P;
+    std::vector<double>& Qv = ws.Q;
     double* R = Rv.data();
     double* P = Pv.data();
     double* Q = Qv.data();
-    std::vector<double> partial(nChunks * 3 * C);
+    std::vector<double>& partial = ws.partial;
+    partial.resize(nChunks * 3 * C);
 
     double bb[C], rr[C], rz[C], pq[C], alpha[C], beta[C], zeta[C];
     bool active[C], converged[C];
@@ -224,8 +204,14 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
     const double tol2 = ctl.tolerance * ctl.tolerance;
 
     const bool strand = ctl.strand;
-    std::vector<double> Zv(strand ? n * C : 0), Tv(strand ? n * C : 0);
-    std::vector<float> scratch(ctl.layers ? ctl.layers->scratchSize(C) : 0);
+    // Z is read (times zero) by the last update even where it was not recomputed: resize
+    // zero-fills new elements, and old ones are finite values of an earlier solve.
+    ws.Z.resize(strand ? n * C : 0);
+    ws.T.resize(strand ? n * C : 0);
+    ws.scratch.resize(ctl.layers ? ctl.layers->scratchSize(C) : 0);
+    std::vector<double>& Zv = ws.Z;
+    std::vector<double>& Tv = ws.T;
+    std::vector<float>& scratch = ws.scratch;
     double* Z = Zv.data();
     // out = R.Z per column, in fixed chunks.
     auto dotRZ = [&](const double* Zp, double* out) {
@@ -242,21 +228,9 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
     bool pcPending = false;
     auto restart = [&]() {
         forChunks(n, [&](std::size_t c, std::size_t i0, std::size_t i1) {
-            double acc[3 * C] = {};
-            for (std::size_t i = i0; i < i1; ++i) {
-                double ax[C];
-                rowTimes<C>(rowPtr, cols, vals, X, i, ax);
-                const double d = dinv[i];
-                for (int k = 0; k < C; ++k) {
-                    const double b = B[i * C + k], r = b - ax[k];
-                    R[i * C + k] = r;
-                    P[i * C + k] = d * r;
-                    acc[k] += b * b;
-                    acc[C + k] += r * r;
-                    acc[2 * C + k] += d * r * r;
-                }
-            }
-            std::copy(acc, acc + 3 * C, &partial[c * 3 * C]);
+            double* out = &partial[c * 3 * C];
+            if (avx) avx2::residualRows<C>(rowPtr, cols, vals, dinv, B, X, R, P, i0, i1, out);
+            else base::residualRows<C>(rowPtr, cols, vals, dinv, B, X, R, P, i0, i1, out);
         });
         double sums[3 * C];
         reduce<3 * C>(partial, nChunks, sums);
@@ -320,7 +294,8 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
         for (;;) {
             // A: Q = A P, P.Q
             forChunks(n, [&](std::size_t c, std::size_t i0, std::size_t i1) {
-                spmvDot<C>(rowPtr, cols, vals, P, Q, i0, i1, &partial[c * C]);
+                if (avx) avx2::spmvDot<C>(rowPtr, cols, vals, P, Q, i0, i1, &partial[c * C]);
+                else base::spmvDot<C>(rowPtr, cols, vals, P, Q, i0, i1, &partial[c * C]);
             });
             reduce<C>(partial, nChunks, pq);
             bool broke = false;
@@ -415,8 +390,8 @@ void multiply(const SolveSystem& s, const double* X, double* Y)
 {
     forChunks(s.rows(), [&](std::size_t, std::size_t i0, std::size_t i1) {
         for (std::size_t i = i0; i < i1; ++i) {
-            if (s.small) rowTimes<3>(s.rowPtr.data(), s.cols.data(), s.vals8.data(), X, i, Y + 3 * i);
-            else rowTimes<3>(s.rowPtr.data(), s.cols.data(), s.valsF.data(), X, i, Y + 3 * i);
+            if (s.small) base::rowTimes<3>(s.rowPtr.data(), s.cols.data(), s.vals8.data(), X, i, Y + 3 * i);
+            else base::rowTimes<3>(s.rowPtr.data(), s.cols.data(), s.valsF.data(), X, i, Y + 3 * i);
         }
     });
 }

@@ -126,13 +126,23 @@ SolveResult solveWith(const SystemPtr& sys, bool reused, double assembleSeconds,
     }
     Span<const Vec3> pos = static_cast<const HairMesh&>(mesh).positions();
     const Vec3 origin = originOf(s, pos);
-    std::vector<double> B, X(3 * n, 0.0);
+    std::unique_lock<std::mutex> lock(s.workspace->mutex, std::try_to_lock);
+    internal::PcgWorkspace local;
+    internal::PcgWorkspace& ws = lock.owns_lock() ? s.workspace->ws : local;
+    std::vector<double>& B = ws.B;
+    std::vector<double>& X = ws.X;
+    X.resize(3 * n + 1);  // + 1: padding for the AVX2 product (ctl.paddedX)
     rhsOf(s, pos, origin, B);
     for (std::size_t i = 0; i < n; ++i) {
         const Vec3 p = pos[s.freeVertices[i]] - origin;
         if (o.warmStart || !(o.axes & AxisX)) X[3 * i] = p.x;
         if (o.warmStart || !(o.axes & AxisY)) X[3 * i + 1] = p.y;
         if (o.warmStart || !(o.axes & AxisZ)) X[3 * i + 2] = p.z;
+        if (!o.warmStart) {
+            if (o.axes & AxisX) X[3 * i] = 0.0;
+            if (o.axes & AxisY) X[3 * i + 1] = 0.0;
+            if (o.axes & AxisZ) X[3 * i + 2] = 0.0;
+        }
     }
     internal::PcgControl ctl;
     ctl.tolerance = o.tolerance;
@@ -151,6 +161,8 @@ SolveResult solveWith(const SystemPtr& sys, bool reused, double assembleSeconds,
         if (lazy.ok) ctl.layers = &lazy.pc;
     }
     ctl.progress = &o.progress;
+    ctl.workspace = &ws;
+    ctl.paddedX = true;
     res.state = internal::blockPcg(s, B.data(), X.data(), o.axes, ctl);
     for (double v : X)
         if (!std::isfinite(v))

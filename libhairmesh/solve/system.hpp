@@ -27,6 +27,19 @@ struct LazyLayers {
     double buildSeconds = 0.0;
 };
 
+// Work arrays of a solve, kept with the cached system so that a re-solve after an edit does not
+// allocate (and page-fault) tens of megabytes; a solve that finds them in use by another thread
+// allocates its own. Contents between solves are meaningless: everything is written before it
+// is read.
+struct PcgWorkspace {
+    std::vector<double> B, X, R, P, Q, Z, T, partial;
+    std::vector<float> scratch;
+};
+struct SharedWorkspace {
+    std::mutex mutex;
+    PcgWorkspace ws;
+};
+
 // The assembled system for one topology revision, pin set and rule. Entries of A are small
 // integers (sums of +-1 per side quad), so they are stored exactly as int8 when they fit (the
 // usual case) or as float otherwise; that keeps the matrix read of an iteration small.
@@ -59,6 +72,7 @@ struct SolveSystem {
     std::vector<int32_t> childRows;
 
     std::shared_ptr<LazyLayers> layers = std::make_shared<LazyLayers>();
+    std::shared_ptr<SharedWorkspace> workspace = std::make_shared<SharedWorkspace>();
 
     // Coupling to the fixed vertices: b = -sum_j A_ij x_j over fixed j.
     std::vector<int64_t> fixPtr;
@@ -81,6 +95,8 @@ struct PcgControl {
     bool jacobi = true;
     bool strand = false;
     const LayerPreconditioner* layers = nullptr;  // with strand: L^-1 instead of W^-1
+    PcgWorkspace* workspace = nullptr;             // reused arrays (a local set when null)
+    bool paddedX = false;                          // X has one readable double past 3 n
     const ProgressFn* progress = nullptr;
 };
 
