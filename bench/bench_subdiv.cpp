@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <string>
 #include <vector>
@@ -171,8 +172,9 @@ double median(std::vector<double> v)
 
 int main(int argc, char** argv)
 {
-    // "ours": only our full subdivision, for profiling.
+    // "ours [THREADS]": only our full subdivision, for profiling.
     const bool oursOnly = argc > 1 && std::string(argv[1]) == "ours";
+    if (oursOnly && argc > 2) setMaxThreads(std::atoi(argv[2]));
     const HairMesh mesh = makeMesh();
     const int reps = 7;
     std::printf("mesh: %zu bundles, %d layers, %zu vertices, %zu faces; one Catmull-Clark level; "
