@@ -7,7 +7,7 @@
 // (the internal ones left straight, far from optimal). Only internal vertices are free:
 // q = 101 gives 100,000 free vertices, q = 317 gives 998,560.
 // HAIRMESH_BENCH_SMALL=1 runs only the 100k mesh, HAIRMESH_BENCH_QUICK=1 only the per-iteration
-// figures. The 1M mesh's runs to tolerance are capped at 300 iterations (a full run takes
+// figures, HAIRMESH_BENCH_WARM_ONLY=1 only the warm re-solves after an edit. The 1M mesh's runs to tolerance are capped at 300 iterations (a full run takes
 // thousands) and its SimplicialLDLT runs only with HAIRMESH_BENCH_LDLT_1M=1 (its factorisation
 // alone takes far longer than the whole benchmark should).
 #include <hairmesh/hairmesh.hpp>
@@ -167,6 +167,8 @@ Column column(const InternalSystem& s, int k)
 
 struct Flags {
     bool quick = false;    // per iteration only
+    bool warmOnly = false; // only the warm re-solves (HAIRMESH_BENCH_WARM_ONLY=1)
+    bool warmJacobi = true;  // Jacobi and strand rows in the warm re-solves, not only layers
     bool ldlt = true;
     bool warmEdit = true;
     int tolCap = 0;        // cap iterations of the time-to-tolerance runs (0: none)
@@ -190,12 +192,98 @@ auto withThreads(int threads, F&& f)
     return r;
 }
 
+// Warm re-solve after an edit of 1% of the external vertices: a brush (the external vertices
+// nearest one point, moved with a smooth falloff) and a scattered selection, at two tolerances,
+// with the deviation from the converged (1e-12) result of the same edit.
+void warmEdits(const HairMesh& base, const HairMesh& oursSolved, InternalSolver& solver, const SolveOptions& opt,
+               const Flags& flags, int hw)
+{
+    Vec3 lo(1e300), hi(-1e300);
+    for (const Vec3& p : base.positions()) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    const double diag = glm::length(hi - lo);
+    // Warm re-solve after an edit of 1% of the external vertices: a brush (the external
+    // vertices nearest one point, moved with a smooth falloff) and a scattered selection. At
+    // several tolerances, with the deviation from the converged (1e-12) result.
+    auto cls = oursSolved.classifyVertices();
+    std::vector<int32_t> ext;
+    for (std::size_t v = 0; v < cls.size(); ++v)
+        if (cls[v] == VertexClass::External) ext.push_back(int32_t(v));
+    const std::size_t count = std::max<std::size_t>(1, ext.size() / 100);
+    std::printf("\nWarm re-solve after moving %zu of %zu external vertices (moveExternal, system cached), "
+                "%d threads:\n\n", count, ext.size(), hw);
+    std::printf("| edit, preconditioner | threads | tolerance | iterations | time (median) | max deviation from converged / bbox diagonal |\n");
+    std::printf("|---|---|---|---|---|---|\n");
+    for (int mode = 0; mode < 2; ++mode) {
+        std::vector<int32_t> ids;
+        std::vector<Vec3> to;
+        Span<const Vec3> p = static_cast<const HairMesh&>(oursSolved).positions();
+        if (mode == 0) {
+            const Vec3 c = p[ext[ext.size() / 3]];
+            std::vector<int32_t> sorted = ext;
+            std::partial_sort(sorted.begin(), sorted.begin() + std::ptrdiff_t(count), sorted.end(), [&](int32_t a, int32_t b) {
+                return glm::length(p[a] - c) < glm::length(p[b] - c);
+            });
+            ids.assign(sorted.begin(), sorted.begin() + std::ptrdiff_t(count));
+            const double r = glm::length(p[ids.back()] - c) + 1e-9;
+            for (int32_t v : ids) {
+                const double w = 1.0 - glm::length(p[v] - c) / r;
+                to.push_back(p[v] + Vec3(2.0, 1.0, -1.0) * (w * w));
+            }
+        } else {
+            for (std::size_t i = 0; i < count; ++i) {
+                int32_t v = ext[(i * 7919) % ext.size()];
+                ids.push_back(v);
+                to.push_back(p[v] + Vec3(0.3, 0.1, -0.2));
+            }
+        }
+        HairMesh exact = oursSolved;
+        SolveOptions exactOpt = opt;
+        exactOpt.tolerance = 1e-12;
+        exactOpt.maxIterations = 20000;
+        exactOpt.preconditioner = Preconditioner::Layers;
+        solver.moveExternal(exact, {ids.data(), ids.size()}, {to.data(), to.size()}, exactOpt);
+        const Preconditioner pcs[] = {Preconditioner::Jacobi, Preconditioner::Strand, Preconditioner::Layers};
+        for (Preconditioner pc : pcs)
+            for (double t : {1e-8, 1e-4}) {
+                if (pc != Preconditioner::Layers && !flags.warmJacobi) continue;
+                SolveOptions o = opt;
+                o.tolerance = t;
+                o.preconditioner = pc;
+                const bool fast = pc == Preconditioner::Layers;
+                // Layers: also on one thread, on the thread's CPU clock (immune to time slicing).
+                for (int threads : {hw, 1}) {
+                    if (threads == 1 && (!fast || hw == 1)) continue;
+                    gThreadCpu = threads == 1;
+                    SolveResult last;
+                    HairMesh m;
+                    const double secs = withThreads(threads, [&] {
+                        return median(fast ? 9 : 3, [&] {
+                            m = oursSolved;
+                            Stopwatch w;
+                            last = solver.moveExternal(m, {ids.data(), ids.size()}, {to.data(), to.size()}, o);
+                            return w.seconds();
+                        });
+                    });
+                    gThreadCpu = false;
+                    double dev = 0.0;
+                    for (std::size_t v = 0; v < m.vertexCount(); ++v)
+                        dev = std::max(dev, glm::length(m.positions()[v] - exact.positions()[v]));
+                    const char* name = pc == Preconditioner::Jacobi ? "Jacobi" : pc == Preconditioner::Strand ? "strand" : "layers";
+                    std::printf("| %s, %s | %s | %.0e | %d | %.2f ms | %.1e |\n", mode == 0 ? "brush, smooth falloff" : "scattered",
+                                name, threads == 1 ? "1 (thread CPU time)" : std::to_string(threads).c_str(), t,
+                                last.state.iterations, secs * 1e3, dev / diag);
+                }
+            }
+    }
+}
+
 void runCase(const char* label, int q, const Flags& flags)
 {
     auto tb = Clock::now();
     HairMesh base = benchMesh(q, 11);
     const double buildS = since(tb);
-    SolveOptions opt;  // tolerance 1e-8, Jacobi, warm start
+    SolveOptions opt;  // tolerance 1e-8, warm start
+    opt.preconditioner = Preconditioner::Jacobi;  // like for like with Eigen's CG
     InternalSolver solver;
     {
         HairMesh m = base;
@@ -212,12 +300,22 @@ void runCase(const char* label, int q, const Flags& flags)
     cg.compute(A);
     Column cols[3] = {column(sys, 0), column(sys, 1), column(sys, 2)};
 
+    const int hw = tbb::info::default_concurrency();
+    HairMesh oursSolved = base;
+    if (flags.warmOnly) {
+        SolveOptions o = opt;
+        o.preconditioner = Preconditioner::Layers;
+        solver.relax(oursSolved, o);
+        warmEdits(base, oursSolved, solver, opt, flags, hw);
+        return;
+    }
     // Per iteration: the difference of two fixed-iteration runs (set-up cancels), median of 5.
     const int n1 = q > 200 ? 5 : 20, n2 = q > 200 ? 35 : 120;
-    auto oursFixed = [&](int iters, uint32_t axes) {
+    auto oursFixed = [&](int iters, uint32_t axes, Preconditioner pc = Preconditioner::Jacobi) {
         return best(5, [&] {
             HairMesh m = base;
             SolveOptions o = opt;
+            o.preconditioner = pc;
             o.tolerance = 0.0;
             o.maxIterations = iters;
             o.axes = axes;
@@ -259,7 +357,6 @@ void runCase(const char* label, int q, const Flags& flags)
                 "Eigen/ours one coord. | Eigen/ours x,y,z | floor x,y,z (triad GB/s) | ours/floor x,y,z | "
                 "floor one coord. | ours/floor one |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
-    const int hw = tbb::info::default_concurrency();
     std::vector<int> threadCounts = {hw};
     if (hw > 1) threadCounts.push_back(1);
     for (int t : threadCounts) {
@@ -287,7 +384,6 @@ void runCase(const char* label, int q, const Flags& flags)
         tolOpt.maxIterations = flags.tolCap;
         cg.setMaxIterations(flags.tolCap);
     }
-    HairMesh oursSolved = base;
     SolveResult tol;
     const double oursTol = median(1, [&] {
         oursSolved = base;
@@ -303,6 +399,20 @@ void runCase(const char* label, int q, const Flags& flags)
         strandSolved = base;
         auto t0 = Clock::now();
         strandTol = solver.relax(strandSolved, strandOpt);
+        return since(t0);
+    });
+    // The layers preconditioner: the first solve includes factorising the layer Laplacians.
+    HairMesh layersSolved = base;
+    SolveOptions layersOpt = tolOpt;
+    layersOpt.preconditioner = Preconditioner::Layers;
+    SolveResult layersTol;
+    auto t0l = Clock::now();
+    layersTol = solver.relax(layersSolved, layersOpt);
+    const double layersFirst = since(t0l);
+    const double layersAgain = median(3, [&] {
+        layersSolved = base;
+        auto t0 = Clock::now();
+        layersTol = solver.relax(layersSolved, layersOpt);
         return since(t0);
     });
     Eigen::MatrixXd eigX(n, 3);
@@ -333,6 +443,10 @@ void runCase(const char* label, int q, const Flags& flags)
     for (std::size_t v = 0; v < base.vertexCount(); ++v)
         devStrand = std::max(devStrand, glm::length(strandSolved.positions()[v] - oursSolved.positions()[v]));
     devStrand /= diag;
+    double devLayers = 0.0;
+    for (std::size_t v = 0; v < base.vertexCount(); ++v)
+        devLayers = std::max(devLayers, glm::length(layersSolved.positions()[v] - oursSolved.positions()[v]));
+    devLayers /= diag;
     double ldltFactor = -1, ldltSolve = -1, devLdlt = -1;
     if (flags.ldlt) {
         ColMat Ac(A);
@@ -354,6 +468,8 @@ void runCase(const char* label, int q, const Flags& flags)
     std::printf("| ours, x,y,z block, Jacobi | %d | %.3f s | %.1e | |\n", tol.state.iterations, oursTol, tol.state.relativeError);
     std::printf("| ours, x,y,z block, strand preconditioner | %d | %.3f s | %.1e | %.1e |\n", strandTol.state.iterations,
                 strandSecs, strandTol.state.relativeError, devStrand);
+    std::printf("| ours, x,y,z block, layers preconditioner | %d | %.3f s (first solve, with the factorisation: %.3f s) | %.1e | %.1e |\n",
+                layersTol.state.iterations, layersAgain, layersFirst, layersTol.state.relativeError, devLayers);
     std::printf("| Eigen CG, x then y then z | %d + %d + %d | %.3f s | %.1e | %.1e |\n", eigIters[0], eigIters[1],
                 eigIters[2], eigTol, eigErr, devCg);
     if (flags.ldlt)
@@ -362,69 +478,7 @@ void runCase(const char* label, int q, const Flags& flags)
     std::printf("\nTime to tolerance, Eigen CG / ours: %.2fx%s.\n", eigTol / oursTol,
                 flags.ldlt ? (", SimplicialLDLT / ours: " + std::to_string(std::round((ldltFactor + ldltSolve) / oursTol * 100) / 100).substr(0, 5) + "x").c_str() : "");
 
-    if (!flags.warmEdit) return;
-    // Warm re-solve after an edit of 1% of the external vertices: a brush (the external
-    // vertices nearest one point, moved with a smooth falloff) and a scattered selection. At
-    // several tolerances, with the deviation from the converged (1e-12) result.
-    auto cls = oursSolved.classifyVertices();
-    std::vector<int32_t> ext;
-    for (std::size_t v = 0; v < cls.size(); ++v)
-        if (cls[v] == VertexClass::External) ext.push_back(int32_t(v));
-    const std::size_t count = std::max<std::size_t>(1, ext.size() / 100);
-    std::printf("\nWarm re-solve after moving %zu of %zu external vertices (moveExternal, system cached), "
-                "%d threads:\n\n", count, ext.size(), hw);
-    std::printf("| edit, preconditioner | tolerance | iterations | time | max deviation from converged / bbox diagonal |\n");
-    std::printf("|---|---|---|---|---|\n");
-    for (int mode = 0; mode < 2; ++mode) {
-        std::vector<int32_t> ids;
-        std::vector<Vec3> to;
-        Span<const Vec3> p = static_cast<const HairMesh&>(oursSolved).positions();
-        if (mode == 0) {
-            const Vec3 c = p[ext[ext.size() / 3]];
-            std::vector<int32_t> sorted = ext;
-            std::partial_sort(sorted.begin(), sorted.begin() + std::ptrdiff_t(count), sorted.end(), [&](int32_t a, int32_t b) {
-                return glm::length(p[a] - c) < glm::length(p[b] - c);
-            });
-            ids.assign(sorted.begin(), sorted.begin() + std::ptrdiff_t(count));
-            const double r = glm::length(p[ids.back()] - c) + 1e-9;
-            for (int32_t v : ids) {
-                const double w = 1.0 - glm::length(p[v] - c) / r;
-                to.push_back(p[v] + Vec3(2.0, 1.0, -1.0) * (w * w));
-            }
-        } else {
-            for (std::size_t i = 0; i < count; ++i) {
-                int32_t v = ext[(i * 7919) % ext.size()];
-                ids.push_back(v);
-                to.push_back(p[v] + Vec3(0.3, 0.1, -0.2));
-            }
-        }
-        HairMesh exact = oursSolved;
-        SolveOptions exactOpt = opt;
-        exactOpt.tolerance = 1e-12;
-        exactOpt.maxIterations = 20000;
-        exactOpt.preconditioner = Preconditioner::Strand;
-        solver.moveExternal(exact, {ids.data(), ids.size()}, {to.data(), to.size()}, exactOpt);
-        for (int pc = 0; pc < 2; ++pc)
-        for (double t : {1e-8, 1e-4}) {
-            SolveOptions o = opt;
-            o.tolerance = t;
-            if (pc) o.preconditioner = Preconditioner::Strand;
-            SolveResult last;
-            HairMesh m;
-            const double secs = median(3, [&] {
-                m = oursSolved;
-                auto t0 = Clock::now();
-                last = solver.moveExternal(m, {ids.data(), ids.size()}, {to.data(), to.size()}, o);
-                return since(t0);
-            });
-            double dev = 0.0;
-            for (std::size_t v = 0; v < m.vertexCount(); ++v)
-                dev = std::max(dev, glm::length(m.positions()[v] - exact.positions()[v]));
-            std::printf("| %s, %s | %.0e | %d | %.2f ms | %.1e |\n", mode == 0 ? "brush, smooth falloff" : "scattered",
-                        pc ? "strand" : "Jacobi", t,
-                        last.state.iterations, secs * 1e3, dev / diag);
-        }
-    }
+    if (flags.warmEdit) warmEdits(base, oursSolved, solver, opt, flags, hw);
 }
 
 } // namespace
@@ -448,7 +502,8 @@ int main()
     Flags f100, f1m;
     f100.quick = f1m.quick = std::getenv("HAIRMESH_BENCH_QUICK") != nullptr;
     f1m.ldlt = std::getenv("HAIRMESH_BENCH_LDLT_1M") != nullptr;
-    f1m.warmEdit = false;
+    f1m.warmJacobi = false;  // thousands of iterations a solve: only the layers rows
+    f100.warmOnly = f1m.warmOnly = std::getenv("HAIRMESH_BENCH_WARM_ONLY") != nullptr;
     f1m.tolCap = 300;
     runCase("100k free vertices (101 x 101 grid, 11 layers)", 101, f100);
     if (!std::getenv("HAIRMESH_BENCH_SMALL")) runCase("1M free vertices (317 x 317 grid, 11 layers)", 317, f1m);

@@ -638,7 +638,7 @@ TEST_CASE("solve: hairmesh edit --relax places the internal vertices after the e
     CHECK(std::system(badPc.c_str()) != 0);
 }
 
-TEST_CASE("solve: the layers preconditioner gives the same bits on the SSE2 and AVX2 paths", "[solve][cli]")
+TEST_CASE("solve: the SSE2 and AVX2 kernels give the same bits", "[solve][cli]")
 {
     // Two processes, one forced to the SSE2 kernels; the relaxed meshes must be identical.
     const std::string in = std::string(HAIRMESH_TEST_DATA) + "/ponytail.hmesh";
@@ -651,4 +651,12 @@ TEST_CASE("solve: the layers preconditioner gives the same bits on the SSE2 and 
     HairMesh ma = loadMesh(a), mb = loadMesh(b), orig = loadMesh(in);
     CHECK(ma == mb);
     CHECK_FALSE(ma == orig);  // it did move the internal vertices
+    // The one-column product (gathers on AVX2) on its own, with Jacobi: the same bits too.
+    const std::string one = " --preconditioner jacobi --axes y --tolerance 1e-12 -o ";
+    REQUIRE(std::system((std::string(HAIRMESH_CLI) + " relax " + in + one + a + " > /dev/null").c_str()) == 0);
+    REQUIRE(std::system(("HAIRMESH_SIMD=sse2 " + std::string(HAIRMESH_CLI) + " relax " + in + one + b + " > /dev/null")
+                            .c_str()) == 0);
+    HairMesh ya = loadMesh(a), yb = loadMesh(b);
+    CHECK(ya == yb);
+    CHECK_FALSE(ya == orig);
 }

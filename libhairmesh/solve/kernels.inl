@@ -1,13 +1,25 @@
 // The matrix kernels of the block PCG, included twice by pcg.cpp: once for the SSE2 baseline
-// (namespace base) and once under #pragma GCC target("avx2") (namespace avx2), where __AVX2__
-// selects 256-bit loads for the three-column product. Both add the same products in the same
-// order without fused multiply-adds, so they give the same bits; the AVX2 form reads one double
+// (namespace base) and once under #pragma GCC target("avx2") (namespace avx2), where
+// HM_KERNELS_AVX2 selects 256-bit loads for the three-column product and gathers for the
+// one-column product. Both add the same products in the same order without fused multiply-adds, so they give the same bits; the AVX2 form reads one double
 // past a row's z, so its vectors carry one double of padding. No #include here.
 
-// s = row i of A times P (C interleaved columns). Two partial sums (even and odd non-zeros)
-// per column break the add latency chain; the one- and three-column kernels add in exactly the
-// same order, so a coordinate solved alone gives the same bits as in the block. Sums stay in
-// registers: writing them through s inside the loop would force a store per non-zero.
+#ifdef HM_KERNELS_AVX2
+// Four matrix values as doubles.
+inline __m256d values4(const int8_t* v)
+{
+    int32_t w;
+    __builtin_memcpy(&w, v, 4);
+    return _mm256_cvtepi32_pd(_mm_cvtepi8_epi32(_mm_cvtsi32_si128(w)));
+}
+inline __m256d values4(const float* v) { return _mm256_cvtps_pd(_mm_loadu_ps(v)); }
+#endif
+
+// s = row i of A times P (C interleaved columns). Four partial sums per column (non-zero j of
+// the row goes to sum j mod 4) break the add latency chain and let AVX2 take four non-zeros at
+// once; they are added as (s0 + s1) + (s2 + s3). The one- and three-column kernels, base and
+// AVX2, all add in exactly this order, so a coordinate solved alone gives the same bits as in
+// the block, on either path. Sums stay in registers.
 template <int C, typename V>
 inline void rowTimes(const int64_t* rowPtr, const int32_t* cols, const V* vals, const double* P,
                      std::size_t i, double* s)
@@ -15,51 +27,52 @@ inline void rowTimes(const int64_t* rowPtr, const int32_t* cols, const V* vals, 
     int64_t k = rowPtr[i];
     const int64_t e = rowPtr[i + 1];
     if (C == 1) {
-        double a0 = 0.0, a1 = 0.0;
-        for (; k + 1 < e; k += 2) {
-            a0 += double(vals[k]) * P[cols[k]];
-            a1 += double(vals[k + 1]) * P[cols[k + 1]];
+        double a[4] = {0.0, 0.0, 0.0, 0.0};
+#ifdef HM_KERNELS_AVX2
+        __m256d acc = _mm256_setzero_pd();
+        for (; k + 3 < e; k += 4) {
+            const __m128i c = _mm_loadu_si128(reinterpret_cast<const __m128i*>(cols + k));
+            const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+            const __m256d p = _mm256_mask_i32gather_pd(_mm256_setzero_pd(), P, c, all, 8);
+            acc = _mm256_add_pd(acc, _mm256_mul_pd(values4(vals + k), p));
         }
-        if (k < e) a0 += double(vals[k]) * P[cols[k]];
-        s[0] = a0 + a1;
+        _mm256_storeu_pd(a, acc);
+#else
+        for (; k + 3 < e; k += 4)
+            for (int j = 0; j < 4; ++j) a[j] += double(vals[k + j]) * P[cols[k + j]];
+#endif
+        for (int j = 0; k < e; ++k, ++j) a[j] += double(vals[k]) * P[cols[k]];
+        s[0] = (a[0] + a[1]) + (a[2] + a[3]);
     } else {
-#ifdef __AVX2__
-        // x, y, z (and the next row's x, ignored) in one register; two sums as below.
-        __m256d a0 = _mm256_setzero_pd(), a1 = _mm256_setzero_pd();
-        for (; k + 1 < e; k += 2) {
-            a0 = _mm256_add_pd(a0, _mm256_mul_pd(_mm256_set1_pd(double(vals[k])),
-                                                 _mm256_loadu_pd(P + std::size_t(cols[k]) * 3)));
-            a1 = _mm256_add_pd(a1, _mm256_mul_pd(_mm256_set1_pd(double(vals[k + 1])),
-                                                 _mm256_loadu_pd(P + std::size_t(cols[k + 1]) * 3)));
-        }
-        if (k < e)
-            a0 = _mm256_add_pd(a0, _mm256_mul_pd(_mm256_set1_pd(double(vals[k])),
-                                                 _mm256_loadu_pd(P + std::size_t(cols[k]) * 3)));
-        const __m256d t = _mm256_add_pd(a0, a1);
+#ifdef HM_KERNELS_AVX2
+        // x, y, z (and the next row's x, ignored) in one register.
+        __m256d a[4] = {_mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd()};
+        for (; k + 3 < e; k += 4)
+            for (int j = 0; j < 4; ++j)
+                a[j] = _mm256_add_pd(a[j], _mm256_mul_pd(_mm256_set1_pd(double(vals[k + j])),
+                                                         _mm256_loadu_pd(P + std::size_t(cols[k + j]) * 3)));
+        for (int j = 0; k < e; ++k, ++j)
+            a[j] = _mm256_add_pd(a[j], _mm256_mul_pd(_mm256_set1_pd(double(vals[k])),
+                                                     _mm256_loadu_pd(P + std::size_t(cols[k]) * 3)));
+        const __m256d t = _mm256_add_pd(_mm256_add_pd(a[0], a[1]), _mm256_add_pd(a[2], a[3]));
         _mm_storeu_pd(s, _mm256_castpd256_pd128(t));
         s[2] = _mm_cvtsd_f64(_mm256_extractf128_pd(t, 1));
-        return;
-#endif
+#else
         // x and y in one SSE2 register, z beside it.
-        __m128d xy0 = _mm_setzero_pd(), xy1 = _mm_setzero_pd();
-        double z0 = 0.0, z1 = 0.0;
-        for (; k + 1 < e; k += 2) {
-            const double v0 = double(vals[k]), v1 = double(vals[k + 1]);
-            const double* p0 = P + std::size_t(cols[k]) * 3;
-            const double* p1 = P + std::size_t(cols[k + 1]) * 3;
-            xy0 = _mm_add_pd(xy0, _mm_mul_pd(_mm_set1_pd(v0), _mm_loadu_pd(p0)));
-            z0 += v0 * p0[2];
-            xy1 = _mm_add_pd(xy1, _mm_mul_pd(_mm_set1_pd(v1), _mm_loadu_pd(p1)));
-            z1 += v1 * p1[2];
-        }
-        if (k < e) {
-            const double v0 = double(vals[k]);
-            const double* p0 = P + std::size_t(cols[k]) * 3;
-            xy0 = _mm_add_pd(xy0, _mm_mul_pd(_mm_set1_pd(v0), _mm_loadu_pd(p0)));
-            z0 += v0 * p0[2];
-        }
-        _mm_storeu_pd(s, _mm_add_pd(xy0, xy1));
-        s[2] = z0 + z1;
+        __m128d xy[4] = {_mm_setzero_pd(), _mm_setzero_pd(), _mm_setzero_pd(), _mm_setzero_pd()};
+        double z[4] = {0.0, 0.0, 0.0, 0.0};
+        auto add = [&](int j, int64_t q) {
+            const double v = double(vals[q]);
+            const double* p = P + std::size_t(cols[q]) * 3;
+            xy[j] = _mm_add_pd(xy[j], _mm_mul_pd(_mm_set1_pd(v), _mm_loadu_pd(p)));
+            z[j] += v * p[2];
+        };
+        for (; k + 3 < e; k += 4)
+            for (int j = 0; j < 4; ++j) add(j, k + j);
+        for (int j = 0; k < e; ++k, ++j) add(j, k);
+        _mm_storeu_pd(s, _mm_add_pd(_mm_add_pd(xy[0], xy[1]), _mm_add_pd(xy[2], xy[3])));
+        s[2] = (z[0] + z[1]) + (z[2] + z[3]);
+#endif
     }
 }
 

@@ -31,7 +31,9 @@ namespace base {
 #pragma GCC push_options
 #pragma GCC target("avx2")
 namespace avx2 {
+#define HM_KERNELS_AVX2 1
 #include "solve/kernels.inl"
+#undef HM_KERNELS_AVX2
 } // namespace avx2
 #pragma GCC pop_options
 
@@ -183,8 +185,8 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
     const double* dinv = ctl.jacobi ? sys.invDiag.data() : ones.data();
     PcgWorkspace local;
     PcgWorkspace& ws = ctl.workspace ? *ctl.workspace : local;
-    // The AVX2 product for three columns, where X has its padding double (P gets one below).
-    const bool avx = C == 3 && ctl.paddedX && simdAvx2();
+    // The AVX2 products: for three columns where X has its padding double (P gets one below).
+    const bool avx = (C == 1 || ctl.paddedX) && simdAvx2();
     // resize() keeps old contents: every array is written before it is read.
     ws.R.resize(n * C);
     ws.P.resize(n * C + 1);  // + 1: the AVX2 product reads one double past the last row
