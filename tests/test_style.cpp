@@ -13,6 +13,7 @@
 
 #include <glm/geometric.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -599,6 +600,37 @@ TEST_CASE("style: results do not depend on the thread count", "[style]")
     Strands c = base;
     applyStyle(c, m, other);
     CHECK(c.points != a.points);
+}
+
+TEST_CASE("style: the SSE2, AVX2 and AVX-512 code paths give the same bits", "[style]")
+{
+    // applyStyle runs vectorised code for the widest instruction set the CPU has;
+    // HAIRMESH_STYLE_ISA caps it. Without FMA contraction every path must round alike. (On a
+    // CPU without AVX2 all runs take the same path and this only checks repeatability.)
+    HairMesh m = shortCut();
+    Style cutFirst = fullStack();
+    // A cut before the frame is needed, and a ramp of several segments.
+    std::rotate(cutFirst.operations.begin(), cutFirst.operations.end() - 1,
+                cutFirst.operations.end());
+    cutFirst.operations[1].ramp = Ramp{{0.0, 0.3, 0.6, 1.0}, {0.0, 1.0, 0.2, 0.7}};
+    for (int32_t pps : {16, 0, 33})
+        for (const Style& style : {fullStack(), cutFirst}) {
+            Strands base = grow(m, growOpts(3000, pps, 9));
+            std::vector<Strands> out;
+            for (const char* isa : {"sse2", "avx2", ""}) {
+                if (*isa)
+                    setenv("HAIRMESH_STYLE_ISA", isa, 1);
+                else
+                    unsetenv("HAIRMESH_STYLE_ISA");
+                Strands s = base;
+                applyStyle(s, m, style);
+                out.push_back(std::move(s));
+            }
+            unsetenv("HAIRMESH_STYLE_ISA");
+            CHECK(out[0].points != base.points);
+            CHECK(sameStrands(out[0], out[1]));
+            CHECK(sameStrands(out[0], out[2]));
+        }
 }
 
 TEST_CASE("style: hair groups: counts, ids, own seeds and styles, reapplication", "[style]")

@@ -1,5 +1,6 @@
 // The mesh-derived frame along strands, fractal noise, and shared checks.
 #include "style/style_internal.hpp"
+#include "style/kernels.hpp"
 #include "strands/strands_internal.hpp"
 #include "util/random.hpp"
 
@@ -84,6 +85,59 @@ void strandFrame(StrandFrame& f, const FaceFrames& ff, const MeshData& m, int32_
     strandFrameVectors(f, ff, m, bundle, o, P, n);
 }
 
+namespace {
+// Where point j of n of a bundle's layout lies between its layers: faces fa, fb and the
+// parameter u between them (layerParam without a division per point).
+struct LayoutPoint {
+    std::size_t fa, fb;
+    double u;
+};
+struct BundleLayout {
+    int32_t tip, face0;
+    double gStep;
+    bool fixedCount;
+    BundleLayout(const MeshData& m, int32_t bundle, const SynthesisOptions& o, std::size_t n)
+        : tip(m.tip[bundle]), face0(m.faceOffset[bundle]),
+          gStep(o.pointsPerStrand > 0 ? (n > 1 ? double(tip) / double(n - 1) : 0.0)
+                                      : 1.0 / double(std::max(1, o.samplesPerSegment))),
+          fixedCount(o.pointsPerStrand > 0)
+    {
+    }
+    LayoutPoint at(std::size_t j, std::size_t n) const
+    {
+        const double g = j + 1 == n && fixedCount ? double(tip) : double(j) * gStep;
+        const int32_t k = std::min<int32_t>(std::max(0, tip - 1), int32_t(g));
+        return {std::size_t(face0 + k), std::size_t(face0 + std::min(tip, k + 1)),
+                tip > 0 ? g - k : 0.0};
+    }
+};
+}  // namespace
+
+BundleRefs buildBundleRefs(const FaceFrames& ff, const MeshData& m, const SynthesisOptions& o)
+{
+    BundleRefs r;
+    const std::size_t B = m.bundleCount();
+    r.offset.assign(B + 1, 0);
+    for (std::size_t b = 0; b < B; ++b) r.offset[b + 1] = r.offset[b] + layoutCount(o, m.tip[b]);
+    const std::size_t total = std::size_t(r.offset[B]);
+    r.x.resize(total);
+    r.y.resize(total);
+    r.z.resize(total);
+    for (std::size_t b = 0; b < B; ++b) {
+        const std::size_t n = std::size_t(r.offset[b + 1] - r.offset[b]);
+        const BundleLayout lay(m, int32_t(b), o, n);
+        for (std::size_t j = 0; j < n; ++j) {
+            const LayoutPoint q = lay.at(j, n);
+            const Vec3 R = (1.0 - q.u) * ff.ref[q.fa] + q.u * ff.ref[q.fb];
+            const std::size_t at = std::size_t(r.offset[b]) + j;
+            r.x[at] = R.x;
+            r.y[at] = R.y;
+            r.z[at] = R.z;
+        }
+    }
+    return r;
+}
+
 void strandFrameVectors(StrandFrame& f, const FaceFrames& ff, const MeshData& m, int32_t bundle,
                         const SynthesisOptions& o, const Vec3* P, std::size_t n)
 {
@@ -91,26 +145,19 @@ void strandFrameVectors(StrandFrame& f, const FaceFrames& ff, const MeshData& m,
     f.N.resize(n);
     f.B.resize(n);
     if (n == 0) return;
-    const int32_t tip = m.tip[bundle];
-    const int32_t face0 = m.faceOffset[bundle];
     const double eps = 1e-12 * (1.0 + f.length);
     Vec3 prevN(0.0);
-    // layerParam without a division per point.
-    const double gStep = o.pointsPerStrand > 0 ? (n > 1 ? double(tip) / double(n - 1) : 0.0)
-                                               : 1.0 / double(std::max(1, o.samplesPerSegment));
+    const BundleLayout lay(m, bundle, o, n);
     for (std::size_t j = 0; j < n; ++j) {
-        const double g = j + 1 == n && o.pointsPerStrand > 0 ? double(tip) : double(j) * gStep;
-        const int32_t k = std::min<int32_t>(std::max(0, tip - 1), int32_t(g));
-        const double u = tip > 0 ? g - k : 0.0;
-        const std::size_t fa = std::size_t(face0 + k),
-                          fb = std::size_t(face0 + std::min(tip, k + 1));
+        const LayoutPoint q = lay.at(j, n);
+        const double u = q.u;
+        const std::size_t fa = q.fa, fb = q.fb;
         // Tangent: central differences, one-sided at the ends, the face normal when degenerate.
         const Vec3 d = P[std::min(n - 1, j + 1)] - P[j > 0 ? j - 1 : 0];
         const double dl2 = dot(d, d);
         Vec3 T;
-        // Unit vectors in float precision (the strands are float32): half the latency.
         if (dl2 > eps * eps)
-            T = d * double(1.0f / std::sqrt(float(dl2)));
+            T = d * (1.0 / std::sqrt(dl2));
         else {
             T = (1.0 - u) * ff.normal[fa] + u * ff.normal[fb];
             const double tl = std::sqrt(dot(T, T));
@@ -128,7 +175,7 @@ void strandFrameVectors(StrandFrame& f, const FaceFrames& ff, const MeshData& m,
                 nl = 1.0;
             }
         }
-        N *= double(1.0f / std::sqrt(float(nl)));
+        N *= 1.0 / std::sqrt(nl);
         f.T[j] = T;
         f.N[j] = N;
         f.B[j] = cross(T, N);
@@ -136,82 +183,15 @@ void strandFrameVectors(StrandFrame& f, const FaceFrames& ff, const MeshData& m,
     }
 }
 
-namespace {
-// One multiply-xorshift round pair on the hoisted stream hash: a lattice value pair costs one
-// 64-bit mix.
-inline uint64_t latticeHash(uint64_t base, int64_t k)
-{
-    uint64_t h = (base ^ uint64_t(k)) * 0xbf58476d1ce4e5b9ull;
-    h ^= h >> 31;
-    h *= 0x94d049bb133111ebull;
-    return h ^ (h >> 29);
-}
-
-template <bool kTwo>
-void fractalNoise(double* outA, double* outB, const double* x, std::size_t n, uint64_t seed,
-                  uint64_t stream, int32_t octaves, double lacunarity, double gain, double scale)
-{
-    struct Octave {
-        double freq, amp, offset;
-        uint64_t base;
-        int64_t cached;
-        double a0, a1, b0, b1;
-    };
-    Octave oc[16];
-    double var = 0.0, g = 1.0;
-    for (int32_t o = 0; o < octaves; ++o, g *= gain) var += g * g;
-    const double norm = scale / std::sqrt(var * kValueNoiseVariance);
-    double freq = 1.0, amp = 1.0;
-    for (int32_t o = 0; o < octaves; ++o, freq *= lacunarity, amp *= gain) {
-        const uint64_t st = stream * 64 + uint64_t(o);
-        // A random offset per octave (and stream) decorrelates octaves and strands and makes
-        // the position inside a lattice cell uniform.
-        oc[o].offset = 1024.0 + 1024.0 * uniform01(seed, st, ~uint64_t(0));
-        oc[o].base = mix64(mix64(seed) ^ (st * 0xd1b54a32d192ed03ull));
-        oc[o].freq = freq;
-        oc[o].amp = amp * norm;
-        oc[o].cached = INT64_MIN;
-        oc[o].a0 = oc[o].a1 = oc[o].b0 = oc[o].b1 = 0.0;
-    }
-    const double toUnit = 2.0 / 4294967296.0;  // 32 random bits -> [0, 2)
-    for (std::size_t j = 0; j < n; ++j) {
-        double sa = 0.0, sb = 0.0;
-        for (int32_t o = 0; o < octaves; ++o) {
-            Octave& q = oc[o];
-            const double p = x[j] * q.freq + q.offset;  // positive: truncation is floor
-            const int64_t k = int64_t(p);
-            if (k != q.cached) {
-                if (k == q.cached + 1) {
-                    q.a0 = q.a1;
-                    q.b0 = q.b1;
-                } else {
-                    const uint64_t h = latticeHash(q.base, k);
-                    q.a0 = double(h >> 32) * toUnit - 1.0;
-                    if (kTwo) q.b0 = double(h & 0xffffffffull) * toUnit - 1.0;
-                }
-                const uint64_t h = latticeHash(q.base, k + 1);
-                q.a1 = double(h >> 32) * toUnit - 1.0;
-                if (kTwo) q.b1 = double(h & 0xffffffffull) * toUnit - 1.0;
-                q.cached = k;
-            }
-            const double u = p - double(k);
-            const double f = u * u * u * (u * (u * 6.0 - 15.0) + 10.0);
-            sa += q.amp * (q.a0 + f * (q.a1 - q.a0));
-            if (kTwo) sb += q.amp * (q.b0 + f * (q.b1 - q.b0));
-        }
-        outA[j] += sa;
-        if (kTwo) outB[j] += sb;
-    }
-}
-}  // namespace
-
 void addFractalNoise(double* outA, double* outB, const double* x, std::size_t n, uint64_t seed,
                      uint64_t stream, int32_t octaves, double lacunarity, double gain, double scale)
 {
     if (outB)
-        fractalNoise<true>(outA, outB, x, n, seed, stream, octaves, lacunarity, gain, scale);
+        kernels::fractalNoise<true>(outA, outB, x, n, seed, stream, octaves, lacunarity, gain,
+                                    scale);
     else
-        fractalNoise<false>(outA, nullptr, x, n, seed, stream, octaves, lacunarity, gain, scale);
+        kernels::fractalNoise<false>(outA, nullptr, x, n, seed, stream, octaves, lacunarity, gain,
+                                     scale);
 }
 
 void evaluateRamp(const Ramp& r, const double* t, std::size_t n, double scale, double* out)

@@ -1,6 +1,7 @@
 // The style stack: operations applied strand by strand in the mesh frame (paper 3.4), and
 // hair groups (paper 4).
 #include "style/style_internal.hpp"
+#include "style/kernels.hpp"
 #include "strands/strands_internal.hpp"
 #include "util/random.hpp"
 
@@ -11,10 +12,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <mutex>
 #include <numeric>
+#include <string>
 
 namespace hairmesh {
 
@@ -198,31 +201,376 @@ std::shared_ptr<Centres> makeCentres(const Strands& st, const internal::MeshData
     return c;
 }
 
-// Per-thread buffers for one strand.
+// Per-thread buffers for one strand, structure of arrays (see kernels.hpp).
 struct Work {
-    std::vector<Vec3> base, P, C;
+    enum Array {
+        kBx, kBy, kBz,  // the unstyled points
+        kPx, kPy, kPz,  // the styled points
+        kTx, kTy, kTz, kNx, kNy, kNz, kQx, kQy, kQz,  // the frame T, N, B
+        kS, kT, kA,                                   // arc length, s / length, ramp
+        kU, kV, kW, kX, kCx, kCy, kCz, kSeg,          // scratch, centre curve, segments
+        kArrays
+    };
+    std::vector<double> store;
+    std::size_t cap = 0;
+    double* v[kArrays] = {};
+    std::vector<Vec3> base;  // for the scalar frame
     internal::StrandFrame frame;
-    std::vector<double> a, nx, ny, nz, x;
+    void reserve(std::size_t n)
+    {
+        if (n <= cap) return;
+        cap = (n + 7) / 8 * 8;
+        store.assign(std::size_t(kArrays) * cap, 0.0);
+        for (int k = 0; k < kArrays; ++k) v[k] = store.data() + std::size_t(k) * cap;
+    }
 };
 
-// Fill w.C with the centre curve samples (interpolated at the cut tip) for strand i.
-bool loadCentre(Work& w, const Centres& c, std::size_t i, std::size_t n, double tipIndex)
+// Fill cx, cy, cz with the centre curve samples (interpolated at the cut tip) for strand i.
+bool loadCentre(double* cx, double* cy, double* cz, const Centres& c, std::size_t i,
+                std::size_t n, double tipIndex)
 {
     const int32_t k = c.ofStrand[i];
     if (k < 0) return false;
     const Strands& L = c.curves;
     const float* q = L.points.data() + 3 * L.offsets[std::size_t(k)];
     const std::size_t m = std::size_t(L.offsets[std::size_t(k) + 1] - L.offsets[std::size_t(k)]);
-    w.C.resize(n);
-    for (std::size_t j = 0; j + 1 < n; ++j) w.C[j] = Vec3(q[3 * j], q[3 * j + 1], q[3 * j + 2]);
+    for (std::size_t j = 0; j + 1 < n; ++j) {
+        cx[j] = q[3 * j];
+        cy[j] = q[3 * j + 1];
+        cz[j] = q[3 * j + 2];
+    }
     // The tip: at its base index (fractional after a cut).
     const std::size_t j0 = std::min(m - 1, std::size_t(tipIndex));
     const std::size_t j1 = std::min(m - 1, j0 + 1);
     const double u = tipIndex - double(j0);
     const Vec3 a(q[3 * j0], q[3 * j0 + 1], q[3 * j0 + 2]),
         b(q[3 * j1], q[3 * j1 + 1], q[3 * j1 + 2]);
-    w.C[n - 1] = a + u * (b - a);
+    const Vec3 tip = a + u * (b - a);
+    cx[n - 1] = tip.x;
+    cy[n - 1] = tip.y;
+    cz[n - 1] = tip.z;
     return true;
+}
+
+inline Vec3 load3(double* const* v, int k, std::size_t j)
+{
+    return Vec3(v[k][j], v[k + 1][j], v[k + 2][j]);
+}
+inline void store3(double* const* v, int k, std::size_t j, const Vec3& p)
+{
+    v[k][j] = p.x;
+    v[k + 1][j] = p.y;
+    v[k + 2][j] = p.z;
+}
+
+// Everything a styling pass reads, shared by its chunks.
+struct StyleRun {
+    const Strands* st;
+    const internal::MeshData* m;
+    const internal::FaceFrames* ff;
+    const internal::BundleRefs* refs;
+    const std::vector<Prepared>* ops;
+    int32_t onlyGroup;
+    bool needFrame, inPlace;
+    float* outP;
+    float* outW;
+    int64_t* counts;
+};
+
+// The frame of strand i (n0 unstyled points; n after cuts, tip at tipIndex) into w.
+inline void strandFrameInto(Work& w, const StyleRun& run, std::size_t i, std::size_t n0,
+                            std::size_t n, double tipIndex, double length)
+{
+    using namespace internal;
+    double* const* v = w.v;
+    const int32_t b = run.st->bundleIds[i];
+    const BundleRefs& refs = *run.refs;
+    const std::size_t r0 = std::size_t(refs.offset[std::size_t(b)]);
+    const double eps = 1e-12 * (1.0 + length);
+    const bool ok =
+        std::size_t(refs.offset[std::size_t(b) + 1]) - r0 == n0 &&
+        kernels::frameSoA(v[Work::kBx], v[Work::kBy], v[Work::kBz], n0, refs.x.data() + r0,
+                          refs.y.data() + r0, refs.z.data() + r0, eps * eps, v[Work::kTx],
+                          v[Work::kTy], v[Work::kTz], v[Work::kNx], v[Work::kNy], v[Work::kNz],
+                          v[Work::kQx], v[Work::kQy], v[Work::kQz]);
+    if (!ok) {  // a degenerate tangent or normal somewhere: the frame with its fallbacks
+        w.base.resize(n0);
+        for (std::size_t j = 0; j < n0; ++j) w.base[j] = load3(v, Work::kBx, j);
+        w.frame.length = length;
+        strandFrameVectors(w.frame, *run.ff, *run.m, b, run.st->synthesis, w.base.data(), n0);
+        for (std::size_t j = 0; j < n0; ++j) {
+            store3(v, Work::kTx, j, w.frame.T[j]);
+            store3(v, Work::kNx, j, w.frame.N[j]);
+            store3(v, Work::kQx, j, w.frame.B[j]);
+        }
+    }
+    if (n < n0) {  // cut before: the tip's frame at its base index
+        const double u = tipIndex - double(n - 2);
+        const std::size_t j = n - 1;
+        const Vec3 T0 = load3(v, Work::kTx, j - 1), T1 = load3(v, Work::kTx, j);
+        const Vec3 N0 = load3(v, Work::kNx, j - 1), N1 = load3(v, Work::kNx, j);
+        const Vec3 T = glm::normalize(T0 + u * (T1 - T0));
+        const Vec3 nn = N0 + u * (N1 - N0);
+        const Vec3 N = glm::normalize(nn - glm::dot(nn, T) * T);
+        store3(v, Work::kTx, j, T);
+        store3(v, Work::kNx, j, N);
+        store3(v, Work::kQx, j, glm::cross(T, N));
+    }
+}
+
+// Style strands [b0, e0) (one chunk). In place, the chunk packs its (possibly cut) strands from
+// its first offset on: a strand never writes past its own old end, so later strands of the
+// chunk are intact. Inlined into one function per instruction set (see pickChunkFn).
+template <internal::kernels::HashMode kHash>
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+inline void styleChunkBody(const StyleRun& run, std::size_t b0, std::size_t e0)
+{
+    using namespace internal;
+    const Strands& st = *run.st;
+    Work w;
+    int64_t pos = st.offsets[b0];
+    for (std::size_t i = b0; i < e0; ++i) {
+        const int64_t off = st.offsets[i];
+        const std::size_t n0 = std::size_t(st.offsets[i + 1] - off);
+        std::size_t n = n0;
+        const float* src = st.points.data() + 3 * off;
+        const float* srcW = st.widths.data() + off;
+        const int64_t at = run.inPlace ? pos : off;
+        float* dst = run.outP + 3 * at;
+        float* dstW = run.outW + at;
+        run.counts[i] = int64_t(n);
+        if (!inGroup(st, i, run.onlyGroup) || n < 2) {
+            if (dst != src) {  // forward copies: dst is never after src
+                std::copy(src, src + 3 * n, dst);
+                std::copy(srcW, srcW + n, dstW);
+            }
+            pos += int64_t(n);
+            continue;
+        }
+        w.reserve(n);
+        double* const* v = w.v;
+        double* const bx = v[Work::kBx];
+        double* const by = v[Work::kBy];
+        double* const bz = v[Work::kBz];
+        double* const px = v[Work::kPx];
+        double* const py = v[Work::kPy];
+        double* const pz = v[Work::kPz];
+        double* const S = v[Work::kS];
+        double* const t = v[Work::kT];
+        double* const a = v[Work::kA];
+        double* const seg = v[Work::kSeg];
+        for (std::size_t j = 0; j < n; ++j) {
+            bx[j] = src[3 * j];
+            by[j] = src[3 * j + 1];
+            bz[j] = src[3 * j + 2];
+        }
+        std::copy(bx, bx + n, px);
+        std::copy(by, by + n, py);
+        std::copy(bz, bz + n, pz);
+        if (dstW != srcW) std::copy(srcW, srcW + n, dstW);
+        // Arc length along the unstyled strand (strandArcLength).
+        kernels::segmentLengths(bx, by, bz, n, seg);
+        S[0] = 0.0;
+        for (std::size_t j = 1; j < n; ++j) S[j] = S[j - 1] + seg[j];
+        const double length = S[n - 1];
+        const double inv = length > 0.0 ? 1.0 / length : 0.0;
+        for (std::size_t j = 0; j < n; ++j) t[j] = S[j] * inv;
+        bool haveFrame = false;
+        double tipIndex = double(n - 1);  // base index of the (possibly cut) tip
+        for (const Prepared& p : *run.ops) {
+            const StyleOp& op = *p.op;
+            const double weight = op.amount * maskWeight(p, st, i);
+            if (weight == 0.0) continue;
+            const uint64_t sd = p.seed;
+            if (run.needFrame && !haveFrame && op.type != StyleOpType::Clump &&
+                op.type != StyleOpType::Length && op.type != StyleOpType::Twist) {
+                strandFrameInto(w, run, i, n0, n, tipIndex, length);
+                haveFrame = true;
+            }
+            const double* const Nx = v[Work::kNx];
+            const double* const Ny = v[Work::kNy];
+            const double* const Nz = v[Work::kNz];
+            const double* const Qx = v[Work::kQx];
+            const double* const Qy = v[Work::kQy];
+            const double* const Qz = v[Work::kQz];
+            double* const U = v[Work::kU];
+            double* const V = v[Work::kV];
+            double* const W = v[Work::kW];
+            double* const X = v[Work::kX];
+            kernels::rampArray(p.ramp, t, n, weight, a);
+            switch (op.type) {
+            case StyleOpType::Curl: {
+                const double r =
+                    op.radius * (1.0 + op.variation * (2.0 * uniform01(sd, kRadius, i) - 1.0));
+                const double f =
+                    op.frequency * (1.0 + op.variation * (2.0 * uniform01(sd, kFrequency, i) - 1.0));
+                const double ph = kTwoPi * uniform01(sd, kPhase, i);
+                kernels::sinCosArray(S, n, kTwoPi * f, ph, U, V);
+                kernels::addCircle(px, py, pz, Nx, Ny, Nz, Qx, Qy, Qz, a, r, U, V, n);
+                break;
+            }
+            case StyleOpType::Wave: {
+                const double A =
+                    op.amplitude * (1.0 + op.variation * (2.0 * uniform01(sd, kRadius, i) - 1.0));
+                const double f =
+                    op.frequency * (1.0 + op.variation * (2.0 * uniform01(sd, kFrequency, i) - 1.0));
+                const double ph = kTwoPi * uniform01(sd, kPhase, i);
+                const double psi =
+                    (op.angle + op.angleVariation * (2.0 * uniform01(sd, kAngle, i) - 1.0)) *
+                    (kTwoPi / 360.0);
+                const double cp = std::cos(psi), sp = std::sin(psi);
+                kernels::sinCosArray(S, n, kTwoPi * f, ph, U, V);
+                kernels::addWave(px, py, pz, Nx, Ny, Nz, Qx, Qy, Qz, a, A, U, cp, sp, n);
+                break;
+            }
+            case StyleOpType::Frizz:
+            case StyleOpType::Strays:
+            case StyleOpType::Noise: {
+                if (op.type == StyleOpType::Strays && !(uniform01(sd, kStray, i) < op.fraction))
+                    break;
+                const bool three = op.type == StyleOpType::Noise;
+                for (std::size_t j = 0; j < n; ++j) X[j] = S[j] * op.frequency;
+                std::fill(U, U + n, 0.0);
+                std::fill(V, V + n, 0.0);
+                if (three) std::fill(W, W + n, 0.0);
+                const uint64_t ss = hash3(sd, kNoiseSeed, i);
+                const double c = three ? op.correlation : 0.0;
+                const double own = std::sqrt(1.0 - c), shared = std::sqrt(c);
+                const uint64_t bs = hash3(sd, kBundleNoise, uint64_t(st.bundleIds[i]));
+                if (own > 0.0) {
+                    kernels::fractalNoise<true, kHash>(U, V, X, n, ss, 0, op.octaves, op.lacunarity,
+                                                op.gain, own);
+                    if (three)
+                        kernels::fractalNoise<false, kHash>(W, nullptr, X, n, ss, 1, op.octaves,
+                                                     op.lacunarity, op.gain, own);
+                }
+                if (shared > 0.0) {
+                    kernels::fractalNoise<true, kHash>(U, V, X, n, bs, 0, op.octaves, op.lacunarity,
+                                                op.gain, shared);
+                    kernels::fractalNoise<false, kHash>(W, nullptr, X, n, bs, 1, op.octaves,
+                                                 op.lacunarity, op.gain, shared);
+                }
+                kernels::addNoise(px, py, pz, Nx, Ny, Nz, Qx, Qy, Qz, a, op.amplitude, U, V, n);
+                if (three)
+                    kernels::addAlong(px, py, pz, v[Work::kTx], v[Work::kTy], v[Work::kTz], a,
+                                      op.amplitude, W, n);
+                break;
+            }
+            case StyleOpType::Clump: {
+                double* const cx = v[Work::kCx];
+                double* const cy = v[Work::kCy];
+                double* const cz = v[Work::kCz];
+                if (!loadCentre(cx, cy, cz, *p.centres, i, n, tipIndex)) break;
+                kernels::clumpTowards(px, py, pz, cx, cy, cz, a, t, op.tightness, op.tipSpread,
+                                      n);
+                break;
+            }
+            case StyleOpType::Twist: {
+                if (!loadCentre(v[Work::kCx], v[Work::kCy], v[Work::kCz], *p.centres, i, n,
+                                tipIndex))
+                    break;
+                for (std::size_t j = 0; j < n; ++j) {
+                    const Vec3 d =
+                        load3(v, Work::kCx, std::min(n - 1, j + 1)) - load3(v, Work::kCx, j > 0 ? j - 1 : 0);
+                    const double dl = std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
+                    if (!(dl > 0.0)) continue;
+                    const double th = kTwoPi * op.turns * a[j];
+                    const Vec3 C = load3(v, Work::kCx, j);
+                    store3(v, Work::kPx, j, C + rotateAbout(load3(v, Work::kPx, j) - C, d / dl, th));
+                }
+                break;
+            }
+            case StyleOpType::Length: {
+                double keep = op.fraction * (1.0 - op.variation * uniform01(sd, kCut, i));
+                keep = 1.0 - std::min(1.0, weight) * (1.0 - keep);
+                if (keep >= 1.0) break;
+                kernels::segmentLengths(px, py, pz, n, seg);  // computed once
+                double L = 0.0;
+                for (std::size_t j = 1; j < n; ++j) L += seg[j];
+                const double target = keep * L;
+                double acc = 0.0;
+                std::size_t j = 1;
+                double u = 1.0;
+                for (; j < n; ++j) {
+                    const double sj = seg[j];
+                    if (acc + sj >= target) {
+                        u = sj > 0.0 ? (target - acc) / sj : 0.0;
+                        break;
+                    }
+                    acc += sj;
+                }
+                if (j >= n) break;  // rounding: nothing to cut
+                // The new tip lies u of the way along segment (j-1, j); every per-point
+                // quantity of the tip is interpolated the same way.
+                auto lerp = [u](const auto& x0, const auto& x1) { return x0 + u * (x1 - x0); };
+                store3(v, Work::kPx, j, lerp(load3(v, Work::kPx, j - 1), load3(v, Work::kPx, j)));
+                if (haveFrame) {
+                    const Vec3 T = glm::normalize(
+                        lerp(load3(v, Work::kTx, j - 1), load3(v, Work::kTx, j)));
+                    const Vec3 nn = lerp(load3(v, Work::kNx, j - 1), load3(v, Work::kNx, j));
+                    const Vec3 N = glm::normalize(nn - glm::dot(nn, T) * T);
+                    store3(v, Work::kTx, j, T);
+                    store3(v, Work::kNx, j, N);
+                    store3(v, Work::kQx, j, glm::cross(T, N));
+                }
+                S[j] = lerp(S[j - 1], S[j]);
+                t[j] = lerp(t[j - 1], t[j]);
+                const double jIndex = j + 1 == n ? tipIndex : double(j);
+                tipIndex = double(j - 1) + u * (jIndex - double(j - 1));
+                dstW[j] = float(dstW[j - 1] + u * (dstW[j] - dstW[j - 1]));
+                n = j + 1;
+                break;
+            }
+            }
+        }
+        run.counts[i] = int64_t(n);
+        pos += int64_t(n);
+        for (std::size_t j = 0; j < n; ++j) {
+            dst[3 * j] = float(px[j]);
+            dst[3 * j + 1] = float(py[j]);
+            dst[3 * j + 2] = float(pz[j]);
+        }
+    }
+}
+
+using ChunkFn = void (*)(const StyleRun&, std::size_t, std::size_t);
+
+void styleChunkBaseline(const StyleRun& run, std::size_t b0, std::size_t e0)
+{
+    styleChunkBody<internal::kernels::HashMode::Scalar>(run, b0, e0);
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define HAIRMESH_STYLE_DISPATCH 1
+// The same code for wider vectors; no FMA (the results stay those of the baseline).
+__attribute__((target("avx2"), flatten)) void styleChunkAvx2(const StyleRun& run, std::size_t b0,
+                                                             std::size_t e0)
+{
+    styleChunkBody<internal::kernels::HashMode::Split>(run, b0, e0);
+}
+__attribute__((target("avx512f,avx512dq,avx512vl"), flatten)) void
+styleChunkAvx512(const StyleRun& run, std::size_t b0, std::size_t e0)
+{
+    styleChunkBody<internal::kernels::HashMode::Lanes>(run, b0, e0);
+}
+#endif
+
+// The widest instruction set this CPU has; HAIRMESH_STYLE_ISA=sse2 or avx2 caps it (for tests
+// and comparisons: every choice gives the same bits).
+ChunkFn pickChunkFn()
+{
+#ifdef HAIRMESH_STYLE_DISPATCH
+    const char* cap = std::getenv("HAIRMESH_STYLE_ISA");
+    const std::string want = cap ? cap : "";
+    __builtin_cpu_init();
+    if (want != "sse2" && want != "avx2" && __builtin_cpu_supports("avx512f") &&
+        __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl"))
+        return styleChunkAvx512;
+    if (want != "sse2" && __builtin_cpu_supports("avx2")) return styleChunkAvx2;
+#endif
+    return styleChunkBaseline;
 }
 
 void validateOp(std::size_t i, const StyleOp& op)
@@ -350,6 +698,7 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
     for (const Prepared& p : ops)
         needFrame =
             needFrame || p.op->type <= StyleOpType::Noise || p.op->type == StyleOpType::Strays;
+    const BundleRefs refs = needFrame ? buildBundleRefs(ff, m, st.synthesis) : BundleRefs{};
 
     // Without a progress callback nothing can interrupt the loop below (every check is done),
     // so it styles in place; with one, into new arrays swapped in at the end, so a cancel
@@ -363,203 +712,13 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
     float* const outP = inPlace ? st.points.data() : outPoints.data();
     float* const outW = inPlace ? st.widths.data() : outWidths.data();
     std::vector<int64_t> counts(N);
-    // In place, each chunk packs its (possibly cut) strands from the chunk's first offset on:
-    // a strand never writes past its own old end, so later strands of the chunk are intact.
+    const StyleRun run{&st,      &m,   &ff,  &refs,         &ops, onlyGroup,
+                       needFrame, inPlace, outP, outW, counts.data()};
+    const ChunkFn chunkFn = pickChunkFn();
     std::mutex chunkMutex;
     std::vector<std::pair<std::size_t, std::size_t>> chunks;
     parallelChunks(N, 256, progress, 0.0, anyCut ? 0.9 : 1.0, [&](std::size_t b0, std::size_t e0) {
-        Work w;
-        int64_t pos = st.offsets[b0];
-        for (std::size_t i = b0; i < e0; ++i) {
-            const int64_t off = st.offsets[i];
-            const std::size_t n0 = std::size_t(st.offsets[i + 1] - off);
-            std::size_t n = n0;
-            const float* src = st.points.data() + 3 * off;
-            const float* srcW = st.widths.data() + off;
-            const int64_t at = inPlace ? pos : off;
-            float* dst = outP + 3 * at;
-            float* dstW = outW + at;
-            counts[i] = int64_t(n);
-            if (!inGroup(st, i, onlyGroup) || n < 2) {
-                if (dst != src) {  // forward copies: dst is never after src
-                    std::copy(src, src + 3 * n, dst);
-                    std::copy(srcW, srcW + n, dstW);
-                }
-                pos += int64_t(n);
-                continue;
-            }
-            w.base.resize(n);
-            for (std::size_t j = 0; j < n; ++j)
-                w.base[j] = Vec3(src[3 * j], src[3 * j + 1], src[3 * j + 2]);
-            w.P = w.base;
-            if (dstW != srcW) std::copy(srcW, srcW + n, dstW);
-            StrandFrame& F = w.frame;
-            strandArcLength(F, w.base.data(), n);
-            bool haveFrame = false;
-            double tipIndex = double(n - 1);  // base index of the (possibly cut) tip
-            for (const Prepared& p : ops) {
-                const StyleOp& op = *p.op;
-                const double weight = op.amount * maskWeight(p, st, i);
-                if (weight == 0.0) continue;
-                const uint64_t sd = p.seed;
-                if (needFrame && !haveFrame && op.type != StyleOpType::Clump &&
-                    op.type != StyleOpType::Length && op.type != StyleOpType::Twist) {
-                    strandFrameVectors(F, ff, m, st.bundleIds[i], st.synthesis, w.base.data(), n0);
-                    if (n < n0) {  // cut before: the tip's frame at its base index
-                        const double u = tipIndex - double(n - 2);
-                        const std::size_t j = n - 1;
-                        F.T[j] = glm::normalize(F.T[j - 1] + u * (F.T[j] - F.T[j - 1]));
-                        Vec3 nn = F.N[j - 1] + u * (F.N[j] - F.N[j - 1]);
-                        F.N[j] = glm::normalize(nn - glm::dot(nn, F.T[j]) * F.T[j]);
-                        F.B[j] = glm::cross(F.T[j], F.N[j]);
-                    }
-                    haveFrame = true;
-                }
-                w.a.resize(n);
-                evaluateRamp(p.ramp, F.t.data(), n, weight, w.a.data());
-                switch (op.type) {
-                case StyleOpType::Curl: {
-                    const double r =
-                        op.radius * (1.0 + op.variation * (2.0 * uniform01(sd, kRadius, i) - 1.0));
-                    const double f =
-                        op.frequency *
-                        (1.0 + op.variation * (2.0 * uniform01(sd, kFrequency, i) - 1.0));
-                    const double ph = kTwoPi * uniform01(sd, kPhase, i);
-                    for (std::size_t j = 0; j < n; ++j) {
-                        double sn, cs;
-                        fastSinCos(kTwoPi * f * F.s[j] + ph, sn, cs);
-                        const double ar = w.a[j] * r;
-                        w.P[j] += (ar * cs) * F.N[j] + (ar * sn) * F.B[j];
-                    }
-                    break;
-                }
-                case StyleOpType::Wave: {
-                    const double A = op.amplitude *
-                                     (1.0 + op.variation * (2.0 * uniform01(sd, kRadius, i) - 1.0));
-                    const double f =
-                        op.frequency *
-                        (1.0 + op.variation * (2.0 * uniform01(sd, kFrequency, i) - 1.0));
-                    const double ph = kTwoPi * uniform01(sd, kPhase, i);
-                    const double psi =
-                        (op.angle + op.angleVariation * (2.0 * uniform01(sd, kAngle, i) - 1.0)) *
-                        (kTwoPi / 360.0);
-                    const double cp = std::cos(psi), sp = std::sin(psi);
-                    for (std::size_t j = 0; j < n; ++j) {
-                        double sn, cs;
-                        fastSinCos(kTwoPi * f * F.s[j] + ph, sn, cs);
-                        const double d = w.a[j] * A * sn;
-                        w.P[j] += (d * cp) * F.N[j] + (d * sp) * F.B[j];
-                    }
-                    break;
-                }
-                case StyleOpType::Frizz:
-                case StyleOpType::Strays:
-                case StyleOpType::Noise: {
-                    if (op.type == StyleOpType::Strays && !(uniform01(sd, kStray, i) < op.fraction))
-                        break;
-                    const bool three = op.type == StyleOpType::Noise;
-                    w.x.resize(n);
-                    for (std::size_t j = 0; j < n; ++j) w.x[j] = F.s[j] * op.frequency;
-                    w.nx.assign(n, 0.0);
-                    w.ny.assign(n, 0.0);
-                    if (three) w.nz.assign(n, 0.0);
-                    const uint64_t ss = hash3(sd, kNoiseSeed, i);
-                    const double c = three ? op.correlation : 0.0;
-                    const double own = std::sqrt(1.0 - c), shared = std::sqrt(c);
-                    const uint64_t bs = hash3(sd, kBundleNoise, uint64_t(st.bundleIds[i]));
-                    if (own > 0.0) {
-                        addFractalNoise(w.nx.data(), w.ny.data(), w.x.data(), n, ss, 0, op.octaves,
-                                        op.lacunarity, op.gain, own);
-                        if (three)
-                            addFractalNoise(w.nz.data(), nullptr, w.x.data(), n, ss, 1, op.octaves,
-                                            op.lacunarity, op.gain, own);
-                    }
-                    if (shared > 0.0) {
-                        addFractalNoise(w.nx.data(), w.ny.data(), w.x.data(), n, bs, 0, op.octaves,
-                                        op.lacunarity, op.gain, shared);
-                        addFractalNoise(w.nz.data(), nullptr, w.x.data(), n, bs, 1, op.octaves,
-                                        op.lacunarity, op.gain, shared);
-                    }
-                    for (std::size_t j = 0; j < n; ++j) {
-                        const double A = w.a[j] * op.amplitude;
-                        w.P[j] += (A * w.nx[j]) * F.N[j] + (A * w.ny[j]) * F.B[j];
-                    }
-                    if (three)
-                        for (std::size_t j = 0; j < n; ++j)
-                            w.P[j] += (w.a[j] * op.amplitude * w.nz[j]) * F.T[j];
-                    break;
-                }
-                case StyleOpType::Clump: {
-                    if (!loadCentre(w, *p.centres, i, n, tipIndex)) break;
-                    const double tk = op.tightness, spread = op.tipSpread;
-                    for (std::size_t j = 0; j < n; ++j) {
-                        const double c = std::min(1.0, w.a[j] * tk) * (1.0 - spread * F.t[j]);
-                        w.P[j] += c * (w.C[j] - w.P[j]);
-                    }
-                    break;
-                }
-                case StyleOpType::Twist: {
-                    if (!loadCentre(w, *p.centres, i, n, tipIndex)) break;
-                    for (std::size_t j = 0; j < n; ++j) {
-                        Vec3 d = w.C[std::min(n - 1, j + 1)] - w.C[j > 0 ? j - 1 : 0];
-                        double dl = std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
-                        if (!(dl > 0.0)) continue;
-                        const double th = kTwoPi * op.turns * w.a[j];
-                        w.P[j] = w.C[j] + rotateAbout(w.P[j] - w.C[j], d / dl, th);
-                    }
-                    break;
-                }
-                case StyleOpType::Length: {
-                    double keep = op.fraction * (1.0 - op.variation * uniform01(sd, kCut, i));
-                    keep = 1.0 - std::min(1.0, weight) * (1.0 - keep);
-                    if (keep >= 1.0) break;
-                    w.x.resize(n);  // segment lengths, computed once
-                    double L = 0.0;
-                    for (std::size_t j = 1; j < n; ++j) {
-                        w.x[j] = glm::length(w.P[j] - w.P[j - 1]);
-                        L += w.x[j];
-                    }
-                    const double target = keep * L;
-                    double acc = 0.0;
-                    std::size_t j = 1;
-                    double u = 1.0;
-                    for (; j < n; ++j) {
-                        const double seg = w.x[j];
-                        if (acc + seg >= target) {
-                            u = seg > 0.0 ? (target - acc) / seg : 0.0;
-                            break;
-                        }
-                        acc += seg;
-                    }
-                    if (j >= n) break;  // rounding: nothing to cut
-                    // The new tip lies u of the way along segment (j-1, j); every per-point
-                    // quantity of the tip is interpolated the same way.
-                    auto lerp = [u](const auto& a, const auto& b) { return a + u * (b - a); };
-                    w.P[j] = lerp(w.P[j - 1], w.P[j]);
-                    if (haveFrame) {
-                        F.T[j] = glm::normalize(lerp(F.T[j - 1], F.T[j]));
-                        F.N[j] = lerp(F.N[j - 1], F.N[j]);
-                        F.N[j] = glm::normalize(F.N[j] - glm::dot(F.N[j], F.T[j]) * F.T[j]);
-                        F.B[j] = glm::cross(F.T[j], F.N[j]);
-                    }
-                    F.s[j] = lerp(F.s[j - 1], F.s[j]);
-                    F.t[j] = lerp(F.t[j - 1], F.t[j]);
-                    const double jIndex = j + 1 == n ? tipIndex : double(j);
-                    tipIndex = double(j - 1) + u * (jIndex - double(j - 1));
-                    dstW[j] = float(dstW[j - 1] + u * (dstW[j] - dstW[j - 1]));
-                    n = j + 1;
-                    break;
-                }
-                }
-            }
-            counts[i] = int64_t(n);
-            pos += int64_t(n);
-            for (std::size_t j = 0; j < n; ++j) {
-                dst[3 * j] = float(w.P[j].x);
-                dst[3 * j + 1] = float(w.P[j].y);
-                dst[3 * j + 2] = float(w.P[j].z);
-            }
-        }
+        chunkFn(run, b0, e0);
         if (inPlace) {
             std::lock_guard<std::mutex> lock(chunkMutex);
             chunks.emplace_back(b0, e0);

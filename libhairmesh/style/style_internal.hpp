@@ -52,6 +52,15 @@ void strandArcLength(StrandFrame& f, const Vec3* points, std::size_t count);
 void strandFrameVectors(StrandFrame& f, const FaceFrames& ff, const MeshData& m, int32_t bundle,
                         const SynthesisOptions& o, const Vec3* points, std::size_t count);
 
+// R of strandFrameVectors (the face references interpolated at the layer parameter) at the
+// points of each bundle's synthesis layout, shared by the bundle's strands: bundle b's values
+// are [offset[b], offset[b + 1]) of x, y, z.
+struct BundleRefs {
+    std::vector<int64_t> offset;
+    std::vector<double> x, y, z;
+};
+BundleRefs buildBundleRefs(const FaceFrames& ff, const MeshData& m, const SynthesisOptions& o);
+
 // Rotate v about the unit axis a by angle (Rodrigues).
 inline Vec3 rotateAbout(const Vec3& v, const Vec3& a, double angle)
 {
