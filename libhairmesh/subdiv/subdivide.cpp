@@ -24,8 +24,10 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -68,13 +70,34 @@ template <class T> void reserveLarge(std::vector<T>& v, std::size_t n)
 // on a layer performs the very operations Interpolate would (set to zero, then add weight times
 // value, in the same order), so the positions are bitwise those of PrimvarRefiner, while the
 // weights are computed once per run instead of once per layer.
+// An internal array that is written before it is read: no zero-filling, an inlined append.
+template <class T> struct Buffer {
+    std::unique_ptr<T[]> data;
+    std::size_t count = 0, capacity = 0;
+    void reserve(std::size_t n)
+    {
+        if (n <= capacity) return;
+        std::unique_ptr<T[]> grown(new T[n]);
+        std::copy(data.get(), data.get() + count, grown.get());
+        data = std::move(grown);
+        capacity = n;
+    }
+    void push(T v)
+    {
+        if (count == capacity) reserve(std::max<std::size_t>(1024, 2 * capacity));
+        data[count++] = v;
+    }
+    std::size_t size() const { return count; }
+    T operator[](std::size_t i) const { return data[i]; }
+};
+
 struct Stencils {
-    std::vector<int32_t> start; // per stencil, + 1: its terms
-    std::vector<int32_t> child; // per stencil: the child vertex it computes
-    std::vector<int32_t> term;  // base vertex l, or ~c for child c
-    std::vector<double> weight; // per term
-    int32_t split = 0;          // stencils before split read no children; later ones only
-                                // children before split (else split is 0 and replay is serial)
+    Buffer<int32_t> start; // per stencil, + 1: its terms
+    Buffer<int32_t> child; // per stencil: the child vertex it computes
+    Buffer<int32_t> term;  // base vertex l, or ~c for child c
+    Buffer<double> weight; // per term
+    int32_t split = 0;     // stencils before split read no children; later ones only
+                           // children before split (else split is 0 and replay is serial)
 };
 
 struct RecordSource {
@@ -86,18 +109,18 @@ struct RecordTarget {
     int32_t c;
     void Clear(void* = nullptr)
     {
-        s->start.push_back(int32_t(s->term.size()));
-        s->child.push_back(c);
+        s->start.push(int32_t(s->term.size()));
+        s->child.push(c);
     }
     void AddWithWeight(const RecordSource& x, double w)
     {
-        s->term.push_back(x.l);
-        s->weight.push_back(w);
+        s->term.push(x.l);
+        s->weight.push(w);
     }
     void AddWithWeight(const RecordTarget& x, double w)
     {
-        s->term.push_back(~x.c);
-        s->weight.push_back(w);
+        s->term.push(~x.c);
+        s->weight.push(w);
     }
 };
 
@@ -171,21 +194,24 @@ struct BlockPlaces {
     std::ptrdiff_t freshStride = 0;
     Vec3* scratch = nullptr; // scratch s at scratch + s * n
 
-    Places local(Vec3* base, int32_t l) const
+    template <bool InPlace> Places local(Vec3* base, int32_t l) const
     {
-        if (!ids0) {
+        if (!InPlace) {
             Vec3* p = base + std::ptrdiff_t(l) * n;
             return {p, p + 1, 1};
         }
-        return {base + ids0[l], ids1 ? base + ids1[l] : base + ids0[l], stride};
+        return {base + ids0[l], base + ids1[l], stride};
     }
-    Places base(int32_t l) const { return local(const_cast<Vec3*>(source), l); }
-    Places child(int32_t c) const
+    template <bool InPlace> Places base(int32_t l) const
+    {
+        return local<InPlace>(const_cast<Vec3*>(source), l);
+    }
+    template <bool InPlace> Places child(int32_t c) const
     {
         const ChildSlot s = slots[c];
         switch (s.kind) {
         case Slot::Old:
-            return local(old, s.index);
+            return local<InPlace>(old, s.index);
         case Slot::New:
             return {fresh + s.index, fresh + s.index + freshStride, freshStride};
         default: {
@@ -201,7 +227,8 @@ constexpr int32_t kBlockLayers = 8;
 
 // Stencils [q0, q1) of a run on the N layers of one block (N known to the compiler, so the
 // accumulators stay in registers).
-template <int32_t N> void replayN(const Stencils& st, const BlockPlaces& g, int32_t q0, int32_t q1)
+template <int32_t N, bool InPlace>
+void replayN(const Stencils& st, const BlockPlaces& g, int32_t q0, int32_t q1)
 {
     Vec3 acc[N];
     for (int32_t q = q0; q < q1; ++q) {
@@ -210,38 +237,47 @@ template <int32_t N> void replayN(const Stencils& st, const BlockPlaces& g, int3
         for (int32_t t = st.start[q]; t < st.start[q + 1]; ++t) {
             const int32_t x = st.term[t];
             const double w = st.weight[t];
-            const Places p = x >= 0 ? g.base(x) : g.child(~x);
+            const Places p = x >= 0 ? g.base<InPlace>(x) : g.child<InPlace>(~x);
             acc[0] += w * *p.first;
             for (int32_t i = 1; i < N; ++i)
                 acc[i] += w * p.rest[(i - 1) * p.stride];
         }
-        const Places o = g.child(st.child[q]);
+        const Places o = g.child<InPlace>(st.child[q]);
         *o.first = acc[0];
         for (int32_t i = 1; i < N; ++i)
             o.rest[(i - 1) * o.stride] = acc[i];
     }
 }
 
-void replay(const Stencils& st, const BlockPlaces& g, int32_t q0, int32_t q1)
+template <bool InPlace>
+void replayIn(const Stencils& st, const BlockPlaces& g, int32_t q0, int32_t q1)
 {
     switch (g.n) {
     case 1:
-        return replayN<1>(st, g, q0, q1);
+        return replayN<1, InPlace>(st, g, q0, q1);
     case 2:
-        return replayN<2>(st, g, q0, q1);
+        return replayN<2, InPlace>(st, g, q0, q1);
     case 3:
-        return replayN<3>(st, g, q0, q1);
+        return replayN<3, InPlace>(st, g, q0, q1);
     case 4:
-        return replayN<4>(st, g, q0, q1);
+        return replayN<4, InPlace>(st, g, q0, q1);
     case 5:
-        return replayN<5>(st, g, q0, q1);
+        return replayN<5, InPlace>(st, g, q0, q1);
     case 6:
-        return replayN<6>(st, g, q0, q1);
+        return replayN<6, InPlace>(st, g, q0, q1);
     case 7:
-        return replayN<7>(st, g, q0, q1);
+        return replayN<7, InPlace>(st, g, q0, q1);
     default:
-        return replayN<8>(st, g, q0, q1);
+        return replayN<8, InPlace>(st, g, q0, q1);
     }
+}
+
+void replay(const Stencils& st, const BlockPlaces& g, int32_t q0, int32_t q1)
+{
+    if (g.ids0)
+        replayIn<true>(st, g, q0, q1);
+    else
+        replayIn<false>(st, g, q0, q1);
 }
 
 struct LevelResult {
@@ -273,6 +309,9 @@ void numberEntries(Run& run, const Run* below, const MeshData& m, const std::vec
     run.edgeEntry.assign(run.faceVerts.size(), -1);
     // The split corners of layer k0 (face corner i stands for edge i), in numbering order.
     std::vector<int32_t> corner, lo, hi;
+    corner.reserve(run.faceVerts.size());
+    lo.reserve(run.faceVerts.size());
+    hi.reserve(run.faceVerts.size());
     for (int32_t b : active) {
         if (m.tip[b] < k0) continue;
         const int32_t df = descFace[m.faceOffset[b] + k0];
@@ -280,13 +319,15 @@ void numberEntries(Run& run, const Run* below, const MeshData& m, const std::vec
         const int32_t* fv = run.faceVerts.data() + run.faceStart[df];
         for (int32_t i = 0; i < a; ++i) {
             if (!split[edgeOffset[b] + i]) continue;
+            const int32_t u = fv[i], w = fv[i + 1 == a ? 0 : i + 1];
             corner.push_back(run.faceStart[df] + i);
-            lo.push_back(std::min(fv[i], fv[(i + 1) % a]));
-            hi.push_back(std::max(fv[i], fv[(i + 1) % a]));
+            lo.push_back(std::min(u, w));
+            hi.push_back(std::max(u, w));
         }
     }
-    // first[e]: the first split corner with e's end vertices (buckets by the lower vertex,
-    // sorted by the higher one; stable, so the first in numbering order leads).
+    // first[e]: the first split corner with e's end vertices (buckets by the lower vertex, in
+    // numbering order, so the first match in e's bucket is that corner; buckets hold a vertex's
+    // edges, a handful).
     const int32_t E = int32_t(corner.size());
     std::vector<int32_t> bucketStart(std::size_t(run.localVertex.size()) + 1, 0), bucket(E),
         first(E);
@@ -299,19 +340,17 @@ void numberEntries(Run& run, const Run* below, const MeshData& m, const std::vec
         for (int32_t e = 0; e < E; ++e)
             bucket[fill[lo[e]]++] = e;
     }
-    for (std::size_t l = 0; l + 1 < bucketStart.size(); ++l) {
-        int32_t* q0 = bucket.data() + bucketStart[l];
-        int32_t* q1 = bucket.data() + bucketStart[l + 1];
-        if (q1 - q0 > 16) {
-            std::stable_sort(q0, q1, [&](int32_t x, int32_t y) { return hi[x] < hi[y]; });
-        } else {
-            for (int32_t* q = q0 + 1; q < q1; ++q) // insertion sort, stable
-                for (int32_t* t = q; t > q0 && hi[t[-1]] > hi[*t]; --t)
-                    std::swap(t[-1], t[0]);
-        }
-        for (int32_t* q = q0; q < q1; ++q)
-            first[*q] = (q > q0 && hi[q[-1]] == hi[*q]) ? first[q[-1]] : *q;
+    for (int32_t e = 0; e < E; ++e) {
+        const int32_t* q = bucket.data() + bucketStart[lo[e]];
+        while (hi[*q] != hi[e]) // stops at e itself at the latest
+            ++q;
+        first[e] = *q;
     }
+    const std::size_t entries = run.vertsPerFace.size() + std::size_t(E);
+    run.entryBundle.reserve(entries);
+    run.entryEdge.reserve(entries);
+    run.entrySmooth.reserve(entries);
+    if (below) run.parentBelow.reserve(entries);
 
     int32_t e = 0;
     for (int32_t b : active) {
@@ -366,13 +405,18 @@ void buildRefiner(Run& run, bool loop)
 
     Stencils& st = run.stencils;
     const std::size_t children = std::size_t(run.refiner->GetLevel(1).GetNumVertices());
-    reserveLarge(st.term, 8 * children);
-    reserveLarge(st.weight, 8 * children);
+    // Terms: face points read their face's vertices, edge points their two vertices and the
+    // faces' points or vertices, vertex points themselves and their edges' and faces' neighbours.
+    const Far::TopologyLevel& base = run.refiner->GetLevel(0);
+    const std::size_t faceVerts = std::size_t(base.GetNumFaceVertices());
+    const std::size_t edges = std::size_t(base.GetNumEdges());
+    st.term.reserve(3 * faceVerts + 4 * edges + std::size_t(base.GetNumVertices()));
+    st.weight.reserve(st.term.capacity);
     st.start.reserve(children + 1);
     st.child.reserve(children);
     RecordTargets targets{&st};
     Far::PrimvarRefinerReal<double>(*run.refiner).Interpolate(1, RecordSources(), targets);
-    st.start.push_back(int32_t(st.term.size()));
+    st.start.push(int32_t(st.term.size()));
     // Stencils before the first one that reads a child compute every child read.
     const int32_t S = int32_t(st.child.size());
     std::vector<int32_t> order(children, S);
@@ -701,42 +745,32 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
                             const Run& run = runs[runOf[k]];
                             const int32_t df = descFace[m.faceOffset[b] + run.k0];
                             const int32_t* ee = run.edgeEntry.data() + run.faceStart[df];
+                            const int32_t* f = m.face(b, k);
+                            int32_t* o = out + int64_t(k) * ca;
+                            const int64_t childStride = int64_t(n + 1) * ca;
+                            if (!loop) {
+                                const int32_t base = newStart[k];
+                                const int32_t fp = base + run.faceEntry[df];
+                                int32_t prev = base + ee[a - 1];
+                                for (int32_t c = 0; c < a; ++c, o += childStride) {
+                                    const int32_t next = base + ee[c];
+                                    o[0] = f[c];
+                                    o[1] = next;
+                                    o[2] = fp;
+                                    o[3] = prev;
+                                    prev = next;
+                                }
+                                continue;
+                            }
                             for (int32_t i = 0; i < a; ++i)
                                 ev[i] = newStart[k] + ee[i];
-                            const int32_t fp = loop ? -1 : newStart[k] + run.faceEntry[df];
-                            const int32_t* f = m.face(b, k);
-                            for (int32_t c = 0; c < children; ++c) {
-                                int32_t* o = out + (int64_t(c) * (n + 1) + k) * ca;
-                                if (loop) {
-                                    switch (c) {
-                                    case 0:
-                                        o[0] = f[0];
-                                        o[1] = ev[0];
-                                        o[2] = ev[2];
-                                        break;
-                                    case 1:
-                                        o[0] = f[1];
-                                        o[1] = ev[1];
-                                        o[2] = ev[0];
-                                        break;
-                                    case 2:
-                                        o[0] = f[2];
-                                        o[1] = ev[2];
-                                        o[2] = ev[1];
-                                        break;
-                                    default:
-                                        o[0] = ev[0];
-                                        o[1] = ev[1];
-                                        o[2] = ev[2];
-                                        break;
-                                    }
-                                } else {
-                                    o[0] = f[c];
-                                    o[1] = ev[c];
-                                    o[2] = fp;
-                                    o[3] = ev[c == 0 ? a - 1 : c - 1];
-                                }
-                            }
+                            // Loop: (c0,E01,E20), (c1,E12,E01), (c2,E20,E12), (E01,E12,E20).
+                            const int32_t tri[4][3] = {{f[0], ev[0], ev[2]},
+                                                       {f[1], ev[1], ev[0]},
+                                                       {f[2], ev[2], ev[1]},
+                                                       {ev[0], ev[1], ev[2]}};
+                            for (int32_t c = 0; c < children; ++c, o += childStride)
+                                std::copy(tri[c], tri[c] + 3, o);
                         }
                     } else {
                         d->arity[r.bundleOffsets[b]] = a + splitCount[b];
@@ -766,17 +800,6 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
                 r.faceMap[m.faceOffset[b] + k] = first + k;
         }
     };
-    tbb::parallel_invoke(refineRuns, [&] {
-        numberVertices();
-        tbb::parallel_invoke(vertexArrays, parentsAndLayers, [&] {
-            bundlesAndCorners();
-            if (alongside) alongside(r);
-        });
-    });
-    tbb::parallel_for(std::size_t(0), runs.size(), [&](std::size_t ri) {
-        if (runs[ri].refiner) assignSlots(runs[ri], m, descFace);
-    });
-
     // Positions: per run, its layers in blocks of up to kBlockLayers, each block replaying the
     // run's stencils (in parallel over stencils: first those that read no children, then the
     // rest). Every write has a fixed place and the arithmetic does not depend on the blocks,
@@ -817,10 +840,8 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
                 };
                 if (c0 > run.k0) idsOn(c0, ids0);
                 g.ids0 = c0 > run.k0 ? ids0.data() : run.localVertex.data();
-                if (n > 1) {
-                    idsOn(c0 + 1, ids1);
-                    g.ids1 = ids1.data();
-                }
+                if (n > 1) idsOn(c0 + 1, ids1);
+                g.ids1 = n > 1 ? ids1.data() : g.ids0;
                 g.stride = n > 2 ? run.step[c0 + 2 - run.k0] : 1;
                 g.source = m.positions.data();
                 g.old = d->positions.data();
@@ -876,7 +897,37 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
             }
         }
     };
-    tbb::parallel_for(std::size_t(0), blocks.size(), [&](std::size_t q) { positions(blocks[q]); });
+    auto replayAll = [&] {
+        tbb::parallel_for(std::size_t(0), runs.size(), [&](std::size_t ri) {
+            if (runs[ri].refiner) assignSlots(runs[ri], m, descFace);
+        });
+        tbb::parallel_for(std::size_t(0), blocks.size(),
+                          [&](std::size_t q) { positions(blocks[q]); });
+    };
+
+    // The tasks: OpenSubdiv refines and records while the new vertices are numbered; then the
+    // topology is assembled, and the positions replayed as soon as both the stencils and the
+    // position array are there.
+    tbb::task_group tasks;
+    std::atomic<int> pending{2};
+    auto ready = [&] {
+        if (--pending == 0) tasks.run(replayAll);
+    };
+    tasks.run([&] {
+        refineRuns();
+        ready();
+    });
+    tasks.run([&] {
+        numberVertices();
+        tasks.run(parentsAndLayers);
+        tasks.run([&] {
+            bundlesAndCorners();
+            if (alongside) alongside(r);
+        });
+        vertexArrays();
+        ready();
+    });
+    tasks.wait();
     return r;
 }
 
