@@ -4,10 +4,12 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include <glm/common.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -54,9 +56,15 @@ void checkFinite(const HairMesh& mesh)
 {
     Span<const Vec3> pos = mesh.positions();
     const std::size_t V = pos.size();
-    std::size_t bad = V;
-    for (std::size_t v = 0; v < V; ++v)
-        if (!std::isfinite(pos[v].x) || !std::isfinite(pos[v].y) || !std::isfinite(pos[v].z)) { bad = v; break; }
+    // The lowest bad vertex, whatever the threads (a parallel minimum).
+    const std::size_t bad = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, V, 8192), V,
+        [&](const tbb::blocked_range<std::size_t>& r, std::size_t found) {
+            for (std::size_t v = r.begin(); v != r.end() && v < found; ++v)
+                if (!std::isfinite(pos[v].x) || !std::isfinite(pos[v].y) || !std::isfinite(pos[v].z)) return v;
+            return found;
+        },
+        [](std::size_t a, std::size_t b) { return std::min(a, b); });
     if (bad < V) {
         std::ostringstream s;
         s << "relax: vertex " << bad << " has a non-finite position (" << pos[bad].x << ", " << pos[bad].y
@@ -133,17 +141,18 @@ SolveResult solveWith(const SystemPtr& sys, bool reused, double assembleSeconds,
     std::vector<double>& X = ws.X;
     X.resize(3 * n + 1);  // + 1: padding for the AVX2 product (ctl.paddedX)
     rhsOf(s, pos, origin, B);
-    for (std::size_t i = 0; i < n; ++i) {
+    // Rows one after another cost a millisecond a pass at 100k rows: these passes are parallel.
+    auto forRows = [n](auto&& f) {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t i = r.begin(); i != r.end(); ++i) f(i);
+        });
+    };
+    forRows([&](std::size_t i) {
         const Vec3 p = pos[s.freeVertices[i]] - origin;
-        if (o.warmStart || !(o.axes & AxisX)) X[3 * i] = p.x;
-        if (o.warmStart || !(o.axes & AxisY)) X[3 * i + 1] = p.y;
-        if (o.warmStart || !(o.axes & AxisZ)) X[3 * i + 2] = p.z;
-        if (!o.warmStart) {
-            if (o.axes & AxisX) X[3 * i] = 0.0;
-            if (o.axes & AxisY) X[3 * i + 1] = 0.0;
-            if (o.axes & AxisZ) X[3 * i + 2] = 0.0;
-        }
-    }
+        const bool keep[3] = {o.warmStart || !(o.axes & AxisX), o.warmStart || !(o.axes & AxisY),
+                              o.warmStart || !(o.axes & AxisZ)};
+        for (int k = 0; k < 3; ++k) X[3 * i + k] = keep[k] ? p[k] : 0.0;
+    });
     internal::PcgControl ctl;
     ctl.tolerance = o.tolerance;
     ctl.maxIterations = o.maxIterations;
@@ -164,11 +173,14 @@ SolveResult solveWith(const SystemPtr& sys, bool reused, double assembleSeconds,
     ctl.workspace = &ws;
     ctl.paddedX = true;
     res.state = internal::blockPcg(s, B.data(), X.data(), o.axes, ctl);
-    for (double v : X)
-        if (!std::isfinite(v))
-            throw Error(ErrorCode::Unknown, "relax: the solve produced non-finite values; the mesh is unchanged");
+    std::atomic<bool> finite{true};
+    forRows([&](std::size_t i) {
+        if (!std::isfinite(X[3 * i]) || !std::isfinite(X[3 * i + 1]) || !std::isfinite(X[3 * i + 2])) finite = false;
+    });
+    if (!finite)
+        throw Error(ErrorCode::Unknown, "relax: the solve produced non-finite values; the mesh is unchanged");
     Span<Vec3> out = mesh.positions();
-    for (std::size_t i = 0; i < n; ++i) out[s.freeVertices[i]] = origin + Vec3(X[3 * i], X[3 * i + 1], X[3 * i + 2]);
+    forRows([&](std::size_t i) { out[s.freeVertices[i]] = origin + Vec3(X[3 * i], X[3 * i + 1], X[3 * i + 2]); });
     res.solveSeconds = seconds(t0, std::chrono::steady_clock::now());
     return res;
 }
