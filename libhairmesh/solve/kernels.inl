@@ -47,10 +47,14 @@ inline void rowTimes(const int64_t* rowPtr, const int32_t* cols, const V* vals, 
 #ifdef HM_KERNELS_AVX2
         // x, y, z (and the next row's x, ignored) in one register.
         __m256d a[4] = {_mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd()};
-        for (; k + 3 < e; k += 4)
+        for (; k + 3 < e; k += 4) {
+            // Four values converted at once, each spread over a register by a lane permute.
+            const __m256d v = values4(vals + k);
+            const __m256d w[4] = {_mm256_permute4x64_pd(v, 0x00), _mm256_permute4x64_pd(v, 0x55),
+                                  _mm256_permute4x64_pd(v, 0xAA), _mm256_permute4x64_pd(v, 0xFF)};
             for (int j = 0; j < 4; ++j)
-                a[j] = _mm256_add_pd(a[j], _mm256_mul_pd(_mm256_set1_pd(double(vals[k + j])),
-                                                         _mm256_loadu_pd(P + std::size_t(cols[k + j]) * 3)));
+                a[j] = _mm256_add_pd(a[j], _mm256_mul_pd(w[j], _mm256_loadu_pd(P + std::size_t(cols[k + j]) * 3)));
+        }
         for (int j = 0; k < e; ++k, ++j)
             a[j] = _mm256_add_pd(a[j], _mm256_mul_pd(_mm256_set1_pd(double(vals[k])),
                                                      _mm256_loadu_pd(P + std::size_t(cols[k]) * 3)));
