@@ -4,6 +4,7 @@
 
 #include <hairmesh/hairmesh.hpp>
 #include <hairmesh/subdiv.hpp>
+#include <hairmesh/topology.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -575,6 +576,86 @@ TEST_CASE("subdivision gives the same mesh with one thread and with all")
     setMaxThreads(threads);
     subdivideAll(b, SubdivScheme::CatmullClark, 2);
     CHECK(a.hash() == b.hash());
+}
+
+// Layers are refined once per run of copies and their positions computed several layers at a
+// time, in place when ids step uniformly (Face Extrude) and through buffers otherwise (after a
+// layer insert); every layer must still follow the rules on its own.
+TEST_CASE("Catmull-Clark on a long run of layers follows the rules on every layer")
+{
+    HairMesh m = gridMesh(5, 4);
+    addLayers(m, 11); // 12 layers, one run: more layers than one pass takes
+    for (int variant = 0; variant < 2; ++variant) {
+        HairMesh before = m;
+        if (variant == 1) {
+            // New ids in the middle of the run's layers: not a uniform step any more.
+            std::vector<int32_t> one = {3 * 12 + 5}; // bundle 3, layer 5
+            layerInsert(before, one);
+        }
+        HairMesh after = before;
+        SubdivBundleMap bmap;
+        subdivideAll(after, SubdivScheme::CatmullClark, 1, &bmap);
+        requireValid(after);
+        std::vector<Vec3> P(before.positions().begin(), before.positions().end());
+        const auto pos = after.positions();
+        for (int32_t k = 0; k < before.layerCount(); ++k) {
+            LayerMesh l = layerMesh(before, k);
+            CatmullClarkRef ref = catmullClark(P, l);
+            for (std::size_t fi = 0; fi < l.faces.size(); ++fi) {
+                const auto& c = l.faces[fi];
+                for (int32_t i = 0; i < 4; ++i) {
+                    auto cf = after.bundleFace(bmap.offsets[l.bundles[fi]] + i, k);
+                    INFO("variant " << variant << ", layer " << k << ", face " << fi);
+                    REQUIRE(dist(pos[cf[0]], ref.vertexPoints[c[i]]) < kTol);
+                    REQUIRE(dist(pos[cf[1]], ref.edgePoints[edge(c[i], c[(i + 1) % 4])]) < kTol);
+                    REQUIRE(dist(pos[cf[2]], ref.facePoints[fi]) < kTol);
+                }
+            }
+        }
+    }
+}
+
+TEST_CASE("subdivision gives the same mesh and maps with 1, 2 and 3 threads")
+{
+    // A long run (in place), a renumbered one (buffers), partial selections (scratch children,
+    // midpoints) and Loop.
+    std::vector<HairMesh> meshes;
+    meshes.push_back(gridMesh(12, 9));
+    addLayers(meshes.back(), 11);
+    meshes.push_back(meshes.back());
+    {
+        std::vector<int32_t> one = {5 * 12 + 4}; // bundle 5, layer 4
+        layerInsert(meshes.back(), one);
+    }
+    const int threads = maxThreads();
+    for (std::size_t mi = 0; mi < meshes.size(); ++mi)
+        for (int part = 0; part < 2; ++part) {
+            std::vector<int32_t> sel;
+            for (int32_t b = 0; b < int32_t(meshes[mi].bundleCount()); ++b)
+                if (part == 0 || b % 5 == 0) sel.push_back(b);
+            HairMesh reference;
+            EditResult referenceMaps;
+            for (int t : {1, 2, 3}) {
+                setMaxThreads(t);
+                HairMesh m = meshes[mi];
+                EditResult r = subdivide(m, SubdivScheme::CatmullClark, sel, 1);
+                setMaxThreads(threads);
+                if (t == 1) {
+                    reference = m;
+                    referenceMaps = r;
+                    continue;
+                }
+                INFO("mesh " << mi << ", partial " << part << ", threads " << t);
+                CHECK(m.hash() == reference.hash());
+                CHECK(r.vertexMap == referenceMaps.vertexMap);
+                CHECK(r.faceMap == referenceMaps.faceMap);
+                CHECK(r.newVertices == referenceMaps.newVertices);
+                CHECK(r.newFaces == referenceMaps.newFaces);
+                CHECK(r.vertexOrigin == referenceMaps.vertexOrigin);
+                CHECK(r.faceOrigin == referenceMaps.faceOrigin);
+            }
+        }
+    setMaxThreads(threads);
 }
 
 TEST_CASE("strands grown on a subdivided mesh pass through the layer points")

@@ -35,6 +35,7 @@
 #include <limits>
 #include <memory>
 #include <new>
+#include <stdexcept>
 #include <string>
 #include <unordered_set>
 
@@ -267,8 +268,10 @@ void replayIn(const Stencils& st, const BlockPlaces& g, int32_t q0, int32_t q1)
         return replayN<6, InPlace>(st, g, q0, q1);
     case 7:
         return replayN<7, InPlace>(st, g, q0, q1);
-    default:
+    case 8:
         return replayN<8, InPlace>(st, g, q0, q1);
+    default:
+        throw std::logic_error("subdivide: a replay block of more than 8 layers");
     }
 }
 
@@ -585,27 +588,42 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
     for (std::size_t ri = 0; ri < runs.size(); ++ri) {
         Run& run = runs[ri];
         const int32_t k0 = run.k0;
+        auto checkFinite = [&](int32_t v) {
+            const Vec3& p = m.positions[v];
+            if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+                throw Error(ErrorCode::InvalidArgument, "subdivide: vertex " + std::to_string(v) +
+                                                            " has a non-finite position");
+        };
+        int32_t faceCount = 0, cornerCount = 0;
         for (int32_t b = 0; b < B; ++b) {
             if (m.tip[b] < k0 || !included[m.faceOffset[b] + k0]) continue;
             const int32_t* f = m.face(b, k0);
             for (int32_t i = 0; i < m.arity[b]; ++i)
                 local[f[i]] = 0;
+            ++faceCount;
+            cornerCount += m.arity[b];
         }
+        run.localVertex.reserve(std::size_t(layerStart[k0 + 1] - layerStart[k0]));
         for (int32_t j = layerStart[k0]; j < layerStart[k0 + 1]; ++j) {
             const int32_t v = byLayer[j];
             if (local[v] < 0) continue;
+            checkFinite(v);
             local[v] = int32_t(run.localVertex.size());
             run.localVertex.push_back(v);
         }
-        run.faceStart.push_back(0);
-        for (int32_t b = 0; b < B; ++b) {
+        run.vertsPerFace.resize(faceCount);
+        run.faceVerts.resize(cornerCount);
+        run.faceStart.resize(std::size_t(faceCount) + 1);
+        int32_t* faceVerts = run.faceVerts.data();
+        for (int32_t b = 0, df = 0, c = 0; b < B; ++b) {
             if (m.tip[b] < k0 || !included[m.faceOffset[b] + k0]) continue;
-            descFace[m.faceOffset[b] + k0] = int32_t(run.vertsPerFace.size());
-            run.vertsPerFace.push_back(m.arity[b]);
+            descFace[m.faceOffset[b] + k0] = df;
+            run.vertsPerFace[df] = m.arity[b];
+            run.faceStart[df] = c;
             const int32_t* f = m.face(b, k0);
             for (int32_t i = 0; i < m.arity[b]; ++i)
-                run.faceVerts.push_back(local[f[i]]);
-            run.faceStart.push_back(int32_t(run.faceVerts.size()));
+                faceVerts[c++] = local[f[i]];
+            run.faceStart[++df] = c;
         }
         run.step.assign(run.k1 - k0 + 1, 0);
         run.stepUniform.assign(run.k1 - k0 + 1, 1);
@@ -614,23 +632,16 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
             std::ptrdiff_t& step = run.step[k - k0];
             for (int32_t j = layerStart[k]; j < layerStart[k + 1]; ++j) {
                 const int32_t v = byLayer[j];
-                local[v] = local[m.parent[v]];
-                if (local[v] < 0) continue;
-                if (!known) step = std::ptrdiff_t(v) - m.parent[v];
+                const int32_t l = local[m.parent[v]];
+                local[v] = l;
+                if (l < 0) continue;
+                checkFinite(v);
+                const std::ptrdiff_t s = std::ptrdiff_t(v) - m.parent[v];
+                if (!known) step = s;
                 known = true;
-                if (std::ptrdiff_t(v) - m.parent[v] != step) run.stepUniform[k - k0] = 0;
+                if (s != step) run.stepUniform[k - k0] = 0;
             }
         }
-        for (int32_t k = k0; k <= run.k1; ++k)
-            for (int32_t j = layerStart[k]; j < layerStart[k + 1]; ++j) {
-                const int32_t v = byLayer[j];
-                if (local[v] < 0) continue;
-                const Vec3& p = m.positions[v];
-                if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-                    throw Error(ErrorCode::InvalidArgument, "subdivide: vertex " +
-                                                                std::to_string(v) +
-                                                                " has a non-finite position");
-            }
     }
 
     // OpenSubdiv refines the runs while the new vertices are numbered and the new topology is
@@ -811,7 +822,7 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
     for (int32_t ri = 0; ri < int32_t(runs.size()); ++ri) {
         const Run& run = runs[ri];
         const int32_t n = run.k1 - run.k0 + 1;
-        const int32_t g = run.refiner ? (n + kBlockLayers - 1) / kBlockLayers : 1;
+        const int32_t g = run.vertsPerFace.empty() ? 1 : (n + kBlockLayers - 1) / kBlockLayers;
         for (int32_t q = 0; q < g; ++q)
             blocks.push_back({ri, run.k0 + n * q / g, run.k0 + n * (q + 1) / g - 1});
     }
