@@ -588,12 +588,6 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
     for (std::size_t ri = 0; ri < runs.size(); ++ri) {
         Run& run = runs[ri];
         const int32_t k0 = run.k0;
-        auto checkFinite = [&](int32_t v) {
-            const Vec3& p = m.positions[v];
-            if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-                throw Error(ErrorCode::InvalidArgument, "subdivide: vertex " + std::to_string(v) +
-                                                            " has a non-finite position");
-        };
         int32_t faceCount = 0, cornerCount = 0;
         for (int32_t b = 0; b < B; ++b) {
             if (m.tip[b] < k0 || !included[m.faceOffset[b] + k0]) continue;
@@ -607,7 +601,6 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
         for (int32_t j = layerStart[k0]; j < layerStart[k0 + 1]; ++j) {
             const int32_t v = byLayer[j];
             if (local[v] < 0) continue;
-            checkFinite(v);
             local[v] = int32_t(run.localVertex.size());
             run.localVertex.push_back(v);
         }
@@ -625,24 +618,40 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
                 faceVerts[c++] = local[f[i]];
             run.faceStart[++df] = c;
         }
-        run.step.assign(run.k1 - k0 + 1, 0);
-        run.stepUniform.assign(run.k1 - k0 + 1, 1);
-        for (int32_t k = k0 + 1; k <= run.k1; ++k) {
-            bool known = false;
-            std::ptrdiff_t& step = run.step[k - k0];
-            for (int32_t j = layerStart[k]; j < layerStart[k + 1]; ++j) {
-                const int32_t v = byLayer[j];
-                const int32_t l = local[m.parent[v]];
-                local[v] = l;
-                if (l < 0) continue;
-                checkFinite(v);
-                const std::ptrdiff_t s = std::ptrdiff_t(v) - m.parent[v];
-                if (!known) step = s;
-                known = true;
-                if (s != step) run.stepUniform[k - k0] = 0;
+    }
+
+    // The layers above each run's first: their local numbering (through the parents), how
+    // their ids step, and finite positions (checked in layer order, before any is used).
+    auto upperLayers = [&] {
+        auto checkFinite = [&](int32_t v) {
+            const Vec3& p = m.positions[v];
+            if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+                throw Error(ErrorCode::InvalidArgument, "subdivide: vertex " + std::to_string(v) +
+                                                            " has a non-finite position");
+        };
+        for (Run& run : runs) {
+            const int32_t k0 = run.k0;
+            for (int32_t j = layerStart[k0]; j < layerStart[k0 + 1]; ++j)
+                if (local[byLayer[j]] >= 0) checkFinite(byLayer[j]);
+            run.step.assign(run.k1 - k0 + 1, 0);
+            run.stepUniform.assign(run.k1 - k0 + 1, 1);
+            for (int32_t k = k0 + 1; k <= run.k1; ++k) {
+                bool known = false;
+                std::ptrdiff_t& step = run.step[k - k0];
+                for (int32_t j = layerStart[k]; j < layerStart[k + 1]; ++j) {
+                    const int32_t v = byLayer[j];
+                    const int32_t l = local[m.parent[v]];
+                    local[v] = l;
+                    if (l < 0) continue;
+                    checkFinite(v);
+                    const std::ptrdiff_t s = std::ptrdiff_t(v) - m.parent[v];
+                    if (!known) step = s;
+                    known = true;
+                    if (s != step) run.stepUniform[k - k0] = 0;
+                }
             }
         }
-    }
+    };
 
     // OpenSubdiv refines the runs while the new vertices are numbered and the new topology is
     // assembled.
@@ -929,6 +938,7 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
         ready();
     });
     tasks.run([&] {
+        upperLayers();
         numberVertices();
         tasks.run(parentsAndLayers);
         tasks.run([&] {
