@@ -243,7 +243,9 @@ SolveSystem assemble(const MeshData& m, const std::vector<uint8_t>& externalMask
         chunkFixStart[c + 1] = chunkFixStart[c] + int64_t(chunks[c].fcols.size());
     }
     s.cols.resize(std::size_t(chunkStart[nChunks]));
-    (s.small ? s.vals8.resize(s.cols.size()) : s.valsF.resize(s.cols.size()));
+    // + 4 zero values: the AVX2 one-column product loads four values at a time, also for the
+    // last row's remainder (its masked lanes are ignored).
+    (s.small ? s.vals8.resize(s.cols.size() + 4) : s.valsF.resize(s.cols.size() + 4));
     s.fixCols.resize(std::size_t(chunkFixStart[nChunks]));
     s.fixVals.resize(s.fixCols.size());
     s.invDiag.resize(n);

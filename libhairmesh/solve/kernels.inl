@@ -27,22 +27,32 @@ inline void rowTimes(const int64_t* rowPtr, const int32_t* cols, const V* vals, 
     int64_t k = rowPtr[i];
     const int64_t e = rowPtr[i + 1];
     if (C == 1) {
-        double a[4] = {0.0, 0.0, 0.0, 0.0};
 #ifdef HM_KERNELS_AVX2
+        // Lane j sums non-zeros j mod 4; the last partial group is a masked gather, whose
+        // masked lanes add +0 (a sum that starts at +0 is never -0, so +0 changes nothing).
         __m256d acc = _mm256_setzero_pd();
+        const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
         for (; k + 3 < e; k += 4) {
             const __m128i c = _mm_loadu_si128(reinterpret_cast<const __m128i*>(cols + k));
-            const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
             const __m256d p = _mm256_mask_i32gather_pd(_mm256_setzero_pd(), P, c, all, 8);
             acc = _mm256_add_pd(acc, _mm256_mul_pd(values4(vals + k), p));
         }
-        _mm256_storeu_pd(a, acc);
+        if (k < e) {
+            const __m128i lanes = _mm_cmpgt_epi32(_mm_set1_epi32(int(e - k)), _mm_setr_epi32(0, 1, 2, 3));
+            const __m128i c = _mm_maskload_epi32(cols + k, lanes);
+            const __m256d m = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(lanes));
+            const __m256d p = _mm256_mask_i32gather_pd(_mm256_setzero_pd(), P, c, m, 8);
+            acc = _mm256_add_pd(acc, _mm256_and_pd(_mm256_mul_pd(values4(vals + k), p), m));
+        }
+        const __m128d lo = _mm256_castpd256_pd128(acc), hi = _mm256_extractf128_pd(acc, 1);
+        s[0] = _mm_cvtsd_f64(_mm_add_sd(_mm_add_sd(lo, _mm_unpackhi_pd(lo, lo)), _mm_add_sd(hi, _mm_unpackhi_pd(hi, hi))));
 #else
+        double a[4] = {0.0, 0.0, 0.0, 0.0};
         for (; k + 3 < e; k += 4)
             for (int j = 0; j < 4; ++j) a[j] += double(vals[k + j]) * P[cols[k + j]];
-#endif
         for (int j = 0; k < e; ++k, ++j) a[j] += double(vals[k]) * P[cols[k]];
         s[0] = (a[0] + a[1]) + (a[2] + a[3]);
+#endif
     } else {
 #ifdef HM_KERNELS_AVX2
         // x, y, z (and the next row's x, ignored) in one register.
