@@ -845,7 +845,8 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
                       run.step[k - run.k0] == run.step[c0 + 2 - run.k0];
         std::vector<int32_t> ids0, ids1; // local index -> id on layers c0, c0 + 1
         std::vector<Vec3> srcGathered, oldGathered;
-        if (run.refiner) {
+        const bool refined = !run.vertsPerFace.empty();
+        if (refined) {
             const std::size_t locals = run.localVertex.size();
             std::vector<Vec3> scratch(std::size_t(run.scratchCount) * n);
             BlockPlaces g;
@@ -901,7 +902,7 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
             // Old vertices outside the refinement, or outside the selection, stay put.
             for (int32_t j = layerStart[k]; j < layerStart[k + 1]; ++j) {
                 const int32_t v = byLayer[j];
-                if (!run.refiner || local[v] < 0 || (!all && !touched[v]))
+                if (!refined || local[v] < 0 || (!all && !touched[v]))
                     d->positions[v] = m.positions[v];
                 else if (!uniform)
                     d->positions[v] = oldGathered[std::size_t(local[v]) * n + (k - c0)];
@@ -919,7 +920,9 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
     };
     auto replayAll = [&] {
         tbb::parallel_for(std::size_t(0), runs.size(), [&](std::size_t ri) {
-            if (runs[ri].refiner) assignSlots(runs[ri], m, descFace);
+            if (!runs[ri].refiner) return;
+            assignSlots(runs[ri], m, descFace);
+            runs[ri].refiner.reset(); // the stencils and slots are all the replay needs
         });
         tbb::parallel_for(std::size_t(0), blocks.size(),
                           [&](std::size_t q) { positions(blocks[q]); });
