@@ -478,7 +478,8 @@ void runCase(const char* label, int q, const Flags& flags)
     std::printf("\nTime to tolerance, Eigen CG / ours: %.2fx%s.\n", eigTol / oursTol,
                 flags.ldlt ? (", SimplicialLDLT / ours: " + std::to_string(std::round((ldltFactor + ldltSolve) / oursTol * 100) / 100).substr(0, 5) + "x").c_str() : "");
 
-    if (flags.warmEdit) warmEdits(base, oursSolved, solver, opt, flags, hw);
+    // From the converged layers result (the Jacobi one is capped on the 1M mesh).
+    if (flags.warmEdit) warmEdits(base, layersSolved, solver, opt, flags, hw);
 }
 
 } // namespace

@@ -1317,6 +1317,37 @@ static void testSubdivSolveStyle(HMContext c)
         hmInitSolveArguments(&a);
         a.pinCount = SIZE_MAX;
         EXPECT_CODE(hmSolveInternal(pony, &a, NULL), HM_ERROR_INVALID_ARGUMENT);
+        hmInitSolveArguments(&a);
+        CHECK(a.preconditioner == HM_PRECONDITIONER_LAYERS);
+        a.preconditioner = (HMPreconditioner)4;
+        EXPECT_CODE(hmSolveInternal(pony, &a, NULL), HM_ERROR_INVALID_ARGUMENT);
+        a.preconditioner = (HMPreconditioner)-1;
+        EXPECT_CODE(hmSolveInternal(pony, &a, NULL), HM_ERROR_INVALID_ARGUMENT);
+        CHECK(meshHash(pony) == h);
+        {
+            /* Every preconditioner reaches the same answer from the same start. */
+            const HMPreconditioner all[3] = {HM_PRECONDITIONER_JACOBI, HM_PRECONDITIONER_STRAND,
+                                             HM_PRECONDITIONER_LAYERS};
+            int which;
+            for (which = 0; which < 3; ++which) {
+                HMMesh trial = hmCopyMesh(pony);
+                hmInitSolveArguments(&a);
+                a.tolerance = 1e-12;
+                a.preconditioner = all[which];
+                hmInitSolveResult(&res);
+                OK(hmSolveInternal(trial, &a, &res));
+                CHECK(res.success == 1);
+                OK(hmGetMeshBuffer(trial, HM_MESH_BUFFER_POSITIONS, &pa, &n, NULL));
+                OK(hmGetMeshBuffer(ref, HM_MESH_BUFFER_POSITIONS, &pb, &n, NULL));
+                maxDiff = 0.0;
+                for (i = 0; i < 3 * nv; ++i) {
+                    double d = fabs(((const double*)pa)[i] - ((const double*)pb)[i]);
+                    if (d > maxDiff) maxDiff = d;
+                }
+                CHECK(maxDiff < 1e-6);
+                OK(hmReleaseMesh(trial));
+            }
+        }
         bad = res;
         bad.byteSize = 0;
         EXPECT_CODE(hmSolveInternal(pony, NULL, &bad), HM_ERROR_INVALID_ARGUMENT);
