@@ -31,6 +31,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -537,8 +538,69 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
         }
     }
 
+    // OpenSubdiv's input per run: the included faces of its first layer k0 in bundle order, their
+    // vertices (those of layer k0 in [vertices, verticesEnd) of byLayer, ascending ids) numbered
+    // compactly; descFace is set for the faces of layer k0.
+    std::vector<int32_t> byLayer(V);
+    std::vector<int32_t> local(V, -1);
+    std::vector<int32_t> descFace(F, -1);
+    auto prepareRun = [&](Run& run, int32_t vertices, int32_t verticesEnd) {
+        const int32_t k0 = run.k0;
+        int32_t faceCount = 0, cornerCount = 0;
+        for (int32_t b = 0; b < B; ++b) {
+            if (m.tip[b] < k0 || !included[m.faceOffset[b] + k0]) continue;
+            const int32_t* f = m.face(b, k0);
+            for (int32_t i = 0; i < m.arity[b]; ++i)
+                local[f[i]] = 0;
+            ++faceCount;
+            cornerCount += m.arity[b];
+        }
+        run.localVertex.reserve(std::size_t(verticesEnd - vertices));
+        for (int32_t j = vertices; j < verticesEnd; ++j) {
+            const int32_t v = byLayer[j];
+            if (local[v] < 0) continue;
+            local[v] = int32_t(run.localVertex.size());
+            run.localVertex.push_back(v);
+        }
+        run.vertsPerFace.resize(faceCount);
+        run.faceVerts.resize(cornerCount);
+        run.faceStart.resize(std::size_t(faceCount) + 1);
+        int32_t* faceVerts = run.faceVerts.data();
+        for (int32_t b = 0, df = 0, c = 0; b < B; ++b) {
+            if (m.tip[b] < k0 || !included[m.faceOffset[b] + k0]) continue;
+            descFace[m.faceOffset[b] + k0] = df;
+            run.vertsPerFace[df] = m.arity[b];
+            run.faceStart[df] = c;
+            const int32_t* f = m.face(b, k0);
+            for (int32_t i = 0; i < m.arity[b]; ++i)
+                faceVerts[c++] = local[f[i]];
+            run.faceStart[++df] = c;
+        }
+    };
+
+    // The first run starts at the root layer: OpenSubdiv refines it while the layers are sorted
+    // and the other runs found. The tasks only use what is declared above `tasks`, until the
+    // other tasks start below (the group waits for its tasks if anything throws).
+    std::deque<Run> runs(1); // a deque: runs added later never move the first one
+    // The positions are replayed once the three first tasks (this run's refiner, the other
+    // runs' refiners, the numbering and the position array) are done.
+    std::atomic<int> pending{3};
+    std::function<void()> replayAll;
+    tbb::task_group tasks;
+    auto ready = [&] {
+        if (--pending == 0) tasks.run(replayAll);
+    };
+    int32_t rootCount = 0;
+    for (int32_t v = 0; v < V; ++v)
+        if (m.layer[v] == 0) byLayer[rootCount++] = v;
+    prepareRun(runs[0], 0, rootCount);
+    tasks.run([&] {
+        if (!runs[0].vertsPerFace.empty()) buildRefiner(runs[0], loop);
+        if (--pending == 0) tasks.run(replayAll); // (not ready(): declared after tasks)
+    });
+
     // Vertices by layer (ascending ids within a layer), and which layers copy the one below.
-    std::vector<int32_t> layerStart(L + 1, 0), byLayer(V);
+    std::vector<int32_t> layerStart(L + 1, 0);
     for (int32_t v = 0; v < V; ++v)
         ++layerStart[m.layer[v] + 1];
     for (int32_t k = 0; k < L; ++k)
@@ -567,10 +629,9 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
                     if (included[m.faceOffset[b] + k] != included[m.faceOffset[b] + k - 1])
                         copiesBelow[k] = 0;
     }
-    std::vector<Run> runs;
     std::vector<int32_t> runOf(L);
     for (int32_t k = 0; k < L; ++k) {
-        if (k == 0 || !copiesBelow[k]) {
+        if (k > 0 && !copiesBelow[k]) {
             runs.emplace_back();
             runs.back().k0 = k;
         }
@@ -578,47 +639,12 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
         runOf[k] = int32_t(runs.size()) - 1;
     }
 
-    // OpenSubdiv's input per run and the new vertices of its layers. descFace is set for the
-    // faces of each run's first layer.
+    // The other runs' OpenSubdiv input, and the bundles whose new vertices get numbered.
     std::vector<int32_t> active;
     for (int32_t b = 0; b < B; ++b)
         if (splitCount[b] > 0) active.push_back(b);
-    std::vector<int32_t> local(V, -1);
-    std::vector<int32_t> descFace(F, -1);
-    for (std::size_t ri = 0; ri < runs.size(); ++ri) {
-        Run& run = runs[ri];
-        const int32_t k0 = run.k0;
-        int32_t faceCount = 0, cornerCount = 0;
-        for (int32_t b = 0; b < B; ++b) {
-            if (m.tip[b] < k0 || !included[m.faceOffset[b] + k0]) continue;
-            const int32_t* f = m.face(b, k0);
-            for (int32_t i = 0; i < m.arity[b]; ++i)
-                local[f[i]] = 0;
-            ++faceCount;
-            cornerCount += m.arity[b];
-        }
-        run.localVertex.reserve(std::size_t(layerStart[k0 + 1] - layerStart[k0]));
-        for (int32_t j = layerStart[k0]; j < layerStart[k0 + 1]; ++j) {
-            const int32_t v = byLayer[j];
-            if (local[v] < 0) continue;
-            local[v] = int32_t(run.localVertex.size());
-            run.localVertex.push_back(v);
-        }
-        run.vertsPerFace.resize(faceCount);
-        run.faceVerts.resize(cornerCount);
-        run.faceStart.resize(std::size_t(faceCount) + 1);
-        int32_t* faceVerts = run.faceVerts.data();
-        for (int32_t b = 0, df = 0, c = 0; b < B; ++b) {
-            if (m.tip[b] < k0 || !included[m.faceOffset[b] + k0]) continue;
-            descFace[m.faceOffset[b] + k0] = df;
-            run.vertsPerFace[df] = m.arity[b];
-            run.faceStart[df] = c;
-            const int32_t* f = m.face(b, k0);
-            for (int32_t i = 0; i < m.arity[b]; ++i)
-                faceVerts[c++] = local[f[i]];
-            run.faceStart[++df] = c;
-        }
-    }
+    for (std::size_t ri = 1; ri < runs.size(); ++ri)
+        prepareRun(runs[ri], layerStart[runs[ri].k0], layerStart[runs[ri].k0 + 1]);
 
     // The layers above each run's first: their local numbering (through the parents), how
     // their ids step, and finite positions (checked in layer order, before any is used).
@@ -662,7 +688,7 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
     int32_t newV = V;
     int64_t newCornerCount = 0, newBundleCount = 0;
     auto refineRuns = [&] {
-        tbb::parallel_for(std::size_t(0), runs.size(), [&](std::size_t ri) {
+        tbb::parallel_for(std::size_t(1), runs.size(), [&](std::size_t ri) {
             if (!runs[ri].vertsPerFace.empty()) buildRefiner(runs[ri], loop);
         });
     };
@@ -704,8 +730,8 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
         reserveLarge(d->positions, newV);
         d->positions.resize(newV);
     };
-    auto parentsAndLayers = [&] {
-        // Old vertices keep their parents and layers; new ones follow their entries.
+    // Old vertices keep their parents and layers; new ones follow their entries.
+    auto parents = [&] {
         reserveLarge(d->parent, newV);
         d->parent.resize(newV);
         int32_t* parent = d->parent.data();
@@ -723,6 +749,8 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
                 for (int32_t j = 0; j < n; ++j)
                     o[j] = newStart[k - 1] + run.parentBelow[j];
         }
+    };
+    auto layers = [&] {
         reserveLarge(d->layer, newV);
         d->layer.resize(newV);
         std::copy(m.layer.begin(), m.layer.end(), d->layer.begin());
@@ -918,7 +946,7 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
             }
         }
     };
-    auto replayAll = [&] {
+    replayAll = [&] {
         tbb::parallel_for(std::size_t(0), runs.size(), [&](std::size_t ri) {
             if (!runs[ri].refiner) return;
             assignSlots(runs[ri], m, descFace);
@@ -931,11 +959,6 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
     // The tasks: OpenSubdiv refines and records while the new vertices are numbered; then the
     // topology is assembled, and the positions replayed as soon as both the stencils and the
     // position array are there.
-    tbb::task_group tasks;
-    std::atomic<int> pending{2};
-    auto ready = [&] {
-        if (--pending == 0) tasks.run(replayAll);
-    };
     tasks.run([&] {
         refineRuns();
         ready();
@@ -943,7 +966,8 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
     tasks.run([&] {
         upperLayers();
         numberVertices();
-        tasks.run(parentsAndLayers);
+        tasks.run(parents);
+        tasks.run(layers);
         tasks.run([&] {
             bundlesAndCorners();
             if (alongside) alongside(r);
