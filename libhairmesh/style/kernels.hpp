@@ -54,12 +54,13 @@ inline void sinCosLane(double x, double& s, double& c)
         r2 * (-0.5 + r2 * (1.0 / 24 +
                            r2 * (-1.0 / 720 + r2 * (1.0 / 40320 + r2 * (-1.0 / 3628800 +
                                                                         r2 * (1.0 / 479001600))))));
-    const bool odd = (k & 1) != 0;
-    const double s0 = odd ? cr : sr;
-    const double c0 = odd ? sr : cr;
-    // Quadrants 0..3: (sr, cr), (cr, -sr), (-sr, -cr), (-cr, sr).
-    s = fromBits(bitsOf(s0) ^ ((k & 2) << 62));
-    c = fromBits(bitsOf(c0) ^ (((k + 1) & 2) << 62));
+    // Quadrants 0..3: (sr, cr), (cr, -sr), (-sr, -cr), (-cr, sr). The swap as a bit mask
+    // (SSE2 has no 64-bit compare to select with).
+    const uint64_t odd = uint64_t(0) - (k & 1);
+    const uint64_t sb = bitsOf(sr), cb = bitsOf(cr);
+    const uint64_t s0 = (cb & odd) | (sb & ~odd), c0 = (sb & odd) | (cb & ~odd);
+    s = fromBits(s0 ^ ((k & 2) << 62));
+    c = fromBits(c0 ^ (((k + 1) & 2) << 62));
 }
 
 // sn[j], cs[j] = sin, cos(w * x[j] + phase); libm where the argument is out of sinCosLane's
@@ -67,32 +68,28 @@ inline void sinCosLane(double x, double& s, double& c)
 inline void sinCosArray(const double* __restrict x, std::size_t n, double w, double phase,
                         double* __restrict sn, double* __restrict cs)
 {
-    int outside = 0;
+    for (std::size_t j = 0; j < n; ++j) sinCosLane(w * x[j] + phase, sn[j], cs[j]);
+    // A separate scalar check: SSE2 cannot vectorise a loop with a flag reduction.
     for (std::size_t j = 0; j < n; ++j) {
         const double arg = w * x[j] + phase;
-        outside |= !(std::abs(arg) < 1e5);
-        sinCosLane(arg, sn[j], cs[j]);
-    }
-    if (outside)
-        for (std::size_t j = 0; j < n; ++j) {
-            const double arg = w * x[j] + phase;
-            if (!(std::abs(arg) < 1e5)) {
-                sn[j] = std::sin(arg);
-                cs[j] = std::cos(arg);
-            }
+        if (!(std::abs(arg) < 1e5)) {
+            sn[j] = std::sin(arg);
+            cs[j] = std::cos(arg);
         }
+    }
 }
 
 // The frame of one strand from its unstyled points b (n >= 2) and the bundle's interpolated
 // face references r at the same points (the formulas of strandFrameVectors). Returns false,
-// leaving garbage, when a tangent or a normal is degenerate anywhere: the caller then uses
-// strandFrameVectors, which has the fallbacks.
+// leaving garbage, when a tangent or a normal is degenerate anywhere (flag: scratch): the
+// caller then uses strandFrameVectors, which has the fallbacks.
 inline bool frameSoA(const double* __restrict bx, const double* __restrict by,
                      const double* __restrict bz, std::size_t n, const double* __restrict rx,
                      const double* __restrict ry, const double* __restrict rz, double eps2,
                      double* __restrict tx, double* __restrict ty, double* __restrict tz,
                      double* __restrict nx, double* __restrict ny, double* __restrict nz,
-                     double* __restrict qx, double* __restrict qy, double* __restrict qz)
+                     double* __restrict qx, double* __restrict qy, double* __restrict qz,
+                     double* __restrict flag)
 {
     // Central differences, one-sided at the ends.
     tx[0] = bx[1] - bx[0];
@@ -106,16 +103,15 @@ inline bool frameSoA(const double* __restrict bx, const double* __restrict by,
     tx[n - 1] = bx[n - 1] - bx[n - 2];
     ty[n - 1] = by[n - 1] - by[n - 2];
     tz[n - 1] = bz[n - 1] - bz[n - 2];
-    int bad = 0;
     for (std::size_t j = 0; j < n; ++j) {
         const double dl2 = tx[j] * tx[j] + ty[j] * ty[j] + tz[j] * tz[j];
-        bad |= !(dl2 > eps2);
         const double il = 1.0 / std::sqrt(dl2);
         const double Tx = tx[j] * il, Ty = ty[j] * il, Tz = tz[j] * il;
         const double d = rx[j] * Tx + ry[j] * Ty + rz[j] * Tz;
         double Nx = rx[j] - d * Tx, Ny = ry[j] - d * Ty, Nz = rz[j] - d * Tz;
         const double nl = Nx * Nx + Ny * Ny + Nz * Nz;
-        bad |= !(nl >= 1e-16);
+        // Per point, not a reduction (which SSE2 cannot vectorise); scanned below.
+        flag[j] = dl2 > eps2 && nl >= 1e-16 ? 0.0 : 1.0;
         const double in = 1.0 / std::sqrt(nl);
         Nx *= in;
         Ny *= in;
@@ -130,7 +126,9 @@ inline bool frameSoA(const double* __restrict bx, const double* __restrict by,
         qy[j] = Tz * Nx - Tx * Nz;
         qz[j] = Tx * Ny - Ty * Nx;
     }
-    return bad == 0;
+    for (std::size_t j = 0; j < n; ++j)
+        if (flag[j] != 0.0) return false;
+    return true;
 }
 
 // out[j] = scale * ramp(t[j]) for ascending t, the values of Ramp::evaluate's formula as in
@@ -257,7 +255,11 @@ inline void noiseOctaveLanes(const NoiseOctave& q, const double* __restrict x, s
         F[j] = fade(p - kd);
     }
     for (std::size_t j = 0; j < n; ++j) {
-        const uint64_t h0 = latticeHash(base, K[j]), h1 = latticeHash(base, K[j] + 1);
+        uint64_t k = K[j];
+#if defined(__GNUC__)
+        __asm__("" : "+r"(k));  // keeps this loop scalar: 64-bit products are scalar in SSE2
+#endif
+        const uint64_t h0 = latticeHash(base, k), h1 = latticeHash(base, k + 1);
         A0[j] = latticeValue(h0 >> 32);
         A1[j] = latticeValue(h1 >> 32);
         if (kTwo) {

@@ -292,7 +292,7 @@ inline void strandFrameInto(Work& w, const StyleRun& run, std::size_t i, std::si
         kernels::frameSoA(v[Work::kBx], v[Work::kBy], v[Work::kBz], n0, refs.x.data() + r0,
                           refs.y.data() + r0, refs.z.data() + r0, eps * eps, v[Work::kTx],
                           v[Work::kTy], v[Work::kTz], v[Work::kNx], v[Work::kNy], v[Work::kNz],
-                          v[Work::kQx], v[Work::kQy], v[Work::kQz]);
+                          v[Work::kQx], v[Work::kQy], v[Work::kQz], v[Work::kU]);
     if (!ok) {  // a degenerate tangent or normal somewhere: the frame with its fallbacks
         w.base.resize(n0);
         for (std::size_t j = 0; j < n0; ++j) w.base[j] = load3(v, Work::kBx, j);
@@ -542,7 +542,8 @@ void styleChunkBaseline(const StyleRun& run, std::size_t b0, std::size_t e0)
     styleChunkBody<internal::kernels::HashMode::Scalar>(run, b0, e0);
 }
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && \
+    !defined(HAIRMESH_STYLE_NO_DISPATCH)
 #define HAIRMESH_STYLE_DISPATCH 1
 // The same code for wider vectors; no FMA (the results stay those of the baseline).
 __attribute__((target("avx2"), flatten)) void styleChunkAvx2(const StyleRun& run, std::size_t b0,
