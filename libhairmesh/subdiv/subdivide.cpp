@@ -276,6 +276,24 @@ void replayIn(const Stencils& st, const BlockPlaces& g, int32_t q0, int32_t q1)
     }
 }
 
+// A single layer needs no record: PrimvarRefiner interpolates in place, through the same places
+// and with the same operations as a replay.
+struct PointRef {
+    Vec3* p;
+    void Clear(void* = nullptr) { *p = Vec3(0.0); }
+    void AddWithWeight(const PointRef& s, double w) { *p += w * *s.p; }
+};
+
+struct LayerSources {
+    const BlockPlaces* g;
+    PointRef operator[](int l) const { return {g->base<true>(l).first}; }
+};
+
+struct LayerTargets {
+    const BlockPlaces* g;
+    PointRef operator[](int c) const { return {g->child<true>(c).first}; }
+};
+
 void replay(const Stencils& st, const BlockPlaces& g, int32_t q0, int32_t q1)
 {
     if (g.ids0)
@@ -388,7 +406,7 @@ void numberEntries(Run& run, const Run* below, const MeshData& m, const std::vec
     }
 }
 
-// The refiner of a run and its recorded stencils.
+// The refiner of a run.
 void buildRefiner(Run& run, bool loop)
 {
     Sdc::Options sdcOptions;
@@ -406,7 +424,11 @@ void buildRefiner(Run& run, bool loop)
                     "subdivide: OpenSubdiv refused the topology of layer " +
                         std::to_string(run.k0));
     run.refiner->RefineUniform(Far::TopologyRefiner::UniformOptions(1));
+}
 
+// The stencils of a run's refiner, recorded (for runs of several layers).
+void recordStencils(Run& run)
+{
     Stencils& st = run.stencils;
     const std::size_t children = std::size_t(run.refiner->GetLevel(1).GetNumVertices());
     // Terms: face points read their face's vertices, edge points their two vertices and the
@@ -912,7 +934,11 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
             g.scratch = scratch.data();
             const Stencils& st = run.stencils;
             const int32_t S = int32_t(st.child.size());
-            if (st.split == 0) {
+            if (run.refiner) { // a single layer, in place
+                LayerTargets targets{&g};
+                Far::PrimvarRefinerReal<double>(*run.refiner)
+                    .Interpolate(1, LayerSources{&g}, targets);
+            } else if (st.split == 0) {
                 replay(st, g, 0, S);
             } else {
                 const int32_t grain = 4096;
@@ -948,9 +974,12 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
     };
     replayAll = [&] {
         tbb::parallel_for(std::size_t(0), runs.size(), [&](std::size_t ri) {
-            if (!runs[ri].refiner) return;
-            assignSlots(runs[ri], m, descFace);
-            runs[ri].refiner.reset(); // the stencils and slots are all the replay needs
+            Run& run = runs[ri];
+            if (!run.refiner) return;
+            assignSlots(run, m, descFace);
+            if (run.k1 == run.k0) return; // interpolated directly
+            recordStencils(run);
+            run.refiner.reset(); // the stencils and slots are all the replay needs
         });
         tbb::parallel_for(std::size_t(0), blocks.size(),
                           [&](std::size_t q) { positions(blocks[q]); });
