@@ -160,8 +160,9 @@ bool SparseCholesky::factor(int32_t size, const std::vector<int64_t>& ptr, const
     }
     colPtr.assign(N + 1, 0);
     for (std::size_t j = 0; j < N; ++j) colPtr[j + 1] = colPtr[j] + count[j];
+    if (colPtr[N] > kMaxNonZeros) return false;
     rowIdx.assign(std::size_t(colPtr[N]), 0);
-    vals.assign(std::size_t(colPtr[N]), 0.0);
+    std::vector<double> vals(std::size_t(colPtr[N]), 0.0);
     std::vector<int64_t> next(colPtr.begin(), colPtr.end() - 1);
     std::vector<double> x(N, 0.0);
     std::vector<int32_t> pattern;
@@ -201,7 +202,7 @@ bool SparseCholesky::factor(int32_t size, const std::vector<int64_t>& ptr, const
     valsF.resize(vals.size());
     for (std::size_t q = 0; q < vals.size(); ++q) valsF[q] = float(vals[q]);
     for (int32_t j = 0; j < n; ++j) valsF[colPtr[j]] = float(1.0 / vals[colPtr[j]]);
-    return true;
+    return true;  // the double values (a local) are freed: solving needs only the float ones
 }
 
 namespace {
@@ -288,32 +289,6 @@ void SparseCholesky::solveF(float* Y, std::size_t W, std::size_t c0, int width) 
     else avx ? substituteAvx<8>(*this, Y, W, c0) : substitute<V4, 8>(*this, Y, W, c0);
 }
 
-void SparseCholesky::solve(double* Y, std::size_t W, std::size_t c0, std::size_t c1) const
-{
-    // Forward L y = b, then backward L^T x = y; every column on its own, so splitting the
-    // columns between threads never changes a result.
-    for (int32_t j = 0; j < n; ++j) {
-        double* __restrict__ yj = Y + std::size_t(j) * W;
-        const double d = vals[colPtr[j]];
-        for (std::size_t c = c0; c < c1; ++c) yj[c] /= d;
-        for (int64_t q = colPtr[j] + 1; q < colPtr[j + 1]; ++q) {
-            double* __restrict__ yi = Y + std::size_t(rowIdx[q]) * W;
-            const double l = vals[q];
-            for (std::size_t c = c0; c < c1; ++c) yi[c] -= l * yj[c];
-        }
-    }
-    for (int32_t j = n; j-- > 0;) {
-        double* __restrict__ yj = Y + std::size_t(j) * W;
-        for (int64_t q = colPtr[j] + 1; q < colPtr[j + 1]; ++q) {
-            const double* __restrict__ yi = Y + std::size_t(rowIdx[q]) * W;
-            const double l = vals[q];
-            for (std::size_t c = c0; c < c1; ++c) yj[c] -= l * yi[c];
-        }
-        const double d = vals[colPtr[j]];
-        for (std::size_t c = c0; c < c1; ++c) yj[c] /= d;
-    }
-}
-
 namespace {
 std::size_t paddedWidth(std::size_t w) { return (w + 7) / 8 * 8; }
 } // namespace
@@ -341,16 +316,6 @@ void LayerPreconditioner::solve(float* Y, int C) const
             chol.solveF(Yg, W, c0, W - c0 >= 16 ? 16 : 8);
         });
     }
-}
-
-void LayerPreconditioner::apply(const double* T, double* U, int C, float* Y) const
-{
-    const std::size_t n = slot[C].size(), Cz = std::size_t(C);
-    for (std::size_t i = 0; i < n; ++i)
-        for (std::size_t k = 0; k < Cz; ++k) Y[slot[C][i] + int64_t(k)] = float(T[i * Cz + k]);
-    solve(Y, C);
-    for (std::size_t i = 0; i < n; ++i)
-        for (std::size_t k = 0; k < Cz; ++k) U[i * Cz + k] = double(Y[slot[C][i] + int64_t(k)]);
 }
 
 bool buildLayerPreconditioner(const MeshData& m, const SolveSystem& s, LayerPreconditioner& out)

@@ -25,22 +25,22 @@ bool simdAvx2();
 std::vector<int32_t> nestedDissection(int32_t n, const std::vector<int64_t>& ptr, const std::vector<int32_t>& adj);
 
 // Up-looking sparse Cholesky A = L L^T, L stored by columns with the diagonal first. Factorised
-// in double; solves run in float on many right-hand sides at once (SIMD across them): a
+// in double; kept and solved in float on many right-hand sides at once (SIMD across them): a
 // preconditioner needs no more, and it halves the bytes and doubles the lanes.
 struct SparseCholesky {
     int32_t n = 0;
     std::vector<int64_t> colPtr;
     std::vector<int32_t> rowIdx;
-    std::vector<double> vals;
-    std::vector<float> valsF;     // vals in float, the diagonal replaced by its reciprocal
+    std::vector<float> valsF;  // L in float, the diagonal replaced by its reciprocal
+
+    // Above this many non-zeros (2.4 GB while factorising) factor() refuses, and the solver
+    // falls back to the strand preconditioner instead of exhausting memory.
+    static constexpr int64_t kMaxNonZeros = 200'000'000;
 
     // A symmetric, both triangles, CSR (any column order within a row). Returns false when A is
-    // not positive definite (the factor is then unusable).
+    // not positive definite or its factor would exceed kMaxNonZeros (the factor is then unusable).
     bool factor(int32_t n, const std::vector<int64_t>& ptr, const std::vector<int32_t>& cols,
                 const std::vector<double>& values);
-    // Solve A Y = B in place for columns [c0, c1) of the row-major n x W array Y (double,
-    // scalar: the reference for tests).
-    void solve(double* Y, std::size_t W, std::size_t c0, std::size_t c1) const;
     // The same in float for columns [c0, c0 + width), width 8 or 16, W a multiple of 8. AVX2
     // where the CPU has it, SSE2 otherwise; both do the same operations in the same order
     // (no fused multiply-add), so the results are bitwise the same.
@@ -67,8 +67,6 @@ struct LayerPreconditioner {
     std::size_t nonZeros() const;
     // Y = L^-1 Y in place (slots as above), C = 1 or 3. Padding columns are zeroed first.
     void solve(float* Y, int C) const;
-    // U = L^-1 T through Y (a reference form of the gather, solve and scatter).
-    void apply(const double* T, double* U, int C, float* Y) const;
 };
 
 // Build it for the system's free rows. Returns false (out untouched) when a layer Laplacian is
