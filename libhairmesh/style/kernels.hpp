@@ -33,10 +33,10 @@ inline double fromBits(uint64_t u)
     return d;
 }
 
-// sin and cos of x for |x| < 1e5 to about 1e-11 (as fastSinCos: Cody-Waite reduction by pi/2,
-// Taylor polynomials on [-pi/4, pi/4]), without branches: the quadrant comes from the low bits
-// of the rounding sum, selects swap sin and cos, and a sign bit flips them. Callers check the
-// range and use libm outside it.
+// sin and cos of x for |x| < 1e5 to about 1e-11 (measured against libm up to |x| = 1e5:
+// Cody-Waite reduction by pi/2, Taylor polynomials on [-pi/4, pi/4]), without branches: the
+// quadrant comes from the low bits of the rounding sum, bit masks swap sin and cos, and a sign
+// bit flips them. Callers check the range and use libm outside it.
 inline void sinCosLane(double x, double& s, double& c)
 {
     const double q = x * 0.63661977236758134308;
@@ -413,6 +413,45 @@ inline void clumpTowards(double* __restrict px, double* __restrict py, double* _
         px[j] += c * (cx[j] - px[j]);
         py[j] += c * (cy[j] - py[j]);
         pz[j] += c * (cz[j] - pz[j]);
+    }
+}
+
+// Twist: p[j] = C[j] + p[j] - C[j] rotated about the unit centre tangent by the angle whose
+// sin and cos are sn[j], cs[j] (Rodrigues' formula); points where the centre curve has no
+// tangent stay. d*: scratch.
+inline void twistAround(double* __restrict px, double* __restrict py, double* __restrict pz,
+                        const double* __restrict cx, const double* __restrict cy,
+                        const double* __restrict cz, const double* __restrict sn,
+                        const double* __restrict cs, double* __restrict dx,
+                        double* __restrict dy, double* __restrict dz, std::size_t n)
+{
+    // The centre's tangent: central differences, one-sided at the ends.
+    dx[0] = cx[1] - cx[0];
+    dy[0] = cy[1] - cy[0];
+    dz[0] = cz[1] - cz[0];
+    for (std::size_t j = 1; j + 1 < n; ++j) {
+        dx[j] = cx[j + 1] - cx[j - 1];
+        dy[j] = cy[j + 1] - cy[j - 1];
+        dz[j] = cz[j + 1] - cz[j - 1];
+    }
+    dx[n - 1] = cx[n - 1] - cx[n - 2];
+    dy[n - 1] = cy[n - 1] - cy[n - 2];
+    dz[n - 1] = cz[n - 1] - cz[n - 2];
+    for (std::size_t j = 0; j < n; ++j) {
+        const double dl = std::sqrt(dx[j] * dx[j] + dy[j] * dy[j] + dz[j] * dz[j]);
+        const double ax = dx[j] / dl, ay = dy[j] / dl, az = dz[j] / dl;
+        const double vx = px[j] - cx[j], vy = py[j] - cy[j], vz = pz[j] - cz[j];
+        const double c = cs[j], s = sn[j];
+        const double d = vx * ax + vy * ay + vz * az;
+        const double xx = ay * vz - az * vy, xy = az * vx - ax * vz, xz = ax * vy - ay * vx;
+        const double e = d * (1.0 - c);
+        const double rx = cx[j] + (vx * c + xx * s + ax * e);
+        const double ry = cy[j] + (vy * c + xy * s + ay * e);
+        const double rz = cz[j] + (vz * c + xz * s + az * e);
+        const bool turn = dl > 0.0;
+        px[j] = turn ? rx : px[j];
+        py[j] = turn ? ry : py[j];
+        pz[j] = turn ? rz : pz[j];
     }
 }
 

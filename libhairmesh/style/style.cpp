@@ -468,18 +468,12 @@ inline void styleChunkBody(const StyleRun& run, std::size_t b0, std::size_t e0)
                 break;
             }
             case StyleOpType::Twist: {
-                if (!loadCentre(v[Work::kCx], v[Work::kCy], v[Work::kCz], *p.centres, i, n,
-                                tipIndex))
-                    break;
-                for (std::size_t j = 0; j < n; ++j) {
-                    const Vec3 d =
-                        load3(v, Work::kCx, std::min(n - 1, j + 1)) - load3(v, Work::kCx, j > 0 ? j - 1 : 0);
-                    const double dl = std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
-                    if (!(dl > 0.0)) continue;
-                    const double th = kTwoPi * op.turns * a[j];
-                    const Vec3 C = load3(v, Work::kCx, j);
-                    store3(v, Work::kPx, j, C + rotateAbout(load3(v, Work::kPx, j) - C, d / dl, th));
-                }
+                double* const cx = v[Work::kCx];
+                double* const cy = v[Work::kCy];
+                double* const cz = v[Work::kCz];
+                if (!loadCentre(cx, cy, cz, *p.centres, i, n, tipIndex)) break;
+                kernels::sinCosArray(a, n, kTwoPi * op.turns, 0.0, U, V);
+                kernels::twistAround(px, py, pz, cx, cy, cz, U, V, X, W, seg, n);
                 break;
             }
             case StyleOpType::Length: {

@@ -61,15 +61,6 @@ struct BundleRefs {
 };
 BundleRefs buildBundleRefs(const FaceFrames& ff, const MeshData& m, const SynthesisOptions& o);
 
-// Rotate v about the unit axis a by angle (Rodrigues).
-inline Vec3 rotateAbout(const Vec3& v, const Vec3& a, double angle)
-{
-    const double c = std::cos(angle), s = std::sin(angle);
-    const double d = v.x * a.x + v.y * a.y + v.z * a.z;
-    const Vec3 x(a.y * v.z - a.z * v.y, a.z * v.x - a.x * v.z, a.x * v.y - a.y * v.x);
-    return v * c + x * s + a * (d * (1.0 - c));
-}
-
 // Variance of one octave of the value noise below at a uniformly random position: lattice
 // values uniform in [-1, 1] (variance 1/3), quintic fade f: (2/3) * integral of f^2 = 181/693.
 constexpr double kValueNoiseVariance = 181.0 / 693.0;
@@ -81,49 +72,6 @@ constexpr double kValueNoiseVariance = 181.0 / 693.0;
 void addFractalNoise(double* a, double* b, const double* x, std::size_t count, uint64_t seed,
                      uint64_t stream, int32_t octaves, double lacunarity, double gain,
                      double scale);
-
-// sin and cos to about 1e-11 (measured against libm up to |x| = 1e5; Cody-Waite reduction,
-// Taylor polynomials on [-pi/4, pi/4]), inlined in the per-point loops; libm's beyond 1e5.
-inline void fastSinCos(double x, double& s, double& c)
-{
-    if (!(std::abs(x) < 1e5)) {
-        s = std::sin(x);
-        c = std::cos(x);
-        return;
-    }
-    const double q = x * 0.63661977236758134308;
-    const int64_t k = int64_t(q + (q >= 0.0 ? 0.5 : -0.5));
-    const double kd = double(k);
-    const double r = (x - kd * 1.57079632679489655800e+00) - kd * 6.12323399573676603587e-17;
-    const double r2 = r * r;
-    const double sr =
-        r * (1.0 + r2 * (-1.0 / 6 +
-                         r2 * (1.0 / 120 +
-                               r2 * (-1.0 / 5040 + r2 * (1.0 / 362880 + r2 * (-1.0 / 39916800))))));
-    const double cr =
-        1.0 +
-        r2 * (-0.5 + r2 * (1.0 / 24 +
-                           r2 * (-1.0 / 720 + r2 * (1.0 / 40320 + r2 * (-1.0 / 3628800 +
-                                                                        r2 * (1.0 / 479001600))))));
-    switch (k & 3) {
-    case 0:
-        s = sr;
-        c = cr;
-        break;
-    case 1:
-        s = cr;
-        c = -sr;
-        break;
-    case 2:
-        s = -sr;
-        c = -cr;
-        break;
-    default:
-        s = -cr;
-        c = sr;
-        break;
-    }
-}
 
 // out[j] = scale * ramp(t[j]) for ascending t.
 void evaluateRamp(const Ramp& ramp, const double* t, std::size_t count, double scale, double* out);
