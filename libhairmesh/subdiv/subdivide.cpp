@@ -53,8 +53,9 @@ namespace Sdc = OpenSubdiv::Sdc;
 namespace {
 
 // Reserves room for n elements of a large array that is about to be written once, and on Linux
-// asks for transparent huge pages before the first touch: faulting in fresh 4 KiB pages was
-// about a fifth of the run time, huge pages take a quarter of that.
+// asks for transparent huge pages (for the whole 2 MiB pages inside it) before the first touch:
+// faulting in fresh 4 KiB pages was about a fifth of the run time, and huge pages fault the
+// 19 MB position array in two to four times faster.
 template <class T> void reserveLarge(std::vector<T>& v, std::size_t n)
 {
     v.reserve(n);
@@ -66,12 +67,6 @@ template <class T> void reserveLarge(std::vector<T>& v, std::size_t n)
 #endif
 }
 
-// OpenSubdiv's stencils, recorded: one Interpolate call with a primvar that notes, for every
-// child vertex in the order PrimvarRefiner computes them, the weights and what they apply to (a
-// vertex of the base level, or a child computed before: the face points). Replaying the record
-// on a layer performs the very operations Interpolate would (set to zero, then add weight times
-// value, in the same order), so the positions are bitwise those of PrimvarRefiner, while the
-// weights are computed once per run instead of once per layer.
 // An internal array that is written before it is read: no zero-filling, an inlined append.
 template <class T> struct Buffer {
     std::unique_ptr<T[]> data;
@@ -93,6 +88,12 @@ template <class T> struct Buffer {
     T operator[](std::size_t i) const { return data[i]; }
 };
 
+// OpenSubdiv's stencils, recorded: one Interpolate call with a primvar that notes, for every
+// child vertex in the order PrimvarRefiner computes them, the weights and what they apply to (a
+// vertex of the base level, or a child computed before: the face points). Replaying the record
+// on a layer performs the very operations Interpolate would (set to zero, then add weight times
+// value, in the same order), so the positions are bitwise those of PrimvarRefiner, while the
+// weights are computed once per run instead of once per layer.
 struct Stencils {
     Buffer<int32_t> start; // per stencil, + 1: its terms
     Buffer<int32_t> child; // per stencil: the child vertex it computes
@@ -436,7 +437,11 @@ void recordStencils(Run& run)
     const Far::TopologyLevel& base = run.refiner->GetLevel(0);
     const std::size_t faceVerts = std::size_t(base.GetNumFaceVertices());
     const std::size_t edges = std::size_t(base.GetNumEdges());
-    st.term.reserve(3 * faceVerts + 4 * edges + std::size_t(base.GetNumVertices()));
+    const std::size_t terms = 3 * faceVerts + 4 * edges + std::size_t(base.GetNumVertices());
+    if (terms > std::size_t(std::numeric_limits<int32_t>::max()))
+        throw Error(ErrorCode::InvalidArgument, "subdivide: layer " + std::to_string(run.k0) +
+                                                    " has too many faces for one refinement");
+    st.term.reserve(terms);
     st.weight.reserve(st.term.capacity);
     st.start.reserve(children + 1);
     st.child.reserve(children);
