@@ -988,6 +988,12 @@ LevelResult refineOnce(const MeshData& m, const std::vector<uint8_t>& sel, Subdi
         });
         tbb::parallel_for(std::size_t(0), blocks.size(),
                           [&](std::size_t q) { positions(blocks[q]); });
+        // Release the large temporaries here, in parallel, rather than at the end.
+        tbb::parallel_for(std::size_t(0), runs.size(), [&](std::size_t ri) {
+            runs[ri].refiner.reset();
+            runs[ri].stencils = Stencils();
+            std::vector<ChildSlot>().swap(runs[ri].slots);
+        });
     };
 
     // The tasks: OpenSubdiv refines and records while the new vertices are numbered; then the
