@@ -13,6 +13,14 @@
 #include <cstdint>
 #include <cstring>
 
+// Kernels are always inlined, so that each dispatch function of style.cpp gets its own
+// instruction set's code of all of them.
+#if defined(__GNUC__)
+#define HAIRMESH_KERNEL inline __attribute__((always_inline))
+#else
+#define HAIRMESH_KERNEL inline
+#endif
+
 namespace hairmesh {
 namespace internal {
 namespace kernels {
@@ -20,13 +28,13 @@ namespace kernels {
 constexpr double kTwo52 = 4503599627370496.0;      // 2^52: ulp 1
 constexpr double kRoundMagic = 6755399441055744.0;  // 1.5 * 2^52: x + it rounds x to an integer
 
-inline uint64_t bitsOf(double d)
+HAIRMESH_KERNEL uint64_t bitsOf(double d)
 {
     uint64_t u;
     std::memcpy(&u, &d, sizeof u);
     return u;
 }
-inline double fromBits(uint64_t u)
+HAIRMESH_KERNEL double fromBits(uint64_t u)
 {
     double d;
     std::memcpy(&d, &u, sizeof d);
@@ -37,7 +45,7 @@ inline double fromBits(uint64_t u)
 // Cody-Waite reduction by pi/2, Taylor polynomials on [-pi/4, pi/4]), without branches: the
 // quadrant comes from the low bits of the rounding sum, bit masks swap sin and cos, and a sign
 // bit flips them. Callers check the range and use libm outside it.
-inline void sinCosLane(double x, double& s, double& c)
+HAIRMESH_KERNEL void sinCosLane(double x, double& s, double& c)
 {
     const double q = x * 0.63661977236758134308;
     const double rq = q + kRoundMagic;
@@ -65,8 +73,8 @@ inline void sinCosLane(double x, double& s, double& c)
 
 // sn[j], cs[j] = sin, cos(w * x[j] + phase); libm where the argument is out of sinCosLane's
 // range (or not finite).
-inline void sinCosArray(const double* __restrict x, std::size_t n, double w, double phase,
-                        double* __restrict sn, double* __restrict cs)
+HAIRMESH_KERNEL void sinCosArray(const double* __restrict x, std::size_t n, double w, double phase,
+                                 double* __restrict sn, double* __restrict cs)
 {
     for (std::size_t j = 0; j < n; ++j) sinCosLane(w * x[j] + phase, sn[j], cs[j]);
     // A separate scalar check: SSE2 cannot vectorise a loop with a flag reduction.
@@ -83,13 +91,13 @@ inline void sinCosArray(const double* __restrict x, std::size_t n, double w, dou
 // face references r at the same points (the formulas of strandFrameVectors). Returns false,
 // leaving garbage, when a tangent or a normal is degenerate anywhere (flag: scratch): the
 // caller then uses strandFrameVectors, which has the fallbacks.
-inline bool frameSoA(const double* __restrict bx, const double* __restrict by,
-                     const double* __restrict bz, std::size_t n, const double* __restrict rx,
-                     const double* __restrict ry, const double* __restrict rz, double eps2,
-                     double* __restrict tx, double* __restrict ty, double* __restrict tz,
-                     double* __restrict nx, double* __restrict ny, double* __restrict nz,
-                     double* __restrict qx, double* __restrict qy, double* __restrict qz,
-                     double* __restrict flag)
+HAIRMESH_KERNEL bool frameSoA(const double* __restrict bx, const double* __restrict by,
+                              const double* __restrict bz, std::size_t n,
+                              const double* __restrict rx, const double* __restrict ry,
+                              const double* __restrict rz, double eps2, double* __restrict tx,
+                              double* __restrict ty, double* __restrict tz, double* __restrict nx,
+                              double* __restrict ny, double* __restrict nz, double* __restrict qx,
+                              double* __restrict qy, double* __restrict qz, double* __restrict flag)
 {
     // Central differences, one-sided at the ends.
     tx[0] = bx[1] - bx[0];
@@ -133,8 +141,8 @@ inline bool frameSoA(const double* __restrict bx, const double* __restrict by,
 
 // out[j] = scale * ramp(t[j]) for ascending t, the values of Ramp::evaluate's formula as in
 // evaluateRamp; branch-free for the common one-segment ramps.
-inline void rampArray(const Ramp& r, const double* __restrict t, std::size_t n, double scale,
-                      double* __restrict out)
+HAIRMESH_KERNEL void rampArray(const Ramp& r, const double* __restrict t, std::size_t n,
+                               double scale, double* __restrict out)
 {
     if (r.t.size() == 2 && r.t[1] > r.t[0]) {
         const double t0 = r.t[0], t1 = r.t[1], v0 = r.v[0];
@@ -158,8 +166,8 @@ struct NoiseOctave {
 };
 
 // The octaves of addFractalNoise; returns their count.
-inline int32_t noiseOctaves(NoiseOctave* oc, uint64_t seed, uint64_t stream, int32_t octaves,
-                            double lacunarity, double gain, double scale)
+HAIRMESH_KERNEL int32_t noiseOctaves(NoiseOctave* oc, uint64_t seed, uint64_t stream,
+                                     int32_t octaves, double lacunarity, double gain, double scale)
 {
     double var = 0.0, g = 1.0;
     for (int32_t o = 0; o < octaves; ++o, g *= gain) var += g * g;
@@ -177,64 +185,53 @@ inline int32_t noiseOctaves(NoiseOctave* oc, uint64_t seed, uint64_t stream, int
     return octaves;
 }
 
-// How the lattice hashes of a noise octave are computed; the same bits every way. Lanes: in
-// the vector loop with 64-bit products (AVX-512DQ has them); Split: in the vector loop with the
-// products spelt as 32 x 32 -> 64 bit ones (AVX2 has those, not 64 x 64); Scalar: in a scalar
-// loop between two vector ones (SSE2, where the split products cost more than scalar ones).
-enum class HashMode { Lanes, Split, Scalar };
-
-// 64-bit product from 32 x 32 -> 64 bit ones.
-inline uint64_t mul64Split(uint64_t a, uint64_t b)
-{
-    const uint32_t alo = uint32_t(a), ahi = uint32_t(a >> 32);
-    const uint32_t blo = uint32_t(b), bhi = uint32_t(b >> 32);
-    return uint64_t(alo) * blo + (uint64_t(uint32_t(ahi * blo + alo * bhi)) << 32);
-}
+// How the lattice hashes of a noise octave are computed; the same bits either way. Lanes: in
+// the vector loop (AVX-512DQ has 64-bit products); Scalar: in a scalar loop between two vector
+// ones (SSE2 and AVX2, whose emulated 64-bit vector products cost more than scalar ones).
+enum class HashMode { Lanes, Scalar };
 
 // One multiply-xorshift round pair on the hoisted stream hash: a lattice value pair (the two
 // 32-bit halves, one per axis) costs one 64-bit mix.
-template <HashMode kMode = HashMode::Lanes>
-inline uint64_t latticeHash(uint64_t base, uint64_t k)
+HAIRMESH_KERNEL uint64_t latticeHash(uint64_t base, uint64_t k)
 {
-    constexpr uint64_t c1 = 0xbf58476d1ce4e5b9ull, c2 = 0x94d049bb133111ebull;
-    uint64_t h = kMode == HashMode::Split ? mul64Split(base ^ k, c1) : (base ^ k) * c1;
+    uint64_t h = (base ^ k) * 0xbf58476d1ce4e5b9ull;
     h ^= h >> 31;
-    h = kMode == HashMode::Split ? mul64Split(h, c2) : h * c2;
+    h *= 0x94d049bb133111ebull;
     return h ^ (h >> 29);
 }
 
 // 32 random bits (hi or lo half of h) as a lattice value in [-1, 1): double(v) * 2^-31 - 1,
 // through the exponent of 2^52 (exact, and vectorisable without 64-bit conversions).
-inline double latticeValue(uint64_t v32)
+HAIRMESH_KERNEL double latticeValue(uint64_t v32)
 {
     return (fromBits(v32 | 0x4330000000000000ull) - kTwo52) * (2.0 / 4294967296.0) - 1.0;
 }
 
 // floor(p) for 0 <= p < 2^51, branch-free: p rounded to an integer, less one where that is
 // above p.
-inline double floorLane(double p)
+HAIRMESH_KERNEL double floorLane(double p)
 {
     const double rn = (p + kTwo52) - kTwo52;
     return rn > p ? rn - 1.0 : rn;
 }
 // An integer-valued 0 <= kd < 2^52 as an integer (its mantissa bits below 2^52).
-inline uint64_t integerBits(double kd) { return bitsOf(kd + kTwo52) & 0xfffffffffffffull; }
-inline double fade(double u) { return u * u * u * (u * (u * 6.0 - 15.0) + 10.0); }
+HAIRMESH_KERNEL uint64_t integerBits(double kd) { return bitsOf(kd + kTwo52) & 0xfffffffffffffull; }
+HAIRMESH_KERNEL double fade(double u) { return u * u * u * (u * (u * 6.0 - 15.0) + 10.0); }
 
 // sa[j] (and sb[j]) += the octave's value noise at x[j], for 0 <= x * freq + offset < 2^51,
 // n <= 64.
 template <bool kTwo, HashMode kMode>
-inline void noiseOctaveLanes(const NoiseOctave& q, const double* __restrict x, std::size_t n,
-                             double* __restrict sa, double* __restrict sb)
+HAIRMESH_KERNEL void noiseOctaveLanes(const NoiseOctave& q, const double* __restrict x,
+                                      std::size_t n, double* __restrict sa, double* __restrict sb)
 {
     const double freq = q.freq, offset = q.offset, amp = q.amp;
     const uint64_t base = q.base;
-    if (kMode != HashMode::Scalar) {
+    if (kMode == HashMode::Lanes) {
         for (std::size_t j = 0; j < n; ++j) {
             const double p = x[j] * freq + offset;
             const double kd = floorLane(p);
             const uint64_t k = integerBits(kd);
-            const uint64_t h0 = latticeHash<kMode>(base, k), h1 = latticeHash<kMode>(base, k + 1);
+            const uint64_t h0 = latticeHash(base, k), h1 = latticeHash(base, k + 1);
             const double f = fade(p - kd);
             const double a0 = latticeValue(h0 >> 32), a1 = latticeValue(h1 >> 32);
             sa[j] += amp * (a0 + f * (a1 - a0));
@@ -246,8 +243,8 @@ inline void noiseOctaveLanes(const NoiseOctave& q, const double* __restrict x, s
         }
         return;
     }
-    uint64_t K[64];
-    double F[64], A0[64], A1[64], B0[64], B1[64];
+    uint64_t K[64], H0[64], H1[64];
+    double F[64];
     for (std::size_t j = 0; j < n; ++j) {
         const double p = x[j] * freq + offset;
         const double kd = floorLane(p);
@@ -257,28 +254,28 @@ inline void noiseOctaveLanes(const NoiseOctave& q, const double* __restrict x, s
     for (std::size_t j = 0; j < n; ++j) {
         uint64_t k = K[j];
 #if defined(__GNUC__)
-        __asm__("" : "+r"(k));  // keeps this loop scalar: 64-bit products are scalar in SSE2
+        __asm__("" : "+r"(k));  // keeps this loop scalar
 #endif
-        const uint64_t h0 = latticeHash(base, k), h1 = latticeHash(base, k + 1);
-        A0[j] = latticeValue(h0 >> 32);
-        A1[j] = latticeValue(h1 >> 32);
-        if (kTwo) {
-            B0[j] = latticeValue(h0 & 0xffffffffull);
-            B1[j] = latticeValue(h1 & 0xffffffffull);
-        }
+        H0[j] = latticeHash(base, k);
+        H1[j] = latticeHash(base, k + 1);
     }
     for (std::size_t j = 0; j < n; ++j) {
         const double f = F[j];
-        sa[j] += amp * (A0[j] + f * (A1[j] - A0[j]));
-        if (kTwo) sb[j] += amp * (B0[j] + f * (B1[j] - B0[j]));
+        const double a0 = latticeValue(H0[j] >> 32), a1 = latticeValue(H1[j] >> 32);
+        sa[j] += amp * (a0 + f * (a1 - a0));
+        if (kTwo) {
+            const double b0 = latticeValue(H0[j] & 0xffffffffull);
+            const double b1 = latticeValue(H1[j] & 0xffffffffull);
+            sb[j] += amp * (b0 + f * (b1 - b0));
+        }
     }
 }
 
 // The same for any non-negative position (the lattice index wraps modulo 2^64 where p is beyond
 // the integers of a double); the slow path for huge frequencies or lengths.
 template <bool kTwo>
-inline void noiseOctaveScalar(const NoiseOctave& q, const double* x, std::size_t n, double* sa,
-                              double* sb)
+HAIRMESH_KERNEL void noiseOctaveScalar(const NoiseOctave& q, const double* x, std::size_t n,
+                                       double* sa, double* sb)
 {
     for (std::size_t j = 0; j < n; ++j) {
         const double p = x[j] * q.freq + q.offset;
@@ -299,9 +296,10 @@ inline void noiseOctaveScalar(const NoiseOctave& q, const double* x, std::size_t
 // addFractalNoise (style_internal.hpp): per block of points, the octaves summed in order into
 // a zeroed block, then added to the output.
 template <bool kTwo, HashMode kMode = HashMode::Scalar>
-inline void fractalNoise(double* __restrict outA, double* __restrict outB,
-                         const double* __restrict x, std::size_t n, uint64_t seed, uint64_t stream,
-                         int32_t octaves, double lacunarity, double gain, double scale)
+HAIRMESH_KERNEL void fractalNoise(double* __restrict outA, double* __restrict outB,
+                                  const double* __restrict x, std::size_t n, uint64_t seed,
+                                  uint64_t stream, int32_t octaves, double lacunarity, double gain,
+                                  double scale)
 {
     NoiseOctave oc[16];
     noiseOctaves(oc, seed, stream, octaves, lacunarity, gain, scale);
@@ -326,8 +324,9 @@ inline void fractalNoise(double* __restrict outA, double* __restrict outB,
 }
 
 // seg[j] = |p[j] - p[j - 1]| for j >= 1.
-inline void segmentLengths(const double* __restrict px, const double* __restrict py,
-                           const double* __restrict pz, std::size_t n, double* __restrict seg)
+HAIRMESH_KERNEL void segmentLengths(const double* __restrict px, const double* __restrict py,
+                                    const double* __restrict pz, std::size_t n,
+                                    double* __restrict seg)
 {
     for (std::size_t j = 1; j < n; ++j) {
         const double dx = px[j] - px[j - 1], dy = py[j] - py[j - 1], dz = pz[j] - pz[j - 1];
@@ -336,12 +335,12 @@ inline void segmentLengths(const double* __restrict px, const double* __restrict
 }
 
 // p[j] += (a[j] r cs[j]) N[j] + (a[j] r sn[j]) B[j]: curl.
-inline void addCircle(double* __restrict px, double* __restrict py, double* __restrict pz,
-                      const double* __restrict nx, const double* __restrict ny,
-                      const double* __restrict nz, const double* __restrict qx,
-                      const double* __restrict qy, const double* __restrict qz,
-                      const double* __restrict a, double r, const double* __restrict sn,
-                      const double* __restrict cs, std::size_t n)
+HAIRMESH_KERNEL void addCircle(double* __restrict px, double* __restrict py, double* __restrict pz,
+                               const double* __restrict nx, const double* __restrict ny,
+                               const double* __restrict nz, const double* __restrict qx,
+                               const double* __restrict qy, const double* __restrict qz,
+                               const double* __restrict a, double r, const double* __restrict sn,
+                               const double* __restrict cs, std::size_t n)
 {
     for (std::size_t j = 0; j < n; ++j) {
         const double ar = a[j] * r;
@@ -353,12 +352,12 @@ inline void addCircle(double* __restrict px, double* __restrict py, double* __re
 }
 
 // p[j] += (a[j] A sn[j] cp) N[j] + (a[j] A sn[j] sp) B[j]: wave.
-inline void addWave(double* __restrict px, double* __restrict py, double* __restrict pz,
-                    const double* __restrict nx, const double* __restrict ny,
-                    const double* __restrict nz, const double* __restrict qx,
-                    const double* __restrict qy, const double* __restrict qz,
-                    const double* __restrict a, double A, const double* __restrict sn, double cp,
-                    double sp, std::size_t n)
+HAIRMESH_KERNEL void addWave(double* __restrict px, double* __restrict py, double* __restrict pz,
+                             const double* __restrict nx, const double* __restrict ny,
+                             const double* __restrict nz, const double* __restrict qx,
+                             const double* __restrict qy, const double* __restrict qz,
+                             const double* __restrict a, double A, const double* __restrict sn,
+                             double cp, double sp, std::size_t n)
 {
     for (std::size_t j = 0; j < n; ++j) {
         const double d = a[j] * A * sn[j];
@@ -370,12 +369,12 @@ inline void addWave(double* __restrict px, double* __restrict py, double* __rest
 }
 
 // p[j] += (a[j] amp u[j]) N[j] + (a[j] amp v[j]) B[j]: frizz, noise, strays.
-inline void addNoise(double* __restrict px, double* __restrict py, double* __restrict pz,
-                     const double* __restrict nx, const double* __restrict ny,
-                     const double* __restrict nz, const double* __restrict qx,
-                     const double* __restrict qy, const double* __restrict qz,
-                     const double* __restrict a, double amp, const double* __restrict u,
-                     const double* __restrict v, std::size_t n)
+HAIRMESH_KERNEL void addNoise(double* __restrict px, double* __restrict py, double* __restrict pz,
+                              const double* __restrict nx, const double* __restrict ny,
+                              const double* __restrict nz, const double* __restrict qx,
+                              const double* __restrict qy, const double* __restrict qz,
+                              const double* __restrict a, double amp, const double* __restrict u,
+                              const double* __restrict v, std::size_t n)
 {
     for (std::size_t j = 0; j < n; ++j) {
         const double A = a[j] * amp;
@@ -387,10 +386,10 @@ inline void addNoise(double* __restrict px, double* __restrict py, double* __res
 }
 
 // p[j] += (a[j] amp w[j]) T[j]: noise along the strand.
-inline void addAlong(double* __restrict px, double* __restrict py, double* __restrict pz,
-                     const double* __restrict tx, const double* __restrict ty,
-                     const double* __restrict tz, const double* __restrict a, double amp,
-                     const double* __restrict w, std::size_t n)
+HAIRMESH_KERNEL void addAlong(double* __restrict px, double* __restrict py, double* __restrict pz,
+                              const double* __restrict tx, const double* __restrict ty,
+                              const double* __restrict tz, const double* __restrict a, double amp,
+                              const double* __restrict w, std::size_t n)
 {
     for (std::size_t j = 0; j < n; ++j) {
         const double d = a[j] * amp * w[j];
@@ -401,11 +400,11 @@ inline void addAlong(double* __restrict px, double* __restrict py, double* __res
 }
 
 // p[j] += c (C[j] - p[j]), c = min(1, a[j] tightness) (1 - spread t[j]): clump.
-inline void clumpTowards(double* __restrict px, double* __restrict py, double* __restrict pz,
-                         const double* __restrict cx, const double* __restrict cy,
-                         const double* __restrict cz, const double* __restrict a,
-                         const double* __restrict t, double tightness, double spread,
-                         std::size_t n)
+HAIRMESH_KERNEL void clumpTowards(double* __restrict px, double* __restrict py,
+                                  double* __restrict pz, const double* __restrict cx,
+                                  const double* __restrict cy, const double* __restrict cz,
+                                  const double* __restrict a, const double* __restrict t,
+                                  double tightness, double spread, std::size_t n)
 {
     for (std::size_t j = 0; j < n; ++j) {
         const double at = a[j] * tightness;
@@ -419,11 +418,12 @@ inline void clumpTowards(double* __restrict px, double* __restrict py, double* _
 // Twist: p[j] = C[j] + p[j] - C[j] rotated about the unit centre tangent by the angle whose
 // sin and cos are sn[j], cs[j] (Rodrigues' formula); points where the centre curve has no
 // tangent stay. d*: scratch.
-inline void twistAround(double* __restrict px, double* __restrict py, double* __restrict pz,
-                        const double* __restrict cx, const double* __restrict cy,
-                        const double* __restrict cz, const double* __restrict sn,
-                        const double* __restrict cs, double* __restrict dx,
-                        double* __restrict dy, double* __restrict dz, std::size_t n)
+HAIRMESH_KERNEL void twistAround(double* __restrict px, double* __restrict py,
+                                 double* __restrict pz, const double* __restrict cx,
+                                 const double* __restrict cy, const double* __restrict cz,
+                                 const double* __restrict sn, const double* __restrict cs,
+                                 double* __restrict dx, double* __restrict dy,
+                                 double* __restrict dz, std::size_t n)
 {
     // The centre's tangent: central differences, one-sided at the ends.
     dx[0] = cx[1] - cx[0];

@@ -404,8 +404,8 @@ inline void styleChunkBody(const StyleRun& run, std::size_t b0, std::size_t e0)
             case StyleOpType::Curl: {
                 const double r =
                     op.radius * (1.0 + op.variation * (2.0 * uniform01(sd, kRadius, i) - 1.0));
-                const double f =
-                    op.frequency * (1.0 + op.variation * (2.0 * uniform01(sd, kFrequency, i) - 1.0));
+                const double uf = uniform01(sd, kFrequency, i);
+                const double f = op.frequency * (1.0 + op.variation * (2.0 * uf - 1.0));
                 const double ph = kTwoPi * uniform01(sd, kPhase, i);
                 kernels::sinCosArray(S, n, kTwoPi * f, ph, U, V);
                 kernels::addCircle(px, py, pz, Nx, Ny, Nz, Qx, Qy, Qz, a, r, U, V, n);
@@ -414,8 +414,8 @@ inline void styleChunkBody(const StyleRun& run, std::size_t b0, std::size_t e0)
             case StyleOpType::Wave: {
                 const double A =
                     op.amplitude * (1.0 + op.variation * (2.0 * uniform01(sd, kRadius, i) - 1.0));
-                const double f =
-                    op.frequency * (1.0 + op.variation * (2.0 * uniform01(sd, kFrequency, i) - 1.0));
+                const double uf = uniform01(sd, kFrequency, i);
+                const double f = op.frequency * (1.0 + op.variation * (2.0 * uf - 1.0));
                 const double ph = kTwoPi * uniform01(sd, kPhase, i);
                 const double psi =
                     (op.angle + op.angleVariation * (2.0 * uniform01(sd, kAngle, i) - 1.0)) *
@@ -543,7 +543,7 @@ void styleChunkBaseline(const StyleRun& run, std::size_t b0, std::size_t e0)
 __attribute__((target("avx2"), flatten)) void styleChunkAvx2(const StyleRun& run, std::size_t b0,
                                                              std::size_t e0)
 {
-    styleChunkBody<internal::kernels::HashMode::Split>(run, b0, e0);
+    styleChunkBody<internal::kernels::HashMode::Scalar>(run, b0, e0);
 }
 __attribute__((target("avx512f,avx512dq,avx512vl"), flatten)) void
 styleChunkAvx512(const StyleRun& run, std::size_t b0, std::size_t e0)
