@@ -236,8 +236,9 @@ __attribute__((always_inline)) inline void substitute(const SparseCholesky& f, f
     const int64_t* cp = f.colPtr.data();
     const int32_t* ri = f.rowIdx.data();
     const float* lv = f.valsF.data();
+    const int32_t* cpos = f.colPos.data();
     for (int32_t j = 0; j < f.n; ++j) {
-        float* yj = Y + std::size_t(j) * W + c0;
+        float* yj = Y + std::size_t(cpos[j]) * W + c0;
         V y[NB];
         const float inv = lv[cp[j]];
         for (int b = 0; b < NB; ++b) {
@@ -251,7 +252,7 @@ __attribute__((always_inline)) inline void substitute(const SparseCholesky& f, f
         }
     }
     for (int32_t j = f.n; j-- > 0;) {
-        float* yj = Y + std::size_t(j) * W + c0;
+        float* yj = Y + std::size_t(cpos[j]) * W + c0;
         V y[NB];
         for (int b = 0; b < NB; ++b) y[b] = loadV<V>(yj + b * L);
         for (int64_t q = cp[j] + 1; q < cp[j + 1]; ++q) {
@@ -280,6 +281,12 @@ bool simdAvx2()
         return !(e && std::strcmp(e, "sse2") == 0) && __builtin_cpu_supports("avx2");
     }();
     return yes;
+}
+
+void SparseCholesky::relabel(const std::vector<int32_t>& order)
+{
+    colPos = order;
+    for (int32_t& r : rowIdx) r = order[r];
 }
 
 void SparseCholesky::solveF(float* Y, std::size_t W, std::size_t c0, int width) const
@@ -410,6 +417,7 @@ bool buildLayerPreconditioner(const MeshData& m, const SolveSystem& s, LayerPrec
             }
             LayerPreconditioner::Group grp;
             if (!grp.chol.factor(nl, P.ptr, P.cols, P.vals)) return false;
+            grp.chol.relabel(order);
             pc.groups.push_back(std::move(grp));
             reps.push_back(std::move(L));
             // Remember the order through the first member's row list (below).
@@ -434,8 +442,7 @@ bool buildLayerPreconditioner(const MeshData& m, const SolveSystem& s, LayerPrec
             pc.base[C].push_back(at);
             pc.width[C].push_back(W);
             for (std::size_t m = 0; m < g.rows.size(); ++m)
-                for (std::size_t p = 0; p < g.rows[m].size(); ++p)
-                    pc.slot[C][g.rows[m][p]] = int64_t(at + p * W + m * std::size_t(C));
+                for (int32_t r : g.rows[m]) pc.slot[C][r] = int64_t(at + std::size_t(pos[r]) * W + m * std::size_t(C));
             at += std::size_t(g.chol.n) * W;
         }
         pc.total[C] = at;

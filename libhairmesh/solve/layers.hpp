@@ -32,6 +32,9 @@ struct SparseCholesky {
     std::vector<int64_t> colPtr;
     std::vector<int32_t> rowIdx;
     std::vector<float> valsF;  // L in float, the diagonal replaced by its reciprocal
+    // Where the right-hand side of factor row j sits (the caller's natural order, so the
+    // strand sweeps fill it sequentially); rowIdx is relabelled the same way.
+    std::vector<int32_t> colPos;
 
     // Above this many non-zeros (2.4 GB while factorising) factor() refuses, and the solver
     // falls back to the strand preconditioner instead of exhausting memory.
@@ -41,7 +44,9 @@ struct SparseCholesky {
     // not positive definite or its factor would exceed kMaxNonZeros (the factor is then unusable).
     bool factor(int32_t n, const std::vector<int64_t>& ptr, const std::vector<int32_t>& cols,
                 const std::vector<double>& values);
-    // The same in float for columns [c0, c0 + width), width 8 or 16, W a multiple of 8. AVX2
+    // After factor(): right-hand side row of factor row j is order[j] (order[new] = old).
+    void relabel(const std::vector<int32_t>& order);
+    // Solve in float for columns [c0, c0 + width), width 8 or 16, W a multiple of 8. AVX2
     // where the CPU has it, SSE2 otherwise; both do the same operations in the same order
     // (no fused multiply-add), so the results are bitwise the same.
     void solveF(float* Y, std::size_t W, std::size_t c0, int width) const;
@@ -57,8 +62,8 @@ struct LayerPreconditioner {
     };
     std::vector<Group> groups;
     // The float right-hand sides of all groups, for C = 1 or 3 columns a row: group g's rows
-    // are its factor positions, each holding its members' C values side by side, padded to a
-    // multiple of 8 (width[C][g]). System row i's C values sit at slot[C][i].
+    // are its layers' positions (natural order), each holding its members' C values side by
+    // side, padded to a multiple of 8 (width[C][g]). System row i's C values sit at slot[C][i].
     std::vector<std::size_t> base[4], width[4];
     std::vector<int64_t> slot[4];
     std::size_t total[4] = {0, 0, 0, 0};

@@ -188,7 +188,7 @@ SolveResult solveWith(const SystemPtr& sys, bool reused, double assembleSeconds,
 // Apply a move and undo it if the relax throws.
 template <typename Relax>
 SolveResult moveThenRelax(HairMesh& mesh, Span<const int32_t> ids, Span<const Vec3> positions,
-                          const SolveOptions& o, const std::vector<uint8_t>* movable, Relax&& relax)
+                          const SolveOptions& o, const SolveSystem* sys, Relax&& relax)
 {
     if (ids.size() != positions.size())
         throw Error(ErrorCode::InvalidArgument, "moveExternalVertices: " + std::to_string(ids.size()) +
@@ -202,7 +202,8 @@ SolveResult moveThenRelax(HairMesh& mesh, Span<const int32_t> ids, Span<const Ve
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
             throw Error(ErrorCode::InvalidArgument, "moveExternalVertices: the position for vertex " +
                         std::to_string(ids[i]) + " is not finite");
-        if (movable && !(*movable)[ids[i]])
+        // Free rows are ascending vertex ids: a binary search, no per-vertex mask to build.
+        if (sys && std::binary_search(sys->freeVertices.begin(), sys->freeVertices.end(), ids[i]))
             throw Error(ErrorCode::InvalidArgument, "moveExternalVertices: vertex " + std::to_string(ids[i]) +
                         " is internal, so the solver places it; pin it (SolveOptions::pins) to move it");
     }
@@ -216,14 +217,6 @@ SolveResult moveThenRelax(HairMesh& mesh, Span<const int32_t> ids, Span<const Ve
         for (std::size_t i = ids.size(); i-- > 0;) pos[ids[i]] = old[i];
         throw;
     }
-}
-
-// Fixed mask of a system: everything that is not a row.
-std::vector<uint8_t> fixedMask(const SolveSystem& s)
-{
-    std::vector<uint8_t> m(s.vertexCount, 1);
-    for (int32_t v : s.freeVertices) m[v] = 0;
-    return m;
 }
 
 InternalSystem exportSystem(const SolveSystem& s, const HairMesh& mesh)
@@ -330,8 +323,7 @@ SolveResult InternalSolver::moveExternal(HairMesh& mesh, Span<const int32_t> ids
     bool reused = false;
     double t = 0.0;
     SystemPtr s = mImpl->get(mesh, pins, options.underConstrained, reused, t);
-    auto movable = fixedMask(*s);
-    return moveThenRelax(mesh, ids, positions, options, &movable, [&]() {
+    return moveThenRelax(mesh, ids, positions, options, s.get(), [&]() {
         if (s->rows() == 0) {
             SolveResult r;
             r.state.success = true;
@@ -369,8 +361,7 @@ SolveResult moveExternalVertices(HairMesh& mesh, Span<const int32_t> ids, Span<c
     bool reused = false;
     double t = 0.0;
     SystemPtr s = globalCache().get(mesh, pins, options.underConstrained, reused, t);
-    auto movable = fixedMask(*s);
-    return moveThenRelax(mesh, ids, positions, options, &movable, [&]() {
+    return moveThenRelax(mesh, ids, positions, options, s.get(), [&]() {
         if (s->rows() == 0) {
             SolveResult r;
             r.state.success = true;
