@@ -125,17 +125,16 @@ void strandApply(const SolveSystem& s, const LayerPreconditioner* lp, const doub
 {
     const std::size_t layers = s.layerPtr.size() - 1;
     const int32_t* order = s.byLayer.data();
-    // A layer's rows are a few microseconds of work each sweep: below kParallelLayer rows a
-    // parallel loop costs more than it saves (and waits for a descheduled worker on a busy
-    // machine), so small layers sweep on the calling thread. Rows are independent either way.
-    constexpr int64_t kParallelLayer = 65536;
+    // A row costs nanoseconds: below kParallelLayer rows a layer's sweep is cheaper on the
+    // calling thread than as a parallel loop. Rows are independent either way.
+    constexpr int64_t kParallelLayer = 8192;
     auto forLayer = [&](std::size_t l, auto&& f) {
         const int64_t b = s.layerPtr[l], e = s.layerPtr[l + 1];
         if (e - b < kParallelLayer) {
             for (int64_t j = b; j != e; ++j) f(std::size_t(order[j]));
             return;
         }
-        tbb::parallel_for(tbb::blocked_range<int64_t>(b, e, 8192), [&](const tbb::blocked_range<int64_t>& r) {
+        tbb::parallel_for(tbb::blocked_range<int64_t>(b, e, 4096), [&](const tbb::blocked_range<int64_t>& r) {
             for (int64_t j = r.begin(); j != r.end(); ++j) f(std::size_t(order[j]));
         });
     };
