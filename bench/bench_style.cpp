@@ -71,11 +71,11 @@ int main(int argc, char** argv)
     o.count = int64_t(N);
     o.seed = 1;
     o.synthesis.pointsPerStrand = 32;
-    const char* isa = std::getenv("HAIRMESH_STYLE_ISA");
+    const char* isa = std::getenv("HAIRMESH_SIMD");
     std::printf("mesh: %zu bundles, %d layers; %zu strands of 32 points; %d threads; median of %d; "
                 "style code: %s\n\n",
                 mesh.bundleCount(), mesh.layerCount(), N, maxThreads(), reps,
-                isa && *isa ? isa : "the widest the CPU has (HAIRMESH_STYLE_ISA unset)");
+                isa && *isa ? isa : "the widest the CPU has (HAIRMESH_SIMD unset)");
 
     struct Row {
         const char* name;

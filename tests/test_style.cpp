@@ -605,7 +605,7 @@ TEST_CASE("style: results do not depend on the thread count", "[style]")
 TEST_CASE("style: the SSE2, AVX2 and AVX-512 code paths give the same bits", "[style]")
 {
     // applyStyle runs vectorised code for the widest instruction set the CPU has;
-    // HAIRMESH_STYLE_ISA caps it. Without FMA contraction every path must round alike. (On a
+    // HAIRMESH_SIMD caps it. Without FMA contraction every path must round alike. (On a
     // CPU without AVX2 all runs take the same path and this only checks repeatability.)
     HairMesh m = shortCut();
     Style cutFirst = fullStack();
@@ -619,14 +619,14 @@ TEST_CASE("style: the SSE2, AVX2 and AVX-512 code paths give the same bits", "[s
             std::vector<Strands> out;
             for (const char* isa : {"sse2", "avx2", ""}) {
                 if (*isa)
-                    setenv("HAIRMESH_STYLE_ISA", isa, 1);
+                    setenv("HAIRMESH_SIMD", isa, 1);
                 else
-                    unsetenv("HAIRMESH_STYLE_ISA");
+                    unsetenv("HAIRMESH_SIMD");
                 Strands s = base;
                 applyStyle(s, m, style);
                 out.push_back(std::move(s));
             }
-            unsetenv("HAIRMESH_STYLE_ISA");
+            unsetenv("HAIRMESH_SIMD");
             CHECK(out[0].points != base.points);
             CHECK(sameStrands(out[0], out[1]));
             CHECK(sameStrands(out[0], out[2]));

@@ -552,12 +552,12 @@ styleChunkAvx512(const StyleRun& run, std::size_t b0, std::size_t e0)
 }
 #endif
 
-// The widest instruction set this CPU has; HAIRMESH_STYLE_ISA=sse2 or avx2 caps it (for tests
+// The widest instruction set this CPU has; HAIRMESH_SIMD=sse2 or avx2 caps it (for tests
 // and comparisons: every choice gives the same bits).
 ChunkFn pickChunkFn()
 {
 #ifdef HAIRMESH_STYLE_DISPATCH
-    const char* cap = std::getenv("HAIRMESH_STYLE_ISA");
+    const char* cap = std::getenv("HAIRMESH_SIMD");
     const std::string want = cap ? cap : "";
     __builtin_cpu_init();
     if (want != "sse2" && want != "avx2" && __builtin_cpu_supports("avx512f") &&
