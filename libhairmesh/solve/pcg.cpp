@@ -10,6 +10,7 @@
 // the number of threads. A column leaves the recurrence once it converges; convergence is
 // confirmed with the true residual B - A X (a restart if the recurrence drifted).
 #include "solve/system.hpp"
+#include "util/simd.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -138,44 +139,34 @@ void strandApply(const SolveSystem& s, const LayerPreconditioner* lp, const doub
             for (int64_t j = r.begin(); j != r.end(); ++j) f(std::size_t(order[j]));
         });
     };
-    if (lp) {
-        // The sweeps write and read the layer solve's float slots directly (no gather/scatter).
-        const int64_t* slot = lp->slot[C].data();
-        for (std::size_t l = layers; l-- > 0;)
-            forLayer(l, [&](std::size_t i) {
-                for (int k = 0; k < C; ++k) {
-                    double z = R[i * C + k];
-                    for (int64_t c = s.childPtr[i]; c < s.childPtr[i + 1]; ++c) z += Z[std::size_t(s.childRows[c]) * C + k];
-                    Z[i * C + k] = z;
-                    scratch[slot[i] + k] = float(z);
-                }
-            });
-        lp->solve(scratch, C);
-        for (std::size_t l = 0; l < layers; ++l)
-            forLayer(l, [&](std::size_t i) {
-                const int32_t p = s.freeParent[i];
-                for (int k = 0; k < C; ++k)
-                    Z[i * C + k] = double(scratch[slot[i] + k]) + (p >= 0 ? Z[std::size_t(p) * C + k] : 0.0);
-            });
-        return;
-    }
+    // Down: D^T t = r (each row gathers its free children). With the layer preconditioner the
+    // sweeps write and read the layer solve's float slots directly (no gather/scatter).
+    const int64_t* slot = lp ? lp->slot[C].data() : nullptr;
     for (std::size_t l = layers; l-- > 0;)
         forLayer(l, [&](std::size_t i) {
             for (int k = 0; k < C; ++k) {
                 double z = R[i * C + k];
                 for (int64_t c = s.childPtr[i]; c < s.childPtr[i + 1]; ++c) z += Z[std::size_t(s.childRows[c]) * C + k];
                 Z[i * C + k] = z;
+                if (slot) scratch[slot[i] + k] = float(z);
             }
         });
-    // The upward sweep reads the scaled downward values from T and finished parents from Z.
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.rows(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i)
-            for (int k = 0; k < C; ++k) T[i * C + k] = s.invWeight[i] * Z[i * C + k];
-    });
+    // Middle: L^-1 (layers) or W^-1 (strand), then up: D z = y (each row adds its parent's
+    // finished value).
+    if (lp)
+        lp->solve(scratch, C);
+    else
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.rows(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t i = r.begin(); i != r.end(); ++i)
+                for (int k = 0; k < C; ++k) T[i * C + k] = s.invWeight[i] * Z[i * C + k];
+        });
     for (std::size_t l = 0; l < layers; ++l)
         forLayer(l, [&](std::size_t i) {
             const int32_t p = s.freeParent[i];
-            for (int k = 0; k < C; ++k) Z[i * C + k] = T[i * C + k] + (p >= 0 ? Z[std::size_t(p) * C + k] : 0.0);
+            for (int k = 0; k < C; ++k) {
+                const double y = slot ? double(scratch[slot[i] + k]) : T[i * C + k];
+                Z[i * C + k] = y + (p >= 0 ? Z[std::size_t(p) * C + k] : 0.0);
+            }
         });
 }
 
@@ -193,7 +184,7 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
     PcgWorkspace local;
     PcgWorkspace& ws = ctl.workspace ? *ctl.workspace : local;
     // The AVX2 products: for three columns where X has its padding double (P gets one below).
-    const bool avx = (C == 1 || ctl.paddedX) && simdAvx2();
+    const bool avx = (C == 1 || ctl.paddedX) && simdAllowsAvx2();
     // resize() keeps old contents: every array is written before it is read.
     ws.R.resize(n * C);
     ws.P.resize(n * C + 1);  // + 1: the AVX2 product reads one double past the last row
@@ -216,7 +207,7 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
     // Z is read (times zero) by the last update even where it was not recomputed: resize
     // zero-fills new elements, and old ones are finite values of an earlier solve.
     ws.Z.resize(strand ? n * C : 0);
-    ws.T.resize(strand ? n * C : 0);
+    ws.T.resize(strand && !ctl.layers ? n * C : 0);  // the layer solve keeps its values in scratch
     ws.scratch.resize(ctl.layers ? ctl.layers->scratchSize(C) : 0);
     std::vector<double>& Zv = ws.Z;
     std::vector<double>& Tv = ws.T;

@@ -160,11 +160,7 @@ SolveResult solveWith(const SystemPtr& sys, bool reused, double assembleSeconds,
     ctl.strand = o.preconditioner == Preconditioner::Strand || o.preconditioner == Preconditioner::Layers;
     if (o.preconditioner == Preconditioner::Layers) {
         internal::LazyLayers& lazy = *s.layers;
-        std::call_once(lazy.once, [&] {
-            auto t = std::chrono::steady_clock::now();
-            lazy.ok = internal::buildLayerPreconditioner(mesh.data(), s, lazy.pc);
-            lazy.buildSeconds = seconds(t, std::chrono::steady_clock::now());
-        });
+        std::call_once(lazy.once, [&] { lazy.ok = internal::buildLayerPreconditioner(mesh.data(), s, lazy.pc); });
         // A layer Laplacian that is not positive definite (ruled out by assemble's checks)
         // falls back to the diagonal layer scaling of the strand preconditioner.
         if (lazy.ok) ctl.layers = &lazy.pc;

@@ -24,7 +24,6 @@ struct LazyLayers {
     std::once_flag once;
     bool ok = false;
     LayerPreconditioner pc;
-    double buildSeconds = 0.0;
 };
 
 // Work arrays of a solve, kept with the cached system so that a re-solve after an edit does not
