@@ -5,14 +5,13 @@
 #include "solve/layers.hpp"
 
 #include "solve/system.hpp"
+#include "util/simd.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
-#include <cstring>
 
 
 namespace hairmesh {
@@ -273,16 +272,6 @@ __attribute__((target("avx2"))) void substituteAvx(const SparseCholesky& f, floa
 
 } // namespace
 
-// HAIRMESH_SIMD=sse2 forces the baseline path (the tests compare both paths bit for bit).
-bool simdAvx2()
-{
-    static const bool yes = [] {
-        const char* e = std::getenv("HAIRMESH_SIMD");
-        return !(e && std::strcmp(e, "sse2") == 0) && __builtin_cpu_supports("avx2");
-    }();
-    return yes;
-}
-
 void SparseCholesky::relabel(const std::vector<int32_t>& order)
 {
     colPos = order;
@@ -291,7 +280,7 @@ void SparseCholesky::relabel(const std::vector<int32_t>& order)
 
 void SparseCholesky::solveF(float* Y, std::size_t W, std::size_t c0, int width) const
 {
-    const bool avx = simdAvx2();
+    const bool avx = simdAllowsAvx2();
     if (width == 16) avx ? substituteAvx<16>(*this, Y, W, c0) : substitute<V4, 16>(*this, Y, W, c0);
     else avx ? substituteAvx<8>(*this, Y, W, c0) : substitute<V4, 8>(*this, Y, W, c0);
 }
@@ -299,13 +288,6 @@ void SparseCholesky::solveF(float* Y, std::size_t W, std::size_t c0, int width) 
 namespace {
 std::size_t paddedWidth(std::size_t w) { return (w + 7) / 8 * 8; }
 } // namespace
-
-std::size_t LayerPreconditioner::nonZeros() const
-{
-    std::size_t s = 0;
-    for (const Group& g : groups) s += g.chol.nonZeros();
-    return s;
-}
 
 void LayerPreconditioner::solve(float* Y, int C) const
 {

@@ -16,9 +16,6 @@ namespace internal {
 
 struct SolveSystem;
 
-// Whether the AVX2 kernels run (the CPU has AVX2 and HAIRMESH_SIMD is not "sse2"). Every AVX2
-// kernel gives the same bits as its SSE2 form.
-bool simdAvx2();
 
 // Nested dissection order (level-structure separators) of a graph given as CSR adjacency
 // without the diagonal: order[new] = old. Deterministic.
@@ -50,7 +47,6 @@ struct SparseCholesky {
     // where the CPU has it, SSE2 otherwise; both do the same operations in the same order
     // (no fused multiply-add), so the results are bitwise the same.
     void solveF(float* Y, std::size_t W, std::size_t c0, int width) const;
-    std::size_t nonZeros() const { return rowIdx.size(); }
 };
 
 struct LayerPreconditioner {
@@ -69,7 +65,6 @@ struct LayerPreconditioner {
     std::size_t total[4] = {0, 0, 0, 0};
 
     std::size_t scratchSize(int C) const { return total[C]; }  // floats of Y
-    std::size_t nonZeros() const;
     // Y = L^-1 Y in place (slots as above), C = 1 or 3. Padding columns are zeroed first.
     void solve(float* Y, int C) const;
 };

@@ -4,6 +4,7 @@
 #include "style/kernels.hpp"
 #include "strands/strands_internal.hpp"
 #include "util/random.hpp"
+#include "util/simd.hpp"
 
 #include <hairmesh/mesh.hpp>
 
@@ -12,8 +13,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <cstdlib>
-#include <cstring>
 #include <memory>
 #include <mutex>
 #include <numeric>
@@ -557,13 +556,8 @@ styleChunkAvx512(const StyleRun& run, std::size_t b0, std::size_t e0)
 ChunkFn pickChunkFn()
 {
 #ifdef HAIRMESH_STYLE_DISPATCH
-    const char* cap = std::getenv("HAIRMESH_SIMD");
-    const std::string want = cap ? cap : "";
-    __builtin_cpu_init();
-    if (want != "sse2" && want != "avx2" && __builtin_cpu_supports("avx512f") &&
-        __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl"))
-        return styleChunkAvx512;
-    if (want != "sse2" && __builtin_cpu_supports("avx2")) return styleChunkAvx2;
+    if (internal::simdAllowsAvx512()) return styleChunkAvx512;
+    if (internal::simdAllowsAvx2()) return styleChunkAvx2;
 #endif
     return styleChunkBaseline;
 }
