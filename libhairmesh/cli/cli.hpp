@@ -109,6 +109,15 @@ inline ProgressFn terminalProgress(const char* what)
     };
 }
 
+// "layers", "jacobi", "strand" or "none" (relax and edit's relax); throws Usage naming `what`.
+inline Preconditioner parsePreconditioner(const std::string& name, const std::string& what)
+{
+    if (name == "layers") return Preconditioner::Layers;
+    if (name == "jacobi") return Preconditioner::Jacobi;
+    if (name == "strand") return Preconditioner::Strand;
+    if (name == "none") return Preconditioner::None;
+    throw Usage(what + " must be layers, jacobi, strand or none, not '" + name + "'");
+}
 
 using CommandFn = int (*)(int argc, char** argv);
 

@@ -210,11 +210,11 @@ EditResult applyRelax(HairMesh& m, const OpArgs& a)
     if (!(it >= 0 && it <= INT32_MAX) || it != std::floor(it)) a.usage("max-iterations= expects a count");
     o.maxIterations = int(it);
     const std::string pc = a.opts.count("preconditioner") ? a.opts.at("preconditioner") : "layers";
-    if (pc == "layers") o.preconditioner = Preconditioner::Layers;
-    else if (pc == "jacobi") o.preconditioner = Preconditioner::Jacobi;
-    else if (pc == "strand") o.preconditioner = Preconditioner::Strand;
-    else if (pc == "none") o.preconditioner = Preconditioner::None;
-    else a.usage("preconditioner= must be layers, jacobi, strand or none, not '" + pc + "'");
+    try {
+        o.preconditioner = parsePreconditioner(pc, "preconditioner=");
+    } catch (const Usage& e) {
+        a.usage(e.what());
+    }
     const std::string anchor = a.opts.count("anchor") ? a.opts.at("anchor") : "no";
     if (anchor == "yes") o.underConstrained = UnderConstrainedRule::AnchorLowest;
     else if (anchor != "no") a.usage("anchor= must be yes or no, not '" + anchor + "'");

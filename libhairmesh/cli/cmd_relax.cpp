@@ -62,12 +62,7 @@ int cmdRelax(int argc, char** argv)
     o.maxIterations = int(it);
     if (a.has("pin")) o.pins = parsePins(a.str("pin"));
     o.warmStart = !a.has("cold");
-    const std::string pc = a.str("preconditioner", "layers");
-    if (pc == "layers") o.preconditioner = Preconditioner::Layers;
-    else if (pc == "jacobi") o.preconditioner = Preconditioner::Jacobi;
-    else if (pc == "strand") o.preconditioner = Preconditioner::Strand;
-    else if (pc == "none") o.preconditioner = Preconditioner::None;
-    else throw Usage("--preconditioner must be layers, jacobi, strand or none");
+    o.preconditioner = parsePreconditioner(a.str("preconditioner", "layers"), "--preconditioner");
     if (a.has("anchor")) o.underConstrained = UnderConstrainedRule::AnchorLowest;
     if (a.has("axes")) {
         o.axes = 0;
