@@ -7,7 +7,8 @@
 // (the internal ones left straight, far from optimal). Only internal vertices are free:
 // q = 101 gives 100,000 free vertices, q = 317 gives 998,560.
 // HAIRMESH_BENCH_SMALL=1 runs only the 100k mesh, HAIRMESH_BENCH_QUICK=1 only the per-iteration
-// figures, HAIRMESH_BENCH_WARM_ONLY=1 only the warm re-solves after an edit. The 1M mesh's runs to tolerance are capped at 300 iterations (a full run takes
+// figures, HAIRMESH_BENCH_WARM_ONLY=1 only the warm re-solves after an edit
+// (HAIRMESH_BENCH_LAYERS_ONLY=1: only their layers-preconditioner rows). The 1M mesh's runs to tolerance are capped at 300 iterations (a full run takes
 // thousands) and its SimplicialLDLT runs only with HAIRMESH_BENCH_LDLT_1M=1 (its factorisation
 // alone takes far longer than the whole benchmark should).
 #include <hairmesh/hairmesh.hpp>
@@ -504,6 +505,7 @@ int main()
     f100.quick = f1m.quick = std::getenv("HAIRMESH_BENCH_QUICK") != nullptr;
     f1m.ldlt = std::getenv("HAIRMESH_BENCH_LDLT_1M") != nullptr;
     f1m.warmJacobi = false;  // thousands of iterations a solve: only the layers rows
+    if (std::getenv("HAIRMESH_BENCH_LAYERS_ONLY")) f100.warmJacobi = false;
     f100.warmOnly = f1m.warmOnly = std::getenv("HAIRMESH_BENCH_WARM_ONLY") != nullptr;
     f1m.tolCap = 300;
     runCase("100k free vertices (101 x 101 grid, 11 layers)", 101, f100);
