@@ -20,6 +20,7 @@
 #include <fstream>
 #include <limits>
 #include <string>
+#include <tuple>
 
 using namespace hairmesh;
 
@@ -256,6 +257,32 @@ TEST_CASE("solve: agrees with Eigen's SimplicialLDLT on an independent assembly"
     }
 }
 
+TEST_CASE("solve: on a uniform stack the layers preconditioner is A^-1, so CG ends in 1 or 2 iterations", "[solve]")
+{
+    // Stacks of one repeated layer topology (layers.hpp: M is then exactly A, up to the float
+    // solves): from a zero start and from a warm one, to 1e-9, against Eigen's LDLT. Without the
+    // uniform-stack term M^-1 A has the eigenvalues 1 and K + 1 and a cold solve takes 3 or 4.
+    for (auto [nx, nz, layers] : {std::tuple{8, 8, 3}, std::tuple{12, 10, 7}, std::tuple{20, 6, 12}, std::tuple{5, 30, 2}}) {
+        INFO(nx << " x " << nz << " x " << layers);
+        HairMesh m = extrudedGrid(nx, nz, layers);
+        deformExternal(m);
+        const auto ref = directSolve(m, freeMask(m));
+        const double diag = bboxDiagonal(m);
+        SolveOptions o;
+        o.tolerance = 1e-9;
+        for (bool warm : {false, true}) {
+            INFO("warm start " << warm);
+            o.warmStart = warm;
+            HairMesh x = m;
+            SolveResult r = relaxInternal(x, o);
+            CHECK(r.state.success);
+            CHECK(r.state.iterations >= 1);
+            CHECK(r.state.iterations <= 2);
+            CHECK(maxDeviation(x, ref) <= 1e-6 * diag);
+        }
+    }
+}
+
 TEST_CASE("solve: the exported system is the paper's sum over the free vertices", "[solve]")
 {
     HairMesh m = extrudedGrid(5, 4, 4);
@@ -377,6 +404,7 @@ TEST_CASE("solve: a warm start after a small move takes fewer iterations than a 
     CHECK(jacobiResult.state.success);
     CHECK(strandResult.state.success);
     CHECK(strandResult.state.iterations < jacobiResult.state.iterations);
+    INFO("iterations: cold " << coldResult.state.iterations << ", warm " << warm.state.iterations);
     CHECK(coldResult.state.iterations <= 6);
     CHECK(coldResult.state.iterations * 10 < strandResult.state.iterations);
     CHECK(warm.state.iterations <= 3);
@@ -456,6 +484,7 @@ TEST_CASE("solve: bad input is refused and leaves the mesh unchanged", "[solve]"
     }
     SECTION("cancel") {
         SolveOptions o;
+        o.preconditioner = Preconditioner::Jacobi;  // many iterations (layers needs 1 or 2 here)
         int calls = 0;
         o.progress = [&](double f) {
             CHECK(f >= 0.0);

@@ -304,8 +304,93 @@ void LayerPreconditioner::solve(float* Y, int C) const
             const std::size_t c0 = b * 16;
             chol.solveF(Yg, W, c0, W - c0 >= 16 ? 16 : 8);
         });
+        // The uniform-stack term: each slot row holds one strand's members side by side.
+        const float scale = groups[g].stackScale;
+        if (scale == 0.0f) continue;
+        const std::size_t K = groups[g].rows.size();
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nn, 2048), [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t p = r.begin(); p != r.end(); ++p) {
+                float* y = Yg + p * W;
+                for (int c = 0; c < C; ++c) {
+                    float u = 0.0f;
+                    for (std::size_t m = 0; m < K; ++m) u += y[m * std::size_t(C) + std::size_t(c)];
+                    u *= scale;
+                    for (std::size_t m = 0; m < K; ++m) y[m * std::size_t(C) + std::size_t(c)] -= u;
+                }
+            }
+        });
     }
 }
+
+namespace {
+
+// A layer Laplacian over a layer's positions.
+struct Local {
+    std::vector<int64_t> ptr;
+    std::vector<int32_t> cols;  // local positions, ascending, diagonal included
+    std::vector<double> vals;
+};
+
+// Whether the free rows form a uniform stack (layers.hpp): one group of chained layers whose
+// tip quads give the group's own Laplacian L0 on the top layer. Exact integer comparisons.
+bool uniformStack(const MeshData& m, const SolveSystem& s, const std::vector<int32_t>& rowOf,
+                  const std::vector<int32_t>& pos, const Local* L0, const LayerPreconditioner& pc)
+{
+    if (pc.groups.size() != 1 || !L0) return false;
+    const auto& rows = pc.groups.front().rows;
+    const std::size_t K = rows.size(), nl = rows.front().size();
+    // Chains: position q of member k is the only free child of position q of member k - 1.
+    for (std::size_t k = 0; k < K; ++k)
+        for (std::size_t q = 0; q < nl; ++q) {
+            const int32_t r = rows[k][q];
+            if (s.freeParent[r] != (k == 0 ? -1 : rows[k - 1][q])) return false;
+            if (s.childPtr[r + 1] - s.childPtr[r] != (k + 1 < K ? 1 : 0)) return false;
+        }
+    // The tip quads: a hair direction is free (its upper vertex free), a tip's (upper vertex
+    // fixed, lower free: it moves with the lower vertex's row) or constant.
+    const std::vector<int32_t>& top = rows.back();
+    std::vector<char> isTop(s.rows(), 0);
+    for (int32_t r : top) isTop[r] = 1;
+    std::vector<double> diag(nl, 0.0);
+    std::vector<std::vector<int32_t>> nbr(nl);
+    for (std::size_t b = 0; b < m.bundleCount(); ++b)
+        for (int32_t k = 1; k <= m.tip[b]; ++k) {
+            const int32_t* c = m.face(int32_t(b), k);
+            const int32_t* p = m.face(int32_t(b), k - 1);
+            for (int32_t i = 0, a = m.arity[b]; i < a; ++i) {
+                const int32_t j = (i + 1) % a;
+                const bool free1 = rowOf[c[i]] >= 0, free2 = rowOf[c[j]] >= 0;
+                const int32_t t1 = free1 ? -1 : rowOf[p[i]], t2 = free2 ? -1 : rowOf[p[j]];
+                if ((free1 && t2 >= 0) || (free2 && t1 >= 0)) return false;  // a free-tip quad
+                for (int32_t t : {t1, t2})
+                    if (t >= 0) {
+                        if (!isTop[t]) return false;
+                        diag[pos[t]] += 1.0;
+                    }
+                if (t1 >= 0 && t2 >= 0) nbr[pos[t1]].push_back(pos[t2]), nbr[pos[t2]].push_back(pos[t1]);
+            }
+        }
+    // The same Laplacian as L0, entry for entry (positions are the top layer's own).
+    std::vector<std::pair<int32_t, double>> row;
+    for (std::size_t q = 0; q < nl; ++q) {
+        row.clear();
+        row.emplace_back(int32_t(q), diag[q]);
+        for (int32_t w : nbr[q]) row.emplace_back(w, -1.0);
+        std::sort(row.begin(), row.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+        int64_t at = L0->ptr[q];
+        for (std::size_t e = 0; e < row.size();) {
+            const int32_t col = row[e].first;
+            double v = 0.0;
+            for (; e < row.size() && row[e].first == col; ++e) v += row[e].second;
+            if (at >= L0->ptr[q + 1] || L0->cols[at] != col || L0->vals[at] != v) return false;
+            ++at;
+        }
+        if (at != L0->ptr[q + 1]) return false;
+    }
+    return true;
+}
+
+} // namespace
 
 bool buildLayerPreconditioner(const MeshData& m, const SolveSystem& s, LayerPreconditioner& out)
 {
@@ -344,11 +429,6 @@ bool buildLayerPreconditioner(const MeshData& m, const SolveSystem& s, LayerPrec
     for (std::size_t l = 0; l < layers; ++l)
         for (int64_t j = s.layerPtr[l]; j < s.layerPtr[l + 1]; ++j) pos[s.byLayer[j]] = int32_t(j - s.layerPtr[l]);
 
-    struct Local {
-        std::vector<int64_t> ptr;
-        std::vector<int32_t> cols;  // local positions, ascending, diagonal included
-        std::vector<double> vals;
-    };
     std::vector<Local> reps;  // one per group, for the identity test
     LayerPreconditioner pc;
     std::vector<std::pair<int32_t, double>> row;
@@ -416,6 +496,8 @@ bool buildLayerPreconditioner(const MeshData& m, const SolveSystem& s, LayerPrec
         for (std::size_t q = 0; q < first.size(); ++q) mine[q] = rows[pos[first[q]]];
         grp.rows.push_back(std::move(mine));
     }
+    if (uniformStack(m, s, rowOf, pos, reps.empty() ? nullptr : &reps.front(), pc))
+        pc.groups.front().stackScale = float(1.0 / double(pc.groups.front().rows.size() + 1));
     for (int C : {1, 3}) {
         pc.slot[C].assign(n, 0);
         std::size_t at = 0;

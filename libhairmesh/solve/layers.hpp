@@ -3,7 +3,17 @@
 // the layer Laplacians of those hair directions (Dirichlet where a neighbour is fixed), each
 // factorised exactly by a sparse Cholesky. M leaves out only the pull of fixed vertices whose
 // parent is free (the tips of internal strands), so on a mesh whose layers repeat one topology
-// M^-1 A has two eigenvalues (1 and layers + 1) and CG converges in about two iterations.
+// M^-1 A has two eigenvalues (1 and layers + 1).
+//
+// That left-out term is exactly added back when the free rows form a uniform stack: one group
+// of K layers chained strand by strand (position q of layer m is the only free child of
+// position q of layer m - 1, the first layer's parents fixed), and the quads to the strands'
+// fixed tips form, on the top layer's rows, the same Laplacian L0 again (no quad joins a tip's
+// hair direction to a free vertex's). In hair-direction variables A is then (I + 1 1^T) (x) L0
+// over the K layers, whose inverse is (I - 1 1^T / (K + 1)) (x) L0^-1: the layer solves
+// followed by subtracting 1 / (K + 1) of their sum along each strand. The preconditioner is
+// then A^-1 (to float rounding) and CG converges in one or two iterations. Otherwise (layers of
+// different topology, strands of different lengths) M stays as above, still SPD.
 #pragma once
 
 #include "core/mesh_data.hpp"
@@ -55,6 +65,9 @@ struct LayerPreconditioner {
     struct Group {
         SparseCholesky chol;
         std::vector<std::vector<int32_t>> rows;  // per member layer: factor position -> system row
+        // Non-zero when the group is a whole uniform stack (below): the solve then subtracts
+        // stackScale times the sum over the members from each member, which makes M exactly A.
+        float stackScale = 0.0f;
     };
     std::vector<Group> groups;
     // The float right-hand sides of all groups, for C = 1 or 3 columns a row: group g's rows
