@@ -279,6 +279,22 @@ TEST_CASE("solve: on a uniform stack the layers preconditioner is A^-1, so CG en
             CHECK(r.state.iterations >= 1);
             CHECK(r.state.iterations <= 2);
             CHECK(maxDeviation(x, ref) <= 1e-6 * diag);
+            // The true residual of the exported system meets the tolerance (a short solve
+            // proves it by its rounding bound instead of a last product: check that proof).
+            InternalSystem sys = internalSystem(x, o);
+            const std::size_t n = sys.freeVertices.size();
+            for (int k = 0; k < 3; ++k) {
+                double rr = 0.0, bb = 0.0;
+                for (std::size_t i = 0; i < n; ++i) {
+                    double ax = 0.0;
+                    for (int64_t q = sys.rowOffsets[i]; q < sys.rowOffsets[i + 1]; ++q)
+                        ax += sys.values[q] * (x.positions()[sys.freeVertices[sys.columns[q]]][k] - sys.origin[k]);
+                    rr += (sys.rhs[i][k] - ax) * (sys.rhs[i][k] - ax);
+                    bb += sys.rhs[i][k] * sys.rhs[i][k];
+                }
+                CHECK(std::sqrt(rr) <= o.tolerance * std::sqrt(bb));
+                CHECK(std::sqrt(rr / bb) <= 1.01 * r.state.relativeError + 1e-13);
+            }
         }
     }
 }

@@ -14,6 +14,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <sstream>
 
@@ -275,6 +276,12 @@ SolveSystem assemble(const MeshData& m, const std::vector<uint8_t>& externalMask
     });
     s.rowPtr[n] = chunkStart[nChunks];
     s.fixPtr[n] = chunkFixStart[nChunks];
+    for (std::size_t i = 0; i < n; ++i) {
+        double a = 0.0;
+        for (int64_t k = s.rowPtr[i]; k < s.rowPtr[i + 1]; ++k) a += std::abs(s.small ? double(s.vals8[k]) : double(s.valsF[k]));
+        s.maxRowAbs = std::max(s.maxRowAbs, a);
+        s.maxRowLength = std::max(s.maxRowLength, s.rowPtr[i + 1] - s.rowPtr[i]);
+    }
 
     // Strand preconditioner. In the edge variables y = D x the energy is a sum of layer
     // Laplacians, plus the pull of fixed vertices above a free strand; W is the diagonal of

@@ -93,31 +93,34 @@ inline void rowTimes(const int64_t* rowPtr, const int32_t* cols, const V* vals, 
     }
 }
 
-// Pass A over rows [i0, i1): Q = A P and acc = P.Q per column. A plain function with restrict
-// pointers keeps the inner loop free of spills.
+// Pass A over rows [i0, i1): Q = A P and acc = (P.Q, P.P) per column (P.P for the rounding
+// bound of the recursive residual). A plain function with restrict pointers keeps the inner
+// loop free of spills.
 template <int C, typename V>
 void spmvDot(const int64_t* __restrict__ rowPtr, const int32_t* __restrict__ cols, const V* __restrict__ vals,
              const double* __restrict__ P, double* __restrict__ Q, std::size_t i0, std::size_t i1, double* acc)
 {
-    double dot[C] = {};
+    double dot[2 * C] = {};
     for (std::size_t i = i0; i < i1; ++i) {
         double q[C];
         rowTimes<C>(rowPtr, cols, vals, P, i, q);
         for (int k = 0; k < C; ++k) {
+            const double p = P[i * C + k];
             Q[i * C + k] = q[k];
-            dot[k] += P[i * C + k] * q[k];
+            dot[k] += p * q[k];
+            dot[C + k] += p * p;
         }
     }
-    for (int k = 0; k < C; ++k) acc[k] = dot[k];
+    for (int k = 0; k < 2 * C; ++k) acc[k] = dot[k];
 }
 
-// The restart pass over rows [i0, i1): R = B - A X, P = D^-1 R; acc = (B.B, R.R, R.D^-1 R).
+// The restart pass over rows [i0, i1): R = B - A X, P = D^-1 R; acc = (B.B, R.R, R.D^-1 R, X.X).
 template <int C, typename V>
 void residualRows(const int64_t* __restrict__ rowPtr, const int32_t* __restrict__ cols, const V* __restrict__ vals,
                   const double* __restrict__ dinv, const double* __restrict__ B, const double* __restrict__ X,
                   double* __restrict__ R, double* __restrict__ P, std::size_t i0, std::size_t i1, double* out)
 {
-    double acc[3 * C] = {};
+    double acc[4 * C] = {};
     for (std::size_t i = i0; i < i1; ++i) {
         double ax[C];
         rowTimes<C>(rowPtr, cols, vals, X, i, ax);
@@ -129,7 +132,8 @@ void residualRows(const int64_t* __restrict__ rowPtr, const int32_t* __restrict_
             acc[k] += b * b;
             acc[C + k] += r * r;
             acc[2 * C + k] += d * r * r;
+            acc[3 * C + k] += X[i * C + k] * X[i * C + k];
         }
     }
-    for (int k = 0; k < 3 * C; ++k) out[k] = acc[k];
+    for (int k = 0; k < 4 * C; ++k) out[k] = acc[k];
 }

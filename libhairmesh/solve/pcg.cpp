@@ -7,8 +7,11 @@
 //   B: R -= alpha Q and the partial sums of R.R and R.Z, with Z = D^-1 R never stored
 //   C: X += alpha P and P = Z + beta P
 // Partial sums are kept per chunk and added in chunk order, so every result is independent of
-// the number of threads. A column leaves the recurrence once it converges; convergence is
-// confirmed with the true residual B - A X (a restart if the recurrence drifted).
+// the number of threads. A column leaves the recurrence once it converges. Convergence is then
+// confirmed with the true residual B - A X (a restart if the recurrence drifted), unless a
+// rounding-error bound on the gap between the recursive and the true residual already proves
+// the true one below the tolerance (see driftBound below): a solve of one or two iterations
+// then costs no extra product.
 #include "solve/system.hpp"
 #include "util/simd.hpp"
 
@@ -196,9 +199,18 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
     double* P = Pv.data();
     double* Q = Qv.data();
     std::vector<double>& partial = ws.partial;
-    partial.resize(nChunks * 3 * C);
+    partial.resize(nChunks * 4 * C);
 
     double bb[C], rr[C], rz[C], pq[C], alpha[C], beta[C], zeta[C];
+    // Gap between the true residual b - A x and the recursive r (f = b - A x - r), bounded per
+    // column from the standard rounding analysis of the CG updates (Greenbaum, "Estimating the
+    // attainable accuracy of recursive residual methods", SIMAX 1997), with u the unit
+    // roundoff, m the longest row and |A| its largest absolute row sum (a bound on the 2-norm
+    // of |A|): the start residual adds u (m + 2) (||b|| + |A| ||x0||); an iteration adds
+    // u ((m + 4) |A| |alpha| ||p|| + 2 ||r|| + 2 |A| ||x||), with ||x|| bounded by ||x0|| plus
+    // the steps. Used with a factor 4 of margin.
+    double drift[C], xBound[C];
+    const double unit = 0x1p-53, rowLen = double(sys.maxRowLength), normA = sys.maxRowAbs;
     bool active[C], converged[C];
     SolveState state;
     const double tol2 = ctl.tolerance * ctl.tolerance;
@@ -228,16 +240,18 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
     bool pcPending = false;
     auto restart = [&]() {
         forChunks(n, [&](std::size_t c, std::size_t i0, std::size_t i1) {
-            double* out = &partial[c * 3 * C];
+            double* out = &partial[c * 4 * C];
             if (avx) avx2::residualRows<C>(rowPtr, cols, vals, dinv, B, X, R, P, i0, i1, out);
             else base::residualRows<C>(rowPtr, cols, vals, dinv, B, X, R, P, i0, i1, out);
         });
-        double sums[3 * C];
-        reduce<3 * C>(partial, nChunks, sums);
+        double sums[4 * C];
+        reduce<4 * C>(partial, nChunks, sums);
         for (int k = 0; k < C; ++k) {
             bb[k] = sums[k];
             rr[k] = sums[C + k];
             rz[k] = sums[2 * C + k];
+            xBound[k] = std::sqrt(sums[3 * C + k]);
+            drift[k] = unit * (rowLen + 2.0) * (std::sqrt(bb[k]) + normA * xBound[k]);
         }
         // The strand preconditioner's P = M^-1 R is applied where the recurrence continues
         // (the loop below): a restart that only confirms convergence never needs it.
@@ -294,10 +308,12 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
         for (;;) {
             // A: Q = A P, P.Q
             forChunks(n, [&](std::size_t c, std::size_t i0, std::size_t i1) {
-                if (avx) avx2::spmvDot<C>(rowPtr, cols, vals, P, Q, i0, i1, &partial[c * C]);
-                else base::spmvDot<C>(rowPtr, cols, vals, P, Q, i0, i1, &partial[c * C]);
+                if (avx) avx2::spmvDot<C>(rowPtr, cols, vals, P, Q, i0, i1, &partial[c * 2 * C]);
+                else base::spmvDot<C>(rowPtr, cols, vals, P, Q, i0, i1, &partial[c * 2 * C]);
             });
-            reduce<C>(partial, nChunks, pq);
+            double pqpp[2 * C];
+            reduce<2 * C>(partial, nChunks, pqpp);
+            std::copy(pqpp, pqpp + C, pq);
             bool broke = false;
             for (int k = 0; k < C; ++k) {
                 alpha[k] = 0.0;
@@ -308,6 +324,9 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
                     continue;
                 }
                 alpha[k] = rz[k] / pq[k];
+                const double step = std::abs(alpha[k]) * std::sqrt(pqpp[C + k]);
+                xBound[k] += step;
+                drift[k] += unit * ((rowLen + 4.0) * normA * step + 2.0 * std::sqrt(rr[k]) + 2.0 * normA * xBound[k]);
             }
             // B: R -= alpha Q, R.R, R.Z
             forChunks(n, [&](std::size_t c, std::size_t i0, std::size_t i1) {
@@ -356,6 +375,12 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
             }
             if (!stillActive || broke || state.iterations >= ctl.maxIterations) break;
         }
+        // Every column below the tolerance by a margin larger than the bound on the gap: the
+        // true residual is too, no product needed to confirm it.
+        bool proven = true;
+        for (int k = 0; k < C; ++k)
+            if (solve[k] && !(std::sqrt(rr[k]) + 4.0 * drift[k] <= ctl.tolerance * std::sqrt(bb[k]))) proven = false;
+        if (proven) return finish();
         // Confirm with the true residual (and restart the recurrence from X where needed).
         restart();
         if (state.iterations >= ctl.maxIterations) return finish();

@@ -60,6 +60,10 @@ struct SolveSystem {
     std::vector<float> valsF;   // used otherwise
     bool small = true;
     std::vector<double> invDiag;
+    // For the rounding bound of the recursive residual (pcg.cpp): the largest sum of |A_ij|
+    // over a row and the most non-zeros in a row.
+    double maxRowAbs = 0.0;
+    int64_t maxRowLength = 0;
 
     // Strand preconditioner M = D^T W D: D takes positions to the rows' own hair-direction
     // edges (x_v - x_parent(v), the parent's term dropped when it is fixed), W is diagonal.
