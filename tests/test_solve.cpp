@@ -257,10 +257,10 @@ TEST_CASE("solve: agrees with Eigen's SimplicialLDLT on an independent assembly"
     }
 }
 
-TEST_CASE("solve: on a uniform stack the layers preconditioner is A^-1, so CG ends in 1 or 2 iterations", "[solve]")
+TEST_CASE("solve: on a uniform stack the layers preconditioner is A^-1, so CG ends in one iteration", "[solve]")
 {
-    // Stacks of one repeated layer topology (layers.hpp: M is then exactly A, up to the float
-    // solves): from a zero start and from a warm one, to 1e-9, against Eigen's LDLT. Without the
+    // Stacks of one repeated layer topology (layers.hpp: M is then exactly A, up to rounding):
+    // from a zero start and from a warm one, to 1e-9, against Eigen's LDLT. Without the
     // uniform-stack term M^-1 A has the eigenvalues 1 and K + 1 and a cold solve takes 3 or 4.
     for (auto [nx, nz, layers] : {std::tuple{8, 8, 3}, std::tuple{12, 10, 7}, std::tuple{20, 6, 12}, std::tuple{5, 30, 2}}) {
         INFO(nx << " x " << nz << " x " << layers);
@@ -276,8 +276,7 @@ TEST_CASE("solve: on a uniform stack the layers preconditioner is A^-1, so CG en
             HairMesh x = m;
             SolveResult r = relaxInternal(x, o);
             CHECK(r.state.success);
-            CHECK(r.state.iterations >= 1);
-            CHECK(r.state.iterations <= 2);
+            CHECK(r.state.iterations == 1);
             CHECK(maxDeviation(x, ref) <= 1e-6 * diag);
             // The true residual of the exported system meets the tolerance (a short solve
             // proves it by its rounding bound instead of a last product: check that proof).
@@ -397,37 +396,46 @@ TEST_CASE("solve: a warm start after a small move takes fewer iterations than a 
             ids.push_back(int32_t(v));
             to.push_back(m.positions()[v] + Vec3(0.05, -0.02, 0.03));
         }
-    HairMesh cold = m;
-    Span<Vec3> cp = cold.positions();
+    HairMesh moved = m;
+    Span<Vec3> cp = moved.positions();
     for (std::size_t i = 0; i < ids.size(); ++i) cp[ids[i]] = to[i];
-    SolveResult warm = solver.moveExternal(m, {ids.data(), ids.size()}, {to.data(), to.size()});
-    CHECK(warm.reusedSystem);
-    for (std::size_t i = 0; i < ids.size(); ++i) CHECK(m.positions()[ids[i]] == to[i]);
-    SolveOptions co;
-    co.warmStart = false;
-    HairMesh jacobi = cold, strand = cold;
-    SolveResult coldResult = solver.relax(cold, co);  // the default: layers
-    CHECK(warm.state.success);
-    CHECK(coldResult.state.success);
-    CHECK(warm.state.iterations < coldResult.state.iterations);
+    // Per preconditioner: the re-solve through the API that moves (warm, from the relaxed
+    // positions) against a cold solve (internal vertices from the origin) of the same mesh.
+    const Preconditioner pcs[] = {Preconditioner::Jacobi, Preconditioner::Strand, Preconditioner::Layers};
+    int warmIts[3], coldIts[3];
+    std::vector<HairMesh> results;
+    for (int k = 0; k < 3; ++k) {
+        INFO("preconditioner " << k);
+        SolveOptions o;
+        o.preconditioner = pcs[k];
+        HairMesh w = m;
+        SolveResult warm = solver.moveExternal(w, {ids.data(), ids.size()}, {to.data(), to.size()}, o);
+        CHECK(warm.reusedSystem);
+        for (std::size_t i = 0; i < ids.size(); ++i) CHECK(w.positions()[ids[i]] == to[i]);
+        HairMesh c = moved;
+        o.warmStart = false;
+        SolveResult cold = solver.relax(c, o);
+        CHECK(warm.state.success);
+        CHECK(cold.state.success);
+        warmIts[k] = warm.state.iterations;
+        coldIts[k] = cold.state.iterations;
+        results.push_back(w);
+        results.push_back(c);
+    }
+    INFO("iterations warm / cold: Jacobi " << warmIts[0] << " / " << coldIts[0] << ", strand " << warmIts[1] << " / "
+         << coldIts[1] << ", layers " << warmIts[2] << " / " << coldIts[2]);
+    CHECK(warmIts[0] < coldIts[0]);
+    CHECK(warmIts[1] < coldIts[1]);
+    // Layers is exact on this uniform stack (layers.hpp): one iteration whatever the start.
+    CHECK(warmIts[2] <= coldIts[2]);
+    CHECK(coldIts[2] <= 2);
+    CHECK(warmIts[2] == 1);
     // Layers needs far fewer iterations than strand, which needs fewer than Jacobi, for the
-    // same answer. On this grid every layer has the same topology, so M^-1 A has two
-    // eigenvalues and CG would end in 2 iterations in exact arithmetic (float solves: a few).
-    co.preconditioner = Preconditioner::Jacobi;
-    SolveResult jacobiResult = solver.relax(jacobi, co);
-    co.preconditioner = Preconditioner::Strand;
-    SolveResult strandResult = solver.relax(strand, co);
-    CHECK(jacobiResult.state.success);
-    CHECK(strandResult.state.success);
-    CHECK(strandResult.state.iterations < jacobiResult.state.iterations);
-    INFO("iterations: cold " << coldResult.state.iterations << ", warm " << warm.state.iterations);
-    CHECK(coldResult.state.iterations <= 6);
-    CHECK(coldResult.state.iterations * 10 < strandResult.state.iterations);
-    CHECK(warm.state.iterations <= 3);
+    // same answer.
+    CHECK(coldIts[1] < coldIts[0]);
+    CHECK(coldIts[2] * 10 < coldIts[1]);
     const double diag = bboxDiagonal(m);
-    CHECK(maxDeviation(strand, positionsOf(jacobi)) <= 1e-6 * diag);
-    CHECK(maxDeviation(cold, positionsOf(jacobi)) <= 1e-6 * diag);
-    CHECK(maxDeviation(m, positionsOf(jacobi)) <= 1e-6 * diag);
+    for (const HairMesh& r : results) CHECK(maxDeviation(r, positionsOf(results[0])) <= 1e-6 * diag);
 }
 
 TEST_CASE("solve: bad input is refused and leaves the mesh unchanged", "[solve]")
@@ -500,7 +508,7 @@ TEST_CASE("solve: bad input is refused and leaves the mesh unchanged", "[solve]"
     }
     SECTION("cancel") {
         SolveOptions o;
-        o.preconditioner = Preconditioner::Jacobi;  // many iterations (layers needs 1 or 2 here)
+        o.preconditioner = Preconditioner::Jacobi;  // many iterations (layers needs 1 here)
         int calls = 0;
         o.progress = [&](double f) {
             CHECK(f >= 0.0);
@@ -672,10 +680,10 @@ TEST_CASE("solve: hairmesh edit --relax places the internal vertices after the e
     const std::string bare = std::string(HAIRMESH_CLI) + " edit " + in + " --extrude all --relax -o " + out +
                              " > /dev/null";
     CHECK(std::system(bare.c_str()) == 0);
-    // Unreachable tolerance in 1 iteration: an error, and nothing written.
+    // Unreachable tolerance in 1 Jacobi iteration: an error, and nothing written.
     std::remove(out.c_str());
     const std::string capped = std::string(HAIRMESH_CLI) + " edit " + in +
-                               " --extrude all --extrude all --relax max-iterations=1 -o " + out + " > /dev/null 2>&1";
+                               " --extrude all --extrude all --relax preconditioner=jacobi max-iterations=1 -o " + out + " > /dev/null 2>&1";
     CHECK(std::system(capped.c_str()) != 0);
     CHECK_FALSE(std::ifstream(out).good());
     const std::string badPc = std::string(HAIRMESH_CLI) + " edit " + in + " --relax preconditioner=fast -o " + out +

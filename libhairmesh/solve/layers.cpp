@@ -161,7 +161,7 @@ bool SparseCholesky::factor(int32_t size, const std::vector<int64_t>& ptr, const
     for (std::size_t j = 0; j < N; ++j) colPtr[j + 1] = colPtr[j] + count[j];
     if (colPtr[N] > kMaxNonZeros) return false;
     rowIdx.assign(std::size_t(colPtr[N]), 0);
-    std::vector<double> vals(std::size_t(colPtr[N]), 0.0);
+    std::vector<double> lx(std::size_t(colPtr[N]), 0.0);
     std::vector<int64_t> next(colPtr.begin(), colPtr.end() - 1);
     std::vector<double> x(N, 0.0);
     std::vector<int32_t> pattern;
@@ -186,86 +186,96 @@ bool SparseCholesky::factor(int32_t size, const std::vector<int64_t>& ptr, const
         // Ascending order is a topological order of the triangular solve L(0:k,0:k) y = a.
         std::sort(pattern.begin(), pattern.end());
         for (int32_t j : pattern) {
-            const double y = x[j] / vals[colPtr[j]];
+            const double y = x[j] / lx[colPtr[j]];
             x[j] = 0.0;
-            for (int64_t q = colPtr[j] + 1; q < next[j]; ++q) x[rowIdx[q]] -= vals[q] * y;
+            for (int64_t q = colPtr[j] + 1; q < next[j]; ++q) x[rowIdx[q]] -= lx[q] * y;
             d -= y * y;
             rowIdx[next[j]] = k;
-            vals[next[j]++] = y;
+            lx[next[j]++] = y;
         }
         if (!(d > 0.0) || !std::isfinite(d)) return false;
         rowIdx[colPtr[k]] = k;
-        vals[colPtr[k]] = std::sqrt(d);
+        lx[colPtr[k]] = std::sqrt(d);
         next[k] = colPtr[k] + 1;
     }
-    valsF.resize(vals.size());
-    for (std::size_t q = 0; q < vals.size(); ++q) valsF[q] = float(vals[q]);
-    for (int32_t j = 0; j < n; ++j) valsF[colPtr[j]] = float(1.0 / vals[colPtr[j]]);
-    return true;  // the double values (a local) are freed: solving needs only the float ones
+    // Kept with the diagonal replaced by its reciprocal (the solves multiply).
+    for (int32_t j = 0; j < n; ++j) lx[colPtr[j]] = 1.0 / lx[colPtr[j]];
+    vals = std::move(lx);
+    return true;
 }
 
 namespace {
 
-// Lanes of 4 floats (SSE2, always there) or 8 (AVX2), as GCC vector types: the kernel is
+// Lanes of 2 doubles (SSE2, always there) or 4 (AVX2), as GCC vector types: the kernel is
 // written once and compiled for each. No fused multiply-add anywhere (module.cmake builds this
 // file with -ffp-contract=off), so both give the same bits.
-typedef float V4 __attribute__((vector_size(16)));
-typedef float V8 __attribute__((vector_size(32)));
+typedef LayerReal V4 __attribute__((vector_size(16)));
+typedef LayerReal V8 __attribute__((vector_size(32)));
 
 template <typename V>
-__attribute__((always_inline)) inline V loadV(const float* p)
+__attribute__((always_inline)) inline V loadV(const LayerReal* p)
 {
     V v;
     __builtin_memcpy(&v, p, sizeof v);
     return v;
 }
 template <typename V>
-__attribute__((always_inline)) inline void storeV(float* p, V v)
+__attribute__((always_inline)) inline void storeV(LayerReal* p, V v)
 {
     __builtin_memcpy(p, &v, sizeof v);
 }
 
-// Forward then backward substitution on COLS columns starting at c0. y_j is held in registers
-// while column j's entries update the rows below (forward) or are gathered into it (backward).
+// Forward then backward substitution on COLS columns starting at c0, both as gathers: row i
+// of L (forward, from the row copy) or column j (backward) is summed into registers, never
+// stored to memory entry by entry (a scatter costs a store per non-zero, the limit here). Two
+// sums per lane break the add latency chain: the even entries of a row go to one, the odd
+// ones to the other, and they are combined once at the end.
+template <typename V, int NB>
+__attribute__((always_inline)) inline void gatherRow(LayerReal* Y, std::size_t W, std::size_t c0, LayerReal* yj,
+                                                     const int32_t* idx, const LayerReal* val, int64_t q0, int64_t q1,
+                                                     LayerReal inv)
+{
+    constexpr int L = int(sizeof(V) / sizeof(LayerReal));
+    V a[NB], c[NB];
+    for (int b = 0; b < NB; ++b) a[b] = loadV<V>(yj + b * L), c[b] = V{} * LayerReal(0);
+    int64_t q = q0;
+    for (; q + 1 < q1; q += 2) {
+        const LayerReal* y0 = Y + std::size_t(idx[q]) * W + c0;
+        const LayerReal* y1 = Y + std::size_t(idx[q + 1]) * W + c0;
+        const LayerReal l0 = val[q], l1 = val[q + 1];
+        for (int b = 0; b < NB; ++b) {
+            a[b] = a[b] - l0 * loadV<V>(y0 + b * L);
+            c[b] = c[b] + l1 * loadV<V>(y1 + b * L);
+        }
+    }
+    if (q < q1) {
+        const LayerReal* y0 = Y + std::size_t(idx[q]) * W + c0;
+        const LayerReal l0 = val[q];
+        for (int b = 0; b < NB; ++b) a[b] = a[b] - l0 * loadV<V>(y0 + b * L);
+    }
+    for (int b = 0; b < NB; ++b) storeV(yj + b * L, (a[b] - c[b]) * inv);
+}
+
 template <typename V, int COLS>
-__attribute__((always_inline)) inline void substitute(const SparseCholesky& f, float* Y, std::size_t W,
+__attribute__((always_inline)) inline void substitute(const SparseCholesky& f, LayerReal* Y, std::size_t W,
                                                       std::size_t c0)
 {
-    constexpr int L = int(sizeof(V) / sizeof(float)), NB = COLS / L;
+    constexpr int L = int(sizeof(V) / sizeof(LayerReal)), NB = COLS / L;
     const int64_t* cp = f.colPtr.data();
     const int32_t* ri = f.rowIdx.data();
-    const float* lv = f.valsF.data();
+    const LayerReal* lv = f.vals.data();
     const int32_t* cpos = f.colPos.data();
-    for (int32_t j = 0; j < f.n; ++j) {
-        float* yj = Y + std::size_t(cpos[j]) * W + c0;
-        V y[NB];
-        const float inv = lv[cp[j]];
-        for (int b = 0; b < NB; ++b) {
-            y[b] = loadV<V>(yj + b * L) * inv;
-            storeV(yj + b * L, y[b]);
-        }
-        for (int64_t q = cp[j] + 1; q < cp[j + 1]; ++q) {
-            float* yi = Y + std::size_t(ri[q]) * W + c0;
-            const float l = lv[q];
-            for (int b = 0; b < NB; ++b) storeV(yi + b * L, loadV<V>(yi + b * L) - l * y[b]);
-        }
-    }
-    for (int32_t j = f.n; j-- > 0;) {
-        float* yj = Y + std::size_t(cpos[j]) * W + c0;
-        V y[NB];
-        for (int b = 0; b < NB; ++b) y[b] = loadV<V>(yj + b * L);
-        for (int64_t q = cp[j] + 1; q < cp[j + 1]; ++q) {
-            const float* yi = Y + std::size_t(ri[q]) * W + c0;
-            const float l = lv[q];
-            for (int b = 0; b < NB; ++b) y[b] = y[b] - l * loadV<V>(yi + b * L);
-        }
-        const float inv = lv[cp[j]];
-        for (int b = 0; b < NB; ++b) storeV(yj + b * L, y[b] * inv);
-    }
+    const int64_t* rp = f.rowPtrR.data();
+    const int32_t* rc = f.colIdxR.data();
+    const LayerReal* rv = f.valsR.data();
+    for (int32_t i = 0; i < f.n; ++i)
+        gatherRow<V, NB>(Y, W, c0, Y + std::size_t(cpos[i]) * W + c0, rc, rv, rp[i], rp[i + 1], lv[cp[i]]);
+    for (int32_t j = f.n; j-- > 0;)
+        gatherRow<V, NB>(Y, W, c0, Y + std::size_t(cpos[j]) * W + c0, ri, lv, cp[j] + 1, cp[j + 1], lv[cp[j]]);
 }
 
 template <int COLS>
-__attribute__((target("avx2"))) void substituteAvx(const SparseCholesky& f, float* Y, std::size_t W, std::size_t c0)
+__attribute__((target("avx2"))) void substituteAvx(const SparseCholesky& f, LayerReal* Y, std::size_t W, std::size_t c0)
 {
     substitute<V8, COLS>(f, Y, W, c0);
 }
@@ -274,11 +284,26 @@ __attribute__((target("avx2"))) void substituteAvx(const SparseCholesky& f, floa
 
 void SparseCholesky::relabel(const std::vector<int32_t>& order)
 {
+    // The row copy of the strictly lower part (for the forward gathers), in factor order, then
+    // both index arrays moved to the caller's labels.
+    rowPtrR.assign(std::size_t(n) + 1, 0);
+    for (int32_t j = 0; j < n; ++j)
+        for (int64_t q = colPtr[j] + 1; q < colPtr[j + 1]; ++q) ++rowPtrR[std::size_t(rowIdx[q]) + 1];
+    for (int32_t i = 0; i < n; ++i) rowPtrR[i + 1] += rowPtrR[i];
+    colIdxR.resize(std::size_t(rowPtrR[n]));
+    valsR.resize(std::size_t(rowPtrR[n]));
+    std::vector<int64_t> at(rowPtrR.begin(), rowPtrR.end() - 1);
+    for (int32_t j = 0; j < n; ++j)  // ascending j: each row's entries in column order
+        for (int64_t q = colPtr[j] + 1; q < colPtr[j + 1]; ++q) {
+            const int64_t t = at[rowIdx[q]]++;
+            colIdxR[t] = order[j];
+            valsR[t] = vals[q];
+        }
     colPos = order;
     for (int32_t& r : rowIdx) r = order[r];
 }
 
-void SparseCholesky::solveF(float* Y, std::size_t W, std::size_t c0, int width) const
+void SparseCholesky::solveBlock(LayerReal* Y, std::size_t W, std::size_t c0, int width) const
 {
     const bool avx = simdAllowsAvx2();
     if (width == 16) avx ? substituteAvx<16>(*this, Y, W, c0) : substitute<V4, 16>(*this, Y, W, c0);
@@ -289,30 +314,30 @@ namespace {
 std::size_t paddedWidth(std::size_t w) { return (w + 7) / 8 * 8; }
 } // namespace
 
-void LayerPreconditioner::solve(float* Y, int C) const
+void LayerPreconditioner::solve(LayerReal* Y, int C) const
 {
     for (std::size_t g = 0; g < groups.size(); ++g) {
         const SparseCholesky& chol = groups[g].chol;
         const std::size_t nn = std::size_t(chol.n), w = groups[g].rows.size() * std::size_t(C), W = width[C][g];
-        float* Yg = Y + base[C][g];
+        LayerReal* Yg = Y + base[C][g];
         if (w < W)
             for (std::size_t p = 0; p < nn; ++p)
-                for (std::size_t c = w; c < W; ++c) Yg[p * W + c] = 0.0f;
+                for (std::size_t c = w; c < W; ++c) Yg[p * W + c] = 0;
         // Blocks of 16 columns (8 for the last), one task each: columns are independent, so
         // the split never changes a result.
         tbb::parallel_for(std::size_t(0), (W + 15) / 16, [&](std::size_t b) {
             const std::size_t c0 = b * 16;
-            chol.solveF(Yg, W, c0, W - c0 >= 16 ? 16 : 8);
+            chol.solveBlock(Yg, W, c0, W - c0 >= 16 ? 16 : 8);
         });
         // The uniform-stack term: each slot row holds one strand's members side by side.
-        const float scale = groups[g].stackScale;
-        if (scale == 0.0f) continue;
+        const LayerReal scale = groups[g].stackScale;
+        if (scale == 0) continue;
         const std::size_t K = groups[g].rows.size();
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nn, 2048), [&](const tbb::blocked_range<std::size_t>& r) {
             for (std::size_t p = r.begin(); p != r.end(); ++p) {
-                float* y = Yg + p * W;
+                LayerReal* y = Yg + p * W;
                 for (int c = 0; c < C; ++c) {
-                    float u = 0.0f;
+                    LayerReal u = 0;
                     for (std::size_t m = 0; m < K; ++m) u += y[m * std::size_t(C) + std::size_t(c)];
                     u *= scale;
                     for (std::size_t m = 0; m < K; ++m) y[m * std::size_t(C) + std::size_t(c)] -= u;
@@ -497,7 +522,7 @@ bool buildLayerPreconditioner(const MeshData& m, const SolveSystem& s, LayerPrec
         grp.rows.push_back(std::move(mine));
     }
     if (uniformStack(m, s, rowOf, pos, reps.empty() ? nullptr : &reps.front(), pc))
-        pc.groups.front().stackScale = float(1.0 / double(pc.groups.front().rows.size() + 1));
+        pc.groups.front().stackScale = LayerReal(1.0 / double(pc.groups.front().rows.size() + 1));
     for (int C : {1, 3}) {
         pc.slot[C].assign(n, 0);
         std::size_t at = 0;

@@ -12,7 +12,7 @@
 // hair direction to a free vertex's). In hair-direction variables A is then (I + 1 1^T) (x) L0
 // over the K layers, whose inverse is (I - 1 1^T / (K + 1)) (x) L0^-1: the layer solves
 // followed by subtracting 1 / (K + 1) of their sum along each strand. The preconditioner is
-// then A^-1 (to float rounding) and CG converges in one or two iterations. Otherwise (layers of
+// then A^-1 (to rounding) and CG converges in one iteration. Otherwise (layers of
 // different topology, strands of different lengths) M stays as above, still SPD.
 #pragma once
 
@@ -26,22 +26,31 @@ namespace internal {
 
 struct SolveSystem;
 
+// Scalar of the layer solves and their right-hand sides.
+using LayerReal = double;
+
 
 // Nested dissection order (level-structure separators) of a graph given as CSR adjacency
 // without the diagonal: order[new] = old. Deterministic.
 std::vector<int32_t> nestedDissection(int32_t n, const std::vector<int64_t>& ptr, const std::vector<int32_t>& adj);
 
 // Up-looking sparse Cholesky A = L L^T, L stored by columns with the diagonal first. Factorised
-// in double; kept and solved in float on many right-hand sides at once (SIMD across them): a
-// preconditioner needs no more, and it halves the bytes and doubles the lanes.
+// and solved in double on many right-hand sides at once (SIMD across them). (In float, the
+// solves left a relative error of about 1e-5, so an exact preconditioner still needed two
+// iterations to reach 1e-8; in double it needs one, for 10 % more time a solve.)
 struct SparseCholesky {
     int32_t n = 0;
     std::vector<int64_t> colPtr;
     std::vector<int32_t> rowIdx;
-    std::vector<float> valsF;  // L in float, the diagonal replaced by its reciprocal
+    std::vector<LayerReal> vals;  // L, the diagonal replaced by its reciprocal
     // Where the right-hand side of factor row j sits (the caller's natural order, so the
     // strand sweeps fill it sequentially); rowIdx is relabelled the same way.
     std::vector<int32_t> colPos;
+    // The same strictly lower entries by rows (forward substitution gathers a row), column
+    // labels as in rowIdx.
+    std::vector<int64_t> rowPtrR;
+    std::vector<int32_t> colIdxR;
+    std::vector<LayerReal> valsR;
 
     // Above this many non-zeros (2.4 GB while factorising) factor() refuses, and the solver
     // falls back to the strand preconditioner instead of exhausting memory.
@@ -53,10 +62,10 @@ struct SparseCholesky {
                 const std::vector<double>& values);
     // After factor(): right-hand side row of factor row j is order[j] (order[new] = old).
     void relabel(const std::vector<int32_t>& order);
-    // Solve in float for columns [c0, c0 + width), width 8 or 16, W a multiple of 8. AVX2
+    // Solve for columns [c0, c0 + width), width 8 or 16, W a multiple of 8. AVX2
     // where the CPU has it, SSE2 otherwise; both do the same operations in the same order
     // (no fused multiply-add), so the results are bitwise the same.
-    void solveF(float* Y, std::size_t W, std::size_t c0, int width) const;
+    void solveBlock(LayerReal* Y, std::size_t W, std::size_t c0, int width) const;
 };
 
 struct LayerPreconditioner {
@@ -67,19 +76,19 @@ struct LayerPreconditioner {
         std::vector<std::vector<int32_t>> rows;  // per member layer: factor position -> system row
         // Non-zero when the group is a whole uniform stack (below): the solve then subtracts
         // stackScale times the sum over the members from each member, which makes M exactly A.
-        float stackScale = 0.0f;
+        LayerReal stackScale = 0;
     };
     std::vector<Group> groups;
-    // The float right-hand sides of all groups, for C = 1 or 3 columns a row: group g's rows
+    // The right-hand sides of all groups, for C = 1 or 3 columns a row: group g's rows
     // are its layers' positions (natural order), each holding its members' C values side by
     // side, padded to a multiple of 8 (width[C][g]). System row i's C values sit at slot[C][i].
     std::vector<std::size_t> base[4], width[4];
     std::vector<int64_t> slot[4];
     std::size_t total[4] = {0, 0, 0, 0};
 
-    std::size_t scratchSize(int C) const { return total[C]; }  // floats of Y
+    std::size_t scratchSize(int C) const { return total[C]; }  // values of Y
     // Y = L^-1 Y in place (slots as above), C = 1 or 3. Padding columns are zeroed first.
-    void solve(float* Y, int C) const;
+    void solve(LayerReal* Y, int C) const;
 };
 
 // Build it for the system's free rows. Returns false (out untouched) when a layer Laplacian is

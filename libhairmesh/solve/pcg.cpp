@@ -125,7 +125,7 @@ void updateXPZ(const double* __restrict__ Z, double* __restrict__ P, double* __r
 // a solve with the layer Laplacians L (layers.hpp): Z = D^-1 L^-1 D^-T R.
 template <int C>
 void strandApply(const SolveSystem& s, const LayerPreconditioner* lp, const double* R, double* Z, double* T,
-                 float* scratch)
+                 LayerReal* scratch)
 {
     const std::size_t layers = s.layerPtr.size() - 1;
     const int32_t* order = s.byLayer.data();
@@ -143,7 +143,7 @@ void strandApply(const SolveSystem& s, const LayerPreconditioner* lp, const doub
         });
     };
     // Down: D^T t = r (each row gathers its free children). With the layer preconditioner the
-    // sweeps write and read the layer solve's float slots directly (no gather/scatter).
+    // sweeps write and read the layer solve's slots directly (no gather/scatter).
     const int64_t* slot = lp ? lp->slot[C].data() : nullptr;
     for (std::size_t l = layers; l-- > 0;)
         forLayer(l, [&](std::size_t i) {
@@ -151,7 +151,7 @@ void strandApply(const SolveSystem& s, const LayerPreconditioner* lp, const doub
                 double z = R[i * C + k];
                 for (int64_t c = s.childPtr[i]; c < s.childPtr[i + 1]; ++c) z += Z[std::size_t(s.childRows[c]) * C + k];
                 Z[i * C + k] = z;
-                if (slot) scratch[slot[i] + k] = float(z);
+                if (slot) scratch[slot[i] + k] = LayerReal(z);
             }
         });
     // Middle: L^-1 (layers) or W^-1 (strand), then up: D z = y (each row adds its parent's
@@ -223,7 +223,7 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
     ws.scratch.resize(ctl.layers ? ctl.layers->scratchSize(C) : 0);
     std::vector<double>& Zv = ws.Z;
     std::vector<double>& Tv = ws.T;
-    std::vector<float>& scratch = ws.scratch;
+    std::vector<LayerReal>& scratch = ws.scratch;
     double* Z = Zv.data();
     // out = R.Z per column, in fixed chunks.
     auto dotRZ = [&](const double* Zp, double* out) {

@@ -32,7 +32,7 @@ struct LazyLayers {
 // is read.
 struct PcgWorkspace {
     std::vector<double> B, X, R, P, Q, Z, T, partial;
-    std::vector<float> scratch;
+    std::vector<LayerReal> scratch;
 };
 struct SharedWorkspace {
     std::mutex mutex;
