@@ -115,7 +115,9 @@ void spmvDot(const int64_t* __restrict__ rowPtr, const int32_t* __restrict__ col
 }
 
 // The restart pass over rows [i0, i1): R = B - A X, P = D^-1 R; acc = (B.B, R.R, R.D^-1 R, X.X).
-template <int C, typename V>
+// MODE 0: D^-1 = dinv; 1: D = I (no array read); 2: P is not needed (the strand and layers
+// preconditioners compute it next) and is neither written nor summed.
+template <int C, int MODE, typename V>
 void residualRows(const int64_t* __restrict__ rowPtr, const int32_t* __restrict__ cols, const V* __restrict__ vals,
                   const double* __restrict__ dinv, const double* __restrict__ B, const double* __restrict__ X,
                   double* __restrict__ R, double* __restrict__ P, std::size_t i0, std::size_t i1, double* out)
@@ -124,14 +126,14 @@ void residualRows(const int64_t* __restrict__ rowPtr, const int32_t* __restrict_
     for (std::size_t i = i0; i < i1; ++i) {
         double ax[C];
         rowTimes<C>(rowPtr, cols, vals, X, i, ax);
-        const double d = dinv[i];
+        const double d = MODE == 0 ? dinv[i] : 1.0;
         for (int k = 0; k < C; ++k) {
             const double b = B[i * C + k], r = b - ax[k];
             R[i * C + k] = r;
-            P[i * C + k] = d * r;
+            if (MODE != 2) P[i * C + k] = d * r;
             acc[k] += b * b;
             acc[C + k] += r * r;
-            acc[2 * C + k] += d * r * r;
+            if (MODE != 2) acc[2 * C + k] += d * r * r;
             acc[3 * C + k] += X[i * C + k] * X[i * C + k];
         }
     }

@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include <immintrin.h>
 
@@ -67,8 +68,9 @@ void reduce(const std::vector<double>& partial, std::size_t nChunks, double* out
         for (int j = 0; j < K; ++j) out[j] += partial[c * K + j];
 }
 
-// Pass B: R -= alpha Q; acc = (R.R, R.D^-1 R) per column.
-template <int C>
+// Pass B: R -= alpha Q; acc = (R.R, R.D^-1 R) per column (MODE as residualRows: the strand
+// and layers preconditioners recompute R.Z from their Z, so MODE 2 sums only R.R).
+template <int C, int MODE>
 void residualDots(const double* __restrict__ dinv, const double* __restrict__ Q, double* __restrict__ R,
                   const double* alpha, std::size_t i0, std::size_t i1, double* out)
 {
@@ -76,19 +78,19 @@ void residualDots(const double* __restrict__ dinv, const double* __restrict__ Q,
     double al[C];
     for (int k = 0; k < C; ++k) al[k] = alpha[k];
     for (std::size_t i = i0; i < i1; ++i) {
-        const double d = dinv[i];
+        const double d = MODE == 0 ? dinv[i] : 1.0;
         for (int k = 0; k < C; ++k) {
             const double r = R[i * C + k] - al[k] * Q[i * C + k];
             R[i * C + k] = r;
             acc[k] += r * r;
-            acc[C + k] += d * r * r;
+            if (MODE != 2) acc[C + k] += d * r * r;
         }
     }
     for (int k = 0; k < 2 * C; ++k) out[k] = acc[k];
 }
 
-// Pass C: X += alpha P, P = zeta D^-1 R + beta P.
-template <int C>
+// Pass C: X += alpha P, P = zeta D^-1 R + beta P (MODE 0 or 1 as residualRows).
+template <int C, int MODE>
 void updateXP(const double* __restrict__ dinv, const double* __restrict__ R, double* __restrict__ P,
               double* __restrict__ X, const double* alpha, const double* zeta, const double* beta, std::size_t i0,
               std::size_t i1)
@@ -96,13 +98,22 @@ void updateXP(const double* __restrict__ dinv, const double* __restrict__ R, dou
     double al[C], ze[C], be[C];
     for (int k = 0; k < C; ++k) al[k] = alpha[k], ze[k] = zeta[k], be[k] = beta[k];
     for (std::size_t i = i0; i < i1; ++i) {
-        const double d = dinv[i];
+        const double d = MODE == 0 ? dinv[i] : 1.0;
         for (int k = 0; k < C; ++k) {
             const double p = P[i * C + k];
             X[i * C + k] += al[k] * p;
             P[i * C + k] = ze[k] * d * R[i * C + k] + be[k] * p;
         }
     }
+}
+
+// Pass C after the last iteration: X += alpha P.
+template <int C>
+void updateX(const double* __restrict__ P, double* __restrict__ X, const double* alpha, std::size_t i0,
+             std::size_t i1)
+{
+    for (std::size_t i = i0; i < i1; ++i)
+        for (int k = 0; k < C; ++k) X[i * C + k] += alpha[k] * P[i * C + k];
 }
 
 // Pass C with a stored Z: X += alpha P, P = zeta Z + beta P.
@@ -181,9 +192,15 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
     const std::size_t nChunks = (n + kSolveChunk - 1) / kSolveChunk;
     const int64_t* rowPtr = sys.rowPtr.data();
     const int32_t* cols = sys.cols.data();
-    std::vector<double> ones;
-    if (!ctl.jacobi) ones.assign(n, 1.0);
-    const double* dinv = ctl.jacobi ? sys.invDiag.data() : ones.data();
+    const double* dinv = sys.invDiag.data();  // read only by Jacobi (MODE 0)
+    // Kernel variants: 0 Jacobi, 1 no preconditioner (D = I), 2 strand or layers (P and R.Z
+    // come from the preconditioner, so the passes skip them).
+    const int mode = ctl.jacobi ? 0 : ctl.strand ? 2 : 1;
+    auto byMode = [mode](auto&& f) {
+        if (mode == 0) f(std::integral_constant<int, 0>{});
+        else if (mode == 1) f(std::integral_constant<int, 1>{});
+        else f(std::integral_constant<int, 2>{});
+    };
     PcgWorkspace local;
     PcgWorkspace& ws = ctl.workspace ? *ctl.workspace : local;
     // The AVX2 products: for three columns where X has its padding double (P gets one below).
@@ -241,8 +258,10 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
     auto restart = [&]() {
         forChunks(n, [&](std::size_t c, std::size_t i0, std::size_t i1) {
             double* out = &partial[c * 4 * C];
-            if (avx) avx2::residualRows<C>(rowPtr, cols, vals, dinv, B, X, R, P, i0, i1, out);
-            else base::residualRows<C>(rowPtr, cols, vals, dinv, B, X, R, P, i0, i1, out);
+            byMode([&](auto M) {
+                if (avx) avx2::residualRows<C, M.value>(rowPtr, cols, vals, dinv, B, X, R, P, i0, i1, out);
+                else base::residualRows<C, M.value>(rowPtr, cols, vals, dinv, B, X, R, P, i0, i1, out);
+            });
         });
         double sums[4 * C];
         reduce<4 * C>(partial, nChunks, sums);
@@ -330,7 +349,7 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
             }
             // B: R -= alpha Q, R.R, R.Z
             forChunks(n, [&](std::size_t c, std::size_t i0, std::size_t i1) {
-                residualDots<C>(dinv, Q, R, alpha, i0, i1, &partial[c * 2 * C]);
+                byMode([&](auto M) { residualDots<C, M.value>(dinv, Q, R, alpha, i0, i1, &partial[c * 2 * C]); });
             });
             double sums[2 * C];
             reduce<2 * C>(partial, nChunks, sums);
@@ -358,10 +377,13 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
                 rz[k] = sums[C + k];
                 stillActive = true;
             }
-            // C: X += alpha P, P = Z + beta P (columns that just stopped keep P).
+            // C: X += alpha P, P = Z + beta P (columns that just stopped keep P). After the
+            // last iteration P is never read again (a restart rewrites it): X only.
             forChunks(n, [&](std::size_t, std::size_t i0, std::size_t i1) {
-                if (strand) updateXPZ<C>(Z, P, X, alpha, zeta, beta, i0, i1);
-                else updateXP<C>(dinv, R, P, X, alpha, zeta, beta, i0, i1);
+                if (!stillActive) updateX<C>(P, X, alpha, i0, i1);
+                else if (strand) updateXPZ<C>(Z, P, X, alpha, zeta, beta, i0, i1);
+                else if (mode == 0) updateXP<C, 0>(dinv, R, P, X, alpha, zeta, beta, i0, i1);
+                else updateXP<C, 1>(dinv, R, P, X, alpha, zeta, beta, i0, i1);
             });
 
             if (ctl.progress && *ctl.progress) {
