@@ -264,14 +264,13 @@ __attribute__((always_inline)) inline void substitute(const SparseCholesky& f, L
     const int64_t* cp = f.colPtr.data();
     const int32_t* ri = f.rowIdx.data();
     const LayerReal* lv = f.vals.data();
-    const int32_t* cpos = f.colPos.data();
     const int64_t* rp = f.rowPtrR.data();
     const int32_t* rc = f.colIdxR.data();
     const LayerReal* rv = f.valsR.data();
     for (int32_t i = 0; i < f.n; ++i)
-        gatherRow<V, NB>(Y, W, c0, Y + std::size_t(cpos[i]) * W + c0, rc, rv, rp[i], rp[i + 1], lv[cp[i]]);
+        gatherRow<V, NB>(Y, W, c0, Y + std::size_t(i) * W + c0, rc, rv, rp[i], rp[i + 1], lv[cp[i]]);
     for (int32_t j = f.n; j-- > 0;)
-        gatherRow<V, NB>(Y, W, c0, Y + std::size_t(cpos[j]) * W + c0, ri, lv, cp[j] + 1, cp[j + 1], lv[cp[j]]);
+        gatherRow<V, NB>(Y, W, c0, Y + std::size_t(j) * W + c0, ri, lv, cp[j] + 1, cp[j + 1], lv[cp[j]]);
 }
 
 template <int COLS>
@@ -282,10 +281,8 @@ __attribute__((target("avx2"))) void substituteAvx(const SparseCholesky& f, Laye
 
 } // namespace
 
-void SparseCholesky::relabel(const std::vector<int32_t>& order)
+void SparseCholesky::buildRows()
 {
-    // The row copy of the strictly lower part (for the forward gathers), in factor order, then
-    // both index arrays moved to the caller's labels.
     rowPtrR.assign(std::size_t(n) + 1, 0);
     for (int32_t j = 0; j < n; ++j)
         for (int64_t q = colPtr[j] + 1; q < colPtr[j + 1]; ++q) ++rowPtrR[std::size_t(rowIdx[q]) + 1];
@@ -296,11 +293,9 @@ void SparseCholesky::relabel(const std::vector<int32_t>& order)
     for (int32_t j = 0; j < n; ++j)  // ascending j: each row's entries in column order
         for (int64_t q = colPtr[j] + 1; q < colPtr[j + 1]; ++q) {
             const int64_t t = at[rowIdx[q]]++;
-            colIdxR[t] = order[j];
+            colIdxR[t] = j;
             valsR[t] = vals[q];
         }
-    colPos = order;
-    for (int32_t& r : rowIdx) r = order[r];
 }
 
 void SparseCholesky::solveBlock(LayerReal* Y, std::size_t W, std::size_t c0, int width) const
@@ -316,6 +311,7 @@ std::size_t paddedWidth(std::size_t w) { return (w + 7) / 8 * 8; }
 
 void LayerPreconditioner::solve(LayerReal* Y, int C) const
 {
+
     for (std::size_t g = 0; g < groups.size(); ++g) {
         const SparseCholesky& chol = groups[g].chol;
         const std::size_t nn = std::size_t(chol.n), w = groups[g].rows.size() * std::size_t(C), W = width[C][g];
@@ -504,7 +500,7 @@ bool buildLayerPreconditioner(const MeshData& m, const SolveSystem& s, LayerPrec
             }
             LayerPreconditioner::Group grp;
             if (!grp.chol.factor(nl, P.ptr, P.cols, P.vals)) return false;
-            grp.chol.relabel(order);
+            grp.chol.buildRows();
             pc.groups.push_back(std::move(grp));
             reps.push_back(std::move(L));
             // Remember the order through the first member's row list (below).
@@ -530,8 +526,11 @@ bool buildLayerPreconditioner(const MeshData& m, const SolveSystem& s, LayerPrec
             const std::size_t W = paddedWidth(g.rows.size() * std::size_t(C));
             pc.base[C].push_back(at);
             pc.width[C].push_back(W);
+            // Factor order: the substitutions, which visit each row some 50 times, then walk
+            // through nearby memory (the strand sweeps, once each, scatter instead).
             for (std::size_t m = 0; m < g.rows.size(); ++m)
-                for (int32_t r : g.rows[m]) pc.slot[C][r] = int64_t(at + std::size_t(pos[r]) * W + m * std::size_t(C));
+                for (std::size_t q = 0; q < g.rows[m].size(); ++q)
+                    pc.slot[C][g.rows[m][q]] = int64_t(at + q * W + m * std::size_t(C));
             at += std::size_t(g.chol.n) * W;
         }
         pc.total[C] = at;

@@ -43,11 +43,8 @@ struct SparseCholesky {
     std::vector<int64_t> colPtr;
     std::vector<int32_t> rowIdx;
     std::vector<LayerReal> vals;  // L, the diagonal replaced by its reciprocal
-    // Where the right-hand side of factor row j sits (the caller's natural order, so the
-    // strand sweeps fill it sequentially); rowIdx is relabelled the same way.
-    std::vector<int32_t> colPos;
-    // The same strictly lower entries by rows (forward substitution gathers a row), column
-    // labels as in rowIdx.
+    // The same strictly lower entries by rows (forward substitution gathers a row). Right-hand
+    // sides are stored in factor order.
     std::vector<int64_t> rowPtrR;
     std::vector<int32_t> colIdxR;
     std::vector<LayerReal> valsR;
@@ -60,8 +57,8 @@ struct SparseCholesky {
     // not positive definite or its factor would exceed kMaxNonZeros (the factor is then unusable).
     bool factor(int32_t n, const std::vector<int64_t>& ptr, const std::vector<int32_t>& cols,
                 const std::vector<double>& values);
-    // After factor(): right-hand side row of factor row j is order[j] (order[new] = old).
-    void relabel(const std::vector<int32_t>& order);
+    // After factor(): the row copy.
+    void buildRows();
     // Solve for columns [c0, c0 + width), width 8 or 16, W a multiple of 8. AVX2
     // where the CPU has it, SSE2 otherwise; both do the same operations in the same order
     // (no fused multiply-add), so the results are bitwise the same.
@@ -80,7 +77,7 @@ struct LayerPreconditioner {
     };
     std::vector<Group> groups;
     // The right-hand sides of all groups, for C = 1 or 3 columns a row: group g's rows
-    // are its layers' positions (natural order), each holding its members' C values side by
+    // are its factor positions (the order of the substitutions), each holding its members' C values side by
     // side, padded to a multiple of 8 (width[C][g]). System row i's C values sit at slot[C][i].
     std::vector<std::size_t> base[4], width[4];
     std::vector<int64_t> slot[4];

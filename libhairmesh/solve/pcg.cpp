@@ -158,12 +158,15 @@ void strandApply(const SolveSystem& s, const LayerPreconditioner* lp, const doub
     const int64_t* slot = lp ? lp->slot[C].data() : nullptr;
     for (std::size_t l = layers; l-- > 0;)
         forLayer(l, [&](std::size_t i) {
-            for (int k = 0; k < C; ++k) {
-                double z = R[i * C + k];
-                for (int64_t c = s.childPtr[i]; c < s.childPtr[i + 1]; ++c) z += Z[std::size_t(s.childRows[c]) * C + k];
-                Z[i * C + k] = z;
-                if (slot) scratch[slot[i] + k] = LayerReal(z);
+            double z[C];
+            for (int k = 0; k < C; ++k) z[k] = R[i * C + k];
+            for (int64_t c = s.childPtr[i]; c < s.childPtr[i + 1]; ++c) {
+                const double* zc = Z + std::size_t(s.childRows[c]) * C;
+                for (int k = 0; k < C; ++k) z[k] += zc[k];
             }
+            for (int k = 0; k < C; ++k) Z[i * C + k] = z[k];
+            if (slot)
+                for (int k = 0; k < C; ++k) scratch[slot[i] + k] = LayerReal(z[k]);
         });
     // Middle: L^-1 (layers) or W^-1 (strand), then up: D z = y (each row adds its parent's
     // finished value).
