@@ -53,7 +53,10 @@ inline void rowTimes(const int64_t* rowPtr, const int32_t* cols, const V* vals, 
         double a[4] = {0.0, 0.0, 0.0, 0.0};
         for (; k + 3 < e; k += 4)
             for (int j = 0; j < 4; ++j) a[j] += double(vals[k + j]) * P[cols[k + j]];
-        for (int j = 0; k < e; ++k, ++j) a[j] += double(vals[k]) * P[cols[k]];
+        // The tail (0 to 3 non-zeros) unrolled: a variable index would keep a[] in memory.
+        if (k < e) a[0] += double(vals[k]) * P[cols[k]];
+        if (k + 1 < e) a[1] += double(vals[k + 1]) * P[cols[k + 1]];
+        if (k + 2 < e) a[2] += double(vals[k + 2]) * P[cols[k + 2]];
         s[0] = (a[0] + a[1]) + (a[2] + a[3]);
 #endif
     } else {
@@ -68,9 +71,13 @@ inline void rowTimes(const int64_t* rowPtr, const int32_t* cols, const V* vals, 
             for (int j = 0; j < 4; ++j)
                 a[j] = _mm256_add_pd(a[j], _mm256_mul_pd(w[j], _mm256_loadu_pd(P + std::size_t(cols[k + j]) * 3)));
         }
-        for (int j = 0; k < e; ++k, ++j)
-            a[j] = _mm256_add_pd(a[j], _mm256_mul_pd(_mm256_set1_pd(double(vals[k])),
-                                                     _mm256_loadu_pd(P + std::size_t(cols[k]) * 3)));
+        // The tail unrolled (a variable index would spill the sums to the stack).
+        auto tail = [&](__m256d& acc, int64_t q) {
+            acc = _mm256_add_pd(acc, _mm256_mul_pd(_mm256_set1_pd(double(vals[q])), _mm256_loadu_pd(P + std::size_t(cols[q]) * 3)));
+        };
+        if (k < e) tail(a[0], k);
+        if (k + 1 < e) tail(a[1], k + 1);
+        if (k + 2 < e) tail(a[2], k + 2);
         const __m256d t = _mm256_add_pd(_mm256_add_pd(a[0], a[1]), _mm256_add_pd(a[2], a[3]));
         _mm_storeu_pd(s, _mm256_castpd256_pd128(t));
         s[2] = _mm_cvtsd_f64(_mm256_extractf128_pd(t, 1));
@@ -86,7 +93,9 @@ inline void rowTimes(const int64_t* rowPtr, const int32_t* cols, const V* vals, 
         };
         for (; k + 3 < e; k += 4)
             for (int j = 0; j < 4; ++j) add(j, k + j);
-        for (int j = 0; k < e; ++k, ++j) add(j, k);
+        if (k < e) add(0, k);
+        if (k + 1 < e) add(1, k + 1);
+        if (k + 2 < e) add(2, k + 2);
         _mm_storeu_pd(s, _mm_add_pd(_mm_add_pd(xy[0], xy[1]), _mm_add_pd(xy[2], xy[3])));
         s[2] = (z[0] + z[1]) + (z[2] + z[3]);
 #endif
