@@ -225,61 +225,191 @@ __attribute__((always_inline)) inline void storeV(LayerReal* p, V v)
     __builtin_memcpy(p, &v, sizeof v);
 }
 
-// Forward then backward substitution on COLS columns starting at c0, both as gathers: row i
-// of L (forward, from the row copy) or column j (backward) is summed into registers, never
-// stored to memory entry by entry (a scatter costs a store per non-zero, the limit here). Two
-// sums per lane break the add latency chain: the even entries of a row go to one, the odd
-// ones to the other, and they are combined once at the end.
-template <typename V, int NB>
+// Forward and backward substitution on COLS columns starting at c0, both as gathers: row i of
+// L (forward, from the row copy) or column j (backward) is summed into registers, never stored
+// to memory entry by entry (a scatter costs a store per non-zero, the limit here). Up to 16
+// columns, two sums per lane break the add latency chain (the even entries of a row go to one,
+// the odd ones to the other, combined at the end); wider blocks have enough chains already.
+// The scheme depends on COLS only, so SSE2 and AVX2 give the same bits.
+template <typename V, int COLS>
 __attribute__((always_inline)) inline void gatherRow(LayerReal* Y, std::size_t W, std::size_t c0, LayerReal* yj,
                                                      const int32_t* idx, const LayerReal* val, int64_t q0, int64_t q1,
                                                      LayerReal inv)
 {
-    constexpr int L = int(sizeof(V) / sizeof(LayerReal));
-    V a[NB], c[NB];
-    for (int b = 0; b < NB; ++b) a[b] = loadV<V>(yj + b * L), c[b] = V{} * LayerReal(0);
+    constexpr int L = int(sizeof(V) / sizeof(LayerReal)), NB = COLS / L;
+    V a[NB];
+    for (int b = 0; b < NB; ++b) a[b] = loadV<V>(yj + b * L);
     int64_t q = q0;
-    for (; q + 1 < q1; q += 2) {
-        const LayerReal* y0 = Y + std::size_t(idx[q]) * W + c0;
-        const LayerReal* y1 = Y + std::size_t(idx[q + 1]) * W + c0;
-        const LayerReal l0 = val[q], l1 = val[q + 1];
-        for (int b = 0; b < NB; ++b) {
-            a[b] = a[b] - l0 * loadV<V>(y0 + b * L);
-            c[b] = c[b] + l1 * loadV<V>(y1 + b * L);
+    if (COLS <= 16) {
+        V c[NB];
+        for (int b = 0; b < NB; ++b) c[b] = V{} * LayerReal(0);
+        for (; q + 1 < q1; q += 2) {
+            const LayerReal* y0 = Y + std::size_t(idx[q]) * W + c0;
+            const LayerReal* y1 = Y + std::size_t(idx[q + 1]) * W + c0;
+            const LayerReal l0 = val[q], l1 = val[q + 1];
+            for (int b = 0; b < NB; ++b) {
+                a[b] = a[b] - l0 * loadV<V>(y0 + b * L);
+                c[b] = c[b] + l1 * loadV<V>(y1 + b * L);
+            }
         }
+        if (q < q1) {
+            const LayerReal* y0 = Y + std::size_t(idx[q]) * W + c0;
+            const LayerReal l0 = val[q];
+            for (int b = 0; b < NB; ++b) a[b] = a[b] - l0 * loadV<V>(y0 + b * L);
+        }
+        for (int b = 0; b < NB; ++b) storeV(yj + b * L, (a[b] - c[b]) * inv);
+    } else {
+        for (; q < q1; ++q) {
+            const LayerReal* y0 = Y + std::size_t(idx[q]) * W + c0;
+            const LayerReal l0 = val[q];
+            for (int b = 0; b < NB; ++b) a[b] = a[b] - l0 * loadV<V>(y0 + b * L);
+        }
+        for (int b = 0; b < NB; ++b) storeV(yj + b * L, a[b] * inv);
     }
-    if (q < q1) {
-        const LayerReal* y0 = Y + std::size_t(idx[q]) * W + c0;
-        const LayerReal l0 = val[q];
-        for (int b = 0; b < NB; ++b) a[b] = a[b] - l0 * loadV<V>(y0 + b * L);
-    }
-    for (int b = 0; b < NB; ++b) storeV(yj + b * L, (a[b] - c[b]) * inv);
 }
 
+// One sweep over the factor rows seq[0 .. count) (ascending: forward; descending: backward).
 template <typename V, int COLS>
-__attribute__((always_inline)) inline void substitute(const SparseCholesky& f, LayerReal* Y, std::size_t W,
-                                                      std::size_t c0)
+__attribute__((always_inline)) inline void sweep(const SparseCholesky& f, LayerReal* Y, std::size_t W, std::size_t c0,
+                                                 const int32_t* seq, std::size_t count, bool forward)
 {
-    constexpr int L = int(sizeof(V) / sizeof(LayerReal)), NB = COLS / L;
     const int64_t* cp = f.colPtr.data();
-    const int32_t* ri = f.rowIdx.data();
     const LayerReal* lv = f.vals.data();
-    const int64_t* rp = f.rowPtrR.data();
-    const int32_t* rc = f.colIdxR.data();
-    const LayerReal* rv = f.valsR.data();
-    for (int32_t i = 0; i < f.n; ++i)
-        gatherRow<V, NB>(Y, W, c0, Y + std::size_t(i) * W + c0, rc, rv, rp[i], rp[i + 1], lv[cp[i]]);
-    for (int32_t j = f.n; j-- > 0;)
-        gatherRow<V, NB>(Y, W, c0, Y + std::size_t(j) * W + c0, ri, lv, cp[j] + 1, cp[j + 1], lv[cp[j]]);
+    if (forward) {
+        const int64_t* rp = f.rowPtrR.data();
+        const int32_t* rc = f.colIdxR.data();
+        const LayerReal* rv = f.valsR.data();
+        for (std::size_t t = 0; t < count; ++t) {
+            const int32_t i = seq[t];
+            gatherRow<V, COLS>(Y, W, c0, Y + std::size_t(i) * W + c0, rc, rv, rp[i], rp[i + 1], lv[cp[i]]);
+        }
+    } else {
+        const int32_t* ri = f.rowIdx.data();
+        for (std::size_t t = count; t-- > 0;) {
+            const int32_t j = seq[t];
+            gatherRow<V, COLS>(Y, W, c0, Y + std::size_t(j) * W + c0, ri, lv, cp[j] + 1, cp[j + 1], lv[cp[j]]);
+        }
+    }
 }
 
 template <int COLS>
-__attribute__((target("avx2"))) void substituteAvx(const SparseCholesky& f, LayerReal* Y, std::size_t W, std::size_t c0)
+__attribute__((target("avx2"))) void sweepAvx(const SparseCholesky& f, LayerReal* Y, std::size_t W, std::size_t c0,
+                                              const int32_t* seq, std::size_t count, bool forward)
 {
-    substitute<V8, COLS>(f, Y, W, c0);
+    sweep<V8, COLS>(f, Y, W, c0, seq, count, forward);
+}
+
+void sweepAny(const SparseCholesky& f, LayerReal* Y, std::size_t W, std::size_t c0, int cols, const int32_t* seq,
+              std::size_t count, bool forward)
+{
+    const bool avx = simdAllowsAvx2();
+    switch (cols) {
+    case 32: avx ? sweepAvx<32>(f, Y, W, c0, seq, count, forward) : sweep<V4, 32>(f, Y, W, c0, seq, count, forward); break;
+    case 16: avx ? sweepAvx<16>(f, Y, W, c0, seq, count, forward) : sweep<V4, 16>(f, Y, W, c0, seq, count, forward); break;
+    default: avx ? sweepAvx<8>(f, Y, W, c0, seq, count, forward) : sweep<V4, 8>(f, Y, W, c0, seq, count, forward); break;
+    }
 }
 
 } // namespace
+
+void SparseCholesky::planTasks()
+{
+    // Until a plan is found: no tasks, every row above.
+    const std::size_t N = std::size_t(n);
+    taskPtr.assign(1, 0);
+    taskRows.clear();
+    upper.resize(N);
+    for (int32_t j = 0; j < n; ++j) upper[j] = j;
+    // Elimination tree: the parent of column j is its first off-diagonal row (rows ascending).
+    std::vector<int32_t> parent(N, -1), size(N, 1);
+    for (int32_t j = 0; j < n; ++j)
+        if (colPtr[j] + 1 < colPtr[j + 1]) parent[j] = rowIdx[colPtr[j] + 1];
+    for (int32_t j = 0; j < n; ++j)
+        if (parent[j] > j) size[parent[j]] += size[j];
+        else if (parent[j] >= 0) return;  // not a factor in elimination order: no tasks
+    std::vector<int64_t> cptr(N + 1, 0);
+    for (int32_t j = 0; j < n; ++j)
+        if (parent[j] >= 0) ++cptr[std::size_t(parent[j]) + 1];
+    for (std::size_t j = 0; j < N; ++j) cptr[j + 1] += cptr[j];
+    std::vector<int32_t> child(std::size_t(cptr[N]));
+    {
+        std::vector<int64_t> at(cptr.begin(), cptr.end() - 1);
+        for (int32_t j = 0; j < n; ++j)
+            if (parent[j] >= 0) child[std::size_t(at[parent[j]]++)] = j;
+    }
+    // Split the largest subtree into its children until there are kTasks or the largest is
+    // small. Fixed numbers (not the thread count): the split never changes a result anyway.
+    constexpr std::size_t kTasks = 8;
+    constexpr int32_t kMinTask = 2048;
+    std::vector<int32_t> cand;
+    for (int32_t j = 0; j < n; ++j)
+        if (parent[j] < 0) cand.push_back(j);
+    for (;;) {
+        std::size_t best = 0;
+        for (std::size_t c = 1; c < cand.size(); ++c)
+            if (size[cand[c]] > size[cand[best]]) best = c;
+        if (cand.empty() || cand.size() >= kTasks || size[cand[best]] < kMinTask) break;
+        const int32_t r = cand[best];
+        cand.erase(cand.begin() + std::ptrdiff_t(best));
+        for (int64_t q = cptr[r]; q < cptr[r + 1]; ++q) cand.push_back(child[q]);
+    }
+    // Each task: its subtree's rows in ascending order (descendants come before ancestors, so
+    // that is an order of the forward substitution, and its reverse of the backward one).
+    std::vector<int64_t> ptr(1, 0);
+    std::vector<int32_t> rows, stack;
+    std::vector<char> inTask(N, 0);
+    std::sort(cand.begin(), cand.end());
+    for (int32_t r : cand) {
+        if (size[r] < 64) continue;  // small: with the rows above
+        const std::size_t from = rows.size();
+        stack.assign(1, r);
+        while (!stack.empty()) {
+            const int32_t v = stack.back();
+            stack.pop_back();
+            rows.push_back(v);
+            inTask[v] = 1;
+            for (int64_t q = cptr[v]; q < cptr[v + 1]; ++q) stack.push_back(child[q]);
+        }
+        std::sort(rows.begin() + std::ptrdiff_t(from), rows.end());
+        ptr.push_back(int64_t(rows.size()));
+    }
+    if (ptr.size() < 3) return;  // fewer than two tasks: nothing to run side by side
+    taskPtr = std::move(ptr);
+    taskRows = std::move(rows);
+    upper.clear();
+    for (int32_t j = 0; j < n; ++j)
+        if (!inTask[j]) upper.push_back(j);
+}
+
+void SparseCholesky::solve(LayerReal* Y, std::size_t W) const
+{
+    // Subtrees: each task all columns (32 at a time), then the rows above them split by
+    // columns; the backward substitution in the opposite order.
+    auto widths = [W](std::size_t c0, int max) {
+        const std::size_t left = W - c0;
+        return int(left >= std::size_t(max) ? max : left >= 16 ? 16 : 8);
+    };
+    auto taskPass = [&](bool forward) {
+        tbb::parallel_for(std::size_t(0), taskPtr.size() - 1, [&](std::size_t t) {
+            for (std::size_t c0 = 0; c0 < W;) {
+                const int w = widths(c0, 32);
+                sweepAny(*this, Y, W, c0, w, taskRows.data() + taskPtr[t], std::size_t(taskPtr[t + 1] - taskPtr[t]),
+                         forward);
+                c0 += std::size_t(w);
+            }
+        });
+    };
+    auto upperPass = [&](bool forward) {
+        tbb::parallel_for(std::size_t(0), (W + 15) / 16, [&](std::size_t b) {
+            const std::size_t c0 = b * 16;
+            sweepAny(*this, Y, W, c0, widths(c0, 16), upper.data(), upper.size(), forward);
+        });
+    };
+    taskPass(true);
+    upperPass(true);
+    upperPass(false);
+    taskPass(false);
+}
 
 void SparseCholesky::buildRows()
 {
@@ -298,13 +428,6 @@ void SparseCholesky::buildRows()
         }
 }
 
-void SparseCholesky::solveBlock(LayerReal* Y, std::size_t W, std::size_t c0, int width) const
-{
-    const bool avx = simdAllowsAvx2();
-    if (width == 16) avx ? substituteAvx<16>(*this, Y, W, c0) : substitute<V4, 16>(*this, Y, W, c0);
-    else avx ? substituteAvx<8>(*this, Y, W, c0) : substitute<V4, 8>(*this, Y, W, c0);
-}
-
 namespace {
 std::size_t paddedWidth(std::size_t w) { return (w + 7) / 8 * 8; }
 } // namespace
@@ -319,12 +442,7 @@ void LayerPreconditioner::solve(LayerReal* Y, int C) const
         if (w < W)
             for (std::size_t p = 0; p < nn; ++p)
                 for (std::size_t c = w; c < W; ++c) Yg[p * W + c] = 0;
-        // Blocks of 16 columns (8 for the last), one task each: columns are independent, so
-        // the split never changes a result.
-        tbb::parallel_for(std::size_t(0), (W + 15) / 16, [&](std::size_t b) {
-            const std::size_t c0 = b * 16;
-            chol.solveBlock(Yg, W, c0, W - c0 >= 16 ? 16 : 8);
-        });
+        chol.solve(Yg, W);
         // The uniform-stack term: each slot row holds one strand's members side by side.
         const LayerReal scale = groups[g].stackScale;
         if (scale == 0) continue;
@@ -501,6 +619,7 @@ bool buildLayerPreconditioner(const MeshData& m, const SolveSystem& s, LayerPrec
             LayerPreconditioner::Group grp;
             if (!grp.chol.factor(nl, P.ptr, P.cols, P.vals)) return false;
             grp.chol.buildRows();
+            grp.chol.planTasks();
             pc.groups.push_back(std::move(grp));
             reps.push_back(std::move(L));
             // Remember the order through the first member's row list (below).

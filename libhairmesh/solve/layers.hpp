@@ -59,10 +59,19 @@ struct SparseCholesky {
                 const std::vector<double>& values);
     // After factor(): the row copy.
     void buildRows();
-    // Solve for columns [c0, c0 + width), width 8 or 16, W a multiple of 8. AVX2
-    // where the CPU has it, SSE2 otherwise; both do the same operations in the same order
-    // (no fused multiply-add), so the results are bitwise the same.
-    void solveBlock(LayerReal* Y, std::size_t W, std::size_t c0, int width) const;
+    // After buildRows(): the parallel plan. Disjoint subtrees of the elimination tree (the
+    // pieces nested dissection cut apart) are independent in both substitutions, each solved
+    // for all columns by one task; the other rows (the separators above them) come after them
+    // forward and before them backward, split by columns.
+    void planTasks();
+    std::vector<int64_t> taskPtr;   // task t: taskRows[taskPtr[t] .. taskPtr[t + 1]), ascending
+    std::vector<int32_t> taskRows;
+    std::vector<int32_t> upper;     // ascending
+
+    // Y = (L L^T)^-1 Y for all W columns (a multiple of 8) of the n rows. Each row's sums are
+    // the same whatever the threads; AVX2 where the CPU has it, SSE2 otherwise, with the same
+    // operations in the same order (no fused multiply-add), so the results are bitwise the same.
+    void solve(LayerReal* Y, std::size_t W) const;
 };
 
 struct LayerPreconditioner {
