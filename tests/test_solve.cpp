@@ -595,6 +595,20 @@ TEST_CASE("solve: results are identical for any thread count", "[solve]")
     for (std::size_t i = 1; i < results.size(); ++i) CHECK(results[i] == results[0]);
     CHECK(iterations[1] == iterations[0]);
     CHECK(iterations[2] == iterations[0]);
+    // Layers of 3,481 free vertices: the layer solves split into subtree tasks (layers.hpp).
+    HairMesh big = extrudedGrid(60, 60, 3);
+    deformExternal(big);
+    std::vector<std::vector<Vec3>> bigResults;
+    for (int threads : {1, 2, 3}) {
+        HairMesh m = big;
+        tbb::task_arena arena(threads);
+        SolveOptions o;
+        o.warmStart = false;
+        arena.execute([&] { InternalSolver().relax(m, o); });
+        bigResults.push_back(positionsOf(m));
+    }
+    CHECK(bigResults[1] == bigResults[0]);
+    CHECK(bigResults[2] == bigResults[0]);
 }
 
 TEST_CASE("solve: one coordinate at a time matches the block solve; the cache follows topology", "[solve]")
@@ -712,4 +726,16 @@ TEST_CASE("solve: the SSE2 and AVX2 kernels give the same bits", "[solve][cli]")
     HairMesh ya = loadMesh(a), yb = loadMesh(b);
     CHECK(ya == yb);
     CHECK_FALSE(ya == orig);
+    // Layers large enough for the subtree tasks of the layer solves (32-column sweeps).
+    HairMesh big = extrudedGrid(60, 60, 3);
+    deformExternal(big);
+    const std::string bigIn = dir + "/relax_simd_big.hmesh";
+    saveMesh(big, bigIn);
+    const std::string cold = " --preconditioner layers --cold --tolerance 1e-12 -o ";
+    REQUIRE(std::system((std::string(HAIRMESH_CLI) + " relax " + bigIn + cold + a + " > /dev/null").c_str()) == 0);
+    REQUIRE(std::system(("HAIRMESH_SIMD=sse2 " + std::string(HAIRMESH_CLI) + " relax " + bigIn + cold + b + " > /dev/null")
+                            .c_str()) == 0);
+    HairMesh ba = loadMesh(a), bb = loadMesh(b);
+    CHECK(ba == bb);
+    CHECK_FALSE(ba == big);
 }

@@ -44,7 +44,7 @@ int cmdRelax(int argc, char** argv)
             "  --pin LIST           extra fixed vertices, e.g. 3,17,20-25 (repeatable via commas)\n"
             "  --axes XYZ           coordinates to solve, any of x, y, z (default xyz)\n"
             "  --cold               start from the centre instead of the current positions\n"
-            "  --preconditioner P   layers (default: exact layer solves, a few iterations),\n"
+            "  --preconditioner P   layers (default: exact layer solves, 1 to a few iterations),\n"
             "                       jacobi, strand or none (docs/solver.md)\n"
             "  --anchor             pin one vertex of each under-constrained component instead of\n"
             "                       failing\n"

@@ -98,7 +98,7 @@ const char* kSolveArgsDoc =
     "max_iterations: cap (reaching it is no error: success is False); pins: extra fixed vertex "
     "ids; "
     "warm_start: start from the current positions (False: a cold start); preconditioner 'layers' "
-    "(default: exact layer Laplacian solves in hair-direction variables, a few iterations) | 'jacobi' | "
+    "(default: exact layer Laplacian solves in hair-direction variables, 1 to a few iterations) | 'jacobi' | "
     "'strand' (D^T W D, diagonal W; docs/solver.md) | 'none'; under_constrained "
     "'fail' (InvalidOperationError naming the vertices) | 'anchor-lowest' "
     "(pin the lowest vertex of each free component nothing fixes); axes: which of 'xyz' to solve; "

@@ -25,14 +25,17 @@ namespace hairmesh {
 struct SolveState {
     bool success = false;        // every solved coordinate reached the tolerance
     int iterations = 0;          // PCG iterations (the coordinates run in lockstep)
-    double relativeError = 0.0;  // max over coordinates of ||b - A x|| / ||b|| (true residual)
+    // Max over coordinates of ||r|| / ||b||: the true residual r = b - A x, or the recursive
+    // one where a rounding-error bound already proves the true one below the tolerance.
+    double relativeError = 0.0;
     double absoluteError = 0.0;  // max over coordinates of ||b - A x|| (2-norm, mesh units)
 };
 
 // None; Jacobi (the diagonal, Eigen's default); Strand (sweeps along the strands with a
 // diagonal layer scaling); Layers (the same sweeps with an exact sparse Cholesky solve of each
-// layer's hair-direction Laplacian, factorised once per cached system: a few iterations where
-// Jacobi needs thousands; the choice for interactive edits). docs/solver.md.
+// layer's hair-direction Laplacian, factorised once per cached system: exact on meshes whose
+// layers repeat one topology, so one iteration where Jacobi needs thousands, a few on others;
+// the choice for interactive edits). docs/solver.md.
 enum class Preconditioner : int { None = 0, Jacobi = 1, Strand = 2, Layers = 3 };
 
 // What to do with free vertices whose position the energy does not determine. The energy is
