@@ -360,17 +360,32 @@ void runCase(const char* label, int q, const Flags& flags)
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
     std::vector<int> threadCounts = {hw};
     if (hw > 1) threadCounts.push_back(1);
+    std::vector<PerIter> perThreads;
+    std::vector<double> dram;
     for (int t : threadCounts) {
         gThreadCpu = t == 1;
         PerIter r = withThreads(t, perIteration);
         const double bw3 = withThreads(t, [&] { return triadBandwidth(std::size_t(bytes3)); });
         const double bw1 = withThreads(t, [&] { return triadBandwidth(std::size_t(bytes1)); });
+        // The memory (DRAM) bandwidth: a triad over 1 GiB, far beyond any cache.
+        dram.push_back(withThreads(t, [&] { return triadBandwidth(std::size_t(1) << 30); }));
+        perThreads.push_back(r);
         gThreadCpu = false;
         const double floor3 = bytes3 / (bw3 * 1e9), floor1 = bytes1 / (bw1 * 1e9);
         std::printf("| %s | %.3f ms | %.3f ms | %.3f ms | %.3f ms | %.2fx | %.2fx | %.3f ms (%.1f) | %.2fx | "
                     "%.3f ms (%.1f) | %.2fx |\n",
                     t == 1 ? "1 (thread CPU time)" : std::to_string(t).c_str(), r.ours3 * 1e3, r.ours1 * 1e3, r.eig1 * 1e3, r.eig3 * 1e3, r.eig1 / r.ours1, r.eig3 / r.ours3,
                     floor3 * 1e3, bw3, r.ours3 / floor3, floor1 * 1e3, bw1, r.ours1 / floor1);
+    }
+    std::printf("\nAgainst the memory (DRAM) bandwidth, a triad over 1 GiB of arrays (where the footprint "
+                "fits a cache in part, an iteration can beat this floor):\n\n");
+    std::printf("| threads | DRAM triad GB/s | floor x,y,z | ours/floor x,y,z | floor one coord. | ours/floor one |\n");
+    std::printf("|---|---|---|---|---|---|\n");
+    for (std::size_t k = 0; k < threadCounts.size(); ++k) {
+        const double f3 = bytes3 / (dram[k] * 1e9), f1 = bytes1 / (dram[k] * 1e9);
+        std::printf("| %s | %.1f | %.3f ms | %.2fx | %.3f ms | %.2fx |\n",
+                    threadCounts[k] == 1 ? "1 (thread CPU time)" : std::to_string(threadCounts[k]).c_str(), dram[k],
+                    f3 * 1e3, perThreads[k].ours3 / f3, f1 * 1e3, perThreads[k].ours1 / f1);
     }
     std::printf("\nBytes an iteration moves: x,y,z block %.1f MB, one coordinate %.1f MB (matrix %.1f MB: "
                 "%zu non-zeros, %.1f a row, int32 column + int8 value each).\n",
