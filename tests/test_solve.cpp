@@ -19,6 +19,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <limits>
+#include <random>
 #include <string>
 #include <tuple>
 
@@ -294,6 +295,50 @@ TEST_CASE("solve: on a uniform stack the layers preconditioner is A^-1, so CG en
                 CHECK(std::sqrt(rr) <= o.tolerance * std::sqrt(bb));
                 CHECK(std::sqrt(rr / bb) <= 1.01 * r.state.relativeError + 1e-13);
             }
+        }
+    }
+}
+
+TEST_CASE("solve: the layers preconditioner with pins, one free layer and scrambled starts agrees with LDLT", "[solve]")
+{
+    // Cases around the uniform-stack test (layers.hpp): pins inside strands break the chains
+    // (the plain M), a single free layer is a stack of one, and random starts must not matter.
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> jitter(-2.0, 2.0);
+    struct Case {
+        int nx, nz, layers, pins;
+    };
+    for (Case c : {Case{10, 9, 2, 0}, Case{10, 9, 5, 3}, Case{14, 6, 8, 12}, Case{7, 7, 4, 40}}) {
+        INFO(c.nx << " x " << c.nz << " x " << c.layers << ", " << c.pins << " pins");
+        HairMesh m = extrudedGrid(c.nx, c.nz, c.layers);
+        deformExternal(m);
+        auto isFree = freeMask(m);
+        std::vector<int32_t> candidates;
+        for (std::size_t v = 0; v < isFree.size(); ++v)
+            if (isFree[v]) candidates.push_back(int32_t(v));
+        SolveOptions o;
+        o.tolerance = 1e-10;
+        for (int k = 0; k < c.pins && !candidates.empty(); ++k) {
+            const std::size_t at = std::size_t(rng() % candidates.size());
+            o.pins.push_back(candidates[at]);
+            candidates.erase(candidates.begin() + std::ptrdiff_t(at));
+        }
+        // Pinned vertices elsewhere than where the straight extrusion put them.
+        Span<Vec3> p = m.positions();
+        for (int32_t v : o.pins) p[v] += Vec3(jitter(rng), jitter(rng), jitter(rng));
+        const auto ref = directSolve(m, freeMask(m, o.pins));
+        const double diag = bboxDiagonal(m);
+        for (int start = 0; start < 2; ++start) {
+            INFO("start " << start);
+            HairMesh x = m;
+            if (start == 1)  // scrambled internal vertices
+                for (int32_t v : candidates) x.positions()[v] += Vec3(jitter(rng), jitter(rng), jitter(rng));
+            SolveResult r = relaxInternal(x, o);
+            CHECK(r.state.success);
+            INFO("iterations " << r.state.iterations);
+            CHECK(r.state.iterations <= 4 * c.pins + 6);  // each pin inside a strand: a low-rank defect of M
+            CHECK(maxDeviation(x, ref) <= 1e-6 * diag);
+            if (c.pins == 0) CHECK(r.state.iterations == 1);  // uniform stacks: exact
         }
     }
 }
