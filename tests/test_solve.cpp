@@ -618,17 +618,17 @@ TEST_CASE("solve: results are identical for any thread count", "[solve]")
         results.push_back(positionsOf(m));
         iterations.push_back(r.state.iterations);
     }
+    // The relaxed positions of a copy of mesh on the given number of threads.
+    auto relaxOn = [](const HairMesh& mesh, int threads, const SolveOptions& o) {
+        HairMesh m = mesh;
+        tbb::task_arena arena(threads);
+        arena.execute([&] { InternalSolver().relax(m, o); });
+        return positionsOf(m);
+    };
     for (Preconditioner pc : {Preconditioner::Strand, Preconditioner::Jacobi}) {
-        std::vector<std::vector<Vec3>> other;
-        for (int threads : {1, 3}) {
-            HairMesh m = base;
-            tbb::task_arena arena(threads);
-            SolveOptions o;
-            o.preconditioner = pc;
-            arena.execute([&] { InternalSolver().relax(m, o); });
-            other.push_back(positionsOf(m));
-        }
-        CHECK(other[1] == other[0]);
+        SolveOptions o;
+        o.preconditioner = pc;
+        CHECK(relaxOn(base, 3, o) == relaxOn(base, 1, o));
     }
     {
         HairMesh m = base;
@@ -643,17 +643,11 @@ TEST_CASE("solve: results are identical for any thread count", "[solve]")
     // Layers of 3,481 free vertices: the layer solves split into subtree tasks (layers.hpp).
     HairMesh big = extrudedGrid(60, 60, 3);
     deformExternal(big);
-    std::vector<std::vector<Vec3>> bigResults;
-    for (int threads : {1, 2, 3}) {
-        HairMesh m = big;
-        tbb::task_arena arena(threads);
-        SolveOptions o;
-        o.warmStart = false;
-        arena.execute([&] { InternalSolver().relax(m, o); });
-        bigResults.push_back(positionsOf(m));
-    }
-    CHECK(bigResults[1] == bigResults[0]);
-    CHECK(bigResults[2] == bigResults[0]);
+    SolveOptions cold;
+    cold.warmStart = false;
+    const auto one = relaxOn(big, 1, cold);
+    CHECK(relaxOn(big, 2, cold) == one);
+    CHECK(relaxOn(big, 3, cold) == one);
 }
 
 TEST_CASE("solve: one coordinate at a time matches the block solve; the cache follows topology", "[solve]")
@@ -753,22 +747,23 @@ TEST_CASE("solve: hairmesh edit --relax places the internal vertices after the e
 TEST_CASE("solve: the SSE2 and AVX2 kernels give the same bits", "[solve][cli]")
 {
     // Two processes, one forced to the SSE2 kernels; the relaxed meshes must be identical.
-    const std::string in = std::string(HAIRMESH_TEST_DATA) + "/ponytail.hmesh";
     const std::string dir = std::string(HAIRMESH_TEST_TMP);
     const std::string a = dir + "/relax_simd_default.hmesh", b = dir + "/relax_simd_sse2.hmesh";
-    const std::string tail = " --preconditioner layers --tolerance 1e-12 -o ";
-    REQUIRE(std::system((std::string(HAIRMESH_CLI) + " relax " + in + tail + a + " > /dev/null").c_str()) == 0);
-    REQUIRE(std::system(("HAIRMESH_SIMD=sse2 " + std::string(HAIRMESH_CLI) + " relax " + in + tail + b + " > /dev/null")
-                            .c_str()) == 0);
-    HairMesh ma = loadMesh(a), mb = loadMesh(b), orig = loadMesh(in);
+    // Relax in with the options both ways; returns the two results.
+    auto both = [&](const std::string& in, const std::string& options) {
+        const std::string tail = " " + options + " -o ";
+        REQUIRE(std::system((std::string(HAIRMESH_CLI) + " relax " + in + tail + a + " > /dev/null").c_str()) == 0);
+        REQUIRE(std::system(("HAIRMESH_SIMD=sse2 " + std::string(HAIRMESH_CLI) + " relax " + in + tail + b +
+                             " > /dev/null").c_str()) == 0);
+        return std::pair<HairMesh, HairMesh>(loadMesh(a), loadMesh(b));
+    };
+    const std::string in = std::string(HAIRMESH_TEST_DATA) + "/ponytail.hmesh";
+    const HairMesh orig = loadMesh(in);
+    auto [ma, mb] = both(in, "--preconditioner layers --tolerance 1e-12");
     CHECK(ma == mb);
     CHECK_FALSE(ma == orig);  // it did move the internal vertices
-    // The one-column product (gathers on AVX2) on its own, with Jacobi: the same bits too.
-    const std::string one = " --preconditioner jacobi --axes y --tolerance 1e-12 -o ";
-    REQUIRE(std::system((std::string(HAIRMESH_CLI) + " relax " + in + one + a + " > /dev/null").c_str()) == 0);
-    REQUIRE(std::system(("HAIRMESH_SIMD=sse2 " + std::string(HAIRMESH_CLI) + " relax " + in + one + b + " > /dev/null")
-                            .c_str()) == 0);
-    HairMesh ya = loadMesh(a), yb = loadMesh(b);
+    // The one-column product on its own, with Jacobi: the same bits too.
+    auto [ya, yb] = both(in, "--preconditioner jacobi --axes y --tolerance 1e-12");
     CHECK(ya == yb);
     CHECK_FALSE(ya == orig);
     // Layers large enough for the subtree tasks of the layer solves (32-column sweeps).
@@ -776,11 +771,7 @@ TEST_CASE("solve: the SSE2 and AVX2 kernels give the same bits", "[solve][cli]")
     deformExternal(big);
     const std::string bigIn = dir + "/relax_simd_big.hmesh";
     saveMesh(big, bigIn);
-    const std::string cold = " --preconditioner layers --cold --tolerance 1e-12 -o ";
-    REQUIRE(std::system((std::string(HAIRMESH_CLI) + " relax " + bigIn + cold + a + " > /dev/null").c_str()) == 0);
-    REQUIRE(std::system(("HAIRMESH_SIMD=sse2 " + std::string(HAIRMESH_CLI) + " relax " + bigIn + cold + b + " > /dev/null")
-                            .c_str()) == 0);
-    HairMesh ba = loadMesh(a), bb = loadMesh(b);
+    auto [ba, bb] = both(bigIn, "--preconditioner layers --cold --tolerance 1e-12");
     CHECK(ba == bb);
     CHECK_FALSE(ba == big);
 }
