@@ -48,6 +48,23 @@ HairMesh extrudedGrid(int nx, int nz, int layers)
     return m;
 }
 
+// The grid with the bundles of columns x < nx / 2 extruded `extra` layers more: strands of two
+// lengths, a layered mesh that is not a uniform stack.
+HairMesh twoLengthGrid(int nx, int nz, int layers, int extra)
+{
+    HairMesh m = extrudedGrid(nx, nz, layers);
+    ExtrudeOptions up;
+    up.mode = ExtrudeOptions::Mode::Translate;
+    up.translation = Vec3(0, 1, 0);
+    for (int e = 0; e < extra; ++e) {
+        std::vector<int32_t> sel;
+        for (int32_t f : m.tipFaces())
+            if (m.face(f).bundle % nx < nx / 2) sel.push_back(f);
+        m.extrude({sel.data(), sel.size()}, up);
+    }
+    return m;
+}
+
 // Bend and twist the external vertices so the straight internal ones are far from optimal.
 void deformExternal(HairMesh& m)
 {
@@ -234,6 +251,11 @@ TEST_CASE("solve: agrees with Eigen's SimplicialLDLT on an independent assembly"
         deformExternal(g);
         meshes.emplace_back("grid with a cut", g);
     }
+    {
+        HairMesh g = twoLengthGrid(12, 10, 5, 3);
+        deformExternal(g);
+        meshes.emplace_back("grid with two strand lengths", g);
+    }
     for (auto& [name, m] : meshes) {
         INFO(name);
         auto isFree = freeMask(m);
@@ -299,7 +321,7 @@ TEST_CASE("solve: on a uniform stack the layers preconditioner is A^-1, so CG en
     }
 }
 
-TEST_CASE("solve: the layers preconditioner with pins, one free layer and scrambled starts agrees with LDLT", "[solve]")
+TEST_CASE("solve: the layers preconditioner with pins, one free layer, two strand lengths and scrambled starts agrees with LDLT", "[solve]")
 {
     // Cases around the uniform-stack test (layers.hpp): pins inside strands break the chains
     // (the plain M), a single free layer is a stack of one, and random starts must not matter.
@@ -336,11 +358,22 @@ TEST_CASE("solve: the layers preconditioner with pins, one free layer and scramb
             SolveResult r = relaxInternal(x, o);
             CHECK(r.state.success);
             INFO("iterations " << r.state.iterations);
-            CHECK(r.state.iterations <= 4 * c.pins + 6);  // each pin inside a strand: a low-rank defect of M
+            CHECK(r.state.iterations <= 3 * c.pins + 6);  // each pin inside a strand: a small defect of M
             CHECK(maxDeviation(x, ref) <= 1e-6 * diag);
             if (c.pins == 0) CHECK(r.state.iterations == 1);  // uniform stacks: exact
         }
     }
+    // Strands of two lengths: the strand-by-strand term (layers.hpp) keeps the count low (19
+    // here; 31 with M = D^T L D alone).
+    HairMesh two = twoLengthGrid(20, 20, 5, 1);
+    deformExternal(two);
+    const auto ref = directSolve(two, freeMask(two));
+    SolveOptions o;
+    o.warmStart = false;
+    SolveResult r = relaxInternal(two, o);
+    CHECK(r.state.success);
+    CHECK(r.state.iterations <= 24);
+    CHECK(maxDeviation(two, ref) <= 1e-6 * bboxDiagonal(two));
 }
 
 TEST_CASE("solve: the exported system is the paper's sum over the free vertices", "[solve]")

@@ -432,9 +432,25 @@ namespace {
 std::size_t paddedWidth(std::size_t w) { return (w + 7) / 8 * 8; }
 } // namespace
 
+void LayerPreconditioner::strandTerm(LayerReal* Y, int C) const
+{
+    const int64_t* sl = slot[C].data();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chainScale.size(), 512), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t s = r.begin(); s != r.end(); ++s) {
+            const LayerReal c = chainScale[s];
+            for (int k = 0; k < C; ++k) {
+                LayerReal u = 0;
+                for (int64_t q = chainPtr[s]; q < chainPtr[s + 1]; ++q) u += Y[sl[chainRows[q]] + k];
+                u *= c;
+                for (int64_t q = chainPtr[s]; q < chainPtr[s + 1]; ++q) Y[sl[chainRows[q]] + k] -= u;
+            }
+        }
+    });
+}
+
 void LayerPreconditioner::solve(LayerReal* Y, int C) const
 {
-
+    if (!chainScale.empty()) strandTerm(Y, C);
     for (std::size_t g = 0; g < groups.size(); ++g) {
         const SparseCholesky& chol = groups[g].chol;
         const std::size_t nn = std::size_t(chol.n), w = groups[g].rows.size() * std::size_t(C), W = width[C][g];
@@ -459,6 +475,7 @@ void LayerPreconditioner::solve(LayerReal* Y, int C) const
             }
         });
     }
+    if (!chainScale.empty()) strandTerm(Y, C);
 }
 
 namespace {
@@ -638,6 +655,28 @@ bool buildLayerPreconditioner(const MeshData& m, const SolveSystem& s, LayerPrec
     }
     if (uniformStack(m, s, rowOf, pos, reps.empty() ? nullptr : &reps.front(), pc))
         pc.groups.front().stackScale = LayerReal(1.0 / double(pc.groups.front().rows.size() + 1));
+    else {
+        // Not a uniform stack: the symmetric approximation P^1/2 L^-1 P^1/2 (layers.hpp) over
+        // the strands that are plain chains from a fixed parent up to a fixed vertex.
+        for (std::size_t r = 0; r < n; ++r) {
+            if (s.freeParent[r] >= 0) continue;
+            const std::size_t from = pc.chainRows.size();
+            int32_t cur = int32_t(r);
+            pc.chainRows.push_back(cur);
+            while (s.childPtr[cur + 1] - s.childPtr[cur] == 1) {
+                cur = s.childRows[s.childPtr[cur]];
+                pc.chainRows.push_back(cur);
+            }
+            const std::size_t K = pc.chainRows.size() - from;
+            if (s.childPtr[cur + 1] != s.childPtr[cur] || K < 2) {  // branches, or nothing to couple
+                pc.chainRows.resize(from);
+                continue;
+            }
+            pc.chainPtr.push_back(int64_t(pc.chainRows.size()));
+            pc.chainScale.push_back(LayerReal((1.0 - 1.0 / std::sqrt(double(K) + 1.0)) / double(K)));
+        }
+        if (pc.chainScale.empty()) pc.chainPtr.assign(1, 0);
+    }
     for (int C : {1, 3}) {
         pc.slot[C].assign(n, 0);
         std::size_t at = 0;

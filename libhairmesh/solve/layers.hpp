@@ -13,7 +13,11 @@
 // over the K layers, whose inverse is (I - 1 1^T / (K + 1)) (x) L0^-1: the layer solves
 // followed by subtracting 1 / (K + 1) of their sum along each strand. The preconditioner is
 // then A^-1 (to rounding) and CG converges in one iteration. Otherwise (layers of
-// different topology, strands of different lengths) M stays as above, still SPD.
+// different topology, strands of different lengths, pins inside strands) the same idea is used
+// strand by strand, symmetrically: M^-1 = D^-1 P^1/2 L^-1 P^1/2 D^-T, where P^1/2 subtracts
+// c_s = (1 - 1/sqrt(K_s + 1)) / K_s of each strand's sum from its K_s values ((I - c 1 1^T)^2 =
+// (I + 1 1^T)^-1), over every strand that is a plain chain from a fixed parent to a fixed
+// vertex. Still SPD; not exact, but 1.5 to 2x fewer iterations than M = D^T L D there.
 #pragma once
 
 #include "core/mesh_data.hpp"
@@ -91,6 +95,14 @@ struct LayerPreconditioner {
     std::vector<std::size_t> base[4], width[4];
     std::vector<int64_t> slot[4];
     std::size_t total[4] = {0, 0, 0, 0};
+
+    // Off uniform stacks: the strands that are plain chains (chain s: rows chainRows[chainPtr[s]
+    // .. chainPtr[s + 1]), bottom up) and their coefficients c_s = (1 - 1/sqrt(K + 1)) / K.
+    std::vector<int64_t> chainPtr{0};
+    std::vector<int32_t> chainRows;
+    std::vector<LayerReal> chainScale;
+    // y -= c_s * (sum of y over the chain), for every chain and coordinate: P^1/2.
+    void strandTerm(LayerReal* Y, int C) const;
 
     std::size_t scratchSize(int C) const { return total[C]; }  // values of Y
     // Y = L^-1 Y in place (slots as above), C = 1 or 3. Padding columns are zeroed first.
