@@ -53,9 +53,10 @@ struct SparseCholesky {
     std::vector<int32_t> colIdxR;
     std::vector<LayerReal> valsR;
 
-    // Above this many non-zeros (2.4 GB while factorising) factor() refuses, and the solver
-    // falls back to the strand preconditioner instead of exhausting memory.
-    static constexpr int64_t kMaxNonZeros = 200'000'000;
+    // Above this many non-zeros (24 bytes each once the row copy is built: 2.4 GB) factor()
+    // refuses, and the solver falls back to the strand preconditioner instead of exhausting
+    // memory.
+    static constexpr int64_t kMaxNonZeros = 100'000'000;
 
     // A symmetric, both triangles, CSR (any column order within a row). Returns false when A is
     // not positive definite or its factor would exceed kMaxNonZeros (the factor is then unusable).
