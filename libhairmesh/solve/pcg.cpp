@@ -10,8 +10,8 @@
 // the number of threads. A column leaves the recurrence once it converges. Convergence is then
 // confirmed with the true residual B - A X (a restart if the recurrence drifted), unless a
 // rounding-error bound on the gap between the recursive and the true residual already proves
-// the true one below the tolerance (see driftBound below): a solve of one or two iterations
-// then costs no extra product.
+// the true one below the tolerance (the drift bound in pcg() below): a solve of one or two
+// iterations then costs no extra product.
 #include "solve/system.hpp"
 #include "util/simd.hpp"
 
