@@ -450,7 +450,9 @@ void LayerPreconditioner::strandTerm(LayerReal* Y, int C) const
 
 void LayerPreconditioner::solve(LayerReal* Y, int C) const
 {
-    if (!chainScale.empty()) strandTerm(Y, C);
+    // The tip term: P after the layer solves on a uniform stack (exact, P commutes with L^-1
+    // there), P^1/2 on both sides otherwise (layers.hpp).
+    if (!exactStack && !chainScale.empty()) strandTerm(Y, C);
     for (std::size_t g = 0; g < groups.size(); ++g) {
         const SparseCholesky& chol = groups[g].chol;
         const std::size_t nn = std::size_t(chol.n), w = groups[g].rows.size() * std::size_t(C), W = width[C][g];
@@ -459,21 +461,6 @@ void LayerPreconditioner::solve(LayerReal* Y, int C) const
             for (std::size_t p = 0; p < nn; ++p)
                 for (std::size_t c = w; c < W; ++c) Yg[p * W + c] = 0;
         chol.solve(Yg, W);
-        // The uniform-stack term: each slot row holds one strand's members side by side.
-        const LayerReal scale = groups[g].stackScale;
-        if (scale == 0) continue;
-        const std::size_t K = groups[g].rows.size();
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nn, 2048), [&](const tbb::blocked_range<std::size_t>& r) {
-            for (std::size_t p = r.begin(); p != r.end(); ++p) {
-                LayerReal* y = Yg + p * W;
-                for (int c = 0; c < C; ++c) {
-                    LayerReal u = 0;
-                    for (std::size_t m = 0; m < K; ++m) u += y[m * std::size_t(C) + std::size_t(c)];
-                    u *= scale;
-                    for (std::size_t m = 0; m < K; ++m) y[m * std::size_t(C) + std::size_t(c)] -= u;
-                }
-            }
-        });
     }
     if (!chainScale.empty()) strandTerm(Y, C);
 }
@@ -653,30 +640,6 @@ bool buildLayerPreconditioner(const MeshData& m, const SolveSystem& s, LayerPrec
         for (std::size_t q = 0; q < first.size(); ++q) mine[q] = rows[pos[first[q]]];
         grp.rows.push_back(std::move(mine));
     }
-    if (uniformStack(m, s, rowOf, pos, reps.empty() ? nullptr : &reps.front(), pc))
-        pc.groups.front().stackScale = LayerReal(1.0 / double(pc.groups.front().rows.size() + 1));
-    else {
-        // Not a uniform stack: the symmetric approximation P^1/2 L^-1 P^1/2 (layers.hpp) over
-        // the strands that are plain chains from a fixed parent up to a fixed vertex.
-        for (std::size_t r = 0; r < n; ++r) {
-            if (s.freeParent[r] >= 0) continue;
-            const std::size_t from = pc.chainRows.size();
-            int32_t cur = int32_t(r);
-            pc.chainRows.push_back(cur);
-            while (s.childPtr[cur + 1] - s.childPtr[cur] == 1) {
-                cur = s.childRows[s.childPtr[cur]];
-                pc.chainRows.push_back(cur);
-            }
-            const std::size_t K = pc.chainRows.size() - from;
-            if (s.childPtr[cur + 1] != s.childPtr[cur] || K < 2) {  // branches, or nothing to couple
-                pc.chainRows.resize(from);
-                continue;
-            }
-            pc.chainPtr.push_back(int64_t(pc.chainRows.size()));
-            pc.chainScale.push_back(LayerReal((1.0 - 1.0 / std::sqrt(double(K) + 1.0)) / double(K)));
-        }
-        if (pc.chainScale.empty()) pc.chainPtr.assign(1, 0);
-    }
     for (int C : {1, 3}) {
         pc.slot[C].assign(n, 0);
         std::size_t at = 0;
@@ -692,6 +655,32 @@ bool buildLayerPreconditioner(const MeshData& m, const SolveSystem& s, LayerPrec
             at += std::size_t(g.chol.n) * W;
         }
         pc.total[C] = at;
+    }
+    // The strands that are plain chains from a fixed parent up to a fixed vertex, and their
+    // tip-term coefficient: 1 / (K + 1) (P) on a uniform stack, (1 - 1/sqrt(K + 1)) / K (P^1/2)
+    // otherwise.
+    pc.exactStack = uniformStack(m, s, rowOf, pos, reps.empty() ? nullptr : &reps.front(), pc);
+    // Bottom rows in the order of their slots, so that the passes over the chains walk through
+    // the layer solves' right-hand sides in order (on a uniform stack: row after row).
+    std::vector<int32_t> bottoms;
+    for (std::size_t r = 0; r < n; ++r)
+        if (s.freeParent[r] < 0) bottoms.push_back(int32_t(r));
+    std::sort(bottoms.begin(), bottoms.end(), [&](int32_t a, int32_t b) { return pc.slot[1][a] < pc.slot[1][b]; });
+    for (int32_t r : bottoms) {
+        const std::size_t from = pc.chainRows.size();
+        int32_t cur = r;
+        pc.chainRows.push_back(cur);
+        while (s.childPtr[cur + 1] - s.childPtr[cur] == 1) {
+            cur = s.childRows[s.childPtr[cur]];
+            pc.chainRows.push_back(cur);
+        }
+        if (s.childPtr[cur + 1] != s.childPtr[cur]) {  // branches: left out
+            pc.chainRows.resize(from);
+            continue;
+        }
+        const double K = double(pc.chainRows.size() - from);
+        pc.chainPtr.push_back(int64_t(pc.chainRows.size()));
+        pc.chainScale.push_back(LayerReal(pc.exactStack ? 1.0 / (K + 1.0) : (1.0 - 1.0 / std::sqrt(K + 1.0)) / K));
     }
     out = std::move(pc);
     return true;

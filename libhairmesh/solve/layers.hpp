@@ -85,9 +85,6 @@ struct LayerPreconditioner {
     struct Group {
         SparseCholesky chol;
         std::vector<std::vector<int32_t>> rows;  // per member layer: factor position -> system row
-        // Non-zero when the group is a whole uniform stack (below): the solve then subtracts
-        // stackScale times the sum over the members from each member, which makes M exactly A.
-        LayerReal stackScale = 0;
     };
     std::vector<Group> groups;
     // The right-hand sides of all groups, for C = 1 or 3 columns a row: group g's rows
@@ -97,12 +94,15 @@ struct LayerPreconditioner {
     std::vector<int64_t> slot[4];
     std::size_t total[4] = {0, 0, 0, 0};
 
-    // Off uniform stacks: the strands that are plain chains (chain s: rows chainRows[chainPtr[s]
-    // .. chainPtr[s + 1]), bottom up) and their coefficients c_s = (1 - 1/sqrt(K + 1)) / K.
+    // The strands that are plain chains (chain s: rows chainRows[chainPtr[s] .. chainPtr[s + 1]),
+    // bottom up) and their tip-term coefficients: c_s = 1 / (K + 1) on a uniform stack
+    // (exactStack: P, applied after the layer solves), (1 - 1/sqrt(K + 1)) / K otherwise
+    // (P^1/2, applied before and after).
+    bool exactStack = false;
     std::vector<int64_t> chainPtr{0};
     std::vector<int32_t> chainRows;
     std::vector<LayerReal> chainScale;
-    // y -= c_s * (sum of y over the chain), for every chain and coordinate: P^1/2.
+    // y -= c_s * (sum of y over the chain), for every chain and coordinate.
     void strandTerm(LayerReal* Y, int C) const;
 
     std::size_t scratchSize(int C) const { return total[C]; }  // values of Y
