@@ -251,6 +251,7 @@ SolveSystem assemble(const MeshData& m, const std::vector<uint8_t>& externalMask
     s.fixVals.resize(s.fixCols.size());
     s.invDiag.resize(n);
 
+    std::vector<double> chunkRowAbs(nChunks, 0.0);  // largest sum of |A_ij| over a row
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nChunks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t c = r.begin(); c != r.end(); ++c) {
             const ChunkRows& in = chunks[c];
@@ -261,12 +262,15 @@ SolveSystem assemble(const MeshData& m, const std::vector<uint8_t>& externalMask
                 const std::size_t i = i0 + j;
                 s.rowPtr[i] = at;
                 s.fixPtr[i] = fat;
+                double rowAbs = 0.0;
                 for (int32_t e = 0; e < in.len[j]; ++e, ++k, ++at) {
+                    rowAbs += std::abs(double(in.vals[k]));
                     s.cols[at] = in.cols[k];
                     if (s.small) s.vals8[at] = int8_t(in.vals[k]);
                     else s.valsF[at] = float(in.vals[k]);
                     if (std::size_t(in.cols[k]) == i) s.invDiag[i] = 1.0 / double(in.vals[k]);
                 }
+                chunkRowAbs[c] = std::max(chunkRowAbs[c], rowAbs);
                 for (int32_t e = 0; e < in.fixLen[j]; ++e, ++fk, ++fat) {
                     s.fixCols[fat] = in.fcols[fk];
                     s.fixVals[fat] = float(in.fvals[fk]);
@@ -276,11 +280,10 @@ SolveSystem assemble(const MeshData& m, const std::vector<uint8_t>& externalMask
     });
     s.rowPtr[n] = chunkStart[nChunks];
     s.fixPtr[n] = chunkFixStart[nChunks];
-    for (std::size_t i = 0; i < n; ++i) {
-        double a = 0.0;
-        for (int64_t k = s.rowPtr[i]; k < s.rowPtr[i + 1]; ++k) a += std::abs(s.small ? double(s.vals8[k]) : double(s.valsF[k]));
-        s.maxRowAbs = std::max(s.maxRowAbs, a);
-        s.maxRowLength = std::max(s.maxRowLength, s.rowPtr[i + 1] - s.rowPtr[i]);
+    // For the rounding bound of the recursive residual (pcg.cpp).
+    for (std::size_t c = 0; c < nChunks; ++c) {
+        s.maxRowAbs = std::max(s.maxRowAbs, chunkRowAbs[c]);
+        for (int32_t len : chunks[c].len) s.maxRowLength = std::max(s.maxRowLength, int64_t(len));
     }
 
     // Strand preconditioner. In the edge variables y = D x the energy is a sum of layer
