@@ -3,7 +3,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 JOBS=${JOBS:-2}
+# ccache, when installed, makes a warm CI run or a second worktree cheap.
+LAUNCHER=()
+if command -v ccache >/dev/null 2>&1; then
+    LAUNCHER=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+fi
 if [ ! -f build/CMakeCache.txt ] || [ $# -gt 0 ]; then
-    cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "$@"
+    cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "${LAUNCHER[@]}" "$@"
 fi
 cmake --build build -j "$JOBS"

@@ -4,7 +4,7 @@
 set -euo pipefail
 
 DEB_PACKAGES=(
-    build-essential cmake ninja-build pkg-config
+    build-essential cmake ninja-build pkg-config ccache clang-14
     libtbb-dev libglm-dev catch2 libeigen3-dev
     libosd-dev
     libopenvdb-dev libblosc-dev libboost-iostreams-dev
