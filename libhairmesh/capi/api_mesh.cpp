@@ -254,7 +254,7 @@ HM_API HMError hmGetMeshBuffer(HMMesh mesh, HMMeshBuffer buffer, const void** da
     HM_SET_CONTEXT(m->context);
     needPointer(data, "hmGetMeshBuffer: data");
     needPointer(count, "hmGetMeshBuffer: count");
-    const internal::MeshData& d = m->mesh.data();
+    const internal::MeshData& d = internal::meshData(m->mesh);
     switch (enumValue(buffer)) {
     case HM_MESH_BUFFER_POSITIONS:
         setBuffer(data, count, stride, d.positions.data(), d.positions.size(), sizeof(Vec3));

@@ -82,17 +82,29 @@ using internal::MeshData;
 static std::atomic<uint64_t> gRevision{1};
 static uint64_t nextRevision() { return gRevision.fetch_add(1); }
 
-HairMesh::HairMesh() : mData(std::make_unique<MeshData>()) { mData->rebuildOffsets(); }
+HairMesh::HairMesh() : mData(std::make_unique<MeshData>()), mPositionsRevision(nextRevision())
+{
+    mData->rebuildOffsets();
+}
 HairMesh::~HairMesh() = default;
-HairMesh::HairMesh(const HairMesh& o) : mData(std::make_unique<MeshData>(*o.mData)) {}
+HairMesh::HairMesh(const HairMesh& o)
+    : mData(std::make_unique<MeshData>(*o.mData)), mPositionsRevision(o.mPositionsRevision)
+{
+}
 HairMesh& HairMesh::operator=(const HairMesh& o)
 {
-    if (this != &o) mData = std::make_unique<MeshData>(*o.mData);
+    if (this != &o) {
+        mData = std::make_unique<MeshData>(*o.mData);
+        mPositionsRevision = o.mPositionsRevision;
+    }
     return *this;
 }
 HairMesh::HairMesh(HairMesh&&) noexcept = default;
 HairMesh& HairMesh::operator=(HairMesh&&) noexcept = default;
-HairMesh::HairMesh(std::unique_ptr<MeshData> d) : mData(std::move(d)) {}
+HairMesh::HairMesh(std::unique_ptr<MeshData> d)
+    : mData(std::move(d)), mPositionsRevision(nextRevision())
+{
+}
 
 static void throwInvalid(const std::vector<std::string>& errors, const char* what)
 {
@@ -138,7 +150,7 @@ HairMesh HairMesh::fromDescriptor(const MeshDescriptor& desc)
     auto errors = internal::validate(*d);
     if (!errors.empty()) throwInvalid(errors, "invalid hair mesh");
     d->topologyRevision = nextRevision();
-    return HairMesh(std::move(d));
+    return internal::makeMesh(std::move(d));
 }
 
 HairMesh HairMesh::fromPolygons(Span<const Vec3> positions, Span<const int32_t> faceSizes,
@@ -193,7 +205,23 @@ int32_t HairMesh::layerCount() const
 }
 
 Span<const Vec3> HairMesh::positions() const { return {mData->positions.data(), mData->positions.size()}; }
-Span<Vec3> HairMesh::positions() { return {mData->positions.data(), mData->positions.size()}; }
+Span<Vec3> HairMesh::positions()
+{
+    mPositionsRevision = nextRevision();
+    return {mData->positions.data(), mData->positions.size()};
+}
+uint64_t HairMesh::positionsRevision() const { return mPositionsRevision; }
+Span<const int32_t> HairMesh::bundleArities() const { return {mData->arity.data(), mData->arity.size()}; }
+Span<const int32_t> HairMesh::bundleTips() const { return {mData->tip.data(), mData->tip.size()}; }
+Span<const int32_t> HairMesh::faceOffsets() const
+{
+    return {mData->faceOffset.data(), mData->faceOffset.size()};
+}
+Span<const int64_t> HairMesh::cornerOffsets() const
+{
+    return {mData->cornerOffset.data(), mData->cornerOffset.size()};
+}
+Span<const int32_t> HairMesh::corners() const { return {mData->corners.data(), mData->corners.size()}; }
 Span<const int32_t> HairMesh::vertexLayers() const { return {mData->layer.data(), mData->layer.size()}; }
 Span<const int32_t> HairMesh::vertexParents() const { return {mData->parent.data(), mData->parent.size()}; }
 

@@ -4,6 +4,7 @@
 
 #include <hairmesh/mesh.hpp>
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -59,5 +60,22 @@ namespace hairmesh {
 namespace internal {
 // A fresh, process-wide unique topology revision number.
 uint64_t newTopologyRevision();
+
+// The one door from the library's modules into a mesh's private core (the public header has
+// none, as OpenSubdiv's Far reaches Vtr). Mutable access counts as a change of positions.
+struct MeshAccess {
+    static MeshData& data(HairMesh& mesh)
+    {
+        mesh.mPositionsRevision = newTopologyRevision();
+        return *mesh.mData;
+    }
+    static const MeshData& data(const HairMesh& mesh) { return *mesh.mData; }
+    static HairMesh make(std::unique_ptr<MeshData> data) { return HairMesh(std::move(data)); }
+};
+
+inline MeshData& meshData(HairMesh& mesh) { return MeshAccess::data(mesh); }
+inline const MeshData& meshData(const HairMesh& mesh) { return MeshAccess::data(mesh); }
+// A mesh around a core the caller built (and validated).
+inline HairMesh makeMesh(std::unique_ptr<MeshData> data) { return MeshAccess::make(std::move(data)); }
 } // namespace internal
 } // namespace hairmesh

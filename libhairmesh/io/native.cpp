@@ -56,7 +56,7 @@ T get(const unsigned char* p)
 
 std::vector<unsigned char> encodeMesh(const HairMesh& mesh)
 {
-    const internal::MeshData& m = mesh.data();
+    const internal::MeshData& m = internal::meshData(mesh);
     const uint64_t V = m.positions.size(), B = m.arity.size(), C = m.corners.size();
     const uint64_t payload = V * 24 + V * 4 + B * 8 + C * 4;
     unsigned char h[kHeaderSize] = {};

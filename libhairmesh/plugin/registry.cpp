@@ -430,7 +430,7 @@ void exportFile(const PluginRef& ref, const std::string& path, const Strands* st
     HMMeshView mv{};
     std::vector<int32_t> triangles;
     if (mesh) {
-        const internal::MeshData& d = mesh->data();
+        const internal::MeshData& d = internal::meshData(*mesh);
         triangles = scalpTriangles(d);
         mv.byteSize = sizeof(mv);
         mv.vertexCount = d.vertexCount();

@@ -82,7 +82,7 @@ bool matches(const SolveSystem& s, const HairMesh& mesh, const std::vector<int32
 SystemPtr build(const HairMesh& mesh, const std::vector<int32_t>& pins, UnderConstrainedRule rule)
 {
     auto ext = mesh.externalMask();
-    return std::make_shared<const SolveSystem>(internal::assemble(mesh.data(), ext, pins, rule));
+    return std::make_shared<const SolveSystem>(internal::assemble(internal::meshData(mesh), ext, pins, rule));
 }
 
 // The origin: centre of the bounding box of the fixed vertices coupled to free ones, so the
@@ -160,7 +160,7 @@ SolveResult solveWith(const SystemPtr& sys, bool reused, double assembleSeconds,
     ctl.strand = o.preconditioner == Preconditioner::Strand || o.preconditioner == Preconditioner::Layers;
     if (o.preconditioner == Preconditioner::Layers) {
         internal::LazyLayers& lazy = *s.layers;
-        std::call_once(lazy.once, [&] { lazy.ok = internal::buildLayerPreconditioner(mesh.data(), s, lazy.pc); });
+        std::call_once(lazy.once, [&] { lazy.ok = internal::buildLayerPreconditioner(internal::meshData(mesh), s, lazy.pc); });
         // A layer Laplacian that is not positive definite (ruled out by assemble's checks)
         // falls back to the diagonal layer scaling of the strand preconditioner.
         if (lazy.ok) ctl.layers = &lazy.pc;

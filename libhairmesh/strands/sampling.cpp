@@ -155,7 +155,7 @@ std::vector<uint64_t> poissonSelect(const std::vector<Vec3>& cand, uint64_t want
 Strands grow(const HairMesh& mesh, const GrowOptions& opt)
 {
     using namespace internal;
-    const MeshData& m = mesh.data();
+    const MeshData& m = internal::meshData(mesh);
     checkSynthesisOptions(opt.synthesis);
     if (opt.count < 0) throw Error(ErrorCode::InvalidArgument, "grow: the strand count is negative");
     if (!std::isfinite(opt.density) || opt.density < 0.0)

@@ -218,7 +218,7 @@ static void checkSynthesis(const SynthesisOptions& o)
 
 void resynthesize(Strands& strands, const HairMesh& mesh, const ProgressFn& progress)
 {
-    const internal::MeshData& m = mesh.data();
+    const internal::MeshData& m = internal::meshData(mesh);
     if (!strands.hasEmbedding())
         throw Error(ErrorCode::InvalidArgument, "resynthesize: these strands have no embedding (read from a file?)");
     if (strands.topologyHash != mesh.topologyHash())
@@ -250,7 +250,7 @@ void resynthesize(Strands& strands, const HairMesh& mesh, const ProgressFn& prog
 
 std::vector<Vec3> layerPoints(const Strands& st, std::size_t i, const HairMesh& mesh)
 {
-    const internal::MeshData& m = mesh.data();
+    const internal::MeshData& m = internal::meshData(mesh);
     if (i >= st.bundleIds.size() || !st.hasEmbedding())
         throw Error(ErrorCode::InvalidArgument, "layerPoints: strand " + std::to_string(i) + " has no embedding");
     const int32_t b = st.bundleIds[i];

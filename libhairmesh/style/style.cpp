@@ -611,7 +611,7 @@ namespace internal {
 void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32_t onlyGroup,
                     const ProgressFn& progress)
 {
-    const MeshData& m = mesh.data();
+    const MeshData& m = internal::meshData(mesh);
     validateStyle(style);
     checkEmbedding(st, m, mesh.topologyHash(), false, "applyStyle");
     // Only the strands this pass styles need their synthesis layout (other groups may be cut).
@@ -811,7 +811,7 @@ void applyGroupStyles(Strands& strands, const HairMesh& mesh, const std::vector<
                       const ProgressFn& progress)
 {
     checkGroups(groups);
-    internal::checkEmbedding(strands, mesh.data(), mesh.topologyHash(), true, "applyGroupStyles");
+    internal::checkEmbedding(strands, internal::meshData(mesh), mesh.topologyHash(), true, "applyGroupStyles");
     // Each pass is transactional on its own; run them on a copy so a failure in a later
     // group leaves the caller's strands untouched.
     Strands work = strands;

@@ -122,7 +122,7 @@ Strands populateWisps(const Strands& curves, const HairMesh& mesh, const WispOpt
 {
     using namespace internal;
     checkWispOptions(o);
-    const MeshData& m = mesh.data();
+    const MeshData& m = internal::meshData(mesh);
     checkEmbedding(curves, m, mesh.topologyHash(), true, "populateWisps");
     const std::size_t W = curves.strandCount();
     const std::size_t K = std::size_t(o.strandsPerWisp);
@@ -218,7 +218,7 @@ CylinderHierarchy generateCylinders(const HairMesh& mesh, const CylinderOptions&
 {
     using namespace internal;
     const char* what = "cylinders";
-    const MeshData& m = mesh.data();
+    const MeshData& m = internal::meshData(mesh);
     checkSynthesisOptions(o.synthesis);
     if (o.count < 0 || o.count > (int64_t(1) << 24))
         throw Error(ErrorCode::InvalidArgument, "cylinders: the count must be in [0, 2^24]");

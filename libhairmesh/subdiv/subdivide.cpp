@@ -1076,7 +1076,7 @@ void buildMaps(EditResult& result, const MeshData& m0, const LevelResult& r,
 EditResult subdivide(HairMesh& mesh, SubdivScheme scheme, Span<const int32_t> bundles,
                      int32_t levels, SubdivBundleMap* bundleMap)
 {
-    const MeshData& m0 = mesh.data();
+    const MeshData& m0 = internal::meshData(mesh);
     const int32_t B = int32_t(m0.arity.size());
     if (scheme != SubdivScheme::CatmullClark && scheme != SubdivScheme::Loop)
         throw Error(ErrorCode::InvalidArgument,
@@ -1140,7 +1140,7 @@ EditResult subdivide(HairMesh& mesh, SubdivScheme scheme, Span<const int32_t> bu
     current->topologyRevision = internal::newTopologyRevision();
     result.topologyRevision = current->topologyRevision;
     if (bundleMap) bundleMap->offsets.swap(bundleOffsets);
-    mesh.data() = std::move(*current); // no throw from here on
+    internal::meshData(mesh) = std::move(*current); // no throw from here on
     return result;
 }
 

@@ -171,7 +171,7 @@ EditResult commit(HairMesh& mesh, std::unique_ptr<MeshData> d, EditResult r, boo
     fillOrigins(r.faceMap, std::size_t(d->faceOffset.back()), r.faceOrigin, r.newFaces);
     d->topologyRevision = newTopologyRevision();
     r.topologyRevision = d->topologyRevision;
-    mesh.data() = std::move(*d);
+    internal::meshData(mesh) = std::move(*d);
     return r;
 }
 
@@ -184,9 +184,9 @@ void prepareResult(EditResult& r, std::size_t newVertexCount, std::size_t newFac
 
 void finishInPlace(HairMesh& mesh, const EditResult& r)
 {
-    mesh.data().topologyRevision = r.topologyRevision;
+    internal::meshData(mesh).topologyRevision = r.topologyRevision;
 #ifndef NDEBUG
-    auto errors = validate(mesh.data(), 5);
+    auto errors = validate(internal::meshData(mesh), 5);
     if (!errors.empty())
         throw Error(ErrorCode::Unknown, "internal error: a topology edit broke the mesh: " + errors[0]);
 #endif

@@ -13,7 +13,7 @@ using namespace internal::topo;
 EditResult faceDivide(HairMesh& mesh, int32_t face, int32_t cornerA, int32_t cornerB)
 {
     static const char* op = "face divide";
-    const MeshData& m = mesh.data();
+    const MeshData& m = internal::meshData(mesh);
     const FaceRef fr = faceRef(m, face, op);
     const int32_t b = fr.bundle, a = m.arity[b];
     for (int32_t c : {cornerA, cornerB})
@@ -76,7 +76,7 @@ EditResult faceDivide(HairMesh& mesh, int32_t face, int32_t cornerA, int32_t cor
 EditResult edgeDivide(HairMesh& mesh, Edge edge, double t)
 {
     static const char* op = "edge divide";
-    const MeshData& m = mesh.data();
+    const MeshData& m = internal::meshData(mesh);
     checkVertex(m, edge.a, op);
     checkVertex(m, edge.b, op);
     const std::string name = "edge " + edgeName(edge.a, edge.b);

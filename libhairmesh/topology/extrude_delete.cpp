@@ -10,10 +10,10 @@ using namespace internal::topo;
 
 EditResult faceExtrude(HairMesh& mesh, Span<const int32_t> tipFaces, const ExtrudeOptions& options)
 {
-    const std::vector<int32_t> oldTip = mesh.data().tip;
+    const std::vector<int32_t> oldTip = internal::meshData(mesh).tip;
     const std::size_t oldV = mesh.vertexCount();
     ExtrudeResult x = mesh.extrude(tipFaces, options);  // transactional on its own
-    const MeshData& d = mesh.data();
+    const MeshData& d = internal::meshData(mesh);
     EditResult r;
     r.vertexMap.resize(oldV);
     for (std::size_t v = 0; v < oldV; ++v) r.vertexMap[v] = int32_t(v);
@@ -33,7 +33,7 @@ EditResult faceExtrude(HairMesh& mesh, Span<const int32_t> tipFaces, const Extru
 EditResult faceDelete(HairMesh& mesh, Span<const int32_t> tipFaces)
 {
     static const char* op = "face delete";
-    const MeshData& m = mesh.data();
+    const MeshData& m = internal::meshData(mesh);
     const std::size_t B = m.arity.size();
     if (tipFaces.empty()) failArg(op, "no faces selected");
     std::vector<uint8_t> sel(B, 0);

@@ -16,7 +16,7 @@ using namespace internal::topo;
 
 std::vector<int32_t> connectedLayerFaces(const HairMesh& mesh, Span<const int32_t> faces)
 {
-    const MeshData& m = mesh.data();
+    const MeshData& m = internal::meshData(mesh);
     std::vector<int32_t> seeds;
     int32_t k = commonLayer(m, faces, "connected faces", seeds);
     std::vector<uint8_t> in = connectedBundles(m, k, seeds);
@@ -29,7 +29,7 @@ std::vector<int32_t> connectedLayerFaces(const HairMesh& mesh, Span<const int32_
 EditResult layerInsert(HairMesh& mesh, Span<const int32_t> faces, const LayerInsertOptions& options)
 {
     static const char* op = "layer insert";
-    MeshData& m = mesh.data();  // changed only in the apply phase at the end
+    MeshData& m = internal::meshData(mesh);  // changed only in the apply phase at the end
     std::vector<int32_t> seeds;
     int32_t k = commonLayer(m, faces, op, seeds);
     if (k == 0)
@@ -112,7 +112,7 @@ EditResult layerInsert(HairMesh& mesh, Span<const int32_t> faces, const LayerIns
 EditResult layerRemove(HairMesh& mesh, Span<const int32_t> faces)
 {
     static const char* op = "layer remove";
-    MeshData& m = mesh.data();  // changed only in the apply phase at the end
+    MeshData& m = internal::meshData(mesh);  // changed only in the apply phase at the end
     std::vector<int32_t> seeds;
     int32_t k = commonLayer(m, faces, op, seeds);
     if (k == 0)

@@ -19,7 +19,7 @@ static uint64_t key(int32_t v, int32_t g) { return (uint64_t(uint32_t(v)) << 32)
 
 EditResult separate(HairMesh& mesh, int32_t k, const std::vector<SeparateSeed>& seeds)
 {
-    MeshData& m = mesh.data();
+    MeshData& m = internal::meshData(mesh);
     const std::size_t V = m.positions.size();
     // Plan (nothing changes yet): the copies, the kept vertices that change parent, and the
     // corners that switch to a copy.
@@ -99,7 +99,7 @@ EditResult separate(HairMesh& mesh, int32_t k, const std::vector<SeparateSeed>& 
 EditResult vertexSeparate(HairMesh& mesh, int32_t v, Span<const int32_t> faces)
 {
     static const char* op = "vertex separate";
-    const MeshData& m = mesh.data();
+    const MeshData& m = internal::meshData(mesh);
     checkVertex(m, v, op);
     const int32_t k = m.layer[v];
     if (k == 0)
@@ -166,7 +166,7 @@ int32_t findSet(std::vector<int32_t>& p, int32_t x)
 EditResult edgeSeparate(HairMesh& mesh, Span<const Edge> edges)
 {
     static const char* op = "edge separate";
-    const MeshData& m = mesh.data();
+    const MeshData& m = internal::meshData(mesh);
     if (edges.empty()) failArg(op, "no edges selected");
     int32_t k = -1;
     std::unordered_set<uint64_t> cut;

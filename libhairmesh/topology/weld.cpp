@@ -32,7 +32,7 @@ void unite(std::vector<int32_t>& p, int32_t x, int32_t y)
 EditResult weld(HairMesh& mesh, const std::vector<std::vector<int32_t>>& sets,
                 const std::vector<int32_t>& anchors, WeldPosition position)
 {
-    MeshData& m = mesh.data();
+    MeshData& m = internal::meshData(mesh);
     const std::size_t V = m.positions.size();
     // Plan (nothing changes yet).
     std::vector<int32_t> set(V);
@@ -143,7 +143,7 @@ EditResult vertexWeld(HairMesh& mesh, Span<const int32_t> vertices, WeldPosition
 {
     static const char* op = "vertex weld";
     checkPosition(position, op);
-    checkWeldSet(mesh.data(), vertices, op);
+    checkWeldSet(internal::meshData(mesh), vertices, op);
     return weld(mesh, {std::vector<int32_t>(vertices.begin(), vertices.end())}, {vertices[0]}, position);
 }
 
@@ -154,7 +154,7 @@ EditResult vertexWeldSets(HairMesh& mesh, const std::vector<std::vector<int32_t>
     if (sets.empty()) failArg(op, "no vertex sets given");
     std::vector<int32_t> anchors;
     for (const auto& s : sets) {
-        checkWeldSet(mesh.data(), {s.data(), s.size()}, op);
+        checkWeldSet(internal::meshData(mesh), {s.data(), s.size()}, op);
         anchors.push_back(s[0]);
     }
     return weld(mesh, sets, anchors, position);
@@ -163,7 +163,7 @@ EditResult vertexWeldSets(HairMesh& mesh, const std::vector<std::vector<int32_t>
 EditResult edgeWeld(HairMesh& mesh, Span<const Edge> edges, WeldPosition position)
 {
     static const char* op = "edge weld";
-    const MeshData& m = mesh.data();
+    const MeshData& m = internal::meshData(mesh);
     if (edges.size() < 2) failArg(op, "select at least two edges");
     checkPosition(position, op);
     std::vector<int32_t> ends[2];

@@ -17,7 +17,10 @@
 
 namespace hairmesh {
 
-namespace internal { struct MeshData; }
+namespace internal {
+struct MeshData;
+struct MeshAccess;  // the library's modules reach the private core through it (not installed)
+} // namespace internal
 
 struct FaceRef {
     int32_t bundle = -1;
@@ -77,11 +80,26 @@ public:
 
     Span<const Vec3> positions() const;
     // Writable positions: geometry edits that keep topology (strands can be re-synthesised).
+    // Taking the writable span counts as a change: it bumps positionsRevision().
     Span<Vec3> positions();
+    // Changes whenever positions may have changed (writable access, a solve, any topology
+    // edit), so caches (volumes, render scenes, simulation state) know when to rebuild. Values
+    // are unique in the process; a copy keeps its original's revision until it changes.
+    uint64_t positionsRevision() const;
     Span<const int32_t> vertexLayers() const;
     Span<const int32_t> vertexParents() const;
     // The ancestor on the root layer of a vertex.
     int32_t rootVertex(int32_t v) const;
+
+    // Per bundle, read-only, in bundle order: corners per face, tip layer, first face id
+    // (bundleCount() + 1 entries; face id = faceOffsets()[b] + layer) and first corner
+    // (bundleCount() + 1 entries, into corners()).
+    Span<const int32_t> bundleArities() const;
+    Span<const int32_t> bundleTips() const;
+    Span<const int32_t> faceOffsets() const;
+    Span<const int64_t> cornerOffsets() const;
+    // Every corner, bundle by bundle, layer by layer, bundleArity(b) per face.
+    Span<const int32_t> corners() const;
 
     int32_t bundleArity(int32_t bundle) const;
     int32_t bundleTip(int32_t bundle) const;
@@ -113,13 +131,12 @@ public:
     bool operator==(const HairMesh& other) const;  // same topology and bitwise positions
     bool operator!=(const HairMesh& other) const { return !(*this == other); }
 
-    // The private structure-of-arrays core, for the library's own modules.
-    internal::MeshData& data() { return *mData; }
-    const internal::MeshData& data() const { return *mData; }
+private:
+    friend struct internal::MeshAccess;
     explicit HairMesh(std::unique_ptr<internal::MeshData> data);
 
-private:
     std::unique_ptr<internal::MeshData> mData;
+    uint64_t mPositionsRevision;
 };
 
 } // namespace hairmesh
