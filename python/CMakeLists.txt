@@ -55,7 +55,8 @@ endif()
 
 file(GLOB HAIRMESH_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 pybind11_add_module(_hairmesh MODULE ${HAIRMESH_PY_SOURCES})
-target_include_directories(_hairmesh PRIVATE ${HAIRMESH_ROOT}/libhairmesh ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# Only the public headers: the bindings are a client of the installed API.
+target_include_directories(_hairmesh PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(_hairmesh PRIVATE hairmesh)
 if(NOT HAIRMESH_PREBUILT AND TARGET hairmesh_povray)
     add_dependencies(_hairmesh hairmesh_povray)

@@ -1,6 +1,5 @@
 // C API: meshes (construction, files, queries, validation, classification) and Face Extrude.
 #include "capi/handles.hpp"
-#include "core/mesh_data.hpp"
 
 #include <cstring>
 
@@ -254,31 +253,32 @@ HM_API HMError hmGetMeshBuffer(HMMesh mesh, HMMeshBuffer buffer, const void** da
     HM_SET_CONTEXT(m->context);
     needPointer(data, "hmGetMeshBuffer: data");
     needPointer(count, "hmGetMeshBuffer: count");
-    const internal::MeshData& d = internal::meshData(m->mesh);
+    const HairMesh& hm = m->mesh;
     switch (enumValue(buffer)) {
     case HM_MESH_BUFFER_POSITIONS:
-        setBuffer(data, count, stride, d.positions.data(), d.positions.size(), sizeof(Vec3));
+        setBuffer(data, count, stride, hm.positions().data(), hm.vertexCount(), sizeof(Vec3));
         break;
     case HM_MESH_BUFFER_PARENTS:
-        setBuffer(data, count, stride, d.parent.data(), d.parent.size(), sizeof(int32_t));
+        setBuffer(data, count, stride, hm.vertexParents().data(), hm.vertexCount(), sizeof(int32_t));
         break;
     case HM_MESH_BUFFER_LAYERS:
-        setBuffer(data, count, stride, d.layer.data(), d.layer.size(), sizeof(int32_t));
+        setBuffer(data, count, stride, hm.vertexLayers().data(), hm.vertexCount(), sizeof(int32_t));
         break;
     case HM_MESH_BUFFER_BUNDLE_ARITY:
-        setBuffer(data, count, stride, d.arity.data(), d.arity.size(), sizeof(int32_t));
+        setBuffer(data, count, stride, hm.bundleArities().data(), hm.bundleCount(), sizeof(int32_t));
         break;
     case HM_MESH_BUFFER_BUNDLE_TIP:
-        setBuffer(data, count, stride, d.tip.data(), d.tip.size(), sizeof(int32_t));
+        setBuffer(data, count, stride, hm.bundleTips().data(), hm.bundleCount(), sizeof(int32_t));
         break;
     case HM_MESH_BUFFER_CORNERS:
-        setBuffer(data, count, stride, d.corners.data(), d.corners.size(), sizeof(int32_t));
+        setBuffer(data, count, stride, hm.corners().data(), hm.cornerCount(), sizeof(int32_t));
         break;
     case HM_MESH_BUFFER_FACE_OFFSETS:
-        setBuffer(data, count, stride, d.faceOffset.data(), d.faceOffset.size(), sizeof(int32_t));
+        setBuffer(data, count, stride, hm.faceOffsets().data(), hm.faceOffsets().size(),
+                  sizeof(int32_t));
         break;
     case HM_MESH_BUFFER_CORNER_OFFSETS:
-        setBuffer(data, count, stride, d.cornerOffset.data(), d.cornerOffset.size(),
+        setBuffer(data, count, stride, hm.cornerOffsets().data(), hm.cornerOffsets().size(),
                   sizeof(int64_t));
         break;
     default:

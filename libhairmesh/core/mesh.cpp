@@ -211,6 +211,16 @@ Span<Vec3> HairMesh::positions()
     return {mData->positions.data(), mData->positions.size()};
 }
 uint64_t HairMesh::positionsRevision() const { return mPositionsRevision; }
+void HairMesh::tagPositionsChanged() { mPositionsRevision = nextRevision(); }
+void HairMesh::swapPositions(std::vector<Vec3>& positions)
+{
+    if (positions.size() != mData->positions.size())
+        throw Error(ErrorCode::InvalidArgument,
+                    "swapPositions: " + std::to_string(positions.size()) + " positions for " +
+                        std::to_string(mData->positions.size()) + " vertices");
+    mData->positions.swap(positions);
+    mPositionsRevision = nextRevision();
+}
 Span<const int32_t> HairMesh::bundleArities() const { return {mData->arity.data(), mData->arity.size()}; }
 Span<const int32_t> HairMesh::bundleTips() const { return {mData->tip.data(), mData->tip.size()}; }
 Span<const int32_t> HairMesh::faceOffsets() const

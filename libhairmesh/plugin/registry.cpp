@@ -1,7 +1,6 @@
 // The exporter registry: loading plugins with dlopen, checking their descriptors, choosing one by
 // id or extension, and calling it with plain data views of the strands and mesh.
 #include "plugin/plugin_internal.hpp"
-#include "core/mesh_data.hpp"
 
 #include <hairmesh/geometry.hpp>
 #include <hairmesh/version.h>
@@ -376,17 +375,18 @@ void checkStrands(const Strands& s)
         throw Error(ErrorCode::InvalidArgument, "export: bundle ids are not one per strand");
 }
 
-std::vector<int32_t> scalpTriangles(const internal::MeshData& d)
+std::vector<int32_t> scalpTriangles(const HairMesh& mesh)
 {
     std::vector<int32_t> out, tri;
     std::vector<Vec3> c3;
     std::vector<Vec2> c2;
-    for (std::size_t b = 0; b < d.bundleCount(); ++b) {
-        const int32_t n = d.arity[b];
-        const int32_t* f = d.face(int32_t(b), 0);
+    const Span<const Vec3> positions = mesh.positions();
+    for (std::size_t b = 0; b < mesh.bundleCount(); ++b) {
+        const int32_t n = mesh.bundleArity(int32_t(b));
+        const int32_t* f = mesh.bundleFace(int32_t(b), 0).data();
         c3.assign(n, Vec3(0.0));
         for (int32_t i = 0; i < n; ++i)
-            c3[i] = d.positions[f[i]];
+            c3[i] = positions[f[i]];
         PolygonPlane pl = polygonPlane(c3.data(), c3.size());
         c2.resize(n);
         for (int32_t i = 0; i < n; ++i)
@@ -430,18 +430,17 @@ void exportFile(const PluginRef& ref, const std::string& path, const Strands* st
     HMMeshView mv{};
     std::vector<int32_t> triangles;
     if (mesh) {
-        const internal::MeshData& d = internal::meshData(*mesh);
-        triangles = scalpTriangles(d);
+        triangles = scalpTriangles(*mesh);
         mv.byteSize = sizeof(mv);
-        mv.vertexCount = d.vertexCount();
-        mv.positions = reinterpret_cast<const double*>(d.positions.data());
+        mv.vertexCount = mesh->vertexCount();
+        mv.positions = reinterpret_cast<const double*>(mesh->positions().data());
         mv.positionStride = sizeof(Vec3);
-        mv.parents = d.parent.data();
-        mv.bundleCount = d.bundleCount();
-        mv.bundleArity = d.arity.data();
-        mv.bundleTip = d.tip.data();
-        mv.cornerCount = d.corners.size();
-        mv.corners = d.corners.data();
+        mv.parents = mesh->vertexParents().data();
+        mv.bundleCount = mesh->bundleCount();
+        mv.bundleArity = mesh->bundleArities().data();
+        mv.bundleTip = mesh->bundleTips().data();
+        mv.cornerCount = mesh->cornerCount();
+        mv.corners = mesh->corners().data();
         mv.scalpTriangleCount = triangles.size() / 3;
         mv.scalpTriangles = triangles.data();
     }

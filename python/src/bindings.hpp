@@ -5,8 +5,6 @@
 #include <hairmesh/hairmesh.hpp>
 #include <hairmesh/topology.hpp>
 
-#include "core/mesh_data.hpp"
-
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -14,6 +12,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace hairmesh {
@@ -40,15 +39,32 @@ template <typename T> class ViewSlot {
 public:
     // A C-contiguous numpy array of the given dtype and shape on vec's memory (the caller
     // makes the shape match the bytes). Its base is this slot's anchor.
-    py::array view(py::handle owner, std::vector<T>& vec, const py::dtype& dtype,
+    py::array view(py::handle owner, T* data, std::size_t count, const py::dtype& dtype,
                    std::vector<py::ssize_t> shape, bool writable);
+    py::array view(py::handle owner, std::vector<T>& vec, const py::dtype& dtype,
+                   std::vector<py::ssize_t> shape, bool writable)
+    {
+        return view(owner, vec.data(), vec.size(), dtype, std::move(shape), writable);
+    }
     // Before an operation that may reallocate vec: when views exist, their buffer moves into
     // the anchor and vec gets a copy of it, so the operation can do what it likes with vec.
-    void detach(std::vector<T>& vec);
+    void detach(std::vector<T>& vec)
+    {
+        detachWith(vec.data(), vec.size(), [&](std::vector<T>& other) { vec.swap(other); });
+    }
+    // The same for storage the bindings cannot hold as a vector: values/count are its current
+    // contents and swapStorage(v) exchanges it with v (HairMesh::swapPositions).
+    template <typename SwapFn>
+    void detachWith(const T* values, std::size_t count, SwapFn&& swapStorage);
     // After the operation (vec as it is now): when keep is true and the size is unchanged, the
     // new values are copied into the views' buffer and that buffer goes back into vec, so the
     // views keep following the object. Otherwise the views stay detached and read-only.
-    void settle(std::vector<T>& vec, bool keep);
+    void settle(std::vector<T>& vec, bool keep)
+    {
+        settleWith(vec.data(), vec.size(), keep, [&](std::vector<T>& other) { vec.swap(other); });
+    }
+    template <typename SwapFn>
+    void settleWith(const T* values, std::size_t count, bool keep, SwapFn&& swapStorage);
     // True when the slot has live views (used to skip work when nobody looks).
     bool hasViews() const;
 
@@ -95,7 +111,19 @@ struct PyMesh {
 
     PyMesh() = default;
     explicit PyMesh(HairMesh m) : mesh(std::move(m)) {}
-    std::vector<Vec3>& positionVector() { return mesh.data().positions; }
+    // Around an operation that may reallocate the positions (see ViewSlot).
+    void detachPositions()
+    {
+        const Span<const Vec3> p = std::as_const(mesh).positions();
+        positions.detachWith(p.data(), p.size(),
+                             [&](std::vector<Vec3>& other) { mesh.swapPositions(other); });
+    }
+    void settlePositions(bool keep)
+    {
+        const Span<const Vec3> p = std::as_const(mesh).positions();
+        positions.settleWith(p.data(), p.size(), keep,
+                             [&](std::vector<Vec3>& other) { mesh.swapPositions(other); });
+    }
 };
 
 // The Python hairmesh.Strands.
@@ -123,11 +151,11 @@ struct PyStrands {
 template <typename Fn> auto editMesh(PyMesh& m, Fn&& fn) -> decltype(fn())
 {
     const uint64_t revision = m.mesh.topologyRevision();
-    m.positions.detach(m.positionVector());
+    m.detachPositions();
     struct Settle {
         PyMesh& m;
         uint64_t revision;
-        ~Settle() { m.positions.settle(m.positionVector(), m.mesh.topologyRevision() == revision); }
+        ~Settle() { m.settlePositions(m.mesh.topologyRevision() == revision); }
     } settle{m, revision};
     return fn();
 }

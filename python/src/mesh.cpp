@@ -386,15 +386,16 @@ void bindMesh(py::module_& m)
         [](py::object self) {
             PyMesh& s = self.cast<PyMesh&>();
             checkNotWriting(s.busy, "HairMesh.positions");
-            auto& v = s.positionVector();
-            return s.positions.view(self, v, py::dtype::of<double>(), {py::ssize_t(v.size()), 3},
-                                    true);
+            // A writable view: the positions may change behind the library's back from now on.
+            const Span<Vec3> v = s.mesh.positions();
+            return s.positions.view(self, v.data(), v.size(), py::dtype::of<double>(),
+                                    {py::ssize_t(v.size()), 3}, true);
         },
         [](py::object self, py::object value) {
             PyMesh& s = self.cast<PyMesh&>();
             WriteGuard g(s.busy, "HairMesh.positions");
             auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
-            auto& v = s.positionVector();
+            const Span<Vec3> v = s.mesh.positions();
             if (!a || a.ndim() != 2 || a.shape(1) != 3 || std::size_t(a.shape(0)) != v.size())
                 throw py::value_error("positions must have shape (" + std::to_string(v.size()) +
                                       ", 3)");

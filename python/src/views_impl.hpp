@@ -22,8 +22,8 @@ template <typename T> bool ViewSlot<T>::hasViews() const
 }
 
 template <typename T>
-py::array ViewSlot<T>::view(py::handle owner, std::vector<T>& vec, const py::dtype& dtype,
-                            std::vector<py::ssize_t> shape, bool writable)
+py::array ViewSlot<T>::view(py::handle owner, T* vecData, std::size_t count,
+                            const py::dtype& dtype, std::vector<py::ssize_t> shape, bool writable)
 {
     py::object holder;
     ViewAnchor* a = anchor(holder);
@@ -44,27 +44,32 @@ py::array ViewSlot<T>::view(py::handle owner, std::vector<T>& vec, const py::dty
     }
     // numpy needs a non-null pointer even for zero elements; any aligned address will do.
     static T empty[1] = {};
-    void* data = vec.empty() ? static_cast<void*>(empty) : static_cast<void*>(vec.data());
+    void* data = count == 0 ? static_cast<void*>(empty) : static_cast<void*>(vecData);
     py::array arr(dtype, shape, strides, data, holder);
     if (!writable) arr = readOnly(arr);
     a->arrays.emplace_back(arr);
     return arr;
 }
 
-template <typename T> void ViewSlot<T>::detach(std::vector<T>& vec)
+template <typename T>
+template <typename SwapFn>
+void ViewSlot<T>::detachWith(const T* values, std::size_t count, SwapFn&& swapStorage)
 {
     mPending = false;
     py::object holder;
     ViewAnchor* a = anchor(holder);
     if (!a || !a->owner || a->owner.is_none()) return;
-    auto keep = std::make_shared<std::vector<T>>();
-    keep->swap(vec); // the views' buffer now belongs to the anchor
-    vec = *keep;     // the object goes on with a copy the operation may reallocate
+    // The object goes on with a copy the operation may reallocate; the views' buffer now
+    // belongs to the anchor.
+    auto keep = std::make_shared<std::vector<T>>(values, values + count);
+    swapStorage(*keep);
     a->detached = keep;
     mPending = true;
 }
 
-template <typename T> void ViewSlot<T>::settle(std::vector<T>& vec, bool keep)
+template <typename T>
+template <typename SwapFn>
+void ViewSlot<T>::settleWith(const T* values, std::size_t count, bool keep, SwapFn&& swapStorage)
 {
     if (!mPending) return;
     mPending = false;
@@ -73,9 +78,9 @@ template <typename T> void ViewSlot<T>::settle(std::vector<T>& vec, bool keep)
         ViewAnchor* a = anchor(holder);
         if (!a) return; // every view died meanwhile
         auto old = std::static_pointer_cast<std::vector<T>>(a->detached);
-        if (keep && old && old->size() == vec.size()) {
-            std::copy(vec.begin(), vec.end(), old->begin());
-            old->swap(vec); // the views' buffer is the object's again
+        if (keep && old && old->size() == count) {
+            std::copy(values, values + count, old->begin());
+            swapStorage(*old); // the views' buffer is the object's again
             a->detached.reset();
             return;
         }

@@ -86,6 +86,13 @@ public:
     // edit), so caches (volumes, render scenes, simulation state) know when to rebuild. Values
     // are unique in the process; a copy keeps its original's revision until it changes.
     uint64_t positionsRevision() const;
+    // Say that positions changed through memory the library cannot watch (a numpy view, a
+    // pointer kept from positions()): bumps positionsRevision().
+    void tagPositionsChanged();
+    // Exchange the position storage with the caller's vector, which must hold vertexCount()
+    // positions (else Error(InvalidArgument), nothing changed); no copy. Lets a host move the
+    // memory its views use out of the way of an operation and back (the Python bindings do).
+    void swapPositions(std::vector<Vec3>& positions);
     Span<const int32_t> vertexLayers() const;
     Span<const int32_t> vertexParents() const;
     // The ancestor on the root layer of a vertex.
