@@ -448,7 +448,8 @@ void bindExtensions(py::module_& m)
             (std::string(
                  "Place the internal vertices (paper 3.3): minimise the difference of hair "
                  "directions along every side quad with the root layer, the external vertices "
-                 "and the pins fixed, by Jacobi-preconditioned CG. Positions views stay attached "
+                 "and the pins fixed, by preconditioned CG (default: the exact layers preconditioner). "
+                 "Positions views stay attached "
                  "and show the result. Returns a SolveResult. ") +
              kSolveArgsDoc)
                 .c_str())

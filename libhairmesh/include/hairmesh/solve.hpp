@@ -9,9 +9,11 @@
 // sum is taken literally: a side quad shared by two bundles appears in both bundles' sums.
 // The sparse SPD system over the free vertices is assembled once per topology revision and pin
 // set; a re-solve after positions change only rebuilds the right-hand side. It is solved by a
-// Jacobi-preconditioned conjugate gradient that runs x, y and z together (the matrix is read
-// once per iteration), warm-started from the current positions, in parallel, with a fixed
-// reduction order: results are bitwise identical for any thread count. See docs/solver.md.
+// preconditioned conjugate gradient that runs x, y and z together (the matrix is read once per
+// iteration), warm-started from the current positions, in parallel, with a fixed reduction
+// order: results are bitwise identical for any thread count. The default preconditioner,
+// Layers, solves the layer Laplacians of the hair directions exactly (1 to a few iterations);
+// Jacobi and Strand remain as options. See docs/solver.md.
 #pragma once
 
 #include <hairmesh/mesh.hpp>
