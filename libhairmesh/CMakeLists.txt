@@ -1,5 +1,6 @@
-# The library: one folder per concern. Each folder lists its sources in module.cmake, so adding
-# a concern never edits this file; a folder that needs a heavy dependency links it there alone.
+# The library: one folder per concern. Each folder declares itself in module.cmake with
+# hairmesh_module() (cmake/HairmeshModules.cmake): an OBJECT library, the folders it may include
+# and the heavy dependency it alone links. Adding a concern never edits this file.
 add_library(hairmesh SHARED)
 add_library(hairmesh::hairmesh ALIAS hairmesh)
 
@@ -10,29 +11,24 @@ target_include_directories(hairmesh
     PUBLIC
         $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
         $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
-        $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-    PRIVATE
-        ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(hairmesh PRIVATE HAIRMESH_BUILDING)
-target_link_libraries(hairmesh PUBLIC glm::glm PRIVATE TBB::tbb Threads::Threads)
+        $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(hairmesh PUBLIC glm::glm)
 set_target_properties(hairmesh PROPERTIES
     VERSION ${PROJECT_VERSION}
     SOVERSION ${PROJECT_VERSION_MAJOR}
     CXX_VISIBILITY_PRESET hidden
     VISIBILITY_INLINES_HIDDEN ON
     EXPORT_NAME hairmesh)
-if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-    target_compile_options(hairmesh PRIVATE -Wall -Wextra -Wno-unused-parameter)
-endif()
 # Export only the C API (hm*) and the C++ API (hairmesh::); SONAME is libhairmesh.so.MAJOR.
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
     target_link_options(hairmesh PRIVATE "LINKER:--version-script=${PROJECT_SOURCE_DIR}/cmake/hairmesh.map")
     set_property(TARGET hairmesh APPEND PROPERTY LINK_DEPENDS ${PROJECT_SOURCE_DIR}/cmake/hairmesh.map)
 endif()
 
-file(GLOB HAIRMESH_MODULES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/module.cmake)
-list(SORT HAIRMESH_MODULES)
-foreach(module ${HAIRMESH_MODULES})
+include(HairmeshModules)
+file(GLOB HAIRMESH_MODULE_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/module.cmake)
+list(SORT HAIRMESH_MODULE_FILES)
+foreach(module ${HAIRMESH_MODULE_FILES})
     include(${module})
 endforeach()
 
@@ -42,6 +38,16 @@ add_executable(hairmesh_cli ${HAIRMESH_CLI_SOURCES})
 target_include_directories(hairmesh_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(hairmesh_cli PROPERTIES OUTPUT_NAME hairmesh)
 target_link_libraries(hairmesh_cli PRIVATE hairmesh)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(hairmesh_cli PRIVATE -Wall -Wextra -Wno-unused-parameter)
+endif()
+# The CLI and the Python bindings sit on top of the graph: public headers only.
+hairmesh_graph_node(cli
+    DEPENDS util geometry core topology subdiv solve strands style io plugin)
+hairmesh_graph_node(python
+    DEPENDS util geometry core topology subdiv solve strands style io plugin
+    EXTERNAL pybind11/)
+hairmesh_write_module_graph(${PROJECT_BINARY_DIR}/module_graph.cmake)
 
 include(CMakePackageConfigHelpers)
 install(TARGETS hairmesh EXPORT hairmeshTargets

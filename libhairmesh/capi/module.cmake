@@ -1,4 +1,9 @@
 # The C API (hairmesh.h): handles and errors (handles.cpp) and the entry points, one api_*.cpp
-# per area of the C++ API, each entry point wrapped in HM_CATCH_BEGIN/END.
-file(GLOB HAIRMESH_CAPI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_LIST_DIR}/*.cpp)
-target_sources(hairmesh PRIVATE ${HAIRMESH_CAPI_SOURCES})
+# per area of the C++ API, each entry point wrapped in HM_CATCH_BEGIN/END. It sits on the
+# public C++ API only.
+file(GLOB HAIRMESH_CAPI_SOURCES CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_LIST_DIR}
+     ${CMAKE_CURRENT_LIST_DIR}/*.cpp)
+hairmesh_module(capi
+    SOURCES ${HAIRMESH_CAPI_SOURCES}
+    DEPENDS util geometry core topology subdiv solve strands style io plugin
+    HEADERS hairmesh.h)

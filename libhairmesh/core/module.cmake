@@ -1,6 +1,6 @@
-target_sources(hairmesh PRIVATE
-    ${CMAKE_CURRENT_LIST_DIR}/mesh.cpp
-    ${CMAKE_CURRENT_LIST_DIR}/validate.cpp
-    ${CMAKE_CURRENT_LIST_DIR}/classify.cpp
-    ${CMAKE_CURRENT_LIST_DIR}/extrude.cpp
-    ${CMAKE_CURRENT_LIST_DIR}/hash.cpp)
+# The hair mesh (paper 3.1): the private structure-of-arrays core, validate(), classification,
+# Face Extrude.
+hairmesh_module(core
+    SOURCES mesh.cpp validate.cpp classify.cpp extrude.cpp hash.cpp
+    DEPENDS util geometry
+    HEADERS mesh.hpp)

@@ -1,4 +1,5 @@
-target_sources(hairmesh PRIVATE
-    ${CMAKE_CURRENT_LIST_DIR}/polygon.cpp
-    ${CMAKE_CURRENT_LIST_DIR}/mvc.cpp
-    ${CMAKE_CURRENT_LIST_DIR}/spline.cpp)
+# Polygons, mean value coordinates, Catmull-Rom splines: plain functions on caller buffers.
+hairmesh_module(geometry
+    SOURCES polygon.cpp mvc.cpp spline.cpp
+    DEPENDS util
+    HEADERS geometry.hpp)

@@ -1,5 +1,5 @@
-target_sources(hairmesh PRIVATE
-    ${CMAKE_CURRENT_LIST_DIR}/atomic_file.cpp
-    ${CMAKE_CURRENT_LIST_DIR}/obj.cpp
-    ${CMAKE_CURRENT_LIST_DIR}/native.cpp
-    ${CMAKE_CURRENT_LIST_DIR}/hairfile.cpp)
+# Readers and writers: OBJ scalps, the native .hmesh format, .hair strands, atomic saves.
+hairmesh_module(io
+    SOURCES atomic_file.cpp obj.cpp native.cpp hairfile.cpp
+    DEPENDS util geometry core strands
+    HEADERS io.hpp)

@@ -1,7 +1,8 @@
 # Exporter registry and plugin loader (dlopen), plus the built-in .hair and .hmesh exporters.
-target_sources(hairmesh PRIVATE
-    ${CMAKE_CURRENT_LIST_DIR}/registry.cpp
-    ${CMAKE_CURRENT_LIST_DIR}/builtin.cpp)
-target_link_libraries(hairmesh PRIVATE ${CMAKE_DL_LIBS})
-target_compile_definitions(hairmesh PRIVATE
+hairmesh_module(plugin
+    SOURCES registry.cpp builtin.cpp
+    DEPENDS util geometry core strands io
+    HEADERS plugins.hpp hairmesh_plugin.h
+    LINK ${CMAKE_DL_LIBS})
+target_compile_definitions(hairmesh_plugin PRIVATE
     HAIRMESH_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/hairmesh/plugins")

@@ -1,3 +1,6 @@
-target_sources(hairmesh PRIVATE
-    ${CMAKE_CURRENT_LIST_DIR}/sampling.cpp
-    ${CMAKE_CURRENT_LIST_DIR}/synthesis.cpp)
+# Root sampling and strand synthesis (paper 3.1).
+hairmesh_module(strands
+    SOURCES sampling.cpp synthesis.cpp
+    DEPENDS util geometry core
+    HEADERS strands.hpp
+    LINK TBB::tbb)

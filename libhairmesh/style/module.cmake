@@ -1,9 +1,9 @@
-target_sources(hairmesh PRIVATE
-    ${CMAKE_CURRENT_LIST_DIR}/json.cpp
-    ${CMAKE_CURRENT_LIST_DIR}/frame.cpp
-    ${CMAKE_CURRENT_LIST_DIR}/style.cpp
-    ${CMAKE_CURRENT_LIST_DIR}/style_json.cpp
-    ${CMAKE_CURRENT_LIST_DIR}/wisps.cpp)
+# Styling in the mesh frame (paper 3.4), wisps, generalized cylinders, hair groups, style JSON.
+hairmesh_module(style
+    SOURCES json.cpp frame.cpp style.cpp style_json.cpp wisps.cpp
+    DEPENDS util geometry core strands
+    HEADERS style.hpp
+    LINK TBB::tbb)
 # The styling kernels (kernels.hpp) vectorise only without errno (sqrt) and without trapping
 # math (selects on compares), neither of which changes a value; they keep one result on every
 # instruction set (style.cpp dispatches to AVX2 / AVX-512) only without contraction into FMA.

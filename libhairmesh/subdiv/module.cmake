@@ -1,4 +1,8 @@
 # Subdivision: the only module that includes OpenSubdiv (cmake/FindOpenSubdiv.cmake).
 find_package(OpenSubdiv REQUIRED)
-target_sources(hairmesh PRIVATE ${CMAKE_CURRENT_LIST_DIR}/subdivide.cpp)
-target_link_libraries(hairmesh PRIVATE OpenSubdiv::osdCPU)
+hairmesh_module(subdiv
+    SOURCES subdivide.cpp
+    DEPENDS util geometry core topology
+    HEADERS subdiv.hpp
+    LINK OpenSubdiv::osdCPU TBB::tbb
+    EXTERNAL opensubdiv/)

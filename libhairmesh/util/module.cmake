@@ -1,1 +1,5 @@
-target_sources(hairmesh PRIVATE ${CMAKE_CURRENT_LIST_DIR}/threads.cpp)
+# Threads, counter-based random numbers, SIMD dispatch: the bottom of the graph.
+hairmesh_module(util
+    SOURCES threads.cpp
+    HEADERS threads.hpp
+    LINK TBB::tbb Threads::Threads)

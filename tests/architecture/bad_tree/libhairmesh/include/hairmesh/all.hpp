@@ -1,0 +1,3 @@
+#pragma once
+#include <hairmesh/low.hpp>
+#include <hairmesh/high.hpp>

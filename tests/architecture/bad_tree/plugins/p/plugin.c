@@ -1,0 +1,2 @@
+#include <hairmesh/high.hpp>
+#include "low/inner.hpp"
