@@ -339,3 +339,172 @@ TEST_CASE(".hair: the reader checks counts against the file length", "[io][hair]
     std::memcpy(&b[128 + 12 * 3 + 4], &nan, 4);
     expectBad(b, "point 3 has a non-finite coordinate");
 }
+
+TEST_CASE("OBJ: face groups become the mesh's groups, units are the caller's", "[io][obj]")
+{
+    const std::string text =
+        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\nv 3 0 0\nv 3 1 0\n"
+        "f 1 2 3 4\n"               // before any group: in none
+        "g scalp top\nf 2 5 6 3\n"  // the first name counts
+        "o thing\nf 5 7 8 6\n"      // 'o' names an object, not a group
+        "g nape\nf 1 2 3\n"
+        "g scalp\nf 2 5 6\n";
+    HairMesh all = parseObj(text, "groups.obj");
+    REQUIRE(all.bundleCount() == 5);
+    CHECK(all.groupNames() == std::vector<std::string>{"scalp", "nape"});
+    CHECK(std::vector<int32_t>(all.bundleGroups().begin(), all.bundleGroups().end()) ==
+          std::vector<int32_t>{-1, 0, -1, 1, 0});
+    CHECK(all.groupBundles("scalp") == std::vector<int32_t>{1, 4});
+    CHECK(all.units() == Units::None);
+    // Selecting groups keeps only those that hold a kept face.
+    ObjOptions o;
+    o.groups = {"nape"};
+    o.units = Units::Centimetres;
+    HairMesh nape = parseObj(text, "groups.obj", o);
+    CHECK(nape.bundleCount() == 1);
+    CHECK(nape.groupNames() == std::vector<std::string>{"nape"});
+    CHECK(nape.bundleGroups()[0] == 0);
+    CHECK(nape.units() == Units::Centimetres);
+    // A file without groups gives a mesh without groups.
+    HairMesh plain = parseObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "plain.obj");
+    CHECK(plain.groupNames().empty());
+    CHECK(plain.bundleGroups().empty());
+    HairMesh head = readObj(data("head.obj"), ObjOptions{{"scalp"}});
+    CHECK(head.groupNames() == std::vector<std::string>{"scalp"});
+    CHECK(head.groupBundles("scalp").size() == head.bundleCount());
+}
+
+namespace {
+// An independent reader of the 1.0 layout (docs/native-format.md, version 1.0): what a reader
+// written before 1.1 does. The payload starts at the header size; the rest is skipped.
+MeshDescriptor readAs10(const std::vector<unsigned char>& b)
+{
+    uint32_t major, hsize;
+    uint64_t V, B, C;
+    std::memcpy(&major, &b[8], 4);
+    std::memcpy(&hsize, &b[20], 4);
+    std::memcpy(&V, &b[24], 8);
+    std::memcpy(&B, &b[32], 8);
+    std::memcpy(&C, &b[40], 8);
+    REQUIRE(major == 1);
+    REQUIRE(b.size() == hsize + V * 28 + B * 8 + C * 4);
+    MeshDescriptor d;
+    const unsigned char* p = b.data() + hsize;
+    d.positions.resize(V);
+    std::memcpy(d.positions.data(), p, V * 24);
+    p += V * 24;
+    d.parents.resize(V);
+    std::memcpy(d.parents.data(), p, V * 4);
+    p += V * 4;
+    d.bundleArity.resize(B);
+    std::memcpy(d.bundleArity.data(), p, B * 4);
+    p += B * 4;
+    d.bundleTip.resize(B);
+    std::memcpy(d.bundleTip.data(), p, B * 4);
+    p += B * 4;
+    d.corners.resize(C);
+    std::memcpy(d.corners.data(), p, C * 4);
+    return d;
+}
+void resealHeader(std::vector<unsigned char>& b)
+{
+    const uint32_t h = crc32Ref(b.data(), 60);
+    std::memcpy(&b[60], &h, 4);
+}
+} // namespace
+
+TEST_CASE("native format 1.1: units and groups, read by 1.0 readers, 1.0 files still read", "[io][native]")
+{
+    // 1.0 files load (the bundled examples are 1.0) and a mesh without metadata is still
+    // written as 1.0, byte for byte.
+    HairMesh m = loadMesh(data("two_locks.hmesh"));
+    CHECK(m.units() == Units::None);
+    CHECK(m.groupNames().empty());
+    CHECK(encodeMesh(m) == readBytes(data("two_locks.hmesh")));
+
+    const int32_t B = int32_t(m.bundleCount());
+    std::vector<int32_t> ids(B, -1);
+    for (int32_t b = 0; b < B; b += 2) ids[b] = (b / 2) % 2;
+    m.setUnits(Units::Centimetres);
+    m.setGroups({"crown", "fringe \xc3\xa9"}, ids);
+    const std::vector<unsigned char> b = encodeMesh(m);
+    uint32_t minor, hsize;
+    std::memcpy(&minor, &b[12], 4);
+    std::memcpy(&hsize, &b[20], 4);
+    CHECK(minor == 1);
+    // The metadata block: units, group count, name bytes, ids flag, names, ids, CRC.
+    const uint32_t nameBytes = uint32_t(std::strlen("crown") + 1 + std::strlen("fringe \xc3\xa9") + 1);
+    CHECK(hsize == 64 + 16 + nameBytes + 4 * B + 4);
+    uint32_t units, groups, n, flag;
+    std::memcpy(&units, &b[64], 4);
+    std::memcpy(&groups, &b[68], 4);
+    std::memcpy(&n, &b[72], 4);
+    std::memcpy(&flag, &b[76], 4);
+    CHECK(units == 2);
+    CHECK(groups == 2);
+    CHECK(n == nameBytes);
+    CHECK(flag == 1);
+    CHECK(std::memcmp(&b[80], "crown\0", 6) == 0);
+    uint32_t mcrc;
+    std::memcpy(&mcrc, &b[hsize - 4], 4);
+    CHECK(mcrc == crc32Ref(&b[64], hsize - 64 - 4));
+
+    // A 1.0 reader sees the same mesh without the metadata.
+    HairMesh old = HairMesh::fromDescriptor(readAs10(b));
+    CHECK(old == m);
+    // This reader round-trips all of it.
+    HairMesh back = decodeMesh(b.data(), b.size(), "meta.hmesh");
+    CHECK(back == m);
+    CHECK(back.units() == Units::Centimetres);
+    CHECK(back.groupNames() == m.groupNames());
+    CHECK(std::vector<int32_t>(back.bundleGroups().begin(), back.bundleGroups().end()) == ids);
+    CHECK(encodeMesh(back) == b);  // canonical
+    saveMesh(m, tmp("meta.hmesh"));
+    CHECK(readBytes(tmp("meta.hmesh")) == b);
+    // Units alone need no groups table.
+    HairMesh u = loadMesh(data("two_locks.hmesh"));
+    u.setUnits(Units::Metres);
+    HairMesh ub = decodeMesh(encodeMesh(u).data(), encodeMesh(u).size(), "u.hmesh");
+    CHECK(ub.units() == Units::Metres);
+    CHECK(ub.bundleGroups().empty());
+
+    // Damaged metadata is refused with a clear message.
+    auto decodeError = [](const std::vector<unsigned char>& bytes) {
+        try {
+            decodeMesh(bytes.data(), bytes.size(), "bad.hmesh");
+        } catch (const Error& e) {
+            CHECK(e.code() == ErrorCode::Parse);
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    std::vector<unsigned char> flip = b;
+    flip[82] ^= 0x20;  // inside a name
+    CHECK(decodeError(flip).find("metadata checksum mismatch") != std::string::npos);
+    std::vector<unsigned char> many = b;
+    const uint32_t huge = 1u << 30;
+    std::memcpy(&many[68], &huge, 4);
+    CHECK(decodeError(many).find("exceed the limit") != std::string::npos);
+    std::vector<unsigned char> longNames = b;
+    std::memcpy(&longNames[72], &huge, 4);
+    CHECK(decodeError(longNames).find("metadata block is truncated") != std::string::npos);
+    std::vector<unsigned char> badUnits = b;
+    const uint32_t nine = 9;
+    std::memcpy(&badUnits[64], &nine, 4);
+    CHECK(decodeError(badUnits).find("unknown units 9") != std::string::npos);
+    // A group id out of range, with a valid checksum: the descriptor check names it.
+    std::vector<unsigned char> badId = b;
+    const int32_t seven = 7;
+    std::memcpy(&badId[80 + nameBytes], &seven, 4);
+    const uint32_t fixed = crc32Ref(&badId[64], hsize - 64 - 4);
+    std::memcpy(&badId[hsize - 4], &fixed, 4);
+    CHECK(decodeError(badId).find("bundle 0 has group 7") != std::string::npos);
+    // A shorter header size than the block needs.
+    std::vector<unsigned char> cut(b.begin(), b.begin() + 64);
+    const uint32_t shortHeader = 64 + 8;
+    std::memcpy(&cut[20], &shortHeader, 4);
+    resealHeader(cut);
+    cut.insert(cut.end(), b.begin() + 64, b.begin() + 72);
+    cut.insert(cut.end(), b.begin() + hsize, b.end());
+    CHECK(decodeError(cut).find("metadata block of 8 bytes is truncated") != std::string::npos);
+}

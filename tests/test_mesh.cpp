@@ -348,3 +348,118 @@ TEST_CASE("mesh: snapshot, equality, hashes and queries", "[mesh]")
     MeshDescriptor d = m.descriptor();
     CHECK(HairMesh::fromDescriptor(d) == m);
 }
+
+TEST_CASE("mesh: the public read-only spans agree with the per-bundle queries", "[mesh]")
+{
+    HairMesh m = grid(3, 2);
+    m.extrudeAll();
+    m.extrude(std::vector<int32_t>{m.faceId(1, 1)});
+    const MeshDescriptor d = m.descriptor();
+    CHECK(std::vector<int32_t>(m.bundleArities().begin(), m.bundleArities().end()) == d.bundleArity);
+    CHECK(std::vector<int32_t>(m.bundleTips().begin(), m.bundleTips().end()) == d.bundleTip);
+    CHECK(std::vector<int32_t>(m.corners().begin(), m.corners().end()) == d.corners);
+    REQUIRE(m.faceOffsets().size() == m.bundleCount() + 1);
+    REQUIRE(m.cornerOffsets().size() == m.bundleCount() + 1);
+    CHECK(std::size_t(m.faceOffsets()[m.bundleCount()]) == m.faceCount());
+    CHECK(std::size_t(m.cornerOffsets()[m.bundleCount()]) == m.cornerCount());
+    for (int32_t b = 0; b < int32_t(m.bundleCount()); ++b)
+        for (int32_t l = 0; l <= m.bundleTip(b); ++l) {
+            CHECK(m.faceOffsets()[b] + l == m.faceId(b, l));
+            const Span<const int32_t> f = m.bundleFace(b, l);
+            CHECK(f.data() == m.corners().data() + m.cornerOffsets()[b] + int64_t(l) * m.bundleArity(b));
+        }
+}
+
+TEST_CASE("mesh: positionsRevision changes with every possible change of positions", "[mesh]")
+{
+    HairMesh m = grid(2, 2);
+    const HairMesh& cm = m;
+    const uint64_t r0 = m.positionsRevision();
+    (void)cm.positions();
+    CHECK(m.positionsRevision() == r0);  // read-only access is no change
+    m.positions()[0].x += 0.5;
+    const uint64_t r1 = m.positionsRevision();
+    CHECK(r1 != r0);
+    m.tagPositionsChanged();
+    const uint64_t r2 = m.positionsRevision();
+    CHECK(r2 != r1);
+    HairMesh copy = m;
+    CHECK(copy.positionsRevision() == r2);  // a copy has the same positions
+    m.extrudeAll();
+    CHECK(m.positionsRevision() != r2);
+    // swapPositions: same length only; a refusal changes nothing.
+    std::vector<Vec3> other(m.vertexCount(), Vec3(1.0));
+    const std::vector<Vec3> before(cm.positions().begin(), cm.positions().end());
+    const uint64_t r3 = m.positionsRevision();
+    std::vector<Vec3> shorter(3, Vec3(0.0));
+    CHECK_THROWS_AS(m.swapPositions(shorter), Error);
+    CHECK(m.positionsRevision() == r3);
+    CHECK(std::vector<Vec3>(cm.positions().begin(), cm.positions().end()) == before);
+    m.swapPositions(other);
+    CHECK(m.positionsRevision() != r3);
+    CHECK(other == before);
+    CHECK(cm.positions()[0] == Vec3(1.0));
+}
+
+TEST_CASE("mesh: units and groups are metadata kept by copies, descriptors and extrusion", "[mesh]")
+{
+    // The unit table against the definitions of the units.
+    CHECK(metresPerUnit(Units::Millimetres) == 0.001);
+    CHECK(metresPerUnit(Units::Centimetres) == 0.01);
+    CHECK(metresPerUnit(Units::Metres) == 1.0);
+    CHECK(metresPerUnit(Units::Inches) == 0.0254);
+    CHECK(metresPerUnit(Units::None) == 0.0);
+    for (Units u : {Units::None, Units::Millimetres, Units::Centimetres, Units::Metres, Units::Inches})
+        CHECK(parseUnits(unitsName(u)) == u);
+    CHECK(parseUnits("centimeters") == Units::Centimetres);
+    CHECK_THROWS_WITH(parseUnits("furlong"), Catch::Contains("choose none, mm, cm, m or in"));
+
+    HairMesh m = grid(3, 2);  // 6 bundles
+    CHECK(m.units() == Units::None);
+    CHECK(m.groupNames().empty());
+    CHECK(m.bundleGroups().empty());
+    m.setUnits(Units::Centimetres);
+    m.setGroups({"left", "right"}, {0, 0, 1, 1, 1, -1});
+    CHECK(m.groupBundles("left") == std::vector<int32_t>{0, 1});
+    CHECK(m.groupBundles("right") == std::vector<int32_t>{2, 3, 4});
+    CHECK_THROWS_WITH(m.groupBundles("top"), Catch::Contains("no group named 'top'"));
+    CHECK(m.validate().empty());
+
+    // Refusals name the problem and change nothing.
+    const std::vector<int32_t> ids(m.bundleGroups().begin(), m.bundleGroups().end());
+    CHECK_THROWS_WITH(m.setGroups({"a"}, {0, 0, 0}), Catch::Contains("3 bundle groups for 6 bundles"));
+    CHECK_THROWS_WITH(m.setGroups({"a"}, {0, 0, 0, 0, 0, 1}), Catch::Contains("bundle 5 has group 1"));
+    CHECK_THROWS_WITH(m.setGroups({"a", ""}, {0, 0, 0, 0, 0, 0}), Catch::Contains("empty name"));
+    CHECK_THROWS_WITH(m.setGroups({"a", "a"}, {0, 0, 0, 0, 0, 0}), Catch::Contains("'a' is repeated"));
+    CHECK_THROWS_AS(m.setUnits(Units(9)), Error);
+    CHECK(m.units() == Units::Centimetres);
+    CHECK(m.groupNames() == std::vector<std::string>{"left", "right"});
+    CHECK(std::vector<int32_t>(m.bundleGroups().begin(), m.bundleGroups().end()) == ids);
+
+    HairMesh copy = m;
+    CHECK(copy.units() == Units::Centimetres);
+    CHECK(copy.groupNames() == m.groupNames());
+    const MeshDescriptor d = m.descriptor();
+    CHECK(d.units == Units::Centimetres);
+    CHECK(d.bundleGroups == ids);
+    HairMesh back = HairMesh::fromDescriptor(d);
+    CHECK(back.units() == Units::Centimetres);
+    CHECK(back.groupNames() == m.groupNames());
+    CHECK(std::vector<int32_t>(back.bundleGroups().begin(), back.bundleGroups().end()) == ids);
+    MeshDescriptor bad = d;
+    bad.bundleGroups[0] = 7;
+    CHECK_THROWS_WITH(HairMesh::fromDescriptor(bad), Catch::Contains("bundle 0 has group 7"));
+
+    // Face Extrude keeps bundles, so it keeps their groups; so does a move.
+    m.extrudeAll();
+    m.extrudeAll();
+    CHECK(m.units() == Units::Centimetres);
+    CHECK(std::vector<int32_t>(m.bundleGroups().begin(), m.bundleGroups().end()) == ids);
+    HairMesh moved = std::move(m);
+    CHECK(moved.units() == Units::Centimetres);
+    CHECK(moved.groupBundles("right") == std::vector<int32_t>{2, 3, 4});
+    // Removing the groups.
+    moved.setGroups({}, {});
+    CHECK(moved.groupNames().empty());
+    CHECK(moved.bundleGroups().empty());
+}

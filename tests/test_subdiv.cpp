@@ -842,3 +842,25 @@ TEST_CASE("hairmesh edit --subdivide runs with the other edits")
     CHECK(f == nullptr);
     if (f) std::fclose(f);
 }
+
+TEST_CASE("subdivision keeps the units and gives each bundle's group to its children")
+{
+    for (SubdivScheme s : {SubdivScheme::CatmullClark, SubdivScheme::Loop}) {
+        HairMesh m = s == SubdivScheme::Loop ? octahedronMesh() : cubeMesh();
+        addLayers(m, 1);
+        const int32_t B = int32_t(m.bundleCount());
+        std::vector<int32_t> ids(B);
+        for (int32_t b = 0; b < B; ++b) ids[b] = b % 3 - 1;  // -1, 0, 1, -1, ...
+        m.setGroups({"front", "back"}, ids);
+        m.setUnits(Units::Inches);
+        SubdivBundleMap map;
+        subdivideAll(m, s, 2, &map);
+        requireValid(m);
+        CHECK(m.units() == Units::Inches);
+        CHECK(m.groupNames() == std::vector<std::string>{"front", "back"});
+        REQUIRE(m.bundleGroups().size() == m.bundleCount());
+        for (int32_t b = 0; b < B; ++b)
+            for (int32_t c = map.offsets[b]; c < map.offsets[b + 1]; ++c)
+                REQUIRE(m.bundleGroups()[c] == ids[b]);
+    }
+}

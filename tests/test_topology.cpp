@@ -677,3 +677,60 @@ TEST_CASE("hairmesh edit applies flags and an ops file in order", "[topology][cl
     cmd = std::string(HAIRMESH_CLI) + " edit " + in + " --divide-face 1,2 -o " + out + " > /dev/null 2>&1";
     CHECK(WEXITSTATUS(std::system(cmd.c_str())) == 2);
 }
+
+namespace {
+std::vector<int32_t> groupsOf(const HairMesh& m)
+{
+    return std::vector<int32_t>(m.bundleGroups().begin(), m.bundleGroups().end());
+}
+// The group each new bundle must have after an edit: that of the old bundle its root face
+// came from (faceOrigin), -1 when it came from several.
+void checkGroupsFollowOrigins(const HairMesh& before, const HairMesh& after, const EditResult& r)
+{
+    CHECK(after.units() == before.units());
+    CHECK(after.groupNames() == before.groupNames());
+    REQUIRE(after.bundleGroups().size() == after.bundleCount());
+    for (int32_t b = 0; b < int32_t(after.bundleCount()); ++b) {
+        const int32_t origin = r.faceOrigin[after.faceId(b, 0)];
+        const int32_t expect = origin < 0 ? -1 : before.bundleGroups()[before.face(origin).bundle];
+        CHECK(after.bundleGroups()[b] == expect);
+    }
+}
+} // namespace
+
+TEST_CASE("every topology edit keeps the mesh's units and the groups of its bundles", "[topology][groups]")
+{
+    HairMesh m0 = grid(3, 2, 2);  // bundles 0..5, root faces 0, 3, 6, ...
+    m0.setUnits(Units::Millimetres);
+    m0.setGroups({"a", "b"}, {0, 1, -1, 1, 0, 1});
+    using Edit = std::function<EditResult(HairMesh&)>;
+    const std::vector<std::pair<const char*, Edit>> edits = {
+        {"face divide", [](HairMesh& x) { return faceDivide(x, x.faceId(1, 0), 0, 2); }},
+        {"edge divide", [](HairMesh& x) { return edgeDivide(x, Edge{1, 2}); }},
+        {"face delete", [](HairMesh& x) { return faceDelete(x, sp({x.faceId(3, 2)})); }},
+        {"layer insert", [](HairMesh& x) { return layerInsert(x, sp({x.faceId(0, 1)})); }},
+        {"layer remove", [](HairMesh& x) { return layerRemove(x, sp({x.faceId(0, 1)})); }},
+        {"vertex separate", [](HairMesh& x) { return vertexSeparate(x, 5); }},
+        {"face extrude", [](HairMesh& x) { return faceExtrude(x, sp({x.faceId(4, 2)})); }},
+    };
+    for (const auto& e : edits) {
+        INFO(e.first);
+        HairMesh m = m0;
+        EditResult r = e.second(m);
+        CHECK(m.validate().empty());
+        checkGroupsFollowOrigins(m0, m, r);
+    }
+    // Explicitly: a divided bundle gives its group to both parts; later bundles shift.
+    HairMesh d = m0;
+    faceDivide(d, d.faceId(1, 0), 0, 2);
+    CHECK(groupsOf(d) == std::vector<int32_t>{0, 1, -1, 1, 0, 1, 1});
+    // Deleting the last face of a bundle removes its group entry with it.
+    HairMesh flat = grid(3, 1, 0);
+    flat.setGroups({"x", "y"}, {0, 1, 0});
+    faceDelete(flat, sp({1}));
+    CHECK(groupsOf(flat) == std::vector<int32_t>{0, 0});
+    // A refused edit leaves them as they were.
+    HairMesh refused = m0;
+    CHECK_THROWS_AS(faceDelete(refused, sp({refused.faceId(0, 0)})), Error);
+    CHECK(groupsOf(refused) == groupsOf(m0));
+}

@@ -28,6 +28,12 @@ int cmdInfo(int argc, char** argv)
     std::printf("bundles:   %zu\n", m.bundleCount());
     std::printf("faces:     %zu\n", m.faceCount());
     std::printf("layers:    %d\n", m.layerCount());
+    std::printf("units:     %s\n", unitsName(m.units()));
+    if (!m.groupNames().empty()) {
+        std::printf("groups:    %zu\n", m.groupNames().size());
+        for (const std::string& g : m.groupNames())
+            std::printf("  %s: %zu bundles\n", g.c_str(), m.groupBundles(g).size());
+    }
     if (m.vertexCount())
         std::printf("bounds:    (%g, %g, %g) - (%g, %g, %g)\n", lo.x, lo.y, lo.z, hi.x, hi.y, hi.z);
     std::printf("valid:     %s\n", m.validate().empty() ? "yes" : "no");

@@ -11,16 +11,26 @@ namespace {
 
 int cmdNew(int argc, char** argv)
 {
-    Args a = parse(argc, argv, 2, {}, {"group", "extrude", "distance", "output"});
+    Args a = parse(argc, argv, 2, {}, {"group", "extrude", "distance", "units", "output"});
     if (a.has("help")) {
-        std::printf("usage: hairmesh new SCALP.obj [--group NAME] [--extrude LAYERS] [--distance D] -o OUT.hmesh\n"
+        std::printf("usage: hairmesh new SCALP.obj [--group NAME] [--extrude LAYERS] [--distance D]\n"
+                    "                    [--units none|mm|cm|m|in] -o OUT.hmesh\n"
                     "  Root layer from the OBJ's faces (in group NAME only, if given), then LAYERS extrusions\n"
-                    "  of every tip face by D (default 1) along the vertex normals.\n");
+                    "  of every tip face by D (default 1) along the vertex normals. --units records the unit\n"
+                    "  of the OBJ's coordinates on the mesh (nothing is scaled). The OBJ's face groups are\n"
+                    "  kept as the mesh's groups.\n");
         return 0;
     }
     if (a.positional.size() != 1 || !a.has("output")) throw Usage("new needs SCALP.obj and -o OUT");
     ObjOptions o;
     if (a.has("group")) o.groups.push_back(a.str("group"));
+    if (a.has("units")) {
+        try {
+            o.units = parseUnits(a.str("units"));
+        } catch (const Error& e) {
+            throw Usage(std::string("--units: ") + e.what());
+        }
+    }
     HairMesh m = readObj(a.positional[0], o);
     long long layers = a.integer("extrude", 0);
     if (layers < 0 || layers > 10000) throw Usage("--extrude must be in [0, 10000]");

@@ -88,7 +88,8 @@ HairMesh::HairMesh() : mData(std::make_unique<MeshData>()), mPositionsRevision(n
 }
 HairMesh::~HairMesh() = default;
 HairMesh::HairMesh(const HairMesh& o)
-    : mData(std::make_unique<MeshData>(*o.mData)), mPositionsRevision(o.mPositionsRevision)
+    : mData(std::make_unique<MeshData>(*o.mData)), mPositionsRevision(o.mPositionsRevision),
+      mUnits(o.mUnits)
 {
 }
 HairMesh& HairMesh::operator=(const HairMesh& o)
@@ -96,6 +97,7 @@ HairMesh& HairMesh::operator=(const HairMesh& o)
     if (this != &o) {
         mData = std::make_unique<MeshData>(*o.mData);
         mPositionsRevision = o.mPositionsRevision;
+        mUnits = o.mUnits;
     }
     return *this;
 }
@@ -137,8 +139,16 @@ HairMesh HairMesh::fromDescriptor(const MeshDescriptor& desc)
     if (need != int64_t(desc.corners.size()))
         throw Error(ErrorCode::InvalidMesh, "descriptor: bundles need " + std::to_string(need) +
                     " corners but " + std::to_string(desc.corners.size()) + " are given");
+    const std::string groups = internal::groupsError(desc.groupNames, desc.bundleGroups,
+                                                     desc.bundleArity.size());
+    if (!groups.empty()) throw Error(ErrorCode::InvalidArgument, "descriptor: " + groups);
+    if (int(desc.units) < int(Units::None) || int(desc.units) > int(Units::Inches))
+        throw Error(ErrorCode::InvalidArgument,
+                    "descriptor: unknown units " + std::to_string(int(desc.units)));
     d->positions = desc.positions;
     d->parent = desc.parents;
+    d->groupNames = desc.groupNames;
+    d->bundleGroup = desc.bundleGroups;
     d->arity = desc.bundleArity;
     d->tip = desc.bundleTip;
     d->corners = desc.corners;
@@ -150,7 +160,9 @@ HairMesh HairMesh::fromDescriptor(const MeshDescriptor& desc)
     auto errors = internal::validate(*d);
     if (!errors.empty()) throwInvalid(errors, "invalid hair mesh");
     d->topologyRevision = nextRevision();
-    return internal::makeMesh(std::move(d));
+    HairMesh mesh = internal::makeMesh(std::move(d));
+    mesh.mUnits = desc.units;
+    return mesh;
 }
 
 HairMesh HairMesh::fromPolygons(Span<const Vec3> positions, Span<const int32_t> faceSizes,
@@ -190,8 +202,125 @@ MeshDescriptor HairMesh::descriptor() const
     d.bundleArity = mData->arity;
     d.bundleTip = mData->tip;
     d.corners = mData->corners;
+    d.units = mUnits;
+    d.groupNames = mData->groupNames;
+    d.bundleGroups = mData->bundleGroup;
     return d;
 }
+
+Units HairMesh::units() const { return mUnits; }
+void HairMesh::setUnits(Units units)
+{
+    if (int(units) < int(Units::None) || int(units) > int(Units::Inches))
+        throw Error(ErrorCode::InvalidArgument, "setUnits: unknown units " + std::to_string(int(units)));
+    mUnits = units;
+}
+const std::vector<std::string>& HairMesh::groupNames() const { return mData->groupNames; }
+Span<const int32_t> HairMesh::bundleGroups() const
+{
+    return {mData->bundleGroup.data(), mData->bundleGroup.size()};
+}
+void HairMesh::setGroups(std::vector<std::string> names, std::vector<int32_t> bundleGroups)
+{
+    const std::string why = internal::groupsError(names, bundleGroups, bundleCount());
+    if (!why.empty()) throw Error(ErrorCode::InvalidArgument, "setGroups: " + why);
+    mData->groupNames.swap(names);
+    mData->bundleGroup.swap(bundleGroups);
+}
+std::vector<int32_t> HairMesh::groupBundles(const std::string& name) const
+{
+    const auto& names = mData->groupNames;
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end())
+        throw Error(ErrorCode::InvalidArgument, "no group named '" + name + "' (the mesh has " +
+                                                    std::to_string(names.size()) + " groups)");
+    const int32_t g = int32_t(it - names.begin());
+    std::vector<int32_t> out;
+    for (std::size_t b = 0; b < mData->bundleGroup.size(); ++b)
+        if (mData->bundleGroup[b] == g) out.push_back(int32_t(b));
+    return out;
+}
+
+const char* unitsName(Units units)
+{
+    switch (units) {
+    case Units::Millimetres: return "mm";
+    case Units::Centimetres: return "cm";
+    case Units::Metres: return "m";
+    case Units::Inches: return "in";
+    default: return "none";
+    }
+}
+
+Units parseUnits(const std::string& name)
+{
+    static const struct { const char* name; Units units; } kNames[] = {
+        {"none", Units::None},         {"mm", Units::Millimetres},     {"millimetres", Units::Millimetres},
+        {"millimeters", Units::Millimetres}, {"cm", Units::Centimetres}, {"centimetres", Units::Centimetres},
+        {"centimeters", Units::Centimetres}, {"m", Units::Metres},     {"metres", Units::Metres},
+        {"meters", Units::Metres},     {"in", Units::Inches},          {"inches", Units::Inches}};
+    for (const auto& n : kNames)
+        if (name == n.name) return n.units;
+    throw Error(ErrorCode::InvalidArgument,
+                "unknown units '" + name + "' (choose none, mm, cm, m or in)");
+}
+
+double metresPerUnit(Units units)
+{
+    switch (units) {
+    case Units::Millimetres: return 0.001;
+    case Units::Centimetres: return 0.01;
+    case Units::Metres: return 1.0;
+    case Units::Inches: return 0.0254;
+    default: return 0.0;
+    }
+}
+
+namespace internal {
+
+std::string groupsError(const std::vector<std::string>& names, const std::vector<int32_t>& ids,
+                        std::size_t bundles)
+{
+    if (names.empty() && ids.empty()) return {};
+    if (ids.size() != bundles)
+        return std::to_string(ids.size()) + " bundle groups for " + std::to_string(bundles) + " bundles";
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        if (names[i].empty()) return "group " + std::to_string(i) + " has an empty name";
+        for (std::size_t j = 0; j < i; ++j)
+            if (names[j] == names[i]) return "group name '" + names[i] + "' is repeated";
+    }
+    for (std::size_t b = 0; b < ids.size(); ++b)
+        if (ids[b] < -1 || ids[b] >= int64_t(names.size()))
+            return "bundle " + std::to_string(b) + " has group " + std::to_string(ids[b]) +
+                   " (there are " + std::to_string(names.size()) + " groups)";
+    return {};
+}
+
+void carryGroups(MeshData& next, const MeshData& prev, const std::vector<int32_t>* faceOrigin,
+                 const std::vector<int32_t>* oldBundleOf)
+{
+    next.groupNames = prev.groupNames;
+    next.bundleGroup.clear();
+    if (prev.bundleGroup.empty()) return;
+    // Old face id -> old bundle, for the root faces only (a root face is layer 0).
+    const std::size_t B = next.arity.size();
+    next.bundleGroup.assign(B, -1);
+    for (std::size_t b = 0; b < B; ++b) {
+        int32_t old = -1;
+        const int32_t root = next.faceOffset[b];
+        if (faceOrigin && std::size_t(root) < faceOrigin->size() && (*faceOrigin)[root] >= 0) {
+            const int32_t f = (*faceOrigin)[root];
+            const auto at = std::upper_bound(prev.faceOffset.begin(), prev.faceOffset.end(), f);
+            old = int32_t(at - prev.faceOffset.begin()) - 1;
+        } else if (oldBundleOf && b < oldBundleOf->size()) {
+            old = (*oldBundleOf)[b];
+        }
+        if (old >= 0 && std::size_t(old) < prev.bundleGroup.size())
+            next.bundleGroup[b] = prev.bundleGroup[old];
+    }
+}
+
+} // namespace internal
 
 std::size_t HairMesh::vertexCount() const { return mData->positions.size(); }
 std::size_t HairMesh::bundleCount() const { return mData->arity.size(); }

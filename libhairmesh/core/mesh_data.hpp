@@ -23,6 +23,10 @@ struct MeshData {
     std::vector<int32_t> faceOffset;    // bundles + 1; face id = faceOffset[b] + layer
     // Corners, bundle by bundle, layer by layer, arity[b] per face.
     std::vector<int32_t> corners;
+    // Groups of root faces: names, and per bundle an index or -1; both empty without groups.
+    // Operations that build a new core carry them over (carryGroups).
+    std::vector<std::string> groupNames;
+    std::vector<int32_t> bundleGroup;
 
     uint64_t topologyRevision = 0;
 
@@ -45,6 +49,16 @@ struct MeshData {
     // when given.
     void compactVertices(std::vector<int32_t>* oldToNew = nullptr);
 };
+
+// Fills next.groupNames/bundleGroup from prev's for a topology edit: each new bundle takes the
+// group of the old bundle its root face came from (faceOrigin: new face id -> old face id, or
+// -1), else of oldBundleOf[newBundle] when given (subdivision), else -1. (mesh.cpp)
+void carryGroups(MeshData& next, const MeshData& prev, const std::vector<int32_t>* faceOrigin,
+                 const std::vector<int32_t>* oldBundleOf = nullptr);
+
+// Why a group table is invalid for a mesh of `bundles` bundles, or empty (mesh.cpp).
+std::string groupsError(const std::vector<std::string>& names, const std::vector<int32_t>& ids,
+                        std::size_t bundles);
 
 // All violations of the paper's constraints (implemented in validate.cpp).
 std::vector<std::string> validate(const MeshData& m, std::size_t maxMessages = 1000);

@@ -44,6 +44,9 @@ std::vector<std::string> validate(const MeshData& m, std::size_t maxMessages)
         return r.out;
     }
 
+    const std::string groups = groupsError(m.groupNames, m.bundleGroup, B);
+    if (!groups.empty()) r.add("groups: ", groups);
+
     for (int64_t v = 0; v < V; ++v) {
         const Vec3& p = m.positions[v];
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))

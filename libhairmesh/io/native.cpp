@@ -17,8 +17,14 @@ static_assert(sizeof(Vec3) == 24, "positions are stored as three doubles");
 
 constexpr char kMagic[8] = {'H', 'M', 'E', 'S', 'H', '\0', '\r', '\n'};
 constexpr uint32_t kVersionMajor = 1;
-constexpr uint32_t kVersionMinor = 0;
+// 1.0 meshes (no units, no groups) are written as 1.0, so their bytes never changed; 1.1 adds
+// the metadata block between the 64-byte header and the payload, which a 1.0 reader skips
+// (the payload starts at the header size).
+constexpr uint32_t kVersionMinor = 1;
 constexpr uint32_t kHeaderSize = 64;
+// Limits of the metadata block, checked before anything is allocated.
+constexpr uint32_t kMaxGroups = 1u << 16;
+constexpr uint32_t kMaxGroupName = 4096;
 
 uint32_t crc32(const unsigned char* p, std::size_t n, uint32_t crc = 0)
 {
@@ -52,6 +58,63 @@ T get(const unsigned char* p)
     return v;
 }
 
+template <typename T>
+void putValue(std::vector<unsigned char>& out, T v)
+{
+    const unsigned char* p = reinterpret_cast<const unsigned char*>(&v);
+    out.insert(out.end(), p, p + sizeof(T));
+}
+
+// The 1.1 metadata block (docs/native-format.md): units, group names, bundle groups, CRC.
+std::vector<unsigned char> encodeMetadata(const HairMesh& mesh)
+{
+    const internal::MeshData& m = internal::meshData(mesh);
+    std::vector<unsigned char> out;
+    std::string names;
+    for (const std::string& n : m.groupNames) names.append(n).push_back('\0');
+    putValue(out, uint32_t(mesh.units()));
+    putValue(out, uint32_t(m.groupNames.size()));
+    putValue(out, uint32_t(names.size()));
+    putValue(out, uint32_t(m.bundleGroup.empty() ? 0 : 1));
+    out.insert(out.end(), names.begin(), names.end());
+    putArray(out, m.bundleGroup);
+    putValue(out, crc32(out.data(), out.size()));
+    return out;
+}
+
+// Reads the 1.1 metadata block [p, p + size) into desc (B bundles); fail() throws.
+template <typename Fail>
+void decodeMetadata(MeshDescriptor& desc, const unsigned char* p, uint64_t size, uint64_t B,
+                    const Fail& fail)
+{
+    if (size < 20) fail("metadata block of " + std::to_string(size) + " bytes is truncated");
+    const uint32_t units = get<uint32_t>(p), G = get<uint32_t>(p + 4), N = get<uint32_t>(p + 8),
+                   hasIds = get<uint32_t>(p + 12);
+    if (units > uint32_t(Units::Inches)) fail("unknown units " + std::to_string(units));
+    if (G > kMaxGroups) fail(std::to_string(G) + " groups exceed the limit of " + std::to_string(kMaxGroups));
+    if (hasIds > 1) fail("bad bundle-group flag " + std::to_string(hasIds));
+    const uint64_t idBytes = hasIds ? B * 4 : 0;
+    const uint64_t known = 16 + uint64_t(N) + idBytes + 4;
+    if (known > size) fail("metadata block is truncated (" + std::to_string(size) + " of " + std::to_string(known) + " bytes)");
+    if (crc32(p, known - 4) != get<uint32_t>(p + known - 4)) fail("metadata checksum mismatch (the metadata is damaged)");
+    desc.units = Units(units);
+    const char* names = reinterpret_cast<const char*>(p + 16);
+    uint32_t at = 0;
+    for (uint32_t g = 0; g < G; ++g) {
+        const void* end = std::memchr(names + at, '\0', N - at);
+        if (!end) fail("group name " + std::to_string(g) + " is not terminated");
+        const uint32_t len = uint32_t(static_cast<const char*>(end) - (names + at));
+        if (len > kMaxGroupName) fail("group name " + std::to_string(g) + " exceeds " + std::to_string(kMaxGroupName) + " bytes");
+        desc.groupNames.emplace_back(names + at, len);
+        at += len + 1;
+    }
+    if (at != N) fail("group names hold " + std::to_string(N - at) + " stray bytes");
+    if (hasIds) {
+        desc.bundleGroups.resize(B);
+        if (B) std::memcpy(desc.bundleGroups.data(), p + 16 + N, B * 4);
+    }
+}
+
 } // namespace
 
 std::vector<unsigned char> encodeMesh(const HairMesh& mesh)
@@ -59,23 +122,28 @@ std::vector<unsigned char> encodeMesh(const HairMesh& mesh)
     const internal::MeshData& m = internal::meshData(mesh);
     const uint64_t V = m.positions.size(), B = m.arity.size(), C = m.corners.size();
     const uint64_t payload = V * 24 + V * 4 + B * 8 + C * 4;
+    const bool plain = mesh.units() == Units::None && m.groupNames.empty() && m.bundleGroup.empty();
+    const std::vector<unsigned char> meta = plain ? std::vector<unsigned char>() : encodeMetadata(mesh);
+    const uint32_t minor = plain ? 0 : kVersionMinor;
+    const uint32_t headerSize = kHeaderSize + uint32_t(meta.size());
     unsigned char h[kHeaderSize] = {};
     std::memcpy(h, kMagic, 8);
     std::memcpy(h + 8, &kVersionMajor, 4);
-    std::memcpy(h + 12, &kVersionMinor, 4);
-    std::memcpy(h + 20, &kHeaderSize, 4);  // flags (16..19) stay 0
+    std::memcpy(h + 12, &minor, 4);
+    std::memcpy(h + 20, &headerSize, 4);  // flags (16..19) stay 0
     std::memcpy(h + 24, &V, 8);
     std::memcpy(h + 32, &B, 8);
     std::memcpy(h + 40, &C, 8);
     std::memcpy(h + 48, &payload, 8);       // 56: payload CRC, 60: header CRC, filled below
     std::vector<unsigned char> out(h, h + kHeaderSize);
-    out.reserve(kHeaderSize + payload);
+    out.reserve(headerSize + payload);
+    out.insert(out.end(), meta.begin(), meta.end());
     putArray(out, m.positions);
     putArray(out, m.parent);
     putArray(out, m.arity);
     putArray(out, m.tip);
     putArray(out, m.corners);
-    uint32_t pcrc = crc32(out.data() + kHeaderSize, out.size() - kHeaderSize);
+    uint32_t pcrc = crc32(out.data() + headerSize, out.size() - headerSize);
     std::memcpy(out.data() + 56, &pcrc, 4);
     uint32_t hcrc = crc32(out.data(), 60);
     std::memcpy(out.data() + 60, &hcrc, 4);
@@ -118,6 +186,10 @@ HairMesh decodeMesh(const unsigned char* d, std::size_t size, const std::string&
     take(desc.bundleArity.data(), B * 4);
     take(desc.bundleTip.data(), B * 4);
     take(desc.corners.data(), C * 4);
+    // 1.1 and later: the metadata block between the 64-byte header and the payload (a 1.0
+    // file, or a 1.0 reader, has none; later minors may append to it, which this skips).
+    if (minor >= 1 && headerSize > kHeaderSize)
+        decodeMetadata(desc, d + kHeaderSize, headerSize - kHeaderSize, B, fail);
     try {
         return HairMesh::fromDescriptor(desc);
     } catch (const Error& e) {

@@ -3,6 +3,7 @@
 
 #include <hairmesh/io.hpp>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <string_view>
@@ -67,7 +68,11 @@ HairMesh parseObj(const std::string& text, const std::string& name, const ObjOpt
         return false;
     };
     bool active = wanted();
-    bool anyGroupSeen = false;
+    // The group each kept face is in (its first 'g'/'o' name; -1 before any), kept on the
+    // root faces of the mesh.
+    std::vector<std::string> groupNames;
+    std::vector<int32_t> faceGroups;
+    int32_t currentGroup = -1;
 
     std::size_t pos = 0;
     std::string joined;
@@ -126,20 +131,28 @@ HairMesh parseObj(const std::string& text, const std::string& name, const ObjOpt
                 if (active) faceIndices.push_back(int32_t(resolved));
             }
             if (count < 3) P.fail("a face needs at least 3 vertices, this one has " + std::to_string(count));
-            if (active) { faceSizes.push_back(count); faceLines.push_back(P.line); }
+            if (active) {
+                faceSizes.push_back(count);
+                faceLines.push_back(P.line);
+                faceGroups.push_back(currentGroup);
+            }
             (void)first;
         } else if (kw == "g" || kw == "o") {
             current.clear();
             for (std::string_view t = ObjParser::token(rest); !t.empty(); t = ObjParser::token(rest))
                 current.emplace_back(t);
             if (current.empty()) current.push_back("default");
-            anyGroupSeen = true;
             active = wanted();
+            currentGroup = -1;
+            if (kw == "g" && !(current.size() == 1 && current[0] == "default")) {
+                const auto at = std::find(groupNames.begin(), groupNames.end(), current[0]);
+                currentGroup = int32_t(at - groupNames.begin());
+                if (at == groupNames.end()) groupNames.push_back(current[0]);
+            }
         }
         // Other statements (vt, vn, s, usemtl, mtllib, l, ...) carry nothing for a scalp.
         P.line = saveLine;
     }
-    (void)anyGroupSeen;
     // Positive indices may name vertices defined later; check them now against the total.
     std::size_t k = 0;
     for (std::size_t f = 0; f < faceSizes.size(); ++f)
@@ -155,8 +168,23 @@ HairMesh parseObj(const std::string& text, const std::string& name, const ObjOpt
         throw Error(ErrorCode::Parse, name + ": no faces" + (g.empty() ? std::string() : " in groups " + g));
     }
     try {
-        return HairMesh::fromPolygons({positions.data(), positions.size()}, {faceSizes.data(), faceSizes.size()},
-                                      {faceIndices.data(), faceIndices.size()});
+        HairMesh mesh = HairMesh::fromPolygons({positions.data(), positions.size()},
+                                               {faceSizes.data(), faceSizes.size()},
+                                               {faceIndices.data(), faceIndices.size()});
+        mesh.setUnits(opt.units);
+        // Only the groups some kept face is in.
+        std::vector<int32_t> renumber(groupNames.size(), -1);
+        std::vector<std::string> kept;
+        for (int32_t& g : faceGroups) {
+            if (g < 0) continue;
+            if (renumber[g] < 0) {
+                renumber[g] = int32_t(kept.size());
+                kept.push_back(groupNames[g]);
+            }
+            g = renumber[g];
+        }
+        if (!kept.empty()) mesh.setGroups(std::move(kept), std::move(faceGroups));
+        return mesh;
     } catch (const Error& e) {
         // The file's content is at fault: a parse error to the caller.
         bool content = e.code() == ErrorCode::InvalidArgument || e.code() == ErrorCode::InvalidMesh;

@@ -1136,6 +1136,12 @@ EditResult subdivide(HairMesh& mesh, SubdivScheme scheme, Span<const int32_t> bu
         current = std::move(r.data);
     }
 
+    // Each new bundle keeps the group of the bundle it was refined from.
+    std::vector<int32_t> oldBundleOf(current->arity.size(), -1);
+    for (int32_t b = 0; b < B; ++b)
+        for (int32_t c = bundleOffsets[b]; c < bundleOffsets[b + 1]; ++c)
+            oldBundleOf[c] = b;
+    internal::carryGroups(*current, m0, nullptr, &oldBundleOf);
     result.faceMap.swap(faceMap);
     current->topologyRevision = internal::newTopologyRevision();
     result.topologyRevision = current->topologyRevision;

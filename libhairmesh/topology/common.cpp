@@ -169,6 +169,7 @@ EditResult commit(HairMesh& mesh, std::unique_ptr<MeshData> d, EditResult r, boo
 #endif
     fillOrigins(r.vertexMap, d->positions.size(), r.vertexOrigin, r.newVertices);
     fillOrigins(r.faceMap, std::size_t(d->faceOffset.back()), r.faceOrigin, r.newFaces);
+    carryGroups(*d, internal::meshData(std::as_const(mesh)), &r.faceOrigin);
     d->topologyRevision = newTopologyRevision();
     r.topologyRevision = d->topologyRevision;
     internal::meshData(mesh) = std::move(*d);

@@ -14,10 +14,14 @@ namespace hairmesh {
 struct ObjOptions {
     // Only faces in one of these groups ('g' or 'o' names) form the root layer; empty: all.
     std::vector<std::string> groups;
+    // The unit of the file's coordinates (OBJ does not say): stored on the mesh, not applied.
+    Units units = Units::None;
 };
 
 // A root-layer hair mesh from a polygon OBJ: n-gons kept, relative (negative) indices resolved,
-// texture/normal indices ignored. Errors name the file and line.
+// texture/normal indices ignored. Each root face keeps the first name of the 'g' group it is in
+// as its mesh group (HairMesh::groupNames; 'o' objects are not groups). Errors name the file
+// and line.
 HAIRMESH_API HairMesh readObj(const std::string& path, const ObjOptions& options = {});
 // The same from text in memory (name is used in messages).
 HAIRMESH_API HairMesh parseObj(const std::string& text, const std::string& name, const ObjOptions& options = {});

@@ -22,6 +22,18 @@ struct MeshData;
 struct MeshAccess;  // the library's modules reach the private core through it (not installed)
 } // namespace internal
 
+// The length unit of a mesh's positions: metadata the library keeps, stores (.hmesh 1.1) and
+// reports, never a conversion it applies by itself. None: unknown or unitless.
+enum class Units : int { None = 0, Millimetres = 1, Centimetres = 2, Metres = 3, Inches = 4 };
+
+// "none", "mm", "cm", "m", "in".
+HAIRMESH_API const char* unitsName(Units units);
+// The inverse of unitsName (also "millimetres", "centimetres", "metres", "inches" and the
+// "-ers" spellings); throws Error(InvalidArgument) naming the choices.
+HAIRMESH_API Units parseUnits(const std::string& name);
+// Metres per mesh unit: 0.001, 0.01, 1, 0.0254; 0 for None.
+HAIRMESH_API double metresPerUnit(Units units);
+
 struct FaceRef {
     int32_t bundle = -1;
     int32_t layer = -1;
@@ -34,6 +46,10 @@ struct MeshDescriptor {
     std::vector<int32_t> bundleArity;   // corners per face, one per bundle (>= 3)
     std::vector<int32_t> bundleTip;     // tip layer n_j, one per bundle (>= 0)
     std::vector<int32_t> corners;       // bundle by bundle, layer by layer, arity(b) per face
+    // Optional metadata. Groups: names, and per bundle an index into them or -1 (empty: none).
+    Units units = Units::None;
+    std::vector<std::string> groupNames;
+    std::vector<int32_t> bundleGroups;
 };
 
 enum class VertexClass : uint8_t { Root = 0, External = 1, Internal = 2 };
@@ -110,6 +126,21 @@ public:
 
     int32_t bundleArity(int32_t bundle) const;
     int32_t bundleTip(int32_t bundle) const;
+
+    // The length unit of the positions (metadata; kept by every operation).
+    Units units() const;
+    void setUnits(Units units);
+    // Named groups of root faces (an OBJ's face groups, hair groups of a haircut). Every
+    // topology operation keeps them: a bundle that is split or subdivided gives its group to
+    // its parts. Names are unique and non-empty; bundleGroups() is empty when the mesh has no
+    // groups, else one entry per bundle: an index into groupNames() or -1 (in no group).
+    const std::vector<std::string>& groupNames() const;
+    Span<const int32_t> bundleGroups() const;
+    // Replace the groups (empty vectors remove them). Throws Error(InvalidArgument) on a
+    // wrong length, an index out of range, an empty or repeated name; then nothing changes.
+    void setGroups(std::vector<std::string> names, std::vector<int32_t> bundleGroups);
+    // The bundles of one group, ascending; Error(InvalidArgument) for an unknown name.
+    std::vector<int32_t> groupBundles(const std::string& name) const;
     // Corners of the bundle's face on one layer (0 <= layer <= tip).
     Span<const int32_t> bundleFace(int32_t bundle, int32_t layer) const;
     int32_t faceId(int32_t bundle, int32_t layer) const;
@@ -144,6 +175,7 @@ private:
 
     std::unique_ptr<internal::MeshData> mData;
     uint64_t mPositionsRevision;
+    Units mUnits = Units::None;
 };
 
 } // namespace hairmesh
