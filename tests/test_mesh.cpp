@@ -353,7 +353,8 @@ TEST_CASE("mesh: the public read-only spans agree with the per-bundle queries", 
 {
     HairMesh m = grid(3, 2);
     m.extrudeAll();
-    m.extrude(std::vector<int32_t>{m.faceId(1, 1)});
+    const std::vector<int32_t> one = {m.faceId(1, 1)};
+    m.extrude({one.data(), one.size()});
     const MeshDescriptor d = m.descriptor();
     CHECK(std::vector<int32_t>(m.bundleArities().begin(), m.bundleArities().end()) == d.bundleArity);
     CHECK(std::vector<int32_t>(m.bundleTips().begin(), m.bundleTips().end()) == d.bundleTip);

@@ -710,7 +710,7 @@ TEST_CASE("every topology edit keeps the mesh's units and the groups of its bund
         {"face delete", [](HairMesh& x) { return faceDelete(x, sp({x.faceId(3, 2)})); }},
         {"layer insert", [](HairMesh& x) { return layerInsert(x, sp({x.faceId(0, 1)})); }},
         {"layer remove", [](HairMesh& x) { return layerRemove(x, sp({x.faceId(0, 1)})); }},
-        {"vertex separate", [](HairMesh& x) { return vertexSeparate(x, 5); }},
+        {"vertex separate", [](HairMesh& x) { return vertexSeparate(x, 12 + 5); }},
         {"face extrude", [](HairMesh& x) { return faceExtrude(x, sp({x.faceId(4, 2)})); }},
     };
     for (const auto& e : edits) {

@@ -124,6 +124,7 @@ ExtrudeResult HairMesh::extrude(Span<const int32_t> faceIds, const ExtrudeOption
     d->topologyRevision = internal::newTopologyRevision();
     for (int32_t b : bundles) result.newFaces.push_back(d->faceOffset[b] + d->tip[b]);
     mData = std::move(d);
+    mPositionsRevision = internal::newTopologyRevision();
     return result;
 }
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numeric>
 #include <unordered_set>
+#include <utility>
 
 namespace hairmesh {
 namespace internal {
