@@ -1,5 +1,6 @@
 # The dynamic symbol table of libhairmesh holds only the C API (hm*) and the C++ API (hairmesh::,
-# its type info and vtables), and every function declared in hairmesh.h is exported.
+# its type info and vtables), and every function declared in hairmesh.h (the umbrella and the
+# per-topic headers it includes) is exported.
 execute_process(COMMAND ${NM} -D --defined-only ${LIB} OUTPUT_VARIABLE out RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
     message(FATAL_ERROR "nm -D failed on ${LIB}")
@@ -23,6 +24,13 @@ if(bad)
     message(FATAL_ERROR "${n} symbols outside the API are exported: ${bad}")
 endif()
 file(READ ${HEADER} header)
+get_filename_component(dir ${HEADER} DIRECTORY)
+string(REGEX MATCHALL "#include <hairmesh/(hairmesh_[a-z]+\\.h)>" parts "${header}")
+foreach(p ${parts})
+    string(REGEX REPLACE "#include <hairmesh/(.*)>" "\\1" name "${p}")
+    file(READ ${dir}/${name} text)
+    string(APPEND header "${text}")
+endforeach()
 string(REGEX MATCHALL "HM_API [^;]*[ *](hm[A-Za-z0-9]+)\\(" decls "${header}")
 set(missing "")
 set(count 0)
