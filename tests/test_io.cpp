@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <dirent.h>
 #include <sys/stat.h>
@@ -163,6 +164,24 @@ TEST_CASE("native format: exact round trip and atomic save", "[io][native]")
     CHECK(readBytes(tmp("target.hmesh")) == before);
     CHECK_THROWS_AS(saveMesh(a, tmp("no/such/dir/x.hmesh")), Error);
     CHECK(tempFilesIn(tmpDir()) == 0);
+}
+
+TEST_CASE("atomic save: a FIFO at the path is refused and left as it was", "[io][native]")
+{
+    // A folder of this test's own, made fresh, so that a FIFO can be made in it.
+    std::string dir = tmp("fifo.XXXXXX");
+    REQUIRE(mkdtemp(&dir[0]) != nullptr);
+    const std::string fifo = dir + "/mesh.hmesh";
+    REQUIRE(mkfifo(fifo.c_str(), 0600) == 0);
+    HairMesh m = loadMesh(data("two_locks.hmesh"));
+    CHECK_THROWS_WITH(saveMesh(m, fifo),
+                      fifo + ": refusing to replace it: it is a FIFO, not a regular file");
+    Strands s;
+    CHECK_THROWS_WITH(writeHair(s, fifo), Catch::Contains("refusing to replace it: it is a FIFO"));
+    struct stat st;
+    REQUIRE(lstat(fifo.c_str(), &st) == 0);
+    CHECK(S_ISFIFO(st.st_mode));
+    CHECK(tempFilesIn(dir) == 0);
 }
 
 TEST_CASE("native format: the layout documented in docs/native-format.md", "[io][native]")

@@ -13,55 +13,19 @@ namespace internal {
 
 static std::string errnoText() { return std::strerror(errno); }
 
-AtomicFile::AtomicFile(const std::string& path) : mPath(path)
+AtomicFile::AtomicFile(const std::string& path)
 {
-    mTemp = path + ".tmp.XXXXXX";
-    std::vector<char> buf(mTemp.begin(), mTemp.end());
-    buf.push_back('\0');
-    mFd = ::mkstemp(buf.data());
-    if (mFd < 0) throw Error(ErrorCode::Io, path + ": cannot create a temporary file beside it: " + errnoText());
-    mTemp = buf.data();
-    ::fchmod(mFd, 0644);
-}
-
-AtomicFile::~AtomicFile()
-{
-    if (mFd >= 0) {
-        ::close(mFd);
-        ::unlink(mTemp.c_str());
-    }
+    if (!mWriter.open(path)) throw Error(ErrorCode::Io, mWriter.error());
 }
 
 void AtomicFile::write(const void* data, std::size_t size)
 {
-    const char* p = static_cast<const char*>(data);
-    while (size > 0) {
-        ssize_t n = ::write(mFd, p, size);
-        if (n < 0) {
-            if (errno == EINTR) continue;
-            throw Error(ErrorCode::Io, mPath + ": write failed: " + errnoText());
-        }
-        p += n;
-        size -= std::size_t(n);
-    }
+    if (!mWriter.write(data, size)) throw Error(ErrorCode::Io, mWriter.error());
 }
 
 void AtomicFile::commit()
 {
-    if (::fsync(mFd) != 0) throw Error(ErrorCode::Io, mPath + ": fsync failed: " + errnoText());
-    if (::close(mFd) != 0) { mFd = -1; ::unlink(mTemp.c_str()); throw Error(ErrorCode::Io, mPath + ": close failed: " + errnoText()); }
-    mFd = -1;
-    if (::rename(mTemp.c_str(), mPath.c_str()) != 0) {
-        std::string e = errnoText();
-        ::unlink(mTemp.c_str());
-        throw Error(ErrorCode::Io, mPath + ": cannot replace the file: " + e);
-    }
-    // Make the rename itself durable.
-    std::string dir = ".";
-    auto slash = mPath.find_last_of('/');
-    if (slash != std::string::npos) dir = slash == 0 ? "/" : mPath.substr(0, slash);
-    int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
-    if (dfd >= 0) { ::fsync(dfd); ::close(dfd); }
+    if (!mWriter.commit()) throw Error(ErrorCode::Io, mWriter.error());
 }
 
 std::vector<unsigned char> readFile(const std::string& path, std::size_t maxBytes)

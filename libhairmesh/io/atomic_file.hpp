@@ -1,6 +1,8 @@
 // Atomic file writes and bounded file reads shared by every format.
 #pragma once
 
+#include <hairmesh/sdk/atomic_write.hpp>
+
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -8,21 +10,17 @@
 namespace hairmesh {
 namespace internal {
 
-// Writes go to a temporary file beside the target; commit() flushes, fsyncs and renames it over
-// the target, so readers see the old file or the new one, never a torn one. Without commit()
-// the temporary is removed.
+// The plugin SDK's atomic write (sdk/atomic_write.hpp: regular files only, a temporary beside
+// the target named with the pid, fsync before the rename) with its failures thrown as
+// Error(Io). Without commit() the temporary is removed.
 class AtomicFile {
 public:
     explicit AtomicFile(const std::string& path);
-    ~AtomicFile();
-    AtomicFile(const AtomicFile&) = delete;
-    AtomicFile& operator=(const AtomicFile&) = delete;
     void write(const void* data, std::size_t size);
     void commit();
 
 private:
-    std::string mPath, mTemp;
-    int mFd = -1;
+    sdk::AtomicWriter mWriter;
 };
 
 // The whole file, refusing files larger than maxBytes. Throws Error(Io).

@@ -1,0 +1,289 @@
+// plugin_sdk.hpp: the header-only helpers of hairmesh::plugin_sdk. The atomic write is the one
+// the library's savers use too, so its refusals are checked here on the SDK class and through
+// saveMesh and the POV-Ray plugin in test_io.cpp and test_povray.cpp. Special files are made in
+// a fresh folder of the test's own (mkfifo; mknod when root), never pointed at system files.
+#include <catch2/catch.hpp>
+
+#include <hairmesh/plugin_sdk.hpp>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <dirent.h>
+#include <fstream>
+#include <new>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <unistd.h>
+#include <vector>
+
+using namespace hairmesh;
+
+namespace {
+
+// A new empty folder under the build's test folder (ctest runs test cases in parallel).
+std::string freshDir()
+{
+    std::string base = std::string(HAIRMESH_TEST_TMP) + "/sdk";
+    mkdir(base.c_str(), 0755);
+    std::string pattern = base + "/run.XXXXXX";
+    std::vector<char> buf(pattern.begin(), pattern.end());
+    buf.push_back('\0');
+    REQUIRE(mkdtemp(buf.data()) != nullptr);
+    return buf.data();
+}
+
+std::vector<std::string> entries(const std::string& dir)
+{
+    std::vector<std::string> out;
+    if (DIR* d = opendir(dir.c_str())) {
+        while (dirent* e = readdir(d))
+            if (std::string(e->d_name) != "." && std::string(e->d_name) != "..")
+                out.push_back(e->d_name);
+        closedir(d);
+    }
+    return out;
+}
+
+std::string readText(const std::string& path)
+{
+    std::ifstream f(path, std::ios::binary);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+}
+
+bool writeAtomically(const std::string& path, const std::string& text, std::string* error)
+{
+    sdk::AtomicWriter w;
+    bool ok = w.open(path) && w.write(text.data(), text.size()) && w.commit();
+    if (error) *error = w.error();
+    return ok;
+}
+
+} // namespace
+
+TEST_CASE("sdk atomic write: creates and replaces regular files, no temporary left", "[sdk]")
+{
+    const std::string dir = freshDir();
+    const std::string path = dir + "/out.txt";
+    std::string error;
+    REQUIRE(writeAtomically(path, "first\n", &error));
+    CHECK(error.empty());
+    CHECK(readText(path) == "first\n");
+    REQUIRE(writeAtomically(path, "second, longer\n", &error));
+    CHECK(readText(path) == "second, longer\n");
+    struct stat st;
+    REQUIRE(stat(path.c_str(), &st) == 0);
+    CHECK(S_ISREG(st.st_mode));
+    CHECK((st.st_mode & 0777) == 0644);
+    CHECK(entries(dir) == std::vector<std::string>{"out.txt"});
+}
+
+TEST_CASE("sdk atomic write: the temporary is named with the pid beside the target", "[sdk]")
+{
+    const std::string dir = freshDir();
+    const std::string path = dir + "/named.pov";
+    {
+        sdk::AtomicWriter w;
+        REQUIRE(w.open(path));
+        REQUIRE(w.write("x", 1));
+        auto e = entries(dir);
+        REQUIRE(e.size() == 1);
+        const std::string prefix = "named.pov.tmp." + std::to_string(long(getpid())) + ".";
+        CHECK(e[0].compare(0, prefix.size(), prefix) == 0);
+        CHECK(e[0].size() > prefix.size());
+        // Without commit() the writer removes it and creates nothing.
+    }
+    CHECK(entries(dir).empty());
+    sdk::AtomicWriter w;
+    REQUIRE(w.open(path));
+    w.abandon();
+    CHECK(entries(dir).empty());
+    CHECK_FALSE(w.commit());
+}
+
+TEST_CASE("sdk atomic write: a FIFO is refused and left untouched", "[sdk]")
+{
+    const std::string dir = freshDir();
+    const std::string fifo = dir + "/pipe.pov";
+    REQUIRE(mkfifo(fifo.c_str(), 0600) == 0);
+    std::string error;
+    CHECK_FALSE(writeAtomically(fifo, "data", &error));
+    CHECK(error == fifo + ": refusing to replace it: it is a FIFO, not a regular file");
+    struct stat st;
+    REQUIRE(lstat(fifo.c_str(), &st) == 0);
+    CHECK(S_ISFIFO(st.st_mode));
+    CHECK(entries(dir) == std::vector<std::string>{"pipe.pov"});
+}
+
+TEST_CASE("sdk atomic write: a device node is refused and left untouched (root only)", "[sdk]")
+{
+    const std::string dir = freshDir();
+    const std::string node = dir + "/device.pov";
+    // A character device of the test's own (the numbers of the null device, in this folder).
+    if (geteuid() != 0 || mknod(node.c_str(), S_IFCHR | 0600, makedev(1, 3)) != 0) {
+        WARN("mknod needs root (and CAP_MKNOD): the device case is not run");
+        return;
+    }
+    std::string error;
+    CHECK_FALSE(writeAtomically(node, "data", &error));
+    CHECK(error == node + ": refusing to replace it: it is a character device, not a regular file");
+    struct stat st;
+    REQUIRE(lstat(node.c_str(), &st) == 0);
+    CHECK(S_ISCHR(st.st_mode));
+    CHECK(st.st_rdev == makedev(1, 3));
+    CHECK(entries(dir) == std::vector<std::string>{"device.pov"});
+}
+
+TEST_CASE("sdk atomic write: directories and symbolic links are refused", "[sdk]")
+{
+    const std::string dir = freshDir();
+    const std::string sub = dir + "/sub";
+    REQUIRE(mkdir(sub.c_str(), 0755) == 0);
+    std::string error;
+    CHECK_FALSE(writeAtomically(sub, "data", &error));
+    CHECK(error.find("it is a directory, not a regular file") != std::string::npos);
+    const std::string target = dir + "/target.txt", link = dir + "/link.txt";
+    REQUIRE(writeAtomically(target, "kept\n", nullptr));
+    REQUIRE(symlink("target.txt", link.c_str()) == 0);
+    CHECK_FALSE(writeAtomically(link, "data", &error));
+    CHECK(error.find("it is a symbolic link, not a regular file") != std::string::npos);
+    struct stat st;
+    REQUIRE(lstat(link.c_str(), &st) == 0);
+    CHECK(S_ISLNK(st.st_mode));
+    CHECK(readText(target) == "kept\n");
+    CHECK(entries(dir).size() == 3);
+}
+
+TEST_CASE("sdk atomic write: a FIFO made while writing is found before the rename", "[sdk]")
+{
+    const std::string dir = freshDir();
+    const std::string path = dir + "/late.pov";
+    sdk::AtomicWriter w;
+    REQUIRE(w.open(path));
+    REQUIRE(w.write("data", 4));
+    REQUIRE(mkfifo(path.c_str(), 0600) == 0);
+    CHECK_FALSE(w.commit());
+    CHECK(w.error().find("it is a FIFO") != std::string::npos);
+    struct stat st;
+    REQUIRE(lstat(path.c_str(), &st) == 0);
+    CHECK(S_ISFIFO(st.st_mode));
+    CHECK(entries(dir) == std::vector<std::string>{"late.pov"}); // the temporary is gone
+}
+
+TEST_CASE("sdk atomic write: failures say why and leave nothing behind", "[sdk]")
+{
+    const std::string dir = freshDir();
+    std::string error;
+    CHECK_FALSE(writeAtomically(dir + "/no/such/dir/x.pov", "data", &error));
+    CHECK(error == dir + "/no/such/dir/x.pov: cannot create a temporary file beside it: " +
+                       std::strerror(ENOENT));
+    sdk::AtomicWriter w;
+    CHECK_FALSE(w.write("x", 1));
+    CHECK(w.error().find("not open") != std::string::npos);
+    CHECK(entries(dir).empty());
+}
+
+TEST_CASE("sdk text writer: printf output in blocks, longer than one block too", "[sdk]")
+{
+    const std::string dir = freshDir();
+    const std::string path = dir + "/text.txt";
+    std::string expected;
+    {
+        sdk::AtomicWriter file;
+        REQUIRE(file.open(path));
+        sdk::TextWriter out(file, 16); // tiny blocks: every path of printf is taken
+        for (int i = 0; i < 100; ++i) {
+            out.printf("<%.7g,%d>", 0.1 * i, i);
+            char buf[64];
+            std::snprintf(buf, sizeof(buf), "<%.7g,%d>", 0.1 * i, i);
+            expected += buf;
+        }
+        std::string wide(40, 'w');
+        out.printf("[%s]\n", wide.c_str());
+        expected += "[" + wide + "]\n";
+        REQUIRE(out.flush());
+        CHECK_FALSE(out.failed());
+        CHECK(out.error().empty());
+        REQUIRE(file.commit());
+    }
+    CHECK(readText(path) == expected);
+}
+
+TEST_CASE("sdk catch-all: no exception leaves a callback", "[sdk]")
+{
+    char msg[32];
+    CHECK(sdk::catchAll(msg, sizeof(msg), [] { return HM_PLUGIN_OK; }) == HM_PLUGIN_OK);
+    CHECK(sdk::catchAll(msg, sizeof(msg), []() -> int {
+              throw sdk::Failure(HM_PLUGIN_ERROR_INVALID_ARGUMENT, "bad option");
+          }) == HM_PLUGIN_ERROR_INVALID_ARGUMENT);
+    CHECK(std::string(msg) == "bad option");
+    CHECK(sdk::catchAll(msg, sizeof(msg), []() -> int { throw std::bad_alloc(); }) ==
+          HM_PLUGIN_ERROR_OUT_OF_MEMORY);
+    CHECK(std::string(msg) == "out of memory");
+    CHECK(sdk::catchAll(msg, sizeof(msg), []() -> int {
+              throw std::runtime_error("a message longer than the buffer it goes into");
+          }) == HM_PLUGIN_ERROR_UNKNOWN);
+    CHECK(std::string(msg) == std::string("a message longer than the buffer it goes into", 31));
+    CHECK(sdk::catchAll(msg, sizeof(msg), []() -> int { throw 42; }) == HM_PLUGIN_ERROR_UNKNOWN);
+    CHECK(std::string(msg) == "unknown error");
+    CHECK(sdk::catchAll(nullptr, 0, []() -> int { throw 42; }) == HM_PLUGIN_ERROR_UNKNOWN);
+    CHECK(sdk::setError(msg, sizeof(msg), HM_PLUGIN_ERROR_IO, std::string("disk full")) ==
+          HM_PLUGIN_ERROR_IO);
+    CHECK(std::string(msg) == "disk full");
+}
+
+TEST_CASE("sdk vector maths and views", "[sdk]")
+{
+    using sdk::Vec3;
+    Vec3 a{1, 2, 3}, b{-4, 5, 0.5};
+    Vec3 c = sdk::cross(a, b);
+    CHECK(sdk::dot(c, a) == 0.0);
+    CHECK(sdk::dot(c, b) == 0.0);
+    CHECK(c.x == 2 * 0.5 - 3 * 5);
+    Vec3 n = sdk::normalize(Vec3{3, 0, 4});
+    CHECK(n.x == Approx(0.6));
+    CHECK(n.z == Approx(0.8));
+    CHECK(sdk::length(n) == Approx(1.0));
+    Vec3 zero = sdk::normalize(Vec3{0, 0, 0});
+    CHECK((zero.x == 0 && zero.y == 0 && zero.z == 0));
+    CHECK(sdk::length(Vec3{2, 3, 6}) == 7.0);
+    CHECK_FALSE(sdk::isFinite(Vec3{0, std::nan(""), 0}));
+    sdk::Bounds box;
+    CHECK(box.empty());
+    box.grow(a);
+    box.grow(b);
+    CHECK_FALSE(box.empty());
+    CHECK((box.lo.x == -4 && box.lo.y == 2 && box.lo.z == 0.5));
+    CHECK((box.hi.x == 1 && box.hi.y == 5 && box.hi.z == 3));
+
+    // Interleaved points (xyz + width) read through strides, as the host hands them over.
+    const float interleaved[] = {0, 1, 2, 0.5f, 3, 4, 5, 0.25f};
+    const int64_t offsets[] = {0, 2};
+    HMStrandsView s{};
+    s.byteSize = sizeof(s);
+    s.strandCount = 1;
+    s.pointCount = 2;
+    s.offsets = offsets;
+    s.points = interleaved;
+    s.pointStride = 4 * sizeof(float);
+    s.widths = interleaved + 3;
+    s.widthStride = 4 * sizeof(float);
+    Vec3 p = sdk::strandPoint(s, 1);
+    CHECK((p.x == 3 && p.y == 4 && p.z == 5));
+    CHECK(sdk::strandWidth(s, 1) == 0.25);
+    s.widths = nullptr;
+    CHECK(sdk::strandWidth(s, 1) == 0.0);
+    const double positions[] = {1, 2, 3, -1, 7, 8, 9, -1};
+    HMMeshView m{};
+    m.positions = positions;
+    m.positionStride = 4 * sizeof(double);
+    Vec3 q = sdk::meshPosition(m, 1);
+    CHECK((q.x == 7 && q.y == 8 && q.z == 9));
+}
