@@ -26,6 +26,8 @@ find_package(TBB REQUIRED)
 find_package(glm REQUIRED)
 
 add_subdirectory(libhairmesh)
+# hairmesh::plugin_sdk and hairmesh_add_plugin(), with or without the bundled plugins.
+include(hairmeshPluginSdk)
 if(HAIRMESH_BUILD_PLUGINS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/plugins/CMakeLists.txt)
     add_subdirectory(plugins)
 endif()

@@ -46,19 +46,20 @@ else()
     set(HAIRMESH_BUILD_BENCH OFF CACHE BOOL "" FORCE)
     add_subdirectory(${HAIRMESH_ROOT} hairmesh-build EXCLUDE_FROM_ALL)
     install(FILES $<TARGET_FILE:hairmesh> DESTINATION hairmesh RENAME libhairmesh.so.0 COMPONENT python)
-    # Plugins the library's build defines (hairmesh_plugin_* targets) go to the folder the
-    # registry searches next to the library: <libdir>/hairmesh/plugins.
-    if(TARGET hairmesh_povray)
-        install(FILES $<TARGET_FILE:hairmesh_povray> DESTINATION hairmesh/hairmesh/plugins COMPONENT python)
-    endif()
+    # The plugins the library's build defines (the registry hairmesh_add_plugin() fills) go to
+    # the folder the library searches next to itself: <libdir>/hairmesh/plugins.
+    get_property(HAIRMESH_PLUGIN_TARGETS GLOBAL PROPERTY HAIRMESH_PLUGIN_TARGETS)
+    foreach(plugin ${HAIRMESH_PLUGIN_TARGETS})
+        install(FILES $<TARGET_FILE:${plugin}> DESTINATION hairmesh/hairmesh/plugins COMPONENT python)
+    endforeach()
 endif()
 
 file(GLOB HAIRMESH_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 pybind11_add_module(_hairmesh MODULE ${HAIRMESH_PY_SOURCES})
 target_include_directories(_hairmesh PRIVATE ${HAIRMESH_ROOT}/libhairmesh ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(_hairmesh PRIVATE hairmesh)
-if(NOT HAIRMESH_PREBUILT AND TARGET hairmesh_povray)
-    add_dependencies(_hairmesh hairmesh_povray)
+if(NOT HAIRMESH_PREBUILT AND HAIRMESH_PLUGIN_TARGETS)
+    add_dependencies(_hairmesh ${HAIRMESH_PLUGIN_TARGETS})
 endif()
 
 # Operations that landed after the foundation are bound when their module is in this checkout.

@@ -12,10 +12,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <dirent.h>
 #include <fstream>
 #include <regex>
 #include <sstream>
 #include <string>
+#include <sys/stat.h>
 #include <vector>
 
 using namespace hairmesh;
@@ -411,6 +413,37 @@ TEST_CASE("povray: bad options are refused with a message and no file", "[povray
     } catch (const Error& e) {
         CHECK(e.code() == ErrorCode::Io);
     }
+}
+
+TEST_CASE("povray: a FIFO at the output path is refused and left as it was", "[povray]")
+{
+    Groom g = ponytail(10);
+    PluginRegistry reg;
+    loadPovray(reg);
+    // A folder of this test's own, so that nothing else is in it.
+    std::string dir = tmp("povray_fifo.XXXXXX");
+    REQUIRE(mkdtemp(&dir[0]) != nullptr);
+    const std::string fifo = dir + "/groom.pov";
+    REQUIRE(mkfifo(fifo.c_str(), 0600) == 0);
+    try {
+        reg.exportFile(fifo, &g.strands, &g.mesh, {});
+        FAIL("replaced a FIFO");
+    } catch (const Error& e) {
+        CHECK(e.code() == ErrorCode::Io);
+        CHECK(std::string(e.what()).find(fifo + ": refusing to replace it: it is a FIFO") !=
+              std::string::npos);
+    }
+    struct stat st;
+    REQUIRE(lstat(fifo.c_str(), &st) == 0);
+    CHECK(S_ISFIFO(st.st_mode));
+    std::size_t others = 0;
+    if (DIR* d = opendir(dir.c_str())) {
+        while (dirent* e = readdir(d))
+            others += std::string(e->d_name) != "." && std::string(e->d_name) != ".." &&
+                      std::string(e->d_name) != "groom.pov";
+        closedir(d);
+    }
+    CHECK(others == 0); // no temporary left behind
 }
 
 TEST_CASE("povray: hairmesh grow -o out.pov writes a scene POV-Ray renders", "[povray][cli]")

@@ -1,1 +1,1 @@
-hairmesh_add_plugin(hairmesh_povray povray povray.cpp)
+hairmesh_add_plugin(hairmesh_povray OUTPUT_NAME povray SOURCES povray.cpp)

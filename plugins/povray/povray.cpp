@@ -1,49 +1,20 @@
 // POV-Ray 3.7 exporter plugin: a complete scene (camera framing the hair, lights, hair material,
 // strands as cones with joint spheres in one union, the scalp as mesh2) or an include file of
-// declarations only. Built against hairmesh_plugin.h alone; docs/povray.md has the options.
-#include <hairmesh/hairmesh_plugin.h>
+// declarations only. Built against the plugin SDK alone (hairmesh::plugin_sdk: the C ABI and its
+// header-only helpers); docs/povray.md has the options.
+#include <hairmesh/plugin_sdk.hpp>
 
 #include <algorithm>
 #include <cerrno>
-#include <cstdarg>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <exception>
-#include <new>
 #include <string>
 
 namespace {
 
-struct V3 {
-    double x, y, z;
-};
-V3 operator+(V3 a, V3 b)
-{
-    return {a.x + b.x, a.y + b.y, a.z + b.z};
-}
-V3 operator-(V3 a, V3 b)
-{
-    return {a.x - b.x, a.y - b.y, a.z - b.z};
-}
-V3 operator*(V3 a, double s)
-{
-    return {a.x * s, a.y * s, a.z * s};
-}
-double dot(V3 a, V3 b)
-{
-    return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-V3 cross(V3 a, V3 b)
-{
-    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-V3 normalize(V3 a)
-{
-    double l = std::sqrt(dot(a, a));
-    return l > 0 ? a * (1.0 / l) : a;
-}
+using namespace hairmesh::sdk;
 
 struct Options {
     bool scene = true;         // mode=scene|include
@@ -59,9 +30,9 @@ struct Options {
     double azimuth = 0.0;      // degrees around the up axis, 0: looking from +z (y up) / -y (z up)
     double elevation = 10.0;   // degrees above the horizon
     bool zUp = false;          // up=y|z
-    V3 color{0.30, 0.18, 0.10};
-    V3 scalpColor{0.85, 0.70, 0.60};
-    V3 background{1.0, 1.0, 1.0};
+    Vec3 color{0.30, 0.18, 0.10};
+    Vec3 scalpColor{0.85, 0.70, 0.60};
+    Vec3 background{1.0, 1.0, 1.0};
 };
 
 const char* const kHelp =
@@ -90,7 +61,7 @@ bool parseNumber(const char* s, double& out)
     return true;
 }
 
-bool parseColor(const char* s, V3& out)
+bool parseColor(const char* s, Vec3& out)
 {
     double c[3];
     const char* p = s;
@@ -190,34 +161,9 @@ std::string parseOptions(const HMExportRequest* r, Options& o)
     return {};
 }
 
-template <typename T> const T* element(const void* base, std::size_t stride, std::size_t i)
+void vec(TextWriter& out, Vec3 p)
 {
-    return reinterpret_cast<const T*>(static_cast<const char*>(base) + i * stride);
-}
-
-// Buffered output with the first write error remembered.
-class Out {
-public:
-    explicit Out(std::FILE* f) : mF(f) {}
-    void printf(const char* fmt, ...) __attribute__((format(printf, 2, 3)))
-    {
-        va_list ap;
-        va_start(ap, fmt);
-        if (std::vfprintf(mF, fmt, ap) < 0) mFailed = true;
-        va_end(ap);
-    }
-    void vec(V3 p) { printf("<%.7g,%.7g,%.7g>", p.x, p.y, p.z); }
-    bool failed() const { return mFailed || std::ferror(mF); }
-
-private:
-    std::FILE* mF;
-    bool mFailed = false;
-};
-
-int fail(char* msg, std::size_t size, int code, const std::string& what)
-{
-    std::snprintf(msg, size, "%s", what.c_str());
-    return code;
+    out.printf("<%.7g,%.7g,%.7g>", p.x, p.y, p.z);
 }
 
 int exportPov(const HMExportRequest* r, char* msg, std::size_t msgSize)
@@ -227,10 +173,10 @@ int exportPov(const HMExportRequest* r, char* msg, std::size_t msgSize)
     std::size_t pl = std::strlen(r->path);
     if (pl > 4 && !std::strcmp(r->path + pl - 4, ".inc")) o.scene = false;
     std::string why = parseOptions(r, o);
-    if (!why.empty()) return fail(msg, msgSize, HM_PLUGIN_ERROR_INVALID_ARGUMENT, why);
+    if (!why.empty()) return setError(msg, msgSize, HM_PLUGIN_ERROR_INVALID_ARGUMENT, why);
     const HMStrandsView* s = r->strands;
     if (!s || !s->offsets || (s->pointCount && !s->points))
-        return fail(msg, msgSize, HM_PLUGIN_ERROR_INVALID_ARGUMENT, "no strands to export");
+        return setError(msg, msgSize, HM_PLUGIN_ERROR_INVALID_ARGUMENT, "no strands to export");
     const HMMeshView* mesh =
         (o.scalp && r->mesh && r->mesh->scalpTriangleCount) ? r->mesh : nullptr;
 
@@ -238,54 +184,40 @@ int exportPov(const HMExportRequest* r, char* msg, std::size_t msgSize)
     if (o.maxStrands > 0 && s->strandCount / std::size_t(step) > std::size_t(o.maxStrands))
         step = long((s->strandCount + std::size_t(o.maxStrands) - 1) / std::size_t(o.maxStrands));
 
-    auto point = [&](std::size_t i) {
-        const float* p = element<float>(s->points, s->pointStride, i);
-        return V3{p[0], p[1], p[2]};
-    };
+    auto point = [&](std::size_t i) { return strandPoint(*s, i); };
     auto radius = [&](std::size_t i) {
-        double w = s->widths ? *element<float>(s->widths, s->widthStride, i) : 0.0;
-        return std::max(0.5 * w * o.widthScale, o.minRadius);
+        return std::max(0.5 * strandWidth(*s, i) * o.widthScale, o.minRadius);
     };
 
     // Bounds of what is exported.
-    V3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
-    auto grow = [&](V3 p) {
-        lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
-        hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
-    };
+    Bounds bounds;
     std::size_t exported = 0;
     for (std::size_t i = 0; i < s->strandCount; i += std::size_t(step)) {
         int64_t a = s->offsets[i], b = s->offsets[i + 1];
         if (a < 0 || b < a || std::size_t(b) > s->pointCount)
-            return fail(msg, msgSize, HM_PLUGIN_ERROR_INVALID_ARGUMENT,
-                        "strand offsets are inconsistent");
+            return setError(msg, msgSize, HM_PLUGIN_ERROR_INVALID_ARGUMENT,
+                            "strand offsets are inconsistent");
         for (int64_t k = a; k < b; ++k) {
-            V3 p = point(std::size_t(k));
-            if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-                return fail(msg, msgSize, HM_PLUGIN_ERROR_INVALID_ARGUMENT,
-                            "point " + std::to_string(k) + " is not finite");
-            grow(p);
+            Vec3 p = point(std::size_t(k));
+            if (!isFinite(p))
+                return setError(msg, msgSize, HM_PLUGIN_ERROR_INVALID_ARGUMENT,
+                                "point " + std::to_string(k) + " is not finite");
+            bounds.grow(p);
         }
         ++exported;
     }
     if (mesh)
-        for (std::size_t v = 0; v < mesh->vertexCount; ++v) {
-            const double* p = element<double>(mesh->positions, mesh->positionStride, v);
-            grow({p[0], p[1], p[2]});
-        }
-    if (!(lo.x <= hi.x)) lo = hi = {0, 0, 0};
+        for (std::size_t v = 0; v < mesh->vertexCount; ++v)
+            bounds.grow(meshPosition(*mesh, v));
+    if (bounds.empty()) bounds.lo = bounds.hi = {0, 0, 0};
+    const Vec3 lo = bounds.lo, hi = bounds.hi;
 
-    const std::string tmp = std::string(r->path) + ".tmp";
-    std::FILE* f = std::fopen(tmp.c_str(), "w");
-    if (!f)
-        return fail(msg, msgSize, HM_PLUGIN_ERROR_IO,
-                    std::string("cannot create ") + tmp + ": " + std::strerror(errno));
-    std::setvbuf(f, nullptr, _IOFBF, 1 << 20);
-    Out out(f);
+    AtomicWriter file;
+    if (!file.open(r->path)) return setError(msg, msgSize, HM_PLUGIN_ERROR_IO, file.error());
+    TextWriter out(file);
     auto abandon = [&](int code, const std::string& what) {
-        std::fclose(f);
-        std::remove(tmp.c_str());
-        return fail(msg, msgSize, code, what);
+        file.abandon();
+        return setError(msg, msgSize, code, what);
     };
 
     out.printf("// POV-Ray 3.7 %s written by the libhairmesh povray plugin: %zu of %zu strands.\n",
@@ -297,9 +229,9 @@ int exportPov(const HMExportRequest* r, char* msg, std::size_t msgSize)
         out.printf("#version 3.7;\nglobal_settings { assumed_gamma 1.0 }\n");
     }
     out.printf("#declare HM_Bounds_Min = ");
-    out.vec(lo);
+    vec(out, lo);
     out.printf(";\n#declare HM_Bounds_Max = ");
-    out.vec(hi);
+    vec(out, hi);
     out.printf(";\n#ifndef (HM_Hair_Texture)\n#declare HM_Hair_Texture = texture {\n"
                "    pigment { color rgb <%.4g,%.4g,%.4g> }\n"
                "    finish { ambient 0.08 diffuse 0.75 phong 0.5 phong_size 40 }\n}\n#end\n",
@@ -319,34 +251,34 @@ int exportPov(const HMExportRequest* r, char* msg, std::size_t msgSize)
             for (std::size_t k = a;; k += std::size_t(o.pointStep)) {
                 if (k >= b - 1) k = b - 1;
                 out.printf(", ");
-                out.vec(point(k));
+                vec(out, point(k));
                 out.printf(", %.5g", std::max(radius(k), 1e-7));
                 if (k == b - 1) break;
             }
             out.printf(" }\n");
         } else {
-            V3 p0 = point(a);
+            Vec3 p0 = point(a);
             double r0 = radius(a);
             if (r0 > 0) {
                 out.printf("  sphere { ");
-                out.vec(p0);
+                vec(out, p0);
                 out.printf(", %.5g }\n", r0);
             }
             for (std::size_t k = a + std::size_t(o.pointStep);; k += std::size_t(o.pointStep)) {
                 if (k >= b - 1) k = b - 1;
-                V3 p1 = point(k);
+                Vec3 p1 = point(k);
                 double r1 = radius(k);
-                V3 d = p1 - p0;
+                Vec3 d = p1 - p0;
                 // Zero-length segments make degenerate cones: skip them.
                 if (dot(d, d) > 0 && (r0 > 0 || r1 > 0)) {
                     out.printf("  cone { ");
-                    out.vec(p0);
+                    vec(out, p0);
                     out.printf(", %.5g, ", r0);
-                    out.vec(p1);
+                    vec(out, p1);
                     out.printf(", %.5g }", r1);
                     if (r1 > 0) {
                         out.printf(" sphere { ");
-                        out.vec(p1);
+                        vec(out, p1);
                         out.printf(", %.5g }", r1);
                     }
                     out.printf("\n");
@@ -369,9 +301,8 @@ int exportPov(const HMExportRequest* r, char* msg, std::size_t msgSize)
                    o.scalpColor.x, o.scalpColor.y, o.scalpColor.z);
         out.printf("#declare HM_Scalp = mesh2 {\n  vertex_vectors { %zu", mesh->vertexCount);
         for (std::size_t v = 0; v < mesh->vertexCount; ++v) {
-            const double* p = element<double>(mesh->positions, mesh->positionStride, v);
             out.printf(v % 4 ? ", " : ",\n    ");
-            out.vec({p[0], p[1], p[2]});
+            vec(out, meshPosition(*mesh, v));
         }
         out.printf(" }\n  face_indices { %zu", mesh->scalpTriangleCount);
         for (std::size_t t = 0; t < mesh->scalpTriangleCount; ++t) {
@@ -387,66 +318,48 @@ int exportPov(const HMExportRequest* r, char* msg, std::size_t msgSize)
 
     if (o.scene) {
         // Frame the bounding sphere of what was exported in the smaller of the two view angles.
-        V3 c = (lo + hi) * 0.5;
+        Vec3 c = (lo + hi) * 0.5;
         double radiusB = std::max(0.5 * std::sqrt(dot(hi - lo, hi - lo)), 1e-6);
         const double pi = 3.14159265358979323846;
         double hHalf = 0.5 * o.angle * pi / 180.0;
         double vHalf = std::atan(std::tan(hHalf) / o.aspect);
         double dist = radiusB / std::sin(std::min(hHalf, vHalf)) * 1.02;
         double az = o.azimuth * pi / 180.0, el = o.elevation * pi / 180.0;
-        V3 up = o.zUp ? V3{0, 0, 1} : V3{0, 1, 0};
+        Vec3 up = o.zUp ? Vec3{0, 0, 1} : Vec3{0, 1, 0};
         // Direction from the centre to the camera: +z (y up) or -y (z up) at azimuth 0.
-        V3 dir = o.zUp ? V3{std::sin(az) * std::cos(el), -std::cos(az) * std::cos(el), std::sin(el)}
-                       : V3{std::sin(az) * std::cos(el), std::sin(el), std::cos(az) * std::cos(el)};
-        V3 eye = c + dir * dist;
-        V3 side = normalize(cross(dir * -1.0, up)); // screen right in a right-handed view
+        const double cosEl = std::cos(el);
+        Vec3 dir = o.zUp ? Vec3{std::sin(az) * cosEl, -std::cos(az) * cosEl, std::sin(el)}
+                         : Vec3{std::sin(az) * cosEl, std::sin(el), std::cos(az) * cosEl};
+        Vec3 eye = c + dir * dist;
+        Vec3 side = normalize(cross(dir * -1.0, up)); // screen right in a right-handed view
         out.printf(
             "// Right-handed view: 'right -x*aspect' mirrors POV-Ray's left-handed default.\n");
         out.printf("camera {\n  perspective\n  location ");
-        out.vec(eye);
+        vec(out, eye);
         out.printf("\n  sky ");
-        out.vec(up);
+        vec(out, up);
         out.printf("\n  up y\n  right -x*%.7g\n  angle %.7g\n  look_at ", o.aspect, o.angle);
-        out.vec(c);
+        vec(out, c);
         out.printf("\n}\n");
         out.printf("light_source { ");
-        out.vec(eye + (up * 0.8 + side * 0.6) * dist);
+        vec(out, eye + (up * 0.8 + side * 0.6) * dist);
         out.printf(" color rgb <1,1,1> }\nlight_source { ");
-        out.vec(eye - side * (0.8 * dist));
+        vec(out, eye - side * (0.8 * dist));
         out.printf(" color rgb <0.35,0.35,0.4> shadowless }\n");
         out.printf("background { color rgb <%.4g,%.4g,%.4g> }\n", o.background.x, o.background.y,
                    o.background.z);
         out.printf("object { HM_Hair }\n");
         if (mesh) out.printf("object { HM_Scalp }\n");
     }
-    bool bad = out.failed();
-    if (std::fclose(f) != 0) bad = true;
-    if (bad) {
-        std::remove(tmp.c_str());
-        return fail(msg, msgSize, HM_PLUGIN_ERROR_IO,
-                    std::string("writing ") + tmp + " failed: " + std::strerror(errno));
-    }
-    if (std::rename(tmp.c_str(), r->path) != 0) {
-        int e = errno;
-        std::remove(tmp.c_str());
-        return fail(msg, msgSize, HM_PLUGIN_ERROR_IO,
-                    std::string("cannot rename to ") + r->path + ": " + std::strerror(e));
-    }
+    if (!out.flush()) return setError(msg, msgSize, HM_PLUGIN_ERROR_IO, out.error());
+    if (!file.commit()) return setError(msg, msgSize, HM_PLUGIN_ERROR_IO, file.error());
     return HM_PLUGIN_OK;
 }
 
 int exportFile(const HMExportRequest* r, char* msg, std::size_t msgSize)
 {
     // Nothing may unwind into the host.
-    try {
-        return exportPov(r, msg, msgSize);
-    } catch (const std::bad_alloc&) {
-        return fail(msg, msgSize, HM_PLUGIN_ERROR_OUT_OF_MEMORY, "out of memory");
-    } catch (const std::exception& e) {
-        return fail(msg, msgSize, HM_PLUGIN_ERROR_UNKNOWN, e.what());
-    } catch (...) {
-        return fail(msg, msgSize, HM_PLUGIN_ERROR_UNKNOWN, "unknown error");
-    }
+    return catchAll(msg, msgSize, [&] { return exportPov(r, msg, msgSize); });
 }
 
 int init(const HMPluginHost* host, char* msg, std::size_t size)

@@ -26,6 +26,7 @@ else()
     execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE}/tests/capi/sanitize -B ${dir} -G ${GENERATOR}
             -DCMAKE_BUILD_TYPE=Debug -DCMAKE_C_COMPILER=${C_COMPILER} -DCMAKE_CXX_COMPILER=${CXX_COMPILER}
             -DHAIRMESH_SOURCE=${SOURCE} -DHAIRMESH_LIBRARY=${LIBRARY} -DHAIRMESH_GENERATED_INCLUDE=${GENERATED_INCLUDE}
+            -DHAIRMESH_PLUGINS=${PLUGINS}
         RESULT_VARIABLE rc)
     set(fixtures ${dir}/fixtures)
     set(plugins ${dir}/plugins)

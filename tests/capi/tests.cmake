@@ -4,7 +4,7 @@
 # - plugin-loader fixtures (fixtures/fixture.c, one variant each) for test_capi_c and test_plugin;
 # - capi:sanitizers: test_capi_c again in a separate ASan+UBSan build (sanitize.cmake).
 set(HM_FIXTURE_DIR ${CMAKE_CURRENT_BINARY_DIR}/plugin-fixtures)
-set(HM_PLUGIN_DIR ${PROJECT_BINARY_DIR}/lib/hairmesh/plugins)
+set(HM_PLUGIN_DIR ${HAIRMESH_PLUGIN_OUTPUT_DIRECTORY})
 set(HM_FIXTURES good:a_good nosymbol:nosymbol abi:abi duplicate:dup initfail:initfail size:size)
 set(HM_FIXTURE_TARGETS)
 foreach(entry ${HM_FIXTURES})
@@ -30,10 +30,9 @@ if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
     target_compile_options(test_capi_c PRIVATE -Wall -Wextra -pedantic-errors -Werror)
 endif()
 target_link_libraries(test_capi_c PRIVATE hairmesh m)
-add_dependencies(test_capi_c ${HM_FIXTURE_TARGETS})
-if(TARGET hairmesh_povray)
-    add_dependencies(test_capi_c hairmesh_povray)
-endif()
+# The plugins of this build (the registry hairmesh_add_plugin() fills; the POV-Ray one today).
+get_property(HM_PLUGIN_TARGETS GLOBAL PROPERTY HAIRMESH_PLUGIN_TARGETS)
+add_dependencies(test_capi_c ${HM_FIXTURE_TARGETS} ${HM_PLUGIN_TARGETS})
 add_test(NAME capi:c_api
     COMMAND test_capi_c ${HAIRMESH_TEST_DATA} ${CMAKE_CURRENT_BINARY_DIR}/tmp ${HM_FIXTURE_DIR} ${HM_PLUGIN_DIR})
 set_tests_properties(capi:c_api PROPERTIES TIMEOUT 120)
@@ -47,10 +46,7 @@ foreach(t test_plugin test_povray)
     if(TARGET ${t})
         target_compile_definitions(${t} PRIVATE
             HM_FIXTURE_DIR="${HM_FIXTURE_DIR}" HM_PLUGIN_DIR="${HM_PLUGIN_DIR}" HM_POVRAY="/usr/bin/povray")
-        add_dependencies(${t} ${HM_FIXTURE_TARGETS})
-        if(TARGET hairmesh_povray)
-            add_dependencies(${t} hairmesh_povray)
-        endif()
+        add_dependencies(${t} ${HM_FIXTURE_TARGETS} ${HM_PLUGIN_TARGETS})
     endif()
 endforeach()
 
@@ -61,12 +57,23 @@ endforeach()
 # build does not register itself again (HAIRMESH_SANITIZE_INNER). Skip with HAIRMESH_SKIP_SANITIZE=1.
 option(HAIRMESH_SANITIZE_INNER "Inside the sanitizer test's own build" OFF)
 if(NOT HAIRMESH_SANITIZE_INNER AND CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+    # The small build compiles the registry's plugins again: "name=src,src|name=src" (no ';',
+    # which add_test would split).
+    set(HM_SANITIZE_PLUGINS "")
+    foreach(t ${HM_PLUGIN_TARGETS})
+        get_target_property(name ${t} OUTPUT_NAME)
+        get_target_property(sources ${t} HAIRMESH_PLUGIN_SOURCES)
+        string(REPLACE ";" "," sources "${sources}")
+        list(APPEND HM_SANITIZE_PLUGINS "${name}=${sources}")
+    endforeach()
+    string(REPLACE ";" "|" HM_SANITIZE_PLUGINS "${HM_SANITIZE_PLUGINS}")
     add_test(NAME capi:sanitizers
         COMMAND ${CMAKE_COMMAND}
             -DSOURCE=${PROJECT_SOURCE_DIR} -DBINARY=${PROJECT_BINARY_DIR}/capi-sanitize
             -DGENERATOR=${CMAKE_GENERATOR} -DC_COMPILER=${CMAKE_C_COMPILER} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
             -DLIBRARY=$<TARGET_FILE:hairmesh> -DGENERATED_INCLUDE=${PROJECT_BINARY_DIR}/libhairmesh/include
             -DDATA=${HAIRMESH_TEST_DATA} -DTMP=${CMAKE_CURRENT_BINARY_DIR}/tmp
+            -DPLUGINS=${HM_SANITIZE_PLUGINS}
             -P ${CMAKE_CURRENT_LIST_DIR}/sanitize.cmake)
     set_tests_properties(capi:sanitizers PROPERTIES TIMEOUT 1800)
 endif()

@@ -17,3 +17,8 @@ execute_process(COMMAND ${WORK}/build/consumer RESULT_VARIABLE r)
 if(r)
     message(FATAL_ERROR "the consumer failed: ${r}")
 endif()
+execute_process(COMMAND ${WORK}/build/consumer_c ${WORK}/build/plugins/xyz.so ${WORK}/points.xyz
+                RESULT_VARIABLE r)
+if(r)
+    message(FATAL_ERROR "the C consumer with its SDK plugin failed: ${r}")
+endif()

@@ -1,6 +1,6 @@
 # The small ASan + UBSan build of the capi:sanitizers test (see ../sanitize.cmake). It compiles the
 # C boundary instrumented: the C API (libhairmesh/capi), the plugin loader and built-in exporters
-# (libhairmesh/plugin), the POV-Ray plugin, the loader fixtures and tests/test_capi.c. They are
+# (libhairmesh/plugin), the bundled plugins, the loader fixtures and tests/test_capi.c. They are
 # linked into libhmcapi_asan.so, which the test loads before the regular libhairmesh.so, so its
 # hm* definitions win; the C++ core they call is the regular build (covered by its own tests, its
 # heap use still checked through ASan's malloc interposition).
@@ -27,10 +27,18 @@ target_compile_definitions(hmcapi_asan PRIVATE HAIRMESH_BUILDING HAIRMESH_INSTAL
 target_link_libraries(hmcapi_asan PRIVATE hairmesh_regular glm::glm ${CMAKE_DL_LIBS})
 set_target_properties(hmcapi_asan PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
+# The outer build's plugin registry (HAIRMESH_PLUGIN_TARGETS), as "name=src,src|name=src".
 set(PLUGIN_DIR ${CMAKE_BINARY_DIR}/plugins)
-add_library(povray MODULE ${SRC}/plugins/povray/povray.cpp)
-target_include_directories(povray PRIVATE ${SRC}/libhairmesh/include)
-set_target_properties(povray PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${PLUGIN_DIR})
+string(REPLACE "|" ";" plugins "${HAIRMESH_PLUGINS}")
+foreach(entry ${plugins})
+    string(REGEX REPLACE "=.*" "" name "${entry}")
+    string(REGEX REPLACE "^[^=]*=" "" sources "${entry}")
+    string(REPLACE "," ";" sources "${sources}")
+    add_library(plugin_${name} MODULE ${sources})
+    target_include_directories(plugin_${name} PRIVATE ${SRC}/libhairmesh/include)
+    set_target_properties(plugin_${name} PROPERTIES PREFIX "" OUTPUT_NAME ${name}
+        LIBRARY_OUTPUT_DIRECTORY ${PLUGIN_DIR})
+endforeach()
 
 set(FIXTURE_DIR ${CMAKE_BINARY_DIR}/fixtures)
 foreach(entry good:a_good nosymbol:nosymbol abi:abi duplicate:dup initfail:initfail size:size)
