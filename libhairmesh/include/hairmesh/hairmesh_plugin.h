@@ -22,9 +22,16 @@ extern "C" {
 #endif
 
 /* Bumped only when the descriptor or a view changes incompatibly. Fields are only ever appended
- * (with byteSize telling the host which are present), which does not change the version. */
+ * (with byteSize telling the host which are present), which does not change the version. The
+ * rules for growing this ABI: docs/plugins.md, "Growing the plugin ABI". */
 #define HM_PLUGIN_ABI_VERSION 1u
 #define HM_PLUGIN_ENTRY_SYMBOL "hmPluginEntry"
+
+/* Whether *ptr, a struct of type Type that starts with byteSize and was filled by the other side
+ * of the boundary, holds field. A field appended after a struct's first version is read only when
+ * this is true; otherwise the reader takes the field as absent (its zero / NULL meaning). */
+#define HM_PLUGIN_HAS_FIELD(ptr, Type, field)                                                      \
+    ((ptr)->byteSize >= offsetof(Type, field) + sizeof(((const Type*)0)->field))
 
 #if defined(_WIN32)
 #  define HM_PLUGIN_EXPORT __declspec(dllexport)
