@@ -18,6 +18,7 @@
 
 #include <climits>
 #include <stdlib.h>
+#include <sys/stat.h>
 
 using namespace hairmesh;
 
@@ -118,6 +119,28 @@ TEST_CASE("plugin registry: the built-in exporters come first and write what the
     // The process-wide registry used by exportFile() has them too.
     exportFile(tmp("plugin_global.hair"), &s, nullptr);
     CHECK(readHair(tmp("plugin_global.hair")).points == s.points);
+}
+
+TEST_CASE("plugin registry: a built-in exporter's failure keeps the library's code and message",
+          "[plugin]")
+{
+    HairMesh m;
+    Strands s = someStrands(&m);
+    PluginRegistry reg;
+    std::string dir = tmp("builtin_fifo.XXXXXX");
+    REQUIRE(mkdtemp(&dir[0]) != nullptr);
+    for (const char* name : {"/groom.hair", "/groom.hmesh"}) {
+        const std::string fifo = dir + name;
+        REQUIRE(mkfifo(fifo.c_str(), 0600) == 0);
+        try {
+            reg.exportFile(fifo, &s, &m, {});
+            FAIL("replaced a FIFO");
+        } catch (const Error& e) {
+            CHECK(e.code() == ErrorCode::Io);
+            CHECK(std::string(e.what()).find(fifo + ": refusing to replace it: it is a FIFO") !=
+                  std::string::npos);
+        }
+    }
 }
 
 TEST_CASE("plugin loader: each bad fixture is refused with a clear message, nothing registered",

@@ -3,42 +3,27 @@
 #include "plugin/plugin_internal.hpp"
 
 #include <hairmesh/io.hpp>
+#include <hairmesh/sdk/catch_all.hpp>
+#include <hairmesh/sdk/views.hpp>
 
-#include <cstdio>
 #include <cstring>
-#include <new>
 
 namespace hairmesh {
 namespace internal {
 
 namespace {
 
-int fail(char* message, std::size_t size, int code, const char* what)
-{
-    std::snprintf(message, size, "%s", what);
-    return code;
-}
-
-// Runs a writer, turning every exception into a status code and message.
+// Runs a writer through the plugin SDK's catch-all, the library's Error keeping its code.
 template <typename F> int guarded(char* message, std::size_t size, F&& f)
 {
-    try {
-        f();
-        return HM_PLUGIN_OK;
-    } catch (const Error& e) {
-        return fail(message, size, int(e.code()), e.what());
-    } catch (const std::bad_alloc&) {
-        return fail(message, size, HM_PLUGIN_ERROR_OUT_OF_MEMORY, "out of memory");
-    } catch (const std::exception& e) {
-        return fail(message, size, HM_PLUGIN_ERROR_UNKNOWN, e.what());
-    } catch (...) {
-        return fail(message, size, HM_PLUGIN_ERROR_UNKNOWN, "unknown error");
-    }
-}
-
-template <typename T> const T& at(const void* base, std::size_t stride, std::size_t i)
-{
-    return *reinterpret_cast<const T*>(static_cast<const char*>(base) + i * stride);
+    return sdk::catchAll(message, size, [&] {
+        try {
+            f();
+        } catch (const Error& e) {
+            throw sdk::Failure(int(e.code()), e.what());
+        }
+        return int(HM_PLUGIN_OK);
+    });
 }
 
 int exportHair(const HMExportRequest* r, char* message, std::size_t size)
@@ -50,9 +35,9 @@ int exportHair(const HMExportRequest* r, char* message, std::size_t size)
         s.points.resize(3 * v.pointCount);
         s.widths.resize(v.pointCount, 1.0f);
         for (std::size_t i = 0; i < v.pointCount; ++i) {
-            std::memcpy(&s.points[3 * i], &at<float>(v.points, v.pointStride, i),
+            std::memcpy(&s.points[3 * i], sdk::element<float>(v.points, v.pointStride, i),
                         3 * sizeof(float));
-            if (v.widths) s.widths[i] = at<float>(v.widths, v.widthStride, i);
+            if (v.widths) s.widths[i] = *sdk::element<float>(v.widths, v.widthStride, i);
         }
         writeHair(s, r->path);
     });
@@ -65,7 +50,7 @@ int exportNative(const HMExportRequest* r, char* message, std::size_t size)
         MeshDescriptor d;
         d.positions.resize(v.vertexCount);
         for (std::size_t i = 0; i < v.vertexCount; ++i) {
-            const double* p = &at<double>(v.positions, v.positionStride, i);
+            const double* p = sdk::element<double>(v.positions, v.positionStride, i);
             d.positions[i] = Vec3(p[0], p[1], p[2]);
         }
         d.parents.assign(v.parents, v.parents + v.vertexCount);
