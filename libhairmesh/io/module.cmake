@@ -2,4 +2,4 @@
 hairmesh_module(io
     SOURCES atomic_file.cpp obj.cpp native.cpp hairfile.cpp
     DEPENDS util geometry core strands
-    HEADERS io.hpp)
+    HEADERS io.hpp sdk/atomic_write.hpp)

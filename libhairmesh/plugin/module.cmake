@@ -2,7 +2,8 @@
 hairmesh_module(plugin
     SOURCES registry.cpp builtin.cpp
     DEPENDS util geometry core strands io
-    HEADERS plugins.hpp hairmesh_plugin.h
+    HEADERS plugins.hpp hairmesh_plugin.h plugin_sdk.hpp sdk/catch_all.hpp sdk/vec3.hpp
+            sdk/views.hpp
     LINK ${CMAKE_DL_LIBS})
 target_compile_definitions(hairmesh_plugin PRIVATE
     HAIRMESH_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/hairmesh/plugins")

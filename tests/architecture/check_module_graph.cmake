@@ -6,7 +6,8 @@
 #   hairmesh.hpp) counts as everything it includes; common.hpp and version.h are the base;
 # - the owner of a public header may only have it include what the owner may include;
 # - heavy dependencies (OpenSubdiv, OpenVDB, Embree, OpenEXR, pybind11) only where EXTERNAL
-#   allows them; plugins/ see only the C plugin SDK and the C API;
+#   allows them; plugins/ see only the plugin SDK (hairmesh_plugin.h, plugin_sdk.hpp and its
+#   header-only sdk/ helpers) and the C API;
 # - the declared graph has no cycle.
 # Every violation is printed; any makes the script fail.
 cmake_minimum_required(VERSION 3.20)
@@ -19,7 +20,8 @@ set(LIB ${ROOT}/libhairmesh)
 set(PUBLIC ${LIB}/include/hairmesh)
 
 # Owner of each public header.
-file(GLOB public_headers RELATIVE ${PUBLIC} ${PUBLIC}/*.h ${PUBLIC}/*.hpp ${PUBLIC}/*.h.in)
+file(GLOB public_headers RELATIVE ${PUBLIC} ${PUBLIC}/*.h ${PUBLIC}/*.hpp ${PUBLIC}/*.h.in
+     ${PUBLIC}/sdk/*.hpp)
 foreach(m ${HAIRMESH_MODULES})
     foreach(h ${HAIRMESH_MODULE_HEADERS_${m}})
         if(DEFINED OWNER_${h})
@@ -98,8 +100,8 @@ function(check_file m file)
         if(i MATCHES "^hairmesh/(.+)$")
             set(h ${CMAKE_MATCH_1})
             if(m STREQUAL "plugins")
-                if(NOT h MATCHES "\\.h$")
-                    list(APPEND errs "${rel}: a plugin includes the C++ header <${i}> (C SDK only)")
+                if(NOT h MATCHES "\\.h$" AND NOT h STREQUAL "plugin_sdk.hpp" AND NOT h MATCHES "^sdk/")
+                    list(APPEND errs "${rel}: a plugin includes the C++ header <${i}> (plugin SDK only)")
                 endif()
                 continue()
             endif()
