@@ -12,6 +12,7 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <stddef.h>
 #include <string.h>
 
 static int gFailures = 0;
@@ -157,6 +158,14 @@ static void badMesh(HMMesh m, HMError code)
     EXPECT_CODE(hmValidateMesh(m, &n), code);
     EXPECT_NULL(hmGetMeshViolation(m, 0), code);
     EXPECT_CODE(hmClassifyMeshVertices(m, classes, 4), code);
+    {
+        HMUnits u;
+        EXPECT_CODE(hmGetMeshUnits(m, &u), code);
+        EXPECT_CODE(hmSetMeshUnits(m, HM_UNITS_METRES), code);
+        EXPECT_CODE(hmGetMeshGroupCount(m, &n), code);
+        EXPECT_NULL(hmGetMeshGroupName(m, 0), code);
+        EXPECT_CODE(hmSetMeshGroups(m, NULL, 0, NULL, 0), code);
+    }
     EXPECT_CODE(hmExtrudeMeshFaces(m, NULL, 0, NULL, &e), code);
     CHECK(e == NULL);
     EXPECT_CODE(hmExtrudeMeshTips(m, NULL, NULL), code);
@@ -603,6 +612,75 @@ static void testMeshes(HMContext c)
         EXPECT_NULL(hmReadMeshObj(c, path, &o), HM_ERROR_INVALID_ARGUMENT);
         EXPECT_NULL(hmReadMeshObj(c, "/nonexistent.obj", NULL), HM_ERROR_IO);
         EXPECT_NULL(hmReadMeshObj(c, NULL, NULL), HM_ERROR_INVALID_ARGUMENT);
+    }
+    {
+        /* Units and groups: the OBJ's face groups, the caller's units, both saved and loaded. */
+        HMObjArguments o;
+        HMUnits u = HM_UNITS_NONE;
+        size_t groupCount = 0, n, stride;
+        const void* data;
+        const int32_t* ids;
+        const char* names[2] = {"left", "right"};
+        int32_t six[6] = {0, 1, -1, 1, 0, 0};
+        int32_t bad[1] = {2};
+        HMMesh head, back;
+        hmInitObjArguments(&o);
+        CHECK(o.units == HM_UNITS_NONE);
+        o.units = HM_UNITS_CENTIMETRES;
+        head = hmReadMeshObj(c, joinPath(path, sizeof(path), gData, "head.obj"), &o);
+        CHECK(head != NULL);
+        OK(hmGetMeshUnits(head, &u));
+        CHECK(u == HM_UNITS_CENTIMETRES);
+        OK(hmGetMeshGroupCount(head, &groupCount));
+        CHECK(groupCount == 2);
+        CHECK(strcmp(hmGetMeshGroupName(head, 0), "face") == 0);
+        CHECK(strcmp(hmGetMeshGroupName(head, 1), "scalp") == 0);
+        EXPECT_NULL(hmGetMeshGroupName(head, 2), HM_ERROR_INVALID_ARGUMENT);
+        OK(hmGetMeshBuffer(head, HM_MESH_BUFFER_BUNDLE_GROUPS, &data, &n, &stride));
+        hmInitMeshInfo(&info);
+        OK(hmGetMeshInfo(head, &info));
+        CHECK(n == info.bundleCount && stride == sizeof(int32_t));
+        ids = (const int32_t*)data;
+        CHECK(ids[0] >= 0 && ids[0] < 2);
+        OK(hmSaveMesh(head, joinPath(path, sizeof(path), gTmp, "c_groups.hmesh")));
+        back = hmLoadMesh(c, path);
+        CHECK(back != NULL);
+        OK(hmGetMeshUnits(back, &u));
+        CHECK(u == HM_UNITS_CENTIMETRES);
+        OK(hmGetMeshGroupCount(back, &groupCount));
+        CHECK(groupCount == 2);
+        OK(hmReleaseMesh(back));
+        OK(hmReleaseMesh(head));
+        /* A caller built against the struct before units: byteSize without the field. */
+        o.byteSize = offsetof(HMObjArguments, units);
+        o.units = (HMUnits)77;
+        head = hmReadMeshObj(c, joinPath(path, sizeof(path), gData, "head.obj"), &o);
+        CHECK(head != NULL);
+        OK(hmGetMeshUnits(head, &u));
+        CHECK(u == HM_UNITS_NONE);
+        OK(hmReleaseMesh(head));
+        o.byteSize = sizeof(o);
+        EXPECT_NULL(hmReadMeshObj(c, path, &o), HM_ERROR_INVALID_ARGUMENT);
+        /* Setting them on a column of 1 bundle, and refusals that change nothing. */
+        back = makeColumn(c);
+        EXPECT_CODE(hmSetMeshUnits(back, (HMUnits)9), HM_ERROR_INVALID_ARGUMENT);
+        OK(hmSetMeshUnits(back, HM_UNITS_INCHES));
+        OK(hmGetMeshUnits(back, &u));
+        CHECK(u == HM_UNITS_INCHES);
+        EXPECT_CODE(hmSetMeshGroups(back, names, 2, six, 6), HM_ERROR_INVALID_ARGUMENT);
+        EXPECT_CODE(hmSetMeshGroups(back, names, 2, bad, 1), HM_ERROR_INVALID_ARGUMENT);
+        EXPECT_CODE(hmSetMeshGroups(back, NULL, 2, six, 1), HM_ERROR_INVALID_ARGUMENT);
+        OK(hmGetMeshGroupCount(back, &groupCount));
+        CHECK(groupCount == 0);
+        OK(hmSetMeshGroups(back, names, 2, six + 1, 1));
+        OK(hmGetMeshGroupCount(back, &groupCount));
+        CHECK(groupCount == 2);
+        OK(hmGetMeshBuffer(back, HM_MESH_BUFFER_BUNDLE_GROUPS, &data, &n, &stride));
+        CHECK(n == 1 && ((const int32_t*)data)[0] == 1);
+        OK(hmSetMeshGroups(back, NULL, 0, NULL, 0));
+        OK(hmGetMeshGroupCount(back, &groupCount));
+        CHECK(groupCount == 0);
+        OK(hmReleaseMesh(back));
     }
 
     OK(hmRetainMesh(m));

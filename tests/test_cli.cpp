@@ -99,6 +99,20 @@ TEST_CASE("cli: new, info and validate", "[cli]")
     CHECK(i.out.find("valid:     yes") != std::string::npos);
     Run v = run("validate " + tmp("n.hmesh"));
     CHECK(v.status == 0);
+    CHECK(i.out.find("units:     none") != std::string::npos);
+    // --units is recorded, the OBJ's groups are kept, info lists both.
+    Run u = run("new " + data("head.obj") + " --units cm -o " + tmp("u.hmesh"));
+    REQUIRE(u.status == 0);
+    HairMesh um = loadMesh(tmp("u.hmesh"));
+    CHECK(um.units() == Units::Centimetres);
+    CHECK(um.groupNames() == std::vector<std::string>{"face", "scalp"});
+    Run ui = run("info " + tmp("u.hmesh"));
+    CHECK(ui.out.find("units:     cm") != std::string::npos);
+    CHECK(ui.out.find("scalp: 288 bundles") != std::string::npos);
+    CHECK(ui.out.find("face: 128 bundles") != std::string::npos);
+    Run bad = run("new " + data("head.obj") + " --units parsec -o " + tmp("bad_units.hmesh"));
+    CHECK(bad.status == 2);
+    CHECK(bad.err.find("unknown units 'parsec'") != std::string::npos);
 }
 
 TEST_CASE("cli: bad input exits non-zero with one line", "[cli]")

@@ -1,6 +1,7 @@
 // C API: meshes (construction, files, queries, validation, classification) and Face Extrude.
 #include "capi/handles.hpp"
 
+#include <cstddef>
 #include <cstring>
 
 using namespace hairmesh;
@@ -158,7 +159,14 @@ HM_API HMMesh hmReadMeshObj(HMContext context, const char* path, const HMObjArgu
     needString(path, "hmReadMeshObj: path");
     ObjOptions o;
     if (args) {
-        needArguments(args, sizeof(HMObjArguments), "hmReadMeshObj: args");
+        // The struct grew (units): callers built against the shorter one stay valid.
+        needArguments(args, offsetof(HMObjArguments, units), "hmReadMeshObj: args");
+        if (args->byteSize >= offsetof(HMObjArguments, units) + sizeof(HMUnits)) {
+            const int units = enumValue(args->units);
+            if (units < HM_UNITS_NONE || units > HM_UNITS_INCHES)
+                fail(HM_ERROR_INVALID_ARGUMENT, "hmReadMeshObj: unknown units " + std::to_string(units));
+            o.units = Units(units);
+        }
         if (args->groupCount > 65536)
             fail(HM_ERROR_INVALID_ARGUMENT, "hmReadMeshObj: groupCount is absurd");
         needArray(args->groups, args->groupCount, "hmReadMeshObj: groups");
@@ -275,6 +283,10 @@ HM_API HMError hmGetMeshBuffer(HMMesh mesh, HMMeshBuffer buffer, const void** da
         break;
     case HM_MESH_BUFFER_FACE_OFFSETS:
         setBuffer(data, count, stride, hm.faceOffsets().data(), hm.faceOffsets().size(),
+                  sizeof(int32_t));
+        break;
+    case HM_MESH_BUFFER_BUNDLE_GROUPS:
+        setBuffer(data, count, stride, hm.bundleGroups().data(), hm.bundleGroups().size(),
                   sizeof(int32_t));
         break;
     case HM_MESH_BUFFER_CORNER_OFFSETS:
@@ -398,6 +410,84 @@ HM_API HMError hmValidateMesh(HMMesh mesh, size_t* violationCount)
     needPointer(violationCount, "hmValidateMesh: violationCount");
     m->violations = m->mesh.validate();
     *violationCount = m->violations.size();
+    return HM_ERROR_NONE;
+    HM_CATCH_END
+    return HM_FAILED_CODE;
+}
+
+HM_API HMError hmGetMeshUnits(HMMesh mesh, HMUnits* units)
+{
+    HM_CATCH_BEGIN
+    Use<HMMeshTy> m(mesh, "hmGetMeshUnits: mesh");
+    HM_SET_CONTEXT(m->context);
+    needPointer(units, "hmGetMeshUnits: units");
+    *units = HMUnits(int(m->mesh.units()));
+    return HM_ERROR_NONE;
+    HM_CATCH_END
+    return HM_FAILED_CODE;
+}
+
+HM_API HMError hmSetMeshUnits(HMMesh mesh, HMUnits units)
+{
+    HM_CATCH_BEGIN
+    Use<HMMeshTy> m(mesh, "hmSetMeshUnits: mesh");
+    HM_SET_CONTEXT(m->context);
+    const int value = enumValue(units);
+    if (value < HM_UNITS_NONE || value > HM_UNITS_INCHES)
+        fail(HM_ERROR_INVALID_ARGUMENT, "hmSetMeshUnits: unknown units " + std::to_string(value));
+    m->mesh.setUnits(Units(value));
+    return HM_ERROR_NONE;
+    HM_CATCH_END
+    return HM_FAILED_CODE;
+}
+
+HM_API HMError hmGetMeshGroupCount(HMMesh mesh, size_t* count)
+{
+    HM_CATCH_BEGIN
+    Use<HMMeshTy> m(mesh, "hmGetMeshGroupCount: mesh");
+    HM_SET_CONTEXT(m->context);
+    needPointer(count, "hmGetMeshGroupCount: count");
+    *count = m->mesh.groupNames().size();
+    return HM_ERROR_NONE;
+    HM_CATCH_END
+    return HM_FAILED_CODE;
+}
+
+HM_API const char* hmGetMeshGroupName(HMMesh mesh, size_t index)
+{
+    HM_CATCH_BEGIN
+    Use<HMMeshTy> m(mesh, "hmGetMeshGroupName: mesh");
+    HM_SET_CONTEXT(m->context);
+    const std::vector<std::string>& names = m->mesh.groupNames();
+    if (index >= names.size())
+        fail(HM_ERROR_INVALID_ARGUMENT, "hmGetMeshGroupName: index " + std::to_string(index) +
+                                            " of " + std::to_string(names.size()) + " groups");
+    return names[index].c_str();
+    HM_CATCH_END
+    return nullptr;
+}
+
+HM_API HMError hmSetMeshGroups(HMMesh mesh, const char* const* names, size_t nameCount,
+                               const int32_t* bundleGroups, size_t bundleCount)
+{
+    HM_CATCH_BEGIN
+    Use<HMMeshTy> m(mesh, "hmSetMeshGroups: mesh");
+    HM_SET_CONTEXT(m->context);
+    if (nameCount > 65536) fail(HM_ERROR_INVALID_ARGUMENT, "hmSetMeshGroups: nameCount is absurd");
+    if (bundleCount != 0 && bundleCount != m->mesh.bundleCount())
+        fail(HM_ERROR_INVALID_ARGUMENT, "hmSetMeshGroups: " + std::to_string(bundleCount) +
+                                            " bundle groups for " +
+                                            std::to_string(m->mesh.bundleCount()) + " bundles");
+    needArray(names, nameCount, "hmSetMeshGroups: names");
+    needArray(bundleGroups, bundleCount, "hmSetMeshGroups: bundleGroups");
+    std::vector<std::string> n;
+    for (std::size_t i = 0; i < nameCount; ++i) {
+        if (!names[i])
+            fail(HM_ERROR_INVALID_ARGUMENT, "hmSetMeshGroups: name " + std::to_string(i) + " is NULL");
+        n.emplace_back(names[i]);
+    }
+    std::vector<int32_t> ids(bundleGroups, bundleGroups + bundleCount);
+    m->mesh.setGroups(std::move(n), std::move(ids));
     return HM_ERROR_NONE;
     HM_CATCH_END
     return HM_FAILED_CODE;

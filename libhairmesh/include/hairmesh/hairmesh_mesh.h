@@ -50,10 +50,22 @@ HM_API HMMesh hmNewMeshFromPolygons(HMContext context, const double* positions, 
                                     const int32_t* faceSizes, size_t faceCount,
                                     const int32_t* faceIndices, size_t indexCount);
 
+/* The length unit of a mesh's positions: metadata, never applied (mesh.hpp). */
+typedef enum HMUnits {
+    HM_UNITS_NONE = 0,
+    HM_UNITS_MILLIMETRES = 1,
+    HM_UNITS_CENTIMETRES = 2,
+    HM_UNITS_METRES = 3,
+    HM_UNITS_INCHES = 4
+} HMUnits;
+
 typedef struct HMObjArguments {
     size_t byteSize;
     const char* const* groups; /* faces of these 'g'/'o' groups only; NULL or 0: all */
     size_t groupCount;
+    /* Appended in 0.1 after groupCount (a caller's byteSize without it reads HM_UNITS_NONE):
+     * the unit of the file's coordinates, recorded on the mesh. */
+    HMUnits units;
 } HMObjArguments;
 
 HM_INLINE void hmInitObjArguments(HMObjArguments* a)
@@ -61,6 +73,7 @@ HM_INLINE void hmInitObjArguments(HMObjArguments* a)
     a->byteSize = sizeof(HMObjArguments);
     a->groups = NULL;
     a->groupCount = 0;
+    a->units = HM_UNITS_NONE;
 }
 
 /* A root-layer mesh from a polygon OBJ file (args may be NULL). */
@@ -101,7 +114,8 @@ typedef enum HMMeshBuffer {
     HM_MESH_BUFFER_BUNDLE_TIP = 4,     /* int32 per bundle */
     HM_MESH_BUFFER_CORNERS = 5,        /* int32, bundle by bundle, layer by layer */
     HM_MESH_BUFFER_FACE_OFFSETS = 6,   /* int32 per bundle + 1: face id = offset[b] + layer */
-    HM_MESH_BUFFER_CORNER_OFFSETS = 7  /* int64 per bundle + 1 */
+    HM_MESH_BUFFER_CORNER_OFFSETS = 7, /* int64 per bundle + 1 */
+    HM_MESH_BUFFER_BUNDLE_GROUPS = 8   /* int32 per bundle: group index or -1; count 0 without groups */
 } HMMeshBuffer;
 
 /* A read-only view without copy: element i is at (const char*)*data + i * *stride; count is the
@@ -113,6 +127,18 @@ HM_API HMError hmGetMeshBuffer(HMMesh mesh, HMMeshBuffer buffer, const void** da
  * packed). All or nothing: a NaN or infinity refuses the whole call. */
 HM_API HMError hmSetMeshPositions(HMMesh mesh, size_t first, size_t count, const double* xyz,
                                   size_t stride);
+
+/* Units and groups (mesh.hpp): kept by every operation, stored by hmSaveMesh. */
+HM_API HMError hmGetMeshUnits(HMMesh mesh, HMUnits* units);
+HM_API HMError hmSetMeshUnits(HMMesh mesh, HMUnits units);
+HM_API HMError hmGetMeshGroupCount(HMMesh mesh, size_t* count);
+/* The name of group index (valid until the groups change or the mesh is released); NULL on
+ * error. */
+HM_API const char* hmGetMeshGroupName(HMMesh mesh, size_t index);
+/* Replaces the groups: nameCount unique non-empty names, and bundleCount (= the mesh's bundle
+ * count) group indices or -1; nameCount and bundleCount both 0 remove them. All or nothing. */
+HM_API HMError hmSetMeshGroups(HMMesh mesh, const char* const* names, size_t nameCount,
+                               const int32_t* bundleGroups, size_t bundleCount);
 
 HM_API HMError hmGetMeshFace(HMMesh mesh, int32_t faceId, int32_t* bundle, int32_t* layer);
 HM_API HMError hmGetMeshFaceId(HMMesh mesh, int32_t bundle, int32_t layer, int32_t* faceId);
