@@ -62,16 +62,5 @@ if(NOT HAIRMESH_PREBUILT AND TARGET hairmesh_povray)
     add_dependencies(_hairmesh hairmesh_povray)
 endif()
 
-# Operations that landed after the foundation are bound when their module is in this checkout.
-set(HAIRMESH_PY_FEATURES "")
-foreach(feature topology subdiv solve style plugin)
-    if(EXISTS ${HAIRMESH_ROOT}/libhairmesh/${feature}/module.cmake)
-        string(TOUPPER ${feature} upper)
-        target_compile_definitions(_hairmesh PRIVATE HAIRMESH_PY_HAS_${upper}=1)
-        list(APPEND HAIRMESH_PY_FEATURES ${feature})
-    endif()
-endforeach()
-message(STATUS "hairmesh python: binding ${HAIRMESH_PY_FEATURES}")
-
 set_target_properties(_hairmesh PROPERTIES INSTALL_RPATH "$ORIGIN" BUILD_WITH_INSTALL_RPATH OFF)
 install(TARGETS _hairmesh LIBRARY DESTINATION hairmesh COMPONENT python)

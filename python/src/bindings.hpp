@@ -2,13 +2,16 @@
 // never dangle, progress callbacks that re-acquire the GIL, and busy guards for threads.
 #pragma once
 
-#include <hairmesh/hairmesh.hpp>
-#include <hairmesh/topology.hpp>
+#include <hairmesh/common.hpp>
+#include <hairmesh/mesh.hpp>
+#include <hairmesh/strands.hpp>
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cstring>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -160,6 +163,16 @@ template <typename Fn> auto editMesh(PyMesh& m, Fn&& fn) -> decltype(fn())
     return fn();
 }
 
+// Runs a topology operation on a mesh: exclusive use, GIL released, positions views settled.
+template <typename Fn> auto topologyEdit(PyMesh& s, const char* what, Fn&& fn) -> decltype(fn())
+{
+    WriteGuard g(s.busy, what);
+    return editMesh(s, [&] {
+        py::gil_scoped_release release;
+        return fn();
+    });
+}
+
 // The same for strands: every view is detached before fn and re-attached after it when the
 // arrays kept their sizes (re-synthesis, styles that do not cut), else left read-only.
 template <typename Fn> auto editStrands(PyStrands& s, Fn&& fn) -> decltype(fn())
@@ -209,17 +222,24 @@ template <typename T> py::array_t<T> copyArray(const T* data, std::size_t n)
     if (n) std::memcpy(a.mutable_data(), data, n * sizeof(T));
     return a;
 }
+inline py::array_t<int32_t> indexArray(const std::vector<int32_t>& v)
+{
+    return copyArray(v.data(), v.size());
+}
 std::vector<Vec3> toVec3List(py::handle obj, const char* what);
 std::vector<int32_t> toIndexList(py::handle obj, const char* what);
 std::string pathString(py::handle path);
 
-// Module parts.
-void bindErrors(py::module_& m);
-void bindViews(py::module_& m);
-void bindMesh(py::module_& m);
-void bindStrands(py::module_& m);
-void bindExtensions(py::module_& m); // operations that landed after the foundation
-void bindStyle(py::module_& m);
+// One part per library module (mesh.cpp, topology.cpp, ...), called by module.cpp in
+// dependency order; exportViews (bindings.cpp) binds hairmesh._Buffer.
+void exportViews(py::module_& m);
+void exportMesh(py::module_& m); // core, with the io module's mesh files
+void exportTopology(py::module_& m);
+void exportSubdiv(py::module_& m);
+void exportSolve(py::module_& m);
+void exportStrands(py::module_& m); // strands, with the io module's .hair files
+void exportStyle(py::module_& m);
+void exportPlugins(py::module_& m);
 // grow(), or growStyled() when style is not None (style.cpp converts it with the GIL held);
 // the returned function runs without the GIL.
 std::function<Strands()> prepareGrow(const HairMesh& mesh, const GrowOptions& options,

@@ -1,5 +1,9 @@
-// hairmesh.HairMesh: construction, files, queries, zero-copy positions, extrude, snapshots.
+// hairmesh.HairMesh, the core module's mesh with the io module's mesh files: construction,
+// files, copies, counts, zero-copy positions, queries, extrude and snapshots.
 #include "bindings.hpp"
+
+#include <hairmesh/io.hpp>
+#include <hairmesh/mesh.hpp>
 
 #include <cmath>
 #include <sstream>
@@ -8,6 +12,8 @@ namespace hairmesh {
 namespace python {
 
 namespace {
+
+using MeshClass = py::class_<PyMesh>;
 
 // A frozen copy of a mesh for undo (HairMesh.snapshot / restore).
 struct PySnapshot {
@@ -64,11 +70,6 @@ ExtrudeOptions extrudeOptions(const py::object& distance, const py::object& tran
     return o;
 }
 
-py::array_t<int32_t> indexArray(const std::vector<int32_t>& v)
-{
-    return copyArray(v.data(), v.size());
-}
-
 template <typename T> py::array constArray(Span<const T> s)
 {
     return readOnly(copyArray(s.data(), s.size()));
@@ -82,9 +83,8 @@ std::string describe(const HairMesh& m)
     return s.str();
 }
 
-} // namespace
-
-void bindMesh(py::module_& m)
+// VertexClass and ExtrudeResult: the values the core's queries and extrude return.
+void exportCoreValues(py::module_& m)
 {
     py::enum_<VertexClass>(m, "VertexClass", "Kind of a vertex in the volume (paper section 3.3).")
         .value("ROOT", VertexClass::Root, "on the root layer (the scalp)")
@@ -103,36 +103,11 @@ void bindMesh(py::module_& m)
             return "<hairmesh.ExtrudeResult: " + std::to_string(r.newFaces.size()) + " faces, " +
                    std::to_string(r.newVertices.size()) + " vertices>";
         });
+}
 
-    py::class_<EditResult>(
-        m, "EditResult",
-        "What a topology operation did: old-to-new index maps (-1 where removed) "
-        "so selections survive the edit, and what it created.")
-        .def_property_readonly(
-            "vertex_map", [](const EditResult& r) { return indexArray(r.vertexMap); },
-            "Old vertex id -> new id, -1 when removed (int32 array).")
-        .def_property_readonly(
-            "face_map", [](const EditResult& r) { return indexArray(r.faceMap); },
-            "Old face id -> new id, -1 when removed (int32 array).")
-        .def_property_readonly(
-            "new_vertices", [](const EditResult& r) { return indexArray(r.newVertices); },
-            "Vertices the operation created (int32 array).")
-        .def_property_readonly(
-            "new_faces", [](const EditResult& r) { return indexArray(r.newFaces); },
-            "Faces the operation created (int32 array).")
-        .def_property_readonly(
-            "vertex_origin", [](const EditResult& r) { return indexArray(r.vertexOrigin); },
-            "New vertex id -> the old id it came from, -1 when made from several (int32 array).")
-        .def_property_readonly(
-            "face_origin", [](const EditResult& r) { return indexArray(r.faceOrigin); },
-            "New face id -> the old id it came from, -1 when made from several (int32 array).")
-        .def_readonly("topology_revision", &EditResult::topologyRevision,
-                      "The mesh's topology revision after the edit.")
-        .def("__repr__", [](const EditResult& r) {
-            return "<hairmesh.EditResult: " + std::to_string(r.newVertices.size()) +
-                   " new vertices, " + std::to_string(r.newFaces.size()) + " new faces>";
-        });
-
+// Snapshot (undo) and Bundle (a copy of one bundle's faces).
+void exportSnapshotAndBundle(py::module_& m)
+{
     py::class_<PySnapshot>(m, "Snapshot",
                            "A frozen copy of a HairMesh (HairMesh.snapshot()) to hand back to "
                            "HairMesh.restore() for undo.")
@@ -166,43 +141,12 @@ void bindMesh(py::module_& m)
             return "<hairmesh.Bundle " + std::to_string(b.index) + ": arity " +
                    std::to_string(b.arity) + ", tip " + std::to_string(b.tip) + ">";
         });
+}
 
-    py::class_<PyMesh> cls(
-        m, "HairMesh",
-        "A hair mesh (Yuksel et al. 2009): polygon layers stacked on a scalp. "
-        "Vertices have a position, a layer and a parent on the previous layer; each "
-        "root face starts a bundle whose face on layer k+1 sits on its face on layer k.");
+// An empty mesh, a mesh from polygons or from plain arrays, and back to plain arrays.
+void defineConstruction(MeshClass& cls)
+{
     cls.def(py::init<>(), "An empty mesh.")
-        .def_static(
-            "from_obj",
-            [](py::object path, py::object group) {
-                std::string p = pathString(path);
-                ObjOptions o = objOptions(group);
-                py::gil_scoped_release release;
-                return wrap(readObj(p, o));
-            },
-            py::arg("path"), py::arg("group") = py::none(),
-            "A root-layer mesh from a polygon OBJ scalp. group: a group/object name, or a list of "
-            "them, whose faces form the root layer (None: every face). Raises IoError (OSError) "
-            "when the file cannot be read and ParseError (ValueError) naming the line when it is "
-            "malformed.")
-        .def_static(
-            "parse_obj",
-            [](const std::string& text, const std::string& name, py::object group) {
-                ObjOptions o = objOptions(group);
-                py::gil_scoped_release release;
-                return wrap(parseObj(text, name, o));
-            },
-            py::arg("text"), py::arg("name") = "<string>", py::arg("group") = py::none(),
-            "The same as from_obj, from OBJ text in memory (name is used in error messages).")
-        .def_static(
-            "load",
-            [](py::object path) {
-                std::string p = pathString(path);
-                py::gil_scoped_release release;
-                return wrap(loadMesh(p));
-            },
-            py::arg("path"), "Read a native .hmesh file (an exact round trip of save()).")
         .def_static(
             "from_polygons",
             [](py::object positions, py::object faceSizes, py::object faceIndices) {
@@ -230,11 +174,9 @@ void bindMesh(py::module_& m)
             py::arg("positions"), py::arg("parents"), py::arg("bundle_arity"),
             py::arg("bundle_tip"), py::arg("corners"),
             "A whole mesh from plain arrays (the inverse of to_arrays()): positions (V, 3), "
-            "parents "
-            "(V,; -1 on the root layer), bundle_arity and bundle_tip (one per bundle), corners "
-            "(bundle "
-            "by bundle, layer by layer, arity per face). Raises InvalidMeshError listing the "
-            "violations.")
+            "parents (V,; -1 on the root layer), bundle_arity and bundle_tip (one per bundle), "
+            "corners (bundle by bundle, layer by layer, arity per face). Raises InvalidMeshError "
+            "listing the violations.")
         .def(
             "to_arrays",
             [](PyMesh& s) {
@@ -253,7 +195,42 @@ void bindMesh(py::module_& m)
                 return out;
             },
             "The mesh as plain arrays (copies): a dict with positions, parents, bundle_arity, "
-            "bundle_tip and corners, the arguments of from_arrays().")
+            "bundle_tip and corners, the arguments of from_arrays().");
+}
+
+// The io module: OBJ scalps, the native .hmesh format as files, bytes and pickles.
+void defineFiles(MeshClass& cls)
+{
+    cls.def_static(
+           "from_obj",
+           [](py::object path, py::object group) {
+               std::string p = pathString(path);
+               ObjOptions o = objOptions(group);
+               py::gil_scoped_release release;
+               return wrap(readObj(p, o));
+           },
+           py::arg("path"), py::arg("group") = py::none(),
+           "A root-layer mesh from a polygon OBJ scalp. group: a group/object name, or a list of "
+           "them, whose faces form the root layer (None: every face). Raises IoError (OSError) "
+           "when the file cannot be read and ParseError (ValueError) naming the line when it is "
+           "malformed.")
+        .def_static(
+            "parse_obj",
+            [](const std::string& text, const std::string& name, py::object group) {
+                ObjOptions o = objOptions(group);
+                py::gil_scoped_release release;
+                return wrap(parseObj(text, name, o));
+            },
+            py::arg("text"), py::arg("name") = "<string>", py::arg("group") = py::none(),
+            "The same as from_obj, from OBJ text in memory (name is used in error messages).")
+        .def_static(
+            "load",
+            [](py::object path) {
+                std::string p = pathString(path);
+                py::gil_scoped_release release;
+                return wrap(loadMesh(p));
+            },
+            py::arg("path"), "Read a native .hmesh file (an exact round trip of save()).")
         .def(
             "save",
             [](PyMesh& s, py::object path) {
@@ -264,8 +241,7 @@ void bindMesh(py::module_& m)
             },
             py::arg("path"),
             "Write the native .hmesh format, atomically (a temporary file renamed over the "
-            "target). "
-            "An invalid mesh is refused with InvalidMeshError.")
+            "target). An invalid mesh is refused with InvalidMeshError.")
         .def(
             "encode",
             [](PyMesh& s) {
@@ -294,14 +270,19 @@ void bindMesh(py::module_& m)
                 std::string b = t[0].cast<py::bytes>();
                 return wrap(decodeMesh(reinterpret_cast<const unsigned char*>(b.data()), b.size(),
                                        "<pickle>"));
-            }))
-        .def(
-            "copy",
-            [](PyMesh& s) {
-                ReadGuard g(s.busy, "HairMesh.copy");
-                return wrap(HairMesh(s.mesh));
-            },
-            "A deep copy (its own memory).")
+            }));
+}
+
+// Deep copies, repr and equality (a mutable mesh: no __hash__).
+void defineCopiesAndComparison(MeshClass& cls)
+{
+    cls.def(
+           "copy",
+           [](PyMesh& s) {
+               ReadGuard g(s.busy, "HairMesh.copy");
+               return wrap(HairMesh(s.mesh));
+           },
+           "A deep copy (its own memory).")
         .def("__copy__",
              [](PyMesh& s) {
                  ReadGuard g(s.busy, "copy");
@@ -336,7 +317,11 @@ void bindMesh(py::module_& m)
                  return py::bool_(a.mesh != b.cast<PyMesh&>().mesh);
              })
         .attr("__hash__") = py::none(); // mutable: not hashable; use hash() for a digest
+}
 
+// Sizes, revisions and digests.
+void defineCounts(MeshClass& cls)
+{
     auto counted = [](std::size_t (HairMesh::*f)() const, const char* name) {
         return [f, name](PyMesh& s) {
             checkNotWriting(s.busy, name);
@@ -380,7 +365,11 @@ void bindMesh(py::module_& m)
                 return s.mesh.topologyHash();
             },
             "Hash of the topology only: parents, arities, tips, corners.");
+}
 
+// The zero-copy positions view and the per-vertex arrays (copies).
+void defineVertexArrays(MeshClass& cls)
+{
     cls.def_property(
         "positions",
         [](py::object self) {
@@ -450,32 +439,36 @@ void bindMesh(py::module_& m)
                     a.mutable_data()[i] = uint8_t(c[i]);
                 return a;
             },
-            "VertexClass value of each vertex as a uint8 array (0 root, 1 external, 2 internal).")
-        .def_property_readonly(
-            "bundles",
-            [](PyMesh& s) {
-                ReadGuard g(s.busy, "bundles");
-                py::list out;
-                for (std::size_t b = 0; b < s.mesh.bundleCount(); ++b) {
-                    PyBundle pb;
-                    pb.index = int32_t(b);
-                    pb.arity = s.mesh.bundleArity(pb.index);
-                    pb.tip = s.mesh.bundleTip(pb.index);
-                    pb.firstFace = s.mesh.faceId(pb.index, 0);
-                    pb.faces =
-                        py::array_t<int32_t>({py::ssize_t(pb.tip) + 1, py::ssize_t(pb.arity)});
-                    for (int32_t k = 0; k <= pb.tip; ++k) {
-                        auto f = s.mesh.bundleFace(pb.index, k);
-                        std::memcpy(pb.faces.mutable_data(k, 0), f.data(),
-                                    f.size() * sizeof(int32_t));
-                    }
-                    out.append(py::cast(std::move(pb)));
-                }
-                return out;
-            },
-            "Every bundle as a hairmesh.Bundle (its faces layer by layer as vertex indices, its "
-            "tip "
-            "layer); copies taken now.")
+            "VertexClass value of each vertex as a uint8 array (0 root, 1 external, 2 internal).");
+}
+
+// Every bundle as a Bundle copy.
+py::list bundleList(PyMesh& s)
+{
+    ReadGuard g(s.busy, "bundles");
+    py::list out;
+    for (std::size_t b = 0; b < s.mesh.bundleCount(); ++b) {
+        PyBundle pb;
+        pb.index = int32_t(b);
+        pb.arity = s.mesh.bundleArity(pb.index);
+        pb.tip = s.mesh.bundleTip(pb.index);
+        pb.firstFace = s.mesh.faceId(pb.index, 0);
+        pb.faces = py::array_t<int32_t>({py::ssize_t(pb.tip) + 1, py::ssize_t(pb.arity)});
+        for (int32_t k = 0; k <= pb.tip; ++k) {
+            auto f = s.mesh.bundleFace(pb.index, k);
+            std::memcpy(pb.faces.mutable_data(k, 0), f.data(), f.size() * sizeof(int32_t));
+        }
+        out.append(py::cast(std::move(pb)));
+    }
+    return out;
+}
+
+// Bundles, faces and validation.
+void defineQueries(MeshClass& cls)
+{
+    cls.def_property_readonly("bundles", &bundleList,
+                              "Every bundle as a hairmesh.Bundle (its faces layer by layer as "
+                              "vertex indices, its tip layer); copies taken now.")
         .def(
             "validate",
             [](PyMesh& s) {
@@ -551,7 +544,11 @@ void bindMesh(py::module_& m)
                 return indexArray(s.mesh.tipFaces());
             },
             "Face id of every bundle's tip face, in bundle order.");
+}
 
+// The core's own edits: Face Extrude (paper 3.2) and snapshots for undo.
+void defineEdits(MeshClass& cls)
+{
     cls.def(
            "extrude",
            [](PyMesh& s, py::object faces, py::object distance, py::object translation,
@@ -570,8 +567,7 @@ void bindMesh(py::module_& m)
            py::arg("connect_to_existing") = true,
            "Face Extrude (paper 3.2): a new face on top of each selected tip face (None: every tip "
            "face). New vertices go along the area-weighted vertex normal by distance (default "
-           "1.0), "
-           "or by a translation (3,), or to explicit positions (one row per new vertex, in "
+           "1.0), or by a translation (3,), or to explicit positions (one row per new vertex, in "
            "new_vertices order). Transactional: when refused (e.g. 'face 3 is not a tip face', "
            "InvalidOperationError) the mesh is unchanged. Returns an ExtrudeResult.")
         .def(
@@ -603,9 +599,27 @@ void bindMesh(py::module_& m)
             },
             py::arg("snapshot"),
             "Put a snapshot back (topology and positions). Views of positions stay attached when "
-            "the "
-            "snapshot has the mesh's current topology revision, else they are detached (see "
+            "the snapshot has the mesh's current topology revision, else they are detached (see "
             "positions).");
+}
+
+} // namespace
+
+void exportMesh(py::module_& m)
+{
+    exportCoreValues(m);
+    exportSnapshotAndBundle(m);
+    MeshClass cls(m, "HairMesh",
+                  "A hair mesh (Yuksel et al. 2009): polygon layers stacked on a scalp. "
+                  "Vertices have a position, a layer and a parent on the previous layer; each "
+                  "root face starts a bundle whose face on layer k+1 sits on its face on layer k.");
+    defineConstruction(cls);
+    defineFiles(cls);
+    defineCopiesAndComparison(cls);
+    defineCounts(cls);
+    defineVertexArrays(cls);
+    defineQueries(cls);
+    defineEdits(cls);
 }
 
 } // namespace python

@@ -1,5 +1,9 @@
-// hairmesh.Strands and HairMesh.grow: strands in CSR form with zero-copy numpy views.
+// The strands module: hairmesh.Strands (CSR form, zero-copy numpy views, the io module's .hair
+// files) and HairMesh.grow.
 #include "bindings.hpp"
+
+#include <hairmesh/io.hpp>
+#include <hairmesh/strands.hpp>
 
 #include <cmath>
 #include <sstream>
@@ -8,6 +12,8 @@ namespace hairmesh {
 namespace python {
 
 namespace {
+
+using StrandsClass = py::class_<PyStrands>;
 
 std::unique_ptr<PyStrands> wrap(Strands s)
 {
@@ -54,27 +60,10 @@ py::array vectorView(py::handle self, ViewSlot<T>& slot, std::vector<T>& v, int 
     return slot.view(self, v, py::dtype::of<T>(), shape, writable);
 }
 
-} // namespace
-
-void bindStrands(py::module_& m)
+// An empty set, strands from plain arrays, deep copies.
+void defineConstruction(StrandsClass& cls)
 {
-    py::class_<PyStrands> cls(
-        m, "Strands",
-        "Strands in CSR form (Blender's curves): the points of strand i are "
-        "points[offsets[i]:offsets[i+1]]. Grown strands carry their embedding "
-        "in the mesh (root face and weights), so resynthesize() re-traces them "
-        "after the mesh moved. Arrays are numpy views on the strands' own memory.");
     cls.def(py::init<>(), "No strands.")
-        .def_static(
-            "load",
-            [](py::object path) {
-                std::string p = pathString(path);
-                py::gil_scoped_release release;
-                return wrap(readHair(p));
-            },
-            py::arg("path"),
-            "Read Cem Yuksel's .hair file (points and thickness; no embedding). Raises IoError "
-            "(OSError) or ParseError (ValueError) with the reason.")
         .def_static(
             "from_arrays",
             [](py::object points, py::object offsets, py::object widths) {
@@ -119,6 +108,28 @@ void bindStrands(py::module_& m)
             "and increasing to P, widths (P,) as diameters (default 0.008). They have no embedding "
             "(export them; they cannot be re-synthesised or styled).")
         .def(
+            "copy",
+            [](PyStrands& s) {
+                ReadGuard g(s.busy, "Strands.copy");
+                return wrap(s.strands);
+            },
+            "A deep copy (its own memory).");
+}
+
+// The io module's .hair files.
+void defineFiles(StrandsClass& cls)
+{
+    cls.def_static(
+           "load",
+           [](py::object path) {
+               std::string p = pathString(path);
+               py::gil_scoped_release release;
+               return wrap(readHair(p));
+           },
+           py::arg("path"),
+           "Read Cem Yuksel's .hair file (points and thickness; no embedding). Raises IoError "
+           "(OSError) or ParseError (ValueError) with the reason.")
+        .def(
             "save",
             [](PyStrands& s, py::object path) {
                 std::string p = pathString(path);
@@ -127,10 +138,15 @@ void bindStrands(py::module_& m)
                 writeHair(s.strands, p);
             },
             py::arg("path"),
-            "Write Cem Yuksel's .hair format (points, widths as thickness), atomically.")
-        .def_property_readonly(
-            "strand_count", [](PyStrands& s) { return s.strands.strandCount(); },
-            "Number of strands.")
+            "Write Cem Yuksel's .hair format (points, widths as thickness), atomically.");
+}
+
+// Sizes, the embedding's mesh and the synthesis layout.
+void defineSummary(StrandsClass& cls)
+{
+    cls.def_property_readonly(
+           "strand_count", [](PyStrands& s) { return s.strands.strandCount(); },
+           "Number of strands.")
         .def_property_readonly(
             "point_count", [](PyStrands& s) { return s.strands.pointCount(); },
             "Number of points of all strands.")
@@ -144,14 +160,26 @@ void bindStrands(py::module_& m)
             "topology_hash", [](PyStrands& s) { return s.strands.topologyHash; },
             "HairMesh.topology_hash() of the mesh the embedding belongs to.")
         .def_property_readonly(
-            "points",
-            [](py::object self) {
-                PyStrands& s = self.cast<PyStrands&>();
-                checkNotWriting(s.busy, "Strands.points");
-                return vectorView(self, s.points, s.strands.points, 3, true);
-            },
-            "All points, strand by strand, root to tip: a (P, 3) float32 view on the strands' own "
-            "memory (no copy; writes go through; the view keeps the strands alive).")
+            "spline", [](PyStrands& s) { return splineName(s.strands.synthesis.spline); },
+            "Catmull-Rom parameterisation the strands were traced with.")
+        .def_property_readonly(
+            "samples_per_segment",
+            [](PyStrands& s) { return s.strands.synthesis.samplesPerSegment; },
+            "Points per layer span used when tracing.");
+}
+
+// The zero-copy numpy views of every array, and of one strand.
+void defineViews(StrandsClass& cls)
+{
+    cls.def_property_readonly(
+           "points",
+           [](py::object self) {
+               PyStrands& s = self.cast<PyStrands&>();
+               checkNotWriting(s.busy, "Strands.points");
+               return vectorView(self, s.points, s.strands.points, 3, true);
+           },
+           "All points, strand by strand, root to tip: a (P, 3) float32 view on the strands' own "
+           "memory (no copy; writes go through; the view keeps the strands alive).")
         .def_property_readonly(
             "widths",
             [](py::object self) {
@@ -216,13 +244,6 @@ void bindStrands(py::module_& m)
             },
             "Embedding: each strand's sampled root on its root face, a (N, 3) float64 read-only "
             "view.")
-        .def_property_readonly(
-            "spline", [](PyStrands& s) { return splineName(s.strands.synthesis.spline); },
-            "Catmull-Rom parameterisation the strands were traced with.")
-        .def_property_readonly(
-            "samples_per_segment",
-            [](PyStrands& s) { return s.strands.synthesis.samplesPerSegment; },
-            "Points per layer span used when tracing.")
         .def(
             "strand",
             [](py::object self, int64_t i) {
@@ -238,25 +259,30 @@ void bindStrands(py::module_& m)
                              py::none());
                 return py::array(all[sl]);
             },
-            py::arg("index"), "Points of one strand: a (n, 3) float32 view, root to tip.")
-        .def(
-            "resynthesize",
-            [](PyStrands& s, PyMesh& mesh, py::object progress) {
-                WriteGuard g(s.busy, "Strands.resynthesize");
-                ReadGuard mg(mesh.busy, "Strands.resynthesize");
-                Progress p(progress);
-                ProgressFn fn = p.fn();
-                // The library swaps in new arrays; keep views attached when the sizes match.
-                editStrands(
-                    s, [&] { withoutGil(p, [&] { resynthesize(s.strands, mesh.mesh, fn); }); });
-            },
-            py::arg("mesh"), py::arg("progress") = py::none(),
-            "Re-trace the strands through the mesh after its vertices moved (same topology), "
-            "without "
-            "resampling roots. Views of points/widths stay attached. The GIL is released; "
-            "progress(f) "
-            "is called with f in [0, 1] and cancels by returning False (the strands are then "
-            "unchanged). Raises InvalidArgumentError when the mesh's topology differs.")
+            py::arg("index"), "Points of one strand: a (n, 3) float32 view, root to tip.");
+}
+
+// Re-tracing through a moved mesh, and the layer points of the embedding.
+void defineSynthesis(StrandsClass& cls)
+{
+    cls.def(
+           "resynthesize",
+           [](PyStrands& s, PyMesh& mesh, py::object progress) {
+               WriteGuard g(s.busy, "Strands.resynthesize");
+               ReadGuard mg(mesh.busy, "Strands.resynthesize");
+               Progress p(progress);
+               ProgressFn fn = p.fn();
+               // The library swaps in new arrays; keep views attached when the sizes match.
+               editStrands(
+                   s, [&] { withoutGil(p, [&] { resynthesize(s.strands, mesh.mesh, fn); }); });
+           },
+           py::arg("mesh"), py::arg("progress") = py::none(),
+           "Re-trace the strands through the mesh after its vertices moved (same topology), "
+           "without "
+           "resampling roots. Views of points/widths stay attached. The GIL is released; "
+           "progress(f) "
+           "is called with f in [0, 1] and cancels by returning False (the strands are then "
+           "unchanged). Raises InvalidArgumentError when the mesh's topology differs.")
         .def(
             "layer_points",
             [](PyStrands& s, int64_t strand, PyMesh& mesh) {
@@ -272,16 +298,12 @@ void bindStrands(py::module_& m)
             },
             py::arg("strand"), py::arg("mesh"),
             "The points of one strand on the layers of its bundle (sum of w_i V_i^k): (tip + 1, 3) "
-            "float64.")
-        .def(
-            "copy",
-            [](PyStrands& s) {
-                ReadGuard g(s.busy, "Strands.copy");
-                return wrap(s.strands);
-            },
-            "A deep copy (its own memory).");
+            "float64.");
+}
 
-    py::class_<PyMesh> mesh = m.attr("HairMesh");
+// HairMesh.grow: roots sampled on the root faces, strands traced through the bundles (3.1).
+void defineGrow(py::class_<PyMesh>& mesh)
+{
     mesh.def(
         "grow",
         [](PyMesh& s, int64_t count, double density, uint64_t seed, int32_t samplesPerSegment,
@@ -319,6 +341,25 @@ void bindStrands(py::module_& m)
         "see hairmesh.Style (None: unstyled). The GIL is released; progress(f) gets f in [0, 1] "
         "and "
         "cancels by returning False (CancelledError). Bundles with tip layer 0 grow nothing.");
+}
+
+} // namespace
+
+void exportStrands(py::module_& m)
+{
+    StrandsClass cls(
+        m, "Strands",
+        "Strands in CSR form (Blender's curves): the points of strand i are "
+        "points[offsets[i]:offsets[i+1]]. Grown strands carry their embedding "
+        "in the mesh (root face and weights), so resynthesize() re-traces them "
+        "after the mesh moved. Arrays are numpy views on the strands' own memory.");
+    defineConstruction(cls);
+    defineFiles(cls);
+    defineSummary(cls);
+    defineViews(cls);
+    defineSynthesis(cls);
+    py::class_<PyMesh> mesh = m.attr("HairMesh");
+    defineGrow(mesh);
 }
 
 } // namespace python

@@ -1,15 +1,11 @@
-// Styling (paper 3.4): styles from JSON (docs/styling.md), styled growth. Compiled in full when
-// the style module is in the checkout (HAIRMESH_PY_HAS_STYLE).
+// The style module (paper 3.4): styles from JSON (docs/styling.md), styled growth.
 #include "bindings.hpp"
 
-#if HAIRMESH_PY_HAS_STYLE
 #include <hairmesh/style.hpp>
-#endif
 
 namespace hairmesh {
 namespace python {
 
-#if HAIRMESH_PY_HAS_STYLE
 namespace {
 
 // hairmesh.Style: a parsed style document (a style, hair groups, wisps or cylinders).
@@ -83,13 +79,8 @@ std::function<Strands()> prepareGrow(const HairMesh& mesh, const GrowOptions& op
     return [&mesh, options, doc] { return growWithDocument(mesh, *doc, options); };
 }
 
-void bindStyle(py::module_& m)
+void exportStyle(py::module_& m)
 {
-    py::tuple features = m.attr("features");
-    py::list list(features);
-    list.append("style");
-    m.attr("features") = py::tuple(list);
-
     py::class_<PyStyle>(m, "Style",
                         "A style document (docs/styling.md): a stack of styling operations (curl, "
                         "wave, frizz, noise, clump, length, twist, strays) in the strands' mesh "
@@ -171,18 +162,6 @@ void bindStyle(py::module_& m)
         "JSON text or path. Views stay attached when the point count is unchanged; a length "
         "operation changes it and detaches them. On error the strands are unchanged.");
 }
-#else
-std::function<Strands()> prepareGrow(const HairMesh& mesh, const GrowOptions& options,
-                                     const py::object& style)
-{
-    if (!style.is_none())
-        throw py::type_error(
-            "grow(style=...) needs the styling module, which this build does not have");
-    return [&mesh, options] { return grow(mesh, options); };
-}
-
-void bindStyle(py::module_&) {}
-#endif
 
 } // namespace python
 } // namespace hairmesh
