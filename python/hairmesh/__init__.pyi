@@ -1,6 +1,6 @@
 """Type stubs of the hairmesh package (the compiled hairmesh._hairmesh module re-exported).
 
-Names marked "feature X" exist when the library module X is in the build (see `features`).
+Names marked "feature X" are bound from the library module X; every build has all of them.
 """
 
 import os
@@ -19,7 +19,8 @@ version: str
 version_info: Tuple[int, int, int]
 """(major, minor, patch) of the library."""
 features: Tuple[str, ...]
-"""Library modules bound in this build: 'topology', 'subdiv', 'solve', 'plugin', 'style'."""
+"""Always ('topology', 'subdiv', 'solve', 'plugin', 'style'): every build binds every library
+module; the fixed tuple is kept for scripts that read it."""
 __version__: str
 
 def set_max_threads(count: int) -> None:

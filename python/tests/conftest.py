@@ -24,12 +24,3 @@ def scalp() -> hairmesh.HairMesh:
 def short_cut() -> hairmesh.HairMesh:
     """The bundled three-layer example mesh."""
     return hairmesh.HairMesh.load(DATA / "short_cut.hmesh")
-
-
-def needs(feature: str):
-    """Skip a test when the library module it exercises is not in this build."""
-    return pytest.mark.skipif(
-        feature not in hairmesh.features,
-        reason=f"the '{feature}' module has not landed in this build (hairmesh.features = "
-        f"{list(hairmesh.features)})",
-    )

@@ -6,19 +6,6 @@ from pathlib import Path
 
 import hairmesh
 
-# Names that exist only when a library module is in the build.
-GATED = {
-    "topology": {"remap_ids", "compose_edits", "HairMesh.face_extrude", "HairMesh.face_delete",
-                 "HairMesh.connected_layer_faces", "HairMesh.layer_insert", "HairMesh.layer_remove",
-                 "HairMesh.vertex_separate", "HairMesh.edge_separate", "HairMesh.vertex_weld",
-                 "HairMesh.vertex_weld_sets",
-                 "HairMesh.edge_weld", "HairMesh.face_divide", "HairMesh.edge_divide"},
-    "subdiv": {"SubdivideResult", "HairMesh.subdivide"},
-    "solve": {"SolveState", "SolveResult", "release_solver_cache", "HairMesh.solve",
-              "HairMesh.move_external", "HairMesh.internal_system"},
-    "plugin": {"plugins", "plugin_rejections", "plugin_folder", "load_plugin", "HairMesh.export"},
-    "style": {"Style", "Strands.apply_style"},
-}
 CONSTRUCTIBLE = {"HairMesh", "Strands", "Style"}
 TYPING_HELPERS = {"PathLike", "Progress", "IndexArray", "StyleSpec"}
 
@@ -51,9 +38,7 @@ def runtime_names():
                 if not member.startswith("_") or member in ("__len__", "__bool__"):
                     names.add(f"{name}.{member}")
     # Constructible classes (the others refuse construction from Python).
-    names.update({"HairMesh.__init__", "Strands.__init__", "HairMesh.__eq__"})
-    if "style" in hairmesh.features:
-        names.add("Style.__init__")
+    names.update({"HairMesh.__init__", "Strands.__init__", "HairMesh.__eq__", "Style.__init__"})
     return names
 
 
@@ -63,8 +48,7 @@ def test_stubs_cover_the_runtime():
 
 
 def test_stubs_name_nothing_absent():
-    absent = set().union(*(names for f, names in GATED.items() if f not in hairmesh.features))
-    extra = stub_names() - runtime_names() - absent - {"__version__", "Error.code"}
+    extra = stub_names() - runtime_names() - {"__version__", "Error.code"}
     extra = {n for n in extra if not n.split(".")[-1] in ("name", "value", "__int__", "__ne__", "__copy__",
                                                          "__deepcopy__")}
     assert not extra, f"stubs for names that do not exist: {sorted(extra)}"
@@ -93,6 +77,11 @@ def test_every_public_name_has_a_docstring():
                 elif not doc and member not in ("name", "value"):
                     undocumented.append(f"{name}.{member}")
     assert not undocumented, f"no docstring: {sorted(undocumented)}"
+
+
+def test_features_name_every_module():
+    # A fixed tuple kept for scripts that read it: every build binds every module.
+    assert hairmesh.features == ("topology", "subdiv", "solve", "plugin", "style")
 
 
 def test_version():

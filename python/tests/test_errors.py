@@ -174,8 +174,6 @@ def test_progress_cancel_and_callback_errors(short_cut):
 
 
 def test_cancelled_solve_moves_nothing(short_cut):
-    if "solve" not in hairmesh.features:
-        pytest.skip("the solver has not landed in this build")
     ext = short_cut.external_mask & (short_cut.vertex_layer > 0)
     short_cut.positions[ext, 1] -= 1.0
     digest = short_cut.hash()

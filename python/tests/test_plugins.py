@@ -5,10 +5,6 @@ import pytest
 
 import hairmesh
 
-from conftest import needs
-
-pytestmark = needs("plugin")
-
 
 def test_registry_lists_builtins():
     ids = {p["id"]: p for p in hairmesh.plugins()}

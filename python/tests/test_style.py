@@ -7,10 +7,6 @@ import pytest
 
 import hairmesh
 
-from conftest import needs
-
-pytestmark = needs("style")
-
 
 def arc_lengths(strands):
     pts = strands.points.astype(np.float64)

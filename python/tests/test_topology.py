@@ -6,8 +6,6 @@ import pytest
 
 import hairmesh
 
-from conftest import needs
-
 
 def grid(n=3, layers=2):
     """An n x n grid of unit quads in the xz plane, extruded `layers` times along +y."""
@@ -29,7 +27,6 @@ def assert_positions_follow_map(before, after, vertex_map):
     np.testing.assert_array_equal(after[vertex_map[kept]], before[kept])
 
 
-@needs("topology")
 def test_face_delete_removes_the_tip_prism():
     mesh = grid()
     before = mesh.positions.copy()
@@ -42,7 +39,6 @@ def test_face_delete_removes_the_tip_prism():
     assert r.face_map[tip] == -1 and r.topology_revision == mesh.topology_revision
 
 
-@needs("topology")
 def test_layer_insert_places_vertices_between_layers():
     mesh = grid(layers=2)
     old = mesh.to_arrays()
@@ -61,7 +57,6 @@ def test_layer_insert_places_vertices_between_layers():
         np.testing.assert_allclose(pos[w], expected, atol=1e-12)
 
 
-@needs("topology")
 def test_separate_then_weld_restores_the_sharing():
     mesh = grid(layers=2)
     count = mesh.vertex_count
@@ -88,7 +83,6 @@ def test_separate_then_weld_restores_the_sharing():
         np.testing.assert_array_equal(mesh.positions[mesh.face_corners(f)], corners[f])
 
 
-@needs("topology")
 def test_edge_divide_puts_the_vertex_on_the_edge():
     mesh = grid(layers=1)
     a, b = 0, 1
@@ -100,7 +94,6 @@ def test_edge_divide_puts_the_vertex_on_the_edge():
     np.testing.assert_allclose(mesh.positions[root_new[0]], pa + 0.3 * (pb - pa), atol=1e-12)
 
 
-@needs("topology")
 def test_face_divide_splits_a_bundle():
     mesh = grid(layers=1)
     bundles = mesh.bundle_count
@@ -109,7 +102,6 @@ def test_face_divide_splits_a_bundle():
     assert mesh.bundle_arity(0) == 3 and mesh.bundle_arity(bundles) == 3
 
 
-@needs("topology")
 def test_refused_operations_change_nothing():
     mesh = grid(layers=2)
     view = mesh.positions
@@ -131,7 +123,6 @@ def test_refused_operations_change_nothing():
     assert view.base.attached and view.flags.writeable
 
 
-@needs("topology")
 def test_remap_and_compose():
     mesh = grid(layers=2)
     first = mesh.face_delete([mesh.tip_faces()[0]])
@@ -142,7 +133,6 @@ def test_remap_and_compose():
     np.testing.assert_array_equal(ids, first.vertex_map[[0, 1, 2]])
 
 
-@needs("subdiv")
 def test_catmull_clark_face_points_are_face_centroids():
     mesh = grid(n=3, layers=1)
     corners = [mesh.bundle_face(b, 0) for b in range(mesh.bundle_count)]
@@ -160,7 +150,6 @@ def test_catmull_clark_face_points_are_face_centroids():
         assert np.min(np.linalg.norm(roots - c, axis=1)) < 1e-12
 
 
-@needs("subdiv")
 def test_subdivide_refusals():
     mesh = grid(layers=1)
     digest = mesh.hash()

@@ -76,8 +76,6 @@ def test_scripted_workflow(tmp_path):
     np.testing.assert_array_equal(mesh.positions[external, 1], pos[external, 1])
 
     # 4. Place the internal vertices.
-    if "solve" not in hairmesh.features:
-        pytest.skip("the solver (solve.hpp) has not landed in this build")
     grad_before = direction_energy_gradient(mesh)
     before_internal = pos[internal].copy()
     result = mesh.solve(tolerance=1e-10)
@@ -126,8 +124,8 @@ def test_scripted_workflow(tmp_path):
     np.testing.assert_array_equal(points, strands.points)
     np.testing.assert_array_equal(thickness, strands.widths)
 
-    if "plugin" not in hairmesh.features or not any(".pov" in p["extensions"] for p in hairmesh.plugins()):
-        pytest.skip("no .pov exporter in this build: " + "; ".join(getattr(hairmesh, "plugin_rejections", list)()))
+    if not any(".pov" in p["extensions"] for p in hairmesh.plugins()):
+        pytest.skip("the POV-Ray plugin was not found: " + "; ".join(hairmesh.plugin_rejections()))
     pov = tmp_path / "groom.pov"
     strands.export(pov, mesh=mesh, options={"max-strands": 500, "aspect": 4 / 3})
     text = pov.read_text()
