@@ -1,4 +1,5 @@
 // Face Extrude (paper 3.2): a new face on top of each selected tip face.
+#include "util/error.hpp"
 #include "core/mesh_data.hpp"
 
 #include <hairmesh/geometry.hpp>
@@ -30,10 +31,8 @@ ExtrudeResult HairMesh::extrude(Span<const int32_t> faceIds, const ExtrudeOption
     for (int32_t f : faceIds) {
         FaceRef r = face(f);  // throws on a bad id
         if (r.layer != m.tip[r.bundle])
-            throw Error(ErrorCode::InvalidOperation, "extrude: face " + std::to_string(f) +
-                        " is not a tip face (bundle " + std::to_string(r.bundle) + " continues to layer " +
-                        std::to_string(m.tip[r.bundle]) + ")");
-        if (selected[r.bundle]) throw Error(ErrorCode::InvalidArgument, "extrude: face " + std::to_string(f) + " is selected twice");
+            internal::throwError(ErrorCode::InvalidOperation, "extrude: face ", f, " is not a tip face (bundle ", r.bundle, " continues to layer ", m.tip[r.bundle], ")");
+        if (selected[r.bundle]) internal::throwError(ErrorCode::InvalidArgument, "extrude: face ", f, " is selected twice");
         selected[r.bundle] = 1;
         bundles.push_back(r.bundle);
     }
@@ -86,8 +85,7 @@ ExtrudeResult HairMesh::extrude(Span<const int32_t> faceIds, const ExtrudeOption
         for (std::size_t i = 0; i < newCount; ++i) {
             double len = glm::length(normalSum[i]);
             if (!(len > 0.0))
-                throw Error(ErrorCode::InvalidOperation, "extrude: the faces around vertex " +
-                            std::to_string(d->parent[V + i]) + " have no defined normal (degenerate faces)");
+                internal::throwError(ErrorCode::InvalidOperation, "extrude: the faces around vertex ", d->parent[V + i], " have no defined normal (degenerate faces)");
             d->positions[V + i] += normalSum[i] * (opt.distance / len);
         }
         break;
@@ -97,11 +95,10 @@ ExtrudeResult HairMesh::extrude(Span<const int32_t> faceIds, const ExtrudeOption
         break;
     case ExtrudeOptions::Mode::Explicit:
         if (opt.positions.size() != newCount)
-            throw Error(ErrorCode::InvalidArgument, "extrude: " + std::to_string(opt.positions.size()) +
-                        " explicit positions given for " + std::to_string(newCount) + " new vertices");
+            internal::throwError(ErrorCode::InvalidArgument, "extrude: ", opt.positions.size(), " explicit positions given for ", newCount, " new vertices");
         for (std::size_t i = 0; i < newCount; ++i) {
             if (!finite3(opt.positions[i]))
-                throw Error(ErrorCode::InvalidArgument, "extrude: explicit position " + std::to_string(i) + " is not finite");
+                internal::throwError(ErrorCode::InvalidArgument, "extrude: explicit position ", i, " is not finite");
             d->positions[V + i] = opt.positions[i];
         }
         break;

@@ -1,3 +1,4 @@
+#include "util/error.hpp"
 #include "core/mesh_data.hpp"
 
 #include <algorithm>
@@ -121,8 +122,7 @@ HairMesh HairMesh::fromDescriptor(const MeshDescriptor& desc)
 {
     auto d = std::make_unique<MeshData>();
     if (desc.parents.size() != desc.positions.size())
-        throw Error(ErrorCode::InvalidArgument, "descriptor: " + std::to_string(desc.parents.size()) +
-                    " parents for " + std::to_string(desc.positions.size()) + " vertices");
+        internal::throwError(ErrorCode::InvalidArgument, "descriptor: ", desc.parents.size(), " parents for ", desc.positions.size(), " vertices");
     if (desc.bundleArity.size() != desc.bundleTip.size())
         throw Error(ErrorCode::InvalidArgument, "descriptor: bundle arity and tip arrays differ in length");
     if (desc.positions.size() > size_t(INT32_MAX) || desc.corners.size() > size_t(INT32_MAX) * 8)
@@ -130,21 +130,18 @@ HairMesh HairMesh::fromDescriptor(const MeshDescriptor& desc)
     int64_t need = 0;
     for (std::size_t b = 0; b < desc.bundleArity.size(); ++b) {
         if (desc.bundleArity[b] < 3)
-            throw Error(ErrorCode::InvalidMesh, "bundle " + std::to_string(b) + " has arity " +
-                        std::to_string(desc.bundleArity[b]) + " (a face needs at least 3 corners)");
+            internal::throwError(ErrorCode::InvalidMesh, "bundle ", b, " has arity ", desc.bundleArity[b], " (a face needs at least 3 corners)");
         if (desc.bundleTip[b] < 0)
-            throw Error(ErrorCode::InvalidMesh, "bundle " + std::to_string(b) + " has a negative tip layer");
+            internal::throwError(ErrorCode::InvalidMesh, "bundle ", b, " has a negative tip layer");
         need += int64_t(desc.bundleArity[b]) * (int64_t(desc.bundleTip[b]) + 1);
     }
     if (need != int64_t(desc.corners.size()))
-        throw Error(ErrorCode::InvalidMesh, "descriptor: bundles need " + std::to_string(need) +
-                    " corners but " + std::to_string(desc.corners.size()) + " are given");
+        internal::throwError(ErrorCode::InvalidMesh, "descriptor: bundles need ", need, " corners but ", desc.corners.size(), " are given");
     const std::string groups = internal::groupsError(desc.groupNames, desc.bundleGroups,
                                                      desc.bundleArity.size());
     if (!groups.empty()) throw Error(ErrorCode::InvalidArgument, "descriptor: " + groups);
     if (int(desc.units) < int(Units::None) || int(desc.units) > int(Units::Inches))
-        throw Error(ErrorCode::InvalidArgument,
-                    "descriptor: unknown units " + std::to_string(int(desc.units)));
+        internal::throwError(ErrorCode::InvalidArgument, "descriptor: unknown units ", int(desc.units));
     d->positions = desc.positions;
     d->parent = desc.parents;
     d->groupNames = desc.groupNames;
@@ -171,16 +168,15 @@ HairMesh HairMesh::fromPolygons(Span<const Vec3> positions, Span<const int32_t> 
     MeshDescriptor desc;
     std::size_t total = 0;
     for (int32_t s : faceSizes) {
-        if (s < 3) throw Error(ErrorCode::InvalidArgument, "a face has " + std::to_string(s) + " corners (at least 3 needed)");
+        if (s < 3) internal::throwError(ErrorCode::InvalidArgument, "a face has ", s, " corners (at least 3 needed)");
         total += std::size_t(s);
     }
     if (total != faceIndices.size())
-        throw Error(ErrorCode::InvalidArgument, "face sizes sum to " + std::to_string(total) +
-                    " but " + std::to_string(faceIndices.size()) + " indices are given");
+        internal::throwError(ErrorCode::InvalidArgument, "face sizes sum to ", total, " but ", faceIndices.size(), " indices are given");
     std::vector<uint8_t> used(positions.size(), 0);
     for (int32_t i : faceIndices) {
         if (i < 0 || std::size_t(i) >= positions.size())
-            throw Error(ErrorCode::InvalidArgument, "face index " + std::to_string(i) + " is out of range");
+            internal::throwError(ErrorCode::InvalidArgument, "face index ", i, " is out of range");
         used[i] = 1;
     }
     // Used vertices keep their input order.
@@ -212,7 +208,7 @@ Units HairMesh::units() const { return mUnits; }
 void HairMesh::setUnits(Units units)
 {
     if (int(units) < int(Units::None) || int(units) > int(Units::Inches))
-        throw Error(ErrorCode::InvalidArgument, "setUnits: unknown units " + std::to_string(int(units)));
+        internal::throwError(ErrorCode::InvalidArgument, "setUnits: unknown units ", int(units));
     mUnits = units;
 }
 const std::vector<std::string>& HairMesh::groupNames() const { return mData->groupNames; }
@@ -232,8 +228,7 @@ std::vector<int32_t> HairMesh::groupBundles(const std::string& name) const
     const auto& names = mData->groupNames;
     const auto it = std::find(names.begin(), names.end(), name);
     if (it == names.end())
-        throw Error(ErrorCode::InvalidArgument, "no group named '" + name + "' (the mesh has " +
-                                                    std::to_string(names.size()) + " groups)");
+        internal::throwError(ErrorCode::InvalidArgument, "no group named '", name, "' (the mesh has ", names.size(), " groups)");
     const int32_t g = int32_t(it - names.begin());
     std::vector<int32_t> out;
     for (std::size_t b = 0; b < mData->bundleGroup.size(); ++b)
@@ -344,9 +339,7 @@ void HairMesh::tagPositionsChanged() { mPositionsRevision = nextRevision(); }
 void HairMesh::swapPositions(std::vector<Vec3>& positions)
 {
     if (positions.size() != mData->positions.size())
-        throw Error(ErrorCode::InvalidArgument,
-                    "swapPositions: " + std::to_string(positions.size()) + " positions for " +
-                        std::to_string(mData->positions.size()) + " vertices");
+        internal::throwError(ErrorCode::InvalidArgument, "swapPositions: ", positions.size(), " positions for ", mData->positions.size(), " vertices");
     mData->positions.swap(positions);
     mPositionsRevision = nextRevision();
 }
@@ -367,14 +360,12 @@ Span<const int32_t> HairMesh::vertexParents() const { return {mData->parent.data
 static void checkVertex(const MeshData& d, int32_t v)
 {
     if (v < 0 || std::size_t(v) >= d.positions.size())
-        throw Error(ErrorCode::InvalidArgument, "vertex " + std::to_string(v) + " does not exist (the mesh has " +
-                    std::to_string(d.positions.size()) + " vertices)");
+        internal::throwError(ErrorCode::InvalidArgument, "vertex ", v, " does not exist (the mesh has ", d.positions.size(), " vertices)");
 }
 static void checkBundle(const MeshData& d, int32_t b)
 {
     if (b < 0 || std::size_t(b) >= d.arity.size())
-        throw Error(ErrorCode::InvalidArgument, "bundle " + std::to_string(b) + " does not exist (the mesh has " +
-                    std::to_string(d.arity.size()) + " bundles)");
+        internal::throwError(ErrorCode::InvalidArgument, "bundle ", b, " does not exist (the mesh has ", d.arity.size(), " bundles)");
 }
 
 int32_t HairMesh::rootVertex(int32_t v) const
@@ -391,8 +382,7 @@ Span<const int32_t> HairMesh::bundleFace(int32_t b, int32_t k) const
 {
     checkBundle(*mData, b);
     if (k < 0 || k > mData->tip[b])
-        throw Error(ErrorCode::InvalidArgument, "bundle " + std::to_string(b) + " has no face on layer " +
-                    std::to_string(k) + " (its tip layer is " + std::to_string(mData->tip[b]) + ")");
+        internal::throwError(ErrorCode::InvalidArgument, "bundle ", b, " has no face on layer ", k, " (its tip layer is ", mData->tip[b], ")");
     return {mData->face(b, k), std::size_t(mData->arity[b])};
 }
 int32_t HairMesh::faceId(int32_t b, int32_t k) const
@@ -404,8 +394,7 @@ FaceRef HairMesh::face(int32_t f) const
 {
     const auto& off = mData->faceOffset;
     if (f < 0 || f >= off.back())
-        throw Error(ErrorCode::InvalidArgument, "face " + std::to_string(f) + " does not exist (the mesh has " +
-                    std::to_string(off.back()) + " faces)");
+        internal::throwError(ErrorCode::InvalidArgument, "face ", f, " does not exist (the mesh has ", off.back(), " faces)");
     auto it = std::upper_bound(off.begin(), off.end(), f);
     int32_t b = int32_t(it - off.begin()) - 1;
     return {b, f - off[b]};

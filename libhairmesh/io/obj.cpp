@@ -1,4 +1,5 @@
 // Scalp OBJ reader: positions and polygon faces; groups select the scalp region.
+#include "util/error.hpp"
 #include "io/atomic_file.hpp"
 
 #include <hairmesh/io.hpp>
@@ -21,7 +22,7 @@ struct ObjParser {
 
     [[noreturn]] void fail(const std::string& what) const
     {
-        throw Error(ErrorCode::Parse, name + ":" + std::to_string(line) + ": " + what);
+        internal::throwError(ErrorCode::Parse, name, ":", line, ": ", what);
     }
 
     static bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }

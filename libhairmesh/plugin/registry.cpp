@@ -1,5 +1,6 @@
 // The exporter registry: loading plugins with dlopen, checking their descriptors, choosing one by
 // id or extension, and calling it with plain data views of the strands and mesh.
+#include "util/error.hpp"
 #include "plugin/plugin_internal.hpp"
 
 #include <hairmesh/geometry.hpp>
@@ -367,8 +368,7 @@ void checkStrands(const Strands& s)
                     "export: the strand offsets and points are inconsistent");
     for (std::size_t i = 0; i < N; ++i)
         if (s.offsets[i + 1] < s.offsets[i])
-            throw Error(ErrorCode::InvalidArgument,
-                        "export: strand offsets decrease at strand " + std::to_string(i));
+            internal::throwError(ErrorCode::InvalidArgument, "export: strand offsets decrease at strand ", i);
     if (!s.widths.empty() && s.widths.size() != P)
         throw Error(ErrorCode::InvalidArgument, "export: widths are not one per point");
     if (!s.bundleIds.empty() && s.bundleIds.size() != N)

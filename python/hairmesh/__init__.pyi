@@ -256,10 +256,10 @@ class HairMesh:
     def __init__(self) -> None:
         """An empty mesh."""
     @staticmethod
-    def from_obj(path: PathLike, group: Union[None, str, Sequence[str]] = None) -> "HairMesh":
-        """A root-layer mesh from a polygon OBJ scalp (faces of `group`, or all)."""
+    def from_obj(path: PathLike, group: Union[None, str, Sequence[str]] = None, units: str = "none") -> "HairMesh":
+        """A root-layer mesh from a polygon OBJ scalp (faces of `group`, or all); `units` is recorded, the 'g' groups kept."""
     @staticmethod
-    def parse_obj(text: str, name: str = "<string>", group: Union[None, str, Sequence[str]] = None) -> "HairMesh":
+    def parse_obj(text: str, name: str = "<string>", group: Union[None, str, Sequence[str]] = None, units: str = "none") -> "HairMesh":
         """The same from OBJ text in memory."""
     @staticmethod
     def load(path: PathLike) -> "HairMesh":
@@ -307,6 +307,29 @@ class HairMesh:
     @property
     def topology_revision(self) -> int:
         """Changes whenever the topology changes."""
+    @property
+    def units(self) -> str:
+        """'none', 'mm', 'cm', 'm' or 'in': metadata, never applied."""
+    @units.setter
+    def units(self, value: str) -> None: ...
+    @property
+    def metres_per_unit(self) -> float:
+        """Metres per mesh unit; 0 when units is 'none'."""
+    @property
+    def group_names(self) -> List[str]:
+        """Names of the groups of root faces."""
+    @property
+    def bundle_groups(self) -> "np.ndarray":
+        """Per bundle, an index into group_names or -1 (int32 copy)."""
+    def set_groups(self, names: Sequence[str], bundle_groups: IndexArray) -> None:
+        """Replace the groups (all or nothing)."""
+    def group_bundles(self, name: str) -> "np.ndarray":
+        """The bundles of one group, ascending."""
+    @property
+    def positions_revision(self) -> int:
+        """Changes whenever the positions may have changed."""
+    def tag_positions_changed(self) -> None:
+        """Bump positions_revision after writing through a view."""
     def hash(self) -> int:
         """Hash of the topology and the exact positions."""
     def topology_hash(self) -> int:

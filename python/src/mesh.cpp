@@ -34,9 +34,19 @@ std::unique_ptr<PyMesh> wrap(HairMesh m)
     return std::make_unique<PyMesh>(std::move(m));
 }
 
-ObjOptions objOptions(const py::object& group)
+Units unitsOf(const std::string& name)
+{
+    try {
+        return parseUnits(name);
+    } catch (const Error& e) {
+        throw py::value_error(e.what());
+    }
+}
+
+ObjOptions objOptions(const py::object& group, const std::string& units = "none")
 {
     ObjOptions o;
+    o.units = unitsOf(units);
     if (group.is_none()) return o;
     if (py::isinstance<py::str>(group)) {
         o.groups.push_back(group.cast<std::string>());
@@ -203,25 +213,29 @@ void defineFiles(MeshClass& cls)
 {
     cls.def_static(
            "from_obj",
-           [](py::object path, py::object group) {
+           [](py::object path, py::object group, const std::string& units) {
                std::string p = pathString(path);
-               ObjOptions o = objOptions(group);
+               ObjOptions o = objOptions(group, units);
                py::gil_scoped_release release;
                return wrap(readObj(p, o));
            },
-           py::arg("path"), py::arg("group") = py::none(),
+           py::arg("path"), py::arg("group") = py::none(), py::arg("units") = "none",
            "A root-layer mesh from a polygon OBJ scalp. group: a group/object name, or a list of "
-           "them, whose faces form the root layer (None: every face). Raises IoError (OSError) "
+           "them, whose faces form the root layer (None: every face). units: the unit of the "
+           "file's coordinates ('none', 'mm', 'cm', 'm', 'in'), recorded on the mesh, never "
+           "applied. The faces' 'g' groups become the mesh's groups. Raises IoError (OSError) "
            "when the file cannot be read and ParseError (ValueError) naming the line when it is "
            "malformed.")
         .def_static(
             "parse_obj",
-            [](const std::string& text, const std::string& name, py::object group) {
-                ObjOptions o = objOptions(group);
+            [](const std::string& text, const std::string& name, py::object group,
+               const std::string& units) {
+                ObjOptions o = objOptions(group, units);
                 py::gil_scoped_release release;
                 return wrap(parseObj(text, name, o));
             },
             py::arg("text"), py::arg("name") = "<string>", py::arg("group") = py::none(),
+            py::arg("units") = "none",
             "The same as from_obj, from OBJ text in memory (name is used in error messages).")
         .def_static(
             "load",
@@ -365,6 +379,70 @@ void defineCounts(MeshClass& cls)
                 return s.mesh.topologyHash();
             },
             "Hash of the topology only: parents, arities, tips, corners.");
+}
+
+// Units and groups: metadata every operation keeps (mesh.hpp).
+void defineMetadata(MeshClass& cls)
+{
+    cls.def_property(
+           "units",
+           [](PyMesh& s) {
+               checkNotWriting(s.busy, "units");
+               return std::string(unitsName(s.mesh.units()));
+           },
+           [](PyMesh& s, const std::string& name) {
+               WriteGuard g(s.busy, "units");
+               s.mesh.setUnits(unitsOf(name));
+           },
+           "The length unit of the positions: 'none', 'mm', 'cm', 'm' or 'in'. Metadata, kept by "
+           "every operation and stored in .hmesh; setting it never rescales.")
+        .def_property_readonly(
+            "metres_per_unit",
+            [](PyMesh& s) { return metresPerUnit(s.mesh.units()); },
+            "Metres per mesh unit (0.01 for 'cm'); 0 when units is 'none'.")
+        .def_property_readonly(
+            "group_names",
+            [](PyMesh& s) {
+                checkNotWriting(s.busy, "group_names");
+                return s.mesh.groupNames();
+            },
+            "Names of the mesh's groups of root faces (an OBJ's face groups); [] without groups.")
+        .def_property_readonly(
+            "bundle_groups",
+            [](PyMesh& s) {
+                checkNotWriting(s.busy, "bundle_groups");
+                const Span<const int32_t> g = s.mesh.bundleGroups();
+                return copyArray(g.data(), g.size());
+            },
+            "Per bundle, its index into group_names or -1 (int32 copy); empty without groups.")
+        .def(
+            "set_groups",
+            [](PyMesh& s, std::vector<std::string> names, py::object bundleGroups) {
+                WriteGuard g(s.busy, "set_groups");
+                std::vector<int32_t> ids = toIndexList(bundleGroups, "bundle_groups");
+                s.mesh.setGroups(std::move(names), std::move(ids));
+            },
+            py::arg("names"), py::arg("bundle_groups"),
+            "Replace the groups: unique non-empty names and, per bundle, an index into them or "
+            "-1 (both empty removes them). All or nothing: InvalidArgumentError otherwise.")
+        .def(
+            "group_bundles",
+            [](PyMesh& s, const std::string& name) {
+                checkNotWriting(s.busy, "group_bundles");
+                std::vector<int32_t> b = s.mesh.groupBundles(name);
+                return copyArray(b.data(), b.size());
+            },
+            py::arg("name"), "The bundles of one group, ascending (int32).")
+        .def_property_readonly(
+            "positions_revision",
+            [](PyMesh& s) { return s.mesh.positionsRevision(); },
+            "Changes whenever the positions may have changed (taking the writable positions "
+            "view counts as a change); caches compare it.")
+        .def(
+            "tag_positions_changed",
+            [](PyMesh& s) { s.mesh.tagPositionsChanged(); },
+            "Say that positions changed through a view the library cannot watch (bumps "
+            "positions_revision).");
 }
 
 // The zero-copy positions view and the per-vertex arrays (copies).
@@ -617,6 +695,7 @@ void exportMesh(py::module_& m)
     defineFiles(cls);
     defineCopiesAndComparison(cls);
     defineCounts(cls);
+    defineMetadata(cls);
     defineVertexArrays(cls);
     defineQueries(cls);
     defineEdits(cls);

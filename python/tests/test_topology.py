@@ -160,3 +160,53 @@ def test_subdivide_refusals():
     with pytest.raises(ValueError):
         mesh.subdivide([0], scheme="doo-sabin")
     assert mesh.hash() == digest
+
+
+def test_units_and_groups_survive_edits_files_and_pickles(tmp_path, data_dir):
+    head = hairmesh.HairMesh.from_obj(data_dir / "head.obj", units="cm")
+    assert head.units == "cm"
+    assert head.metres_per_unit == 0.01
+    assert head.group_names == ["face", "scalp"]
+    groups = head.bundle_groups
+    assert groups.dtype == np.int32 and len(groups) == head.bundle_count
+    np.testing.assert_array_equal(head.group_bundles("scalp"), np.flatnonzero(groups == 1))
+    # Through an extrusion, a subdivision, a save and a pickle.
+    head.extrude_all(distance=0.5)
+    sub = head.copy()
+    result = sub.subdivide(scheme="catmull-clark")
+    offsets = result.bundle_offsets
+    for b in range(head.bundle_count):
+        assert (sub.bundle_groups[offsets[b]:offsets[b + 1]] == groups[b]).all()
+    head.save(tmp_path / "head.hmesh")
+    back = hairmesh.HairMesh.load(tmp_path / "head.hmesh")
+    assert back.units == "cm" and back.group_names == head.group_names
+    np.testing.assert_array_equal(back.bundle_groups, groups)
+    import pickle
+    again = pickle.loads(pickle.dumps(head))
+    assert again.units == "cm"
+    np.testing.assert_array_equal(again.bundle_groups, groups)
+    # Setting, refusing (nothing changes), removing.
+    m = grid(2, 1)
+    m.units = "in"
+    assert m.units == "in" and m.metres_per_unit == 0.0254
+    with pytest.raises(ValueError, match="unknown units"):
+        m.units = "parsec"
+    assert m.units == "in"
+    m.set_groups(["a", "b"], [0, 1, -1, 1])
+    with pytest.raises(hairmesh.InvalidArgumentError, match="repeated"):
+        m.set_groups(["a", "a"], [0, 0, 0, 0])
+    np.testing.assert_array_equal(m.bundle_groups, [0, 1, -1, 1])
+    m.set_groups([], [])
+    assert m.group_names == [] and len(m.bundle_groups) == 0
+
+
+def test_positions_revision_follows_writes():
+    m = grid(2, 1)
+    r0 = m.positions_revision
+    assert m.positions_revision == r0
+    view = m.positions  # a writable view: counts as a change
+    r1 = m.positions_revision
+    assert r1 != r0
+    view[0, 0] += 1.0
+    m.tag_positions_changed()
+    assert m.positions_revision != r1
