@@ -44,13 +44,11 @@ function(hairmesh_module name)
     if(M_LINK)
         target_link_libraries(hairmesh PRIVATE ${M_LINK})
     endif()
-    set_property(GLOBAL APPEND PROPERTY HAIRMESH_MODULES ${name})
-    set_property(GLOBAL PROPERTY HAIRMESH_MODULE_DEPENDS_${name} "${M_DEPENDS}")
-    set_property(GLOBAL PROPERTY HAIRMESH_MODULE_HEADERS_${name} "${M_HEADERS}")
-    set_property(GLOBAL PROPERTY HAIRMESH_MODULE_EXTERNAL_${name} "${M_EXTERNAL}")
+    hairmesh_graph_node(${name} DEPENDS ${M_DEPENDS} HEADERS ${M_HEADERS} EXTERNAL ${M_EXTERNAL})
 endfunction()
 
-# A member of the graph that is not part of the library (the CLI, the Python bindings).
+# A member of the graph (every module, and the CLI and the Python bindings, which are not part
+# of the library): what the checker reads.
 function(hairmesh_graph_node name)
     cmake_parse_arguments(PARSE_ARGV 1 M "" "" "DEPENDS;HEADERS;EXTERNAL")
     set_property(GLOBAL APPEND PROPERTY HAIRMESH_MODULES ${name})
