@@ -1,5 +1,6 @@
 // The native hair-mesh format; specified in docs/native-format.md (keep the two in step).
 #include "io/atomic_file.hpp"
+#include "util/error.hpp"
 #include "core/mesh_data.hpp"
 
 #include <hairmesh/io.hpp>
@@ -87,28 +88,28 @@ template <typename Fail>
 void decodeMetadata(MeshDescriptor& desc, const unsigned char* p, uint64_t size, uint64_t B,
                     const Fail& fail)
 {
-    if (size < 20) fail("metadata block of " + std::to_string(size) + " bytes is truncated");
+    if (size < 20) fail("metadata block of ", size, " bytes is truncated");
     const uint32_t units = get<uint32_t>(p), G = get<uint32_t>(p + 4), N = get<uint32_t>(p + 8),
                    hasIds = get<uint32_t>(p + 12);
-    if (units > uint32_t(Units::Inches)) fail("unknown units " + std::to_string(units));
-    if (G > kMaxGroups) fail(std::to_string(G) + " groups exceed the limit of " + std::to_string(kMaxGroups));
-    if (hasIds > 1) fail("bad bundle-group flag " + std::to_string(hasIds));
+    if (units > uint32_t(Units::Inches)) fail("unknown units ", units);
+    if (G > kMaxGroups) fail(G, " groups exceed the limit of ", kMaxGroups);
+    if (hasIds > 1) fail("bad bundle-group flag ", hasIds);
     const uint64_t idBytes = hasIds ? B * 4 : 0;
     const uint64_t known = 16 + uint64_t(N) + idBytes + 4;
-    if (known > size) fail("metadata block is truncated (" + std::to_string(size) + " of " + std::to_string(known) + " bytes)");
+    if (known > size) fail("metadata block is truncated (", size, " of ", known, " bytes)");
     if (crc32(p, known - 4) != get<uint32_t>(p + known - 4)) fail("metadata checksum mismatch (the metadata is damaged)");
     desc.units = Units(units);
     const char* names = reinterpret_cast<const char*>(p + 16);
     uint32_t at = 0;
     for (uint32_t g = 0; g < G; ++g) {
         const void* end = std::memchr(names + at, '\0', N - at);
-        if (!end) fail("group name " + std::to_string(g) + " is not terminated");
+        if (!end) fail("group name ", g, " is not terminated");
         const uint32_t len = uint32_t(static_cast<const char*>(end) - (names + at));
-        if (len > kMaxGroupName) fail("group name " + std::to_string(g) + " exceeds " + std::to_string(kMaxGroupName) + " bytes");
+        if (len > kMaxGroupName) fail("group name ", g, " exceeds ", kMaxGroupName, " bytes");
         desc.groupNames.emplace_back(names + at, len);
         at += len + 1;
     }
-    if (at != N) fail("group names hold " + std::to_string(N - at) + " stray bytes");
+    if (at != N) fail("group names hold ", N - at, " stray bytes");
     if (hasIds) {
         desc.bundleGroups.resize(B);
         if (B) std::memcpy(desc.bundleGroups.data(), p + 16 + N, B * 4);
@@ -152,24 +153,24 @@ std::vector<unsigned char> encodeMesh(const HairMesh& mesh)
 
 HairMesh decodeMesh(const unsigned char* d, std::size_t size, const std::string& name)
 {
-    auto fail = [&](const std::string& what) -> void { throw Error(ErrorCode::Parse, name + ": " + what); };
-    if (size < kHeaderSize) fail("truncated header (" + std::to_string(size) + " of 64 bytes)");
+    auto fail = [&](const auto&... what) { internal::throwError(ErrorCode::Parse, name, ": ", what...); };
+    if (size < kHeaderSize) fail("truncated header (", size, " of 64 bytes)");
     if (std::memcmp(d, kMagic, 8) != 0) fail("not a hair-mesh file (bad signature at byte 0)");
     uint32_t major = get<uint32_t>(d + 8), minor = get<uint32_t>(d + 12);
-    if (major != kVersionMajor) fail("format version " + std::to_string(major) + "." + std::to_string(minor) + " is not supported (this reader reads 1.x)");
+    if (major != kVersionMajor) fail("format version ", major, ".", minor, " is not supported (this reader reads 1.x)");
     uint32_t hcrc = get<uint32_t>(d + 60);
     if (crc32(d, 60) != hcrc) fail("header checksum mismatch (bytes 0-59 are damaged)");
     uint32_t headerSize = get<uint32_t>(d + 20);
-    if (headerSize < kHeaderSize || headerSize > size) fail("header size " + std::to_string(headerSize) + " is invalid");
+    if (headerSize < kHeaderSize || headerSize > size) fail("header size ", headerSize, " is invalid");
     const uint64_t V = get<uint64_t>(d + 24), B = get<uint64_t>(d + 32), C = get<uint64_t>(d + 40);
     const uint64_t payload = get<uint64_t>(d + 48);
     // Check the counts against the file's size before allocating anything.
     const uint64_t avail = size - headerSize;
     if (V > avail / 28 || B > avail / 8 || C > avail / 4) fail("counts exceed the file's size (truncated or corrupt)");
     const uint64_t expect = V * 24 + V * 4 + B * 8 + C * 4;
-    if (payload != expect) fail("payload size " + std::to_string(payload) + " does not match the counts (" + std::to_string(expect) + ")");
-    if (avail < payload) fail("truncated: " + std::to_string(avail) + " of " + std::to_string(payload) + " payload bytes");
-    if (avail > payload) fail(std::to_string(avail - payload) + " unexpected bytes after the payload");
+    if (payload != expect) fail("payload size ", payload, " does not match the counts (", expect, ")");
+    if (avail < payload) fail("truncated: ", avail, " of ", payload, " payload bytes");
+    if (avail > payload) fail(avail - payload, " unexpected bytes after the payload");
     if (V > uint64_t(INT32_MAX) || C > uint64_t(INT32_MAX) * 4) fail("too many vertices or corners");
     const unsigned char* p = d + headerSize;
     if (crc32(p, payload) != get<uint32_t>(d + 56)) fail("payload checksum mismatch (the data is damaged)");
