@@ -1062,3 +1062,150 @@ TEST_CASE("style: wisps and cylinders move rigidly with the mesh", "[style]")
             worst, glm::length(pt(c1.strands, int64_t(p)) - motion(pt(c0.strands, int64_t(p)))));
     CHECK(worst < 2e-4);
 }
+
+namespace {
+
+std::string formatNumber(double x)
+{
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%g", x);
+    return buf;
+}
+
+// The cells of a Markdown table row "| a | b | c |", trimmed; empty for other lines.
+std::vector<std::string> tableCells(const std::string& line)
+{
+    std::vector<std::string> cells;
+    if (line.size() < 2 || line[0] != '|') return cells;
+    std::size_t at = 1;
+    while (at < line.size()) {
+        const std::size_t bar = line.find('|', at);
+        if (bar == std::string::npos) break;
+        std::string c = line.substr(at, bar - at);
+        c.erase(0, c.find_first_not_of(' '));
+        c.erase(c.find_last_not_of(' ') + 1);
+        cells.push_back(c);
+        at = bar + 1;
+    }
+    return cells;
+}
+
+// The StyleOp member of a JSON key, written out here independently of the library's table.
+double memberByName(const StyleOp& o, const std::string& n)
+{
+    const std::map<std::string, double> m{
+        {"amount", o.amount},         {"radius", o.radius},
+        {"amplitude", o.amplitude},   {"frequency", o.frequency},
+        {"variation", o.variation},   {"angle", o.angle},
+        {"angleVariation", o.angleVariation}, {"octaves", double(o.octaves)},
+        {"lacunarity", o.lacunarity}, {"gain", o.gain},
+        {"correlation", o.correlation}, {"tightness", o.tightness},
+        {"tipSpread", o.tipSpread},   {"clumps", double(o.clumps)},
+        {"fraction", o.fraction},     {"turns", o.turns}};
+    const auto it = m.find(n);
+    REQUIRE(it != m.end());
+    return it->second;
+}
+
+// "`radius` 0.1, `frequency` 1" -> {(radius, 0.1), (frequency, 1)}.
+std::vector<std::pair<std::string, double>> fieldDefaults(const std::string& cell)
+{
+    std::vector<std::pair<std::string, double>> out;
+    std::size_t at = 0;
+    while ((at = cell.find('`', at)) != std::string::npos) {
+        const std::size_t end = cell.find('`', at + 1);
+        const std::string name = cell.substr(at + 1, end - at - 1);
+        out.emplace_back(name, std::strtod(cell.c_str() + end + 1, nullptr));
+        at = end + 1;
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST_CASE("style: docs/styling.md lists every operation of the table with its fields, defaults "
+          "and ranges",
+          "[style]")
+{
+    std::ifstream f(std::string(HAIRMESH_TEST_DATA) + "/../../docs/styling.md");
+    REQUIRE(f);
+    std::map<std::string, std::vector<std::pair<std::string, double>>> docOps;
+    std::map<std::string, std::string> docRanges;
+    std::string line;
+    while (std::getline(f, line)) {
+        const std::vector<std::string> c = tableCells(line);
+        // | `type` | effect | fields |
+        if (c.size() == 3 && c[0].size() > 2 && c[0].front() == '`') {
+            REQUIRE(docOps.count(c[0]) == 0);
+            docOps[c[0].substr(1, c[0].size() - 2)] = fieldDefaults(c[2]);
+        }
+        // | `field` | range |
+        if (c.size() == 2 && c[0].size() > 2 && c[0].front() == '`')
+            docRanges[c[0].substr(1, c[0].size() - 2)] = c[1];
+    }
+    const std::vector<StyleOpInfo>& ops = styleOperations();
+    REQUIRE(docOps.size() == ops.size());
+    std::map<std::string, std::string> ranges;
+    for (std::size_t k = 0; k < ops.size(); ++k) {
+        const StyleOpInfo& op = ops[k];
+        INFO(op.name);
+        CHECK(int(op.type) == int(k));
+        REQUIRE(docOps.count(op.name) == 1);
+        const auto& doc = docOps[op.name];
+        REQUIRE(op.fields.size() == doc.size() + 1);  // amount is not listed per operation
+        CHECK(op.fields[0].name == "amount");
+        for (std::size_t q = 0; q < doc.size(); ++q) {
+            CHECK(doc[q].first == op.fields[q + 1].name);
+            CHECK(doc[q].second == op.fields[q + 1].defaultValue);
+        }
+        for (const StyleFieldInfo& fi : op.fields)
+            ranges[fi.name] = std::string(fi.integer ? "integer in " : "") + "[" +
+                              formatNumber(fi.minimum) + ", " + formatNumber(fi.maximum) + "]";
+    }
+    CHECK(docRanges == ranges);
+}
+
+TEST_CASE("style: the table's defaults and ranges are those of makeStyleOp and the JSON reader",
+          "[style]")
+{
+    for (const StyleOpInfo& op : styleOperations()) {
+        INFO(op.name);
+        // An operation with only its type gets the table's defaults, in C++ and from JSON.
+        const Style s = parseStyle("{\"operations\": [{\"type\": \"" + op.name + "\"}]}");
+        REQUIRE(s.operations.size() == 1);
+        CHECK(s.operations[0].type == op.type);
+        CHECK(s.operations[0].ramp.empty());
+        for (const StyleFieldInfo& f : op.fields) {
+            INFO(f.name);
+            auto json = [&](double v) {
+                char buf[64];
+                std::snprintf(buf, sizeof buf, "%.17g", v);
+                return parseStyle("{\"operations\": [{\"type\": \"" + op.name + "\", \"" +
+                                  f.name + "\": " + buf + "}]}");
+            };
+            // Both ends are accepted, beyond them is an error naming the field.
+            CHECK_NOTHROW(json(f.minimum));
+            CHECK_NOTHROW(json(f.maximum));
+            const double step = f.integer ? 1.0 : 1e-3;
+            const double below = f.minimum - step * (f.integer ? 1.0 : 1.0 + std::abs(f.minimum));
+            const double above = f.maximum + step * (f.integer ? 1.0 : 1.0 + std::abs(f.maximum));
+            for (double v : {below, above}) {
+                try {
+                    json(v);
+                    FAIL("accepted " << v);
+                } catch (const Error& e) {
+                    CHECK(std::string(e.what()).find("\"" + f.name + "\" must be in") !=
+                          std::string::npos);
+                }
+            }
+        }
+        // The default ramp is the documented one.
+        if (op.needsFrame) CHECK(op.defaultRamp.t == std::vector<double>{0.0, 0.1});
+        // makeStyleOp gives the table's defaults to the members of those names.
+        const StyleOp c = makeStyleOp(op.type);
+        for (const StyleFieldInfo& f : op.fields) {
+            INFO(f.name);
+            CHECK(memberByName(c, f.name) == f.defaultValue);
+        }
+    }
+}

@@ -1,7 +1,7 @@
 // The style stack: operations applied strand by strand in the mesh frame (paper 3.4), and
 // hair groups (paper 4).
 #include "style/style_internal.hpp"
-#include "style/kernels.hpp"
+#include "style/operations.hpp"
 #include "strands/strands_internal.hpp"
 #include "util/random.hpp"
 #include "util/simd.hpp"
@@ -33,67 +33,14 @@ double Ramp::evaluate(double x) const
 
 namespace {
 
-const char* opName(StyleOpType t)
-{
-    switch (t) {
-    case StyleOpType::Curl: return "curl";
-    case StyleOpType::Wave: return "wave";
-    case StyleOpType::Frizz: return "frizz";
-    case StyleOpType::Noise: return "noise";
-    case StyleOpType::Clump: return "clump";
-    case StyleOpType::Length: return "length";
-    case StyleOpType::Twist: return "twist";
-    case StyleOpType::Strays: return "strays";
-    }
-    return "?";
-}
-
-[[noreturn]] void bad(std::size_t i, const StyleOp& op, const std::string& what)
-{
-    throw Error(ErrorCode::InvalidArgument,
-                "style operation " + std::to_string(i) + " (" + opName(op.type) + "): " + what);
-}
-
-void checkRange(std::size_t i, const StyleOp& op, const char* name, double v, double lo, double hi)
-{
-    if (!std::isfinite(v) || v < lo || v > hi)
-        bad(i, op,
-            std::string(name) + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                "], not " + std::to_string(v));
-}
-
-Ramp defaultRamp(StyleOpType t)
-{
-    switch (t) {
-    case StyleOpType::Clump:
-    case StyleOpType::Twist: return Ramp::linear(0.0, 1.0);
-    case StyleOpType::Length: return Ramp::constant(1.0);
-    default: return Ramp{{0.0, 0.1}, {0.0, 1.0}};
-    }
-}
-
-// Random streams of the style (one per use).
-enum Stream : uint64_t {
-    kOpSeed = 101,
-    kRadius = 1,
-    kFrequency = 2,
-    kPhase = 3,
-    kAngle = 4,
-    kNoiseSeed = 5,
-    kCut = 6,
-    kStray = 7,
-    kLeader = 8,
-    kBundleNoise = 9
-};
-
-// Curves a clump or twist pulls towards / turns around, and which one each strand uses.
-struct Centres {
-    Strands curves;
-    std::vector<int32_t> ofStrand;  // per strand; -1: none
-};
+using internal::Centres;
+using internal::Work;
+using internal::load3;
+using internal::store3;
 
 struct Prepared {
     const StyleOp* op = nullptr;
+    const internal::OpRow* row = nullptr;
     uint64_t seed = 0;
     Ramp ramp;
     std::vector<double> bundleWeight;  // per bundle
@@ -200,68 +147,6 @@ std::shared_ptr<Centres> makeCentres(const Strands& st, const internal::MeshData
     return c;
 }
 
-// Per-thread buffers for one strand, structure of arrays (see kernels.hpp).
-struct Work {
-    enum Array {
-        kBx, kBy, kBz,  // the unstyled points
-        kPx, kPy, kPz,  // the styled points
-        kTx, kTy, kTz, kNx, kNy, kNz, kQx, kQy, kQz,  // the frame T, N, B
-        kS, kT, kA,                                   // arc length, s / length, ramp
-        kU, kV, kW, kX, kCx, kCy, kCz, kSeg,          // scratch, centre curve, segments
-        kArrays
-    };
-    std::vector<double> store;
-    std::size_t cap = 0;
-    double* v[kArrays] = {};
-    std::vector<Vec3> base;  // for the scalar frame
-    internal::StrandFrame frame;
-    void reserve(std::size_t n)
-    {
-        if (n <= cap) return;
-        cap = (n + 7) / 8 * 8;
-        store.assign(std::size_t(kArrays) * cap, 0.0);
-        for (int k = 0; k < kArrays; ++k) v[k] = store.data() + std::size_t(k) * cap;
-    }
-};
-
-// Fill cx, cy, cz with the centre curve samples (interpolated at the cut tip) for strand i.
-bool loadCentre(double* cx, double* cy, double* cz, const Centres& c, std::size_t i,
-                std::size_t n, double tipIndex)
-{
-    const int32_t k = c.ofStrand[i];
-    if (k < 0) return false;
-    const Strands& L = c.curves;
-    const float* q = L.points.data() + 3 * L.offsets[std::size_t(k)];
-    const std::size_t m = std::size_t(L.offsets[std::size_t(k) + 1] - L.offsets[std::size_t(k)]);
-    for (std::size_t j = 0; j + 1 < n; ++j) {
-        cx[j] = q[3 * j];
-        cy[j] = q[3 * j + 1];
-        cz[j] = q[3 * j + 2];
-    }
-    // The tip: at its base index (fractional after a cut).
-    const std::size_t j0 = std::min(m - 1, std::size_t(tipIndex));
-    const std::size_t j1 = std::min(m - 1, j0 + 1);
-    const double u = tipIndex - double(j0);
-    const Vec3 a(q[3 * j0], q[3 * j0 + 1], q[3 * j0 + 2]),
-        b(q[3 * j1], q[3 * j1 + 1], q[3 * j1 + 2]);
-    const Vec3 tip = a + u * (b - a);
-    cx[n - 1] = tip.x;
-    cy[n - 1] = tip.y;
-    cz[n - 1] = tip.z;
-    return true;
-}
-
-inline Vec3 load3(double* const* v, int k, std::size_t j)
-{
-    return Vec3(v[k][j], v[k + 1][j], v[k + 2][j]);
-}
-inline void store3(double* const* v, int k, std::size_t j, const Vec3& p)
-{
-    v[k][j] = p.x;
-    v[k + 1][j] = p.y;
-    v[k + 2][j] = p.z;
-}
-
 // Everything a styling pass reads, shared by its chunks.
 struct StyleRun {
     const Strands* st;
@@ -270,7 +155,7 @@ struct StyleRun {
     const internal::BundleRefs* refs;
     const std::vector<Prepared>* ops;
     int32_t onlyGroup;
-    bool needFrame, inPlace;
+    bool inPlace;
     float* outP;
     float* outW;
     int64_t* counts;
@@ -317,6 +202,75 @@ inline void strandFrameInto(Work& w, const StyleRun& run, std::size_t i, std::si
     }
 }
 
+// The points of a strand into the work arrays: unstyled (b) and styled (p), the same at first.
+HAIRMESH_KERNEL void loadStrand(double* const* v, const float* src, std::size_t n)
+{
+    double* const bx = v[Work::kBx];
+    double* const by = v[Work::kBy];
+    double* const bz = v[Work::kBz];
+    for (std::size_t j = 0; j < n; ++j) {
+        bx[j] = src[3 * j];
+        by[j] = src[3 * j + 1];
+        bz[j] = src[3 * j + 2];
+    }
+    std::copy(bx, bx + n, v[Work::kPx]);
+    std::copy(by, by + n, v[Work::kPy]);
+    std::copy(bz, bz + n, v[Work::kPz]);
+}
+
+// Arc length s and t = s / length along the unstyled strand (strandArcLength); the length.
+HAIRMESH_KERNEL double arcLengthInto(double* const* v, std::size_t n)
+{
+    double* const S = v[Work::kS];
+    double* const t = v[Work::kT];
+    double* const seg = v[Work::kSeg];
+    internal::kernels::segmentLengths(v[Work::kBx], v[Work::kBy], v[Work::kBz], n, seg);
+    S[0] = 0.0;
+    for (std::size_t j = 1; j < n; ++j) S[j] = S[j - 1] + seg[j];
+    const double length = S[n - 1];
+    const double inv = length > 0.0 ? 1.0 / length : 0.0;
+    for (std::size_t j = 0; j < n; ++j) t[j] = S[j] * inv;
+    return length;
+}
+
+// The styled points back into the strand's floats.
+HAIRMESH_KERNEL void storeStrand(float* dst, double* const* v, std::size_t n)
+{
+    const double* const px = v[Work::kPx];
+    const double* const py = v[Work::kPy];
+    const double* const pz = v[Work::kPz];
+    for (std::size_t j = 0; j < n; ++j) {
+        dst[3 * j] = float(px[j]);
+        dst[3 * j + 1] = float(py[j]);
+        dst[3 * j + 2] = float(pz[j]);
+    }
+}
+
+// The style's operations in order on strand i (n0 points, loaded in w, unstyled length);
+// dstW holds its widths. Returns the point count (a cut lowers it). The frame is built on the
+// first operation that reads it.
+template <internal::kernels::HashMode kHash>
+HAIRMESH_KERNEL std::size_t runOperations(const StyleRun& run, Work& w, std::size_t i,
+                                          std::size_t n0, double length, float* dstW)
+{
+    using namespace internal;
+    const Strands& st = *run.st;
+    StrandState s{w.v, i, st.bundleIds[i], n0, double(n0 - 1), false, dstW};
+    for (const Prepared& p : *run.ops) {
+        const StyleOp& op = *p.op;
+        const double weight = op.amount * maskWeight(p, st, i);
+        if (weight == 0.0) continue;
+        if ((p.row->flags & kNeedsFrame) && !s.haveFrame) {
+            strandFrameInto(w, run, i, n0, s.n, s.tipIndex, length);
+            s.haveFrame = true;
+        }
+        kernels::rampArray(p.ramp, w.v[Work::kT], s.n, weight, w.v[Work::kA]);
+        applyOperation<kHash>(ops::Operations{}, op.type, s,
+                              OpInput{op, p.seed, weight, p.centres.get()});
+    }
+    return s.n;
+}
+
 // Style strands [b0, e0) (one chunk). In place, the chunk packs its (possibly cut) strands from
 // its first offset on: a strand never writes past its own old end, so later strands of the
 // chunk are intact. Inlined into one function per instruction set (see pickChunkFn).
@@ -326,205 +280,33 @@ __attribute__((always_inline))
 #endif
 inline void styleChunkBody(const StyleRun& run, std::size_t b0, std::size_t e0)
 {
-    using namespace internal;
     const Strands& st = *run.st;
     Work w;
     int64_t pos = st.offsets[b0];
     for (std::size_t i = b0; i < e0; ++i) {
         const int64_t off = st.offsets[i];
         const std::size_t n0 = std::size_t(st.offsets[i + 1] - off);
-        std::size_t n = n0;
         const float* src = st.points.data() + 3 * off;
         const float* srcW = st.widths.data() + off;
         const int64_t at = run.inPlace ? pos : off;
         float* dst = run.outP + 3 * at;
         float* dstW = run.outW + at;
-        run.counts[i] = int64_t(n);
-        if (!inGroup(st, i, run.onlyGroup) || n < 2) {
+        std::size_t n = n0;
+        if (!inGroup(st, i, run.onlyGroup) || n0 < 2) {
             if (dst != src) {  // forward copies: dst is never after src
-                std::copy(src, src + 3 * n, dst);
-                std::copy(srcW, srcW + n, dstW);
+                std::copy(src, src + 3 * n0, dst);
+                std::copy(srcW, srcW + n0, dstW);
             }
-            pos += int64_t(n);
-            continue;
-        }
-        w.reserve(n);
-        double* const* v = w.v;
-        double* const bx = v[Work::kBx];
-        double* const by = v[Work::kBy];
-        double* const bz = v[Work::kBz];
-        double* const px = v[Work::kPx];
-        double* const py = v[Work::kPy];
-        double* const pz = v[Work::kPz];
-        double* const S = v[Work::kS];
-        double* const t = v[Work::kT];
-        double* const a = v[Work::kA];
-        double* const seg = v[Work::kSeg];
-        for (std::size_t j = 0; j < n; ++j) {
-            bx[j] = src[3 * j];
-            by[j] = src[3 * j + 1];
-            bz[j] = src[3 * j + 2];
-        }
-        std::copy(bx, bx + n, px);
-        std::copy(by, by + n, py);
-        std::copy(bz, bz + n, pz);
-        if (dstW != srcW) std::copy(srcW, srcW + n, dstW);
-        // Arc length along the unstyled strand (strandArcLength).
-        kernels::segmentLengths(bx, by, bz, n, seg);
-        S[0] = 0.0;
-        for (std::size_t j = 1; j < n; ++j) S[j] = S[j - 1] + seg[j];
-        const double length = S[n - 1];
-        const double inv = length > 0.0 ? 1.0 / length : 0.0;
-        for (std::size_t j = 0; j < n; ++j) t[j] = S[j] * inv;
-        bool haveFrame = false;
-        double tipIndex = double(n - 1);  // base index of the (possibly cut) tip
-        for (const Prepared& p : *run.ops) {
-            const StyleOp& op = *p.op;
-            const double weight = op.amount * maskWeight(p, st, i);
-            if (weight == 0.0) continue;
-            const uint64_t sd = p.seed;
-            if (run.needFrame && !haveFrame && op.type != StyleOpType::Clump &&
-                op.type != StyleOpType::Length && op.type != StyleOpType::Twist) {
-                strandFrameInto(w, run, i, n0, n, tipIndex, length);
-                haveFrame = true;
-            }
-            const double* const Nx = v[Work::kNx];
-            const double* const Ny = v[Work::kNy];
-            const double* const Nz = v[Work::kNz];
-            const double* const Qx = v[Work::kQx];
-            const double* const Qy = v[Work::kQy];
-            const double* const Qz = v[Work::kQz];
-            double* const U = v[Work::kU];
-            double* const V = v[Work::kV];
-            double* const W = v[Work::kW];
-            double* const X = v[Work::kX];
-            kernels::rampArray(p.ramp, t, n, weight, a);
-            switch (op.type) {
-            case StyleOpType::Curl: {
-                const double r =
-                    op.radius * (1.0 + op.variation * (2.0 * uniform01(sd, kRadius, i) - 1.0));
-                const double uf = uniform01(sd, kFrequency, i);
-                const double f = op.frequency * (1.0 + op.variation * (2.0 * uf - 1.0));
-                const double ph = kTwoPi * uniform01(sd, kPhase, i);
-                kernels::sinCosArray(S, n, kTwoPi * f, ph, U, V);
-                kernels::addCircle(px, py, pz, Nx, Ny, Nz, Qx, Qy, Qz, a, r, U, V, n);
-                break;
-            }
-            case StyleOpType::Wave: {
-                const double A =
-                    op.amplitude * (1.0 + op.variation * (2.0 * uniform01(sd, kRadius, i) - 1.0));
-                const double uf = uniform01(sd, kFrequency, i);
-                const double f = op.frequency * (1.0 + op.variation * (2.0 * uf - 1.0));
-                const double ph = kTwoPi * uniform01(sd, kPhase, i);
-                const double psi =
-                    (op.angle + op.angleVariation * (2.0 * uniform01(sd, kAngle, i) - 1.0)) *
-                    (kTwoPi / 360.0);
-                const double cp = std::cos(psi), sp = std::sin(psi);
-                kernels::sinCosArray(S, n, kTwoPi * f, ph, U, V);
-                kernels::addWave(px, py, pz, Nx, Ny, Nz, Qx, Qy, Qz, a, A, U, cp, sp, n);
-                break;
-            }
-            case StyleOpType::Frizz:
-            case StyleOpType::Strays:
-            case StyleOpType::Noise: {
-                if (op.type == StyleOpType::Strays && !(uniform01(sd, kStray, i) < op.fraction))
-                    break;
-                const bool three = op.type == StyleOpType::Noise;
-                for (std::size_t j = 0; j < n; ++j) X[j] = S[j] * op.frequency;
-                std::fill(U, U + n, 0.0);
-                std::fill(V, V + n, 0.0);
-                if (three) std::fill(W, W + n, 0.0);
-                const uint64_t ss = hash3(sd, kNoiseSeed, i);
-                const double c = three ? op.correlation : 0.0;
-                const double own = std::sqrt(1.0 - c), shared = std::sqrt(c);
-                const uint64_t bs = hash3(sd, kBundleNoise, uint64_t(st.bundleIds[i]));
-                if (own > 0.0) {
-                    kernels::fractalNoise<true, kHash>(U, V, X, n, ss, 0, op.octaves, op.lacunarity,
-                                                op.gain, own);
-                    if (three)
-                        kernels::fractalNoise<false, kHash>(W, nullptr, X, n, ss, 1, op.octaves,
-                                                     op.lacunarity, op.gain, own);
-                }
-                if (shared > 0.0) {
-                    kernels::fractalNoise<true, kHash>(U, V, X, n, bs, 0, op.octaves, op.lacunarity,
-                                                op.gain, shared);
-                    kernels::fractalNoise<false, kHash>(W, nullptr, X, n, bs, 1, op.octaves,
-                                                 op.lacunarity, op.gain, shared);
-                }
-                kernels::addNoise(px, py, pz, Nx, Ny, Nz, Qx, Qy, Qz, a, op.amplitude, U, V, n);
-                if (three)
-                    kernels::addAlong(px, py, pz, v[Work::kTx], v[Work::kTy], v[Work::kTz], a,
-                                      op.amplitude, W, n);
-                break;
-            }
-            case StyleOpType::Clump: {
-                double* const cx = v[Work::kCx];
-                double* const cy = v[Work::kCy];
-                double* const cz = v[Work::kCz];
-                if (!loadCentre(cx, cy, cz, *p.centres, i, n, tipIndex)) break;
-                kernels::clumpTowards(px, py, pz, cx, cy, cz, a, t, op.tightness, op.tipSpread,
-                                      n);
-                break;
-            }
-            case StyleOpType::Twist: {
-                double* const cx = v[Work::kCx];
-                double* const cy = v[Work::kCy];
-                double* const cz = v[Work::kCz];
-                if (!loadCentre(cx, cy, cz, *p.centres, i, n, tipIndex)) break;
-                kernels::sinCosArray(a, n, kTwoPi * op.turns, 0.0, U, V);
-                kernels::twistAround(px, py, pz, cx, cy, cz, U, V, X, W, seg, n);
-                break;
-            }
-            case StyleOpType::Length: {
-                double keep = op.fraction * (1.0 - op.variation * uniform01(sd, kCut, i));
-                keep = 1.0 - std::min(1.0, weight) * (1.0 - keep);
-                if (keep >= 1.0) break;
-                kernels::segmentLengths(px, py, pz, n, seg);  // computed once
-                double L = 0.0;
-                for (std::size_t j = 1; j < n; ++j) L += seg[j];
-                const double target = keep * L;
-                double acc = 0.0;
-                std::size_t j = 1;
-                double u = 1.0;
-                for (; j < n; ++j) {
-                    const double sj = seg[j];
-                    if (acc + sj >= target) {
-                        u = sj > 0.0 ? (target - acc) / sj : 0.0;
-                        break;
-                    }
-                    acc += sj;
-                }
-                if (j >= n) break;  // rounding: nothing to cut
-                // The new tip lies u of the way along segment (j-1, j); every per-point
-                // quantity of the tip is interpolated the same way.
-                auto lerp = [u](const auto& x0, const auto& x1) { return x0 + u * (x1 - x0); };
-                store3(v, Work::kPx, j, lerp(load3(v, Work::kPx, j - 1), load3(v, Work::kPx, j)));
-                if (haveFrame) {
-                    const Vec3 T = glm::normalize(
-                        lerp(load3(v, Work::kTx, j - 1), load3(v, Work::kTx, j)));
-                    const Vec3 nn = lerp(load3(v, Work::kNx, j - 1), load3(v, Work::kNx, j));
-                    const Vec3 N = glm::normalize(nn - glm::dot(nn, T) * T);
-                    store3(v, Work::kTx, j, T);
-                    store3(v, Work::kNx, j, N);
-                    store3(v, Work::kQx, j, glm::cross(T, N));
-                }
-                S[j] = lerp(S[j - 1], S[j]);
-                t[j] = lerp(t[j - 1], t[j]);
-                const double jIndex = j + 1 == n ? tipIndex : double(j);
-                tipIndex = double(j - 1) + u * (jIndex - double(j - 1));
-                dstW[j] = float(dstW[j - 1] + u * (dstW[j] - dstW[j - 1]));
-                n = j + 1;
-                break;
-            }
-            }
+        } else {
+            w.reserve(n0);
+            loadStrand(w.v, src, n0);
+            if (dstW != srcW) std::copy(srcW, srcW + n0, dstW);
+            const double length = arcLengthInto(w.v, n0);
+            n = runOperations<kHash>(run, w, i, n0, length, dstW);
+            storeStrand(dst, w.v, n);
         }
         run.counts[i] = int64_t(n);
         pos += int64_t(n);
-        for (std::size_t j = 0; j < n; ++j) {
-            dst[3 * j] = float(px[j]);
-            dst[3 * j + 1] = float(py[j]);
-            dst[3 * j + 2] = float(pz[j]);
-        }
     }
 }
 
@@ -562,59 +344,15 @@ ChunkFn pickChunkFn()
     return styleChunkBaseline;
 }
 
-void validateOp(std::size_t i, const StyleOp& op)
+// Every check of applyStyle, before anything changes: the style, the embedding, and the
+// synthesis layout of the strands this pass styles (other groups may be cut).
+void checkStyleInput(const Strands& st, const HairMesh& mesh, const Style& style,
+                     int32_t onlyGroup)
 {
-    const int t = int(op.type);
-    if (t < 0 || t > 7)
-        throw Error(ErrorCode::InvalidArgument,
-                    "style operation " + std::to_string(i) + ": unknown type " + std::to_string(t));
-    const double big = 1e12;
-    checkRange(i, op, "amount", op.amount, 0.0, big);
-    checkRange(i, op, "radius", op.radius, 0.0, big);
-    checkRange(i, op, "amplitude", op.amplitude, 0.0, big);
-    checkRange(i, op, "frequency", op.frequency, 0.0, big);
-    checkRange(i, op, "variation", op.variation, 0.0, 1.0);
-    checkRange(i, op, "angle", op.angle, -big, big);
-    checkRange(i, op, "angleVariation", op.angleVariation, 0.0, 360.0);
-    checkRange(i, op, "octaves", op.octaves, 1, 16);
-    checkRange(i, op, "lacunarity", op.lacunarity, 1e-3, 1e3);
-    checkRange(i, op, "gain", op.gain, 0.0, 1.0);
-    checkRange(i, op, "correlation", op.correlation, 0.0, 1.0);
-    checkRange(i, op, "tightness", op.tightness, 0.0, 1.0);
-    checkRange(i, op, "tipSpread", op.tipSpread, 0.0, 1.0);
-    checkRange(i, op, "clumps", op.clumps, 0, 65536);
-    checkRange(i, op, "fraction", op.fraction, 0.0, 1.0);
-    checkRange(i, op, "turns", op.turns, -big, big);
-    const Ramp& r = op.ramp;
-    if (r.t.size() != r.v.size()) bad(i, op, "the ramp needs as many values as positions");
-    for (std::size_t k = 0; k < r.t.size(); ++k) {
-        if (!std::isfinite(r.t[k]) || r.t[k] < 0.0 || r.t[k] > 1.0)
-            bad(i, op, "ramp positions must be in [0, 1]");
-        if (!std::isfinite(r.v[k])) bad(i, op, "ramp values must be finite");
-        if (k > 0 && r.t[k] < r.t[k - 1]) bad(i, op, "ramp positions must be ascending");
-    }
-    for (double v : op.mask.bundleValues)
-        if (!std::isfinite(v) || v < 0.0 || v > 1.0)
-            bad(i, op, "mask bundle values must be in [0, 1]");
-}
-
-}  // namespace
-
-void validateStyle(const Style& style)
-{
-    for (std::size_t i = 0; i < style.operations.size(); ++i) validateOp(i, style.operations[i]);
-}
-
-namespace internal {
-
-// Apply one style to the strands whose group is onlyGroup (all when < 0), transactionally.
-void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32_t onlyGroup,
-                    const ProgressFn& progress)
-{
-    const MeshData& m = internal::meshData(mesh);
+    using namespace internal;
+    const MeshData& m = meshData(mesh);
     validateStyle(style);
     checkEmbedding(st, m, mesh.topologyHash(), false, "applyStyle");
-    // Only the strands this pass styles need their synthesis layout (other groups may be cut).
     for (std::size_t i = 0; i < st.strandCount(); ++i)
         if (inGroup(st, i, onlyGroup) &&
             st.offsets[i + 1] - st.offsets[i] != layoutCount(st.synthesis, m.tip[st.bundleIds[i]]))
@@ -623,107 +361,97 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
                             " does not have the point count of its synthesis layout "
                             "(cut by a length operation?): resynthesize the strands before styling "
                             "them again");
-    const std::size_t N = st.strandCount();
-    const std::size_t B = m.bundleCount();
-    if (N == 0 || style.operations.empty()) return;
+}
 
-    // Prepare every operation: seed, ramp, mask tables, centre curves.
+// The weight per bundle of operation k's mask (bundles, root faces, values; groups and invert
+// are applied per strand).
+std::vector<double> maskBundleWeights(std::size_t k, const StyleOp& op, const HairMesh& mesh)
+{
+    const internal::MeshData& m = internal::meshData(mesh);
+    const std::size_t B = m.bundleCount();
+    std::vector<double> weight(B, 1.0);
+    if (!op.mask.bundles.empty()) {
+        std::vector<double> in(B, 0.0);
+        for (int32_t b : op.mask.bundles) {
+            if (b < 0 || std::size_t(b) >= B)
+                internal::badStyleOp(k, op,
+                                     "mask bundle " + std::to_string(b) +
+                                         " is not a bundle of this mesh (" + std::to_string(B) +
+                                         " bundles)");
+            in[std::size_t(b)] = 1.0;
+        }
+        for (std::size_t b = 0; b < B; ++b) weight[b] *= in[b];
+    }
+    if (!op.mask.rootFaces.empty()) {
+        std::vector<double> in(B, 0.0);
+        for (int32_t f : op.mask.rootFaces) {
+            FaceRef r{-1, -1};
+            if (f >= 0 && f < m.faceOffset.back()) r = mesh.face(f);
+            if (r.layer != 0)
+                internal::badStyleOp(k, op,
+                                     "mask root face " + std::to_string(f) +
+                                         " is not a root face of this mesh");
+            in[std::size_t(r.bundle)] = 1.0;
+        }
+        for (std::size_t b = 0; b < B; ++b) weight[b] *= in[b];
+    }
+    if (!op.mask.bundleValues.empty()) {
+        if (op.mask.bundleValues.size() != B)
+            internal::badStyleOp(k, op,
+                                 "the mask has " + std::to_string(op.mask.bundleValues.size()) +
+                                     " bundle values for " + std::to_string(B) + " bundles");
+        for (std::size_t b = 0; b < B; ++b) weight[b] *= op.mask.bundleValues[b];
+    }
+    return weight;
+}
+
+// Every operation's row, seed, ramp, mask tables and centre curves (shared by operations with
+// the same leaders).
+std::vector<Prepared> prepareOperations(const Strands& st, const HairMesh& mesh,
+                                        const Style& style, int32_t onlyGroup)
+{
+    using namespace internal;
     std::vector<Prepared> ops(style.operations.size());
-    bool anyCut = false;
     for (std::size_t k = 0; k < ops.size(); ++k) {
         const StyleOp& op = style.operations[k];
         Prepared& p = ops[k];
         p.op = &op;
+        p.row = findOp(op.type);
         p.seed = hash3(style.seed, kOpSeed + k, op.seed);
-        p.ramp = op.ramp.empty() ? defaultRamp(op.type) : op.ramp;
-        p.bundleWeight.assign(B, 1.0);
-        if (!op.mask.bundles.empty()) {
-            std::vector<double> in(B, 0.0);
-            for (int32_t b : op.mask.bundles) {
-                if (b < 0 || std::size_t(b) >= B)
-                    bad(k, op,
-                        "mask bundle " + std::to_string(b) + " is not a bundle of this mesh (" +
-                            std::to_string(B) + " bundles)");
-                in[std::size_t(b)] = 1.0;
-            }
-            for (std::size_t b = 0; b < B; ++b) p.bundleWeight[b] *= in[b];
-        }
-        if (!op.mask.rootFaces.empty()) {
-            std::vector<double> in(B, 0.0);
-            for (int32_t f : op.mask.rootFaces) {
-                FaceRef r{-1, -1};
-                if (f >= 0 && f < m.faceOffset.back()) r = mesh.face(f);
-                if (r.layer != 0)
-                    bad(k, op,
-                        "mask root face " + std::to_string(f) + " is not a root face of this mesh");
-                in[std::size_t(r.bundle)] = 1.0;
-            }
-            for (std::size_t b = 0; b < B; ++b) p.bundleWeight[b] *= in[b];
-        }
-        if (!op.mask.bundleValues.empty()) {
-            if (op.mask.bundleValues.size() != B)
-                bad(k, op,
-                    "the mask has " + std::to_string(op.mask.bundleValues.size()) +
-                        " bundle values for " + std::to_string(B) + " bundles");
-            for (std::size_t b = 0; b < B; ++b) p.bundleWeight[b] *= op.mask.bundleValues[b];
-        }
+        p.ramp = op.ramp.empty() ? makeRamp(p.row->ramp) : op.ramp;
+        p.bundleWeight = maskBundleWeights(k, op, mesh);
         p.groups = op.mask.groups;
         std::sort(p.groups.begin(), p.groups.end());
         p.invert = op.mask.invert;
-        if (op.type == StyleOpType::Length) anyCut = true;
-        if (op.type == StyleOpType::Clump || op.type == StyleOpType::Twist) {
+        if (p.row->flags & kUsesCentres) {
             // Operations with the same leader count share the curves.
             for (std::size_t q = 0; q < k && !p.centres; ++q)
                 if (ops[q].centres && ops[q].op->clumps == op.clumps &&
                     (op.clumps == 0 || ops[q].op->seed == op.seed))
                     p.centres = ops[q].centres;
             if (!p.centres)
-                p.centres =
-                    makeCentres(st, m, op.clumps, hash3(style.seed, kLeader, op.seed), onlyGroup);
+                p.centres = makeCentres(st, meshData(mesh), op.clumps,
+                                        hash3(style.seed, kLeader, op.seed), onlyGroup);
         }
     }
-    const FaceFrames ff = buildFaceFrames(m);
-    bool needFrame = false;
+    return ops;
+}
+
+bool anyFlag(const std::vector<Prepared>& ops, unsigned flag)
+{
     for (const Prepared& p : ops)
-        needFrame =
-            needFrame || p.op->type <= StyleOpType::Noise || p.op->type == StyleOpType::Strays;
-    const BundleRefs refs = needFrame ? buildBundleRefs(ff, m, st.synthesis) : BundleRefs{};
+        if (p.row->flags & flag) return true;
+    return false;
+}
 
-    // Without a progress callback nothing can interrupt the loop below (every check is done),
-    // so it styles in place; with one, into new arrays swapped in at the end, so a cancel
-    // leaves the strands as they were.
-    const bool inPlace = !progress;
-    std::vector<float> outPoints, outWidths;
-    if (!inPlace) {
-        outPoints.resize(st.points.size());
-        outWidths.resize(st.widths.size());
-    }
-    float* const outP = inPlace ? st.points.data() : outPoints.data();
-    float* const outW = inPlace ? st.widths.data() : outWidths.data();
-    std::vector<int64_t> counts(N);
-    const StyleRun run{&st,      &m,   &ff,  &refs,         &ops, onlyGroup,
-                       needFrame, inPlace, outP, outW, counts.data()};
-    const ChunkFn chunkFn = pickChunkFn();
-    std::mutex chunkMutex;
-    std::vector<std::pair<std::size_t, std::size_t>> chunks;
-    parallelChunks(N, 256, progress, 0.0, anyCut ? 0.9 : 1.0, [&](std::size_t b0, std::size_t e0) {
-        chunkFn(run, b0, e0);
-        if (inPlace) {
-            std::lock_guard<std::mutex> lock(chunkMutex);
-            chunks.emplace_back(b0, e0);
-        }
-    });
-
-    bool cut = false;
-    for (std::size_t i = 0; i < N && !cut; ++i)
-        cut = counts[i] != st.offsets[i + 1] - st.offsets[i];
-    if (!cut) {
-        if (!inPlace) {
-            st.points.swap(outPoints);
-            st.widths.swap(outWidths);
-        }
-        return;
-    }
+// Strands whose point counts changed (a cut): points and widths packed to the new offsets.
+// In place the chunks were packed each from its first offset; otherwise out holds every
+// strand at its old offset.
+void packCutStrands(Strands& st, const std::vector<int64_t>& counts,
+                    std::vector<std::pair<std::size_t, std::size_t>> chunks, bool inPlace,
+                    const float* outP, const float* outW)
+{
+    const std::size_t N = st.strandCount();
     std::vector<int64_t> offsets(N + 1, 0);
     for (std::size_t i = 0; i < N; ++i) offsets[i + 1] = offsets[i] + counts[i];
     if (inPlace) {
@@ -746,7 +474,7 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
     }
     std::vector<float> points(3 * std::size_t(offsets[N]));
     std::vector<float> widths(static_cast<std::size_t>(offsets[N]));
-    parallelChunks(N, 4096, {}, 0.0, 0.0, [&](std::size_t b0, std::size_t e0) {
+    internal::parallelChunks(N, 4096, {}, 0.0, 0.0, [&](std::size_t b0, std::size_t e0) {
         for (std::size_t i = b0; i < e0; ++i) {
             const int64_t so = st.offsets[i], d = offsets[i];
             std::copy(outP + 3 * so, outP + 3 * (so + counts[i]), points.data() + 3 * d);
@@ -756,6 +484,62 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
     st.offsets.swap(offsets);
     st.points.swap(points);
     st.widths.swap(widths);
+}
+
+}  // namespace
+
+namespace internal {
+
+// Apply one style to the strands whose group is onlyGroup (all when < 0), transactionally:
+// check, prepare the operations, style every strand by chunks, pack cut strands.
+void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32_t onlyGroup,
+                    const ProgressFn& progress)
+{
+    checkStyleInput(st, mesh, style, onlyGroup);
+    const std::size_t N = st.strandCount();
+    if (N == 0 || style.operations.empty()) return;
+    const MeshData& m = meshData(mesh);
+    const std::vector<Prepared> ops = prepareOperations(st, mesh, style, onlyGroup);
+    const bool anyCut = anyFlag(ops, kCuts);
+    const FaceFrames ff = buildFaceFrames(m);
+    const BundleRefs refs =
+        anyFlag(ops, kNeedsFrame) ? buildBundleRefs(ff, m, st.synthesis) : BundleRefs{};
+
+    // Without a progress callback nothing can interrupt the loop below (every check is done),
+    // so it styles in place; with one, into new arrays swapped in at the end, so a cancel
+    // leaves the strands as they were.
+    const bool inPlace = !progress;
+    std::vector<float> outPoints, outWidths;
+    if (!inPlace) {
+        outPoints.resize(st.points.size());
+        outWidths.resize(st.widths.size());
+    }
+    float* const outP = inPlace ? st.points.data() : outPoints.data();
+    float* const outW = inPlace ? st.widths.data() : outWidths.data();
+    std::vector<int64_t> counts(N);
+    const StyleRun run{&st, &m, &ff, &refs, &ops, onlyGroup, inPlace, outP, outW, counts.data()};
+    const ChunkFn chunkFn = pickChunkFn();
+    std::mutex chunkMutex;
+    std::vector<std::pair<std::size_t, std::size_t>> chunks;
+    parallelChunks(N, 256, progress, 0.0, anyCut ? 0.9 : 1.0, [&](std::size_t b0, std::size_t e0) {
+        chunkFn(run, b0, e0);
+        if (inPlace) {
+            std::lock_guard<std::mutex> lock(chunkMutex);
+            chunks.emplace_back(b0, e0);
+        }
+    });
+
+    bool cut = false;
+    for (std::size_t i = 0; i < N && !cut; ++i)
+        cut = counts[i] != st.offsets[i + 1] - st.offsets[i];
+    if (!cut) {
+        if (!inPlace) {
+            st.points.swap(outPoints);
+            st.widths.swap(outWidths);
+        }
+        return;
+    }
+    packCutStrands(st, counts, std::move(chunks), inPlace, outP, outW);
     if (progress) progress(1.0);  // done: a cancel this late changes nothing
 }
 

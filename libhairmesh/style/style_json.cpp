@@ -1,6 +1,8 @@
 // Style files (docs/styling.md): JSON to Style / HairGroup / WispOptions / CylinderOptions, with
 // every error pointing at the line and column of the offending value.
 #include "style/json.hpp"
+#include "style/op_table.hpp"
+#include "style/option_table.hpp"
 
 #include <hairmesh/style.hpp>
 
@@ -10,39 +12,6 @@
 #include <sstream>
 
 namespace hairmesh {
-
-StyleOp makeStyleOp(StyleOpType type)
-{
-    StyleOp op;
-    op.type = type;
-    switch (type) {
-    case StyleOpType::Curl:
-        op.radius = 0.1;
-        op.frequency = 1.0;
-        break;
-    case StyleOpType::Wave:
-        op.amplitude = 0.3;
-        op.frequency = 0.5;
-        break;
-    case StyleOpType::Frizz:
-        op.amplitude = 0.05;
-        op.frequency = 4.0;
-        break;
-    case StyleOpType::Noise:
-        op.amplitude = 0.1;
-        op.frequency = 0.5;
-        break;
-    case StyleOpType::Clump: op.tightness = 0.5; break;
-    case StyleOpType::Length: op.fraction = 1.0; break;
-    case StyleOpType::Twist: op.turns = 1.0; break;
-    case StyleOpType::Strays:
-        op.fraction = 0.05;
-        op.amplitude = 0.5;
-        op.frequency = 1.0;
-        break;
-    }
-    return op;
-}
 
 namespace {
 
@@ -161,88 +130,30 @@ public:
         const JsonValue* t = v.find("type");
         if (!t) fail(v, "operation " + std::to_string(index) + " has no \"type\"");
         expect(*t, Type::String, "\"type\"");
-        static const std::pair<const char*, StyleOpType> kTypes[] = {
-            {"curl", StyleOpType::Curl},   {"wave", StyleOpType::Wave},
-            {"frizz", StyleOpType::Frizz}, {"noise", StyleOpType::Noise},
-            {"clump", StyleOpType::Clump}, {"length", StyleOpType::Length},
-            {"twist", StyleOpType::Twist}, {"strays", StyleOpType::Strays},
-        };
-        bool found = false;
-        StyleOpType type = StyleOpType::Curl;
-        for (const auto& k : kTypes)
-            if (t->string == k.first) {
-                type = k.second;
-                found = true;
-            }
-        if (!found)
-            fail(*t, "unknown operation type \"" + t->string +
-                         "\" (curl, wave, frizz, noise, clump, length, twist, strays)");
-        std::set<std::string> allowed{"type", "amount", "ramp", "mask", "seed"};
-        const std::set<std::string> noise{"amplitude", "frequency", "octaves", "lacunarity",
-                                          "gain"};
-        switch (type) {
-        case StyleOpType::Curl: allowed.insert({"radius", "frequency", "variation"}); break;
-        case StyleOpType::Wave:
-            allowed.insert({"amplitude", "frequency", "variation", "angle", "angleVariation"});
-            break;
-        case StyleOpType::Frizz: allowed.insert(noise.begin(), noise.end()); break;
-        case StyleOpType::Noise:
-            allowed.insert(noise.begin(), noise.end());
-            allowed.insert("correlation");
-            break;
-        case StyleOpType::Strays:
-            allowed.insert(noise.begin(), noise.end());
-            allowed.insert("fraction");
-            break;
-        case StyleOpType::Clump: allowed.insert({"tightness", "tipSpread", "clumps"}); break;
-        case StyleOpType::Twist: allowed.insert({"turns", "clumps"}); break;
-        case StyleOpType::Length: allowed.insert({"fraction", "variation"}); break;
+        const internal::OpRow* row = internal::findOp(t->string);
+        if (!row)
+            fail(*t, "unknown operation type \"" + t->string + "\" (" + internal::opNameList() +
+                         ")");
+        std::set<std::string> allowed{"type", "ramp", "mask", "seed", "amount"};
+        for (const internal::FieldDefault& f : row->fields) {
+            if (!f.name) break;
+            allowed.insert(f.name);
         }
         keys(v, allowed, std::string("a ") + t->string + " operation");
-        StyleOp o = makeStyleOp(type);
-        const double big = 1e12;
+        StyleOp o = makeStyleOp(row->type);
         for (const auto& m : v.members) {
             const std::string& k = m.first;
             const JsonValue& x = m.second;
             if (k == "type" || k == "comment") continue;
-            if (k == "amount")
-                o.amount = number(x, k, 0.0, big);
-            else if (k == "ramp")
+            if (k == "ramp")
                 o.ramp = ramp(x);
             else if (k == "mask")
                 o.mask = mask(x);
             else if (k == "seed")
                 o.seed = uint64_t(integer(x, k, 0, 9007199254740992.0));
-            else if (k == "radius")
-                o.radius = number(x, k, 0.0, big);
-            else if (k == "amplitude")
-                o.amplitude = number(x, k, 0.0, big);
-            else if (k == "frequency")
-                o.frequency = number(x, k, 0.0, big);
-            else if (k == "variation")
-                o.variation = number(x, k, 0.0, 1.0);
-            else if (k == "angle")
-                o.angle = number(x, k, -big, big);
-            else if (k == "angleVariation")
-                o.angleVariation = number(x, k, 0.0, 360.0);
-            else if (k == "octaves")
-                o.octaves = int32_t(integer(x, k, 1, 16));
-            else if (k == "lacunarity")
-                o.lacunarity = number(x, k, 1e-3, 1e3);
-            else if (k == "gain")
-                o.gain = number(x, k, 0.0, 1.0);
-            else if (k == "correlation")
-                o.correlation = number(x, k, 0.0, 1.0);
-            else if (k == "tightness")
-                o.tightness = number(x, k, 0.0, 1.0);
-            else if (k == "tipSpread")
-                o.tipSpread = number(x, k, 0.0, 1.0);
-            else if (k == "clumps")
-                o.clumps = int32_t(integer(x, k, 0, 65536));
-            else if (k == "fraction")
-                o.fraction = number(x, k, 0.0, 1.0);
-            else if (k == "turns")
-                o.turns = number(x, k, -big, big);
+            else if (const internal::FieldRow* f = internal::findField(k))
+                internal::setField(*f, o, f->real ? number(x, k, f->lo, f->hi)
+                                                  : double(integer(x, k, f->lo, f->hi)));
         }
         return o;
     }
@@ -309,40 +220,40 @@ public:
         if (d.groups.empty()) fail(v, "\"groups\" needs at least one group");
     }
 
+    // Keys outside rows, "seed" and the extra keys; a row's value read with its range.
+    template <class T, std::size_t K>
+    std::set<std::string> optionKeys(const internal::OptionRow<T> (&rows)[K],
+                                     std::set<std::string> extra) const
+    {
+        for (const internal::OptionRow<T>& r : rows) extra.insert(r.name);
+        return extra;
+    }
+    template <class T, std::size_t K>
+    bool option(const internal::OptionRow<T> (&rows)[K], const std::string& k, const JsonValue& x,
+                T& o) const
+    {
+        const internal::OptionRow<T>* r = internal::findOption(rows, k);
+        if (!r) return false;
+        r->set(o, r->integer() ? double(integer(x, k, r->lo, r->hi)) : number(x, k, r->lo, r->hi));
+        return true;
+    }
+
     void wisps(const JsonValue& v, WispOptions& w) const
     {
         expect(v, Type::Object, "\"wisps\"");
-        keys(v,
-             {"count", "seed", "strandsPerWisp", "radius", "tipRadius", "distribution", "exponent",
-              "variation", "variationFrequency", "lengthVariation", "style"},
-             "\"wisps\"");
+        keys(v, optionKeys(internal::kWispRows, {"seed", "distribution", "style"}), "\"wisps\"");
         for (const auto& m : v.members) {
             const std::string& k = m.first;
             const JsonValue& x = m.second;
-            if (k == "count")
-                w.wispCount = integer(x, k, 0, 2147483648.0);
-            else if (k == "seed")
+            if (option(internal::kWispRows, k, x, w)) continue;
+            if (k == "seed")
                 w.seed = uint64_t(integer(x, k, 0, 9007199254740992.0));
-            else if (k == "strandsPerWisp")
-                w.strandsPerWisp = int32_t(integer(x, k, 0, 1000000));
-            else if (k == "radius")
-                w.radius = number(x, k, 0.0, 1e12);
-            else if (k == "tipRadius")
-                w.tipRadius = number(x, k, 0.0, 1e12);
             else if (k == "distribution")
                 w.distribution = distribution(x);
-            else if (k == "exponent")
-                w.exponent = number(x, k, 1e-6, 100.0);
-            else if (k == "variation")
-                w.variation = number(x, k, 0.0, 10.0);
-            else if (k == "variationFrequency")
-                w.variationFrequency = number(x, k, 0.0, 1e12);
-            else if (k == "lengthVariation")
-                w.lengthVariation = number(x, k, 0.0, 1.0);
             else if (k == "style") {
                 w.wispStyle = style(x);
                 for (std::size_t i = 0; i < w.wispStyle.operations.size(); ++i)
-                    if (w.wispStyle.operations[i].type == StyleOpType::Length)
+                    if (internal::findOp(w.wispStyle.operations[i].type)->flags & internal::kCuts)
                         fail(x, "the wisp style must not cut (use \"lengthVariation\" for the "
                                 "members)");
             }
@@ -352,35 +263,26 @@ public:
     void cylinders(const JsonValue& v, CylinderOptions& c) const
     {
         expect(v, Type::Object, "\"cylinders\"");
-        keys(v, {"count", "seed", "radius", "strandsPerLeaf", "distribution", "exponent", "levels"},
+        keys(v, optionKeys(internal::kCylinderRows, {"seed", "distribution", "levels"}),
              "\"cylinders\"");
         for (const auto& m : v.members) {
             const std::string& k = m.first;
             const JsonValue& x = m.second;
-            if (k == "count")
-                c.count = integer(x, k, 0, 16777216.0);
-            else if (k == "seed")
+            if (option(internal::kCylinderRows, k, x, c)) continue;
+            if (k == "seed")
                 c.seed = uint64_t(integer(x, k, 0, 9007199254740992.0));
-            else if (k == "radius")
-                c.radius = number(x, k, 0.0, 1e12);
-            else if (k == "strandsPerLeaf")
-                c.strandsPerLeaf = int32_t(integer(x, k, 0, 1000000));
             else if (k == "distribution")
                 c.distribution = distribution(x);
-            else if (k == "exponent")
-                c.exponent = number(x, k, 1e-6, 100.0);
             else if (k == "levels") {
                 expect(x, Type::Array, "\"levels\"");
-                if (x.items.size() > 8) fail(x, "at most 8 levels");
+                if (x.items.size() > internal::kMaxCylinderLevels)
+                    fail(x, "at most " + std::to_string(internal::kMaxCylinderLevels) + " levels");
                 for (const JsonValue& l : x.items) {
                     expect(l, Type::Object, "a level");
-                    keys(l, {"children", "radiusScale", "spread"}, "a level");
+                    keys(l, optionKeys(internal::kCylinderLevelRows, {}), "a level");
                     CylinderLevel lv;
-                    if (auto* y = l.find("children"))
-                        lv.children = int32_t(integer(*y, "children", 1, 1024));
-                    if (auto* y = l.find("radiusScale"))
-                        lv.radiusScale = number(*y, "radiusScale", 0.0, 1.0);
-                    if (auto* y = l.find("spread")) lv.spread = number(*y, "spread", 0.0, 1.0);
+                    for (const auto& e : l.members)
+                        option(internal::kCylinderLevelRows, e.first, e.second, lv);
                     c.levels.push_back(lv);
                 }
             }

@@ -89,6 +89,26 @@ struct StyleOp {
 // amplitude 0.5, frequency 1.
 HAIRMESH_API StyleOp makeStyleOp(StyleOpType type);
 
+// The table of styling operations (libhairmesh/style/operations.hpp), which validateStyle, the
+// JSON reader, the C API (hmGetStyleOperationInfo), Python (hairmesh.style_operations) and the
+// check of docs/styling.md all read.
+struct StyleFieldInfo {
+    std::string name;     // the JSON key and the StyleOp member
+    double defaultValue;  // this operation's (makeStyleOp)
+    double minimum, maximum;
+    bool integer;
+};
+struct StyleOpInfo {
+    StyleOpType type;
+    std::string name;                    // the JSON "type"
+    std::vector<StyleFieldInfo> fields;  // the numeric fields it reads, amount first
+    bool needsFrame;                     // reads the strand's mesh frame (T, N, B)
+    bool cuts;                           // may shorten strands (not allowed in a wisp style)
+    Ramp defaultRamp;                    // what an empty ramp means
+};
+// Every operation, in StyleOpType order (a type's value is its index).
+HAIRMESH_API const std::vector<StyleOpInfo>& styleOperations();
+
 // An ordered stack of operations, applied one after the other to each strand.
 struct Style {
     uint64_t seed = 0;
