@@ -1446,6 +1446,56 @@ static void testSubdivSolveStyle(HMContext c)
             OK(hmGetStrandsInfo(w, &info));
             CHECK(info.strandCount == 20);
         }
+        /* The table of operations: every operation and field it lists is what the JSON reader
+         * takes, both ends of each range included and beyond them refused. */
+        {
+            size_t n = hmGetStyleOperationCount(), i, k;
+            int sawCurl = 0, sawCut = 0;
+            HMStyleOperationInfo op;
+            HMStyleFieldInfo field;
+            CHECK(n >= 8);
+            for (i = 0; i < n; ++i) {
+                hmInitStyleOperationInfo(&op);
+                OK(hmGetStyleOperationInfo(i, &op));
+                CHECK(op.fieldCount >= 1);
+                if (strcmp(op.name, "curl") == 0) sawCurl = (i == 0 && op.needsFrame && !op.cuts);
+                if (strcmp(op.name, "length") == 0) sawCut = (op.cuts && !op.needsFrame);
+                for (k = 0; k < op.fieldCount; ++k) {
+                    char json[256];
+                    HMStyle t;
+                    int e;
+                    hmInitStyleFieldInfo(&field);
+                    OK(hmGetStyleOperationField(i, k, &field));
+                    CHECK(field.minimum <= field.defaultValue);
+                    CHECK(field.defaultValue <= field.maximum);
+                    if (k == 0) CHECK(strcmp(field.name, "amount") == 0);
+                    for (e = 0; e < 4; ++e) {
+                        double v = e == 0 ? field.minimum
+                                   : e == 1 ? field.maximum
+                                   : e == 2 ? field.minimum - 1.0
+                                            : field.maximum + 1.0;
+                        snprintf(json, sizeof(json),
+                                 "{\"operations\": [{\"type\": \"%s\", \"%s\": %.17g}]}", op.name,
+                                 field.name, v);
+                        t = hmNewStyleFromJson(c, json, strlen(json), "table.json");
+                        if (e < 2) {
+                            CHECK(t != NULL);
+                            if (t) OK(hmReleaseStyle(t));
+                        } else if (fabs(v) < 1e12) { /* 1e12 +- 1 rounds into the range */
+                            CHECK(t == NULL && hmGetLastError() == HM_ERROR_PARSE);
+                        } else if (t) {
+                            OK(hmReleaseStyle(t));
+                        }
+                    }
+                }
+                EXPECT_CODE(hmGetStyleOperationField(i, op.fieldCount, &field),
+                            HM_ERROR_INVALID_ARGUMENT);
+            }
+            CHECK(sawCurl && sawCut);
+            EXPECT_CODE(hmGetStyleOperationInfo(n, &op), HM_ERROR_INVALID_ARGUMENT);
+            op.byteSize = 0;
+            EXPECT_CODE(hmGetStyleOperationInfo(0, &op), HM_ERROR_INVALID_ARGUMENT);
+        }
         /* Errors: malformed JSON names the place, NULL text, absurd length, styled strands
          * without an embedding, wrong handle kinds. */
         EXPECT_NULL(hmNewStyleFromJson(c, broken, strlen(broken), "broken.json"), HM_ERROR_PARSE);

@@ -21,6 +21,17 @@ HMStyle wrapStyle(HMContextTy* c, StyleDocument d)
     return publish(std::make_unique<HMStyleTy>(c, std::move(d)));
 }
 
+// Row `operation` of the table of styling operations.
+const StyleOpInfo& operationAt(std::size_t operation, const char* what)
+{
+    const std::vector<StyleOpInfo>& ops = styleOperations();
+    if (operation >= ops.size())
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": operation " +
+                                            std::to_string(operation) + " is not below " +
+                                            std::to_string(ops.size()));
+    return ops[operation];
+}
+
 } // namespace
 
 extern "C" {
@@ -119,6 +130,48 @@ HM_API HMStrands hmGrowStyledStrands(HMMesh mesh, HMStyle style, const HMGrowArg
         std::make_unique<HMStrandsTy>(m->context, growWithDocument(m->mesh, st->doc, g)));
     HM_CATCH_END
     return nullptr;
+}
+
+HM_API size_t hmGetStyleOperationCount(void)
+{
+    HM_CATCH_BEGIN
+    return styleOperations().size();
+    HM_CATCH_END
+    return 0;
+}
+
+HM_API HMError hmGetStyleOperationInfo(size_t operation, HMStyleOperationInfo* info)
+{
+    HM_CATCH_BEGIN
+    needArguments(info, sizeof(HMStyleOperationInfo), "hmGetStyleOperationInfo: info");
+    const StyleOpInfo& op = operationAt(operation, "hmGetStyleOperationInfo");
+    info->name = op.name.c_str();
+    info->fieldCount = op.fields.size();
+    info->needsFrame = op.needsFrame ? 1 : 0;
+    info->cuts = op.cuts ? 1 : 0;
+    return HM_ERROR_NONE;
+    HM_CATCH_END
+    return HM_FAILED_CODE;
+}
+
+HM_API HMError hmGetStyleOperationField(size_t operation, size_t field, HMStyleFieldInfo* info)
+{
+    HM_CATCH_BEGIN
+    needArguments(info, sizeof(HMStyleFieldInfo), "hmGetStyleOperationField: info");
+    const StyleOpInfo& op = operationAt(operation, "hmGetStyleOperationField");
+    if (field >= op.fields.size())
+        fail(HM_ERROR_INVALID_ARGUMENT, "hmGetStyleOperationField: field " +
+                                            std::to_string(field) + " of " + op.name +
+                                            " is not below " + std::to_string(op.fields.size()));
+    const StyleFieldInfo& f = op.fields[field];
+    info->name = f.name.c_str();
+    info->defaultValue = f.defaultValue;
+    info->minimum = f.minimum;
+    info->maximum = f.maximum;
+    info->isInteger = f.integer ? 1 : 0;
+    return HM_ERROR_NONE;
+    HM_CATCH_END
+    return HM_FAILED_CODE;
 }
 
 } // extern "C"

@@ -225,6 +225,10 @@ class Bundle:
     def faces(self) -> npt.NDArray[np.int32]:
         """Its faces layer by layer as vertex indices, shape (tip + 1, arity)."""
 
+def style_operations() -> List[Dict[str, Any]]:
+    """The table of styling operations: per operation a dict with 'name', 'fields' ({key: {'default', 'min', 'max', 'integer'}}), 'needs_frame', 'cuts', 'default_ramp' (feature style)."""
+    ...
+
 class Style:
     """A style document: a stack of styling operations, hair groups, wisps or cylinders (feature style)."""
 

@@ -31,27 +31,48 @@ const char* kindName(StyleDocument::Kind k)
     }
 }
 
-const char* opName(StyleOpType t)
+// The JSON name of a type, from the table of operations.
+std::string opName(StyleOpType t)
 {
-    switch (t) {
-    case StyleOpType::Curl:
-        return "curl";
-    case StyleOpType::Wave:
-        return "wave";
-    case StyleOpType::Frizz:
-        return "frizz";
-    case StyleOpType::Noise:
-        return "noise";
-    case StyleOpType::Clump:
-        return "clump";
-    case StyleOpType::Length:
-        return "length";
-    case StyleOpType::Twist:
-        return "twist";
-    case StyleOpType::Strays:
-        return "strays";
+    const std::vector<StyleOpInfo>& ops = styleOperations();
+    const std::size_t k = std::size_t(int(t));
+    return k < ops.size() ? ops[k].name : "?";
+}
+
+// "curl, wave, ...": every operation's name, in table order.
+std::string opNames()
+{
+    std::string s;
+    for (const StyleOpInfo& op : styleOperations()) s += (s.empty() ? "" : ", ") + op.name;
+    return s;
+}
+
+// The table of operations as dicts (hairmesh.style_operations()).
+py::list operationTable()
+{
+    py::list out;
+    for (const StyleOpInfo& op : styleOperations()) {
+        py::dict fields;
+        for (const StyleFieldInfo& f : op.fields) {
+            py::dict d;
+            d["default"] = f.defaultValue;
+            d["min"] = f.minimum;
+            d["max"] = f.maximum;
+            d["integer"] = f.integer;
+            fields[py::str(f.name)] = d;
+        }
+        py::list ramp;
+        for (std::size_t k = 0; k < op.defaultRamp.t.size(); ++k)
+            ramp.append(py::make_tuple(op.defaultRamp.t[k], op.defaultRamp.v[k]));
+        py::dict d;
+        d["name"] = op.name;
+        d["fields"] = fields;
+        d["needs_frame"] = op.needsFrame;
+        d["cuts"] = op.cuts;
+        d["default_ramp"] = ramp;
+        out.append(d);
     }
-    return "?";
+    return out;
 }
 
 // A style document from a Style, a dict (the JSON structure), JSON text, or a file path.
@@ -90,11 +111,15 @@ void bindStyle(py::module_& m)
     list.append("style");
     m.attr("features") = py::tuple(list);
 
-    py::class_<PyStyle>(m, "Style",
-                        "A style document (docs/styling.md): a stack of styling operations (curl, "
-                        "wave, frizz, noise, clump, length, twist, strays) in the strands' mesh "
-                        "frame, or hair groups, wisps or generalized cylinders. Pass it to "
-                        "HairMesh.grow(style=...) or Strands.apply_style().")
+    static const std::string styleDoc =
+        "A style document (docs/styling.md): a stack of styling operations (" + opNames() +
+        ") in the strands' mesh frame, or hair groups, wisps or generalized cylinders. Pass it "
+        "to HairMesh.grow(style=...) or Strands.apply_style().";
+    m.def("style_operations", &operationTable,
+          "The table of styling operations: per operation (in type order) a dict with 'name' "
+          "(the JSON type), 'fields' ({key: {'default', 'min', 'max', 'integer'}}, amount first), "
+          "'needs_frame', 'cuts' and 'default_ramp' ([(t, v), ...]).");
+    py::class_<PyStyle>(m, "Style", styleDoc.c_str())
         .def(py::init([](py::object spec) { return PyStyle{toDocument(spec)}; }), py::arg("spec"),
              "From a dict with the JSON structure of a style file, JSON text, or a path to a .json "
              "file. Raises ParseError naming the line and column of a bad field.")

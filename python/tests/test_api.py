@@ -17,7 +17,7 @@ GATED = {
     "solve": {"SolveState", "SolveResult", "release_solver_cache", "HairMesh.solve",
               "HairMesh.move_external", "HairMesh.internal_system"},
     "plugin": {"plugins", "plugin_rejections", "plugin_folder", "load_plugin", "HairMesh.export"},
-    "style": {"Style", "Strands.apply_style"},
+    "style": {"Style", "Strands.apply_style", "style_operations"},
 }
 CONSTRUCTIBLE = {"HairMesh", "Strands", "Style"}
 TYPING_HELPERS = {"PathLike", "Progress", "IndexArray", "StyleSpec"}

@@ -599,6 +599,41 @@ HM_API HMError hmApplyStyle(HMStrands strands, HMMesh mesh, HMStyle style,
  * cylinders; defaults (may be NULL) give the growth and synthesis options the document omits. */
 HM_API HMStrands hmGrowStyledStrands(HMMesh mesh, HMStyle style, const HMGrowArguments* defaults);
 
+/* The styling operations this library knows, from the one table the JSON reader and the
+ * validator read (docs/styling.md): a host can list them and their fields without its own copy.
+ * Operation i is the one whose C++ StyleOpType is i; its fields are amount first, then those of
+ * its type, each with this type's default and the range a style file may give. Names stay
+ * valid for the library's lifetime. */
+typedef struct HMStyleOperationInfo {
+    size_t byteSize;    /* set by the caller: sizeof(HMStyleOperationInfo) */
+    const char* name;   /* the JSON "type" */
+    size_t fieldCount;  /* for hmGetStyleOperationField */
+    int needsFrame;     /* reads the strand's mesh frame */
+    int cuts;           /* may shorten strands */
+} HMStyleOperationInfo;
+
+typedef struct HMStyleFieldInfo {
+    size_t byteSize;    /* set by the caller: sizeof(HMStyleFieldInfo) */
+    const char* name;   /* the JSON key */
+    double defaultValue;
+    double minimum;
+    double maximum;
+    int isInteger;
+} HMStyleFieldInfo;
+
+HM_INLINE void hmInitStyleOperationInfo(HMStyleOperationInfo* i)
+{
+    i->byteSize = sizeof(HMStyleOperationInfo);
+}
+HM_INLINE void hmInitStyleFieldInfo(HMStyleFieldInfo* i)
+{
+    i->byteSize = sizeof(HMStyleFieldInfo);
+}
+
+HM_API size_t hmGetStyleOperationCount(void);
+HM_API HMError hmGetStyleOperationInfo(size_t operation, HMStyleOperationInfo* info);
+HM_API HMError hmGetStyleOperationField(size_t operation, size_t field, HMStyleFieldInfo* info);
+
 /* ---- Export ------------------------------------------------------------------------------- */
 
 typedef struct HMExportArguments {
