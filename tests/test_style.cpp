@@ -1123,21 +1123,23 @@ std::vector<std::pair<std::string, double>> fieldDefaults(const std::string& cel
 
 }  // namespace
 
-TEST_CASE("style: docs/styling.md lists every operation of the table with its fields, defaults "
-          "and ranges",
+TEST_CASE("style: docs/styling.md lists every operation of the table with its default ramp, "
+          "fields, defaults and ranges",
           "[style]")
 {
     std::ifstream f(std::string(HAIRMESH_TEST_DATA) + "/../../docs/styling.md");
     REQUIRE(f);
     std::map<std::string, std::vector<std::pair<std::string, double>>> docOps;
-    std::map<std::string, std::string> docRanges;
+    std::map<std::string, std::string> docRanges, docRamps;
     std::string line;
     while (std::getline(f, line)) {
         const std::vector<std::string> c = tableCells(line);
-        // | `type` | effect | fields |
-        if (c.size() == 3 && c[0].size() > 2 && c[0].front() == '`') {
-            REQUIRE(docOps.count(c[0]) == 0);
-            docOps[c[0].substr(1, c[0].size() - 2)] = fieldDefaults(c[2]);
+        // | `type` | effect | `default ramp` | fields |
+        if (c.size() == 4 && c[0].size() > 2 && c[0].front() == '`') {
+            const std::string name = c[0].substr(1, c[0].size() - 2);
+            REQUIRE(docOps.count(name) == 0);
+            docOps[name] = fieldDefaults(c[3]);
+            docRamps[name] = c[2];
         }
         // | `field` | range |
         if (c.size() == 2 && c[0].size() > 2 && c[0].front() == '`')
@@ -1158,6 +1160,12 @@ TEST_CASE("style: docs/styling.md lists every operation of the table with its fi
             CHECK(doc[q].first == op.fields[q + 1].name);
             CHECK(doc[q].second == op.fields[q + 1].defaultValue);
         }
+        std::string ramp = op.defaultRamp.t.size() == 1 ? formatNumber(op.defaultRamp.v[0]) : "[";
+        for (std::size_t q = 0; op.defaultRamp.t.size() > 1 && q < op.defaultRamp.t.size(); ++q)
+            ramp += std::string(q ? ", " : "") + "[" + formatNumber(op.defaultRamp.t[q]) + ", " +
+                    formatNumber(op.defaultRamp.v[q]) + "]";
+        if (op.defaultRamp.t.size() > 1) ramp += "]";
+        CHECK(docRamps[op.name] == "`" + ramp + "`");
         for (const StyleFieldInfo& fi : op.fields)
             ranges[fi.name] = std::string(fi.integer ? "integer in " : "") + "[" +
                               formatNumber(fi.minimum) + ", " + formatNumber(fi.maximum) + "]";

@@ -34,8 +34,8 @@ enum class StyleOpType : int {
 
 // A root-to-tip multiplier: piecewise linear through (t[i], v[i]) with t ascending in [0, 1],
 // constant beyond the ends. t is the normalised arc length of the unstyled strand. Empty: the
-// operation's default (docs/styling.md): displacements fade in over the first 10 percent,
-// clump and twist grow linearly from 0 at the root to 1 at the tip.
+// operation's default (StyleOpInfo::defaultRamp, docs/styling.md): displacements fade in over
+// the first 10 percent, clump and twist grow linearly from 0 at the root to 1 at the tip.
 struct HAIRMESH_API Ramp {
     std::vector<double> t;
     std::vector<double> v;
@@ -84,9 +84,7 @@ struct StyleOp {
 };
 
 // An operation of the given type with that type's defaults (the JSON reader starts from these):
-// curl radius 0.1, frequency 1; wave amplitude 0.3, frequency 0.5; frizz amplitude 0.05,
-// frequency 4; noise amplitude 0.1, frequency 0.5; clump tightness 0.5; strays fraction 0.05,
-// amplitude 0.5, frequency 1.
+// StyleOpInfo::fields of styleOperations(), listed in docs/styling.md.
 HAIRMESH_API StyleOp makeStyleOp(StyleOpType type);
 
 // The table of styling operations (libhairmesh/style/operations.hpp), which validateStyle, the
