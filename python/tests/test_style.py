@@ -94,3 +94,24 @@ def test_wisps_document_grows_members(short_cut):
     assert members.strand_count == 200
     again = short_cut.grow(style=doc)
     np.testing.assert_array_equal(members.points, again.points)  # deterministic for the seed
+
+
+def test_style_operations_table():
+    table = hairmesh.style_operations()
+    names = [op["name"] for op in table]
+    assert names[:8] == ["curl", "wave", "frizz", "noise", "clump", "length", "twist", "strays"]
+    assert names[0] in hairmesh.Style.__doc__ and names[-1] in hairmesh.Style.__doc__
+    for op in table:
+        assert list(op["fields"])[0] == "amount"
+        # Every field of the table is a key the reader takes, at both ends of its range.
+        for key, f in op["fields"].items():
+            assert f["min"] <= f["default"] <= f["max"]
+            for v in (f["min"], f["max"]):
+                value = int(v) if f["integer"] else v
+                style = hairmesh.Style({"operations": [{"type": op["name"], key: value}]})
+                assert style.operations == [op["name"]]
+        with pytest.raises(hairmesh.ParseError, match="unknown key"):
+            hairmesh.Style({"operations": [{"type": op["name"], "nonsense": 1}]})
+    length = table[names.index("length")]
+    assert length["cuts"] and not length["needs_frame"]
+    assert table[names.index("curl")]["default_ramp"] == [(0.0, 0.0), (0.1, 1.0)]
