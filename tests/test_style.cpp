@@ -1207,8 +1207,8 @@ TEST_CASE("style: the table's defaults and ranges are those of makeStyleOp and t
                 }
             }
         }
-        // The default ramp is the documented one.
-        if (op.needsFrame) CHECK(op.defaultRamp.t == std::vector<double>{0.0, 0.1});
+        // Unless it cuts, an operation leaves the root where it is by default.
+        if (!op.cuts) CHECK(op.defaultRamp.evaluate(0.0) == 0.0);
         // makeStyleOp gives the table's defaults to the members of those names.
         const StyleOp c = makeStyleOp(op.type);
         for (const StyleFieldInfo& f : op.fields) {
