@@ -1217,3 +1217,98 @@ TEST_CASE("style: the table's defaults and ranges are those of makeStyleOp and t
         }
     }
 }
+
+TEST_CASE("style: bend turns a straight strand into the circular arc of the set turn", "[style]")
+{
+    // On a straight strand with equal segments ds and the default linear ramp, segment k turns
+    // by (k - 1/2) dtheta, dtheta = 2 pi turns / (n - 1), so the points lie on a circle:
+    // p_j = root + rho sin(j dtheta) T + rho (1 - cos(j dtheta)) D, rho = ds / (2 sin(dtheta/2)),
+    // D = cos(angle) N + sin(angle) B.
+    HairMesh m = straightMesh();
+    Strands base = grow(m, growOpts(60));
+    StyleOp b = makeStyleOp(StyleOpType::Bend);
+    REQUIRE(b.ramp.empty());
+    const Vec3 T(0, 1, 0);
+    for (double turns : {0.25, -0.6})
+        for (double angle : {0.0, 90.0, 210.0}) {
+            b.turns = turns;
+            b.angle = angle;
+            Strands s = base;
+            applyStyle(s, m, one(b));
+            REQUIRE(s.offsets == base.offsets);
+            double maxErr = 0.0;
+            for (std::size_t i = 0; i < s.strandCount(); ++i) {
+                const int64_t o = base.offsets[i];
+                const std::size_t n = std::size_t(base.offsets[i + 1] - o);
+                const double ds = polylineLength(base, i) / double(n - 1);
+                for (std::size_t j = 1; j < n; ++j)
+                    REQUIRE(glm::length(pt(base, o + j) - pt(base, o + j - 1)) ==
+                            Approx(ds).margin(1e-6));
+                const Vec3 N = normalOf(m, base.bundleIds[i]), B = glm::cross(T, N);
+                const double psi = angle * kPi / 180.0;
+                const Vec3 D = std::cos(psi) * N + std::sin(psi) * B;
+                const double dtheta = 2.0 * kPi * turns / double(n - 1);
+                const double rho = ds / (2.0 * std::sin(0.5 * dtheta));
+                for (std::size_t j = 0; j < n; ++j) {
+                    const double th = double(j) * dtheta;
+                    const Vec3 want =
+                        pt(base, o) + rho * std::sin(th) * T + rho * (1.0 - std::cos(th)) * D;
+                    maxErr = std::max(maxErr, glm::length(pt(s, o + j) - want));
+                }
+            }
+            INFO("turns " << turns << ", angle " << angle);
+            CHECK(maxErr < 2e-5);
+        }
+}
+
+TEST_CASE("style: bend keeps segment lengths and roots on any strand, and is masked", "[style]")
+{
+    HairMesh m = shortCut();
+    Strands base = grow(m, growOpts(2000, 24, 3));
+    Style curled;
+    curled.seed = 2;
+    curled.operations = {makeStyleOp(StyleOpType::Curl)};
+    Strands c = base;
+    applyStyle(c, m, curled);
+    Style bent = curled;
+    StyleOp b = makeStyleOp(StyleOpType::Bend);
+    b.turns = 0.3;
+    b.angle = 40.0;
+    b.ramp = Ramp{{0.0, 0.5, 1.0}, {0.0, 1.0, 0.4}};
+    b.mask.bundles = {0, 1, 2};
+    b.mask.invert = true;
+    bent.operations.push_back(b);
+    Strands s = base;
+    applyStyle(s, m, bent);
+    REQUIRE(s.offsets == c.offsets);
+    std::size_t moved = 0;
+    for (std::size_t i = 0; i < s.strandCount(); ++i) {
+        const int64_t o = s.offsets[i], e = s.offsets[i + 1];
+        CHECK(pt(s, o) == pt(c, o));  // the root stays
+        const bool masked = base.bundleIds[i] <= 2;
+        bool differs = false;
+        for (int64_t p = o + 1; p < e; ++p) {
+            const double lc = glm::length(pt(c, p) - pt(c, p - 1));
+            REQUIRE(glm::length(pt(s, p) - pt(s, p - 1)) == Approx(lc).epsilon(1e-5).margin(1e-6));
+            differs = differs || pt(s, p) != pt(c, p);
+        }
+        CHECK(differs == !masked);
+        moved += differs ? 1 : 0;
+    }
+    CHECK(moved > 1000);
+    // Every instruction set gives the same bits.
+    std::vector<Strands> out;
+    for (const char* isa : {"sse2", "avx2", ""}) {
+        if (*isa)
+            setenv("HAIRMESH_SIMD", isa, 1);
+        else
+            unsetenv("HAIRMESH_SIMD");
+        Strands t = base;
+        applyStyle(t, m, bent);
+        out.push_back(std::move(t));
+    }
+    unsetenv("HAIRMESH_SIMD");
+    CHECK(sameStrands(out[0], s));
+    CHECK(sameStrands(out[0], out[1]));
+    CHECK(sameStrands(out[0], out[2]));
+}

@@ -278,11 +278,48 @@ struct Strays {
     }
 };
 
+// The tangent turns towards D = cos(angle) N + sin(angle) B by theta = 2 pi turns a(t): each
+// segment of the styled polyline is rotated about the axis T x D at its first point by the
+// mean theta of its ends, and the segments are chained from the root. Lengths are kept; a
+// straight strand with the default ramp becomes a circular arc whose tip has turned `turns`.
+struct Bend {
+    static constexpr OpRow kRow{StyleOpType::Bend,
+                                "bend",
+                                {{"turns", 0.25}, {"angle", 0.0}},
+                                kNeedsFrame,
+                                DefaultRamp::Linear};
+    template <HashMode kHash>
+    HAIRMESH_KERNEL static void apply(StrandState& s, const OpInput& in)
+    {
+        double* const* v = s.v;
+        const std::size_t n = s.n;
+        const double* const a = v[Work::kA];
+        double* const X = v[Work::kX];
+        double* const sn = v[Work::kU];
+        double* const cs = v[Work::kV];
+        const double psi = in.op.angle * (kTwoPi / 360.0);
+        const double cp = std::cos(psi), sp = std::sin(psi);
+        const double half = 0.5 * kTwoPi * in.op.turns;
+        for (std::size_t j = 1; j < n; ++j) X[j] = half * (a[j - 1] + a[j]);
+        kernels::sinCosArray(X + 1, n - 1, 1.0, 0.0, sn + 1, cs + 1);
+        Vec3 from = load3(v, Work::kPx, 0), to = from;
+        for (std::size_t j = 1; j < n; ++j) {
+            const Vec3 p = load3(v, Work::kPx, j);
+            const Vec3 d = p - from;
+            from = p;
+            const Vec3 axis = cp * load3(v, Work::kQx, j - 1) - sp * load3(v, Work::kNx, j - 1);
+            to += cs[j] * d + sn[j] * glm::cross(axis, d) +
+                  (1.0 - cs[j]) * glm::dot(axis, d) * axis;  // Rodrigues' rotation of d
+            store3(v, Work::kPx, j, to);
+        }
+    }
+};
+
 template <class... Ops>
 struct OpList {};
 
 // The table, in StyleOpType order.
-using Operations = OpList<Curl, Wave, Frizz, Noise, Clump, Length, Twist, Strays>;
+using Operations = OpList<Curl, Wave, Frizz, Noise, Clump, Length, Twist, Strays, Bend>;
 
 }  // namespace ops
 

@@ -30,6 +30,7 @@ enum class StyleOpType : int {
     Length = 5,  // cut to a fraction of the length
     Twist = 6,   // rotate around the bundle / clump centre curve
     Strays = 7,  // a fraction of the strands get (strong) frizz: fly-aways
+    Bend = 8,    // turn the tangent towards a direction of the frame: angle, turns
 };
 
 // A root-to-tip multiplier: piecewise linear through (t[i], v[i]) with t ascending in [0, 1],
@@ -70,7 +71,7 @@ struct StyleOp {
     double frequency = 1.0;       // curl turns, wave cycles, noise base frequency, per unit length
     double variation = 0.0;       // curl, wave: per-strand random +- fraction of radius/amplitude
                                   // and frequency; length: random extra cut (fraction of length)
-    double angle = 0.0;           // wave: plane angle from the frame normal, degrees
+    double angle = 0.0;           // wave, bend: direction from the frame normal, degrees
     double angleVariation = 0.0;  // wave: per-strand random +- degrees
     int32_t octaves = 3;          // frizz, noise, strays
     double lacunarity = 2.0;
@@ -80,7 +81,7 @@ struct StyleOp {
     double tipSpread = 0.0;    // clump: tightness lost towards the tip (1: none left at the tip)
     int32_t clumps = 0;        // clump, twist: leader curves per bundle (0: the bundle centre)
     double fraction = 1.0;     // length: kept fraction; strays: fraction of strands affected
-    double turns = 1.0;        // twist: turns root to tip
+    double turns = 1.0;        // twist, bend: turns root to tip
 };
 
 // An operation of the given type with that type's defaults (the JSON reader starts from these):
