@@ -1062,3 +1062,253 @@ TEST_CASE("style: wisps and cylinders move rigidly with the mesh", "[style]")
             worst, glm::length(pt(c1.strands, int64_t(p)) - motion(pt(c0.strands, int64_t(p)))));
     CHECK(worst < 2e-4);
 }
+
+namespace {
+
+std::string formatNumber(double x)
+{
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%g", x);
+    return buf;
+}
+
+// The cells of a Markdown table row "| a | b | c |", trimmed; empty for other lines.
+std::vector<std::string> tableCells(const std::string& line)
+{
+    std::vector<std::string> cells;
+    if (line.size() < 2 || line[0] != '|') return cells;
+    std::size_t at = 1;
+    while (at < line.size()) {
+        const std::size_t bar = line.find('|', at);
+        if (bar == std::string::npos) break;
+        std::string c = line.substr(at, bar - at);
+        c.erase(0, c.find_first_not_of(' '));
+        c.erase(c.find_last_not_of(' ') + 1);
+        cells.push_back(c);
+        at = bar + 1;
+    }
+    return cells;
+}
+
+// The StyleOp member of a JSON key, written out here independently of the library's table.
+double memberByName(const StyleOp& o, const std::string& n)
+{
+    const std::map<std::string, double> m{
+        {"amount", o.amount},         {"radius", o.radius},
+        {"amplitude", o.amplitude},   {"frequency", o.frequency},
+        {"variation", o.variation},   {"angle", o.angle},
+        {"angleVariation", o.angleVariation}, {"octaves", double(o.octaves)},
+        {"lacunarity", o.lacunarity}, {"gain", o.gain},
+        {"correlation", o.correlation}, {"tightness", o.tightness},
+        {"tipSpread", o.tipSpread},   {"clumps", double(o.clumps)},
+        {"fraction", o.fraction},     {"turns", o.turns}};
+    const auto it = m.find(n);
+    REQUIRE(it != m.end());
+    return it->second;
+}
+
+// "`radius` 0.1, `frequency` 1" -> {(radius, 0.1), (frequency, 1)}.
+std::vector<std::pair<std::string, double>> fieldDefaults(const std::string& cell)
+{
+    std::vector<std::pair<std::string, double>> out;
+    std::size_t at = 0;
+    while ((at = cell.find('`', at)) != std::string::npos) {
+        const std::size_t end = cell.find('`', at + 1);
+        const std::string name = cell.substr(at + 1, end - at - 1);
+        out.emplace_back(name, std::strtod(cell.c_str() + end + 1, nullptr));
+        at = end + 1;
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST_CASE("style: docs/styling.md lists every operation of the table with its default ramp, "
+          "fields, defaults and ranges",
+          "[style]")
+{
+    std::ifstream f(std::string(HAIRMESH_TEST_DATA) + "/../../docs/styling.md");
+    REQUIRE(f);
+    std::map<std::string, std::vector<std::pair<std::string, double>>> docOps;
+    std::map<std::string, std::string> docRanges, docRamps;
+    std::string line;
+    while (std::getline(f, line)) {
+        const std::vector<std::string> c = tableCells(line);
+        // | `type` | effect | `default ramp` | fields |
+        if (c.size() == 4 && c[0].size() > 2 && c[0].front() == '`') {
+            const std::string name = c[0].substr(1, c[0].size() - 2);
+            REQUIRE(docOps.count(name) == 0);
+            docOps[name] = fieldDefaults(c[3]);
+            docRamps[name] = c[2];
+        }
+        // | `field` | range |
+        if (c.size() == 2 && c[0].size() > 2 && c[0].front() == '`')
+            docRanges[c[0].substr(1, c[0].size() - 2)] = c[1];
+    }
+    const std::vector<StyleOpInfo>& ops = styleOperations();
+    REQUIRE(docOps.size() == ops.size());
+    std::map<std::string, std::string> ranges;
+    for (std::size_t k = 0; k < ops.size(); ++k) {
+        const StyleOpInfo& op = ops[k];
+        INFO(op.name);
+        CHECK(int(op.type) == int(k));
+        REQUIRE(docOps.count(op.name) == 1);
+        const auto& doc = docOps[op.name];
+        REQUIRE(op.fields.size() == doc.size() + 1);  // amount is not listed per operation
+        CHECK(op.fields[0].name == "amount");
+        for (std::size_t q = 0; q < doc.size(); ++q) {
+            CHECK(doc[q].first == op.fields[q + 1].name);
+            CHECK(doc[q].second == op.fields[q + 1].defaultValue);
+        }
+        std::string ramp = op.defaultRamp.t.size() == 1 ? formatNumber(op.defaultRamp.v[0]) : "[";
+        for (std::size_t q = 0; op.defaultRamp.t.size() > 1 && q < op.defaultRamp.t.size(); ++q)
+            ramp += std::string(q ? ", " : "") + "[" + formatNumber(op.defaultRamp.t[q]) + ", " +
+                    formatNumber(op.defaultRamp.v[q]) + "]";
+        if (op.defaultRamp.t.size() > 1) ramp += "]";
+        CHECK(docRamps[op.name] == "`" + ramp + "`");
+        for (const StyleFieldInfo& fi : op.fields)
+            ranges[fi.name] = std::string(fi.integer ? "integer in " : "") + "[" +
+                              formatNumber(fi.minimum) + ", " + formatNumber(fi.maximum) + "]";
+    }
+    CHECK(docRanges == ranges);
+}
+
+TEST_CASE("style: the table's defaults and ranges are those of makeStyleOp and the JSON reader",
+          "[style]")
+{
+    for (const StyleOpInfo& op : styleOperations()) {
+        INFO(op.name);
+        // An operation with only its type gets the table's defaults, in C++ and from JSON.
+        const Style s = parseStyle("{\"operations\": [{\"type\": \"" + op.name + "\"}]}");
+        REQUIRE(s.operations.size() == 1);
+        CHECK(s.operations[0].type == op.type);
+        CHECK(s.operations[0].ramp.empty());
+        for (const StyleFieldInfo& f : op.fields) {
+            INFO(f.name);
+            auto json = [&](double v) {
+                char buf[64];
+                std::snprintf(buf, sizeof buf, "%.17g", v);
+                return parseStyle("{\"operations\": [{\"type\": \"" + op.name + "\", \"" +
+                                  f.name + "\": " + buf + "}]}");
+            };
+            // Both ends are accepted, beyond them is an error naming the field.
+            CHECK_NOTHROW(json(f.minimum));
+            CHECK_NOTHROW(json(f.maximum));
+            const double step = f.integer ? 1.0 : 1e-3;
+            const double below = f.minimum - step * (f.integer ? 1.0 : 1.0 + std::abs(f.minimum));
+            const double above = f.maximum + step * (f.integer ? 1.0 : 1.0 + std::abs(f.maximum));
+            for (double v : {below, above}) {
+                try {
+                    json(v);
+                    FAIL("accepted " << v);
+                } catch (const Error& e) {
+                    CHECK(std::string(e.what()).find("\"" + f.name + "\" must be in") !=
+                          std::string::npos);
+                }
+            }
+        }
+        // Unless it cuts, an operation leaves the root where it is by default.
+        if (!op.cuts) CHECK(op.defaultRamp.evaluate(0.0) == 0.0);
+        // makeStyleOp gives the table's defaults to the members of those names.
+        const StyleOp c = makeStyleOp(op.type);
+        for (const StyleFieldInfo& f : op.fields) {
+            INFO(f.name);
+            CHECK(memberByName(c, f.name) == f.defaultValue);
+        }
+    }
+}
+
+TEST_CASE("style: bend turns a straight strand into the circular arc of the set turn", "[style]")
+{
+    // On a straight strand with equal segments ds and the default linear ramp, segment k turns
+    // by (k - 1/2) dtheta, dtheta = 2 pi turns / (n - 1), so the points lie on a circle:
+    // p_j = root + rho sin(j dtheta) T + rho (1 - cos(j dtheta)) D, rho = ds / (2 sin(dtheta/2)),
+    // D = cos(angle) N + sin(angle) B.
+    HairMesh m = straightMesh();
+    Strands base = grow(m, growOpts(60));
+    StyleOp b = makeStyleOp(StyleOpType::Bend);
+    REQUIRE(b.ramp.empty());
+    const Vec3 T(0, 1, 0);
+    for (double turns : {0.25, -0.6})
+        for (double angle : {0.0, 90.0, 210.0}) {
+            b.turns = turns;
+            b.angle = angle;
+            Strands s = base;
+            applyStyle(s, m, one(b));
+            REQUIRE(s.offsets == base.offsets);
+            double maxErr = 0.0;
+            for (std::size_t i = 0; i < s.strandCount(); ++i) {
+                const int64_t o = base.offsets[i];
+                const std::size_t n = std::size_t(base.offsets[i + 1] - o);
+                const double ds = polylineLength(base, i) / double(n - 1);
+                for (std::size_t j = 1; j < n; ++j)
+                    REQUIRE(glm::length(pt(base, o + j) - pt(base, o + j - 1)) ==
+                            Approx(ds).margin(1e-6));
+                const Vec3 N = normalOf(m, base.bundleIds[i]), B = glm::cross(T, N);
+                const double psi = angle * kPi / 180.0;
+                const Vec3 D = std::cos(psi) * N + std::sin(psi) * B;
+                const double dtheta = 2.0 * kPi * turns / double(n - 1);
+                const double rho = ds / (2.0 * std::sin(0.5 * dtheta));
+                for (std::size_t j = 0; j < n; ++j) {
+                    const double th = double(j) * dtheta;
+                    const Vec3 want =
+                        pt(base, o) + rho * std::sin(th) * T + rho * (1.0 - std::cos(th)) * D;
+                    maxErr = std::max(maxErr, glm::length(pt(s, o + j) - want));
+                }
+            }
+            INFO("turns " << turns << ", angle " << angle);
+            CHECK(maxErr < 2e-5);
+        }
+}
+
+TEST_CASE("style: bend keeps segment lengths and roots on any strand, and is masked", "[style]")
+{
+    HairMesh m = shortCut();
+    Strands base = grow(m, growOpts(2000, 24, 3));
+    Style curled;
+    curled.seed = 2;
+    curled.operations = {makeStyleOp(StyleOpType::Curl)};
+    Strands c = base;
+    applyStyle(c, m, curled);
+    Style bent = curled;
+    StyleOp b = makeStyleOp(StyleOpType::Bend);
+    b.turns = 0.3;
+    b.angle = 40.0;
+    b.ramp = Ramp{{0.0, 0.5, 1.0}, {0.0, 1.0, 0.4}};
+    b.mask.bundles = {0, 1, 2};
+    b.mask.invert = true;
+    bent.operations.push_back(b);
+    Strands s = base;
+    applyStyle(s, m, bent);
+    REQUIRE(s.offsets == c.offsets);
+    std::size_t moved = 0;
+    for (std::size_t i = 0; i < s.strandCount(); ++i) {
+        const int64_t o = s.offsets[i], e = s.offsets[i + 1];
+        CHECK(pt(s, o) == pt(c, o));  // the root stays
+        const bool masked = base.bundleIds[i] <= 2;
+        bool differs = false;
+        for (int64_t p = o + 1; p < e; ++p) {
+            const double lc = glm::length(pt(c, p) - pt(c, p - 1));
+            REQUIRE(glm::length(pt(s, p) - pt(s, p - 1)) == Approx(lc).epsilon(1e-5).margin(1e-6));
+            differs = differs || pt(s, p) != pt(c, p);
+        }
+        CHECK(differs == !masked);
+        moved += differs ? 1 : 0;
+    }
+    CHECK(moved > 1000);
+    // Every instruction set gives the same bits.
+    std::vector<Strands> out;
+    for (const char* isa : {"sse2", "avx2", ""}) {
+        if (*isa)
+            setenv("HAIRMESH_SIMD", isa, 1);
+        else
+            unsetenv("HAIRMESH_SIMD");
+        Strands t = base;
+        applyStyle(t, m, bent);
+        out.push_back(std::move(t));
+    }
+    unsetenv("HAIRMESH_SIMD");
+    CHECK(sameStrands(out[0], s));
+    CHECK(sameStrands(out[0], out[1]));
+    CHECK(sameStrands(out[0], out[2]));
+}

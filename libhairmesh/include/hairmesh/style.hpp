@@ -30,12 +30,13 @@ enum class StyleOpType : int {
     Length = 5,  // cut to a fraction of the length
     Twist = 6,   // rotate around the bundle / clump centre curve
     Strays = 7,  // a fraction of the strands get (strong) frizz: fly-aways
+    Bend = 8,    // turn the tangent towards a direction of the frame: angle, turns
 };
 
 // A root-to-tip multiplier: piecewise linear through (t[i], v[i]) with t ascending in [0, 1],
 // constant beyond the ends. t is the normalised arc length of the unstyled strand. Empty: the
-// operation's default (docs/styling.md): displacements fade in over the first 10 percent,
-// clump and twist grow linearly from 0 at the root to 1 at the tip.
+// operation's default (StyleOpInfo::defaultRamp, docs/styling.md): displacements fade in over
+// the first 10 percent, clump and twist grow linearly from 0 at the root to 1 at the tip.
 struct HAIRMESH_API Ramp {
     std::vector<double> t;
     std::vector<double> v;
@@ -70,7 +71,7 @@ struct StyleOp {
     double frequency = 1.0;       // curl turns, wave cycles, noise base frequency, per unit length
     double variation = 0.0;       // curl, wave: per-strand random +- fraction of radius/amplitude
                                   // and frequency; length: random extra cut (fraction of length)
-    double angle = 0.0;           // wave: plane angle from the frame normal, degrees
+    double angle = 0.0;           // wave, bend: direction from the frame normal, degrees
     double angleVariation = 0.0;  // wave: per-strand random +- degrees
     int32_t octaves = 3;          // frizz, noise, strays
     double lacunarity = 2.0;
@@ -80,14 +81,32 @@ struct StyleOp {
     double tipSpread = 0.0;    // clump: tightness lost towards the tip (1: none left at the tip)
     int32_t clumps = 0;        // clump, twist: leader curves per bundle (0: the bundle centre)
     double fraction = 1.0;     // length: kept fraction; strays: fraction of strands affected
-    double turns = 1.0;        // twist: turns root to tip
+    double turns = 1.0;        // twist, bend: turns root to tip
 };
 
 // An operation of the given type with that type's defaults (the JSON reader starts from these):
-// curl radius 0.1, frequency 1; wave amplitude 0.3, frequency 0.5; frizz amplitude 0.05,
-// frequency 4; noise amplitude 0.1, frequency 0.5; clump tightness 0.5; strays fraction 0.05,
-// amplitude 0.5, frequency 1.
+// StyleOpInfo::fields of styleOperations(), listed in docs/styling.md.
 HAIRMESH_API StyleOp makeStyleOp(StyleOpType type);
+
+// The table of styling operations (libhairmesh/style/operations.hpp), which validateStyle, the
+// JSON reader, the C API (hmGetStyleOperationInfo), Python (hairmesh.style_operations) and the
+// check of docs/styling.md all read.
+struct StyleFieldInfo {
+    std::string name;     // the JSON key and the StyleOp member
+    double defaultValue;  // this operation's (makeStyleOp)
+    double minimum, maximum;
+    bool integer;
+};
+struct StyleOpInfo {
+    StyleOpType type;
+    std::string name;                    // the JSON "type"
+    std::vector<StyleFieldInfo> fields;  // the numeric fields it reads, amount first
+    bool needsFrame;                     // reads the strand's mesh frame (T, N, B)
+    bool cuts;                           // may shorten strands (not allowed in a wisp style)
+    Ramp defaultRamp;                    // what an empty ramp means
+};
+// Every operation, in StyleOpType order (a type's value is its index).
+HAIRMESH_API const std::vector<StyleOpInfo>& styleOperations();
 
 // An ordered stack of operations, applied one after the other to each strand.
 struct Style {
