@@ -2,6 +2,7 @@
 // only the table: lookups, makeStyleOp, validateStyle.
 #include "style/op_table.hpp"
 #include "style/operations.hpp"
+#include "util/error.hpp"
 
 #include <array>
 #include <cmath>
@@ -139,16 +140,14 @@ void validateOp(std::size_t i, const StyleOp& op)
     using internal::badStyleOp;
     const internal::OpRow* row = internal::findOp(op.type);
     if (!row)
-        throw Error(ErrorCode::InvalidArgument, "style operation " + std::to_string(i) +
-                                                    ": unknown type " +
-                                                    std::to_string(int(op.type)));
+        internal::throwError(ErrorCode::InvalidArgument, "style operation ", i, ": unknown type ",
+                             int(op.type));
     // Every field, whether this type reads it or not (a stray value is an error either way).
     for (const internal::FieldRow& f : internal::kFieldRows) {
         const double v = internal::fieldValue(f, op);
         if (!std::isfinite(v) || v < f.lo || v > f.hi)
             badStyleOp(i, op,
-                       std::string(f.name) + " must be in [" + std::to_string(f.lo) + ", " +
-                           std::to_string(f.hi) + "], not " + std::to_string(v));
+                       internal::errorMessage(f.name, " must be in [", f.lo, ", ", f.hi, "], not ", v));
     }
     const Ramp& r = op.ramp;
     if (r.t.size() != r.v.size()) badStyleOp(i, op, "the ramp needs as many values as positions");

@@ -3,6 +3,8 @@
 // cylinders.cpp.
 #pragma once
 
+#include "util/error.hpp"
+
 #include <hairmesh/style.hpp>
 
 #include <cmath>
@@ -80,10 +82,8 @@ void checkOption(const OptionRow<T>& row, const T& o, const char* what)
 {
     const double v = row.get(o);
     if (!std::isfinite(v) || v < row.lo || v > row.hi)
-        throw Error(ErrorCode::InvalidArgument, std::string(what) + ": " + row.name +
-                                                    " must be in [" + std::to_string(row.lo) +
-                                                    ", " + std::to_string(row.hi) + "], not " +
-                                                    std::to_string(v));
+        throwError(ErrorCode::InvalidArgument, what, ": ", row.name, " must be in [", row.lo, ", ",
+                   row.hi, "], not ", v);
 }
 
 }  // namespace internal

@@ -12,10 +12,12 @@
 namespace hairmesh {
 namespace internal {
 
-// The parts written one after another to a string.
+// The parts written one after another to a string (doubles with 10 significant digits, so a
+// range such as [0, 2147483648] reads as written).
 template <typename... Parts> std::string errorMessage(const Parts&... parts)
 {
     std::ostringstream s;
+    s.precision(10);
     (s << ... << parts);
     return s.str();
 }
