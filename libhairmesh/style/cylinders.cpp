@@ -1,6 +1,7 @@
 // Generalized cylinders (Kim and Neumann 2002) from the hair mesh: level 0 around bundle centre
 // curves or grown curves, each further level's children in their parent's cross-section,
 // strands inside the leaves.
+#include "util/error.hpp"
 #include "style/option_table.hpp"
 #include "style/radial.hpp"
 #include "style/style_internal.hpp"
@@ -27,9 +28,7 @@ void checkCylinderOptions(const CylinderOptions& o, const internal::MeshData& m)
     if (o.distribution == RadialDistribution::Power)
         checkOption(*findOption(kCylinderRows, "exponent"), o, what);
     if (o.levels.size() > kMaxCylinderLevels)
-        throw Error(ErrorCode::InvalidArgument,
-                    "cylinders: at most " + std::to_string(kMaxCylinderLevels) +
-                        " levels below the first");
+        internal::throwError(ErrorCode::InvalidArgument, "cylinders: at most ", kMaxCylinderLevels, " levels below the first");
     for (const CylinderLevel& l : o.levels)
         for (const OptionRow<CylinderLevel>& row : kCylinderLevelRows) checkOption(row, l, what);
     for (const Vec3& p : m.positions)

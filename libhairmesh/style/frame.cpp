@@ -1,4 +1,5 @@
 // The mesh-derived frame along strands, fractal noise, and shared checks.
+#include "util/error.hpp"
 #include "style/style_internal.hpp"
 #include "style/kernels.hpp"
 #include "strands/strands_internal.hpp"
@@ -253,17 +254,12 @@ void checkEmbedding(const Strands& s, const MeshData& m, uint64_t hash, bool lay
         const int32_t b = s.bundleIds[i];
         if (b < 0 || std::size_t(b) >= m.bundleCount() ||
             s.weightOffsets[i + 1] - s.weightOffsets[i] != m.arity[b])
-            throw Error(ErrorCode::InvalidArgument,
-                        w + ": strand " + std::to_string(i) + " does not belong to this mesh");
+            internal::throwError(ErrorCode::InvalidArgument, w, ": strand ", i, " does not belong to this mesh");
         const int64_t c = s.offsets[i + 1] - s.offsets[i];
         if (c < 0)
             throw Error(ErrorCode::InvalidArgument, w + ": the strands' offsets are not ascending");
         if (layout && c != layoutCount(s.synthesis, m.tip[b]))
-            throw Error(ErrorCode::InvalidOperation,
-                        w + ": strand " + std::to_string(i) +
-                            " does not have the point count of its synthesis layout "
-                            "(cut by a length operation?): resynthesize the strands before styling "
-                            "them again");
+            internal::throwError(ErrorCode::InvalidOperation, w, ": strand ", i, " does not have the point count of its synthesis layout " "(cut by a length operation?): resynthesize the strands before styling " "them again");
     }
 }
 

@@ -1,4 +1,5 @@
 // Recursive-descent JSON reader with line/column positions (no third-party code).
+#include "util/error.hpp"
 #include "style/json.hpp"
 
 #include <hairmesh/common.hpp>
@@ -54,8 +55,7 @@ private:
 
     [[noreturn]] void failAt(int line, int column, const std::string& msg) const
     {
-        throw Error(ErrorCode::Parse,
-                    mName + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " + msg);
+        internal::throwError(ErrorCode::Parse, mName, ":", line, ":", column, ": ", msg);
     }
     [[noreturn]] void fail(const std::string& msg) const { failAt(mLine, column(), msg); }
     int column() const { return int(mPos - mLineStart) + 1; }

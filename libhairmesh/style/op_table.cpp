@@ -86,8 +86,7 @@ const OpRow* findOp(const std::string& name)
 void badStyleOp(std::size_t i, const StyleOp& op, const std::string& what)
 {
     const OpRow* row = findOp(op.type);
-    throw Error(ErrorCode::InvalidArgument, "style operation " + std::to_string(i) + " (" +
-                                                (row ? row->name : "?") + "): " + what);
+    internal::throwError(ErrorCode::InvalidArgument, "style operation ", i, " (", (row ? row->name : "?"), "): ", what);
 }
 
 std::string opNameList()

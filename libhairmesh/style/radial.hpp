@@ -2,6 +2,7 @@
 // cross-section (RadialDistribution).
 #pragma once
 
+#include "util/error.hpp"
 #include <hairmesh/style.hpp>
 
 #include <algorithm>
@@ -26,8 +27,7 @@ inline void checkDistribution(RadialDistribution d, const char* what)
 {
     const int v = int(d);
     if (v < 0 || v > 2)
-        throw Error(ErrorCode::InvalidArgument,
-                    std::string(what) + ": unknown radial distribution " + std::to_string(v));
+        internal::throwError(ErrorCode::InvalidArgument, std::string(what), ": unknown radial distribution ", v);
 }
 
 // Normalised distance from the centre (in [0, 1]) of a member, from a uniform u in [0, 1).

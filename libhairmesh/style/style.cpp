@@ -1,5 +1,6 @@
 // The style stack: operations applied strand by strand in the mesh frame (paper 3.4), and
 // hair groups (paper 4).
+#include "util/error.hpp"
 #include "style/style_internal.hpp"
 #include "style/operations.hpp"
 #include "strands/strands_internal.hpp"
@@ -356,11 +357,7 @@ void checkStyleInput(const Strands& st, const HairMesh& mesh, const Style& style
     for (std::size_t i = 0; i < st.strandCount(); ++i)
         if (inGroup(st, i, onlyGroup) &&
             st.offsets[i + 1] - st.offsets[i] != layoutCount(st.synthesis, m.tip[st.bundleIds[i]]))
-            throw Error(ErrorCode::InvalidOperation,
-                        "applyStyle: strand " + std::to_string(i) +
-                            " does not have the point count of its synthesis layout "
-                            "(cut by a length operation?): resynthesize the strands before styling "
-                            "them again");
+            internal::throwError(ErrorCode::InvalidOperation, "applyStyle: strand ", i, " does not have the point count of its synthesis layout " "(cut by a length operation?): resynthesize the strands before styling " "them again");
 }
 
 // The weight per bundle of operation k's mask (bundles, root faces, values; groups and invert
@@ -575,17 +572,14 @@ void checkGroups(const std::vector<HairGroup>& groups)
         if (a.spline != b.spline || a.samplesPerSegment != b.samplesPerSegment ||
             a.pointsPerStrand != b.pointsPerStrand || a.rootWidth != b.rootWidth ||
             a.tipWidth != b.tipWidth)
-            throw Error(ErrorCode::InvalidArgument,
-                        "hair group " + std::to_string(groups[k].id) +
-                            ": all groups must use the same synthesis options");
+            internal::throwError(ErrorCode::InvalidArgument, "hair group ", groups[k].id, ": all groups must use the same synthesis options");
         for (std::size_t q = 0; q < k; ++q)
             if (groups[q].id == groups[k].id)
-                throw Error(ErrorCode::InvalidArgument,
-                            "hair group id " + std::to_string(groups[k].id) + " is used twice");
+                internal::throwError(ErrorCode::InvalidArgument, "hair group id ", groups[k].id, " is used twice");
         try {
             validateStyle(groups[k].style);
         } catch (const Error& e) {
-            throw Error(e.code(), "hair group " + std::to_string(groups[k].id) + ": " + e.what());
+            internal::throwError(e.code(), "hair group ", groups[k].id, ": ", e.what());
         }
     }
 }

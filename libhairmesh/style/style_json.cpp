@@ -1,5 +1,6 @@
 // Style files (docs/styling.md): JSON to Style / HairGroup / WispOptions / CylinderOptions, with
 // every error pointing at the line and column of the offending value.
+#include "util/error.hpp"
 #include "style/json.hpp"
 #include "style/op_table.hpp"
 #include "style/option_table.hpp"
@@ -24,8 +25,7 @@ public:
 
     [[noreturn]] void fail(const JsonValue& v, const std::string& msg) const
     {
-        throw Error(ErrorCode::Parse, mName + ":" + std::to_string(v.line) + ":" +
-                                          std::to_string(v.column) + ": " + msg);
+        internal::throwError(ErrorCode::Parse, mName, ":", v.line, ":", v.column, ": ", msg);
     }
 
     void expect(const JsonValue& v, Type t, const std::string& what) const
