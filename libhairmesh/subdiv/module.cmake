@@ -2,6 +2,7 @@
 find_package(OpenSubdiv REQUIRED)
 target_sources(hairmesh PRIVATE
     ${CMAKE_CURRENT_LIST_DIR}/assemble.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/base_topology.cpp
     ${CMAKE_CURRENT_LIST_DIR}/level.cpp
     ${CMAKE_CURRENT_LIST_DIR}/maps.cpp
     ${CMAKE_CURRENT_LIST_DIR}/memory.cpp

@@ -1,6 +1,8 @@
 // A run's OpenSubdiv refiner (refiner.hpp).
 #include "subdiv/refiner.hpp"
 
+#include "subdiv/base_topology.hpp"
+
 #include <opensubdiv/far/topologyDescriptor.h>
 #include <opensubdiv/far/topologyRefinerFactory.h>
 
@@ -35,7 +37,13 @@ void buildRefiner(Run& run, bool loop)
     Sdc::Options options;
     options.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
     const Sdc::SchemeType scheme = loop ? Sdc::SCHEME_LOOP : Sdc::SCHEME_CATMARK;
-    run.refiner.reset(fromFaceVertices(run, scheme, options));
+    {
+        BaseTopology t;
+        if (buildBaseTopology(t, int32_t(run.localVertex.size()), int32_t(run.vertsPerFace.size()),
+                              run.faceStart.data(), run.faceVerts.data()))
+            run.refiner.reset(createRefiner(t, scheme, options));
+    }
+    if (!run.refiner) run.refiner.reset(fromFaceVertices(run, scheme, options));
     if (!run.refiner)
         throw Error(ErrorCode::InvalidOperation,
                     "subdivide: OpenSubdiv refused the topology of layer " +

@@ -9,8 +9,10 @@ namespace hairmesh {
 namespace internal {
 namespace subdiv {
 
-// Builds run.refiner from the run's faces and refines it uniformly once. Throws
-// InvalidOperation when OpenSubdiv refuses the faces.
+// Builds run.refiner from the run's faces and refines it uniformly once. OpenSubdiv gets the
+// whole topology (base_topology.hpp) where it is a manifold it would orient the same way, the
+// face-vertices alone otherwise; the refiner is the same either way. Throws InvalidOperation
+// when OpenSubdiv refuses the faces.
 void buildRefiner(Run& run, bool loop);
 
 // run.slots and run.scratchCount: where each child vertex of the refiner goes (needs the
