@@ -74,10 +74,21 @@ void keptCorners(const LevelContext& c, int32_t b, int32_t* out)
 
 } // namespace
 
+void reserveVertexAndCornerArrays(const Numbering& n, MeshData& d)
+{
+    d.positions.reserve(std::size_t(n.vertexCount));
+    d.parent.reserve(std::size_t(n.vertexCount));
+    d.layer.reserve(std::size_t(n.vertexCount));
+    d.corners.reserve(std::size_t(n.cornerCount));
+    adviseHugePages(
+        {extentOf(d.positions), extentOf(d.parent), extentOf(d.layer), extentOf(d.corners)});
+}
+
 void fillParents(const LevelContext& c, MeshData& d)
 {
     const std::vector<int32_t>& newStart = c.numbering.newStart;
-    int32_t* parent = sizeLarge(d.parent, std::size_t(c.numbering.vertexCount));
+    d.parent.resize(std::size_t(c.numbering.vertexCount));
+    int32_t* parent = d.parent.data();
     std::copy(c.m.parent.begin(), c.m.parent.end(), parent);
     for (int32_t k = 0; k < int32_t(c.runOf.size()); ++k) {
         const Run& run = c.runs[c.runOf[k]];
@@ -97,7 +108,8 @@ void fillParents(const LevelContext& c, MeshData& d)
 void fillLayers(const LevelContext& c, MeshData& d)
 {
     const std::vector<int32_t>& newStart = c.numbering.newStart;
-    int32_t* layer = sizeLarge(d.layer, std::size_t(c.numbering.vertexCount));
+    d.layer.resize(std::size_t(c.numbering.vertexCount));
+    int32_t* layer = d.layer.data();
     std::copy(c.m.layer.begin(), c.m.layer.end(), layer);
     for (int32_t k = 0; k < int32_t(c.runOf.size()); ++k)
         std::fill(layer + newStart[k], layer + newStart[k + 1], k);
@@ -121,7 +133,7 @@ void fillBundles(const LevelContext& c, MeshData& d, std::vector<int32_t>& bundl
     }
     d.arity.resize(c.numbering.bundleCount);
     d.tip.resize(c.numbering.bundleCount);
-    sizeLarge(d.corners, std::size_t(c.numbering.cornerCount));
+    d.corners.resize(std::size_t(c.numbering.cornerCount));
     tbb::parallel_for(tbb::blocked_range<int32_t>(0, B, 256),
                       [&](const tbb::blocked_range<int32_t>& range) {
                           for (int32_t b = range.begin(); b < range.end(); ++b) {

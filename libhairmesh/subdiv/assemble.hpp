@@ -10,6 +10,9 @@ namespace hairmesh {
 namespace internal {
 namespace subdiv {
 
+// Reserves the large arrays of the new mesh together (positions, parents, layers, corners), on
+// huge pages (memory.hpp), before the stages below fill them.
+void reserveVertexAndCornerArrays(const Numbering& n, MeshData& d);
 // Old vertices keep their parents; new ones follow their entries.
 void fillParents(const LevelContext& c, MeshData& d);
 // Old vertices keep their layers; new ones lie on their entry's layer.

@@ -94,11 +94,16 @@ private:
                 numberEntries(mRuns[ri], ri > 0 ? &mRuns[ri - 1] : nullptr, mMesh, mSel,
                               mSelection, mDescFace, mLoop);
         mNumbering = numberLayers(mMesh, mSel, mSelection, mRuns, mRunOf, mLoop);
-        mResult.data = std::make_unique<MeshData>();
         mResult.vertexCount = mNumbering.vertexCount;
     }
-    // Stage: the position array, sized (the positions wait for it).
-    void allocatePositions() { sizeLarge(mResult.data->positions, mNumbering.vertexCount); }
+    // Stage: the new mesh's large arrays, reserved together; the position array sized (the
+    // positions wait for it).
+    void reserveOutputs()
+    {
+        mResult.data = std::make_unique<MeshData>();
+        reserveVertexAndCornerArrays(mNumbering, *mResult.data);
+    }
+    void allocatePositions() { mResult.data->positions.resize(mNumbering.vertexCount); }
     // Stages that fill the new topology; each writes its own arrays.
     void fillParents() { subdiv::fillParents(context(), *mResult.data); }
     void fillLayers() { subdiv::fillLayers(context(), *mResult.data); }
@@ -154,6 +159,7 @@ LevelResult Level::refine(const Alongside& alongside)
     });
     tasks.run([&] {
         numberVertices();
+        reserveOutputs();
         tasks.run([&] { fillParents(); });
         tasks.run([&] { fillLayers(); });
         tasks.run([&] {

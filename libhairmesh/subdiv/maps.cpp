@@ -46,25 +46,38 @@ void buildEditResult(EditResult& result, const MeshData& m0, const LevelResult& 
     const int32_t V1 = last.vertexCount;
     const int32_t F0 = m0.faceOffset[B];
     const int32_t F1 = d.faceOffset.back();
+    // Reserved together (memory.hpp), filled in parallel.
+    result.vertexMap.reserve(std::size_t(V0));
+    result.vertexOrigin.reserve(std::size_t(V1));
+    result.newVertices.reserve(std::size_t(V1 - V0));
+    result.faceOrigin.reserve(std::size_t(F1));
+    result.newFaces.reserve(std::size_t(F1 - F0));
+    adviseHugePages({extentOf(result.vertexMap), extentOf(result.vertexOrigin),
+                     extentOf(result.newVertices), extentOf(result.faceOrigin),
+                     extentOf(result.newFaces)});
+    auto sized = [](std::vector<int32_t>& v, int64_t n) {
+        v.resize(std::size_t(n));
+        return v.data();
+    };
     tbb::parallel_invoke(
         [&] {
-            int32_t* o = sizeLarge(result.vertexMap, std::size_t(V0));
+            int32_t* o = sized(result.vertexMap, V0);
             for (int32_t v = 0; v < V0; ++v)
                 o[v] = v;
         },
         [&] {
-            int32_t* o = sizeLarge(result.vertexOrigin, std::size_t(V1));
+            int32_t* o = sized(result.vertexOrigin, V1);
             for (int32_t v = 0; v < V0; ++v)
                 o[v] = v;
             std::fill(o + V0, o + V1, -1);
         },
         [&] {
-            int32_t* o = sizeLarge(result.newVertices, std::size_t(V1 - V0));
+            int32_t* o = sized(result.newVertices, V1 - V0);
             for (int32_t v = V0; v < V1; ++v)
                 o[v - V0] = v;
         },
         [&] {
-            int32_t* o = sizeLarge(result.faceOrigin, std::size_t(F1));
+            int32_t* o = sized(result.faceOrigin, F1);
             for (int32_t b = 0; b < B; ++b)
                 for (int32_t c = bundleOffsets[b]; c < bundleOffsets[b + 1]; ++c)
                     for (int32_t k = 0; k <= m0.tip[b]; ++k)
@@ -72,7 +85,7 @@ void buildEditResult(EditResult& result, const MeshData& m0, const LevelResult& 
         },
         [&] {
             // Every child but the first of a bundle is new (faceMap sends to the first).
-            int32_t* o = sizeLarge(result.newFaces, std::size_t(F1 - F0));
+            int32_t* o = sized(result.newFaces, F1 - F0);
             for (int32_t b = 0; b < B; ++b)
                 for (int32_t f = d.faceOffset[bundleOffsets[b] + 1];
                      f < d.faceOffset[bundleOffsets[b + 1]]; ++f)

@@ -1,6 +1,8 @@
 // Huge-page advice for the large arrays of a subdivision level (memory.hpp).
 #include "subdiv/memory.hpp"
 
+#include <utility>
+
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
@@ -24,23 +26,24 @@ void advise(std::uintptr_t begin, std::uintptr_t end, int advice)
 
 } // namespace
 
-void adviseHugePages(const void* data, std::size_t bytes)
+void adviseHugePages(std::initializer_list<Extent> arrays)
 {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
-    if (bytes < kHugePage) return;
-    const std::uintptr_t begin = std::uintptr_t(data) & ~(kHugePage - 1);
-    const std::uintptr_t end = (std::uintptr_t(data) + bytes + kHugePage - 1) & ~(kHugePage - 1);
-    advise(begin, end, MADV_HUGEPAGE);
-#if defined(MADV_COLLAPSE)
-    const int collapse = MADV_COLLAPSE;
+    std::vector<std::pair<std::uintptr_t, std::uintptr_t>> ranges;
+    for (const Extent& a : arrays)
+        if (a.bytes > 0)
+            ranges.push_back({std::uintptr_t(a.data), std::uintptr_t(a.data) + a.bytes});
+    std::sort(ranges.begin(), ranges.end());
+    for (std::size_t i = 0; i < ranges.size();) {
+        std::uintptr_t begin = ranges[i].first, end = ranges[i].second;
+        for (++i; i < ranges.size() && ranges[i].first <= end + kHugePage; ++i)
+            end = std::max(end, ranges[i].second);
+        begin = (begin + kHugePage - 1) & ~(kHugePage - 1);
+        end &= ~(kHugePage - 1);
+        if (end > begin) advise(begin, end, MADV_HUGEPAGE);
+    }
 #else
-    const int collapse = 25; // Linux 6.1; older kernels answer EINVAL
-#endif
-    advise(begin, begin + kHugePage, collapse);
-    if (end - begin > kHugePage) advise(end - kHugePage, end, collapse);
-#else
-    (void)data;
-    (void)bytes;
+    (void)arrays;
 #endif
 }
 

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
+#include <initializer_list>
 #include <memory>
 #include <new>
 #include <vector>
@@ -16,27 +17,22 @@ namespace hairmesh {
 namespace internal {
 namespace subdiv {
 
-// Asks for huge pages over [data, data + bytes) before it is first written: marks the 2 MiB
-// pages it overlaps (the hint changes no contents) and collapses the first and last of them,
-// which the allocator's bookkeeping has already touched and would otherwise keep on 4 KiB
-// pages. Best effort: no effect where the kernel lacks either advice.
-void adviseHugePages(const void* data, std::size_t bytes);
-
-// Reserves room for n elements of an output array about to be written once, on huge pages.
-template <class T> void reserveLarge(std::vector<T>& v, std::size_t n)
+// The storage of one array: its data and its capacity in bytes.
+struct Extent {
+    const void* data;
+    std::size_t bytes;
+};
+template <class T> Extent extentOf(const std::vector<T>& v)
 {
-    v.reserve(n);
-    adviseHugePages(v.data(), n * sizeof(T));
+    return {v.data(), v.capacity() * sizeof(T)};
 }
 
-// Sizes v to n elements on huge pages (zero-filled, which also faults the pages in) and
-// returns its data for writing.
-template <class T> T* sizeLarge(std::vector<T>& v, std::size_t n)
-{
-    reserveLarge(v, n);
-    v.resize(n);
-    return v.data();
-}
+// Asks for huge pages over arrays just reserved together and not yet written: over each group
+// of them that lie within 2 MiB of one another (the allocator's bookkeeping between them
+// included; the hint changes no contents), the whole 2 MiB pages inside. Reserving them one
+// after the other first matters: a 2 MiB page that the allocator has touched, or that runs past
+// the end of its mapping, stays on 4 KiB pages. Best effort: no effect without the advice.
+void adviseHugePages(std::initializer_list<Extent> arrays);
 
 // Memory of the level's own temporaries: 2 MiB aligned (so every whole huge page of it is its
 // own), not zero-filled.
