@@ -7,9 +7,11 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace hairmesh {
 namespace internal {
@@ -91,29 +93,23 @@ void replayN(const Stencils& st, const BlockPlaces& g, int32_t q0, int32_t q1)
     }
 }
 
+using ReplayFn = void (*)(const Stencils&, const BlockPlaces&, int32_t, int32_t);
+
+template <bool InPlace, int32_t... I>
+constexpr std::array<ReplayFn, sizeof...(I)> replayTable(std::integer_sequence<int32_t, I...>)
+{
+    return {replayN<I + 1, InPlace>...};
+}
+
+// replayN for the block's layer count, 1 to kBlockLayers.
 template <bool InPlace>
 void replayIn(const Stencils& st, const BlockPlaces& g, int32_t q0, int32_t q1)
 {
-    switch (g.n) {
-    case 1:
-        return replayN<1, InPlace>(st, g, q0, q1);
-    case 2:
-        return replayN<2, InPlace>(st, g, q0, q1);
-    case 3:
-        return replayN<3, InPlace>(st, g, q0, q1);
-    case 4:
-        return replayN<4, InPlace>(st, g, q0, q1);
-    case 5:
-        return replayN<5, InPlace>(st, g, q0, q1);
-    case 6:
-        return replayN<6, InPlace>(st, g, q0, q1);
-    case 7:
-        return replayN<7, InPlace>(st, g, q0, q1);
-    case 8:
-        return replayN<8, InPlace>(st, g, q0, q1);
-    default:
+    static constexpr std::array<ReplayFn, kBlockLayers> byLayers =
+        replayTable<InPlace>(std::make_integer_sequence<int32_t, kBlockLayers>());
+    if (g.n < 1 || g.n > kBlockLayers)
         throw std::logic_error("subdivide: a replay block of more than 8 layers");
-    }
+    byLayers[g.n - 1](st, g, q0, q1);
 }
 
 // PrimvarRefiner's primvar for a single layer: the value at a place.
