@@ -1,0 +1,68 @@
+// Huge-page advice for the large arrays of a subdivision level (memory.hpp).
+#include "subdiv/memory.hpp"
+
+#include <utility>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+namespace hairmesh {
+namespace internal {
+namespace subdiv {
+
+namespace {
+
+constexpr std::uintptr_t kHugePage = std::uintptr_t(1) << 21;
+
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+void advise(std::uintptr_t begin, std::uintptr_t end, int advice)
+{
+    // Errors are ignored: advice the kernel does not know, or a range partly outside the
+    // mapping, only leaves those pages small.
+    (void)madvise(reinterpret_cast<void*>(begin), end - begin, advice);
+}
+#endif
+
+} // namespace
+
+void adviseHugePages(std::initializer_list<Extent> arrays)
+{
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    std::vector<std::pair<std::uintptr_t, std::uintptr_t>> ranges;
+    for (const Extent& a : arrays)
+        if (a.bytes > 0)
+            ranges.push_back({std::uintptr_t(a.data), std::uintptr_t(a.data) + a.bytes});
+    std::sort(ranges.begin(), ranges.end());
+    for (std::size_t i = 0; i < ranges.size();) {
+        std::uintptr_t begin = ranges[i].first, end = ranges[i].second;
+        for (++i; i < ranges.size() && ranges[i].first <= end + kHugePage; ++i)
+            end = std::max(end, ranges[i].second);
+        begin = (begin + kHugePage - 1) & ~(kHugePage - 1);
+        end &= ~(kHugePage - 1);
+        if (end > begin) advise(begin, end, MADV_HUGEPAGE);
+    }
+#else
+    (void)arrays;
+#endif
+}
+
+void* allocateLarge(std::size_t bytes)
+{
+    void* p = nullptr;
+    if (bytes >= kHugePage) {
+        const std::size_t rounded = (bytes + kHugePage - 1) & ~(kHugePage - 1);
+        p = std::aligned_alloc(kHugePage, rounded);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+        if (p) advise(std::uintptr_t(p), std::uintptr_t(p) + rounded, MADV_HUGEPAGE);
+#endif
+    } else {
+        p = std::malloc(bytes ? bytes : 1);
+    }
+    if (!p) throw std::bad_alloc();
+    return p;
+}
+
+} // namespace subdiv
+} // namespace internal
+} // namespace hairmesh
