@@ -1,18 +1,25 @@
 // The matrix kernels of the block PCG, included twice by pcg.cpp: once for the SSE2 baseline
-// (namespace base) and once under #pragma GCC target("avx2") (namespace avx2), where
-// HM_KERNELS_AVX2 selects 256-bit loads for the three-column product and four-lane sums for
-// the one-column product. Both add the same products in the same order without fused multiply-adds, so they give the same bits; the AVX2 form reads one double
-// past a row's z, so its vectors carry one double of padding. No #include here.
+// (namespace base) and once for AVX2 (namespace avx2), where HM_KERNELS_AVX2 selects 256-bit
+// loads for the three-column product and four-lane sums for the one-column product, and
+// HM_KERNEL_TARGET marks every function HAIRMESH_TARGET_AVX2 (util/simd.hpp: the intrinsics
+// need the mark on the function that uses them). Both add the same products in the same order
+// without fused multiply-adds, so they give the same bits; the AVX2 form reads one double past
+// a row's z, so its vectors carry one double of padding. No #include here.
 
 #ifdef HM_KERNELS_AVX2
 // Four matrix values as doubles.
-inline __m256d values4(const int8_t* v)
+HM_KERNEL_TARGET inline __m256d values4(const int8_t* v)
 {
     int32_t w;
     __builtin_memcpy(&w, v, 4);
     return _mm256_cvtepi32_pd(_mm_cvtepi8_epi32(_mm_cvtsi32_si128(w)));
 }
-inline __m256d values4(const float* v) { return _mm256_cvtps_pd(_mm_loadu_ps(v)); }
+HM_KERNEL_TARGET inline __m256d values4(const float* v) { return _mm256_cvtps_pd(_mm_loadu_ps(v)); }
+// acc += v p[0..3] (the tail of a three-column row; p[3] is ignored).
+HM_KERNEL_TARGET inline __m256d addScaled(__m256d acc, double v, const double* p)
+{
+    return _mm256_add_pd(acc, _mm256_mul_pd(_mm256_set1_pd(v), _mm256_loadu_pd(p)));
+}
 #endif
 
 // s = row i of A times P (C interleaved columns). Four partial sums per column (non-zero j of
@@ -21,7 +28,7 @@ inline __m256d values4(const float* v) { return _mm256_cvtps_pd(_mm_loadu_ps(v))
 // AVX2, all add in exactly this order, so a coordinate solved alone gives the same bits as in
 // the block, on either path. Sums stay in registers.
 template <int C, typename V>
-inline void rowTimes(const int64_t* rowPtr, const int32_t* cols, const V* vals, const double* P,
+HM_KERNEL_TARGET inline void rowTimes(const int64_t* rowPtr, const int32_t* cols, const V* vals, const double* P,
                      std::size_t i, double* s)
 {
     int64_t k = rowPtr[i];
@@ -72,12 +79,9 @@ inline void rowTimes(const int64_t* rowPtr, const int32_t* cols, const V* vals, 
                 a[j] = _mm256_add_pd(a[j], _mm256_mul_pd(w[j], _mm256_loadu_pd(P + std::size_t(cols[k + j]) * 3)));
         }
         // The tail unrolled (a variable index would spill the sums to the stack).
-        auto tail = [&](__m256d& acc, int64_t q) {
-            acc = _mm256_add_pd(acc, _mm256_mul_pd(_mm256_set1_pd(double(vals[q])), _mm256_loadu_pd(P + std::size_t(cols[q]) * 3)));
-        };
-        if (k < e) tail(a[0], k);
-        if (k + 1 < e) tail(a[1], k + 1);
-        if (k + 2 < e) tail(a[2], k + 2);
+        if (k < e) a[0] = addScaled(a[0], double(vals[k]), P + std::size_t(cols[k]) * 3);
+        if (k + 1 < e) a[1] = addScaled(a[1], double(vals[k + 1]), P + std::size_t(cols[k + 1]) * 3);
+        if (k + 2 < e) a[2] = addScaled(a[2], double(vals[k + 2]), P + std::size_t(cols[k + 2]) * 3);
         const __m256d t = _mm256_add_pd(_mm256_add_pd(a[0], a[1]), _mm256_add_pd(a[2], a[3]));
         _mm_storeu_pd(s, _mm256_castpd256_pd128(t));
         s[2] = _mm_cvtsd_f64(_mm256_extractf128_pd(t, 1));
@@ -106,7 +110,7 @@ inline void rowTimes(const int64_t* rowPtr, const int32_t* cols, const V* vals, 
 // bound of the recursive residual). A plain function with restrict pointers keeps the inner
 // loop free of spills.
 template <int C, typename V>
-void spmvDot(const int64_t* __restrict__ rowPtr, const int32_t* __restrict__ cols, const V* __restrict__ vals,
+HM_KERNEL_TARGET void spmvDot(const int64_t* __restrict__ rowPtr, const int32_t* __restrict__ cols, const V* __restrict__ vals,
              const double* __restrict__ P, double* __restrict__ Q, std::size_t i0, std::size_t i1, double* acc)
 {
     double dot[2 * C] = {};
@@ -127,7 +131,7 @@ void spmvDot(const int64_t* __restrict__ rowPtr, const int32_t* __restrict__ col
 // MODE 0: D^-1 = dinv; 1: D = I (no array read); 2: P is not needed (the strand and layers
 // preconditioners compute it next) and is neither written nor summed.
 template <int C, int MODE, typename V>
-void residualRows(const int64_t* __restrict__ rowPtr, const int32_t* __restrict__ cols, const V* __restrict__ vals,
+HM_KERNEL_TARGET void residualRows(const int64_t* __restrict__ rowPtr, const int32_t* __restrict__ cols, const V* __restrict__ vals,
                   const double* __restrict__ dinv, const double* __restrict__ B, const double* __restrict__ X,
                   double* __restrict__ R, double* __restrict__ P, std::size_t i0, std::size_t i1, double* out)
 {

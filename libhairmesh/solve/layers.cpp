@@ -292,9 +292,10 @@ __attribute__((always_inline)) inline void sweep(const SparseCholesky& f, LayerR
     }
 }
 
+// The AVX2 variant (util/simd.hpp): the always-inline sweep compiled inside a marked wrapper.
 template <int COLS>
-__attribute__((target("avx2"))) void sweepAvx(const SparseCholesky& f, LayerReal* Y, std::size_t W, std::size_t c0,
-                                              const int32_t* seq, std::size_t count, bool forward)
+HAIRMESH_TARGET_AVX2 void sweepAvx(const SparseCholesky& f, LayerReal* Y, std::size_t W, std::size_t c0,
+                                   const int32_t* seq, std::size_t count, bool forward)
 {
     sweep<V8, COLS>(f, Y, W, c0, seq, count, forward);
 }
@@ -302,7 +303,7 @@ __attribute__((target("avx2"))) void sweepAvx(const SparseCholesky& f, LayerReal
 void sweepAny(const SparseCholesky& f, LayerReal* Y, std::size_t W, std::size_t c0, int cols, const int32_t* seq,
               std::size_t count, bool forward)
 {
-    const bool avx = simdAllowsAvx2();
+    const bool avx = simdLevel() >= SimdLevel::Avx2;
     switch (cols) {
     case 32: avx ? sweepAvx<32>(f, Y, W, c0, seq, count, forward) : sweep<V4, 32>(f, Y, W, c0, seq, count, forward); break;
     case 16: avx ? sweepAvx<16>(f, Y, W, c0, seq, count, forward) : sweep<V4, 16>(f, Y, W, c0, seq, count, forward); break;
@@ -331,7 +332,7 @@ void SparseCholesky::planTasks()
     for (int32_t j = 0; j < n; ++j)
         if (parent[j] >= 0) ++cptr[std::size_t(parent[j]) + 1];
     for (std::size_t j = 0; j < N; ++j) cptr[j + 1] += cptr[j];
-    std::vector<int32_t> child(std::size_t(cptr[N]));
+    std::vector<int32_t> child(static_cast<std::size_t>(cptr[N]));
     {
         std::vector<int64_t> at(cptr.begin(), cptr.end() - 1);
         for (int32_t j = 0; j < n; ++j)

@@ -30,17 +30,19 @@ namespace internal {
 
 namespace {
 
+// The kernels for each SIMD level (util/simd.hpp), chosen per solve.
 namespace base {
+#define HM_KERNEL_TARGET
 #include "solve/kernels.inl"
+#undef HM_KERNEL_TARGET
 } // namespace base
-#pragma GCC push_options
-#pragma GCC target("avx2")
 namespace avx2 {
 #define HM_KERNELS_AVX2 1
+#define HM_KERNEL_TARGET HAIRMESH_TARGET_AVX2
 #include "solve/kernels.inl"
+#undef HM_KERNEL_TARGET
 #undef HM_KERNELS_AVX2
 } // namespace avx2
-#pragma GCC pop_options
 
 template <typename F>
 void forChunks(std::size_t n, F&& f)
@@ -207,7 +209,7 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
     PcgWorkspace local;
     PcgWorkspace& ws = ctl.workspace ? *ctl.workspace : local;
     // The AVX2 products: for three columns where X has its padding double (P gets one below).
-    const bool avx = (C == 1 || ctl.paddedX) && simdAllowsAvx2();
+    const bool avx = (C == 1 || ctl.paddedX) && simdLevel() >= SimdLevel::Avx2;
     // resize() keeps old contents: every array is written before it is read.
     ws.R.resize(n * C);
     ws.P.resize(n * C + 1);  // + 1: the AVX2 product reads one double past the last row

@@ -535,16 +535,15 @@ void styleChunkBaseline(const StyleRun& run, std::size_t b0, std::size_t e0)
     styleChunkBody<internal::kernels::HashMode::Scalar>(run, b0, e0);
 }
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && \
-    !defined(HAIRMESH_STYLE_NO_DISPATCH)
+#if HAIRMESH_SIMD_DISPATCH && !defined(HAIRMESH_STYLE_NO_DISPATCH)
 #define HAIRMESH_STYLE_DISPATCH 1
-// The same code for wider vectors; no FMA (the results stay those of the baseline).
-__attribute__((target("avx2"), flatten)) void styleChunkAvx2(const StyleRun& run, std::size_t b0,
-                                                             std::size_t e0)
+// The same code for wider vectors (util/simd.hpp); no FMA (the results stay the baseline's).
+HAIRMESH_TARGET_AVX2 __attribute__((flatten)) void styleChunkAvx2(const StyleRun& run,
+                                                                  std::size_t b0, std::size_t e0)
 {
     styleChunkBody<internal::kernels::HashMode::Scalar>(run, b0, e0);
 }
-__attribute__((target("avx512f,avx512dq,avx512vl"), flatten)) void
+HAIRMESH_TARGET_AVX512 __attribute__((flatten)) void
 styleChunkAvx512(const StyleRun& run, std::size_t b0, std::size_t e0)
 {
     styleChunkBody<internal::kernels::HashMode::Lanes>(run, b0, e0);
@@ -556,10 +555,10 @@ styleChunkAvx512(const StyleRun& run, std::size_t b0, std::size_t e0)
 ChunkFn pickChunkFn()
 {
 #ifdef HAIRMESH_STYLE_DISPATCH
-    if (internal::simdAllowsAvx512()) return styleChunkAvx512;
-    if (internal::simdAllowsAvx2()) return styleChunkAvx2;
-#endif
+    return internal::simdSelect<ChunkFn>(styleChunkBaseline, styleChunkAvx2, styleChunkAvx512);
+#else
     return styleChunkBaseline;
+#endif
 }
 
 void validateOp(std::size_t i, const StyleOp& op)

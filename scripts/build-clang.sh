@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# The second compiler: configure (once) build-clang/ with clang-14, build it and run the C++
+# tests there. The library must build and pass with GCC (scripts/build.sh) and clang alike;
+# CI runs only GCC (docs/testing.md says why). Extra arguments go to ctest (e.g. -R solve).
+#   ./scripts/build-clang.sh            # build and run every C++ test
+#   BUILD_ONLY=1 ./scripts/build-clang.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+JOBS=${JOBS:-2}
+CLANG=${CLANG:-clang-14}
+CLANGXX=${CLANGXX:-clang++-14}
+LAUNCHER=()
+if command -v ccache >/dev/null 2>&1; then
+    LAUNCHER=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+fi
+if [ ! -f build-clang/CMakeCache.txt ]; then
+    CC=$CLANG CXX=$CLANGXX cmake -S . -B build-clang -G Ninja -DCMAKE_BUILD_TYPE=Release "${LAUNCHER[@]}"
+fi
+cmake --build build-clang -j "$JOBS"
+if [ -z "${BUILD_ONLY:-}" ]; then
+    ctest --test-dir build-clang --output-on-failure -j "$JOBS" "$@"
+fi
