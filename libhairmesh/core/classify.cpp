@@ -3,6 +3,7 @@
 // of bundle b between layers k and k+1 is fixed by its upper edge (its vertices' parents give
 // the lower one), so counting upper edges over all prisms finds the shared quads.
 #include "core/mesh_data.hpp"
+#include "util/edge_key.hpp"
 
 #include <algorithm>
 
@@ -14,16 +15,12 @@ std::vector<VertexClass> HairMesh::classifyVertices() const
     const std::size_t V = m.positions.size(), B = m.arity.size();
     std::vector<VertexClass> cls(V, VertexClass::Internal);
 
-    auto key = [](int32_t a, int32_t b) {
-        if (a > b) std::swap(a, b);
-        return (uint64_t(uint32_t(a)) << 32) | uint32_t(b);
-    };
     std::vector<uint64_t> edges;
     edges.reserve(m.corners.size());
     for (std::size_t b = 0; b < B; ++b)
         for (int32_t k = 1; k <= m.tip[b]; ++k) {
             const int32_t* f = m.face(int32_t(b), k);
-            for (int32_t i = 0, a = m.arity[b]; i < a; ++i) edges.push_back(key(f[i], f[(i + 1) % a]));
+            for (int32_t i = 0, a = m.arity[b]; i < a; ++i) edges.push_back(internal::edgeKey(f[i], f[(i + 1) % a]));
         }
     std::sort(edges.begin(), edges.end());
     auto shared = [&](uint64_t e) {
@@ -40,7 +37,7 @@ std::vector<VertexClass> HairMesh::classifyVertices() const
             const int32_t* lo = m.face(int32_t(b), k - 1);
             for (int32_t i = 0; i < a; ++i) {
                 int32_t j = (i + 1) % a;
-                if (shared(key(hi[i], hi[j]))) continue;
+                if (shared(internal::edgeKey(hi[i], hi[j]))) continue;
                 cls[hi[i]] = cls[hi[j]] = VertexClass::External;
                 cls[lo[i]] = cls[lo[j]] = VertexClass::External;
             }

@@ -59,20 +59,28 @@ void MeshData::compactVertices(std::vector<int32_t>* oldToNewOut)
     for (std::size_t v = 0; v < V; ++v)
         if (used[v]) map[v] = next++;
     if (std::size_t(next) != V) {
-        std::vector<Vec3> pos(next);
-        std::vector<int32_t> par(next), lay(next);
-        for (std::size_t v = 0; v < V; ++v) {
-            if (map[v] < 0) continue;
-            pos[map[v]] = positions[v];
-            par[map[v]] = parent[v] < 0 ? -1 : map[parent[v]];
-            lay[map[v]] = layer.empty() ? 0 : layer[v];
-        }
-        positions.swap(pos);
-        parent.swap(par);
-        layer.swap(lay);
+        if (layer.empty()) layer.assign(V, 0);
+        moveVertices(map, std::size_t(next));
         for (int32_t& c : corners) c = map[c];
     }
     if (oldToNewOut) oldToNewOut->swap(map);
+}
+
+void MeshData::moveVertices(const std::vector<int32_t>& map, std::size_t newCount)
+{
+    int32_t next = 0;  // the first vertex of id `next` is the next one to move
+    for (std::size_t v = 0; v < map.size(); ++v) {
+        const int32_t n = map[v];
+        if (n != next) continue;  // removed, or merged into an earlier vertex
+        ++next;
+        const int32_t p = parent[v];
+        positions[n] = positions[v];
+        layer[n] = layer[v];
+        parent[n] = p < 0 ? -1 : map[p];
+    }
+    positions.resize(newCount);
+    parent.resize(newCount);
+    layer.resize(newCount);
 }
 
 } // namespace internal

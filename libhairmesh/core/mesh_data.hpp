@@ -44,10 +44,19 @@ struct MeshData {
     // Drop vertices no face uses, renumbering corners and parents. Fills oldToNew (-1: removed)
     // when given.
     void compactVertices(std::vector<int32_t>* oldToNew = nullptr);
+    // Renumber the vertices in place by oldToNew (-1: removed; several old ids may share a new
+    // one): the first vertex of each new id moves there with its layer and its parent renumbered,
+    // the others are dropped, and the vertex arrays shrink to newCount. New ids must be handed
+    // out in ascending order of their first vertex (so none moves up). Corners are the caller's.
+    // Cannot throw.
+    void moveVertices(const std::vector<int32_t>& oldToNew, std::size_t newCount);
 };
 
 // All violations of the paper's constraints (implemented in validate.cpp).
 std::vector<std::string> validate(const MeshData& m, std::size_t maxMessages = 1000);
+// validate()'s root-face test: false when the polygon is degenerate (area <= 1e-12 perimeter^2;
+// a non-finite area passes, it is reported as a non-finite position instead).
+bool rootFaceHasArea(const Vec3* corners, std::size_t n);
 
 // FNV-1a style hashes (hash.cpp).
 uint64_t topologyHash(const MeshData& m);

@@ -10,6 +10,17 @@
 namespace hairmesh {
 namespace internal {
 
+bool rootFaceHasArea(const Vec3* c, std::size_t n)
+{
+    double perim = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        Vec3 d = c[(i + 1) % n] - c[i];
+        perim += std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
+    }
+    double area = polygonArea(c, n);
+    return !std::isfinite(area) || area > 1e-12 * perim * perim;
+}
+
 namespace {
 struct Report {
     std::vector<std::string> out;
@@ -130,14 +141,8 @@ std::vector<std::string> validate(const MeshData& m, std::size_t maxMessages)
         std::vector<Vec3> heap;
         Vec3* c = buf;
         if (a > 64) { heap.resize(a); c = heap.data(); }
-        double perim = 0.0;
         for (int32_t i = 0; i < a; ++i) c[i] = m.positions[f0[i]];
-        for (int32_t i = 0; i < a; ++i) {
-            Vec3 d = c[(i + 1) % a] - c[i];
-            perim += std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
-        }
-        double area = polygonArea(c, std::size_t(a));
-        if (std::isfinite(area) && !(area > 1e-12 * perim * perim))
+        if (!rootFaceHasArea(c, std::size_t(a)))
             r.add("bundle ", b, ": its root face has zero area (degenerate)");
     }
 

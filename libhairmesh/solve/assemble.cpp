@@ -9,6 +9,7 @@
 // Every occurrence of a face edge in a bundle is one term: a quad shared by two bundles counts
 // twice, as the paper's sum over bundles has it.
 #include "solve/system.hpp"
+#include "util/union_find.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -84,15 +85,6 @@ Csr childLists(const MeshData& m)
     return c;
 }
 
-int32_t findRoot(std::vector<int32_t>& up, int32_t v)
-{
-    while (up[v] != v) {
-        up[v] = up[up[v]];
-        v = up[v];
-    }
-    return v;
-}
-
 // Layer components (vertices of one layer joined by face edges) without a fixed vertex: the
 // energy is invariant to translating one, so its position is undetermined. Returns each such
 // component's vertices, ascending, components ordered by their lowest vertex.
@@ -100,21 +92,17 @@ std::vector<std::vector<int32_t>> unanchoredComponents(const MeshData& m, const 
                                                        const std::vector<uint8_t>& fixed)
 {
     const int32_t V = int32_t(m.vertexCount());
-    std::vector<int32_t> up(V);
-    std::iota(up.begin(), up.end(), 0);
+    UnionFind sets{std::size_t(V)};  // a component's lowest vertex represents it
     for (int32_t u = 0; u < V; ++u)
-        for (int32_t w : adj.row(u)) {
-            int32_t a = findRoot(up, u), b = findRoot(up, w);
-            if (a != b) up[std::max(a, b)] = std::min(a, b);  // the lowest vertex is the root
-        }
+        for (int32_t w : adj.row(u)) sets.unite(u, w);
     std::vector<uint8_t> anchored(V, 0);
     for (int32_t v = 0; v < V; ++v)
-        if (fixed[v]) anchored[findRoot(up, v)] = 1;
+        if (fixed[v]) anchored[sets.find(v)] = 1;
     std::vector<int32_t> slot(V, -1);
     std::vector<std::vector<int32_t>> out;
     for (int32_t v = 0; v < V; ++v) {
         if (m.parent[v] < 0) continue;
-        int32_t r = findRoot(up, v);
+        int32_t r = sets.find(v);
         if (anchored[r]) continue;
         if (slot[r] < 0) {
             slot[r] = int32_t(out.size());

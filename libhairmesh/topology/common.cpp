@@ -2,11 +2,9 @@
 // remapIds / composeEdits.
 #include "topology/topo_internal.hpp"
 
-#include <hairmesh/geometry.hpp>
+#include "util/union_find.hpp"
 
 #include <algorithm>
-#include <cmath>
-#include <numeric>
 #include <unordered_set>
 
 namespace hairmesh {
@@ -53,6 +51,15 @@ int32_t commonLayer(const MeshData& m, Span<const int32_t> faces, const char* op
     return k;
 }
 
+std::vector<uint8_t> layerSelection(const MeshData& m, Span<const int32_t> faces, const char* op,
+                                    const char* why, int32_t& layer)
+{
+    std::vector<int32_t> seeds;
+    layer = commonLayer(m, faces, op, seeds);
+    if (layer == 0) failOp(op, "face " + str(faces[0]) + " is on the root layer" + why);
+    return connectedBundles(m, layer, seeds);
+}
+
 std::vector<Use> usesOf(const MeshData& m, int32_t v, int32_t k)
 {
     std::vector<Use> out;
@@ -84,19 +91,10 @@ int32_t edgeCorner(const MeshData& m, int32_t b, int32_t k, int32_t a, int32_t v
     return -1;
 }
 
-namespace {
-int32_t findSet(std::vector<int32_t>& p, int32_t x)
-{
-    while (p[x] != x) { p[x] = p[p[x]]; x = p[x]; }
-    return x;
-}
-} // namespace
-
 std::vector<uint8_t> connectedBundles(const MeshData& m, int32_t k, const std::vector<int32_t>& seeds)
 {
     const std::size_t B = m.arity.size();
-    std::vector<int32_t> set(B);
-    std::iota(set.begin(), set.end(), 0);
+    UnionFind sets(B);
     std::vector<int32_t> firstUser(m.positions.size(), -1);
     for (std::size_t b = 0; b < B; ++b) {
         if (m.tip[b] < k) continue;
@@ -104,31 +102,18 @@ std::vector<uint8_t> connectedBundles(const MeshData& m, int32_t k, const std::v
         for (int32_t i = 0; i < m.arity[b]; ++i) {
             int32_t& u = firstUser[f[i]];
             if (u < 0) { u = int32_t(b); continue; }
-            int32_t x = findSet(set, u), y = findSet(set, int32_t(b));
-            if (x != y) set[std::max(x, y)] = std::min(x, y);
+            sets.unite(u, int32_t(b));
         }
     }
     std::vector<uint8_t> seedRoot(B, 0), in(B, 0);
-    for (int32_t s : seeds) seedRoot[findSet(set, s)] = 1;
+    for (int32_t s : seeds) seedRoot[sets.find(s)] = 1;
     for (std::size_t b = 0; b < B; ++b)
-        if (m.tip[b] >= k && seedRoot[findSet(set, int32_t(b))]) in[b] = 1;
+        if (m.tip[b] >= k && seedRoot[sets.find(int32_t(b))]) in[b] = 1;
     return in;
 }
 
-bool rootFaceHasArea(const Vec3* c, std::size_t n)
-{
-    // The same test as validate(): area > 1e-12 * perimeter^2.
-    double perim = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-        Vec3 d = c[(i + 1) % n] - c[i];
-        perim += std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
-    }
-    double area = polygonArea(c, n);
-    return !std::isfinite(area) || area > 1e-12 * perim * perim;
-}
-
-static void fillOrigins(const std::vector<int32_t>& map, std::size_t newCount, std::vector<int32_t>& origin,
-                        std::vector<int32_t>& created)
+static void fillOrigin(const std::vector<int32_t>& map, std::size_t newCount, std::vector<int32_t>& origin,
+                       std::vector<int32_t>& created)
 {
     if (origin.size() != newCount) origin.assign(newCount, -2);
     std::vector<uint8_t> hit(newCount, 0);
@@ -167,18 +152,22 @@ EditResult commit(HairMesh& mesh, std::unique_ptr<MeshData> d, EditResult r, boo
     if (!errors.empty())
         throw Error(ErrorCode::Unknown, "internal error: a topology edit broke the mesh: " + errors[0]);
 #endif
-    fillOrigins(r.vertexMap, d->positions.size(), r.vertexOrigin, r.newVertices);
-    fillOrigins(r.faceMap, std::size_t(d->faceOffset.back()), r.faceOrigin, r.newFaces);
+    fillOrigins(r, d->positions.size(), std::size_t(d->faceOffset.back()));
     d->topologyRevision = newTopologyRevision();
     r.topologyRevision = d->topologyRevision;
     internal::meshData(mesh) = std::move(*d);
     return r;
 }
 
+void fillOrigins(EditResult& r, std::size_t newVertexCount, std::size_t newFaceCount)
+{
+    fillOrigin(r.vertexMap, newVertexCount, r.vertexOrigin, r.newVertices);
+    fillOrigin(r.faceMap, newFaceCount, r.faceOrigin, r.newFaces);
+}
+
 void prepareResult(EditResult& r, std::size_t newVertexCount, std::size_t newFaceCount)
 {
-    fillOrigins(r.vertexMap, newVertexCount, r.vertexOrigin, r.newVertices);
-    fillOrigins(r.faceMap, newFaceCount, r.faceOrigin, r.newFaces);
+    fillOrigins(r, newVertexCount, newFaceCount);
     r.topologyRevision = newTopologyRevision();
 }
 

@@ -1,6 +1,8 @@
 // Face Divide and Edge Divide (paper 3.2), propagated through whole bundles.
 #include "topology/topo_internal.hpp"
 
+#include "util/edge_key.hpp"
+
 #include <cmath>
 #include <numeric>
 #include <unordered_map>
@@ -34,7 +36,7 @@ EditResult faceDivide(HairMesh& mesh, int32_t face, int32_t cornerA, int32_t cor
     for (const auto& p : part) {
         std::vector<Vec3> c;
         for (int32_t x : p) c.push_back(m.positions[root[x]]);
-        if (!rootFaceHasArea(c.data(), c.size()))
+        if (!internal::rootFaceHasArea(c.data(), c.size()))
             failOp(op, "the chord from corner " + str(i) + " to corner " + str(j) + " of face " + str(face) +
                            " would leave a root face of zero area");
     }
@@ -114,10 +116,6 @@ EditResult edgeDivide(HairMesh& mesh, Edge edge, double t)
     Added added;
     added.base = int32_t(m.positions.size());
     std::unordered_map<uint64_t, int32_t> onEdge;  // vertex pair -> new vertex
-    auto key = [](int32_t x, int32_t y) {
-        if (x > y) std::swap(x, y);
-        return (uint64_t(uint32_t(x)) << 32) | uint32_t(y);
-    };
     int32_t maxTip = 0;
     for (const Slot& s : slots) maxTip = std::max(maxTip, m.tip[s.bundle]);
     for (int32_t l = 0; l <= maxTip; ++l) {
@@ -125,11 +123,11 @@ EditResult edgeDivide(HairMesh& mesh, Edge edge, double t)
             if (m.tip[s.bundle] < l) continue;
             const int32_t* f = m.face(s.bundle, l);
             int32_t x = f[s.corner], y = f[(s.corner + 1) % m.arity[s.bundle]];
-            auto [it, fresh] = onEdge.emplace(key(x, y), 0);
+            auto [it, fresh] = onEdge.emplace(internal::edgeKey(x, y), 0);
             if (!fresh) continue;
             const Vec3& from = m.positions[s.forward ? x : y];
             const Vec3& to = m.positions[s.forward ? y : x];
-            it->second = added.add((1.0 - t) * from + t * to, l == 0 ? -1 : onEdge.at(key(m.parent[x], m.parent[y])), l);
+            it->second = added.add((1.0 - t) * from + t * to, l == 0 ? -1 : onEdge.at(internal::edgeKey(m.parent[x], m.parent[y])), l);
         }
     }
     setVertices(*d, m, added);
@@ -144,7 +142,7 @@ EditResult edgeDivide(HairMesh& mesh, Edge edge, double t)
             const int32_t* f = m.face(int32_t(c), l);
             for (int32_t x = 0; x < a; ++x) {
                 d->corners.push_back(f[x]);
-                if (x == i) d->corners.push_back(onEdge.at(key(f[i], f[(i + 1) % a])));
+                if (x == i) d->corners.push_back(onEdge.at(internal::edgeKey(f[i], f[(i + 1) % a])));
             }
         }
         d->arity[c] = a + 1;

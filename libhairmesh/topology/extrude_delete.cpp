@@ -12,21 +12,16 @@ EditResult faceExtrude(HairMesh& mesh, Span<const int32_t> tipFaces, const Extru
 {
     const std::vector<int32_t> oldTip = internal::meshData(mesh).tip;
     const std::size_t oldV = mesh.vertexCount();
-    ExtrudeResult x = mesh.extrude(tipFaces, options);  // transactional on its own
+    mesh.extrude(tipFaces, options);  // transactional on its own
     const MeshData& d = internal::meshData(mesh);
     EditResult r;
     r.vertexMap.resize(oldV);
     for (std::size_t v = 0; v < oldV; ++v) r.vertexMap[v] = int32_t(v);
     for (std::size_t b = 0; b < oldTip.size(); ++b)
         for (int32_t k = 0; k <= oldTip[b]; ++k) r.faceMap.push_back(d.faceOffset[b] + k);
-    r.newVertices = x.newVertices;
-    r.newFaces = x.newFaces;
-    std::sort(r.newFaces.begin(), r.newFaces.end());
-    r.vertexOrigin.assign(d.positions.size(), -1);
-    for (std::size_t v = 0; v < oldV; ++v) r.vertexOrigin[v] = int32_t(v);
-    r.faceOrigin.assign(std::size_t(d.faceOffset.back()), -1);
-    for (std::size_t o = 0; o < r.faceMap.size(); ++o) r.faceOrigin[r.faceMap[o]] = int32_t(o);
-    r.topologyRevision = mesh.topologyRevision();
+    // The new vertices and tip faces are those no old id maps to.
+    fillOrigins(r, d.positions.size(), std::size_t(d.faceOffset.back()));
+    r.topologyRevision = mesh.topologyRevision();  // drawn by extrude
     return r;
 }
 

@@ -30,16 +30,13 @@ EditResult layerInsert(HairMesh& mesh, Span<const int32_t> faces, const LayerIns
 {
     static const char* op = "layer insert";
     MeshData& m = internal::meshData(mesh);  // changed only in the apply phase at the end
-    std::vector<int32_t> seeds;
-    int32_t k = commonLayer(m, faces, op, seeds);
-    if (k == 0)
-        failOp(op, "face " + str(faces[0]) + " is on the root layer; a layer is inserted below the selected "
-                   "layer, and nothing can go below the root");
+    int32_t k = 0;
+    const std::vector<uint8_t> in = layerSelection(
+        m, faces, op, "; a layer is inserted below the selected layer, and nothing can go below the root", k);
     if (!std::isfinite(options.t) || options.t < 0.0 || options.t > 1.0)
         failArg(op, "t must be in [0, 1] (0: on the layer below, 1: on the selected layer), not " +
                         std::to_string(options.t));
     const double t = options.t;
-    const std::vector<uint8_t> in = connectedBundles(m, k, seeds);
     const std::size_t B = m.arity.size();
     const std::size_t V = m.positions.size();
 
@@ -113,12 +110,9 @@ EditResult layerRemove(HairMesh& mesh, Span<const int32_t> faces)
 {
     static const char* op = "layer remove";
     MeshData& m = internal::meshData(mesh);  // changed only in the apply phase at the end
-    std::vector<int32_t> seeds;
-    int32_t k = commonLayer(m, faces, op, seeds);
-    if (k == 0)
-        failOp(op, "face " + str(faces[0]) + " is on the root layer, which cannot be removed (it is the scalp); "
-                   "use face delete to remove root faces");
-    const std::vector<uint8_t> in = connectedBundles(m, k, seeds);
+    int32_t k = 0;
+    const std::vector<uint8_t> in = layerSelection(
+        m, faces, op, ", which cannot be removed (it is the scalp); use face delete to remove root faces", k);
     const std::size_t B = m.arity.size();
     const std::size_t V = m.positions.size();
 
@@ -159,17 +153,7 @@ EditResult layerRemove(HairMesh& mesh, Span<const int32_t> faces)
     // Apply: nothing below throws; every array is compacted forward, in place.
     for (auto [v, p] : reparent) m.parent[v] = p;
     for (int32_t v : lowered) --m.layer[v];
-    for (std::size_t v = 0; v < V; ++v) {
-        const int32_t n = r.vertexMap[v];
-        if (n < 0) continue;
-        const int32_t p = m.parent[v];
-        m.positions[n] = m.positions[v];
-        m.layer[n] = m.layer[v];
-        m.parent[n] = p < 0 ? -1 : r.vertexMap[p];
-    }
-    m.positions.resize(std::size_t(count));
-    m.parent.resize(std::size_t(count));
-    m.layer.resize(std::size_t(count));
+    m.moveVertices(r.vertexMap, std::size_t(count));
     int32_t* c = m.corners.data();
     int64_t w = 0;
     for (std::size_t b = 0; b < B; ++b) {

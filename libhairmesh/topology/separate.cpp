@@ -2,6 +2,9 @@
 // coincident copies, propagated to every layer above so the vertex map stays one-to-many.
 #include "topology/topo_internal.hpp"
 
+#include "util/edge_key.hpp"
+#include "util/union_find.hpp"
+
 #include <algorithm>
 #include <numeric>
 #include <unordered_map>
@@ -9,13 +12,13 @@
 
 namespace hairmesh {
 
+using internal::edgeKey;
 using internal::MeshData;
+using internal::UnionFind;
 using namespace internal::topo;
 
 namespace internal {
 namespace topo {
-
-static uint64_t key(int32_t v, int32_t g) { return (uint64_t(uint32_t(v)) << 32) | uint32_t(g); }
 
 EditResult separate(HairMesh& mesh, int32_t k, const std::vector<SeparateSeed>& seeds)
 {
@@ -42,7 +45,7 @@ EditResult separate(HairMesh& mesh, int32_t k, const std::vector<SeparateSeed>& 
     std::unordered_map<uint64_t, int32_t> below, here;  // (old vertex, group) -> copy
     std::unordered_map<int32_t, int32_t> keeper;
     auto groupVertex = [&](int32_t v, int32_t g) {
-        auto it = below.find(key(v, g));
+        auto it = below.find(pairKey(v, g));
         return it == below.end() ? v : it->second;
     };
     for (int32_t layer = k; !tracks.empty(); ++layer) {
@@ -61,7 +64,7 @@ EditResult separate(HairMesh& mesh, int32_t k, const std::vector<SeparateSeed>& 
                 if (newParent != p) reparent.push_back({v, newParent});
                 continue;
             }
-            auto [it, fresh] = here.emplace(key(v, t.group), 0);
+            auto [it, fresh] = here.emplace(pairKey(v, t.group), 0);
             if (fresh) it->second = added.add(m.positions[v], newParent, layer, v);
             cornerEdits.push_back({m.cornerOffset[t.bundle] + int64_t(layer) * m.arity[t.bundle] + t.corner, it->second});
         }
@@ -149,18 +152,6 @@ struct LayerUses {
     }
     Span<const Use> of(int32_t v) const { return {uses.data() + offset[v], std::size_t(offset[v + 1] - offset[v])}; }
 };
-
-uint64_t edgeKey(int32_t a, int32_t b)
-{
-    if (a > b) std::swap(a, b);
-    return (uint64_t(uint32_t(a)) << 32) | uint32_t(b);
-}
-
-int32_t findSet(std::vector<int32_t>& p, int32_t x)
-{
-    while (p[x] != x) { p[x] = p[p[x]]; x = p[x]; }
-    return x;
-}
 } // namespace
 
 EditResult edgeSeparate(HairMesh& mesh, Span<const Edge> edges)
@@ -209,8 +200,7 @@ EditResult edgeSeparate(HairMesh& mesh, Span<const Edge> edges)
     for (int32_t x : ends) {
         Span<const Use> uses = lu.of(x);
         const std::size_t n = uses.size();
-        std::vector<int32_t> set(n);
-        std::iota(set.begin(), set.end(), 0);
+        UnionFind sets(n);
         std::vector<uint8_t> touches(n, 0);
         std::unordered_map<int32_t, int32_t> viaNeighbour;  // neighbour y -> a face with edge {x, y}
         for (std::size_t j = 0; j < n; ++j) {
@@ -219,10 +209,7 @@ EditResult edgeSeparate(HairMesh& mesh, Span<const Edge> edges)
             for (int32_t y : {f[(uses[j].corner + 1) % a], f[(uses[j].corner + a - 1) % a]}) {
                 if (cut.count(edgeKey(x, y))) { touches[j] = 1; continue; }
                 auto [it, fresh] = viaNeighbour.emplace(y, int32_t(j));
-                if (!fresh) {
-                    int32_t p = findSet(set, it->second), q = findSet(set, int32_t(j));
-                    if (p != q) set[std::max(p, q)] = std::min(p, q);
-                }
+                if (!fresh) sets.unite(it->second, int32_t(j));
             }
         }
         // Components touching a cut edge, in order of their lowest bundle; the first of them and
@@ -230,10 +217,10 @@ EditResult edgeSeparate(HairMesh& mesh, Span<const Edge> edges)
         std::vector<int32_t> compGroup(n, -1), group(n, 0);
         std::vector<uint8_t> compTouches(n, 0);
         for (std::size_t j = 0; j < n; ++j)
-            if (touches[j]) compTouches[findSet(set, int32_t(j))] = 1;
+            if (touches[j]) compTouches[sets.find(int32_t(j))] = 1;
         int32_t next = 0;
         for (std::size_t j = 0; j < n; ++j) {
-            int32_t c = findSet(set, int32_t(j));
+            int32_t c = sets.find(int32_t(j));
             if (compTouches[c] && compGroup[c] < 0) compGroup[c] = next++;
             group[j] = compTouches[c] ? compGroup[c] : 0;
         }

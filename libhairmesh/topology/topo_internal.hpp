@@ -34,6 +34,11 @@ int32_t rootOf(const MeshData& m, int32_t v);
 // The layer all faces lie on (throws when they differ or the list is empty); bundles out.
 int32_t commonLayer(const MeshData& m, Span<const int32_t> faces, const char* op,
                     std::vector<int32_t>& bundles);
+// The selection of the layer edits: the faces' common layer (out; the root layer is refused,
+// `why` ending the message "face F is on the root layer") and the bundles connected to theirs
+// on it (connectedBundles).
+std::vector<uint8_t> layerSelection(const MeshData& m, Span<const int32_t> faces, const char* op,
+                                    const char* why, int32_t& layer);
 
 // A face of bundle b on layer k using vertex v, at corner index corner.
 struct Use {
@@ -51,9 +56,6 @@ int32_t edgeCorner(const MeshData& m, int32_t b, int32_t k, int32_t a, int32_t v
 // Bundles connected to the seed bundles through shared vertices on layer k (mask out, 1 = in).
 std::vector<uint8_t> connectedBundles(const MeshData& m, int32_t k,
                                       const std::vector<int32_t>& seeds);
-
-// Root-face area test of validate(): false when the polygon would be rejected as degenerate.
-bool rootFaceHasArea(const Vec3* corners, std::size_t n);
 
 // Vertices an edit creates, gathered apart and appended once, so the big arrays are allocated
 // once at their final size.
@@ -85,6 +87,10 @@ EditResult commit(HairMesh& mesh, std::unique_ptr<MeshData> d, EditResult r, boo
 // the revision prepareResult drew.
 void prepareResult(EditResult& r, std::size_t newVertexCount, std::size_t newFaceCount);
 void finishInPlace(HairMesh& mesh, const EditResult& r);
+// The one EditResult builder behind commit and prepareResult: origins and newVertices/newFaces
+// from the maps (no revision). An origin is the lowest old id mapped to the new one; entries
+// of a pre-sized vertexOrigin/faceOrigin that no old id maps to keep their value, -2 becomes -1.
+void fillOrigins(EditResult& r, std::size_t newVertexCount, std::size_t newFaceCount);
 // Room for n more elements, growing geometrically so repeated edits stay amortised.
 template <typename T>
 void reserveMore(std::vector<T>& v, std::size_t n)

@@ -3,6 +3,8 @@
 // Corners of one face descend from distinct root vertices, so no face gets a repeated corner.
 #include "topology/topo_internal.hpp"
 
+#include "util/union_find.hpp"
+
 #include <algorithm>
 #include <cstring>
 #include <numeric>
@@ -15,28 +17,13 @@ using namespace internal::topo;
 namespace internal {
 namespace topo {
 
-namespace {
-int32_t findSet(std::vector<int32_t>& p, int32_t x)
-{
-    while (p[x] != x) { p[x] = p[p[x]]; x = p[x]; }
-    return x;
-}
-void unite(std::vector<int32_t>& p, int32_t x, int32_t y)
-{
-    x = findSet(p, x);
-    y = findSet(p, y);
-    if (x != y) p[std::max(x, y)] = std::min(x, y);  // the lowest id represents the set
-}
-} // namespace
-
 EditResult weld(HairMesh& mesh, const std::vector<std::vector<int32_t>>& sets,
                 const std::vector<int32_t>& anchors, WeldPosition position)
 {
     MeshData& m = internal::meshData(mesh);
     const std::size_t V = m.positions.size();
     // Plan (nothing changes yet).
-    std::vector<int32_t> set(V);
-    std::iota(set.begin(), set.end(), 0);
+    UnionFind classes(V);  // the lowest id of a class survives
     std::vector<uint8_t> anchored(V, 0);
     for (int32_t a : anchors)
         for (int32_t v = a; v >= 0; v = m.parent[v]) anchored[v] = 1;
@@ -47,7 +34,7 @@ EditResult weld(HairMesh& mesh, const std::vector<std::vector<int32_t>>& sets,
         while (cur.size() > 1) {
             std::vector<int32_t> next;
             for (int32_t v : cur) {
-                unite(set, cur[0], v);
+                classes.unite(cur[0], v);
                 touched.push_back(v);
                 if (m.parent[v] >= 0) next.push_back(m.parent[v]);
             }
@@ -60,8 +47,8 @@ EditResult weld(HairMesh& mesh, const std::vector<std::vector<int32_t>>& sets,
     r.vertexMap.assign(V, -1);
     int32_t count = 0;
     for (std::size_t v = 0; v < V; ++v)
-        if (findSet(set, int32_t(v)) == int32_t(v)) r.vertexMap[v] = count++;
-    for (std::size_t v = 0; v < V; ++v) r.vertexMap[v] = r.vertexMap[findSet(set, int32_t(v))];
+        if (classes.find(int32_t(v)) == int32_t(v)) r.vertexMap[v] = count++;
+    for (std::size_t v = 0; v < V; ++v) r.vertexMap[v] = r.vertexMap[classes.find(int32_t(v))];
 
     // Positions of merged sets: the mean (bitwise the common value when all coincide), or the
     // anchor's position. Only the touched vertices are visited, grouped by their new id.
@@ -93,17 +80,7 @@ EditResult weld(HairMesh& mesh, const std::vector<std::vector<int32_t>>& sets,
 
     // Apply: compact in place (a survivor's new id is never above its old one), then the
     // merged positions and the corners. Nothing below throws.
-    for (std::size_t v = 0; v < V; ++v) {
-        const int32_t n = r.vertexMap[v];
-        if (r.vertexOrigin[n] != int32_t(v)) continue;  // merged into a lower id
-        const int32_t p = m.parent[v];
-        m.positions[n] = m.positions[v];
-        m.layer[n] = m.layer[v];
-        m.parent[n] = p < 0 ? -1 : r.vertexMap[p];
-    }
-    m.positions.resize(std::size_t(count));
-    m.parent.resize(std::size_t(count));
-    m.layer.resize(std::size_t(count));
+    m.moveVertices(r.vertexMap, std::size_t(count));
     for (const auto& [n, p] : merged) m.positions[n] = p;
     for (int32_t& c : m.corners) c = r.vertexMap[c];
     finishInPlace(mesh, r);
