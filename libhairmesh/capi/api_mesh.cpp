@@ -379,12 +379,8 @@ HM_API HMError hmGetMeshTipFaces(HMMesh mesh, int32_t* faces, size_t capacity, s
     HM_CATCH_BEGIN
     Use<HMMeshTy> m(mesh, "hmGetMeshTipFaces: mesh");
     HM_SET_CONTEXT(m->context);
-    needPointer(count, "hmGetMeshTipFaces: count");
-    if (capacity && !faces)
-        fail(HM_ERROR_INVALID_ARGUMENT, "hmGetMeshTipFaces: faces is NULL with a capacity");
-    auto tips = m->mesh.tipFaces();
-    std::copy(tips.begin(), tips.begin() + std::min(capacity, tips.size()), faces);
-    *count = tips.size();
+    needOutBuffer(faces, capacity, count, "hmGetMeshTipFaces", "faces");
+    copyOut(m->mesh.tipFaces(), faces, capacity, count);
     return HM_ERROR_NONE;
     HM_CATCH_END
     return HM_FAILED_CODE;

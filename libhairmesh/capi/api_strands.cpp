@@ -195,20 +195,12 @@ HM_API HMError hmGetStrandsLayerPoints(HMStrands strands, size_t strand, HMMesh 
     Use<HMStrandsTy> s(strands, "hmGetStrandsLayerPoints: strands");
     HM_SET_CONTEXT(s->context);
     Use<HMMeshTy> m(mesh, "hmGetStrandsLayerPoints: mesh");
-    needPointer(count, "hmGetStrandsLayerPoints: count");
-    if (capacity && !xyz)
-        fail(HM_ERROR_INVALID_ARGUMENT, "hmGetStrandsLayerPoints: xyz is NULL with a capacity");
+    needOutBuffer(xyz, capacity, count, "hmGetStrandsLayerPoints", "xyz");
     if (strand >= s->strands.strandCount())
         fail(HM_ERROR_INVALID_ARGUMENT, "hmGetStrandsLayerPoints: strand " +
                                             std::to_string(strand) + " of " +
                                             std::to_string(s->strands.strandCount()));
-    auto p = layerPoints(s->strands, strand, m->mesh);
-    for (std::size_t i = 0; i < p.size() && i < capacity; ++i) {
-        xyz[3 * i] = p[i].x;
-        xyz[3 * i + 1] = p[i].y;
-        xyz[3 * i + 2] = p[i].z;
-    }
-    *count = p.size();
+    copyOut(layerPoints(s->strands, strand, m->mesh), xyz, capacity, count);
     return HM_ERROR_NONE;
     HM_CATCH_END
     return HM_FAILED_CODE;

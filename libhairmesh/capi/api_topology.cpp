@@ -67,9 +67,7 @@ HM_API HMError hmRemapIds(HMEditResult result, HMEditBuffer map, const int32_t* 
     Use<HMEditResultTy> r(result, "hmRemapIds: result");
     HM_SET_CONTEXT(r->context);
     needIds(ids, idCount, "hmRemapIds: ids");
-    needPointer(count, "hmRemapIds: count");
-    if (capacity && !out)
-        fail(HM_ERROR_INVALID_ARGUMENT, "hmRemapIds: out is NULL with a capacity");
+    needOutBuffer(out, capacity, count, "hmRemapIds", "out");
     const std::vector<int32_t>* m = nullptr;
     if (enumValue(map) == HM_EDIT_BUFFER_VERTEX_MAP)
         m = &r->result.vertexMap;
@@ -78,9 +76,7 @@ HM_API HMError hmRemapIds(HMEditResult result, HMEditBuffer map, const int32_t* 
     else
         fail(HM_ERROR_INVALID_ARGUMENT,
              "hmRemapIds: map must be HM_EDIT_BUFFER_VERTEX_MAP or HM_EDIT_BUFFER_FACE_MAP");
-    std::vector<int32_t> v = remapIds({ids, idCount}, *m);
-    std::copy(v.begin(), v.begin() + std::min(capacity, v.size()), out);
-    *count = v.size();
+    copyOut(remapIds({ids, idCount}, *m), out, capacity, count);
     return HM_ERROR_NONE;
     HM_CATCH_END
     return HM_FAILED_CODE;
@@ -102,13 +98,8 @@ HM_API HMError hmGetMeshConnectedLayerFaces(HMMesh mesh, const int32_t* faces, s
     Use<HMMeshTy> m(mesh, "hmGetMeshConnectedLayerFaces: mesh");
     HM_SET_CONTEXT(m->context);
     needIds(faces, faceCount, "hmGetMeshConnectedLayerFaces: faces");
-    needPointer(count, "hmGetMeshConnectedLayerFaces: count");
-    if (capacity && !out)
-        fail(HM_ERROR_INVALID_ARGUMENT,
-             "hmGetMeshConnectedLayerFaces: out is NULL with a capacity");
-    std::vector<int32_t> v = connectedLayerFaces(m->mesh, {faces, faceCount});
-    std::copy(v.begin(), v.begin() + std::min(capacity, v.size()), out);
-    *count = v.size();
+    needOutBuffer(out, capacity, count, "hmGetMeshConnectedLayerFaces", "out");
+    copyOut(connectedLayerFaces(m->mesh, {faces, faceCount}), out, capacity, count);
     return HM_ERROR_NONE;
     HM_CATCH_END
     return HM_FAILED_CODE;

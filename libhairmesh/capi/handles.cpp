@@ -182,6 +182,24 @@ void publishEdit(HMContextTy* c, EditResult r, HMEditResult* out,
     *out = publish(std::move(h));
 }
 
+void needOutBuffer(const void* out, std::size_t capacity, const std::size_t* count, const char* fn,
+                   const char* outName)
+{
+    if (!count) fail(HM_ERROR_INVALID_ARGUMENT, std::string(fn) + ": count is NULL");
+    if (capacity && !out)
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string(fn) + ": " + outName + " is NULL with a capacity");
+}
+
+void copyOut(const std::vector<Vec3>& src, double* xyz, std::size_t capacity, std::size_t* count)
+{
+    for (std::size_t i = 0; i < src.size() && i < capacity; ++i) {
+        xyz[3 * i] = src[i].x;
+        xyz[3 * i + 1] = src[i].y;
+        xyz[3 * i + 2] = src[i].z;
+    }
+    *count = src.size();
+}
+
 void needIds(const void* p, std::size_t n, const char* what)
 {
     if (n > std::size_t(INT32_MAX))

@@ -8,6 +8,7 @@
 #include <hairmesh/plugins.hpp>
 #include <hairmesh/topology.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <cstring>
@@ -120,6 +121,20 @@ inline void needString(const char* s, const char* what)
     if (!s) fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + " is NULL");
     if (!*s) fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + " is empty");
 }
+// The out arguments of an entry point that fills a caller's buffer up to its capacity and
+// reports the full count: count must be given, out may be NULL only with capacity 0. fn names
+// the entry point and outName the buffer in the messages.
+void needOutBuffer(const void* out, std::size_t capacity, const std::size_t* count, const char* fn,
+                   const char* outName);
+// Writes the first min(capacity, src.size()) values to out and the full count to *count.
+template <typename T>
+void copyOut(const std::vector<T>& src, T* out, std::size_t capacity, std::size_t* count)
+{
+    std::copy(src.begin(), src.begin() + std::ptrdiff_t(std::min(capacity, src.size())), out);
+    *count = src.size();
+}
+// The same for points, three doubles each (capacity counts points).
+void copyOut(const std::vector<Vec3>& src, double* xyz, std::size_t capacity, std::size_t* count);
 // Checks that an argument struct is present (or NULL when allowed) and at least as large as the
 // first version of it, so fields a caller's older header lacks are never read.
 void needArguments(const void* args, std::size_t minSize, const char* what);
