@@ -120,50 +120,51 @@ struct ChunkRows {
     int32_t maxAbs = 0;
 };
 
-} // namespace
+// Under Rule::Fail, the error that names the loose components (at most 4, 8 vertices each).
+[[noreturn]] void failUnderConstrained(const MeshData& m, const std::vector<std::vector<int32_t>>& loose)
+{
+    std::size_t total = 0;
+    for (auto& c : loose) total += c.size();
+    std::ostringstream msg;
+    msg << total << " free vertices in " << loose.size()
+        << " layer component(s) are not connected to any fixed vertex, so the energy "
+           "does not determine where they go:";
+    for (std::size_t i = 0; i < loose.size() && i < 4; ++i) {
+        msg << " [layer " << m.layer[loose[i][0]] << ": vertices";
+        for (std::size_t j = 0; j < loose[i].size() && j < 8; ++j) msg << " " << loose[i][j];
+        if (loose[i].size() > 8) msg << " ... (" << loose[i].size() << " in all)";
+        msg << "]";
+    }
+    if (loose.size() > 4) msg << " ...";
+    msg << "; pin one vertex of each or use UnderConstrainedRule::AnchorLowest";
+    throw Error(ErrorCode::InvalidOperation, msg.str());
+}
 
-SolveSystem assemble(const MeshData& m, const std::vector<uint8_t>& externalMask,
-                     const std::vector<int32_t>& pins, UnderConstrainedRule rule)
+// The fixed vertices: the root layer, the external ones and the pins; then, for each layer
+// component left without one, its lowest vertex (Rule::AnchorLowest, recorded in s.anchored)
+// or the error (Rule::Fail).
+std::vector<uint8_t> fixedVertices(const MeshData& m, const std::vector<uint8_t>& externalMask,
+                                   const std::vector<int32_t>& pins, UnderConstrainedRule rule, const Csr& adj,
+                                   SolveSystem& s)
 {
     const std::size_t V = m.vertexCount();
-    SolveSystem s;
-    s.vertexCount = V;
-    s.pins = pins;
-    s.rule = rule;
-    s.revision = m.topologyRevision;
-
     std::vector<uint8_t> fixed(V, 0);
     for (std::size_t v = 0; v < V; ++v) fixed[v] = externalMask[v] || m.parent[v] < 0;
     for (int32_t p : pins) fixed[p] = 1;
-
-    const Csr adj = edgeOccurrences(m);
-    const Csr children = childLists(m);
-
-    auto loose = unanchoredComponents(m, adj, fixed);
-    if (!loose.empty()) {
-        if (rule == UnderConstrainedRule::Fail) {
-            std::size_t total = 0;
-            for (auto& c : loose) total += c.size();
-            std::ostringstream msg;
-            msg << total << " free vertices in " << loose.size()
-                << " layer component(s) are not connected to any fixed vertex, so the energy "
-                   "does not determine where they go:";
-            for (std::size_t i = 0; i < loose.size() && i < 4; ++i) {
-                msg << " [layer " << m.layer[loose[i][0]] << ": vertices";
-                for (std::size_t j = 0; j < loose[i].size() && j < 8; ++j) msg << " " << loose[i][j];
-                if (loose[i].size() > 8) msg << " ... (" << loose[i].size() << " in all)";
-                msg << "]";
-            }
-            if (loose.size() > 4) msg << " ...";
-            msg << "; pin one vertex of each or use UnderConstrainedRule::AnchorLowest";
-            throw Error(ErrorCode::InvalidOperation, msg.str());
-        }
-        for (auto& c : loose) {
-            fixed[c[0]] = 1;
-            s.anchored.push_back(c[0]);
-        }
+    const auto loose = unanchoredComponents(m, adj, fixed);
+    if (!loose.empty() && rule == UnderConstrainedRule::Fail) failUnderConstrained(m, loose);
+    for (auto& c : loose) {
+        fixed[c[0]] = 1;
+        s.anchored.push_back(c[0]);
     }
+    return fixed;
+}
 
+// The rows: free vertices in ascending order (s.freeVertices); localOf maps a vertex to its row
+// (-1 when fixed).
+std::vector<int32_t> numberRows(const std::vector<uint8_t>& fixed, SolveSystem& s)
+{
+    const std::size_t V = fixed.size();
     std::vector<int32_t> localOf(V, -1);
     for (std::size_t v = 0; v < V; ++v)
         if (!fixed[v]) {
@@ -171,10 +172,17 @@ SolveSystem assemble(const MeshData& m, const std::vector<uint8_t>& externalMask
             s.freeVertices.push_back(int32_t(v));
         }
     s.fixedCount = V - s.freeVertices.size();
-    const std::size_t n = s.freeVertices.size();
+    return localOf;
+}
+
+// Each row's terms (the file comment), summed per column and split into free and fixed
+// columns, chunk by chunk in parallel (kSolveChunk rows each).
+std::vector<ChunkRows> gatherRows(const MeshData& m, const SolveSystem& s, const Csr& adj, const Csr& children,
+                                  const std::vector<int32_t>& localOf)
+{
+    const std::size_t n = s.rows();
     const std::size_t nChunks = (n + kSolveChunk - 1) / kSolveChunk;
     std::vector<ChunkRows> chunks(nChunks);
-
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nChunks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
         std::vector<std::pair<int32_t, int32_t>> buf;
         for (std::size_t c = r.begin(); c != r.end(); ++c) {
@@ -217,7 +225,14 @@ SolveSystem assemble(const MeshData& m, const std::vector<uint8_t>& externalMask
             }
         }
     });
+    return chunks;
+}
 
+// The gathered rows into A (CSR, int8 values when they fit), the coupling to the fixed
+// vertices, D^-1 and the row bounds of the rounding bound (pcg.cpp), copied in parallel.
+void packRows(const std::vector<ChunkRows>& chunks, SolveSystem& s)
+{
+    const std::size_t n = s.rows(), nChunks = chunks.size();
     int32_t maxAbs = 0;
     for (auto& c : chunks) maxAbs = std::max(maxAbs, c.maxAbs);
     s.small = maxAbs <= 127;
@@ -268,53 +283,75 @@ SolveSystem assemble(const MeshData& m, const std::vector<uint8_t>& externalMask
     });
     s.rowPtr[n] = chunkStart[nChunks];
     s.fixPtr[n] = chunkFixStart[nChunks];
-    // For the rounding bound of the recursive residual (pcg.cpp).
     for (std::size_t c = 0; c < nChunks; ++c) {
         s.maxRowAbs = std::max(s.maxRowAbs, chunkRowAbs[c]);
         for (int32_t len : chunks[c].len) s.maxRowLength = std::max(s.maxRowLength, int64_t(len));
     }
+}
 
-    // Strand preconditioner. In the edge variables y = D x the energy is a sum of layer
-    // Laplacians, plus the pull of fixed vertices above a free strand; W is the diagonal of
-    // that: a row's face-edge count plus those of the first fixed vertices above it.
+// Strand preconditioner. In the edge variables y = D x the energy is a sum of layer
+// Laplacians, plus the pull of fixed vertices above a free strand; W is the diagonal of that:
+// a row's face-edge count plus those of the first fixed vertices above it. Also the rows by
+// layer and each row's free parent and children, which the sweeps of M^-1 walk.
+void strandPreconditioner(const MeshData& m, const Csr& adj, const Csr& children, const std::vector<int32_t>& localOf,
+                          SolveSystem& s)
+{
+    const std::size_t n = s.rows();
     s.freeParent.resize(n);
     s.invWeight.resize(n);
-    {
-        std::vector<double> above(n, 0.0);
-        std::vector<int32_t> order(n);
-        std::iota(order.begin(), order.end(), 0);
-        std::stable_sort(order.begin(), order.end(), [&](int32_t a, int32_t b) {
-            return m.layer[s.freeVertices[a]] < m.layer[s.freeVertices[b]];
-        });
-        s.byLayer = order;
-        s.layerPtr.push_back(0);
-        for (std::size_t j = 1; j <= n; ++j)
-            if (j == n || m.layer[s.freeVertices[order[j]]] != m.layer[s.freeVertices[order[j - 1]]])
-                s.layerPtr.push_back(int64_t(j));
-        for (std::size_t j = n; j-- > 0;) {  // top layers first: children before parents
-            const int32_t i = order[j], v = s.freeVertices[i];
-            double acc = 0.0;
-            for (int32_t ch : children.row(v))
-                acc += localOf[ch] >= 0 ? above[localOf[ch]] : double(adj.row(ch).size());
-            above[i] = acc;
-            s.invWeight[i] = 1.0 / (double(adj.row(v).size()) + acc);
-            s.freeParent[i] = localOf[m.parent[v]];
-        }
-        s.childPtr.assign(n + 1, 0);
-        for (std::size_t i = 0; i < n; ++i) {
-            int64_t c = 0;
-            for (int32_t ch : children.row(s.freeVertices[i])) c += localOf[ch] >= 0;
-            s.childPtr[i + 1] = s.childPtr[i] + c;
-        }
-        s.childRows.reserve(std::size_t(s.childPtr[n]));
-        for (std::size_t i = 0; i < n; ++i)
-            for (int32_t ch : children.row(s.freeVertices[i]))
-                if (localOf[ch] >= 0) s.childRows.push_back(localOf[ch]);
+    std::vector<double> above(n, 0.0);
+    std::vector<int32_t> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](int32_t a, int32_t b) {
+        return m.layer[s.freeVertices[a]] < m.layer[s.freeVertices[b]];
+    });
+    s.byLayer = order;
+    s.layerPtr.push_back(0);
+    for (std::size_t j = 1; j <= n; ++j)
+        if (j == n || m.layer[s.freeVertices[order[j]]] != m.layer[s.freeVertices[order[j - 1]]])
+            s.layerPtr.push_back(int64_t(j));
+    for (std::size_t j = n; j-- > 0;) {  // top layers first: children before parents
+        const int32_t i = order[j], v = s.freeVertices[i];
+        double acc = 0.0;
+        for (int32_t ch : children.row(v))
+            acc += localOf[ch] >= 0 ? above[localOf[ch]] : double(adj.row(ch).size());
+        above[i] = acc;
+        s.invWeight[i] = 1.0 / (double(adj.row(v).size()) + acc);
+        s.freeParent[i] = localOf[m.parent[v]];
     }
+    s.childPtr.assign(n + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        int64_t c = 0;
+        for (int32_t ch : children.row(s.freeVertices[i])) c += localOf[ch] >= 0;
+        s.childPtr[i + 1] = s.childPtr[i] + c;
+    }
+    s.childRows.reserve(std::size_t(s.childPtr[n]));
+    for (std::size_t i = 0; i < n; ++i)
+        for (int32_t ch : children.row(s.freeVertices[i]))
+            if (localOf[ch] >= 0) s.childRows.push_back(localOf[ch]);
+}
 
-    std::vector<uint8_t> coupled(V, 0);
+} // namespace
+
+SolveSystem assemble(const MeshData& m, const std::vector<uint8_t>& externalMask,
+                     const std::vector<int32_t>& pins, UnderConstrainedRule rule)
+{
+    SolveSystem s;
+    s.vertexCount = m.vertexCount();
+    s.pins = pins;
+    s.rule = rule;
+    s.revision = m.topologyRevision;
+
+    const Csr adj = edgeOccurrences(m);
+    const Csr children = childLists(m);
+    const std::vector<uint8_t> fixed = fixedVertices(m, externalMask, pins, rule, adj, s);
+    const std::vector<int32_t> localOf = numberRows(fixed, s);
+    packRows(gatherRows(m, s, adj, children, localOf), s);
+    strandPreconditioner(m, adj, children, localOf, s);
+
+    std::vector<uint8_t> coupled(s.vertexCount, 0);
     for (int32_t j : s.fixCols) coupled[j] = 1;
-    for (std::size_t v = 0; v < V; ++v)
+    for (std::size_t v = 0; v < s.vertexCount; ++v)
         if (coupled[v]) s.coupledFixed.push_back(int32_t(v));
     return s;
 }

@@ -534,113 +534,106 @@ bool uniformStack(const MeshData& m, const SolveSystem& s, const std::vector<int
     return true;
 }
 
-} // namespace
+// The hair-direction Laplacian's entries per row, as CSR (ptr, nb: the free neighbours, one
+// entry per face-edge occurrence, so repeated) and the diagonal, which counts every face-edge
+// occurrence at the row's vertex.
+struct RowAdjacency {
+    std::vector<double> diag;
+    std::vector<int64_t> ptr;
+    std::vector<int32_t> nb;
+};
 
-bool buildLayerPreconditioner(const MeshData& m, const SolveSystem& s, LayerPreconditioner& out)
+RowAdjacency rowAdjacency(const MeshData& m, std::size_t n, const std::vector<int32_t>& rowOf)
 {
-    const std::size_t V = m.vertexCount(), n = s.rows();
-    std::vector<int32_t> rowOf(V, -1);
-    for (std::size_t i = 0; i < n; ++i) rowOf[s.freeVertices[i]] = int32_t(i);
-
-    // Hair-direction Laplacian entries per row: the diagonal counts every face-edge occurrence
-    // at the row's vertex; a free neighbour adds -1 per occurrence.
-    std::vector<double> diag(n, 0.0);
-    std::vector<int64_t> ptr(n + 1, 0);
+    RowAdjacency a;
+    a.diag.assign(n, 0.0);
+    a.ptr.assign(n + 1, 0);
     auto edges = [&](auto&& f) {
         for (std::size_t b = 0; b < m.bundleCount(); ++b)
             for (int32_t k = 1; k <= m.tip[b]; ++k) {
                 const int32_t* c = m.face(int32_t(b), k);
-                for (int32_t i = 0, a = m.arity[b]; i < a; ++i) f(rowOf[c[i]], rowOf[c[(i + 1) % a]]);
+                for (int32_t i = 0, ar = m.arity[b]; i < ar; ++i) f(rowOf[c[i]], rowOf[c[(i + 1) % ar]]);
             }
     };
     edges([&](int32_t ru, int32_t rw) {
-        if (ru >= 0) diag[ru] += 1.0;
-        if (rw >= 0) diag[rw] += 1.0;
-        if (ru >= 0 && rw >= 0) ++ptr[ru + 1], ++ptr[rw + 1];
+        if (ru >= 0) a.diag[ru] += 1.0;
+        if (rw >= 0) a.diag[rw] += 1.0;
+        if (ru >= 0 && rw >= 0) ++a.ptr[ru + 1], ++a.ptr[rw + 1];
     });
-    for (std::size_t i = 0; i < n; ++i) ptr[i + 1] += ptr[i];
-    std::vector<int32_t> nb(static_cast<std::size_t>(ptr[n]));
-    {
-        std::vector<int64_t> fill(ptr.begin(), ptr.end() - 1);
-        edges([&](int32_t ru, int32_t rw) {
-            if (ru >= 0 && rw >= 0) nb[fill[ru]++] = rw, nb[fill[rw]++] = ru;
-        });
-    }
+    for (std::size_t i = 0; i < n; ++i) a.ptr[i + 1] += a.ptr[i];
+    a.nb.resize(static_cast<std::size_t>(a.ptr[n]));
+    std::vector<int64_t> fill(a.ptr.begin(), a.ptr.end() - 1);
+    edges([&](int32_t ru, int32_t rw) {
+        if (ru >= 0 && rw >= 0) a.nb[fill[ru]++] = rw, a.nb[fill[rw]++] = ru;
+    });
+    return a;
+}
 
-    // Position of each row inside its layer (rows of a layer are ascending in s.byLayer).
-    std::vector<int32_t> pos(n, 0);
-    const std::size_t layers = s.layerPtr.size() - 1;
-    for (std::size_t l = 0; l < layers; ++l)
-        for (int64_t j = s.layerPtr[l]; j < s.layerPtr[l + 1]; ++j) pos[s.byLayer[j]] = int32_t(j - s.layerPtr[l]);
-
-    std::vector<Local> reps;  // one per group, for the identity test
-    LayerPreconditioner pc;
-    std::vector<std::pair<int32_t, double>> row;
-    for (std::size_t l = 0; l < layers; ++l) {
-        const int64_t b = s.layerPtr[l], e = s.layerPtr[l + 1];
-        Local L;
-        L.ptr.push_back(0);
-        for (int64_t j = b; j < e; ++j) {
-            const int32_t i = s.byLayer[j];
-            row.clear();
-            row.emplace_back(pos[i], diag[i]);
-            for (int64_t q = ptr[i]; q < ptr[i + 1]; ++q) row.emplace_back(pos[nb[q]], -1.0);
-            std::sort(row.begin(), row.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-            for (std::size_t q = 0; q < row.size(); ++q) {
-                if (!L.cols.empty() && q > 0 && row[q].first == row[q - 1].first) {
-                    L.vals.back() += row[q].second;
-                    continue;
-                }
-                L.cols.push_back(row[q].first);
-                L.vals.push_back(row[q].second);
+// The Laplacian of layer l (rows s.byLayer[layerPtr[l] .. layerPtr[l + 1])) over its local
+// positions pos, duplicate entries summed. row is scratch.
+Local layerLaplacian(const SolveSystem& s, std::size_t l, const std::vector<int32_t>& pos, const RowAdjacency& a,
+                     std::vector<std::pair<int32_t, double>>& row)
+{
+    Local L;
+    L.ptr.push_back(0);
+    for (int64_t j = s.layerPtr[l]; j < s.layerPtr[l + 1]; ++j) {
+        const int32_t i = s.byLayer[j];
+        row.clear();
+        row.emplace_back(pos[i], a.diag[i]);
+        for (int64_t q = a.ptr[i]; q < a.ptr[i + 1]; ++q) row.emplace_back(pos[a.nb[q]], -1.0);
+        std::sort(row.begin(), row.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+        for (std::size_t q = 0; q < row.size(); ++q) {
+            if (!L.cols.empty() && q > 0 && row[q].first == row[q - 1].first) {
+                L.vals.back() += row[q].second;
+                continue;
             }
-            L.ptr.push_back(int64_t(L.cols.size()));
+            L.cols.push_back(row[q].first);
+            L.vals.push_back(row[q].second);
         }
-        std::vector<int32_t> rows(s.byLayer.begin() + b, s.byLayer.begin() + e);
-        std::size_t g = 0;
-        while (g < reps.size() && !(reps[g].ptr == L.ptr && reps[g].cols == L.cols && reps[g].vals == L.vals)) ++g;
-        if (g == reps.size()) {
-            const int32_t nl = int32_t(e - b);
-            std::vector<int64_t> aptr(1, 0);
-            std::vector<int32_t> adj;
-            for (int32_t r = 0; r < nl; ++r) {
-                for (int64_t q = L.ptr[r]; q < L.ptr[r + 1]; ++q)
-                    if (L.cols[q] != r) adj.push_back(L.cols[q]);
-                aptr.push_back(int64_t(adj.size()));
-            }
-            const std::vector<int32_t> order = nestedDissection(nl, aptr, adj);
-            std::vector<int32_t> newOf(static_cast<std::size_t>(nl));
-            for (int32_t q = 0; q < nl; ++q) newOf[order[q]] = q;
-            Local P;
-            P.ptr.push_back(0);
-            for (int32_t q = 0; q < nl; ++q) {
-                const int32_t o = order[q];
-                for (int64_t t = L.ptr[o]; t < L.ptr[o + 1]; ++t) {
-                    P.cols.push_back(newOf[L.cols[t]]);
-                    P.vals.push_back(L.vals[t]);
-                }
-                P.ptr.push_back(int64_t(P.cols.size()));
-            }
-            LayerPreconditioner::Group grp;
-            if (!grp.chol.factor(nl, P.ptr, P.cols, P.vals)) return false;
-            grp.chol.buildRows();
-            grp.chol.planTasks();
-            pc.groups.push_back(std::move(grp));
-            reps.push_back(std::move(L));
-            // Remember the order through the first member's row list (below).
-            pc.groups.back().rows.push_back({});
-            auto& first = pc.groups.back().rows.back();
-            first.resize(std::size_t(nl));
-            for (int32_t q = 0; q < nl; ++q) first[q] = rows[order[q]];
-            continue;
-        }
-        // A further member: same local matrix, so the same order, through the first member.
-        LayerPreconditioner::Group& grp = pc.groups[g];
-        const std::vector<int32_t>& first = grp.rows.front();
-        std::vector<int32_t> mine(first.size());
-        for (std::size_t q = 0; q < first.size(); ++q) mine[q] = rows[pos[first[q]]];
-        grp.rows.push_back(std::move(mine));
+        L.ptr.push_back(int64_t(L.cols.size()));
     }
+    return L;
+}
+
+// A new group from its first member layer (system rows `rows`, Laplacian L): a nested-
+// dissection order, the factor of L permuted to it, and the member's rows in factor order.
+// False when L is not positive definite.
+bool newGroup(const Local& L, const std::vector<int32_t>& rows, LayerPreconditioner::Group& grp)
+{
+    const int32_t nl = int32_t(rows.size());
+    std::vector<int64_t> aptr(1, 0);
+    std::vector<int32_t> adj;
+    for (int32_t r = 0; r < nl; ++r) {
+        for (int64_t q = L.ptr[r]; q < L.ptr[r + 1]; ++q)
+            if (L.cols[q] != r) adj.push_back(L.cols[q]);
+        aptr.push_back(int64_t(adj.size()));
+    }
+    const std::vector<int32_t> order = nestedDissection(nl, aptr, adj);
+    std::vector<int32_t> newOf(static_cast<std::size_t>(nl));
+    for (int32_t q = 0; q < nl; ++q) newOf[order[q]] = q;
+    Local P;
+    P.ptr.push_back(0);
+    for (int32_t q = 0; q < nl; ++q) {
+        const int32_t o = order[q];
+        for (int64_t t = L.ptr[o]; t < L.ptr[o + 1]; ++t) {
+            P.cols.push_back(newOf[L.cols[t]]);
+            P.vals.push_back(L.vals[t]);
+        }
+        P.ptr.push_back(int64_t(P.cols.size()));
+    }
+    if (!grp.chol.factor(nl, P.ptr, P.cols, P.vals)) return false;
+    grp.chol.buildRows();
+    grp.chol.planTasks();
+    // The order is remembered through the first member's row list.
+    std::vector<int32_t> first(static_cast<std::size_t>(nl));
+    for (int32_t q = 0; q < nl; ++q) first[q] = rows[order[q]];
+    grp.rows.push_back(std::move(first));
+    return true;
+}
+
+// Where each system row's C values sit in the layer solves' right-hand sides, for C = 1 and 3.
+void assignSlots(std::size_t n, LayerPreconditioner& pc)
+{
     for (int C : {1, 3}) {
         pc.slot[C].assign(n, 0);
         std::size_t at = 0;
@@ -657,14 +650,16 @@ bool buildLayerPreconditioner(const MeshData& m, const SolveSystem& s, LayerPrec
         }
         pc.total[C] = at;
     }
-    // The strands that are plain chains from a fixed parent up to a fixed vertex, and their
-    // tip-term coefficient: 1 / (K + 1) (P) on a uniform stack, (1 - 1/sqrt(K + 1)) / K (P^1/2)
-    // otherwise.
-    pc.exactStack = uniformStack(m, s, rowOf, pos, reps.empty() ? nullptr : &reps.front(), pc);
-    // Bottom rows in the order of their slots, so that the passes over the chains walk through
-    // the layer solves' right-hand sides in order (on a uniform stack: row after row).
+}
+
+// The strands that are plain chains from a fixed parent up to a fixed vertex, and their
+// tip-term coefficient: 1 / (K + 1) (P) on a uniform stack, (1 - 1/sqrt(K + 1)) / K (P^1/2)
+// otherwise. Bottom rows in the order of their slots, so that the passes over the chains walk
+// through the layer solves' right-hand sides in order (on a uniform stack: row after row).
+void strandChains(const SolveSystem& s, LayerPreconditioner& pc)
+{
     std::vector<int32_t> bottoms;
-    for (std::size_t r = 0; r < n; ++r)
+    for (std::size_t r = 0; r < s.rows(); ++r)
         if (s.freeParent[r] < 0) bottoms.push_back(int32_t(r));
     std::sort(bottoms.begin(), bottoms.end(), [&](int32_t a, int32_t b) { return pc.slot[1][a] < pc.slot[1][b]; });
     for (int32_t r : bottoms) {
@@ -683,6 +678,49 @@ bool buildLayerPreconditioner(const MeshData& m, const SolveSystem& s, LayerPrec
         pc.chainPtr.push_back(int64_t(pc.chainRows.size()));
         pc.chainScale.push_back(LayerReal(pc.exactStack ? 1.0 / (K + 1.0) : (1.0 - 1.0 / std::sqrt(K + 1.0)) / K));
     }
+}
+
+} // namespace
+
+bool buildLayerPreconditioner(const MeshData& m, const SolveSystem& s, LayerPreconditioner& out)
+{
+    const std::size_t V = m.vertexCount(), n = s.rows();
+    std::vector<int32_t> rowOf(V, -1);
+    for (std::size_t i = 0; i < n; ++i) rowOf[s.freeVertices[i]] = int32_t(i);
+    const RowAdjacency adjacency = rowAdjacency(m, n, rowOf);
+
+    // Position of each row inside its layer (rows of a layer are ascending in s.byLayer).
+    std::vector<int32_t> pos(n, 0);
+    const std::size_t layers = s.layerPtr.size() - 1;
+    for (std::size_t l = 0; l < layers; ++l)
+        for (int64_t j = s.layerPtr[l]; j < s.layerPtr[l + 1]; ++j) pos[s.byLayer[j]] = int32_t(j - s.layerPtr[l]);
+
+    // Each layer joins the group of an identical Laplacian, or starts one.
+    std::vector<Local> reps;  // one per group, for the identity test
+    LayerPreconditioner pc;
+    std::vector<std::pair<int32_t, double>> row;
+    for (std::size_t l = 0; l < layers; ++l) {
+        Local L = layerLaplacian(s, l, pos, adjacency, row);
+        std::vector<int32_t> rows(s.byLayer.begin() + s.layerPtr[l], s.byLayer.begin() + s.layerPtr[l + 1]);
+        std::size_t g = 0;
+        while (g < reps.size() && !(reps[g].ptr == L.ptr && reps[g].cols == L.cols && reps[g].vals == L.vals)) ++g;
+        if (g == reps.size()) {
+            LayerPreconditioner::Group grp;
+            if (!newGroup(L, rows, grp)) return false;
+            pc.groups.push_back(std::move(grp));
+            reps.push_back(std::move(L));
+            continue;
+        }
+        // A further member: same local matrix, so the same order, through the first member.
+        LayerPreconditioner::Group& grp = pc.groups[g];
+        const std::vector<int32_t>& first = grp.rows.front();
+        std::vector<int32_t> mine(first.size());
+        for (std::size_t q = 0; q < first.size(); ++q) mine[q] = rows[pos[first[q]]];
+        grp.rows.push_back(std::move(mine));
+    }
+    assignSlots(n, pc);
+    pc.exactStack = uniformStack(m, s, rowOf, pos, reps.empty() ? nullptr : &reps.front(), pc);
+    strandChains(s, pc);
     out = std::move(pc);
     return true;
 }

@@ -10,7 +10,7 @@
 // the number of threads. A column leaves the recurrence once it converges. Convergence is then
 // confirmed with the true residual B - A X (a restart if the recurrence drifted), unless a
 // rounding-error bound on the gap between the recursive and the true residual already proves
-// the true one below the tolerance (the drift bound in pcg() below): a solve of one or two
+// the true one below the tolerance (the drift bound in BlockPcg below): a solve of one or two
 // iterations then costs no extra product.
 #include "solve/system.hpp"
 #include "util/simd.hpp"
@@ -189,41 +189,300 @@ void strandApply(const SolveSystem& s, const LayerPreconditioner* lp, const doub
         });
 }
 
+// One block PCG solve (the file comment): the C recurrences' state and one member per step.
+// run() is the algorithm; the passes over the rows are the kernels above, in fixed chunks.
 template <int C, typename V>
-SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X,
-               const bool* solve, const PcgControl& ctl)
-{
-    const std::size_t n = sys.rows();
-    const std::size_t nChunks = (n + kSolveChunk - 1) / kSolveChunk;
-    const int64_t* rowPtr = sys.rowPtr.data();
-    const int32_t* cols = sys.cols.data();
-    const double* dinv = sys.invDiag.data();  // read only by Jacobi (MODE 0)
+class BlockPcg {
+public:
+    BlockPcg(const SolveSystem& sys, const V* vals, const double* B, double* X, const bool* solve,
+             const PcgControl& ctl)
+        : mSys(sys), mVals(vals), mB(B), mX(X), mSolve(solve), mCtl(ctl), mN(sys.rows()),
+          mChunks((mN + kSolveChunk - 1) / kSolveChunk), mRowPtr(sys.rowPtr.data()), mCols(sys.cols.data()),
+          mDinv(sys.invDiag.data()), mMode(ctl.jacobi ? 0 : ctl.strand ? 2 : 1),
+          // The AVX2 products: for three columns where X has its padding double (P gets one below).
+          mAvx((C == 1 || ctl.paddedX) && simdLevel() >= SimdLevel::Avx2), mStrand(ctl.strand),
+          mTol2(ctl.tolerance * ctl.tolerance), mRowLen(double(sys.maxRowLength)), mNormA(sys.maxRowAbs)
+    {
+        PcgWorkspace& ws = ctl.workspace ? *ctl.workspace : mLocal;
+        // resize() keeps old contents: every array is written before it is read.
+        ws.R.resize(mN * C);
+        ws.P.resize(mN * C + 1);  // + 1: the AVX2 product reads one double past the last row
+        ws.Q.resize(mN * C);
+        ws.partial.resize(mChunks * 4 * C);
+        // Z is read (times zero) by the last update even where it was not recomputed: resize
+        // zero-fills new elements, and old ones are finite values of an earlier solve.
+        ws.Z.resize(mStrand ? mN * C : 0);
+        ws.T.resize(mStrand && !ctl.layers ? mN * C : 0);  // the layer solve keeps its values in scratch
+        ws.scratch.resize(ctl.layers ? ctl.layers->scratchSize(C) : 0);
+        mR = ws.R.data();
+        mP = ws.P.data();
+        mQ = ws.Q.data();
+        mZ = ws.Z.data();
+        mT = ws.T.data();
+        mScratch = ws.scratch.data();
+        mPartial = &ws.partial;
+    }
+
+    SolveState run()
+    {
+        restart();
+        // A zero right-hand side has the exact solution zero.
+        if (zeroTrivialColumns()) restart();
+        mRr0Log = std::log(worstResidualRatio(mSolve, 1.0));
+        for (;;) {
+            if (!markActive() || mState.iterations >= mCtl.maxIterations) return finish();
+            if (mPcPending) precondition();
+            // Inner CG until every active column converges by its recurrence.
+            while (iterate()) {
+            }
+            if (provenConverged()) return finish();
+            // Confirm with the true residual (and restart the recurrence from X where needed).
+            restart();
+            if (mState.iterations >= mCtl.maxIterations) return finish();
+        }
+    }
+
+private:
     // Kernel variants: 0 Jacobi, 1 no preconditioner (D = I), 2 strand or layers (P and R.Z
     // come from the preconditioner, so the passes skip them).
-    const int mode = ctl.jacobi ? 0 : ctl.strand ? 2 : 1;
-    auto byMode = [mode](auto&& f) {
-        if (mode == 0) f(std::integral_constant<int, 0>{});
-        else if (mode == 1) f(std::integral_constant<int, 1>{});
+    template <typename F>
+    void byMode(F&& f) const
+    {
+        if (mMode == 0) f(std::integral_constant<int, 0>{});
+        else if (mMode == 1) f(std::integral_constant<int, 1>{});
         else f(std::integral_constant<int, 2>{});
-    };
-    PcgWorkspace local;
-    PcgWorkspace& ws = ctl.workspace ? *ctl.workspace : local;
-    // The AVX2 products: for three columns where X has its padding double (P gets one below).
-    const bool avx = (C == 1 || ctl.paddedX) && simdLevel() >= SimdLevel::Avx2;
-    // resize() keeps old contents: every array is written before it is read.
-    ws.R.resize(n * C);
-    ws.P.resize(n * C + 1);  // + 1: the AVX2 product reads one double past the last row
-    ws.Q.resize(n * C);
-    std::vector<double>& Rv = ws.R;
-    std::vector<double>& Pv = ws.P;
-    std::vector<double>& Qv = ws.Q;
-    double* R = Rv.data();
-    double* P = Pv.data();
-    double* Q = Qv.data();
-    std::vector<double>& partial = ws.partial;
-    partial.resize(nChunks * 4 * C);
+    }
 
-    double bb[C], rr[C], rz[C], pq[C], alpha[C], beta[C], zeta[C];
+    // out = R.Z per column, in fixed chunks.
+    void dotRZ(const double* Zp, double* out)
+    {
+        std::vector<double>& partial = *mPartial;
+        const double* R = mR;
+        forChunks(mN, [&](std::size_t c, std::size_t i0, std::size_t i1) {
+            double acc[C] = {};
+            for (std::size_t i = i0; i < i1; ++i)
+                for (int k = 0; k < C; ++k) acc[k] += R[i * C + k] * Zp[i * C + k];
+            std::copy(acc, acc + C, &partial[c * C]);
+        });
+        reduce<C>(partial, mChunks, out);
+    }
+
+    // R = B - A X, P = Z; the norms B.B, R.R, R.Z and the start of the drift bound. Also the
+    // final true residual.
+    void restart()
+    {
+        std::vector<double>& partial = *mPartial;
+        forChunks(mN, [&](std::size_t c, std::size_t i0, std::size_t i1) {
+            double* out = &partial[c * 4 * C];
+            byMode([&](auto M) {
+                if (mAvx) avx2::residualRows<C, M.value>(mRowPtr, mCols, mVals, mDinv, mB, mX, mR, mP, i0, i1, out);
+                else base::residualRows<C, M.value>(mRowPtr, mCols, mVals, mDinv, mB, mX, mR, mP, i0, i1, out);
+            });
+        });
+        double sums[4 * C];
+        reduce<4 * C>(partial, mChunks, sums);
+        for (int k = 0; k < C; ++k) {
+            mBb[k] = sums[k];
+            mRr[k] = sums[C + k];
+            mRz[k] = sums[2 * C + k];
+            mXBound[k] = std::sqrt(sums[3 * C + k]);
+            mDrift[k] = kUnit * (mRowLen + 2.0) * (std::sqrt(mBb[k]) + mNormA * mXBound[k]);
+        }
+        // The strand preconditioner's P = M^-1 R is applied where the recurrence continues
+        // (run()): a restart that only confirms convergence never needs it.
+        mPcPending = mStrand;
+    }
+
+    // X = 0 in the solved columns whose right-hand side is zero; true when there was one.
+    bool zeroTrivialColumns()
+    {
+        bool zeroed = false;
+        for (int k = 0; k < C; ++k)
+            if (mSolve[k] && mBb[k] == 0.0) {
+                for (std::size_t i = 0; i < mN; ++i) mX[i * C + k] = 0.0;
+                zeroed = true;
+            }
+        return zeroed;
+    }
+
+    void precondition()
+    {
+        strandApply<C>(mSys, mCtl.layers, mR, mP, mT, mScratch);
+        dotRZ(mP, mRz);
+        mPcPending = false;
+    }
+
+    // The largest ||r|| / (tol ||b||) over the columns in mask (at least floor).
+    double worstResidualRatio(const bool* mask, double floor) const
+    {
+        double worst = floor;
+        for (int k = 0; k < C; ++k)
+            if (mask[k] && mBb[k] > 0.0) worst = std::max(worst, std::sqrt(mRr[k] / (mTol2 * mBb[k])));
+        return worst;
+    }
+
+    // The columns the recurrence still has to move; false when there is none.
+    bool markActive()
+    {
+        bool any = false;
+        for (int k = 0; k < C; ++k) {
+            mConverged[k] = !mSolve[k] || mRr[k] <= mTol2 * mBb[k];
+            mActive[k] = !mConverged[k];
+            any = any || mActive[k];
+        }
+        return any;
+    }
+
+    // One CG iteration of the active columns; false when the inner loop ends (every column
+    // converged by its recurrence, a breakdown, or the iteration limit).
+    bool iterate()
+    {
+        double pqpp[2 * C];
+        productPass(pqpp);
+        const bool broke = stepLengths(pqpp);
+        double sums[2 * C];
+        residualPass(sums);
+        ++mState.iterations;
+        const bool stillActive = nextDirections(sums);
+        updatePass(stillActive);
+        reportProgress();
+        return stillActive && !broke && mState.iterations < mCtl.maxIterations;
+    }
+
+    // Pass A: Q = A P; pqpp = (P.Q, P.P) per column.
+    void productPass(double* pqpp)
+    {
+        std::vector<double>& partial = *mPartial;
+        forChunks(mN, [&](std::size_t c, std::size_t i0, std::size_t i1) {
+            if (mAvx) avx2::spmvDot<C>(mRowPtr, mCols, mVals, mP, mQ, i0, i1, &partial[c * 2 * C]);
+            else base::spmvDot<C>(mRowPtr, mCols, mVals, mP, mQ, i0, i1, &partial[c * 2 * C]);
+        });
+        reduce<2 * C>(partial, mChunks, pqpp);
+    }
+
+    // alpha = R.Z / P.Q per active column, and the drift bound's growth; true on a breakdown
+    // (the column leaves the recurrence; the restart after the inner loop takes it up again).
+    bool stepLengths(const double* pqpp)
+    {
+        bool broke = false;
+        for (int k = 0; k < C; ++k) {
+            const double pq = pqpp[k];
+            mAlpha[k] = 0.0;
+            if (!mActive[k]) continue;
+            if (!(pq > 0.0) || !std::isfinite(pq)) {
+                mActive[k] = false;
+                broke = true;
+                continue;
+            }
+            mAlpha[k] = mRz[k] / pq;
+            const double step = std::abs(mAlpha[k]) * std::sqrt(pqpp[C + k]);
+            mXBound[k] += step;
+            mDrift[k] += kUnit * ((mRowLen + 4.0) * mNormA * step + 2.0 * std::sqrt(mRr[k]) + 2.0 * mNormA * mXBound[k]);
+        }
+        return broke;
+    }
+
+    // Pass B: R -= alpha Q; sums = (R.R, R.Z) per column, with Z = M^-1 R computed only when
+    // some column goes on (the last iteration of an easy solve then costs no preconditioner).
+    void residualPass(double* sums)
+    {
+        std::vector<double>& partial = *mPartial;
+        forChunks(mN, [&](std::size_t c, std::size_t i0, std::size_t i1) {
+            byMode([&](auto M) { residualDots<C, M.value>(mDinv, mQ, mR, mAlpha, i0, i1, &partial[c * 2 * C]); });
+        });
+        reduce<2 * C>(partial, mChunks, sums);
+        bool goesOn = false;
+        for (int k = 0; k < C; ++k) goesOn = goesOn || (mActive[k] && !(sums[k] <= mTol2 * mBb[k]));
+        if (mStrand && goesOn) {
+            strandApply<C>(mSys, mCtl.layers, mR, mZ, mT, mScratch);
+            dotRZ(mZ, sums + C);
+        }
+    }
+
+    // The new R.R and R.Z; beta and zeta for the columns that go on (the others keep P: beta 1,
+    // zeta 0). False when none goes on.
+    bool nextDirections(const double* sums)
+    {
+        bool stillActive = false;
+        for (int k = 0; k < C; ++k) {
+            mZeta[k] = 0.0;
+            mBeta[k] = 1.0;
+            if (!mActive[k]) continue;
+            mRr[k] = sums[k];
+            if (mRr[k] <= mTol2 * mBb[k]) {
+                mActive[k] = false;
+                continue;
+            }
+            mZeta[k] = 1.0;
+            mBeta[k] = sums[C + k] / mRz[k];
+            mRz[k] = sums[C + k];
+            stillActive = true;
+        }
+        return stillActive;
+    }
+
+    // Pass C: X += alpha P, P = Z + beta P. After the last iteration P is never read again (a
+    // restart rewrites it): X only.
+    void updatePass(bool stillActive)
+    {
+        forChunks(mN, [&](std::size_t, std::size_t i0, std::size_t i1) {
+            if (!stillActive) updateX<C>(mP, mX, mAlpha, i0, i1);
+            else if (mStrand) updateXPZ<C>(mZ, mP, mX, mAlpha, mZeta, mBeta, i0, i1);
+            else if (mMode == 0) updateXP<C, 0>(mDinv, mR, mP, mX, mAlpha, mZeta, mBeta, i0, i1);
+            else updateXP<C, 1>(mDinv, mR, mP, mX, mAlpha, mZeta, mBeta, i0, i1);
+        });
+    }
+
+    // The progress callback: the larger of the iteration fraction and the log-residual
+    // fraction, never decreasing. Throws Error(Cancelled) when it returns false.
+    void reportProgress()
+    {
+        if (!mCtl.progress || !*mCtl.progress) return;
+        const double worst = worstResidualRatio(mActive, 0.0);
+        double f = double(mState.iterations) / std::max(1, mCtl.maxIterations);
+        if (mRr0Log > 0.0 && worst > 0.0) f = std::max(f, 1.0 - std::log(std::max(worst, 1.0)) / mRr0Log);
+        mLastFraction = std::min(1.0, std::max(mLastFraction, f));
+        if (!(*mCtl.progress)(mLastFraction)) throw Error(ErrorCode::Cancelled, "relax cancelled");
+    }
+
+    // Every column below the tolerance by a margin larger than the bound on the gap: the true
+    // residual is too, no product needed to confirm it.
+    bool provenConverged() const
+    {
+        for (int k = 0; k < C; ++k)
+            if (mSolve[k] && !(std::sqrt(mRr[k]) + 4.0 * mDrift[k] <= mCtl.tolerance * std::sqrt(mBb[k]))) return false;
+        return true;
+    }
+
+    SolveState finish()
+    {
+        mState.success = true;
+        mState.relativeError = mState.absoluteError = 0.0;
+        for (int k = 0; k < C; ++k) {
+            if (!mSolve[k]) continue;
+            const double rel = mBb[k] > 0.0 ? std::sqrt(mRr[k] / mBb[k]) : 0.0;
+            mState.relativeError = std::max(mState.relativeError, rel);
+            mState.absoluteError = std::max(mState.absoluteError, std::sqrt(mRr[k]));
+            if (!(mRr[k] <= mTol2 * mBb[k])) mState.success = false;
+        }
+        return mState;
+    }
+
+    static constexpr double kUnit = 0x1p-53;  // the unit roundoff
+
+    const SolveSystem& mSys;
+    const V* mVals;
+    const double* mB;
+    double* mX;
+    const bool* mSolve;
+    const PcgControl& mCtl;
+    const std::size_t mN, mChunks;
+    const int64_t* mRowPtr;
+    const int32_t* mCols;
+    const double* mDinv;  // read only by Jacobi (mode 0)
+    const int mMode;
+    const bool mAvx, mStrand;
+    const double mTol2;
     // Gap between the true residual b - A x and the recursive r (f = b - A x - r), bounded per
     // column from the standard rounding analysis of the CG updates (Greenbaum, "Estimating the
     // attainable accuracy of recursive residual methods", SIMAX 1997), with u the unit
@@ -231,187 +490,26 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
     // of |A|): the start residual adds u (m + 2) (||b|| + |A| ||x0||); an iteration adds
     // u ((m + 4) |A| |alpha| ||p|| + 2 ||r|| + 2 |A| ||x||), with ||x|| bounded by ||x0|| plus
     // the steps. Used with a factor 4 of margin.
-    double drift[C], xBound[C];
-    const double unit = 0x1p-53, rowLen = double(sys.maxRowLength), normA = sys.maxRowAbs;
-    bool active[C], converged[C];
-    SolveState state;
-    const double tol2 = ctl.tolerance * ctl.tolerance;
+    const double mRowLen, mNormA;
+    double mDrift[C], mXBound[C];
 
-    const bool strand = ctl.strand;
-    // Z is read (times zero) by the last update even where it was not recomputed: resize
-    // zero-fills new elements, and old ones are finite values of an earlier solve.
-    ws.Z.resize(strand ? n * C : 0);
-    ws.T.resize(strand && !ctl.layers ? n * C : 0);  // the layer solve keeps its values in scratch
-    ws.scratch.resize(ctl.layers ? ctl.layers->scratchSize(C) : 0);
-    std::vector<double>& Zv = ws.Z;
-    std::vector<double>& Tv = ws.T;
-    std::vector<LayerReal>& scratch = ws.scratch;
-    double* Z = Zv.data();
-    // out = R.Z per column, in fixed chunks.
-    auto dotRZ = [&](const double* Zp, double* out) {
-        forChunks(n, [&](std::size_t c, std::size_t i0, std::size_t i1) {
-            double acc[C] = {};
-            for (std::size_t i = i0; i < i1; ++i)
-                for (int k = 0; k < C; ++k) acc[k] += R[i * C + k] * Zp[i * C + k];
-            std::copy(acc, acc + C, &partial[c * C]);
-        });
-        reduce<C>(partial, nChunks, out);
-    };
+    PcgWorkspace mLocal;  // when the caller gives no workspace
+    double *mR, *mP, *mQ, *mZ, *mT;
+    LayerReal* mScratch;
+    std::vector<double>* mPartial;
 
-    // R = B - A X, P = Z; partial sums of B.B, R.R, R.Z. Also the final true residual.
-    bool pcPending = false;
-    auto restart = [&]() {
-        forChunks(n, [&](std::size_t c, std::size_t i0, std::size_t i1) {
-            double* out = &partial[c * 4 * C];
-            byMode([&](auto M) {
-                if (avx) avx2::residualRows<C, M.value>(rowPtr, cols, vals, dinv, B, X, R, P, i0, i1, out);
-                else base::residualRows<C, M.value>(rowPtr, cols, vals, dinv, B, X, R, P, i0, i1, out);
-            });
-        });
-        double sums[4 * C];
-        reduce<4 * C>(partial, nChunks, sums);
-        for (int k = 0; k < C; ++k) {
-            bb[k] = sums[k];
-            rr[k] = sums[C + k];
-            rz[k] = sums[2 * C + k];
-            xBound[k] = std::sqrt(sums[3 * C + k]);
-            drift[k] = unit * (rowLen + 2.0) * (std::sqrt(bb[k]) + normA * xBound[k]);
-        }
-        // The strand preconditioner's P = M^-1 R is applied where the recurrence continues
-        // (the loop below): a restart that only confirms convergence never needs it.
-        pcPending = strand;
-    };
-    auto precondition = [&]() {
-        strandApply<C>(sys, ctl.layers, R, P, Tv.data(), scratch.data());
-        dotRZ(P, rz);
-        pcPending = false;
-    };
+    double mBb[C], mRr[C], mRz[C], mAlpha[C], mBeta[C], mZeta[C];
+    bool mActive[C], mConverged[C];
+    bool mPcPending = false;
+    double mRr0Log = 0.0, mLastFraction = 0.0;
+    SolveState mState;
+};
 
-    auto finish = [&]() {
-        state.success = true;
-        state.relativeError = state.absoluteError = 0.0;
-        for (int k = 0; k < C; ++k) {
-            if (!solve[k]) continue;
-            const double rel = bb[k] > 0.0 ? std::sqrt(rr[k] / bb[k]) : 0.0;
-            state.relativeError = std::max(state.relativeError, rel);
-            state.absoluteError = std::max(state.absoluteError, std::sqrt(rr[k]));
-            if (!(rr[k] <= tol2 * bb[k])) state.success = false;
-        }
-        return state;
-    };
-
-    restart();
-    // A zero right-hand side has the exact solution zero.
-    bool zeroed = false;
-    for (int k = 0; k < C; ++k)
-        if (solve[k] && bb[k] == 0.0) {
-            for (std::size_t i = 0; i < n; ++i) X[i * C + k] = 0.0;
-            zeroed = true;
-        }
-    if (zeroed) restart();
-
-    const double rr0Log = [&] {
-        double worst = 1.0;
-        for (int k = 0; k < C; ++k)
-            if (solve[k] && bb[k] > 0.0) worst = std::max(worst, std::sqrt(rr[k] / (tol2 * bb[k])));
-        return std::log(worst);
-    }();
-    double lastFraction = 0.0;
-
-    for (;;) {
-        bool any = false;
-        for (int k = 0; k < C; ++k) {
-            converged[k] = !solve[k] || rr[k] <= tol2 * bb[k];
-            active[k] = !converged[k];
-            any = any || active[k];
-        }
-        if (!any || state.iterations >= ctl.maxIterations) return finish();
-        if (pcPending) precondition();
-
-        // Inner CG until every active column converges by its recurrence.
-        for (;;) {
-            // A: Q = A P, P.Q
-            forChunks(n, [&](std::size_t c, std::size_t i0, std::size_t i1) {
-                if (avx) avx2::spmvDot<C>(rowPtr, cols, vals, P, Q, i0, i1, &partial[c * 2 * C]);
-                else base::spmvDot<C>(rowPtr, cols, vals, P, Q, i0, i1, &partial[c * 2 * C]);
-            });
-            double pqpp[2 * C];
-            reduce<2 * C>(partial, nChunks, pqpp);
-            std::copy(pqpp, pqpp + C, pq);
-            bool broke = false;
-            for (int k = 0; k < C; ++k) {
-                alpha[k] = 0.0;
-                if (!active[k]) continue;
-                if (!(pq[k] > 0.0) || !std::isfinite(pq[k])) {
-                    active[k] = false;  // breakdown: leave it to the restart below
-                    broke = true;
-                    continue;
-                }
-                alpha[k] = rz[k] / pq[k];
-                const double step = std::abs(alpha[k]) * std::sqrt(pqpp[C + k]);
-                xBound[k] += step;
-                drift[k] += unit * ((rowLen + 4.0) * normA * step + 2.0 * std::sqrt(rr[k]) + 2.0 * normA * xBound[k]);
-            }
-            // B: R -= alpha Q, R.R, R.Z
-            forChunks(n, [&](std::size_t c, std::size_t i0, std::size_t i1) {
-                byMode([&](auto M) { residualDots<C, M.value>(dinv, Q, R, alpha, i0, i1, &partial[c * 2 * C]); });
-            });
-            double sums[2 * C];
-            reduce<2 * C>(partial, nChunks, sums);
-            // Z = M^-1 R only when some column goes on (the last iteration of an easy solve
-            // then costs no preconditioner application).
-            bool goesOn = false;
-            for (int k = 0; k < C; ++k) goesOn = goesOn || (active[k] && !(sums[k] <= tol2 * bb[k]));
-            if (strand && goesOn) {
-                strandApply<C>(sys, ctl.layers, R, Z, Tv.data(), scratch.data());
-                dotRZ(Z, sums + C);
-            }
-            ++state.iterations;
-            bool stillActive = false;
-            for (int k = 0; k < C; ++k) {
-                zeta[k] = 0.0;
-                beta[k] = 1.0;
-                if (!active[k]) continue;
-                rr[k] = sums[k];
-                if (rr[k] <= tol2 * bb[k]) {
-                    active[k] = false;
-                    continue;
-                }
-                zeta[k] = 1.0;
-                beta[k] = sums[C + k] / rz[k];
-                rz[k] = sums[C + k];
-                stillActive = true;
-            }
-            // C: X += alpha P, P = Z + beta P (columns that just stopped keep P). After the
-            // last iteration P is never read again (a restart rewrites it): X only.
-            forChunks(n, [&](std::size_t, std::size_t i0, std::size_t i1) {
-                if (!stillActive) updateX<C>(P, X, alpha, i0, i1);
-                else if (strand) updateXPZ<C>(Z, P, X, alpha, zeta, beta, i0, i1);
-                else if (mode == 0) updateXP<C, 0>(dinv, R, P, X, alpha, zeta, beta, i0, i1);
-                else updateXP<C, 1>(dinv, R, P, X, alpha, zeta, beta, i0, i1);
-            });
-
-            if (ctl.progress && *ctl.progress) {
-                double worst = 0.0;
-                for (int k = 0; k < C; ++k)
-                    if (active[k] && bb[k] > 0.0) worst = std::max(worst, std::sqrt(rr[k] / (tol2 * bb[k])));
-                double f = double(state.iterations) / std::max(1, ctl.maxIterations);
-                if (rr0Log > 0.0 && worst > 0.0) f = std::max(f, 1.0 - std::log(std::max(worst, 1.0)) / rr0Log);
-                lastFraction = std::min(1.0, std::max(lastFraction, f));
-                if (!(*ctl.progress)(lastFraction)) throw Error(ErrorCode::Cancelled, "relax cancelled");
-            }
-            if (!stillActive || broke || state.iterations >= ctl.maxIterations) break;
-        }
-        // Every column below the tolerance by a margin larger than the bound on the gap: the
-        // true residual is too, no product needed to confirm it.
-        bool proven = true;
-        for (int k = 0; k < C; ++k)
-            if (solve[k] && !(std::sqrt(rr[k]) + 4.0 * drift[k] <= ctl.tolerance * std::sqrt(bb[k]))) proven = false;
-        if (proven) return finish();
-        // Confirm with the true residual (and restart the recurrence from X where needed).
-        restart();
-        if (state.iterations >= ctl.maxIterations) return finish();
-    }
+template <int C, typename V>
+SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X, const bool* solve,
+               const PcgControl& ctl)
+{
+    return BlockPcg<C, V>(sys, vals, B, X, solve, ctl).run();
 }
 
 } // namespace

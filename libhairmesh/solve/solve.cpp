@@ -274,6 +274,54 @@ GlobalCache& globalCache()
     return c;
 }
 
+// The entry points, shared by the solver's members and the free functions; Cache is the
+// solver's own (one system) or the process-wide GlobalCache.
+struct Prepared {
+    SystemPtr system;
+    bool reused = false;
+    double assembleSeconds = 0.0;
+};
+
+// Checks the options and the positions, then the system from the cache.
+template <typename Cache>
+Prepared prepare(Cache& cache, const HairMesh& mesh, const SolveOptions& o)
+{
+    const std::vector<int32_t> pins = checkOptions(mesh, o);
+    checkFinite(mesh);
+    Prepared p;
+    p.system = cache.get(mesh, pins, o.underConstrained, p.reused, p.assembleSeconds);
+    return p;
+}
+
+template <typename Cache>
+SolveResult relaxWith(Cache& cache, HairMesh& mesh, const SolveOptions& o)
+{
+    const Prepared p = prepare(cache, mesh, o);
+    return solveWith(p.system, p.reused, p.assembleSeconds, mesh, o);
+}
+
+template <typename Cache>
+SolveResult moveWith(Cache& cache, HairMesh& mesh, Span<const int32_t> ids, Span<const Vec3> positions,
+                     const SolveOptions& o)
+{
+    const Prepared p = prepare(cache, mesh, o);
+    return moveThenRelax(mesh, ids, positions, o, p.system.get(), [&]() {
+        if (p.system->rows() == 0) {  // a move with nothing to relax is not an error
+            SolveResult r;
+            r.state.success = true;
+            r.fixedVertices = p.system->fixedCount;
+            return r;
+        }
+        return solveWith(p.system, p.reused, p.assembleSeconds, mesh, o);
+    });
+}
+
+template <typename Cache>
+InternalSystem systemWith(Cache& cache, const HairMesh& mesh, const SolveOptions& o)
+{
+    return exportSystem(*prepare(cache, mesh, o).system, mesh);
+}
+
 } // namespace
 
 struct InternalSolver::Impl {
@@ -303,78 +351,34 @@ void InternalSolver::clear() { mImpl->system.reset(); }
 
 SolveResult InternalSolver::relax(HairMesh& mesh, const SolveOptions& options)
 {
-    auto pins = checkOptions(mesh, options);
-    checkFinite(mesh);
-    bool reused = false;
-    double t = 0.0;
-    SystemPtr s = mImpl->get(mesh, pins, options.underConstrained, reused, t);
-    return solveWith(s, reused, t, mesh, options);
+    return relaxWith(*mImpl, mesh, options);
 }
 
 SolveResult InternalSolver::moveExternal(HairMesh& mesh, Span<const int32_t> ids, Span<const Vec3> positions,
                                          const SolveOptions& options)
 {
-    auto pins = checkOptions(mesh, options);
-    checkFinite(mesh);
-    bool reused = false;
-    double t = 0.0;
-    SystemPtr s = mImpl->get(mesh, pins, options.underConstrained, reused, t);
-    return moveThenRelax(mesh, ids, positions, options, s.get(), [&]() {
-        if (s->rows() == 0) {
-            SolveResult r;
-            r.state.success = true;
-            r.fixedVertices = s->fixedCount;
-            return r;
-        }
-        return solveWith(s, reused, t, mesh, options);
-    });
+    return moveWith(*mImpl, mesh, ids, positions, options);
 }
 
 InternalSystem InternalSolver::system(const HairMesh& mesh, const SolveOptions& options)
 {
-    auto pins = checkOptions(mesh, options);
-    checkFinite(mesh);
-    bool reused = false;
-    double t = 0.0;
-    return exportSystem(*mImpl->get(mesh, pins, options.underConstrained, reused, t), mesh);
+    return systemWith(*mImpl, mesh, options);
 }
 
 SolveResult relaxInternal(HairMesh& mesh, const SolveOptions& options)
 {
-    auto pins = checkOptions(mesh, options);
-    checkFinite(mesh);
-    bool reused = false;
-    double t = 0.0;
-    SystemPtr s = globalCache().get(mesh, pins, options.underConstrained, reused, t);
-    return solveWith(s, reused, t, mesh, options);
+    return relaxWith(globalCache(), mesh, options);
 }
 
 SolveResult moveExternalVertices(HairMesh& mesh, Span<const int32_t> ids, Span<const Vec3> positions,
                                  const SolveOptions& options)
 {
-    auto pins = checkOptions(mesh, options);
-    checkFinite(mesh);
-    bool reused = false;
-    double t = 0.0;
-    SystemPtr s = globalCache().get(mesh, pins, options.underConstrained, reused, t);
-    return moveThenRelax(mesh, ids, positions, options, s.get(), [&]() {
-        if (s->rows() == 0) {
-            SolveResult r;
-            r.state.success = true;
-            r.fixedVertices = s->fixedCount;
-            return r;
-        }
-        return solveWith(s, reused, t, mesh, options);
-    });
+    return moveWith(globalCache(), mesh, ids, positions, options);
 }
 
 InternalSystem internalSystem(const HairMesh& mesh, const SolveOptions& options)
 {
-    auto pins = checkOptions(mesh, options);
-    checkFinite(mesh);
-    bool reused = false;
-    double t = 0.0;
-    return exportSystem(*globalCache().get(mesh, pins, options.underConstrained, reused, t), mesh);
+    return systemWith(globalCache(), mesh, options);
 }
 
 void releaseSolverCache()
