@@ -26,6 +26,7 @@ find_package(TBB REQUIRED)
 find_package(glm REQUIRED)
 
 add_subdirectory(libhairmesh)
+add_subdirectory(fixtures)  # grid meshes for the examples, benchmarks and tests
 if(HAIRMESH_BUILD_PLUGINS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/plugins/CMakeLists.txt)
     add_subdirectory(plugins)
 endif()

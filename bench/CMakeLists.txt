@@ -3,7 +3,7 @@ file(GLOB HAIRMESH_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*
 foreach(src ${HAIRMESH_BENCHES})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
-    target_link_libraries(${name} PRIVATE hairmesh TBB::tbb)
+    target_link_libraries(${name} PRIVATE hairmesh hairmesh_fixtures TBB::tbb)
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()
 file(GLOB HAIRMESH_BENCH_MODULES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/bench.cmake)

@@ -11,6 +11,7 @@
 // (HAIRMESH_BENCH_LAYERS_ONLY=1: only their layers-preconditioner rows). The 1M mesh's runs to tolerance are capped at 300 iterations (a full run takes
 // thousands) and its SimplicialLDLT runs only with HAIRMESH_BENCH_LDLT_1M=1 (its factorisation
 // alone takes far longer than the whole benchmark should).
+#include <fixtures/grid.hpp>
 #include <hairmesh/hairmesh.hpp>
 #include <hairmesh/solve.hpp>
 
@@ -84,21 +85,9 @@ double median(int reps, F&& f)
 
 HairMesh benchMesh(int q, int layers)
 {
-    std::vector<Vec3> p;
-    for (int z = 0; z <= q; ++z)
-        for (int x = 0; x <= q; ++x) p.push_back(Vec3(x, 0.0, z));
-    std::vector<int32_t> sizes, idx;
-    for (int z = 0; z < q; ++z)
-        for (int x = 0; x < q; ++x) {
-            int a = z * (q + 1) + x;
-            sizes.push_back(4);
-            idx.insert(idx.end(), {a, a + q + 1, a + q + 2, a + 1});
-        }
-    HairMesh m = HairMesh::fromPolygons({p.data(), p.size()}, {sizes.data(), sizes.size()}, {idx.data(), idx.size()});
-    ExtrudeOptions up;
-    up.mode = ExtrudeOptions::Mode::Translate;
-    up.translation = Vec3(0, q / 10.0, 0);
-    for (int k = 0; k < layers; ++k) m.extrudeAll(up);
+    HairMesh m = fixtures::gridMesh(q, q, [](int x, int z) { return Vec3(x, 0.0, z); },
+                                    fixtures::GridFaces::ReversedQuads);
+    fixtures::extrudeTranslated(m, layers, Vec3(0, q / 10.0, 0));
     auto cls = m.classifyVertices();
     Span<Vec3> pos = m.positions();
     const double s = 1.0 / q;

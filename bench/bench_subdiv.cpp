@@ -4,6 +4,7 @@
 // Far::PrimvarRefiner interpolating the layer's positions (the peer), and the interpolation
 // alone with the refiners already built (the floor). Also a partial subdivision of 1% of the
 // bundles. Single-threaded like OpenSubdiv's CPU refinement.
+#include <fixtures/grid.hpp>
 #include <hairmesh/hairmesh.hpp>
 #include <hairmesh/subdiv.hpp>
 
@@ -36,19 +37,9 @@ struct Point {
 // A 200 x 100 grid of quads on a bumpy sheet, extruded to layers 0..9 with some bend.
 HairMesh makeMesh()
 {
-    const int nx = 200, ny = 100;
-    std::vector<Vec3> p;
-    for (int j = 0; j <= ny; ++j)
-        for (int i = 0; i <= nx; ++i)
-            p.push_back(Vec3(i, j, 0.3 * std::sin(0.1 * i) * std::cos(0.13 * j)));
-    std::vector<int32_t> idx, sizes;
-    for (int j = 0; j < ny; ++j)
-        for (int i = 0; i < nx; ++i) {
-            int32_t v = j * (nx + 1) + i;
-            idx.insert(idx.end(), {v, v + 1, v + nx + 2, v + nx + 1});
-            sizes.push_back(4);
-        }
-    HairMesh m = HairMesh::fromPolygons(p, sizes, idx);
+    HairMesh m = fixtures::gridMesh(200, 100, [](int i, int j) {
+        return Vec3(i, j, 0.3 * std::sin(0.1 * i) * std::cos(0.13 * j));
+    });
     for (int k = 0; k < 9; ++k) {
         ExtrudeOptions o;
         o.mode = ExtrudeOptions::Mode::Translate;

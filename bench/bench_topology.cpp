@@ -3,6 +3,7 @@
 // at least one copy of the mesh core; the peer measured in the same run is that floor, a
 // snapshot (HairMesh copy), plus validate() for scale. Median and fastest of repeated runs, each
 // on a fresh copy (the copy is not timed), plus steady-state rows on one mesh edited back and forth.
+#include <fixtures/grid.hpp>
 #include <hairmesh/hairmesh.hpp>
 
 #include <algorithm>
@@ -19,29 +20,10 @@ namespace {
 
 const int NX = 200, NY = 100, LAYERS = 10;
 
-int32_t vertexAt(int i, int j, int layer) { return layer * (NX + 1) * (NY + 1) + j * (NX + 1) + i; }
+int32_t vertexAt(int i, int j, int layer) { return fixtures::gridVertex(NX, NY, i, j, layer); }
 
 // Built from a descriptor so that vertex (i, j) of layer l is vertexAt(i, j, l).
-HairMesh makeMesh()
-{
-    MeshDescriptor d;
-    const int R = (NX + 1) * (NY + 1);
-    for (int l = 0; l <= LAYERS; ++l)
-        for (int j = 0; j <= NY; ++j)
-            for (int i = 0; i <= NX; ++i) {
-                d.positions.push_back(Vec3(i, j, l));
-                d.parents.push_back(l == 0 ? -1 : vertexAt(i, j, l - 1));
-            }
-    for (int j = 0; j < NY; ++j)
-        for (int i = 0; i < NX; ++i) {
-            d.bundleArity.push_back(4);
-            d.bundleTip.push_back(LAYERS);
-            int r = j * (NX + 1) + i;
-            for (int l = 0; l <= LAYERS; ++l)
-                for (int c : {r, r + 1, r + NX + 2, r + NX + 1}) d.corners.push_back(l * R + c);
-        }
-    return HairMesh::fromDescriptor(d);
-}
+HairMesh makeMesh() { return HairMesh::fromDescriptor(fixtures::gridDescriptor(NX, NY, LAYERS)); }
 
 // Median and fastest milliseconds of fn over runs, each on a fresh copy of base. The fastest
 // is the better estimate of the cost itself on a shared, loaded machine.

@@ -1,2 +1,2 @@
 add_executable(make_examples make_examples.cpp)
-target_link_libraries(make_examples PRIVATE hairmesh)
+target_link_libraries(make_examples PRIVATE hairmesh hairmesh_fixtures)

@@ -5,6 +5,7 @@
 //   two_locks:  a strip whose bundles share vertices up to layer 2 and then split into two locks.
 //   ponytail:   a round patch gathered into a tube that falls down: a ponytail.
 // Units are centimetres; y is up.
+#include <fixtures/grid.hpp>
 #include <hairmesh/hairmesh.hpp>
 
 #include <algorithm>
@@ -64,23 +65,10 @@ static void shortCut(const std::string& dir)
 static void twoLocks(const std::string& dir)
 {
     // A 6 x 2 grid of quads on the plane y = 0, grown up the y axis.
-    std::vector<Vec3> pos;
     const int nx = 6, nz = 2;
-    for (int z = 0; z <= nz; ++z)
-        for (int x = 0; x <= nx; ++x) pos.push_back(Vec3(x - nx * 0.5, 0.0, z - nz * 0.5));
-    std::vector<int32_t> sizes, idx;
-    for (int z = 0; z < nz; ++z)
-        for (int x = 0; x < nx; ++x) {
-            int a = z * (nx + 1) + x;
-            sizes.push_back(4);
-            idx.insert(idx.end(), {a, a + nx + 1, a + nx + 2, a + 1});  // normal +y
-        }
-    HairMesh m = HairMesh::fromPolygons({pos.data(), pos.size()}, {sizes.data(), sizes.size()}, {idx.data(), idx.size()});
-    ExtrudeOptions up;
-    up.mode = ExtrudeOptions::Mode::Translate;
-    up.translation = Vec3(0, 2, 0);
-    m.extrudeAll(up);
-    m.extrudeAll(up);
+    HairMesh m = fixtures::gridMesh(nx, nz, [](int x, int z) { return Vec3(x - nx * 0.5, 0.0, z - nz * 0.5); },
+                                    fixtures::GridFaces::ReversedQuads);  // normal +y
+    fixtures::extrudeTranslated(m, 2, Vec3(0, 2, 0));
     // Above layer 2 the left and right halves get their own vertices: two locks that part.
     std::vector<int32_t> left, right;
     for (int32_t b = 0; b < int32_t(m.bundleCount()); ++b) {

@@ -10,7 +10,7 @@ file(GLOB HAIRMESH_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cp
 foreach(src ${HAIRMESH_TESTS})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src} $<TARGET_OBJECTS:hairmesh_test_main>)
-    target_link_libraries(${name} PRIVATE hairmesh Catch2::Catch2 TBB::tbb)
+    target_link_libraries(${name} PRIVATE hairmesh hairmesh_fixtures Catch2::Catch2 TBB::tbb)
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_compile_definitions(${name} PRIVATE
         HAIRMESH_TEST_DATA="${HAIRMESH_TEST_DATA}"

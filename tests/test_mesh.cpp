@@ -1,6 +1,7 @@
 // mesh.hpp: the hair mesh, validate(), classification, Face Extrude.
 #include <catch2/catch.hpp>
 
+#include <fixtures/grid.hpp>
 #include <hairmesh/mesh.hpp>
 
 #include <algorithm>
@@ -15,17 +16,7 @@ namespace {
 // An nx x ny grid of unit quads on z = 0, counter-clockwise seen from +z.
 HairMesh grid(int nx, int ny)
 {
-    std::vector<Vec3> p;
-    for (int y = 0; y <= ny; ++y)
-        for (int x = 0; x <= nx; ++x) p.push_back(Vec3(x, y, 0));
-    std::vector<int32_t> sizes, idx;
-    for (int y = 0; y < ny; ++y)
-        for (int x = 0; x < nx; ++x) {
-            int a = y * (nx + 1) + x;
-            sizes.push_back(4);
-            idx.insert(idx.end(), {a, a + 1, a + nx + 2, a + nx + 1});
-        }
-    return HairMesh::fromPolygons({p.data(), p.size()}, {sizes.data(), sizes.size()}, {idx.data(), idx.size()});
+    return fixtures::gridMesh(nx, ny, [](int x, int y) { return Vec3(x, y, 0); });
 }
 
 bool anyContains(const std::vector<std::string>& msgs, const std::string& what)

@@ -3,6 +3,7 @@
 // Figure 2a; warm starts, bad input, caching and thread-count determinism.
 #include <catch2/catch.hpp>
 
+#include <fixtures/grid.hpp>
 #include <hairmesh/hairmesh.hpp>
 #include <hairmesh/solve.hpp>
 
@@ -30,21 +31,9 @@ namespace {
 // An nx x nz grid of unit quads on y = 0, extruded `layers` times by +y.
 HairMesh extrudedGrid(int nx, int nz, int layers)
 {
-    std::vector<Vec3> p;
-    for (int z = 0; z <= nz; ++z)
-        for (int x = 0; x <= nx; ++x) p.push_back(Vec3(x, 0.0, z));
-    std::vector<int32_t> sizes, idx;
-    for (int z = 0; z < nz; ++z)
-        for (int x = 0; x < nx; ++x) {
-            int a = z * (nx + 1) + x;
-            sizes.push_back(4);
-            idx.insert(idx.end(), {a, a + nx + 1, a + nx + 2, a + 1});  // normal +y
-        }
-    HairMesh m = HairMesh::fromPolygons({p.data(), p.size()}, {sizes.data(), sizes.size()}, {idx.data(), idx.size()});
-    ExtrudeOptions up;
-    up.mode = ExtrudeOptions::Mode::Translate;
-    up.translation = Vec3(0, 1, 0);
-    for (int k = 0; k < layers; ++k) m.extrudeAll(up);
+    HairMesh m = fixtures::gridMesh(nx, nz, [](int x, int z) { return Vec3(x, 0.0, z); },
+                                    fixtures::GridFaces::ReversedQuads);  // normal +y
+    fixtures::extrudeTranslated(m, layers, Vec3(0, 1, 0));
     return m;
 }
 

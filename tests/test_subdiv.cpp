@@ -2,6 +2,7 @@
 // rules computed here independently of OpenSubdiv.
 #include <catch2/catch.hpp>
 
+#include <fixtures/grid.hpp>
 #include <hairmesh/hairmesh.hpp>
 #include <hairmesh/subdiv.hpp>
 #include <hairmesh/topology.hpp>
@@ -188,19 +189,9 @@ HairMesh octahedronMesh()
 // A grid of nx * ny quads in the xy plane.
 HairMesh gridMesh(int nx, int ny)
 {
-    std::vector<Vec3> p;
-    for (int j = 0; j <= ny; ++j)
-        for (int i = 0; i <= nx; ++i)
-            p.push_back(Vec3(i, j, 0.0) +
-                        Vec3(jitter(j * 100 + i, 0.2).x, jitter(j * 100 + i, 0.2).y, 0.0));
-    std::vector<int32_t> idx, sizes;
-    for (int j = 0; j < ny; ++j)
-        for (int i = 0; i < nx; ++i) {
-            int32_t v = j * (nx + 1) + i;
-            idx.insert(idx.end(), {v, v + 1, v + nx + 2, v + nx + 1});
-            sizes.push_back(4);
-        }
-    return HairMesh::fromPolygons(p, sizes, idx);
+    return fixtures::gridMesh(nx, ny, [](int i, int j) {
+        return Vec3(i, j, 0.0) + Vec3(jitter(j * 100 + i, 0.2).x, jitter(j * 100 + i, 0.2).y, 0.0);
+    });
 }
 
 // Extrude every tip face `layers` times, then move each layer's vertices apart (scaled and

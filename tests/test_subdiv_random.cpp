@@ -6,6 +6,7 @@
 // runs more sequences.
 #include <catch2/catch.hpp>
 
+#include <fixtures/grid.hpp>
 #include <hairmesh/hairmesh.hpp>
 #include <hairmesh/subdiv.hpp>
 #include <hairmesh/topology.hpp>
@@ -29,33 +30,12 @@ HairMesh startMesh(std::mt19937& rng)
     switch (rng() % 3) {
     case 0: { // a grid of quads
         const int nx = 2 + int(rng() % 3), ny = 2 + int(rng() % 2);
-        std::vector<Vec3> p;
-        for (int y = 0; y <= ny; ++y)
-            for (int x = 0; x <= nx; ++x)
-                p.push_back(Vec3(x + j(rng), y + j(rng), j(rng)));
-        std::vector<int32_t> idx, sizes;
-        for (int y = 0; y < ny; ++y)
-            for (int x = 0; x < nx; ++x) {
-                int32_t v = y * (nx + 1) + x;
-                idx.insert(idx.end(), {v, v + 1, v + nx + 2, v + nx + 1});
-                sizes.push_back(4);
-            }
-        return HairMesh::fromPolygons(p, sizes, idx);
+        return fixtures::gridMesh(nx, ny, [&](int x, int y) { return Vec3(x + j(rng), y + j(rng), j(rng)); });
     }
     case 1: { // a triangulated grid
         const int nx = 2 + int(rng() % 2), ny = 2;
-        std::vector<Vec3> p;
-        for (int y = 0; y <= ny; ++y)
-            for (int x = 0; x <= nx; ++x)
-                p.push_back(Vec3(x + j(rng), y + j(rng), j(rng)));
-        std::vector<int32_t> idx, sizes;
-        for (int y = 0; y < ny; ++y)
-            for (int x = 0; x < nx; ++x) {
-                int32_t v = y * (nx + 1) + x;
-                idx.insert(idx.end(), {v, v + 1, v + nx + 2, v, v + nx + 2, v + nx + 1});
-                sizes.insert(sizes.end(), {3, 3});
-            }
-        return HairMesh::fromPolygons(p, sizes, idx);
+        return fixtures::gridMesh(nx, ny, [&](int x, int y) { return Vec3(x + j(rng), y + j(rng), j(rng)); },
+                                  fixtures::GridFaces::Triangles);
     }
     default: { // a strip mixing a pentagon, quads and triangles
         std::vector<Vec3> p = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0},     {0, 1, 0},

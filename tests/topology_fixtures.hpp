@@ -1,6 +1,7 @@
 // Small hand-built hair meshes for the topology tests, with ids known in advance.
 #pragma once
 
+#include <fixtures/grid.hpp>
 #include <hairmesh/hairmesh.hpp>
 
 #include <catch2/catch.hpp>
@@ -9,38 +10,18 @@
 #include <string>
 #include <vector>
 
+// The shared fixtures' namespace (fixtures/grid.hpp: gridDescriptor, gridVertex), so that
+// `fixtures::` names both.
+namespace hairmesh {
 namespace fixtures {
 
 using hairmesh::HairMesh;
 using hairmesh::MeshDescriptor;
 using hairmesh::Vec3;
 
-// An nx x ny grid of unit quads on z = 0 with `layers` layers above it, every layer the same
-// topology: root vertex (i, j) is r = j * (nx + 1) + i; its copy on layer l is l * R + r with
-// R = (nx + 1) * (ny + 1), at (i, j, l). Bundle j * nx + i has corners (i,j) (i+1,j) (i+1,j+1)
-// (i,j+1).
-inline MeshDescriptor gridDescriptor(int nx, int ny, int layers)
-{
-    MeshDescriptor d;
-    const int R = (nx + 1) * (ny + 1);
-    for (int l = 0; l <= layers; ++l)
-        for (int j = 0; j <= ny; ++j)
-            for (int i = 0; i <= nx; ++i) {
-                d.positions.push_back(Vec3(i, j, l));
-                d.parents.push_back(l == 0 ? -1 : (l - 1) * R + j * (nx + 1) + i);
-            }
-    for (int j = 0; j < ny; ++j)
-        for (int i = 0; i < nx; ++i) {
-            d.bundleArity.push_back(4);
-            d.bundleTip.push_back(layers);
-            int r = j * (nx + 1) + i;
-            for (int l = 0; l <= layers; ++l)
-                for (int c : {r, r + 1, r + nx + 2, r + nx + 1}) d.corners.push_back(l * R + c);
-        }
-    return d;
-}
+// The layered grid of gridDescriptor (vertex (i, j) of layer l is gridVertex(nx, ny, i, j, l);
+// bundle j * nx + i has corners (i,j) (i+1,j) (i+1,j+1) (i,j+1)).
 inline HairMesh grid(int nx, int ny, int layers) { return HairMesh::fromDescriptor(gridDescriptor(nx, ny, layers)); }
-inline int gridVertex(int nx, int ny, int i, int j, int l) { return l * (nx + 1) * (ny + 1) + j * (nx + 1) + i; }
 
 inline std::vector<int32_t> corners(const HairMesh& m, int32_t bundle, int32_t layer)
 {
@@ -73,3 +54,4 @@ inline void requireRefused(HairMesh& mesh, const std::function<void(HairMesh&)>&
 }
 
 } // namespace fixtures
+} // namespace hairmesh
