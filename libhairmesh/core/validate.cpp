@@ -38,33 +38,39 @@ struct Report {
 };
 } // namespace
 
-std::vector<std::string> validate(const MeshData& m, std::size_t maxMessages)
-{
-    Report r{{}, maxMessages};
-    const int64_t V = int64_t(m.positions.size());
-    const std::size_t B = m.arity.size();
+namespace {
 
+// The arrays have the lengths the counts imply (else nothing else can be checked).
+bool checkArrays(Report& r, const MeshData& m)
+{
+    const std::size_t B = m.arity.size();
     if (m.parent.size() != m.positions.size() || m.layer.size() != m.positions.size()) {
         r.add("vertex arrays differ in length: ", m.positions.size(), " positions, ", m.parent.size(),
               " parents, ", m.layer.size(), " layers");
-        return r.out;
+        return false;
     }
     if (m.tip.size() != B || m.cornerOffset.size() != B + 1 || m.faceOffset.size() != B + 1 ||
         int64_t(m.corners.size()) != m.cornerOffset[B]) {
         r.add("bundle arrays are inconsistent: ", B, " bundles, ", m.corners.size(), " corners");
-        return r.out;
+        return false;
     }
+    return true;
+}
 
-    const std::string groups = groupsError(m.groupNames, m.bundleGroup, B);
-    if (!groups.empty()) r.add("groups: ", groups);
-
-    for (int64_t v = 0; v < V; ++v) {
+void checkPositions(Report& r, const MeshData& m)
+{
+    for (std::size_t v = 0; v < m.positions.size(); ++v) {
         const Vec3& p = m.positions[v];
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
             r.add("vertex ", v, " has a non-finite position (", p.x, ", ", p.y, ", ", p.z, ")");
     }
+}
 
-    // Parents: in range, acyclic, and layer(v) = layer(parent) + 1.
+// Parents: in range, acyclic, and layer(v) = layer(parent) + 1. False when the parent
+// structure is broken (the neighbour rule below needs it).
+bool checkParents(Report& r, const MeshData& m)
+{
+    const int64_t V = int64_t(m.positions.size());
     bool parentsOk = true;
     for (int64_t v = 0; v < V; ++v) {
         int32_t p = m.parent[v];
@@ -76,34 +82,40 @@ std::vector<std::string> validate(const MeshData& m, std::size_t maxMessages)
             parentsOk = false;
         }
     }
+    if (!parentsOk) return false;
+    // Depth-first with path compression; a path longer than V is a cycle.
     std::vector<int32_t> root(std::size_t(V), -1);
-    if (parentsOk) {
-        // Depth-first with path compression; a path longer than V is a cycle.
-        for (int64_t v0 = 0; v0 < V && parentsOk; ++v0) {
-            if (root[v0] >= 0) continue;
-            std::vector<int32_t> path;
-            int32_t v = int32_t(v0);
-            while (root[v] < 0 && m.parent[v] >= 0) {
-                path.push_back(v);
-                if (int64_t(path.size()) > V) { parentsOk = false; break; }
-                v = m.parent[v];
+    for (int64_t v0 = 0; v0 < V; ++v0) {
+        if (root[v0] >= 0) continue;
+        std::vector<int32_t> path;
+        int32_t v = int32_t(v0);
+        while (root[v] < 0 && m.parent[v] >= 0) {
+            path.push_back(v);
+            if (int64_t(path.size()) > V) {
+                r.add("the parent chain of vertex ", v0, " has a cycle");
+                return false;
             }
-            if (!parentsOk) { r.add("the parent chain of vertex ", v0, " has a cycle"); break; }
-            int32_t rv = root[v] >= 0 ? root[v] : v;
-            root[v] = rv;
-            for (int32_t q : path) root[q] = rv;
+            v = m.parent[v];
         }
-        for (int64_t v = 0; v < V && parentsOk; ++v) {
-            int32_t p = m.parent[v];
-            int32_t expect = p < 0 ? 0 : m.layer[p] + 1;
-            if (m.layer[v] != expect)
-                r.add("vertex ", v, " is on layer ", m.layer[v], " but its parent ", p, " implies layer ", expect);
-        }
+        int32_t rv = root[v] >= 0 ? root[v] : v;
+        root[v] = rv;
+        for (int32_t q : path) root[q] = rv;
     }
+    for (int64_t v = 0; v < V; ++v) {
+        int32_t p = m.parent[v];
+        int32_t expect = p < 0 ? 0 : m.layer[p] + 1;
+        if (m.layer[v] != expect)
+            r.add("vertex ", v, " is on layer ", m.layer[v], " but its parent ", p, " implies layer ", expect);
+    }
+    return true;
+}
 
-    std::vector<uint8_t> used(std::size_t(V), 0);
-    std::vector<int32_t> firstUser(std::size_t(V), -1);
-    for (std::size_t b = 0; b < B; ++b) {
+// Each bundle's faces: corners in range, on their layer, not repeated; corner i on layer k a
+// child of corner i on layer k - 1; a root face with area. Marks the vertices faces use.
+void checkBundles(Report& r, const MeshData& m, std::vector<uint8_t>& used)
+{
+    const int64_t V = int64_t(m.positions.size());
+    for (std::size_t b = 0; b < m.arity.size(); ++b) {
         const int32_t a = m.arity[b];
         const int32_t n = m.tip[b];
         if (a < 3) { r.add("bundle ", b, " has faces of ", a, " corners (at least 3 needed)"); continue; }
@@ -128,7 +140,6 @@ std::vector<std::string> validate(const MeshData& m, std::size_t maxMessages)
             }
         }
         if (!rangeOk) continue;
-        // Corner/parent agreement: corner i on layer k is a child of corner i on layer k - 1.
         for (int32_t k = 1; k <= n; ++k) {
             const int32_t* lo = m.face(int32_t(b), k - 1);
             const int32_t* hi = m.face(int32_t(b), k);
@@ -148,9 +159,14 @@ std::vector<std::string> validate(const MeshData& m, std::size_t maxMessages)
         if (!rootFaceHasArea(c, std::size_t(a)))
             r.add("bundle ", b, ": its root face has zero area (degenerate)");
     }
+}
 
-    // Faces that share a vertex above the root must be neighbours (share a vertex) at the root.
-    for (std::size_t b = 0; b < B && parentsOk; ++b) {
+// Faces that share a vertex above the root must be neighbours (share a vertex) at the root.
+void checkNeighbours(Report& r, const MeshData& m)
+{
+    const int64_t V = int64_t(m.positions.size());
+    std::vector<int32_t> firstUser(std::size_t(V), -1);
+    for (std::size_t b = 0; b < m.arity.size(); ++b) {
         const int32_t a = m.arity[b];
         if (a < 3 || m.tip[b] < 0) continue;
         for (int32_t k = 1; k <= m.tip[b]; ++k) {
@@ -172,10 +188,23 @@ std::vector<std::string> validate(const MeshData& m, std::size_t maxMessages)
             }
         }
     }
+}
 
-    for (int64_t v = 0; v < V; ++v)
+} // namespace
+
+std::vector<std::string> validate(const MeshData& m, std::size_t maxMessages)
+{
+    Report r{{}, maxMessages};
+    if (!checkArrays(r, m)) return r.out;
+    const std::string groups = groupsError(m.groupNames, m.bundleGroup, m.arity.size());
+    if (!groups.empty()) r.add("groups: ", groups);
+    checkPositions(r, m);
+    const bool parentsOk = checkParents(r, m);
+    std::vector<uint8_t> used(m.positions.size(), 0);
+    checkBundles(r, m, used);
+    if (parentsOk) checkNeighbours(r, m);
+    for (std::size_t v = 0; v < used.size(); ++v)
         if (!used[v]) r.add("vertex ", v, " is used by no face");
-
     if (r.dropped) r.out.push_back("... and " + std::to_string(r.dropped) + " more violations");
     return r.out;
 }
