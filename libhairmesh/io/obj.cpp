@@ -52,6 +52,37 @@ struct ObjParser {
     }
 };
 
+// The root layer of the kept faces, with the caller's units and the groups of those faces
+// (renumbered to the groups some kept face is in).
+HairMesh scalpMesh(const std::vector<Vec3>& positions, const std::vector<int32_t>& faceSizes,
+                   const std::vector<int32_t>& faceIndices, const std::vector<std::string>& groupNames,
+                   std::vector<int32_t> faceGroups, const std::string& name, const ObjOptions& opt)
+{
+    try {
+        HairMesh mesh = HairMesh::fromPolygons({positions.data(), positions.size()},
+                                               {faceSizes.data(), faceSizes.size()},
+                                               {faceIndices.data(), faceIndices.size()});
+        mesh.setUnits(opt.units);
+        // Only the groups some kept face is in.
+        std::vector<int32_t> renumber(groupNames.size(), -1);
+        std::vector<std::string> kept;
+        for (int32_t& g : faceGroups) {
+            if (g < 0) continue;
+            if (renumber[g] < 0) {
+                renumber[g] = int32_t(kept.size());
+                kept.push_back(groupNames[g]);
+            }
+            g = renumber[g];
+        }
+        if (!kept.empty()) mesh.setGroups(std::move(kept), std::move(faceGroups));
+        return mesh;
+    } catch (const Error& e) {
+        // The file's content is at fault: a parse error to the caller.
+        bool content = e.code() == ErrorCode::InvalidArgument || e.code() == ErrorCode::InvalidMesh;
+        throw Error(content ? ErrorCode::Parse : e.code(), name + ": " + e.what());
+    }
+}
+
 } // namespace
 
 HairMesh parseObj(const std::string& text, const std::string& name, const ObjOptions& opt)
@@ -168,29 +199,7 @@ HairMesh parseObj(const std::string& text, const std::string& name, const ObjOpt
         for (const auto& s : opt.groups) g += (g.empty() ? "" : ", ") + s;
         throw Error(ErrorCode::Parse, name + ": no faces" + (g.empty() ? std::string() : " in groups " + g));
     }
-    try {
-        HairMesh mesh = HairMesh::fromPolygons({positions.data(), positions.size()},
-                                               {faceSizes.data(), faceSizes.size()},
-                                               {faceIndices.data(), faceIndices.size()});
-        mesh.setUnits(opt.units);
-        // Only the groups some kept face is in.
-        std::vector<int32_t> renumber(groupNames.size(), -1);
-        std::vector<std::string> kept;
-        for (int32_t& g : faceGroups) {
-            if (g < 0) continue;
-            if (renumber[g] < 0) {
-                renumber[g] = int32_t(kept.size());
-                kept.push_back(groupNames[g]);
-            }
-            g = renumber[g];
-        }
-        if (!kept.empty()) mesh.setGroups(std::move(kept), std::move(faceGroups));
-        return mesh;
-    } catch (const Error& e) {
-        // The file's content is at fault: a parse error to the caller.
-        bool content = e.code() == ErrorCode::InvalidArgument || e.code() == ErrorCode::InvalidMesh;
-        throw Error(content ? ErrorCode::Parse : e.code(), name + ": " + e.what());
-    }
+    return scalpMesh(positions, faceSizes, faceIndices, groupNames, faceGroups, name, opt);
 }
 
 HairMesh readObj(const std::string& path, const ObjOptions& opt)
