@@ -41,8 +41,7 @@ HM_API HMError hmSetMaxThreads(int count)
 {
     HM_CATCH_BEGIN
     if (count < 0)
-        fail(HM_ERROR_INVALID_ARGUMENT,
-             "hmSetMaxThreads: count must be >= 0, not " + std::to_string(count));
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmSetMaxThreads: count must be >= 0, not "), count);
     setMaxThreads(count);
     return HM_ERROR_NONE;
     HM_CATCH_END
@@ -67,7 +66,7 @@ HM_API HMContext hmNewContext(const HMContextArguments* args)
         a = *args;
     }
     if (a.flags & ~uint32_t(HM_CONTEXT_FLAG_NO_DEFAULT_PLUGINS))
-        fail(HM_ERROR_INVALID_ARGUMENT, "hmNewContext: unknown flags " + std::to_string(a.flags));
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmNewContext: unknown flags "), a.flags);
     auto c = std::make_unique<HMContextTy>();
     c->errorFunction = a.errorFunction;
     c->errorUserData = a.errorUserData;
@@ -156,8 +155,7 @@ HM_API const char* hmGetPluginRejection(HMContext context, size_t index)
     HM_SET_CONTEXT(c.get());
     std::lock_guard<std::mutex> lock(c->mutex);
     if (index >= c->rejections.size())
-        fail(HM_ERROR_INVALID_ARGUMENT, "hmGetPluginRejection: index " + std::to_string(index) +
-                                            " of " + std::to_string(c->rejections.size()));
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmGetPluginRejection: index "), index, " of ", c->rejections.size());
     // Rejections are only appended, so the string stays put while the context lives.
     return c->rejections[index].c_str();
     HM_CATCH_END
@@ -180,8 +178,7 @@ HM_API HMPlugin hmGetPlugin(HMContext context, size_t index)
     HM_SET_CONTEXT(c.get());
     auto all = c->registry.plugins();
     if (index >= all.size())
-        fail(HM_ERROR_INVALID_ARGUMENT,
-             "hmGetPlugin: index " + std::to_string(index) + " of " + std::to_string(all.size()));
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmGetPlugin: index "), index, " of ", all.size());
     return wrap(c.get(), all[index], "");
     HM_CATCH_END
     return nullptr;
@@ -295,8 +292,7 @@ HM_API const char* hmGetPluginExtension(HMPlugin plugin, size_t index)
     HM_SET_CONTEXT(p->context);
     const auto& e = p->ref.info().extensions;
     if (index >= e.size())
-        fail(HM_ERROR_INVALID_ARGUMENT, "hmGetPluginExtension: index " + std::to_string(index) +
-                                            " of " + std::to_string(e.size()));
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmGetPluginExtension: index "), index, " of ", e.size());
     return e[index].c_str();
     HM_CATCH_END
     return nullptr;
@@ -323,14 +319,12 @@ ExportOptions exportOptions(const HMExportArguments* args)
     needArguments(args, sizeof(HMExportArguments), "export: args");
     if (args->pluginId) o.pluginId = args->pluginId;
     if (args->optionCount > 4096)
-        fail(HM_ERROR_INVALID_ARGUMENT,
-             "export: optionCount " + std::to_string(args->optionCount) + " is absurd");
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("export: optionCount "), args->optionCount, " is absurd");
     if (args->optionCount && (!args->optionKeys || !args->optionValues))
         fail(HM_ERROR_INVALID_ARGUMENT, "export: optionKeys or optionValues is NULL");
     for (std::size_t i = 0; i < args->optionCount; ++i) {
         if (!args->optionKeys[i] || !args->optionValues[i])
-            fail(HM_ERROR_INVALID_ARGUMENT,
-                 "export: option " + std::to_string(i) + " has a NULL key or value");
+            fail(HM_ERROR_INVALID_ARGUMENT, std::string("export: option "), i, " has a NULL key or value");
         o.options.emplace_back(args->optionKeys[i], args->optionValues[i]);
     }
     o.progress = progressFn(args->progress, args->progressUserData);

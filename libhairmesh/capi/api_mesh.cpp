@@ -15,16 +15,14 @@ constexpr std::size_t kMaxElements = std::size_t(INT32_MAX);
 void needCount(std::size_t n, const char* what)
 {
     if (n > kMaxElements)
-        fail(HM_ERROR_INVALID_ARGUMENT,
-             std::string(what) + " " + std::to_string(n) + " is too large");
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string(what), " ", n, " is too large");
 }
 
 void needArray(const void* p, std::size_t n, const char* what)
 {
     needCount(n, what);
     if (n && !p)
-        fail(HM_ERROR_INVALID_ARGUMENT,
-             std::string(what) + " is NULL with a count of " + std::to_string(n));
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string(what), " is NULL with a count of ", n);
 }
 
 std::vector<Vec3> readPositions(const double* p, std::size_t n, std::size_t stride,
@@ -33,15 +31,13 @@ std::vector<Vec3> readPositions(const double* p, std::size_t n, std::size_t stri
     needArray(p, n, what);
     if (stride == 0) stride = 3 * sizeof(double);
     if (stride < 3 * sizeof(double) || stride > 4096)
-        fail(HM_ERROR_INVALID_ARGUMENT,
-             std::string(what) + ": stride " + std::to_string(stride) + " is not plausible");
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string(what), ": stride ", stride, " is not plausible");
     std::vector<Vec3> out(n);
     for (std::size_t i = 0; i < n; ++i) {
         double xyz[3];
         std::memcpy(xyz, reinterpret_cast<const char*>(p) + i * stride, sizeof(xyz));
         if (!finite3(xyz))
-            fail(HM_ERROR_INVALID_ARGUMENT,
-                 std::string(what) + ": position " + std::to_string(i) + " is not finite");
+            fail(HM_ERROR_INVALID_ARGUMENT, std::string(what), ": position ", i, " is not finite");
         out[i] = Vec3(xyz[0], xyz[1], xyz[2]);
     }
     return out;
@@ -76,8 +72,7 @@ ExtrudeOptions extrudeOptions(const HMExtrudeArguments* args)
         o.mode = ExtrudeOptions::Mode::Explicit;
         break;
     default:
-        fail(HM_ERROR_INVALID_ARGUMENT,
-             "extrude: unknown mode " + std::to_string(enumValue(args->mode)));
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("extrude: unknown mode "), enumValue(args->mode));
     }
     if (!std::isfinite(args->distance))
         fail(HM_ERROR_INVALID_ARGUMENT, "extrude: distance is not finite");
@@ -131,20 +126,14 @@ HM_API HMMesh hmNewMeshFromPolygons(HMContext context, const double* positions, 
     std::size_t total = 0;
     for (std::size_t i = 0; i < faceCount; ++i) {
         if (faceSizes[i] < 3)
-            fail(HM_ERROR_INVALID_ARGUMENT, "hmNewMeshFromPolygons: face " + std::to_string(i) +
-                                                " has " + std::to_string(faceSizes[i]) +
-                                                " corners (at least 3 needed)");
+            fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmNewMeshFromPolygons: face "), i, " has ", faceSizes[i], " corners (at least 3 needed)");
         total += std::size_t(faceSizes[i]);
     }
     if (total != indexCount)
-        fail(HM_ERROR_INVALID_ARGUMENT, "hmNewMeshFromPolygons: the face sizes add up to " +
-                                            std::to_string(total) + " indices, indexCount is " +
-                                            std::to_string(indexCount));
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmNewMeshFromPolygons: the face sizes add up to "), total, " indices, indexCount is ", indexCount);
     for (std::size_t i = 0; i < indexCount; ++i)
         if (faceIndices[i] < 0 || std::size_t(faceIndices[i]) >= vertexCount)
-            fail(HM_ERROR_INVALID_ARGUMENT, "hmNewMeshFromPolygons: index " +
-                                                std::to_string(faceIndices[i]) + " (entry " +
-                                                std::to_string(i) + ") is not a vertex");
+            fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmNewMeshFromPolygons: index "), faceIndices[i], " (entry ", i, ") is not a vertex");
     return wrapMesh(c.get(), HairMesh::fromPolygons({p.data(), p.size()}, {faceSizes, faceCount},
                                                     {faceIndices, indexCount}));
     HM_CATCH_END
@@ -164,7 +153,7 @@ HM_API HMMesh hmReadMeshObj(HMContext context, const char* path, const HMObjArgu
         if (args->byteSize >= offsetof(HMObjArguments, units) + sizeof(HMUnits)) {
             const int units = enumValue(args->units);
             if (units < HM_UNITS_NONE || units > HM_UNITS_INCHES)
-                fail(HM_ERROR_INVALID_ARGUMENT, "hmReadMeshObj: unknown units " + std::to_string(units));
+                fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmReadMeshObj: unknown units "), units);
             o.units = Units(units);
         }
         if (args->groupCount > 65536)
@@ -172,8 +161,7 @@ HM_API HMMesh hmReadMeshObj(HMContext context, const char* path, const HMObjArgu
         needArray(args->groups, args->groupCount, "hmReadMeshObj: groups");
         for (std::size_t i = 0; i < args->groupCount; ++i) {
             if (!args->groups[i])
-                fail(HM_ERROR_INVALID_ARGUMENT,
-                     "hmReadMeshObj: group " + std::to_string(i) + " is NULL");
+                fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmReadMeshObj: group "), i, " is NULL");
             o.groups.emplace_back(args->groups[i]);
         }
     }
@@ -294,8 +282,7 @@ HM_API HMError hmGetMeshBuffer(HMMesh mesh, HMMeshBuffer buffer, const void** da
                   sizeof(int64_t));
         break;
     default:
-        fail(HM_ERROR_INVALID_ARGUMENT,
-             "hmGetMeshBuffer: unknown buffer " + std::to_string(enumValue(buffer)));
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmGetMeshBuffer: unknown buffer "), enumValue(buffer));
     }
     return HM_ERROR_NONE;
     HM_CATCH_END
@@ -310,9 +297,7 @@ HM_API HMError hmSetMeshPositions(HMMesh mesh, size_t first, size_t count, const
     HM_SET_CONTEXT(m->context);
     const std::size_t n = m->mesh.vertexCount();
     if (first > n || count > n - first)
-        fail(HM_ERROR_INVALID_ARGUMENT, "hmSetMeshPositions: vertices " + std::to_string(first) +
-                                            " + " + std::to_string(count) + " exceed the mesh's " +
-                                            std::to_string(n));
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmSetMeshPositions: vertices "), first, " + ", count, " exceed the mesh's ", n);
     auto p = readPositions(xyz, count, stride, "hmSetMeshPositions: xyz");
     Span<Vec3> dst = m->mesh.positions();
     std::copy(p.begin(), p.end(), dst.begin() + first);
@@ -430,7 +415,7 @@ HM_API HMError hmSetMeshUnits(HMMesh mesh, HMUnits units)
     HM_SET_CONTEXT(m->context);
     const int value = enumValue(units);
     if (value < HM_UNITS_NONE || value > HM_UNITS_INCHES)
-        fail(HM_ERROR_INVALID_ARGUMENT, "hmSetMeshUnits: unknown units " + std::to_string(value));
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmSetMeshUnits: unknown units "), value);
     m->mesh.setUnits(Units(value));
     return HM_ERROR_NONE;
     HM_CATCH_END
@@ -456,8 +441,7 @@ HM_API const char* hmGetMeshGroupName(HMMesh mesh, size_t index)
     HM_SET_CONTEXT(m->context);
     const std::vector<std::string>& names = m->mesh.groupNames();
     if (index >= names.size())
-        fail(HM_ERROR_INVALID_ARGUMENT, "hmGetMeshGroupName: index " + std::to_string(index) +
-                                            " of " + std::to_string(names.size()) + " groups");
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmGetMeshGroupName: index "), index, " of ", names.size(), " groups");
     return names[index].c_str();
     HM_CATCH_END
     return nullptr;
@@ -471,15 +455,13 @@ HM_API HMError hmSetMeshGroups(HMMesh mesh, const char* const* names, size_t nam
     HM_SET_CONTEXT(m->context);
     if (nameCount > 65536) fail(HM_ERROR_INVALID_ARGUMENT, "hmSetMeshGroups: nameCount is absurd");
     if (bundleCount != 0 && bundleCount != m->mesh.bundleCount())
-        fail(HM_ERROR_INVALID_ARGUMENT, "hmSetMeshGroups: " + std::to_string(bundleCount) +
-                                            " bundle groups for " +
-                                            std::to_string(m->mesh.bundleCount()) + " bundles");
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmSetMeshGroups: "), bundleCount, " bundle groups for ", m->mesh.bundleCount(), " bundles");
     needArray(names, nameCount, "hmSetMeshGroups: names");
     needArray(bundleGroups, bundleCount, "hmSetMeshGroups: bundleGroups");
     std::vector<std::string> n;
     for (std::size_t i = 0; i < nameCount; ++i) {
         if (!names[i])
-            fail(HM_ERROR_INVALID_ARGUMENT, "hmSetMeshGroups: name " + std::to_string(i) + " is NULL");
+            fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmSetMeshGroups: name "), i, " is NULL");
         n.emplace_back(names[i]);
     }
     std::vector<int32_t> ids(bundleGroups, bundleGroups + bundleCount);
@@ -495,9 +477,7 @@ HM_API const char* hmGetMeshViolation(HMMesh mesh, size_t index)
     Use<HMMeshTy> m(mesh, "hmGetMeshViolation: mesh");
     HM_SET_CONTEXT(m->context);
     if (index >= m->violations.size())
-        fail(HM_ERROR_INVALID_ARGUMENT, "hmGetMeshViolation: index " + std::to_string(index) +
-                                            " of " + std::to_string(m->violations.size()) +
-                                            " (call hmValidateMesh first)");
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmGetMeshViolation: index "), index, " of ", m->violations.size(), " (call hmValidateMesh first)");
     return m->violations[index].c_str();
     HM_CATCH_END
     return nullptr;
@@ -510,9 +490,7 @@ HM_API HMError hmClassifyMeshVertices(HMMesh mesh, uint8_t* classes, size_t capa
     HM_SET_CONTEXT(m->context);
     const std::size_t n = m->mesh.vertexCount();
     if (capacity < n)
-        fail(HM_ERROR_INVALID_ARGUMENT, "hmClassifyMeshVertices: capacity " +
-                                            std::to_string(capacity) + " for " + std::to_string(n) +
-                                            " vertices");
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmClassifyMeshVertices: capacity "), capacity, " for ", n, " vertices");
     if (n && !classes) fail(HM_ERROR_INVALID_ARGUMENT, "hmClassifyMeshVertices: classes is NULL");
     auto c = m->mesh.classifyVertices();
     for (std::size_t i = 0; i < n; ++i)
@@ -572,8 +550,7 @@ HM_API HMError hmGetEditResultBuffer(HMEditResult result, HMEditBuffer buffer, c
         v = &r->bundleOffsets;
         break;
     default:
-        fail(HM_ERROR_INVALID_ARGUMENT,
-             "hmGetEditResultBuffer: unknown buffer " + std::to_string(enumValue(buffer)));
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmGetEditResultBuffer: unknown buffer "), enumValue(buffer));
     }
     *data = v->empty() ? nullptr : v->data();
     *count = v->size();

@@ -25,8 +25,7 @@ WeldPosition weldPosition(int p, const char* what)
     case HM_WELD_POSITION_FIRST:
         return WeldPosition::First;
     }
-    fail(HM_ERROR_INVALID_ARGUMENT,
-         std::string(what) + ": unknown weld position " + std::to_string(p));
+    fail(HM_ERROR_INVALID_ARGUMENT, std::string(what), ": unknown weld position ", p);
 }
 
 // The shared shape of every edit entry point: check the mesh, clear *result, run, publish.
@@ -166,9 +165,7 @@ HM_API HMError hmWeldMeshVertexSets(HMMesh mesh, const int32_t* vertices, const 
         std::vector<std::vector<int32_t>> sets(setCount);
         for (std::size_t i = 0; i < setCount; ++i) {
             if (setOffsets[i + 1] < setOffsets[i] || setOffsets[i + 1] > std::size_t(INT32_MAX))
-                fail(HM_ERROR_INVALID_ARGUMENT,
-                     "hmWeldMeshVertexSets: setOffsets decrease or are too large at set " +
-                         std::to_string(i));
+                fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmWeldMeshVertexSets: setOffsets decrease or are too large at set "), i);
         }
         needIds(vertices, setOffsets[setCount], "hmWeldMeshVertexSets: vertices");
         for (std::size_t i = 0; i < setCount; ++i)

@@ -3,6 +3,8 @@
 // garbage or wrong-type handle is reported and never dereferenced.
 #pragma once
 
+#include "util/error.hpp"
+
 #include <hairmesh/hairmesh.h>
 #include <hairmesh/hairmesh.hpp>
 #include <hairmesh/plugins.hpp>
@@ -46,6 +48,12 @@ struct CError {
     std::string message;
 };
 [[noreturn]] void fail(HMError code, const std::string& message);
+// The same with the message streamed from its parts (util/error.hpp).
+template <typename... Parts>
+[[noreturn]] void fail(HMError code, const std::string& first, const Parts&... parts)
+{
+    fail(code, internal::errorMessage(first, parts...));
+}
 
 // Registers a freshly created object (refs = 1) and returns it as its handle type.
 template <typename T> T* publish(std::unique_ptr<T> p);
