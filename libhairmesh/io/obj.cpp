@@ -20,9 +20,9 @@ struct ObjParser {
     const std::string& name;
     std::size_t line = 0;
 
-    [[noreturn]] void fail(const std::string& what) const
+    template <typename... Parts> [[noreturn]] void fail(const Parts&... what) const
     {
-        internal::throwError(ErrorCode::Parse, name, ":", line, ": ", what);
+        internal::throwError(ErrorCode::Parse, name, ":", line, ": ", what...);
     }
 
     static bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
@@ -152,17 +152,16 @@ HairMesh parseObj(const std::string& text, const std::string& name, const ObjOpt
                 long long v = 0;
                 auto r = std::from_chars(idx.data(), idx.data() + idx.size(), v);
                 if (idx.empty() || r.ec != std::errc() || r.ptr != idx.data() + idx.size())
-                    P.fail("'" + std::string(t) + "' is not a vertex index");
+                    P.fail("'", std::string(t), "' is not a vertex index");
                 if (v == 0) P.fail("vertex index 0 is invalid (OBJ indices start at 1)");
                 long long resolved = v > 0 ? v - 1 : (long long)positions.size() + v;  // negative: relative
                 if (v < 0 && resolved < 0)
-                    P.fail("relative index " + std::to_string(v) + " points before the first vertex (" +
-                           std::to_string(positions.size()) + " defined so far)");
-                if (resolved >= INT32_MAX) P.fail("vertex index " + std::to_string(v) + " is out of range");
+                    P.fail("relative index ", v, " points before the first vertex (", positions.size(), " defined so far)");
+                if (resolved >= INT32_MAX) P.fail("vertex index ", v, " is out of range");
                 if (++count > int32_t(kMaxFaceCorners)) P.fail("a face with more than 65536 corners");
                 if (active) faceIndices.push_back(int32_t(resolved));
             }
-            if (count < 3) P.fail("a face needs at least 3 vertices, this one has " + std::to_string(count));
+            if (count < 3) P.fail("a face needs at least 3 vertices, this one has ", count);
             if (active) {
                 faceSizes.push_back(count);
                 faceLines.push_back(P.line);
@@ -191,8 +190,7 @@ HairMesh parseObj(const std::string& text, const std::string& name, const ObjOpt
         for (int32_t c = 0; c < faceSizes[f]; ++c, ++k)
             if (std::size_t(faceIndices[k]) >= positions.size()) {
                 P.line = faceLines[f];
-                P.fail("vertex index " + std::to_string(faceIndices[k] + 1) + " is out of range (the file has " +
-                       std::to_string(positions.size()) + " vertices)");
+                P.fail("vertex index ", faceIndices[k] + 1, " is out of range (the file has ", positions.size(), " vertices)");
             }
     if (faceSizes.empty()) {
         std::string g;

@@ -1,5 +1,6 @@
 // The public internal-vertex solve: option checks, the system cache, the right-hand side, the
 // PCG and the write-back (the mesh changes only after everything succeeded).
+#include "util/error.hpp"
 #include "solve/system.hpp"
 
 #include <tbb/blocked_range.h>
@@ -45,8 +46,7 @@ std::vector<int32_t> checkOptions(const HairMesh& mesh, const SolveOptions& o)
     std::vector<int32_t> pins(o.pins);
     for (int32_t p : pins)
         if (p < 0 || p >= V)
-            throw Error(ErrorCode::InvalidArgument, "relax: pinned vertex " + std::to_string(p) +
-                        " is out of range (the mesh has " + std::to_string(V) + " vertices)");
+            internal::throwError(ErrorCode::InvalidArgument, "relax: pinned vertex ", p, " is out of range (the mesh has ", V, " vertices)");
     std::sort(pins.begin(), pins.end());
     pins.erase(std::unique(pins.begin(), pins.end()), pins.end());
     return pins;
@@ -187,21 +187,17 @@ SolveResult moveThenRelax(HairMesh& mesh, Span<const int32_t> ids, Span<const Ve
                           const SolveOptions& o, const SolveSystem* sys, Relax&& relax)
 {
     if (ids.size() != positions.size())
-        throw Error(ErrorCode::InvalidArgument, "moveExternalVertices: " + std::to_string(ids.size()) +
-                    " vertex ids but " + std::to_string(positions.size()) + " positions");
+        internal::throwError(ErrorCode::InvalidArgument, "moveExternalVertices: ", ids.size(), " vertex ids but ", positions.size(), " positions");
     const int64_t V = int64_t(mesh.vertexCount());
     for (std::size_t i = 0; i < ids.size(); ++i) {
         if (ids[i] < 0 || ids[i] >= V)
-            throw Error(ErrorCode::InvalidArgument, "moveExternalVertices: vertex " + std::to_string(ids[i]) +
-                        " is out of range (the mesh has " + std::to_string(V) + " vertices)");
+            internal::throwError(ErrorCode::InvalidArgument, "moveExternalVertices: vertex ", ids[i], " is out of range (the mesh has ", V, " vertices)");
         const Vec3& p = positions[i];
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-            throw Error(ErrorCode::InvalidArgument, "moveExternalVertices: the position for vertex " +
-                        std::to_string(ids[i]) + " is not finite");
+            internal::throwError(ErrorCode::InvalidArgument, "moveExternalVertices: the position for vertex ", ids[i], " is not finite");
         // Free rows are ascending vertex ids: a binary search, no per-vertex mask to build.
         if (sys && std::binary_search(sys->freeVertices.begin(), sys->freeVertices.end(), ids[i]))
-            throw Error(ErrorCode::InvalidArgument, "moveExternalVertices: vertex " + std::to_string(ids[i]) +
-                        " is internal, so the solver places it; pin it (SolveOptions::pins) to move it");
+            internal::throwError(ErrorCode::InvalidArgument, "moveExternalVertices: vertex ", ids[i], " is internal, so the solver places it; pin it (SolveOptions::pins) to move it");
     }
     Span<Vec3> pos = mesh.positions();
     std::vector<Vec3> old(ids.size());

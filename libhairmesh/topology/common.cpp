@@ -16,7 +16,7 @@ FaceRef faceRef(const MeshData& m, int32_t f, const char* op)
 {
     const auto& off = m.faceOffset;
     if (f < 0 || f >= off.back())
-        failArg(op, "face " + str(f) + " does not exist (the mesh has " + str(off.back()) + " faces)");
+        failArg(op, "face ", f, " does not exist (the mesh has ", off.back(), " faces)");
     auto it = std::upper_bound(off.begin(), off.end(), f);
     int32_t b = int32_t(it - off.begin()) - 1;
     return {b, f - off[b]};
@@ -25,8 +25,7 @@ FaceRef faceRef(const MeshData& m, int32_t f, const char* op)
 void checkVertex(const MeshData& m, int32_t v, const char* op)
 {
     if (v < 0 || std::size_t(v) >= m.positions.size())
-        failArg(op, "vertex " + str(v) + " does not exist (the mesh has " + str(m.positions.size()) +
-                        " vertices)");
+        failArg(op, "vertex ", v, " does not exist (the mesh has ", m.positions.size(), " vertices)");
 }
 
 int32_t rootOf(const MeshData& m, int32_t v)
@@ -45,8 +44,7 @@ int32_t commonLayer(const MeshData& m, Span<const int32_t> faces, const char* op
         FaceRef r = faceRef(m, f, op);
         if (k < 0) { k = r.layer; first = f; }
         else if (r.layer != k)
-            failOp(op, "faces " + str(first) + " and " + str(f) + " lie on different layers (" + str(k) +
-                           " and " + str(r.layer) + "); select faces of one layer");
+            failOp(op, "faces ", first, " and ", f, " lie on different layers (", k, " and ", r.layer, "); select faces of one layer");
         bundles.push_back(r.bundle);
     }
     return k;
@@ -57,7 +55,7 @@ std::vector<uint8_t> layerSelection(const MeshData& m, Span<const int32_t> faces
 {
     std::vector<int32_t> seeds;
     layer = commonLayer(m, faces, op, seeds);
-    if (layer == 0) failOp(op, "face " + str(faces[0]) + " is on the root layer" + why);
+    if (layer == 0) failOp(op, "face ", faces[0], " is on the root layer", why);
     return connectedBundles(m, layer, seeds);
 }
 

@@ -20,13 +20,11 @@ EditResult faceDivide(HairMesh& mesh, int32_t face, int32_t cornerA, int32_t cor
     const int32_t b = fr.bundle, a = m.arity[b];
     for (int32_t c : {cornerA, cornerB})
         if (c < 0 || c >= a)
-            failArg(op, "corner " + str(c) + " of face " + str(face) + " does not exist (the face has " + str(a) +
-                            " corners, 0 to " + str(a - 1) + ")");
+            failArg(op, "corner ", c, " of face ", face, " does not exist (the face has ", a, " corners, 0 to ", a - 1, ")");
     const int32_t i = std::min(cornerA, cornerB), j = std::max(cornerA, cornerB);
-    if (i == j) failOp(op, "corners " + str(cornerA) + " and " + str(cornerB) + " are the same corner");
+    if (i == j) failOp(op, "corners ", cornerA, " and ", cornerB, " are the same corner");
     if (j - i == 1 || (i == 0 && j == a - 1))
-        failOp(op, "corners " + str(cornerA) + " and " + str(cornerB) + " of face " + str(face) +
-                       " are neighbours; a chord needs two corners that are not neighbours");
+        failOp(op, "corners ", cornerA, " and ", cornerB, " of face ", face, " are neighbours; a chord needs two corners that are not neighbours");
     // Part one: corners i..j; part two: j..a-1, 0..i (both keep the face's orientation).
     std::vector<int32_t> part[2];
     for (int32_t c = i; c <= j; ++c) part[0].push_back(c);
@@ -37,8 +35,7 @@ EditResult faceDivide(HairMesh& mesh, int32_t face, int32_t cornerA, int32_t cor
         std::vector<Vec3> c;
         for (int32_t x : p) c.push_back(m.positions[root[x]]);
         if (!internal::rootFaceHasArea(c.data(), c.size()))
-            failOp(op, "the chord from corner " + str(i) + " to corner " + str(j) + " of face " + str(face) +
-                           " would leave a root face of zero area");
+            failOp(op, "the chord from corner ", i, " to corner ", j, " of face ", face, " would leave a root face of zero area");
     }
 
     const std::size_t B = m.arity.size();
@@ -82,17 +79,16 @@ EditResult edgeDivide(HairMesh& mesh, Edge edge, double t)
     checkVertex(m, edge.a, op);
     checkVertex(m, edge.b, op);
     const std::string name = "edge " + edgeName(edge.a, edge.b);
-    if (edge.a == edge.b) failArg(op, name + " has the same vertex at both ends");
+    if (edge.a == edge.b) failArg(op, name, " has the same vertex at both ends");
     const int32_t k = m.layer[edge.a];
     if (m.layer[edge.b] != k)
-        failOp(op, "vertices " + str(edge.a) + " and " + str(edge.b) + " lie on different layers (" + str(k) + " and " +
-                       str(m.layer[edge.b]) + "), so they form no edge");
+        failOp(op, "vertices ", edge.a, " and ", edge.b, " lie on different layers (", k, " and ", m.layer[edge.b], "), so they form no edge");
     bool isEdge = false;
     for (std::size_t c = 0; c < m.arity.size() && !isEdge; ++c)
         isEdge = m.tip[c] >= k && edgeCorner(m, int32_t(c), k, edge.a, edge.b) >= 0;
-    if (!isEdge) failOp(op, name + " is not an edge of any face on layer " + str(k));
+    if (!isEdge) failOp(op, name, " is not an edge of any face on layer ", k);
     if (!std::isfinite(t) || !(t > 0.0 && t < 1.0))
-        failArg(op, "t must be strictly between 0 and 1, not " + std::to_string(t));
+        failArg(op, "t must be strictly between 0 and 1, not ", t);
 
     // Every bundle on the same root edge gains the vertex on every layer. t runs from the end
     // descending from root(a) to the one descending from root(b) on every layer.

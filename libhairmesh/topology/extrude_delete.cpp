@@ -35,9 +35,8 @@ EditResult faceDelete(HairMesh& mesh, Span<const int32_t> tipFaces)
     for (int32_t f : tipFaces) {
         FaceRef r = faceRef(m, f, op);
         if (r.layer != m.tip[r.bundle])
-            failOp(op, "face " + str(f) + " is not a tip face (bundle " + str(r.bundle) + " continues to layer " +
-                           str(m.tip[r.bundle]) + ")");
-        if (sel[r.bundle]) failArg(op, "face " + str(f) + " is selected twice");
+            failOp(op, "face ", f, " is not a tip face (bundle ", r.bundle, " continues to layer ", m.tip[r.bundle], ")");
+        if (sel[r.bundle]) failArg(op, "face ", f, " is selected twice");
         sel[r.bundle] = 1;
     }
 

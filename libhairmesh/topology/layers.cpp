@@ -34,8 +34,7 @@ EditResult layerInsert(HairMesh& mesh, Span<const int32_t> faces, const LayerIns
     const std::vector<uint8_t> in = layerSelection(
         m, faces, op, "; a layer is inserted below the selected layer, and nothing can go below the root", k);
     if (!std::isfinite(options.t) || options.t < 0.0 || options.t > 1.0)
-        failArg(op, "t must be in [0, 1] (0: on the layer below, 1: on the selected layer), not " +
-                        std::to_string(options.t));
+        failArg(op, "t must be in [0, 1] (0: on the layer below, 1: on the selected layer), not ", options.t);
     const double t = options.t;
     const std::size_t B = m.arity.size();
     const std::size_t V = m.positions.size();

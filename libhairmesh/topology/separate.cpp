@@ -106,11 +106,10 @@ EditResult vertexSeparate(HairMesh& mesh, int32_t v, Span<const int32_t> faces)
     checkVertex(m, v, op);
     const int32_t k = m.layer[v];
     if (k == 0)
-        failOp(op, "vertex " + str(v) + " is on the root layer, which matches the scalp and is not separated; "
-                   "separate on layer 1 or above");
+        failOp(op, "vertex ", v, " is on the root layer, which matches the scalp and is not separated; " "separate on layer 1 or above");
     SeparateSeed s{v, usesOf(m, v, k), {}};
     if (s.uses.size() < 2)
-        failOp(op, "vertex " + str(v) + " is used by only one face on layer " + str(k) + "; there is nothing to separate");
+        failOp(op, "vertex ", v, " is used by only one face on layer ", k, "; there is nothing to separate");
     s.group.assign(s.uses.size(), 0);
     if (faces.empty()) {
         std::iota(s.group.begin(), s.group.end(), 0);
@@ -119,14 +118,13 @@ EditResult vertexSeparate(HairMesh& mesh, int32_t v, Span<const int32_t> faces)
             FaceRef fr = faceRef(m, f, op);
             auto it = std::find_if(s.uses.begin(), s.uses.end(), [&](const Use& u) { return u.bundle == fr.bundle; });
             if (fr.layer != k || it == s.uses.end())
-                failOp(op, "face " + str(f) + " is not one of the faces using vertex " + str(v) + " on layer " + str(k));
+                failOp(op, "face ", f, " is not one of the faces using vertex ", v, " on layer ", k);
             int32_t& g = s.group[std::size_t(it - s.uses.begin())];
-            if (g) failArg(op, "face " + str(f) + " is selected twice");
+            if (g) failArg(op, "face ", f, " is selected twice");
             g = 1;
         }
         if (faces.size() == s.uses.size())
-            failOp(op, "all " + str(faces.size()) + " faces using vertex " + str(v) +
-                           " are selected; select the faces that get the copy, not all of them");
+            failOp(op, "all ", faces.size(), " faces using vertex ", v, " are selected; select the faces that get the copy, not all of them");
     }
     return separate(mesh, k, {s});
 }
@@ -164,19 +162,16 @@ EditResult edgeSeparate(HairMesh& mesh, Span<const Edge> edges)
     for (const Edge& e : edges) {
         checkVertex(m, e.a, op);
         checkVertex(m, e.b, op);
-        if (e.a == e.b) failArg(op, "edge " + edgeName(e.a, e.b) + " has the same vertex at both ends");
+        if (e.a == e.b) failArg(op, "edge ", edgeName(e.a, e.b), " has the same vertex at both ends");
         if (m.layer[e.a] != m.layer[e.b])
-            failOp(op, "vertices " + str(e.a) + " and " + str(e.b) + " lie on different layers (" + str(m.layer[e.a]) +
-                           " and " + str(m.layer[e.b]) + "), so they form no edge");
+            failOp(op, "vertices ", e.a, " and ", e.b, " lie on different layers (", m.layer[e.a], " and ", m.layer[e.b], "), so they form no edge");
         if (k < 0) k = m.layer[e.a];
         else if (m.layer[e.a] != k)
-            failOp(op, "edge " + edgeName(e.a, e.b) + " is on layer " + str(m.layer[e.a]) + " but edge " +
-                           edgeName(edges[0].a, edges[0].b) + " is on layer " + str(k) + "; cut one layer at a time");
-        if (!cut.insert(edgeKey(e.a, e.b)).second) failArg(op, "edge " + edgeName(e.a, e.b) + " is listed twice");
+            failOp(op, "edge ", edgeName(e.a, e.b), " is on layer ", m.layer[e.a], " but edge ", edgeName(edges[0].a, edges[0].b), " is on layer ", k, "; cut one layer at a time");
+        if (!cut.insert(edgeKey(e.a, e.b)).second) failArg(op, "edge ", edgeName(e.a, e.b), " is listed twice");
     }
     if (k == 0)
-        failOp(op, "edge " + edgeName(edges[0].a, edges[0].b) +
-                       " is on the root layer, which matches the scalp and is not separated; separate on layer 1 or above");
+        failOp(op, "edge ", edgeName(edges[0].a, edges[0].b), " is on the root layer, which matches the scalp and is not separated; separate on layer 1 or above");
 
     const LayerUses lu(m, k);
     // The faces on each cut edge.
@@ -185,9 +180,9 @@ EditResult edgeSeparate(HairMesh& mesh, Span<const Edge> edges)
         for (const Use& u : lu.of(edges[e].a))
             if (edgeCorner(m, u.bundle, k, edges[e].a, edges[e].b) >= 0) edgeFaces[e].push_back(u.bundle);
         const std::string name = "edge " + edgeName(edges[e].a, edges[e].b);
-        if (edgeFaces[e].empty()) failOp(op, name + " is not an edge of any face on layer " + str(k));
+        if (edgeFaces[e].empty()) failOp(op, name, " is not an edge of any face on layer ", k);
         if (edgeFaces[e].size() == 1)
-            failOp(op, name + " is used by only one face on layer " + str(k) + "; it is a boundary edge already");
+            failOp(op, name, " is used by only one face on layer ", k, "; it is a boundary edge already");
     }
 
     // Each end vertex: group the faces around it by what stays connected through uncut edges.
@@ -243,9 +238,7 @@ EditResult edgeSeparate(HairMesh& mesh, Span<const Edge> edges)
             for (std::size_t j = i + 1; j < fs.size(); ++j)
                 if (groupAt(edges[e].a, fs[i]) == groupAt(edges[e].a, fs[j]) &&
                     groupAt(edges[e].b, fs[i]) == groupAt(edges[e].b, fs[j]))
-                    failOp(op, "edge " + edgeName(edges[e].a, edges[e].b) + " on layer " + str(k) +
-                                   " cannot be separated: the faces around both of its ends stay connected; cut a path of "
-                                   "edges that reaches the boundary or closes a loop, or separate a vertex");
+                    failOp(op, "edge ", edgeName(edges[e].a, edges[e].b), " on layer ", k, " cannot be separated: the faces around both of its ends stay connected; cut a path of " "edges that reaches the boundary or closes a loop, or separate a vertex");
     }
     return separate(mesh, k, seeds);
 }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "core/mesh_data.hpp"
+#include "util/error.hpp"
 
 #include <hairmesh/topology.hpp>
 
@@ -18,13 +19,14 @@ namespace topo {
 inline std::string str(int64_t v) { return std::to_string(v); }
 inline std::string edgeName(int32_t a, int32_t b) { return str(a) + "-" + str(b); }
 
-[[noreturn]] inline void failArg(const char* op, const std::string& msg)
+// "op: message", the message streamed from its parts (util/error.hpp).
+template <typename... Parts> [[noreturn]] void failArg(const char* op, const Parts&... parts)
 {
-    throw Error(ErrorCode::InvalidArgument, std::string(op) + ": " + msg);
+    throwError(ErrorCode::InvalidArgument, op, ": ", parts...);
 }
-[[noreturn]] inline void failOp(const char* op, const std::string& msg)
+template <typename... Parts> [[noreturn]] void failOp(const char* op, const Parts&... parts)
 {
-    throw Error(ErrorCode::InvalidOperation, std::string(op) + ": " + msg);
+    throwError(ErrorCode::InvalidOperation, op, ": ", parts...);
 }
 
 // Bundle and layer of a face id; throws InvalidArgument naming op for a bad id.

@@ -100,14 +100,12 @@ static void checkWeldSet(const MeshData& m, Span<const int32_t> vertices, const 
         const int32_t v = vertices[i];
         checkVertex(m, v, op);
         if (std::find(vertices.begin(), vertices.begin() + i, v) != vertices.begin() + i)
-            failArg(op, "vertex " + str(v) + " is listed twice");
+            failArg(op, "vertex ", v, " is listed twice");
         if (m.layer[v] != m.layer[first])
-            failOp(op, "vertices " + str(first) + " and " + str(v) + " lie on different layers (" + str(m.layer[first]) +
-                           " and " + str(m.layer[v]) + "); only vertices of one layer can be welded");
+            failOp(op, "vertices ", first, " and ", v, " lie on different layers (", m.layer[first], " and ", m.layer[v], "); only vertices of one layer can be welded");
         int32_t rv = rootOf(m, v);
         if (rv != root)
-            failOp(op, "vertices " + str(first) + " and " + str(v) + " descend from different root vertices (" +
-                           str(root) + " and " + str(rv) + "); only vertices of the same root vertex can be welded");
+            failOp(op, "vertices ", first, " and ", v, " descend from different root vertices (", root, " and ", rv, "); only vertices of the same root vertex can be welded");
     }
 }
 
@@ -150,27 +148,24 @@ EditResult edgeWeld(HairMesh& mesh, Span<const Edge> edges, WeldPosition positio
         checkVertex(m, e.a, op);
         checkVertex(m, e.b, op);
         const std::string name = "edge " + edgeName(e.a, e.b);
-        if (e.a == e.b) failArg(op, name + " has the same vertex at both ends");
+        if (e.a == e.b) failArg(op, name, " has the same vertex at both ends");
         if (m.layer[e.a] != m.layer[e.b])
-            failOp(op, "vertices " + str(e.a) + " and " + str(e.b) + " lie on different layers, so they form no edge");
+            failOp(op, "vertices ", e.a, " and ", e.b, " lie on different layers, so they form no edge");
         if (k < 0) k = m.layer[e.a];
         else if (m.layer[e.a] != k)
-            failOp(op, name + " is on layer " + str(m.layer[e.a]) + " but edge " + edgeName(e0.a, e0.b) +
-                           " is on layer " + str(k) + "; only edges of one layer can be welded");
+            failOp(op, name, " is on layer ", m.layer[e.a], " but edge ", edgeName(e0.a, e0.b), " is on layer ", k, "; only edges of one layer can be welded");
         bool isEdge = false;
         for (std::size_t b = 0; b < m.arity.size() && !isEdge; ++b)
             isEdge = m.tip[b] >= k && edgeCorner(m, int32_t(b), k, e.a, e.b) >= 0;
-        if (!isEdge) failOp(op, name + " is not an edge of any face on layer " + str(k));
+        if (!isEdge) failOp(op, name, " is not an edge of any face on layer ", k);
         int32_t ra = rootOf(m, e.a), rb = rootOf(m, e.b);
         if (rootA < 0) { rootA = ra; rootB = rb; }
         int32_t x = e.a, y = e.b;
         if (ra == rootB && rb == rootA) std::swap(x, y);
         else if (!(ra == rootA && rb == rootB))
-            failOp(op, "edges " + edgeName(e0.a, e0.b) + " and " + edgeName(e.a, e.b) +
-                           " descend from different root edges (" + edgeName(rootA, rootB) + " and " + edgeName(ra, rb) +
-                           "); only edges of the same root edge can be welded");
+            failOp(op, "edges ", edgeName(e0.a, e0.b), " and ", edgeName(e.a, e.b), " descend from different root edges (", edgeName(rootA, rootB), " and ", edgeName(ra, rb), "); only edges of the same root edge can be welded");
         for (std::size_t i = 0; i < ends[0].size(); ++i)
-            if (ends[0][i] == x && ends[1][i] == y) failArg(op, name + " is listed twice");
+            if (ends[0][i] == x && ends[1][i] == y) failArg(op, name, " is listed twice");
         ends[0].push_back(x);
         ends[1].push_back(y);
     }
