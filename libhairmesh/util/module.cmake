@@ -1,5 +1,5 @@
 # Threads, counter-based random numbers, SIMD dispatch: the bottom of the graph.
 hairmesh_module(util
     SOURCES threads.cpp
-    HEADERS threads.hpp
+    HEADERS threads.hpp buffer.hpp
     LINK TBB::tbb Threads::Threads)
