@@ -5,10 +5,12 @@
 #include <hairmesh/io.hpp>
 #include <hairmesh/mesh.hpp>
 #include <hairmesh/strands.hpp>
+#include <hairmesh/style.hpp>
 #include <hairmesh/threads.hpp>
 
 #include <glm/geometric.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -302,4 +304,83 @@ TEST_CASE("strands: bad options, cancellation", "[strands][errors]")
     CHECK_THROWS_WITH(grow(m, g), Catch::Contains("non-finite"));
     Strands fromFile;
     CHECK_THROWS_WITH(resynthesize(fromFile, m), Catch::Contains("no embedding"));
+}
+
+TEST_CASE("strands: every operation that changes them gives a new revision; copies keep it", "[strands][revision]")
+{
+    HairMesh m = shortCut();
+    GrowOptions o;
+    o.count = 500;
+    o.seed = 8;
+    Strands a = grow(m, o);
+    Strands b = grow(m, o);
+    CHECK(a.points == b.points);
+    CHECK(a.revision() != b.revision());  // unique in the process, not a hash of the values
+    CHECK(a.revision() != Strands().revision());
+    Strands copy = a;
+    CHECK(copy.revision() == a.revision());
+    std::vector<uint64_t> seen{a.revision(), b.revision()};
+    auto isNew = [&](uint64_t r) {
+        const bool fresh = std::find(seen.begin(), seen.end(), r) == seen.end();
+        seen.push_back(r);
+        return fresh;
+    };
+
+    resynthesize(a, m);
+    CHECK(isNew(a.revision()));
+    a.tagChanged();
+    CHECK(isNew(a.revision()));
+    Style st;
+    st.operations.push_back(makeStyleOp(StyleOpType::Noise));
+    applyStyle(a, m, st);
+    CHECK(isNew(a.revision()));
+    applyStyle(a, m, st, [](double) { return true; });  // the path that swaps new arrays in
+    CHECK(isNew(a.revision()));
+    applyGroupStyles(a, m, {HairGroup{0, GrowOptions{}, st}});
+    CHECK(isNew(a.revision()));
+    CHECK(isNew(growStyled(m, o, st).revision()));
+    writeHair(a, std::string(HAIRMESH_TEST_TMP) + "/revision.hair");
+    CHECK(isNew(readHair(std::string(HAIRMESH_TEST_TMP) + "/revision.hair").revision()));
+    CHECK(copy.revision() == seen[0]);  // the copy did not change
+
+    // A refused operation changes nothing, the revision included.
+    const uint64_t before = a.revision();
+    HairMesh other = m;
+    other.extrudeAll();
+    CHECK_THROWS(resynthesize(a, other));
+    CHECK(a.revision() == before);
+}
+
+TEST_CASE("strands: re-synthesis keeps the memory of wrapped arrays and the LOD order", "[strands]")
+{
+    HairMesh m = shortCut();
+    GrowOptions o;
+    o.count = 200;
+    o.seed = 2;
+    Strands s = grow(m, o);
+    CHECK(s.lodOrder.empty());
+    for (int32_t i = int32_t(s.strandCount()); i-- > 0;) s.lodOrder.push_back(i);
+    // The caller owns the points' memory (a host application's array).
+    std::vector<float> host(s.points.begin(), s.points.end());
+    s.points.wrap(host.data(), host.size(), host.size());
+    for (std::size_t v = 0; v < m.vertexCount(); ++v)
+        if (m.vertexLayers()[v] > 0) m.positions()[v] += Vec3(0.0, 0.25, 0.0);
+    resynthesize(s, m);
+    CHECK(!s.points.ownsMemory());
+    CHECK(s.points.data() == host.data());
+    CHECK(s.points == grow(m, o).points);
+    CHECK(s.lodOrder.size() == s.strandCount());
+    CHECK(s.lodOrder[0] == int32_t(s.strandCount()) - 1);
+    // More points than the caller's memory holds: refused, the strands as they were.
+    Strands more = s;
+    more.synthesis.samplesPerSegment = 8;
+    more.points.wrap(host.data(), host.size(), host.size());
+    const uint64_t revision = more.revision();
+    CHECK_THROWS_MATCHES(resynthesize(more, m), Error, Catch::Predicate<Error>([](const Error& e) {
+                             return e.code() == ErrorCode::InvalidArgument;
+                         }));
+    CHECK(more.revision() == revision);
+    CHECK(more.offsets == s.offsets);
+    CHECK(more.points == s.points);
+    CHECK(more.hasEmbedding());
 }

@@ -24,7 +24,7 @@ TEST_CASE("threads: strands and Poisson roots are the same for 1, 2 and 3 thread
     o.count = 4000;
     o.seed = 17;
     o.synthesis.pointsPerStrand = 20;
-    std::vector<std::vector<float>> out;
+    std::vector<Buffer<float>> out;
     for (int t : {1, 2, 3}) {
         setMaxThreads(t);
         out.push_back(grow(m, o).points);

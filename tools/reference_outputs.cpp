@@ -21,6 +21,9 @@ uint64_t fnv(uint64_t h, const void* p, std::size_t n) {
 template <class T> uint64_t fnv(uint64_t h, const std::vector<T>& v) {
     return fnv(h, v.data(), v.size() * sizeof(T));
 }
+template <class T> uint64_t fnv(uint64_t h, const Buffer<T>& v) {
+    return fnv(h, v.data(), v.size() * sizeof(T));
+}
 
 uint64_t strandsHash(const Strands& s) {
     uint64_t h = 1469598103934665603ull;

@@ -12,7 +12,7 @@ HMStrands wrapStrands(HMContextTy* c, Strands s)
 }
 
 template <typename T>
-void setBuffer(const void** data, size_t* count, size_t* stride, const std::vector<T>& v,
+void setBuffer(const void** data, size_t* count, size_t* stride, const Buffer<T>& v,
                std::size_t n, std::size_t s)
 {
     *data = n ? static_cast<const void*>(v.data()) : nullptr;

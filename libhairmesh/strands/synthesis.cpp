@@ -216,6 +216,24 @@ static void checkSynthesis(const SynthesisOptions& o)
     if (s < 0 || s > 2) throw Error(ErrorCode::InvalidArgument, "unknown spline type " + std::to_string(s));
 }
 
+// Re-synthesis fills new arrays and then takes them; a wrapped array (caller-owned memory)
+// gets the values copied in instead, so it stays the caller's.
+template <typename T> static void fitsWrapped(const Buffer<T>& to, const Buffer<T>& from)
+{
+    if (!to.ownsMemory() && from.size() > to.capacity())
+        throw Error(ErrorCode::InvalidArgument,
+                    "resynthesize: " + std::to_string(from.size()) +
+                        " values do not fit the capacity of " + std::to_string(to.capacity()) +
+                        " of the caller's memory a strands array wraps");
+}
+template <typename T> static void takeValues(Buffer<T>& to, Buffer<T>& from)
+{
+    if (to.ownsMemory())
+        to.swap(from);
+    else
+        to.assign(from.begin(), from.end());
+}
+
 void resynthesize(Strands& strands, const HairMesh& mesh, const ProgressFn& progress)
 {
     const internal::MeshData& m = internal::meshData(mesh);
@@ -232,20 +250,26 @@ void resynthesize(Strands& strands, const HairMesh& mesh, const ProgressFn& prog
     next.weightOffsets.swap(strands.weightOffsets);
     next.weights.swap(strands.weights);
     next.synthesis = strands.synthesis;
-    try {
-        internal::synthesize(next, m, progress);
-    } catch (...) {
+    auto giveBack = [&] {
         strands.bundleIds.swap(next.bundleIds);
         strands.weightOffsets.swap(next.weightOffsets);
         strands.weights.swap(next.weights);
+    };
+    try {
+        internal::synthesize(next, m, progress);
+        // Caller-owned memory is filled, never replaced: refuse before anything changes.
+        fitsWrapped(strands.offsets, next.offsets);
+        fitsWrapped(strands.points, next.points);
+        fitsWrapped(strands.widths, next.widths);
+    } catch (...) {
+        giveBack();
         throw;
     }
-    strands.bundleIds.swap(next.bundleIds);
-    strands.weightOffsets.swap(next.weightOffsets);
-    strands.weights.swap(next.weights);
-    strands.offsets.swap(next.offsets);
-    strands.points.swap(next.points);
-    strands.widths.swap(next.widths);
+    giveBack();
+    takeValues(strands.offsets, next.offsets);
+    takeValues(strands.points, next.points);
+    takeValues(strands.widths, next.widths);
+    strands.tagChanged();
 }
 
 std::vector<Vec3> layerPoints(const Strands& st, std::size_t i, const HairMesh& mesh)
@@ -264,6 +288,10 @@ std::vector<Vec3> layerPoints(const Strands& st, std::size_t i, const HairMesh& 
     }
     return out;
 }
+
+Strands::Strands() : mRevision(internal::newTopologyRevision()) {}
+
+void Strands::tagChanged() { mRevision = internal::newTopologyRevision(); }
 
 namespace internal {
 void checkSynthesisOptions(const SynthesisOptions& o) { checkSynthesis(o); }

@@ -693,7 +693,7 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
     // so it styles in place; with one, into new arrays swapped in at the end, so a cancel
     // leaves the strands as they were.
     const bool inPlace = !progress;
-    std::vector<float> outPoints, outWidths;
+    Buffer<float> outPoints, outWidths;
     if (!inPlace) {
         outPoints.resize(st.points.size());
         outWidths.resize(st.widths.size());
@@ -724,7 +724,7 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
         }
         return;
     }
-    std::vector<int64_t> offsets(N + 1, 0);
+    Buffer<int64_t> offsets(N + 1, 0);
     for (std::size_t i = 0; i < N; ++i) offsets[i + 1] = offsets[i] + counts[i];
     if (inPlace) {
         // Slide the packed chunks down in order: each lands before the next one's data.
@@ -744,8 +744,9 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
         st.offsets.swap(offsets);
         return;
     }
-    std::vector<float> points(3 * std::size_t(offsets[N]));
-    std::vector<float> widths(static_cast<std::size_t>(offsets[N]));
+    Buffer<float> points, widths;
+    points.resize(3 * std::size_t(offsets[N]));
+    widths.resize(static_cast<std::size_t>(offsets[N]));
     parallelChunks(N, 4096, {}, 0.0, 0.0, [&](std::size_t b0, std::size_t e0) {
         for (std::size_t i = b0; i < e0; ++i) {
             const int64_t so = st.offsets[i], d = offsets[i];
@@ -765,6 +766,7 @@ void applyStyle(Strands& strands, const HairMesh& mesh, const Style& style,
                 const ProgressFn& progress)
 {
     internal::applyStyleImpl(strands, mesh, style, -1, progress);
+    strands.tagChanged();
 }
 
 Strands growStyled(const HairMesh& mesh, const GrowOptions& options, const Style& style)
@@ -824,6 +826,7 @@ void applyGroupStyles(Strands& strands, const HairMesh& mesh, const std::vector<
         internal::applyStyleImpl(work, mesh, groups[k].style, groups[k].id, sub);
     }
     strands = std::move(work);
+    strands.tagChanged();
 }
 
 Strands growGroups(const HairMesh& mesh, const std::vector<HairGroup>& groups,

@@ -77,10 +77,12 @@ void checkWispOptions(const WispOptions& o)
 void compact(Strands& s, const std::vector<int64_t>& counts)
 {
     const std::size_t N = s.strandCount();
-    std::vector<int64_t> off(N + 1, 0);
+    Buffer<int64_t> off(N + 1, 0);
     for (std::size_t i = 0; i < N; ++i) off[i + 1] = off[i] + counts[i];
     if (off[N] == s.offsets[N]) return;
-    std::vector<float> p(3 * std::size_t(off[N])), w(static_cast<std::size_t>(off[N]));
+    Buffer<float> p, w;
+    p.resize(3 * std::size_t(off[N]));
+    w.resize(static_cast<std::size_t>(off[N]));
     internal::parallelChunks(N, 4096, {}, 0.0, 0.0, [&](std::size_t b, std::size_t e) {
         for (std::size_t i = b; i < e; ++i) {
             std::copy(s.points.data() + 3 * s.offsets[i],

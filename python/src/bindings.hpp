@@ -29,7 +29,7 @@ static_assert(sizeof(Vec3) == 3 * sizeof(double), "positions are exposed as (V, 
 // arrays it handed out read-only: a stale view can be read but never silently written.
 struct ViewAnchor {
     py::object owner;                // None once detached
-    std::shared_ptr<void> detached;  // a std::vector<T> holding the old buffer once detached
+    std::shared_ptr<void> detached;  // the std::vector<T> or Buffer<T> of the old memory
     std::vector<py::weakref> arrays; // arrays created with this anchor as base
     bool writable = true;
 };
@@ -46,15 +46,25 @@ public:
     {
         return view(owner, vec.data(), vec.size(), dtype, std::move(shape), writable);
     }
+    py::array view(py::handle owner, Buffer<T>& buf, const py::dtype& dtype,
+                   std::vector<py::ssize_t> shape, bool writable)
+    {
+        return view(owner, buf.data(), buf.size(), dtype, std::move(shape), writable);
+    }
     // Before an operation that may reallocate vec: when views exist, their buffer moves into
     // the anchor and vec gets a copy of it, so the operation can do what it likes with vec.
     void detach(std::vector<T>& vec)
     {
         detachWith(vec.data(), vec.size(), [&](std::vector<T>& other) { vec.swap(other); });
     }
+    void detach(Buffer<T>& buf)
+    {
+        detachWith<Buffer<T>>(buf.data(), buf.size(), [&](Buffer<T>& other) { buf.swap(other); });
+    }
     // The same for storage the bindings cannot hold as a vector: values/count are its current
-    // contents and swapStorage(v) exchanges it with v (HairMesh::swapPositions).
-    template <typename SwapFn>
+    // contents and swapStorage(v) exchanges it with v (HairMesh::swapPositions). Storage is
+    // what the anchor keeps meanwhile (std::vector<T> or Buffer<T>, as the object holds it).
+    template <typename Storage = std::vector<T>, typename SwapFn>
     void detachWith(const T* values, std::size_t count, SwapFn&& swapStorage);
     // After the operation (vec as it is now): when keep is true and the size is unchanged, the
     // new values are copied into the views' buffer and that buffer goes back into vec, so the
@@ -63,7 +73,12 @@ public:
     {
         settleWith(vec.data(), vec.size(), keep, [&](std::vector<T>& other) { vec.swap(other); });
     }
-    template <typename SwapFn>
+    void settle(Buffer<T>& buf, bool keep)
+    {
+        settleWith<Buffer<T>>(buf.data(), buf.size(), keep,
+                              [&](Buffer<T>& other) { buf.swap(other); });
+    }
+    template <typename Storage = std::vector<T>, typename SwapFn>
     void settleWith(const T* values, std::size_t count, bool keep, SwapFn&& swapStorage);
     // True when the slot has live views (used to skip work when nobody looks).
     bool hasViews() const;

@@ -43,7 +43,7 @@ std::string describe(const Strands& s)
 }
 
 template <typename T>
-py::array vectorView(py::handle self, ViewSlot<T>& slot, std::vector<T>& v, int columns,
+py::array vectorView(py::handle self, ViewSlot<T>& slot, Buffer<T>& v, int columns,
                      bool writable)
 {
     std::vector<py::ssize_t> shape;
@@ -143,6 +143,13 @@ void bindStrands(py::module_& m)
         .def_property_readonly(
             "topology_hash", [](PyStrands& s) { return s.strands.topologyHash; },
             "HairMesh.topology_hash() of the mesh the embedding belongs to.")
+        .def_property_readonly(
+            "revision", [](PyStrands& s) { return s.strands.revision(); },
+            "A number every change to the strands by the library replaces with a new one "
+            "(unique in the process), for caches; call tag_changed() after writing to a view.")
+        .def(
+            "tag_changed", [](PyStrands& s) { s.strands.tagChanged(); },
+            "Give the strands a new revision (after writes through the numpy views).")
         .def_property_readonly(
             "points",
             [](py::object self) {

@@ -52,7 +52,7 @@ py::array ViewSlot<T>::view(py::handle owner, T* vecData, std::size_t count,
 }
 
 template <typename T>
-template <typename SwapFn>
+template <typename Storage, typename SwapFn>
 void ViewSlot<T>::detachWith(const T* values, std::size_t count, SwapFn&& swapStorage)
 {
     mPending = false;
@@ -61,14 +61,14 @@ void ViewSlot<T>::detachWith(const T* values, std::size_t count, SwapFn&& swapSt
     if (!a || !a->owner || a->owner.is_none()) return;
     // The object goes on with a copy the operation may reallocate; the views' buffer now
     // belongs to the anchor.
-    auto keep = std::make_shared<std::vector<T>>(values, values + count);
+    auto keep = std::make_shared<Storage>(values, values + count);
     swapStorage(*keep);
     a->detached = keep;
     mPending = true;
 }
 
 template <typename T>
-template <typename SwapFn>
+template <typename Storage, typename SwapFn>
 void ViewSlot<T>::settleWith(const T* values, std::size_t count, bool keep, SwapFn&& swapStorage)
 {
     if (!mPending) return;
@@ -77,7 +77,7 @@ void ViewSlot<T>::settleWith(const T* values, std::size_t count, bool keep, Swap
         py::object holder;
         ViewAnchor* a = anchor(holder);
         if (!a) return; // every view died meanwhile
-        auto old = std::static_pointer_cast<std::vector<T>>(a->detached);
+        auto old = std::static_pointer_cast<Storage>(a->detached);
         if (keep && old && old->size() == count) {
             std::copy(values, values + count, old->begin());
             swapStorage(*old); // the views' buffer is the object's again

@@ -153,6 +153,18 @@ def test_resynthesize_keeps_point_views_attached(short_cut):
     np.testing.assert_allclose(pts, before * 1.5, rtol=1e-5, atol=1e-4)
 
 
+def test_strands_revision_follows_changes(short_cut):
+    strands = short_cut.grow(count=50, seed=3)
+    first = strands.revision
+    strands.resynthesize(short_cut)
+    assert strands.revision != first
+    second = strands.revision
+    strands.points[0, 0] += 1.0  # a write through a view: the caller tags it
+    assert strands.revision == second
+    strands.tag_changed()
+    assert strands.revision not in (first, second)
+
+
 def test_strands_from_arrays_round_trip(tmp_path):
     pts = np.random.default_rng(1).normal(size=(10, 3)).astype(np.float32)
     strands = hairmesh.Strands.from_arrays(pts, [0, 4, 10], widths=np.linspace(0.1, 0.2, 10))

@@ -6,6 +6,7 @@
 // [offsets[i], offsets[i+1]); attributes are parallel arrays.
 #pragma once
 
+#include <hairmesh/buffer.hpp>
 #include <hairmesh/common.hpp>
 #include <hairmesh/geometry.hpp>
 
@@ -42,24 +43,47 @@ struct GrowOptions {
     ProgressFn progress;
 };
 
+// The arrays are Buffers (buffer.hpp): refilled in place, they keep their memory, so pointers
+// and numpy views on them stay valid while the sizes do not grow; they may wrap caller-owned
+// memory. The embedding weights stay double: float weights would move strand points
+// (docs/strands.md says why).
 struct HAIRMESH_API Strands {
-    std::vector<int64_t> offsets{0};   // strandCount + 1
-    std::vector<float> points;         // 3 per point: x, y, z
-    std::vector<float> widths;         // 1 per point (diameter)
-    std::vector<int32_t> bundleIds;    // 1 per strand: the root face / bundle it grows from
-    std::vector<int32_t> groupIds;     // 1 per strand (0 unless hair groups are used)
+    Strands();
+
+    Buffer<int64_t> offsets{0};   // strandCount + 1
+    Buffer<float> points;         // 3 per point: x, y, z
+    Buffer<float> widths;         // 1 per point (diameter)
+    Buffer<int32_t> bundleIds;    // 1 per strand: the root face / bundle it grows from
+    Buffer<int32_t> groupIds;     // 1 per strand (0 unless hair groups are used)
 
     // Embedding: what re-synthesis needs. Weights of strand i are
     // [weightOffsets[i], weightOffsets[i+1]) (arity of its bundle).
-    std::vector<int64_t> weightOffsets{0};
-    std::vector<double> weights;
-    std::vector<double> rootPoints;    // 3 per strand, on the root face
+    Buffer<int64_t> weightOffsets{0};
+    Buffer<double> weights;
+    Buffer<double> rootPoints;    // 3 per strand, on the root face
+
+    // Level of detail: empty, or a permutation of [0, strandCount) listing the strands from the
+    // most to the least important (draw the first k for a k-strand preview). The arrays above
+    // stay in bundle order. Operations that keep the strands keep it; those that make new
+    // strands (grow, readHair, populateWisps, ...) leave it empty.
+    Buffer<int32_t> lodOrder;
+
     SynthesisOptions synthesis;
     uint64_t topologyHash = 0;          // of the mesh the embedding belongs to
 
     std::size_t strandCount() const { return offsets.empty() ? 0 : offsets.size() - 1; }
     std::size_t pointCount() const { return points.size() / 3; }
     bool hasEmbedding() const { return weightOffsets.size() == offsets.size() && !bundleIds.empty(); }
+
+    // Changes to the strands, for caches (simulation, rendering, volumes): every library
+    // operation that changes them gives them a new revision; values are unique in the process
+    // (shared with HairMesh's revisions) and a copy keeps its original's until it changes.
+    uint64_t revision() const { return mRevision; }
+    // Call after writing through the arrays (the way Blender's CurvesGeometry tags changes).
+    void tagChanged();
+
+private:
+    uint64_t mRevision;
 };
 
 // Sample roots and trace strands. Deterministic for a seed whatever the thread count.
