@@ -452,6 +452,11 @@ class Strands:
     def topology_hash(self) -> int:
         """topology_hash() of the mesh the embedding belongs to."""
     @property
+    def revision(self) -> int:
+        """Replaced by every change the library makes (unique in the process), for caches."""
+    def tag_changed(self) -> None:
+        """A new revision, after writes through the views."""
+    @property
     def points(self) -> npt.NDArray[np.float32]:
         """(P, 3) float32 view, writable."""
     @property
