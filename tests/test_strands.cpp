@@ -384,3 +384,39 @@ TEST_CASE("strands: re-synthesis keeps the memory of wrapped arrays and the LOD 
     CHECK(more.points == s.points);
     CHECK(more.hasEmbedding());
 }
+
+TEST_CASE("strands: re-synthesis frame after frame keeps the arrays' memory", "[strands]")
+{
+    HairMesh m = shortCut();
+    GrowOptions o;
+    o.count = 400;
+    o.seed = 6;
+    Strands s = grow(m, o);
+    const float* points = s.points.data();
+    const float* widths = s.widths.data();
+    const int64_t* offsets = s.offsets.data();
+    for (int frame = 1; frame <= 3; ++frame) {
+        for (std::size_t v = 0; v < m.vertexCount(); ++v)
+            if (m.vertexLayers()[v] > 0) m.positions()[v] += Vec3(0.01 * frame, 0.0, 0.0);
+        resynthesize(s, m);
+        CHECK(s.points.data() == points);
+        CHECK(s.widths.data() == widths);
+        CHECK(s.offsets.data() == offsets);
+        CHECK(s.points == grow(m, o).points);
+    }
+    // With a progress callback (cancellable) the same values, in new arrays.
+    Strands c = s;
+    for (std::size_t v = 0; v < m.vertexCount(); ++v)
+        if (m.vertexLayers()[v] > 0) m.positions()[v] += Vec3(0.0, 0.0, 0.02);
+    resynthesize(s, m);
+    resynthesize(c, m, [](double) { return true; });
+    CHECK(c.points == s.points);
+    CHECK(c.offsets == s.offsets);
+    CHECK(c.widths == s.widths);
+    // A cancel leaves them as they were.
+    Strands before = c;
+    m.positions()[m.vertexCount() - 1] += Vec3(0.0, 0.1, 0.0);
+    CHECK_THROWS_AS(resynthesize(c, m, [](double) { return false; }), Error);
+    CHECK(c.points == before.points);
+    CHECK(c.revision() == before.revision());
+}

@@ -8,8 +8,10 @@
 namespace hairmesh {
 namespace internal {
 
-// Fill offsets, points and widths of s from its embedding (bundleIds, weights) and the mesh.
-// Runs in parallel; reports progress and throws Error(Cancelled) when it returns false.
+// Fill offsets, points and widths of s from its embedding (bundleIds, weights) and the mesh,
+// in the arrays' own memory when it is large enough. Runs in parallel; reports progress and
+// throws Error(Cancelled) when it returns false. Every allocation comes before the first write,
+// so a failure to allocate (or caller-owned arrays that are too small) leaves s unchanged.
 void synthesize(Strands& s, const MeshData& m, const ProgressFn& progress);
 
 // Run body(begin, end) over [0, n) in parallel chunks, calling progress between waves from the

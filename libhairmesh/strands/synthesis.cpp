@@ -72,16 +72,15 @@ void synthesize(Strands& st, const MeshData& m, const ProgressFn& progress)
     const bool fixedCount = opt.pointsPerStrand > 0;
     const int32_t sps = std::max(1, opt.samplesPerSegment);
 
-    // Offsets: the point count of a strand depends only on its bundle's tip.
-    st.offsets.assign(N + 1, 0);
+    // Offsets: the point count of a strand depends only on its bundle's tip. They go into st
+    // only once every allocation below has succeeded, so a failure leaves st as it was.
+    Buffer<int64_t> offsets(N + 1, 0);
     for (std::size_t i = 0; i < N; ++i) {
         int32_t n = m.tip[st.bundleIds[i]];
         int64_t c = fixedCount ? opt.pointsPerStrand : int64_t(n) * sps + 1;
-        st.offsets[i + 1] = st.offsets[i] + c;
+        offsets[i + 1] = offsets[i] + c;
     }
-    const std::size_t P = std::size_t(st.offsets[N]);
-    st.points.resize(3 * P);
-    st.widths.resize(P);
+    const std::size_t P = std::size_t(offsets[N]);
 
     // Hermite basis of the samples inside a span: the same for every strand.
     std::vector<float> basis(4 * std::size_t(sps));
@@ -128,6 +127,15 @@ void synthesize(Strands& st, const MeshData& m, const ProgressFn& progress)
             }
         }
     }
+
+    // The last step that may throw (memory, or caller-owned arrays that are too small); the
+    // arrays keep their memory when it is large enough (re-synthesis frame after frame).
+    st.offsets.reserve(N + 1);
+    st.points.reserve(3 * P);
+    st.widths.reserve(P);
+    st.offsets.assign(offsets.begin(), offsets.end());
+    st.points.resize(3 * P);
+    st.widths.resize(P);
 
     const float w0 = opt.rootWidth, w1 = opt.tipWidth;
     parallelChunks(N, 1024, progress, 0.0, 1.0, [&](std::size_t begin, std::size_t end) {
@@ -216,8 +224,8 @@ static void checkSynthesis(const SynthesisOptions& o)
     if (s < 0 || s > 2) throw Error(ErrorCode::InvalidArgument, "unknown spline type " + std::to_string(s));
 }
 
-// Re-synthesis fills new arrays and then takes them; a wrapped array (caller-owned memory)
-// gets the values copied in instead, so it stays the caller's.
+// Cancellable re-synthesis fills new arrays and then takes them; a wrapped array (caller-owned
+// memory) gets the values copied in instead, so it stays the caller's.
 template <typename T> static void fitsWrapped(const Buffer<T>& to, const Buffer<T>& from)
 {
     if (!to.ownsMemory() && from.size() > to.capacity())
@@ -245,6 +253,15 @@ void resynthesize(Strands& strands, const HairMesh& mesh, const ProgressFn& prog
     for (const Vec3& p : m.positions)
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
             throw Error(ErrorCode::InvalidArgument, "resynthesize: the mesh has non-finite vertex positions");
+    if (!progress) {
+        // Nothing can interrupt synthesis without a progress callback (every check is done and
+        // it allocates before it writes), so it fills the strands' own arrays: their memory
+        // stays put frame after frame.
+        internal::synthesize(strands, m, {});
+        strands.tagChanged();
+        return;
+    }
+    // With one, into new arrays taken at the end, so a cancel leaves the strands as they were.
     Strands next;
     next.bundleIds.swap(strands.bundleIds);
     next.weightOffsets.swap(strands.weightOffsets);

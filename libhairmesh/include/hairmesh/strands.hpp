@@ -91,7 +91,10 @@ private:
 HAIRMESH_API Strands grow(const HairMesh& mesh, const GrowOptions& options);
 
 // Re-trace the strands from their embedding after vertex positions changed (same topology):
-// no root is resampled. Throws Error(InvalidArgument) when the topology differs.
+// no root is resampled. Throws Error(InvalidArgument) when the topology differs. Without a
+// progress callback the arrays are refilled in their own memory (pointers stay valid when the
+// layout is unchanged); with one, new arrays are filled so a cancel changes nothing. Arrays
+// that wrap caller-owned memory are always filled in place (InvalidArgument when too small).
 HAIRMESH_API void resynthesize(Strands& strands, const HairMesh& mesh, const ProgressFn& progress = {});
 
 // The points of one strand on the layers of its bundle (sum of w_i V_i^k), tip + 1 of them.
