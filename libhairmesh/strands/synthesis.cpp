@@ -130,10 +130,13 @@ void synthesize(Strands& st, const MeshData& m, const ProgressFn& progress)
 
     // The last step that may throw (memory, or caller-owned arrays that are too small); the
     // arrays keep their memory when it is large enough (re-synthesis frame after frame).
-    st.offsets.reserve(N + 1);
+    if (!st.offsets.ownsMemory()) st.offsets.reserve(N + 1);
     st.points.reserve(3 * P);
     st.widths.reserve(P);
-    st.offsets.assign(offsets.begin(), offsets.end());
+    if (st.offsets.capacity() >= N + 1)
+        st.offsets.assign(offsets.begin(), offsets.end());
+    else
+        st.offsets.swap(offsets);  // new strands (grow): no second copy
     st.points.resize(3 * P);
     st.widths.resize(P);
 
