@@ -371,6 +371,15 @@ TEST_CASE("strands: re-synthesis keeps the memory of wrapped arrays and the LOD 
     CHECK(s.points == grow(m, o).points);
     CHECK(s.lodOrder.size() == s.strandCount());
     CHECK(s.lodOrder[0] == int32_t(s.strandCount()) - 1);
+    // A style that fills new arrays (cancellable) copies them into the caller's memory too.
+    Style st;
+    st.operations.push_back(makeStyleOp(StyleOpType::Noise));
+    Strands owned = s;
+    applyStyle(owned, m, st);
+    applyStyle(s, m, st, [](double) { return true; });
+    CHECK(s.points.data() == host.data());
+    CHECK(s.points == owned.points);
+    CHECK(s.lodOrder.size() == s.strandCount());
     // More points than the caller's memory holds: refused, the strands as they were.
     Strands more = s;
     more.synthesis.samplesPerSegment = 8;
@@ -382,6 +391,10 @@ TEST_CASE("strands: re-synthesis keeps the memory of wrapped arrays and the LOD 
     CHECK(more.revision() == revision);
     CHECK(more.offsets == s.offsets);
     CHECK(more.points == s.points);
+    CHECK(more.hasEmbedding());
+    CHECK_THROWS_AS(resynthesize(more, m, [](double) { return true; }), Error);
+    CHECK(more.points == s.points);
+    CHECK(more.offsets == s.offsets);
     CHECK(more.hasEmbedding());
 }
 

@@ -228,7 +228,7 @@ static void checkSynthesis(const SynthesisOptions& o)
 }
 
 // Cancellable re-synthesis fills new arrays and then takes them; a wrapped array (caller-owned
-// memory) gets the values copied in instead, so it stays the caller's.
+// memory) gets the values copied in instead (Buffer's move), so it stays the caller's.
 template <typename T> static void fitsWrapped(const Buffer<T>& to, const Buffer<T>& from)
 {
     if (!to.ownsMemory() && from.size() > to.capacity())
@@ -236,13 +236,6 @@ template <typename T> static void fitsWrapped(const Buffer<T>& to, const Buffer<
                     "resynthesize: " + std::to_string(from.size()) +
                         " values do not fit the capacity of " + std::to_string(to.capacity()) +
                         " of the caller's memory a strands array wraps");
-}
-template <typename T> static void takeValues(Buffer<T>& to, Buffer<T>& from)
-{
-    if (to.ownsMemory())
-        to.swap(from);
-    else
-        to.assign(from.begin(), from.end());
 }
 
 void resynthesize(Strands& strands, const HairMesh& mesh, const ProgressFn& progress)
@@ -286,9 +279,9 @@ void resynthesize(Strands& strands, const HairMesh& mesh, const ProgressFn& prog
         throw;
     }
     giveBack();
-    takeValues(strands.offsets, next.offsets);
-    takeValues(strands.points, next.points);
-    takeValues(strands.widths, next.widths);
+    strands.offsets = std::move(next.offsets);  // a move copies into wrapped memory
+    strands.points = std::move(next.points);
+    strands.widths = std::move(next.widths);
     strands.tagChanged();
 }
 

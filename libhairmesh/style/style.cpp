@@ -719,8 +719,8 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
         cut = counts[i] != st.offsets[i + 1] - st.offsets[i];
     if (!cut) {
         if (!inPlace) {
-            st.points.swap(outPoints);
-            st.widths.swap(outWidths);
+            st.points = std::move(outPoints);  // copied in when the arrays wrap caller memory
+            st.widths = std::move(outWidths);
         }
         return;
     }
@@ -741,7 +741,7 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
         }
         st.points.resize(3 * std::size_t(offsets[N]));
         st.widths.resize(std::size_t(offsets[N]));
-        st.offsets.swap(offsets);
+        st.offsets = std::move(offsets);
         return;
     }
     Buffer<float> points, widths;
@@ -754,9 +754,9 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
             std::copy(outW + so, outW + so + counts[i], widths.data() + d);
         }
     });
-    st.offsets.swap(offsets);
-    st.points.swap(points);
-    st.widths.swap(widths);
+    st.offsets = std::move(offsets);
+    st.points = std::move(points);
+    st.widths = std::move(widths);
     if (progress) progress(1.0);  // done: a cancel this late changes nothing
 }
 
