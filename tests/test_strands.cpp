@@ -21,6 +21,22 @@ namespace {
 HairMesh shortCut() { return loadMesh(std::string(HAIRMESH_TEST_DATA) + "/short_cut.hmesh"); }
 HairMesh ponytail() { return loadMesh(std::string(HAIRMESH_TEST_DATA) + "/ponytail.hmesh"); }
 
+GrowOptions countAndSeed(int64_t count, uint64_t seed)
+{
+    GrowOptions o;
+    o.count = count;
+    o.seed = seed;
+    return o;
+}
+
+// Move every vertex above the root layer by d (the roots stay, the strands move).
+void moveAboveRoots(HairMesh& m, const Vec3& d)
+{
+    Span<Vec3> p = m.positions();
+    for (std::size_t v = 0; v < m.vertexCount(); ++v)
+        if (m.vertexLayers()[v] > 0) p[v] += d;
+}
+
 Vec3 point(const Strands& s, int64_t p) { return Vec3(s.points[3 * p], s.points[3 * p + 1], s.points[3 * p + 2]); }
 
 bool inside2(const std::vector<Vec2>& p, Vec2 x, double eps)
@@ -309,9 +325,7 @@ TEST_CASE("strands: bad options, cancellation", "[strands][errors]")
 TEST_CASE("strands: every operation that changes them gives a new revision; copies keep it", "[strands][revision]")
 {
     HairMesh m = shortCut();
-    GrowOptions o;
-    o.count = 500;
-    o.seed = 8;
+    GrowOptions o = countAndSeed(500, 8);
     Strands a = grow(m, o);
     Strands b = grow(m, o);
     CHECK(a.points == b.points);
@@ -354,17 +368,14 @@ TEST_CASE("strands: every operation that changes them gives a new revision; copi
 TEST_CASE("strands: re-synthesis keeps the memory of wrapped arrays and the LOD order", "[strands]")
 {
     HairMesh m = shortCut();
-    GrowOptions o;
-    o.count = 200;
-    o.seed = 2;
+    GrowOptions o = countAndSeed(200, 2);
     Strands s = grow(m, o);
     CHECK(s.lodOrder.empty());
     for (int32_t i = int32_t(s.strandCount()); i-- > 0;) s.lodOrder.push_back(i);
     // The caller owns the points' memory (a host application's array).
     std::vector<float> host(s.points.begin(), s.points.end());
     s.points.wrap(host.data(), host.size(), host.size());
-    for (std::size_t v = 0; v < m.vertexCount(); ++v)
-        if (m.vertexLayers()[v] > 0) m.positions()[v] += Vec3(0.0, 0.25, 0.0);
+    moveAboveRoots(m, Vec3(0.0, 0.25, 0.0));
     resynthesize(s, m);
     CHECK(!s.points.ownsMemory());
     CHECK(s.points.data() == host.data());
@@ -401,16 +412,13 @@ TEST_CASE("strands: re-synthesis keeps the memory of wrapped arrays and the LOD 
 TEST_CASE("strands: re-synthesis frame after frame keeps the arrays' memory", "[strands]")
 {
     HairMesh m = shortCut();
-    GrowOptions o;
-    o.count = 400;
-    o.seed = 6;
+    GrowOptions o = countAndSeed(400, 6);
     Strands s = grow(m, o);
     const float* points = s.points.data();
     const float* widths = s.widths.data();
     const int64_t* offsets = s.offsets.data();
     for (int frame = 1; frame <= 3; ++frame) {
-        for (std::size_t v = 0; v < m.vertexCount(); ++v)
-            if (m.vertexLayers()[v] > 0) m.positions()[v] += Vec3(0.01 * frame, 0.0, 0.0);
+        moveAboveRoots(m, Vec3(0.01 * frame, 0.0, 0.0));
         resynthesize(s, m);
         CHECK(s.points.data() == points);
         CHECK(s.widths.data() == widths);
@@ -419,8 +427,7 @@ TEST_CASE("strands: re-synthesis frame after frame keeps the arrays' memory", "[
     }
     // With a progress callback (cancellable) the same values, in new arrays.
     Strands c = s;
-    for (std::size_t v = 0; v < m.vertexCount(); ++v)
-        if (m.vertexLayers()[v] > 0) m.positions()[v] += Vec3(0.0, 0.0, 0.02);
+    moveAboveRoots(m, Vec3(0.0, 0.0, 0.02));
     resynthesize(s, m);
     resynthesize(c, m, [](double) { return true; });
     CHECK(c.points == s.points);
