@@ -5,10 +5,12 @@
 #include <hairmesh/io.hpp>
 #include <hairmesh/mesh.hpp>
 #include <hairmesh/strands.hpp>
+#include <hairmesh/style.hpp>
 #include <hairmesh/threads.hpp>
 
 #include <glm/geometric.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -18,6 +20,22 @@ namespace {
 
 HairMesh shortCut() { return loadMesh(std::string(HAIRMESH_TEST_DATA) + "/short_cut.hmesh"); }
 HairMesh ponytail() { return loadMesh(std::string(HAIRMESH_TEST_DATA) + "/ponytail.hmesh"); }
+
+GrowOptions countAndSeed(int64_t count, uint64_t seed)
+{
+    GrowOptions o;
+    o.count = count;
+    o.seed = seed;
+    return o;
+}
+
+// Move every vertex above the root layer by d (the roots stay, the strands move).
+void moveAboveRoots(HairMesh& m, const Vec3& d)
+{
+    Span<Vec3> p = m.positions();
+    for (std::size_t v = 0; v < m.vertexCount(); ++v)
+        if (m.vertexLayers()[v] > 0) p[v] += d;
+}
 
 Vec3 point(const Strands& s, int64_t p) { return Vec3(s.points[3 * p], s.points[3 * p + 1], s.points[3 * p + 2]); }
 
@@ -302,4 +320,123 @@ TEST_CASE("strands: bad options, cancellation", "[strands][errors]")
     CHECK_THROWS_WITH(grow(m, g), Catch::Contains("non-finite"));
     Strands fromFile;
     CHECK_THROWS_WITH(resynthesize(fromFile, m), Catch::Contains("no embedding"));
+}
+
+TEST_CASE("strands: every operation that changes them gives a new revision; copies keep it", "[strands][revision]")
+{
+    HairMesh m = shortCut();
+    GrowOptions o = countAndSeed(500, 8);
+    Strands a = grow(m, o);
+    Strands b = grow(m, o);
+    CHECK(a.points == b.points);
+    CHECK(a.revision() != b.revision());  // unique in the process, not a hash of the values
+    CHECK(a.revision() != Strands().revision());
+    Strands copy = a;
+    CHECK(copy.revision() == a.revision());
+    std::vector<uint64_t> seen{a.revision(), b.revision()};
+    auto isNew = [&](uint64_t r) {
+        const bool fresh = std::find(seen.begin(), seen.end(), r) == seen.end();
+        seen.push_back(r);
+        return fresh;
+    };
+
+    resynthesize(a, m);
+    CHECK(isNew(a.revision()));
+    a.tagChanged();
+    CHECK(isNew(a.revision()));
+    Style st;
+    st.operations.push_back(makeStyleOp(StyleOpType::Noise));
+    applyStyle(a, m, st);
+    CHECK(isNew(a.revision()));
+    applyStyle(a, m, st, [](double) { return true; });  // the path that swaps new arrays in
+    CHECK(isNew(a.revision()));
+    applyGroupStyles(a, m, {HairGroup{0, GrowOptions{}, st}});
+    CHECK(isNew(a.revision()));
+    CHECK(isNew(growStyled(m, o, st).revision()));
+    writeHair(a, std::string(HAIRMESH_TEST_TMP) + "/revision.hair");
+    CHECK(isNew(readHair(std::string(HAIRMESH_TEST_TMP) + "/revision.hair").revision()));
+    CHECK(copy.revision() == seen[0]);  // the copy did not change
+
+    // A refused operation changes nothing, the revision included.
+    const uint64_t before = a.revision();
+    HairMesh other = m;
+    other.extrudeAll();
+    CHECK_THROWS(resynthesize(a, other));
+    CHECK(a.revision() == before);
+}
+
+TEST_CASE("strands: re-synthesis keeps the memory of wrapped arrays and the LOD order", "[strands]")
+{
+    HairMesh m = shortCut();
+    GrowOptions o = countAndSeed(200, 2);
+    Strands s = grow(m, o);
+    CHECK(s.lodOrder.empty());
+    for (int32_t i = int32_t(s.strandCount()); i-- > 0;) s.lodOrder.push_back(i);
+    // The caller owns the points' memory (a host application's array).
+    std::vector<float> host(s.points.begin(), s.points.end());
+    s.points.wrap(host.data(), host.size(), host.size());
+    moveAboveRoots(m, Vec3(0.0, 0.25, 0.0));
+    resynthesize(s, m);
+    CHECK(!s.points.ownsMemory());
+    CHECK(s.points.data() == host.data());
+    CHECK(s.points == grow(m, o).points);
+    CHECK(s.lodOrder.size() == s.strandCount());
+    CHECK(s.lodOrder[0] == int32_t(s.strandCount()) - 1);
+    // A style that fills new arrays (cancellable) copies them into the caller's memory too.
+    Style st;
+    st.operations.push_back(makeStyleOp(StyleOpType::Noise));
+    Strands owned = s;
+    applyStyle(owned, m, st);
+    applyStyle(s, m, st, [](double) { return true; });
+    CHECK(s.points.data() == host.data());
+    CHECK(s.points == owned.points);
+    CHECK(s.lodOrder.size() == s.strandCount());
+    // More points than the caller's memory holds: refused, the strands as they were.
+    Strands more = s;
+    more.synthesis.samplesPerSegment = 8;
+    more.points.wrap(host.data(), host.size(), host.size());
+    const uint64_t revision = more.revision();
+    CHECK_THROWS_MATCHES(resynthesize(more, m), Error, Catch::Predicate<Error>([](const Error& e) {
+                             return e.code() == ErrorCode::InvalidArgument;
+                         }));
+    CHECK(more.revision() == revision);
+    CHECK(more.offsets == s.offsets);
+    CHECK(more.points == s.points);
+    CHECK(more.hasEmbedding());
+    CHECK_THROWS_AS(resynthesize(more, m, [](double) { return true; }), Error);
+    CHECK(more.points == s.points);
+    CHECK(more.offsets == s.offsets);
+    CHECK(more.hasEmbedding());
+}
+
+TEST_CASE("strands: re-synthesis frame after frame keeps the arrays' memory", "[strands]")
+{
+    HairMesh m = shortCut();
+    GrowOptions o = countAndSeed(400, 6);
+    Strands s = grow(m, o);
+    const float* points = s.points.data();
+    const float* widths = s.widths.data();
+    const int64_t* offsets = s.offsets.data();
+    for (int frame = 1; frame <= 3; ++frame) {
+        moveAboveRoots(m, Vec3(0.01 * frame, 0.0, 0.0));
+        resynthesize(s, m);
+        CHECK(s.points.data() == points);
+        CHECK(s.widths.data() == widths);
+        CHECK(s.offsets.data() == offsets);
+        CHECK(s.points == grow(m, o).points);
+    }
+    // With a progress callback (cancellable) the same values, in new arrays.
+    Strands c = s;
+    moveAboveRoots(m, Vec3(0.0, 0.0, 0.02));
+    resynthesize(s, m);
+    resynthesize(c, m, [](double) { return true; });
+    CHECK(c.points == s.points);
+    CHECK(c.offsets == s.offsets);
+    CHECK(c.widths == s.widths);
+    // A cancel leaves them as they were.
+    Strands before = c;
+    m.positions()[m.vertexCount() - 1] += Vec3(0.0, 0.1, 0.0);
+    CHECK_THROWS_AS(resynthesize(c, m, [](double) { return false; }), Error);
+    CHECK(c.points == before.points);
+    CHECK(c.revision() == before.revision());
 }

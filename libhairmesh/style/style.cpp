@@ -448,7 +448,7 @@ void packCutStrands(Strands& st, const std::vector<int64_t>& counts,
                     const float* outP, const float* outW)
 {
     const std::size_t N = st.strandCount();
-    std::vector<int64_t> offsets(N + 1, 0);
+    Buffer<int64_t> offsets(N + 1, 0);
     for (std::size_t i = 0; i < N; ++i) offsets[i + 1] = offsets[i] + counts[i];
     if (inPlace) {
         // Slide the packed chunks down in order: each lands before the next one's data.
@@ -465,11 +465,12 @@ void packCutStrands(Strands& st, const std::vector<int64_t>& counts,
         }
         st.points.resize(3 * std::size_t(offsets[N]));
         st.widths.resize(std::size_t(offsets[N]));
-        st.offsets.swap(offsets);
+        st.offsets = std::move(offsets);
         return;
     }
-    std::vector<float> points(3 * std::size_t(offsets[N]));
-    std::vector<float> widths(static_cast<std::size_t>(offsets[N]));
+    Buffer<float> points, widths;
+    points.resize(3 * std::size_t(offsets[N]));
+    widths.resize(static_cast<std::size_t>(offsets[N]));
     internal::parallelChunks(N, 4096, {}, 0.0, 0.0, [&](std::size_t b0, std::size_t e0) {
         for (std::size_t i = b0; i < e0; ++i) {
             const int64_t so = st.offsets[i], d = offsets[i];
@@ -477,9 +478,9 @@ void packCutStrands(Strands& st, const std::vector<int64_t>& counts,
             std::copy(outW + so, outW + so + counts[i], widths.data() + d);
         }
     });
-    st.offsets.swap(offsets);
-    st.points.swap(points);
-    st.widths.swap(widths);
+    st.offsets = std::move(offsets);  // copied in when the arrays wrap caller memory
+    st.points = std::move(points);
+    st.widths = std::move(widths);
 }
 
 }  // namespace
@@ -505,7 +506,7 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
     // so it styles in place; with one, into new arrays swapped in at the end, so a cancel
     // leaves the strands as they were.
     const bool inPlace = !progress;
-    std::vector<float> outPoints, outWidths;
+    Buffer<float> outPoints, outWidths;
     if (!inPlace) {
         outPoints.resize(st.points.size());
         outWidths.resize(st.widths.size());
@@ -530,8 +531,8 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
         cut = counts[i] != st.offsets[i + 1] - st.offsets[i];
     if (!cut) {
         if (!inPlace) {
-            st.points.swap(outPoints);
-            st.widths.swap(outWidths);
+            st.points = std::move(outPoints);  // copied in when the arrays wrap caller memory
+            st.widths = std::move(outWidths);
         }
         return;
     }
@@ -545,6 +546,7 @@ void applyStyle(Strands& strands, const HairMesh& mesh, const Style& style,
                 const ProgressFn& progress)
 {
     internal::applyStyleImpl(strands, mesh, style, -1, progress);
+    strands.tagChanged();
 }
 
 Strands growStyled(const HairMesh& mesh, const GrowOptions& options, const Style& style)
@@ -601,6 +603,7 @@ void applyGroupStyles(Strands& strands, const HairMesh& mesh, const std::vector<
         internal::applyStyleImpl(work, mesh, groups[k].style, groups[k].id, sub);
     }
     strands = std::move(work);
+    strands.tagChanged();
 }
 
 Strands growGroups(const HairMesh& mesh, const std::vector<HairGroup>& groups,

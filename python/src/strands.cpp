@@ -49,7 +49,7 @@ std::string describe(const Strands& s)
 }
 
 template <typename T>
-py::array vectorView(py::handle self, ViewSlot<T>& slot, std::vector<T>& v, int columns,
+py::array vectorView(py::handle self, ViewSlot<T>& slot, Buffer<T>& v, int columns,
                      bool writable)
 {
     std::vector<py::ssize_t> shape;
@@ -165,7 +165,14 @@ void defineSummary(StrandsClass& cls)
         .def_property_readonly(
             "samples_per_segment",
             [](PyStrands& s) { return s.strands.synthesis.samplesPerSegment; },
-            "Points per layer span used when tracing.");
+            "Points per layer span used when tracing.")
+        .def_property_readonly(
+            "revision", [](PyStrands& s) { return s.strands.revision(); },
+            "A number every change to the strands by the library replaces with a new one "
+            "(unique in the process), for caches; call tag_changed() after writing to a view.")
+        .def(
+            "tag_changed", [](PyStrands& s) { s.strands.tagChanged(); },
+            "Give the strands a new revision (after writes through the numpy views).");
 }
 
 // The zero-copy numpy views of every array, and of one strand.
