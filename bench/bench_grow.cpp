@@ -38,7 +38,8 @@ static HairMesh makeMesh()
 }
 
 // The same arrays grow() fills, written with constants by a parallel loop: the floor.
-static std::size_t plainWrite(std::size_t N, std::size_t perStrand, int arity, double* secondPassMs = nullptr)
+static std::size_t plainWrite(std::size_t N, std::size_t perStrand, int arity,
+                              double* secondPassMs = nullptr)
 {
     const std::size_t P = N * perStrand;
     std::vector<int64_t> offsets(N + 1);
@@ -47,21 +48,25 @@ static std::size_t plainWrite(std::size_t N, std::size_t perStrand, int arity, d
     std::vector<int64_t> woff(N + 1);
     std::vector<double> weights(N * arity), roots(3 * N);
     auto pass = [&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, N, 1024), [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t i = r.begin(); i < r.end(); ++i) {
-            offsets[i + 1] = int64_t((i + 1) * perStrand);
-            woff[i + 1] = int64_t((i + 1) * arity);
-            bundle[i] = group[i] = int32_t(i);
-            for (int a = 0; a < arity; ++a) weights[i * arity + a] = 0.25;
-            roots[3 * i] = roots[3 * i + 1] = roots[3 * i + 2] = 1.0;
-            float* p = points.data() + 3 * i * perStrand;
-            float* w = widths.data() + i * perStrand;
-            for (std::size_t q = 0; q < perStrand; ++q) {
-                p[3 * q] = float(q); p[3 * q + 1] = 1.0f; p[3 * q + 2] = 2.0f;
-                w[q] = 0.5f;
-            }
-        }
-    });
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, N, 1024),
+                          [&](const tbb::blocked_range<std::size_t>& r) {
+                              for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                                  offsets[i + 1] = int64_t((i + 1) * perStrand);
+                                  woff[i + 1] = int64_t((i + 1) * arity);
+                                  bundle[i] = group[i] = int32_t(i);
+                                  for (int a = 0; a < arity; ++a)
+                                      weights[i * arity + a] = 0.25;
+                                  roots[3 * i] = roots[3 * i + 1] = roots[3 * i + 2] = 1.0;
+                                  float* p = points.data() + 3 * i * perStrand;
+                                  float* w = widths.data() + i * perStrand;
+                                  for (std::size_t q = 0; q < perStrand; ++q) {
+                                      p[3 * q] = float(q);
+                                      p[3 * q + 1] = 1.0f;
+                                      p[3 * q + 2] = 2.0f;
+                                      w[q] = 0.5f;
+                                  }
+                              }
+                          });
     };
     pass();
     if (secondPassMs) {  // the same write again, into memory that is already mapped
@@ -100,9 +105,11 @@ int main()
 {
     HairMesh mesh = makeMesh();
     const int reps = 5;
-    std::printf("mesh: %zu bundles, %d layers, %zu vertices; 32 points a strand; %d threads; median of %d\n\n",
+    std::printf("mesh: %zu bundles, %d layers, %zu vertices; 32 points a strand; %d threads; "
+                "median of %d\n\n",
                 mesh.bundleCount(), mesh.layerCount(), mesh.vertexCount(), maxThreads(), reps);
-    std::printf("| strands | grow (ms) | strands/s | grow peak RSS (MiB) | plain write (ms) | write peak RSS (MiB) | grow / write | write into mapped memory (ms) |\n");
+    std::printf("| strands | grow (ms) | strands/s | grow peak RSS (MiB) | plain write (ms) | "
+                "write peak RSS (MiB) | grow / write | write into mapped memory (ms) |\n");
     std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (std::size_t N : {std::size_t(10000), std::size_t(100000), std::size_t(1000000)}) {
         std::vector<double> g, w, h;
@@ -144,8 +151,8 @@ int main()
         std::sort(w.begin(), w.end());
         std::sort(h.begin(), h.end());
         double gm = g[reps / 2], wm = w[reps / 2], hm = h[reps / 2];
-        std::printf("| %zu | %.1f | %.3g | %.0f | %.1f | %.0f | %.2fx | %.1f |\n", N, gm, double(N) / (gm / 1000.0), gk / 1024.0,
-                    wm, wk / 1024.0, gm / wm, hm);
+        std::printf("| %zu | %.1f | %.3g | %.0f | %.1f | %.0f | %.2fx | %.1f |\n", N, gm,
+                    double(N) / (gm / 1000.0), gk / 1024.0, wm, wk / 1024.0, gm / wm, hm);
     }
     return 0;
 }

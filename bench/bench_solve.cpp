@@ -8,9 +8,10 @@
 // q = 101 gives 100,000 free vertices, q = 317 gives 998,560.
 // HAIRMESH_BENCH_SMALL=1 runs only the 100k mesh, HAIRMESH_BENCH_QUICK=1 only the per-iteration
 // figures, HAIRMESH_BENCH_WARM_ONLY=1 only the warm re-solves after an edit
-// (HAIRMESH_BENCH_LAYERS_ONLY=1: only their layers-preconditioner rows). The 1M mesh's runs to tolerance are capped at 300 iterations (a full run takes
-// thousands) and its SimplicialLDLT runs only with HAIRMESH_BENCH_LDLT_1M=1 (its factorisation
-// alone takes far longer than the whole benchmark should).
+// (HAIRMESH_BENCH_LAYERS_ONLY=1: only their layers-preconditioner rows). The 1M mesh's runs to
+// tolerance are capped at 300 iterations (a full run takes thousands) and its SimplicialLDLT runs
+// only with HAIRMESH_BENCH_LDLT_1M=1 (its factorisation alone takes far longer than the whole
+// benchmark should).
 #include <fixtures/grid.hpp>
 #include <hairmesh/hairmesh.hpp>
 #include <hairmesh/solve.hpp>
@@ -46,7 +47,10 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double since(Clock::time_point t0)
+{
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 // CPU time of the calling thread: with one thread (all work runs on the caller) it is immune to
 // the time slicing of a shared machine, though not to its cache and memory traffic.
@@ -108,9 +112,13 @@ double triadBandwidth(std::size_t bytesTotal)
     const std::size_t n = std::max<std::size_t>(1 << 16, bytesTotal / 24);
     std::vector<double> a(n), b(n, 1.0), c(n, 2.0);
     auto run = [&] {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1 << 14), [&](const tbb::blocked_range<std::size_t>& r) {
-            for (std::size_t i = r.begin(); i != r.end(); ++i) a[i] = b[i] + 0.5 * c[i];
-        }, tbb::static_partitioner());
+        tbb::parallel_for(
+            tbb::blocked_range<std::size_t>(0, n, 1 << 14),
+            [&](const tbb::blocked_range<std::size_t>& r) {
+                for (std::size_t i = r.begin(); i != r.end(); ++i)
+                    a[i] = b[i] + 0.5 * c[i];
+            },
+            tbb::static_partitioner());
     };
     run();
     const int reps = std::max<int>(3, int(2e9 / double(24 * n)));
@@ -133,7 +141,8 @@ RowMat eigenMatrix(const InternalSystem& s)
     std::vector<Eigen::Triplet<double>> t;
     t.reserve(s.columns.size());
     for (int i = 0; i < n; ++i)
-        for (int64_t k = s.rowOffsets[i]; k < s.rowOffsets[i + 1]; ++k) t.emplace_back(i, s.columns[k], s.values[k]);
+        for (int64_t k = s.rowOffsets[i]; k < s.rowOffsets[i + 1]; ++k)
+            t.emplace_back(i, s.columns[k], s.values[k]);
     RowMat A(n, n);
     A.setFromTriplets(t.begin(), t.end());
     A.makeCompressed();
@@ -185,8 +194,8 @@ auto withThreads(int threads, F&& f)
 // Warm re-solve after an edit of 1% of the external vertices: a brush (the external vertices
 // nearest one point, moved with a smooth falloff) and a scattered selection, at two tolerances,
 // with the deviation from the converged (1e-12) result of the same edit.
-void warmEdits(const HairMesh& base, const HairMesh& oursSolved, InternalSolver& solver, const SolveOptions& opt,
-               const Flags& flags, int hw)
+void warmEdits(const HairMesh& base, const HairMesh& oursSolved, InternalSolver& solver,
+               const SolveOptions& opt, const Flags& flags, int hw)
 {
     Vec3 lo(1e300), hi(-1e300);
     for (const Vec3& p : base.positions()) lo = glm::min(lo, p), hi = glm::max(hi, p);
@@ -199,9 +208,12 @@ void warmEdits(const HairMesh& base, const HairMesh& oursSolved, InternalSolver&
     for (std::size_t v = 0; v < cls.size(); ++v)
         if (cls[v] == VertexClass::External) ext.push_back(int32_t(v));
     const std::size_t count = std::max<std::size_t>(1, ext.size() / 100);
-    std::printf("\nWarm re-solve after moving %zu of %zu external vertices (moveExternal, system cached), "
-                "%d threads:\n\n", count, ext.size(), hw);
-    std::printf("| edit, preconditioner | threads | tolerance | iterations | time (median) | max deviation from converged / bbox diagonal |\n");
+    std::printf(
+        "\nWarm re-solve after moving %zu of %zu external vertices (moveExternal, system cached), "
+        "%d threads:\n\n",
+        count, ext.size(), hw);
+    std::printf("| edit, preconditioner | threads | tolerance | iterations | time (median) | max "
+                "deviation from converged / bbox diagonal |\n");
     std::printf("|---|---|---|---|---|---|\n");
     for (int mode = 0; mode < 2; ++mode) {
         std::vector<int32_t> ids;
@@ -210,9 +222,10 @@ void warmEdits(const HairMesh& base, const HairMesh& oursSolved, InternalSolver&
         if (mode == 0) {
             const Vec3 c = p[ext[ext.size() / 3]];
             std::vector<int32_t> sorted = ext;
-            std::partial_sort(sorted.begin(), sorted.begin() + std::ptrdiff_t(count), sorted.end(), [&](int32_t a, int32_t b) {
-                return glm::length(p[a] - c) < glm::length(p[b] - c);
-            });
+            std::partial_sort(sorted.begin(), sorted.begin() + std::ptrdiff_t(count), sorted.end(),
+                              [&](int32_t a, int32_t b) {
+                                  return glm::length(p[a] - c) < glm::length(p[b] - c);
+                              });
             ids.assign(sorted.begin(), sorted.begin() + std::ptrdiff_t(count));
             const double r = glm::length(p[ids.back()] - c) + 1e-9;
             for (int32_t v : ids) {
@@ -232,7 +245,8 @@ void warmEdits(const HairMesh& base, const HairMesh& oursSolved, InternalSolver&
         exactOpt.maxIterations = 20000;
         exactOpt.preconditioner = Preconditioner::Layers;
         solver.moveExternal(exact, {ids.data(), ids.size()}, {to.data(), to.size()}, exactOpt);
-        const Preconditioner pcs[] = {Preconditioner::Jacobi, Preconditioner::Strand, Preconditioner::Layers};
+        const Preconditioner pcs[] = {Preconditioner::Jacobi, Preconditioner::Strand,
+                                      Preconditioner::Layers};
         for (Preconditioner pc : pcs)
             for (double t : {1e-8, 1e-4}) {
                 if (pc != Preconditioner::Layers && !flags.warmJacobi) continue;
@@ -250,7 +264,8 @@ void warmEdits(const HairMesh& base, const HairMesh& oursSolved, InternalSolver&
                         return median(fast ? 9 : 3, [&] {
                             m = oursSolved;
                             Stopwatch w;
-                            last = solver.moveExternal(m, {ids.data(), ids.size()}, {to.data(), to.size()}, o);
+                            last = solver.moveExternal(m, {ids.data(), ids.size()},
+                                                       {to.data(), to.size()}, o);
                             return w.seconds();
                         });
                     });
@@ -258,10 +273,14 @@ void warmEdits(const HairMesh& base, const HairMesh& oursSolved, InternalSolver&
                     double dev = 0.0;
                     for (std::size_t v = 0; v < m.vertexCount(); ++v)
                         dev = std::max(dev, glm::length(m.positions()[v] - exact.positions()[v]));
-                    const char* name = pc == Preconditioner::Jacobi ? "Jacobi" : pc == Preconditioner::Strand ? "strand" : "layers";
-                    std::printf("| %s, %s | %s | %.0e | %d | %.2f ms | %.1e |\n", mode == 0 ? "brush, smooth falloff" : "scattered",
-                                name, threads == 1 ? "1 (thread CPU time)" : std::to_string(threads).c_str(), t,
-                                last.state.iterations, secs * 1e3, dev / diag);
+                    const char* name = pc == Preconditioner::Jacobi   ? "Jacobi"
+                                       : pc == Preconditioner::Strand ? "strand"
+                                                                      : "layers";
+                    std::printf("| %s, %s | %s | %.0e | %d | %.2f ms | %.1e |\n",
+                                mode == 0 ? "brush, smooth falloff" : "scattered", name,
+                                threads == 1 ? "1 (thread CPU time)"
+                                             : std::to_string(threads).c_str(),
+                                t, last.state.iterations, secs * 1e3, dev / diag);
                 }
             }
     }
@@ -280,7 +299,8 @@ void runCase(const char* label, int q, const Flags& flags)
         SolveOptions one = opt;
         one.maxIterations = 1;
         SolveResult r = solver.relax(m, one);
-        std::printf("\n#### %s: %zu free, %zu fixed vertices (mesh built in %.2f s, system assembled in %.3f s)\n\n",
+        std::printf("\n#### %s: %zu free, %zu fixed vertices (mesh built in %.2f s, system "
+                    "assembled in %.3f s)\n\n",
                     label, r.freeVertices, r.fixedVertices, buildS, r.assembleSeconds);
     }
     InternalSystem sys = solver.system(base, opt);
@@ -343,9 +363,10 @@ void runCase(const char* label, int q, const Flags& flags)
     const double bytes3 = matBytes + 10 * vec3 + 16.0 * n, bytes1 = matBytes + 10 * vec1 + 16.0 * n;
 
     std::printf("Per iteration (the same system; Eigen's x, y, z are three solves):\n\n");
-    std::printf("| threads | ours x,y,z block | ours one coord. | Eigen CG one coord. | Eigen CG x,y,z | "
-                "Eigen/ours one coord. | Eigen/ours x,y,z | floor x,y,z (triad GB/s) | ours/floor x,y,z | "
-                "floor one coord. | ours/floor one |\n");
+    std::printf(
+        "| threads | ours x,y,z block | ours one coord. | Eigen CG one coord. | Eigen CG x,y,z | "
+        "Eigen/ours one coord. | Eigen/ours x,y,z | floor x,y,z (triad GB/s) | ours/floor x,y,z | "
+        "floor one coord. | ours/floor one |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
     std::vector<int> threadCounts = {hw};
     if (hw > 1) threadCounts.push_back(1);
@@ -361,24 +382,30 @@ void runCase(const char* label, int q, const Flags& flags)
         perThreads.push_back(r);
         gThreadCpu = false;
         const double floor3 = bytes3 / (bw3 * 1e9), floor1 = bytes1 / (bw1 * 1e9);
-        std::printf("| %s | %.3f ms | %.3f ms | %.3f ms | %.3f ms | %.2fx | %.2fx | %.3f ms (%.1f) | %.2fx | "
+        std::printf("| %s | %.3f ms | %.3f ms | %.3f ms | %.3f ms | %.2fx | %.2fx | %.3f ms (%.1f) "
+                    "| %.2fx | "
                     "%.3f ms (%.1f) | %.2fx |\n",
-                    t == 1 ? "1 (thread CPU time)" : std::to_string(t).c_str(), r.ours3 * 1e3, r.ours1 * 1e3, r.eig1 * 1e3, r.eig3 * 1e3, r.eig1 / r.ours1, r.eig3 / r.ours3,
+                    t == 1 ? "1 (thread CPU time)" : std::to_string(t).c_str(), r.ours3 * 1e3,
+                    r.ours1 * 1e3, r.eig1 * 1e3, r.eig3 * 1e3, r.eig1 / r.ours1, r.eig3 / r.ours3,
                     floor3 * 1e3, bw3, r.ours3 / floor3, floor1 * 1e3, bw1, r.ours1 / floor1);
     }
-    std::printf("\nAgainst the memory (DRAM) bandwidth, a triad over 1 GiB of arrays (where the footprint "
-                "fits a cache in part, an iteration can beat this floor):\n\n");
-    std::printf("| threads | DRAM triad GB/s | floor x,y,z | ours/floor x,y,z | floor one coord. | ours/floor one |\n");
+    std::printf(
+        "\nAgainst the memory (DRAM) bandwidth, a triad over 1 GiB of arrays (where the footprint "
+        "fits a cache in part, an iteration can beat this floor):\n\n");
+    std::printf("| threads | DRAM triad GB/s | floor x,y,z | ours/floor x,y,z | floor one coord. | "
+                "ours/floor one |\n");
     std::printf("|---|---|---|---|---|---|\n");
     for (std::size_t k = 0; k < threadCounts.size(); ++k) {
         const double f3 = bytes3 / (dram[k] * 1e9), f1 = bytes1 / (dram[k] * 1e9);
-        std::printf("| %s | %.1f | %.3f ms | %.2fx | %.3f ms | %.2fx |\n",
-                    threadCounts[k] == 1 ? "1 (thread CPU time)" : std::to_string(threadCounts[k]).c_str(), dram[k],
-                    f3 * 1e3, perThreads[k].ours3 / f3, f1 * 1e3, perThreads[k].ours1 / f1);
+        std::printf(
+            "| %s | %.1f | %.3f ms | %.2fx | %.3f ms | %.2fx |\n",
+            threadCounts[k] == 1 ? "1 (thread CPU time)" : std::to_string(threadCounts[k]).c_str(),
+            dram[k], f3 * 1e3, perThreads[k].ours3 / f3, f1 * 1e3, perThreads[k].ours1 / f1);
     }
-    std::printf("\nBytes an iteration moves: x,y,z block %.1f MB, one coordinate %.1f MB (matrix %.1f MB: "
-                "%zu non-zeros, %.1f a row, int32 column + int8 value each).\n",
-                bytes3 / 1e6, bytes1 / 1e6, matBytes / 1e6, nnz, double(nnz) / n);
+    std::printf(
+        "\nBytes an iteration moves: x,y,z block %.1f MB, one coordinate %.1f MB (matrix %.1f MB: "
+        "%zu non-zeros, %.1f a row, int32 column + int8 value each).\n",
+        bytes3 / 1e6, bytes1 / 1e6, matBytes / 1e6, nnz, double(nnz) / n);
     if (flags.quick) return;
 
     // To tolerance from the current positions (internal straight, external bent).
@@ -446,11 +473,13 @@ void runCase(const char* label, int q, const Flags& flags)
     const double devCg = deviation(eigX);
     double devStrand = 0.0;
     for (std::size_t v = 0; v < base.vertexCount(); ++v)
-        devStrand = std::max(devStrand, glm::length(strandSolved.positions()[v] - oursSolved.positions()[v]));
+        devStrand = std::max(devStrand,
+                             glm::length(strandSolved.positions()[v] - oursSolved.positions()[v]));
     devStrand /= diag;
     double devLayers = 0.0;
     for (std::size_t v = 0; v < base.vertexCount(); ++v)
-        devLayers = std::max(devLayers, glm::length(layersSolved.positions()[v] - oursSolved.positions()[v]));
+        devLayers = std::max(devLayers,
+                             glm::length(layersSolved.positions()[v] - oursSolved.positions()[v]));
     devLayers /= diag;
     double ldltFactor = -1, ldltSolve = -1, devLdlt = -1;
     if (flags.ldlt) {
@@ -466,22 +495,33 @@ void runCase(const char* label, int q, const Flags& flags)
         ldltSolve = since(t0);
         devLdlt = deviation(X);
     }
-    std::printf("\nTo tolerance %.0e from the current positions, %d threads%s:\n\n", opt.tolerance, hw,
-                flags.tolCap > 0 ? " (iterations capped: see the residuals)" : "");
-    std::printf("| solver | iterations | time | relative residual | max deviation from ours / bbox diagonal |\n");
+    std::printf("\nTo tolerance %.0e from the current positions, %d threads%s:\n\n", opt.tolerance,
+                hw, flags.tolCap > 0 ? " (iterations capped: see the residuals)" : "");
+    std::printf("| solver | iterations | time | relative residual | max deviation from ours / bbox "
+                "diagonal |\n");
     std::printf("|---|---|---|---|---|\n");
-    std::printf("| ours, x,y,z block, Jacobi | %d | %.3f s | %.1e | |\n", tol.state.iterations, oursTol, tol.state.relativeError);
-    std::printf("| ours, x,y,z block, strand preconditioner | %d | %.3f s | %.1e | %.1e |\n", strandTol.state.iterations,
-                strandSecs, strandTol.state.relativeError, devStrand);
-    std::printf("| ours, x,y,z block, layers preconditioner | %d | %.3f s (first solve, with the factorisation: %.3f s) | %.1e | %.1e |\n",
-                layersTol.state.iterations, layersAgain, layersFirst, layersTol.state.relativeError, devLayers);
-    std::printf("| Eigen CG, x then y then z | %d + %d + %d | %.3f s | %.1e | %.1e |\n", eigIters[0], eigIters[1],
-                eigIters[2], eigTol, eigErr, devCg);
+    std::printf("| ours, x,y,z block, Jacobi | %d | %.3f s | %.1e | |\n", tol.state.iterations,
+                oursTol, tol.state.relativeError);
+    std::printf("| ours, x,y,z block, strand preconditioner | %d | %.3f s | %.1e | %.1e |\n",
+                strandTol.state.iterations, strandSecs, strandTol.state.relativeError, devStrand);
+    std::printf("| ours, x,y,z block, layers preconditioner | %d | %.3f s (first solve, with the "
+                "factorisation: %.3f s) | %.1e | %.1e |\n",
+                layersTol.state.iterations, layersAgain, layersFirst, layersTol.state.relativeError,
+                devLayers);
+    std::printf("| Eigen CG, x then y then z | %d + %d + %d | %.3f s | %.1e | %.1e |\n",
+                eigIters[0], eigIters[1], eigIters[2], eigTol, eigErr, devCg);
     if (flags.ldlt)
-        std::printf("| Eigen SimplicialLDLT | | %.3f s (factor %.3f s, 3 solves %.3f s) | | %.1e |\n",
-                    ldltFactor + ldltSolve, ldltFactor, ldltSolve, devLdlt);
+        std::printf(
+            "| Eigen SimplicialLDLT | | %.3f s (factor %.3f s, 3 solves %.3f s) | | %.1e |\n",
+            ldltFactor + ldltSolve, ldltFactor, ldltSolve, devLdlt);
     std::printf("\nTime to tolerance, Eigen CG / ours: %.2fx%s.\n", eigTol / oursTol,
-                flags.ldlt ? (", SimplicialLDLT / ours: " + std::to_string(std::round((ldltFactor + ldltSolve) / oursTol * 100) / 100).substr(0, 5) + "x").c_str() : "");
+                flags.ldlt
+                    ? (", SimplicialLDLT / ours: " +
+                       std::to_string(std::round((ldltFactor + ldltSolve) / oursTol * 100) / 100)
+                           .substr(0, 5) +
+                       "x")
+                          .c_str()
+                    : "");
 
     // From the converged layers result (the Jacobi one is capped on the 1M mesh).
     if (flags.warmEdit) warmEdits(base, layersSolved, solver, opt, flags, hw);
@@ -502,9 +542,13 @@ int main()
         if (std::fscanf(f, "%lf %lf %lf", &load[0], &load[1], &load[2]) != 3) load[0] = -1;
         std::fclose(f);
     }
-    std::printf("Threads: ours %d (TBB), Eigen %d (OpenMP, Eigen::nbThreads() = %d). Load average at start "
-                "%.1f %.1f %.1f. Per iteration = difference of two fixed-iteration runs, each the best of 5 (wall clock; thread CPU time for 1 thread); runs to tolerance once; warm edits median of 3.\n",
-                tbb::info::default_concurrency(), ompThreads, Eigen::nbThreads(), load[0], load[1], load[2]);
+    std::printf(
+        "Threads: ours %d (TBB), Eigen %d (OpenMP, Eigen::nbThreads() = %d). Load average at start "
+        "%.1f %.1f %.1f. Per iteration = difference of two fixed-iteration runs, each the best of "
+        "5 (wall clock; thread CPU time for 1 thread); runs to tolerance once; warm edits median "
+        "of 3.\n",
+        tbb::info::default_concurrency(), ompThreads, Eigen::nbThreads(), load[0], load[1],
+        load[2]);
     Flags f100, f1m;
     f100.quick = f1m.quick = std::getenv("HAIRMESH_BENCH_QUICK") != nullptr;
     f1m.ldlt = std::getenv("HAIRMESH_BENCH_LDLT_1M") != nullptr;
@@ -513,6 +557,7 @@ int main()
     f100.warmOnly = f1m.warmOnly = std::getenv("HAIRMESH_BENCH_WARM_ONLY") != nullptr;
     f1m.tolCap = 300;
     runCase("100k free vertices (101 x 101 grid, 11 layers)", 101, f100);
-    if (!std::getenv("HAIRMESH_BENCH_SMALL")) runCase("1M free vertices (317 x 317 grid, 11 layers)", 317, f1m);
+    if (!std::getenv("HAIRMESH_BENCH_SMALL"))
+        runCase("1M free vertices (317 x 317 grid, 11 layers)", 317, f1m);
     return 0;
 }

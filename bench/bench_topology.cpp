@@ -2,7 +2,8 @@
 // quads): layer insert, vertex/edge separate and weld. Each edit is transactional, so it costs
 // at least one copy of the mesh core; the peer measured in the same run is that floor, a
 // snapshot (HairMesh copy), plus validate() for scale. Median and fastest of repeated runs, each
-// on a fresh copy (the copy is not timed), plus steady-state rows on one mesh edited back and forth.
+// on a fresh copy (the copy is not timed), plus steady-state rows on one mesh edited back and
+// forth.
 #include <fixtures/grid.hpp>
 #include <hairmesh/hairmesh.hpp>
 
@@ -65,8 +66,9 @@ Ms timeIt(const std::function<void()>& fn, int runs = 21)
 int main()
 {
     const HairMesh base = makeMesh();
-    std::printf("mesh: %zu root faces, %d layers, %zu vertices, %zu faces, %zu corners\n\n", base.bundleCount(),
-                base.layerCount() - 1, base.vertexCount(), base.faceCount(), base.cornerCount());
+    std::printf("mesh: %zu root faces, %d layers, %zu vertices, %zu faces, %zu corners\n\n",
+                base.bundleCount(), base.layerCount() - 1, base.vertexCount(), base.faceCount(),
+                base.cornerCount());
 
     volatile std::size_t sink = 0;
     const Ms copy = timeIt([&] { HairMesh c = base; sink = sink + c.vertexCount(); });
@@ -74,7 +76,8 @@ int main()
 
     // The cut: the column of edges at x = 100 on layer 1, boundary to boundary (100 edges).
     std::vector<Edge> cut;
-    for (int j = 0; j < NY; ++j) cut.push_back({vertexAt(NX / 2, j, 1), vertexAt(NX / 2, j + 1, 1)});
+    for (int j = 0; j < NY; ++j)
+        cut.push_back({vertexAt(NX / 2, j, 1), vertexAt(NX / 2, j + 1, 1)});
     const int32_t centre = vertexAt(NX / 2, NY / 2, 1);
 
     HairMesh separated = base;
@@ -92,7 +95,8 @@ int main()
     // One edge pair of the cut on the tip layer, for edge weld.
     std::vector<Edge> pair;
     {
-        const int32_t a = vertexAt(NX / 2, NY / 2, LAYERS), b = vertexAt(NX / 2, NY / 2 + 1, LAYERS);
+        const int32_t a = vertexAt(NX / 2, NY / 2, LAYERS),
+                      b = vertexAt(NX / 2, NY / 2 + 1, LAYERS);
         pair.push_back({a, b});
         int32_t ca = -1, cb = -1;
         for (int32_t c : se.newVertices) {
@@ -140,21 +144,33 @@ int main()
                     repeated(base, [&](HairMesh& m) { edgeSeparate(m, {cut.data(), cut.size()}); },
                              [&](HairMesh& m) { vertexWeldSets(m, cutSets); })});
     rows.push_back({"steady state: layer insert + layer remove, per edit",
-                    repeated(base, [&](HairMesh& m) { layerInsert(m, {layer5.data(), 1}); },
-                             [&](HairMesh& m) { std::vector<int32_t> f{m.faceId(0, 5)}; layerRemove(m, {f.data(), 1}); })});
+                    repeated(
+                        base,
+                        [&](HairMesh& m) {
+                            layerInsert(m, {layer5.data(), 1});
+                        },
+                        [&](HairMesh& m) {
+                            std::vector<int32_t> f{m.faceId(0, 5)};
+                            layerRemove(m, {f.data(), 1});
+                        })});
     // The undo really restores the mesh.
     HairMesh undone = separated;
     vertexWeld(undone, {tipSet.data(), tipSet.size()});
     HairMesh uncut = cutMesh;
     vertexWeldSets(uncut, cutSets);
-    std::printf("undo checks: vertex weld restores the mesh: %s; cut weld restores the mesh: %s\n\n",
-                undone == base ? "yes" : "NO", uncut == base ? "yes" : "NO");
+    std::printf(
+        "undo checks: vertex weld restores the mesh: %s; cut weld restores the mesh: %s\n\n",
+        undone == base ? "yes" : "NO", uncut == base ? "yes" : "NO");
 
-    std::printf("(rows without 'steady state': the first edit on a fresh snapshot copy, which also grows its arrays)\n\n");
-    std::printf("| operation | median ms | fastest ms | fastest vs snapshot copy |\n|---|---:|---:|---:|\n");
+    std::printf("(rows without 'steady state': the first edit on a fresh snapshot copy, which also "
+                "grows its arrays)\n\n");
+    std::printf("| operation | median ms | fastest ms | fastest vs snapshot copy "
+                "|\n|---|---:|---:|---:|\n");
     for (const Row& r : rows)
-        std::printf("| %s | %.2f | %.2f | %.1fx |\n", r.what, r.ms.median, r.ms.best, r.ms.best / copy.best);
-    std::printf("| peer: snapshot (HairMesh copy) | %.2f | %.2f | 1.0x |\n", copy.median, copy.best);
+        std::printf("| %s | %.2f | %.2f | %.1fx |\n", r.what, r.ms.median, r.ms.best,
+                    r.ms.best / copy.best);
+    std::printf("| peer: snapshot (HairMesh copy) | %.2f | %.2f | 1.0x |\n", copy.median,
+                copy.best);
     std::printf("| for scale: validate() | %.2f | %.2f | %.1fx |\n", validate.median, validate.best,
                 validate.best / copy.best);
     return 0;

@@ -20,7 +20,8 @@ static const double kPi = 3.14159265358979323846;
 
 // A hemisphere-ish head of radius r: a latitude/longitude quad grid. Rings above 'scalpFrom'
 // (latitude in degrees) form group 'scalp', the rest 'face'. The pole is a fan of triangles.
-static void writeHeadObj(const std::string& path, double r, int rings, int segments, double scalpFrom)
+static void writeHeadObj(const std::string& path, double r, int rings, int segments,
+                         double scalpFrom)
 {
     std::ofstream f(path);
     f.precision(17);
@@ -43,11 +44,13 @@ static void writeHeadObj(const std::string& path, double r, int rings, int segme
         std::string g = latMid >= scalpFrom ? "scalp" : "face";
         if (g != group) { f << "g " << g << "\n"; group = g; }
         for (int j = 0; j < segments; ++j)
-            f << "f " << idx(i, j) << " " << idx(i, j + 1) << " " << idx(i + 1, j + 1) << " " << idx(i + 1, j) << "\n";
+            f << "f " << idx(i, j) << " " << idx(i, j + 1) << " " << idx(i + 1, j + 1) << " "
+              << idx(i + 1, j) << "\n";
     }
     if (group != "scalp") f << "g scalp\n";
-    for (int j = 0; j < segments; ++j)  // relative indices for the pole fan, as some exporters write
-        f << "f " << idx(rings, j) << " " << idx(rings, j + 1) << " -1\n";  // -1: the pole, the last vertex
+    for (int j = 0; j < segments; ++j) // relative indices for the pole fan, as some exporters write
+        f << "f " << idx(rings, j) << " " << idx(rings, j + 1)
+          << " -1\n"; // -1: the pole, the last vertex
 }
 
 static void shortCut(const std::string& dir)
@@ -66,8 +69,9 @@ static void twoLocks(const std::string& dir)
 {
     // A 6 x 2 grid of quads on the plane y = 0, grown up the y axis.
     const int nx = 6, nz = 2;
-    HairMesh m = fixtures::gridMesh(nx, nz, [](int x, int z) { return Vec3(x - nx * 0.5, 0.0, z - nz * 0.5); },
-                                    fixtures::GridFaces::ReversedQuads);  // normal +y
+    HairMesh m = fixtures::gridMesh(
+        nx, nz, [](int x, int z) { return Vec3(x - nx * 0.5, 0.0, z - nz * 0.5); },
+        fixtures::GridFaces::ReversedQuads); // normal +y
     fixtures::extrudeTranslated(m, 2, Vec3(0, 2, 0));
     // Above layer 2 the left and right halves get their own vertices: two locks that part.
     std::vector<int32_t> left, right;
@@ -96,7 +100,8 @@ static void ponytail(const std::string& dir)
     // A round patch: a centre octagon, a ring of 8 quads and an outer ring of 16 quads, at y = 0.
     std::vector<Vec3> pos;
     auto ring = [&](int n, double r) {
-        for (int i = 0; i < n; ++i) pos.push_back(Vec3(r * std::cos(2 * kPi * i / n), 0.0, -r * std::sin(2 * kPi * i / n)));
+        for (int i = 0; i < n; ++i)
+            pos.push_back(Vec3(r * std::cos(2 * kPi * i / n), 0.0, -r * std::sin(2 * kPi * i / n)));
     };
     ring(8, 1.0);   // 0..7
     ring(8, 2.0);   // 8..15
@@ -117,7 +122,8 @@ static void ponytail(const std::string& dir)
         idx.insert(idx.end(), {a, o0, o1, o2, b});
         std::reverse(idx.end() - 5, idx.end());
     }
-    HairMesh m = HairMesh::fromPolygons({pos.data(), pos.size()}, {sizes.data(), sizes.size()}, {idx.data(), idx.size()});
+    HairMesh m = HairMesh::fromPolygons({pos.data(), pos.size()}, {sizes.data(), sizes.size()},
+                                        {idx.data(), idx.size()});
     // Gather toward a tie 3 cm above and behind, then fall down as a tube of radius 1.2 cm.
     const int layers = 12;
     std::vector<Vec3> root(pos.begin(), pos.end());
@@ -133,10 +139,12 @@ static void ponytail(const std::string& dir)
         ex.mode = ExtrudeOptions::Mode::Explicit;
         double t = double(k) / layers;
         double shrink = k <= 3 ? 1.0 - 0.6 * k / 3.0 : 0.4 + 0.1 * std::sin(kPi * t);
-        Vec3 centre = k <= 3 ? Vec3(0, 1.0 * k, 1.0 * k) : Vec3(0, 3.0 - 2.2 * (k - 3), 3.0 + 0.4 * (k - 3));
+        Vec3 centre =
+            k <= 3 ? Vec3(0, 1.0 * k, 1.0 * k) : Vec3(0, 3.0 - 2.2 * (k - 3), 3.0 + 0.4 * (k - 3));
         for (int32_t v : order) {
             Vec3 r = root[m.rootVertex(v)];
-            ex.positions.push_back(centre + Vec3(r.x * shrink, r.z * shrink * (k <= 3 ? 0.3 : 0.0), r.z * shrink * (k <= 3 ? 0.7 : 1.0)));
+            ex.positions.push_back(centre + Vec3(r.x * shrink, r.z * shrink * (k <= 3 ? 0.3 : 0.0),
+                                                 r.z * shrink * (k <= 3 ? 0.7 : 1.0)));
         }
         m.extrude({faces.data(), faces.size()}, ex);
     }
@@ -156,7 +164,8 @@ int main(int argc, char** argv)
         ponytail(dir);
         for (const char* n : {"short_cut", "two_locks", "ponytail"}) {
             HairMesh m = loadMesh(dir + "/" + n + ".hmesh");
-            std::printf("%s: %zu vertices, %zu bundles, %d layers\n", n, m.vertexCount(), m.bundleCount(), m.layerCount());
+            std::printf("%s: %zu vertices, %zu bundles, %d layers\n", n, m.vertexCount(),
+                        m.bundleCount(), m.layerCount());
         }
     } catch (const std::exception& e) {
         std::fprintf(stderr, "make_examples: %s\n", e.what());

@@ -24,8 +24,8 @@ Run run(const std::string& args)
 {
     // ctest runs the cases of this file as parallel processes: one stderr file per process.
     static int counter = 0;
-    std::string errFile = std::string(HAIRMESH_TEST_TMP) + "/cli_stderr_" + std::to_string(getpid()) + "_" +
-                          std::to_string(counter++) + ".txt";
+    std::string errFile = std::string(HAIRMESH_TEST_TMP) + "/cli_stderr_" +
+                          std::to_string(getpid()) + "_" + std::to_string(counter++) + ".txt";
     std::string cmd = std::string(HAIRMESH_CLI) + " " + args + " 2>" + errFile;
     Run r;
     FILE* p = popen(cmd.c_str(), "r");
@@ -68,7 +68,8 @@ TEST_CASE("cli: help on every command", "[cli]")
 
 TEST_CASE("cli: grow writes the strands it says", "[cli]")
 {
-    Run r = run("grow " + data("short_cut.hmesh") + " --count 2500 --seed 7 --samples-per-segment 3 -o " + tmp("a.hair"));
+    Run r = run("grow " + data("short_cut.hmesh") +
+                " --count 2500 --seed 7 --samples-per-segment 3 -o " + tmp("a.hair"));
     REQUIRE(r.status == 0);
     CHECK(r.out.find("2500 strands") != std::string::npos);
     Strands s = readHair(tmp("a.hair"));
@@ -81,14 +82,16 @@ TEST_CASE("cli: grow writes the strands it says", "[cli]")
     o.synthesis.samplesPerSegment = 3;
     CHECK(grow(loadMesh(data("short_cut.hmesh")), o).points == s.points);
     // --threads does not change the output.
-    REQUIRE(run("grow " + data("short_cut.hmesh") + " --count 2500 --seed 7 --samples-per-segment 3 --threads 1 -o " +
-                tmp("b.hair")).status == 0);
+    REQUIRE(run("grow " + data("short_cut.hmesh") +
+                " --count 2500 --seed 7 --samples-per-segment 3 --threads 1 -o " + tmp("b.hair"))
+                .status == 0);
     CHECK(readHair(tmp("b.hair")).points == s.points);
 }
 
 TEST_CASE("cli: new, info and validate", "[cli]")
 {
-    Run r = run("new " + data("head.obj") + " --group scalp --extrude 2 --distance 0.5 -o " + tmp("n.hmesh"));
+    Run r = run("new " + data("head.obj") + " --group scalp --extrude 2 --distance 0.5 -o " +
+                tmp("n.hmesh"));
     REQUIRE(r.status == 0);
     HairMesh m = loadMesh(tmp("n.hmesh"));
     CHECK(m.bundleCount() == 288);
@@ -122,10 +125,14 @@ TEST_CASE("cli: bad input exits non-zero with one line", "[cli]")
         CHECK(lines(r.err) == 1);
         CHECK(r.err.find(text) != std::string::npos);
     };
-    oneLineError(run("grow " + tmp("missing.hmesh") + " --count 5 -o " + tmp("x.hair")), 1, "cannot open");
-    oneLineError(run("grow " + data("short_cut.hmesh") + " --count five -o " + tmp("x.hair")), 2, "--count expects an integer");
-    oneLineError(run("grow " + data("short_cut.hmesh") + " -o " + tmp("x.hair")), 2, "--count or --density");
-    oneLineError(run("grow " + data("short_cut.hmesh") + " --count 5 --bogus -o " + tmp("x.hair")), 2, "unknown option --bogus");
+    oneLineError(run("grow " + tmp("missing.hmesh") + " --count 5 -o " + tmp("x.hair")), 1,
+                 "cannot open");
+    oneLineError(run("grow " + data("short_cut.hmesh") + " --count five -o " + tmp("x.hair")), 2,
+                 "--count expects an integer");
+    oneLineError(run("grow " + data("short_cut.hmesh") + " -o " + tmp("x.hair")), 2,
+                 "--count or --density");
+    oneLineError(run("grow " + data("short_cut.hmesh") + " --count 5 --bogus -o " + tmp("x.hair")),
+                 2, "unknown option --bogus");
     oneLineError(run("frobnicate"), 2, "unknown command");
     {
         std::ofstream f(tmp("bad.obj"));
@@ -148,7 +155,8 @@ TEST_CASE("cli: bad input exits non-zero with one line", "[cli]")
 TEST_CASE("examples: the committed meshes are what the generator makes", "[examples]")
 {
     std::string dir = std::string(HAIRMESH_TEST_TMP) + "/examples";
-    std::string cmd = "mkdir -p " + dir + " && " + std::string(HAIRMESH_MAKE_EXAMPLES) + " " + dir + " > /dev/null";
+    std::string cmd = "mkdir -p " + dir + " && " + std::string(HAIRMESH_MAKE_EXAMPLES) + " " + dir +
+                      " > /dev/null";
     REQUIRE(std::system(cmd.c_str()) == 0);
     for (const char* n : {"short_cut.hmesh", "two_locks.hmesh", "ponytail.hmesh"}) {
         HairMesh fresh = loadMesh(dir + "/" + n), shipped = loadMesh(data(n));

@@ -16,7 +16,8 @@ namespace {
 std::vector<Vec2> regular(int n, double r = 1.0)
 {
     std::vector<Vec2> p;
-    for (int i = 0; i < n; ++i) p.push_back({r * std::cos(2 * M_PI * i / n), r * std::sin(2 * M_PI * i / n)});
+    for (int i = 0; i < n; ++i)
+        p.push_back({r * std::cos(2 * M_PI * i / n), r * std::sin(2 * M_PI * i / n)});
     return p;
 }
 
@@ -27,7 +28,8 @@ bool insidePolygon(const std::vector<Vec2>& p, Vec2 x)
 {
     bool in = false;
     for (std::size_t i = 0, j = p.size() - 1; i < p.size(); j = i++)
-        if ((p[i].y > x.y) != (p[j].y > x.y) && x.x < (p[j].x - p[i].x) * (x.y - p[i].y) / (p[j].y - p[i].y) + p[i].x)
+        if ((p[i].y > x.y) != (p[j].y > x.y) &&
+            x.x < (p[j].x - p[i].x) * (x.y - p[i].y) / (p[j].y - p[i].y) + p[i].x)
             in = !in;
     return in;
 }
@@ -185,7 +187,8 @@ TEST_CASE("polygon: area, plane and ear clipping of a concave polygon", "[polygo
 
 TEST_CASE("Catmull-Rom: interpolates its points and is C1 at them", "[spline]")
 {
-    std::vector<Vec3> pts = {{0, 0, 0}, {1, 2, 0}, {1.5, 2.2, 1}, {4, 0, 1}, {4.1, -3, 2}, {4.1, -3.05, 2.01}};
+    std::vector<Vec3> pts = {{0, 0, 0}, {1, 2, 0},    {1.5, 2.2, 1},
+                             {4, 0, 1}, {4.1, -3, 2}, {4.1, -3.05, 2.01}};
     for (SplineType type : {SplineType::Centripetal, SplineType::Uniform, SplineType::Chordal}) {
         CatmullRom cr;
         cr.build(pts.data(), pts.size(), type);

@@ -124,22 +124,27 @@ TEST_CASE("OBJ: n-gons, groups, relative indices, texture/normal indices", "[io]
 TEST_CASE("OBJ: malformed input is an error naming file and line", "[io][obj]")
 {
     const std::string v = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
-    CHECK(objError(v + "f 1 2 4\n") == "scalp.obj:4: vertex index 4 is out of range (the file has 3 vertices)");
-    CHECK(objError(v + "f 1 2 -4\n").find("scalp.obj:4: relative index -4 points before the first vertex") == 0);
+    CHECK(objError(v + "f 1 2 4\n") ==
+          "scalp.obj:4: vertex index 4 is out of range (the file has 3 vertices)");
+    CHECK(objError(v + "f 1 2 -4\n")
+              .find("scalp.obj:4: relative index -4 points before the first vertex") == 0);
     CHECK(objError(v + "f 0 1 2\n").find("scalp.obj:4: vertex index 0 is invalid") == 0);
     CHECK(objError("v 0 0 nan\n").find("scalp.obj:1: z coordinate is not finite") == 0);
     CHECK(objError("v 0 0 0\nv 1 inf 0\n").find("scalp.obj:2: y coordinate is not finite") == 0);
     CHECK(objError("v 0 0\n").find("scalp.obj:1: missing z coordinate (truncated line?)") == 0);
     CHECK(objError("v 0 0 0x\n").find("scalp.obj:1: '0x' is not a number") == 0);
-    CHECK(objError(v + "f 1 2\n").find("scalp.obj:4: a face needs at least 3 vertices, this one has 2") == 0);
+    CHECK(objError(v + "f 1 2\n")
+              .find("scalp.obj:4: a face needs at least 3 vertices, this one has 2") == 0);
     CHECK(objError(v + "f 1 a 2\n").find("scalp.obj:4: 'a' is not a vertex index") == 0);
-    CHECK(objError(v + "f 1 2 99999999999\n").find("scalp.obj:4: vertex index 99999999999 is out of range") == 0);
+    CHECK(objError(v + "f 1 2 99999999999\n")
+              .find("scalp.obj:4: vertex index 99999999999 is out of range") == 0);
     std::string huge = v + "f";
     for (int i = 0; i < 70000; ++i) huge += " 1";
     CHECK(objError(huge + "\n").find("scalp.obj:4: a face with more than 65536 corners") == 0);
     CHECK(objError("# nothing\n").find("scalp.obj: no faces") == 0);
     CHECK(objError(v + "f 1 2 2\n").find("repeated") != std::string::npos);
-    CHECK_THROWS_WITH(readObj(tmp("does-not-exist.obj")), Catch::Contains("does-not-exist.obj: cannot open"));
+    CHECK_THROWS_WITH(readObj(tmp("does-not-exist.obj")),
+                      Catch::Contains("does-not-exist.obj: cannot open"));
 }
 
 TEST_CASE("native format: exact round trip and atomic save", "[io][native]")
@@ -160,7 +165,8 @@ TEST_CASE("native format: exact round trip and atomic save", "[io][native]")
     auto before = readBytes(tmp("target.hmesh"));
     HairMesh bad = a;
     bad.positions()[3].x = std::numeric_limits<double>::quiet_NaN();
-    CHECK_THROWS_WITH(saveMesh(bad, tmp("target.hmesh")), Catch::Contains("refusing to save an invalid mesh"));
+    CHECK_THROWS_WITH(saveMesh(bad, tmp("target.hmesh")),
+                      Catch::Contains("refusing to save an invalid mesh"));
     CHECK(readBytes(tmp("target.hmesh")) == before);
     CHECK_THROWS_AS(saveMesh(a, tmp("no/such/dir/x.hmesh")), Error);
     CHECK(tempFilesIn(tmpDir()) == 0);
@@ -242,14 +248,16 @@ TEST_CASE("native format: malformed and truncated files are rejected", "[io][nat
     }
     auto extra = b;
     extra.push_back(0);
-    CHECK_THROWS_WITH(decodeMesh(extra.data(), extra.size(), "x"), Catch::Contains("1 unexpected bytes"));
+    CHECK_THROWS_WITH(decodeMesh(extra.data(), extra.size(), "x"),
+                      Catch::Contains("1 unexpected bytes"));
     // Absurd counts with a valid header checksum: refused before allocating anything.
     auto huge = b;
     uint64_t V = uint64_t(1) << 40;
     std::memcpy(&huge[24], &V, 8);
     uint32_t hcrc = crc32Ref(huge.data(), 60);
     std::memcpy(&huge[60], &hcrc, 4);
-    CHECK_THROWS_WITH(decodeMesh(huge.data(), huge.size(), "huge.hmesh"), Catch::Contains("counts exceed the file's size"));
+    CHECK_THROWS_WITH(decodeMesh(huge.data(), huge.size(), "huge.hmesh"),
+                      Catch::Contains("counts exceed the file's size"));
     // A structurally valid file holding an invalid mesh: the validator's message.
     auto inv = b;
     int32_t badParent = 0;
@@ -258,11 +266,13 @@ TEST_CASE("native format: malformed and truncated files are rejected", "[io][nat
     std::memcpy(&inv[56], &pcrc, 4);
     hcrc = crc32Ref(inv.data(), 60);
     std::memcpy(&inv[60], &hcrc, 4);
-    CHECK_THROWS_WITH(decodeMesh(inv.data(), inv.size(), "inv.hmesh"), Catch::Contains("inv.hmesh: invalid hair mesh"));
+    CHECK_THROWS_WITH(decodeMesh(inv.data(), inv.size(), "inv.hmesh"),
+                      Catch::Contains("inv.hmesh: invalid hair mesh"));
     auto ver = b;
     uint32_t two = 2;
     std::memcpy(&ver[8], &two, 4);
-    CHECK_THROWS_WITH(decodeMesh(ver.data(), ver.size(), "v.hmesh"), Catch::Contains("format version 2.0 is not supported"));
+    CHECK_THROWS_WITH(decodeMesh(ver.data(), ver.size(), "v.hmesh"),
+                      Catch::Contains("format version 2.0 is not supported"));
     CHECK_THROWS_WITH(loadMesh(data("head.obj")), Catch::Contains("not a hair-mesh file"));
 }
 
@@ -334,7 +344,8 @@ TEST_CASE(".hair: the reader checks counts against the file length", "[io][hair]
         }
     };
     for (std::size_t n : {std::size_t(0), std::size_t(100), std::size_t(128), good.size() - 1})
-        expectBad(std::vector<unsigned char>(good.begin(), good.begin() + std::ptrdiff_t(n)), "truncated");
+        expectBad(std::vector<unsigned char>(good.begin(), good.begin() + std::ptrdiff_t(n)),
+                  "truncated");
     auto b = good;
     b.push_back(1);
     expectBad(b, "unexpected bytes");
@@ -432,7 +443,8 @@ void resealHeader(std::vector<unsigned char>& b)
 }
 } // namespace
 
-TEST_CASE("native format 1.1: units and groups, read by 1.0 readers, 1.0 files still read", "[io][native]")
+TEST_CASE("native format 1.1: units and groups, read by 1.0 readers, 1.0 files still read",
+          "[io][native]")
 {
     // 1.0 files load (the bundled examples are 1.0) and a mesh without metadata is still
     // written as 1.0, byte for byte.
@@ -452,7 +464,8 @@ TEST_CASE("native format 1.1: units and groups, read by 1.0 readers, 1.0 files s
     std::memcpy(&hsize, &b[20], 4);
     CHECK(minor == 1);
     // The metadata block: units, group count, name bytes, ids flag, names, ids, CRC.
-    const uint32_t nameBytes = uint32_t(std::strlen("crown") + 1 + std::strlen("fringe \xc3\xa9") + 1);
+    const uint32_t nameBytes =
+        uint32_t(std::strlen("crown") + 1 + std::strlen("fringe \xc3\xa9") + 1);
     CHECK(hsize == 64 + 16 + nameBytes + 4 * B + 4);
     uint32_t units, groups, n, flag;
     std::memcpy(&units, &b[64], 4);

@@ -21,7 +21,8 @@ HairMesh grid(int nx, int ny)
 
 bool anyContains(const std::vector<std::string>& msgs, const std::string& what)
 {
-    return std::any_of(msgs.begin(), msgs.end(), [&](const std::string& m) { return m.find(what) != std::string::npos; });
+    return std::any_of(msgs.begin(), msgs.end(),
+                       [&](const std::string& m) { return m.find(what) != std::string::npos; });
 }
 
 std::string descriptorError(const MeshDescriptor& d)
@@ -57,7 +58,8 @@ TEST_CASE("mesh: polygons of any arity make the root layer", "[mesh]")
                            {4, 2, 0}, {3, 2, 0}, {3, 1, 0}, {9, 9, 9}, {2, 1, 0}};
     std::vector<int32_t> sizes = {3, 4, 6};
     std::vector<int32_t> idx = {0, 1, 2, 1, 4, 10, 3, 4, 5, 6, 7, 8, 10};
-    HairMesh m = HairMesh::fromPolygons({p.data(), p.size()}, {sizes.data(), sizes.size()}, {idx.data(), idx.size()});
+    HairMesh m = HairMesh::fromPolygons({p.data(), p.size()}, {sizes.data(), sizes.size()},
+                                        {idx.data(), idx.size()});
     CHECK(m.vertexCount() == 10);
     CHECK(m.bundleCount() == 3);
     CHECK(m.faceCount() == 3);
@@ -69,7 +71,8 @@ TEST_CASE("mesh: polygons of any arity make the root layer", "[mesh]")
     for (auto c : m.classifyVertices()) CHECK(c == VertexClass::Root);
 }
 
-TEST_CASE("mesh: Face Extrude by translation gives the exact topology and positions", "[mesh][extrude]")
+TEST_CASE("mesh: Face Extrude by translation gives the exact topology and positions",
+          "[mesh][extrude]")
 {
     HairMesh m = grid(2, 1);
     REQUIRE(m.vertexCount() == 6);
@@ -88,7 +91,8 @@ TEST_CASE("mesh: Face Extrude by translation gives the exact topology and positi
         CHECK(m.positions()[v] == m.positions()[m.vertexParents()[v]] + Vec3(0.5, 0, 2));
     }
     for (int32_t b = 0; b < 2; ++b)
-        for (int i = 0; i < 4; ++i) CHECK(m.vertexParents()[m.bundleFace(b, 1)[i]] == m.bundleFace(b, 0)[i]);
+        for (int i = 0; i < 4; ++i)
+            CHECK(m.vertexParents()[m.bundleFace(b, 1)[i]] == m.bundleFace(b, 0)[i]);
     // The shared edge stays shared on the new layer.
     auto f0 = m.bundleFace(0, 1), f1 = m.bundleFace(1, 1);
     CHECK(f0[1] == f1[0]);
@@ -121,7 +125,8 @@ TEST_CASE("mesh: extrude along normals and explicit positions", "[mesh][extrude]
     CHECK(m.validate().empty());
 }
 
-TEST_CASE("mesh: extruding faces one at a time connects to neighbours like extruding together", "[mesh][extrude]")
+TEST_CASE("mesh: extruding faces one at a time connects to neighbours like extruding together",
+          "[mesh][extrude]")
 {
     HairMesh a = grid(3, 2), b = grid(3, 2);
     ExtrudeOptions o;
@@ -166,7 +171,8 @@ TEST_CASE("mesh: extrude refusals leave the mesh unchanged", "[mesh][extrude]")
     m.extrudeAll(up);
     const HairMesh before = m;
     const uint64_t h = m.hash();
-    auto expectError = [&](std::vector<int32_t> faces, const ExtrudeOptions& o, ErrorCode code, const std::string& text) {
+    auto expectError = [&](std::vector<int32_t> faces, const ExtrudeOptions& o, ErrorCode code,
+                           const std::string& text) {
         try {
             m.extrude({faces.data(), faces.size()}, o);
             FAIL("extrude should have failed: " << text);
@@ -188,7 +194,8 @@ TEST_CASE("mesh: extrude refusals leave the mesh unchanged", "[mesh][extrude]")
     ExtrudeOptions ex;
     ex.mode = ExtrudeOptions::Mode::Explicit;
     ex.positions = {{0, 0, 0}};
-    expectError({1}, ex, ErrorCode::InvalidArgument, "1 explicit positions given for 4 new vertices");
+    expectError({1}, ex, ErrorCode::InvalidArgument,
+                "1 explicit positions given for 4 new vertices");
     ExtrudeOptions d;
     d.distance = std::numeric_limits<double>::infinity();
     expectError({1}, d, ErrorCode::InvalidArgument, "distance is not finite");
@@ -250,27 +257,31 @@ TEST_CASE("validate: every kind of violation is reported", "[mesh][validate]")
     {
         MeshDescriptor d = good;
         d.parents[7] = 0;  // vertex 7 is corner 1 above corner 1 = vertex 1
-        CHECK(descriptorError(d).find("corner 1 on layer 1 is vertex 7, whose parent is 0, but corner 1 on layer 0 is vertex 1") !=
-              std::string::npos);
+        CHECK(descriptorError(d).find("corner 1 on layer 1 is vertex 7, whose parent is 0, but "
+                                      "corner 1 on layer 0 is vertex 1") != std::string::npos);
     }
     SECTION("face correspondence: a corner on the wrong layer")
     {
         MeshDescriptor d = good;
         d.corners[4] = 3;  // bundle 0, layer 1, corner 0 -> a root vertex
-        CHECK(descriptorError(d).find("bundle 0, layer 1: corner 0 is vertex 3, which lies on layer 0") != std::string::npos);
+        CHECK(descriptorError(d).find(
+                  "bundle 0, layer 1: corner 0 is vertex 3, which lies on layer 0") !=
+              std::string::npos);
     }
     SECTION("repeated corner")
     {
         MeshDescriptor d = good;
         d.corners[2] = 0;
-        CHECK(descriptorError(d).find("bundle 0, layer 0: vertex 0 is repeated") != std::string::npos);
+        CHECK(descriptorError(d).find("bundle 0, layer 0: vertex 0 is repeated") !=
+              std::string::npos);
     }
     SECTION("degenerate root face")
     {
         MeshDescriptor d = good;
         d.positions[4] = d.positions[1];
         d.positions[3] = d.positions[0];
-        CHECK(descriptorError(d).find("bundle 0: its root face has zero area") != std::string::npos);
+        CHECK(descriptorError(d).find("bundle 0: its root face has zero area") !=
+              std::string::npos);
     }
     SECTION("faces that share a vertex above the root without being neighbours there")
     {
@@ -283,8 +294,12 @@ TEST_CASE("validate: every kind of violation is reported", "[mesh][validate]")
         d.bundleTip = {1, 1};
         d.corners = {0, 1, 2, 6, 7, 8, 3, 4, 5, 7, 10, 9};  // vertex 7 also used by bundle 1
         std::string e = descriptorError(d);
-        CHECK(e.find("bundles 0 and 1 share vertex 7 on layer 1 but their root faces share no vertex") != std::string::npos);
-        CHECK(e.find("whose parent is 1, but corner 0 on layer 0 is vertex 3") != std::string::npos);
+        CHECK(
+            e.find(
+                "bundles 0 and 1 share vertex 7 on layer 1 but their root faces share no vertex") !=
+            std::string::npos);
+        CHECK(e.find("whose parent is 1, but corner 0 on layer 0 is vertex 3") !=
+              std::string::npos);
     }
     SECTION("unused vertex, bad parent, cycles")
     {
@@ -294,7 +309,8 @@ TEST_CASE("validate: every kind of violation is reported", "[mesh][validate]")
         CHECK(descriptorError(d).find("vertex 12 is used by no face") != std::string::npos);
         d = good;
         d.parents[6] = 42;
-        CHECK(descriptorError(d).find("vertex 6 has parent 42, which does not exist") != std::string::npos);
+        CHECK(descriptorError(d).find("vertex 6 has parent 42, which does not exist") !=
+              std::string::npos);
         d = good;
         d.parents[6] = 7;
         d.parents[7] = 6;
@@ -304,7 +320,8 @@ TEST_CASE("validate: every kind of violation is reported", "[mesh][validate]")
     {
         MeshDescriptor d = good;
         d.corners.pop_back();
-        CHECK_THROWS_WITH(HairMesh::fromDescriptor(d), Catch::Contains("bundles need 16 corners but 15 are given"));
+        CHECK_THROWS_WITH(HairMesh::fromDescriptor(d),
+                          Catch::Contains("bundles need 16 corners but 15 are given"));
         d = good;
         d.bundleArity[0] = 2;
         CHECK_THROWS_WITH(HairMesh::fromDescriptor(d), Catch::Contains("bundle 0 has arity 2"));
@@ -347,7 +364,8 @@ TEST_CASE("mesh: the public read-only spans agree with the per-bundle queries", 
     const std::vector<int32_t> one = {m.faceId(1, 1)};
     m.extrude({one.data(), one.size()});
     const MeshDescriptor d = m.descriptor();
-    CHECK(std::vector<int32_t>(m.bundleArities().begin(), m.bundleArities().end()) == d.bundleArity);
+    CHECK(std::vector<int32_t>(m.bundleArities().begin(), m.bundleArities().end()) ==
+          d.bundleArity);
     CHECK(std::vector<int32_t>(m.bundleTips().begin(), m.bundleTips().end()) == d.bundleTip);
     CHECK(std::vector<int32_t>(m.corners().begin(), m.corners().end()) == d.corners);
     REQUIRE(m.faceOffsets().size() == m.bundleCount() + 1);
@@ -358,7 +376,8 @@ TEST_CASE("mesh: the public read-only spans agree with the per-bundle queries", 
         for (int32_t l = 0; l <= m.bundleTip(b); ++l) {
             CHECK(m.faceOffsets()[b] + l == m.faceId(b, l));
             const Span<const int32_t> f = m.bundleFace(b, l);
-            CHECK(f.data() == m.corners().data() + m.cornerOffsets()[b] + int64_t(l) * m.bundleArity(b));
+            CHECK(f.data() ==
+                  m.corners().data() + m.cornerOffsets()[b] + int64_t(l) * m.bundleArity(b));
         }
 }
 
@@ -401,7 +420,8 @@ TEST_CASE("mesh: units and groups are metadata kept by copies, descriptors and e
     CHECK(metresPerUnit(Units::Metres) == 1.0);
     CHECK(metresPerUnit(Units::Inches) == 0.0254);
     CHECK(metresPerUnit(Units::None) == 0.0);
-    for (Units u : {Units::None, Units::Millimetres, Units::Centimetres, Units::Metres, Units::Inches})
+    for (Units u :
+         {Units::None, Units::Millimetres, Units::Centimetres, Units::Metres, Units::Inches})
         CHECK(parseUnits(unitsName(u)) == u);
     CHECK(parseUnits("centimeters") == Units::Centimetres);
     CHECK_THROWS_WITH(parseUnits("furlong"), Catch::Contains("choose none, mm, cm, m or in"));
@@ -419,10 +439,13 @@ TEST_CASE("mesh: units and groups are metadata kept by copies, descriptors and e
 
     // Refusals name the problem and change nothing.
     const std::vector<int32_t> ids(m.bundleGroups().begin(), m.bundleGroups().end());
-    CHECK_THROWS_WITH(m.setGroups({"a"}, {0, 0, 0}), Catch::Contains("3 bundle groups for 6 bundles"));
-    CHECK_THROWS_WITH(m.setGroups({"a"}, {0, 0, 0, 0, 0, 1}), Catch::Contains("bundle 5 has group 1"));
+    CHECK_THROWS_WITH(m.setGroups({"a"}, {0, 0, 0}),
+                      Catch::Contains("3 bundle groups for 6 bundles"));
+    CHECK_THROWS_WITH(m.setGroups({"a"}, {0, 0, 0, 0, 0, 1}),
+                      Catch::Contains("bundle 5 has group 1"));
     CHECK_THROWS_WITH(m.setGroups({"a", ""}, {0, 0, 0, 0, 0, 0}), Catch::Contains("empty name"));
-    CHECK_THROWS_WITH(m.setGroups({"a", "a"}, {0, 0, 0, 0, 0, 0}), Catch::Contains("'a' is repeated"));
+    CHECK_THROWS_WITH(m.setGroups({"a", "a"}, {0, 0, 0, 0, 0, 0}),
+                      Catch::Contains("'a' is repeated"));
     CHECK_THROWS_AS(m.setUnits(Units(9)), Error);
     CHECK(m.units() == Units::Centimetres);
     CHECK(m.groupNames() == std::vector<std::string>{"left", "right"});

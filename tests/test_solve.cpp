@@ -73,8 +73,10 @@ HairMesh cubeMesh()
 {
     std::vector<Vec3> p;
     for (int i = 0; i < 8; ++i) p.push_back(Vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1));
-    std::vector<int32_t> sizes(6, 4), idx = {0, 2, 3, 1, 4, 5, 7, 6, 0, 1, 5, 4, 2, 6, 7, 3, 0, 4, 6, 2, 1, 3, 7, 5};
-    HairMesh m = HairMesh::fromPolygons({p.data(), p.size()}, {sizes.data(), sizes.size()}, {idx.data(), idx.size()});
+    std::vector<int32_t> sizes(6, 4),
+        idx = {0, 2, 3, 1, 4, 5, 7, 6, 0, 1, 5, 4, 2, 6, 7, 3, 0, 4, 6, 2, 1, 3, 7, 5};
+    HairMesh m = HairMesh::fromPolygons({p.data(), p.size()}, {sizes.data(), sizes.size()},
+                                        {idx.data(), idx.size()});
     ExtrudeOptions ex;
     ex.distance = 0.5;
     for (int k = 0; k < 3; ++k) m.extrudeAll(ex);
@@ -183,7 +185,10 @@ double maxDeviation(const HairMesh& m, const std::vector<Vec3>& ref)
     return d;
 }
 
-std::vector<Vec3> positionsOf(const HairMesh& m) { return {m.positions().begin(), m.positions().end()}; }
+std::vector<Vec3> positionsOf(const HairMesh& m)
+{
+    return {m.positions().begin(), m.positions().end()};
+}
 
 ErrorCode errorOf(const std::function<void()>& f, std::string* message = nullptr)
 {
@@ -225,7 +230,8 @@ TEST_CASE("solve: agrees with Eigen's SimplicialLDLT on an independent assembly"
         meshes.emplace_back("deformed grid", g);
     }
     for (const char* name : {"short_cut", "two_locks", "ponytail"})
-        meshes.emplace_back(name, loadMesh(std::string(HAIRMESH_TEST_DATA) + "/" + name + ".hmesh"));
+        meshes.emplace_back(name,
+                            loadMesh(std::string(HAIRMESH_TEST_DATA) + "/" + name + ".hmesh"));
     {
         // Layers of different topology (an edge cut from layer 3 up): several layer factors.
         HairMesh g = extrudedGrid(12, 10, 7);
@@ -251,7 +257,8 @@ TEST_CASE("solve: agrees with Eigen's SimplicialLDLT on an independent assembly"
         if (std::count(isFree.begin(), isFree.end(), 1) == 0) continue;
         auto ref = directSolve(m, isFree);
         const double diag = bboxDiagonal(m);
-        for (Preconditioner pc : {Preconditioner::None, Preconditioner::Jacobi, Preconditioner::Strand}) {
+        for (Preconditioner pc :
+             {Preconditioner::None, Preconditioner::Jacobi, Preconditioner::Strand}) {
             HairMesh other = m;
             SolveOptions o;
             o.preconditioner = pc;
@@ -269,12 +276,15 @@ TEST_CASE("solve: agrees with Eigen's SimplicialLDLT on an independent assembly"
     }
 }
 
-TEST_CASE("solve: on a uniform stack the layers preconditioner is A^-1, so CG ends in one iteration", "[solve]")
+TEST_CASE(
+    "solve: on a uniform stack the layers preconditioner is A^-1, so CG ends in one iteration",
+    "[solve]")
 {
     // Stacks of one repeated layer topology (layers.hpp: M is then exactly A, up to rounding):
     // from a zero start and from a warm one, to 1e-9, against Eigen's LDLT. Without the
     // uniform-stack term M^-1 A has the eigenvalues 1 and K + 1 and a cold solve takes 3 or 4.
-    for (auto [nx, nz, layers] : {std::tuple{8, 8, 3}, std::tuple{12, 10, 7}, std::tuple{20, 6, 12}, std::tuple{5, 30, 2}}) {
+    for (auto [nx, nz, layers] : {std::tuple{8, 8, 3}, std::tuple{12, 10, 7}, std::tuple{20, 6, 12},
+                                  std::tuple{5, 30, 2}}) {
         INFO(nx << " x " << nz << " x " << layers);
         HairMesh m = extrudedGrid(nx, nz, layers);
         deformExternal(m);
@@ -299,7 +309,8 @@ TEST_CASE("solve: on a uniform stack the layers preconditioner is A^-1, so CG en
                 for (std::size_t i = 0; i < n; ++i) {
                     double ax = 0.0;
                     for (int64_t q = sys.rowOffsets[i]; q < sys.rowOffsets[i + 1]; ++q)
-                        ax += sys.values[q] * (x.positions()[sys.freeVertices[sys.columns[q]]][k] - sys.origin[k]);
+                        ax += sys.values[q] *
+                              (x.positions()[sys.freeVertices[sys.columns[q]]][k] - sys.origin[k]);
                     rr += (sys.rhs[i][k] - ax) * (sys.rhs[i][k] - ax);
                     bb += sys.rhs[i][k] * sys.rhs[i][k];
                 }
@@ -310,7 +321,9 @@ TEST_CASE("solve: on a uniform stack the layers preconditioner is A^-1, so CG en
     }
 }
 
-TEST_CASE("solve: the layers preconditioner with pins, one free layer, two strand lengths and scrambled starts agrees with LDLT", "[solve]")
+TEST_CASE("solve: the layers preconditioner with pins, one free layer, two strand lengths and "
+          "scrambled starts agrees with LDLT",
+          "[solve]")
 {
     // Cases around the uniform-stack test (layers.hpp): pins inside strands break the chains
     // (the plain M), a single free layer is a stack of one, and random starts must not matter.
@@ -343,11 +356,13 @@ TEST_CASE("solve: the layers preconditioner with pins, one free layer, two stran
             INFO("start " << start);
             HairMesh x = m;
             if (start == 1)  // scrambled internal vertices
-                for (int32_t v : candidates) x.positions()[v] += Vec3(jitter(rng), jitter(rng), jitter(rng));
+                for (int32_t v : candidates)
+                    x.positions()[v] += Vec3(jitter(rng), jitter(rng), jitter(rng));
             SolveResult r = relaxInternal(x, o);
             CHECK(r.state.success);
             INFO("iterations " << r.state.iterations);
-            CHECK(r.state.iterations <= 3 * c.pins + 6);  // each pin inside a strand: a small defect of M
+            CHECK(r.state.iterations <=
+                  3 * c.pins + 6); // each pin inside a strand: a small defect of M
             CHECK(maxDeviation(x, ref) <= 1e-6 * diag);
             if (c.pins == 0) CHECK(r.state.iterations == 1);  // uniform stacks: exact
         }
@@ -379,10 +394,12 @@ TEST_CASE("solve: the exported system is the paper's sum over the free vertices"
     forEachQuad(m, [&](const int32_t* v, const double* c) {
         for (int r = 0; r < 4; ++r)
             for (int q = 0; q < 4; ++q)
-                if (local[v[r]] >= 0 && local[v[q]] >= 0) ref(local[v[r]], local[v[q]]) += c[r] * c[q];
+                if (local[v[r]] >= 0 && local[v[q]] >= 0)
+                    ref(local[v[r]], local[v[q]]) += c[r] * c[q];
     });
     for (int i = 0; i < n; ++i)
-        for (int64_t k = s.rowOffsets[i]; k < s.rowOffsets[i + 1]; ++k) ours(i, s.columns[k]) += s.values[k];
+        for (int64_t k = s.rowOffsets[i]; k < s.rowOffsets[i + 1]; ++k)
+            ours(i, s.columns[k]) += s.values[k];
     CHECK((ours - ref).cwiseAbs().maxCoeff() == 0.0);
     CHECK((ours - ours.transpose()).cwiseAbs().maxCoeff() == 0.0);
     // b + (A x at the solution) = 0 in the exported frame.
@@ -402,7 +419,9 @@ TEST_CASE("solve: the exported system is the paper's sum over the free vertices"
     CHECK(worst <= 1e-9 * scale);
 }
 
-TEST_CASE("solve: a 2D case like Figure 2a puts internal vertices between their external neighbours", "[solve]")
+TEST_CASE(
+    "solve: a 2D case like Figure 2a puts internal vertices between their external neighbours",
+    "[solve]")
 {
     // A strip two quads deep in z: the middle row z = 1 of layers 1..5 is internal; the rows
     // z = 0 and z = 2 are external. Bend the two sides differently in the x-y plane.
@@ -446,7 +465,8 @@ TEST_CASE("solve: a 2D case like Figure 2a puts internal vertices between their 
     CHECK(checked == (nx - 1) * (layers - 1));
 }
 
-TEST_CASE("solve: a warm start after a small move takes fewer iterations than a cold start", "[solve]")
+TEST_CASE("solve: a warm start after a small move takes fewer iterations than a cold start",
+          "[solve]")
 {
     HairMesh m = extrudedGrid(16, 16, 6);
     deformExternal(m);
@@ -468,7 +488,8 @@ TEST_CASE("solve: a warm start after a small move takes fewer iterations than a 
     for (std::size_t i = 0; i < ids.size(); ++i) cp[ids[i]] = to[i];
     // Per preconditioner: the re-solve through the API that moves (warm, from the relaxed
     // positions) against a cold solve (internal vertices from the origin) of the same mesh.
-    const Preconditioner pcs[] = {Preconditioner::Jacobi, Preconditioner::Strand, Preconditioner::Layers};
+    const Preconditioner pcs[] = {Preconditioner::Jacobi, Preconditioner::Strand,
+                                  Preconditioner::Layers};
     int warmIts[3], coldIts[3];
     std::vector<HairMesh> results;
     for (int k = 0; k < 3; ++k) {
@@ -476,7 +497,8 @@ TEST_CASE("solve: a warm start after a small move takes fewer iterations than a 
         SolveOptions o;
         o.preconditioner = pcs[k];
         HairMesh w = m;
-        SolveResult warm = solver.moveExternal(w, {ids.data(), ids.size()}, {to.data(), to.size()}, o);
+        SolveResult warm =
+            solver.moveExternal(w, {ids.data(), ids.size()}, {to.data(), to.size()}, o);
         CHECK(warm.reusedSystem);
         for (std::size_t i = 0; i < ids.size(); ++i) CHECK(w.positions()[ids[i]] == to[i]);
         HairMesh c = moved;
@@ -489,8 +511,9 @@ TEST_CASE("solve: a warm start after a small move takes fewer iterations than a 
         results.push_back(w);
         results.push_back(c);
     }
-    INFO("iterations warm / cold: Jacobi " << warmIts[0] << " / " << coldIts[0] << ", strand " << warmIts[1] << " / "
-         << coldIts[1] << ", layers " << warmIts[2] << " / " << coldIts[2]);
+    INFO("iterations warm / cold: Jacobi " << warmIts[0] << " / " << coldIts[0] << ", strand "
+                                           << warmIts[1] << " / " << coldIts[1] << ", layers "
+                                           << warmIts[2] << " / " << coldIts[2]);
     CHECK(warmIts[0] < coldIts[0]);
     CHECK(warmIts[1] < coldIts[1]);
     // Layers is exact on this uniform stack (layers.hpp): one iteration whatever the start.
@@ -502,7 +525,8 @@ TEST_CASE("solve: a warm start after a small move takes fewer iterations than a 
     CHECK(coldIts[1] < coldIts[0]);
     CHECK(coldIts[2] * 10 < coldIts[1]);
     const double diag = bboxDiagonal(m);
-    for (const HairMesh& r : results) CHECK(maxDeviation(r, positionsOf(results[0])) <= 1e-6 * diag);
+    for (const HairMesh& r : results)
+        CHECK(maxDeviation(r, positionsOf(results[0])) <= 1e-6 * diag);
 }
 
 TEST_CASE("solve: bad input is refused and leaves the mesh unchanged", "[solve]")
@@ -528,17 +552,27 @@ TEST_CASE("solve: bad input is refused and leaves the mesh unchanged", "[solve]"
             if (cls[v] == VertexClass::External) { ext = int32_t(v); break; }
         int32_t ids[2] = {ext, ext};
         Vec3 to[2] = {Vec3(1, 2, 3), Vec3(std::numeric_limits<double>::infinity(), 0, 0)};
-        CHECK(errorOf([&] { moveExternalVertices(m, {ids, 2}, {to, 2}); }) == ErrorCode::InvalidArgument);
+        CHECK(errorOf([&] {
+                  moveExternalVertices(m, {ids, 2}, {to, 2});
+              }) == ErrorCode::InvalidArgument);
         ids[1] = int32_t(m.vertexCount());
         to[1] = Vec3(0.0);
-        CHECK(errorOf([&] { moveExternalVertices(m, {ids, 2}, {to, 2}); }) == ErrorCode::InvalidArgument);
+        CHECK(errorOf([&] {
+                  moveExternalVertices(m, {ids, 2}, {to, 2});
+              }) == ErrorCode::InvalidArgument);
         int32_t internal = -1;
         for (std::size_t v = 0; v < cls.size(); ++v)
             if (cls[v] == VertexClass::Internal) { internal = int32_t(v); break; }
         ids[1] = internal;
-        CHECK(errorOf([&] { moveExternalVertices(m, {ids, 2}, {to, 2}); }, &msg) == ErrorCode::InvalidArgument);
+        CHECK(errorOf(
+                  [&] {
+                      moveExternalVertices(m, {ids, 2}, {to, 2});
+                  },
+                  &msg) == ErrorCode::InvalidArgument);
         CHECK(msg.find("internal") != std::string::npos);
-        CHECK(errorOf([&] { moveExternalVertices(m, {ids, 1}, {to, 2}); }) == ErrorCode::InvalidArgument);
+        CHECK(errorOf([&] {
+                  moveExternalVertices(m, {ids, 1}, {to, 2});
+              }) == ErrorCode::InvalidArgument);
         CHECK(m == before);
     }
     SECTION("bad options") {
@@ -598,7 +632,8 @@ TEST_CASE("solve: under-constrained components are named or anchored, never NaN"
         CHECK((cls[v] == VertexClass::Internal) == (layer[v] == 1 || layer[v] == 2));
     // Disturb the internal layers so there is something to solve.
     for (std::size_t v = 0; v < cls.size(); ++v)
-        if (cls[v] == VertexClass::Internal) m.positions()[v] += Vec3(0.1 * std::sin(double(v)), 0.05, -0.07 * double(v % 3));
+        if (cls[v] == VertexClass::Internal)
+            m.positions()[v] += Vec3(0.1 * std::sin(double(v)), 0.05, -0.07 * double(v % 3));
     const HairMesh before = m;
     std::string msg;
     CHECK(errorOf([&] { relaxInternal(m); }, &msg) == ErrorCode::InvalidOperation);
@@ -615,7 +650,8 @@ TEST_CASE("solve: under-constrained components are named or anchored, never NaN"
     CHECK(layer[r.anchored[1]] == 2);
     CHECK(r.state.success);
     for (int32_t a : r.anchored) CHECK(m.positions()[a] == before.positions()[a]);
-    for (const Vec3& p : m.positions()) REQUIRE((std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)));
+    for (const Vec3& p : m.positions())
+        REQUIRE((std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)));
     CHECK(maxFreeGradient(m, freeMask(m, r.anchored)) <= 1e-9);
     // A pin in each component does the same.
     HairMesh pinned = before;
@@ -672,7 +708,8 @@ TEST_CASE("solve: results are identical for any thread count", "[solve]")
     CHECK(relaxOn(big, 3, cold) == one);
 }
 
-TEST_CASE("solve: one coordinate at a time matches the block solve; the cache follows topology", "[solve]")
+TEST_CASE("solve: one coordinate at a time matches the block solve; the cache follows topology",
+          "[solve]")
 {
     HairMesh m = extrudedGrid(8, 8, 5);
     deformExternal(m);
@@ -705,7 +742,8 @@ TEST_CASE("solve: hairmesh relax writes what the API computes", "[solve][cli]")
     const std::string in = std::string(HAIRMESH_TEST_DATA) + "/short_cut.hmesh";
     const std::string out = std::string(HAIRMESH_TEST_TMP) + "/relaxed_short_cut.hmesh";
     std::remove(out.c_str());
-    const std::string cmd = std::string(HAIRMESH_CLI) + " relax " + in + " --tolerance 1e-10 -o " + out + " > /dev/null";
+    const std::string cmd = std::string(HAIRMESH_CLI) + " relax " + in + " --tolerance 1e-10 -o " +
+                            out + " > /dev/null";
     REQUIRE(std::system(cmd.c_str()) == 0);
     HairMesh viaCli = loadMesh(out);
     HairMesh viaApi = loadMesh(in);
@@ -714,21 +752,25 @@ TEST_CASE("solve: hairmesh relax writes what the API computes", "[solve][cli]")
     relaxInternal(viaApi, o);
     CHECK(viaCli == viaApi);
     // Bad usage and failures exit non-zero.
-    const std::string bad = std::string(HAIRMESH_CLI) + " relax " + in + " --pin 99999999 -o " + out + " 2> /dev/null";
+    const std::string bad =
+        std::string(HAIRMESH_CLI) + " relax " + in + " --pin 99999999 -o " + out + " 2> /dev/null";
     CHECK(std::system(bad.c_str()) != 0);
-    const std::string badTol = std::string(HAIRMESH_CLI) + " relax " + in + " --tolerance x -o " + out + " 2> /dev/null";
+    const std::string badTol =
+        std::string(HAIRMESH_CLI) + " relax " + in + " --tolerance x -o " + out + " 2> /dev/null";
     CHECK(std::system(badTol.c_str()) != 0);
 }
 
-TEST_CASE("solve: hairmesh edit --relax places the internal vertices after the edits", "[solve][cli]")
+TEST_CASE("solve: hairmesh edit --relax places the internal vertices after the edits",
+          "[solve][cli]")
 {
     const std::string in = std::string(HAIRMESH_TEST_DATA) + "/short_cut.hmesh";
     const std::string out = std::string(HAIRMESH_TEST_TMP) + "/edit_relax_short_cut.hmesh";
     std::remove(out.c_str());
     // Two new layers (the old tip layer becomes internal), then a relax, bare and with options.
-    const std::string cmd = std::string(HAIRMESH_CLI) + " edit " + in +
-                            " --extrude all --extrude \"all distance=0.5\" --relax tolerance=1e-10 -o " + out +
-                            " > /dev/null";
+    const std::string cmd =
+        std::string(HAIRMESH_CLI) + " edit " + in +
+        " --extrude all --extrude \"all distance=0.5\" --relax tolerance=1e-10 -o " + out +
+        " > /dev/null";
     REQUIRE(std::system(cmd.c_str()) == 0);
     HairMesh viaCli = loadMesh(out);
 
@@ -743,7 +785,8 @@ TEST_CASE("solve: hairmesh edit --relax places the internal vertices after the e
     o.preconditioner = Preconditioner::Strand;
     relaxInternal(viaApi, o);
     REQUIRE(viaCli.vertexCount() == viaApi.vertexCount());
-    // The same system and tolerance: equal up to the solver's accuracy, and not the unrelaxed shape.
+    // The same system and tolerance: equal up to the solver's accuracy, and not the unrelaxed
+    // shape.
     double dev = 0.0, moved = 0.0;
     for (std::size_t v = 0; v < viaApi.vertexCount(); ++v) {
         dev = std::max(dev, glm::length(viaCli.positions()[v] - viaApi.positions()[v]));
@@ -752,17 +795,19 @@ TEST_CASE("solve: hairmesh edit --relax places the internal vertices after the e
     CHECK(dev < 1e-7);
     CHECK(moved > 1e-3);
 
-    const std::string bare = std::string(HAIRMESH_CLI) + " edit " + in + " --extrude all --relax -o " + out +
-                             " > /dev/null";
+    const std::string bare = std::string(HAIRMESH_CLI) + " edit " + in +
+                             " --extrude all --relax -o " + out + " > /dev/null";
     CHECK(std::system(bare.c_str()) == 0);
     // Unreachable tolerance in 1 Jacobi iteration: an error, and nothing written.
     std::remove(out.c_str());
-    const std::string capped = std::string(HAIRMESH_CLI) + " edit " + in +
-                               " --extrude all --extrude all --relax preconditioner=jacobi max-iterations=1 -o " + out + " > /dev/null 2>&1";
+    const std::string capped =
+        std::string(HAIRMESH_CLI) + " edit " + in +
+        " --extrude all --extrude all --relax preconditioner=jacobi max-iterations=1 -o " + out +
+        " > /dev/null 2>&1";
     CHECK(std::system(capped.c_str()) != 0);
     CHECK_FALSE(std::ifstream(out).good());
-    const std::string badPc = std::string(HAIRMESH_CLI) + " edit " + in + " --relax preconditioner=fast -o " + out +
-                              " 2> /dev/null";
+    const std::string badPc = std::string(HAIRMESH_CLI) + " edit " + in +
+                              " --relax preconditioner=fast -o " + out + " 2> /dev/null";
     CHECK(std::system(badPc.c_str()) != 0);
 }
 
@@ -774,9 +819,11 @@ TEST_CASE("solve: the SSE2 and AVX2 kernels give the same bits", "[solve][cli]")
     // Relax in with the options both ways; returns the two results.
     auto both = [&](const std::string& in, const std::string& options) {
         const std::string tail = " " + options + " -o ";
-        REQUIRE(std::system((std::string(HAIRMESH_CLI) + " relax " + in + tail + a + " > /dev/null").c_str()) == 0);
-        REQUIRE(std::system(("HAIRMESH_SIMD=sse2 " + std::string(HAIRMESH_CLI) + " relax " + in + tail + b +
-                             " > /dev/null").c_str()) == 0);
+        REQUIRE(std::system((std::string(HAIRMESH_CLI) + " relax " + in + tail + a + " > /dev/null")
+                                .c_str()) == 0);
+        REQUIRE(std::system(("HAIRMESH_SIMD=sse2 " + std::string(HAIRMESH_CLI) + " relax " + in +
+                             tail + b + " > /dev/null")
+                                .c_str()) == 0);
         return std::pair<HairMesh, HairMesh>(loadMesh(a), loadMesh(b));
     };
     const std::string in = std::string(HAIRMESH_TEST_DATA) + "/ponytail.hmesh";

@@ -37,7 +37,10 @@ void moveAboveRoots(HairMesh& m, const Vec3& d)
         if (m.vertexLayers()[v] > 0) p[v] += d;
 }
 
-Vec3 point(const Strands& s, int64_t p) { return Vec3(s.points[3 * p], s.points[3 * p + 1], s.points[3 * p + 2]); }
+Vec3 point(const Strands& s, int64_t p)
+{
+    return Vec3(s.points[3 * p], s.points[3 * p + 1], s.points[3 * p + 2]);
+}
 
 bool inside2(const std::vector<Vec2>& p, Vec2 x, double eps)
 {
@@ -48,7 +51,8 @@ bool inside2(const std::vector<Vec2>& p, Vec2 x, double eps)
         Vec2 ab = b - a;
         double t = glm::clamp(glm::dot(x - a, ab) / glm::dot(ab, ab), 0.0, 1.0);
         if (glm::length(x - (a + t * ab)) <= eps) return true;
-        if ((b.y > x.y) != (a.y > x.y) && x.x < (a.x - b.x) * (x.y - b.y) / (a.y - b.y) + b.x) in = !in;
+        if ((b.y > x.y) != (a.y > x.y) && x.x < (a.x - b.x) * (x.y - b.y) / (a.y - b.y) + b.x)
+            in = !in;
     }
     return in;
 }
@@ -133,9 +137,12 @@ TEST_CASE("strands: the spline is C1 at the layer points", "[strands]")
                 double hr = std::pow(glm::length(L[k + 1] - L[k]), alpha);
                 int64_t p = base + int64_t(k) * 400;
                 // Second-order one-sided differences in the knot parameter.
-                Vec3 dl = (3.0 * point(s, p) - 4.0 * point(s, p - 1) + point(s, p - 2)) / (2.0 * hl / 400);
-                Vec3 dr = (-3.0 * point(s, p) + 4.0 * point(s, p + 1) - point(s, p + 2)) / (2.0 * hr / 400);
-                double rel = glm::length(dl - dr) / std::max(1e-9, glm::length(dl) + glm::length(dr));
+                Vec3 dl = (3.0 * point(s, p) - 4.0 * point(s, p - 1) + point(s, p - 2)) /
+                          (2.0 * hl / 400);
+                Vec3 dr = (-3.0 * point(s, p) + 4.0 * point(s, p + 1) - point(s, p + 2)) /
+                          (2.0 * hr / 400);
+                double rel =
+                    glm::length(dl - dr) / std::max(1e-9, glm::length(dl) + glm::length(dr));
                 worst = std::max(worst, rel);
             }
         }
@@ -190,7 +197,8 @@ TEST_CASE("strands: re-synthesis after moving vertices equals fresh tracing", "[
     for (std::size_t i = 0; i < s.strandCount(); i += 97) {
         auto L = layerPoints(s, i, m);
         int32_t sps = s.synthesis.samplesPerSegment;
-        for (std::size_t k = 0; k < L.size(); ++k) CHECK(point(s, s.offsets[i] + int64_t(k) * sps).x == float(L[k].x));
+        for (std::size_t k = 0; k < L.size(); ++k)
+            CHECK(point(s, s.offsets[i] + int64_t(k) * sps).x == float(L[k].x));
     }
     // A topology change is refused, and the strands stay as they were.
     Strands before = s;
@@ -207,7 +215,8 @@ TEST_CASE("strands: roots spread by area, uniform inside concave polygons", "[st
     std::vector<int32_t> sizes = {4, 4, 6};
     // Unit square, a 2 x 1 rectangle, and the L (3,0) (5,0) (5,2) (4,2) (4,1) (3,1) of area 3.
     std::vector<int32_t> idx = {0, 1, 2, 3, 1, 4, 5, 2, 4, 6, 7, 8, 9, 5};
-    HairMesh m = HairMesh::fromPolygons({q.data(), q.size()}, {sizes.data(), sizes.size()}, {idx.data(), idx.size()});
+    HairMesh m = HairMesh::fromPolygons({q.data(), q.size()}, {sizes.data(), sizes.size()},
+                                        {idx.data(), idx.size()});
     m.extrudeAll();
     GrowOptions o;
     o.count = 60000;
@@ -322,7 +331,8 @@ TEST_CASE("strands: bad options, cancellation", "[strands][errors]")
     CHECK_THROWS_WITH(resynthesize(fromFile, m), Catch::Contains("no embedding"));
 }
 
-TEST_CASE("strands: every operation that changes them gives a new revision; copies keep it", "[strands][revision]")
+TEST_CASE("strands: every operation that changes them gives a new revision; copies keep it",
+          "[strands][revision]")
 {
     HairMesh m = shortCut();
     GrowOptions o = countAndSeed(500, 8);

@@ -861,7 +861,8 @@ TEST_CASE("style files: parse, defaults, errors with line and column", "[style]"
     CHECK(err("// c\n{}").find("comments") != std::string::npos);
 
     StyleDocument g = parseStyleDocument(
-        R"({"groups": [{"id": 4, "density": 2.5, "seed": 9, "style": {"operations": [{"type": "frizz"}]}}, {"id": 5}]})",
+        R"({"groups": [{"id": 4, "density": 2.5, "seed": 9,)"
+        R"( "style": {"operations": [{"type": "frizz"}]}}, {"id": 5}]})",
         "g");
     REQUIRE(g.kind == StyleDocument::Kind::Groups);
     REQUIRE(g.groups.size() == 2);

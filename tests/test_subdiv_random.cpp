@@ -30,12 +30,14 @@ HairMesh startMesh(std::mt19937& rng)
     switch (rng() % 3) {
     case 0: { // a grid of quads
         const int nx = 2 + int(rng() % 3), ny = 2 + int(rng() % 2);
-        return fixtures::gridMesh(nx, ny, [&](int x, int y) { return Vec3(x + j(rng), y + j(rng), j(rng)); });
+        return fixtures::gridMesh(
+            nx, ny, [&](int x, int y) { return Vec3(x + j(rng), y + j(rng), j(rng)); });
     }
     case 1: { // a triangulated grid
         const int nx = 2 + int(rng() % 2), ny = 2;
-        return fixtures::gridMesh(nx, ny, [&](int x, int y) { return Vec3(x + j(rng), y + j(rng), j(rng)); },
-                                  fixtures::GridFaces::Triangles);
+        return fixtures::gridMesh(
+            nx, ny, [&](int x, int y) { return Vec3(x + j(rng), y + j(rng), j(rng)); },
+            fixtures::GridFaces::Triangles);
     }
     default: { // a strip mixing a pentagon, quads and triangles
         std::vector<Vec3> p = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0},     {0, 1, 0},

@@ -21,7 +21,8 @@ namespace {
 // Success bookkeeping every edit must satisfy.
 void checkEdit(const HairMesh& before, const HairMesh& after, const EditResult& r)
 {
-    INFO(after.validate().size() << " violations, first: " << (after.validate().empty() ? "" : after.validate()[0]));
+    INFO(after.validate().size() << " violations, first: "
+                                 << (after.validate().empty() ? "" : after.validate()[0]));
     CHECK(after.validate().empty());
     CHECK(after.topologyRevision() != before.topologyRevision());
     CHECK(r.topologyRevision == after.topologyRevision());
@@ -61,7 +62,9 @@ TEST_CASE("face extrude as an edit gives maps of the shifted face ids", "[topolo
     CHECK(r.faceOrigin == ids({0, -1, 1}));
     CHECK(corners(m, 0, 1) == ids({6, 7, 8, 9}));
     CHECK(m.positions()[8] == Vec3(1, 1, 2));
-    requireRefused(m, [](HairMesh& x) { faceExtrude(x, sp({0})); }, EC::InvalidOperation, "face 0 is not a tip face");
+    requireRefused(
+        m, [](HairMesh& x) { faceExtrude(x, sp({0})); }, EC::InvalidOperation,
+        "face 0 is not a tip face");
 }
 
 TEST_CASE("face delete removes the tip prism, and at n_j = 0 the bundle", "[topology][delete]")
@@ -115,16 +118,32 @@ TEST_CASE("face delete removes the tip prism, and at n_j = 0 the bundle", "[topo
         HairMesh m = strip(2);
         requireRefused(m, [](HairMesh& x) { faceDelete(x, sp({1})); }, EC::InvalidOperation,
                        "face 1 is not a tip face (bundle 0 continues to layer 2)");
-        requireRefused(m, [](HairMesh& x) { faceDelete(x, sp({2, 2})); }, EC::InvalidArgument, "face 2 is selected twice");
-        requireRefused(m, [](HairMesh& x) { faceDelete(x, sp({6})); }, EC::InvalidArgument, "face 6 does not exist");
-        requireRefused(m, [](HairMesh& x) { faceDelete(x, sp({-1})); }, EC::InvalidArgument, "face -1 does not exist");
-        requireRefused(m, [](HairMesh& x) { faceDelete(x, {}); }, EC::InvalidArgument, "no faces selected");
+        requireRefused(
+            m,
+            [](HairMesh& x) {
+                faceDelete(x, sp({2, 2}));
+            },
+            EC::InvalidArgument, "face 2 is selected twice");
+        requireRefused(
+            m, [](HairMesh& x) { faceDelete(x, sp({6})); }, EC::InvalidArgument,
+            "face 6 does not exist");
+        requireRefused(
+            m, [](HairMesh& x) { faceDelete(x, sp({-1})); }, EC::InvalidArgument,
+            "face -1 does not exist");
+        requireRefused(
+            m, [](HairMesh& x) { faceDelete(x, {}); }, EC::InvalidArgument, "no faces selected");
         // A valid face first and a bad one after: still nothing changes.
-        requireRefused(m, [](HairMesh& x) { faceDelete(x, sp({2, 4})); }, EC::InvalidOperation, "face 4 is not a tip face");
+        requireRefused(
+            m,
+            [](HairMesh& x) {
+                faceDelete(x, sp({2, 4}));
+            },
+            EC::InvalidOperation, "face 4 is not a tip face");
     }
 }
 
-TEST_CASE("layer insert adds a layer below the selection on the connected faces", "[topology][layer]")
+TEST_CASE("layer insert adds a layer below the selection on the connected faces",
+          "[topology][layer]")
 {
     SECTION("connected strip: both bundles, new vertices between layers 1 and 2")
     {
@@ -175,16 +194,24 @@ TEST_CASE("layer insert adds a layer below the selection on the connected faces"
     SECTION("refusals")
     {
         HairMesh m = strip(2);
-        requireRefused(m, [](HairMesh& x) { layerInsert(x, sp({0})); }, EC::InvalidOperation, "root layer");
+        requireRefused(
+            m, [](HairMesh& x) { layerInsert(x, sp({0})); }, EC::InvalidOperation, "root layer");
         requireRefused(m, [](HairMesh& x) { layerInsert(x, sp({1, 5})); }, EC::InvalidOperation,
                        "faces 1 and 5 lie on different layers (1 and 2)");
         LayerInsertOptions bad;
         bad.t = std::nan("");
-        requireRefused(m, [&](HairMesh& x) { layerInsert(x, sp({1}), bad); }, EC::InvalidArgument, "t must be in [0, 1]");
+        requireRefused(
+            m, [&](HairMesh& x) { layerInsert(x, sp({1}), bad); }, EC::InvalidArgument,
+            "t must be in [0, 1]");
         bad.t = 1.5;
-        requireRefused(m, [&](HairMesh& x) { layerInsert(x, sp({1}), bad); }, EC::InvalidArgument, "t must be in [0, 1]");
-        requireRefused(m, [](HairMesh& x) { layerInsert(x, sp({99})); }, EC::InvalidArgument, "face 99 does not exist");
-        requireRefused(m, [](HairMesh& x) { layerInsert(x, {}); }, EC::InvalidArgument, "no faces selected");
+        requireRefused(
+            m, [&](HairMesh& x) { layerInsert(x, sp({1}), bad); }, EC::InvalidArgument,
+            "t must be in [0, 1]");
+        requireRefused(
+            m, [](HairMesh& x) { layerInsert(x, sp({99})); }, EC::InvalidArgument,
+            "face 99 does not exist");
+        requireRefused(
+            m, [](HairMesh& x) { layerInsert(x, {}); }, EC::InvalidArgument, "no faces selected");
     }
 }
 
@@ -227,8 +254,15 @@ TEST_CASE("layer remove takes a layer out of the connected faces", "[topology][l
         HairMesh m = strip(2);
         requireRefused(m, [](HairMesh& x) { layerRemove(x, sp({3})); }, EC::InvalidOperation,
                        "the root layer, which cannot be removed");
-        requireRefused(m, [](HairMesh& x) { layerRemove(x, sp({2, 4})); }, EC::InvalidOperation, "different layers");
-        requireRefused(m, [](HairMesh& x) { layerRemove(x, sp({-3})); }, EC::InvalidArgument, "face -3 does not exist");
+        requireRefused(
+            m,
+            [](HairMesh& x) {
+                layerRemove(x, sp({2, 4}));
+            },
+            EC::InvalidOperation, "different layers");
+        requireRefused(
+            m, [](HairMesh& x) { layerRemove(x, sp({-3})); }, EC::InvalidArgument,
+            "face -3 does not exist");
     }
 }
 
@@ -297,19 +331,33 @@ TEST_CASE("vertex separate splits a shared vertex on its layer and above", "[top
     SECTION("refusals")
     {
         HairMesh m = strip(2);
-        requireRefused(m, [](HairMesh& x) { vertexSeparate(x, 1); }, EC::InvalidOperation, "vertex 1 is on the root layer");
+        requireRefused(
+            m, [](HairMesh& x) { vertexSeparate(x, 1); }, EC::InvalidOperation,
+            "vertex 1 is on the root layer");
         requireRefused(m, [](HairMesh& x) { vertexSeparate(x, 6); }, EC::InvalidOperation,
                        "vertex 6 is used by only one face on layer 1");
-        requireRefused(m, [](HairMesh& x) { vertexSeparate(x, 18); }, EC::InvalidArgument, "vertex 18 does not exist");
-        requireRefused(m, [](HairMesh& x) { vertexSeparate(x, 7, sp({1, 4})); }, EC::InvalidOperation,
-                       "all 2 faces using vertex 7 are selected");
+        requireRefused(
+            m, [](HairMesh& x) { vertexSeparate(x, 18); }, EC::InvalidArgument,
+            "vertex 18 does not exist");
+        requireRefused(
+            m,
+            [](HairMesh& x) {
+                vertexSeparate(x, 7, sp({1, 4}));
+            },
+            EC::InvalidOperation, "all 2 faces using vertex 7 are selected");
         requireRefused(m, [](HairMesh& x) { vertexSeparate(x, 7, sp({2})); }, EC::InvalidOperation,
                        "face 2 is not one of the faces using vertex 7 on layer 1");
-        requireRefused(m, [](HairMesh& x) { vertexSeparate(x, 7, sp({4, 4})); }, EC::InvalidArgument, "selected twice");
+        requireRefused(
+            m,
+            [](HairMesh& x) {
+                vertexSeparate(x, 7, sp({4, 4}));
+            },
+            EC::InvalidArgument, "selected twice");
     }
 }
 
-TEST_CASE("edge separate cuts along edges, splitting ends where the cut disconnects", "[topology][separate]")
+TEST_CASE("edge separate cuts along edges, splitting ends where the cut disconnects",
+          "[topology][separate]")
 {
     SECTION("the strip's shared edge: both ends on the boundary split")
     {
@@ -329,7 +377,8 @@ TEST_CASE("edge separate cuts along edges, splitting ends where the cut disconne
     {
         HairMesh m = grid(3, 3, 1);
         auto v = [](int i, int j) { return gridVertex(3, 3, i, j, 1); };
-        std::vector<Edge> loop = {{v(1, 1), v(2, 1)}, {v(2, 1), v(2, 2)}, {v(2, 2), v(1, 2)}, {v(1, 2), v(1, 1)}};
+        std::vector<Edge> loop = {
+            {v(1, 1), v(2, 1)}, {v(2, 1), v(2, 2)}, {v(2, 2), v(1, 2)}, {v(1, 2), v(1, 1)}};
         edit(m, [&](HairMesh& x) { return edgeSeparate(x, {loop.data(), loop.size()}); });
         CHECK(m.vertexCount() == 32 + 4);
         const int centre = m.faceId(4, 1);
@@ -347,8 +396,11 @@ TEST_CASE("edge separate cuts along edges, splitting ends where the cut disconne
         HairMesh m = grid(3, 3, 1);
         auto v = [](int i, int j) { return gridVertex(3, 3, i, j, 1); };
         std::vector<Edge> path = {{v(1, 0), v(1, 1)}, {v(1, 1), v(1, 2)}, {v(1, 2), v(1, 3)}};
-        EditResult r = edit(m, [&](HairMesh& x) { return edgeSeparate(x, {path.data(), path.size()}); });
-        CHECK(connectedLayerFaces(m, sp({m.faceId(0, 1)})) == ids({m.faceId(0, 1), m.faceId(3, 1), m.faceId(6, 1)}));
+        EditResult r = edit(m, [&](HairMesh& x) {
+            return edgeSeparate(x, {path.data(), path.size()});
+        });
+        CHECK(connectedLayerFaces(m, sp({m.faceId(0, 1)})) ==
+              ids({m.faceId(0, 1), m.faceId(3, 1), m.faceId(6, 1)}));
         CHECK(m.vertexCount() == 32 + 4);
         // One edit welds every copy back to its original: the grid as it was.
         std::vector<std::vector<int32_t>> sets;
@@ -356,8 +408,15 @@ TEST_CASE("edge separate cuts along edges, splitting ends where the cut disconne
         CHECK(sets.size() == 4);
         edit(m, [&](HairMesh& x) { return vertexWeldSets(x, sets); });
         CHECK(m == grid(3, 3, 1));
-        requireRefused(m, [](HairMesh& x) { vertexWeldSets(x, {}); }, EC::InvalidArgument, "no vertex sets given");
-        requireRefused(m, [](HairMesh& x) { vertexWeldSets(x, {{16, 32}}); }, EC::InvalidArgument, "vertex 32 does not exist");
+        requireRefused(
+            m, [](HairMesh& x) { vertexWeldSets(x, {}); }, EC::InvalidArgument,
+            "no vertex sets given");
+        requireRefused(
+            m,
+            [](HairMesh& x) {
+                vertexWeldSets(x, {{16, 32}});
+            },
+            EC::InvalidArgument, "vertex 32 does not exist");
     }
     SECTION("one edge reaching the boundary: only its boundary end splits")
     {
@@ -373,23 +432,58 @@ TEST_CASE("edge separate cuts along edges, splitting ends where the cut disconne
         HairMesh m = grid(3, 3, 1);
         auto v = [](int i, int j) { return gridVertex(3, 3, i, j, 1); };
         Edge interior{v(1, 1), v(2, 1)};
-        requireRefused(m, [&](HairMesh& x) { edgeSeparate(x, {&interior, 1}); }, EC::InvalidOperation,
-                       "cannot be separated: the faces around both of its ends stay connected");
+        requireRefused(
+            m,
+            [&](HairMesh& x) {
+                edgeSeparate(x, {&interior, 1});
+            },
+            EC::InvalidOperation,
+            "cannot be separated: the faces around both of its ends stay connected");
         Edge boundary{v(0, 0), v(1, 0)};
-        requireRefused(m, [&](HairMesh& x) { edgeSeparate(x, {&boundary, 1}); }, EC::InvalidOperation,
-                       "is used by only one face on layer 1; it is a boundary edge already");
+        requireRefused(
+            m,
+            [&](HairMesh& x) {
+                edgeSeparate(x, {&boundary, 1});
+            },
+            EC::InvalidOperation,
+            "is used by only one face on layer 1; it is a boundary edge already");
         Edge diagonal{v(1, 1), v(2, 2)};
-        requireRefused(m, [&](HairMesh& x) { edgeSeparate(x, {&diagonal, 1}); }, EC::InvalidOperation,
-                       "is not an edge of any face on layer 1");
+        requireRefused(
+            m,
+            [&](HairMesh& x) {
+                edgeSeparate(x, {&diagonal, 1});
+            },
+            EC::InvalidOperation, "is not an edge of any face on layer 1");
         Edge layers{v(1, 1), 6};
-        requireRefused(m, [&](HairMesh& x) { edgeSeparate(x, {&layers, 1}); }, EC::InvalidOperation, "lie on different layers");
+        requireRefused(
+            m,
+            [&](HairMesh& x) {
+                edgeSeparate(x, {&layers, 1});
+            },
+            EC::InvalidOperation, "lie on different layers");
         Edge root{1, 5};
-        requireRefused(m, [&](HairMesh& x) { edgeSeparate(x, {&root, 1}); }, EC::InvalidOperation, "on the root layer");
+        requireRefused(
+            m,
+            [&](HairMesh& x) {
+                edgeSeparate(x, {&root, 1});
+            },
+            EC::InvalidOperation, "on the root layer");
         std::vector<Edge> twice = {{v(1, 0), v(1, 1)}, {v(1, 1), v(1, 0)}};
-        requireRefused(m, [&](HairMesh& x) { edgeSeparate(x, {twice.data(), 2}); }, EC::InvalidArgument, "listed twice");
+        requireRefused(
+            m,
+            [&](HairMesh& x) {
+                edgeSeparate(x, {twice.data(), 2});
+            },
+            EC::InvalidArgument, "listed twice");
         Edge bad{v(1, 0), 1000};
-        requireRefused(m, [&](HairMesh& x) { edgeSeparate(x, {&bad, 1}); }, EC::InvalidArgument, "vertex 1000 does not exist");
-        requireRefused(m, [&](HairMesh& x) { edgeSeparate(x, {}); }, EC::InvalidArgument, "no edges selected");
+        requireRefused(
+            m,
+            [&](HairMesh& x) {
+                edgeSeparate(x, {&bad, 1});
+            },
+            EC::InvalidArgument, "vertex 1000 does not exist");
+        requireRefused(
+            m, [&](HairMesh& x) { edgeSeparate(x, {}); }, EC::InvalidArgument, "no edges selected");
     }
 }
 
@@ -448,19 +542,49 @@ TEST_CASE("weld is the inverse of separate and propagates down", "[topology][wel
                        "vertices 12 and 13 descend from different root vertices (0 and 1)");
         requireRefused(m, [](HairMesh& x) { vertexWeld(x, sp({13, 18})); }, EC::InvalidOperation,
                        "vertices 13 and 18 lie on different layers (2 and 1)");
-        requireRefused(m, [](HairMesh& x) { vertexWeld(x, sp({13})); }, EC::InvalidArgument, "at least two vertices");
-        requireRefused(m, [](HairMesh& x) { vertexWeld(x, sp({13, 19, 13})); }, EC::InvalidArgument, "vertex 13 is listed twice");
-        requireRefused(m, [](HairMesh& x) { vertexWeld(x, sp({13, 99})); }, EC::InvalidArgument, "vertex 99 does not exist");
+        requireRefused(
+            m, [](HairMesh& x) { vertexWeld(x, sp({13})); }, EC::InvalidArgument,
+            "at least two vertices");
+        requireRefused(
+            m,
+            [](HairMesh& x) {
+                vertexWeld(x, sp({13, 19, 13}));
+            },
+            EC::InvalidArgument, "vertex 13 is listed twice");
+        requireRefused(
+            m,
+            [](HairMesh& x) {
+                vertexWeld(x, sp({13, 99}));
+            },
+            EC::InvalidArgument, "vertex 99 does not exist");
         std::vector<Edge> differentRoots = {{13, 16}, {12, 15}};
-        requireRefused(m, [&](HairMesh& x) { edgeWeld(x, {differentRoots.data(), 2}); }, EC::InvalidOperation,
-                       "descend from different root edges");
+        requireRefused(
+            m,
+            [&](HairMesh& x) {
+                edgeWeld(x, {differentRoots.data(), 2});
+            },
+            EC::InvalidOperation, "descend from different root edges");
         std::vector<Edge> notEdge = {{13, 16}, {19, 15}};
-        requireRefused(m, [&](HairMesh& x) { edgeWeld(x, {notEdge.data(), 2}); }, EC::InvalidOperation,
-                       "edge 19-15 is not an edge of any face on layer 2");
+        requireRefused(
+            m,
+            [&](HairMesh& x) {
+                edgeWeld(x, {notEdge.data(), 2});
+            },
+            EC::InvalidOperation, "edge 19-15 is not an edge of any face on layer 2");
         std::vector<Edge> one = {{13, 16}};
-        requireRefused(m, [&](HairMesh& x) { edgeWeld(x, {one.data(), 1}); }, EC::InvalidArgument, "at least two edges");
+        requireRefused(
+            m,
+            [&](HairMesh& x) {
+                edgeWeld(x, {one.data(), 1});
+            },
+            EC::InvalidArgument, "at least two edges");
         std::vector<Edge> twice = {{13, 16}, {16, 13}};
-        requireRefused(m, [&](HairMesh& x) { edgeWeld(x, {twice.data(), 2}); }, EC::InvalidArgument, "listed twice");
+        requireRefused(
+            m,
+            [&](HairMesh& x) {
+                edgeWeld(x, {twice.data(), 2});
+            },
+            EC::InvalidArgument, "listed twice");
     }
 }
 
@@ -505,15 +629,21 @@ TEST_CASE("face divide splits a bundle along a chord on every layer", "[topology
         HairMesh m = grid(1, 1, 1);
         requireRefused(m, [](HairMesh& x) { faceDivide(x, 0, 0, 1); }, EC::InvalidOperation,
                        "corners 0 and 1 of face 0 are neighbours");
-        requireRefused(m, [](HairMesh& x) { faceDivide(x, 0, 3, 0); }, EC::InvalidOperation, "are neighbours");
-        requireRefused(m, [](HairMesh& x) { faceDivide(x, 0, 2, 2); }, EC::InvalidOperation, "the same corner");
+        requireRefused(
+            m, [](HairMesh& x) { faceDivide(x, 0, 3, 0); }, EC::InvalidOperation, "are neighbours");
+        requireRefused(
+            m, [](HairMesh& x) { faceDivide(x, 0, 2, 2); }, EC::InvalidOperation,
+            "the same corner");
         requireRefused(m, [](HairMesh& x) { faceDivide(x, 0, 0, 4); }, EC::InvalidArgument,
                        "corner 4 of face 0 does not exist (the face has 4 corners");
-        requireRefused(m, [](HairMesh& x) { faceDivide(x, 2, 0, 2); }, EC::InvalidArgument, "face 2 does not exist");
+        requireRefused(
+            m, [](HairMesh& x) { faceDivide(x, 2, 0, 2); }, EC::InvalidArgument,
+            "face 2 does not exist");
         std::vector<int32_t> tri = {3}, triIdx = {0, 1, 2};
         std::vector<Vec3> tp = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
         HairMesh t = HairMesh::fromPolygons(tp, tri, triIdx);
-        requireRefused(t, [](HairMesh& x) { faceDivide(x, 0, 0, 2); }, EC::InvalidOperation, "neighbours");
+        requireRefused(
+            t, [](HairMesh& x) { faceDivide(x, 0, 0, 2); }, EC::InvalidOperation, "neighbours");
         // A root quad with three collinear corners: the chord 0-2 would leave a flat triangle.
         std::vector<Vec3> q = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {1, 1, 0}};
         std::vector<int32_t> qs = {4}, qi = {0, 1, 2, 3};
@@ -523,7 +653,8 @@ TEST_CASE("face divide splits a bundle along a chord on every layer", "[topology
     }
 }
 
-TEST_CASE("edge divide adds a vertex on an edge through the bundles of its root edge", "[topology][divide]")
+TEST_CASE("edge divide adds a vertex on an edge through the bundles of its root edge",
+          "[topology][divide]")
 {
     SECTION("shared edge of the strip: both bundles gain the vertex on every layer")
     {
@@ -575,12 +706,32 @@ TEST_CASE("edge divide adds a vertex on an edge through the bundles of its root 
         HairMesh m = strip(1);
         requireRefused(m, [](HairMesh& x) { edgeDivide(x, Edge{0, 4}); }, EC::InvalidOperation,
                        "edge 0-4 is not an edge of any face on layer 0");
-        requireRefused(m, [](HairMesh& x) { edgeDivide(x, Edge{1, 7}); }, EC::InvalidOperation, "lie on different layers");
-        requireRefused(m, [](HairMesh& x) { edgeDivide(x, Edge{1, 1}); }, EC::InvalidArgument, "same vertex at both ends");
+        requireRefused(
+            m,
+            [](HairMesh& x) {
+                edgeDivide(x, Edge{1, 7});
+            },
+            EC::InvalidOperation, "lie on different layers");
+        requireRefused(
+            m,
+            [](HairMesh& x) {
+                edgeDivide(x, Edge{1, 1});
+            },
+            EC::InvalidArgument, "same vertex at both ends");
         requireRefused(m, [](HairMesh& x) { edgeDivide(x, Edge{1, 4}, 1.0); }, EC::InvalidArgument,
                        "t must be strictly between 0 and 1");
-        requireRefused(m, [](HairMesh& x) { edgeDivide(x, Edge{1, 4}, std::nan("")); }, EC::InvalidArgument, "t must be");
-        requireRefused(m, [](HairMesh& x) { edgeDivide(x, Edge{1, 40}); }, EC::InvalidArgument, "vertex 40 does not exist");
+        requireRefused(
+            m,
+            [](HairMesh& x) {
+                edgeDivide(x, Edge{1, 4}, std::nan(""));
+            },
+            EC::InvalidArgument, "t must be");
+        requireRefused(
+            m,
+            [](HairMesh& x) {
+                edgeDivide(x, Edge{1, 40});
+            },
+            EC::InvalidArgument, "vertex 40 does not exist");
     }
 }
 
@@ -623,7 +774,8 @@ TEST_CASE("edits keep strands growable and selections mappable", "[topology]")
 TEST_CASE("hairmesh edit applies flags and an ops file in order", "[topology][cli]")
 {
     const std::string dir = HAIRMESH_TEST_TMP;
-    const std::string in = dir + "/topo_in.hmesh", out = dir + "/topo_out.hmesh", ops = dir + "/topo_ops.txt";
+    const std::string in = dir + "/topo_in.hmesh", out = dir + "/topo_out.hmesh",
+                      ops = dir + "/topo_ops.txt";
     saveMesh(strip(2), in);
     {
         std::ofstream f(ops);
@@ -633,8 +785,8 @@ TEST_CASE("hairmesh edit applies flags and an ops file in order", "[topology][cl
              "\n"
              "insert-layer 0:2 t=0.25\n";
     }
-    std::string cmd = std::string(HAIRMESH_CLI) + " edit " + in + " --ops " + ops + " --delete 1:tip -o " + out +
-                      " > " + dir + "/topo_cli.txt 2>&1";
+    std::string cmd = std::string(HAIRMESH_CLI) + " edit " + in + " --ops " + ops +
+                      " --delete 1:tip -o " + out + " > " + dir + "/topo_cli.txt 2>&1";
     REQUIRE(std::system(cmd.c_str()) == 0);
     HairMesh expect = strip(2);
     layerInsert(expect, sp({2}), LayerInsertOptions{0.25});
@@ -643,8 +795,8 @@ TEST_CASE("hairmesh edit applies flags and an ops file in order", "[topology][cl
 
     // A refused op: exit code 1, message names the op, no output written.
     std::remove(out.c_str());
-    cmd = std::string(HAIRMESH_CLI) + " edit " + in + " --extrude all --delete 1 -o " + out + " > " + dir +
-          "/topo_cli.txt 2>&1";
+    cmd = std::string(HAIRMESH_CLI) + " edit " + in + " --extrude all --delete 1 -o " + out +
+          " > " + dir + "/topo_cli.txt 2>&1";
     CHECK(WEXITSTATUS(std::system(cmd.c_str())) == 1);
     std::ifstream msg(dir + "/topo_cli.txt");
     std::string text((std::istreambuf_iterator<char>(msg)), std::istreambuf_iterator<char>());
@@ -657,12 +809,15 @@ TEST_CASE("hairmesh edit applies flags and an ops file in order", "[topology][cl
         std::ofstream f(ops);
         f << "# a 2x1 strip with two layers: cut the shared edge on layer 1, then stitch it back\n"
              "separate-edge 7-10\n"
-             "weld-edge 13-16 21-20        # the copies on layer 2 (ids printed by the step above)\n"
-             "insert-layer 0:2 t=0.25      # a layer under bundle 0's layer 2 (and everything connected)\n"
+             "weld-edge 13-16 21-20        # the copies on layer 2 (ids printed by the step "
+             "above)\n"
+             "insert-layer 0:2 t=0.25      # a layer under bundle 0's layer 2 (and everything "
+             "connected)\n"
              "extrude all translate=0,0,0.5\n"
              "delete 1:tip\n";
     }
-    cmd = std::string(HAIRMESH_CLI) + " edit " + in + " --ops " + ops + " -o " + out + " > " + dir + "/topo_cli.txt 2>&1";
+    cmd = std::string(HAIRMESH_CLI) + " edit " + in + " --ops " + ops + " -o " + out + " > " + dir +
+          "/topo_cli.txt 2>&1";
     REQUIRE(std::system(cmd.c_str()) == 0);
     HairMesh doc = strip(2);
     layerInsert(doc, sp({2}), LayerInsertOptions{0.25});
@@ -674,7 +829,8 @@ TEST_CASE("hairmesh edit applies flags and an ops file in order", "[topology][cl
     CHECK(loadMesh(out) == doc);
 
     // Bad syntax: exit code 2.
-    cmd = std::string(HAIRMESH_CLI) + " edit " + in + " --divide-face 1,2 -o " + out + " > /dev/null 2>&1";
+    cmd = std::string(HAIRMESH_CLI) + " edit " + in + " --divide-face 1,2 -o " + out +
+          " > /dev/null 2>&1";
     CHECK(WEXITSTATUS(std::system(cmd.c_str())) == 2);
 }
 
@@ -698,7 +854,8 @@ void checkGroupsFollowOrigins(const HairMesh& before, const HairMesh& after, con
 }
 } // namespace
 
-TEST_CASE("every topology edit keeps the mesh's units and the groups of its bundles", "[topology][groups]")
+TEST_CASE("every topology edit keeps the mesh's units and the groups of its bundles",
+          "[topology][groups]")
 {
     HairMesh m0 = grid(3, 2, 2);  // bundles 0..5, root faces 0, 3, 6, ...
     m0.setUnits(Units::Millimetres);

@@ -144,7 +144,8 @@ bool genExtrude(const HairMesh& m, Rng& rng, Step& s)
         auto tips = m.tipFaces();
         for (int n = 1 + rng.below(3); n > 0; --n) {
             int32_t f = rng.chance(0.1) ? anyFace(m, rng) : tips[rng.below(tips.size())];
-            if (std::find(faces.begin(), faces.end(), f) == faces.end() || rng.chance(0.05)) faces.push_back(f);
+            if (std::find(faces.begin(), faces.end(), f) == faces.end() || rng.chance(0.05))
+                faces.push_back(f);
         }
         what = join(faces);
     }
@@ -152,8 +153,8 @@ bool genExtrude(const HairMesh& m, Rng& rng, Step& s)
     if (rng.chance(0.7)) {
         o.mode = ExtrudeOptions::Mode::Translate;
         o.translation = Vec3(rng.unit() - 0.5, rng.unit() - 0.5, 0.5 + rng.unit());
-        s.text = "extrude " + what + " translate=" + num(o.translation.x) + "," + num(o.translation.y) + "," +
-                 num(o.translation.z);
+        s.text = "extrude " + what + " translate=" + num(o.translation.x) + "," +
+                 num(o.translation.y) + "," + num(o.translation.z);
     } else {
         o.distance = 0.25 + rng.unit();
         s.text = "extrude " + what + " distance=" + num(o.distance);
@@ -169,7 +170,8 @@ bool genDelete(const HairMesh& m, Rng& rng, Step& s)
     std::vector<int32_t> faces;
     for (int n = 1 + rng.below(2); n > 0; --n) {
         int32_t f = rng.chance(0.15) ? anyFace(m, rng) : tips[rng.below(tips.size())];
-        if (std::find(faces.begin(), faces.end(), f) == faces.end() || rng.chance(0.05)) faces.push_back(f);
+        if (std::find(faces.begin(), faces.end(), f) == faces.end() || rng.chance(0.05))
+            faces.push_back(f);
     }
     s.text = "delete " + join(faces);
     s.apply = [faces](HairMesh& x) { return faceDelete(x, {faces.data(), faces.size()}); };
@@ -218,8 +220,11 @@ bool genSeparateVertex(const HairMesh& m, Rng& rng, Step& s)
             if (rng.chance(0.5)) faces.push_back(f);
         if (rng.chance(0.05)) faces.push_back(anyFace(m, rng));
     }
-    s.text = "separate-vertex " + std::to_string(v) + (faces.empty() ? "" : " faces=" + join(faces));
-    s.apply = [v, faces](HairMesh& x) { return vertexSeparate(x, v, {faces.data(), faces.size()}); };
+    s.text =
+        "separate-vertex " + std::to_string(v) + (faces.empty() ? "" : " faces=" + join(faces));
+    s.apply = [v, faces](HairMesh& x) {
+        return vertexSeparate(x, v, {faces.data(), faces.size()});
+    };
     return true;
 }
 
@@ -255,7 +260,8 @@ int32_t sibling(const HairMesh& m, int32_t v, Rng& rng)
     std::vector<int32_t> out;
     const int32_t r = m.rootVertex(v), k = m.vertexLayers()[v];
     for (std::size_t u = 0; u < m.vertexCount(); ++u)
-        if (int32_t(u) != v && m.vertexLayers()[u] == k && m.rootVertex(int32_t(u)) == r) out.push_back(int32_t(u));
+        if (int32_t(u) != v && m.vertexLayers()[u] == k && m.rootVertex(int32_t(u)) == r)
+            out.push_back(int32_t(u));
     return out.empty() ? -1 : out[rng.below(out.size())];
 }
 
@@ -272,10 +278,12 @@ bool genWeldVertex(const HairMesh& m, Rng& rng, Step& s)
     std::vector<int32_t> vs{rng.below(m.vertexCount())};
     if (rng.chance(0.8)) {  // mostly a vertex that has a sibling (separated before)
         std::map<std::pair<int32_t, int32_t>, int> perRoot;  // (layer, root) -> vertices
-        for (std::size_t u = 0; u < m.vertexCount(); ++u) ++perRoot[{m.vertexLayers()[u], m.rootVertex(int32_t(u))}];
+        for (std::size_t u = 0; u < m.vertexCount(); ++u)
+            ++perRoot[{m.vertexLayers()[u], m.rootVertex(int32_t(u))}];
         std::vector<int32_t> good;
         for (std::size_t u = 0; u < m.vertexCount(); ++u)
-            if (perRoot[{m.vertexLayers()[u], m.rootVertex(int32_t(u))}] >= 2) good.push_back(int32_t(u));
+            if (perRoot[{m.vertexLayers()[u], m.rootVertex(int32_t(u))}] >= 2)
+                good.push_back(int32_t(u));
         if (!good.empty()) vs[0] = good[rng.below(good.size())];
     }
     int32_t u = rng.chance(0.85) ? sibling(m, vs[0], rng) : -1;
@@ -296,10 +304,12 @@ bool genWeldEdge(const HairMesh& m, Rng& rng, Step& s)
     if (m.faceCount() == 0) return false;
     Edge e = anyEdge(m, rng);
     if (rng.chance(0.8)) {  // mostly an edge with a separated twin on its layer
-        std::map<std::tuple<int32_t, int32_t, int32_t>, std::vector<Edge>> perRoot;  // (layer, roots)
+        std::map<std::tuple<int32_t, int32_t, int32_t>, std::vector<Edge>>
+            perRoot; // (layer, roots)
         for (const auto& [x, n] : upperEdges(m)) {
             int32_t ra = m.rootVertex(x.first), rb = m.rootVertex(x.second);
-            perRoot[{m.vertexLayers()[x.first], std::min(ra, rb), std::max(ra, rb)}].push_back({x.first, x.second});
+            perRoot[{m.vertexLayers()[x.first], std::min(ra, rb), std::max(ra, rb)}].push_back(
+                {x.first, x.second});
         }
         std::vector<Edge> good;
         for (const auto& [k, list] : perRoot)
@@ -307,7 +317,8 @@ bool genWeldEdge(const HairMesh& m, Rng& rng, Step& s)
         if (!good.empty()) e = good[rng.below(good.size())];
     }
     std::vector<Edge> edges{e};
-    if (e.a >= 0 && e.b >= 0 && e.a < int32_t(m.vertexCount()) && e.b < int32_t(m.vertexCount()) && rng.chance(0.9)) {
+    if (e.a >= 0 && e.b >= 0 && e.a < int32_t(m.vertexCount()) && e.b < int32_t(m.vertexCount()) &&
+        rng.chance(0.9)) {
         // Another edge of the layer on the same root edge.
         const int32_t ra = m.rootVertex(e.a), rb = m.rootVertex(e.b), k = m.vertexLayers()[e.a];
         std::vector<Edge> match;
@@ -372,7 +383,8 @@ bool genSubdivide(const HairMesh& m, Rng& rng, Step& s)
     std::vector<int32_t> bundles;
     const int n = 1 + rng.below(3);
     for (int i = 0; i < n; ++i) {
-        int32_t b = rng.chance(0.03) ? int32_t(m.bundleCount()) : int32_t(rng.below(m.bundleCount()));
+        int32_t b =
+            rng.chance(0.03) ? int32_t(m.bundleCount()) : int32_t(rng.below(m.bundleCount()));
         if (std::find(bundles.begin(), bundles.end(), b) == bundles.end()) bundles.push_back(b);
     }
     s.text += " bundles=" + join(bundles);
@@ -409,19 +421,22 @@ HairMesh startMesh(Rng& rng, std::string& text)
     int kind = rng.below(4);
     if (kind <= 1) {
         int nx = 1 + rng.below(3), ny = 1 + rng.below(3), layers = rng.below(3);
-        text = "grid " + std::to_string(nx) + "x" + std::to_string(ny) + ", " + std::to_string(layers) + " layers";
+        text = "grid " + std::to_string(nx) + "x" + std::to_string(ny) + ", " +
+               std::to_string(layers) + " layers";
         return fixtures::grid(nx, ny, layers);
     }
     if (kind == 2) {
         text = "hexagon fan of 6 triangles";
         std::vector<Vec3> p{{0, 0, 0}};
-        for (int i = 0; i < 6; ++i) p.push_back(Vec3(std::cos(i * M_PI / 3), std::sin(i * M_PI / 3), 0));
+        for (int i = 0; i < 6; ++i)
+            p.push_back(Vec3(std::cos(i * M_PI / 3), std::sin(i * M_PI / 3), 0));
         std::vector<int32_t> sizes(6, 3), idx;
         for (int i = 0; i < 6; ++i) idx.insert(idx.end(), {0, 1 + i, 1 + (i + 1) % 6});
         return HairMesh::fromPolygons(p, sizes, idx);
     }
     text = "mixed: quad, triangle, pentagon";
-    std::vector<Vec3> p{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {2, 0.5, 0}, {0.5, 2, 0}, {-0.5, 1.8, 0}, {-0.6, 1.2, 0}};
+    std::vector<Vec3> p{{0, 0, 0},   {1, 0, 0},   {1, 1, 0},      {0, 1, 0},
+                        {2, 0.5, 0}, {0.5, 2, 0}, {-0.5, 1.8, 0}, {-0.6, 1.2, 0}};
     std::vector<int32_t> sizes{4, 3, 5}, idx{0, 1, 2, 3, 1, 4, 2, 3, 2, 5, 6, 7};
     return HairMesh::fromPolygons(p, sizes, idx);
 }
@@ -439,12 +454,14 @@ bool cyclicSubsequence(const std::vector<int32_t>& small, Span<const int32_t> bi
 }
 
 // Checks one successful step; returns a description of the first problem, or "".
-std::string checkStep(const HairMesh& before, const HairMesh& after, const EditResult& r, const Step& s)
+std::string checkStep(const HairMesh& before, const HairMesh& after, const EditResult& r,
+                      const Step& s)
 {
     auto errors = after.validate();
     if (!errors.empty()) return "validate(): " + errors[0];
     if (after.topologyRevision() == before.topologyRevision()) return "the revision did not change";
-    if (r.topologyRevision != after.topologyRevision()) return "EditResult has another revision than the mesh";
+    if (r.topologyRevision != after.topologyRevision())
+        return "EditResult has another revision than the mesh";
     if (r.vertexMap.size() != before.vertexCount() || r.faceMap.size() != before.faceCount())
         return "maps have the wrong size";
     if (r.vertexOrigin.size() != after.vertexCount() || r.faceOrigin.size() != after.faceCount())
@@ -456,10 +473,12 @@ std::string checkStep(const HairMesh& before, const HairMesh& after, const EditR
         if (n < 0) continue;
         int32_t oldRoot = before.rootVertex(int32_t(v));
         if (r.vertexMap[oldRoot] != after.rootVertex(n))
-            return "vertex " + std::to_string(v) + " -> " + std::to_string(n) + " changed its root vertex";
+            return "vertex " + std::to_string(v) + " -> " + std::to_string(n) +
+                   " changed its root vertex";
         if (!s.shiftsLayers && before.vertexLayers()[v] != after.vertexLayers()[n])
             return "vertex " + std::to_string(v) + " changed layer";
-        if (!s.movesVertices && std::memcmp(&before.positions()[v], &after.positions()[n], sizeof(Vec3)) != 0)
+        if (!s.movesVertices &&
+            std::memcmp(&before.positions()[v], &after.positions()[n], sizeof(Vec3)) != 0)
             return "vertex " + std::to_string(v) + " moved";
     }
     for (int32_t o : r.vertexOrigin)
@@ -478,14 +497,18 @@ std::string checkStep(const HairMesh& before, const HairMesh& after, const EditR
             if (oc.size() != nc.size()) return "face " + std::to_string(f) + " changed arity";
             for (std::size_t i = 0; i < oc.size(); ++i)
                 if (r.vertexMap[oc[i]] != nc[i] && r.vertexOrigin[nc[i]] != oc[i])
-                    return "corner " + std::to_string(i) + " of face " + std::to_string(f) + " does not correspond";
+                    return "corner " + std::to_string(i) + " of face " + std::to_string(f) +
+                           " does not correspond";
         } else if (s.corners == CornerCheck::Divide) {
             std::vector<int32_t> mapped;
             for (int32_t c : oc) mapped.push_back(r.vertexMap[c]);
             std::vector<int32_t> now(nc.begin(), nc.end());
-            bool ok = mapped.size() <= now.size() ? cyclicSubsequence(mapped, nc)
-                                                  : cyclicSubsequence(now, {mapped.data(), mapped.size()});
-            if (!ok) return "face " + std::to_string(f) + " is neither a part nor an extension of its old self";
+            bool ok = mapped.size() <= now.size()
+                          ? cyclicSubsequence(mapped, nc)
+                          : cyclicSubsequence(now, {mapped.data(), mapped.size()});
+            if (!ok)
+                return "face " + std::to_string(f) +
+                       " is neither a part nor an extension of its old self";
         }
     }
     return "";
@@ -575,14 +598,15 @@ std::string describeFailure(uint64_t seed)
     if (o.failedStep < 0) o = runSequence(seed, 1 << 30, false, nullptr, false);
     std::ostringstream s;
     int n = std::min<int>(o.failedStep + 1, int(o.steps.size()));
-    s << "seed " << seed << " (replay: HAIRMESH_RANDOM_SEED=" << seed << "), start mesh: " << o.start
-      << "\nshortest failing prefix, " << n << " operations:\n";
+    s << "seed " << seed << " (replay: HAIRMESH_RANDOM_SEED=" << seed
+      << "), start mesh: " << o.start << "\nshortest failing prefix, " << n << " operations:\n";
     for (int i = 0; i < n; ++i) s << "  " << o.steps[i] << "\n";
     s << "failure: " << o.message;
     // The start mesh and the prefix as files, to replay with hairmesh edit MESH --ops OPS.
     Rng rng{seed * 0x2545f4914f6cdd1dull + 12345};
     std::string ignored;
-    const std::string base = std::string(HAIRMESH_TEST_TMP) + "/topology_seed_" + std::to_string(seed);
+    const std::string base =
+        std::string(HAIRMESH_TEST_TMP) + "/topology_seed_" + std::to_string(seed);
     try {
         saveMesh(startMesh(rng, ignored), base + ".hmesh");
         std::ofstream ops(base + ".ops");
@@ -624,7 +648,8 @@ TEST_CASE("random sequences of topology operations keep the mesh valid", "[topol
     CHECK(failures == 0);
     // Every operation must have been exercised both ways, or the sequences prove little.
     for (const auto& k : opKinds()) {
-        INFO(k.name << ": " << stats.ok[k.name] << " applied, " << stats.refused[k.name] << " refused");
+        INFO(k.name << ": " << stats.ok[k.name] << " applied, " << stats.refused[k.name]
+                    << " refused");
         CHECK(stats.ok[k.name] >= count / 100);
         CHECK(stats.refused[k.name] >= 1);
     }
@@ -635,14 +660,16 @@ TEST_CASE("random sequences of topology operations keep the mesh valid", "[topol
     WARN("applied/refused: " << summary);
 }
 
-TEST_CASE("hairmesh edit replays the applied steps of random sequences to the same mesh", "[topology][random][cli]")
+TEST_CASE("hairmesh edit replays the applied steps of random sequences to the same mesh",
+          "[topology][random][cli]")
 {
     for (uint64_t seed = 0; seed < 12; ++seed) {
         Outcome o = runSequence(seed, 1 << 30, false, nullptr, false);
         REQUIRE(o.failedStep < 0);
         Rng rng{seed * 0x2545f4914f6cdd1dull + 12345};
         std::string ignored;
-        const std::string base = std::string(HAIRMESH_TEST_TMP) + "/topology_replay_" + std::to_string(seed);
+        const std::string base =
+            std::string(HAIRMESH_TEST_TMP) + "/topology_replay_" + std::to_string(seed);
         saveMesh(startMesh(rng, ignored), base + ".hmesh");
         int applied = 0;
         {
@@ -651,8 +678,8 @@ TEST_CASE("hairmesh edit replays the applied steps of random sequences to the sa
                 if (o.applied[i]) { ops << o.steps[i] << "\n"; ++applied; }
         }
         if (applied == 0) continue;
-        std::string cmd = std::string(HAIRMESH_CLI) + " edit " + base + ".hmesh --ops " + base + ".ops -o " + base +
-                          ".out.hmesh > " + base + ".log 2>&1";
+        std::string cmd = std::string(HAIRMESH_CLI) + " edit " + base + ".hmesh --ops " + base +
+                          ".ops -o " + base + ".out.hmesh > " + base + ".log 2>&1";
         INFO("seed " << seed << ": " << cmd);
         REQUIRE(std::system(cmd.c_str()) == 0);
         CHECK(loadMesh(base + ".out.hmesh") == o.final);

@@ -21,7 +21,10 @@ using hairmesh::Vec3;
 
 // The layered grid of gridDescriptor (vertex (i, j) of layer l is gridVertex(nx, ny, i, j, l);
 // bundle j * nx + i has corners (i,j) (i+1,j) (i+1,j+1) (i,j+1)).
-inline HairMesh grid(int nx, int ny, int layers) { return HairMesh::fromDescriptor(gridDescriptor(nx, ny, layers)); }
+inline HairMesh grid(int nx, int ny, int layers)
+{
+    return HairMesh::fromDescriptor(gridDescriptor(nx, ny, layers));
+}
 
 inline std::vector<int32_t> corners(const HairMesh& m, int32_t bundle, int32_t layer)
 {
@@ -32,8 +35,8 @@ inline std::vector<int32_t> ids(std::initializer_list<int32_t> l) { return l; }
 
 // Runs an edit that must be refused: checks the error code, that the message contains `what`,
 // and that the mesh is exactly as before (operator==, hash, revision).
-inline void requireRefused(HairMesh& mesh, const std::function<void(HairMesh&)>& edit, hairmesh::ErrorCode code,
-                           const std::string& what)
+inline void requireRefused(HairMesh& mesh, const std::function<void(HairMesh&)>& edit,
+                           hairmesh::ErrorCode code, const std::string& what)
 {
     const HairMesh before = mesh;
     const uint64_t hash = mesh.hash(), revision = mesh.topologyRevision();

@@ -41,7 +41,8 @@ HM_API HMError hmSetMaxThreads(int count)
 {
     HM_CATCH_BEGIN
     if (count < 0)
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmSetMaxThreads: count must be >= 0, not "), count);
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmSetMaxThreads: count must be >= 0, not "),
+             count);
     setMaxThreads(count);
     return HM_ERROR_NONE;
     HM_CATCH_END
@@ -155,7 +156,8 @@ HM_API const char* hmGetPluginRejection(HMContext context, size_t index)
     HM_SET_CONTEXT(c.get());
     std::lock_guard<std::mutex> lock(c->mutex);
     if (index >= c->rejections.size())
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmGetPluginRejection: index "), index, " of ", c->rejections.size());
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmGetPluginRejection: index "), index, " of ",
+             c->rejections.size());
     // Rejections are only appended, so the string stays put while the context lives.
     return c->rejections[index].c_str();
     HM_CATCH_END
@@ -178,7 +180,8 @@ HM_API HMPlugin hmGetPlugin(HMContext context, size_t index)
     HM_SET_CONTEXT(c.get());
     auto all = c->registry.plugins();
     if (index >= all.size())
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmGetPlugin: index "), index, " of ", all.size());
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmGetPlugin: index "), index, " of ",
+             all.size());
     return wrap(c.get(), all[index], "");
     HM_CATCH_END
     return nullptr;
@@ -292,7 +295,8 @@ HM_API const char* hmGetPluginExtension(HMPlugin plugin, size_t index)
     HM_SET_CONTEXT(p->context);
     const auto& e = p->ref.info().extensions;
     if (index >= e.size())
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmGetPluginExtension: index "), index, " of ", e.size());
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmGetPluginExtension: index "), index, " of ",
+             e.size());
     return e[index].c_str();
     HM_CATCH_END
     return nullptr;
@@ -319,12 +323,14 @@ ExportOptions exportOptions(const HMExportArguments* args)
     needArguments(args, sizeof(HMExportArguments), "export: args");
     if (args->pluginId) o.pluginId = args->pluginId;
     if (args->optionCount > 4096)
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string("export: optionCount "), args->optionCount, " is absurd");
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("export: optionCount "), args->optionCount,
+             " is absurd");
     if (args->optionCount && (!args->optionKeys || !args->optionValues))
         fail(HM_ERROR_INVALID_ARGUMENT, "export: optionKeys or optionValues is NULL");
     for (std::size_t i = 0; i < args->optionCount; ++i) {
         if (!args->optionKeys[i] || !args->optionValues[i])
-            fail(HM_ERROR_INVALID_ARGUMENT, std::string("export: option "), i, " has a NULL key or value");
+            fail(HM_ERROR_INVALID_ARGUMENT, std::string("export: option "), i,
+                 " has a NULL key or value");
         o.options.emplace_back(args->optionKeys[i], args->optionValues[i]);
     }
     o.progress = progressFn(args->progress, args->progressUserData);

@@ -59,17 +59,20 @@ HM_API HMError hmTriangulatePolygon(int32_t* triangles, const double* xy, size_t
     needPointer(triangles, "hmTriangulatePolygon: triangles");
     needPointer(xy, "hmTriangulatePolygon: xy");
     if (n < 3 || n > (std::size_t(1) << 24))
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmTriangulatePolygon: "), n, " corners (3 to 2^24 allowed)");
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmTriangulatePolygon: "), n,
+             " corners (3 to 2^24 allowed)");
     std::vector<Vec2> c(n);
     for (std::size_t i = 0; i < n; ++i) {
         if (!std::isfinite(xy[2 * i]) || !std::isfinite(xy[2 * i + 1]))
-            fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmTriangulatePolygon: corner "), i, " is not finite");
+            fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmTriangulatePolygon: corner "), i,
+                 " is not finite");
         c[i] = Vec2(xy[2 * i], xy[2 * i + 1]);
     }
     std::vector<int32_t> t;
     triangulatePolygon(t, c.data(), c.size());
     if (t.size() != 3 * (n - 2))
-        fail(HM_ERROR_UNKNOWN, std::string("hmTriangulatePolygon: got "), t.size() / 3, " triangles for ", n, " corners");
+        fail(HM_ERROR_UNKNOWN, std::string("hmTriangulatePolygon: got "), t.size() / 3,
+             " triangles for ", n, " corners");
     std::copy(t.begin(), t.end(), triangles);
     return HM_ERROR_NONE;
     HM_CATCH_END

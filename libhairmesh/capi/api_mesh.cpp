@@ -31,7 +31,8 @@ std::vector<Vec3> readPositions(const double* p, std::size_t n, std::size_t stri
     needArray(p, n, what);
     if (stride == 0) stride = 3 * sizeof(double);
     if (stride < 3 * sizeof(double) || stride > 4096)
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string(what), ": stride ", stride, " is not plausible");
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string(what), ": stride ", stride,
+             " is not plausible");
     std::vector<Vec3> out(n);
     for (std::size_t i = 0; i < n; ++i) {
         double xyz[3];
@@ -72,7 +73,8 @@ ExtrudeOptions extrudeOptions(const HMExtrudeArguments* args)
         o.mode = ExtrudeOptions::Mode::Explicit;
         break;
     default:
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string("extrude: unknown mode "), enumValue(args->mode));
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("extrude: unknown mode "),
+             enumValue(args->mode));
     }
     if (!std::isfinite(args->distance))
         fail(HM_ERROR_INVALID_ARGUMENT, "extrude: distance is not finite");
@@ -126,14 +128,18 @@ HM_API HMMesh hmNewMeshFromPolygons(HMContext context, const double* positions, 
     std::size_t total = 0;
     for (std::size_t i = 0; i < faceCount; ++i) {
         if (faceSizes[i] < 3)
-            fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmNewMeshFromPolygons: face "), i, " has ", faceSizes[i], " corners (at least 3 needed)");
+            fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmNewMeshFromPolygons: face "), i, " has ",
+                 faceSizes[i], " corners (at least 3 needed)");
         total += std::size_t(faceSizes[i]);
     }
     if (total != indexCount)
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmNewMeshFromPolygons: the face sizes add up to "), total, " indices, indexCount is ", indexCount);
+        fail(HM_ERROR_INVALID_ARGUMENT,
+             std::string("hmNewMeshFromPolygons: the face sizes add up to "), total,
+             " indices, indexCount is ", indexCount);
     for (std::size_t i = 0; i < indexCount; ++i)
         if (faceIndices[i] < 0 || std::size_t(faceIndices[i]) >= vertexCount)
-            fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmNewMeshFromPolygons: index "), faceIndices[i], " (entry ", i, ") is not a vertex");
+            fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmNewMeshFromPolygons: index "),
+                 faceIndices[i], " (entry ", i, ") is not a vertex");
     return wrapMesh(c.get(), HairMesh::fromPolygons({p.data(), p.size()}, {faceSizes, faceCount},
                                                     {faceIndices, indexCount}));
     HM_CATCH_END
@@ -153,7 +159,8 @@ HM_API HMMesh hmReadMeshObj(HMContext context, const char* path, const HMObjArgu
         if (args->byteSize >= offsetof(HMObjArguments, units) + sizeof(HMUnits)) {
             const int units = enumValue(args->units);
             if (units < HM_UNITS_NONE || units > HM_UNITS_INCHES)
-                fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmReadMeshObj: unknown units "), units);
+                fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmReadMeshObj: unknown units "),
+                     units);
             o.units = Units(units);
         }
         if (args->groupCount > 65536)
@@ -161,7 +168,8 @@ HM_API HMMesh hmReadMeshObj(HMContext context, const char* path, const HMObjArgu
         needArray(args->groups, args->groupCount, "hmReadMeshObj: groups");
         for (std::size_t i = 0; i < args->groupCount; ++i) {
             if (!args->groups[i])
-                fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmReadMeshObj: group "), i, " is NULL");
+                fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmReadMeshObj: group "), i,
+                     " is NULL");
             o.groups.emplace_back(args->groups[i]);
         }
     }
@@ -255,13 +263,15 @@ HM_API HMError hmGetMeshBuffer(HMMesh mesh, HMMeshBuffer buffer, const void** da
         setBuffer(data, count, stride, hm.positions().data(), hm.vertexCount(), sizeof(Vec3));
         break;
     case HM_MESH_BUFFER_PARENTS:
-        setBuffer(data, count, stride, hm.vertexParents().data(), hm.vertexCount(), sizeof(int32_t));
+        setBuffer(data, count, stride, hm.vertexParents().data(), hm.vertexCount(),
+                  sizeof(int32_t));
         break;
     case HM_MESH_BUFFER_LAYERS:
         setBuffer(data, count, stride, hm.vertexLayers().data(), hm.vertexCount(), sizeof(int32_t));
         break;
     case HM_MESH_BUFFER_BUNDLE_ARITY:
-        setBuffer(data, count, stride, hm.bundleArities().data(), hm.bundleCount(), sizeof(int32_t));
+        setBuffer(data, count, stride, hm.bundleArities().data(), hm.bundleCount(),
+                  sizeof(int32_t));
         break;
     case HM_MESH_BUFFER_BUNDLE_TIP:
         setBuffer(data, count, stride, hm.bundleTips().data(), hm.bundleCount(), sizeof(int32_t));
@@ -282,7 +292,8 @@ HM_API HMError hmGetMeshBuffer(HMMesh mesh, HMMeshBuffer buffer, const void** da
                   sizeof(int64_t));
         break;
     default:
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmGetMeshBuffer: unknown buffer "), enumValue(buffer));
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmGetMeshBuffer: unknown buffer "),
+             enumValue(buffer));
     }
     return HM_ERROR_NONE;
     HM_CATCH_END
@@ -297,7 +308,8 @@ HM_API HMError hmSetMeshPositions(HMMesh mesh, size_t first, size_t count, const
     HM_SET_CONTEXT(m->context);
     const std::size_t n = m->mesh.vertexCount();
     if (first > n || count > n - first)
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmSetMeshPositions: vertices "), first, " + ", count, " exceed the mesh's ", n);
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmSetMeshPositions: vertices "), first, " + ",
+             count, " exceed the mesh's ", n);
     auto p = readPositions(xyz, count, stride, "hmSetMeshPositions: xyz");
     Span<Vec3> dst = m->mesh.positions();
     std::copy(p.begin(), p.end(), dst.begin() + first);
@@ -441,7 +453,8 @@ HM_API const char* hmGetMeshGroupName(HMMesh mesh, size_t index)
     HM_SET_CONTEXT(m->context);
     const std::vector<std::string>& names = m->mesh.groupNames();
     if (index >= names.size())
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmGetMeshGroupName: index "), index, " of ", names.size(), " groups");
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmGetMeshGroupName: index "), index, " of ",
+             names.size(), " groups");
     return names[index].c_str();
     HM_CATCH_END
     return nullptr;
@@ -455,7 +468,8 @@ HM_API HMError hmSetMeshGroups(HMMesh mesh, const char* const* names, size_t nam
     HM_SET_CONTEXT(m->context);
     if (nameCount > 65536) fail(HM_ERROR_INVALID_ARGUMENT, "hmSetMeshGroups: nameCount is absurd");
     if (bundleCount != 0 && bundleCount != m->mesh.bundleCount())
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmSetMeshGroups: "), bundleCount, " bundle groups for ", m->mesh.bundleCount(), " bundles");
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmSetMeshGroups: "), bundleCount,
+             " bundle groups for ", m->mesh.bundleCount(), " bundles");
     needArray(names, nameCount, "hmSetMeshGroups: names");
     needArray(bundleGroups, bundleCount, "hmSetMeshGroups: bundleGroups");
     std::vector<std::string> n;
@@ -477,7 +491,8 @@ HM_API const char* hmGetMeshViolation(HMMesh mesh, size_t index)
     Use<HMMeshTy> m(mesh, "hmGetMeshViolation: mesh");
     HM_SET_CONTEXT(m->context);
     if (index >= m->violations.size())
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmGetMeshViolation: index "), index, " of ", m->violations.size(), " (call hmValidateMesh first)");
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmGetMeshViolation: index "), index, " of ",
+             m->violations.size(), " (call hmValidateMesh first)");
     return m->violations[index].c_str();
     HM_CATCH_END
     return nullptr;
@@ -490,7 +505,8 @@ HM_API HMError hmClassifyMeshVertices(HMMesh mesh, uint8_t* classes, size_t capa
     HM_SET_CONTEXT(m->context);
     const std::size_t n = m->mesh.vertexCount();
     if (capacity < n)
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmClassifyMeshVertices: capacity "), capacity, " for ", n, " vertices");
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmClassifyMeshVertices: capacity "), capacity,
+             " for ", n, " vertices");
     if (n && !classes) fail(HM_ERROR_INVALID_ARGUMENT, "hmClassifyMeshVertices: classes is NULL");
     auto c = m->mesh.classifyVertices();
     for (std::size_t i = 0; i < n; ++i)
@@ -550,7 +566,8 @@ HM_API HMError hmGetEditResultBuffer(HMEditResult result, HMEditBuffer buffer, c
         v = &r->bundleOffsets;
         break;
     default:
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmGetEditResultBuffer: unknown buffer "), enumValue(buffer));
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmGetEditResultBuffer: unknown buffer "),
+             enumValue(buffer));
     }
     *data = v->empty() ? nullptr : v->data();
     *count = v->size();

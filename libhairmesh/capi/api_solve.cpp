@@ -22,7 +22,8 @@ SolveOptions solveOptions(const HMSolveArguments* a, const char* what)
     if (pre < HM_PRECONDITIONER_NONE || pre > HM_PRECONDITIONER_LAYERS)
         fail(HM_ERROR_INVALID_ARGUMENT, std::string(what), ": unknown preconditioner ", pre);
     if (under != HM_UNDER_CONSTRAINED_FAIL && under != HM_UNDER_CONSTRAINED_ANCHOR_LOWEST)
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string(what), ": unknown under-constrained rule ", under);
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string(what), ": unknown under-constrained rule ",
+             under);
     if (a->axes & ~uint32_t(HM_AXIS_ALL))
         fail(HM_ERROR_INVALID_ARGUMENT, std::string(what), ": unknown axis flags ", a->axes);
     o.tolerance = a->tolerance;
@@ -79,7 +80,8 @@ HM_API HMError hmMoveExternalVertices(HMMesh mesh, const int32_t* ids, const dou
     std::vector<Vec3> p(count);
     for (std::size_t i = 0; i < count; ++i) {
         if (!finite3(xyz + 3 * i))
-            fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmMoveExternalVertices: position "), i, " is not finite");
+            fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmMoveExternalVertices: position "), i,
+                 " is not finite");
         p[i] = Vec3(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
     }
     SolveOptions o = solveOptions(args, "hmMoveExternalVertices: args");

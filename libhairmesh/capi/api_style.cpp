@@ -26,7 +26,8 @@ const StyleOpInfo& operationAt(std::size_t operation, const char* what)
 {
     const std::vector<StyleOpInfo>& ops = styleOperations();
     if (operation >= ops.size())
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string(what), ": operation ", operation, " is not below ", ops.size());
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string(what), ": operation ", operation,
+             " is not below ", ops.size());
     return ops[operation];
 }
 
@@ -42,7 +43,8 @@ HM_API HMStyle hmNewStyleFromJson(HMContext context, const char* text, size_t le
     HM_SET_CONTEXT(c.get());
     if (!text) fail(HM_ERROR_INVALID_ARGUMENT, "hmNewStyleFromJson: text is NULL");
     if (length > (std::size_t(1) << 30))
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmNewStyleFromJson: length "), length, " is absurd");
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmNewStyleFromJson: length "), length,
+             " is absurd");
     return wrapStyle(c.get(), parseStyleDocument(std::string(text, length), name ? name : "style"));
     HM_CATCH_END
     return nullptr;
@@ -157,7 +159,8 @@ HM_API HMError hmGetStyleOperationField(size_t operation, size_t field, HMStyleF
     needArguments(info, sizeof(HMStyleFieldInfo), "hmGetStyleOperationField: info");
     const StyleOpInfo& op = operationAt(operation, "hmGetStyleOperationField");
     if (field >= op.fields.size())
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmGetStyleOperationField: field "), field, " of ", op.name, " is not below ", op.fields.size());
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmGetStyleOperationField: field "), field,
+             " of ", op.name, " is not below ", op.fields.size());
     const StyleFieldInfo& f = op.fields[field];
     info->name = f.name.c_str();
     info->defaultValue = f.defaultValue;

@@ -25,7 +25,8 @@ HM_API HMError hmSubdivideMesh(HMMesh mesh, HMSubdivScheme scheme, const int32_t
         s = SubdivScheme::Loop;
         break;
     default:
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmSubdivideMesh: unknown scheme "), enumValue(scheme));
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmSubdivideMesh: unknown scheme "),
+             enumValue(scheme));
     }
     SubdivBundleMap map;
     EditResult r = bundleCount ? subdivide(m->mesh, s, {bundles, bundleCount}, levels, &map)

@@ -165,7 +165,10 @@ HM_API HMError hmWeldMeshVertexSets(HMMesh mesh, const int32_t* vertices, const 
         std::vector<std::vector<int32_t>> sets(setCount);
         for (std::size_t i = 0; i < setCount; ++i) {
             if (setOffsets[i + 1] < setOffsets[i] || setOffsets[i + 1] > std::size_t(INT32_MAX))
-                fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmWeldMeshVertexSets: setOffsets decrease or are too large at set "), i);
+                fail(HM_ERROR_INVALID_ARGUMENT,
+                     std::string(
+                         "hmWeldMeshVertexSets: setOffsets decrease or are too large at set "),
+                     i);
         }
         needIds(vertices, setOffsets[setCount], "hmWeldMeshVertexSets: vertices");
         for (std::size_t i = 0; i < setCount; ++i)

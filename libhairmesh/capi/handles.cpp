@@ -187,7 +187,8 @@ void needOutBuffer(const void* out, std::size_t capacity, const std::size_t* cou
 {
     if (!count) fail(HM_ERROR_INVALID_ARGUMENT, std::string(fn) + ": count is NULL");
     if (capacity && !out)
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string(fn) + ": " + outName + " is NULL with a capacity");
+        fail(HM_ERROR_INVALID_ARGUMENT,
+             std::string(fn) + ": " + outName + " is NULL with a capacity");
 }
 
 void copyOut(const std::vector<Vec3>& src, double* xyz, std::size_t capacity, std::size_t* count)

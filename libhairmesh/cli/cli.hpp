@@ -47,12 +47,14 @@ struct Args {
         const std::string& s = opts.at(k);
         char* end = nullptr;
         long long v = std::strtoll(s.c_str(), &end, 10);
-        if (s.empty() || *end != '\0') throw Usage("--" + k + " expects an integer, not '" + s + "'");
+        if (s.empty() || *end != '\0')
+            throw Usage("--" + k + " expects an integer, not '" + s + "'");
         return v;
     }
 };
 
-inline Args parse(int argc, char** argv, int first, const std::vector<std::string>& flags, const std::vector<std::string>& valued)
+inline Args parse(int argc, char** argv, int first, const std::vector<std::string>& flags,
+                  const std::vector<std::string>& valued)
 {
     Args a;
     for (int i = first; i < argc; ++i) {

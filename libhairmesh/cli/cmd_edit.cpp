@@ -43,7 +43,8 @@ struct OpArgs {
         if (it == opts.end()) return def;
         char* end = nullptr;
         double v = std::strtod(it->second.c_str(), &end);
-        if (it->second.empty() || *end != '\0') usage(key + "= expects a number, not '" + it->second + "'");
+        if (it->second.empty() || *end != '\0')
+            usage(key + "= expects a number, not '" + it->second + "'");
         return v;
     }
     Vec3 vec3(const std::string& key) const
@@ -54,7 +55,8 @@ struct OpArgs {
         while (std::getline(s, part, ',')) {
             char* end = nullptr;
             double v = std::strtod(part.c_str(), &end);
-            if (part.empty() || *end != '\0') usage(key + "= expects X,Y,Z, not '" + opts.at(key) + "'");
+            if (part.empty() || *end != '\0')
+                usage(key + "= expects X,Y,Z, not '" + opts.at(key) + "'");
             c.push_back(v);
         }
         if (c.size() != 3) usage(key + "= expects X,Y,Z, not '" + opts.at(key) + "'");
@@ -68,8 +70,9 @@ struct OpArgs {
         int32_t b = integer(s.substr(0, colon));
         std::string l = s.substr(colon + 1);
         if (b < 0 || std::size_t(b) >= m.bundleCount())
-            throw Error(ErrorCode::InvalidArgument, "bundle " + std::to_string(b) + " does not exist (the mesh has " +
-                                                        std::to_string(m.bundleCount()) + " bundles)");
+            throw Error(ErrorCode::InvalidArgument,
+                        "bundle " + std::to_string(b) + " does not exist (the mesh has " +
+                            std::to_string(m.bundleCount()) + " bundles)");
         return m.faceId(b, l == "tip" ? m.bundleTip(b) : integer(l));
     }
     // Faces from every item; "all" (where allowed) is every tip face.
@@ -92,7 +95,8 @@ struct OpArgs {
         std::vector<Edge> out;
         for (const auto& s : items) {
             auto dash = s.find('-');
-            if (dash == std::string::npos || dash == 0) usage("'" + s + "' is not an edge (write A-B)");
+            if (dash == std::string::npos || dash == 0)
+                usage("'" + s + "' is not an edge (write A-B)");
             out.push_back({integer(s.substr(0, dash)), integer(s.substr(dash + 1))});
         }
         return out;
@@ -135,7 +139,8 @@ struct EditOp {
 EditResult applyExtrude(HairMesh& m, const OpArgs& a)
 {
     ExtrudeOptions o;
-    if (a.opts.count("translate") && a.opts.count("distance")) a.usage("give distance= or translate=, not both");
+    if (a.opts.count("translate") && a.opts.count("distance"))
+        a.usage("give distance= or translate=, not both");
     if (a.opts.count("translate")) {
         o.mode = ExtrudeOptions::Mode::Translate;
         o.translation = a.vec3("translate");
@@ -151,7 +156,10 @@ EditResult applyInsertLayer(HairMesh& m, const OpArgs& a)
     o.t = a.number("t", 0.5);
     return layerInsert(m, sp(a.faces(m, false)), o);
 }
-EditResult applyRemoveLayer(HairMesh& m, const OpArgs& a) { return layerRemove(m, sp(a.faces(m, false))); }
+EditResult applyRemoveLayer(HairMesh& m, const OpArgs& a)
+{
+    return layerRemove(m, sp(a.faces(m, false)));
+}
 EditResult applySeparateVertex(HairMesh& m, const OpArgs& a)
 {
     a.count(1, 1, "one VERTEX");
@@ -207,7 +215,8 @@ EditResult applyRelax(HairMesh& m, const OpArgs& a)
     SolveOptions o;
     o.tolerance = a.number("tolerance", 1e-8);
     const double it = a.number("max-iterations", 5000);
-    if (!(it >= 0 && it <= INT32_MAX) || it != std::floor(it)) a.usage("max-iterations= expects a count");
+    if (!(it >= 0 && it <= INT32_MAX) || it != std::floor(it))
+        a.usage("max-iterations= expects a count");
     o.maxIterations = int(it);
     const std::string pc = a.opts.count("preconditioner") ? a.opts.at("preconditioner") : "layers";
     try {
@@ -221,23 +230,30 @@ EditResult applyRelax(HairMesh& m, const OpArgs& a)
     SolveResult r = relaxInternal(m, o);
     if (!r.state.success) {
         char msg[200];
-        std::snprintf(msg, sizeof msg,
-                      "the relax did not reach tolerance %g in %d iterations (relative residual %.3g); "
-                      "raise max-iterations= or tolerance=",
-                      o.tolerance, r.state.iterations, r.state.relativeError);
+        std::snprintf(
+            msg, sizeof msg,
+            "the relax did not reach tolerance %g in %d iterations (relative residual %.3g); "
+            "raise max-iterations= or tolerance=",
+            o.tolerance, r.state.iterations, r.state.relativeError);
         throw Error(ErrorCode::InvalidOperation, msg);
     }
-    std::printf("%s: %zu free vertices placed in %d iterations, relative residual %.3g\n", a.where.c_str(),
-                r.freeVertices, r.state.iterations, r.state.relativeError);
+    std::printf("%s: %zu free vertices placed in %d iterations, relative residual %.3g\n",
+                a.where.c_str(), r.freeVertices, r.state.iterations, r.state.relativeError);
     return {};
 }
 
 const std::vector<EditOp>& editOps()
 {
     static const std::vector<EditOp> ops = {
-        {"extrude", "extrude FACES|all [distance=D | translate=X,Y,Z]", {"distance", "translate"}, applyExtrude},
+        {"extrude",
+         "extrude FACES|all [distance=D | translate=X,Y,Z]",
+         {"distance", "translate"},
+         applyExtrude},
         {"delete", "delete FACES|all            (tip faces)", {}, applyDelete},
-        {"insert-layer", "insert-layer FACES [t=T]   (a layer below theirs)", {"t"}, applyInsertLayer},
+        {"insert-layer",
+         "insert-layer FACES [t=T]   (a layer below theirs)",
+         {"t"},
+         applyInsertLayer},
         {"remove-layer", "remove-layer FACES", {}, applyRemoveLayer},
         {"separate-vertex", "separate-vertex V [faces=F,F...]", {"faces"}, applySeparateVertex},
         {"separate-edge", "separate-edge A-B [A-B...]", {}, applySeparateEdge},
@@ -245,10 +261,16 @@ const std::vector<EditOp>& editOps()
         {"weld-edge", "weld-edge A-B A-B [A-B...] [at=mean|first]", {"at"}, applyWeldEdge},
         {"divide-face", "divide-face FACE CORNER CORNER", {}, applyDivideFace},
         {"divide-edge", "divide-edge A-B [t=T]", {"t"}, applyDivideEdge},
-        {"subdivide", "subdivide catmull-clark|loop[:LEVELS] [bundles=B,B...]", {"bundles"}, applySubdivide},
-        {"relax", "relax [tolerance=T] [max-iterations=N] [preconditioner=layers|strand|jacobi|none] [anchor=yes]\n"
-                  "                             (place the internal vertices, docs/solver.md)",
-         {"tolerance", "max-iterations", "preconditioner", "anchor"}, applyRelax},
+        {"subdivide",
+         "subdivide catmull-clark|loop[:LEVELS] [bundles=B,B...]",
+         {"bundles"},
+         applySubdivide},
+        {"relax",
+         "relax [tolerance=T] [max-iterations=N] [preconditioner=layers|strand|jacobi|none] "
+         "[anchor=yes]\n"
+         "                             (place the internal vertices, docs/solver.md)",
+         {"tolerance", "max-iterations", "preconditioner", "anchor"},
+         applyRelax},
     };
     return ops;
 }
@@ -309,11 +331,13 @@ void readOpsFile(const std::string& path, std::vector<Planned>& out)
 
 void printHelp()
 {
-    std::printf("usage: hairmesh edit MESH [--OP ARGS | --ops FILE]... -o OUT.hmesh\n"
-                "  Applies topology operations in command-line order; each sees the mesh as the ones\n"
-                "  before left it (ids shift: BUNDLE:LAYER and BUNDLE:tip name faces stably).\n"
-                "  --ops FILE reads one operation a line ('#' comments). Lists take commas or spaces:\n"
-                "  --delete 3,4 is 'delete 3 4' in a file. On any error nothing is written.\n\noperations:\n");
+    std::printf(
+        "usage: hairmesh edit MESH [--OP ARGS | --ops FILE]... -o OUT.hmesh\n"
+        "  Applies topology operations in command-line order; each sees the mesh as the ones\n"
+        "  before left it (ids shift: BUNDLE:LAYER and BUNDLE:tip name faces stably).\n"
+        "  --ops FILE reads one operation a line ('#' comments). Lists take commas or spaces:\n"
+        "  --delete 3,4 is 'delete 3 4' in a file. On any error nothing is "
+        "written.\n\noperations:\n");
     for (const auto& op : editOps()) std::printf("  %s\n", op.usage);
     std::printf("\nFACES: ids, BUNDLE:LAYER or BUNDLE:tip. See docs/topology.md.\n");
 }
@@ -334,7 +358,8 @@ int cmdEdit(int argc, char** argv)
         if (key != "output" && key != "ops" && !findOp(key)) throw Usage("unknown option --" + key);
         // relax takes only key=value options, so a bare --relax is complete.
         const bool optional = key == "relax";
-        if (!inline_ && !(optional && (i + 1 >= argc || std::strchr(argv[i + 1], '=') == nullptr))) {
+        if (!inline_ &&
+            !(optional && (i + 1 >= argc || std::strchr(argv[i + 1], '=') == nullptr))) {
             if (i + 1 >= argc) throw Usage("--" + key + " needs a value");
             value = argv[++i];
         }
@@ -354,15 +379,17 @@ int cmdEdit(int argc, char** argv)
             throw Error(e.code(), p.args.where + ": " + e.what());
         }
         if (p.op->apply == applyRelax) continue;  // it printed its own line
-        std::printf("%s: %zu -> %zu vertices, %zu -> %zu faces\n", p.args.where.c_str(), v0, m.vertexCount(), f0,
-                    m.faceCount());
+        std::printf("%s: %zu -> %zu vertices, %zu -> %zu faces\n", p.args.where.c_str(), v0,
+                    m.vertexCount(), f0, m.faceCount());
     }
     saveMesh(m, output);
-    std::printf("wrote %s: %zu vertices, %zu bundles, %d layers\n", output.c_str(), m.vertexCount(), m.bundleCount(),
-                m.layerCount());
+    std::printf("wrote %s: %zu vertices, %zu bundles, %d layers\n", output.c_str(), m.vertexCount(),
+                m.bundleCount(), m.layerCount());
     return 0;
 }
 
-Command registration("edit", "topology edits (extrude, delete, layers, separate, weld, divide), relax", cmdEdit);
+Command registration("edit",
+                     "topology edits (extrude, delete, layers, separate, weld, divide), relax",
+                     cmdEdit);
 
 } // namespace

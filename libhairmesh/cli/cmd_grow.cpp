@@ -25,7 +25,8 @@ std::vector<std::pair<std::string, std::string>> parseExportOptions(const std::s
         start = end + 1;
         if (item.empty()) continue;
         auto eq = item.find('=');
-        if (eq == std::string::npos || eq == 0) throw Usage("--options expects KEY=VALUE items, not '" + item + "'");
+        if (eq == std::string::npos || eq == 0)
+            throw Usage("--options expects KEY=VALUE items, not '" + item + "'");
         out.emplace_back(item.substr(0, eq), item.substr(eq + 1));
     }
     return out;
@@ -34,12 +35,14 @@ std::vector<std::pair<std::string, std::string>> parseExportOptions(const std::s
 int cmdGrow(int argc, char** argv)
 {
     Args a = parse(argc, argv, 2, {"poisson"},
-                   {"count", "density", "seed", "samples-per-segment", "points-per-strand", "spline", "root-width",
-                    "tip-width", "threads", "output", "poisson-radius", "style", "plugin", "options"});
+                   {"count", "density", "seed", "samples-per-segment", "points-per-strand",
+                    "spline", "root-width", "tip-width", "threads", "output", "poisson-radius",
+                    "style", "plugin", "options"});
     if (a.has("help")) {
         std::printf(
             "usage: hairmesh grow MESH (--count N | --density D) [options] -o OUT\n"
-            "  -o OUT                    output; the exporter is chosen by extension (.hair, .pov,\n"
+            "  -o OUT                    output; the exporter is chosen by extension (.hair, "
+            ".pov,\n"
             "                            ... see 'hairmesh plugins') or by --plugin\n"
             "  --plugin ID               exporter id, whatever the extension\n"
             "  --options \"K=V;K=V\"       exporter options ('hairmesh plugins --help ID')\n"
@@ -53,11 +56,13 @@ int cmdGrow(int argc, char** argv)
             "  --spline TYPE             centripetal (default), uniform or chordal\n"
             "  --root-width W, --tip-width W   diameters in mesh units (0.008, 0.002)\n"
             "  --threads T               worker threads (default: all cores)\n"
-            "  --style FILE.json         style, hair groups, wisps or cylinders (docs/styling.md)\n");
+            "  --style FILE.json         style, hair groups, wisps or cylinders "
+            "(docs/styling.md)\n");
         return 0;
     }
     if (a.positional.size() != 1 || !a.has("output")) throw Usage("grow needs MESH and -o OUT");
-    if (!a.has("count") && !a.has("density") && !a.has("style")) throw Usage("grow needs --count or --density");
+    if (!a.has("count") && !a.has("density") && !a.has("style"))
+        throw Usage("grow needs --count or --density");
     GrowOptions g;
     g.count = a.integer("count", 0);
     g.density = a.num("density", 0.0);
@@ -90,10 +95,12 @@ int cmdGrow(int argc, char** argv)
         std::string known;
         for (auto& p : reg.plugins())
             for (auto& e : p.info().extensions) known += " " + e;
-        throw Usage(eo.pluginId.empty() ? "no exporter for " + out + " (extensions:" + known + ")"
-                                        : "no exporter with id '" + eo.pluginId + "' (see hairmesh plugins)");
+        throw Usage(eo.pluginId.empty()
+                        ? "no exporter for " + out + " (extensions:" + known + ")"
+                        : "no exporter with id '" + eo.pluginId + "' (see hairmesh plugins)");
     }
-    if (!(exporter.info().flags & HM_PLUGIN_FLAG_NEEDS_STRANDS)) throw Usage("exporter '" + exporter.info().id + "' does not write strands");
+    if (!(exporter.info().flags & HM_PLUGIN_FLAG_NEEDS_STRANDS))
+        throw Usage("exporter '" + exporter.info().id + "' does not write strands");
 
     HairMesh m = openMesh(a.positional[0]);
     auto t0 = std::chrono::steady_clock::now();
@@ -102,7 +109,8 @@ int cmdGrow(int argc, char** argv)
     if (a.has("style")) doc = readStyleDocument(a.str("style"));
     Strands s = a.has("style") ? growWithDocument(m, doc, g) : grow(m, g);
     auto t1 = std::chrono::steady_clock::now();
-    if (s.strandCount() == 0) throw std::runtime_error("no strands grown (does the mesh have layers above the root?)");
+    if (s.strandCount() == 0)
+        throw std::runtime_error("no strands grown (does the mesh have layers above the root?)");
     exportFile(exporter, out, &s, &m, eo);
     std::printf("wrote %s (%s): %zu strands, %zu points (grown in %.1f ms)\n", out.c_str(),
                 exporter.info().id.c_str(), s.strandCount(), s.pointCount(),
@@ -110,6 +118,7 @@ int cmdGrow(int argc, char** argv)
     return 0;
 }
 
-Command registration("grow", "sample roots and trace strands, export them (.hair, .pov, ...)", cmdGrow);
+Command registration("grow", "sample roots and trace strands, export them (.hair, .pov, ...)",
+                     cmdGrow);
 
 } // namespace

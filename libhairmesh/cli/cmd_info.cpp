@@ -13,18 +13,21 @@ int cmdInfo(int argc, char** argv)
 {
     Args a = parse(argc, argv, 2, {}, {"group"});
     if (a.has("help") ) {
-        std::printf("usage: hairmesh info MESH [--group NAME]\n  Prints counts, layers, bounds and vertex classes.\n");
+        std::printf("usage: hairmesh info MESH [--group NAME]\n  Prints counts, layers, bounds and "
+                    "vertex classes.\n");
         return 0;
     }
     if (a.positional.size() != 1) throw Usage("info needs one MESH");
-    HairMesh m = openMesh(a.positional[0], a.has("group") ? std::vector<std::string>{a.str("group")} : std::vector<std::string>{});
+    HairMesh m = openMesh(a.positional[0], a.has("group") ? std::vector<std::string>{a.str("group")}
+                                                          : std::vector<std::string>{});
     auto cls = m.classifyVertices();
     std::size_t root = 0, ext = 0, in = 0;
     for (auto c : cls) (c == VertexClass::Root ? root : c == VertexClass::External ? ext : in)++;
     Vec3 lo(1e300), hi(-1e300);
     for (const Vec3& p : m.positions()) { lo = glm::min(lo, p); hi = glm::max(hi, p); }
     std::printf("file:      %s\n", a.positional[0].c_str());
-    std::printf("vertices:  %zu (root %zu, external %zu, internal %zu)\n", m.vertexCount(), root, ext, in);
+    std::printf("vertices:  %zu (root %zu, external %zu, internal %zu)\n", m.vertexCount(), root,
+                ext, in);
     std::printf("bundles:   %zu\n", m.bundleCount());
     std::printf("faces:     %zu\n", m.faceCount());
     std::printf("layers:    %d\n", m.layerCount());

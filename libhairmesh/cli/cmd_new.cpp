@@ -13,12 +13,16 @@ int cmdNew(int argc, char** argv)
 {
     Args a = parse(argc, argv, 2, {}, {"group", "extrude", "distance", "units", "output"});
     if (a.has("help")) {
-        std::printf("usage: hairmesh new SCALP.obj [--group NAME] [--extrude LAYERS] [--distance D]\n"
-                    "                    [--units none|mm|cm|m|in] -o OUT.hmesh\n"
-                    "  Root layer from the OBJ's faces (in group NAME only, if given), then LAYERS extrusions\n"
-                    "  of every tip face by D (default 1) along the vertex normals. --units records the unit\n"
-                    "  of the OBJ's coordinates on the mesh (nothing is scaled). The OBJ's face groups are\n"
-                    "  kept as the mesh's groups.\n");
+        std::printf(
+            "usage: hairmesh new SCALP.obj [--group NAME] [--extrude LAYERS] [--distance D]\n"
+            "                    [--units none|mm|cm|m|in] -o OUT.hmesh\n"
+            "  Root layer from the OBJ's faces (in group NAME only, if given), then LAYERS "
+            "extrusions\n"
+            "  of every tip face by D (default 1) along the vertex normals. --units records the "
+            "unit\n"
+            "  of the OBJ's coordinates on the mesh (nothing is scaled). The OBJ's face groups "
+            "are\n"
+            "  kept as the mesh's groups.\n");
         return 0;
     }
     if (a.positional.size() != 1 || !a.has("output")) throw Usage("new needs SCALP.obj and -o OUT");
@@ -38,7 +42,8 @@ int cmdNew(int argc, char** argv)
     ex.distance = a.num("distance", 1.0);
     for (long long i = 0; i < layers; ++i) m.extrudeAll(ex);
     saveMesh(m, a.str("output"));
-    std::printf("wrote %s: %zu vertices, %zu bundles, %d layers\n", a.str("output").c_str(), m.vertexCount(), m.bundleCount(), m.layerCount());
+    std::printf("wrote %s: %zu vertices, %zu bundles, %d layers\n", a.str("output").c_str(),
+                m.vertexCount(), m.bundleCount(), m.layerCount());
     return 0;
 }
 

@@ -21,7 +21,8 @@ std::vector<int32_t> parsePins(const std::string& list)
         char* end = nullptr;
         long long a = std::strtoll(item.c_str(), &end, 10), b = a;
         if (dash != std::string::npos) {
-            if (end != item.c_str() + dash) throw Usage("--pin expects ids like 3,17,20-25, not '" + item + "'");
+            if (end != item.c_str() + dash)
+                throw Usage("--pin expects ids like 3,17,20-25, not '" + item + "'");
             b = std::strtoll(item.c_str() + dash + 1, &end, 10);
         }
         if (*end != '\0' || a < 0 || b < a || b > INT32_MAX)
@@ -33,7 +34,9 @@ std::vector<int32_t> parsePins(const std::string& list)
 
 int cmdRelax(int argc, char** argv)
 {
-    Args a = parse(argc, argv, 2, {"cold", "anchor"}, {"tolerance", "max-iterations", "pin", "threads", "output", "axes", "preconditioner"});
+    Args a = parse(
+        argc, argv, 2, {"cold", "anchor"},
+        {"tolerance", "max-iterations", "pin", "threads", "output", "axes", "preconditioner"});
     if (a.has("help")) {
         std::printf(
             "usage: hairmesh relax MESH [options] -o OUT.hmesh\n"
@@ -52,7 +55,8 @@ int cmdRelax(int argc, char** argv)
             "  Exit status 1 when the tolerance was not reached (the file is still written).\n");
         return 0;
     }
-    if (a.positional.size() != 1 || !a.has("output")) throw Usage("relax needs MESH and -o OUT.hmesh");
+    if (a.positional.size() != 1 || !a.has("output"))
+        throw Usage("relax needs MESH and -o OUT.hmesh");
     std::string out = a.str("output");
     if (!endsWith(out, ".hmesh")) throw Usage("the output must be a .hmesh file");
     SolveOptions o;
@@ -84,12 +88,16 @@ int cmdRelax(int argc, char** argv)
     saveMesh(m, out);
     std::printf("wrote %s: %zu free vertices, %zu fixed, %d iterations, relative residual %.3g%s "
                 "(assembly %.1f ms, solve %.1f ms)\n",
-                out.c_str(), r.freeVertices, r.fixedVertices, r.state.iterations, r.state.relativeError,
-                r.state.success ? "" : " (tolerance NOT reached)", r.assembleSeconds * 1e3, r.solveSeconds * 1e3);
-    if (!r.anchored.empty()) std::printf("anchored %zu under-constrained component(s)\n", r.anchored.size());
+                out.c_str(), r.freeVertices, r.fixedVertices, r.state.iterations,
+                r.state.relativeError, r.state.success ? "" : " (tolerance NOT reached)",
+                r.assembleSeconds * 1e3, r.solveSeconds * 1e3);
+    if (!r.anchored.empty())
+        std::printf("anchored %zu under-constrained component(s)\n", r.anchored.size());
     return r.state.success ? 0 : 1;
 }
 
-Command registration("relax", "place internal vertices by the paper's quadratic (3.3), write .hmesh", cmdRelax);
+Command registration("relax",
+                     "place internal vertices by the paper's quadratic (3.3), write .hmesh",
+                     cmdRelax);
 
 } // namespace

@@ -13,7 +13,8 @@ int cmdValidate(int argc, char** argv)
 {
     Args a = parse(argc, argv, 2, {}, {});
     if (a.has("help")) {
-        std::printf("usage: hairmesh validate MESH\n  Lists every violation of the paper's constraints; exit status 1 if any.\n");
+        std::printf("usage: hairmesh validate MESH\n  Lists every violation of the paper's "
+                    "constraints; exit status 1 if any.\n");
         return 0;
     }
     if (a.positional.size() != 1) throw Usage("validate needs one MESH");
@@ -31,6 +32,8 @@ int cmdValidate(int argc, char** argv)
     return errs.empty() ? 0 : 1;
 }
 
-Command registration("validate", "list every violation of the hair-mesh constraints (exit 1 if any)", cmdValidate);
+Command registration("validate",
+                     "list every violation of the hair-mesh constraints (exit 1 if any)",
+                     cmdValidate);
 
 } // namespace

@@ -18,7 +18,10 @@ static std::map<std::string, Entry>& registry()
     static std::map<std::string, Entry> r;
     return r;
 }
-Command::Command(const char* name, const char* summary, CommandFn fn) { registry()[name] = {summary, fn}; }
+Command::Command(const char* name, const char* summary, CommandFn fn)
+{
+    registry()[name] = {summary, fn};
+}
 
 } // namespace cli
 } // namespace hairmesh
@@ -30,7 +33,8 @@ static void printHelp(FILE* out)
 {
     std::fprintf(out, "usage: hairmesh <command> [options]\n\ncommands:\n");
     for (auto& [name, e] : registry()) std::fprintf(out, "  %-12s %s\n", name.c_str(), e.summary);
-    std::fprintf(out, "\nMESH is a native .hmesh file or a scalp .obj. 'hairmesh <command> --help' for details.\n");
+    std::fprintf(out, "\nMESH is a native .hmesh file or a scalp .obj. 'hairmesh <command> --help' "
+                      "for details.\n");
 }
 
 int main(int argc, char** argv)
@@ -41,7 +45,8 @@ int main(int argc, char** argv)
         if (cmd == "--help" || cmd == "-h" || cmd == "help") { printHelp(stdout); return 0; }
         if (cmd == "--version") { std::printf("hairmesh %s\n", HM_VERSION_STRING); return 0; }
         auto it = registry().find(cmd);
-        if (it == registry().end()) throw Usage("unknown command '" + cmd + "' (try hairmesh --help)");
+        if (it == registry().end())
+            throw Usage("unknown command '" + cmd + "' (try hairmesh --help)");
         return it->second.fn(argc, argv);
     } catch (const Usage& e) {
         std::fprintf(stderr, "hairmesh: %s\n", e.what());

@@ -20,7 +20,8 @@ std::vector<VertexClass> HairMesh::classifyVertices() const
     for (std::size_t b = 0; b < B; ++b)
         for (int32_t k = 1; k <= m.tip[b]; ++k) {
             const int32_t* f = m.face(int32_t(b), k);
-            for (int32_t i = 0, a = m.arity[b]; i < a; ++i) edges.push_back(internal::edgeKey(f[i], f[(i + 1) % a]));
+            for (int32_t i = 0, a = m.arity[b]; i < a; ++i)
+                edges.push_back(internal::edgeKey(f[i], f[(i + 1) % a]));
         }
     std::sort(edges.begin(), edges.end());
     auto shared = [&](uint64_t e) {

@@ -13,7 +13,10 @@ namespace hairmesh {
 
 using internal::MeshData;
 
-static bool finite3(const Vec3& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
+static bool finite3(const Vec3& p)
+{
+    return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
 
 ExtrudeResult HairMesh::extrude(Span<const int32_t> faceIds, const ExtrudeOptions& opt)
 {
@@ -31,8 +34,12 @@ ExtrudeResult HairMesh::extrude(Span<const int32_t> faceIds, const ExtrudeOption
     for (int32_t f : faceIds) {
         FaceRef r = face(f);  // throws on a bad id
         if (r.layer != m.tip[r.bundle])
-            internal::throwError(ErrorCode::InvalidOperation, "extrude: face ", f, " is not a tip face (bundle ", r.bundle, " continues to layer ", m.tip[r.bundle], ")");
-        if (selected[r.bundle]) internal::throwError(ErrorCode::InvalidArgument, "extrude: face ", f, " is selected twice");
+            internal::throwError(ErrorCode::InvalidOperation, "extrude: face ", f,
+                                 " is not a tip face (bundle ", r.bundle, " continues to layer ",
+                                 m.tip[r.bundle], ")");
+        if (selected[r.bundle])
+            internal::throwError(ErrorCode::InvalidArgument, "extrude: face ", f,
+                                 " is selected twice");
         selected[r.bundle] = 1;
         bundles.push_back(r.bundle);
     }
@@ -85,7 +92,9 @@ ExtrudeResult HairMesh::extrude(Span<const int32_t> faceIds, const ExtrudeOption
         for (std::size_t i = 0; i < newCount; ++i) {
             double len = glm::length(normalSum[i]);
             if (!(len > 0.0))
-                internal::throwError(ErrorCode::InvalidOperation, "extrude: the faces around vertex ", d->parent[V + i], " have no defined normal (degenerate faces)");
+                internal::throwError(ErrorCode::InvalidOperation,
+                                     "extrude: the faces around vertex ", d->parent[V + i],
+                                     " have no defined normal (degenerate faces)");
             d->positions[V + i] += normalSum[i] * (opt.distance / len);
         }
         break;
@@ -95,10 +104,12 @@ ExtrudeResult HairMesh::extrude(Span<const int32_t> faceIds, const ExtrudeOption
         break;
     case ExtrudeOptions::Mode::Explicit:
         if (opt.positions.size() != newCount)
-            internal::throwError(ErrorCode::InvalidArgument, "extrude: ", opt.positions.size(), " explicit positions given for ", newCount, " new vertices");
+            internal::throwError(ErrorCode::InvalidArgument, "extrude: ", opt.positions.size(),
+                                 " explicit positions given for ", newCount, " new vertices");
         for (std::size_t i = 0; i < newCount; ++i) {
             if (!finite3(opt.positions[i]))
-                internal::throwError(ErrorCode::InvalidArgument, "extrude: explicit position ", i, " is not finite");
+                internal::throwError(ErrorCode::InvalidArgument, "extrude: explicit position ", i,
+                                     " is not finite");
             d->positions[V + i] = opt.positions[i];
         }
         break;
@@ -110,7 +121,8 @@ ExtrudeResult HairMesh::extrude(Span<const int32_t> faceIds, const ExtrudeOption
     std::vector<int32_t> corners;
     corners.reserve(m.corners.size() + faceIds.size() * 4);
     for (std::size_t b = 0; b < B; ++b) {
-        corners.insert(corners.end(), m.corners.begin() + m.cornerOffset[b], m.corners.begin() + m.cornerOffset[b + 1]);
+        corners.insert(corners.end(), m.corners.begin() + m.cornerOffset[b],
+                       m.corners.begin() + m.cornerOffset[b + 1]);
         if (!selected[b]) continue;
         const int32_t* f = m.face(int32_t(b), m.tip[b]);
         for (int32_t i = 0; i < m.arity[b]; ++i) corners.push_back(childOf[f[i]]);

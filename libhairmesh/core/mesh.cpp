@@ -20,7 +20,8 @@ void MeshData::rebuildOffsets()
     }
     if (std::size_t(cornerOffset[B]) != corners.size()) {
         std::ostringstream s;
-        s << "bundles need " << cornerOffset[B] << " corners but " << corners.size() << " are given";
+        s << "bundles need " << cornerOffset[B] << " corners but " << corners.size()
+          << " are given";
         throw Error(ErrorCode::InvalidMesh, s.str());
     }
 }
@@ -130,26 +131,31 @@ HairMesh HairMesh::fromDescriptor(const MeshDescriptor& desc)
 {
     auto d = std::make_unique<MeshData>();
     if (desc.parents.size() != desc.positions.size())
-        internal::throwError(ErrorCode::InvalidArgument, "descriptor: ", desc.parents.size(), " parents for ", desc.positions.size(), " vertices");
+        internal::throwError(ErrorCode::InvalidArgument, "descriptor: ", desc.parents.size(),
+                             " parents for ", desc.positions.size(), " vertices");
     if (desc.bundleArity.size() != desc.bundleTip.size())
-        throw Error(ErrorCode::InvalidArgument, "descriptor: bundle arity and tip arrays differ in length");
+        throw Error(ErrorCode::InvalidArgument,
+                    "descriptor: bundle arity and tip arrays differ in length");
     if (desc.positions.size() > size_t(INT32_MAX) || desc.corners.size() > size_t(INT32_MAX) * 8)
         throw Error(ErrorCode::InvalidArgument, "descriptor: too many vertices or corners");
     int64_t need = 0;
     for (std::size_t b = 0; b < desc.bundleArity.size(); ++b) {
         if (desc.bundleArity[b] < 3)
-            internal::throwError(ErrorCode::InvalidMesh, "bundle ", b, " has arity ", desc.bundleArity[b], " (a face needs at least 3 corners)");
+            internal::throwError(ErrorCode::InvalidMesh, "bundle ", b, " has arity ",
+                                 desc.bundleArity[b], " (a face needs at least 3 corners)");
         if (desc.bundleTip[b] < 0)
             internal::throwError(ErrorCode::InvalidMesh, "bundle ", b, " has a negative tip layer");
         need += int64_t(desc.bundleArity[b]) * (int64_t(desc.bundleTip[b]) + 1);
     }
     if (need != int64_t(desc.corners.size()))
-        internal::throwError(ErrorCode::InvalidMesh, "descriptor: bundles need ", need, " corners but ", desc.corners.size(), " are given");
+        internal::throwError(ErrorCode::InvalidMesh, "descriptor: bundles need ", need,
+                             " corners but ", desc.corners.size(), " are given");
     const std::string groups = internal::groupsError(desc.groupNames, desc.bundleGroups,
                                                      desc.bundleArity.size());
     if (!groups.empty()) throw Error(ErrorCode::InvalidArgument, "descriptor: " + groups);
     if (int(desc.units) < int(Units::None) || int(desc.units) > int(Units::Inches))
-        internal::throwError(ErrorCode::InvalidArgument, "descriptor: unknown units ", int(desc.units));
+        internal::throwError(ErrorCode::InvalidArgument, "descriptor: unknown units ",
+                             int(desc.units));
     d->positions = desc.positions;
     d->parent = desc.parents;
     d->groupNames = desc.groupNames;
@@ -176,11 +182,14 @@ HairMesh HairMesh::fromPolygons(Span<const Vec3> positions, Span<const int32_t> 
     MeshDescriptor desc;
     std::size_t total = 0;
     for (int32_t s : faceSizes) {
-        if (s < 3) internal::throwError(ErrorCode::InvalidArgument, "a face has ", s, " corners (at least 3 needed)");
+        if (s < 3)
+            internal::throwError(ErrorCode::InvalidArgument, "a face has ", s,
+                                 " corners (at least 3 needed)");
         total += std::size_t(s);
     }
     if (total != faceIndices.size())
-        internal::throwError(ErrorCode::InvalidArgument, "face sizes sum to ", total, " but ", faceIndices.size(), " indices are given");
+        internal::throwError(ErrorCode::InvalidArgument, "face sizes sum to ", total, " but ",
+                             faceIndices.size(), " indices are given");
     std::vector<uint8_t> used(positions.size(), 0);
     for (int32_t i : faceIndices) {
         if (i < 0 || std::size_t(i) >= positions.size())
@@ -190,7 +199,10 @@ HairMesh HairMesh::fromPolygons(Span<const Vec3> positions, Span<const int32_t> 
     // Used vertices keep their input order.
     std::vector<int32_t> map(positions.size(), -1);
     for (std::size_t i = 0; i < positions.size(); ++i)
-        if (used[i]) { map[i] = int32_t(desc.positions.size()); desc.positions.push_back(positions[i]); }
+        if (used[i]) {
+            map[i] = int32_t(desc.positions.size());
+            desc.positions.push_back(positions[i]);
+        }
     desc.parents.assign(desc.positions.size(), -1);
     for (int32_t s : faceSizes) { desc.bundleArity.push_back(s); desc.bundleTip.push_back(0); }
     desc.corners.reserve(faceIndices.size());
@@ -236,7 +248,8 @@ std::vector<int32_t> HairMesh::groupBundles(const std::string& name) const
     const auto& names = mData->groupNames;
     const auto it = std::find(names.begin(), names.end(), name);
     if (it == names.end())
-        internal::throwError(ErrorCode::InvalidArgument, "no group named '", name, "' (the mesh has ", names.size(), " groups)");
+        internal::throwError(ErrorCode::InvalidArgument, "no group named '", name,
+                             "' (the mesh has ", names.size(), " groups)");
     const int32_t g = int32_t(it - names.begin());
     std::vector<int32_t> out;
     for (std::size_t b = 0; b < mData->bundleGroup.size(); ++b)
@@ -257,11 +270,19 @@ const char* unitsName(Units units)
 
 Units parseUnits(const std::string& name)
 {
-    static const struct { const char* name; Units units; } kNames[] = {
-        {"none", Units::None},         {"mm", Units::Millimetres},     {"millimetres", Units::Millimetres},
-        {"millimeters", Units::Millimetres}, {"cm", Units::Centimetres}, {"centimetres", Units::Centimetres},
-        {"centimeters", Units::Centimetres}, {"m", Units::Metres},     {"metres", Units::Metres},
-        {"meters", Units::Metres},     {"in", Units::Inches},          {"inches", Units::Inches}};
+    static const struct { const char* name; Units units;
+    } kNames[] = {{"none", Units::None},
+                  {"mm", Units::Millimetres},
+                  {"millimetres", Units::Millimetres},
+                  {"millimeters", Units::Millimetres},
+                  {"cm", Units::Centimetres},
+                  {"centimetres", Units::Centimetres},
+                  {"centimeters", Units::Centimetres},
+                  {"m", Units::Metres},
+                  {"metres", Units::Metres},
+                  {"meters", Units::Metres},
+                  {"in", Units::Inches},
+                  {"inches", Units::Inches}};
     for (const auto& n : kNames)
         if (name == n.name) return n.units;
     throw Error(ErrorCode::InvalidArgument,
@@ -286,7 +307,8 @@ std::string groupsError(const std::vector<std::string>& names, const std::vector
 {
     if (names.empty() && ids.empty()) return {};
     if (ids.size() != bundles)
-        return std::to_string(ids.size()) + " bundle groups for " + std::to_string(bundles) + " bundles";
+        return std::to_string(ids.size()) + " bundle groups for " + std::to_string(bundles) +
+               " bundles";
     for (std::size_t i = 0; i < names.size(); ++i) {
         if (names[i].empty()) return "group " + std::to_string(i) + " has an empty name";
         for (std::size_t j = 0; j < i; ++j)
@@ -336,7 +358,10 @@ int32_t HairMesh::layerCount() const
     return m + 1;
 }
 
-Span<const Vec3> HairMesh::positions() const { return {mData->positions.data(), mData->positions.size()}; }
+Span<const Vec3> HairMesh::positions() const
+{
+    return {mData->positions.data(), mData->positions.size()};
+}
 Span<Vec3> HairMesh::positions()
 {
     mPositionsRevision = nextRevision();
@@ -347,11 +372,15 @@ void HairMesh::tagPositionsChanged() { mPositionsRevision = nextRevision(); }
 void HairMesh::swapPositions(std::vector<Vec3>& positions)
 {
     if (positions.size() != mData->positions.size())
-        internal::throwError(ErrorCode::InvalidArgument, "swapPositions: ", positions.size(), " positions for ", mData->positions.size(), " vertices");
+        internal::throwError(ErrorCode::InvalidArgument, "swapPositions: ", positions.size(),
+                             " positions for ", mData->positions.size(), " vertices");
     mData->positions.swap(positions);
     mPositionsRevision = nextRevision();
 }
-Span<const int32_t> HairMesh::bundleArities() const { return {mData->arity.data(), mData->arity.size()}; }
+Span<const int32_t> HairMesh::bundleArities() const
+{
+    return {mData->arity.data(), mData->arity.size()};
+}
 Span<const int32_t> HairMesh::bundleTips() const { return {mData->tip.data(), mData->tip.size()}; }
 Span<const int32_t> HairMesh::faceOffsets() const
 {
@@ -361,19 +390,30 @@ Span<const int64_t> HairMesh::cornerOffsets() const
 {
     return {mData->cornerOffset.data(), mData->cornerOffset.size()};
 }
-Span<const int32_t> HairMesh::corners() const { return {mData->corners.data(), mData->corners.size()}; }
-Span<const int32_t> HairMesh::vertexLayers() const { return {mData->layer.data(), mData->layer.size()}; }
-Span<const int32_t> HairMesh::vertexParents() const { return {mData->parent.data(), mData->parent.size()}; }
+Span<const int32_t> HairMesh::corners() const
+{
+    return {mData->corners.data(), mData->corners.size()};
+}
+Span<const int32_t> HairMesh::vertexLayers() const
+{
+    return {mData->layer.data(), mData->layer.size()};
+}
+Span<const int32_t> HairMesh::vertexParents() const
+{
+    return {mData->parent.data(), mData->parent.size()};
+}
 
 static void checkVertex(const MeshData& d, int32_t v)
 {
     if (v < 0 || std::size_t(v) >= d.positions.size())
-        internal::throwError(ErrorCode::InvalidArgument, "vertex ", v, " does not exist (the mesh has ", d.positions.size(), " vertices)");
+        internal::throwError(ErrorCode::InvalidArgument, "vertex ", v,
+                             " does not exist (the mesh has ", d.positions.size(), " vertices)");
 }
 static void checkBundle(const MeshData& d, int32_t b)
 {
     if (b < 0 || std::size_t(b) >= d.arity.size())
-        internal::throwError(ErrorCode::InvalidArgument, "bundle ", b, " does not exist (the mesh has ", d.arity.size(), " bundles)");
+        internal::throwError(ErrorCode::InvalidArgument, "bundle ", b,
+                             " does not exist (the mesh has ", d.arity.size(), " bundles)");
 }
 
 int32_t HairMesh::rootVertex(int32_t v) const
@@ -390,7 +430,8 @@ Span<const int32_t> HairMesh::bundleFace(int32_t b, int32_t k) const
 {
     checkBundle(*mData, b);
     if (k < 0 || k > mData->tip[b])
-        internal::throwError(ErrorCode::InvalidArgument, "bundle ", b, " has no face on layer ", k, " (its tip layer is ", mData->tip[b], ")");
+        internal::throwError(ErrorCode::InvalidArgument, "bundle ", b, " has no face on layer ", k,
+                             " (its tip layer is ", mData->tip[b], ")");
     return {mData->face(b, k), std::size_t(mData->arity[b])};
 }
 int32_t HairMesh::faceId(int32_t b, int32_t k) const
@@ -402,7 +443,8 @@ FaceRef HairMesh::face(int32_t f) const
 {
     const auto& off = mData->faceOffset;
     if (f < 0 || f >= off.back())
-        internal::throwError(ErrorCode::InvalidArgument, "face ", f, " does not exist (the mesh has ", off.back(), " faces)");
+        internal::throwError(ErrorCode::InvalidArgument, "face ", f,
+                             " does not exist (the mesh has ", off.back(), " faces)");
     auto it = std::upper_bound(off.begin(), off.end(), f);
     int32_t b = int32_t(it - off.begin()) - 1;
     return {b, f - off[b]};
@@ -431,11 +473,12 @@ uint64_t HairMesh::hash() const { return internal::fullHash(*mData); }
 bool HairMesh::operator==(const HairMesh& o) const
 {
     const MeshData &a = *mData, &b = *o.mData;
-    if (a.parent != b.parent || a.arity != b.arity || a.tip != b.tip || a.corners != b.corners) return false;
+    if (a.parent != b.parent || a.arity != b.arity || a.tip != b.tip || a.corners != b.corners)
+        return false;
     if (a.positions.size() != b.positions.size()) return false;
-    return std::equal(a.positions.begin(), a.positions.end(), b.positions.begin(), [](const Vec3& x, const Vec3& y) {
-        return std::memcmp(&x, &y, sizeof(Vec3)) == 0;
-    });
+    return std::equal(
+        a.positions.begin(), a.positions.end(), b.positions.begin(),
+        [](const Vec3& x, const Vec3& y) { return std::memcmp(&x, &y, sizeof(Vec3)) == 0; });
 }
 
 namespace internal {

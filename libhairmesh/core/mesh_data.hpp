@@ -99,6 +99,9 @@ struct MeshAccess {
 inline MeshData& meshData(HairMesh& mesh) { return MeshAccess::data(mesh); }
 inline const MeshData& meshData(const HairMesh& mesh) { return MeshAccess::data(mesh); }
 // A mesh around a core the caller built (and validated).
-inline HairMesh makeMesh(std::unique_ptr<MeshData> data) { return MeshAccess::make(std::move(data)); }
+inline HairMesh makeMesh(std::unique_ptr<MeshData> data)
+{
+    return MeshAccess::make(std::move(data));
+}
 } // namespace internal
 } // namespace hairmesh

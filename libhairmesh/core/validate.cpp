@@ -45,8 +45,8 @@ bool checkArrays(Report& r, const MeshData& m)
 {
     const std::size_t B = m.arity.size();
     if (m.parent.size() != m.positions.size() || m.layer.size() != m.positions.size()) {
-        r.add("vertex arrays differ in length: ", m.positions.size(), " positions, ", m.parent.size(),
-              " parents, ", m.layer.size(), " layers");
+        r.add("vertex arrays differ in length: ", m.positions.size(), " positions, ",
+              m.parent.size(), " parents, ", m.layer.size(), " layers");
         return false;
     }
     if (m.tip.size() != B || m.cornerOffset.size() != B + 1 || m.faceOffset.size() != B + 1 ||
@@ -105,7 +105,8 @@ bool checkParents(Report& r, const MeshData& m)
         int32_t p = m.parent[v];
         int32_t expect = p < 0 ? 0 : m.layer[p] + 1;
         if (m.layer[v] != expect)
-            r.add("vertex ", v, " is on layer ", m.layer[v], " but its parent ", p, " implies layer ", expect);
+            r.add("vertex ", v, " is on layer ", m.layer[v], " but its parent ", p,
+                  " implies layer ", expect);
     }
     return true;
 }
@@ -118,7 +119,10 @@ void checkBundles(Report& r, const MeshData& m, std::vector<uint8_t>& used)
     for (std::size_t b = 0; b < m.arity.size(); ++b) {
         const int32_t a = m.arity[b];
         const int32_t n = m.tip[b];
-        if (a < 3) { r.add("bundle ", b, " has faces of ", a, " corners (at least 3 needed)"); continue; }
+        if (a < 3) {
+            r.add("bundle ", b, " has faces of ", a, " corners (at least 3 needed)");
+            continue;
+        }
         if (n < 0) { r.add("bundle ", b, " has tip layer ", n); continue; }
         bool rangeOk = true;
         for (int32_t k = 0; k <= n; ++k) {
@@ -126,17 +130,20 @@ void checkBundles(Report& r, const MeshData& m, std::vector<uint8_t>& used)
             for (int32_t i = 0; i < a; ++i) {
                 int32_t v = f[i];
                 if (v < 0 || v >= V) {
-                    r.add("bundle ", b, ", layer ", k, ": corner ", i, " is vertex ", v, ", which does not exist");
+                    r.add("bundle ", b, ", layer ", k, ": corner ", i, " is vertex ", v,
+                          ", which does not exist");
                     rangeOk = false;
                     continue;
                 }
                 used[v] = 1;
                 if (m.layer[v] != k)
-                    r.add("bundle ", b, ", layer ", k, ": corner ", i, " is vertex ", v, ", which lies on layer ",
-                          m.layer[v], " (faces must correspond layer by layer)");
+                    r.add("bundle ", b, ", layer ", k, ": corner ", i, " is vertex ", v,
+                          ", which lies on layer ", m.layer[v],
+                          " (faces must correspond layer by layer)");
                 for (int32_t j = 0; j < i; ++j)
                     if (f[j] == v)
-                        r.add("bundle ", b, ", layer ", k, ": vertex ", v, " is repeated (corners ", j, " and ", i, ")");
+                        r.add("bundle ", b, ", layer ", k, ": vertex ", v, " is repeated (corners ",
+                              j, " and ", i, ")");
             }
         }
         if (!rangeOk) continue;
@@ -145,8 +152,9 @@ void checkBundles(Report& r, const MeshData& m, std::vector<uint8_t>& used)
             const int32_t* hi = m.face(int32_t(b), k);
             for (int32_t i = 0; i < a; ++i)
                 if (m.parent[hi[i]] != lo[i])
-                    r.add("bundle ", b, ": corner ", i, " on layer ", k, " is vertex ", hi[i], ", whose parent is ",
-                          m.parent[hi[i]], ", but corner ", i, " on layer ", k - 1, " is vertex ", lo[i],
+                    r.add("bundle ", b, ": corner ", i, " on layer ", k, " is vertex ", hi[i],
+                          ", whose parent is ", m.parent[hi[i]], ", but corner ", i, " on layer ",
+                          k - 1, " is vertex ", lo[i],
                           " (the vertex map between layers must be one-to-many)");
         }
         // A root face needs area for roots to be sampled in it.

@@ -31,7 +31,8 @@ void CatmullRom::build(const Vec3* pts, std::size_t n, SplineType type)
     knots.assign(n, 0.0);
     tangents.assign(n, Vec3(0.0));
     if (n < 2) return;
-    for (std::size_t i = 1; i < n; ++i) knots[i] = knots[i - 1] + knotStep(pts[i - 1], pts[i], alpha);
+    for (std::size_t i = 1; i < n; ++i)
+        knots[i] = knots[i - 1] + knotStep(pts[i - 1], pts[i], alpha);
     // Ends: mirrored phantom points make the end tangent the end chord.
     tangents[0] = (pts[1] - pts[0]) / (knots[1] - knots[0]);
     tangents[n - 1] = (pts[n - 1] - pts[n - 2]) / (knots[n - 1] - knots[n - 2]);

@@ -39,8 +39,9 @@ std::vector<unsigned char> readFile(const std::string& path, std::size_t maxByte
     }
     if (std::size_t(st.st_size) > maxBytes) {
         ::close(fd);
-        throw Error(ErrorCode::Io, path + ": the file is " + std::to_string(st.st_size) + " bytes, more than the " +
-                    std::to_string(maxBytes) + " this reader accepts");
+        throw Error(ErrorCode::Io, path + ": the file is " + std::to_string(st.st_size) +
+                                       " bytes, more than the " + std::to_string(maxBytes) +
+                                       " this reader accepts");
     }
     std::vector<unsigned char> data(std::size_t(st.st_size));
     std::size_t got = 0;

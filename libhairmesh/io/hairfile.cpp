@@ -17,15 +17,19 @@ enum : uint32_t { kSegments = 1, kPoints = 2, kThickness = 4, kTransparency = 8,
 void writeHair(const Strands& s, const std::string& path)
 {
     const std::size_t N = s.strandCount(), P = s.pointCount();
-    if (N > UINT32_MAX || P > UINT32_MAX) throw Error(ErrorCode::InvalidArgument, path + ": too many strands or points for .hair (uint32 counts)");
+    if (N > UINT32_MAX || P > UINT32_MAX)
+        throw Error(ErrorCode::InvalidArgument,
+                    path + ": too many strands or points for .hair (uint32 counts)");
     if (s.widths.size() != P || s.offsets.size() != N + 1 || (N && std::size_t(s.offsets[N]) != P))
         throw Error(ErrorCode::InvalidArgument, path + ": the strand arrays are inconsistent");
     std::vector<uint16_t> seg(N);
     bool uniform = true;
     for (std::size_t i = 0; i < N; ++i) {
         int64_t c = s.offsets[i + 1] - s.offsets[i];
-        if (c < 1 || c > 65536) throw Error(ErrorCode::InvalidArgument, path + ": strand " + std::to_string(i) + " has " +
-                                            std::to_string(c) + " points (.hair allows 1 to 65536)");
+        if (c < 1 || c > 65536)
+            throw Error(ErrorCode::InvalidArgument, path + ": strand " + std::to_string(i) +
+                                                        " has " + std::to_string(c) +
+                                                        " points (.hair allows 1 to 65536)");
         seg[i] = uint16_t(c - 1);
         uniform = uniform && seg[i] == seg[0];
     }
@@ -75,7 +79,9 @@ Strands readHair(const std::string& path)
     if (flags & kThickness) need += uint64_t(P) * 4;
     if (flags & kTransparency) need += uint64_t(P) * 4;
     if (flags & kColors) need += uint64_t(P) * 12;
-    if (size < need) fail("truncated: " + std::to_string(size) + " bytes, the header's counts need " + std::to_string(need));
+    if (size < need)
+        fail("truncated: " + std::to_string(size) + " bytes, the header's counts need " +
+             std::to_string(need));
     if (size > need) fail(std::to_string(size - need) + " unexpected bytes after the arrays");
 
     const unsigned char* p = d + 128;
@@ -93,12 +99,14 @@ Strands readHair(const std::string& path)
         for (uint32_t i = 0; i < N; ++i) s.offsets[i + 1] = s.offsets[i] + dseg + 1;
     }
     if (uint64_t(s.offsets[N]) != P)
-        fail("point count " + std::to_string(P) + " does not match the segments (" + std::to_string(s.offsets[N]) + " points)");
+        fail("point count " + std::to_string(P) + " does not match the segments (" +
+             std::to_string(s.offsets[N]) + " points)");
     s.points.resize(std::size_t(P) * 3);
     if (P) std::memcpy(s.points.data(), p, std::size_t(P) * 12);
     p += uint64_t(P) * 12;
     for (std::size_t i = 0; i < s.points.size(); ++i)
-        if (!std::isfinite(s.points[i])) fail("point " + std::to_string(i / 3) + " has a non-finite coordinate");
+        if (!std::isfinite(s.points[i]))
+            fail("point " + std::to_string(i / 3) + " has a non-finite coordinate");
     s.widths.assign(P, dthick);
     if (flags & kThickness) {
         if (P) std::memcpy(s.widths.data(), p, std::size_t(P) * 4);

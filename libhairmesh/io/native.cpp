@@ -97,7 +97,8 @@ void decodeMetadata(MeshDescriptor& desc, const unsigned char* p, uint64_t size,
     const uint64_t idBytes = hasIds ? B * 4 : 0;
     const uint64_t known = 16 + uint64_t(N) + idBytes + 4;
     if (known > size) fail("metadata block is truncated (", size, " of ", known, " bytes)");
-    if (crc32(p, known - 4) != get<uint32_t>(p + known - 4)) fail("metadata checksum mismatch (the metadata is damaged)");
+    if (crc32(p, known - 4) != get<uint32_t>(p + known - 4))
+        fail("metadata checksum mismatch (the metadata is damaged)");
     desc.units = Units(units);
     const char* names = reinterpret_cast<const char*>(p + 16);
     uint32_t at = 0;
@@ -124,7 +125,8 @@ std::vector<unsigned char> encodeMesh(const HairMesh& mesh)
     const uint64_t V = m.positions.size(), B = m.arity.size(), C = m.corners.size();
     const uint64_t payload = V * 24 + V * 4 + B * 8 + C * 4;
     const bool plain = mesh.units() == Units::None && m.groupNames.empty() && m.bundleGroup.empty();
-    const std::vector<unsigned char> meta = plain ? std::vector<unsigned char>() : encodeMetadata(mesh);
+    const std::vector<unsigned char> meta =
+        plain ? std::vector<unsigned char>() : encodeMetadata(mesh);
     const uint32_t minor = plain ? 0 : kVersionMinor;
     const uint32_t headerSize = kHeaderSize + uint32_t(meta.size());
     unsigned char h[kHeaderSize] = {};
@@ -153,27 +155,35 @@ std::vector<unsigned char> encodeMesh(const HairMesh& mesh)
 
 HairMesh decodeMesh(const unsigned char* d, std::size_t size, const std::string& name)
 {
-    auto fail = [&](const auto&... what) { internal::throwError(ErrorCode::Parse, name, ": ", what...); };
+    auto fail = [&](const auto&... what) {
+        internal::throwError(ErrorCode::Parse, name, ": ", what...);
+    };
     if (size < kHeaderSize) fail("truncated header (", size, " of 64 bytes)");
     if (std::memcmp(d, kMagic, 8) != 0) fail("not a hair-mesh file (bad signature at byte 0)");
     uint32_t major = get<uint32_t>(d + 8), minor = get<uint32_t>(d + 12);
-    if (major != kVersionMajor) fail("format version ", major, ".", minor, " is not supported (this reader reads 1.x)");
+    if (major != kVersionMajor)
+        fail("format version ", major, ".", minor, " is not supported (this reader reads 1.x)");
     uint32_t hcrc = get<uint32_t>(d + 60);
     if (crc32(d, 60) != hcrc) fail("header checksum mismatch (bytes 0-59 are damaged)");
     uint32_t headerSize = get<uint32_t>(d + 20);
-    if (headerSize < kHeaderSize || headerSize > size) fail("header size ", headerSize, " is invalid");
+    if (headerSize < kHeaderSize || headerSize > size)
+        fail("header size ", headerSize, " is invalid");
     const uint64_t V = get<uint64_t>(d + 24), B = get<uint64_t>(d + 32), C = get<uint64_t>(d + 40);
     const uint64_t payload = get<uint64_t>(d + 48);
     // Check the counts against the file's size before allocating anything.
     const uint64_t avail = size - headerSize;
-    if (V > avail / 28 || B > avail / 8 || C > avail / 4) fail("counts exceed the file's size (truncated or corrupt)");
+    if (V > avail / 28 || B > avail / 8 || C > avail / 4)
+        fail("counts exceed the file's size (truncated or corrupt)");
     const uint64_t expect = V * 24 + V * 4 + B * 8 + C * 4;
-    if (payload != expect) fail("payload size ", payload, " does not match the counts (", expect, ")");
+    if (payload != expect)
+        fail("payload size ", payload, " does not match the counts (", expect, ")");
     if (avail < payload) fail("truncated: ", avail, " of ", payload, " payload bytes");
     if (avail > payload) fail(avail - payload, " unexpected bytes after the payload");
-    if (V > uint64_t(INT32_MAX) || C > uint64_t(INT32_MAX) * 4) fail("too many vertices or corners");
+    if (V > uint64_t(INT32_MAX) || C > uint64_t(INT32_MAX) * 4)
+        fail("too many vertices or corners");
     const unsigned char* p = d + headerSize;
-    if (crc32(p, payload) != get<uint32_t>(d + 56)) fail("payload checksum mismatch (the data is damaged)");
+    if (crc32(p, payload) != get<uint32_t>(d + 56))
+        fail("payload checksum mismatch (the data is damaged)");
 
     MeshDescriptor desc;
     desc.positions.resize(V);
@@ -207,7 +217,9 @@ HairMesh loadMesh(const std::string& path)
 void saveMesh(const HairMesh& mesh, const std::string& path)
 {
     auto errors = mesh.validate();
-    if (!errors.empty()) throw Error(ErrorCode::InvalidMesh, path + ": refusing to save an invalid mesh: " + errors[0]);
+    if (!errors.empty())
+        throw Error(ErrorCode::InvalidMesh,
+                    path + ": refusing to save an invalid mesh: " + errors[0]);
     auto bytes = encodeMesh(mesh);
     internal::AtomicFile f(path);
     f.write(bytes.data(), bytes.size());

@@ -25,7 +25,10 @@ struct ObjParser {
         internal::throwError(ErrorCode::Parse, name, ":", line, ": ", what...);
     }
 
-    static bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+    static bool isSpace(char c)
+    {
+        return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
+    }
 
     static std::string_view token(std::string_view& s)
     {
@@ -55,8 +58,9 @@ struct ObjParser {
 // The root layer of the kept faces, with the caller's units and the groups of those faces
 // (renumbered to the groups some kept face is in).
 HairMesh scalpMesh(const std::vector<Vec3>& positions, const std::vector<int32_t>& faceSizes,
-                   const std::vector<int32_t>& faceIndices, const std::vector<std::string>& groupNames,
-                   std::vector<int32_t> faceGroups, const std::string& name, const ObjOptions& opt)
+                   const std::vector<int32_t>& faceIndices,
+                   const std::vector<std::string>& groupNames, std::vector<int32_t> faceGroups,
+                   const std::string& name, const ObjOptions& opt)
 {
     try {
         HairMesh mesh = HairMesh::fromPolygons({positions.data(), positions.size()},
@@ -116,7 +120,8 @@ HairMesh parseObj(const std::string& text, const std::string& name, const ObjOpt
         const std::size_t startLine = P.line;
         pos = end + 1;
         // Backslash continuation joins physical lines.
-        if (!ln.empty() && (ln.back() == '\\' || (ln.size() > 1 && ln.back() == '\r' && ln[ln.size() - 2] == '\\'))) {
+        if (!ln.empty() && (ln.back() == '\\' ||
+                            (ln.size() > 1 && ln.back() == '\r' && ln[ln.size() - 2] == '\\'))) {
             joined.assign(ln.data(), ln.size());
             while (!joined.empty() && (joined.back() == '\\' || joined.back() == '\r')) {
                 if (joined.back() == '\\') joined.back() = ' ';
@@ -147,18 +152,22 @@ HairMesh parseObj(const std::string& text, const std::string& name, const ObjOpt
         } else if (kw == "f") {
             int32_t count = 0;
             std::size_t first = faceIndices.size();
-            for (std::string_view t = ObjParser::token(rest); !t.empty(); t = ObjParser::token(rest)) {
+            for (std::string_view t = ObjParser::token(rest); !t.empty();
+                 t = ObjParser::token(rest)) {
                 std::string_view idx = t.substr(0, t.find('/'));
                 long long v = 0;
                 auto r = std::from_chars(idx.data(), idx.data() + idx.size(), v);
                 if (idx.empty() || r.ec != std::errc() || r.ptr != idx.data() + idx.size())
                     P.fail("'", std::string(t), "' is not a vertex index");
                 if (v == 0) P.fail("vertex index 0 is invalid (OBJ indices start at 1)");
-                long long resolved = v > 0 ? v - 1 : (long long)positions.size() + v;  // negative: relative
+                long long resolved =
+                    v > 0 ? v - 1 : (long long)positions.size() + v; // negative: relative
                 if (v < 0 && resolved < 0)
-                    P.fail("relative index ", v, " points before the first vertex (", positions.size(), " defined so far)");
+                    P.fail("relative index ", v, " points before the first vertex (",
+                           positions.size(), " defined so far)");
                 if (resolved >= INT32_MAX) P.fail("vertex index ", v, " is out of range");
-                if (++count > int32_t(kMaxFaceCorners)) P.fail("a face with more than 65536 corners");
+                if (++count > int32_t(kMaxFaceCorners))
+                    P.fail("a face with more than 65536 corners");
                 if (active) faceIndices.push_back(int32_t(resolved));
             }
             if (count < 3) P.fail("a face needs at least 3 vertices, this one has ", count);
@@ -170,7 +179,8 @@ HairMesh parseObj(const std::string& text, const std::string& name, const ObjOpt
             (void)first;
         } else if (kw == "g" || kw == "o") {
             current.clear();
-            for (std::string_view t = ObjParser::token(rest); !t.empty(); t = ObjParser::token(rest))
+            for (std::string_view t = ObjParser::token(rest); !t.empty();
+                 t = ObjParser::token(rest))
                 current.emplace_back(t);
             if (current.empty()) current.push_back("default");
             active = wanted();
@@ -190,12 +200,14 @@ HairMesh parseObj(const std::string& text, const std::string& name, const ObjOpt
         for (int32_t c = 0; c < faceSizes[f]; ++c, ++k)
             if (std::size_t(faceIndices[k]) >= positions.size()) {
                 P.line = faceLines[f];
-                P.fail("vertex index ", faceIndices[k] + 1, " is out of range (the file has ", positions.size(), " vertices)");
+                P.fail("vertex index ", faceIndices[k] + 1, " is out of range (the file has ",
+                       positions.size(), " vertices)");
             }
     if (faceSizes.empty()) {
         std::string g;
         for (const auto& s : opt.groups) g += (g.empty() ? "" : ", ") + s;
-        throw Error(ErrorCode::Parse, name + ": no faces" + (g.empty() ? std::string() : " in groups " + g));
+        throw Error(ErrorCode::Parse,
+                    name + ": no faces" + (g.empty() ? std::string() : " in groups " + g));
     }
     return scalpMesh(positions, faceSizes, faceIndices, groupNames, faceGroups, name, opt);
 }

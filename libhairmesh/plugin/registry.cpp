@@ -368,7 +368,8 @@ void checkStrands(const Strands& s)
                     "export: the strand offsets and points are inconsistent");
     for (std::size_t i = 0; i < N; ++i)
         if (s.offsets[i + 1] < s.offsets[i])
-            internal::throwError(ErrorCode::InvalidArgument, "export: strand offsets decrease at strand ", i);
+            internal::throwError(ErrorCode::InvalidArgument,
+                                 "export: strand offsets decrease at strand ", i);
     if (!s.widths.empty() && s.widths.size() != P)
         throw Error(ErrorCode::InvalidArgument, "export: widths are not one per point");
     if (!s.bundleIds.empty() && s.bundleIds.size() != N)

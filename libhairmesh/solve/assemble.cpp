@@ -121,7 +121,8 @@ struct ChunkRows {
 };
 
 // Under Rule::Fail, the error that names the loose components (at most 4, 8 vertices each).
-[[noreturn]] void failUnderConstrained(const MeshData& m, const std::vector<std::vector<int32_t>>& loose)
+[[noreturn]] void failUnderConstrained(const MeshData& m,
+                                       const std::vector<std::vector<int32_t>>& loose)
 {
     std::size_t total = 0;
     for (auto& c : loose) total += c.size();
@@ -144,8 +145,8 @@ struct ChunkRows {
 // component left without one, its lowest vertex (Rule::AnchorLowest, recorded in s.anchored)
 // or the error (Rule::Fail).
 std::vector<uint8_t> fixedVertices(const MeshData& m, const std::vector<uint8_t>& externalMask,
-                                   const std::vector<int32_t>& pins, UnderConstrainedRule rule, const Csr& adj,
-                                   SolveSystem& s)
+                                   const std::vector<int32_t>& pins, UnderConstrainedRule rule,
+                                   const Csr& adj, SolveSystem& s)
 {
     const std::size_t V = m.vertexCount();
     std::vector<uint8_t> fixed(V, 0);
@@ -177,54 +178,57 @@ std::vector<int32_t> numberRows(const std::vector<uint8_t>& fixed, SolveSystem& 
 
 // Each row's terms (the file comment), summed per column and split into free and fixed
 // columns, chunk by chunk in parallel (kSolveChunk rows each).
-std::vector<ChunkRows> gatherRows(const MeshData& m, const SolveSystem& s, const Csr& adj, const Csr& children,
-                                  const std::vector<int32_t>& localOf)
+std::vector<ChunkRows> gatherRows(const MeshData& m, const SolveSystem& s, const Csr& adj,
+                                  const Csr& children, const std::vector<int32_t>& localOf)
 {
     const std::size_t n = s.rows();
     const std::size_t nChunks = (n + kSolveChunk - 1) / kSolveChunk;
     std::vector<ChunkRows> chunks(nChunks);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nChunks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
-        std::vector<std::pair<int32_t, int32_t>> buf;
-        for (std::size_t c = r.begin(); c != r.end(); ++c) {
-            ChunkRows& out = chunks[c];
-            const std::size_t i0 = c * kSolveChunk, i1 = std::min(n, i0 + kSolveChunk);
-            for (std::size_t i = i0; i < i1; ++i) {
-                const int32_t v = s.freeVertices[i];
-                const int32_t pv = m.parent[v];
-                buf.clear();
-                // Quads whose upper edge is (v, w): v is a', parent(v) is a.
-                for (int32_t w : adj.row(v)) {
-                    const int32_t pw = m.parent[w];
-                    buf.insert(buf.end(), {{v, 1}, {pv, -1}, {w, -1}, {pw, 1}});
-                }
-                // Quads whose upper edge is (ch, w) for a child ch: v is a.
-                for (int32_t ch : children.row(v))
-                    for (int32_t w : adj.row(ch)) {
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, nChunks, 1),
+        [&](const tbb::blocked_range<std::size_t>& r) {
+            std::vector<std::pair<int32_t, int32_t>> buf;
+            for (std::size_t c = r.begin(); c != r.end(); ++c) {
+                ChunkRows& out = chunks[c];
+                const std::size_t i0 = c * kSolveChunk, i1 = std::min(n, i0 + kSolveChunk);
+                for (std::size_t i = i0; i < i1; ++i) {
+                    const int32_t v = s.freeVertices[i];
+                    const int32_t pv = m.parent[v];
+                    buf.clear();
+                    // Quads whose upper edge is (v, w): v is a', parent(v) is a.
+                    for (int32_t w : adj.row(v)) {
                         const int32_t pw = m.parent[w];
-                        buf.insert(buf.end(), {{v, 1}, {ch, -1}, {w, 1}, {pw, -1}});
+                        buf.insert(buf.end(), {{v, 1}, {pv, -1}, {w, -1}, {pw, 1}});
                     }
-                std::sort(buf.begin(), buf.end());
-                int32_t len = 0, fixLen = 0;
-                for (std::size_t a = 0; a < buf.size();) {
-                    int32_t col = buf[a].first, val = 0;
-                    for (; a < buf.size() && buf[a].first == col; ++a) val += buf[a].second;
-                    if (val == 0) continue;
-                    out.maxAbs = std::max(out.maxAbs, std::abs(val));
-                    if (localOf[col] >= 0) {
-                        out.cols.push_back(localOf[col]);
-                        out.vals.push_back(val);
-                        ++len;
-                    } else {
-                        out.fcols.push_back(col);
-                        out.fvals.push_back(val);
-                        ++fixLen;
+                    // Quads whose upper edge is (ch, w) for a child ch: v is a.
+                    for (int32_t ch : children.row(v))
+                        for (int32_t w : adj.row(ch)) {
+                            const int32_t pw = m.parent[w];
+                            buf.insert(buf.end(), {{v, 1}, {ch, -1}, {w, 1}, {pw, -1}});
+                        }
+                    std::sort(buf.begin(), buf.end());
+                    int32_t len = 0, fixLen = 0;
+                    for (std::size_t a = 0; a < buf.size();) {
+                        int32_t col = buf[a].first, val = 0;
+                        for (; a < buf.size() && buf[a].first == col; ++a)
+                            val += buf[a].second;
+                        if (val == 0) continue;
+                        out.maxAbs = std::max(out.maxAbs, std::abs(val));
+                        if (localOf[col] >= 0) {
+                            out.cols.push_back(localOf[col]);
+                            out.vals.push_back(val);
+                            ++len;
+                        } else {
+                            out.fcols.push_back(col);
+                            out.fvals.push_back(val);
+                            ++fixLen;
+                        }
                     }
+                    out.len.push_back(len);
+                    out.fixLen.push_back(fixLen);
                 }
-                out.len.push_back(len);
-                out.fixLen.push_back(fixLen);
             }
-        }
-    });
+        });
     return chunks;
 }
 
@@ -237,7 +241,8 @@ void packRows(const std::vector<ChunkRows>& chunks, SolveSystem& s)
     for (auto& c : chunks) maxAbs = std::max(maxAbs, c.maxAbs);
     s.small = maxAbs <= 127;
     if (maxAbs > (1 << 24))
-        throw Error(ErrorCode::InvalidOperation, "a vertex meets too many side quads to assemble its row exactly");
+        throw Error(ErrorCode::InvalidOperation,
+                    "a vertex meets too many side quads to assemble its row exactly");
 
     s.rowPtr.assign(n + 1, 0);
     s.fixPtr.assign(n + 1, 0);
@@ -255,32 +260,36 @@ void packRows(const std::vector<ChunkRows>& chunks, SolveSystem& s)
     s.invDiag.resize(n);
 
     std::vector<double> chunkRowAbs(nChunks, 0.0);  // largest sum of |A_ij| over a row
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nChunks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t c = r.begin(); c != r.end(); ++c) {
-            const ChunkRows& in = chunks[c];
-            const std::size_t i0 = c * kSolveChunk;
-            int64_t at = chunkStart[c], fat = chunkFixStart[c];
-            std::size_t k = 0, fk = 0;
-            for (std::size_t j = 0; j < in.len.size(); ++j) {
-                const std::size_t i = i0 + j;
-                s.rowPtr[i] = at;
-                s.fixPtr[i] = fat;
-                double rowAbs = 0.0;
-                for (int32_t e = 0; e < in.len[j]; ++e, ++k, ++at) {
-                    rowAbs += std::abs(double(in.vals[k]));
-                    s.cols[at] = in.cols[k];
-                    if (s.small) s.vals8[at] = int8_t(in.vals[k]);
-                    else s.valsF[at] = float(in.vals[k]);
-                    if (std::size_t(in.cols[k]) == i) s.invDiag[i] = 1.0 / double(in.vals[k]);
-                }
-                chunkRowAbs[c] = std::max(chunkRowAbs[c], rowAbs);
-                for (int32_t e = 0; e < in.fixLen[j]; ++e, ++fk, ++fat) {
-                    s.fixCols[fat] = in.fcols[fk];
-                    s.fixVals[fat] = float(in.fvals[fk]);
-                }
-            }
-        }
-    });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nChunks, 1),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t c = r.begin(); c != r.end(); ++c) {
+                              const ChunkRows& in = chunks[c];
+                              const std::size_t i0 = c * kSolveChunk;
+                              int64_t at = chunkStart[c], fat = chunkFixStart[c];
+                              std::size_t k = 0, fk = 0;
+                              for (std::size_t j = 0; j < in.len.size(); ++j) {
+                                  const std::size_t i = i0 + j;
+                                  s.rowPtr[i] = at;
+                                  s.fixPtr[i] = fat;
+                                  double rowAbs = 0.0;
+                                  for (int32_t e = 0; e < in.len[j]; ++e, ++k, ++at) {
+                                      rowAbs += std::abs(double(in.vals[k]));
+                                      s.cols[at] = in.cols[k];
+                                      if (s.small)
+                                          s.vals8[at] = int8_t(in.vals[k]);
+                                      else
+                                          s.valsF[at] = float(in.vals[k]);
+                                      if (std::size_t(in.cols[k]) == i)
+                                          s.invDiag[i] = 1.0 / double(in.vals[k]);
+                                  }
+                                  chunkRowAbs[c] = std::max(chunkRowAbs[c], rowAbs);
+                                  for (int32_t e = 0; e < in.fixLen[j]; ++e, ++fk, ++fat) {
+                                      s.fixCols[fat] = in.fcols[fk];
+                                      s.fixVals[fat] = float(in.fvals[fk]);
+                                  }
+                              }
+                          }
+                      });
     s.rowPtr[n] = chunkStart[nChunks];
     s.fixPtr[n] = chunkFixStart[nChunks];
     for (std::size_t c = 0; c < nChunks; ++c) {
@@ -293,8 +302,8 @@ void packRows(const std::vector<ChunkRows>& chunks, SolveSystem& s)
 // Laplacians, plus the pull of fixed vertices above a free strand; W is the diagonal of that:
 // a row's face-edge count plus those of the first fixed vertices above it. Also the rows by
 // layer and each row's free parent and children, which the sweeps of M^-1 walk.
-void strandPreconditioner(const MeshData& m, const Csr& adj, const Csr& children, const std::vector<int32_t>& localOf,
-                          SolveSystem& s)
+void strandPreconditioner(const MeshData& m, const Csr& adj, const Csr& children,
+                          const std::vector<int32_t>& localOf, SolveSystem& s)
 {
     const std::size_t n = s.rows();
     s.freeParent.resize(n);

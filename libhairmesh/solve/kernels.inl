@@ -28,8 +28,8 @@ HM_KERNEL_TARGET inline __m256d addScaled(__m256d acc, double v, const double* p
 // AVX2, all add in exactly this order, so a coordinate solved alone gives the same bits as in
 // the block, on either path. Sums stay in registers.
 template <int C, typename V>
-HM_KERNEL_TARGET inline void rowTimes(const int64_t* rowPtr, const int32_t* cols, const V* vals, const double* P,
-                     std::size_t i, double* s)
+HM_KERNEL_TARGET inline void rowTimes(const int64_t* rowPtr, const int32_t* cols, const V* vals,
+                                      const double* P, std::size_t i, double* s)
 {
     int64_t k = rowPtr[i];
     const int64_t e = rowPtr[i + 1];
@@ -41,21 +41,25 @@ HM_KERNEL_TARGET inline void rowTimes(const int64_t* rowPtr, const int32_t* cols
         // Four scalar loads, not a gather: vgatherdpd is microcoded on AMD Zen 1/2 (the one-column
         // product took 1.7x as long with it there) and no faster on Intel for four lanes.
         for (; k + 3 < e; k += 4) {
-            const __m256d p = _mm256_setr_pd(P[cols[k]], P[cols[k + 1]], P[cols[k + 2]], P[cols[k + 3]]);
+            const __m256d p =
+                _mm256_setr_pd(P[cols[k]], P[cols[k + 1]], P[cols[k + 2]], P[cols[k + 3]]);
             acc = _mm256_add_pd(acc, _mm256_mul_pd(values4(vals + k), p));
         }
         if (k < e) {
-            const __m128i lanes = _mm_cmpgt_epi32(_mm_set1_epi32(int(e - k)), _mm_setr_epi32(0, 1, 2, 3));
+            const __m128i lanes =
+                _mm_cmpgt_epi32(_mm_set1_epi32(int(e - k)), _mm_setr_epi32(0, 1, 2, 3));
             const __m256d m = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(lanes));
             // Lanes past the row load the row's last neighbour again (in bounds, finite) and
             // are masked off; a store-and-reload of the tail would stall every row.
             const int64_t l = e - 1;
-            const __m256d p = _mm256_setr_pd(P[cols[k]], P[cols[std::min(k + 1, l)]], P[cols[std::min(k + 2, l)]],
-                                             P[cols[std::min(k + 3, l)]]);
+            const __m256d p =
+                _mm256_setr_pd(P[cols[k]], P[cols[std::min(k + 1, l)]], P[cols[std::min(k + 2, l)]],
+                               P[cols[std::min(k + 3, l)]]);
             acc = _mm256_add_pd(acc, _mm256_and_pd(_mm256_mul_pd(values4(vals + k), p), m));
         }
         const __m128d lo = _mm256_castpd256_pd128(acc), hi = _mm256_extractf128_pd(acc, 1);
-        s[0] = _mm_cvtsd_f64(_mm_add_sd(_mm_add_sd(lo, _mm_unpackhi_pd(lo, lo)), _mm_add_sd(hi, _mm_unpackhi_pd(hi, hi))));
+        s[0] = _mm_cvtsd_f64(_mm_add_sd(_mm_add_sd(lo, _mm_unpackhi_pd(lo, lo)),
+                                        _mm_add_sd(hi, _mm_unpackhi_pd(hi, hi))));
 #else
         double a[4] = {0.0, 0.0, 0.0, 0.0};
         for (; k + 3 < e; k += 4)
@@ -69,19 +73,23 @@ HM_KERNEL_TARGET inline void rowTimes(const int64_t* rowPtr, const int32_t* cols
     } else {
 #ifdef HM_KERNELS_AVX2
         // x, y, z (and the next row's x, ignored) in one register.
-        __m256d a[4] = {_mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd()};
+        __m256d a[4] = {_mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd(),
+                        _mm256_setzero_pd()};
         for (; k + 3 < e; k += 4) {
             // Four values converted at once, each spread over a register by a lane permute.
             const __m256d v = values4(vals + k);
             const __m256d w[4] = {_mm256_permute4x64_pd(v, 0x00), _mm256_permute4x64_pd(v, 0x55),
                                   _mm256_permute4x64_pd(v, 0xAA), _mm256_permute4x64_pd(v, 0xFF)};
             for (int j = 0; j < 4; ++j)
-                a[j] = _mm256_add_pd(a[j], _mm256_mul_pd(w[j], _mm256_loadu_pd(P + std::size_t(cols[k + j]) * 3)));
+                a[j] = _mm256_add_pd(
+                    a[j], _mm256_mul_pd(w[j], _mm256_loadu_pd(P + std::size_t(cols[k + j]) * 3)));
         }
         // The tail unrolled (a variable index would spill the sums to the stack).
         if (k < e) a[0] = addScaled(a[0], double(vals[k]), P + std::size_t(cols[k]) * 3);
-        if (k + 1 < e) a[1] = addScaled(a[1], double(vals[k + 1]), P + std::size_t(cols[k + 1]) * 3);
-        if (k + 2 < e) a[2] = addScaled(a[2], double(vals[k + 2]), P + std::size_t(cols[k + 2]) * 3);
+        if (k + 1 < e)
+            a[1] = addScaled(a[1], double(vals[k + 1]), P + std::size_t(cols[k + 1]) * 3);
+        if (k + 2 < e)
+            a[2] = addScaled(a[2], double(vals[k + 2]), P + std::size_t(cols[k + 2]) * 3);
         const __m256d t = _mm256_add_pd(_mm256_add_pd(a[0], a[1]), _mm256_add_pd(a[2], a[3]));
         _mm_storeu_pd(s, _mm256_castpd256_pd128(t));
         s[2] = _mm_cvtsd_f64(_mm256_extractf128_pd(t, 1));
@@ -110,8 +118,9 @@ HM_KERNEL_TARGET inline void rowTimes(const int64_t* rowPtr, const int32_t* cols
 // bound of the recursive residual). A plain function with restrict pointers keeps the inner
 // loop free of spills.
 template <int C, typename V>
-HM_KERNEL_TARGET void spmvDot(const int64_t* __restrict__ rowPtr, const int32_t* __restrict__ cols, const V* __restrict__ vals,
-             const double* __restrict__ P, double* __restrict__ Q, std::size_t i0, std::size_t i1, double* acc)
+HM_KERNEL_TARGET void spmvDot(const int64_t* __restrict__ rowPtr, const int32_t* __restrict__ cols,
+                              const V* __restrict__ vals, const double* __restrict__ P,
+                              double* __restrict__ Q, std::size_t i0, std::size_t i1, double* acc)
 {
     double dot[2 * C] = {};
     for (std::size_t i = i0; i < i1; ++i) {
@@ -131,9 +140,11 @@ HM_KERNEL_TARGET void spmvDot(const int64_t* __restrict__ rowPtr, const int32_t*
 // MODE 0: D^-1 = dinv; 1: D = I (no array read); 2: P is not needed (the strand and layers
 // preconditioners compute it next) and is neither written nor summed.
 template <int C, int MODE, typename V>
-HM_KERNEL_TARGET void residualRows(const int64_t* __restrict__ rowPtr, const int32_t* __restrict__ cols, const V* __restrict__ vals,
-                  const double* __restrict__ dinv, const double* __restrict__ B, const double* __restrict__ X,
-                  double* __restrict__ R, double* __restrict__ P, std::size_t i0, std::size_t i1, double* out)
+HM_KERNEL_TARGET void
+residualRows(const int64_t* __restrict__ rowPtr, const int32_t* __restrict__ cols,
+             const V* __restrict__ vals, const double* __restrict__ dinv,
+             const double* __restrict__ B, const double* __restrict__ X, double* __restrict__ R,
+             double* __restrict__ P, std::size_t i0, std::size_t i1, double* out)
 {
     double acc[4 * C] = {};
     for (std::size_t i = i0; i < i1; ++i) {

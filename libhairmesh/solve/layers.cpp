@@ -124,7 +124,8 @@ struct Dissector {
 
 } // namespace
 
-std::vector<int32_t> nestedDissection(int32_t n, const std::vector<int64_t>& ptr, const std::vector<int32_t>& adj)
+std::vector<int32_t> nestedDissection(int32_t n, const std::vector<int64_t>& ptr,
+                                      const std::vector<int32_t>& adj)
 {
     Dissector d(n, ptr, adj);
     std::vector<int32_t> all(static_cast<std::size_t>(n));
@@ -133,8 +134,8 @@ std::vector<int32_t> nestedDissection(int32_t n, const std::vector<int64_t>& ptr
     return std::move(d.order);
 }
 
-bool SparseCholesky::factor(int32_t size, const std::vector<int64_t>& ptr, const std::vector<int32_t>& cols,
-                            const std::vector<double>& values)
+bool SparseCholesky::factor(int32_t size, const std::vector<int64_t>& ptr,
+                            const std::vector<int32_t>& cols, const std::vector<double>& values)
 {
     n = size;
     const std::size_t N = std::size_t(n);
@@ -232,9 +233,9 @@ __attribute__((always_inline)) inline void storeV(LayerReal* p, V v)
 // the odd ones to the other, combined at the end); wider blocks have enough chains already.
 // The scheme depends on COLS only, so SSE2 and AVX2 give the same bits.
 template <typename V, int COLS>
-__attribute__((always_inline)) inline void gatherRow(LayerReal* Y, std::size_t W, std::size_t c0, LayerReal* yj,
-                                                     const int32_t* idx, const LayerReal* val, int64_t q0, int64_t q1,
-                                                     LayerReal inv)
+__attribute__((always_inline)) inline void
+gatherRow(LayerReal* Y, std::size_t W, std::size_t c0, LayerReal* yj, const int32_t* idx,
+          const LayerReal* val, int64_t q0, int64_t q1, LayerReal inv)
 {
     constexpr int L = int(sizeof(V) / sizeof(LayerReal)), NB = COLS / L;
     V a[NB];
@@ -270,8 +271,9 @@ __attribute__((always_inline)) inline void gatherRow(LayerReal* Y, std::size_t W
 
 // One sweep over the factor rows seq[0 .. count) (ascending: forward; descending: backward).
 template <typename V, int COLS>
-__attribute__((always_inline)) inline void sweep(const SparseCholesky& f, LayerReal* Y, std::size_t W, std::size_t c0,
-                                                 const int32_t* seq, std::size_t count, bool forward)
+__attribute__((always_inline)) inline void sweep(const SparseCholesky& f, LayerReal* Y,
+                                                 std::size_t W, std::size_t c0, const int32_t* seq,
+                                                 std::size_t count, bool forward)
 {
     const int64_t* cp = f.colPtr.data();
     const LayerReal* lv = f.vals.data();
@@ -281,33 +283,45 @@ __attribute__((always_inline)) inline void sweep(const SparseCholesky& f, LayerR
         const LayerReal* rv = f.valsR.data();
         for (std::size_t t = 0; t < count; ++t) {
             const int32_t i = seq[t];
-            gatherRow<V, COLS>(Y, W, c0, Y + std::size_t(i) * W + c0, rc, rv, rp[i], rp[i + 1], lv[cp[i]]);
+            gatherRow<V, COLS>(Y, W, c0, Y + std::size_t(i) * W + c0, rc, rv, rp[i], rp[i + 1],
+                               lv[cp[i]]);
         }
     } else {
         const int32_t* ri = f.rowIdx.data();
         for (std::size_t t = count; t-- > 0;) {
             const int32_t j = seq[t];
-            gatherRow<V, COLS>(Y, W, c0, Y + std::size_t(j) * W + c0, ri, lv, cp[j] + 1, cp[j + 1], lv[cp[j]]);
+            gatherRow<V, COLS>(Y, W, c0, Y + std::size_t(j) * W + c0, ri, lv, cp[j] + 1, cp[j + 1],
+                               lv[cp[j]]);
         }
     }
 }
 
 // The AVX2 variant (util/simd.hpp): the always-inline sweep compiled inside a marked wrapper.
 template <int COLS>
-HAIRMESH_TARGET_AVX2 void sweepAvx(const SparseCholesky& f, LayerReal* Y, std::size_t W, std::size_t c0,
-                                   const int32_t* seq, std::size_t count, bool forward)
+HAIRMESH_TARGET_AVX2 void sweepAvx(const SparseCholesky& f, LayerReal* Y, std::size_t W,
+                                   std::size_t c0, const int32_t* seq, std::size_t count,
+                                   bool forward)
 {
     sweep<V8, COLS>(f, Y, W, c0, seq, count, forward);
 }
 
-void sweepAny(const SparseCholesky& f, LayerReal* Y, std::size_t W, std::size_t c0, int cols, const int32_t* seq,
-              std::size_t count, bool forward)
+void sweepAny(const SparseCholesky& f, LayerReal* Y, std::size_t W, std::size_t c0, int cols,
+              const int32_t* seq, std::size_t count, bool forward)
 {
     const bool avx = simdLevel() >= SimdLevel::Avx2;
     switch (cols) {
-    case 32: avx ? sweepAvx<32>(f, Y, W, c0, seq, count, forward) : sweep<V4, 32>(f, Y, W, c0, seq, count, forward); break;
-    case 16: avx ? sweepAvx<16>(f, Y, W, c0, seq, count, forward) : sweep<V4, 16>(f, Y, W, c0, seq, count, forward); break;
-    default: avx ? sweepAvx<8>(f, Y, W, c0, seq, count, forward) : sweep<V4, 8>(f, Y, W, c0, seq, count, forward); break;
+    case 32:
+        avx ? sweepAvx<32>(f, Y, W, c0, seq, count, forward)
+            : sweep<V4, 32>(f, Y, W, c0, seq, count, forward);
+        break;
+    case 16:
+        avx ? sweepAvx<16>(f, Y, W, c0, seq, count, forward)
+            : sweep<V4, 16>(f, Y, W, c0, seq, count, forward);
+        break;
+    default:
+        avx ? sweepAvx<8>(f, Y, W, c0, seq, count, forward)
+            : sweep<V4, 8>(f, Y, W, c0, seq, count, forward);
+        break;
     }
 }
 
@@ -394,8 +408,8 @@ void SparseCholesky::solve(LayerReal* Y, std::size_t W) const
         tbb::parallel_for(std::size_t(0), taskPtr.size() - 1, [&](std::size_t t) {
             for (std::size_t c0 = 0; c0 < W;) {
                 const int w = widths(c0, 32);
-                sweepAny(*this, Y, W, c0, w, taskRows.data() + taskPtr[t], std::size_t(taskPtr[t + 1] - taskPtr[t]),
-                         forward);
+                sweepAny(*this, Y, W, c0, w, taskRows.data() + taskPtr[t],
+                         std::size_t(taskPtr[t + 1] - taskPtr[t]), forward);
                 c0 += std::size_t(w);
             }
         });
@@ -416,7 +430,8 @@ void SparseCholesky::buildRows()
 {
     rowPtrR.assign(std::size_t(n) + 1, 0);
     for (int32_t j = 0; j < n; ++j)
-        for (int64_t q = colPtr[j] + 1; q < colPtr[j + 1]; ++q) ++rowPtrR[std::size_t(rowIdx[q]) + 1];
+        for (int64_t q = colPtr[j] + 1; q < colPtr[j + 1]; ++q)
+            ++rowPtrR[std::size_t(rowIdx[q]) + 1];
     for (int32_t i = 0; i < n; ++i) rowPtrR[i + 1] += rowPtrR[i];
     colIdxR.resize(std::size_t(rowPtrR[n]));
     valsR.resize(std::size_t(rowPtrR[n]));
@@ -436,17 +451,20 @@ std::size_t paddedWidth(std::size_t w) { return (w + 7) / 8 * 8; }
 void LayerPreconditioner::strandTerm(LayerReal* Y, int C) const
 {
     const int64_t* sl = slot[C].data();
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chainScale.size(), 512), [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t s = r.begin(); s != r.end(); ++s) {
-            const LayerReal c = chainScale[s];
-            for (int k = 0; k < C; ++k) {
-                LayerReal u = 0;
-                for (int64_t q = chainPtr[s]; q < chainPtr[s + 1]; ++q) u += Y[sl[chainRows[q]] + k];
-                u *= c;
-                for (int64_t q = chainPtr[s]; q < chainPtr[s + 1]; ++q) Y[sl[chainRows[q]] + k] -= u;
-            }
-        }
-    });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chainScale.size(), 512),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t s = r.begin(); s != r.end(); ++s) {
+                              const LayerReal c = chainScale[s];
+                              for (int k = 0; k < C; ++k) {
+                                  LayerReal u = 0;
+                                  for (int64_t q = chainPtr[s]; q < chainPtr[s + 1]; ++q)
+                                      u += Y[sl[chainRows[q]] + k];
+                                  u *= c;
+                                  for (int64_t q = chainPtr[s]; q < chainPtr[s + 1]; ++q)
+                                      Y[sl[chainRows[q]] + k] -= u;
+                              }
+                          }
+                      });
 }
 
 void LayerPreconditioner::solve(LayerReal* Y, int C) const
@@ -456,7 +474,8 @@ void LayerPreconditioner::solve(LayerReal* Y, int C) const
     if (!exactStack && !chainScale.empty()) strandTerm(Y, C);
     for (std::size_t g = 0; g < groups.size(); ++g) {
         const SparseCholesky& chol = groups[g].chol;
-        const std::size_t nn = std::size_t(chol.n), w = groups[g].rows.size() * std::size_t(C), W = width[C][g];
+        const std::size_t nn = std::size_t(chol.n), w = groups[g].rows.size() * std::size_t(C),
+                          W = width[C][g];
         LayerReal* Yg = Y + base[C][g];
         if (w < W)
             for (std::size_t p = 0; p < nn; ++p)
@@ -511,7 +530,8 @@ bool uniformStack(const MeshData& m, const SolveSystem& s, const std::vector<int
                         if (!isTop[t]) return false;
                         diag[pos[t]] += 1.0;
                     }
-                if (t1 >= 0 && t2 >= 0) nbr[pos[t1]].push_back(pos[t2]), nbr[pos[t2]].push_back(pos[t1]);
+                if (t1 >= 0 && t2 >= 0)
+                    nbr[pos[t1]].push_back(pos[t2]), nbr[pos[t2]].push_back(pos[t1]);
             }
         }
     // The same Laplacian as L0, entry for entry (positions are the top layer's own).
@@ -520,7 +540,8 @@ bool uniformStack(const MeshData& m, const SolveSystem& s, const std::vector<int
         row.clear();
         row.emplace_back(int32_t(q), diag[q]);
         for (int32_t w : nbr[q]) row.emplace_back(w, -1.0);
-        std::sort(row.begin(), row.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+        std::sort(row.begin(), row.end(),
+                  [](const auto& x, const auto& y) { return x.first < y.first; });
         int64_t at = L0->ptr[q];
         for (std::size_t e = 0; e < row.size();) {
             const int32_t col = row[e].first;
@@ -552,7 +573,8 @@ RowAdjacency rowAdjacency(const MeshData& m, std::size_t n, const std::vector<in
         for (std::size_t b = 0; b < m.bundleCount(); ++b)
             for (int32_t k = 1; k <= m.tip[b]; ++k) {
                 const int32_t* c = m.face(int32_t(b), k);
-                for (int32_t i = 0, ar = m.arity[b]; i < ar; ++i) f(rowOf[c[i]], rowOf[c[(i + 1) % ar]]);
+                for (int32_t i = 0, ar = m.arity[b]; i < ar; ++i)
+                    f(rowOf[c[i]], rowOf[c[(i + 1) % ar]]);
             }
     };
     edges([&](int32_t ru, int32_t rw) {
@@ -571,8 +593,8 @@ RowAdjacency rowAdjacency(const MeshData& m, std::size_t n, const std::vector<in
 
 // The Laplacian of layer l (rows s.byLayer[layerPtr[l] .. layerPtr[l + 1])) over its local
 // positions pos, duplicate entries summed. row is scratch.
-Local layerLaplacian(const SolveSystem& s, std::size_t l, const std::vector<int32_t>& pos, const RowAdjacency& a,
-                     std::vector<std::pair<int32_t, double>>& row)
+Local layerLaplacian(const SolveSystem& s, std::size_t l, const std::vector<int32_t>& pos,
+                     const RowAdjacency& a, std::vector<std::pair<int32_t, double>>& row)
 {
     Local L;
     L.ptr.push_back(0);
@@ -581,7 +603,8 @@ Local layerLaplacian(const SolveSystem& s, std::size_t l, const std::vector<int3
         row.clear();
         row.emplace_back(pos[i], a.diag[i]);
         for (int64_t q = a.ptr[i]; q < a.ptr[i + 1]; ++q) row.emplace_back(pos[a.nb[q]], -1.0);
-        std::sort(row.begin(), row.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+        std::sort(row.begin(), row.end(),
+                  [](const auto& x, const auto& y) { return x.first < y.first; });
         for (std::size_t q = 0; q < row.size(); ++q) {
             if (!L.cols.empty() && q > 0 && row[q].first == row[q - 1].first) {
                 L.vals.back() += row[q].second;
@@ -661,7 +684,8 @@ void strandChains(const SolveSystem& s, LayerPreconditioner& pc)
     std::vector<int32_t> bottoms;
     for (std::size_t r = 0; r < s.rows(); ++r)
         if (s.freeParent[r] < 0) bottoms.push_back(int32_t(r));
-    std::sort(bottoms.begin(), bottoms.end(), [&](int32_t a, int32_t b) { return pc.slot[1][a] < pc.slot[1][b]; });
+    std::sort(bottoms.begin(), bottoms.end(),
+              [&](int32_t a, int32_t b) { return pc.slot[1][a] < pc.slot[1][b]; });
     for (int32_t r : bottoms) {
         const std::size_t from = pc.chainRows.size();
         int32_t cur = r;
@@ -676,7 +700,8 @@ void strandChains(const SolveSystem& s, LayerPreconditioner& pc)
         }
         const double K = double(pc.chainRows.size() - from);
         pc.chainPtr.push_back(int64_t(pc.chainRows.size()));
-        pc.chainScale.push_back(LayerReal(pc.exactStack ? 1.0 / (K + 1.0) : (1.0 - 1.0 / std::sqrt(K + 1.0)) / K));
+        pc.chainScale.push_back(
+            LayerReal(pc.exactStack ? 1.0 / (K + 1.0) : (1.0 - 1.0 / std::sqrt(K + 1.0)) / K));
     }
 }
 
@@ -693,7 +718,8 @@ bool buildLayerPreconditioner(const MeshData& m, const SolveSystem& s, LayerPrec
     std::vector<int32_t> pos(n, 0);
     const std::size_t layers = s.layerPtr.size() - 1;
     for (std::size_t l = 0; l < layers; ++l)
-        for (int64_t j = s.layerPtr[l]; j < s.layerPtr[l + 1]; ++j) pos[s.byLayer[j]] = int32_t(j - s.layerPtr[l]);
+        for (int64_t j = s.layerPtr[l]; j < s.layerPtr[l + 1]; ++j)
+            pos[s.byLayer[j]] = int32_t(j - s.layerPtr[l]);
 
     // Each layer joins the group of an identical Laplacian, or starts one.
     std::vector<Local> reps;  // one per group, for the identity test
@@ -701,9 +727,12 @@ bool buildLayerPreconditioner(const MeshData& m, const SolveSystem& s, LayerPrec
     std::vector<std::pair<int32_t, double>> row;
     for (std::size_t l = 0; l < layers; ++l) {
         Local L = layerLaplacian(s, l, pos, adjacency, row);
-        std::vector<int32_t> rows(s.byLayer.begin() + s.layerPtr[l], s.byLayer.begin() + s.layerPtr[l + 1]);
+        std::vector<int32_t> rows(s.byLayer.begin() + s.layerPtr[l],
+                                  s.byLayer.begin() + s.layerPtr[l + 1]);
         std::size_t g = 0;
-        while (g < reps.size() && !(reps[g].ptr == L.ptr && reps[g].cols == L.cols && reps[g].vals == L.vals)) ++g;
+        while (g < reps.size() &&
+               !(reps[g].ptr == L.ptr && reps[g].cols == L.cols && reps[g].vals == L.vals))
+            ++g;
         if (g == reps.size()) {
             LayerPreconditioner::Group grp;
             if (!newGroup(L, rows, grp)) return false;

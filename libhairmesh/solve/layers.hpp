@@ -36,7 +36,8 @@ using LayerReal = double;
 
 // Nested dissection order (level-structure separators) of a graph given as CSR adjacency
 // without the diagonal: order[new] = old. Deterministic.
-std::vector<int32_t> nestedDissection(int32_t n, const std::vector<int64_t>& ptr, const std::vector<int32_t>& adj);
+std::vector<int32_t> nestedDissection(int32_t n, const std::vector<int64_t>& ptr,
+                                      const std::vector<int32_t>& adj);
 
 // Up-looking sparse Cholesky A = L L^T, L stored by columns with the diagonal first. Factorised
 // and solved in double on many right-hand sides at once (SIMD across them). (In float, the
@@ -88,8 +89,9 @@ struct LayerPreconditioner {
     };
     std::vector<Group> groups;
     // The right-hand sides of all groups, for C = 1 or 3 columns a row: group g's rows
-    // are its factor positions (the order of the substitutions), each holding its members' C values side by
-    // side, padded to a multiple of 8 (width[C][g]). System row i's C values sit at slot[C][i].
+    // are its factor positions (the order of the substitutions), each holding its members' C values
+    // side by side, padded to a multiple of 8 (width[C][g]). System row i's C values sit at
+    // slot[C][i].
     std::vector<std::size_t> base[4], width[4];
     std::vector<int64_t> slot[4];
     std::size_t total[4] = {0, 0, 0, 0};

@@ -73,8 +73,9 @@ void reduce(const std::vector<double>& partial, std::size_t nChunks, double* out
 // Pass B: R -= alpha Q; acc = (R.R, R.D^-1 R) per column (MODE as residualRows: the strand
 // and layers preconditioners recompute R.Z from their Z, so MODE 2 sums only R.R).
 template <int C, int MODE>
-void residualDots(const double* __restrict__ dinv, const double* __restrict__ Q, double* __restrict__ R,
-                  const double* alpha, std::size_t i0, std::size_t i1, double* out)
+void residualDots(const double* __restrict__ dinv, const double* __restrict__ Q,
+                  double* __restrict__ R, const double* alpha, std::size_t i0, std::size_t i1,
+                  double* out)
 {
     double acc[2 * C] = {};
     double al[C];
@@ -94,8 +95,8 @@ void residualDots(const double* __restrict__ dinv, const double* __restrict__ Q,
 // Pass C: X += alpha P, P = zeta D^-1 R + beta P (MODE 0 or 1 as residualRows).
 template <int C, int MODE>
 void updateXP(const double* __restrict__ dinv, const double* __restrict__ R, double* __restrict__ P,
-              double* __restrict__ X, const double* alpha, const double* zeta, const double* beta, std::size_t i0,
-              std::size_t i1)
+              double* __restrict__ X, const double* alpha, const double* zeta, const double* beta,
+              std::size_t i0, std::size_t i1)
 {
     double al[C], ze[C], be[C];
     for (int k = 0; k < C; ++k) al[k] = alpha[k], ze[k] = zeta[k], be[k] = beta[k];
@@ -111,8 +112,8 @@ void updateXP(const double* __restrict__ dinv, const double* __restrict__ R, dou
 
 // Pass C after the last iteration: X += alpha P.
 template <int C>
-void updateX(const double* __restrict__ P, double* __restrict__ X, const double* alpha, std::size_t i0,
-             std::size_t i1)
+void updateX(const double* __restrict__ P, double* __restrict__ X, const double* alpha,
+             std::size_t i0, std::size_t i1)
 {
     for (std::size_t i = i0; i < i1; ++i)
         for (int k = 0; k < C; ++k) X[i * C + k] += alpha[k] * P[i * C + k];
@@ -120,8 +121,9 @@ void updateX(const double* __restrict__ P, double* __restrict__ X, const double*
 
 // Pass C with a stored Z: X += alpha P, P = zeta Z + beta P.
 template <int C>
-void updateXPZ(const double* __restrict__ Z, double* __restrict__ P, double* __restrict__ X, const double* alpha,
-               const double* zeta, const double* beta, std::size_t i0, std::size_t i1)
+void updateXPZ(const double* __restrict__ Z, double* __restrict__ P, double* __restrict__ X,
+               const double* alpha, const double* zeta, const double* beta, std::size_t i0,
+               std::size_t i1)
 {
     for (std::size_t i = i0; i < i1; ++i)
         for (int k = 0; k < C; ++k) {
@@ -137,8 +139,8 @@ void updateXPZ(const double* __restrict__ Z, double* __restrict__ P, double* __r
 // cross rows in a thread-dependent order. With the layer preconditioner the scaling by W^-1 is
 // a solve with the layer Laplacians L (layers.hpp): Z = D^-1 L^-1 D^-T R.
 template <int C>
-void strandApply(const SolveSystem& s, const LayerPreconditioner* lp, const double* R, double* Z, double* T,
-                 LayerReal* scratch)
+void strandApply(const SolveSystem& s, const LayerPreconditioner* lp, const double* R, double* Z,
+                 double* T, LayerReal* scratch)
 {
     const std::size_t layers = s.layerPtr.size() - 1;
     const int32_t* order = s.byLayer.data();
@@ -151,9 +153,11 @@ void strandApply(const SolveSystem& s, const LayerPreconditioner* lp, const doub
             for (int64_t j = b; j != e; ++j) f(std::size_t(order[j]));
             return;
         }
-        tbb::parallel_for(tbb::blocked_range<int64_t>(b, e, 4096), [&](const tbb::blocked_range<int64_t>& r) {
-            for (int64_t j = r.begin(); j != r.end(); ++j) f(std::size_t(order[j]));
-        });
+        tbb::parallel_for(tbb::blocked_range<int64_t>(b, e, 4096),
+                          [&](const tbb::blocked_range<int64_t>& r) {
+                              for (int64_t j = r.begin(); j != r.end(); ++j)
+                                  f(std::size_t(order[j]));
+                          });
     };
     // Down: D^T t = r (each row gathers its free children). With the layer preconditioner the
     // sweeps write and read the layer solve's slots directly (no gather/scatter).
@@ -175,10 +179,12 @@ void strandApply(const SolveSystem& s, const LayerPreconditioner* lp, const doub
     if (lp)
         lp->solve(scratch, C);
     else
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.rows(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-            for (std::size_t i = r.begin(); i != r.end(); ++i)
-                for (int k = 0; k < C; ++k) T[i * C + k] = s.invWeight[i] * Z[i * C + k];
-        });
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.rows(), 4096),
+                          [&](const tbb::blocked_range<std::size_t>& r) {
+                              for (std::size_t i = r.begin(); i != r.end(); ++i)
+                                  for (int k = 0; k < C; ++k)
+                                      T[i * C + k] = s.invWeight[i] * Z[i * C + k];
+                          });
     for (std::size_t l = 0; l < layers; ++l)
         forLayer(l, [&](std::size_t i) {
             const int32_t p = s.freeParent[i];
@@ -197,11 +203,14 @@ public:
     BlockPcg(const SolveSystem& sys, const V* vals, const double* B, double* X, const bool* solve,
              const PcgControl& ctl)
         : mSys(sys), mVals(vals), mB(B), mX(X), mSolve(solve), mCtl(ctl), mN(sys.rows()),
-          mChunks((mN + kSolveChunk - 1) / kSolveChunk), mRowPtr(sys.rowPtr.data()), mCols(sys.cols.data()),
-          mDinv(sys.invDiag.data()), mMode(ctl.jacobi ? 0 : ctl.strand ? 2 : 1),
+          mChunks((mN + kSolveChunk - 1) / kSolveChunk), mRowPtr(sys.rowPtr.data()),
+          mCols(sys.cols.data()), mDinv(sys.invDiag.data()), mMode(ctl.jacobi   ? 0
+                                                                   : ctl.strand ? 2
+                                                                                : 1),
           // The AVX2 products: for three columns where X has its padding double (P gets one below).
           mAvx((C == 1 || ctl.paddedX) && simdLevel() >= SimdLevel::Avx2), mStrand(ctl.strand),
-          mTol2(ctl.tolerance * ctl.tolerance), mRowLen(double(sys.maxRowLength)), mNormA(sys.maxRowAbs)
+          mTol2(ctl.tolerance * ctl.tolerance), mRowLen(double(sys.maxRowLength)),
+          mNormA(sys.maxRowAbs)
     {
         PcgWorkspace& ws = ctl.workspace ? *ctl.workspace : mLocal;
         // resize() keeps old contents: every array is written before it is read.
@@ -212,7 +221,8 @@ public:
         // Z is read (times zero) by the last update even where it was not recomputed: resize
         // zero-fills new elements, and old ones are finite values of an earlier solve.
         ws.Z.resize(mStrand ? mN * C : 0);
-        ws.T.resize(mStrand && !ctl.layers ? mN * C : 0);  // the layer solve keeps its values in scratch
+        ws.T.resize(mStrand && !ctl.layers ? mN * C
+                                           : 0); // the layer solve keeps its values in scratch
         ws.scratch.resize(ctl.layers ? ctl.layers->scratchSize(C) : 0);
         mR = ws.R.data();
         mP = ws.P.data();
@@ -275,8 +285,12 @@ private:
         forChunks(mN, [&](std::size_t c, std::size_t i0, std::size_t i1) {
             double* out = &partial[c * 4 * C];
             byMode([&](auto M) {
-                if (mAvx) avx2::residualRows<C, M.value>(mRowPtr, mCols, mVals, mDinv, mB, mX, mR, mP, i0, i1, out);
-                else base::residualRows<C, M.value>(mRowPtr, mCols, mVals, mDinv, mB, mX, mR, mP, i0, i1, out);
+                if (mAvx)
+                    avx2::residualRows<C, M.value>(mRowPtr, mCols, mVals, mDinv, mB, mX, mR, mP, i0,
+                                                   i1, out);
+                else
+                    base::residualRows<C, M.value>(mRowPtr, mCols, mVals, mDinv, mB, mX, mR, mP, i0,
+                                                   i1, out);
             });
         });
         double sums[4 * C];
@@ -317,7 +331,8 @@ private:
     {
         double worst = floor;
         for (int k = 0; k < C; ++k)
-            if (mask[k] && mBb[k] > 0.0) worst = std::max(worst, std::sqrt(mRr[k] / (mTol2 * mBb[k])));
+            if (mask[k] && mBb[k] > 0.0)
+                worst = std::max(worst, std::sqrt(mRr[k] / (mTol2 * mBb[k])));
         return worst;
     }
 
@@ -377,7 +392,8 @@ private:
             mAlpha[k] = mRz[k] / pq;
             const double step = std::abs(mAlpha[k]) * std::sqrt(pqpp[C + k]);
             mXBound[k] += step;
-            mDrift[k] += kUnit * ((mRowLen + 4.0) * mNormA * step + 2.0 * std::sqrt(mRr[k]) + 2.0 * mNormA * mXBound[k]);
+            mDrift[k] += kUnit * ((mRowLen + 4.0) * mNormA * step + 2.0 * std::sqrt(mRr[k]) +
+                                  2.0 * mNormA * mXBound[k]);
         }
         return broke;
     }
@@ -388,7 +404,9 @@ private:
     {
         std::vector<double>& partial = *mPartial;
         forChunks(mN, [&](std::size_t c, std::size_t i0, std::size_t i1) {
-            byMode([&](auto M) { residualDots<C, M.value>(mDinv, mQ, mR, mAlpha, i0, i1, &partial[c * 2 * C]); });
+            byMode([&](auto M) {
+                residualDots<C, M.value>(mDinv, mQ, mR, mAlpha, i0, i1, &partial[c * 2 * C]);
+            });
         });
         reduce<2 * C>(partial, mChunks, sums);
         bool goesOn = false;
@@ -440,7 +458,8 @@ private:
         if (!mCtl.progress || !*mCtl.progress) return;
         const double worst = worstResidualRatio(mActive, 0.0);
         double f = double(mState.iterations) / std::max(1, mCtl.maxIterations);
-        if (mRr0Log > 0.0 && worst > 0.0) f = std::max(f, 1.0 - std::log(std::max(worst, 1.0)) / mRr0Log);
+        if (mRr0Log > 0.0 && worst > 0.0)
+            f = std::max(f, 1.0 - std::log(std::max(worst, 1.0)) / mRr0Log);
         mLastFraction = std::min(1.0, std::max(mLastFraction, f));
         if (!(*mCtl.progress)(mLastFraction)) throw Error(ErrorCode::Cancelled, "relax cancelled");
     }
@@ -450,7 +469,9 @@ private:
     bool provenConverged() const
     {
         for (int k = 0; k < C; ++k)
-            if (mSolve[k] && !(std::sqrt(mRr[k]) + 4.0 * mDrift[k] <= mCtl.tolerance * std::sqrt(mBb[k]))) return false;
+            if (mSolve[k] &&
+                !(std::sqrt(mRr[k]) + 4.0 * mDrift[k] <= mCtl.tolerance * std::sqrt(mBb[k])))
+                return false;
         return true;
     }
 
@@ -514,7 +535,8 @@ SolveState pcg(const SolveSystem& sys, const V* vals, const double* B, double* X
 
 } // namespace
 
-SolveState blockPcg(const SolveSystem& s, const double* B, double* X, uint32_t axes, const PcgControl& ctl)
+SolveState blockPcg(const SolveSystem& s, const double* B, double* X, uint32_t axes,
+                    const PcgControl& ctl)
 {
     // Solved coordinates go to a contiguous block of 1 or 3 columns; one coordinate gets a
     // one-column recurrence, so it reads a third of the vector bytes.
@@ -533,14 +555,16 @@ SolveState blockPcg(const SolveSystem& s, const double* B, double* X, uint32_t a
         return st;
     }
     const bool solve[3] = {(axes & 1u) != 0, (axes & 2u) != 0, (axes & 4u) != 0};
-    return s.small ? pcg<3>(s, s.vals8.data(), B, X, solve, ctl) : pcg<3>(s, s.valsF.data(), B, X, solve, ctl);
+    return s.small ? pcg<3>(s, s.vals8.data(), B, X, solve, ctl)
+                   : pcg<3>(s, s.valsF.data(), B, X, solve, ctl);
 }
 
 void multiply(const SolveSystem& s, const double* X, double* Y)
 {
     forChunks(s.rows(), [&](std::size_t, std::size_t i0, std::size_t i1) {
         for (std::size_t i = i0; i < i1; ++i) {
-            if (s.small) base::rowTimes<3>(s.rowPtr.data(), s.cols.data(), s.vals8.data(), X, i, Y + 3 * i);
+            if (s.small)
+                base::rowTimes<3>(s.rowPtr.data(), s.cols.data(), s.vals8.data(), X, i, Y + 3 * i);
             else base::rowTimes<3>(s.rowPtr.data(), s.cols.data(), s.valsF.data(), X, i, Y + 3 * i);
         }
     });

@@ -32,21 +32,25 @@ double seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_cloc
 std::vector<int32_t> checkOptions(const HairMesh& mesh, const SolveOptions& o)
 {
     if (!(o.tolerance >= 0.0) || !std::isfinite(o.tolerance))
-        throw Error(ErrorCode::InvalidArgument, "relax: the tolerance must be a finite number >= 0");
+        throw Error(ErrorCode::InvalidArgument,
+                    "relax: the tolerance must be a finite number >= 0");
     if (o.maxIterations < 0)
         throw Error(ErrorCode::InvalidArgument, "relax: maxIterations must be >= 0");
     if (o.axes == 0 || (o.axes & ~uint32_t(AxisAll)) != 0)
-        throw Error(ErrorCode::InvalidArgument, "relax: axes must be a non-empty combination of AxisX, AxisY, AxisZ");
+        throw Error(ErrorCode::InvalidArgument,
+                    "relax: axes must be a non-empty combination of AxisX, AxisY, AxisZ");
     if (o.preconditioner != Preconditioner::None && o.preconditioner != Preconditioner::Jacobi &&
         o.preconditioner != Preconditioner::Strand && o.preconditioner != Preconditioner::Layers)
         throw Error(ErrorCode::InvalidArgument, "relax: unknown preconditioner");
-    if (o.underConstrained != UnderConstrainedRule::Fail && o.underConstrained != UnderConstrainedRule::AnchorLowest)
+    if (o.underConstrained != UnderConstrainedRule::Fail &&
+        o.underConstrained != UnderConstrainedRule::AnchorLowest)
         throw Error(ErrorCode::InvalidArgument, "relax: unknown under-constrained rule");
     const int64_t V = int64_t(mesh.vertexCount());
     std::vector<int32_t> pins(o.pins);
     for (int32_t p : pins)
         if (p < 0 || p >= V)
-            internal::throwError(ErrorCode::InvalidArgument, "relax: pinned vertex ", p, " is out of range (the mesh has ", V, " vertices)");
+            internal::throwError(ErrorCode::InvalidArgument, "relax: pinned vertex ", p,
+                                 " is out of range (the mesh has ", V, " vertices)");
     std::sort(pins.begin(), pins.end());
     pins.erase(std::unique(pins.begin(), pins.end()), pins.end());
     return pins;
@@ -61,28 +65,32 @@ void checkFinite(const HairMesh& mesh)
         tbb::blocked_range<std::size_t>(0, V, 8192), V,
         [&](const tbb::blocked_range<std::size_t>& r, std::size_t found) {
             for (std::size_t v = r.begin(); v != r.end() && v < found; ++v)
-                if (!std::isfinite(pos[v].x) || !std::isfinite(pos[v].y) || !std::isfinite(pos[v].z)) return v;
+                if (!std::isfinite(pos[v].x) || !std::isfinite(pos[v].y) ||
+                    !std::isfinite(pos[v].z))
+                    return v;
             return found;
         },
         [](std::size_t a, std::size_t b) { return std::min(a, b); });
     if (bad < V) {
         std::ostringstream s;
-        s << "relax: vertex " << bad << " has a non-finite position (" << pos[bad].x << ", " << pos[bad].y
-          << ", " << pos[bad].z << ")";
+        s << "relax: vertex " << bad << " has a non-finite position (" << pos[bad].x << ", "
+          << pos[bad].y << ", " << pos[bad].z << ")";
         throw Error(ErrorCode::InvalidArgument, s.str());
     }
 }
 
-bool matches(const SolveSystem& s, const HairMesh& mesh, const std::vector<int32_t>& pins, UnderConstrainedRule rule)
+bool matches(const SolveSystem& s, const HairMesh& mesh, const std::vector<int32_t>& pins,
+             UnderConstrainedRule rule)
 {
-    return s.revision == mesh.topologyRevision() && s.vertexCount == mesh.vertexCount() && s.rule == rule &&
-           s.pins == pins;
+    return s.revision == mesh.topologyRevision() && s.vertexCount == mesh.vertexCount() &&
+           s.rule == rule && s.pins == pins;
 }
 
 SystemPtr build(const HairMesh& mesh, const std::vector<int32_t>& pins, UnderConstrainedRule rule)
 {
     auto ext = mesh.externalMask();
-    return std::make_shared<const SolveSystem>(internal::assemble(internal::meshData(mesh), ext, pins, rule));
+    return std::make_shared<const SolveSystem>(
+        internal::assemble(internal::meshData(mesh), ext, pins, rule));
 }
 
 // The origin: centre of the bounding box of the fixed vertices coupled to free ones, so the
@@ -103,15 +111,17 @@ void rhsOf(const SolveSystem& s, Span<const Vec3> pos, const Vec3& origin, std::
 {
     const std::size_t n = s.rows();
     B.resize(3 * n);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i) {
-            Vec3 b(0.0);
-            for (int64_t k = s.fixPtr[i]; k < s.fixPtr[i + 1]; ++k) b -= double(s.fixVals[k]) * (pos[s.fixCols[k]] - origin);
-            B[3 * i] = b.x;
-            B[3 * i + 1] = b.y;
-            B[3 * i + 2] = b.z;
-        }
-    });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                              Vec3 b(0.0);
+                              for (int64_t k = s.fixPtr[i]; k < s.fixPtr[i + 1]; ++k)
+                                  b -= double(s.fixVals[k]) * (pos[s.fixCols[k]] - origin);
+                              B[3 * i] = b.x;
+                              B[3 * i + 1] = b.y;
+                              B[3 * i + 2] = b.z;
+                          }
+                      });
 }
 
 SolveResult solveWith(const SystemPtr& sys, bool reused, double assembleSeconds, HairMesh& mesh,
@@ -143,9 +153,11 @@ SolveResult solveWith(const SystemPtr& sys, bool reused, double assembleSeconds,
     rhsOf(s, pos, origin, B);
     // Rows one after another cost a millisecond a pass at 100k rows: these passes are parallel.
     auto forRows = [n](auto&& f) {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-            for (std::size_t i = r.begin(); i != r.end(); ++i) f(i);
-        });
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096),
+                          [&](const tbb::blocked_range<std::size_t>& r) {
+                              for (std::size_t i = r.begin(); i != r.end(); ++i)
+                                  f(i);
+                          });
     };
     forRows([&](std::size_t i) {
         const Vec3 p = pos[s.freeVertices[i]] - origin;
@@ -157,10 +169,13 @@ SolveResult solveWith(const SystemPtr& sys, bool reused, double assembleSeconds,
     ctl.tolerance = o.tolerance;
     ctl.maxIterations = o.maxIterations;
     ctl.jacobi = o.preconditioner == Preconditioner::Jacobi;
-    ctl.strand = o.preconditioner == Preconditioner::Strand || o.preconditioner == Preconditioner::Layers;
+    ctl.strand =
+        o.preconditioner == Preconditioner::Strand || o.preconditioner == Preconditioner::Layers;
     if (o.preconditioner == Preconditioner::Layers) {
         internal::LazyLayers& lazy = *s.layers;
-        std::call_once(lazy.once, [&] { lazy.ok = internal::buildLayerPreconditioner(internal::meshData(mesh), s, lazy.pc); });
+        std::call_once(lazy.once, [&] {
+            lazy.ok = internal::buildLayerPreconditioner(internal::meshData(mesh), s, lazy.pc);
+        });
         // A layer Laplacian that is not positive definite (ruled out by assemble's checks)
         // falls back to the diagonal layer scaling of the strand preconditioner.
         if (lazy.ok) ctl.layers = &lazy.pc;
@@ -171,12 +186,17 @@ SolveResult solveWith(const SystemPtr& sys, bool reused, double assembleSeconds,
     res.state = internal::blockPcg(s, B.data(), X.data(), o.axes, ctl);
     std::atomic<bool> finite{true};
     forRows([&](std::size_t i) {
-        if (!std::isfinite(X[3 * i]) || !std::isfinite(X[3 * i + 1]) || !std::isfinite(X[3 * i + 2])) finite = false;
+        if (!std::isfinite(X[3 * i]) || !std::isfinite(X[3 * i + 1]) ||
+            !std::isfinite(X[3 * i + 2]))
+            finite = false;
     });
     if (!finite)
-        throw Error(ErrorCode::Unknown, "relax: the solve produced non-finite values; the mesh is unchanged");
+        throw Error(ErrorCode::Unknown,
+                    "relax: the solve produced non-finite values; the mesh is unchanged");
     Span<Vec3> out = mesh.positions();
-    forRows([&](std::size_t i) { out[s.freeVertices[i]] = origin + Vec3(X[3 * i], X[3 * i + 1], X[3 * i + 2]); });
+    forRows([&](std::size_t i) {
+        out[s.freeVertices[i]] = origin + Vec3(X[3 * i], X[3 * i + 1], X[3 * i + 2]);
+    });
     res.solveSeconds = seconds(t0, std::chrono::steady_clock::now());
     return res;
 }
@@ -187,17 +207,23 @@ SolveResult moveThenRelax(HairMesh& mesh, Span<const int32_t> ids, Span<const Ve
                           const SolveOptions& o, const SolveSystem* sys, Relax&& relax)
 {
     if (ids.size() != positions.size())
-        internal::throwError(ErrorCode::InvalidArgument, "moveExternalVertices: ", ids.size(), " vertex ids but ", positions.size(), " positions");
+        internal::throwError(ErrorCode::InvalidArgument, "moveExternalVertices: ", ids.size(),
+                             " vertex ids but ", positions.size(), " positions");
     const int64_t V = int64_t(mesh.vertexCount());
     for (std::size_t i = 0; i < ids.size(); ++i) {
         if (ids[i] < 0 || ids[i] >= V)
-            internal::throwError(ErrorCode::InvalidArgument, "moveExternalVertices: vertex ", ids[i], " is out of range (the mesh has ", V, " vertices)");
+            internal::throwError(ErrorCode::InvalidArgument, "moveExternalVertices: vertex ",
+                                 ids[i], " is out of range (the mesh has ", V, " vertices)");
         const Vec3& p = positions[i];
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-            internal::throwError(ErrorCode::InvalidArgument, "moveExternalVertices: the position for vertex ", ids[i], " is not finite");
+            internal::throwError(ErrorCode::InvalidArgument,
+                                 "moveExternalVertices: the position for vertex ", ids[i],
+                                 " is not finite");
         // Free rows are ascending vertex ids: a binary search, no per-vertex mask to build.
         if (sys && std::binary_search(sys->freeVertices.begin(), sys->freeVertices.end(), ids[i]))
-            internal::throwError(ErrorCode::InvalidArgument, "moveExternalVertices: vertex ", ids[i], " is internal, so the solver places it; pin it (SolveOptions::pins) to move it");
+            internal::throwError(
+                ErrorCode::InvalidArgument, "moveExternalVertices: vertex ", ids[i],
+                " is internal, so the solver places it; pin it (SolveOptions::pins) to move it");
     }
     Span<Vec3> pos = mesh.positions();
     std::vector<Vec3> old(ids.size());
@@ -219,7 +245,8 @@ InternalSystem exportSystem(const SolveSystem& s, const HairMesh& mesh)
     e.rowOffsets = s.rowPtr;
     e.columns = s.cols;
     e.values.resize(s.cols.size());
-    for (std::size_t k = 0; k < s.cols.size(); ++k) e.values[k] = s.small ? double(s.vals8[k]) : double(s.valsF[k]);
+    for (std::size_t k = 0; k < s.cols.size(); ++k)
+        e.values[k] = s.small ? double(s.vals8[k]) : double(s.valsF[k]);
     Span<const Vec3> pos = mesh.positions();
     e.origin = originOf(s, pos);
     std::vector<double> B;
@@ -297,8 +324,8 @@ SolveResult relaxWith(Cache& cache, HairMesh& mesh, const SolveOptions& o)
 }
 
 template <typename Cache>
-SolveResult moveWith(Cache& cache, HairMesh& mesh, Span<const int32_t> ids, Span<const Vec3> positions,
-                     const SolveOptions& o)
+SolveResult moveWith(Cache& cache, HairMesh& mesh, Span<const int32_t> ids,
+                     Span<const Vec3> positions, const SolveOptions& o)
 {
     const Prepared p = prepare(cache, mesh, o);
     return moveThenRelax(mesh, ids, positions, o, p.system.get(), [&]() {
@@ -350,8 +377,8 @@ SolveResult InternalSolver::relax(HairMesh& mesh, const SolveOptions& options)
     return relaxWith(*mImpl, mesh, options);
 }
 
-SolveResult InternalSolver::moveExternal(HairMesh& mesh, Span<const int32_t> ids, Span<const Vec3> positions,
-                                         const SolveOptions& options)
+SolveResult InternalSolver::moveExternal(HairMesh& mesh, Span<const int32_t> ids,
+                                         Span<const Vec3> positions, const SolveOptions& options)
 {
     return moveWith(*mImpl, mesh, ids, positions, options);
 }
@@ -366,8 +393,8 @@ SolveResult relaxInternal(HairMesh& mesh, const SolveOptions& options)
     return relaxWith(globalCache(), mesh, options);
 }
 
-SolveResult moveExternalVertices(HairMesh& mesh, Span<const int32_t> ids, Span<const Vec3> positions,
-                                 const SolveOptions& options)
+SolveResult moveExternalVertices(HairMesh& mesh, Span<const int32_t> ids,
+                                 Span<const Vec3> positions, const SolveOptions& options)
 {
     return moveWith(globalCache(), mesh, ids, positions, options);
 }

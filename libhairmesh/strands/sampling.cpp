@@ -36,7 +36,8 @@ struct FaceSampler {
         triOffset.push_back(0);
         planes.resize(m.arity.size());
         cornerOffset.assign(m.arity.size() + 1, 0);
-        for (std::size_t b = 0; b < m.arity.size(); ++b) cornerOffset[b + 1] = cornerOffset[b] + m.arity[b];
+        for (std::size_t b = 0; b < m.arity.size(); ++b)
+            cornerOffset[b + 1] = cornerOffset[b] + m.arity[b];
         corners2.resize(std::size_t(cornerOffset.back()));
         for (std::size_t b = 0; b < m.arity.size(); ++b) {
             const int32_t a = m.arity[b];
@@ -101,14 +102,17 @@ struct FaceSampler {
 
 // Greedy dart throwing over candidates visited in a seeded random order: deterministic, and
 // the accepted set is kept in candidate (bundle-coherent) order.
-std::vector<uint64_t> poissonSelect(const std::vector<Vec3>& cand, uint64_t want, double radius, uint64_t seed)
+std::vector<uint64_t> poissonSelect(const std::vector<Vec3>& cand, uint64_t want, double radius,
+                                    uint64_t seed)
 {
     const std::size_t M = cand.size();
     std::vector<uint64_t> order(M);
     std::iota(order.begin(), order.end(), 0);
     std::vector<uint64_t> key(M);
     for (std::size_t i = 0; i < M; ++i) key[i] = hash3(seed, kShuffle, i);
-    std::sort(order.begin(), order.end(), [&](uint64_t a, uint64_t b) { return key[a] < key[b] || (key[a] == key[b] && a < b); });
+    std::sort(order.begin(), order.end(), [&](uint64_t a, uint64_t b) {
+        return key[a] < key[b] || (key[a] == key[b] && a < b);
+    });
 
     const double cell = radius;
     const double r2 = radius * radius;
@@ -122,7 +126,8 @@ std::vector<uint64_t> poissonSelect(const std::vector<Vec3>& cand, uint64_t want
     for (std::size_t oi = 0; oi < M && accepted < want; ++oi) {
         const uint64_t c = order[oi];
         const Vec3& p = cand[c];
-        int64_t gx = int64_t(std::floor(p.x / cell)), gy = int64_t(std::floor(p.y / cell)), gz = int64_t(std::floor(p.z / cell));
+        int64_t gx = int64_t(std::floor(p.x / cell)), gy = int64_t(std::floor(p.y / cell)),
+                gz = int64_t(std::floor(p.z / cell));
         bool ok = true;
         for (int64_t dx = -1; dx <= 1 && ok; ++dx)
             for (int64_t dy = -1; dy <= 1 && ok; ++dy)
@@ -157,26 +162,34 @@ Strands grow(const HairMesh& mesh, const GrowOptions& opt)
     using namespace internal;
     const MeshData& m = internal::meshData(mesh);
     checkSynthesisOptions(opt.synthesis);
-    if (opt.count < 0) throw Error(ErrorCode::InvalidArgument, "grow: the strand count is negative");
+    if (opt.count < 0)
+        throw Error(ErrorCode::InvalidArgument, "grow: the strand count is negative");
     if (!std::isfinite(opt.density) || opt.density < 0.0)
-        throw Error(ErrorCode::InvalidArgument, "grow: the density must be finite and non-negative");
+        throw Error(ErrorCode::InvalidArgument,
+                    "grow: the density must be finite and non-negative");
     if (opt.poisson && (!std::isfinite(opt.poissonRadius) || opt.poissonRadius < 0.0))
-        throw Error(ErrorCode::InvalidArgument, "grow: the Poisson radius must be finite and non-negative");
+        throw Error(ErrorCode::InvalidArgument,
+                    "grow: the Poisson radius must be finite and non-negative");
     for (const Vec3& p : m.positions)
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-            throw Error(ErrorCode::InvalidArgument, "grow: the mesh has non-finite vertex positions");
+            throw Error(ErrorCode::InvalidArgument,
+                        "grow: the mesh has non-finite vertex positions");
 
     FaceSampler fs;
     fs.build(m);
     Strands st;
     st.synthesis = opt.synthesis;
     st.topologyHash = mesh.topologyHash();
-    uint64_t N = opt.count > 0 ? uint64_t(opt.count) : uint64_t(std::llround(std::min(opt.density * fs.totalArea, 4e18)));
+    uint64_t N = opt.count > 0 ? uint64_t(opt.count)
+                               : uint64_t(std::llround(std::min(opt.density * fs.totalArea, 4e18)));
     if (fs.bundles.empty() || N == 0) return st;
     // Points are float32 x3 + width: refuse what could never fit rather than die in the allocator.
-    const uint64_t perStrand = opt.synthesis.pointsPerStrand > 0 ? uint64_t(opt.synthesis.pointsPerStrand) : 0;
+    const uint64_t perStrand =
+        opt.synthesis.pointsPerStrand > 0 ? uint64_t(opt.synthesis.pointsPerStrand) : 0;
     if (N > (uint64_t(1) << 31) || (perStrand && N * perStrand > (uint64_t(1) << 36)))
-        throw Error(ErrorCode::InvalidArgument, "grow: " + std::to_string(N) + " strands is more than this library grows in one call");
+        throw Error(ErrorCode::InvalidArgument,
+                    "grow: " + std::to_string(N) +
+                        " strands is more than this library grows in one call");
 
     st.bundleIds.resize(N);
     st.rootPoints.resize(3 * N);
@@ -185,7 +198,9 @@ Strands grow(const HairMesh& mesh, const GrowOptions& opt)
             for (std::size_t s = b; s < e; ++s) {
                 Vec3 p;
                 fs.sample(m, opt.seed, 0, s, N, st.bundleIds[s], p);
-                st.rootPoints[3 * s] = p.x; st.rootPoints[3 * s + 1] = p.y; st.rootPoints[3 * s + 2] = p.z;
+                st.rootPoints[3 * s] = p.x;
+                st.rootPoints[3 * s + 1] = p.y;
+                st.rootPoints[3 * s + 2] = p.z;
             }
         });
     } else {
@@ -193,21 +208,26 @@ Strands grow(const HairMesh& mesh, const GrowOptions& opt)
         std::vector<Vec3> cand(M);
         std::vector<int32_t> candBundle(M);
         parallelChunks(M, 4096, opt.progress, 0.0, 0.1, [&](std::size_t b, std::size_t e) {
-            for (std::size_t s = b; s < e; ++s) fs.sample(m, opt.seed, 16, s, M, candBundle[s], cand[s]);
+            for (std::size_t s = b; s < e; ++s)
+                fs.sample(m, opt.seed, 16, s, M, candBundle[s], cand[s]);
         });
         // Random sequential packing jams near 0.55 coverage; 0.75 sqrt(A/N) leaves margin.
-        double radius = opt.poissonRadius > 0.0 ? opt.poissonRadius : 0.75 * std::sqrt(fs.totalArea / double(N));
+        double radius = opt.poissonRadius > 0.0 ? opt.poissonRadius
+                                                : 0.75 * std::sqrt(fs.totalArea / double(N));
         auto pick = poissonSelect(cand, N, radius, opt.seed);
         for (std::size_t s = 0; s < N; ++s) {
             st.bundleIds[s] = candBundle[pick[s]];
             const Vec3& p = cand[pick[s]];
-            st.rootPoints[3 * s] = p.x; st.rootPoints[3 * s + 1] = p.y; st.rootPoints[3 * s + 2] = p.z;
+            st.rootPoints[3 * s] = p.x;
+            st.rootPoints[3 * s + 1] = p.y;
+            st.rootPoints[3 * s + 2] = p.z;
         }
         if (opt.progress && !opt.progress(0.2)) throw Error(ErrorCode::Cancelled, "cancelled");
     }
 
     st.weightOffsets.assign(N + 1, 0);
-    for (std::size_t s = 0; s < N; ++s) st.weightOffsets[s + 1] = st.weightOffsets[s] + m.arity[st.bundleIds[s]];
+    for (std::size_t s = 0; s < N; ++s)
+        st.weightOffsets[s + 1] = st.weightOffsets[s] + m.arity[st.bundleIds[s]];
     st.weights.resize(std::size_t(st.weightOffsets[N]));
     st.groupIds.assign(N, 0);
     // Mean value coordinates in the root face's best-fit plane (as meanValueCoordinates3, with
@@ -216,7 +236,8 @@ Strands grow(const HairMesh& mesh, const GrowOptions& opt)
         for (std::size_t s = b; s < e; ++s) {
             const int32_t bundle = st.bundleIds[s];
             Vec3 x(st.rootPoints[3 * s], st.rootPoints[3 * s + 1], st.rootPoints[3 * s + 2]);
-            meanValueCoordinates(st.weights.data() + st.weightOffsets[s], fs.corners2.data() + fs.cornerOffset[bundle],
+            meanValueCoordinates(st.weights.data() + st.weightOffsets[s],
+                                 fs.corners2.data() + fs.cornerOffset[bundle],
                                  std::size_t(m.arity[bundle]), fs.planes[bundle].project(x));
         }
     });

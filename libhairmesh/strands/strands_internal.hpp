@@ -16,8 +16,9 @@ void synthesize(Strands& s, const MeshData& m, const ProgressFn& progress);
 
 // Run body(begin, end) over [0, n) in parallel chunks, calling progress between waves from the
 // calling thread. Throws Error(Cancelled) when progress returns false.
-void parallelChunks(std::size_t n, std::size_t grain, const ProgressFn& progress, double progressFrom,
-                    double progressTo, const std::function<void(std::size_t, std::size_t)>& body);
+void parallelChunks(std::size_t n, std::size_t grain, const ProgressFn& progress,
+                    double progressFrom, double progressTo,
+                    const std::function<void(std::size_t, std::size_t)>& body);
 
 } // namespace internal
 } // namespace hairmesh

@@ -12,17 +12,19 @@
 namespace hairmesh {
 namespace internal {
 
-void parallelChunks(std::size_t n, std::size_t grain, const ProgressFn& progress, double from, double to,
-                    const std::function<void(std::size_t, std::size_t)>& body)
+void parallelChunks(std::size_t n, std::size_t grain, const ProgressFn& progress, double from,
+                    double to, const std::function<void(std::size_t, std::size_t)>& body)
 {
     // Waves let the calling thread report progress and cancel between them.
-    const std::size_t waves = progress ? std::max<std::size_t>(1, std::min<std::size_t>(32, n / (grain * 4) + 1)) : 1;
+    const std::size_t waves =
+        progress ? std::max<std::size_t>(1, std::min<std::size_t>(32, n / (grain * 4) + 1)) : 1;
     const std::size_t perWave = (n + waves - 1) / waves;
     for (std::size_t w = 0; w < waves; ++w) {
         std::size_t b = w * perWave, e = std::min(n, b + perWave);
         if (b < e) {
-            tbb::parallel_for(tbb::blocked_range<std::size_t>(b, e, grain),
-                              [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
+            tbb::parallel_for(
+                tbb::blocked_range<std::size_t>(b, e, grain),
+                [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
         }
         if (progress && !progress(from + (to - from) * double(w + 1) / double(waves)))
             throw Error(ErrorCode::Cancelled, "cancelled");
@@ -161,7 +163,9 @@ void synthesize(Strands& st, const MeshData& m, const ProgressFn& progress)
             const int64_t count = st.offsets[i + 1] - st.offsets[i];
             if (n == 0) {
                 for (int64_t q = 0; q < count; ++q) {
-                    out[3 * q] = float(s.P[0].x); out[3 * q + 1] = float(s.P[0].y); out[3 * q + 2] = float(s.P[0].z);
+                    out[3 * q] = float(s.P[0].x);
+                    out[3 * q + 1] = float(s.P[0].y);
+                    out[3 * q + 2] = float(s.P[0].z);
                     wid[q] = w0;
                 }
                 continue;
@@ -171,13 +175,15 @@ void synthesize(Strands& st, const MeshData& m, const ProgressFn& progress)
                     const double h = s.t[seg + 1] - s.t[seg];
                     const Vec3 p0 = s.P[seg], p1 = s.P[seg + 1];
                     const Vec3 m0 = s.m[seg] * h, m1 = s.m[seg + 1] * h;
-                    const float c[12] = {float(p0.x), float(p0.y), float(p0.z), float(m0.x), float(m0.y), float(m0.z),
-                                         float(p1.x), float(p1.y), float(p1.z), float(m1.x), float(m1.y), float(m1.z)};
+                    const float c[12] = {float(p0.x), float(p0.y), float(p0.z), float(m0.x),
+                                         float(m0.y), float(m0.z), float(p1.x), float(p1.y),
+                                         float(p1.z), float(m1.x), float(m1.y), float(m1.z)};
                     float* o = out + 3 * std::size_t(seg) * sps;
                     for (int32_t j = 0; j < sps; ++j) {
                         const float* h4 = basis.data() + 4 * j;
                         for (int d = 0; d < 3; ++d)
-                            o[3 * j + d] = h4[0] * c[d] + h4[1] * c[3 + d] + h4[2] * c[6 + d] + h4[3] * c[9 + d];
+                            o[3 * j + d] = h4[0] * c[d] + h4[1] * c[3 + d] + h4[2] * c[6 + d] +
+                                           h4[3] * c[9 + d];
                     }
                 }
                 // The layer points exactly (basis rounding must not move them).
@@ -195,11 +201,15 @@ void synthesize(Strands& st, const MeshData& m, const ProgressFn& progress)
                     const Vec3 p0 = s.P[seg], p1 = s.P[seg + 1];
                     const Vec3 m0 = s.m[seg] * h, m1 = s.m[seg + 1] * h;
                     out[3 * q] = float(h4[0] * p0.x + h4[1] * m0.x + h4[2] * p1.x + h4[3] * m1.x);
-                    out[3 * q + 1] = float(h4[0] * p0.y + h4[1] * m0.y + h4[2] * p1.y + h4[3] * m1.y);
-                    out[3 * q + 2] = float(h4[0] * p0.z + h4[1] * m0.z + h4[2] * p1.z + h4[3] * m1.z);
+                    out[3 * q + 1] =
+                        float(h4[0] * p0.y + h4[1] * m0.y + h4[2] * p1.y + h4[3] * m1.y);
+                    out[3 * q + 2] =
+                        float(h4[0] * p0.z + h4[1] * m0.z + h4[2] * p1.z + h4[3] * m1.z);
                     if (tab.exact[q] >= 0) {  // a layer point: exactly, as in the other mode
                         const Vec3& e = s.P[tab.exact[q]];
-                        out[3 * q] = float(e.x); out[3 * q + 1] = float(e.y); out[3 * q + 2] = float(e.z);
+                        out[3 * q] = float(e.x);
+                        out[3 * q + 1] = float(e.y);
+                        out[3 * q + 2] = float(e.z);
                     }
                 }
             }
@@ -217,14 +227,18 @@ void synthesize(Strands& st, const MeshData& m, const ProgressFn& progress)
 static void checkSynthesis(const SynthesisOptions& o)
 {
     if (o.samplesPerSegment < 1 || o.samplesPerSegment > 1024)
-        throw Error(ErrorCode::InvalidArgument, "samples per segment must be in [1, 1024], not " + std::to_string(o.samplesPerSegment));
+        throw Error(ErrorCode::InvalidArgument, "samples per segment must be in [1, 1024], not " +
+                                                    std::to_string(o.samplesPerSegment));
     if (o.pointsPerStrand < 0 || o.pointsPerStrand == 1 || o.pointsPerStrand > 65536)
-        throw Error(ErrorCode::InvalidArgument, "points per strand must be 0 (use samples per segment) or in [2, 65536], not " +
-                    std::to_string(o.pointsPerStrand));
-    if (!std::isfinite(o.rootWidth) || !std::isfinite(o.tipWidth) || o.rootWidth < 0 || o.tipWidth < 0)
+        throw Error(ErrorCode::InvalidArgument,
+                    "points per strand must be 0 (use samples per segment) or in [2, 65536], not " +
+                        std::to_string(o.pointsPerStrand));
+    if (!std::isfinite(o.rootWidth) || !std::isfinite(o.tipWidth) || o.rootWidth < 0 ||
+        o.tipWidth < 0)
         throw Error(ErrorCode::InvalidArgument, "strand widths must be finite and non-negative");
     int s = int(o.spline);
-    if (s < 0 || s > 2) throw Error(ErrorCode::InvalidArgument, "unknown spline type " + std::to_string(s));
+    if (s < 0 || s > 2)
+        throw Error(ErrorCode::InvalidArgument, "unknown spline type " + std::to_string(s));
 }
 
 // Cancellable re-synthesis fills new arrays and then takes them; a wrapped array (caller-owned
@@ -242,13 +256,17 @@ void resynthesize(Strands& strands, const HairMesh& mesh, const ProgressFn& prog
 {
     const internal::MeshData& m = internal::meshData(mesh);
     if (!strands.hasEmbedding())
-        throw Error(ErrorCode::InvalidArgument, "resynthesize: these strands have no embedding (read from a file?)");
+        throw Error(ErrorCode::InvalidArgument,
+                    "resynthesize: these strands have no embedding (read from a file?)");
     if (strands.topologyHash != mesh.topologyHash())
-        throw Error(ErrorCode::InvalidArgument, "resynthesize: the mesh's topology differs from the one the strands were grown on");
+        throw Error(
+            ErrorCode::InvalidArgument,
+            "resynthesize: the mesh's topology differs from the one the strands were grown on");
     checkSynthesis(strands.synthesis);
     for (const Vec3& p : m.positions)
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-            throw Error(ErrorCode::InvalidArgument, "resynthesize: the mesh has non-finite vertex positions");
+            throw Error(ErrorCode::InvalidArgument,
+                        "resynthesize: the mesh has non-finite vertex positions");
     if (!progress) {
         // Nothing can interrupt synthesis without a progress callback (every check is done and
         // it allocates before it writes), so it fills the strands' own arrays: their memory
@@ -289,10 +307,13 @@ std::vector<Vec3> layerPoints(const Strands& st, std::size_t i, const HairMesh& 
 {
     const internal::MeshData& m = internal::meshData(mesh);
     if (i >= st.bundleIds.size() || !st.hasEmbedding())
-        throw Error(ErrorCode::InvalidArgument, "layerPoints: strand " + std::to_string(i) + " has no embedding");
+        throw Error(ErrorCode::InvalidArgument,
+                    "layerPoints: strand " + std::to_string(i) + " has no embedding");
     const int32_t b = st.bundleIds[i];
-    if (b < 0 || std::size_t(b) >= m.arity.size() || st.weightOffsets[i + 1] - st.weightOffsets[i] != m.arity[b])
-        throw Error(ErrorCode::InvalidArgument, "layerPoints: the strand does not belong to this mesh");
+    if (b < 0 || std::size_t(b) >= m.arity.size() ||
+        st.weightOffsets[i + 1] - st.weightOffsets[i] != m.arity[b])
+        throw Error(ErrorCode::InvalidArgument,
+                    "layerPoints: the strand does not belong to this mesh");
     std::vector<Vec3> out(std::size_t(m.tip[b]) + 1, Vec3(0.0));
     const double* w = st.weights.data() + st.weightOffsets[i];
     for (int32_t k = 0; k <= m.tip[b]; ++k) {

@@ -28,7 +28,8 @@ void checkCylinderOptions(const CylinderOptions& o, const internal::MeshData& m)
     if (o.distribution == RadialDistribution::Power)
         checkOption(*findOption(kCylinderRows, "exponent"), o, what);
     if (o.levels.size() > kMaxCylinderLevels)
-        internal::throwError(ErrorCode::InvalidArgument, "cylinders: at most ", kMaxCylinderLevels, " levels below the first");
+        internal::throwError(ErrorCode::InvalidArgument, "cylinders: at most ", kMaxCylinderLevels,
+                             " levels below the first");
     for (const CylinderLevel& l : o.levels)
         for (const OptionRow<CylinderLevel>& row : kCylinderLevelRows) checkOption(row, l, what);
     for (const Vec3& p : m.positions)

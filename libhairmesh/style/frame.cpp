@@ -254,12 +254,17 @@ void checkEmbedding(const Strands& s, const MeshData& m, uint64_t hash, bool lay
         const int32_t b = s.bundleIds[i];
         if (b < 0 || std::size_t(b) >= m.bundleCount() ||
             s.weightOffsets[i + 1] - s.weightOffsets[i] != m.arity[b])
-            internal::throwError(ErrorCode::InvalidArgument, w, ": strand ", i, " does not belong to this mesh");
+            internal::throwError(ErrorCode::InvalidArgument, w, ": strand ", i,
+                                 " does not belong to this mesh");
         const int64_t c = s.offsets[i + 1] - s.offsets[i];
         if (c < 0)
             throw Error(ErrorCode::InvalidArgument, w + ": the strands' offsets are not ascending");
         if (layout && c != layoutCount(s.synthesis, m.tip[b]))
-            internal::throwError(ErrorCode::InvalidOperation, w, ": strand ", i, " does not have the point count of its synthesis layout " "(cut by a length operation?): resynthesize the strands before styling " "them again");
+            internal::throwError(
+                ErrorCode::InvalidOperation, w, ": strand ", i,
+                " does not have the point count of its synthesis layout "
+                "(cut by a length operation?): resynthesize the strands before styling "
+                "them again");
     }
 }
 

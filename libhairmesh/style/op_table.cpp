@@ -86,7 +86,8 @@ const OpRow* findOp(const std::string& name)
 void badStyleOp(std::size_t i, const StyleOp& op, const std::string& what)
 {
     const OpRow* row = findOp(op.type);
-    internal::throwError(ErrorCode::InvalidArgument, "style operation ", i, " (", (row ? row->name : "?"), "): ", what);
+    internal::throwError(ErrorCode::InvalidArgument, "style operation ", i, " (",
+                         (row ? row->name : "?"), "): ", what);
 }
 
 std::string opNameList()
@@ -145,8 +146,9 @@ void validateOp(std::size_t i, const StyleOp& op)
     for (const internal::FieldRow& f : internal::kFieldRows) {
         const double v = internal::fieldValue(f, op);
         if (!std::isfinite(v) || v < f.lo || v > f.hi)
-            badStyleOp(i, op,
-                       internal::errorMessage(f.name, " must be in [", f.lo, ", ", f.hi, "], not ", v));
+            badStyleOp(
+                i, op,
+                internal::errorMessage(f.name, " must be in [", f.lo, ", ", f.hi, "], not ", v));
     }
     const Ramp& r = op.ramp;
     if (r.t.size() != r.v.size()) badStyleOp(i, op, "the ramp needs as many values as positions");

@@ -27,7 +27,8 @@ inline void checkDistribution(RadialDistribution d, const char* what)
 {
     const int v = int(d);
     if (v < 0 || v > 2)
-        internal::throwError(ErrorCode::InvalidArgument, std::string(what), ": unknown radial distribution ", v);
+        internal::throwError(ErrorCode::InvalidArgument, std::string(what),
+                             ": unknown radial distribution ", v);
 }
 
 // Normalised distance from the centre (in [0, 1]) of a member, from a uniform u in [0, 1).

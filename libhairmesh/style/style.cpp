@@ -356,7 +356,11 @@ void checkStyleInput(const Strands& st, const HairMesh& mesh, const Style& style
     for (std::size_t i = 0; i < st.strandCount(); ++i)
         if (inGroup(st, i, onlyGroup) &&
             st.offsets[i + 1] - st.offsets[i] != layoutCount(st.synthesis, m.tip[st.bundleIds[i]]))
-            internal::throwError(ErrorCode::InvalidOperation, "applyStyle: strand ", i, " does not have the point count of its synthesis layout " "(cut by a length operation?): resynthesize the strands before styling " "them again");
+            internal::throwError(
+                ErrorCode::InvalidOperation, "applyStyle: strand ", i,
+                " does not have the point count of its synthesis layout "
+                "(cut by a length operation?): resynthesize the strands before styling "
+                "them again");
 }
 
 // The weight per bundle of operation k's mask (bundles, root faces, values; groups and invert
@@ -573,10 +577,12 @@ void checkGroups(const std::vector<HairGroup>& groups)
         if (a.spline != b.spline || a.samplesPerSegment != b.samplesPerSegment ||
             a.pointsPerStrand != b.pointsPerStrand || a.rootWidth != b.rootWidth ||
             a.tipWidth != b.tipWidth)
-            internal::throwError(ErrorCode::InvalidArgument, "hair group ", groups[k].id, ": all groups must use the same synthesis options");
+            internal::throwError(ErrorCode::InvalidArgument, "hair group ", groups[k].id,
+                                 ": all groups must use the same synthesis options");
         for (std::size_t q = 0; q < k; ++q)
             if (groups[q].id == groups[k].id)
-                internal::throwError(ErrorCode::InvalidArgument, "hair group id ", groups[k].id, " is used twice");
+                internal::throwError(ErrorCode::InvalidArgument, "hair group id ", groups[k].id,
+                                     " is used twice");
         try {
             validateStyle(groups[k].style);
         } catch (const Error& e) {
@@ -590,7 +596,8 @@ void applyGroupStyles(Strands& strands, const HairMesh& mesh, const std::vector<
                       const ProgressFn& progress)
 {
     checkGroups(groups);
-    internal::checkEmbedding(strands, internal::meshData(mesh), mesh.topologyHash(), true, "applyGroupStyles");
+    internal::checkEmbedding(strands, internal::meshData(mesh), mesh.topologyHash(), true,
+                             "applyGroupStyles");
     // Each pass is transactional on its own; run them on a copy so a failure in a later
     // group leaves the caller's strands untouched.
     Strands work = strands;

@@ -25,7 +25,8 @@ FaceRef faceRef(const MeshData& m, int32_t f, const char* op)
 void checkVertex(const MeshData& m, int32_t v, const char* op)
 {
     if (v < 0 || std::size_t(v) >= m.positions.size())
-        failArg(op, "vertex ", v, " does not exist (the mesh has ", m.positions.size(), " vertices)");
+        failArg(op, "vertex ", v, " does not exist (the mesh has ", m.positions.size(),
+                " vertices)");
 }
 
 int32_t rootOf(const MeshData& m, int32_t v)
@@ -44,7 +45,8 @@ int32_t commonLayer(const MeshData& m, Span<const int32_t> faces, const char* op
         FaceRef r = faceRef(m, f, op);
         if (k < 0) { k = r.layer; first = f; }
         else if (r.layer != k)
-            failOp(op, "faces ", first, " and ", f, " lie on different layers (", k, " and ", r.layer, "); select faces of one layer");
+            failOp(op, "faces ", first, " and ", f, " lie on different layers (", k, " and ",
+                   r.layer, "); select faces of one layer");
         bundles.push_back(r.bundle);
     }
     return k;
@@ -90,7 +92,8 @@ int32_t edgeCorner(const MeshData& m, int32_t b, int32_t k, int32_t a, int32_t v
     return -1;
 }
 
-std::vector<uint8_t> connectedBundles(const MeshData& m, int32_t k, const std::vector<int32_t>& seeds)
+std::vector<uint8_t> connectedBundles(const MeshData& m, int32_t k,
+                                      const std::vector<int32_t>& seeds)
 {
     const std::size_t B = m.arity.size();
     UnionFind sets(B);
@@ -111,8 +114,8 @@ std::vector<uint8_t> connectedBundles(const MeshData& m, int32_t k, const std::v
     return in;
 }
 
-static void fillOrigin(const std::vector<int32_t>& map, std::size_t newCount, std::vector<int32_t>& origin,
-                       std::vector<int32_t>& created)
+static void fillOrigin(const std::vector<int32_t>& map, std::size_t newCount,
+                       std::vector<int32_t>& origin, std::vector<int32_t>& created)
 {
     if (origin.size() != newCount) origin.assign(newCount, -2);
     std::vector<uint8_t> hit(newCount, 0);
@@ -149,7 +152,8 @@ EditResult commit(HairMesh& mesh, std::unique_ptr<MeshData> d, EditResult r, boo
 #ifndef NDEBUG
     auto errors = validate(*d, 5);
     if (!errors.empty())
-        throw Error(ErrorCode::Unknown, "internal error: a topology edit broke the mesh: " + errors[0]);
+        throw Error(ErrorCode::Unknown,
+                    "internal error: a topology edit broke the mesh: " + errors[0]);
 #endif
     fillOrigins(r, d->positions.size(), std::size_t(d->faceOffset.back()));
     carryGroups(*d, internal::meshData(std::as_const(mesh)), &r.faceOrigin);
@@ -177,7 +181,8 @@ void finishInPlace(HairMesh& mesh, const EditResult& r)
 #ifndef NDEBUG
     auto errors = validate(internal::meshData(mesh), 5);
     if (!errors.empty())
-        throw Error(ErrorCode::Unknown, "internal error: a topology edit broke the mesh: " + errors[0]);
+        throw Error(ErrorCode::Unknown,
+                    "internal error: a topology edit broke the mesh: " + errors[0]);
 #endif
 }
 
@@ -195,7 +200,8 @@ std::vector<int32_t> remapIds(Span<const int32_t> ids, const std::vector<int32_t
     return out;
 }
 
-static std::vector<int32_t> composeMaps(const std::vector<int32_t>& a, const std::vector<int32_t>& b)
+static std::vector<int32_t> composeMaps(const std::vector<int32_t>& a,
+                                        const std::vector<int32_t>& b)
 {
     std::vector<int32_t> out(a.size(), -1);
     for (std::size_t i = 0; i < a.size(); ++i)
@@ -203,7 +209,8 @@ static std::vector<int32_t> composeMaps(const std::vector<int32_t>& a, const std
     return out;
 }
 
-static std::vector<int32_t> composeOrigins(const std::vector<int32_t>& first, const std::vector<int32_t>& second)
+static std::vector<int32_t> composeOrigins(const std::vector<int32_t>& first,
+                                           const std::vector<int32_t>& second)
 {
     std::vector<int32_t> out(second.size(), -1);
     for (std::size_t n = 0; n < second.size(); ++n) {

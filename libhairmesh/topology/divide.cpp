@@ -20,11 +20,13 @@ EditResult faceDivide(HairMesh& mesh, int32_t face, int32_t cornerA, int32_t cor
     const int32_t b = fr.bundle, a = m.arity[b];
     for (int32_t c : {cornerA, cornerB})
         if (c < 0 || c >= a)
-            failArg(op, "corner ", c, " of face ", face, " does not exist (the face has ", a, " corners, 0 to ", a - 1, ")");
+            failArg(op, "corner ", c, " of face ", face, " does not exist (the face has ", a,
+                    " corners, 0 to ", a - 1, ")");
     const int32_t i = std::min(cornerA, cornerB), j = std::max(cornerA, cornerB);
     if (i == j) failOp(op, "corners ", cornerA, " and ", cornerB, " are the same corner");
     if (j - i == 1 || (i == 0 && j == a - 1))
-        failOp(op, "corners ", cornerA, " and ", cornerB, " of face ", face, " are neighbours; a chord needs two corners that are not neighbours");
+        failOp(op, "corners ", cornerA, " and ", cornerB, " of face ", face,
+               " are neighbours; a chord needs two corners that are not neighbours");
     // Part one: corners i..j; part two: j..a-1, 0..i (both keep the face's orientation).
     std::vector<int32_t> part[2];
     for (int32_t c = i; c <= j; ++c) part[0].push_back(c);
@@ -35,7 +37,8 @@ EditResult faceDivide(HairMesh& mesh, int32_t face, int32_t cornerA, int32_t cor
         std::vector<Vec3> c;
         for (int32_t x : p) c.push_back(m.positions[root[x]]);
         if (!internal::rootFaceHasArea(c.data(), c.size()))
-            failOp(op, "the chord from corner ", i, " to corner ", j, " of face ", face, " would leave a root face of zero area");
+            failOp(op, "the chord from corner ", i, " to corner ", j, " of face ", face,
+                   " would leave a root face of zero area");
     }
 
     const std::size_t B = m.arity.size();
@@ -57,7 +60,9 @@ EditResult faceDivide(HairMesh& mesh, int32_t face, int32_t cornerA, int32_t cor
     };
     for (std::size_t c = 0; c < B; ++c) {
         if (int32_t(c) == b) emit(part[0]);
-        else d->corners.insert(d->corners.end(), m.corners.begin() + m.cornerOffset[c], m.corners.begin() + m.cornerOffset[c + 1]);
+        else
+            d->corners.insert(d->corners.end(), m.corners.begin() + m.cornerOffset[c],
+                              m.corners.begin() + m.cornerOffset[c + 1]);
     }
     emit(part[1]);
     d->rebuildOffsets();
@@ -68,7 +73,8 @@ EditResult faceDivide(HairMesh& mesh, int32_t face, int32_t cornerA, int32_t cor
     r.faceMap.resize(std::size_t(m.faceOffset.back()));
     std::iota(r.faceMap.begin(), r.faceMap.end(), 0);  // the new bundle comes last
     r.faceOrigin.assign(std::size_t(d->faceOffset.back()), -2);
-    for (int32_t l = 0; l <= m.tip[b]; ++l) r.faceOrigin[d->faceOffset[B] + l] = m.faceOffset[b] + l;
+    for (int32_t l = 0; l <= m.tip[b]; ++l)
+        r.faceOrigin[d->faceOffset[B] + l] = m.faceOffset[b] + l;
     return commit(mesh, std::move(d), std::move(r), false);
 }
 
@@ -82,7 +88,8 @@ EditResult edgeDivide(HairMesh& mesh, Edge edge, double t)
     if (edge.a == edge.b) failArg(op, name, " has the same vertex at both ends");
     const int32_t k = m.layer[edge.a];
     if (m.layer[edge.b] != k)
-        failOp(op, "vertices ", edge.a, " and ", edge.b, " lie on different layers (", k, " and ", m.layer[edge.b], "), so they form no edge");
+        failOp(op, "vertices ", edge.a, " and ", edge.b, " lie on different layers (", k, " and ",
+               m.layer[edge.b], "), so they form no edge");
     bool isEdge = false;
     for (std::size_t c = 0; c < m.arity.size() && !isEdge; ++c)
         isEdge = m.tip[c] >= k && edgeCorner(m, int32_t(c), k, edge.a, edge.b) >= 0;
@@ -123,14 +130,17 @@ EditResult edgeDivide(HairMesh& mesh, Edge edge, double t)
             if (!fresh) continue;
             const Vec3& from = m.positions[s.forward ? x : y];
             const Vec3& to = m.positions[s.forward ? y : x];
-            it->second = added.add((1.0 - t) * from + t * to, l == 0 ? -1 : onEdge.at(internal::edgeKey(m.parent[x], m.parent[y])), l);
+            it->second =
+                added.add((1.0 - t) * from + t * to,
+                          l == 0 ? -1 : onEdge.at(internal::edgeKey(m.parent[x], m.parent[y])), l);
         }
     }
     setVertices(*d, m, added);
     d->corners.reserve(m.corners.size() + onEdge.size() * 2);
     for (std::size_t c = 0; c < B; ++c) {
         if (slotOf[c] < 0) {
-            d->corners.insert(d->corners.end(), m.corners.begin() + m.cornerOffset[c], m.corners.begin() + m.cornerOffset[c + 1]);
+            d->corners.insert(d->corners.end(), m.corners.begin() + m.cornerOffset[c],
+                              m.corners.begin() + m.cornerOffset[c + 1]);
             continue;
         }
         const int32_t a = m.arity[c], i = slots[slotOf[c]].corner;
@@ -138,7 +148,8 @@ EditResult edgeDivide(HairMesh& mesh, Edge edge, double t)
             const int32_t* f = m.face(int32_t(c), l);
             for (int32_t x = 0; x < a; ++x) {
                 d->corners.push_back(f[x]);
-                if (x == i) d->corners.push_back(onEdge.at(internal::edgeKey(f[i], f[(i + 1) % a])));
+                if (x == i)
+                    d->corners.push_back(onEdge.at(internal::edgeKey(f[i], f[(i + 1) % a])));
             }
         }
         d->arity[c] = a + 1;

@@ -35,7 +35,8 @@ EditResult faceDelete(HairMesh& mesh, Span<const int32_t> tipFaces)
     for (int32_t f : tipFaces) {
         FaceRef r = faceRef(m, f, op);
         if (r.layer != m.tip[r.bundle])
-            failOp(op, "face ", f, " is not a tip face (bundle ", r.bundle, " continues to layer ", m.tip[r.bundle], ")");
+            failOp(op, "face ", f, " is not a tip face (bundle ", r.bundle, " continues to layer ",
+                   m.tip[r.bundle], ")");
         if (sel[r.bundle]) failArg(op, "face ", f, " is selected twice");
         sel[r.bundle] = 1;
     }

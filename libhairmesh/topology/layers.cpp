@@ -32,9 +32,11 @@ EditResult layerInsert(HairMesh& mesh, Span<const int32_t> faces, const LayerIns
     MeshData& m = internal::meshData(mesh);  // changed only in the apply phase at the end
     int32_t k = 0;
     const std::vector<uint8_t> in = layerSelection(
-        m, faces, op, "; a layer is inserted below the selected layer, and nothing can go below the root", k);
+        m, faces, op,
+        "; a layer is inserted below the selected layer, and nothing can go below the root", k);
     if (!std::isfinite(options.t) || options.t < 0.0 || options.t > 1.0)
-        failArg(op, "t must be in [0, 1] (0: on the layer below, 1: on the selected layer), not ", options.t);
+        failArg(op, "t must be in [0, 1] (0: on the layer below, 1: on the selected layer), not ",
+                options.t);
     const double t = options.t;
     const std::size_t B = m.arity.size();
     const std::size_t V = m.positions.size();
@@ -69,7 +71,8 @@ EditResult layerInsert(HairMesh& mesh, Span<const int32_t> faces, const LayerIns
     std::iota(r.vertexMap.begin(), r.vertexMap.end(), 0);
     r.faceMap.reserve(std::size_t(m.faceOffset.back()));
     for (std::size_t b = 0; b < B; ++b)
-        for (int32_t l = 0; l <= m.tip[b]; ++l) r.faceMap.push_back(faceOffset[b] + (in[b] && l >= k ? l + 1 : l));
+        for (int32_t l = 0; l <= m.tip[b]; ++l)
+            r.faceMap.push_back(faceOffset[b] + (in[b] && l >= k ? l + 1 : l));
     prepareResult(r, V + added.positions.size(), std::size_t(faceOffset[B]));
     const std::size_t n = added.positions.size();
     const std::size_t oldCorners = m.corners.size();
@@ -111,7 +114,8 @@ EditResult layerRemove(HairMesh& mesh, Span<const int32_t> faces)
     MeshData& m = internal::meshData(mesh);  // changed only in the apply phase at the end
     int32_t k = 0;
     const std::vector<uint8_t> in = layerSelection(
-        m, faces, op, ", which cannot be removed (it is the scalp); use face delete to remove root faces", k);
+        m, faces, op,
+        ", which cannot be removed (it is the scalp); use face delete to remove root faces", k);
     const std::size_t B = m.arity.size();
     const std::size_t V = m.positions.size();
 
@@ -131,7 +135,8 @@ EditResult layerRemove(HairMesh& mesh, Span<const int32_t> faces)
         for (int32_t i = 0; i < a; ++i) state[f[i]] = 1;
         if (m.tip[b] > k) {
             const int32_t* above = m.face(int32_t(b), k + 1);
-            for (int32_t i = 0; i < a; ++i) reparent.push_back({above[i], m.parent[m.parent[above[i]]]});
+            for (int32_t i = 0; i < a; ++i)
+                reparent.push_back({above[i], m.parent[m.parent[above[i]]]});
         }
         for (const int32_t* c = f + a; c != m.corners.data() + m.cornerOffset[b + 1]; ++c)
             if (!state[*c]) { state[*c] = 2; lowered.push_back(*c); }

@@ -40,7 +40,8 @@ EditResult separate(HairMesh& mesh, int32_t k, const std::vector<SeparateSeed>& 
     };
     std::vector<Track> tracks;
     for (const SeparateSeed& s : seeds)
-        for (std::size_t i = 0; i < s.uses.size(); ++i) tracks.push_back({s.uses[i].bundle, s.uses[i].corner, s.group[i]});
+        for (std::size_t i = 0; i < s.uses.size(); ++i)
+            tracks.push_back({s.uses[i].bundle, s.uses[i].corner, s.group[i]});
 
     std::unordered_map<uint64_t, int32_t> below, here;  // (old vertex, group) -> copy
     std::unordered_map<int32_t, int32_t> keeper;
@@ -66,7 +67,9 @@ EditResult separate(HairMesh& mesh, int32_t k, const std::vector<SeparateSeed>& 
             }
             auto [it, fresh] = here.emplace(pairKey(v, t.group), 0);
             if (fresh) it->second = added.add(m.positions[v], newParent, layer, v);
-            cornerEdits.push_back({m.cornerOffset[t.bundle] + int64_t(layer) * m.arity[t.bundle] + t.corner, it->second});
+            cornerEdits.push_back(
+                {m.cornerOffset[t.bundle] + int64_t(layer) * m.arity[t.bundle] + t.corner,
+                 it->second});
         }
         below.swap(here);
         tracks.erase(std::remove_if(tracks.begin(), tracks.end(),
@@ -106,25 +109,31 @@ EditResult vertexSeparate(HairMesh& mesh, int32_t v, Span<const int32_t> faces)
     checkVertex(m, v, op);
     const int32_t k = m.layer[v];
     if (k == 0)
-        failOp(op, "vertex ", v, " is on the root layer, which matches the scalp and is not separated; " "separate on layer 1 or above");
+        failOp(op, "vertex ", v,
+               " is on the root layer, which matches the scalp and is not separated; "
+               "separate on layer 1 or above");
     SeparateSeed s{v, usesOf(m, v, k), {}};
     if (s.uses.size() < 2)
-        failOp(op, "vertex ", v, " is used by only one face on layer ", k, "; there is nothing to separate");
+        failOp(op, "vertex ", v, " is used by only one face on layer ", k,
+               "; there is nothing to separate");
     s.group.assign(s.uses.size(), 0);
     if (faces.empty()) {
         std::iota(s.group.begin(), s.group.end(), 0);
     } else {
         for (int32_t f : faces) {
             FaceRef fr = faceRef(m, f, op);
-            auto it = std::find_if(s.uses.begin(), s.uses.end(), [&](const Use& u) { return u.bundle == fr.bundle; });
+            auto it = std::find_if(s.uses.begin(), s.uses.end(),
+                                   [&](const Use& u) { return u.bundle == fr.bundle; });
             if (fr.layer != k || it == s.uses.end())
-                failOp(op, "face ", f, " is not one of the faces using vertex ", v, " on layer ", k);
+                failOp(op, "face ", f, " is not one of the faces using vertex ", v, " on layer ",
+                       k);
             int32_t& g = s.group[std::size_t(it - s.uses.begin())];
             if (g) failArg(op, "face ", f, " is selected twice");
             g = 1;
         }
         if (faces.size() == s.uses.size())
-            failOp(op, "all ", faces.size(), " faces using vertex ", v, " are selected; select the faces that get the copy, not all of them");
+            failOp(op, "all ", faces.size(), " faces using vertex ", v,
+                   " are selected; select the faces that get the copy, not all of them");
     }
     return separate(mesh, k, {s});
 }
@@ -146,9 +155,13 @@ struct LayerUses {
         std::vector<int32_t> fill(offset.begin(), offset.end() - 1);
         for (std::size_t b = 0; b < B; ++b)  // ascending bundles: each vertex's list is sorted
             if (m.tip[b] >= k)
-                for (int32_t i = 0; i < m.arity[b]; ++i) uses[fill[m.face(int32_t(b), k)[i]]++] = {int32_t(b), i};
+                for (int32_t i = 0; i < m.arity[b]; ++i)
+                    uses[fill[m.face(int32_t(b), k)[i]]++] = {int32_t(b), i};
     }
-    Span<const Use> of(int32_t v) const { return {uses.data() + offset[v], std::size_t(offset[v + 1] - offset[v])}; }
+    Span<const Use> of(int32_t v) const
+    {
+        return {uses.data() + offset[v], std::size_t(offset[v + 1] - offset[v])};
+    }
 };
 } // namespace
 
@@ -162,27 +175,36 @@ EditResult edgeSeparate(HairMesh& mesh, Span<const Edge> edges)
     for (const Edge& e : edges) {
         checkVertex(m, e.a, op);
         checkVertex(m, e.b, op);
-        if (e.a == e.b) failArg(op, "edge ", edgeName(e.a, e.b), " has the same vertex at both ends");
+        if (e.a == e.b)
+            failArg(op, "edge ", edgeName(e.a, e.b), " has the same vertex at both ends");
         if (m.layer[e.a] != m.layer[e.b])
-            failOp(op, "vertices ", e.a, " and ", e.b, " lie on different layers (", m.layer[e.a], " and ", m.layer[e.b], "), so they form no edge");
+            failOp(op, "vertices ", e.a, " and ", e.b, " lie on different layers (", m.layer[e.a],
+                   " and ", m.layer[e.b], "), so they form no edge");
         if (k < 0) k = m.layer[e.a];
         else if (m.layer[e.a] != k)
-            failOp(op, "edge ", edgeName(e.a, e.b), " is on layer ", m.layer[e.a], " but edge ", edgeName(edges[0].a, edges[0].b), " is on layer ", k, "; cut one layer at a time");
-        if (!cut.insert(edgeKey(e.a, e.b)).second) failArg(op, "edge ", edgeName(e.a, e.b), " is listed twice");
+            failOp(op, "edge ", edgeName(e.a, e.b), " is on layer ", m.layer[e.a], " but edge ",
+                   edgeName(edges[0].a, edges[0].b), " is on layer ", k,
+                   "; cut one layer at a time");
+        if (!cut.insert(edgeKey(e.a, e.b)).second)
+            failArg(op, "edge ", edgeName(e.a, e.b), " is listed twice");
     }
     if (k == 0)
-        failOp(op, "edge ", edgeName(edges[0].a, edges[0].b), " is on the root layer, which matches the scalp and is not separated; separate on layer 1 or above");
+        failOp(op, "edge ", edgeName(edges[0].a, edges[0].b),
+               " is on the root layer, which matches the scalp and is not separated; separate on "
+               "layer 1 or above");
 
     const LayerUses lu(m, k);
     // The faces on each cut edge.
     std::vector<std::vector<int32_t>> edgeFaces(edges.size());
     for (std::size_t e = 0; e < edges.size(); ++e) {
         for (const Use& u : lu.of(edges[e].a))
-            if (edgeCorner(m, u.bundle, k, edges[e].a, edges[e].b) >= 0) edgeFaces[e].push_back(u.bundle);
+            if (edgeCorner(m, u.bundle, k, edges[e].a, edges[e].b) >= 0)
+                edgeFaces[e].push_back(u.bundle);
         const std::string name = "edge " + edgeName(edges[e].a, edges[e].b);
         if (edgeFaces[e].empty()) failOp(op, name, " is not an edge of any face on layer ", k);
         if (edgeFaces[e].size() == 1)
-            failOp(op, name, " is used by only one face on layer ", k, "; it is a boundary edge already");
+            failOp(op, name, " is used by only one face on layer ", k,
+                   "; it is a boundary edge already");
     }
 
     // Each end vertex: group the faces around it by what stays connected through uncut edges.
@@ -197,7 +219,7 @@ EditResult edgeSeparate(HairMesh& mesh, Span<const Edge> edges)
         const std::size_t n = uses.size();
         UnionFind sets(n);
         std::vector<uint8_t> touches(n, 0);
-        std::unordered_map<int32_t, int32_t> viaNeighbour;  // neighbour y -> a face with edge {x, y}
+        std::unordered_map<int32_t, int32_t> viaNeighbour; // neighbour y -> a face with edge {x, y}
         for (std::size_t j = 0; j < n; ++j) {
             const int32_t a = m.arity[uses[j].bundle];
             const int32_t* f = m.face(uses[j].bundle, k);
@@ -238,7 +260,11 @@ EditResult edgeSeparate(HairMesh& mesh, Span<const Edge> edges)
             for (std::size_t j = i + 1; j < fs.size(); ++j)
                 if (groupAt(edges[e].a, fs[i]) == groupAt(edges[e].a, fs[j]) &&
                     groupAt(edges[e].b, fs[i]) == groupAt(edges[e].b, fs[j]))
-                    failOp(op, "edge ", edgeName(edges[e].a, edges[e].b), " on layer ", k, " cannot be separated: the faces around both of its ends stay connected; cut a path of " "edges that reaches the boundary or closes a loop, or separate a vertex");
+                    failOp(
+                        op, "edge ", edgeName(edges[e].a, edges[e].b), " on layer ", k,
+                        " cannot be separated: the faces around both of its ends stay connected; "
+                        "cut a path of "
+                        "edges that reaches the boundary or closes a loop, or separate a vertex");
     }
     return separate(mesh, k, seeds);
 }

@@ -70,7 +70,8 @@ EditResult weld(HairMesh& mesh, const std::vector<std::vector<int32_t>>& sets,
             sum += p;
             if (anchored[touched[j]]) anchor = touched[j];
         }
-        if (position == WeldPosition::First && anchor >= 0) merged.push_back({n, m.positions[anchor]});
+        if (position == WeldPosition::First && anchor >= 0)
+            merged.push_back({n, m.positions[anchor]});
         else if (differ) merged.push_back({n, sum / double(j - i)});
         i = j;
     }
@@ -102,16 +103,19 @@ static void checkWeldSet(const MeshData& m, Span<const int32_t> vertices, const 
         if (std::find(vertices.begin(), vertices.begin() + i, v) != vertices.begin() + i)
             failArg(op, "vertex ", v, " is listed twice");
         if (m.layer[v] != m.layer[first])
-            failOp(op, "vertices ", first, " and ", v, " lie on different layers (", m.layer[first], " and ", m.layer[v], "); only vertices of one layer can be welded");
+            failOp(op, "vertices ", first, " and ", v, " lie on different layers (", m.layer[first],
+                   " and ", m.layer[v], "); only vertices of one layer can be welded");
         int32_t rv = rootOf(m, v);
         if (rv != root)
-            failOp(op, "vertices ", first, " and ", v, " descend from different root vertices (", root, " and ", rv, "); only vertices of the same root vertex can be welded");
+            failOp(op, "vertices ", first, " and ", v, " descend from different root vertices (",
+                   root, " and ", rv, "); only vertices of the same root vertex can be welded");
     }
 }
 
 static void checkPosition(WeldPosition position, const char* op)
 {
-    if (position != WeldPosition::Mean && position != WeldPosition::First) failArg(op, "unknown position mode");
+    if (position != WeldPosition::Mean && position != WeldPosition::First)
+        failArg(op, "unknown position mode");
 }
 
 EditResult vertexWeld(HairMesh& mesh, Span<const int32_t> vertices, WeldPosition position)
@@ -119,10 +123,12 @@ EditResult vertexWeld(HairMesh& mesh, Span<const int32_t> vertices, WeldPosition
     static const char* op = "vertex weld";
     checkPosition(position, op);
     checkWeldSet(internal::meshData(mesh), vertices, op);
-    return weld(mesh, {std::vector<int32_t>(vertices.begin(), vertices.end())}, {vertices[0]}, position);
+    return weld(mesh, {std::vector<int32_t>(vertices.begin(), vertices.end())}, {vertices[0]},
+                position);
 }
 
-EditResult vertexWeldSets(HairMesh& mesh, const std::vector<std::vector<int32_t>>& sets, WeldPosition position)
+EditResult vertexWeldSets(HairMesh& mesh, const std::vector<std::vector<int32_t>>& sets,
+                          WeldPosition position)
 {
     static const char* op = "vertex weld";
     checkPosition(position, op);
@@ -150,10 +156,12 @@ EditResult edgeWeld(HairMesh& mesh, Span<const Edge> edges, WeldPosition positio
         const std::string name = "edge " + edgeName(e.a, e.b);
         if (e.a == e.b) failArg(op, name, " has the same vertex at both ends");
         if (m.layer[e.a] != m.layer[e.b])
-            failOp(op, "vertices ", e.a, " and ", e.b, " lie on different layers, so they form no edge");
+            failOp(op, "vertices ", e.a, " and ", e.b,
+                   " lie on different layers, so they form no edge");
         if (k < 0) k = m.layer[e.a];
         else if (m.layer[e.a] != k)
-            failOp(op, name, " is on layer ", m.layer[e.a], " but edge ", edgeName(e0.a, e0.b), " is on layer ", k, "; only edges of one layer can be welded");
+            failOp(op, name, " is on layer ", m.layer[e.a], " but edge ", edgeName(e0.a, e0.b),
+                   " is on layer ", k, "; only edges of one layer can be welded");
         bool isEdge = false;
         for (std::size_t b = 0; b < m.arity.size() && !isEdge; ++b)
             isEdge = m.tip[b] >= k && edgeCorner(m, int32_t(b), k, e.a, e.b) >= 0;
@@ -163,7 +171,9 @@ EditResult edgeWeld(HairMesh& mesh, Span<const Edge> edges, WeldPosition positio
         int32_t x = e.a, y = e.b;
         if (ra == rootB && rb == rootA) std::swap(x, y);
         else if (!(ra == rootA && rb == rootB))
-            failOp(op, "edges ", edgeName(e0.a, e0.b), " and ", edgeName(e.a, e.b), " descend from different root edges (", edgeName(rootA, rootB), " and ", edgeName(ra, rb), "); only edges of the same root edge can be welded");
+            failOp(op, "edges ", edgeName(e0.a, e0.b), " and ", edgeName(e.a, e.b),
+                   " descend from different root edges (", edgeName(rootA, rootB), " and ",
+                   edgeName(ra, rb), "); only edges of the same root edge can be welded");
         for (std::size_t i = 0; i < ends[0].size(); ++i)
             if (ends[0][i] == x && ends[1][i] == y) failArg(op, name, " is listed twice");
         ends[0].push_back(x);

@@ -16,7 +16,8 @@ void setMaxThreads(int count)
     std::lock_guard<std::mutex> lock(gMutex);
     gControl.reset();
     if (count > 0)
-        gControl = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(count));
+        gControl = std::make_unique<tbb::global_control>(
+            tbb::global_control::max_allowed_parallelism, std::size_t(count));
 }
 
 int maxThreads()

@@ -13,6 +13,7 @@ int main()
     GrowOptions o;
     o.count = 10;
     Strands s = grow(m, o);
-    std::printf("hairmesh %s: %zu strands, %zu points\n", HM_VERSION_STRING, s.strandCount(), s.pointCount());
+    std::printf("hairmesh %s: %zu strands, %zu points\n", HM_VERSION_STRING, s.strandCount(),
+                s.pointCount());
     return s.strandCount() == 10 && s.pointCount() == 50 ? 0 : 1;
 }

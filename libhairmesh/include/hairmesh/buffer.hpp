@@ -73,9 +73,10 @@ public:
     void wrap(T* data, std::size_t size, std::size_t capacity)
     {
         if (size > capacity || (!data && capacity > 0))
-            throw Error(ErrorCode::InvalidArgument,
-                        "Buffer::wrap: " + std::to_string(size) + " values do not fit a capacity of " +
-                            std::to_string(capacity) + (data ? "" : " at a null pointer"));
+            throw Error(ErrorCode::InvalidArgument, "Buffer::wrap: " + std::to_string(size) +
+                                                        " values do not fit a capacity of " +
+                                                        std::to_string(capacity) +
+                                                        (data ? "" : " at a null pointer"));
         release();
         mData = data;
         mSize = size;
@@ -175,7 +176,8 @@ public:
             return mData + at;
         }
         if (at < mSize)
-            std::memmove(static_cast<void*>(mData + at + count), mData + at, (mSize - at) * sizeof(T));
+            std::memmove(static_cast<void*>(mData + at + count), mData + at,
+                         (mSize - at) * sizeof(T));
         copyValues(mData + at, first, count);
         mSize += count;
         return mData + at;
@@ -187,7 +189,8 @@ public:
         if (count == 0) return mData + at;
         if (mSize + count > mCapacity) reallocate(grownCapacity(mSize + count));
         if (at < mSize)
-            std::memmove(static_cast<void*>(mData + at + count), mData + at, (mSize - at) * sizeof(T));
+            std::memmove(static_cast<void*>(mData + at + count), mData + at,
+                         (mSize - at) * sizeof(T));
         std::fill(mData + at, mData + at + count, v);
         mSize += count;
         return mData + at;
@@ -232,9 +235,10 @@ private:
     void refuseIfWrapped(std::size_t needed) const
     {
         if (!mOwned)
-            throw Error(ErrorCode::InvalidArgument,
-                        "Buffer: " + std::to_string(needed) + " values do not fit the capacity of " +
-                            std::to_string(mCapacity) + " of the caller's memory it wraps");
+            throw Error(ErrorCode::InvalidArgument, "Buffer: " + std::to_string(needed) +
+                                                        " values do not fit the capacity of " +
+                                                        std::to_string(mCapacity) +
+                                                        " of the caller's memory it wraps");
     }
     bool overlaps(const T* first, const T* last) const
     {

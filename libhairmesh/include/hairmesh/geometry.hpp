@@ -17,7 +17,11 @@ struct PolygonPlane {
     Vec3 normal{0.0};
     Vec3 u{0.0};
     Vec3 v{0.0};
-    Vec2 project(const Vec3& p) const { Vec3 d = p - origin; return {d.x * u.x + d.y * u.y + d.z * u.z, d.x * v.x + d.y * v.y + d.z * v.z}; }
+    Vec2 project(const Vec3& p) const
+    {
+        Vec3 d = p - origin;
+        return {d.x * u.x + d.y * u.y + d.z * u.z, d.x * v.x + d.y * v.y + d.z * v.z};
+    }
 };
 HAIRMESH_API PolygonPlane polygonPlane(const Vec3* corners, std::size_t n);
 

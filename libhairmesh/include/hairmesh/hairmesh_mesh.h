@@ -115,7 +115,8 @@ typedef enum HMMeshBuffer {
     HM_MESH_BUFFER_CORNERS = 5,        /* int32, bundle by bundle, layer by layer */
     HM_MESH_BUFFER_FACE_OFFSETS = 6,   /* int32 per bundle + 1: face id = offset[b] + layer */
     HM_MESH_BUFFER_CORNER_OFFSETS = 7, /* int64 per bundle + 1 */
-    HM_MESH_BUFFER_BUNDLE_GROUPS = 8   /* int32 per bundle: group index or -1; count 0 without groups */
+    HM_MESH_BUFFER_BUNDLE_GROUPS =
+        8 /* int32 per bundle: group index or -1; count 0 without groups */
 } HMMeshBuffer;
 
 /* A read-only view without copy: element i is at (const char*)*data + i * *stride; count is the

@@ -24,13 +24,15 @@ struct ObjOptions {
 // and line.
 HAIRMESH_API HairMesh readObj(const std::string& path, const ObjOptions& options = {});
 // The same from text in memory (name is used in messages).
-HAIRMESH_API HairMesh parseObj(const std::string& text, const std::string& name, const ObjOptions& options = {});
+HAIRMESH_API HairMesh parseObj(const std::string& text, const std::string& name,
+                               const ObjOptions& options = {});
 
 // Native format (.hmesh): exact round trip of topology and positions.
 HAIRMESH_API HairMesh loadMesh(const std::string& path);
 HAIRMESH_API void saveMesh(const HairMesh& mesh, const std::string& path);
 HAIRMESH_API std::vector<unsigned char> encodeMesh(const HairMesh& mesh);
-HAIRMESH_API HairMesh decodeMesh(const unsigned char* data, std::size_t size, const std::string& name);
+HAIRMESH_API HairMesh decodeMesh(const unsigned char* data, std::size_t size,
+                                 const std::string& name);
 
 // .hair: points and per-point thickness (the strand widths). Reading gives strands without an
 // embedding. Strands with more than 65,536 points or more than 2^32 points in all are refused.

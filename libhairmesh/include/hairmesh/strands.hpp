@@ -73,7 +73,10 @@ struct HAIRMESH_API Strands {
 
     std::size_t strandCount() const { return offsets.empty() ? 0 : offsets.size() - 1; }
     std::size_t pointCount() const { return points.size() / 3; }
-    bool hasEmbedding() const { return weightOffsets.size() == offsets.size() && !bundleIds.empty(); }
+    bool hasEmbedding() const
+    {
+        return weightOffsets.size() == offsets.size() && !bundleIds.empty();
+    }
 
     // Changes to the strands, for caches (simulation, rendering, volumes): every library
     // operation that changes them gives them a new revision; values are unique in the process
@@ -95,9 +98,11 @@ HAIRMESH_API Strands grow(const HairMesh& mesh, const GrowOptions& options);
 // progress callback the arrays are refilled in their own memory (pointers stay valid when the
 // layout is unchanged); with one, new arrays are filled so a cancel changes nothing. Arrays
 // that wrap caller-owned memory are always filled in place (InvalidArgument when too small).
-HAIRMESH_API void resynthesize(Strands& strands, const HairMesh& mesh, const ProgressFn& progress = {});
+HAIRMESH_API void resynthesize(Strands& strands, const HairMesh& mesh,
+                               const ProgressFn& progress = {});
 
 // The points of one strand on the layers of its bundle (sum of w_i V_i^k), tip + 1 of them.
-HAIRMESH_API std::vector<Vec3> layerPoints(const Strands& strands, std::size_t strand, const HairMesh& mesh);
+HAIRMESH_API std::vector<Vec3> layerPoints(const Strands& strands, std::size_t strand,
+                                           const HairMesh& mesh);
 
 } // namespace hairmesh

@@ -91,7 +91,8 @@ HAIRMESH_API EditResult vertexWeld(HairMesh& mesh, Span<const int32_t> vertices,
                                    WeldPosition position = WeldPosition::Mean);
 // Several vertex welds in one edit (undoing a cut along many edges, say): each set as in
 // vertexWeld; sets may lie on different layers. Under First, each set's first vertex wins.
-HAIRMESH_API EditResult vertexWeldSets(HairMesh& mesh, const std::vector<std::vector<int32_t>>& sets,
+HAIRMESH_API EditResult vertexWeldSets(HairMesh& mesh,
+                                       const std::vector<std::vector<int32_t>>& sets,
                                        WeldPosition position = WeldPosition::Mean);
 // Edge Weld: merges edges of one layer whose ends descend from the same two root vertices
 // (ends paired by root vertex), with their ancestors below, as vertex weld.
