@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Benchmarks: not tests. Run with scripts/bench.sh; results go to docs/benchmarks.md.
 file(GLOB HAIRMESH_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 foreach(src ${HAIRMESH_BENCHES})

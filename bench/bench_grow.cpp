@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Growing strands (issue 2): time, strands/s and peak memory for 10k, 100k and 1M strands of
 // 32 points from a 10-layer mesh, against a plain multithreaded write of the same output bytes
 // measured in the same run. Each size runs in a child process so its peak RSS is its own.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Internal vertex solve (paper 3.3): our block Jacobi PCG against Eigen's ConjugateGradient
 // (RowMajor, Lower|Upper: its OpenMP-parallel form, x, y, z one after another) and Eigen's
 // SimplicialLDLT, on the same system, tolerance and start; plus a memory-bandwidth floor and a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Styling (issue 7): 1,000,000 strands of 32 points (pointsPerStrand = 32) styled with curl,
 // frizz, clump and length, against growing the same strands unstyled, measured in the same run
 // on the same mesh (the head of bench_grow: 10 layers). The target is style <= 3x grow.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Topology edits (issue 3) on a 10-layer mesh with 20,000 root faces (a 200 x 100 grid of
 // quads): layer insert, vertex/edge separate and weld. Each edit is transactional, so it costs
 // at least one copy of the mesh core; the peer measured in the same run is that floor, a

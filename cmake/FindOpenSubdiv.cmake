@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # FindOpenSubdiv: Debian's OpenSubdivConfig.cmake names libosdCPU.a, which the package does not
 # ship, so find the headers and the shared CPU library directly.
 #   OpenSubdiv_FOUND, OpenSubdiv_INCLUDE_DIR, OpenSubdiv_LIBRARY, target OpenSubdiv::osdCPU

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # One OBJECT library per folder of libhairmesh/, with its place in the module graph declared.
 #
 #   hairmesh_module(NAME

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # hairmesh_add_plugin(): an exporter plugin built against the plugin SDK alone (docs/plugins.md).
 # The same function serves this repository (plugins/) and third parties after
 # find_package(hairmesh), whose package config includes this file. Every target it makes is

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The plugin SDK of this build (docs/plugins.md): the INTERFACE target hairmesh::plugin_sdk,
 # header-only, exported with the package beside hairmesh::hairmesh, and hairmesh_add_plugin()
 # (hairmeshPlugin.cmake, installed with the package config). Here its include folder holds

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Makes the bundled example hair meshes (examples/data). Run by scripts/make-examples.sh; a test
 // regenerates them and compares the bytes, so the committed files are this program's output.
 //   short_cut:  a hemisphere scalp (from an OBJ with a 'scalp' and a 'face' group), three layers

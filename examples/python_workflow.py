@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """A whole hair-mesh workflow from Python, as a technical director would script it.
 
     pip install ./python                  # once, from the repository root (see docs/python.md)

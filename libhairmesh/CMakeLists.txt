@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The library: one folder per concern. Each folder declares itself in module.cmake with
 # hairmesh_module() (cmake/HairmeshModules.cmake): an OBJECT library, the folders it may include
 # and the heavy dependency it alone links. Adding a concern never edits this file.

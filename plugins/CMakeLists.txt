@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Bundled plugins, each made by hairmesh_add_plugin() (cmake/hairmeshPlugin.cmake) against the
 # plugin SDK alone, exactly as a third party builds one after find_package(hairmesh). Built
 # plugins land in build/lib/hairmesh/plugins (where the library looks, next to itself) and

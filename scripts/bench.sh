@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Builds and runs the benchmarks (bench/bench_*.cpp), each printing a Markdown table; the
 # results are pasted into docs/benchmarks.md. Pass names to run some: scripts/bench.sh grow solve
 set -euo pipefail

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The second compiler: configure (once) build-clang/ with clang-14, build it and run the C++
 # tests there. The library must build and pass with GCC (scripts/build.sh) and clang alike;
 # CI runs only GCC (docs/testing.md says why). Extra arguments go to ctest (e.g. -R solve).

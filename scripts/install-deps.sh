@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Installs the Debian 12 packages and PyPI modules libhairmesh needs, only those missing.
 # Idempotent; run as root (or with sudo available). See docs/building.md.
 set -euo pipefail

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Bit-for-bit check of a refactor: builds tools/reference_outputs.cpp against build/ and prints
 # the hashes of every example grown, styled, subdivided and solved, on 1 and 2 threads, on the
 # SSE2 and the AVX2 path. Save the output before a change and diff it after.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # One command on a fresh Debian 12 machine: install what is missing, configure, build, and run the
 # main job on a bundled example (grow 100,000 strands from examples/data/short_cut.hmesh).
 set -euo pipefail

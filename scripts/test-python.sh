@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The Python tests: installs the package the way the README says (pip install ./python) into a
 # virtual environment under the build folder, then runs pytest on python/tests. scripts/test.sh
 # calls it after building. For speed it links the library that build already holds

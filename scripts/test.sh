@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The whole test suite: install what is missing, build, run every C++ test (ctest) and every
 # Python test (pytest). This is what CI runs (.ci/run).
 set -euo pipefail

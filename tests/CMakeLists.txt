@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # One Catch2 executable per test file (one test file per public header); ctest runs them all.
 find_package(Catch2 REQUIRED)
 include(Catch)

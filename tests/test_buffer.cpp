@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // buffer.hpp: the storage of strands (pointers that stay put, caller-owned memory).
 #include <catch2/catch.hpp>
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The C API from C99 (compiled with -std=c99 -pedantic-errors -Werror): a walk over every entry
  * point, its results checked against values computed here by hand, and every error path (NULL,
  * released, garbage and wrong-type handles, SIZE_MAX, NaN, byteSize 0) checked to return the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The C API from several threads: per-thread error state, and handles released by one thread
 // while others use them (each call either succeeds or reports HM_ERROR_INVALID_HANDLE).
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The hairmesh command and the example generator, run as a user runs them.
 #include <catch2/catch.hpp>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // geometry.hpp: polygons, mean value coordinates, Catmull-Rom.
 #include <catch2/catch.hpp>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // io.hpp: scalp OBJ, the native .hmesh format, .hair strands, atomic saves.
 #include <catch2/catch.hpp>
 

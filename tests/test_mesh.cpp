@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mesh.hpp: the hair mesh, validate(), classification, Face Extrude.
 #include <catch2/catch.hpp>
 

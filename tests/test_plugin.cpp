@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The exporter registry from C++ (plugins.hpp): loader rejections against the fixtures in
 // tests/capi/fixtures, lifetime (never unloaded while held), search folders, built-in exporters
 // checked against the library's own readers, and concurrency.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // plugin_sdk.hpp: the header-only helpers of hairmesh::plugin_sdk. The atomic write is the one
 // the library's savers use too, so its refusals are checked here on the SDK class and through
 // saveMesh and the POV-Ray plugin in test_io.cpp and test_povray.cpp. Special files are made in

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The POV-Ray exporter plugin, checked by rendering its output with the real POV-Ray 3.7 (Debian's
 // povray, headless, 160x120) and comparing the image with the strands projected here through
 // POV-Ray's documented perspective camera: horizontal field of view 'angle', image aspect from

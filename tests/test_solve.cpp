@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // solve.hpp: internal vertex placement (paper 3.3) checked against the energy itself (its
 // gradient), an independent assembly solved by Eigen's SimplicialLDLT, and the 2D picture of
 // Figure 2a; warm starts, bad input, caching and thread-count determinism.

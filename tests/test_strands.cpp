@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // strands.hpp: root sampling, strand tracing, re-synthesis.
 #include <catch2/catch.hpp>
 

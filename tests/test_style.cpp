@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // style.hpp: styling in the mesh frame, hair groups, wisps, generalized cylinders, style files.
 // Most checks use a mesh of straight vertical bundles, where the frame and the centre curves
 // are known in closed form, so each operation's defining property is measured against

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Catmull-Clark and Loop subdivision of bundles (subdiv.hpp), checked against the subdivision
 // rules computed here independently of OpenSubdiv.
 #include <catch2/catch.hpp>

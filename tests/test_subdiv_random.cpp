@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Seeded random sequences mixing subdivision (full and partial, Catmull-Clark and Loop) with
 // extrusion, vertex separate, layer insert and position edits. After every step: validate(); after
 // a partial subdivision the selected bundles' children equal those of subdividing everything, and

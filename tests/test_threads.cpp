@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // threads.hpp: the worker limit, and that results never depend on it.
 #include <catch2/catch.hpp>
 

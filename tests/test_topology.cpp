@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Topology operations (topology.hpp) on small hand-built meshes: exact expected topology and
 // positions, every refusal path with the mesh unchanged, validate() after every success.
 #include "topology_fixtures.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Seeded random sequences of topology operations: 10,000 sequences of up to 30 operations by
 // default (HAIRMESH_RANDOM_SEQUENCES=N for more, HAIRMESH_RANDOM_SEED=S to replay one seed
 // verbosely). Arguments are drawn mostly valid, sometimes not. After every step: validate(),

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Small hand-built hair meshes for the topology tests, with ids known in advance.
 #pragma once
 

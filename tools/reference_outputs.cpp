@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Prints one line per output of the library's main jobs on the bundled examples: every example
 // mesh grown, styled with every bundled style, subdivided (Catmull-Clark, Loop) and solved, with
 // 1 and 2 threads. Run it under HAIRMESH_SIMD=sse2 and avx2 and before/after a change: equal

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # bench_solve measures against Eigen's ConjugateGradient (OpenMP-parallel sparse products) and
 # SimplicialLDLT. Without OpenMP (clang without libomp) Eigen's products run on one thread and
 # the benchmark says so in its header line; the hairmesh side is unchanged.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # bench_subdiv compares with OpenSubdiv alone, so it links OpenSubdiv (the library's subdiv/
 # module finds it already; cmake/FindOpenSubdiv.cmake).
 find_package(OpenSubdiv REQUIRED)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // C API: version, threads, contexts, plugins and export.
 #include "capi/handles.hpp"
 

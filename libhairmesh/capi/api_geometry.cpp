@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // C API: the pure geometric functions of geometry.hpp on caller buffers.
 #include "capi/handles.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // C API: meshes (construction, files, queries, validation, classification) and Face Extrude.
 #include "capi/handles.hpp"
 

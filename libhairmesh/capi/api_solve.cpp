@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // C API: placement of internal vertices (solve.hpp).
 #include "capi/handles.hpp"
 

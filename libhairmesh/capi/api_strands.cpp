@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // C API: growing, re-synthesising, reading and viewing strands.
 #include "capi/handles.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // C API: style documents (style.hpp) parsed from JSON, applied to strands or grown from.
 #include "capi/handles.hpp"
 

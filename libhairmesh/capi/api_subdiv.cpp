@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // C API: subdivision of bundles (subdiv.hpp). The OpenSubdiv dependency stays in subdiv/.
 #include "capi/handles.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // C API: the topology operations of paper 3.2 (topology.hpp), edit composition and remapping.
 #include "capi/handles.hpp"
 

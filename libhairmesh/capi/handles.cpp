@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Handle registry, reference counting and the per-thread error state of the C API.
 #include "capi/handles.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The C API's objects, the registry of live handles and the catch-all wrapper of every entry
 // point. Handles are looked up by address in a process-wide set before use, so a NULL, released,
 // garbage or wrong-type handle is reported and never dereferenced.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The C API (hairmesh.h): handles and errors (handles.cpp) and the entry points, one api_*.cpp
 # per area of the C++ API, each entry point wrapped in HM_CATCH_BEGIN/END. It sits on the
 # public C++ API only.

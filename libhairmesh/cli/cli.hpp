@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Shared pieces of the hairmesh command: argument parsing and the command registry.
 // A command lives in its own cmd_*.cpp and registers itself with a static Command object.
 #pragma once

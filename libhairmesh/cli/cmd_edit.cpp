@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // hairmesh edit: scripted topology edits (paper 3.2), from flags and/or an operations file,
 // applied in command-line order. The syntax is in docs/topology.md. An operation is one entry
 // of the table in editOps(): a name, a usage line, its key=value options and a function.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // hairmesh plugins: the exporters of the registry (built-in and loaded), the folders searched,
 // and the plugins that were refused, with why.
 #include "cli/cli.hpp"

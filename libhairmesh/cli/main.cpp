@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // hairmesh: the command-line front end. Every command takes --help; errors print one line and
 // exit non-zero (1: the operation failed, 2: bad usage).
 #include "cli/cli.hpp"

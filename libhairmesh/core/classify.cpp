@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // External/internal classification (paper 3.3). The volume's outer surface is made of the root
 // faces, the tip faces, and the side quads of prisms that no other bundle shares. A side quad
 // of bundle b between layers k and k+1 is fixed by its upper edge (its vertices' parents give

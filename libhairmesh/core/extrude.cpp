@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Face Extrude (paper 3.2): a new face on top of each selected tip face.
 #include "util/error.hpp"
 #include "core/mesh_data.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "util/error.hpp"
 #include "core/mesh_data.hpp"
 

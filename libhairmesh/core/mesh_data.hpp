@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The private structure-of-arrays core of a hair mesh. Topology operations build a new
 // MeshData and swap it in, which makes every one of them transactional.
 #pragma once

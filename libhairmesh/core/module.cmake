@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The hair mesh (paper 3.1): the private structure-of-arrays core, validate(), classification,
 # Face Extrude.
 hairmesh_module(core

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // validate(): every violation of the constraints of paper section 3.1, as readable messages.
 #include "core/mesh_data.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Atomic file writes and bounded file reads shared by every format.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Cem Yuksel's .hair format (../shared/notes/formats.md): 128-byte header, then arrays.
 #include "io/atomic_file.hpp"
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Readers and writers: OBJ scalps, the native .hmesh format, .hair strands, atomic saves.
 hairmesh_module(io
     SOURCES atomic_file.cpp obj.cpp native.cpp hairfile.cpp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The native hair-mesh format; specified in docs/native-format.md (keep the two in step).
 #include "io/atomic_file.hpp"
 #include "util/error.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The built-in exporters, registered through the same descriptors as loaded plugins: they
 // rebuild the library's own types from the plain views and call the regular writers.
 #include "plugin/plugin_internal.hpp"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Exporter registry and plugin loader (dlopen), plus the built-in .hair and .hmesh exporters.
 hairmesh_module(plugin
     SOURCES registry.cpp builtin.cpp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Private pieces of the exporter registry shared with the C API.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Assembly of the section 3.3 system over the free vertices.
 //
 // Each side quad between layers k and k+1 of a bundle has lower corners a = V_i^k, b = V_{i+1}^k

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The matrix kernels of the block PCG, included twice by pcg.cpp: once for the SSE2 baseline
 // (namespace base) and once for AVX2 (namespace avx2), where HM_KERNELS_AVX2 selects 256-bit
 // loads for the three-column product and four-lane sums for the one-column product, and

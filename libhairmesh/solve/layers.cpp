@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The layer preconditioner (layers.hpp): per-layer hair-direction Laplacians, grouped when
 // identical, ordered by nested dissection and factorised by an up-looking sparse Cholesky
 // (T. Davis, Direct Methods for Sparse Linear Systems, ch. 4: elimination tree, row patterns

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The layer preconditioner of the internal-vertex solve: M = D^T L D, with D the hair-direction
 // map of the free vertices (x_v - x_parent(v), the parent's term dropped when it is fixed) and L
 // the layer Laplacians of those hair directions (Dirichlet where a neighbour is fixed), each

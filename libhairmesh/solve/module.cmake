@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Internal vertex placement (paper 3.3): assembly, block PCG, public API.
 hairmesh_module(solve
     SOURCES assemble.cpp layers.cpp pcg.cpp solve.cpp

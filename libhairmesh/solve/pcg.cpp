@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Block preconditioned conjugate gradients: C independent CG recurrences (one per coordinate,
 // each with its own alpha and beta, so each column follows exactly the iterates of a
 // single-column CG) advanced in lockstep, so that one sweep over the matrix serves all of them.

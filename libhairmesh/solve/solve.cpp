@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The public internal-vertex solve: option checks, the system cache, the right-hand side, the
 // PCG and the write-back (the mesh changes only after everything succeeded).
 #include "util/error.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Internals of the internal-vertex solve: the assembled system and the block PCG.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Root sampling and grow(): roots spread over the root faces by area, uniform inside each
 // (ear-clipped) polygon, optionally Poisson-disk spaced; mean value coordinates in the face.
 #include "strands/strands_internal.hpp"

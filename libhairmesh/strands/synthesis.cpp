@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Strand synthesis from the embedding: layer points, then a C1 Catmull-Rom through them.
 #include "strands/strands_internal.hpp"
 

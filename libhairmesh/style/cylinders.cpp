@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Generalized cylinders (Kim and Neumann 2002) from the hair mesh: level 0 around bundle centre
 // curves or grown curves, each further level's children in their parent's cross-section,
 // strands inside the leaves.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The mesh-derived frame along strands, fractal noise, and shared checks.
 #include "util/error.hpp"
 #include "style/style_internal.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Recursive-descent JSON reader with line/column positions (no third-party code).
 #include "util/error.hpp"
 #include "style/json.hpp"

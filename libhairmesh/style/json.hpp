@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A small JSON reader (RFC 8259) for style files: a tree of values, each remembering the line
 // and column where it starts so that later checks can point at the offending value.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Per-strand kernels of the styling pass on structure-of-arrays buffers. The loop bodies have
 // no branches (selects and bit operations instead), so GCC vectorises them: two doubles a lane
 // group at the SSE2 baseline, more where style.cpp dispatches to AVX2 / AVX-512 code. Every

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The table of styling operations gathered from the rows of operations.hpp, and what reads
 // only the table: lookups, makeStyleOp, validateStyle.
 #include "style/op_table.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The table of styling operations (rows in operations.hpp, beside their kernels): what the
 // validator, the JSON reader, the public styleOperations() (C API, Python, the docs test) read
 // instead of each keeping its own names, ranges and rules.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The styling operations: each is a row of the table (op_table.hpp: name, fields with their
 // defaults, flags, default ramp) beside its kernel, and `Operations` lists them. Adding an
 // operation is one struct here, its name in `Operations`, its StyleOpType value, a test and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The numeric options of wisps, cylinders and cylinder levels: one row each (JSON key, member,
 // range), read by the JSON reader (style_json.cpp) and by the checks of wisps.cpp and
 // cylinders.cpp.

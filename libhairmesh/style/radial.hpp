@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Members of wisps and cylinders: their random streams and how they spread across a
 // cross-section (RadialDistribution).
 #pragma once

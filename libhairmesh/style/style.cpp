@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The style stack: operations applied strand by strand in the mesh frame (paper 3.4), and
 // hair groups (paper 4).
 #include "util/error.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Internals shared by styling, wisps and cylinders: the mesh frame along a strand, fractal
 // noise, and the checks every entry point makes on strands and meshes.
 #pragma once

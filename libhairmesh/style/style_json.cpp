@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Style files (docs/styling.md): JSON to Style / HairGroup / WispOptions / CylinderOptions, with
 // every error pointing at the line and column of the offending value.
 #include "util/error.hpp"

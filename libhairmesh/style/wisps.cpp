@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Wisps (Choe and Ko 2005) from the hair mesh (paper 3.4): wisp curves traced like strands,
 // members placed in their mesh frame. Generalized cylinders: cylinders.cpp.
 #include "style/op_table.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The state the styling kernels (operations.hpp) share while one strand is styled: the
 // per-thread structure-of-arrays buffers, the centre curves of clump and twist, and the
 // random streams of a style.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Shared pieces of the topology operations (topo_internal.hpp) and the public conveniences
 // remapIds / composeEdits.
 #include "topology/topo_internal.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Face Divide and Edge Divide (paper 3.2), propagated through whole bundles.
 #include "topology/topo_internal.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Face Extrude (as an EditResult) and Face Delete (paper 3.2).
 #include "topology/topo_internal.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Layer Insert and Layer Remove (paper 3.2). Both act on every face of the selected layer that
 // is topologically connected to the selection: vertices of that layer and above used by those
 // bundles are used by no other bundle (a sharing bundle would share on layer k too), so the

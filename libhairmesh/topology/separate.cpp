@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Vertex and Edge Separate (paper 3.2): split a vertex shared by faces of one layer into
 // coincident copies, propagated to every layer above so the vertex map stays one-to-many.
 #include "topology/topo_internal.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Shared pieces of the topology operations: argument checks with readable messages, layer
 // incidence, and the commit step that fills an EditResult and swaps the new core in.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Vertex and Edge Weld (paper 3.2): merge vertices of one layer that descend from the same root
 // vertex, and their ancestors on every layer below, so each vertex keeps a single parent.
 // Corners of one face descend from distinct root vertices, so no face gets a repeated corner.

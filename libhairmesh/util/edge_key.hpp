@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // 64-bit keys for pairs of 32-bit ids, for hash sets and sorted arrays of edges.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The one way the library builds its errors: the message is streamed from its parts (numbers
 // print as they do in a stream), the way OpenVDB's OPENVDB_THROW does, instead of chains of
 // std::to_string concatenations.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Threads, counter-based random numbers, SIMD dispatch: the bottom of the graph.
 hairmesh_module(util
     SOURCES threads.cpp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Counter-based random numbers: a value depends only on (seed, stream, index), never on which
 // thread asks or in what order, which makes every sampler deterministic for any thread count.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Which SIMD code a module runs, and the one way every module builds and picks it.
 //
 // A kernel is written once and compiled once per level as separate functions: the wider ones

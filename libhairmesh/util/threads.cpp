@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <hairmesh/threads.hpp>
 
 #include <tbb/global_control.h>

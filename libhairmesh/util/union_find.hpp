@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Disjoint sets over the ids 0 .. n-1 (union-find with path halving). A set is represented by
 // its lowest id, so the representatives depend only on which ids were joined, never on the
 // order of the unions or finds: callers may read them as component labels.

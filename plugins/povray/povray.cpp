@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // POV-Ray 3.7 exporter plugin: a complete scene (camera framing the hair, lights, hair material,
 // strands as cones with joint spheres in one union, the scalp as mesh2) or an include file of
 // declarations only. Built against the plugin SDK alone (hairmesh::plugin_sdk: the C ABI and its

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """hairmesh: hair modeling with hair meshes (Yuksel, Schaefer and Keyser 2009) from Python.
 
 A thin layer over the C++ library libhairmesh (pybind11). Arrays are numpy views on the

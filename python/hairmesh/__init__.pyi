@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Type stubs of the hairmesh package (the compiled hairmesh._hairmesh module re-exported).
 
 Names marked "feature X" are bound from the library module X; every build has all of them.

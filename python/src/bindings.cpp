@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The shared pieces declared in bindings.hpp: busy guards, progress callbacks, numpy helpers,
 // the strands' view slots, and hairmesh._Buffer (the owner of every numpy view).
 #include "bindings.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Shared pieces of the Python bindings: the wrapped objects, zero-copy numpy views that can
 // never dangle, progress callbacks that re-acquire the GIL, and busy guards for threads.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // hairmesh.HairMesh, the core module's mesh with the io module's mesh files: construction,
 // files, copies, counts, zero-copy positions, queries, extrude and snapshots.
 #include "bindings.hpp"

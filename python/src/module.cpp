@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The hairmesh._hairmesh extension module: errors, threads, version, and the PYBIND11_MODULE
 // that binds the library module by module, each after the modules it depends on.
 #include "bindings.hpp"

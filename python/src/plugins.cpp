@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The plugin module: the exporter registry (built-ins and plugins) and export of strands and
 // meshes through it.
 #include "bindings.hpp"

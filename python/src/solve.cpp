@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The solve module (paper 3.3): placing the internal vertices, its results and its system.
 #include "bindings.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The strands module: hairmesh.Strands (CSR form, zero-copy numpy views, the io module's .hair
 // files) and HairMesh.grow.
 #include "bindings.hpp"

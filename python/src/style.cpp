@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The style module (paper 3.4): styles from JSON (docs/styling.md), styled growth.
 #include "bindings.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The subdiv module: Catmull-Clark and Loop subdivision of bundles (positions from OpenSubdiv).
 #include "bindings.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The topology module (paper 3.2): EditResult, the Face/Layer/Vertex/Edge operations on a
 // HairMesh and the index-map helpers that carry selections through them.
 #include "bindings.hpp"

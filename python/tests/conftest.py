@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Shared fixtures: the bundled example data and small meshes built from it."""
 
 from pathlib import Path

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Every public name has a docstring and a type stub, and the stubs name nothing that is not there."""
 
 import ast

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Library errors become Python exceptions with the library's message, and a refused
 operation leaves the mesh exactly as it was (compared by hash and by bytes)."""
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The exporter registry: built-ins and plugins, errors with the library's messages."""
 
 import numpy as np

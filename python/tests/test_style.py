@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Styling through Python: styles from dicts, JSON and files; measured effects."""
 
 import json

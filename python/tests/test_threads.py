@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Long operations release the GIL; a second thread touching a busy object gets an error."""
 
 import threading

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Topology operations and subdivision through Python: results checked against the paper's
 definitions computed here from the arrays before the edit; refusals change nothing."""
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Zero copy: positions and strand arrays are numpy views on the library's memory."""
 
 import gc

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The whole scripted workflow: scalp OBJ -> extrude five layers -> move external vertices
 through the zero-copy positions -> solve -> grow 10,000 strands -> export .hair and .pov ->
 read the .hair back. Each step is checked against an independent reference computed here."""

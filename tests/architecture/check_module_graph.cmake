@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Checks every #include of the tree against the declared module graph (cmake -P):
 #   cmake -DGRAPH=<build>/module_graph.cmake -DROOT=<repository> -P check_module_graph.cmake
 # - a folder of libhairmesh/ (and the CLI, python/src) may include its own files, public

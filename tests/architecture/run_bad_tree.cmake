@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The checker must fail on bad_tree/ and name each planted violation (and no allowed include).
 execute_process(COMMAND ${CMAKE_COMMAND} -DGRAPH=${DIR}/bad_tree/graph.cmake -DROOT=${DIR}/bad_tree
                         -P ${DIR}/check_module_graph.cmake

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The module graph (docs/architecture.md): every #include of the tree against the graph the
 # module.cmake files declare, and the checker itself against a tree with planted violations.
 add_test(NAME architecture:module-graph

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The dynamic symbol table of libhairmesh holds only the C API (hm*) and the C++ API (hairmesh::,
 # its type info and vtables), and every function declared in hairmesh.h (the umbrella and the
 # per-topic headers it includes) is exported.

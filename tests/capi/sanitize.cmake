@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # capi:sanitizers: builds test_capi_c with -fsanitize=address,undefined in its own folder and runs
 # the C API walk there; any sanitizer report fails the test. See tests.cmake for the two modes.
 if(DEFINED ENV{HAIRMESH_SKIP_SANITIZE})

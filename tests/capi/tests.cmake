@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # C API and plugin tests (docs/c-api.md, docs/plugins.md):
 # - test_capi_c: tests/test_capi.c compiled as strict C99, walking every entry point and error path;
 # - capi:exports: the library's dynamic symbols are only hm* and hairmesh:: (nm -D);

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # A tiny project that uses an installed libhairmesh through find_package (run by
 # tests/cli/tests.cmake against a fresh install tree): the C++ API, the C API (its umbrella and
 # per-topic headers, as C99) and a third-party plugin made with the exported plugin SDK.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The installed C API from C99: grows strands and writes them through a plugin built with the
  * installed plugin SDK (xyz_plugin.cpp); exits 0 only when the file holds every point. */
 #include <hairmesh/hairmesh.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Grows strands through the installed library; exits 0 only when they look right.
 #include <hairmesh/hairmesh.hpp>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A third party's exporter built with the installed plugin SDK and hairmesh_add_plugin(): one
 // "x y z" line a point, written atomically, every failure returned as a code and a message.
 #include <hairmesh/plugin_sdk.hpp>

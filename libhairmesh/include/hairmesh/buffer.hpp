@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A contiguous array of trivially copyable values with the part of std::vector's API the library
 // uses, made for storage that is refilled every frame (strands):
 // - resize() never writes the new elements (no serial zero fill of fresh memory: the caller

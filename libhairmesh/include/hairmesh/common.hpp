@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Shared vocabulary of the C++ API: vectors, spans, errors and progress callbacks.
 #pragma once
 

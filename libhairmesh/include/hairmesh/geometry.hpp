@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Pure geometric functions on caller buffers: polygons, mean value coordinates, Catmull-Rom.
 #pragma once
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* libhairmesh C API (C99). The stable contract for hosts in C and other languages; the
  * reference for every function is docs/c-api.md.
  *

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The C++ API of libhairmesh in one include.
 #pragma once
 

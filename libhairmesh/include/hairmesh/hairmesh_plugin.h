@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* libhairmesh plugin SDK (C99). See docs/plugins.md.
  *
  * A plugin is a shared library that exports one C symbol, HM_PLUGIN_ENTRY_SYMBOL, returning a

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* libhairmesh C API (C99): topology operations.
  * Included by hairmesh.h, whose opening comment states the conventions; reference:
  * docs/c-api.md. */

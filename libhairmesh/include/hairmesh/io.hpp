@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Files: scalp OBJ in, the native hair-mesh format (docs/native-format.md) both ways, and
 // Cem Yuksel's .hair strand format both ways. Every reader rejects malformed input with an
 // Error naming the file and where; every writer is atomic (temporary file, fsync, rename).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The hair mesh of Yuksel et al. 2009, section 3.1: polygon layers stacked on a scalp.
 //
 // Vertices carry a position, a layer and a parent on the previous layer (-1 on the root layer),

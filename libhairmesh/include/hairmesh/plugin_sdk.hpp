@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // libhairmesh plugin SDK for C++ plugins: the C ABI of hairmesh_plugin.h and the header-only
 // helpers every exporter needs (hairmesh/sdk/: vector maths, view access, the catch-all, the
 // atomic write). The CMake target hairmesh::plugin_sdk and hairmesh_add_plugin() put exactly

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Exporters: the built-in ones (.hair, native .hmesh) and plugins loaded from shared libraries
 // (hairmesh_plugin.h), all in one registry. See docs/plugins.md.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Internal vertex placement (Yuksel et al. 2009, section 3.3): the internal vertices of a hair
 // mesh are placed by minimising, with the root layer, the external vertices and any pinned
 // vertex held fixed,

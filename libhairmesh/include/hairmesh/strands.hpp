@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Strands traced through a hair mesh (paper 3.1): roots sampled on the root faces, mean value
 // coordinates in the root face, the weighted face point on every layer of the bundle, joined
 // by a C1 Catmull-Rom spline.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Styling in the barycentric embedding (paper 3.4), wisps (Choe and Ko 2005), generalized
 // cylinders (Kim and Neumann 2002) and hair groups (paper 4, Figures 10 and 11).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Catmull-Clark and Loop subdivision of hair-mesh bundles (paper 3.2), positions from
 // OpenSubdiv. Subdividing a bundle splits its face on every layer the same way, so child face c
 // of the bundle on layer k+1 sits on top of child face c on layer k and the result is again a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Thread count of the library's parallel work. Results never depend on it.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Topological operations of paper section 3.2 (docs/topology.md). Every operation keeps the
 // mesh valid or throws Error and changes nothing (transactional: it builds a new core and swaps
 // it in), and returns the old-to-new index maps so hosts keep their selections across edits.

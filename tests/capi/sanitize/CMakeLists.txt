@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The small ASan + UBSan build of the capi:sanitizers test (see ../sanitize.cmake). It compiles the
 # C boundary instrumented: the C API (libhairmesh/capi), the plugin loader and built-in exporters
 # (libhairmesh/plugin), the bundled plugins, the loader fixtures and tests/test_capi.c. They are

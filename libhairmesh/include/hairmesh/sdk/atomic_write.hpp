@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Plugin SDK: the one atomic file write of libhairmesh and its plugins (the library's .hmesh and
 // .hair writers use it too). Header-only, POSIX, exception-free; part of hairmesh::plugin_sdk.
 //

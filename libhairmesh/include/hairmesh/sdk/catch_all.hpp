@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Plugin SDK: the catch-all around a callback body, so that no C++ exception ever crosses the
 // plugin boundary into the host (docs/plugins.md), and the message-buffer convention of the
 // callbacks. Header-only; part of hairmesh::plugin_sdk.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Plugin SDK: the small vector maths every exporter rewrites (bounds, cameras, frames), on
 // doubles, header-only. Part of hairmesh::plugin_sdk (docs/plugins.md).
 #ifndef HAIRMESH_SDK_VEC3_HPP

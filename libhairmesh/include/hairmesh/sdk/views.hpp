@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Plugin SDK: reading the host's strided views (HMStrandsView, HMMeshView of hairmesh_plugin.h)
 // element by element, header-only. Part of hairmesh::plugin_sdk (docs/plugins.md).
 #ifndef HAIRMESH_SDK_VIEWS_HPP
