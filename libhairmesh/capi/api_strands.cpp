@@ -52,8 +52,8 @@ GrowOptions growOptions(const HMGrowArguments* args, const char* what)
         g.synthesis.spline = SplineType::Chordal;
         break;
     default:
-        fail(HM_ERROR_INVALID_ARGUMENT, std::string(what) + ": unknown spline type " +
-                                            std::to_string(enumValue(args->spline)));
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string(what), ": unknown spline type ",
+             enumValue(args->spline));
     }
     g.synthesis.samplesPerSegment = args->samplesPerSegment;
     g.synthesis.pointsPerStrand = args->pointsPerStrand;
@@ -181,8 +181,8 @@ HM_API HMError hmGetStrandsBuffer(HMStrands strands, HMStrandsBuffer buffer, con
         setBuffer(data, count, stride, t.weights, t.weights.size(), sizeof(double));
         break;
     default:
-        fail(HM_ERROR_INVALID_ARGUMENT,
-             "hmGetStrandsBuffer: unknown buffer " + std::to_string(enumValue(buffer)));
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmGetStrandsBuffer: unknown buffer "),
+             enumValue(buffer));
     }
     return HM_ERROR_NONE;
     HM_CATCH_END
@@ -198,9 +198,8 @@ HM_API HMError hmGetStrandsLayerPoints(HMStrands strands, size_t strand, HMMesh 
     Use<HMMeshTy> m(mesh, "hmGetStrandsLayerPoints: mesh");
     needOutBuffer(xyz, capacity, count, "hmGetStrandsLayerPoints", "xyz");
     if (strand >= s->strands.strandCount())
-        fail(HM_ERROR_INVALID_ARGUMENT, "hmGetStrandsLayerPoints: strand " +
-                                            std::to_string(strand) + " of " +
-                                            std::to_string(s->strands.strandCount()));
+        fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmGetStrandsLayerPoints: strand "), strand,
+             " of ", s->strands.strandCount());
     copyOut(layerPoints(s->strands, strand, m->mesh), xyz, capacity, count);
     return HM_ERROR_NONE;
     HM_CATCH_END

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
+#include "util/error.hpp"
 #include "io/atomic_file.hpp"
 
 #include <hairmesh/common.hpp>
@@ -40,9 +41,8 @@ std::vector<unsigned char> readFile(const std::string& path, std::size_t maxByte
     }
     if (std::size_t(st.st_size) > maxBytes) {
         ::close(fd);
-        throw Error(ErrorCode::Io, path + ": the file is " + std::to_string(st.st_size) +
-                                       " bytes, more than the " + std::to_string(maxBytes) +
-                                       " this reader accepts");
+        internal::throwError(ErrorCode::Io, path, ": the file is ", st.st_size,
+                             " bytes, more than the ", maxBytes, " this reader accepts");
     }
     std::vector<unsigned char> data(std::size_t(st.st_size));
     std::size_t got = 0;

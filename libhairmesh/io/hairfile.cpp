@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // Cem Yuksel's .hair format (../shared/notes/formats.md): 128-byte header, then arrays.
+#include "util/error.hpp"
 #include "io/atomic_file.hpp"
 
 #include <hairmesh/io.hpp>
@@ -28,9 +29,8 @@ void writeHair(const Strands& s, const std::string& path)
     for (std::size_t i = 0; i < N; ++i) {
         int64_t c = s.offsets[i + 1] - s.offsets[i];
         if (c < 1 || c > 65536)
-            throw Error(ErrorCode::InvalidArgument, path + ": strand " + std::to_string(i) +
-                                                        " has " + std::to_string(c) +
-                                                        " points (.hair allows 1 to 65536)");
+            internal::throwError(ErrorCode::InvalidArgument, path, ": strand ", i, " has ", c,
+                                 " points (.hair allows 1 to 65536)");
         seg[i] = uint16_t(c - 1);
         uniform = uniform && seg[i] == seg[0];
     }
@@ -61,8 +61,10 @@ Strands readHair(const std::string& path)
     auto bytes = internal::readFile(path, std::size_t(1) << 40);
     const unsigned char* d = bytes.data();
     const std::size_t size = bytes.size();
-    auto fail = [&](const std::string& what) { throw Error(ErrorCode::Parse, path + ": " + what); };
-    if (size < 128) fail("truncated header (" + std::to_string(size) + " of 128 bytes)");
+    auto fail = [&](const auto&... what) {
+        internal::throwError(ErrorCode::Parse, path, ": ", what...);
+    };
+    if (size < 128) fail("truncated header (", size, " of 128 bytes)");
     if (std::memcmp(d, "HAIR", 4) != 0) fail("not a .hair file (bad signature at byte 0)");
     uint32_t N, P, flags, dseg;
     float dthick;
@@ -71,7 +73,7 @@ Strands readHair(const std::string& path)
     std::memcpy(&flags, d + 12, 4);
     std::memcpy(&dseg, d + 16, 4);
     std::memcpy(&dthick, d + 20, 4);
-    if (flags & ~31u) fail("unknown array flags " + std::to_string(flags));
+    if (flags & ~31u) fail("unknown array flags ", flags);
     if (!(flags & kPoints)) fail("the file has no points array");
     // Expected length from the counts, before allocating anything.
     uint64_t need = 128;
@@ -81,9 +83,8 @@ Strands readHair(const std::string& path)
     if (flags & kTransparency) need += uint64_t(P) * 4;
     if (flags & kColors) need += uint64_t(P) * 12;
     if (size < need)
-        fail("truncated: " + std::to_string(size) + " bytes, the header's counts need " +
-             std::to_string(need));
-    if (size > need) fail(std::to_string(size - need) + " unexpected bytes after the arrays");
+        fail("truncated: ", size, " bytes, the header's counts need ", need);
+    if (size > need) fail(size - need, " unexpected bytes after the arrays");
 
     const unsigned char* p = d + 128;
     Strands s;
@@ -96,18 +97,17 @@ Strands readHair(const std::string& path)
         }
         p += uint64_t(N) * 2;
     } else {
-        if (dseg > 65535) fail("default segment count " + std::to_string(dseg) + " exceeds 65535");
+        if (dseg > 65535) fail("default segment count ", dseg, " exceeds 65535");
         for (uint32_t i = 0; i < N; ++i) s.offsets[i + 1] = s.offsets[i] + dseg + 1;
     }
     if (uint64_t(s.offsets[N]) != P)
-        fail("point count " + std::to_string(P) + " does not match the segments (" +
-             std::to_string(s.offsets[N]) + " points)");
+        fail("point count ", P, " does not match the segments (", s.offsets[N], " points)");
     s.points.resize(std::size_t(P) * 3);
     if (P) std::memcpy(s.points.data(), p, std::size_t(P) * 12);
     p += uint64_t(P) * 12;
     for (std::size_t i = 0; i < s.points.size(); ++i)
         if (!std::isfinite(s.points[i]))
-            fail("point " + std::to_string(i / 3) + " has a non-finite coordinate");
+            fail("point ", i / 3, " has a non-finite coordinate");
     s.widths.assign(P, dthick);
     if (flags & kThickness) {
         if (P) std::memcpy(s.widths.data(), p, std::size_t(P) * 4);

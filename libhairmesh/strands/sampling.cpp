@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Root sampling and grow(): roots spread over the root faces by area, uniform inside each
 // (ear-clipped) polygon, optionally Poisson-disk spaced; mean value coordinates in the face.
+#include "util/error.hpp"
 #include "strands/strands_internal.hpp"
 #include "util/random.hpp"
 
@@ -188,9 +189,8 @@ Strands grow(const HairMesh& mesh, const GrowOptions& opt)
     const uint64_t perStrand =
         opt.synthesis.pointsPerStrand > 0 ? uint64_t(opt.synthesis.pointsPerStrand) : 0;
     if (N > (uint64_t(1) << 31) || (perStrand && N * perStrand > (uint64_t(1) << 36)))
-        throw Error(ErrorCode::InvalidArgument,
-                    "grow: " + std::to_string(N) +
-                        " strands is more than this library grows in one call");
+        internal::throwError(ErrorCode::InvalidArgument, "grow: ", N,
+                             " strands is more than this library grows in one call");
 
     st.bundleIds.resize(N);
     st.rootPoints.resize(3 * N);

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // Strand synthesis from the embedding: layer points, then a C1 Catmull-Rom through them.
+#include "util/error.hpp"
 #include "strands/strands_internal.hpp"
 
 #include <hairmesh/mesh.hpp>
@@ -228,18 +229,19 @@ void synthesize(Strands& st, const MeshData& m, const ProgressFn& progress)
 static void checkSynthesis(const SynthesisOptions& o)
 {
     if (o.samplesPerSegment < 1 || o.samplesPerSegment > 1024)
-        throw Error(ErrorCode::InvalidArgument, "samples per segment must be in [1, 1024], not " +
-                                                    std::to_string(o.samplesPerSegment));
+        internal::throwError(ErrorCode::InvalidArgument,
+                             "samples per segment must be in [1, 1024], not ", o.samplesPerSegment);
     if (o.pointsPerStrand < 0 || o.pointsPerStrand == 1 || o.pointsPerStrand > 65536)
-        throw Error(ErrorCode::InvalidArgument,
-                    "points per strand must be 0 (use samples per segment) or in [2, 65536], not " +
-                        std::to_string(o.pointsPerStrand));
+        internal::throwError(
+            ErrorCode::InvalidArgument,
+            "points per strand must be 0 (use samples per segment) or in [2, 65536], not ",
+            o.pointsPerStrand);
     if (!std::isfinite(o.rootWidth) || !std::isfinite(o.tipWidth) || o.rootWidth < 0 ||
         o.tipWidth < 0)
         throw Error(ErrorCode::InvalidArgument, "strand widths must be finite and non-negative");
     int s = int(o.spline);
     if (s < 0 || s > 2)
-        throw Error(ErrorCode::InvalidArgument, "unknown spline type " + std::to_string(s));
+        internal::throwError(ErrorCode::InvalidArgument, "unknown spline type ", s);
 }
 
 // Cancellable re-synthesis fills new arrays and then takes them; a wrapped array (caller-owned
@@ -247,10 +249,9 @@ static void checkSynthesis(const SynthesisOptions& o)
 template <typename T> static void fitsWrapped(const Buffer<T>& to, const Buffer<T>& from)
 {
     if (!to.ownsMemory() && from.size() > to.capacity())
-        throw Error(ErrorCode::InvalidArgument,
-                    "resynthesize: " + std::to_string(from.size()) +
-                        " values do not fit the capacity of " + std::to_string(to.capacity()) +
-                        " of the caller's memory a strands array wraps");
+        internal::throwError(ErrorCode::InvalidArgument, "resynthesize: ", from.size(),
+                             " values do not fit the capacity of ", to.capacity(),
+                             " of the caller's memory a strands array wraps");
 }
 
 void resynthesize(Strands& strands, const HairMesh& mesh, const ProgressFn& progress)
@@ -308,8 +309,8 @@ std::vector<Vec3> layerPoints(const Strands& st, std::size_t i, const HairMesh& 
 {
     const internal::MeshData& m = internal::meshData(mesh);
     if (i >= st.bundleIds.size() || !st.hasEmbedding())
-        throw Error(ErrorCode::InvalidArgument,
-                    "layerPoints: strand " + std::to_string(i) + " has no embedding");
+        internal::throwError(ErrorCode::InvalidArgument, "layerPoints: strand ", i,
+                             " has no embedding");
     const int32_t b = st.bundleIds[i];
     if (b < 0 || std::size_t(b) >= m.arity.size() ||
         st.weightOffsets[i + 1] - st.weightOffsets[i] != m.arity[b])
