@@ -68,72 +68,81 @@ void buildSpline(Scratch& s, std::size_t n, double alpha)
 
 } // namespace
 
-void synthesize(Strands& st, const MeshData& m, const ProgressFn& progress)
+namespace {
+
+// The point offsets: a strand's point count depends only on its bundle's tip.
+Buffer<int64_t> strandOffsets(const Strands& st, const MeshData& m)
 {
     const std::size_t N = st.bundleIds.size();
     const SynthesisOptions& opt = st.synthesis;
-    const double alpha = splineAlpha(opt.spline);
     const bool fixedCount = opt.pointsPerStrand > 0;
     const int32_t sps = std::max(1, opt.samplesPerSegment);
-
-    // Offsets: the point count of a strand depends only on its bundle's tip. They go into st
-    // only once every allocation below has succeeded, so a failure leaves st as it was.
     Buffer<int64_t> offsets(N + 1, 0);
     for (std::size_t i = 0; i < N; ++i) {
         int32_t n = m.tip[st.bundleIds[i]];
         int64_t c = fixedCount ? opt.pointsPerStrand : int64_t(n) * sps + 1;
         offsets[i + 1] = offsets[i] + c;
     }
-    const std::size_t P = std::size_t(offsets[N]);
+    return offsets;
+}
 
-    // Hermite basis of the samples inside a span: the same for every strand.
+// The cubic Hermite basis h00, h10, h01, h11 at u, in float.
+void hermiteBasis(float* h4, double u)
+{
+    const double u2 = u * u, u3 = u2 * u;
+    h4[0] = float(2 * u3 - 3 * u2 + 1);
+    h4[1] = float(u3 - 2 * u2 + u);
+    h4[2] = float(-2 * u3 + 3 * u2);
+    h4[3] = float(u3 - u2);
+}
+
+// Hermite basis of the samples inside a span: the same for every strand.
+std::vector<float> spanBasis(int32_t sps)
+{
     std::vector<float> basis(4 * std::size_t(sps));
-    for (int32_t j = 0; j < sps; ++j) {
-        double u = double(j) / sps, u2 = u * u, u3 = u2 * u;
-        basis[4 * j + 0] = float(2 * u3 - 3 * u2 + 1);
-        basis[4 * j + 1] = float(u3 - 2 * u2 + u);
-        basis[4 * j + 2] = float(-2 * u3 + 3 * u2);
-        basis[4 * j + 3] = float(u3 - u2);
-    }
+    for (int32_t j = 0; j < sps; ++j) hermiteBasis(basis.data() + 4 * j, double(j) / sps);
+    return basis;
+}
 
-    // pointsPerStrand mode: the points' segments and bases depend only on the span count.
-    struct FixedTable {
-        std::vector<int32_t> segment;
-        std::vector<float> basis;
-        std::vector<int32_t> exact;  // layer index when the point is a layer point, else -1
-    };
-    std::vector<FixedTable> fixedTables;
-    if (fixedCount) {
-        int32_t maxTip = 0;
-        for (int32_t t : m.tip) maxTip = std::max(maxTip, t);
-        fixedTables.resize(std::size_t(maxTip) + 1);
-        std::vector<uint8_t> used(fixedTables.size(), 0);
-        for (int32_t t : m.tip) used[t] = 1;
-        const int64_t count = opt.pointsPerStrand;
-        for (int32_t n = 1; n <= maxTip; ++n) {
-            if (!used[n]) continue;
-            FixedTable& tab = fixedTables[n];
-            tab.segment.resize(count);
-            tab.basis.resize(4 * count);
-            tab.exact.assign(count, -1);
-            for (int64_t q = 0; q < count; ++q) {
-                // Exact rational position q * n / (count - 1), split into segment and fraction.
-                int64_t num = q * n, den = count - 1;
-                int32_t seg = int32_t(std::min<int64_t>(n - 1, num / den));
-                double u = double(num - int64_t(seg) * den) / double(den);
-                if (num % den == 0) tab.exact[q] = int32_t(num / den);
-                double u2 = u * u, u3 = u2 * u;
-                tab.segment[q] = seg;
-                tab.basis[4 * q + 0] = float(2 * u3 - 3 * u2 + 1);
-                tab.basis[4 * q + 1] = float(u3 - 2 * u2 + u);
-                tab.basis[4 * q + 2] = float(-2 * u3 + 3 * u2);
-                tab.basis[4 * q + 3] = float(u3 - u2);
-            }
+// pointsPerStrand mode: the points' segments and bases depend only on the span count.
+struct FixedTable {
+    std::vector<int32_t> segment;
+    std::vector<float> basis;
+    std::vector<int32_t> exact;  // layer index when the point is a layer point, else -1
+};
+
+std::vector<FixedTable> fixedTables(const MeshData& m, int64_t count)
+{
+    int32_t maxTip = 0;
+    for (int32_t t : m.tip) maxTip = std::max(maxTip, t);
+    std::vector<FixedTable> tables(std::size_t(maxTip) + 1);
+    std::vector<uint8_t> used(tables.size(), 0);
+    for (int32_t t : m.tip) used[t] = 1;
+    for (int32_t n = 1; n <= maxTip; ++n) {
+        if (!used[n]) continue;
+        FixedTable& tab = tables[n];
+        tab.segment.resize(count);
+        tab.basis.resize(4 * count);
+        tab.exact.assign(count, -1);
+        for (int64_t q = 0; q < count; ++q) {
+            // Exact rational position q * n / (count - 1), split into segment and fraction.
+            int64_t num = q * n, den = count - 1;
+            int32_t seg = int32_t(std::min<int64_t>(n - 1, num / den));
+            double u = double(num - int64_t(seg) * den) / double(den);
+            if (num % den == 0) tab.exact[q] = int32_t(num / den);
+            tab.segment[q] = seg;
+            hermiteBasis(tab.basis.data() + 4 * q, u);
         }
     }
+    return tables;
+}
 
-    // The last step that may throw (memory, or caller-owned arrays that are too small); the
-    // arrays keep their memory when it is large enough (re-synthesis frame after frame).
+// The last step that may throw (memory, or caller-owned arrays that are too small); the
+// arrays keep their memory when it is large enough (re-synthesis frame after frame).
+void allocateOutputs(Strands& st, Buffer<int64_t>& offsets)
+{
+    const std::size_t N = offsets.size() - 1;
+    const std::size_t P = std::size_t(offsets[N]);
     if (!st.offsets.ownsMemory()) st.offsets.reserve(N + 1);
     st.points.reserve(3 * P);
     st.widths.reserve(P);
@@ -143,22 +152,105 @@ void synthesize(Strands& st, const MeshData& m, const ProgressFn& progress)
         st.offsets.swap(offsets);  // new strands (grow): no second copy
     st.points.resize(3 * P);
     st.widths.resize(P);
+}
+
+// The strand's layer points (its root's mean value weights applied to each layer's face).
+void layerPointsOf(Scratch& s, const MeshData& m, int32_t b, const double* w)
+{
+    const int32_t a = m.arity[b];
+    const int32_t n = m.tip[b];
+    s.P.resize(std::size_t(n) + 1);
+    for (int32_t k = 0; k <= n; ++k) {
+        const int32_t* f = m.face(b, k);
+        Vec3 p(0.0);
+        for (int32_t c = 0; c < a; ++c) p += w[c] * m.positions[f[c]];
+        s.P[k] = p;
+    }
+}
+
+// samplesPerSegment mode: sps points per span from the span basis, then the layer points
+// exactly (basis rounding must not move them).
+void writeSampled(float* out, const Scratch& s, int32_t n, int32_t sps, const float* basis)
+{
+    for (int32_t seg = 0; seg < n; ++seg) {
+        const double h = s.t[seg + 1] - s.t[seg];
+        const Vec3 p0 = s.P[seg], p1 = s.P[seg + 1];
+        const Vec3 m0 = s.m[seg] * h, m1 = s.m[seg + 1] * h;
+        const float c[12] = {float(p0.x), float(p0.y), float(p0.z), float(m0.x),
+                             float(m0.y), float(m0.z), float(p1.x), float(p1.y),
+                             float(p1.z), float(m1.x), float(m1.y), float(m1.z)};
+        float* o = out + 3 * std::size_t(seg) * sps;
+        for (int32_t j = 0; j < sps; ++j) {
+            const float* h4 = basis + 4 * j;
+            for (int d = 0; d < 3; ++d)
+                o[3 * j + d] =
+                    h4[0] * c[d] + h4[1] * c[3 + d] + h4[2] * c[6 + d] + h4[3] * c[9 + d];
+        }
+    }
+    for (int32_t k = 0; k <= n; ++k) {
+        float* o = out + 3 * std::size_t(k) * sps;
+        o[0] = float(s.P[k].x);
+        o[1] = float(s.P[k].y);
+        o[2] = float(s.P[k].z);
+    }
+}
+
+// pointsPerStrand mode: each point from its precomputed segment and basis; layer points
+// exactly, as in the other mode.
+void writeFixed(float* out, const Scratch& s, const FixedTable& tab, int64_t count)
+{
+    for (int64_t q = 0; q < count; ++q) {
+        const int32_t seg = tab.segment[q];
+        const float* h4 = tab.basis.data() + 4 * q;
+        const double h = s.t[seg + 1] - s.t[seg];
+        const Vec3 p0 = s.P[seg], p1 = s.P[seg + 1];
+        const Vec3 m0 = s.m[seg] * h, m1 = s.m[seg + 1] * h;
+        out[3 * q] = float(h4[0] * p0.x + h4[1] * m0.x + h4[2] * p1.x + h4[3] * m1.x);
+        out[3 * q + 1] = float(h4[0] * p0.y + h4[1] * m0.y + h4[2] * p1.y + h4[3] * m1.y);
+        out[3 * q + 2] = float(h4[0] * p0.z + h4[1] * m0.z + h4[2] * p1.z + h4[3] * m1.z);
+        if (tab.exact[q] >= 0) {
+            const Vec3& e = s.P[tab.exact[q]];
+            out[3 * q] = float(e.x);
+            out[3 * q + 1] = float(e.y);
+            out[3 * q + 2] = float(e.z);
+        }
+    }
+}
+
+// Widths from root to tip, linear in the point index.
+void writeWidths(float* wid, int64_t count, float w0, float w1)
+{
+    const float inv = count > 1 ? 1.0f / float(count - 1) : 0.0f;
+    for (int64_t q = 0; q < count; ++q) {
+        float f = float(q) * inv;
+        wid[q] = w0 + (w1 - w0) * f;
+    }
+}
+
+} // namespace
+
+// Offsets and tables first, then the outputs (all allocation before any write, so a failure
+// leaves st as it was), then each strand: layer points, spline, points, widths.
+void synthesize(Strands& st, const MeshData& m, const ProgressFn& progress)
+{
+    const std::size_t N = st.bundleIds.size();
+    const SynthesisOptions& opt = st.synthesis;
+    const double alpha = splineAlpha(opt.spline);
+    const bool fixedCount = opt.pointsPerStrand > 0;
+    const int32_t sps = std::max(1, opt.samplesPerSegment);
+    Buffer<int64_t> offsets = strandOffsets(st, m);
+    const std::vector<float> basis = spanBasis(sps);
+    const std::vector<FixedTable> tables =
+        fixedCount ? fixedTables(m, opt.pointsPerStrand) : std::vector<FixedTable>();
+    allocateOutputs(st, offsets);
 
     const float w0 = opt.rootWidth, w1 = opt.tipWidth;
     parallelChunks(N, 1024, progress, 0.0, 1.0, [&](std::size_t begin, std::size_t end) {
         Scratch s;
         for (std::size_t i = begin; i < end; ++i) {
             const int32_t b = st.bundleIds[i];
-            const int32_t a = m.arity[b];
             const int32_t n = m.tip[b];
-            const double* w = st.weights.data() + st.weightOffsets[i];
-            s.P.resize(std::size_t(n) + 1);
-            for (int32_t k = 0; k <= n; ++k) {
-                const int32_t* f = m.face(b, k);
-                Vec3 p(0.0);
-                for (int32_t c = 0; c < a; ++c) p += w[c] * m.positions[f[c]];
-                s.P[k] = p;
-            }
+            layerPointsOf(s, m, b, st.weights.data() + st.weightOffsets[i]);
             buildSpline(s, std::size_t(n) + 1, alpha);
             float* out = st.points.data() + 3 * st.offsets[i];
             float* wid = st.widths.data() + st.offsets[i];
@@ -172,54 +264,11 @@ void synthesize(Strands& st, const MeshData& m, const ProgressFn& progress)
                 }
                 continue;
             }
-            if (!fixedCount) {
-                for (int32_t seg = 0; seg < n; ++seg) {
-                    const double h = s.t[seg + 1] - s.t[seg];
-                    const Vec3 p0 = s.P[seg], p1 = s.P[seg + 1];
-                    const Vec3 m0 = s.m[seg] * h, m1 = s.m[seg + 1] * h;
-                    const float c[12] = {float(p0.x), float(p0.y), float(p0.z), float(m0.x),
-                                         float(m0.y), float(m0.z), float(p1.x), float(p1.y),
-                                         float(p1.z), float(m1.x), float(m1.y), float(m1.z)};
-                    float* o = out + 3 * std::size_t(seg) * sps;
-                    for (int32_t j = 0; j < sps; ++j) {
-                        const float* h4 = basis.data() + 4 * j;
-                        for (int d = 0; d < 3; ++d)
-                            o[3 * j + d] = h4[0] * c[d] + h4[1] * c[3 + d] + h4[2] * c[6 + d] +
-                                           h4[3] * c[9 + d];
-                    }
-                }
-                // The layer points exactly (basis rounding must not move them).
-                for (int32_t k = 0; k <= n; ++k) {
-                    float* o = out + 3 * std::size_t(k) * sps;
-                    o[0] = float(s.P[k].x); o[1] = float(s.P[k].y); o[2] = float(s.P[k].z);
-                }
-            } else {
-                // Precomputed per span count: segment and Hermite basis of every point.
-                const FixedTable& tab = fixedTables[n];
-                for (int64_t q = 0; q < count; ++q) {
-                    const int32_t seg = tab.segment[q];
-                    const float* h4 = tab.basis.data() + 4 * q;
-                    const double h = s.t[seg + 1] - s.t[seg];
-                    const Vec3 p0 = s.P[seg], p1 = s.P[seg + 1];
-                    const Vec3 m0 = s.m[seg] * h, m1 = s.m[seg + 1] * h;
-                    out[3 * q] = float(h4[0] * p0.x + h4[1] * m0.x + h4[2] * p1.x + h4[3] * m1.x);
-                    out[3 * q + 1] =
-                        float(h4[0] * p0.y + h4[1] * m0.y + h4[2] * p1.y + h4[3] * m1.y);
-                    out[3 * q + 2] =
-                        float(h4[0] * p0.z + h4[1] * m0.z + h4[2] * p1.z + h4[3] * m1.z);
-                    if (tab.exact[q] >= 0) {  // a layer point: exactly, as in the other mode
-                        const Vec3& e = s.P[tab.exact[q]];
-                        out[3 * q] = float(e.x);
-                        out[3 * q + 1] = float(e.y);
-                        out[3 * q + 2] = float(e.z);
-                    }
-                }
-            }
-            const float inv = count > 1 ? 1.0f / float(count - 1) : 0.0f;
-            for (int64_t q = 0; q < count; ++q) {
-                float f = float(q) * inv;
-                wid[q] = w0 + (w1 - w0) * f;
-            }
+            if (!fixedCount)
+                writeSampled(out, s, n, sps, basis.data());
+            else
+                writeFixed(out, s, tables[n], count);
+            writeWidths(wid, count, w0, w1);
         }
     });
 }
