@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Subdivision (issue 3): one Catmull-Clark level over all bundles of a 10-layer hair mesh with
 // 20,000 root faces, against OpenSubdiv alone computing the same positions in the same run:
 // per layer a Far::TopologyRefiner from a TopologyDescriptor, RefineUniform(1) and

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The hairmesh Python package: a pybind11 module over libhairmesh, built by scikit-build-core
 # (pip install ./python). By default the library is built from this checkout (../) and copied
 # into the package; HAIRMESH_PREBUILT=<build tree> links an existing build instead (what

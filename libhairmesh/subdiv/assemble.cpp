@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The new hair mesh's topology (assemble.hpp).
 #include "subdiv/assemble.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The new hair mesh's topology (docs/subdivision.md, "What it does to the topology"), built
 // from the numbering alone: it does not wait for OpenSubdiv.
 #pragma once

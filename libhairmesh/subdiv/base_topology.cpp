@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A run's base level with every relation, for OpenSubdiv's factory (base_topology.hpp).
 #include "subdiv/base_topology.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The base level of a run handed to OpenSubdiv whole (every relation, not only the
 // face-vertices), so that its factory skips completing the topology itself.
 #pragma once

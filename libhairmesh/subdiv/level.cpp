@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // One level of subdivision (level.hpp): the stages and their task graph.
 //
 // The faces of a layer that the stencils need go into an OpenSubdiv topology, refined

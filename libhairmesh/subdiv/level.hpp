@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // One level of subdivision of the selected bundles of a mesh (docs/subdivision.md).
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The maps of one subdivide() call (maps.hpp).
 #include "subdiv/maps.hpp"
 

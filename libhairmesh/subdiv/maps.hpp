@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The maps of topology.hpp over the levels of one subdivide() call.
 #pragma once
 

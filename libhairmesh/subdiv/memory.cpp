@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Huge-page advice for the large arrays of a subdivision level (memory.hpp).
 #include "subdiv/memory.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Large arrays of one subdivision level: written once, read a few times, tens of MB each. Most
 // of their cost is the kernel faulting fresh pages in (on the Zen 2 KVM machine of
 // docs/benchmarks.md about 0.8 ms per MB with 4 KiB pages, 0.12 ms with 2 MiB pages), so they

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Subdivision: the only module that includes OpenSubdiv (cmake/FindOpenSubdiv.cmake). The
 # stages of one refinement level (level.cpp) live in one file per concern.
 find_package(OpenSubdiv REQUIRED)

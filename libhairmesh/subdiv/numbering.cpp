@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Numbering the new vertices of one level (numbering.hpp).
 #include "subdiv/numbering.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Ids of the new vertices of one level: per run the entries (new vertices in their order on
 // every layer of the run), and per layer where that layer's new vertices start.
 #pragma once

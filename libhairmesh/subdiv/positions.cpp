@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The new positions of one level (positions.hpp).
 #include "subdiv/positions.hpp"
 

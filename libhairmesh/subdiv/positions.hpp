@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The new positions of one level: per run its stencils (recorded once when the run has several
 // layers), replayed on blocks of up to kBlockLayers layers.
 #pragma once

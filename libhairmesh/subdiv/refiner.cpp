@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A run's OpenSubdiv refiner (refiner.hpp).
 #include "subdiv/refiner.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Recording OpenSubdiv's stencils and replaying them on the layers of a run (replay.hpp).
 #include "subdiv/replay.hpp"
 

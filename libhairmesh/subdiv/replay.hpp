@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // OpenSubdiv's stencils, recorded once per run of layers and replayed on each layer of the run
 // with the very operations of Far::PrimvarRefiner::Interpolate (so bitwise its result).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The selection of one level and its runs of layers (runs.hpp).
 #include "subdiv/runs.hpp"
 

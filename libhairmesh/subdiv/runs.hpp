@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What one subdivision level refines, and its layers grouped into runs: consecutive layers that
 // are relabelled copies of the layer below share one OpenSubdiv refiner and one record of its
 // stencils.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Catmull-Clark and Loop subdivision of bundles (subdiv.hpp; rules in docs/subdivision.md): the
 // public entry points. One level is subdiv/level.cpp; its stages live by concern in runs.cpp
 // (what is refined, layers grouped into runs), base_topology.cpp and refiner.cpp (OpenSubdiv's

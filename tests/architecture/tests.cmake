@@ -6,3 +6,5 @@ add_test(NAME architecture:module-graph
                  -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_LIST_DIR}/check_module_graph.cmake)
 add_test(NAME architecture:checker-catches-violations
          COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_LIST_DIR} -P ${CMAKE_CURRENT_LIST_DIR}/run_bad_tree.cmake)
+add_test(NAME architecture:sources
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_LIST_DIR}/check_sources.cmake)
