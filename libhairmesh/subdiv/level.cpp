@@ -2,9 +2,9 @@
 //
 // The faces of a layer that the stencils need go into an OpenSubdiv topology, refined
 // uniformly once; positions come from Far::PrimvarRefiner. Consecutive layers that are
-// relabelled copies of the layer below (a run) share one refiner, and PrimvarRefiner's stencils
-// are recorded once per run (one Interpolate call) and replayed on every layer of the run,
-// several layers per pass, with the same arithmetic as Interpolate (so bitwise its result).
+// relabelled copies of the layer below (a run) share one refiner, and one Interpolate call
+// computes up to 8 layers of the run at once, each with the arithmetic Interpolate performs on
+// it alone (so bitwise its result).
 //
 // The child topology is built here, without waiting for OpenSubdiv (so the two overlap): corner
 // i of a bundle descends from corner i on the layer below, so edge i of the bundle's face on

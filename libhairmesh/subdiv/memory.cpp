@@ -1,6 +1,8 @@
 // Huge-page advice for the large arrays of a subdivision level (memory.hpp).
 #include "subdiv/memory.hpp"
 
+#include <algorithm>
+#include <cstdint>
 #include <utility>
 
 #if defined(__linux__)
@@ -45,22 +47,6 @@ void adviseHugePages(std::initializer_list<Extent> arrays)
 #else
     (void)arrays;
 #endif
-}
-
-void* allocateLarge(std::size_t bytes)
-{
-    void* p = nullptr;
-    if (bytes >= kHugePage) {
-        const std::size_t rounded = (bytes + kHugePage - 1) & ~(kHugePage - 1);
-        p = std::aligned_alloc(kHugePage, rounded);
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-        if (p) advise(std::uintptr_t(p), std::uintptr_t(p) + rounded, MADV_HUGEPAGE);
-#endif
-    } else {
-        p = std::malloc(bytes ? bytes : 1);
-    }
-    if (!p) throw std::bad_alloc();
-    return p;
 }
 
 } // namespace subdiv

@@ -4,13 +4,8 @@
 // ask for transparent huge pages before their first touch.
 #pragma once
 
-#include <algorithm>
 #include <cstddef>
-#include <cstdint>
-#include <cstdlib>
 #include <initializer_list>
-#include <memory>
-#include <new>
 #include <vector>
 
 namespace hairmesh {
@@ -33,34 +28,6 @@ template <class T> Extent extentOf(const std::vector<T>& v)
 // after the other first matters: a 2 MiB page that the allocator has touched, or that runs past
 // the end of its mapping, stays on 4 KiB pages. Best effort: no effect without the advice.
 void adviseHugePages(std::initializer_list<Extent> arrays);
-
-// Memory of the level's own temporaries: 2 MiB aligned (so every whole huge page of it is its
-// own), not zero-filled.
-void* allocateLarge(std::size_t bytes);
-struct LargeFree {
-    void operator()(void* p) const { std::free(p); }
-};
-
-// An internal array that is written before it is read: no zero-filling, an inlined append.
-template <class T> struct Buffer {
-    std::unique_ptr<T[], LargeFree> data;
-    std::size_t count = 0, capacity = 0;
-    void reserve(std::size_t n)
-    {
-        if (n <= capacity) return;
-        std::unique_ptr<T[], LargeFree> grown(static_cast<T*>(allocateLarge(n * sizeof(T))));
-        std::copy(data.get(), data.get() + count, grown.get());
-        data = std::move(grown);
-        capacity = n;
-    }
-    void push(T v)
-    {
-        if (count == capacity) reserve(std::max<std::size_t>(1024, 2 * capacity));
-        data[count++] = v;
-    }
-    std::size_t size() const { return count; }
-    T operator[](std::size_t i) const { return data[i]; }
-};
 
 } // namespace subdiv
 } // namespace internal

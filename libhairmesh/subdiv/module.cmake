@@ -2,8 +2,8 @@
 # stages of one refinement level (level.cpp) live in one file per concern.
 find_package(OpenSubdiv REQUIRED)
 hairmesh_module(subdiv
-    SOURCES assemble.cpp base_topology.cpp level.cpp maps.cpp memory.cpp numbering.cpp
-            positions.cpp refiner.cpp replay.cpp runs.cpp subdivide.cpp
+    SOURCES assemble.cpp base_topology.cpp interpolate.cpp level.cpp maps.cpp memory.cpp
+            numbering.cpp positions.cpp refiner.cpp runs.cpp subdivide.cpp
     DEPENDS util geometry core topology
     HEADERS subdiv.hpp
     LINK OpenSubdiv::osdCPU TBB::tbb

@@ -125,10 +125,7 @@ void blockPositions(const LevelContext& c, const Run& run, const Block& block, M
         BlockPlaces p = placesOf(c, run, block, uniform, g, d);
         std::vector<Vec3> scratch(std::size_t(run.scratchCount) * p.n);
         p.scratch = scratch.data();
-        if (run.refiner) // a single layer, in place
-            interpolateLayer(*run.refiner, p);
-        else
-            replayBlock(run.stencils, p);
+        interpolateBlock(*run.refiner, p);
     }
     finishBlock(c, run, block, uniform, g, d);
 }
@@ -138,12 +135,7 @@ void blockPositions(const LevelContext& c, const Run& run, const Block& block, M
 void computePositions(const LevelContext& c, Runs& runs, MeshData& d)
 {
     tbb::parallel_for(std::size_t(0), runs.size(), [&](std::size_t ri) {
-        Run& run = runs[ri];
-        if (!run.refiner) return;
-        assignSlots(run, c.m, c.descFace);
-        if (run.k1 == run.k0) return; // interpolated directly
-        recordStencils(*run.refiner, run.k0, run.stencils);
-        run.refiner.reset(); // the stencils and slots are all the replay needs
+        if (runs[ri].refiner) assignSlots(runs[ri], c.m, c.descFace);
     });
     const std::vector<Block> blocks = splitIntoBlocks(runs);
     tbb::parallel_for(std::size_t(0), blocks.size(), [&](std::size_t q) {
@@ -152,7 +144,6 @@ void computePositions(const LevelContext& c, Runs& runs, MeshData& d)
     // Release the large temporaries here, in parallel, rather than at the end.
     tbb::parallel_for(std::size_t(0), runs.size(), [&](std::size_t ri) {
         runs[ri].refiner.reset();
-        runs[ri].stencils = Stencils();
         std::vector<ChildSlot>().swap(runs[ri].slots);
     });
 }

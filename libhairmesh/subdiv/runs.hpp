@@ -1,10 +1,9 @@
 // What one subdivision level refines, and its layers grouped into runs: consecutive layers that
-// are relabelled copies of the layer below share one OpenSubdiv refiner and one record of its
-// stencils.
+// are relabelled copies of the layer below share one OpenSubdiv refiner.
 #pragma once
 
 #include "core/mesh_data.hpp"
-#include "subdiv/replay.hpp"
+#include "subdiv/interpolate.hpp"
 
 #include <opensubdiv/far/topologyRefiner.h>
 
@@ -70,7 +69,6 @@ struct Run {
     std::unique_ptr<OpenSubdiv::Far::TopologyRefiner> refiner;
     std::vector<ChildSlot> slots; // per OpenSubdiv child vertex
     int32_t scratchCount = 0;
-    Stencils stencils;
 
     bool refined() const { return !vertsPerFace.empty(); }
 };

@@ -2,7 +2,8 @@
 // public entry points. One level is subdiv/level.cpp; its stages live by concern in runs.cpp
 // (what is refined, layers grouped into runs), base_topology.cpp and refiner.cpp (OpenSubdiv's
 // refiner), numbering.cpp (ids of the new vertices), assemble.cpp (the new topology),
-// replay.cpp and positions.cpp (positions from recorded stencils) and maps.cpp (EditResult).
+// interpolate.cpp and positions.cpp (positions, several layers per Interpolate call) and maps.cpp
+// (EditResult).
 #include "core/mesh_data.hpp"
 #include "subdiv/level.hpp"
 #include "subdiv/maps.hpp"

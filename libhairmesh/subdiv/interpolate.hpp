@@ -1,8 +1,8 @@
-// OpenSubdiv's stencils, recorded once per run of layers and replayed on each layer of the run
-// with the very operations of Far::PrimvarRefiner::Interpolate (so bitwise its result).
+// The positions of a block of layers of one run from a single Far::PrimvarRefiner::Interpolate
+// call: its primvar is a vertex on every layer of the block, so OpenSubdiv computes each
+// stencil's weights once and every layer gets the very operations Interpolate performs on it
+// alone (set to zero, then add weight times value, in the same order), so bitwise its result.
 #pragma once
-
-#include "subdiv/memory.hpp"
 
 #include <hairmesh/mesh.hpp>
 
@@ -15,24 +15,6 @@ namespace hairmesh {
 namespace internal {
 namespace subdiv {
 
-// One Interpolate call with a primvar that notes, for every child vertex in the order
-// PrimvarRefiner computes them, the weights and what they apply to (a vertex of the base
-// level, or a child computed before: the face points). Replaying the record on a layer
-// performs the operations Interpolate would (set to zero, then add weight times value, in the
-// same order), while the weights are computed once per run instead of once per layer.
-struct Stencils {
-    Buffer<int32_t> start; // per stencil, + 1: its terms
-    Buffer<int32_t> child; // per stencil: the child vertex it computes
-    Buffer<int32_t> term;  // base vertex l, or ~c for child c
-    Buffer<double> weight; // per term
-    int32_t split = 0;     // stencils before split read no children; later ones only
-                           // children before split (else split is 0 and replay is serial)
-};
-
-// Records the stencils of a refiner refined once (layer: for the message of a too large one).
-void recordStencils(const OpenSubdiv::Far::TopologyRefiner& refiner, int32_t layer,
-                    Stencils& out);
-
 // Where an OpenSubdiv child vertex of a run goes: an old vertex (by local index), a new vertex
 // (by entry), or scratch (a child no output needs that other stencils may still read).
 enum class Slot : uint8_t { Old, New, Scratch };
@@ -42,7 +24,7 @@ struct ChildSlot {
     Slot kind = Slot::Scratch;
 };
 
-// Where a value lies on the n layers of a replay: layer 0 at first, layer i >= 1 at
+// Where a value lies on the n layers of a block: layer 0 at first, layer i >= 1 at
 // rest + (i - 1) * stride (the first layer apart because Face Extrude numbers the second layer
 // in its own order and the later ones like the second).
 struct Places {
@@ -51,7 +33,7 @@ struct Places {
     std::ptrdiff_t stride;
 };
 
-// The places of a run's base vertices and child vertices on the layers of one replay block.
+// The places of a run's base vertices and child vertices on the layers of one block.
 // Base and old vertices lie in place (ids0, ids1: their ids on the block's first two layers,
 // later layers `stride` further each) or, without ids, in buffers holding the n layers of each
 // local vertex contiguously.
@@ -95,20 +77,12 @@ struct BlockPlaces {
     }
 };
 
-// Layers one replay handles at once (their accumulators fit the registers).
+// Layers one Interpolate call handles at once (a block).
 constexpr int32_t kBlockLayers = 8;
 
-// Stencils [q0, q1) on the g.n layers of a block.
-void replay(const Stencils& st, const BlockPlaces& g, int32_t q0, int32_t q1);
-
-// The whole record on a block: face points first, then (in parallel over stencils within each
-// group) the points that read them. Every write has a fixed place and the arithmetic does not
-// depend on the grouping, so the result is the same for any thread count.
-void replayBlock(const Stencils& st, const BlockPlaces& g);
-
-// A single layer needs no record: PrimvarRefiner interpolates in place, through the same places
-// and with the same operations as a replay (g.n is 1, in place).
-void interpolateLayer(const OpenSubdiv::Far::TopologyRefiner& refiner, const BlockPlaces& g);
+// Interpolates the child vertices of the refiner (refined once) on the g.n layers of a block,
+// through g's places.
+void interpolateBlock(const OpenSubdiv::Far::TopologyRefiner& refiner, const BlockPlaces& g);
 
 } // namespace subdiv
 } // namespace internal
