@@ -47,7 +47,8 @@ template <int32_t N, bool InPlace> struct LayersTargets {
         for (int32_t i = 0; i < N; ++i)
             acc[i] = Vec3(0.0);
     }
-    void add(const Places& p, double w)
+    // Inlined into OpenSubdiv's loops, which call it once per term.
+    __attribute__((always_inline)) void add(const Places& p, double w)
     {
         acc[0] += w * *p.first;
         for (int32_t i = 1; i < N; ++i)
@@ -71,7 +72,7 @@ template <int32_t N, bool InPlace> struct LayersSources {
 template <int32_t N, bool InPlace>
 void interpolateN(const Far::TopologyRefiner& refiner, const BlockPlaces& g)
 {
-    LayersTargets<N, InPlace> targets{&g};
+    LayersTargets<N, InPlace> targets{&g, -1, {}};
     Far::PrimvarRefinerReal<double>(refiner).Interpolate(1, LayersSources<N, InPlace>{&g},
                                                          targets);
     targets.finish();

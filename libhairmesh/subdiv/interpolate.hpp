@@ -49,7 +49,8 @@ struct BlockPlaces {
     std::ptrdiff_t freshStride = 0;
     Vec3* scratch = nullptr; // scratch s at scratch + s * n
 
-    template <bool InPlace> Places local(Vec3* base, int32_t l) const
+    // Inlined (once per stencil term).
+    template <bool InPlace> __attribute__((always_inline)) Places local(Vec3* base, int32_t l) const
     {
         if (!InPlace) {
             Vec3* p = base + std::ptrdiff_t(l) * n;
@@ -57,11 +58,11 @@ struct BlockPlaces {
         }
         return {base + ids0[l], base + ids1[l], stride};
     }
-    template <bool InPlace> Places base(int32_t l) const
+    template <bool InPlace> __attribute__((always_inline)) Places base(int32_t l) const
     {
         return local<InPlace>(const_cast<Vec3*>(source), l);
     }
-    template <bool InPlace> Places child(int32_t c) const
+    template <bool InPlace> __attribute__((always_inline)) Places child(int32_t c) const
     {
         const ChildSlot s = slots[c];
         switch (s.kind) {
