@@ -3,8 +3,11 @@
 
 #include "subdiv/refiner.hpp"
 
+#include <hairmesh/threads.hpp>
+
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <vector>
 
 namespace hairmesh {
@@ -18,14 +21,21 @@ struct Block {
     int32_t run, c0, c1;
 };
 
-// A run's layers in blocks of up to kBlockLayers (one block when nothing is refined).
+// A run's layers in blocks of up to kBlockLayers (one block when nothing is refined). With
+// several threads, at least two blocks a thread where there are layers enough: each block pays
+// for OpenSubdiv's weights once, but smaller ones share out better among threads that finish
+// other stages at different times. The results do not depend on the blocks.
 std::vector<Block> splitIntoBlocks(const Runs& runs)
 {
+    const int32_t threads = maxThreads();
+    const int32_t least = threads > 1 ? 2 * threads : 1;
     std::vector<Block> blocks;
     for (int32_t ri = 0; ri < int32_t(runs.size()); ++ri) {
         const Run& run = runs[ri];
         const int32_t n = run.k1 - run.k0 + 1;
-        const int32_t g = run.refined() ? (n + kBlockLayers - 1) / kBlockLayers : 1;
+        const int32_t g = run.refined()
+                              ? std::max((n + kBlockLayers - 1) / kBlockLayers, std::min(n, least))
+                              : 1;
         for (int32_t q = 0; q < g; ++q)
             blocks.push_back({ri, run.k0 + n * q / g, run.k0 + n * (q + 1) / g - 1});
     }
