@@ -4,8 +4,11 @@
 
 #include "subdiv/refiner.hpp"
 
+#include <hairmesh/threads.hpp>
+
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <vector>
 
 namespace hairmesh {
@@ -19,14 +22,21 @@ struct Block {
     int32_t run, c0, c1;
 };
 
-// A run's layers in blocks of up to kBlockLayers (one block when nothing is refined).
+// A run's layers in blocks of up to kBlockLayers (one block when nothing is refined). With
+// several threads, at least two blocks a thread where there are layers enough: each block pays
+// for OpenSubdiv's weights once, but smaller ones share out better among threads that finish
+// other stages at different times. The results do not depend on the blocks.
 std::vector<Block> splitIntoBlocks(const Runs& runs)
 {
+    const int32_t threads = maxThreads();
+    const int32_t least = threads > 1 ? 2 * threads : 1;
     std::vector<Block> blocks;
     for (int32_t ri = 0; ri < int32_t(runs.size()); ++ri) {
         const Run& run = runs[ri];
         const int32_t n = run.k1 - run.k0 + 1;
-        const int32_t g = run.refined() ? (n + kBlockLayers - 1) / kBlockLayers : 1;
+        const int32_t g = run.refined()
+                              ? std::max((n + kBlockLayers - 1) / kBlockLayers, std::min(n, least))
+                              : 1;
         for (int32_t q = 0; q < g; ++q)
             blocks.push_back({ri, run.k0 + n * q / g, run.k0 + n * (q + 1) / g - 1});
     }
@@ -126,10 +136,7 @@ void blockPositions(const LevelContext& c, const Run& run, const Block& block, M
         BlockPlaces p = placesOf(c, run, block, uniform, g, d);
         std::vector<Vec3> scratch(std::size_t(run.scratchCount) * p.n);
         p.scratch = scratch.data();
-        if (run.refiner) // a single layer, in place
-            interpolateLayer(*run.refiner, p);
-        else
-            replayBlock(run.stencils, p);
+        interpolateBlock(*run.refiner, p);
     }
     finishBlock(c, run, block, uniform, g, d);
 }
@@ -139,12 +146,7 @@ void blockPositions(const LevelContext& c, const Run& run, const Block& block, M
 void computePositions(const LevelContext& c, Runs& runs, MeshData& d)
 {
     tbb::parallel_for(std::size_t(0), runs.size(), [&](std::size_t ri) {
-        Run& run = runs[ri];
-        if (!run.refiner) return;
-        assignSlots(run, c.m, c.descFace);
-        if (run.k1 == run.k0) return; // interpolated directly
-        recordStencils(*run.refiner, run.k0, run.stencils);
-        run.refiner.reset(); // the stencils and slots are all the replay needs
+        if (runs[ri].refiner) assignSlots(runs[ri], c.m, c.descFace);
     });
     const std::vector<Block> blocks = splitIntoBlocks(runs);
     tbb::parallel_for(std::size_t(0), blocks.size(), [&](std::size_t q) {
@@ -153,7 +155,6 @@ void computePositions(const LevelContext& c, Runs& runs, MeshData& d)
     // Release the large temporaries here, in parallel, rather than at the end.
     tbb::parallel_for(std::size_t(0), runs.size(), [&](std::size_t ri) {
         runs[ri].refiner.reset();
-        runs[ri].stencils = Stencils();
         std::vector<ChildSlot>().swap(runs[ri].slots);
     });
 }
