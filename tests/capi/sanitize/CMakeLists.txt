@@ -61,3 +61,9 @@ target_include_directories(test_capi_c PRIVATE ${SRC}/libhairmesh/include ${HAIR
 # Order matters: the instrumented hm* come first in the search order.
 target_link_libraries(test_capi_c PRIVATE hmcapi_asan hairmesh_regular m)
 target_link_options(test_capi_c PRIVATE -Wl,--no-as-needed)
+# The C API objects are C++ (UBSan's vptr checks): with clang the C program is linked by the
+# C++ driver, which adds the C++ halves of the sanitizer runtimes and libstdc++ (GCC's C driver
+# already does with -fsanitize=undefined). The source stays C99.
+if(CMAKE_C_COMPILER_ID MATCHES "Clang")
+    set_target_properties(test_capi_c PROPERTIES LINKER_LANGUAGE CXX)
+endif()
