@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 # The second compiler: configure (once) build-clang/ with clang-14, build it and run the C++
 # tests there. The library must build and pass with GCC (scripts/build.sh) and clang alike;
-# CI runs only GCC (docs/testing.md says why). Extra arguments go to ctest (e.g. -R solve).
+# scripts/test.sh (CI) runs it after the GCC suite, without the benchmarks (BENCH=OFF). Extra
+# arguments go to ctest (e.g. -R solve).
 #   ./scripts/build-clang.sh            # build and run every C++ test
 #   BUILD_ONLY=1 ./scripts/build-clang.sh
 set -euo pipefail
@@ -15,7 +16,8 @@ if command -v ccache >/dev/null 2>&1; then
     LAUNCHER=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 fi
 if [ ! -f build-clang/CMakeCache.txt ]; then
-    CC=$CLANG CXX=$CLANGXX cmake -S . -B build-clang -G Ninja -DCMAKE_BUILD_TYPE=Release "${LAUNCHER[@]}"
+    CC=$CLANG CXX=$CLANGXX cmake -S . -B build-clang -G Ninja -DCMAKE_BUILD_TYPE=Release \
+        -DHAIRMESH_BUILD_BENCH="${BENCH:-ON}" "${LAUNCHER[@]}"
 fi
 cmake --build build-clang -j "$JOBS"
 if [ -z "${BUILD_ONLY:-}" ]; then

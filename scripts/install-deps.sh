@@ -5,7 +5,7 @@
 set -euo pipefail
 
 DEB_PACKAGES=(
-    build-essential cmake ninja-build pkg-config ccache clang-14
+    build-essential cmake ninja-build pkg-config ccache clang-14 libclang-rt-14-dev
     libtbb-dev libglm-dev catch2 libeigen3-dev
     libosd-dev
     libopenvdb-dev libblosc-dev libboost-iostreams-dev

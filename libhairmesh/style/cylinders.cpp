@@ -131,11 +131,7 @@ void sampleLevelZero(CylinderHierarchy& h, const Strands& base, const internal::
         std::vector<Vec3> P;
         StrandFrame F;
         for (std::size_t c = b0; c < e0; ++c) {
-            const std::size_t n = std::size_t(base.offsets[c + 1] - base.offsets[c]);
-            const float* src = base.points.data() + 3 * base.offsets[c];
-            P.resize(n);
-            for (std::size_t j = 0; j < n; ++j)
-                P[j] = Vec3(src[3 * j], src[3 * j + 1], src[3 * j + 2]);
+            const std::size_t n = strandPoints(P, base, c);
             const int32_t b = base.bundleIds[c];
             strandFrame(F, ff, m, b, o.synthesis, P.data(), n);
             const std::size_t at = std::size_t(h.sampleOffsets[c]);

@@ -48,6 +48,15 @@ struct StrandFrame {
 };
 void strandFrame(StrandFrame& f, const FaceFrames& ff, const MeshData& m, int32_t bundle,
                  const SynthesisOptions& o, const Vec3* points, std::size_t count);
+// Strand i's float points as Vec3 into P (resized to its point count); returns the count.
+inline std::size_t strandPoints(std::vector<Vec3>& P, const Strands& s, std::size_t i)
+{
+    const std::size_t n = std::size_t(s.offsets[i + 1] - s.offsets[i]);
+    const float* src = s.points.data() + 3 * s.offsets[i];
+    P.resize(n);
+    for (std::size_t j = 0; j < n; ++j) P[j] = Vec3(src[3 * j], src[3 * j + 1], src[3 * j + 2]);
+    return n;
+}
 // The two halves of strandFrame: s, t and length; then T, N, B (s and t not needed).
 void strandArcLength(StrandFrame& f, const Vec3* points, std::size_t count);
 void strandFrameVectors(StrandFrame& f, const FaceFrames& ff, const MeshData& m, int32_t bundle,

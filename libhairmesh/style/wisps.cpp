@@ -119,11 +119,7 @@ Strands populateWisps(const Strands& curves, const HairMesh& mesh, const WispOpt
         std::vector<double> nx, ny, X;
         StrandFrame F;
         for (std::size_t w = b0; w < e0; ++w) {
-            const std::size_t n = std::size_t(curves.offsets[w + 1] - curves.offsets[w]);
-            const float* src = curves.points.data() + 3 * curves.offsets[w];
-            P.resize(n);
-            for (std::size_t j = 0; j < n; ++j)
-                P[j] = Vec3(src[3 * j], src[3 * j + 1], src[3 * j + 2]);
+            const std::size_t n = strandPoints(P, curves, w);
             strandFrame(F, ff, m, curves.bundleIds[w], curves.synthesis, P.data(), n);
             for (std::size_t k = 0; k < K; ++k) {
                 const std::size_t i = w * K + k;
