@@ -479,3 +479,32 @@ TEST_CASE("mesh: units and groups are metadata kept by copies, descriptors and e
     CHECK(moved.groupNames().empty());
     CHECK(moved.bundleGroups().empty());
 }
+
+TEST_CASE("descriptor: counts whose products would overflow are refused, never used", "[mesh]")
+{
+    // Issue 13's crash: 5 bundles whose arity x (tip + 1) products wrap around to the 12
+    // corners given once summed in 64 bits (arities and tips near INT32_MAX).
+    MeshDescriptor d;
+    for (int i = 0; i < 4; ++i) {
+        d.positions.push_back(Vec3(i % 2, i / 2, 0));
+        d.parents.push_back(-1);
+    }
+    d.bundleArity.assign(5, INT32_MAX - 1);
+    d.bundleTip.assign(5, INT32_MAX - 1);
+    d.corners.assign(12, 0);
+    try {
+        HairMesh::fromDescriptor(d);
+        FAIL("the descriptor was accepted");
+    } catch (const Error& e) {
+        CHECK(e.code() == ErrorCode::InvalidMesh);
+        CHECK(std::string(e.what()).find("bundles 0 to 0 already need") != std::string::npos);
+    }
+    // Many small bundles whose face count passes 2^31 - 1 in all.
+    MeshDescriptor f;
+    f.positions = d.positions;
+    f.parents = d.parents;
+    f.bundleArity.assign(3, 3);
+    f.bundleTip.assign(3, INT32_MAX - 10);
+    f.corners.assign(std::size_t(1) << 10, 0);
+    CHECK_THROWS_AS(HairMesh::fromDescriptor(f), Error);
+}

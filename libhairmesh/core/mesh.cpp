@@ -139,7 +139,10 @@ HairMesh HairMesh::fromDescriptor(const MeshDescriptor& desc)
                     "descriptor: bundle arity and tip arrays differ in length");
     if (desc.positions.size() > size_t(INT32_MAX) || desc.corners.size() > size_t(INT32_MAX) * 8)
         throw Error(ErrorCode::InvalidArgument, "descriptor: too many vertices or corners");
-    int64_t need = 0;
+    // Counts from untrusted input: each product is below 2^62 and the sums stop as soon as
+    // they pass what is given, so nothing overflows before it sizes or indexes anything.
+    int64_t need = 0, faces = 0;
+    const int64_t given = int64_t(desc.corners.size());
     for (std::size_t b = 0; b < desc.bundleArity.size(); ++b) {
         if (desc.bundleArity[b] < 3)
             internal::throwError(ErrorCode::InvalidMesh, "bundle ", b, " has arity ",
@@ -147,6 +150,13 @@ HairMesh HairMesh::fromDescriptor(const MeshDescriptor& desc)
         if (desc.bundleTip[b] < 0)
             internal::throwError(ErrorCode::InvalidMesh, "bundle ", b, " has a negative tip layer");
         need += int64_t(desc.bundleArity[b]) * (int64_t(desc.bundleTip[b]) + 1);
+        faces += int64_t(desc.bundleTip[b]) + 1;
+        if (need > given && b + 1 < desc.bundleArity.size())
+            internal::throwError(ErrorCode::InvalidMesh, "descriptor: bundles 0 to ", b,
+                                 " already need ", need, " corners but ", given, " are given");
+        if (faces > INT32_MAX)
+            internal::throwError(ErrorCode::InvalidMesh, "descriptor: more than ", INT32_MAX,
+                                 " faces");
     }
     if (need != int64_t(desc.corners.size()))
         internal::throwError(ErrorCode::InvalidMesh, "descriptor: bundles need ", need,
