@@ -166,6 +166,11 @@ static void badMesh(HMMesh m, HMError code)
         EXPECT_CODE(hmGetMeshGroupCount(m, &n), code);
         EXPECT_NULL(hmGetMeshGroupName(m, 0), code);
         EXPECT_CODE(hmSetMeshGroups(m, NULL, 0, NULL, 0), code);
+        {
+            uint64_t r;
+            EXPECT_CODE(hmGetMeshPositionsRevision(m, &r), code);
+            EXPECT_CODE(hmTagMeshPositionsChanged(m), code);
+        }
     }
     EXPECT_CODE(hmExtrudeMeshFaces(m, NULL, 0, NULL, &e), code);
     CHECK(e == NULL);
@@ -184,6 +189,11 @@ static void badStrands(HMStrands s, HMMesh goodMesh, HMContext goodContext, HMEr
     EXPECT_CODE(hmReleaseStrands(s), code);
     EXPECT_NULL(hmCopyStrands(s), code);
     EXPECT_CODE(hmGetStrandsInfo(s, &info), code);
+    {
+        uint64_t r;
+        EXPECT_CODE(hmGetStrandsRevision(s, &r), code);
+        EXPECT_CODE(hmTagStrandsChanged(s), code);
+    }
     EXPECT_CODE(hmGetStrandsBuffer(s, HM_STRANDS_BUFFER_POINTS, &data, &n, &stride), code);
     EXPECT_CODE(hmGetStrandsLayerPoints(s, 0, goodMesh, xyz, 3, &n), code);
     EXPECT_CODE(hmResynthesizeStrands(s, goodMesh, NULL, NULL), code);
@@ -820,8 +830,26 @@ static void testStrands(HMContext c)
             shifted[3 * k + 1] = p[3 * (8 + k) + 1];
             shifted[3 * k + 2] = p[3 * (8 + k) + 2];
         }
-        OK(hmSetMeshPositions(m, 8, 4, shifted, 0));
-        OK(hmResynthesizeStrands(s2, m, NULL, NULL));
+        {
+            /* Revisions: moving positions, re-synthesis and tags each give new values. */
+            uint64_t r0, r1, s0, s1;
+            OK(hmGetMeshPositionsRevision(m, &r0));
+            OK(hmGetStrandsRevision(s2, &s0));
+            OK(hmSetMeshPositions(m, 8, 4, shifted, 0));
+            OK(hmGetMeshPositionsRevision(m, &r1));
+            CHECK(r1 != r0);
+            OK(hmTagMeshPositionsChanged(m));
+            OK(hmGetMeshPositionsRevision(m, &r0));
+            CHECK(r0 != r1);
+            OK(hmResynthesizeStrands(s2, m, NULL, NULL));
+            OK(hmGetStrandsRevision(s2, &s1));
+            CHECK(s1 != s0);
+            OK(hmTagStrandsChanged(s2));
+            OK(hmGetStrandsRevision(s2, &s0));
+            CHECK(s0 != s1);
+            EXPECT_CODE(hmGetStrandsRevision(s2, NULL), HM_ERROR_INVALID_ARGUMENT);
+            EXPECT_CODE(hmGetMeshPositionsRevision(m, NULL), HM_ERROR_INVALID_ARGUMENT);
+        }
         OK(hmGetStrandsBuffer(s2, HM_STRANDS_BUFFER_POINTS, &pd, &n, NULL));
         for (i = 0; i < 50; ++i) {
             const float* a = pts + 3 * (off[i + 1] - 1);

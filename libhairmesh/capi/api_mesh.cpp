@@ -409,6 +409,29 @@ HM_API HMError hmValidateMesh(HMMesh mesh, size_t* violationCount)
     return HM_FAILED_CODE;
 }
 
+HM_API HMError hmGetMeshPositionsRevision(HMMesh mesh, uint64_t* revision)
+{
+    HM_CATCH_BEGIN
+    Use<HMMeshTy> m(mesh, "hmGetMeshPositionsRevision: mesh");
+    HM_SET_CONTEXT(m->context);
+    needPointer(revision, "hmGetMeshPositionsRevision: revision");
+    *revision = m->mesh.positionsRevision();
+    return HM_ERROR_NONE;
+    HM_CATCH_END
+    return HM_FAILED_CODE;
+}
+
+HM_API HMError hmTagMeshPositionsChanged(HMMesh mesh)
+{
+    HM_CATCH_BEGIN
+    Use<HMMeshTy> m(mesh, "hmTagMeshPositionsChanged: mesh");
+    HM_SET_CONTEXT(m->context);
+    m->mesh.tagPositionsChanged();
+    return HM_ERROR_NONE;
+    HM_CATCH_END
+    return HM_FAILED_CODE;
+}
+
 HM_API HMError hmGetMeshUnits(HMMesh mesh, HMUnits* units)
 {
     HM_CATCH_BEGIN

@@ -146,6 +146,29 @@ HM_API HMError hmGetStrandsInfo(HMStrands strands, HMStrandsInfo* info)
     return HM_FAILED_CODE;
 }
 
+HM_API HMError hmGetStrandsRevision(HMStrands strands, uint64_t* revision)
+{
+    HM_CATCH_BEGIN
+    Use<HMStrandsTy> s(strands, "hmGetStrandsRevision: strands");
+    HM_SET_CONTEXT(s->context);
+    needPointer(revision, "hmGetStrandsRevision: revision");
+    *revision = s->strands.revision();
+    return HM_ERROR_NONE;
+    HM_CATCH_END
+    return HM_FAILED_CODE;
+}
+
+HM_API HMError hmTagStrandsChanged(HMStrands strands)
+{
+    HM_CATCH_BEGIN
+    Use<HMStrandsTy> s(strands, "hmTagStrandsChanged: strands");
+    HM_SET_CONTEXT(s->context);
+    s->strands.tagChanged();
+    return HM_ERROR_NONE;
+    HM_CATCH_END
+    return HM_FAILED_CODE;
+}
+
 HM_API HMError hmGetStrandsBuffer(HMStrands strands, HMStrandsBuffer buffer, const void** data,
                                   size_t* count, size_t* stride)
 {

@@ -130,6 +130,11 @@ HM_API HMError hmGetMeshBuffer(HMMesh mesh, HMMeshBuffer buffer, const void** da
 HM_API HMError hmSetMeshPositions(HMMesh mesh, size_t first, size_t count, const double* xyz,
                                   size_t stride);
 
+/* Changes whenever positions may have changed (hmSetMeshPositions, a solve, any edit); after
+ * writing through memory the library cannot watch the host calls hmTagMeshPositionsChanged. */
+HM_API HMError hmGetMeshPositionsRevision(HMMesh mesh, uint64_t* revision);
+HM_API HMError hmTagMeshPositionsChanged(HMMesh mesh);
+
 /* Units and groups (mesh.hpp): kept by every operation, stored by hmSaveMesh. */
 HM_API HMError hmGetMeshUnits(HMMesh mesh, HMUnits* units);
 HM_API HMError hmSetMeshUnits(HMMesh mesh, HMUnits units);

@@ -77,6 +77,11 @@ HM_INLINE void hmInitStrandsInfo(HMStrandsInfo* i)
 }
 
 HM_API HMError hmGetStrandsInfo(HMStrands strands, HMStrandsInfo* info);
+/* Revisions for caches: a value unique in the process that every change of the strands by the
+ * library replaces (grow, re-synthesis, styling); after writing through a buffer the host calls
+ * hmTagStrandsChanged. The mesh's counterpart is hmGetMeshPositionsRevision. */
+HM_API HMError hmGetStrandsRevision(HMStrands strands, uint64_t* revision);
+HM_API HMError hmTagStrandsChanged(HMStrands strands);
 
 typedef enum HMStrandsBuffer {
     HM_STRANDS_BUFFER_OFFSETS = 0,         /* int64 per strand + 1 (CSR) */
