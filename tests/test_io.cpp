@@ -341,6 +341,7 @@ TEST_CASE(".hair: the reader checks counts against the file length", "[io][hair]
             FAIL("accepted: " << text);
         } catch (const Error& e) {
             CHECK(e.code() == ErrorCode::Parse);
+            INFO(e.what());
             CHECK(std::string(e.what()).find(text) != std::string::npos);
         }
     };
@@ -357,6 +358,30 @@ TEST_CASE(".hair: the reader checks counts against the file length", "[io][hair]
     uint32_t bigN = 0xFFFFFFFFu;
     std::memcpy(&b[8], &bigN, 4);
     expectBad(b, "truncated");
+    // Issue 13: a 128-byte header claiming 2^30 (and 2^32 - 1) strands without a segments
+    // array made the reader fill the offsets (8.4 GB, or a raw bad_alloc) before it compared
+    // the strand count with the point count.
+    for (uint32_t strands : {1u << 30, 0xFFFFFFFFu}) {
+        std::vector<unsigned char> h(128, 0);
+        std::memcpy(h.data(), "HAIR", 4);
+        const uint32_t zero = 0, pointsOnly = 2u, segs = 3u;
+        std::memcpy(&h[4], &strands, 4);
+        std::memcpy(&h[8], &zero, 4);
+        std::memcpy(&h[12], &pointsOnly, 4);
+        std::memcpy(&h[16], &segs, 4);
+        expectBad(h, "strands need at least");
+    }
+    {
+        // As many points as strands, but not dseg + 1 each.
+        std::vector<unsigned char> h(128 + 2 * 12, 0);
+        std::memcpy(h.data(), "HAIR", 4);
+        const uint32_t two = 2, pointsOnly = 2u, segs = 3u;
+        std::memcpy(&h[4], &two, 4);
+        std::memcpy(&h[8], &two, 4);
+        std::memcpy(&h[12], &pointsOnly, 4);
+        std::memcpy(&h[16], &segs, 4);
+        expectBad(h, "does not match 2 strands of 3 segments (8 points)");
+    }
     b = good;
     uint32_t flags = 2u | 4u | 64u;
     std::memcpy(&b[12], &flags, 4);
@@ -364,7 +389,7 @@ TEST_CASE(".hair: the reader checks counts against the file length", "[io][hair]
     b = good;
     uint32_t dseg = 47;
     std::memcpy(&b[16], &dseg, 4);
-    expectBad(b, "does not match the segments");
+    expectBad(b, "does not match 20 strands of 47 segments");
     b = good;
     float nan = std::numeric_limits<float>::quiet_NaN();
     std::memcpy(&b[128 + 12 * 3 + 4], &nan, 4);

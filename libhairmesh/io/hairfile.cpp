@@ -86,6 +86,15 @@ Strands readHair(const std::string& path)
         fail("truncated: ", size, " bytes, the header's counts need ", need);
     if (size > need) fail(size - need, " unexpected bytes after the arrays");
 
+    // The strand count against the point count before the offsets are allocated: a strand has
+    // at least one point, and without a segments array every strand has dseg + 1.
+    if (N > P) fail(N, " strands need at least ", N, " points but the file has ", P);
+    if (!(flags & kSegments)) {
+        if (dseg > 65535) fail("default segment count ", dseg, " exceeds 65535");
+        if (uint64_t(N) * (uint64_t(dseg) + 1) != P)
+            fail("point count ", P, " does not match ", N, " strands of ", dseg, " segments (",
+                 uint64_t(N) * (uint64_t(dseg) + 1), " points)");
+    }
     const unsigned char* p = d + 128;
     Strands s;
     s.offsets.assign(std::size_t(N) + 1, 0);
