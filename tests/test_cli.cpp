@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -151,6 +152,25 @@ TEST_CASE("cli: bad input exits non-zero with one line", "[cli]")
     Run v = run("validate " + tmp("corrupt.hmesh"));
     CHECK(v.status == 1);
     CHECK(v.out.find("checksum") != std::string::npos);
+}
+
+TEST_CASE("cli: an operations or style file that is not a regular file is an error", "[cli]")
+{
+    // Issue 13: `--ops DIR` succeeded with nothing read; a FIFO or /dev/zero never ended.
+    std::string dir = tmp("special.XXXXXX");
+    REQUIRE(mkdtemp(&dir[0]) != nullptr);
+    const std::string fifo = dir + "/fifo", sub = dir + "/folder";
+    REQUIRE(mkfifo(fifo.c_str(), 0600) == 0);
+    REQUIRE(mkdir(sub.c_str(), 0755) == 0);
+    for (const std::string& p : {fifo, sub}) {
+        Run e = run("edit " + data("short_cut.hmesh") + " --ops " + p + " -o " + dir + "/o.hmesh");
+        CHECK(e.status == 1);
+        CHECK(e.err.find(p + ": not a regular file") != std::string::npos);
+        Run g = run("grow " + data("short_cut.hmesh") + " --count 10 --style " + p + " -o " + dir +
+                    "/o.hair");
+        CHECK(g.status == 1);
+        CHECK(g.err.find(p + ": not a regular file") != std::string::npos);
+    }
 }
 
 TEST_CASE("examples: the committed meshes are what the generator makes", "[examples]")

@@ -10,6 +10,8 @@
 #include <cstring>
 #include <dirent.h>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <unistd.h>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -189,6 +191,34 @@ TEST_CASE("atomic save: a FIFO at the path is refused and left as it was", "[io]
     REQUIRE(lstat(fifo.c_str(), &st) == 0);
     CHECK(S_ISFIFO(st.st_mode));
     CHECK(tempFilesIn(dir) == 0);
+}
+
+TEST_CASE("readers refuse what is not a regular file, at once, and files over their limit",
+          "[io]")
+{
+    // Issue 13: a directory read as nothing, /dev/zero as an endless line; a FIFO made a reader
+    // wait for a writer. All in a folder of this test's own (never real system files).
+    std::string dir = tmp("special.XXXXXX");
+    REQUIRE(mkdtemp(&dir[0]) != nullptr);
+    const std::string fifo = dir + "/ops.txt", sub = dir + "/folder";
+    REQUIRE(mkfifo(fifo.c_str(), 0600) == 0);
+    REQUIRE(mkdir(sub.c_str(), 0755) == 0);
+    for (const std::string& p : {fifo, sub}) {
+        CHECK_THROWS_WITH(readTextFile(p, 1 << 20), p + ": not a regular file");
+        CHECK_THROWS_WITH(loadMesh(p), p + ": not a regular file");
+        CHECK_THROWS_WITH(readObj(p), p + ": not a regular file");
+        CHECK_THROWS_WITH(readHair(p), p + ": not a regular file");
+    }
+    if (geteuid() == 0) {  // a character device like /dev/zero, made here
+        const std::string zero = dir + "/zero";
+        REQUIRE(mknod(zero.c_str(), S_IFCHR | 0600, makedev(1, 5)) == 0);
+        CHECK_THROWS_WITH(readTextFile(zero, 1 << 20), zero + ": not a regular file");
+    }
+    const std::string text = dir + "/text.txt";
+    writeText(text, std::string(100, 'x'));
+    CHECK(readTextFile(text, 100) == std::string(100, 'x'));
+    CHECK_THROWS_WITH(readTextFile(text, 99),
+                      text + ": the file is 100 bytes, more than the 99 this reader accepts");
 }
 
 TEST_CASE("native format: the layout documented in docs/native-format.md", "[io][native]")

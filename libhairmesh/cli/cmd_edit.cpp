@@ -316,8 +316,9 @@ Planned plan(const std::string& name, const std::string& text, const std::string
 
 void readOpsFile(const std::string& path, std::vector<Planned>& out)
 {
-    std::ifstream f(path);
-    if (!f) throw Error(ErrorCode::Io, "cannot open the operations file " + path);
+    // A regular file of at most 16 MiB: a directory or /dev/zero is an error, not nothing or an
+    // endless line.
+    std::istringstream f(readTextFile(path, std::size_t(16) << 20));
     std::string line;
     for (int n = 1; std::getline(f, line); ++n) {
         auto hash = line.find('#');

@@ -13,8 +13,6 @@
 namespace hairmesh {
 namespace internal {
 
-static std::string errnoText() { return std::strerror(errno); }
-
 AtomicFile::AtomicFile(const std::string& path)
 {
     if (!mWriter.open(path)) throw Error(ErrorCode::Io, mWriter.error());
@@ -28,32 +26,6 @@ void AtomicFile::write(const void* data, std::size_t size)
 void AtomicFile::commit()
 {
     if (!mWriter.commit()) throw Error(ErrorCode::Io, mWriter.error());
-}
-
-std::vector<unsigned char> readFile(const std::string& path, std::size_t maxBytes)
-{
-    int fd = ::open(path.c_str(), O_RDONLY);
-    if (fd < 0) throw Error(ErrorCode::Io, path + ": cannot open: " + errnoText());
-    struct stat st;
-    if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-        ::close(fd);
-        throw Error(ErrorCode::Io, path + ": not a regular file");
-    }
-    if (std::size_t(st.st_size) > maxBytes) {
-        ::close(fd);
-        internal::throwError(ErrorCode::Io, path, ": the file is ", st.st_size,
-                             " bytes, more than the ", maxBytes, " this reader accepts");
-    }
-    std::vector<unsigned char> data(std::size_t(st.st_size));
-    std::size_t got = 0;
-    while (got < data.size()) {
-        ssize_t n = ::read(fd, data.data() + got, data.size() - got);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) { ::close(fd); throw Error(ErrorCode::Io, path + ": read failed"); }
-        got += std::size_t(n);
-    }
-    ::close(fd);
-    return data;
 }
 
 } // namespace internal

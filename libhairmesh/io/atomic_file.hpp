@@ -2,6 +2,8 @@
 // Atomic file writes and bounded file reads shared by every format.
 #pragma once
 
+#include "util/read_file.hpp"
+
 #include <hairmesh/sdk/atomic_write.hpp>
 
 #include <cstdio>
@@ -25,7 +27,5 @@ private:
 };
 
 // The whole file, refusing files larger than maxBytes. Throws Error(Io).
-std::vector<unsigned char> readFile(const std::string& path, std::size_t maxBytes);
-
 } // namespace internal
 } // namespace hairmesh

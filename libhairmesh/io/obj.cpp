@@ -213,6 +213,12 @@ HairMesh parseObj(const std::string& text, const std::string& name, const ObjOpt
     return scalpMesh(positions, faceSizes, faceIndices, groupNames, faceGroups, name, opt);
 }
 
+std::string readTextFile(const std::string& path, std::size_t maxBytes)
+{
+    const std::vector<unsigned char> bytes = internal::readFile(path, maxBytes);
+    return std::string(bytes.begin(), bytes.end());
+}
+
 HairMesh readObj(const std::string& path, const ObjOptions& opt)
 {
     auto bytes = internal::readFile(path, kMaxObjBytes);

@@ -2,6 +2,7 @@
 // Style files (docs/styling.md): JSON to Style / HairGroup / WispOptions / CylinderOptions, with
 // every error pointing at the line and column of the offending value.
 #include "util/error.hpp"
+#include "util/read_file.hpp"
 #include "style/json.hpp"
 #include "style/op_table.hpp"
 #include "style/option_table.hpp"
@@ -329,12 +330,9 @@ StyleDocument parseStyleDocument(const std::string& text, const std::string& nam
 
 StyleDocument readStyleDocument(const std::string& path)
 {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) throw Error(ErrorCode::Io, "cannot open the style file " + path);
-    std::ostringstream ss;
-    ss << f.rdbuf();
-    if (f.bad()) throw Error(ErrorCode::Io, "cannot read the style file " + path);
-    return parseStyleDocument(ss.str(), path);
+    // A regular file of at most 16 MiB (a style is a few kilobytes; /dev/zero never ends).
+    const std::vector<unsigned char> bytes = internal::readFile(path, std::size_t(16) << 20);
+    return parseStyleDocument(std::string(bytes.begin(), bytes.end()), path);
 }
 
 Style parseStyle(const std::string& text, const std::string& name)

@@ -28,6 +28,11 @@ HAIRMESH_API HairMesh readObj(const std::string& path, const ObjOptions& options
 HAIRMESH_API HairMesh parseObj(const std::string& text, const std::string& name,
                                const ObjOptions& options = {});
 
+// A whole regular file as text (an operations file, a style): Error(Io) for what is not a
+// regular file (a directory, a FIFO, a device such as /dev/zero) or is over maxBytes, checked
+// before anything is read.
+HAIRMESH_API std::string readTextFile(const std::string& path, std::size_t maxBytes);
+
 // Native format (.hmesh): exact round trip of topology and positions.
 HAIRMESH_API HairMesh loadMesh(const std::string& path);
 HAIRMESH_API void saveMesh(const HairMesh& mesh, const std::string& path);
