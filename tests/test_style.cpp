@@ -603,6 +603,27 @@ TEST_CASE("style: results do not depend on the thread count", "[style]")
     CHECK(c.points != a.points);
 }
 
+namespace {
+// The style applied to a copy of base on each instruction-set path (SSE2, AVX2, the default):
+// every path must give the same bits.
+std::vector<Strands> styleOnEverySimdPath(const Strands& base, const HairMesh& m,
+                                          const Style& style)
+{
+    std::vector<Strands> out;
+    for (const char* isa : {"sse2", "avx2", ""}) {
+        if (*isa)
+            setenv("HAIRMESH_SIMD", isa, 1);
+        else
+            unsetenv("HAIRMESH_SIMD");
+        Strands s = base;
+        applyStyle(s, m, style);
+        out.push_back(std::move(s));
+    }
+    unsetenv("HAIRMESH_SIMD");
+    return out;
+}
+} // namespace
+
 TEST_CASE("style: the SSE2, AVX2 and AVX-512 code paths give the same bits", "[style]")
 {
     // applyStyle runs vectorised code for the widest instruction set the CPU has;
@@ -617,17 +638,7 @@ TEST_CASE("style: the SSE2, AVX2 and AVX-512 code paths give the same bits", "[s
     for (int32_t pps : {16, 0, 33})
         for (const Style& style : {fullStack(), cutFirst}) {
             Strands base = grow(m, growOpts(3000, pps, 9));
-            std::vector<Strands> out;
-            for (const char* isa : {"sse2", "avx2", ""}) {
-                if (*isa)
-                    setenv("HAIRMESH_SIMD", isa, 1);
-                else
-                    unsetenv("HAIRMESH_SIMD");
-                Strands s = base;
-                applyStyle(s, m, style);
-                out.push_back(std::move(s));
-            }
-            unsetenv("HAIRMESH_SIMD");
+            const std::vector<Strands> out = styleOnEverySimdPath(base, m, style);
             CHECK(out[0].points != base.points);
             CHECK(sameStrands(out[0], out[1]));
             CHECK(sameStrands(out[0], out[2]));
@@ -1299,17 +1310,7 @@ TEST_CASE("style: bend keeps segment lengths and roots on any strand, and is mas
     }
     CHECK(moved > 1000);
     // Every instruction set gives the same bits.
-    std::vector<Strands> out;
-    for (const char* isa : {"sse2", "avx2", ""}) {
-        if (*isa)
-            setenv("HAIRMESH_SIMD", isa, 1);
-        else
-            unsetenv("HAIRMESH_SIMD");
-        Strands t = base;
-        applyStyle(t, m, bent);
-        out.push_back(std::move(t));
-    }
-    unsetenv("HAIRMESH_SIMD");
+    const std::vector<Strands> out = styleOnEverySimdPath(base, m, bent);
     CHECK(sameStrands(out[0], s));
     CHECK(sameStrands(out[0], out[1]));
     CHECK(sameStrands(out[0], out[2]));
