@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Face Extrude (paper 3.2): a new face on top of each selected tip face.
-#include "util/error.hpp"
 #include "core/mesh_data.hpp"
+#include "util/error.hpp"
 
 #include <hairmesh/geometry.hpp>
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "util/error.hpp"
 #include "core/mesh_data.hpp"
+#include "util/error.hpp"
 
 #include <algorithm>
 #include <atomic>

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "util/error.hpp"
 #include "io/atomic_file.hpp"
+#include "util/error.hpp"
 
 #include <hairmesh/common.hpp>
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Cem Yuksel's .hair format (../shared/notes/formats.md): 128-byte header, then arrays.
-#include "util/error.hpp"
 #include "io/atomic_file.hpp"
+#include "util/error.hpp"
 
 #include <hairmesh/io.hpp>
 #include <hairmesh/version.h>

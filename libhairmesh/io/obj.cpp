@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Scalp OBJ reader: positions and polygon faces; groups select the scalp region.
-#include "util/error.hpp"
 #include "io/atomic_file.hpp"
+#include "util/error.hpp"
 
 #include <hairmesh/io.hpp>
 

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // The exporter registry: loading plugins with dlopen, checking their descriptors, choosing one by
 // id or extension, and calling it with plain data views of the strands and mesh.
-#include "util/error.hpp"
 #include "plugin/plugin_internal.hpp"
+#include "util/error.hpp"
 
 #include <hairmesh/geometry.hpp>
 #include <hairmesh/version.h>

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // The public internal-vertex solve: option checks, the system cache, the right-hand side, the
 // PCG and the write-back (the mesh changes only after everything succeeded).
-#include "util/error.hpp"
 #include "solve/system.hpp"
+#include "util/error.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // Root sampling and grow(): roots spread over the root faces by area, uniform inside each
 // (ear-clipped) polygon, optionally Poisson-disk spaced; mean value coordinates in the face.
-#include "util/error.hpp"
 #include "strands/strands_internal.hpp"
 #include "util/random.hpp"
+#include "util/error.hpp"
 
 #include <hairmesh/mesh.hpp>
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Strand synthesis from the embedding: layer points, then a C1 Catmull-Rom through them.
-#include "util/error.hpp"
 #include "strands/strands_internal.hpp"
+#include "util/error.hpp"
 
 #include <hairmesh/mesh.hpp>
 

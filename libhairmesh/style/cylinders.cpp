@@ -2,12 +2,12 @@
 // Generalized cylinders (Kim and Neumann 2002) from the hair mesh: level 0 around bundle centre
 // curves or grown curves, each further level's children in their parent's cross-section,
 // strands inside the leaves.
-#include "util/error.hpp"
 #include "style/option_table.hpp"
 #include "style/radial.hpp"
 #include "style/style_internal.hpp"
 #include "strands/strands_internal.hpp"
 #include "util/random.hpp"
+#include "util/error.hpp"
 
 #include <hairmesh/mesh.hpp>
 

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 // The mesh-derived frame along strands, fractal noise, and shared checks.
-#include "util/error.hpp"
 #include "style/style_internal.hpp"
 #include "style/kernels.hpp"
 #include "strands/strands_internal.hpp"
 #include "util/random.hpp"
+#include "util/error.hpp"
 
 #include <hairmesh/geometry.hpp>
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Recursive-descent JSON reader with line/column positions (no third-party code).
-#include "util/error.hpp"
 #include "style/json.hpp"
+#include "util/error.hpp"
 
 #include <hairmesh/common.hpp>
 

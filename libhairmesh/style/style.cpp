@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 // The style stack: operations applied strand by strand in the mesh frame (paper 3.4), and
 // hair groups (paper 4).
-#include "util/error.hpp"
 #include "style/style_internal.hpp"
 #include "style/operations.hpp"
 #include "strands/strands_internal.hpp"
 #include "util/random.hpp"
 #include "util/simd.hpp"
+#include "util/error.hpp"
 
 #include <hairmesh/mesh.hpp>
 

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 // Style files (docs/styling.md): JSON to Style / HairGroup / WispOptions / CylinderOptions, with
 // every error pointing at the line and column of the offending value.
-#include "util/error.hpp"
 #include "util/read_file.hpp"
 #include "style/json.hpp"
 #include "style/op_table.hpp"
 #include "style/option_table.hpp"
+#include "util/error.hpp"
 
 #include <hairmesh/style.hpp>
 
