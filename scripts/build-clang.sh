@@ -13,6 +13,8 @@ CLANG=${CLANG:-clang-14}
 CLANGXX=${CLANGXX:-clang++-14}
 LAUNCHER=()
 if command -v ccache >/dev/null 2>&1; then
+    # Paths relative to the checkout, so a CI clone or a second worktree hits the same cache.
+    export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
     LAUNCHER=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 fi
 if [ ! -f build-clang/CMakeCache.txt ]; then

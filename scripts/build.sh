@@ -7,6 +7,8 @@ JOBS=${JOBS:-2}
 # ccache, when installed, makes a warm CI run or a second worktree cheap.
 LAUNCHER=()
 if command -v ccache >/dev/null 2>&1; then
+    # Paths relative to the checkout, so a CI clone or a second worktree hits the same cache.
+    export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
     LAUNCHER=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 fi
 if [ ! -f build/CMakeCache.txt ] || [ $# -gt 0 ]; then
