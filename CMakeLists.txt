@@ -20,6 +20,19 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 option(HAIRMESH_BUILD_TESTS "Build the test suite" ON)
 option(HAIRMESH_BUILD_BENCH "Build the benchmarks" ON)
 option(HAIRMESH_BUILD_PLUGINS "Build the bundled plugins" ON)
+# The clang-14 tree of scripts/build-clang.sh (docs/testing.md): ASan + UBSan over everything
+# it builds (library, plugins, tests), and the fuzz targets linked with libFuzzer, the library
+# carrying the fuzzer's coverage instrumentation.
+option(HAIRMESH_SANITIZE "Build everything with -fsanitize=address,undefined" OFF)
+option(HAIRMESH_FUZZ_ENGINE "Link the fuzz targets with libFuzzer (clang)" OFF)
+if(HAIRMESH_SANITIZE)
+    add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                        -fno-omit-frame-pointer)
+    add_link_options(-fsanitize=address,undefined)
+endif()
+if(HAIRMESH_FUZZ_ENGINE)
+    add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 include(GNUInstallDirs)
 find_package(Threads REQUIRED)

@@ -288,29 +288,22 @@ struct Planned {
     OpArgs args;
 };
 
-// "NAME ARGS..." -> a planned op; where names it in messages.
-Planned plan(const std::string& name, const std::string& text, const std::string& where)
+// "NAME ARGS..." -> a planned op; where names it in messages. The syntax is the library's
+// (parseEditStep); the names and keys are this table's.
+Planned plan(const EditScriptStep& step, const std::string& where)
 {
+    const std::string& name = step.name;
+    const std::string& text = step.arguments;
     Planned p{findOp(name), {}};
     p.args.name = name;
     p.args.where = where + " (" + name + (text.empty() ? "" : " " + text) + ")";
     if (!p.op) p.args.usage("unknown operation '" + name + "' (hairmesh edit --help lists them)");
-    std::stringstream s(text);
-    std::string tok;
-    while (s >> tok) {
-        auto eq = tok.find('=');
-        if (eq != std::string::npos) {
-            std::string k = tok.substr(0, eq);
-            if (std::find(p.op->keys.begin(), p.op->keys.end(), k) == p.op->keys.end())
-                p.args.usage("unknown option '" + k + "=' for " + name);
-            p.args.opts[k] = tok.substr(eq + 1);
-            continue;
-        }
-        std::stringstream items(tok);
-        std::string item;
-        while (std::getline(items, item, ','))
-            if (!item.empty()) p.args.items.push_back(item);
+    for (const auto& [k, v] : step.options) {
+        if (std::find(p.op->keys.begin(), p.op->keys.end(), k) == p.op->keys.end())
+            p.args.usage("unknown option '" + k + "=' for " + name);
+        p.args.opts[k] = v;
     }
+    p.args.items = step.items;
     return p;
 }
 
@@ -318,17 +311,8 @@ void readOpsFile(const std::string& path, std::vector<Planned>& out)
 {
     // A regular file of at most 16 MiB: a directory or /dev/zero is an error, not nothing or an
     // endless line.
-    std::istringstream f(readTextFile(path, std::size_t(16) << 20));
-    std::string line;
-    for (int n = 1; std::getline(f, line); ++n) {
-        auto hash = line.find('#');
-        if (hash != std::string::npos) line.resize(hash);
-        std::stringstream s(line);
-        std::string name, rest;
-        if (!(s >> name)) continue;
-        std::getline(s, rest);
-        out.push_back(plan(name, rest, path + ":" + std::to_string(n)));
-    }
+    for (const auto& step : parseEditScript(readTextFile(path, std::size_t(16) << 20), path))
+        out.push_back(plan(step, path + ":" + std::to_string(step.line)));
 }
 
 void printHelp()
@@ -367,7 +351,8 @@ int cmdEdit(int argc, char** argv)
         }
         if (key == "output") output = value;
         else if (key == "ops") readOpsFile(value, ops);
-        else ops.push_back(plan(key, value, "op " + std::to_string(ops.size() + 1)));
+        else
+            ops.push_back(plan(parseEditStep(key, value), "op " + std::to_string(ops.size() + 1)));
     }
     if (positional.size() != 1 || output.empty()) throw Usage("edit needs MESH and -o OUT.hmesh");
     if (ops.empty()) throw Usage("edit needs at least one operation (--help lists them)");

@@ -10,6 +10,8 @@
 
 #include <hairmesh/mesh.hpp>
 
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace hairmesh {
@@ -119,5 +121,22 @@ HAIRMESH_API std::vector<int32_t> remapIds(Span<const int32_t> ids,
                                            const std::vector<int32_t>& map);
 // The result of applying first then second, as one edit (maps composed, origins traced back).
 HAIRMESH_API EditResult composeEdits(const EditResult& first, const EditResult& second);
+
+// An operations file of `hairmesh edit --ops` (docs/topology.md), as text: one step a line,
+// "NAME ITEM[,ITEM...] [ITEM...] [key=value ...]", '#' to the end of a line is a comment, blank
+// lines are skipped. Only the syntax: names, items and keys are the caller's to check.
+struct EditScriptStep {
+    std::string name;
+    std::string arguments;  // the rest of the line as written (for messages)
+    std::vector<std::string> items;                           // commas and spaces split
+    std::vector<std::pair<std::string, std::string>> options; // key=value, in order
+    int line = 0;                                             // 1-based; 0 from parseEditStep
+};
+// The steps of a whole file. Error(Parse) "name:LINE: ..." for a line over 1 MiB or over
+// 2^20 lines; name is used in messages only.
+HAIRMESH_API std::vector<EditScriptStep> parseEditScript(const std::string& text,
+                                                         const std::string& name);
+// One step from its name and its arguments (a command-line flag and its value).
+HAIRMESH_API EditScriptStep parseEditStep(const std::string& name, const std::string& arguments);
 
 } // namespace hairmesh
