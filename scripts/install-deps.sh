@@ -6,6 +6,7 @@ set -euo pipefail
 
 DEB_PACKAGES=(
     build-essential cmake ninja-build pkg-config ccache clang-14 libclang-rt-14-dev
+    llvm-14
     libtbb-dev libglm-dev catch2 libeigen3-dev
     libosd-dev
     libopenvdb-dev libblosc-dev libboost-iostreams-dev

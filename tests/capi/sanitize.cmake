@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 # capi:sanitizers: builds test_capi_c with -fsanitize=address,undefined in its own folder and runs
-# the C API walk there; any sanitizer report fails the test. See tests.cmake for the two modes.
+# the C API walk there; any sanitizer report fails the test. See tests.cmake.
 if(DEFINED ENV{HAIRMESH_SKIP_SANITIZE})
     message(STATUS "HAIRMESH_SKIP_SANITIZE is set: skipped")
     return()
@@ -9,29 +9,14 @@ set(jobs 2)
 if(DEFINED ENV{JOBS})
     set(jobs $ENV{JOBS})
 endif()
-if(DEFINED ENV{HAIRMESH_SANITIZE_FULL})
-    set(dir ${BINARY}/full)
-    set(flags "-O1 -g0 -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer")
-    execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE} -B ${dir} -G ${GENERATOR}
-            -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_COMPILER=${C_COMPILER} -DCMAKE_CXX_COMPILER=${CXX_COMPILER}
-            "-DCMAKE_C_FLAGS_RELEASE=${flags}" "-DCMAKE_CXX_FLAGS_RELEASE=${flags}"
-            "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined"
-            "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=address,undefined"
-            "-DCMAKE_MODULE_LINKER_FLAGS=-fsanitize=address,undefined"
-            -DHAIRMESH_BUILD_BENCH=OFF -DHAIRMESH_SANITIZE_INNER=ON
-        RESULT_VARIABLE rc)
-    set(fixtures ${dir}/tests/plugin-fixtures)
-    set(plugins ${dir}/lib/hairmesh/plugins)
-else()
-    set(dir ${BINARY}/small)
-    execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE}/tests/capi/sanitize -B ${dir} -G ${GENERATOR}
-            -DCMAKE_BUILD_TYPE=Debug -DCMAKE_C_COMPILER=${C_COMPILER} -DCMAKE_CXX_COMPILER=${CXX_COMPILER}
-            -DHAIRMESH_SOURCE=${SOURCE} -DHAIRMESH_LIBRARY=${LIBRARY} -DHAIRMESH_GENERATED_INCLUDE=${GENERATED_INCLUDE}
-            -DHAIRMESH_PLUGINS=${PLUGINS}
-        RESULT_VARIABLE rc)
-    set(fixtures ${dir}/fixtures)
-    set(plugins ${dir}/plugins)
-endif()
+set(dir ${BINARY}/small)
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE}/tests/capi/sanitize -B ${dir} -G ${GENERATOR}
+        -DCMAKE_BUILD_TYPE=Debug -DCMAKE_C_COMPILER=${C_COMPILER} -DCMAKE_CXX_COMPILER=${CXX_COMPILER}
+        -DHAIRMESH_SOURCE=${SOURCE} -DHAIRMESH_LIBRARY=${LIBRARY} -DHAIRMESH_GENERATED_INCLUDE=${GENERATED_INCLUDE}
+        -DHAIRMESH_PLUGINS=${PLUGINS}
+    RESULT_VARIABLE rc)
+set(fixtures ${dir}/fixtures)
+set(plugins ${dir}/plugins)
 if(NOT rc EQUAL 0)
     message(FATAL_ERROR "configuring the sanitizer build in ${dir} failed")
 endif()
@@ -39,12 +24,10 @@ execute_process(COMMAND ${CMAKE_COMMAND} --build ${dir} -j ${jobs} --target test
 if(NOT rc EQUAL 0)
     message(FATAL_ERROR "building the sanitizer build in ${dir} failed")
 endif()
-if(NOT DEFINED ENV{HAIRMESH_SANITIZE_FULL})
-    # Plugins and fixtures are loaded at run time: build them too.
-    execute_process(COMMAND ${CMAKE_COMMAND} --build ${dir} -j ${jobs} RESULT_VARIABLE rc)
-    if(NOT rc EQUAL 0)
-        message(FATAL_ERROR "building the sanitizer plugins in ${dir} failed")
-    endif()
+# Plugins and fixtures are loaded at run time: build them too.
+execute_process(COMMAND ${CMAKE_COMMAND} --build ${dir} -j ${jobs} RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "building the sanitizer plugins in ${dir} failed")
 endif()
 set(ENV{ASAN_OPTIONS} "detect_leaks=1:halt_on_error=1")
 set(ENV{UBSAN_OPTIONS} "print_stacktrace=1:halt_on_error=1")

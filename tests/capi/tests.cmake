@@ -51,13 +51,13 @@ foreach(t test_plugin test_povray)
     endif()
 endforeach()
 
-# ASan + UBSan (sanitize.cmake): by default a small separate build (sanitize/CMakeLists.txt) of the
-# C boundary instrumented (C API, plugin loader, POV-Ray plugin, fixtures, test_capi.c) over the
-# regular library: about a minute on 2 cores. HAIRMESH_SANITIZE_FULL=1 instruments the whole
-# library instead (configures this source tree again: ~15 minutes on 2 cores). The inner full
-# build does not register itself again (HAIRMESH_SANITIZE_INNER). Skip with HAIRMESH_SKIP_SANITIZE=1.
-option(HAIRMESH_SANITIZE_INNER "Inside the sanitizer test's own build" OFF)
-if(NOT HAIRMESH_SANITIZE_INNER AND CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+# ASan + UBSan (sanitize.cmake): a small separate build (sanitize/CMakeLists.txt) of the C
+# boundary instrumented (C API, plugin loader, POV-Ray plugin, fixtures, test_capi.c) over the
+# regular library: about a minute on 2 cores. The whole library instrumented is the clang-14
+# tree of scripts/build-clang.sh (HAIRMESH_SANITIZE=ON), where every test, test_capi_c
+# included, runs under the sanitizers, so this test is not registered there. Skip with
+# HAIRMESH_SKIP_SANITIZE=1.
+if(NOT HAIRMESH_SANITIZE AND CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
     # The small build compiles the registry's plugins again: "name=src,src|name=src" (no ';',
     # which add_test would split).
     set(HM_SANITIZE_PLUGINS "")

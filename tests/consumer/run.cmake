@@ -5,7 +5,16 @@ execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD} --prefix ${WORK}/pre
 if(r)
     message(FATAL_ERROR "install failed: ${r}")
 endif()
+# The build's compilers; against the ASan+UBSan library (HAIRMESH_SANITIZE) the consumer links
+# the sanitizer runtimes too.
+set(extra)
+if(SANITIZE)
+    set(extra "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined"
+              "-DCMAKE_MODULE_LINKER_FLAGS=-fsanitize=address,undefined"
+              "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=address,undefined")
+endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE} -B ${WORK}/build -G Ninja -DCMAKE_PREFIX_PATH=${WORK}/prefix
+                        -DCMAKE_C_COMPILER=${C_COMPILER} -DCMAKE_CXX_COMPILER=${CXX_COMPILER} ${extra}
                 RESULT_VARIABLE r)
 if(r)
     message(FATAL_ERROR "configuring the consumer failed")
