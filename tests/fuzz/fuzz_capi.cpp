@@ -28,9 +28,12 @@ struct State {
     HMStyle style = nullptr;
     ~State()
     {
-        for (auto m : mesh) hmReleaseMesh(m);
-        for (auto s : strands) hmReleaseStrands(s);
-        for (auto e : edit) hmReleaseEditResult(e);
+        for (auto m : mesh)
+            hmReleaseMesh(m);
+        for (auto s : strands)
+            hmReleaseStrands(s);
+        for (auto e : edit)
+            hmReleaseEditResult(e);
         hmReleaseStyle(style);
         hmReleaseContext(ctx);
     }
@@ -39,8 +42,8 @@ struct State {
 // Every returned code is one of the enum's and carries a message when it is an error.
 void check(HMError e)
 {
-    const bool known = (e >= HM_ERROR_NONE && e <= HM_ERROR_INVALID_MESH) ||
-                       e == HM_ERROR_INVALID_HANDLE;
+    const bool known =
+        (e >= HM_ERROR_NONE && e <= HM_ERROR_INVALID_MESH) || e == HM_ERROR_INVALID_HANDLE;
     if (!known) fuzz::fail("unknown error code " + std::to_string(int(e)));
     if (hmGetLastError() != e) fuzz::fail("hmGetLastError differs from the returned code");
     const char* msg = hmGetLastErrorMessage();
@@ -55,8 +58,10 @@ void touch(const void* data, size_t count, size_t stride, size_t elementBytes)
     if (!data) fuzz::fail("a NULL buffer with a non-zero count");
     const auto* p = static_cast<const uint8_t*>(data);
     for (size_t i = 0; i < count; i += std::max<size_t>(1, count / 64))
-        for (size_t b = 0; b < elementBytes; ++b) gSink = p[i * stride + b];
-    for (size_t b = 0; b < elementBytes; ++b) gSink = p[(count - 1) * stride + b];
+        for (size_t b = 0; b < elementBytes; ++b)
+            gSink = p[i * stride + b];
+    for (size_t b = 0; b < elementBytes; ++b)
+        gSink = p[(count - 1) * stride + b];
 }
 
 void requireValid(HMMesh m)
@@ -65,15 +70,15 @@ void requireValid(HMMesh m)
     size_t violations = 0;
     const HMError e = hmValidateMesh(m, &violations);
     if (e != HM_ERROR_NONE || violations != 0)
-        fuzz::fail(std::string("a live mesh is invalid: ") + (hmGetMeshViolation(m, 0)
-                                                               ? hmGetMeshViolation(m, 0) : "?"));
+        fuzz::fail(std::string("a live mesh is invalid: ") +
+                   (hmGetMeshViolation(m, 0) ? hmGetMeshViolation(m, 0) : "?"));
 }
 
 std::vector<int32_t> ints(FuzzedDataProvider& in, size_t maxCount, int32_t lo, int32_t hi)
 {
     std::vector<int32_t> v(in.ConsumeIntegralInRange<size_t>(0, maxCount));
-    for (auto& x : v) x = in.ConsumeBool() ? in.ConsumeIntegralInRange(lo, hi)
-                                           : in.ConsumeIntegral<int32_t>();
+    for (auto& x : v)
+        x = in.ConsumeBool() ? in.ConsumeIntegralInRange(lo, hi) : in.ConsumeIntegral<int32_t>();
     return v;
 }
 
@@ -112,14 +117,17 @@ HMMesh newFromDescriptor(State& s, FuzzedDataProvider& in)
 {
     const size_t v = in.ConsumeIntegralInRange<size_t>(0, 32);
     std::vector<double> xyz(3 * v);
-    for (auto& x : xyz) x = real(in);
+    for (auto& x : xyz)
+        x = real(in);
     auto parents = ints(in, v, -1, int32_t(v));
     parents.resize(v, -1);
     const size_t b = in.ConsumeIntegralInRange<size_t>(0, 8);
     std::vector<int32_t> arity(b), tip(b);
     for (size_t i = 0; i < b; ++i) {
-        arity[i] = in.ConsumeBool() ? in.ConsumeIntegralInRange(0, 6) : in.ConsumeIntegral<int32_t>();
-        tip[i] = in.ConsumeBool() ? in.ConsumeIntegralInRange(-1, 3) : in.ConsumeIntegral<int32_t>();
+        arity[i] =
+            in.ConsumeBool() ? in.ConsumeIntegralInRange(0, 6) : in.ConsumeIntegral<int32_t>();
+        tip[i] =
+            in.ConsumeBool() ? in.ConsumeIntegralInRange(-1, 3) : in.ConsumeIntegral<int32_t>();
     }
     auto corners = ints(in, 96, -1, int32_t(v));
     HMMeshDescriptor d;
@@ -130,7 +138,8 @@ HMMesh newFromDescriptor(State& s, FuzzedDataProvider& in)
     d.bundleCount = b;
     d.bundleArity = arity.data();
     d.bundleTip = tip.data();
-    d.cornerCount = in.ConsumeBool() ? corners.size() : in.ConsumeIntegralInRange<size_t>(0, corners.size());
+    d.cornerCount =
+        in.ConsumeBool() ? corners.size() : in.ConsumeIntegralInRange<size_t>(0, corners.size());
     d.corners = corners.data();
     return hmNewMesh(s.ctx, &d);
 }
@@ -140,13 +149,15 @@ HMMesh gridMesh(State& s, FuzzedDataProvider& in)
 {
     std::vector<double> xyz;
     for (int y = 0; y < 3; ++y)
-        for (int x = 0; x < 4; ++x) xyz.insert(xyz.end(), {double(x), double(y), 0.0});
+        for (int x = 0; x < 4; ++x)
+            xyz.insert(xyz.end(), {double(x), double(y), 0.0});
     std::vector<int32_t> sizes(6, 4), idx;
     for (int y = 0; y < 2; ++y)
         for (int x = 0; x < 3; ++x)
             idx.insert(idx.end(), {y * 4 + x, y * 4 + x + 1, y * 4 + x + 5, y * 4 + x + 4});
     HMMesh m = hmNewMeshFromPolygons(s.ctx, xyz.data(), 12, sizes.data(), 6, idx.data(), 24);
-    for (int k = in.ConsumeIntegralInRange(0, 3); k > 0; --k) hmExtrudeMeshTips(m, nullptr, nullptr);
+    for (int k = in.ConsumeIntegralInRange(0, 3); k > 0; --k)
+        hmExtrudeMeshTips(m, nullptr, nullptr);
     return m;
 }
 
@@ -185,7 +196,8 @@ void readBuffers(HMMesh m, HMStrands st, HMEditResult e)
 
 const char* const kStyles[] = {
     R"({"operations": [{"type": "curl", "radius": 0.2, "frequency": 3}]})",
-    R"({"operations": [{"type": "frizz", "amplitude": 0.03}, {"type": "length", "fraction": 0.8}]})",
+    R"({"operations": [{"type": "frizz", "amplitude": 0.03},
+                       {"type": "length", "fraction": 0.8}]})",
     R"({"wisps": {"count": 4, "strandsPerWisp": 3, "radius": 0.3}})",
     R"({"cylinders": {"levels": [{"children": 2}], "strandsPerLeaf": 2}})",
 };
@@ -205,18 +217,34 @@ void step(State& s, FuzzedDataProvider& in)
     auto res = [&]() { return out ? &got : nullptr; };
     const int32_t vc = vertexCount(m);
     switch (in.ConsumeIntegralInRange(0, 27)) {
-    case 0: hmReleaseMesh(m); m = newFromPolygons(s, in); check(hmGetLastError()); break;
-    case 1: hmReleaseMesh(m); m = newFromDescriptor(s, in); check(hmGetLastError()); break;
-    case 2: hmReleaseMesh(m); m = gridMesh(s, in); break;
-    case 3: hmReleaseMesh(s.mesh[other]); s.mesh[other] = m ? hmCopyMesh(m) : nullptr; break;
+    case 0:
+        hmReleaseMesh(m);
+        m = newFromPolygons(s, in);
+        check(hmGetLastError());
+        break;
+    case 1:
+        hmReleaseMesh(m);
+        m = newFromDescriptor(s, in);
+        check(hmGetLastError());
+        break;
+    case 2:
+        hmReleaseMesh(m);
+        m = gridMesh(s, in);
+        break;
+    case 3:
+        hmReleaseMesh(s.mesh[other]);
+        s.mesh[other] = m ? hmCopyMesh(m) : nullptr;
+        break;
     case 4: {
         HMExtrudeArguments a;
         hmInitExtrudeArguments(&a);
         a.mode = HMExtrudeMode(in.ConsumeIntegralInRange(0, 3));
         a.distance = real(in);
-        for (double& t : a.translation) t = real(in);
+        for (double& t : a.translation)
+            t = real(in);
         std::vector<double> pos(3 * in.ConsumeIntegralInRange<size_t>(0, 16));
-        for (double& p : pos) p = real(in);
+        for (double& p : pos)
+            p = real(in);
         a.positions = pos.data();
         a.positionCount = pos.size() / 3;
         a.connectToExisting = in.ConsumeBool();
@@ -225,40 +253,62 @@ void step(State& s, FuzzedDataProvider& in)
                                 : hmExtrudeMeshFaces(m, faces.data(), faces.size(), &a, res()));
         break;
     }
-    case 5: { auto f = ints(in, 8, -1, 24); edited(hmDeleteMeshFaces(m, f.data(), f.size(), res())); break; }
+    case 5: {
+        auto f = ints(in, 8, -1, 24);
+        edited(hmDeleteMeshFaces(m, f.data(), f.size(), res()));
+        break;
+    }
     case 6: {
         auto f = ints(in, 8, -1, 24);
         edited(hmInsertMeshLayer(m, f.data(), f.size(), real(in), res()));
         break;
     }
-    case 7: { auto f = ints(in, 8, -1, 24); edited(hmRemoveMeshLayer(m, f.data(), f.size(), res())); break; }
-    case 8: {
-        auto f = ints(in, 4, -1, 24);
-        edited(hmSeparateMeshVertex(m, in.ConsumeIntegralInRange(-1, vc), in.ConsumeBool() ? f.data() : nullptr,
-                                    f.size(), res()));
+    case 7: {
+        auto f = ints(in, 8, -1, 24);
+        edited(hmRemoveMeshLayer(m, f.data(), f.size(), res()));
         break;
     }
-    case 9: { auto e = ints(in, 8, -1, vc); edited(hmSeparateMeshEdges(m, e.data(), e.size() / 2, res())); break; }
+    case 8: {
+        auto f = ints(in, 4, -1, 24);
+        edited(hmSeparateMeshVertex(m, in.ConsumeIntegralInRange(-1, vc),
+                                    in.ConsumeBool() ? f.data() : nullptr, f.size(), res()));
+        break;
+    }
+    case 9: {
+        auto e = ints(in, 8, -1, vc);
+        edited(hmSeparateMeshEdges(m, e.data(), e.size() / 2, res()));
+        break;
+    }
     case 10: {
         auto v = ints(in, 6, -1, vc);
-        edited(hmWeldMeshVertices(m, v.data(), v.size(), HMWeldPosition(in.ConsumeIntegralInRange(0, 2)), res()));
+        edited(hmWeldMeshVertices(m, v.data(), v.size(),
+                                  HMWeldPosition(in.ConsumeIntegralInRange(0, 2)), res()));
         break;
     }
     case 11: {
         auto v = ints(in, 12, -1, vc);
         // setCount is capped: the offsets array the caller passes has setCount + 1 entries.
         std::vector<size_t> off(in.ConsumeIntegralInRange<size_t>(1, 5));
-        for (auto& o : off) o = in.ConsumeBool() ? in.ConsumeIntegralInRange<size_t>(0, v.size()) : in.ConsumeIntegral<size_t>();
-        edited(hmWeldMeshVertexSets(m, v.data(), off.data(), off.size() - 1, HMWeldPosition(in.ConsumeIntegralInRange(0, 1)), res()));
+        for (auto& o : off)
+            o = in.ConsumeBool() ? in.ConsumeIntegralInRange<size_t>(0, v.size())
+                                 : in.ConsumeIntegral<size_t>();
+        edited(hmWeldMeshVertexSets(m, v.data(), off.data(), off.size() - 1,
+                                    HMWeldPosition(in.ConsumeIntegralInRange(0, 1)), res()));
         break;
     }
-    case 12: { auto e = ints(in, 8, -1, vc); edited(hmWeldMeshEdges(m, e.data(), e.size() / 2, HM_WELD_POSITION_MEAN, res())); break; }
+    case 12: {
+        auto e = ints(in, 8, -1, vc);
+        edited(hmWeldMeshEdges(m, e.data(), e.size() / 2, HM_WELD_POSITION_MEAN, res()));
+        break;
+    }
     case 13:
-        edited(hmDivideMeshFace(m, in.ConsumeIntegralInRange(-1, 24), in.ConsumeIntegralInRange(-1, 6),
-                                in.ConsumeIntegralInRange(-1, 6), res()));
+        edited(hmDivideMeshFace(m, in.ConsumeIntegralInRange(-1, 24),
+                                in.ConsumeIntegralInRange(-1, 6), in.ConsumeIntegralInRange(-1, 6),
+                                res()));
         break;
     case 14:
-        edited(hmDivideMeshEdge(m, in.ConsumeIntegralInRange(-1, vc), in.ConsumeIntegralInRange(-1, vc), real(in), res()));
+        edited(hmDivideMeshEdge(m, in.ConsumeIntegralInRange(-1, vc),
+                                in.ConsumeIntegralInRange(-1, vc), real(in), res()));
         break;
     case 15: {
         // Each level multiplies the size by about 4: only small meshes, at most 2 levels.
@@ -287,7 +337,8 @@ void step(State& s, FuzzedDataProvider& in)
         if (in.ConsumeBool()) {
             auto ids = ints(in, 4, -1, vc);
             std::vector<double> xyz(3 * ids.size());
-            for (auto& x : xyz) x = real(in);
+            for (auto& x : xyz)
+                x = real(in);
             edited(hmMoveExternalVertices(m, ids.data(), xyz.data(), ids.size(), &a, &r));
         } else {
             edited(hmSolveInternal(m, &a, &r));
@@ -313,7 +364,9 @@ void step(State& s, FuzzedDataProvider& in)
         check(hmGetLastError());
         break;
     }
-    case 18: check(hmResynthesizeStrands(s.strands[other], m, nullptr, nullptr)); break;
+    case 18:
+        check(hmResynthesizeStrands(s.strands[other], m, nullptr, nullptr));
+        break;
     case 19: {
         hmReleaseStyle(s.style);
         if (in.ConsumeBool()) {
@@ -326,7 +379,9 @@ void step(State& s, FuzzedDataProvider& in)
         check(hmGetLastError());
         break;
     }
-    case 20: check(hmApplyStyle(s.strands[other], m, s.style, nullptr, nullptr)); break;
+    case 20:
+        check(hmApplyStyle(s.strands[other], m, s.style, nullptr, nullptr));
+        break;
     case 21: {
         HMGrowArguments a;
         hmInitGrowArguments(&a);
@@ -336,10 +391,13 @@ void step(State& s, FuzzedDataProvider& in)
         check(hmGetLastError());
         break;
     }
-    case 22: readBuffers(m, s.strands[other], s.edit[other]); break;
+    case 22:
+        readBuffers(m, s.strands[other], s.edit[other]);
+        break;
     case 23: {
         std::vector<double> xyz(3 * in.ConsumeIntegralInRange<size_t>(0, 8));
-        for (auto& x : xyz) x = real(in);
+        for (auto& x : xyz)
+            x = real(in);
         edited(hmSetMeshPositions(m, in.ConsumeIntegralInRange<size_t>(0, vc + 1), xyz.size() / 3,
                                   xyz.data(), in.ConsumeBool() ? 0 : 24));
         break;
@@ -348,7 +406,8 @@ void step(State& s, FuzzedDataProvider& in)
         const std::string a = in.ConsumeRandomLengthString(8), b = in.ConsumeRandomLengthString(8);
         const char* names[] = {a.c_str(), b.c_str()};
         auto groups = ints(in, 8, -1, 2);
-        check(hmSetMeshGroups(m, names, in.ConsumeIntegralInRange(0, 2), groups.data(), groups.size()));
+        check(hmSetMeshGroups(m, names, in.ConsumeIntegralInRange(0, 2), groups.data(),
+                              groups.size()));
         size_t n = 0;
         if (hmGetMeshGroupCount(m, &n) == HM_ERROR_NONE)
             for (size_t i = 0; i <= n; ++i) {
@@ -360,7 +419,8 @@ void step(State& s, FuzzedDataProvider& in)
     case 25: {
         const size_t n = in.ConsumeIntegralInRange<size_t>(0, 10);
         std::vector<double> xyz(3 * n), w(n + 1);
-        for (auto& x : xyz) x = real(in);
+        for (auto& x : xyz)
+            x = real(in);
         double area = 0, x[3] = {real(in), real(in), real(in)};
         check(hmGetPolygonArea(xyz.data(), n, &area));
         check(hmGetMeanValueCoordinates(w.data(), xyz.data(), n, x));
@@ -389,7 +449,8 @@ void step(State& s, FuzzedDataProvider& in)
         check(hmGetMeshConnectedLayerFaces(m, f.data(), f.size(), buf.data(), buf.size(), &count));
         const int32_t* corners = nullptr;
         size_t n = 0;
-        if (hmGetMeshFaceCorners(m, in.ConsumeIntegralInRange(-1, 24), &corners, &n) == HM_ERROR_NONE)
+        if (hmGetMeshFaceCorners(m, in.ConsumeIntegralInRange(-1, 24), &corners, &n) ==
+            HM_ERROR_NONE)
             touch(corners, n, 4, 4);
         break;
     }
@@ -408,6 +469,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     a.flags = HM_CONTEXT_FLAG_NO_DEFAULT_PLUGINS;
     s.ctx = hmNewContext(&a);
     if (!s.ctx) fuzz::fail("hmNewContext failed");
-    for (int i = 0; i < 64 && in.remaining_bytes() > 0; ++i) step(s, in);
+    for (int i = 0; i < 64 && in.remaining_bytes() > 0; ++i)
+        step(s, in);
     return 0;
 }

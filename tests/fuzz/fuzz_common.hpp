@@ -32,7 +32,8 @@ inline uint32_t crc32(const uint8_t* data, size_t size)
     uint32_t c = 0xFFFFFFFFu;
     for (size_t i = 0; i < size; ++i) {
         c ^= data[i];
-        for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+        for (int k = 0; k < 8; ++k)
+            c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
     }
     return ~c;
 }
@@ -49,7 +50,10 @@ inline uint64_t load64(const std::vector<uint8_t>& b, size_t at)
     std::memcpy(&v, b.data() + at, 8);
     return v;
 }
-inline void store32(std::vector<uint8_t>& b, size_t at, uint32_t v) { std::memcpy(&b[at], &v, 4); }
+inline void store32(std::vector<uint8_t>& b, size_t at, uint32_t v)
+{
+    std::memcpy(&b[at], &v, 4);
+}
 
 // Mutations almost never keep a checksum right, so a fuzzer would stop at the CRC checks of
 // docs/native-format.md. This rewrites the metadata, payload and header CRCs (in that order:
@@ -82,8 +86,7 @@ public:
         const char* dir = std::getenv("TMPDIR");
         std::string base = dir && *dir ? dir : "/tmp";
         if (!dir && access("/dev/shm", W_OK) == 0) base = "/dev/shm";
-        mPath = base + "/hairmesh-fuzz-" +
-                std::to_string(getpid()) + suffix;
+        mPath = base + "/hairmesh-fuzz-" + std::to_string(getpid()) + suffix;
     }
     ~ScratchFile() { std::remove(mPath.c_str()); }
     const std::string& write(const uint8_t* data, size_t size)
@@ -106,12 +109,14 @@ inline hairmesh::HairMesh smallMesh()
 {
     std::vector<hairmesh::Vec3> p;
     for (int y = 0; y < 3; ++y)
-        for (int x = 0; x < 4; ++x) p.push_back(hairmesh::Vec3(x, y, 0));
+        for (int x = 0; x < 4; ++x)
+            p.push_back(hairmesh::Vec3(x, y, 0));
     std::vector<int32_t> sizes, idx;
     for (int y = 0; y < 2; ++y)
         for (int x = 0; x < 3; ++x) {
             sizes.push_back(4);
-            for (int c : {y * 4 + x, y * 4 + x + 1, y * 4 + x + 5, y * 4 + x + 4}) idx.push_back(c);
+            for (int c : {y * 4 + x, y * 4 + x + 1, y * 4 + x + 5, y * 4 + x + 4})
+                idx.push_back(c);
         }
     auto m = hairmesh::HairMesh::fromPolygons({p.data(), p.size()}, {sizes.data(), sizes.size()},
                                               {idx.data(), idx.size()});

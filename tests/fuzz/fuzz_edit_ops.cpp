@@ -17,7 +17,7 @@ using namespace hairmesh;
 constexpr std::size_t kMaxSteps = 24;
 constexpr std::size_t kMaxVertices = 4096;
 
-struct Skip {};  // a step the target does not run (unknown, malformed number, too big)
+struct Skip {}; // a step the target does not run (unknown, malformed number, too big)
 
 int32_t integer(const std::string& s)
 {
@@ -61,7 +61,8 @@ std::vector<int32_t> faces(const HairMesh& m, const EditScriptStep& st, bool all
 {
     if (allowAll && st.items.size() == 1 && st.items[0] == "all") return m.tipFaces();
     std::vector<int32_t> out;
-    for (const auto& s : st.items) out.push_back(face(m, s));
+    for (const auto& s : st.items)
+        out.push_back(face(m, s));
     return out;
 }
 
@@ -76,7 +77,10 @@ std::vector<Edge> edges(const EditScriptStep& st)
     return out;
 }
 
-template <typename T> Span<const T> sp(const std::vector<T>& v) { return {v.data(), v.size()}; }
+template <typename T> Span<const T> sp(const std::vector<T>& v)
+{
+    return {v.data(), v.size()};
+}
 
 WeldPosition weldAt(const EditScriptStep& st)
 {
@@ -105,7 +109,8 @@ EditResult apply(HairMesh& m, const EditScriptStep& st)
     if (n == "separate-edge") return edgeSeparate(m, sp(edges(st)));
     if (n == "weld-vertex") {
         std::vector<int32_t> v;
-        for (const auto& s : st.items) v.push_back(integer(s));
+        for (const auto& s : st.items)
+            v.push_back(integer(s));
         return vertexWeld(m, sp(v), weldAt(st));
     }
     if (n == "weld-edge") return edgeWeld(m, sp(edges(st)), weldAt(st));

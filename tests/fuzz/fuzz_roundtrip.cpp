@@ -23,8 +23,8 @@ void meshTrip(const HairMesh& m)
 
 template <typename T> bool same(const Buffer<T>& a, const Buffer<T>& b)
 {
-    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(),
-                                                             a.size() * sizeof(T)) == 0);
+    return a.size() == b.size() &&
+           (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 
 } // namespace

@@ -30,7 +30,9 @@ bool small(const hairmesh::StyleDocument& d, const hairmesh::GrowOptions& defaul
     using K = hairmesh::StyleDocument::Kind;
     double total = 0, per = points(defaults.synthesis);
     switch (d.kind) {
-    case K::Style: total = strands(defaults, area); break;
+    case K::Style:
+        total = strands(defaults, area);
+        break;
     case K::Groups:
         for (const auto& g : d.groups) {
             total += g.grow.count > 0 || g.grow.density > 0 ? strands(g.grow, area)
@@ -47,7 +49,8 @@ bool small(const hairmesh::StyleDocument& d, const hairmesh::GrowOptions& defaul
         break;
     case K::Cylinders: {
         double c = d.cylinders.count > 0 ? double(d.cylinders.count) : 6.0;
-        for (const auto& l : d.cylinders.levels) c *= std::max(1, l.children);
+        for (const auto& l : d.cylinders.levels)
+            c *= std::max(1, l.children);
         total = c * std::max(1, d.cylinders.strandsPerLeaf);
         per = std::max(points(d.cylinders.synthesis), per);
         break;

@@ -155,7 +155,8 @@ int main(int argc, char** argv)
         put(out / "roundtrip", "issue13-1-wrapping-arity-tip", prefixed(0, wrappingHmesh()));
         put(out / "hair", "issue13-2-header-2p30-strands.hair", hugeHairHeader(1u << 30));
         put(out / "hair", "issue13-2-header-2p32-strands.hair", hugeHairHeader(UINT32_MAX));
-        put(out / "roundtrip", "issue13-2-header-2p30-strands", prefixed(2, hugeHairHeader(1u << 30)));
+        put(out / "roundtrip", "issue13-2-header-2p30-strands",
+            prefixed(2, hugeHairHeader(1u << 30)));
         return 0;
     }
     if (argc != 3) {
@@ -214,7 +215,7 @@ int main(int argc, char** argv)
     writeHair(ragged, tmp);
     put(out / "hair", "ragged.hair", slurp(tmp));
     for (uint32_t flags = 0; flags < 32; ++flags) {
-        if (flags & 2u) continue;  // points: always
+        if (flags & 2u) continue; // points: always
         const Strands& s = (flags & 1u) ? ragged : uniform;
         const auto bytes = hairWithArrays(s, flags, tmp);
         const std::string name = "flags-" + std::to_string(flags | 2u) + ".hair";
@@ -245,13 +246,15 @@ int main(int argc, char** argv)
         {"relax", "relax tolerance=1e-6 max-iterations=50 preconditioner=layers anchor=yes\n"},
         {"example", "# a strip\nseparate-edge 7-10\nweld-edge 13-16 21-20   # copies\n"
                     "insert-layer 0:2 t=0.25\nextrude all translate=0,0,0.5\ndelete 1:tip\n"}};
-    for (const auto& [name, text] : ops) put(out / "edit_ops", name + ".ops", text);
+    for (const auto& [name, text] : ops)
+        put(out / "edit_ops", name + ".ops", text);
 
     // C API call sequences: bytes from a fixed generator (the target reads them as choices).
     std::mt19937 rng(13);
     for (int i = 0; i < 24; ++i) {
         std::vector<uint8_t> b(64 + 96 * i);
-        for (auto& x : b) x = uint8_t(rng());
+        for (auto& x : b)
+            x = uint8_t(rng());
         put(out / "capi", "sequence-" + std::to_string(i), b);
     }
     std::printf("make_seeds: corpora written to %s\n", out.c_str());
