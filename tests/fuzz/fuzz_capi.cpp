@@ -232,6 +232,7 @@ void step(State& s, FuzzedDataProvider& in)
         m = gridMesh(s, in);
         break;
     case 3:
+        if (other == slot) break;  // the copy would be of the mesh just released
         hmReleaseMesh(s.mesh[other]);
         s.mesh[other] = m ? hmCopyMesh(m) : nullptr;
         break;
