@@ -15,6 +15,9 @@ foreach(line ${lines})
         # Itanium mangling: _ZN8hairmesh..., _ZTIN8hairmesh (typeinfo), _ZTSN8..., _ZTVN8..., _ZTTN8...
         if(sym MATCHES "^hm[A-Z]")
             list(APPEND exported ${sym})
+        elseif(sym MATCHES "^_ZN?St.*N8hairmesh")
+            # A standard template instantiated on an API type (std::vector<PluginRef>'s
+            # relocation): weak and visible with its argument; emitted out of line at -O1.
         elseif(NOT sym MATCHES "^_Z(N|T[ISVT]N|NK)8hairmesh" AND NOT sym MATCHES "^_ZN?K?8hairmesh")
             list(APPEND bad ${sym})
         endif()

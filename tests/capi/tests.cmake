@@ -31,6 +31,11 @@ if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
     target_compile_options(test_capi_c PRIVATE -Wall -Wextra -pedantic-errors -Werror)
 endif()
 target_link_libraries(test_capi_c PRIVATE hairmesh m)
+if(HAIRMESH_SANITIZE AND CMAKE_C_COMPILER_ID MATCHES "Clang")
+    # On the instrumented C++ library the C program is linked by the C++ driver, which adds the
+    # C++ halves of the sanitizer runtimes and libstdc++. The source stays C99.
+    set_target_properties(test_capi_c PROPERTIES LINKER_LANGUAGE CXX)
+endif()
 # The plugins of this build (the registry hairmesh_add_plugin() fills; the POV-Ray one today).
 get_property(HM_PLUGIN_TARGETS GLOBAL PROPERTY HAIRMESH_PLUGIN_TARGETS)
 add_dependencies(test_capi_c ${HM_FIXTURE_TARGETS} ${HM_PLUGIN_TARGETS})

@@ -9,7 +9,8 @@ endif()
 # the sanitizer runtimes too.
 set(extra)
 if(SANITIZE)
-    set(extra "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined"
+    # The C consumer needs UBSan's C++ half and libstdc++ (clang's C driver adds neither).
+    set(extra "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined -fsanitize-link-c++-runtime -Wl,--push-state,--no-as-needed -lstdc++ -Wl,--pop-state"
               "-DCMAKE_MODULE_LINKER_FLAGS=-fsanitize=address,undefined"
               "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=address,undefined")
 endif()
