@@ -58,11 +58,12 @@ endforeach()
 
 # ASan + UBSan (sanitize.cmake): a small separate build (sanitize/CMakeLists.txt) of the C
 # boundary instrumented (C API, plugin loader, POV-Ray plugin, fixtures, test_capi.c) over the
-# regular library: about a minute on 2 cores. The whole library instrumented is the clang-14
-# tree of scripts/build-clang.sh (HAIRMESH_SANITIZE=ON), where every test, test_capi_c
-# included, runs under the sanitizers, so this test is not registered there. Skip with
-# HAIRMESH_SKIP_SANITIZE=1.
-if(NOT HAIRMESH_SANITIZE AND CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+# regular library, for a GCC-only machine: opt-in (HAIRMESH_CAPI_SANITIZE_TEST=ON), about a
+# minute on 2 cores. CI instead runs the whole library instrumented, the clang-14 tree of
+# scripts/build-clang.sh (HAIRMESH_SANITIZE=ON), where every test, test_capi_c included, runs
+# under the sanitizers. Skip with HAIRMESH_SKIP_SANITIZE=1.
+option(HAIRMESH_CAPI_SANITIZE_TEST "Register capi:sanitizers (a small ASan build of the C API)" OFF)
+if(HAIRMESH_CAPI_SANITIZE_TEST AND NOT HAIRMESH_SANITIZE AND CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
     # The small build compiles the registry's plugins again: "name=src,src|name=src" (no ';',
     # which add_test would split).
     set(HM_SANITIZE_PLUGINS "")
