@@ -4,6 +4,7 @@
 # plugins land in build/lib/hairmesh/plugins (where the library looks, next to itself) and
 # install into ${CMAKE_INSTALL_LIBDIR}/hairmesh/plugins.
 add_subdirectory(povray)
+add_subdirectory(usd)
 
 # The CLI finds plugins at run time; build them with it so 'hairmesh grow -o x.pov' works.
 get_property(plugins GLOBAL PROPERTY HAIRMESH_PLUGIN_TARGETS)

@@ -604,6 +604,19 @@ static void testMeshes(HMContext c)
         }
         EXPECT_NULL(hmLoadMesh(c, path), HM_ERROR_PARSE);
     }
+    /* The layered OBJ cage: written, read back equal; malformed files and bad flags refused. */
+    joinPath(path, sizeof(path), gTmp, "capi_cage.obj");
+    OK(hmWriteMeshLayeredObj(m, path, HM_LAYERED_OBJ_FLAG_NONE, NULL, NULL));
+    {
+        HMMesh cage = hmReadMeshLayeredObj(c, path);
+        CHECK(cage != NULL && meshHash(cage) == h);
+        OK(hmReleaseMesh(cage));
+    }
+    EXPECT_CODE(hmWriteMeshLayeredObj(m, path, 1u << 5, NULL, NULL), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmWriteMeshLayeredObj(m, NULL, 0, NULL, NULL), HM_ERROR_INVALID_ARGUMENT);
+    OK(hmWriteMeshLayeredObj(m, path, HM_LAYERED_OBJ_FLAG_OUTER, NULL, NULL));
+    EXPECT_NULL(hmReadMeshLayeredObj(c, path), HM_ERROR_PARSE);
+    EXPECT_NULL(hmReadMeshLayeredObj(c, "/nonexistent.obj"), HM_ERROR_IO);
     /* OBJ: the example head; groups select faces. */
     {
         HMObjArguments o;
@@ -1073,7 +1086,8 @@ static void testExportAndPlugins(HMContext c)
 
     /* The POV-Ray plugin from the build's plugin folder. */
     OK(hmLoadPluginFolder(c, gPlugins, &loaded, &rejected));
-    CHECK(loaded == 1 && rejected == 0);
+    /* Every bundled plugin loads (povray, usd, and those other issues add). */
+    CHECK(loaded >= 2 && rejected == 0);
     joinPath(path, sizeof(path), gTmp, "capi_groom.pov");
     OK(hmExport(c, path, s, m, NULL));
     f = fopen(path, "r");

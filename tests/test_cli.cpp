@@ -58,7 +58,7 @@ TEST_CASE("cli: help on every command", "[cli]")
 {
     Run r = run("--help");
     CHECK(r.status == 0);
-    for (const char* cmd : {"info", "validate", "new", "grow"}) {
+    for (const char* cmd : {"info", "validate", "new", "grow", "cage"}) {
         CHECK(r.out.find(std::string("  ") + cmd) != std::string::npos);
         Run h = run(std::string(cmd) + " --help");
         CHECK(h.status == 0);
@@ -118,6 +118,23 @@ TEST_CASE("cli: new, info and validate", "[cli]")
     Run bad = run("new " + data("head.obj") + " --units parsec -o " + tmp("bad_units.hmesh"));
     CHECK(bad.status == 2);
     CHECK(bad.err.find("unknown units 'parsec'") != std::string::npos);
+}
+
+TEST_CASE("cli: cage writes a layered OBJ that new --layered reads back equal", "[cli]")
+{
+    Run c = run("cage " + data("ponytail.hmesh") + " -o " + tmp("cage.obj"));
+    REQUIRE(c.status == 0);
+    Run n = run("new --layered " + tmp("cage.obj") + " -o " + tmp("cage.hmesh"));
+    REQUIRE(n.status == 0);
+    CHECK(loadMesh(tmp("cage.hmesh")) == loadMesh(data("ponytail.hmesh")));
+    Run o = run("cage " + data("ponytail.hmesh") + " --outer -o " + tmp("outer.obj"));
+    REQUIRE(o.status == 0);
+    Run bad = run("new --layered " + tmp("outer.obj") + " -o " + tmp("bad.hmesh"));
+    CHECK(bad.status != 0);
+    CHECK(bad.err.find("outer surface") != std::string::npos);
+    CHECK(lines(bad.err) == 1);
+    Run mixed = run("new --layered " + tmp("cage.obj") + " --group g -o " + tmp("bad.hmesh"));
+    CHECK(mixed.status == 2);
 }
 
 TEST_CASE("cli: bad input exits non-zero with one line", "[cli]")

@@ -12,7 +12,9 @@
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
 #include <unistd.h>
+#include <algorithm>
 #include <fstream>
+#include <map>
 #include <limits>
 #include <sstream>
 
@@ -595,4 +597,199 @@ TEST_CASE("native format 1.1: units and groups, read by 1.0 readers, 1.0 files s
     cut.insert(cut.end(), b.begin() + 64, b.begin() + 72);
     cut.insert(cut.end(), b.begin() + hsize, b.end());
     CHECK(decodeError(cut).find("metadata block of 8 bytes is truncated") != std::string::npos);
+}
+
+namespace {
+
+std::string layeredError(const std::string& text)
+{
+    try {
+        parseLayeredObj(text, "cage.obj");
+    } catch (const Error& e) {
+        CHECK(e.code() == ErrorCode::Parse);
+        return e.what();
+    }
+    return "(no error)";
+}
+
+bool sameMetadata(const HairMesh& a, const HairMesh& b)
+{
+    return a.units() == b.units() && a.groupNames() == b.groupNames() &&
+           std::equal(a.bundleGroups().begin(), a.bundleGroups().end(), b.bundleGroups().begin(),
+                      b.bundleGroups().end());
+}
+
+// The file without its '#hm' lines: what a modeler that drops comments writes back.
+std::string withoutComments(const std::string& text)
+{
+    std::istringstream in(text);
+    std::string out, line;
+    while (std::getline(in, line))
+        if (line.rfind("#", 0) != 0) out += line + "\n";
+    return out;
+}
+
+} // namespace
+
+TEST_CASE("layered OBJ: every example mesh round-trips equal, with and without '#hm' lines",
+          "[io][layered-obj]")
+{
+    for (const char* name : {"short_cut.hmesh", "ponytail.hmesh", "two_locks.hmesh"}) {
+        INFO(name);
+        const HairMesh m = loadMesh(data(name));
+        const std::string path = tmp(std::string(name) + ".obj");
+        writeLayeredObj(m, path);
+        const HairMesh back = readLayeredObj(path);
+        CHECK(back == m);
+        CHECK(sameMetadata(back, m));
+        CHECK(back.validate().empty());
+        // Re-derived bundles (no tips in the file) give the same topology and positions.
+        const HairMesh derived = parseLayeredObj(withoutComments(readTextFile(path, 1u << 30)),
+                                                 "derived.obj");
+        CHECK(derived == m);
+    }
+}
+
+TEST_CASE("layered OBJ: the layout is one group per layer, faces in bundle order",
+          "[io][layered-obj]")
+{
+    HairMesh m = loadMesh(data("two_locks.hmesh"));
+    const std::string text = formatLayeredObj(m);
+    // An independent reading: count 'v' lines, and per 'g layer_K' the faces and their corners.
+    std::istringstream in(text);
+    std::string line;
+    std::size_t vertices = 0;
+    int layer = -1;
+    std::vector<std::vector<std::vector<int32_t>>> faces(std::size_t(m.layerCount()));
+    while (std::getline(in, line)) {
+        std::istringstream ls(line);
+        std::string kw;
+        ls >> kw;
+        if (kw == "v") {
+            double x, y, z;
+            ls >> x >> y >> z;
+            const Vec3 p = m.positions()[vertices++];
+            CHECK((x == p.x && y == p.y && z == p.z)); // %.17g reads back exactly
+        } else if (kw == "g") {
+            std::string g;
+            ls >> g;
+            REQUIRE(g.rfind("layer_", 0) == 0);
+            layer = std::stoi(g.substr(6));
+        } else if (kw == "f") {
+            std::vector<int32_t> f;
+            for (int32_t i; ls >> i;) f.push_back(i - 1);
+            faces[std::size_t(layer)].push_back(f);
+        }
+    }
+    CHECK(vertices == m.vertexCount());
+    for (int32_t k = 0; k < m.layerCount(); ++k) {
+        std::size_t j = 0;
+        for (int32_t b = 0; b < int32_t(m.bundleCount()); ++b) {
+            if (m.bundleTip(b) < k) continue;
+            REQUIRE(j < faces[std::size_t(k)].size());
+            auto f = m.bundleFace(b, k);
+            CHECK(faces[std::size_t(k)][j++] == std::vector<int32_t>(f.begin(), f.end()));
+        }
+        CHECK(j == faces[std::size_t(k)].size());
+    }
+}
+
+TEST_CASE("layered OBJ: metadata, the outer surface, atomic write and cancel",
+          "[io][layered-obj]")
+{
+    HairMesh m = loadMesh(data("short_cut.hmesh"));
+    m.setUnits(Units::Centimetres);
+    std::vector<int32_t> groups(m.bundleCount());
+    for (std::size_t b = 0; b < groups.size(); ++b) groups[b] = b % 3 == 0 ? -1 : int32_t(b % 2);
+    m.setGroups({"left side", "100%_right"}, groups);
+    const HairMesh back = parseLayeredObj(formatLayeredObj(m), "meta.obj");
+    CHECK(back == m);
+    CHECK(sameMetadata(back, m));
+
+    // The outer surface: each of its faces is a root face, a tip face or a side quad, and the
+    // side quads are exactly those of an independent count of prism sides used once.
+    LayeredObjOptions outer;
+    outer.outer = true;
+    const std::string text = formatLayeredObj(m, outer);
+    std::map<std::vector<int32_t>, int> sides;
+    for (int32_t b = 0; b < int32_t(m.bundleCount()); ++b)
+        for (int32_t k = 1; k <= m.bundleTip(b); ++k) {
+            auto lo = m.bundleFace(b, k - 1), hi = m.bundleFace(b, k);
+            for (int32_t i = 0, a = m.bundleArity(b); i < a; ++i) {
+                std::vector<int32_t> q{lo[i], lo[(i + 1) % a], hi[(i + 1) % a], hi[i]};
+                std::sort(q.begin(), q.end());
+                ++sides[q];
+            }
+        }
+    std::size_t unshared = 0, tipFaces = 0;
+    for (auto& s : sides) unshared += s.second == 1;
+    for (int32_t b = 0; b < int32_t(m.bundleCount()); ++b) tipFaces += m.bundleTip(b) > 0;
+    std::size_t fLines = 0;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) fLines += line.rfind("f ", 0) == 0;
+    CHECK(unshared > 0);
+    CHECK(fLines == m.bundleCount() + tipFaces + unshared);
+    CHECK(layeredError(text).find("outer surface") != std::string::npos);
+
+    // Cancel: the target is left as it was and no temporary remains.
+    const std::string path = tmp("cancel.obj");
+    writeText(path, "before");
+    LayeredObjOptions cancel;
+    int calls = 0;
+    cancel.progress = [&](double) { return ++calls < 2; };
+    CHECK_THROWS_MATCHES(writeLayeredObj(loadMesh(data("ponytail.hmesh")), path, cancel), Error,
+                         Catch::Predicate<Error>(
+                             [](const Error& e) { return e.code() == ErrorCode::Cancelled; }));
+    CHECK(readTextFile(path, 100) == "before");
+    CHECK(tempFilesIn(tmpDir()) == 0);
+    double last = 0;
+    LayeredObjOptions watch;
+    watch.progress = [&](double f) {
+        CHECK(f >= last);
+        last = f;
+        return true;
+    };
+    writeLayeredObj(m, path, watch);
+    CHECK(last == 1.0);
+    CHECK(readLayeredObj(path) == m);
+}
+
+TEST_CASE("layered OBJ: malformed files are refused with file:line", "[io][layered-obj]")
+{
+    // Two stacked triangles: vertices 1-3 on layer 0, 4-6 on layer 1.
+    const std::string v = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 0 1 1\n";
+    const std::string good = v + "g layer_0\nf 1 2 3\ng layer_1\nf 4 5 6\n";
+    const HairMesh m = parseLayeredObj(good, "cage.obj");
+    CHECK(m.bundleCount() == 1);
+    CHECK(m.layerCount() == 2);
+    CHECK(m.vertexParents()[4] == 1);
+    CHECK(layeredError(v + "f 1 2 3\n") == "cage.obj:7: a face outside a layer_K group");
+    CHECK(layeredError(v + "g scalp\nf 1 2 3\n")
+              .find("cage.obj:7: group 'scalp' is not a layer") == 0);
+    CHECK(layeredError(v + "g layer_0\nf 1 2 3\ng layer_2\nf 4 5 6\n")
+              .find("cage.obj: layer 1 has no faces") == 0);
+    CHECK(layeredError(v + "g layer_0\nf 1 2 3\ng layer_1\nf 4 5 6 1\n")
+              .find("cage.obj:10: no face of 4 corners on layer 0") == 0);
+    CHECK(layeredError(v + "g layer_0\nf 1 2 3\ng layer_1\nf 4 5 9\n")
+              .find("cage.obj:10: vertex index 9 is out of range") == 0);
+    CHECK(layeredError(v + "g layer_0\nf 1 2 3\ng layer_1\nf 4 5 3\n")
+              .find("cage.obj:10: vertex 3 is on layer 1 here and on layer 0") == 0);
+    CHECK(layeredError(v + "g layer_0\nf 1 2 3\n").find("cage.obj: vertex 4 is in no layer") ==
+          0);
+    CHECK(layeredError("v 0 0 nan\n").find("cage.obj:1: z coordinate is not finite") == 0);
+    CHECK(layeredError("#hm tips 0 1 x\n").find("cage.obj:1: 'x' is not an integer") == 0);
+    CHECK(layeredError("#hm tips 0\n" + good)
+              .find("cage.obj:1: the tips say layer 1 has 0 faces, the file has 1") == 0);
+    CHECK(layeredError("#hm counts 7 1\n" + good).find("the header says 7 vertices") !=
+          std::string::npos);
+    CHECK(layeredError("#hm group a\n#hm bundle-groups 3\n" + good)
+              .find("cage.obj:1: bundle group 3 is not a group") == 0);
+    CHECK(layeredError("#hm units furlongs\n" + good).find("cage.obj:1:") == 0);
+    // A face whose corners are not children of the one below: caught by the parent check.
+    const std::string twoRoots = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 5 0 0\nv 6 0 0\nv 5 1 0\n"
+                                 "v 0 0 1\nv 1 0 1\nv 0 1 1\n";
+    CHECK(layeredError(twoRoots + "g layer_0\nf 1 2 3\nf 4 5 6\ng layer_1\nf 7 8 9\nf 7 8 9\n")
+              .find("cage.obj:") == 0);
+    CHECK(layeredError("").find("cage.obj: no layer_K faces") == 0);
+    CHECK_THROWS_WITH(readLayeredObj(tmp("missing-cage.obj")), Catch::Contains("cannot open"));
 }

@@ -4,6 +4,8 @@
 // checked against the library's own readers, and concurrency.
 #include <catch2/catch.hpp>
 
+#include <dirent.h>
+
 #include <hairmesh/hairmesh.hpp>
 #include <hairmesh/hairmesh_plugin.h>
 #include <hairmesh/plugins.hpp>
@@ -201,8 +203,18 @@ TEST_CASE("plugin loader: HAIRMESH_PLUGIN_PATH and the install's folder", "[plug
     CHECK(reg.find("fixture-good"));
     REQUIRE(reg.find("povray"));
     CHECK(reg.findByExtension("/a/b/scene.POV").info().id == "povray");
-    // Listed twice (in the path and as the install's folder) but loaded once.
-    CHECK(reg.plugins().size() == 4);
+    // Listed twice (in the path and as the install's folder) but loaded once: the two
+    // built-ins, fixture-good and each bundled plugin of the build's folder.
+    std::size_t bundled = 0;
+    if (DIR* d = opendir(HM_PLUGIN_DIR)) {
+        while (dirent* e = readdir(d)) {
+            const std::string n = e->d_name;
+            bundled += n.size() > 3 && n.compare(n.size() - 3, 3, ".so") == 0;
+        }
+        closedir(d);
+    }
+    CHECK(bundled >= 2); // povray, usd
+    CHECK(reg.plugins().size() == 3 + bundled);
 }
 
 TEST_CASE("plugin lifetime: never unloaded while a reference or an export holds it", "[plugin]")

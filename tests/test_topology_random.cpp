@@ -521,6 +521,12 @@ std::string roundTrip(const HairMesh& m)
     HairMesh back = decodeMesh(bytes.data(), bytes.size(), "round trip");
     if (back != m) return "encodeMesh/decodeMesh round trip differs";
     if (HairMesh::fromDescriptor(m.descriptor()) != m) return "descriptor round trip differs";
+    // The layered OBJ cage (io.hpp) reads back to an equal mesh with its metadata.
+    HairMesh cage = parseLayeredObj(formatLayeredObj(m), "round trip.obj");
+    if (cage != m || cage.units() != m.units() || cage.groupNames() != m.groupNames() ||
+        !std::equal(cage.bundleGroups().begin(), cage.bundleGroups().end(),
+                    m.bundleGroups().begin(), m.bundleGroups().end()))
+        return "layered OBJ round trip differs";
     return "";
 }
 

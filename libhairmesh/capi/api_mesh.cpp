@@ -202,6 +202,35 @@ HM_API HMError hmSaveMesh(HMMesh mesh, const char* path)
     return HM_FAILED_CODE;
 }
 
+HM_API HMError hmWriteMeshLayeredObj(HMMesh mesh, const char* path, uint32_t flags,
+                                     HMProgressFunction progress, void* progressUserData)
+{
+    HM_CATCH_BEGIN
+    Use<HMMeshTy> m(mesh, "hmWriteMeshLayeredObj: mesh");
+    HM_SET_CONTEXT(m->context);
+    needString(path, "hmWriteMeshLayeredObj: path");
+    if (flags & ~uint32_t(HM_LAYERED_OBJ_FLAG_OUTER))
+        fail(HM_ERROR_INVALID_ARGUMENT, "hmWriteMeshLayeredObj: unknown flags ", flags);
+    LayeredObjOptions o;
+    o.outer = (flags & HM_LAYERED_OBJ_FLAG_OUTER) != 0;
+    o.progress = progressFn(progress, progressUserData);
+    writeLayeredObj(m->mesh, path, o);
+    return HM_ERROR_NONE;
+    HM_CATCH_END
+    return HM_FAILED_CODE;
+}
+
+HM_API HMMesh hmReadMeshLayeredObj(HMContext context, const char* path)
+{
+    HM_CATCH_BEGIN
+    Use<HMContextTy> c(context, "hmReadMeshLayeredObj: context");
+    HM_SET_CONTEXT(c.get());
+    needString(path, "hmReadMeshLayeredObj: path");
+    return wrapMesh(c.get(), readLayeredObj(path));
+    HM_CATCH_END
+    return nullptr;
+}
+
 HM_API HMMesh hmCopyMesh(HMMesh mesh)
 {
     HM_CATCH_BEGIN

@@ -10,23 +10,8 @@ using namespace hairmesh::cli;
 
 namespace {
 
-int cmdNew(int argc, char** argv)
+ObjOptions objOptions(const Args& a)
 {
-    Args a = parse(argc, argv, 2, {}, {"group", "extrude", "distance", "units", "output"});
-    if (a.has("help")) {
-        std::printf(
-            "usage: hairmesh new SCALP.obj [--group NAME] [--extrude LAYERS] [--distance D]\n"
-            "                    [--units none|mm|cm|m|in] -o OUT.hmesh\n"
-            "  Root layer from the OBJ's faces (in group NAME only, if given), then LAYERS "
-            "extrusions\n"
-            "  of every tip face by D (default 1) along the vertex normals. --units records the "
-            "unit\n"
-            "  of the OBJ's coordinates on the mesh (nothing is scaled). The OBJ's face groups "
-            "are\n"
-            "  kept as the mesh's groups.\n");
-        return 0;
-    }
-    if (a.positional.size() != 1 || !a.has("output")) throw Usage("new needs SCALP.obj and -o OUT");
     ObjOptions o;
     if (a.has("group")) o.groups.push_back(a.str("group"));
     if (a.has("units")) {
@@ -36,7 +21,39 @@ int cmdNew(int argc, char** argv)
             throw Usage(std::string("--units: ") + e.what());
         }
     }
-    HairMesh m = readObj(a.positional[0], o);
+    return o;
+}
+
+int cmdNew(int argc, char** argv)
+{
+    Args a = parse(argc, argv, 2, {"layered"}, {"group", "extrude", "distance", "units", "output"});
+    if (a.has("help")) {
+        std::printf(
+            "usage: hairmesh new SCALP.obj [--group NAME] [--extrude LAYERS] [--distance D]\n"
+            "                    [--units none|mm|cm|m|in] -o OUT.hmesh\n"
+            "       hairmesh new --layered CAGE.obj [--extrude LAYERS] [--distance D] "
+            "-o OUT.hmesh\n"
+            "  Root layer from the OBJ's faces (in group NAME only, if given), then LAYERS "
+            "extrusions\n"
+            "  of every tip face by D (default 1) along the vertex normals. --units records the "
+            "unit\n"
+            "  of the OBJ's coordinates on the mesh (nothing is scaled). The OBJ's face groups "
+            "are\n"
+            "  kept as the mesh's groups.\n"
+            "  --layered reads a layered OBJ cage (what 'hairmesh cage' writes: a 'g layer_K' "
+            "group\n"
+            "  per layer) back to the whole hair mesh, with its units and groups, validated.\n");
+        return 0;
+    }
+    if (a.positional.size() != 1 || !a.has("output")) throw Usage("new needs SCALP.obj and -o OUT");
+    HairMesh m;
+    if (a.has("layered")) {
+        if (a.has("group") || a.has("units"))
+            throw Usage("--layered: the cage file carries its own layers, groups and units");
+        m = readLayeredObj(a.positional[0]);
+    } else {
+        m = readObj(a.positional[0], objOptions(a));
+    }
     long long layers = a.integer("extrude", 0);
     if (layers < 0 || layers > 10000) throw Usage("--extrude must be in [0, 10000]");
     ExtrudeOptions ex;
@@ -48,6 +65,32 @@ int cmdNew(int argc, char** argv)
     return 0;
 }
 
-Command registration("new", "make a hair mesh from a scalp OBJ, optionally extruded", cmdNew);
+Command registration("new", "make a hair mesh from a scalp OBJ or a layered cage OBJ", cmdNew);
+
+// The whole mesh out as a layered OBJ cage, for a modeler; 'new --layered' brings it back.
+int cmdCage(int argc, char** argv)
+{
+    Args a = parse(argc, argv, 2, {"outer"}, {"output"});
+    if (a.has("help")) {
+        std::printf("usage: hairmesh cage MESH.hmesh [--outer] -o CAGE.obj\n"
+                    "  Writes the whole hair mesh as a layered OBJ: one group layer_K per layer, "
+                    "faces in\n"
+                    "  bundle order, exact coordinates (%%.17g); 'hairmesh new --layered' reads "
+                    "it back\n"
+                    "  to an equal mesh. --outer writes only the volume's outer surface, for "
+                    "viewing.\n");
+        return 0;
+    }
+    if (a.positional.size() != 1 || !a.has("output")) throw Usage("cage needs MESH and -o OUT");
+    const HairMesh m = loadMesh(a.positional[0]);
+    LayeredObjOptions o;
+    o.outer = a.has("outer");
+    writeLayeredObj(m, a.str("output"), o);
+    std::printf("wrote %s: %s of %zu bundles, %d layers\n", a.str("output").c_str(),
+                o.outer ? "outer surface" : "layered cage", m.bundleCount(), m.layerCount());
+    return 0;
+}
+
+Command cageRegistration("cage", "write a hair mesh as a layered OBJ cage for a modeler", cmdCage);
 
 } // namespace

@@ -58,6 +58,14 @@ int exportNative(const HMExportRequest* r, char* message, std::size_t size)
         d.bundleArity.assign(v.bundleArity, v.bundleArity + v.bundleCount);
         d.bundleTip.assign(v.bundleTip, v.bundleTip + v.bundleCount);
         d.corners.assign(v.corners, v.corners + v.cornerCount);
+        // The metadata of a host that sends it (plugin ABI growth rule: read through the size).
+        if (HM_PLUGIN_HAS_FIELD(&v, HMMeshView, bundleGroups)) {
+            d.units = Units(v.units);
+            if (v.bundleGroups && v.groupCount) {
+                d.groupNames.assign(v.groupNames, v.groupNames + v.groupCount);
+                d.bundleGroups.assign(v.bundleGroups, v.bundleGroups + v.bundleCount);
+            }
+        }
         saveMesh(HairMesh::fromDescriptor(d), r->path);
     });
 }

@@ -431,6 +431,7 @@ void exportFile(const PluginRef& ref, const std::string& path, const Strands* st
     }
     HMMeshView mv{};
     std::vector<int32_t> triangles;
+    std::vector<const char*> groupNames;
     if (mesh) {
         triangles = scalpTriangles(*mesh);
         mv.byteSize = sizeof(mv);
@@ -445,6 +446,12 @@ void exportFile(const PluginRef& ref, const std::string& path, const Strands* st
         mv.corners = mesh->corners().data();
         mv.scalpTriangleCount = triangles.size() / 3;
         mv.scalpTriangles = triangles.data();
+        mv.units = uint32_t(mesh->units());
+        mv.metersPerUnit = metresPerUnit(mesh->units());
+        for (const std::string& g : mesh->groupNames()) groupNames.push_back(g.c_str());
+        mv.groupCount = groupNames.size();
+        mv.groupNames = groupNames.empty() ? nullptr : groupNames.data();
+        mv.bundleGroups = mesh->bundleGroups().empty() ? nullptr : mesh->bundleGroups().data();
     }
     std::vector<HMPluginOption> opts;
     for (auto& kv : options.options)

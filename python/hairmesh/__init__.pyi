@@ -261,8 +261,16 @@ class HairMesh:
     def __init__(self) -> None:
         """An empty mesh."""
     @staticmethod
-    def from_obj(path: PathLike, group: Union[None, str, Sequence[str]] = None, units: str = "none") -> "HairMesh":
-        """A root-layer mesh from a polygon OBJ scalp (faces of `group`, or all); `units` is recorded, the 'g' groups kept."""
+    def from_obj(path: PathLike, group: Union[None, str, Sequence[str]] = None, units: str = "none", *, layers: bool = False) -> "HairMesh":
+        """A root-layer mesh from a polygon OBJ scalp (faces of `group`, or all); `units` is recorded, the 'g' groups kept.
+        layers=True: the whole mesh from a layered OBJ cage (what save_obj writes)."""
+    @staticmethod
+    def parse_layered_obj(text: str, name: str = "<string>") -> "HairMesh":
+        """from_obj(..., layers=True) from text."""
+    def save_obj(self, path: PathLike, *, outer: bool = False, progress: Optional[Callable[[float], bool]] = None) -> None:
+        """The whole mesh as a layered OBJ cage (outer=True: the outer surface only, for viewing)."""
+    def obj_text(self, *, outer: bool = False) -> str:
+        """What save_obj writes."""
     @staticmethod
     def parse_obj(text: str, name: str = "<string>", group: Union[None, str, Sequence[str]] = None, units: str = "none") -> "HairMesh":
         """The same from OBJ text in memory."""

@@ -214,19 +214,63 @@ void defineFiles(MeshClass& cls)
 {
     cls.def_static(
            "from_obj",
-           [](py::object path, py::object group, const std::string& units) {
+           [](py::object path, py::object group, const std::string& units, bool layers) {
                std::string p = pathString(path);
+               if (layers) {
+                   if (!group.is_none() || units != "none")
+                       throw py::value_error("from_obj(layers=True): group and units come from "
+                                             "the layered file itself");
+                   py::gil_scoped_release release;
+                   return wrap(readLayeredObj(p));
+               }
                ObjOptions o = objOptions(group, units);
                py::gil_scoped_release release;
                return wrap(readObj(p, o));
            },
            py::arg("path"), py::arg("group") = py::none(), py::arg("units") = "none",
+           py::kw_only(), py::arg("layers") = false,
            "A root-layer mesh from a polygon OBJ scalp. group: a group/object name, or a list of "
            "them, whose faces form the root layer (None: every face). units: the unit of the "
            "file's coordinates ('none', 'mm', 'cm', 'm', 'in'), recorded on the mesh, never "
-           "applied. The faces' 'g' groups become the mesh's groups. Raises IoError (OSError) "
+           "applied. The faces' 'g' groups become the mesh's groups. layers=True reads a "
+           "layered OBJ cage (what save_obj() writes, one 'g layer_K' group per layer) back to "
+           "the whole hair mesh, validated. Raises IoError (OSError) "
            "when the file cannot be read and ParseError (ValueError) naming the line when it is "
            "malformed.")
+        .def(
+            "save_obj",
+            [](PyMesh& s, py::object path, bool outer, py::object progress) {
+                std::string p = pathString(path);
+                ReadGuard g(s.busy, "HairMesh.save_obj");
+                Progress pr(progress);
+                LayeredObjOptions o;
+                o.outer = outer;
+                o.progress = pr.fn();
+                withoutGil(pr, [&] { writeLayeredObj(s.mesh, p, o); });
+            },
+            py::arg("path"), py::kw_only(), py::arg("outer") = false,
+            py::arg("progress") = py::none(),
+            "Write the whole mesh as a layered OBJ cage (one group per layer, faces in bundle "
+            "order, exact coordinates), atomically; from_obj(path, layers=True) reads it back "
+            "equal. outer=True writes only the volume's outer surface, for viewing. progress(f) "
+            "cancels by returning False (the file is then left as it was).")
+        .def(
+            "obj_text",
+            [](PyMesh& s, bool outer) {
+                ReadGuard g(s.busy, "HairMesh.obj_text");
+                LayeredObjOptions o;
+                o.outer = outer;
+                return formatLayeredObj(s.mesh, o);
+            },
+            py::kw_only(), py::arg("outer") = false, "What save_obj() writes, as a string.")
+        .def_static(
+            "parse_layered_obj",
+            [](const std::string& text, const std::string& name) {
+                py::gil_scoped_release release;
+                return wrap(parseLayeredObj(text, name));
+            },
+            py::arg("text"), py::arg("name") = "<string>",
+            "from_obj(..., layers=True) from text in memory.")
         .def_static(
             "parse_obj",
             [](const std::string& text, const std::string& name, py::object group,

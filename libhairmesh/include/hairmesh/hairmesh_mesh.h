@@ -82,6 +82,20 @@ HM_API HMMesh hmReadMeshObj(HMContext context, const char* path, const HMObjArgu
 /* Native .hmesh in and out (exact round trip). Saving is atomic. */
 HM_API HMMesh hmLoadMesh(HMContext context, const char* path);
 HM_API HMError hmSaveMesh(HMMesh mesh, const char* path);
+/* The whole hair mesh as a layered OBJ cage, for editing in a modeler (docs/exchange.md): one
+ * group per layer ("g layer_K", faces in bundle order), coordinates with round-trip precision,
+ * '#hm' comments with tips, units and groups. HM_LAYERED_OBJ_FLAG_OUTER writes only the
+ * volume's outer surface (for viewing; it does not read back). Atomic; progress may be NULL
+ * and cancels (HM_ERROR_CANCELLED, the file untouched) by returning 0. */
+typedef enum HMLayeredObjFlags {
+    HM_LAYERED_OBJ_FLAG_NONE = 0,
+    HM_LAYERED_OBJ_FLAG_OUTER = 1 << 0
+} HMLayeredObjFlags;
+HM_API HMError hmWriteMeshLayeredObj(HMMesh mesh, const char* path, uint32_t flags,
+                                     HMProgressFunction progress, void* progressUserData);
+/* A mesh from a layered OBJ cage, equal to the one written (validated; HM_ERROR_PARSE with
+ * file:line for a malformed file). */
+HM_API HMMesh hmReadMeshLayeredObj(HMContext context, const char* path);
 /* A deep copy (a snapshot for undo), in the same context. */
 HM_API HMMesh hmCopyMesh(HMMesh mesh);
 

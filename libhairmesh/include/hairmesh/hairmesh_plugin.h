@@ -89,6 +89,13 @@ typedef struct HMMeshView {
     const int32_t* corners;      /* bundle by bundle, layer by layer; contiguous */
     size_t scalpTriangleCount;
     const int32_t* scalpTriangles; /* 3 vertex ids per triangle of the root layer */
+    /* Appended in 0.1 after scalpTriangles (read them through HM_PLUGIN_HAS_FIELD; an older
+     * host's view has none): the mesh's metadata. */
+    uint32_t units;                /* HMUnits: 0 none, 1 mm, 2 cm, 3 m, 4 inches */
+    double metersPerUnit;          /* 0.001, 0.01, 1, 0.0254; 0 when the units are none */
+    size_t groupCount;
+    const char* const* groupNames; /* groupCount UTF-8 names, unique and non-empty */
+    const int32_t* bundleGroups;   /* one per bundle: index into groupNames or -1; NULL: none */
 } HMMeshView;
 
 /* One key=value option of an export (both NUL-terminated). */

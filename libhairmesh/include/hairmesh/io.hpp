@@ -28,6 +28,29 @@ HAIRMESH_API HairMesh readObj(const std::string& path, const ObjOptions& options
 HAIRMESH_API HairMesh parseObj(const std::string& text, const std::string& name,
                                const ObjOptions& options = {});
 
+// The whole hair mesh as a layered OBJ cage (docs/exchange.md), for editing in a modeler and
+// bringing back: one group per layer ('g layer_K'), each holding the faces of that layer in
+// bundle order, vertices in the mesh's order with round-trip precision (%.17g), and '#hm'
+// comment lines with the bundle tips, units and groups. Outer: only the volume's outer
+// surface (root faces reversed, tip faces, unshared side quads) in one group, for viewing;
+// it does not read back. Atomic; progress may cancel (Error(Cancelled), target untouched).
+struct LayeredObjOptions {
+    bool outer = false;
+    ProgressFn progress;
+};
+HAIRMESH_API void writeLayeredObj(const HairMesh& mesh, const std::string& path,
+                                  const LayeredObjOptions& options = {});
+HAIRMESH_API std::string formatLayeredObj(const HairMesh& mesh,
+                                          const LayeredObjOptions& options = {});
+// A hair mesh from a layered OBJ cage: vertices keep the file's order, layer K's faces are
+// those of the 'g layer_K' groups in file order, and a layer-(K+1) face is the next face of
+// its bundle. With the '#hm tips' lines (as written above) the bundles are read exactly;
+// without them (a modeler dropped the comments) each face is matched to the nearest face of
+// the same arity on the layer below, in bundle order. Corner i of a face is a child of corner
+// i below it. The result is validate()d; every error is Error(Parse) naming file:line.
+HAIRMESH_API HairMesh readLayeredObj(const std::string& path);
+HAIRMESH_API HairMesh parseLayeredObj(const std::string& text, const std::string& name);
+
 // A whole regular file as text (an operations file, a style): Error(Io) for what is not a
 // regular file (a directory, a FIFO, a device such as /dev/zero) or is over maxBytes, checked
 // before anything is read.
