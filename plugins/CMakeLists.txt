@@ -5,6 +5,7 @@
 # install into ${CMAKE_INSTALL_LIBDIR}/hairmesh/plugins.
 add_subdirectory(povray)
 add_subdirectory(usd)
+add_subdirectory(mitsuba)
 
 # The CLI finds plugins at run time; build them with it so 'hairmesh grow -o x.pov' works.
 get_property(plugins GLOBAL PROPERTY HAIRMESH_PLUGIN_TARGETS)

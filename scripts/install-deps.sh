@@ -13,7 +13,9 @@ DEB_PACKAGES=(
     libembree-dev
     povray
 )
-PY_PACKAGES=(numpy pytest scikit-build-core pybind11)
+# PIP-NAME or PIP-NAME:IMPORT-NAME where the module is imported under another name.
+PY_PACKAGES=(numpy pytest scikit-build-core pybind11 usd-core:pxr mitsuba
+             "dask[distributed]:distributed")
 
 missing=()
 for p in "${DEB_PACKAGES[@]}"; do
@@ -33,8 +35,10 @@ fi
 PY=${PYTHON:-python3}
 if command -v "$PY" >/dev/null 2>&1; then
     pymissing=()
-    for m in "${PY_PACKAGES[@]}"; do
+    for entry in "${PY_PACKAGES[@]}"; do
+        m=${entry%%:*}
         mod=${m//-/_}
+        [ "$entry" != "$m" ] && mod=${entry#*:}
         "$PY" -c "import $mod" >/dev/null 2>&1 || pymissing+=("$m")
     done
     if [ ${#pymissing[@]} -gt 0 ]; then

@@ -309,6 +309,7 @@ public:
         }
         out.put("]\n");
         Bounds bounds;
+        double maxWidth = 0;
         // Widths: the strands' own, or a guide's constant (the mean strand width).
         const float guideWidth = float(meanWidth() * o.widthScale);
         auto each = [&](auto&& f) {
@@ -338,10 +339,8 @@ public:
             first = false;
             out.vec3(float(p.x), float(p.y), float(p.z));
             out.check();
-            // The extent holds the swept widths (UsdGeomCurves::ComputeExtent).
-            const double h = 0.5 * double(w);
-            bounds.grow(Vec3{float(p.x) - h, float(p.y) - h, float(p.z) - h});
-            bounds.grow(Vec3{float(p.x) + h, float(p.y) + h, float(p.z) + h});
+            bounds.grow(Vec3{float(p.x), float(p.y), float(p.z)});
+            maxWidth = std::max(maxWidth, double(w));
         });
         out.put("]\n");
         if (s.widths || guides) {
@@ -356,6 +355,10 @@ public:
             out.put("] (\n                interpolation = \"vertex\"\n            )\n");
         }
         if (bounds.empty()) bounds.lo = bounds.hi = {0, 0, 0};
+        // As UsdGeomCurves::ComputeExtent: the points' box grown by half the widest width.
+        const double h = 0.5 * maxWidth;
+        bounds.lo = bounds.lo - Vec3{h, h, h};
+        bounds.hi = bounds.hi + Vec3{h, h, h};
         out.put("            float3[] extent = [");
         out.vec3(float(bounds.lo.x), float(bounds.lo.y), float(bounds.lo.z));
         out.put(", ");
