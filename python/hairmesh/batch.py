@@ -40,6 +40,7 @@ import math
 import os
 import sys
 import time
+import uuid
 from typing import Any, Dict, List, Optional, Sequence
 
 import numpy as np
@@ -225,14 +226,17 @@ def run_shot(shot, scheduler: Optional[str] = None, *, workers: int = 2,
         if client is None:
             if scheduler == "local":
                 cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                       dashboard_address=None)
+                                       dashboard_address=":0")
                 own.append(cluster)
                 client = Client(cluster)
             else:
                 client = Client(scheduler)
             own.insert(0, client)
+        # Keys unique to this run: a scheduler still holding an earlier run's key would hand
+        # back that result instead of computing this one.
+        run = uuid.uuid4().hex[:12]
         futures = client.map(render_frame, [shot] * len(frames), frames, pure=False,
-                             retries=retries, key=[f"hairmesh-frame-{f}" for f in frames])
+                             retries=retries, key=[f"hairmesh-frame-{f}-{run}" for f in frames])
         return client.gather(futures)
     finally:
         for o in own:
