@@ -13,8 +13,9 @@ DEB_PACKAGES=(
     libembree-dev
     povray
 )
-# PIP-NAME or PIP-NAME:IMPORT-NAME where the module is imported under another name.
-PY_PACKAGES=(numpy pytest scikit-build-core pybind11 usd-core:pxr mitsuba
+# PIP-NAME or PIP-NAME:IMPORT-NAME where the module is imported under another name. bpy
+# (Blender 5.0 as a module, for Python 3.11) is a 374 MB download on a fresh machine.
+PY_PACKAGES=(numpy pytest scikit-build-core pybind11 usd-core:pxr mitsuba bpy
              "dask[distributed]:distributed")
 
 missing=()

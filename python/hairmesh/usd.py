@@ -224,7 +224,9 @@ def write_groom(path, strands: Strands, mesh: Optional[HairMesh] = None, *,
     path = os.fspath(path)
     offsets = np.asarray(strands.offsets, np.int64)
     points = np.asarray(strands.points, np.float32).reshape(-1, 3)
-    widths = np.asarray(strands.widths, np.float32) * np.float32(width_scale)
+    widths = np.asarray(strands.widths, np.float32)
+    if width_scale != 1.0:
+        widths = widths * np.float32(width_scale)
     counts = np.diff(offsets)
     if curves == "catmull-rom" and len(counts) and counts.min() < 4:
         raise ValueError("curves='catmull-rom' needs at least 4 points a strand")
@@ -266,7 +268,8 @@ def write_groom(path, strands: Strands, mesh: Optional[HairMesh] = None, *,
                 raise CancelledError("USD export cancelled")
 
         for g in groups:
-            idx = _segments(offsets, g["strands"])
+            whole = len(g["strands"]) == len(counts)  # one group: no gather, no copy
+            idx = slice(None) if whole else _segments(offsets, g["strands"])
             c = UsdGeom.BasisCurves.Define(stage, f"/Groom/Hair/{g['prim']}")
             if curves == "linear":
                 c.CreateTypeAttr(UsdGeom.Tokens.linear)

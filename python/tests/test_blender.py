@@ -1,0 +1,100 @@
+# SPDX-License-Identifier: Apache-2.0
+"""The Blender add-on (python/blender/hairmesh_blender), headless with PyPI bpy, in its own
+process: bpy bundles its own TBB, OpenSubdiv, OpenVDB and USD."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import hairmesh
+
+ADDON = Path(__file__).resolve().parents[1] / "blender"
+
+SCRIPT = r"""
+import json, sys
+import bpy                      # Blender first: its bundled libraries load before ours
+sys.path.insert(0, sys.argv[1])
+import hairmesh
+import hairmesh_blender as addon
+src, out, back = sys.argv[2], sys.argv[3], sys.argv[4]
+addon.register()
+result = {"registered": hasattr(bpy.types, "HAIRMESH_OT_import_cage")}
+assert bpy.ops.hairmesh.import_cage(filepath=src) == {"FINISHED"}
+cage = bpy.context.view_layer.objects.active
+result["vertex_groups"] = [g.name for g in cage.vertex_groups]
+result["faces"] = len(cage.data.polygons)
+assert bpy.ops.hairmesh.grow(count=300, seed=4, points_per_strand=6) == {"FINISHED"}
+hair = [o for o in bpy.data.objects if o.type == "CURVES"][0]
+result["curves"] = len(hair.data.curves)
+result["curve_points"] = len(hair.data.points)
+result["surface"] = hair.data.surface.name if hair.data.surface else None
+pos = [0.0] * (3 * len(hair.data.points))
+hair.data.position_data.foreach_get("vector", pos)
+result["first_point"] = pos[:3]
+assert bpy.ops.hairmesh.export_cage(filepath=out) == {"FINISHED"}
+# The same library calls with Blender's libraries in the process, for the clash check.
+m = hairmesh.HairMesh.load(src)
+import hashlib
+g = m.grow(count=300, seed=4, points_per_strand=6)
+result["grow_hash"] = hashlib.sha256(g.points.tobytes() + g.widths.tobytes()).hexdigest()
+m.subdivide(scheme="catmull-clark")
+result["subdiv_hash"] = m.hash()
+# A moved vertex comes back moved.
+cage.data.vertices[0].co.x += 0.25
+assert bpy.ops.hairmesh.export_cage(filepath=back) == {"FINISHED"}
+addon.unregister()
+result["unregistered"] = not hasattr(bpy.types, "HAIRMESH_OT_import_cage")
+print("RESULT " + json.dumps(result))
+"""
+
+
+def blender_available():
+    r = subprocess.run([sys.executable, "-c", "import bpy"], capture_output=True, timeout=300)
+    return r.returncode == 0
+
+
+pytestmark = pytest.mark.skipif(not blender_available(),
+                                reason="PyPI bpy (Blender as a module) is not installed")
+
+
+def test_import_grow_write_back(data_dir, tmp_path):
+    src = data_dir / "two_locks.hmesh"
+    out, moved = tmp_path / "back.hmesh", tmp_path / "moved.hmesh"
+    r = subprocess.run([sys.executable, "-c", SCRIPT, str(ADDON), str(src), str(out),
+                        str(moved)], capture_output=True, text=True, timeout=600,
+                       env={**os.environ, "PYTHONPATH": os.environ.get("PYTHONPATH", "")})
+    lines = [ln for ln in r.stdout.splitlines() if ln.startswith("RESULT ")]
+    assert r.returncode == 0 and lines, r.stderr[-3000:]
+    res = json.loads(lines[0][7:])
+    mesh = hairmesh.HairMesh.load(src)
+    assert res["registered"] and res["unregistered"]
+    assert res["vertex_groups"] == [f"layer_{k}" for k in range(mesh.layer_count)]
+    assert res["faces"] == mesh.face_count
+    # Our strands, in Blender's curves: counts and the first point (float32 exactly).
+    strands = mesh.grow(count=300, seed=4, points_per_strand=6)
+    assert res["curves"] == strands.strand_count
+    assert res["curve_points"] == strands.point_count
+    assert res["first_point"] == [float(x) for x in np.asarray(strands.points)[0]]
+    assert res["surface"] is not None
+    # No clash: the library gives the same bits with Blender's libraries loaded.
+    import hashlib
+    assert res["grow_hash"] == hashlib.sha256(np.asarray(strands.points).tobytes() +
+                                              np.asarray(strands.widths).tobytes()).hexdigest()
+    # OpenSubdiv too: bpy bundles OpenSubdiv 3.6, the library links Debian's 3.5.
+    sub = mesh.copy()
+    sub.subdivide(scheme="catmull-clark")
+    assert res["subdiv_hash"] == sub.hash()
+    # Written back: equal topology, positions within float32 rounding (Blender's storage).
+    back = hairmesh.HairMesh.load(out)
+    a, b = mesh.to_arrays(), back.to_arrays()
+    for key in ("parents", "bundle_arity", "bundle_tip", "corners"):
+        np.testing.assert_array_equal(a[key], b[key])
+    np.testing.assert_array_equal(b["positions"], a["positions"].astype(np.float32))
+    assert back.validate() == []
+    m = hairmesh.HairMesh.load(moved).to_arrays()["positions"]
+    assert m[0, 0] == pytest.approx(np.float32(a["positions"][0, 0]) + 0.25, abs=1e-6)
