@@ -85,9 +85,12 @@ def main():
         print(f"| {name} | {med:.3f} | {min(times[name]):.3f} - {max(times[name]):.3f} | "
               f"{sizes[name] / 1e6:.1f} | {ratio:.2f}x |")
     # Per-run ratios of the plugin to the peer (.usda), to say in how many runs it holds.
-    per_run = [p / q for p, q in zip(times["plugin .usda (C++)"], times["peer .usda (usd-core)"])]
     print()
-    print("plugin/peer .usda per run: " + ", ".join(f"{x:.2f}" for x in per_run))
+    for ours, ref in (("plugin .usda (C++)", "peer .usda (usd-core)"),
+                      ("hairmesh.usd .usda", "peer .usda (usd-core)"),
+                      ("hairmesh.usd .usdc", "peer .usdc (usd-core)")):
+        per_run = [p / q for p, q in zip(times[ours], times[ref])]
+        print(f"{ours} / peer per run: " + ", ".join(f"{x:.2f}" for x in per_run))
 
 
 if __name__ == "__main__":
