@@ -701,7 +701,7 @@ TEST_CASE("layered OBJ: metadata, the outer surface, atomic write and cancel",
     m.setUnits(Units::Centimetres);
     std::vector<int32_t> groups(m.bundleCount());
     for (std::size_t b = 0; b < groups.size(); ++b) groups[b] = b % 3 == 0 ? -1 : int32_t(b % 2);
-    m.setGroups({"left side", "100%_right"}, groups);
+    m.setGroups({"left side", "100%_right" + std::string(300, 'z')}, groups); // long
     const HairMesh back = parseLayeredObj(formatLayeredObj(m), "meta.obj");
     CHECK(back == m);
     CHECK(sameMetadata(back, m));

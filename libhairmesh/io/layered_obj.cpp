@@ -218,7 +218,7 @@ void writeCage(const HairMesh& mesh, Out& out, const LayeredObjOptions& opt)
         numberLines(out, "tips", tips);
         if (!mesh.groupNames().empty()) {
             for (const std::string& n : mesh.groupNames())
-                out.printf("#hm group %s\n", escapeName(n).c_str());
+                out.put("#hm group " + escapeName(n) + "\n"); // names may be long
             numberLines(out, "bundle-groups", mesh.bundleGroups());
         }
     }

@@ -214,9 +214,10 @@ std::string baseName(const std::string& path)
 void writeCurves(const HMExportRequest* r, const Options& o, TextWriter& out)
 {
     const HMStrandsView& s = *r->strands;
+    std::size_t written = 0;
     for (std::size_t i = 0; i < s.strandCount; ++i) {
         const std::size_t a = std::size_t(s.offsets[i]), b = std::size_t(s.offsets[i + 1]);
-        if (b - a < 2) continue;
+        if (b - a < 2) continue; // a curve needs two points
         std::vector<Vec3> p;
         std::vector<Radius> w;
         for (std::size_t k = a; k < b; ++k) {
@@ -227,7 +228,7 @@ void writeCurves(const HMExportRequest* r, const Options& o, TextWriter& out)
             p = fitBSpline(p);
             w = fitBSpline(w);
         }
-        if (i) out.printf("\n");
+        if (written++) out.printf("\n");
         for (std::size_t k = 0; k < p.size(); ++k)
             out.printf("%.9g %.9g %.9g %.9g\n", p[k].x, p[k].y, p[k].z,
                        std::max({w[k].r, o.minRadius, 1e-7}));
