@@ -43,7 +43,7 @@ add_test(NAME capi:exports
             -DHEADER=${PROJECT_SOURCE_DIR}/libhairmesh/include/hairmesh/hairmesh.h
             -P ${CMAKE_CURRENT_LIST_DIR}/check_exports.cmake)
 
-foreach(t test_plugin test_povray)
+foreach(t test_plugin test_povray test_exchange_plugins)
     if(TARGET ${t})
         target_compile_definitions(${t} PRIVATE
             HM_FIXTURE_DIR="${HM_FIXTURE_DIR}" HM_PLUGIN_DIR="${HM_PLUGIN_DIR}" HM_POVRAY="/usr/bin/povray")
