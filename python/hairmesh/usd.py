@@ -27,7 +27,7 @@ import numpy as np
 
 from . import CancelledError, HairMesh, Strands
 
-__all__ = ["write_groom", "write_cage", "read_cage", "groom_groups"]
+__all__ = ["write_groom", "read_groom", "write_cage", "read_cage", "groom_groups"]
 
 _UNITS = ("none", "mm", "cm", "m", "in")
 
@@ -317,3 +317,41 @@ def write_groom(path, strands: Strands, mesh: Optional[HairMesh] = None, *,
         except OSError:
             pass
         raise
+
+
+def read_groom(source, time: Optional[float] = None) -> List[dict]:
+    """The BasisCurves prims of a groom (any writer's), in stage order: per prim its path,
+    group name and id and guide flag (the groom_* primvars, None when absent), type and basis,
+    and numpy arrays counts, points (float32, at `time` when given, else the default value),
+    widths and, when written, the per-curve bundle ids. ``source``: a path or a Usd.Stage."""
+    Gf, Sdf, Usd, UsdGeom, Vt = _pxr()
+    stage = source if isinstance(source, Usd.Stage) else Usd.Stage.Open(os.fspath(source))
+    if stage is None:
+        raise OSError(f"{source}: usd-core cannot open it")
+    t = Usd.TimeCode.Default() if time is None else Usd.TimeCode(time)
+    out = []
+    for prim in stage.Traverse():
+        if not prim.IsA(UsdGeom.BasisCurves):
+            continue
+        c = UsdGeom.BasisCurves(prim)
+        pv = UsdGeom.PrimvarsAPI(prim)
+
+        def primvar(name):
+            p = pv.GetPrimvar(name)
+            return p.Get() if p and p.HasValue() else None
+
+        bundles = primvar("hairmesh:bundle")
+        widths = c.GetWidthsAttr().Get(t)
+        out.append({
+            "path": str(prim.GetPath()),
+            "name": primvar("groom_group_name"),
+            "id": primvar("groom_group_id"),
+            "guide": primvar("groom_guide"),
+            "type": str(c.GetTypeAttr().Get()),
+            "basis": str(c.GetBasisAttr().Get()),
+            "counts": np.asarray(c.GetCurveVertexCountsAttr().Get(t), np.int32),
+            "points": np.asarray(c.GetPointsAttr().Get(t), np.float32).reshape(-1, 3),
+            "widths": np.asarray(widths if widths is not None else [], np.float32),
+            "bundles": None if bundles is None else np.asarray(bundles, np.int32),
+        })
+    return out

@@ -188,3 +188,27 @@ def test_cage_reads_back_exactly_from_every_example(data_dir, tmp_path):
         strands = mesh.grow(count=20, seed=1)
         strands.export(tmp_path / (name + ".plugin.usda"), mesh=mesh)
         assert hu.read_cage(tmp_path / (name + ".plugin.usda")) == mesh
+
+
+@pytest.mark.parametrize("ext", [".usda", ".usdc"])
+def test_read_groom_gives_back_the_strands(groom, tmp_path, ext):
+    mesh, strands = groom
+    pts = np.asarray(strands.points)
+    frames = [pts + np.float32(0.5 * i) for i in range(3)]
+    path = tmp_path / ("g" + ext)
+    hu.write_groom(path, strands, mesh, frames=frames)
+    got = hu.read_groom(path)
+    want = expected_groups(mesh, strands)
+    assert {g["name"] for g in got} == set(want)
+    for g in got:
+        members = want[g["name"]]
+        assert np.array_equal(g["points"], strand_points(strands, members))
+        assert np.array_equal(g["widths"], strand_widths(strands, members))
+        assert np.array_equal(g["bundles"], np.asarray(strands.bundle_ids)[members])
+        assert g["type"] == "linear" and g["guide"] == 0
+    # A time sample reads back as written.
+    at2 = {g["name"]: g for g in hu.read_groom(path, time=3)}
+    off = np.asarray(strands.offsets)
+    for name, members in want.items():
+        idx = np.concatenate([np.arange(off[s], off[s + 1]) for s in members])
+        assert np.array_equal(at2[name]["points"], frames[2][idx])
