@@ -238,23 +238,32 @@ void writeCurves(const HMExportRequest* r, const Options& o, TextWriter& out)
     }
 }
 
+// The scalp's vertices only (renumbered in id order): unused vertices would get no normals.
 void writePly(const HMMeshView& m, TextWriter& out)
 {
+    std::vector<int32_t> index(m.vertexCount, -1);
+    for (std::size_t t = 0; t < 3 * m.scalpTriangleCount; ++t) {
+        const int32_t v = m.scalpTriangles[t];
+        if (v < 0 || std::size_t(v) >= m.vertexCount)
+            throw Failure(HM_PLUGIN_ERROR_INVALID_ARGUMENT,
+                          "scalp triangle " + std::to_string(t / 3) + " has a bad index");
+        index[std::size_t(v)] = 0;
+    }
+    std::size_t used = 0;
+    for (int32_t& i : index)
+        if (i == 0) i = int32_t(used++);
     out.printf("ply\nformat ascii 1.0\ncomment libhairmesh scalp (the hair mesh's root layer)\n"
                "element vertex %zu\nproperty float x\nproperty float y\nproperty float z\n"
                "element face %zu\nproperty list uchar int vertex_indices\nend_header\n",
-               m.vertexCount, m.scalpTriangleCount);
+               used, m.scalpTriangleCount);
     for (std::size_t v = 0; v < m.vertexCount; ++v) {
+        if (index[v] < 0) continue;
         const Vec3 p = meshPosition(m, v);
         out.printf("%.9g %.9g %.9g\n", p.x, p.y, p.z);
     }
     for (std::size_t t = 0; t < m.scalpTriangleCount; ++t) {
         const int32_t* tri = m.scalpTriangles + 3 * t;
-        for (int c = 0; c < 3; ++c)
-            if (tri[c] < 0 || std::size_t(tri[c]) >= m.vertexCount)
-                throw Failure(HM_PLUGIN_ERROR_INVALID_ARGUMENT,
-                              "scalp triangle " + std::to_string(t) + " has a bad index");
-        out.printf("3 %d %d %d\n", tri[0], tri[1], tri[2]);
+        out.printf("3 %d %d %d\n", index[tri[0]], index[tri[1]], index[tri[2]]);
     }
 }
 
