@@ -97,7 +97,7 @@ def test_killed_worker_is_retried_and_output_identical(client, serial, tmp_path,
     assert not [p for p in os.listdir(tmp_path / "faulty") if ".tmp." in p]
 
 
-def test_shot_validation_and_command_line(tmp_path, data_dir):
+def test_shot_validation_and_command_line(tmp_path, data_dir, serial):
     for bad, why in [({"frames": {"count": 0}}, "positive integer count"),
                      ({"colour": 1}, "unknown key"),
                      ({"outputs": "same.hair"}, "each frame differently"),
@@ -111,11 +111,13 @@ def test_shot_validation_and_command_line(tmp_path, data_dir):
     shot = json.loads(path.read_text())
     shot["frames"] = [3, 4]
     path.write_text(json.dumps(shot))
-    r = subprocess.run([sys.executable, "-m", "hairmesh.batch", str(path)],
-                       capture_output=True, text=True, timeout=120)
+    # The command line with a LocalCluster of its own (the serial path is the fixture's).
+    r = subprocess.run([sys.executable, "-m", "hairmesh.batch", str(path), "--scheduler",
+                        "local", "--workers", "1"], capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     assert "2 frames in" in r.stdout
     assert sorted(os.listdir(tmp_path / "cli")) == ["frame_0003.hair", "frame_0004.hair"]
+    assert (tmp_path / "cli" / "frame_0003.hair").read_bytes() == serial["frame_0003.hair"]
     path.write_text("{ not json")
     r = subprocess.run([sys.executable, "-m", "hairmesh.batch", str(path)],
                        capture_output=True, text=True, timeout=120)
