@@ -355,3 +355,48 @@ def read_groom(source, time: Optional[float] = None) -> List[dict]:
             "bundles": None if bundles is None else np.asarray(bundles, np.int32),
         })
     return out
+
+
+def main(argv=None) -> int:
+    """python -m hairmesh.usd CAGE.usd[a|c] OUT.hmesh: the cage of a USD file back to .hmesh;
+    python -m hairmesh.usd MESH.hmesh OUT.usd[a|c]: a mesh's cage out to USD."""
+    import argparse
+    import sys
+
+    p = argparse.ArgumentParser(prog="python -m hairmesh.usd",
+                                description="Hair-mesh cages between .hmesh and USD.")
+    p.add_argument("source")
+    p.add_argument("target")
+    p.add_argument("--prim", default=None, help="the cage prim to read (default: the first)")
+    a = p.parse_args(argv)
+    try:
+        if a.source.lower().endswith(".hmesh"):
+            mesh = HairMesh.load(a.source)
+            temporary = _temporary(a.target)
+            try:
+                Gf, Sdf, Usd, UsdGeom, Vt = _pxr()
+                stage = Usd.Stage.CreateNew(temporary)
+                UsdGeom.SetStageUpAxis(stage, UsdGeom.Tokens.y)
+                if mesh.metres_per_unit > 0:
+                    UsdGeom.SetStageMetersPerUnit(stage, mesh.metres_per_unit)
+                stage.SetDefaultPrim(UsdGeom.Xform.Define(stage, "/Groom").GetPrim())
+                write_cage(stage, mesh)
+                stage.GetRootLayer().Save()
+                del stage
+                os.replace(temporary, a.target)
+            except BaseException:
+                if os.path.exists(temporary):
+                    os.remove(temporary)
+                raise
+        else:
+            read_cage(a.source, a.prim).save(a.target)
+    except (OSError, ValueError, RuntimeError) as e:
+        print(f"hairmesh.usd: {e}", file=sys.stderr)
+        return 1
+    print(f"wrote {a.target}")
+    return 0
+
+
+if __name__ == "__main__":
+    import sys
+    sys.exit(main())

@@ -212,3 +212,20 @@ def test_read_groom_gives_back_the_strands(groom, tmp_path, ext):
     for name, members in want.items():
         idx = np.concatenate([np.arange(off[s], off[s + 1]) for s in members])
         assert np.array_equal(at2[name]["points"], frames[2][idx])
+
+
+def test_command_line_cage_both_ways(data_dir, tmp_path):
+    import subprocess
+    import sys
+    src = data_dir / "two_locks.hmesh"
+    for ext in (".usda", ".usdc"):
+        usd, back = tmp_path / ("c" + ext), tmp_path / ("back" + ext + ".hmesh")
+        for args in ((src, usd), (usd, back)):
+            r = subprocess.run([sys.executable, "-m", "hairmesh.usd", *map(str, args)],
+                               capture_output=True, text=True, timeout=120)
+            assert r.returncode == 0, r.stderr
+        assert hairmesh.HairMesh.load(back) == hairmesh.HairMesh.load(src)
+    (tmp_path / "empty.usda").write_text("#usda 1.0\n")
+    r = subprocess.run([sys.executable, "-m", "hairmesh.usd", str(tmp_path / "empty.usda"),
+                        str(tmp_path / "x.hmesh")], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 1 and "no hair-mesh cage" in r.stderr
