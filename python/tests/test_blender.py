@@ -21,21 +21,23 @@ import bpy                      # Blender first: its bundled libraries load befo
 sys.path.insert(0, sys.argv[1])
 import hairmesh
 import hairmesh_blender as addon
-src, out, back = sys.argv[2], sys.argv[3], sys.argv[4]
+src, out, back, style = sys.argv[2], sys.argv[3], sys.argv[4], sys.argv[5]
 addon.register()
 result = {"registered": hasattr(bpy.types, "HAIRMESH_OT_import_cage")}
 assert bpy.ops.hairmesh.import_cage(filepath=src) == {"FINISHED"}
 cage = bpy.context.view_layer.objects.active
 result["vertex_groups"] = [g.name for g in cage.vertex_groups]
 result["faces"] = len(cage.data.polygons)
-assert bpy.ops.hairmesh.grow(count=300, seed=4, points_per_strand=6) == {"FINISHED"}
+assert bpy.ops.hairmesh.grow(count=300, seed=4, points_per_strand=6,
+                             style=style) == {"FINISHED"}
 hair = [o for o in bpy.data.objects if o.type == "CURVES"][0]
 result["curves"] = len(hair.data.curves)
 result["curve_points"] = len(hair.data.points)
 result["surface"] = hair.data.surface.name if hair.data.surface else None
 pos = [0.0] * (3 * len(hair.data.points))
 hair.data.position_data.foreach_get("vector", pos)
-result["first_point"] = pos[:3]
+result["points_hash"] = __import__("hashlib").sha256(
+    __import__("numpy").asarray(pos, "float32").tobytes()).hexdigest()
 assert bpy.ops.hairmesh.export_cage(filepath=out) == {"FINISHED"}
 # The same library calls with Blender's libraries in the process, for the clash check.
 m = hairmesh.HairMesh.load(src)
@@ -65,8 +67,9 @@ pytestmark = pytest.mark.skipif(not blender_available(),
 def test_import_grow_write_back(data_dir, tmp_path):
     src = data_dir / "two_locks.hmesh"
     out, moved = tmp_path / "back.hmesh", tmp_path / "moved.hmesh"
+    style = data_dir.parent / "styles" / "curly.json"
     r = subprocess.run([sys.executable, "-c", SCRIPT, str(ADDON), str(src), str(out),
-                        str(moved)], capture_output=True, text=True, timeout=600,
+                        str(moved), str(style)], capture_output=True, text=True, timeout=600,
                        env={**os.environ, "PYTHONPATH": os.environ.get("PYTHONPATH", "")})
     lines = [ln for ln in r.stdout.splitlines() if ln.startswith("RESULT ")]
     assert r.returncode == 0 and lines, r.stderr[-3000:]
@@ -75,14 +78,20 @@ def test_import_grow_write_back(data_dir, tmp_path):
     assert res["registered"] and res["unregistered"]
     assert res["vertex_groups"] == [f"layer_{k}" for k in range(mesh.layer_count)]
     assert res["faces"] == mesh.face_count
-    # Our strands, in Blender's curves: counts and the first point (float32 exactly).
+    # Our styled strands, in Blender's curves: counts and every point (float32 exactly). The
+    # add-on grows through the cage as Blender holds it: positions rounded to float32.
+    cage32 = mesh.copy()
+    cage32.positions = np.asarray(mesh.positions).astype(np.float32).astype(np.float64)
+    styled = cage32.grow(count=300, seed=4, points_per_strand=6,
+                       style=hairmesh.Style.load(style))
+    assert res["curves"] == styled.strand_count
+    assert res["curve_points"] == styled.point_count
+    import hashlib
+    assert res["points_hash"] == hashlib.sha256(
+        np.asarray(styled.points, np.float32).tobytes()).hexdigest()
     strands = mesh.grow(count=300, seed=4, points_per_strand=6)
-    assert res["curves"] == strands.strand_count
-    assert res["curve_points"] == strands.point_count
-    assert res["first_point"] == [float(x) for x in np.asarray(strands.points)[0]]
     assert res["surface"] is not None
     # No clash: the library gives the same bits with Blender's libraries loaded.
-    import hashlib
     assert res["grow_hash"] == hashlib.sha256(np.asarray(strands.points).tobytes() +
                                               np.asarray(strands.widths).tobytes()).hexdigest()
     # OpenSubdiv too: bpy bundles OpenSubdiv 3.6, the library links Debian's 3.5.
