@@ -20,6 +20,9 @@ Shot format (version 1); relative paths are relative to the shot file:
                                                  #   positions; or instead
       "deformation": {"type": "wave", "amplitude": 0.2, "wavelength": 10.0,
                       "period": 24, "axis": [1, 0, 0]},  # optional analytic motion
+      "roots": "rest",                           # "rest": grow on the rest pose, re-trace the
+                                                 #   strands through each frame's pose (roots
+                                                 #   stay put); "frame": grow on each pose
       "grow": {"count": 10000, "seed": 1, "points_per_strand": 8},   # HairMesh.grow keywords
       "style": "wavy.json" | {...} | null,       # a style file, an inline style, or none
       "exporter": {"plugin": "hair", "options": {}},   # plugin id (null: by extension)
@@ -49,8 +52,8 @@ from . import HairMesh, Style, set_max_threads
 
 __all__ = ["Shot", "load_shot", "run_shot", "render_frame", "main"]
 
-_KEYS = {"version", "mesh", "frames", "positions", "deformation", "grow", "style", "exporter",
-         "outputs", "threads"}
+_KEYS = {"version", "mesh", "frames", "positions", "deformation", "roots", "grow", "style",
+         "exporter", "outputs", "threads"}
 _GROW_KEYS = {"count", "density", "seed", "samples_per_segment", "points_per_strand", "spline",
               "root_width", "tip_width", "poisson", "poisson_radius"}
 
@@ -123,6 +126,8 @@ def load_shot(source) -> Shot:
                 bad(f"deformation {key} must be a number >= {lo}")
         if axis.shape != (3,) or not np.isfinite(axis).all() or np.linalg.norm(axis) == 0:
             bad("deformation axis must be three finite numbers, not all zero")
+    if data.get("roots", "rest") not in ("rest", "frame"):
+        bad("roots must be 'rest' or 'frame'")
     grow = data["grow"]
     if not isinstance(grow, dict) or set(grow) - _GROW_KEYS:
         bad(f"grow must be an object with keys among {sorted(_GROW_KEYS)}")
@@ -186,6 +191,7 @@ def render_frame(shot: Shot, frame: int) -> Dict[str, Any]:
     path = shot["mesh"]
     mesh = HairMesh.from_obj(path, layers=True) if path.lower().endswith(".obj") \
         else HairMesh.load(path)
+    rest = mesh.copy()
     if "positions" in shot:
         pos = np.load(_frame_path(shot["positions"], frame, shot["name"]))
         if pos.shape != (mesh.vertex_count, 3):
@@ -199,7 +205,15 @@ def render_frame(shot: Shot, frame: int) -> Dict[str, Any]:
         style = Style.load(style)
     elif isinstance(style, dict):
         style = Style(style)
-    strands = mesh.grow(style=style, **shot["grow"])
+    if shot.get("roots", "rest") == "rest":
+        # Roots sampled once on the rest pose, re-traced through this frame's (the same roots
+        # every frame), then styled in this pose.
+        strands = rest.grow(**shot["grow"])
+        strands.resynthesize(mesh)
+        if style is not None:
+            strands.apply_style(mesh, style)
+    else:
+        strands = mesh.grow(style=style, **shot["grow"])
     out = _frame_path(shot["outputs"], frame, shot["name"])
     os.makedirs(os.path.dirname(out) or ".", exist_ok=True)
     ex = shot["exporter"]

@@ -7,8 +7,10 @@ import os
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
+import hairmesh
 import hairmesh.batch as hb
 
 distributed = pytest.importorskip("distributed", reason="dask[distributed] runs the frames")
@@ -109,6 +111,24 @@ def test_shot_validation_and_command_line(tmp_path, data_dir, serial):
             hb.load_shot(shot)
     path = make_shot(tmp_path, data_dir, "cli")
     shot = json.loads(path.read_text())
+    # roots "rest" (the default): grown once on the rest pose, re-traced through the frame's
+    # pose, then styled; "frame": grown on the pose. Checked against the same public calls.
+    rest = dict(json.loads(path.read_text()), frames=[2], outputs=str(tmp_path / "r%d.hair"))
+    moving = dict(rest, roots="frame", outputs=str(tmp_path / "m%d.hair"))
+    hb.run_shot(rest)
+    hb.run_shot(moving)
+    mesh = hairmesh.HairMesh.load(rest["mesh"])
+    posed = mesh.copy()
+    posed.positions = hb._wave(np.array(mesh.positions), 2, rest["deformation"])
+    style = hairmesh.Style(rest["style"])
+    ref = mesh.grow(**rest["grow"])
+    ref.resynthesize(posed)
+    ref.apply_style(posed, style)
+    got = hairmesh.Strands.load(tmp_path / "r2.hair")
+    np.testing.assert_array_equal(got.points, ref.points)
+    ref_moving = posed.grow(style=style, **rest["grow"])
+    np.testing.assert_array_equal(hairmesh.Strands.load(tmp_path / "m2.hair").points,
+                                  ref_moving.points)
     shot["frames"] = [3, 4]
     path.write_text(json.dumps(shot))
     # The command line with a LocalCluster of its own (the serial path is the fixture's).
