@@ -32,6 +32,7 @@ def main():
         s = {"mesh": os.path.join(data, "short_cut.hmesh"),
              "frames": {"start": 1, "count": a.frames},
              "deformation": {"type": "wave", "amplitude": 0.3, "wavelength": 8, "period": 24},
+             "roots": "frame",
              "grow": {"count": a.strands, "seed": 1, "points_per_strand": 8},
              "style": {"seed": 2, "operations": [{"type": "frizz", "amplitude": 0.05}]},
              "exporter": {"plugin": "hair"},
