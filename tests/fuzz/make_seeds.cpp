@@ -184,6 +184,17 @@ int main(int argc, char** argv)
         put(out / "hmesh", name, prefixed(1, bytes));
         put(out / "hmesh", "nocrcfix-" + name, prefixed(0, bytes));
         put(out / "roundtrip", "hmesh-" + name, prefixed(0, bytes));
+        // The layered OBJ cage as written, and without its '#hm' lines (bundles re-derived).
+        const std::string cage = formatLayeredObj(m);
+        if (cage.size() >= 64 * 1024) continue;
+        put(out / "layered_obj", "cage-" + name + ".obj", cage);
+        std::string bare;
+        for (std::size_t at = 0; at < cage.size();) {
+            const std::size_t end = std::min(cage.find('\n', at), cage.size());
+            if (cage.compare(at, 4, "#hm ") != 0) bare += cage.substr(at, end + 1 - at);
+            at = end + 1;
+        }
+        put(out / "layered_obj", "bare-" + name + ".obj", bare);
     }
 
     // OBJ scalps.
