@@ -18,6 +18,10 @@ enum : uint32_t { kSegments = 1, kPoints = 2, kThickness = 4, kTransparency = 8,
 
 void writeHair(const Strands& s, const std::string& path)
 {
+    if (!s.valid())
+        throw Error(ErrorCode::InvalidOperation,
+                    path + ": the strands are invalid (an in-place re-synthesis was cancelled or "
+                           "failed part way): resynthesize them first");
     const std::size_t N = s.strandCount(), P = s.pointCount();
     if (N > UINT32_MAX || P > UINT32_MAX)
         throw Error(ErrorCode::InvalidArgument,

@@ -2,6 +2,7 @@
 // Root sampling and grow(): roots spread over the root faces by area, uniform inside each
 // (ear-clipped) polygon, optionally Poisson-disk spaced; mean value coordinates in the face.
 #include "strands/strands_internal.hpp"
+#include "util/memory.hpp"
 #include "util/random.hpp"
 #include "util/error.hpp"
 
@@ -156,10 +157,35 @@ std::vector<uint64_t> poissonSelect(const std::vector<Vec3>& cand, uint64_t want
     return out;
 }
 
+// The arrays with one value (or three) a strand, reserved together before anything is written
+// (a wrapped array that is too small refuses here); fresh memory gets huge-page advice.
+void reserveStrandArrays(Strands& st, std::size_t N)
+{
+    const bool fresh = st.bundleIds.capacity() < N || st.rootPoints.capacity() < 3 * N ||
+                       st.weightOffsets.capacity() < N + 1 || st.groupIds.capacity() < N;
+    st.bundleIds.reserve(N);
+    st.rootPoints.reserve(3 * N);
+    st.weightOffsets.reserve(N + 1);
+    st.groupIds.reserve(N);
+    if (fresh)
+        adviseHugePages({extentOf(st.bundleIds), extentOf(st.rootPoints),
+                         extentOf(st.weightOffsets), extentOf(st.groupIds)});
+}
+
 } // namespace
 } // namespace internal
 
 Strands grow(const HairMesh& mesh, const GrowOptions& opt)
+{
+    Strands st;
+    growInto(st, mesh, opt);
+    return st;
+}
+
+// Every check, then the roots (in parallel), their weights, and synthesis, all into st's own
+// arrays (new memory only where they are too small, with huge-page advice before the writing
+// threads first touch it).
+void growInto(Strands& st, const HairMesh& mesh, const GrowOptions& opt)
 {
     using namespace internal;
     const MeshData& m = internal::meshData(mesh);
@@ -179,19 +205,33 @@ Strands grow(const HairMesh& mesh, const GrowOptions& opt)
 
     FaceSampler fs;
     fs.build(m);
-    Strands st;
-    st.synthesis = opt.synthesis;
-    st.topologyHash = mesh.topologyHash();
     uint64_t N = opt.count > 0 ? uint64_t(opt.count)
                                : uint64_t(std::llround(std::min(opt.density * fs.totalArea, 4e18)));
-    if (fs.bundles.empty() || N == 0) return st;
+    if (fs.bundles.empty()) N = 0;
     // Points are float32 x3 + width: refuse what could never fit rather than die in the allocator.
     const uint64_t perStrand =
         opt.synthesis.pointsPerStrand > 0 ? uint64_t(opt.synthesis.pointsPerStrand) : 0;
     if (N > (uint64_t(1) << 31) || (perStrand && N * perStrand > (uint64_t(1) << 36)))
         internal::throwError(ErrorCode::InvalidArgument, "grow: ", N,
                              " strands is more than this library grows in one call");
+    reserveStrandArrays(st, std::size_t(N));  // may refuse wrapped arrays: nothing written yet
 
+    StrandsState::setValid(st, false);  // until every array is written
+    st.synthesis = opt.synthesis;
+    st.topologyHash = mesh.topologyHash();
+    st.lodOrder.clear();
+    if (N == 0) {
+        for (auto* b : {&st.offsets, &st.weightOffsets}) b->assign(1, 0);
+        st.points.clear();
+        st.widths.clear();
+        st.bundleIds.clear();
+        st.groupIds.clear();
+        st.weights.clear();
+        st.rootPoints.clear();
+        StrandsState::setValid(st, true);
+        st.tagChanged();
+        return;
+    }
     st.bundleIds.resize(N);
     st.rootPoints.resize(3 * N);
     if (!opt.poisson) {
@@ -226,11 +266,18 @@ Strands grow(const HairMesh& mesh, const GrowOptions& opt)
         if (opt.progress && !opt.progress(0.2)) throw Error(ErrorCode::Cancelled, "cancelled");
     }
 
-    st.weightOffsets.assign(N + 1, 0);
+    st.weightOffsets.resize(N + 1);
+    st.weightOffsets[0] = 0;
     for (std::size_t s = 0; s < N; ++s)
         st.weightOffsets[s + 1] = st.weightOffsets[s] + m.arity[st.bundleIds[s]];
-    st.weights.resize(std::size_t(st.weightOffsets[N]));
-    st.groupIds.assign(N, 0);
+    const std::size_t W = std::size_t(st.weightOffsets[N]);
+    if (st.weights.capacity() < W) {
+        st.weights.reserve(W);
+        adviseHugePages({extentOf(st.weights)});
+    }
+    st.weights.resize(W);
+    st.groupIds.resize(N);
+    std::fill(st.groupIds.begin(), st.groupIds.end(), 0);
     // Mean value coordinates in the root face's best-fit plane (as meanValueCoordinates3, with
     // the projection done once per face).
     parallelChunks(N, 4096, {}, 0.0, 0.0, [&](std::size_t b, std::size_t e) {
@@ -245,7 +292,8 @@ Strands grow(const HairMesh& mesh, const GrowOptions& opt)
     ProgressFn sub;
     if (opt.progress) sub = [&](double f) { return opt.progress(0.2 + 0.8 * f); };
     synthesize(st, m, sub);
-    return st;
+    StrandsState::setValid(st, true);
+    st.tagChanged();
 }
 
 } // namespace hairmesh

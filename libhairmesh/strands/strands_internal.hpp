@@ -12,8 +12,18 @@ namespace internal {
 // Fill offsets, points and widths of s from its embedding (bundleIds, weights) and the mesh,
 // in the arrays' own memory when it is large enough. Runs in parallel; reports progress and
 // throws Error(Cancelled) when it returns false. Every allocation comes before the first write,
-// so a failure to allocate (or caller-owned arrays that are too small) leaves s unchanged.
+// so a failure to allocate (or caller-owned arrays that are too small) leaves s unchanged; from
+// the first write until it returns, s is marked invalid (Strands::valid()), so a cancel leaves
+// it so. After the first call on a thread it allocates nothing when the arrays are large
+// enough (per-thread scratch and tables are kept).
 void synthesize(Strands& s, const MeshData& m, const ProgressFn& progress);
+
+// The library's access to the validity flag of Strands.
+struct StrandsState {
+    static void setValid(Strands& s, bool valid) { s.mInvalid = !valid; }
+};
+// Error(InvalidOperation) naming `what` when s is marked invalid.
+void requireValid(const Strands& s, const char* what);
 
 // Run body(begin, end) over [0, n) in parallel chunks, calling progress between waves from the
 // calling thread. Throws Error(Cancelled) when progress returns false.

@@ -238,6 +238,7 @@ void checkEmbedding(const Strands& s, const MeshData& m, uint64_t hash, bool lay
                     const char* what)
 {
     const std::string w(what);
+    requireValid(s, what);
     if (!s.hasEmbedding())
         throw Error(ErrorCode::InvalidArgument,
                     w + ": the strands have no embedding (grow or resynthesize them on this mesh)");

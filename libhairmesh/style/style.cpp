@@ -495,7 +495,7 @@ namespace internal {
 // Apply one style to the strands whose group is onlyGroup (all when < 0), transactionally:
 // check, prepare the operations, style every strand by chunks, pack cut strands.
 void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32_t onlyGroup,
-                    const ProgressFn& progress)
+                    const ProgressFn& progress, Commit commit)
 {
     checkStyleInput(st, mesh, style, onlyGroup);
     const std::size_t N = st.strandCount();
@@ -509,8 +509,10 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
 
     // Without a progress callback nothing can interrupt the loop below (every check is done),
     // so it styles in place; with one, into new arrays swapped in at the end, so a cancel
-    // leaves the strands as they were.
-    const bool inPlace = !progress;
+    // leaves the strands as they were. Commit::InPlace styles in place with one too: a cancel
+    // then leaves the strands marked invalid.
+    const bool inPlace = !progress || commit == Commit::InPlace;
+    if (progress && inPlace) StrandsState::setValid(st, false);
     Buffer<float> outPoints, outWidths;
     if (!inPlace) {
         outPoints.resize(st.points.size());
@@ -539,9 +541,11 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
             st.points = std::move(outPoints);  // copied in when the arrays wrap caller memory
             st.widths = std::move(outWidths);
         }
+        StrandsState::setValid(st, true);
         return;
     }
     packCutStrands(st, counts, std::move(chunks), inPlace, outP, outW);
+    StrandsState::setValid(st, true);
     if (progress) progress(1.0);  // done: a cancel this late changes nothing
 }
 
@@ -550,7 +554,14 @@ void applyStyleImpl(Strands& st, const HairMesh& mesh, const Style& style, int32
 void applyStyle(Strands& strands, const HairMesh& mesh, const Style& style,
                 const ProgressFn& progress)
 {
-    internal::applyStyleImpl(strands, mesh, style, -1, progress);
+    internal::applyStyleImpl(strands, mesh, style, -1, progress, Commit::Transactional);
+    strands.tagChanged();
+}
+
+void applyStyle(Strands& strands, const HairMesh& mesh, const Style& style, Commit commit,
+                const ProgressFn& progress)
+{
+    internal::applyStyleImpl(strands, mesh, style, -1, progress, commit);
     strands.tagChanged();
 }
 
@@ -608,7 +619,8 @@ void applyGroupStyles(Strands& strands, const HairMesh& mesh, const std::vector<
             const double a = double(k) / groups.size(), b = double(k + 1) / groups.size();
             sub = [&, a, b](double f) { return progress(a + (b - a) * f); };
         }
-        internal::applyStyleImpl(work, mesh, groups[k].style, groups[k].id, sub);
+        internal::applyStyleImpl(work, mesh, groups[k].style, groups[k].id, sub,
+                                     Commit::Transactional);
     }
     strands = std::move(work);
     strands.tagChanged();

@@ -1,34 +1,17 @@
 // SPDX-License-Identifier: Apache-2.0
-// Large arrays of one subdivision level: written once, read a few times, tens of MB each. Most
-// of their cost is the kernel faulting fresh pages in (on the Zen 2 KVM machine of
-// docs/benchmarks.md about 0.8 ms per MB with 4 KiB pages, 0.12 ms with 2 MiB pages), so they
-// ask for transparent huge pages before their first touch.
+// Large arrays of one subdivision level get huge-page advice before their first touch: the
+// helper lives in util/memory.hpp (strands use it too).
 #pragma once
 
-#include <cstddef>
-#include <initializer_list>
-#include <vector>
+#include "util/memory.hpp"
 
 namespace hairmesh {
 namespace internal {
 namespace subdiv {
 
-// The storage of one array: its data and its capacity in bytes.
-struct Extent {
-    const void* data;
-    std::size_t bytes;
-};
-template <class T> Extent extentOf(const std::vector<T>& v)
-{
-    return {v.data(), v.capacity() * sizeof(T)};
-}
-
-// Asks for huge pages over arrays just reserved together and not yet written: over each group
-// of them that lie within 2 MiB of one another (the allocator's bookkeeping between them
-// included; the hint changes no contents), the whole 2 MiB pages inside. Reserving them one
-// after the other first matters: a 2 MiB page that the allocator has touched, or that runs past
-// the end of its mapping, stays on 4 KiB pages. Best effort: no effect without the advice.
-void adviseHugePages(std::initializer_list<Extent> arrays);
+using internal::Extent;
+using internal::adviseHugePages;
+using internal::extentOf;
 
 } // namespace subdiv
 } // namespace internal

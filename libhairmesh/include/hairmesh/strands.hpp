@@ -16,6 +16,9 @@
 namespace hairmesh {
 
 class HairMesh;
+namespace internal {
+struct StrandsState;
+}
 
 // How layer points become strand points; kept with the strands for re-synthesis.
 struct SynthesisOptions {
@@ -86,13 +89,46 @@ struct HAIRMESH_API Strands {
     // Call after writing through the arrays (the way Blender's CurvesGeometry tags changes).
     void tagChanged();
 
+    // False after an in-place operation (Commit::InPlace) was cancelled or failed once it had
+    // started writing: the arrays then hold a mix of old and new values. Every library
+    // function that reads the strands (styling, layerPoints, writeHair, the C API's buffers,
+    // the Python views) refuses them with Error(InvalidOperation) until a resynthesize() (or
+    // growInto()) succeeds; copies keep the flag.
+    bool valid() const { return !mInvalid; }
+
 private:
+    friend struct internal::StrandsState;
     uint64_t mRevision;
+    bool mInvalid = false;
+};
+
+// How an operation that refills strands treats a cancel or a failure part way.
+enum class Commit : int {
+    // A cancelled or failed call leaves the strands exactly as they were (with a progress
+    // callback the values go to new arrays first, taken at the end: one allocation per call).
+    Transactional = 0,
+    // Written straight into the strands' own memory, even with a progress callback: no
+    // allocation, no zero fill, no page fault once the arrays are large enough (the per-frame
+    // mode of animation). A cancel or a failure after the first write leaves the strands
+    // invalid (Strands::valid()) until the next successful re-synthesis; checks that refuse
+    // the input before anything is written still leave them unchanged and valid.
+    InPlace = 1,
+};
+
+struct ResynthesisOptions {
+    Commit commit = Commit::Transactional;
+    ProgressFn progress;
 };
 
 // Sample roots and trace strands. Deterministic for a seed whatever the thread count.
 // Bundles with tip layer 0 grow no strands. Throws Error on bad options or an invalid mesh.
 HAIRMESH_API Strands grow(const HairMesh& mesh, const GrowOptions& options);
+// grow() into existing strands: their arrays keep their memory when it is large enough (and
+// arrays that wrap caller-owned memory are filled in place, InvalidArgument before anything is
+// written when the new strands do not fit), so growing again with another count or seed, frame
+// after frame, allocates nothing. The same values as grow(). It always writes in place: a
+// cancel or a failure once writing has started leaves `into` invalid (Commit::InPlace).
+HAIRMESH_API void growInto(Strands& into, const HairMesh& mesh, const GrowOptions& options);
 
 // Re-trace the strands from their embedding after vertex positions changed (same topology):
 // no root is resampled. Throws Error(InvalidArgument) when the topology differs. Without a
@@ -101,6 +137,11 @@ HAIRMESH_API Strands grow(const HairMesh& mesh, const GrowOptions& options);
 // that wrap caller-owned memory are always filled in place (InvalidArgument when too small).
 HAIRMESH_API void resynthesize(Strands& strands, const HairMesh& mesh,
                                const ProgressFn& progress = {});
+// The same with a commit mode: Commit::InPlace writes into the strands' memory even with a
+// progress callback (see Commit). Strands marked invalid by an earlier in-place call are
+// accepted and become valid again on success.
+HAIRMESH_API void resynthesize(Strands& strands, const HairMesh& mesh,
+                               const ResynthesisOptions& options);
 
 // The points of one strand on the layers of its bundle (sum of w_i V_i^k), tip + 1 of them.
 HAIRMESH_API std::vector<Vec3> layerPoints(const Strands& strands, std::size_t strand,

@@ -122,6 +122,11 @@ struct Style {
 // wrong mesh, cancel) the strands are left exactly as they were.
 HAIRMESH_API void applyStyle(Strands& strands, const HairMesh& mesh, const Style& style,
                              const ProgressFn& progress = {});
+// The same with a commit mode: Commit::InPlace styles in the strands' memory even with a
+// progress callback (the per-frame mode after resynthesize(..., Commit::InPlace)); a cancel
+// then leaves the strands invalid (Strands::valid()) until they are re-synthesised.
+HAIRMESH_API void applyStyle(Strands& strands, const HairMesh& mesh, const Style& style,
+                             Commit commit, const ProgressFn& progress = {});
 // Throws Error(InvalidArgument) naming the first bad field of a style.
 HAIRMESH_API void validateStyle(const Style& style);
 

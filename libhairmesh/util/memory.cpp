@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
-// Huge-page advice for the large arrays of a subdivision level (memory.hpp).
-#include "subdiv/memory.hpp"
+// Huge-page advice for large arrays written once (memory.hpp).
+#include "util/memory.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstring>
 #include <cstdint>
 #include <utility>
 
@@ -12,7 +14,6 @@
 
 namespace hairmesh {
 namespace internal {
-namespace subdiv {
 
 namespace {
 
@@ -50,6 +51,24 @@ void adviseHugePages(std::initializer_list<Extent> arrays)
 #endif
 }
 
-} // namespace subdiv
+const char* hugePageMode()
+{
+    static const char* const mode = [] {
+        const char* m = "unknown";
+        if (FILE* f = std::fopen("/sys/kernel/mm/transparent_hugepage/enabled", "r")) {
+            char line[128] = {};
+            if (std::fgets(line, sizeof line, f)) {
+                // The mode in use is the bracketed one: "always [madvise] never".
+                if (std::strstr(line, "[always]")) m = "always";
+                else if (std::strstr(line, "[madvise]")) m = "madvise";
+                else if (std::strstr(line, "[never]")) m = "never";
+            }
+            std::fclose(f);
+        }
+        return m;
+    }();
+    return mode;
+}
+
 } // namespace internal
 } // namespace hairmesh
