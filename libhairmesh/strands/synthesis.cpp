@@ -118,25 +118,63 @@ const Tables& tablesFor(const MeshData& m, int32_t sps, int64_t count)
     return tab;
 }
 
+// A row of the lane group: one double (or float) per lane, as GCC / clang vector types, which
+// each instruction set lowers to its own registers (4 SSE2, 2 AVX2 or 1 AVX-512 register of
+// doubles); +, -, *, / on them are the lane-wise IEEE operations.
+typedef double VD __attribute__((vector_size(8 * kLanes)));
+typedef float VF __attribute__((vector_size(4 * kLanes)));
+typedef long long VL __attribute__((vector_size(8 * kLanes)));
+
+HAIRMESH_SYNTH_KERNEL VD splat(double x)
+{
+    VD v;
+    for (int l = 0; l < kLanes; ++l) v[l] = x;
+    return v;
+}
+HAIRMESH_SYNTH_KERNEL VF splatf(float x)
+{
+    VF v;
+    for (int l = 0; l < kLanes; ++l) v[l] = x;
+    return v;
+}
+HAIRMESH_SYNTH_KERNEL VF toFloat(VD v) { return __builtin_convertvector(v, VF); }
+
+// Correctly rounded square roots lane by lane (without errno the compiler makes the
+// instruction set's vector square root of them).
+struct IsaSse2 {};
+struct IsaAvx2 {};
+struct IsaAvx512 {};
+template <class Isa> HAIRMESH_SYNTH_KERNEL VD sqrtLanes(Isa, VD v)
+{
+    for (int l = 0; l < kLanes; ++l) v[l] = std::sqrt(v[l]);
+    return v;
+}
+// k > eps ? k : eps lane by lane (NaN gives eps, as the scalar select).
+HAIRMESH_SYNTH_KERNEL VD atLeast(VD k, double eps)
+{
+    const VD e = splat(eps);
+    const VL m = k > e;
+    return (VD)(((VL)k & m) | ((VL)e & ~m));
+}
+
 // Per-thread rows of one lane group; they grow to the largest bundle seen and stay.
 struct Lanes {
-    std::vector<double> store;
-    std::vector<float> tile;  // the group's points, (point, axis) rows of kLanes
-    double *w = nullptr, *px = nullptr, *py = nullptr, *pz = nullptr, *t = nullptr,
-           *mx = nullptr, *my = nullptr, *mz = nullptr;
+    Buffer<VD> store;  // 64-byte aligned
+    std::vector<float> dummy;  // where the unused lanes of a group write
+    VD *w = nullptr, *px = nullptr, *py = nullptr, *pz = nullptr, *t = nullptr, *mx = nullptr,
+       *my = nullptr, *mz = nullptr;
     void reserve(int32_t arity, int32_t tip, int64_t count)
     {
-        const std::size_t rows = std::size_t(tip) + 1, need = (std::size_t(arity) + 7 * rows);
-        if (store.size() < need * kLanes) store.resize(need * kLanes);
-        if (tile.size() < 3 * std::size_t(count) * kLanes)
-            tile.resize(3 * std::size_t(count) * kLanes);
-        double* p = store.data();
+        const std::size_t rows = std::size_t(tip) + 1, need = std::size_t(arity) + 7 * rows;
+        if (store.size() < need) store.resize(need);
+        if (dummy.size() < 3 * std::size_t(count)) dummy.resize(3 * std::size_t(count));
+        VD* p = store.data();
         w = p;
-        p += std::size_t(arity) * kLanes;
-        double** rowsOf[7] = {&px, &py, &pz, &t, &mx, &my, &mz};
-        for (double** r : rowsOf) {
+        p += arity;
+        VD** rowsOf[7] = {&px, &py, &pz, &t, &mx, &my, &mz};
+        for (VD** r : rowsOf) {
             *r = p;
-            p += rows * kLanes;
+            p += rows;
         }
     }
 };
@@ -160,139 +198,102 @@ HAIRMESH_SYNTH_KERNEL void groupLayerPoints(Lanes& s, const MeshData& m, int32_t
     const int32_t a = m.arity[b], n = m.tip[b];
     for (int32_t k = 0; k <= n; ++k) {
         const int32_t* f = m.face(b, k);
-        double* __restrict x = s.px + k * kLanes;
-        double* __restrict y = s.py + k * kLanes;
-        double* __restrict z = s.pz + k * kLanes;
-        for (int l = 0; l < kLanes; ++l) x[l] = y[l] = z[l] = 0.0;
+        VD x = splat(0.0), y = x, z = x;
         for (int32_t c = 0; c < a; ++c) {
             const Vec3 v = m.positions[f[c]];
-            const double* __restrict w = s.w + c * kLanes;
-            for (int l = 0; l < kLanes; ++l) {
-                x[l] += w[l] * v.x;
-                y[l] += w[l] * v.y;
-                z[l] += w[l] * v.z;
-            }
+            const VD w = s.w[c];
+            x = x + w * splat(v.x);
+            y = y + w * splat(v.y);
+            z = z + w * splat(v.z);
         }
+        s.px[k] = x;
+        s.py[k] = y;
+        s.pz[k] = z;
     }
 }
 
-// Knots of rows 0..n: steps |dP|^alpha (kAlpha 0: 1, 1: |dP|^0.5, 2: |dP|), at least 1e-12.
-template <int kAlpha> HAIRMESH_SYNTH_KERNEL void groupKnots(Lanes& s, int32_t n)
+// Knots (|dP|^alpha, at least 1e-12) and Barry-Goldman tangents d/dt of rows 0..n, n >= 1.
+template <class Isa> HAIRMESH_SYNTH_KERNEL void groupSpline(Lanes& s, int32_t n, double alpha)
 {
-    double* __restrict t = s.t;
-    const double* __restrict px = s.px;
-    const double* __restrict py = s.py;
-    const double* __restrict pz = s.pz;
-    for (int l = 0; l < kLanes; ++l) t[l] = 0.0;
+    const VD* px = s.px;
+    const VD* py = s.py;
+    const VD* pz = s.pz;
+    VD* t = s.t;
+    t[0] = splat(0.0);
     for (int32_t i = 1; i <= n; ++i) {
-        const int c = i * kLanes, p = c - kLanes;
-        for (int l = 0; l < kLanes; ++l) {
-            const double dx = px[c + l] - px[p + l], dy = py[c + l] - py[p + l],
-                         dz = pz[c + l] - pz[p + l];
-            const double len2 = dx * dx + dy * dy + dz * dz;
-            double k = kAlpha == 0 ? 1.0
-                                   : (kAlpha == 1 ? std::sqrt(std::sqrt(len2)) : std::sqrt(len2));
-            k = k > 1e-12 ? k : 1e-12;
-            t[c + l] = t[p + l] + k;
-        }
+        const VD dx = px[i] - px[i - 1], dy = py[i] - py[i - 1], dz = pz[i] - pz[i - 1];
+        const VD len2 = dx * dx + dy * dy + dz * dz;
+        const VD k = alpha == 0.0   ? splat(1.0)
+                     : alpha == 0.5 ? sqrtLanes(Isa{}, sqrtLanes(Isa{}, len2))
+                                    : sqrtLanes(Isa{}, len2);
+        t[i] = t[i - 1] + atLeast(k, 1e-12);
     }
-}
-
-// Knots and Barry-Goldman tangents d/dt of rows 0..n, n >= 1.
-HAIRMESH_SYNTH_KERNEL void groupSpline(Lanes& s, int32_t n, double alpha)
-{
-    if (alpha == 0.0)
-        groupKnots<0>(s, n);
-    else if (alpha == 0.5)
-        groupKnots<1>(s, n);
-    else
-        groupKnots<2>(s, n);
-    const double* __restrict t = s.t;
-    const double* __restrict px = s.px;
-    const double* __restrict py = s.py;
-    const double* __restrict pz = s.pz;
-    double* const m3[3] = {s.mx, s.my, s.mz};
-    const double* const p3[3] = {px, py, pz};
+    VD* const m3[3] = {s.mx, s.my, s.mz};
+    const VD* const p3[3] = {px, py, pz};
     for (int d = 0; d < 3; ++d) {
-        double* __restrict mm = m3[d];
-        const double* __restrict P = p3[d];
-        const int last = n * kLanes, prev = last - kLanes;
-        for (int l = 0; l < kLanes; ++l) {
-            mm[l] = (P[kLanes + l] - P[l]) / (t[kLanes + l] - t[l]);
-            mm[last + l] = (P[last + l] - P[prev + l]) / (t[last + l] - t[prev + l]);
-        }
+        VD* mm = m3[d];
+        const VD* P = p3[d];
+        mm[0] = (P[1] - P[0]) / (t[1] - t[0]);
+        mm[n] = (P[n] - P[n - 1]) / (t[n] - t[n - 1]);
         for (int32_t i = 1; i < n; ++i) {
-            const int a = (i - 1) * kLanes, c = i * kLanes, e = (i + 1) * kLanes;
-            for (int l = 0; l < kLanes; ++l) {
-                const double t0 = t[a + l], t1 = t[c + l], t2 = t[e + l];
-                mm[c + l] = (P[c + l] - P[a + l]) / (t1 - t0) - (P[e + l] - P[a + l]) / (t2 - t0) +
-                            (P[e + l] - P[c + l]) / (t2 - t1);
-            }
+            const VD t0 = t[i - 1], t1 = t[i], t2 = t[i + 1];
+            mm[i] = (P[i] - P[i - 1]) / (t1 - t0) - (P[i + 1] - P[i - 1]) / (t2 - t0) +
+                    (P[i + 1] - P[i]) / (t2 - t1);
         }
     }
 }
 
-// samplesPerSegment mode into the tile: sps points per span from the span basis (in float),
-// then the layer points exactly (basis rounding must not move them).
-HAIRMESH_SYNTH_KERNEL void groupSampled(Lanes& s, int32_t n, int32_t sps, const float* basis)
+// One value of every lane to its strand's point array.
+HAIRMESH_SYNTH_KERNEL void scatter(float* const* out, std::size_t at, VF v)
 {
-    float* __restrict tile = s.tile.data();
-    const double* const p3[3] = {s.px, s.py, s.pz};
-    const double* const m3[3] = {s.mx, s.my, s.mz};
+    for (int l = 0; l < kLanes; ++l) out[l][at] = v[l];
+}
+
+// samplesPerSegment mode: sps points per span from the span basis (in float), then the layer
+// points exactly (basis rounding must not move them).
+HAIRMESH_SYNTH_KERNEL void groupSampled(const Lanes& s, float* const* out, int32_t n, int32_t sps,
+                                        const float* basis)
+{
+    const VD* const p3[3] = {s.px, s.py, s.pz};
+    const VD* const m3[3] = {s.mx, s.my, s.mz};
     for (int32_t seg = 0; seg < n; ++seg) {
-        const int a = seg * kLanes, e = a + kLanes;
+        const VD h = s.t[seg + 1] - s.t[seg];
         for (int d = 0; d < 3; ++d) {
-            const double* __restrict P = p3[d];
-            const double* __restrict M = m3[d];
-            float c0[kLanes], c1[kLanes], c2[kLanes], c3[kLanes];
-            for (int l = 0; l < kLanes; ++l) {
-                const double h = s.t[e + l] - s.t[a + l];
-                c0[l] = float(P[a + l]);
-                c1[l] = float(M[a + l] * h);
-                c2[l] = float(P[e + l]);
-                c3[l] = float(M[e + l] * h);
-            }
+            const VF c0 = toFloat(p3[d][seg]), c1 = toFloat(m3[d][seg] * h),
+                     c2 = toFloat(p3[d][seg + 1]), c3 = toFloat(m3[d][seg + 1] * h);
             for (int32_t j = 0; j < sps; ++j) {
                 const float* h4 = basis + 4 * j;
-                float* __restrict o = tile + (3 * (std::size_t(seg) * sps + j) + d) * kLanes;
-                for (int l = 0; l < kLanes; ++l)
-                    o[l] = h4[0] * c0[l] + h4[1] * c1[l] + h4[2] * c2[l] + h4[3] * c3[l];
+                const VF v = splatf(h4[0]) * c0 + splatf(h4[1]) * c1 + splatf(h4[2]) * c2 +
+                             splatf(h4[3]) * c3;
+                scatter(out, 3 * (std::size_t(seg) * sps + j) + d, v);
             }
         }
     }
     for (int32_t k = 0; k <= n; ++k)
-        for (int d = 0; d < 3; ++d) {
-            float* __restrict o = tile + (3 * std::size_t(k) * sps + d) * kLanes;
-            for (int l = 0; l < kLanes; ++l) o[l] = float(p3[d][k * kLanes + l]);
-        }
+        for (int d = 0; d < 3; ++d) scatter(out, 3 * std::size_t(k) * sps + d, toFloat(p3[d][k]));
 }
 
-// pointsPerStrand mode into the tile: each point from its precomputed segment and basis (in
-// double, as the scalar code), layer points exactly.
-HAIRMESH_SYNTH_KERNEL void groupFixed(Lanes& s, const FixedTable& tab, int64_t count)
+// pointsPerStrand mode: each point from its precomputed segment and basis (in double, as the
+// scalar code), layer points exactly.
+HAIRMESH_SYNTH_KERNEL void groupFixed(const Lanes& s, float* const* out, const FixedTable& tab,
+                                      int64_t count)
 {
-    float* __restrict tile = s.tile.data();
-    const double* const p3[3] = {s.px, s.py, s.pz};
-    const double* const m3[3] = {s.mx, s.my, s.mz};
+    const VD* const p3[3] = {s.px, s.py, s.pz};
+    const VD* const m3[3] = {s.mx, s.my, s.mz};
     for (int64_t q = 0; q < count; ++q) {
+        const int32_t ex = tab.exact[std::size_t(q)];
+        if (ex >= 0) {
+            for (int d = 0; d < 3; ++d) scatter(out, 3 * std::size_t(q) + d, toFloat(p3[d][ex]));
+            continue;
+        }
         const int32_t seg = tab.segment[std::size_t(q)];
         const float* h4 = tab.basis.data() + 4 * q;
-        const double b0 = h4[0], b1 = h4[1], b2 = h4[2], b3 = h4[3];
-        const int a = seg * kLanes, e = a + kLanes;
-        const int32_t ex = tab.exact[std::size_t(q)];
+        const VD b0 = splat(h4[0]), b1 = splat(h4[1]), b2 = splat(h4[2]), b3 = splat(h4[3]);
+        const VD h = s.t[seg + 1] - s.t[seg];
         for (int d = 0; d < 3; ++d) {
-            const double* __restrict P = p3[d];
-            const double* __restrict M = m3[d];
-            float* __restrict o = tile + (3 * std::size_t(q) + d) * kLanes;
-            if (ex >= 0) {
-                for (int l = 0; l < kLanes; ++l) o[l] = float(P[ex * kLanes + l]);
-                continue;
-            }
-            for (int l = 0; l < kLanes; ++l) {
-                const double h = s.t[e + l] - s.t[a + l];
-                o[l] = float(b0 * P[a + l] + b1 * (M[a + l] * h) + b2 * P[e + l] +
-                             b3 * (M[e + l] * h));
-            }
+            const VD v = b0 * p3[d][seg] + b1 * (m3[d][seg] * h) + b2 * p3[d][seg + 1] +
+                         b3 * (m3[d][seg + 1] * h);
+            scatter(out, 3 * std::size_t(q) + d, toFloat(v));
         }
     }
 }
@@ -308,7 +309,8 @@ HAIRMESH_SYNTH_KERNEL void writeWidths(float* __restrict wid, int64_t count, flo
 }
 
 // Strands [i0, i0 + lanes) of one bundle: weights into the lane rows (the unused lanes repeat
-// the last strand), layer points, spline, the tile, then each strand's points and widths.
+// the last strand and write to scratch), layer points, spline, points, then widths.
+template <class Isa>
 HAIRMESH_SYNTH_KERNEL void synthesizeGroup(const SynthRun& run, Lanes& s, std::size_t i0,
                                            int lanes)
 {
@@ -318,32 +320,29 @@ HAIRMESH_SYNTH_KERNEL void synthesizeGroup(const SynthRun& run, Lanes& s, std::s
     const int32_t a = m.arity[b], n = m.tip[b];
     const int64_t count = st.offsets[i0 + 1] - st.offsets[i0];
     s.reserve(a, n, count);
+    float* out[kLanes];
     for (int l = 0; l < kLanes; ++l) {
         const std::size_t i = i0 + std::size_t(std::min(l, lanes - 1));
         const double* w = st.weights.data() + st.weightOffsets[i];
-        for (int32_t c = 0; c < a; ++c) s.w[c * kLanes + l] = w[c];
+        for (int32_t c = 0; c < a; ++c) s.w[c][l] = w[c];
+        out[l] = l < lanes ? run.points + 3 * st.offsets[i] : s.dummy.data();
     }
     groupLayerPoints(s, m, b);
     if (n == 0) {  // a bundle without layers: every point is the root
-        for (int64_t q = 0; q < count; ++q)
-            for (int d = 0; d < 3; ++d) {
-                const double* P = d == 0 ? s.px : d == 1 ? s.py : s.pz;
-                float* o = s.tile.data() + (3 * std::size_t(q) + d) * kLanes;
-                for (int l = 0; l < kLanes; ++l) o[l] = float(P[l]);
-            }
+        for (int64_t q = 0; q < count; ++q) {
+            scatter(out, 3 * std::size_t(q), toFloat(s.px[0]));
+            scatter(out, 3 * std::size_t(q) + 1, toFloat(s.py[0]));
+            scatter(out, 3 * std::size_t(q) + 2, toFloat(s.pz[0]));
+        }
     } else {
-        groupSpline(s, n, run.alpha);
+        groupSpline<Isa>(s, n, run.alpha);
         if (!run.fixedCount)
-            groupSampled(s, n, run.sps, run.tab->spanBasis.data());
+            groupSampled(s, out, n, run.sps, run.tab->spanBasis.data());
         else
-            groupFixed(s, run.tab->fixed[std::size_t(n)], count);
+            groupFixed(s, out, run.tab->fixed[std::size_t(n)], count);
     }
-    const float* tile = s.tile.data();
     for (int l = 0; l < lanes; ++l) {
-        const int64_t off = st.offsets[i0 + std::size_t(l)];
-        float* __restrict out = run.points + 3 * off;
-        for (int64_t k = 0; k < 3 * count; ++k) out[k] = tile[std::size_t(k) * kLanes + l];
-        float* wid = run.widths + off;
+        float* wid = run.widths + st.offsets[i0 + std::size_t(l)];
         if (n == 0)
             std::fill(wid, wid + count, run.w0);
         else
@@ -352,6 +351,7 @@ HAIRMESH_SYNTH_KERNEL void synthesizeGroup(const SynthRun& run, Lanes& s, std::s
 }
 
 // Strands [begin, end): runs of one bundle, kLanes strands a group.
+template <class Isa>
 HAIRMESH_SYNTH_KERNEL void synthesizeChunkBody(const SynthRun& run, std::size_t begin,
                                                std::size_t end)
 {
@@ -360,7 +360,7 @@ HAIRMESH_SYNTH_KERNEL void synthesizeChunkBody(const SynthRun& run, std::size_t 
     for (std::size_t i = begin; i < end;) {
         std::size_t j = i + 1;
         while (j < end && j - i < std::size_t(kLanes) && bundle[j] == bundle[i]) ++j;
-        synthesizeGroup(run, lanes, i, int(j - i));
+        synthesizeGroup<Isa>(run, lanes, i, int(j - i));
         i = j;
     }
 }
@@ -369,7 +369,7 @@ using ChunkFn = void (*)(const SynthRun&, std::size_t, std::size_t);
 
 void synthesizeChunkBaseline(const SynthRun& run, std::size_t b, std::size_t e)
 {
-    synthesizeChunkBody(run, b, e);
+    synthesizeChunkBody<IsaSse2>(run, b, e);
 }
 
 #if HAIRMESH_SIMD_DISPATCH
@@ -378,12 +378,12 @@ HAIRMESH_TARGET_AVX2 __attribute__((flatten)) void synthesizeChunkAvx2(const Syn
                                                                        std::size_t b,
                                                                        std::size_t e)
 {
-    synthesizeChunkBody(run, b, e);
+    synthesizeChunkBody<IsaAvx2>(run, b, e);
 }
 HAIRMESH_TARGET_AVX512 __attribute__((flatten)) void
 synthesizeChunkAvx512(const SynthRun& run, std::size_t b, std::size_t e)
 {
-    synthesizeChunkBody(run, b, e);
+    synthesizeChunkBody<IsaAvx512>(run, b, e);
 }
 #endif
 
