@@ -301,8 +301,10 @@ HAIRMESH_SYNTH_KERNEL void groupFixed(const Lanes& s, float* const* out, const F
 // Widths from root to tip, linear in the point index.
 HAIRMESH_SYNTH_KERNEL void writeWidths(float* __restrict wid, int64_t count, float w0, float w1)
 {
+    // An int32 index (a strand has fewer than 2^31 points): the same floats, and it vectorises.
     const float inv = count > 1 ? 1.0f / float(count - 1) : 0.0f;
-    for (int64_t q = 0; q < count; ++q) {
+    const int32_t n = int32_t(count);
+    for (int32_t q = 0; q < n; ++q) {
         float f = float(q) * inv;
         wid[q] = w0 + (w1 - w0) * f;
     }
