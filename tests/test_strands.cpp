@@ -12,8 +12,16 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <array>
+#include <atomic>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <string>
+
+#include <sys/mman.h>
+#include <sys/resource.h>
 
 using namespace hairmesh;
 
@@ -381,7 +389,8 @@ TEST_CASE("strands: re-synthesis keeps the memory of wrapped arrays and the LOD 
     HairMesh m = shortCut();
     GrowOptions o = countAndSeed(200, 2);
     Strands s = grow(m, o);
-    CHECK(s.lodOrder.empty());
+    CHECK(s.lodOrder.size() == s.strandCount());  // grow() fixes one (issue 14)
+    s.lodOrder.clear();
     for (int32_t i = int32_t(s.strandCount()); i-- > 0;) s.lodOrder.push_back(i);
     // The caller owns the points' memory (a host application's array).
     std::vector<float> host(s.points.begin(), s.points.end());
@@ -450,4 +459,430 @@ TEST_CASE("strands: re-synthesis frame after frame keeps the arrays' memory", "[
     CHECK_THROWS_AS(resynthesize(c, m, [](double) { return false; }), Error);
     CHECK(c.points == before.points);
     CHECK(c.revision() == before.revision());
+}
+
+// ---- Real-time re-synthesis (issue 14) --------------------------------------------------------
+
+namespace {
+
+// Counts every allocation of the process while `counting` is set (the library's, TBB's, the
+// C++ runtime's): malloc and its relatives replaced by counting wrappers around glibc's.
+std::atomic<bool> counting{false};
+std::atomic<long> allocations{0};
+
+} // namespace
+
+#if defined(__GLIBC__)
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void* malloc(std::size_t n)
+{
+    if (counting.load(std::memory_order_relaxed)) ++allocations;
+    return __libc_malloc(n);
+}
+void* calloc(std::size_t n, std::size_t s)
+{
+    if (counting.load(std::memory_order_relaxed)) ++allocations;
+    return __libc_calloc(n, s);
+}
+void* realloc(void* p, std::size_t n)
+{
+    if (counting.load(std::memory_order_relaxed)) ++allocations;
+    return __libc_realloc(p, n);
+}
+void* memalign(std::size_t a, std::size_t n)
+{
+    if (counting.load(std::memory_order_relaxed)) ++allocations;
+    return __libc_memalign(a, n);
+}
+void* aligned_alloc(std::size_t a, std::size_t n) { return memalign(a, n); }
+int posix_memalign(void** p, std::size_t a, std::size_t n)
+{
+    *p = memalign(a, n);
+    return *p ? 0 : ENOMEM;
+}
+}
+#define HAIRMESH_COUNTS_MALLOC 1
+#endif
+
+namespace {
+
+long minorFaults()
+{
+    rusage u;
+    getrusage(RUSAGE_SELF, &u);
+    return u.ru_minflt;
+}
+
+// HAIRMESH_SIMD set for a scope ("" unsets it: the widest path the CPU has).
+struct SimdPath {
+    explicit SimdPath(const char* isa)
+    {
+        if (*isa)
+            setenv("HAIRMESH_SIMD", isa, 1);
+        else
+            unsetenv("HAIRMESH_SIMD");
+    }
+    ~SimdPath() { unsetenv("HAIRMESH_SIMD"); }
+};
+
+// New strands with only the embedding of s (roots, weights, options): what a fresh synthesis
+// of the same embedding starts from.
+Strands embeddingOf(const Strands& s)
+{
+    Strands e;
+    e.bundleIds = s.bundleIds;
+    e.groupIds = s.groupIds;
+    e.weightOffsets = s.weightOffsets;
+    e.weights = s.weights;
+    e.rootPoints = s.rootPoints;
+    e.synthesis = s.synthesis;
+    e.topologyHash = s.topologyHash;
+    e.offsets = s.offsets;  // points and widths stay empty: new arrays
+    return e;
+}
+
+void deform(HairMesh& m, int frame, bool roots)
+{
+    Span<Vec3> p = m.positions();
+    for (std::size_t v = 0; v < m.vertexCount(); ++v)
+        if (roots || m.vertexLayers()[v] > 0)
+            p[v] += Vec3(0.02 * std::sin(0.7 * double(v) + frame), 0.01 * frame,
+                         -0.015 * std::cos(double(v)));
+}
+
+} // namespace
+
+TEST_CASE("strands: re-synthesis into reused buffers equals a fresh synthesis on every path",
+          "[strands][realtime]")
+{
+    const char* paths[] = {"sse2", "avx2", ""};
+    for (SplineType type : {SplineType::Centripetal, SplineType::Uniform, SplineType::Chordal})
+        for (int32_t fixed : {0, 17}) {
+            HairMesh m = ponytail();
+            GrowOptions o = countAndSeed(700, 3);
+            o.synthesis.spline = type;
+            o.synthesis.samplesPerSegment = 3;
+            o.synthesis.pointsPerStrand = fixed;
+            Strands s = grow(m, o);
+            const float* memory = s.points.data();
+            deform(m, 1, false);
+            Buffer<float> reference;  // the SSE2 path's points
+            for (const char* isa : paths) {
+                SimdPath path(isa);
+                INFO("spline " << int(type) << ", pointsPerStrand " << fixed << ", SIMD '"
+                               << isa << "'");
+                ResynthesisOptions inPlace;
+                inPlace.commit = Commit::InPlace;
+                resynthesize(s, m, inPlace);
+                CHECK(s.points.data() == memory);
+                Strands fresh = embeddingOf(s);
+                resynthesize(fresh, m);
+                CHECK(s.points == fresh.points);
+                CHECK(s.widths == fresh.widths);
+                CHECK(s.offsets == fresh.offsets);
+                // The root layer did not move: a fresh grow with the same seed, bit for bit.
+                Strands grown = grow(m, o);
+                CHECK(s.points == grown.points);
+                if (reference.empty()) reference = s.points;
+                CHECK(s.points == reference);
+            }
+            // Against the geometry module's CatmullRom, evaluated in double.
+            double worst = 0.0;
+            for (std::size_t i = 0; i < s.strandCount(); i += 37) {
+                const auto L = layerPoints(s, i, m);
+                CatmullRom cr;
+                cr.build(L.data(), L.size(), type);
+                const int64_t count = s.offsets[i + 1] - s.offsets[i];
+                const std::size_t spans = L.size() - 1;
+                for (int64_t q = 0; q < count; ++q) {
+                    const double x = fixed ? double(q) * double(spans) / double(count - 1)
+                                           : double(q) / o.synthesis.samplesPerSegment;
+                    const std::size_t seg = std::min(spans - 1, std::size_t(x));
+                    const Vec3 e = cr.evaluate(seg, x - double(seg));
+                    worst = std::max(worst, glm::length(point(s, s.offsets[i] + q) - e) /
+                                                (1.0 + glm::length(e)));
+                }
+            }
+            CHECK(worst < 1e-6);
+        }
+}
+
+TEST_CASE("strands: unsorted strands give each strand the points it has in bundle order",
+          "[strands][realtime]")
+{
+    // The kernel takes 8 strands of one bundle at a time; shuffled, most groups hold one.
+    HairMesh m = shortCut();
+    Strands s = grow(m, countAndSeed(900, 8));
+    std::vector<std::size_t> perm(s.strandCount());
+    for (std::size_t i = 0; i < perm.size(); ++i) perm[i] = (i * 389) % perm.size();
+    Strands u = embeddingOf(s);
+    u.weightOffsets.assign(1, 0);
+    u.weights.clear();
+    for (std::size_t j = 0; j < perm.size(); ++j) {
+        const std::size_t i = perm[j];
+        u.bundleIds[j] = s.bundleIds[i];
+        u.weights.insert(u.weights.end(), s.weights.begin() + s.weightOffsets[i],
+                         s.weights.begin() + s.weightOffsets[i + 1]);
+        u.weightOffsets.push_back(int64_t(u.weights.size()));
+    }
+    resynthesize(u, m);
+    for (std::size_t j = 0; j < perm.size(); ++j) {
+        const std::size_t i = perm[j];
+        const int64_t n = s.offsets[i + 1] - s.offsets[i];
+        REQUIRE(u.offsets[j + 1] - u.offsets[j] == n);
+        CHECK(std::equal(s.points.begin() + 3 * s.offsets[i],
+                         s.points.begin() + 3 * (s.offsets[i] + n),
+                         u.points.begin() + 3 * u.offsets[j]));
+    }
+}
+
+TEST_CASE("strands: a frame after the first allocates nothing and faults no page",
+          "[strands][realtime]")
+{
+    // On one thread: the library keeps per-thread scratch, and a TBB worker that first joins a
+    // later frame (it happens on a loaded machine) makes its own scratch, its stack pages and
+    // TBB's bookkeeping then; on one thread every frame after the warm-up is exact.
+    HairMesh m = ponytail();
+    const int threads = maxThreads();
+    setMaxThreads(1);
+    for (int32_t fixed : {0, 32}) {
+        GrowOptions o = countAndSeed(20000, 5);
+        o.synthesis.pointsPerStrand = fixed;
+        Strands s = grow(m, o);
+        ResynthesisOptions inPlace;
+        inPlace.commit = Commit::InPlace;
+        ResynthesisOptions withProgress = inPlace;
+        withProgress.progress = [](double) { return true; };
+        // Warm-up frames: each thread's scratch and the tables are made once.
+        for (int frame = 0; frame < 3; ++frame) {
+            deform(m, frame, true);
+            resynthesize(s, m, inPlace);
+        }
+        long faults = 0;
+        allocations = 0;
+        for (int frame = 3; frame < 6; ++frame) {
+            deform(m, frame, true);
+            const long f0 = minorFaults();
+            counting = true;
+            resynthesize(s, m, frame == 4 ? withProgress : inPlace);
+            resynthesize(s, m);  // the plain call without progress is in place too
+            counting = false;
+            faults += minorFaults() - f0;
+        }
+        INFO("pointsPerStrand " << fixed);
+#if HAIRMESH_COUNTS_MALLOC
+        CHECK(allocations == 0);
+#endif
+        CHECK(faults == 0);
+        // And the counters do count: a transactional call with progress allocates new arrays,
+        // and touching fresh pages faults them in (the allocator may reuse freed memory, so
+        // the pages come from mmap here).
+        counting = true;
+        resynthesize(s, m, [](double) { return true; });
+        counting = false;
+#if HAIRMESH_COUNTS_MALLOC
+        CHECK(allocations > 0);
+#endif
+        const std::size_t bytes = 64 * 4096;
+        void* fresh = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS,
+                           -1, 0);
+        REQUIRE(fresh != MAP_FAILED);
+        const long f0 = minorFaults();
+        for (std::size_t b = 0; b < bytes; b += 4096) static_cast<volatile char*>(fresh)[b] = 1;
+        CHECK(minorFaults() - f0 >= 64);
+        munmap(fresh, bytes);
+    }
+    setMaxThreads(threads);
+}
+
+TEST_CASE("strands: a cancelled in-place re-synthesis marks the strands invalid",
+          "[strands][realtime][errors]")
+{
+    HairMesh m = shortCut();
+    GrowOptions o = countAndSeed(30000, 2);
+    Strands s = grow(m, o);
+    CHECK(s.valid());
+    deform(m, 1, false);
+    ResynthesisOptions cancel;
+    cancel.commit = Commit::InPlace;
+    int calls = 0;
+    cancel.progress = [&](double) { return ++calls < 2; };  // after the first wave
+    const float* memory = s.points.data();
+    CHECK_THROWS_MATCHES(resynthesize(s, m, cancel), Error, Catch::Predicate<Error>([](const Error& e) {
+                             return e.code() == ErrorCode::Cancelled;
+                         }));
+    CHECK(!s.valid());
+    CHECK(s.points.data() == memory);
+    Style st;
+    st.operations.push_back(makeStyleOp(StyleOpType::Curl));
+    auto invalid = Catch::Predicate<Error>([](const Error& e) {
+        return e.code() == ErrorCode::InvalidOperation &&
+               std::string(e.what()).find("invalid") != std::string::npos;
+    });
+    CHECK_THROWS_MATCHES(applyStyle(s, m, st), Error, invalid);
+    CHECK_THROWS_MATCHES(layerPoints(s, 0, m), Error, invalid);
+    CHECK_THROWS_MATCHES(lodLevel(s, m, 1), Error, invalid);
+    CHECK_THROWS_MATCHES(writeHair(s, "/nonexistent/x.hair"), Error, invalid);
+    Strands copy = s;
+    CHECK(!copy.valid());
+    // A refused call (bad input) changes nothing, invalid or not; a successful one repairs.
+    HairMesh other = ponytail();
+    CHECK_THROWS_AS(resynthesize(s, other, cancel), Error);
+    CHECK(!s.valid());
+    resynthesize(s, m, ResynthesisOptions{Commit::InPlace, {}});
+    CHECK(s.valid());
+    CHECK(s.points == grow(m, o).points);
+    CHECK(s.points.data() == memory);
+    // The transactional path keeps its promise: a cancel leaves them as they were, valid.
+    Strands before = s;
+    deform(m, 2, false);
+    CHECK_THROWS_AS(resynthesize(s, m, [](double) { return false; }), Error);
+    CHECK(s.valid());
+    CHECK(s.points == before.points);
+    // applyStyle in place with progress: a cancel marks them invalid too.
+    calls = 0;
+    CHECK_THROWS_AS(applyStyle(s, m, st, Commit::InPlace, [&](double) { return ++calls < 2; }),
+                    Error);
+    CHECK(!s.valid());
+    resynthesize(s, m);
+    CHECK(s.valid());
+    Strands styled = s, styledInPlace = s;
+    applyStyle(styled, m, st);
+    applyStyle(styledInPlace, m, st, Commit::InPlace, [](double) { return true; });
+    CHECK(styledInPlace.points == styled.points);
+}
+
+TEST_CASE("strands: growInto reuses the arrays and gives grow()'s values", "[strands][realtime]")
+{
+    HairMesh m = shortCut();
+    Strands s = grow(m, countAndSeed(3000, 1));
+    const float* memory = s.points.data();
+    for (uint64_t seed : {2, 3}) {
+        GrowOptions o = countAndSeed(2500, seed);
+        growInto(s, m, o);
+        Strands g = grow(m, o);
+        CHECK(s.points.data() == memory);
+        CHECK(s.points == g.points);
+        CHECK(s.widths == g.widths);
+        CHECK(s.offsets == g.offsets);
+        CHECK(s.weights == g.weights);
+        CHECK(s.rootPoints == g.rootPoints);
+        CHECK(s.bundleIds == g.bundleIds);
+        CHECK(s.lodOrder == g.lodOrder);
+        CHECK(s.valid());
+    }
+    // Caller-owned memory that is too small: refused before anything is written.
+    std::vector<int32_t> host(10);
+    Strands w = s;
+    w.bundleIds.wrap(host.data(), 0, host.size());
+    CHECK_THROWS_MATCHES(growInto(w, m, countAndSeed(100, 1)), Error,
+                         Catch::Predicate<Error>([](const Error& e) {
+                             return e.code() == ErrorCode::InvalidArgument;
+                         }));
+    CHECK(w.valid());
+    CHECK(w.points == s.points);
+    // Fits: filled in the caller's memory.
+    growInto(w, m, countAndSeed(10, 4));
+    CHECK(w.bundleIds.data() == host.data());
+    CHECK(w.bundleIds == grow(m, countAndSeed(10, 4)).bundleIds);
+}
+
+namespace {
+
+// Covered fraction of the strands projected on the xy plane, rasterised on a res x res grid
+// over [lo, hi]^2: a pixel is covered when its centre lies within width / 2 of a segment
+// (overlaps counted once). Brute force over the pixels near each segment.
+double coveredFraction(const Strands& s, Vec2 lo, Vec2 hi, int res)
+{
+    std::vector<uint8_t> hit(std::size_t(res) * res, 0);
+    const double px = (hi.x - lo.x) / res, py = (hi.y - lo.y) / res;
+    for (std::size_t i = 0; i < s.strandCount(); ++i)
+        for (int64_t p = s.offsets[i]; p + 1 < s.offsets[i + 1]; ++p) {
+            const Vec2 a(s.points[3 * p], s.points[3 * p + 1]);
+            const Vec2 b(s.points[3 * p + 3], s.points[3 * p + 4]);
+            const double r = 0.25 * (double(s.widths[p]) + double(s.widths[p + 1]));
+            const int x0 = std::max(0, int((std::min(a.x, b.x) - r - lo.x) / px));
+            const int x1 = std::min(res - 1, int((std::max(a.x, b.x) + r - lo.x) / px));
+            const int y0 = std::max(0, int((std::min(a.y, b.y) - r - lo.y) / py));
+            const int y1 = std::min(res - 1, int((std::max(a.y, b.y) + r - lo.y) / py));
+            const Vec2 ab = b - a;
+            const double len2 = glm::dot(ab, ab);
+            for (int y = y0; y <= y1; ++y)
+                for (int x = x0; x <= x1; ++x) {
+                    const Vec2 c(lo.x + (x + 0.5) * px, lo.y + (y + 0.5) * py);
+                    const double t =
+                        len2 > 0.0 ? glm::clamp(glm::dot(c - a, ab) / len2, 0.0, 1.0) : 0.0;
+                    if (glm::length(c - (a + t * ab)) <= r) hit[std::size_t(y) * res + x] = 1;
+                }
+        }
+    return double(std::count(hit.begin(), hit.end(), 1)) / double(hit.size());
+}
+
+} // namespace
+
+TEST_CASE("strands: levels of detail nest, keep the covered fraction and the layer points",
+          "[strands][lod]")
+{
+    HairMesh m = shortCut();
+    for (int32_t fixed : {0, 25}) {
+        GrowOptions o = countAndSeed(6000, 7);
+        o.synthesis.pointsPerStrand = fixed;
+        o.synthesis.rootWidth = o.synthesis.tipWidth = 0.004f;
+        Strands s = grow(m, o);
+        // The order is a permutation, fixed at grow time (the same for the same mesh and count).
+        std::vector<int32_t> sorted(s.lodOrder.begin(), s.lodOrder.end());
+        std::sort(sorted.begin(), sorted.end());
+        for (std::size_t i = 0; i < sorted.size(); ++i) REQUIRE(sorted[i] == int32_t(i));
+        Vec2 lo(1e30), hi(-1e30);
+        for (std::size_t p = 0; p < s.pointCount(); ++p) {
+            lo = glm::min(lo, Vec2(s.points[3 * p], s.points[3 * p + 1]));
+            hi = glm::max(hi, Vec2(s.points[3 * p], s.points[3 * p + 1]));
+        }
+        const double c0 = coveredFraction(s, lo, hi, 400);
+        INFO("pointsPerStrand " << fixed << ", level 0 covers " << c0);
+        CHECK(c0 > 0.2);
+        CHECK(c0 < 0.9);
+        auto roots = [](const Strands& x) {
+            std::vector<std::array<double, 3>> r(x.strandCount());
+            for (std::size_t i = 0; i < r.size(); ++i)
+                r[i] = {x.rootPoints[3 * i], x.rootPoints[3 * i + 1], x.rootPoints[3 * i + 2]};
+            std::sort(r.begin(), r.end());
+            return r;
+        };
+        Strands previous = s;
+        for (int level = 1; level <= 3; ++level) {
+            Strands l = lodLevel(s, m, level);
+            INFO("level " << level);
+            CHECK(l.strandCount() == lodStrandCount(s.strandCount(), level));
+            CHECK(l.strandCount() == std::size_t(std::ceil(6000 / std::pow(2.0, level))));
+            // Nesting: this level's roots are among the previous level's, and the level made
+            // from the previous level is the same strands.
+            const auto r = roots(l), rp = roots(previous);
+            CHECK(std::includes(rp.begin(), rp.end(), r.begin(), r.end()));
+            CHECK(roots(lodLevel(previous, m, 1)) == r);
+            // Layer points kept exactly.
+            const int32_t sps = l.synthesis.samplesPerSegment;
+            CHECK(sps >= 1);
+            for (std::size_t i = 0; i < l.strandCount(); i += 11) {
+                const auto L = layerPoints(l, i, m);
+                for (std::size_t k = 0; k < L.size(); ++k)
+                    CHECK(point(l, l.offsets[i] + int64_t(k) * sps) == Vec3(glm::vec3(L[k])));
+            }
+            // Covered fraction within 5 % of level 0's (relative; measured 0.2-3.2 %).
+            const double c = coveredFraction(l, lo, hi, 400);
+            INFO("covers " << c);
+            CHECK(std::abs(c - c0) < 0.05 * c0);
+            // It re-synthesises as any strands do (same bits as a fresh level).
+            Strands moved = l;
+            HairMesh m2 = m;
+            deform(m2, 1, false);
+            resynthesize(moved, m2);
+            CHECK(moved.points == lodLevel(s, m2, level).points);
+            previous = l;
+        }
+    }
 }

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 # Root sampling and strand synthesis (paper 3.1).
 hairmesh_module(strands
-    SOURCES sampling.cpp synthesis.cpp
+    SOURCES lod.cpp sampling.cpp synthesis.cpp
     DEPENDS util geometry core
     HEADERS strands.hpp
     LINK TBB::tbb)

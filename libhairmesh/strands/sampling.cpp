@@ -292,6 +292,7 @@ void growInto(Strands& st, const HairMesh& mesh, const GrowOptions& opt)
     ProgressFn sub;
     if (opt.progress) sub = [&](double f) { return opt.progress(0.2 + 0.8 * f); };
     synthesize(st, m, sub);
+    bitReversedOrder(st.lodOrder, std::size_t(N));
     StrandsState::setValid(st, true);
     st.tagChanged();
 }

@@ -22,6 +22,9 @@ void synthesize(Strands& s, const MeshData& m, const ProgressFn& progress);
 struct StrandsState {
     static void setValid(Strands& s, bool valid) { s.mInvalid = !valid; }
 };
+// The LOD order grow() gives: strand indices in bit-reversed order (lod.cpp).
+void bitReversedOrder(Buffer<int32_t>& order, std::size_t N);
+
 // Error(InvalidOperation) naming `what` when s is marked invalid.
 void requireValid(const Strands& s, const char* what);
 

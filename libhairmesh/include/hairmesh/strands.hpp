@@ -67,9 +67,11 @@ struct HAIRMESH_API Strands {
     Buffer<double> rootPoints;    // 3 per strand, on the root face
 
     // Level of detail: empty, or a permutation of [0, strandCount) listing the strands from the
-    // most to the least important (draw the first k for a k-strand preview). The arrays above
-    // stay in bundle order. Operations that keep the strands keep it; those that make new
-    // strands (grow, readHair, populateWisps, ...) leave it empty.
+    // most to the least important (draw the first k for a k-strand preview; lodLevel() makes
+    // level k from the first lodStrandCount(k) of them, so levels nest). The arrays above stay
+    // in bundle order. grow() fixes it: strand indices in bit-reversed order, which spreads
+    // every prefix over the root area (docs/strands.md). Operations that keep the strands keep
+    // it; the other constructions (readHair, growGroups, populateWisps, ...) leave it empty.
     Buffer<int32_t> lodOrder;
 
     SynthesisOptions synthesis;
@@ -142,6 +144,26 @@ HAIRMESH_API void resynthesize(Strands& strands, const HairMesh& mesh,
 // accepted and become valid again on success.
 HAIRMESH_API void resynthesize(Strands& strands, const HairMesh& mesh,
                                const ResynthesisOptions& options);
+
+// Levels of detail. Level k keeps lodStrandCount(N, k) = ceil(N strandFraction^k) strands (at
+// least 1): the first of lodOrder, so level k + 1's strands are a subset of level k's. Their
+// widths are scaled by N / (kept strands), which keeps the summed projected area and so the
+// covered fraction of the image (docs/strands.md gives the rule and its measured error), and
+// each span gets max(1, round(s0 pointFraction^k)) samples (s0: samplesPerSegment, or in
+// pointsPerStrand mode (pointsPerStrand - 1) / the mesh's largest tip), so every layer point
+// stays a strand point.
+struct LodOptions {
+    double strandFraction = 0.5;
+    double pointFraction = 0.5;
+};
+HAIRMESH_API std::size_t lodStrandCount(std::size_t strandCount, int level,
+                                        const LodOptions& options = {});
+// Level `level` as strands of its own (level 0: a copy): the kept strands in storage (bundle)
+// order with their embedding, their ranks in lodOrder, and the level's synthesis options, so
+// resynthesize() re-traces a level frame after frame like any strands. Throws
+// Error(InvalidArgument) for strands without an embedding on this mesh or without a LOD order.
+HAIRMESH_API Strands lodLevel(const Strands& strands, const HairMesh& mesh, int level,
+                              const LodOptions& options = {});
 
 // The points of one strand on the layers of its bundle (sum of w_i V_i^k), tip + 1 of them.
 HAIRMESH_API std::vector<Vec3> layerPoints(const Strands& strands, std::size_t strand,
