@@ -702,6 +702,90 @@ static void testMeshes(HMContext c)
     badMesh(m, HM_ERROR_INVALID_HANDLE);
 }
 
+/* Real-time re-synthesis: caller storage written in place frame after frame, the in-place mode's
+ * validity flag after a cancel, growing into existing strands, levels of detail. */
+static void testRealtimeStrands(HMContext c)
+{
+    HMMesh m = makeColumn(c);
+    HMGrowArguments g;
+    HMStrands s, fresh, lod;
+    HMStrandsInfo info;
+    const void* data;
+    const void* fd;
+    size_t n, nf, stride, i;
+    float* host;
+    int valid = -1, frame, k;
+    double shifted[12];
+
+    hmInitGrowArguments(&g);
+    g.count = 3000;
+    g.seed = 3;
+    g.pointsPerStrand = 12;
+    s = hmGrowStrands(m, &g);
+    CHECK(s != NULL);
+    hmInitStrandsInfo(&info);
+    OK(hmGetStrandsInfo(s, &info));
+    host = (float*)malloc(3 * info.pointCount * sizeof(float));
+    CHECK(host != NULL);
+    EXPECT_CODE(hmSetStrandsBufferStorage(s, HM_STRANDS_BUFFER_POINTS, host, info.pointCount - 1),
+                HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmSetStrandsBufferStorage(s, HM_STRANDS_BUFFER_WEIGHTS, host, info.pointCount),
+                HM_ERROR_INVALID_ARGUMENT);
+    OK(hmSetStrandsBufferStorage(s, HM_STRANDS_BUFFER_POINTS, host, info.pointCount));
+    for (frame = 1; frame <= 3; ++frame) {
+        const void* pd;
+        const double* p;
+        OK(hmGetMeshBuffer(m, HM_MESH_BUFFER_POSITIONS, &pd, &n, &stride));
+        p = (const double*)pd;
+        for (k = 0; k < 4; ++k) {
+            shifted[3 * k] = p[3 * (8 + k)] + 0.05 * frame;
+            shifted[3 * k + 1] = p[3 * (8 + k) + 1];
+            shifted[3 * k + 2] = p[3 * (8 + k) + 2] - 0.03;
+        }
+        OK(hmSetMeshPositions(m, 8, 4, shifted, 0));
+        OK(hmResynthesizeStrandsInPlace(s, m, countProgress, NULL));
+        OK(hmGetStrandsBuffer(s, HM_STRANDS_BUFFER_POINTS, &data, &n, &stride));
+        CHECK(data == host && n == info.pointCount);
+        /* The same bits as growing afresh on the moved mesh (the root layer did not move). */
+        fresh = hmGrowStrands(m, &g);
+        OK(hmGetStrandsBuffer(fresh, HM_STRANDS_BUFFER_POINTS, &fd, &nf, &stride));
+        CHECK(nf == n && memcmp(fd, host, 3 * n * sizeof(float)) == 0);
+        OK(hmReleaseStrands(fresh));
+    }
+    /* A cancel part way: invalid, buffers refused, until a re-synthesis succeeds. */
+    EXPECT_CODE(hmResynthesizeStrandsInPlace(s, m, cancelAt, NULL), HM_ERROR_CANCELLED);
+    OK(hmGetStrandsValid(s, &valid));
+    CHECK(valid == 0);
+    EXPECT_CODE(hmGetStrandsBuffer(s, HM_STRANDS_BUFFER_POINTS, &data, &n, &stride),
+                HM_ERROR_INVALID_OPERATION);
+    CHECK(hmGetStrandsLevelOfDetail(s, m, 1, 0.5, 0.5) == NULL);
+    OK(hmResynthesizeStrandsInPlace(s, m, NULL, NULL));
+    OK(hmGetStrandsValid(s, &valid));
+    CHECK(valid == 1);
+    /* Levels of detail: half the strands, nested in the LOD order. */
+    lod = hmGetStrandsLevelOfDetail(s, m, 1, 0.5, 0.5);
+    CHECK(lod != NULL);
+    OK(hmGetStrandsInfo(lod, &info));
+    CHECK(info.strandCount == 1500);
+    OK(hmGetStrandsBuffer(lod, HM_STRANDS_BUFFER_LOD_ORDER, &data, &n, &stride));
+    CHECK(n == 1500 && stride == 4);
+    EXPECT_NULL(hmGetStrandsLevelOfDetail(s, m, 1, 0.0, 0.5), HM_ERROR_INVALID_ARGUMENT);
+    OK(hmReleaseStrands(lod));
+    /* Growing into existing strands: grow's values in the same storage. */
+    g.count = 2000;
+    g.seed = 9;
+    OK(hmGrowStrandsInto(s, m, &g));
+    fresh = hmGrowStrands(m, &g);
+    OK(hmGetStrandsBuffer(s, HM_STRANDS_BUFFER_POINTS, &data, &n, &stride));
+    OK(hmGetStrandsBuffer(fresh, HM_STRANDS_BUFFER_POINTS, &fd, &nf, &stride));
+    CHECK(data == host && n == nf && memcmp(fd, data, 3 * n * sizeof(float)) == 0);
+    for (i = 0; i < 3 * n; i += 97) CHECK(host[i] == ((const float*)fd)[i]);
+    OK(hmReleaseStrands(fresh));
+    OK(hmReleaseStrands(s));
+    free(host);
+    OK(hmReleaseMesh(m));
+}
+
 static void testStrands(HMContext c)
 {
     HMMesh m = makeColumn(c), other;
@@ -1706,6 +1790,7 @@ int main(int argc, char** argv)
     CHECK(c != NULL);
     testMeshes(c);
     testStrands(c);
+    testRealtimeStrands(c);
     testExportAndPlugins(c);
     testTopology(c);
     testSubdivSolveStyle(c);

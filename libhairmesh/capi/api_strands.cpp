@@ -92,6 +92,102 @@ HM_API HMError hmResynthesizeStrands(HMStrands strands, HMMesh mesh, HMProgressF
     return HM_FAILED_CODE;
 }
 
+HM_API HMError hmResynthesizeStrandsInPlace(HMStrands strands, HMMesh mesh,
+                                            HMProgressFunction progress, void* progressUserData)
+{
+    HM_CATCH_BEGIN
+    Use<HMStrandsTy> s(strands, "hmResynthesizeStrandsInPlace: strands");
+    HM_SET_CONTEXT(s->context);
+    Use<HMMeshTy> m(mesh, "hmResynthesizeStrandsInPlace: mesh");
+    ResynthesisOptions o;
+    o.commit = Commit::InPlace;
+    o.progress = progressFn(progress, progressUserData);
+    resynthesize(s->strands, m->mesh, o);
+    return HM_ERROR_NONE;
+    HM_CATCH_END
+    return HM_FAILED_CODE;
+}
+
+HM_API HMError hmGrowStrandsInto(HMStrands into, HMMesh mesh, const HMGrowArguments* args)
+{
+    HM_CATCH_BEGIN
+    Use<HMStrandsTy> s(into, "hmGrowStrandsInto: into");
+    HM_SET_CONTEXT(s->context);
+    Use<HMMeshTy> m(mesh, "hmGrowStrandsInto: mesh");
+    GrowOptions g = growOptions(args, "hmGrowStrandsInto: args");
+    growInto(s->strands, m->mesh, g);
+    return HM_ERROR_NONE;
+    HM_CATCH_END
+    return HM_FAILED_CODE;
+}
+
+HM_API HMError hmGetStrandsValid(HMStrands strands, int* valid)
+{
+    HM_CATCH_BEGIN
+    Use<HMStrandsTy> s(strands, "hmGetStrandsValid: strands");
+    HM_SET_CONTEXT(s->context);
+    needPointer(valid, "hmGetStrandsValid: valid");
+    *valid = s->strands.valid() ? 1 : 0;
+    return HM_ERROR_NONE;
+    HM_CATCH_END
+    return HM_FAILED_CODE;
+}
+
+HM_API HMStrands hmGetStrandsLevelOfDetail(HMStrands strands, HMMesh mesh, int level,
+                                           double strandFraction, double pointFraction)
+{
+    HM_CATCH_BEGIN
+    Use<HMStrandsTy> s(strands, "hmGetStrandsLevelOfDetail: strands");
+    HM_SET_CONTEXT(s->context);
+    Use<HMMeshTy> m(mesh, "hmGetStrandsLevelOfDetail: mesh");
+    LodOptions o;
+    o.strandFraction = strandFraction;
+    o.pointFraction = pointFraction;
+    return wrapStrands(s->context, lodLevel(s->strands, m->mesh, level, o));
+    HM_CATCH_END
+    return nullptr;
+}
+
+HM_API HMError hmSetStrandsBufferStorage(HMStrands strands, HMStrandsBuffer buffer, void* data,
+                                         size_t capacity)
+{
+    HM_CATCH_BEGIN
+    Use<HMStrandsTy> s(strands, "hmSetStrandsBufferStorage: strands");
+    HM_SET_CONTEXT(s->context);
+    needPointer(data, "hmSetStrandsBufferStorage: data");
+    Strands& t = s->strands;
+    auto place = [&](auto& b, auto* typed, std::size_t per) {
+        if (capacity > std::size_t(-1) / per / 8)
+            fail(HM_ERROR_INVALID_ARGUMENT, "hmSetStrandsBufferStorage: capacity ", capacity,
+                 " is too large");
+        if (b.size() > capacity * per)
+            fail(HM_ERROR_INVALID_ARGUMENT, "hmSetStrandsBufferStorage: ", b.size() / per,
+                 " elements do not fit a capacity of ", capacity);
+        const std::size_t n = b.size();
+        std::memmove(static_cast<void*>(typed), b.data(), n * sizeof(*typed));
+        b.wrap(typed, n, capacity * per);
+    };
+    switch (enumValue(buffer)) {
+    case HM_STRANDS_BUFFER_OFFSETS:
+        place(t.offsets, static_cast<int64_t*>(data), 1);
+        break;
+    case HM_STRANDS_BUFFER_POINTS:
+        place(t.points, static_cast<float*>(data), 3);
+        break;
+    case HM_STRANDS_BUFFER_WIDTHS:
+        place(t.widths, static_cast<float*>(data), 1);
+        break;
+    default:
+        fail(HM_ERROR_INVALID_ARGUMENT,
+             std::string("hmSetStrandsBufferStorage: only offsets, points and widths take "
+                         "caller storage, not buffer "),
+             enumValue(buffer));
+    }
+    return HM_ERROR_NONE;
+    HM_CATCH_END
+    return HM_FAILED_CODE;
+}
+
 HM_API HMStrands hmReadHair(HMContext context, const char* path)
 {
     HM_CATCH_BEGIN
@@ -178,6 +274,10 @@ HM_API HMError hmGetStrandsBuffer(HMStrands strands, HMStrandsBuffer buffer, con
     needPointer(data, "hmGetStrandsBuffer: data");
     needPointer(count, "hmGetStrandsBuffer: count");
     const Strands& t = s->strands;
+    if (!t.valid())
+        fail(HM_ERROR_INVALID_OPERATION,
+             "hmGetStrandsBuffer: the strands are invalid (an in-place re-synthesis was "
+             "cancelled or failed part way): re-synthesise them first");
     switch (enumValue(buffer)) {
     case HM_STRANDS_BUFFER_OFFSETS:
         setBuffer(data, count, stride, t.offsets, t.offsets.size(), sizeof(int64_t));
@@ -202,6 +302,9 @@ HM_API HMError hmGetStrandsBuffer(HMStrands strands, HMStrandsBuffer buffer, con
         break;
     case HM_STRANDS_BUFFER_WEIGHTS:
         setBuffer(data, count, stride, t.weights, t.weights.size(), sizeof(double));
+        break;
+    case HM_STRANDS_BUFFER_LOD_ORDER:
+        setBuffer(data, count, stride, t.lodOrder, t.lodOrder.size(), sizeof(int32_t));
         break;
     default:
         fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmGetStrandsBuffer: unknown buffer "),
