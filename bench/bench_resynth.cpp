@@ -296,7 +296,8 @@ int main(int argc, char** argv)
         if (!inChild(runs[k].second, runs[k].first, reps, res[k])) return 1;
         const Result& r = res[k];
         const double ms = r.resynth.v[0];
-        std::printf("| %d | %zu | %s | %s | %.2fx | %s | %.2fx | %s | %.1fx | %.3g | %.2f | %.0f |\n",
+        std::printf("| %d | %zu | %s | %s | %.2fx | %s | %.2fx | %s | %.1fx | %.3g | %.2f | "
+                    "%.0f |\n",
                     runs[k].first, runs[k].second, cell(r.resynth).c_str(), cell(r.mapped).c_str(),
                     ms / r.mapped.v[0], cell(r.fresh).c_str(), r.fresh.v[0] / r.mapped.v[0],
                     cell(r.styled).c_str(), r.styled.v[0] / r.mapped.v[0],
@@ -317,6 +318,7 @@ int main(int argc, char** argv)
     }
     // Growth from 10k to 1M (linear: 100x the strands, 100x the time).
     std::printf("\ngrowth 10k -> 1M (x100 strands): resynth 1 thread %.0fx, 2 threads %.0fx\n",
-                res[2].resynth.v[0] / res[0].resynth.v[0], res[5].resynth.v[0] / res[3].resynth.v[0]);
+                res[2].resynth.v[0] / res[0].resynth.v[0],
+                res[5].resynth.v[0] / res[3].resynth.v[0]);
     return 0;
 }

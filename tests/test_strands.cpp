@@ -712,7 +712,8 @@ TEST_CASE("strands: a cancelled in-place re-synthesis marks the strands invalid"
     int calls = 0;
     cancel.progress = [&](double) { return ++calls < 2; };  // after the first wave
     const float* memory = s.points.data();
-    CHECK_THROWS_MATCHES(resynthesize(s, m, cancel), Error, Catch::Predicate<Error>([](const Error& e) {
+    CHECK_THROWS_MATCHES(resynthesize(s, m, cancel), Error,
+                         Catch::Predicate<Error>([](const Error& e) {
                              return e.code() == ErrorCode::Cancelled;
                          }));
     CHECK(!s.valid());

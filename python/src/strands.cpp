@@ -3,6 +3,7 @@
 // files) and HairMesh.grow.
 #include "bindings.hpp"
 
+#include <hairmesh/common.hpp>
 #include <hairmesh/io.hpp>
 #include <hairmesh/strands.hpp>
 
@@ -176,6 +177,15 @@ void defineSummary(StrandsClass& cls)
             "Give the strands a new revision (after writes through the numpy views).");
 }
 
+// Strands left invalid by a cancelled in-place call: no view of their mixed values.
+void checkValid(const Strands& s, const std::string& what)
+{
+    if (!s.valid())
+        throw Error(ErrorCode::InvalidOperation,
+                    what + ": the strands are invalid (an in-place re-synthesis was cancelled or "
+                           "failed part way): resynthesize them first");
+}
+
 // The zero-copy numpy views of every array, and of one strand.
 void defineViews(StrandsClass& cls)
 {
@@ -184,6 +194,7 @@ void defineViews(StrandsClass& cls)
            [](py::object self) {
                PyStrands& s = self.cast<PyStrands&>();
                checkNotWriting(s.busy, "Strands.points");
+                checkValid(s.strands, "Strands.points");
                return vectorView(self, s.points, s.strands.points, 3, true);
            },
            "All points, strand by strand, root to tip: a (P, 3) float32 view on the strands' own "
@@ -193,6 +204,7 @@ void defineViews(StrandsClass& cls)
             [](py::object self) {
                 PyStrands& s = self.cast<PyStrands&>();
                 checkNotWriting(s.busy, "Strands.widths");
+                checkValid(s.strands, "Strands.widths");
                 return vectorView(self, s.widths, s.strands.widths, 0, true);
             },
             "Width (diameter, mesh units) of every point: a (P,) float32 view, writable.")
@@ -201,6 +213,7 @@ void defineViews(StrandsClass& cls)
             [](py::object self) {
                 PyStrands& s = self.cast<PyStrands&>();
                 checkNotWriting(s.busy, "Strands.offsets");
+                checkValid(s.strands, "Strands.offsets");
                 return vectorView(self, s.offsets, s.strands.offsets, 0, false);
             },
             "CSR offsets: a (N + 1,) int64 read-only view; strand i is "
@@ -210,6 +223,7 @@ void defineViews(StrandsClass& cls)
             [](py::object self) {
                 PyStrands& s = self.cast<PyStrands&>();
                 checkNotWriting(s.busy, "Strands.bundle_ids");
+                checkValid(s.strands, "Strands.bundle_ids");
                 return vectorView(self, s.bundleIds, s.strands.bundleIds, 0, false);
             },
             "Bundle (root face) each strand grows from: a (N,) int32 read-only view (empty for "
@@ -219,6 +233,7 @@ void defineViews(StrandsClass& cls)
             [](py::object self) {
                 PyStrands& s = self.cast<PyStrands&>();
                 checkNotWriting(s.busy, "Strands.group_ids");
+                checkValid(s.strands, "Strands.group_ids");
                 return vectorView(self, s.groupIds, s.strands.groupIds, 0, false);
             },
             "Hair group of each strand (0 unless groups are used): a (N,) int32 read-only view.")
@@ -227,6 +242,7 @@ void defineViews(StrandsClass& cls)
             [](py::object self) {
                 PyStrands& s = self.cast<PyStrands&>();
                 checkNotWriting(s.busy, "Strands.weight_offsets");
+                checkValid(s.strands, "Strands.weight_offsets");
                 return vectorView(self, s.weightOffsets, s.strands.weightOffsets, 0, false);
             },
             "Embedding, CSR: the weights of strand i are "
@@ -238,6 +254,7 @@ void defineViews(StrandsClass& cls)
             [](py::object self) {
                 PyStrands& s = self.cast<PyStrands&>();
                 checkNotWriting(s.busy, "Strands.weights");
+                checkValid(s.strands, "Strands.weights");
                 return vectorView(self, s.weights, s.strands.weights, 0, false);
             },
             "Embedding: mean value coordinates of each root in its root face; the strand's point "
@@ -248,6 +265,7 @@ void defineViews(StrandsClass& cls)
             [](py::object self) {
                 PyStrands& s = self.cast<PyStrands&>();
                 checkNotWriting(s.busy, "Strands.root_points");
+                checkValid(s.strands, "Strands.root_points");
                 return vectorView(self, s.rootPoints, s.strands.rootPoints, 3, false);
             },
             "Embedding: each strand's sampled root on its root face, a (N, 3) float64 read-only "
@@ -257,6 +275,7 @@ void defineViews(StrandsClass& cls)
             [](py::object self, int64_t i) {
                 PyStrands& s = self.cast<PyStrands&>();
                 checkNotWriting(s.busy, "Strands.strand");
+                checkValid(s.strands, "Strands.strand");
                 int64_t n = int64_t(s.strands.strandCount());
                 if (i < 0) i += n;
                 if (i < 0 || i >= n)
@@ -275,22 +294,59 @@ void defineSynthesis(StrandsClass& cls)
 {
     cls.def(
            "resynthesize",
-           [](PyStrands& s, PyMesh& mesh, py::object progress) {
+           [](PyStrands& s, PyMesh& mesh, py::object progress, bool inPlace) {
                WriteGuard g(s.busy, "Strands.resynthesize");
                ReadGuard mg(mesh.busy, "Strands.resynthesize");
                Progress p(progress);
-               ProgressFn fn = p.fn();
-               // The library swaps in new arrays; keep views attached when the sizes match.
+               ResynthesisOptions o;
+               o.progress = p.fn();
+               o.commit = inPlace ? Commit::InPlace : Commit::Transactional;
+               // The library may swap in new arrays; keep views attached when the sizes match.
                editStrands(
-                   s, [&] { withoutGil(p, [&] { resynthesize(s.strands, mesh.mesh, fn); }); });
+                   s, [&] { withoutGil(p, [&] { resynthesize(s.strands, mesh.mesh, o); }); });
            },
-           py::arg("mesh"), py::arg("progress") = py::none(),
+           py::arg("mesh"), py::arg("progress") = py::none(), py::kw_only(),
+           py::arg("in_place") = false,
            "Re-trace the strands through the mesh after its vertices moved (same topology), "
            "without "
            "resampling roots. Views of points/widths stay attached. The GIL is released; "
            "progress(f) "
            "is called with f in [0, 1] and cancels by returning False (the strands are then "
-           "unchanged). Raises InvalidArgumentError when the mesh's topology differs.")
+           "unchanged). Raises InvalidArgumentError when the mesh's topology differs. "
+           "in_place=True (the per-frame mode) writes into the strands' own memory even with a "
+           "progress callback, so the numpy views stay valid frame after frame; a cancel then "
+           "leaves the strands invalid (Strands.valid False, views and styling refused) until "
+           "the next successful resynthesize().")
+        .def_property_readonly(
+            "valid", [](PyStrands& s) { return s.strands.valid(); },
+            "False after an in-place re-synthesis was cancelled or failed part way.")
+        .def_property_readonly(
+            "lod_order",
+            [](py::object self) {
+                PyStrands& s = self.cast<PyStrands&>();
+                checkNotWriting(s.busy, "Strands.lod_order");
+                checkValid(s.strands, "Strands.lod_order");
+                const Buffer<int32_t>& o = s.strands.lodOrder;
+                return py::array_t<int32_t>(py::ssize_t(o.size()), o.data());
+            },
+            "Level-of-detail order fixed by grow (most important strand first): a (N,) int32 "
+            "copy, empty for strands that have none.")
+        .def(
+            "lod_level",
+            [](PyStrands& s, PyMesh& mesh, int level, double strandFraction,
+               double pointFraction) {
+                ReadGuard g(s.busy, "Strands.lod_level");
+                ReadGuard mg(mesh.busy, "Strands.lod_level");
+                LodOptions o;
+                o.strandFraction = strandFraction;
+                o.pointFraction = pointFraction;
+                return wrap(lodLevel(s.strands, mesh.mesh, level, o));
+            },
+            py::arg("mesh"), py::arg("level"), py::kw_only(), py::arg("strand_fraction") = 0.5,
+            py::arg("point_fraction") = 0.5,
+            "Level of detail `level` as new Strands: the first ceil(N strand_fraction^level) "
+            "strands of lod_order (levels nest), widths scaled by N / kept (the covered fraction "
+            "stays), max(1, round(s0 point_fraction^level)) samples a span (layer points kept).")
         .def(
             "layer_points",
             [](PyStrands& s, int64_t strand, PyMesh& mesh) {

@@ -180,3 +180,37 @@ def test_strands_from_arrays_round_trip(tmp_path):
         hairmesh.Strands.from_arrays(pts, [0, 4, 4, 10])
     with pytest.raises(ValueError, match="end at"):
         hairmesh.Strands.from_arrays(pts, [0, 4, 9])
+
+
+def test_in_place_resynthesis_keeps_views_across_frames_and_marks_a_cancel(short_cut):
+    strands = short_cut.grow(count=3000, seed=4, points_per_strand=16)
+    pts = strands.points
+    for frame in range(3):
+        short_cut.positions[:] *= 1.01
+        strands.resynthesize(short_cut, progress=lambda f: True, in_place=True)
+        assert pts.base.attached and np.shares_memory(pts, strands.points)
+        fresh = short_cut.grow(count=3000, seed=4, points_per_strand=16)
+        # Uniform scaling moves the root layer too; compare against the traced values.
+        np.testing.assert_allclose(pts, fresh.points, rtol=1e-5, atol=1e-5)
+    calls = []
+    with pytest.raises(hairmesh.CancelledError):
+        strands.resynthesize(short_cut, progress=lambda f: calls.append(f) or len(calls) < 2,
+                             in_place=True)
+    assert not strands.valid
+    with pytest.raises(hairmesh.InvalidOperationError, match="invalid"):
+        strands.points
+    strands.resynthesize(short_cut)
+    assert strands.valid and np.shares_memory(pts, strands.points)
+
+
+def test_levels_of_detail_nest(short_cut):
+    strands = short_cut.grow(count=2000, seed=5)
+    order = strands.lod_order
+    assert sorted(order.tolist()) == list(range(2000))
+    level1 = strands.lod_level(short_cut, 1)
+    level2 = strands.lod_level(short_cut, 2)
+    assert (level1.strand_count, level2.strand_count) == (1000, 500)
+    roots = {tuple(r) for r in strands.root_points[order[:1000]]}
+    assert {tuple(r) for r in level1.root_points} == roots
+    assert {tuple(r) for r in level2.root_points} <= roots
+    np.testing.assert_allclose(level1.widths[0], 2 * strands.widths[0], rtol=1e-6)
