@@ -517,8 +517,25 @@ class Strands:
         """Points per layer span used."""
     def strand(self, index: int) -> npt.NDArray[np.float32]:
         """Points of one strand, a view."""
-    def resynthesize(self, mesh: HairMesh, progress: Progress = None) -> None:
-        """Re-trace after the mesh moved (same topology)."""
+    def resynthesize(
+        self, mesh: HairMesh, progress: Progress = None, *, in_place: bool = False
+    ) -> None:
+        """Re-trace after the mesh moved (same topology); in_place: the per-frame mode."""
+    @property
+    def valid(self) -> bool:
+        """False after an in-place re-synthesis was cancelled part way."""
+    @property
+    def lod_order(self) -> npt.NDArray[np.int32]:
+        """Level-of-detail order fixed by grow (a copy)."""
+    def lod_level(
+        self,
+        mesh: HairMesh,
+        level: int,
+        *,
+        strand_fraction: float = 0.5,
+        point_fraction: float = 0.5,
+    ) -> "Strands":
+        """Level of detail as new strands (nested, widths scaled, layer points kept)."""
     def layer_points(self, strand: int, mesh: HairMesh) -> npt.NDArray[np.float64]:
         """A strand's points on the layers of its bundle."""
     def copy(self) -> "Strands":

@@ -183,19 +183,17 @@ def test_strands_from_arrays_round_trip(tmp_path):
 
 
 def test_in_place_resynthesis_keeps_views_across_frames_and_marks_a_cancel(short_cut):
-    strands = short_cut.grow(count=3000, seed=4, points_per_strand=16)
+    strands = short_cut.grow(count=20000, seed=4, points_per_strand=16)
     pts = strands.points
     for frame in range(3):
         short_cut.positions[:] *= 1.01
         strands.resynthesize(short_cut, progress=lambda f: True, in_place=True)
         assert pts.base.attached and np.shares_memory(pts, strands.points)
-        fresh = short_cut.grow(count=3000, seed=4, points_per_strand=16)
+        fresh = short_cut.grow(count=20000, seed=4, points_per_strand=16)
         # Uniform scaling moves the root layer too; compare against the traced values.
         np.testing.assert_allclose(pts, fresh.points, rtol=1e-5, atol=1e-5)
-    calls = []
-    with pytest.raises(hairmesh.CancelledError):
-        strands.resynthesize(short_cut, progress=lambda f: calls.append(f) or len(calls) < 2,
-                             in_place=True)
+    with pytest.raises(hairmesh.CancelledError):  # after the first of several waves
+        strands.resynthesize(short_cut, progress=lambda f: False, in_place=True)
     assert not strands.valid
     with pytest.raises(hairmesh.InvalidOperationError, match="invalid"):
         strands.points
