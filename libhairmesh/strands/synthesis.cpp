@@ -153,7 +153,7 @@ template <class Isa> HAIRMESH_SYNTH_KERNEL VD sqrtLanes(Isa, VD v)
 HAIRMESH_SYNTH_KERNEL VD atLeast(VD k, double eps)
 {
     const VD e = splat(eps);
-    const VL m = k > e;
+    const VL m = (VL)(k > e);  // GCC and clang name the mask's element type differently
     return (VD)(((VL)k & m) | ((VL)e & ~m));
 }
 
