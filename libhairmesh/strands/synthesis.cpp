@@ -64,12 +64,11 @@ struct FixedTable {
 
 // What every strand of a call shares: the Hermite basis of the samples of a span
 // (samplesPerSegment mode) or one FixedTable per span count (pointsPerStrand mode). Kept per
-// calling thread between calls (rebuilt when the options or the mesh's largest tip change), so
-// re-synthesis frame after frame allocates nothing.
+// calling thread between calls (the basis rebuilt when the options change, a table added for a
+// span count not seen before), so re-synthesis frame after frame allocates nothing.
 struct Tables {
     int32_t sps = -1;
     int64_t count = -1;
-    int32_t maxTip = -1;
     std::vector<float> spanBasis;
     std::vector<FixedTable> fixed;
 };
