@@ -400,6 +400,13 @@ class HairMesh:
         style: Optional[StyleSpec] = None, progress: Progress = None,
     ) -> "Strands":
         """Sample roots and trace strands (GIL released, cancellable)."""
+    def grow_into(
+        self, strands: "Strands", *, count: int = 0, density: float = 0.0, seed: int = 0,
+        samples_per_segment: int = 4, points_per_strand: int = 0, spline: str = "centripetal",
+        root_width: float = 0.008, tip_width: float = 0.002, poisson: bool = False,
+        poisson_radius: float = 0.0, progress: Progress = None,
+    ) -> None:
+        """grow() into existing strands, their memory reused (always in place)."""
     # feature topology
     def face_extrude(self, faces: IndexArray, distance: float = 1.0) -> EditResult:
         """Face Extrude with the maps of an EditResult."""

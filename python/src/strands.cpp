@@ -404,7 +404,42 @@ void defineGrow(py::class_<PyMesh>& mesh)
         "style: "
         "see hairmesh.Style (None: unstyled). The GIL is released; progress(f) gets f in [0, 1] "
         "and "
-        "cancels by returning False (CancelledError). Bundles with tip layer 0 grow nothing.");
+        "cancels by returning False (CancelledError). Bundles with tip layer 0 grow nothing.")
+        .def(
+            "grow_into",
+            [](PyMesh& s, PyStrands& into, int64_t count, double density, uint64_t seed,
+               int32_t samplesPerSegment, int32_t pointsPerStrand, const std::string& spline,
+               float rootWidth, float tipWidth, bool poisson, double poissonRadius,
+               py::object progress) {
+                ReadGuard g(s.busy, "HairMesh.grow_into");
+                WriteGuard w(into.busy, "HairMesh.grow_into");
+                GrowOptions o;
+                o.count = count;
+                o.density = density;
+                o.seed = seed;
+                o.poisson = poisson;
+                o.poissonRadius = poissonRadius;
+                o.synthesis.spline = splineType(spline);
+                o.synthesis.samplesPerSegment = samplesPerSegment;
+                o.synthesis.pointsPerStrand = pointsPerStrand;
+                o.synthesis.rootWidth = rootWidth;
+                o.synthesis.tipWidth = tipWidth;
+                Progress p(progress);
+                o.progress = p.fn();
+                // Views stay attached where the sizes are unchanged (the memory is reused).
+                editStrands(into, [&] {
+                    withoutGil(p, [&] { growInto(into.strands, s.mesh, o); });
+                });
+            },
+            py::arg("strands"), py::kw_only(), py::arg("count") = 0, py::arg("density") = 0.0,
+            py::arg("seed") = 0, py::arg("samples_per_segment") = 4,
+            py::arg("points_per_strand") = 0, py::arg("spline") = "centripetal",
+            py::arg("root_width") = 0.008f, py::arg("tip_width") = 0.002f,
+            py::arg("poisson") = false, py::arg("poisson_radius") = 0.0,
+            py::arg("progress") = py::none(),
+            "grow() into existing strands (no style): the same values, in their memory where it "
+            "is large enough, so numpy views of an unchanged layout stay valid. Always in place: "
+            "a cancel once writing started leaves the strands invalid (Strands.valid).");
 }
 
 } // namespace

@@ -212,3 +212,11 @@ def test_levels_of_detail_nest(short_cut):
     assert {tuple(r) for r in level1.root_points} == roots
     assert {tuple(r) for r in level2.root_points} <= roots
     np.testing.assert_allclose(level1.widths[0], 2 * strands.widths[0], rtol=1e-6)
+
+
+def test_grow_into_reuses_memory(short_cut):
+    strands = short_cut.grow(count=1500, seed=1)
+    pts = strands.points
+    short_cut.grow_into(strands, count=1500, seed=2)
+    assert np.shares_memory(pts, strands.points) and pts.base.attached
+    np.testing.assert_array_equal(pts, short_cut.grow(count=1500, seed=2).points)
