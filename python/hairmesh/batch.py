@@ -209,7 +209,7 @@ def render_frame(shot: Shot, frame: int) -> Dict[str, Any]:
         # Roots sampled once on the rest pose, re-traced through this frame's (the same roots
         # every frame), then styled in this pose.
         strands = rest.grow(**shot["grow"])
-        strands.resynthesize(mesh)
+        strands.resynthesize(mesh, in_place=True)  # the per-frame mode (docs/strands.md)
         if style is not None:
             strands.apply_style(mesh, style)
     else:
