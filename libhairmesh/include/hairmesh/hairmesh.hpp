@@ -13,4 +13,5 @@
 #include <hairmesh/subdiv.hpp>
 #include <hairmesh/threads.hpp>
 #include <hairmesh/topology.hpp>
+#include <hairmesh/volume.hpp>
 #include <hairmesh/version.h>

@@ -1,0 +1,260 @@
+// SPDX-License-Identifier: Apache-2.0
+// The signed distance of a body mesh (OpenVDB's meshToVolume, negative inside) and its
+// isosurface back as polygons (volumeToMesh), behind the OpenVDB-free SignedDistance.
+#include "volume/volume_impl.hpp"
+
+#include <hairmesh/io.hpp>
+
+#include "util/error.hpp"
+
+#include <glm/common.hpp>
+#include <openvdb/tools/Interpolation.h>
+#include <openvdb/tools/MeshToVolume.h>
+#include <openvdb/tools/VolumeToMesh.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace hairmesh {
+namespace internal {
+namespace {
+
+using Sampler = openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor,
+                                            openvdb::tools::BoxSampler>;
+
+// Progress and cancel through OpenVDB's interrupter.
+struct Interrupter : openvdb::util::NullInterrupter {
+    const ProgressFn* fn = nullptr;
+    bool cancelled = false;
+    bool wasInterrupted(int percent = -1) override
+    {
+        if (fn && *fn && percent >= 0 && !(*fn)(0.01 * percent)) cancelled = true;
+        return cancelled;
+    }
+};
+
+// The gradient of the trilinear field at an index-space point (analytic, from 8 values).
+openvdb::Vec3d trilinearGradient(const openvdb::FloatGrid::ConstAccessor& acc,
+                                 const openvdb::Vec3d& q)
+{
+    const openvdb::Coord c(int(std::floor(q.x())), int(std::floor(q.y())),
+                           int(std::floor(q.z())));
+    const double fx = q.x() - c.x(), fy = q.y() - c.y(), fz = q.z() - c.z();
+    double v[8];
+    for (int i = 0; i < 8; ++i)
+        v[i] = acc.getValue(c.offsetBy(i & 1, (i >> 1) & 1, (i >> 2) & 1));
+    auto lerp = [](double a, double b, double t) { return a + (b - a) * t; };
+    // d/dx: difference of the x-faces, bilinear in y and z; likewise for y and z.
+    const double gx = lerp(lerp(v[1] - v[0], v[3] - v[2], fy), lerp(v[5] - v[4], v[7] - v[6], fy), fz);
+    const double gy = lerp(lerp(v[2] - v[0], v[3] - v[1], fx), lerp(v[6] - v[4], v[7] - v[5], fx), fz);
+    const double gz = lerp(lerp(v[4] - v[0], v[5] - v[1], fx), lerp(v[6] - v[2], v[7] - v[3], fx), fy);
+    return {gx, gy, gz};
+}
+
+void checkPoints(Span<const Vec3> points)
+{
+    for (std::size_t i = 0; i < points.size(); ++i)
+        if (!std::isfinite(points[i].x) || !std::isfinite(points[i].y) ||
+            !std::isfinite(points[i].z))
+            throwError(ErrorCode::InvalidArgument, "signed distance: point ", i, " is not finite");
+}
+
+} // namespace
+} // namespace internal
+
+using internal::VolumeAccess;
+
+SignedDistance::SignedDistance() : mImpl(std::make_unique<Impl>()) {}
+SignedDistance::~SignedDistance() = default;
+SignedDistance::SignedDistance(SignedDistance&&) noexcept = default;
+SignedDistance& SignedDistance::operator=(SignedDistance&&) noexcept = default;
+
+SignedDistance SignedDistance::fromMesh(Span<const Vec3> positions, Span<const int32_t> sizes,
+                                        Span<const int32_t> indices, const SdfOptions& o)
+{
+    using namespace internal;
+    initOpenVdb();
+    if (sizes.empty()) throw Error(ErrorCode::InvalidArgument, "signed distance: no faces");
+    Vec3 lo(1e300), hi(-1e300);
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+        const Vec3& p = positions[i];
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+            throwError(ErrorCode::InvalidArgument, "signed distance: vertex ", i, " is not finite");
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    }
+    const double h = o.voxelSize > 0.0 ? o.voxelSize
+                                       : std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z}) / 128.0;
+    if (!std::isfinite(h) || !(h > 0.0))
+        throwError(ErrorCode::InvalidArgument, "signed distance: bad voxel size ", h);
+    if (!std::isfinite(o.exteriorBand) || o.exteriorBand < 1.0 || o.exteriorBand > 1e6)
+        throwError(ErrorCode::InvalidArgument, "signed distance: the band must be in [1, 1e6] voxels, not ",
+                   o.exteriorBand);
+    // The box (with the band) is an upper bound of what the grid fills inside and near.
+    double voxels = 1.0;
+    for (int a = 0; a < 3; ++a) voxels *= (hi[a] - lo[a]) / h + 2.0 * o.exteriorBand + 2.0;
+    checkMemory("signed distance", voxels * 4.0 * 3.0, memoryLimit(o.memoryLimit));
+
+    const openvdb::math::Transform::Ptr xf = openvdb::math::Transform::createLinearTransform(h);
+    std::vector<openvdb::Vec3s> pts(positions.size());
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+        openvdb::Vec3d q = xf->worldToIndex(
+            openvdb::Vec3d(positions[i].x, positions[i].y, positions[i].z));
+        pts[i] = openvdb::Vec3s(float(q.x()), float(q.y()), float(q.z()));
+    }
+    std::vector<openvdb::Vec4I> polys;
+    std::size_t at = 0;
+    const int32_t nv = int32_t(positions.size());
+    for (std::size_t f = 0; f < sizes.size(); ++f) {
+        const int32_t n = sizes[f];
+        if (n < 3 || at + std::size_t(n) > indices.size())
+            throwError(ErrorCode::InvalidArgument, "signed distance: face ", f, " has ", n,
+                       " corners or runs past the index array");
+        for (int32_t c = 0; c < n; ++c)
+            if (indices[at + c] < 0 || indices[at + c] >= nv)
+                throwError(ErrorCode::InvalidArgument, "signed distance: face ", f,
+                           " uses vertex ", indices[at + c], " of ", nv);
+        const int32_t* ix = indices.data() + at;
+        if (n == 4)
+            polys.emplace_back(ix[0], ix[1], ix[2], ix[3]);
+        else
+            for (int32_t c = 1; c + 1 < n; ++c)  // triangles (fans of larger polygons)
+                polys.emplace_back(ix[0], ix[c], ix[c + 1], openvdb::util::INVALID_IDX);
+        at += std::size_t(n);
+    }
+    openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec4I> adapter(pts, polys);
+    Interrupter intr;
+    intr.fn = &o.progress;
+    const float inBand = o.fillInterior ? std::numeric_limits<float>::max() : float(o.exteriorBand);
+    openvdb::FloatGrid::Ptr grid = openvdb::tools::meshToVolume<openvdb::FloatGrid>(
+        intr, adapter, *xf, float(o.exteriorBand), inBand);
+    if (intr.cancelled) throw Error(ErrorCode::Cancelled, "signed distance: cancelled");
+    grid->setTransform(xf);
+    grid->setName("sdf");
+    grid->setGridClass(openvdb::GRID_LEVEL_SET);
+    SignedDistance s;
+    VolumeAccess::impl(s).grid = grid;
+    VolumeAccess::impl(s).band = o.exteriorBand * h;
+    return s;
+}
+
+SignedDistance SignedDistance::fromMesh(const PolygonMesh& m, const SdfOptions& o)
+{
+    return fromMesh(Span<const Vec3>(m.positions.data(), m.positions.size()),
+                    Span<const int32_t>(m.faceSizes.data(), m.faceSizes.size()),
+                    Span<const int32_t>(m.indices.data(), m.indices.size()), o);
+}
+
+SignedDistance SignedDistance::fromObj(const std::string& path, const SdfOptions& o)
+{
+    const HairMesh m = readObj(path);
+    std::vector<int32_t> sizes(m.bundleArities().begin(), m.bundleArities().end());
+    return fromMesh(m.positions(), Span<const int32_t>(sizes.data(), sizes.size()), m.corners(), o);
+}
+
+double SignedDistance::voxelSize() const { return mImpl->grid ? mImpl->grid->voxelSize()[0] : 0.0; }
+double SignedDistance::exteriorBand() const { return mImpl->band; }
+
+static void requireGrid(const SignedDistance::Impl& im)
+{
+    if (!im.grid) throw Error(ErrorCode::InvalidOperation, "signed distance: empty (not built)");
+}
+
+void SignedDistance::distance(Span<const Vec3> points, Span<double> out) const
+{
+    requireGrid(*mImpl);
+    if (points.size() != out.size())
+        throw Error(ErrorCode::InvalidArgument, "signed distance: output size differs from points");
+    internal::checkPoints(points);
+    const openvdb::FloatGrid& g = *mImpl->grid;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1024),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                          auto acc = g.getConstAccessor();
+                          internal::Sampler s(acc, g.transform());
+                          for (std::size_t i = r.begin(); i < r.end(); ++i)
+                              out[i] = s.wsSample(
+                                  openvdb::Vec3d(points[i].x, points[i].y, points[i].z));
+                      });
+}
+
+void SignedDistance::gradient(Span<const Vec3> points, Span<Vec3> out) const
+{
+    requireGrid(*mImpl);
+    if (points.size() != out.size())
+        throw Error(ErrorCode::InvalidArgument, "signed distance: output size differs from points");
+    internal::checkPoints(points);
+    const openvdb::FloatGrid& g = *mImpl->grid;
+    const double inv = 1.0 / voxelSize();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1024),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                          auto acc = g.getConstAccessor();
+                          for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                              openvdb::Vec3d q = g.transform().worldToIndex(
+                                  openvdb::Vec3d(points[i].x, points[i].y, points[i].z));
+                              openvdb::Vec3d d = internal::trilinearGradient(acc, q) * inv;
+                              out[i] = Vec3(d.x(), d.y(), d.z());
+                          }
+                      });
+}
+
+void SignedDistance::closestPoint(Span<const Vec3> points, Span<Vec3> out) const
+{
+    requireGrid(*mImpl);
+    if (points.size() != out.size())
+        throw Error(ErrorCode::InvalidArgument, "signed distance: output size differs from points");
+    internal::checkPoints(points);
+    const openvdb::FloatGrid& g = *mImpl->grid;
+    const double inv = 1.0 / voxelSize();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1024),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                          auto acc = g.getConstAccessor();
+                          internal::Sampler s(acc, g.transform());
+                          for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                              openvdb::Vec3d p(points[i].x, points[i].y, points[i].z);
+                              for (int it = 0; it < 4; ++it) {
+                                  const double d = s.wsSample(p);
+                                  openvdb::Vec3d gr = internal::trilinearGradient(
+                                                          acc, g.transform().worldToIndex(p)) *
+                                                      inv;
+                                  const double len = gr.length();
+                                  if (!(len > 1e-12) || std::abs(d) < 1e-7 * voxelSize()) break;
+                                  p -= gr * (d / len / len);
+                              }
+                              out[i] = Vec3(p.x(), p.y(), p.z());
+                          }
+                      });
+}
+
+PolygonMesh SignedDistance::toMesh(double isovalue, double adaptivity) const
+{
+    requireGrid(*mImpl);
+    if (!std::isfinite(isovalue) || !std::isfinite(adaptivity) || adaptivity < 0 || adaptivity > 1)
+        throw Error(ErrorCode::InvalidArgument,
+                    "signed distance: isovalue must be finite and adaptivity in [0, 1]");
+    std::vector<openvdb::Vec3s> pts;
+    std::vector<openvdb::Vec3I> tris;
+    std::vector<openvdb::Vec4I> quads;
+    openvdb::tools::volumeToMesh(*mImpl->grid, pts, tris, quads, isovalue, adaptivity);
+    PolygonMesh m;
+    m.positions.reserve(pts.size());
+    for (const auto& p : pts) m.positions.emplace_back(p.x(), p.y(), p.z());
+    for (const auto& q : quads) {
+        m.faceSizes.push_back(4);
+        for (int c = 0; c < 4; ++c) m.indices.push_back(int32_t(q[c]));
+    }
+    for (const auto& t : tris) {
+        m.faceSizes.push_back(3);
+        for (int c = 0; c < 3; ++c) m.indices.push_back(int32_t(t[c]));
+    }
+    return m;
+}
+
+Volume SignedDistance::volume() const
+{
+    requireGrid(*mImpl);
+    return internal::makeVolume(mImpl->grid->deepCopy(), "sdf", Units::None, 0.0);
+}
+
+} // namespace hairmesh

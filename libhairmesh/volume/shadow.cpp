@@ -1,0 +1,295 @@
+// SPDX-License-Identifier: Apache-2.0
+// Shadow volumes: transmittance T = exp(-integral of sigma_t) toward a light, with
+// sigma_t = scale * density / (2 r) (projected area per unit volume of randomly oriented
+// fibres of radius r: a cylinder's mean shadow is a quarter of its surface, pi r L / 2, and a
+// unit of density holds 1 / (pi r^2) of fibre length per unit volume).
+//
+// The light's rays form a lattice: parallel rays one voxel apart for a directional light, a
+// frustum of rays from a point light (one voxel apart at the far side of the box). Each ray is
+// marched once through the density (trilinear samples, half-voxel trapezoid steps) and keeps
+// its optical depth at every step; a voxel's transmittance interpolates the lattice
+// trilinearly. Cost: about two density samples per voxel of the box, against a ray marcher's
+// one march per voxel.
+#include "volume/volume_impl.hpp"
+
+#include "util/error.hpp"
+
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+#include <glm/vector_relational.hpp>
+#include <openvdb/tools/Dense.h>
+#include <openvdb/tools/Interpolation.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <vector>
+
+namespace hairmesh {
+namespace internal {
+namespace {
+
+using Sampler = openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor,
+                                            openvdb::tools::BoxSampler>;
+
+struct RayLattice {
+    bool point = false;
+    Vec3 L{0.0}, n{0.0}, u{0.0}, v{0.0};
+    double a0 = 0, b0 = 0, da = 1, db = 1, s0 = 0, ds = 1;
+    int64_t na = 0, nb = 0, ns = 0;
+
+    Vec3 at(int64_t i, int64_t j, double s) const
+    {
+        const double a = a0 + double(i) * da, b = b0 + double(j) * db;
+        if (!point) return a * u + b * v + s * n;
+        return L + s * glm::normalize(n + a * u + b * v);
+    }
+    // Lattice coordinates of a world point.
+    void locate(const Vec3& x, double& fa, double& fb, double& fs) const
+    {
+        double a, b, s;
+        if (!point) {
+            a = glm::dot(x, u);
+            b = glm::dot(x, v);
+            s = glm::dot(x, n);
+        } else {
+            const Vec3 r = x - L;
+            const double depth = glm::dot(r, n);
+            a = glm::dot(r, u) / depth;
+            b = glm::dot(r, v) / depth;
+            s = glm::length(r);
+        }
+        fa = (a - a0) / da;
+        fb = (b - b0) / db;
+        fs = (s - s0) / ds;
+    }
+};
+
+void frame(const Vec3& n, Vec3& u, Vec3& v)
+{
+    u = std::abs(n.x) < 0.6 ? glm::normalize(glm::cross(n, Vec3(1, 0, 0)))
+                            : glm::normalize(glm::cross(n, Vec3(0, 1, 0)));
+    v = glm::cross(n, u);
+}
+
+} // namespace
+} // namespace internal
+
+Light parseLight(const std::string& text)
+{
+    Light l;
+    std::string kind = text.substr(0, text.find(':'));
+    if (kind == "dir" || kind == "directional") l.type = Light::Type::Directional;
+    else if (kind == "point") l.type = Light::Type::Point;
+    else
+        internal::throwError(ErrorCode::InvalidArgument, "light '", text,
+                             "': expected dir:X,Y,Z or point:X,Y,Z");
+    double c[3];
+    const char* p = text.c_str() + kind.size() + (kind.size() < text.size() ? 1 : 0);
+    for (int a = 0; a < 3; ++a) {
+        char* end = nullptr;
+        c[a] = std::strtod(p, &end);
+        if (end == p || (a < 2 && *end != ',') || (a == 2 && *end != '\0') || !std::isfinite(c[a]))
+            internal::throwError(ErrorCode::InvalidArgument, "light '", text,
+                                 "': expected three finite numbers X,Y,Z");
+        p = end + 1;
+    }
+    l.vector = Vec3(c[0], c[1], c[2]);
+    if (l.type == Light::Type::Directional && glm::length(l.vector) == 0.0)
+        internal::throwError(ErrorCode::InvalidArgument, "light '", text,
+                             "': a direction must not be zero");
+    return l;
+}
+
+Volume Volume::transmittance(const ShadowOptions& o) const
+{
+    using namespace internal;
+    const openvdb::FloatGrid& density = *mImpl->grid;
+    if (mImpl->name != "density")
+        internal::throwError(ErrorCode::InvalidOperation,
+                             "transmittance: needs a density volume, not '", mImpl->name, "'");
+    if (empty()) throw Error(ErrorCode::InvalidOperation, "transmittance: the density is empty");
+    const double r = o.fibreRadius > 0.0 ? o.fibreRadius : mImpl->meanRadius;
+    if (!std::isfinite(r) || !(r > 0.0))
+        throw Error(ErrorCode::InvalidArgument,
+                    "transmittance: the fibre radius is unknown; set ShadowOptions::fibreRadius");
+    if (!std::isfinite(o.extinctionScale) || o.extinctionScale < 0.0)
+        throw Error(ErrorCode::InvalidArgument,
+                    "transmittance: the extinction scale must be finite and >= 0");
+    const Vec3 lv = o.light.vector;
+    if (!std::isfinite(lv.x) || !std::isfinite(lv.y) || !std::isfinite(lv.z) ||
+        (o.light.type == Light::Type::Directional && glm::length(lv) == 0.0))
+        throw Error(ErrorCode::InvalidArgument, "transmittance: the light is not finite or zero");
+    const double k = o.extinctionScale / (2.0 * r);
+    const double h = voxelSize();
+
+    // The output box: the density's, padded by two voxels; its world corners.
+    IndexBox box = indexBox();
+    for (int a = 0; a < 3; ++a) {
+        box.min[a] -= 2;
+        box.max[a] += 2;
+    }
+    const auto dims = box.dims();
+    std::vector<Vec3> corners;
+    for (int c = 0; c < 8; ++c)
+        corners.push_back(h * Vec3((c & 1) ? box.max[0] + 0.5 : box.min[0] - 0.5,
+                                   (c & 2) ? box.max[1] + 0.5 : box.min[1] - 0.5,
+                                   (c & 4) ? box.max[2] + 0.5 : box.min[2] - 0.5));
+
+    RayLattice lat;
+    lat.ds = 0.5 * h;
+    bool direct = false;  // a point light inside the box: march from every voxel instead
+    if (o.light.type == Light::Type::Directional) {
+        lat.n = glm::normalize(lv);
+        frame(lat.n, lat.u, lat.v);
+        double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+        for (const Vec3& c : corners) {
+            const double q[3] = {glm::dot(c, lat.u), glm::dot(c, lat.v), glm::dot(c, lat.n)};
+            for (int a = 0; a < 3; ++a) {
+                lo[a] = std::min(lo[a], q[a]);
+                hi[a] = std::max(hi[a], q[a]);
+            }
+        }
+        lat.a0 = lo[0];
+        lat.b0 = lo[1];
+        lat.s0 = lo[2];
+        lat.da = lat.db = h;
+        lat.na = int64_t(std::ceil((hi[0] - lo[0]) / h)) + 2;
+        lat.nb = int64_t(std::ceil((hi[1] - lo[1]) / h)) + 2;
+        lat.ns = int64_t(std::ceil((hi[2] - lo[2]) / lat.ds)) + 2;
+    } else {
+        lat.point = true;
+        lat.L = lv;
+        Vec3 centre(0.0);
+        for (const Vec3& c : corners) centre += c / 8.0;
+        const Vec3 toBox = centre - lv;
+        if (glm::length(toBox) == 0.0) direct = true;
+        else {
+            lat.n = glm::normalize(toBox);
+            frame(lat.n, lat.u, lat.v);
+            double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300, sFar = 0.0;
+            for (const Vec3& c : corners) {
+                const Vec3 rel = c - lv;
+                const double depth = glm::dot(rel, lat.n);
+                if (!(depth > 0.5 * h)) direct = true;
+                amin = std::min(amin, glm::dot(rel, lat.u) / depth);
+                amax = std::max(amax, glm::dot(rel, lat.u) / depth);
+                bmin = std::min(bmin, glm::dot(rel, lat.v) / depth);
+                bmax = std::max(bmax, glm::dot(rel, lat.v) / depth);
+                sFar = std::max(sFar, glm::length(rel));
+            }
+            // Nearest point of the box to the light.
+            Vec3 lo = corners[0], hi = corners[7];
+            Vec3 near = glm::clamp(lv, lo, hi);
+            lat.s0 = std::max(0.0, glm::length(near - lv) - h);
+            lat.da = lat.db = h / sFar;
+            if (!direct) {
+                lat.a0 = amin;
+                lat.b0 = bmin;
+                lat.na = int64_t(std::ceil((amax - amin) / lat.da)) + 2;
+                lat.nb = int64_t(std::ceil((bmax - bmin) / lat.db)) + 2;
+                lat.ns = int64_t(std::ceil((sFar - lat.s0) / lat.ds)) + 2;
+            }
+        }
+    }
+    const double outBytes = double(box.voxelCount()) * 4.0 * 2.0;
+    const double latBytes = direct ? 0.0 : double(lat.na) * double(lat.nb) * double(lat.ns) * 4.0;
+    checkMemory("transmittance", outBytes + latBytes, memoryLimit(o.memoryLimit));
+
+    // Pass 1: optical depth (integral of density) along every lattice ray.
+    std::vector<float> tau(std::size_t(direct ? 0 : lat.na * lat.nb * lat.ns));
+    auto progress = [&](double f) {
+        if (o.progress && !o.progress(f))
+            throw Error(ErrorCode::Cancelled, "transmittance: cancelled");
+    };
+    const int64_t rays = direct ? 0 : lat.na * lat.nb;
+    const int64_t wave = std::max<int64_t>(1, (rays + 15) / 16);
+    for (int64_t w0 = 0; w0 < rays; w0 += wave) {
+        tbb::parallel_for(
+            tbb::blocked_range<int64_t>(w0, std::min(rays, w0 + wave), 64),
+            [&](const tbb::blocked_range<int64_t>& rg) {
+                auto acc = density.getConstAccessor();
+                Sampler smp(acc, density.transform());
+                for (int64_t ray = rg.begin(); ray < rg.end(); ++ray) {
+                    const int64_t i = ray % lat.na, j = ray / lat.na;
+                    float* t = tau.data() + std::size_t(ray * lat.ns);
+                    double prev = 0.0, acc2 = 0.0;
+                    for (int64_t s = 0; s < lat.ns; ++s) {
+                        const Vec3 x = lat.at(i, j, lat.s0 + double(s) * lat.ds);
+                        const double rho = smp.wsSample(openvdb::Vec3d(x.x, x.y, x.z));
+                        if (s > 0) acc2 += 0.5 * lat.ds * (prev + rho);
+                        prev = rho;
+                        t[s] = float(acc2);
+                    }
+                }
+            });
+        progress(0.6 * double(std::min(rays, w0 + wave)) / double(rays));
+    }
+
+    // Pass 2: every voxel of the box interpolates the lattice (or marches, for a light inside).
+    std::vector<float> out(std::size_t(box.voxelCount()));
+    const int64_t nx = dims[0], ny = dims[1], nz = dims[2];
+    auto tauAt = [&](int64_t i, int64_t j, int64_t s) {
+        i = std::min(std::max<int64_t>(i, 0), lat.na - 1);
+        j = std::min(std::max<int64_t>(j, 0), lat.nb - 1);
+        s = std::min(std::max<int64_t>(s, 0), lat.ns - 1);
+        return double(tau[std::size_t((j * lat.na + i) * lat.ns + s)]);
+    };
+    const Vec3 lo = corners[0], hi = corners[7];
+    tbb::parallel_for(int64_t(0), nz, [&](int64_t kz) {
+        auto acc = density.getConstAccessor();
+        Sampler smp(acc, density.transform());
+        for (int64_t jy = 0; jy < ny; ++jy)
+            for (int64_t ix = 0; ix < nx; ++ix) {
+                const Vec3 x = h * Vec3(double(box.min[0] + ix), double(box.min[1] + jy),
+                                        double(box.min[2] + kz));
+                double depth = 0.0;
+                if (direct) {
+                    // March from x to the light, within the box.
+                    const Vec3 d = lv - x;
+                    const double len = glm::length(d);
+                    const Vec3 e = len > 0.0 ? d / len : Vec3(0.0);
+                    double prev = smp.wsSample(openvdb::Vec3d(x.x, x.y, x.z));
+                    for (double s = lat.ds; s < len + 0.5 * lat.ds; s += lat.ds) {
+                        const double sc = std::min(s, len);
+                        const Vec3 p = x + sc * e;
+                        if (glm::any(glm::lessThan(p, lo)) || glm::any(glm::greaterThan(p, hi)))
+                            break;
+                        const double rho = smp.wsSample(openvdb::Vec3d(p.x, p.y, p.z));
+                        depth += 0.5 * (sc - (s - lat.ds)) * (prev + rho);
+                        prev = rho;
+                    }
+                } else {
+                    double fa, fb, fs;
+                    lat.locate(x, fa, fb, fs);
+                    if (fs > 0.0) {
+                        const double ia = std::floor(fa), ib = std::floor(fb),
+                                     is = std::floor(fs);
+                        const double ta = fa - ia, tb = fb - ib, ts = fs - is;
+                        const int64_t a = int64_t(ia), b = int64_t(ib), s = int64_t(is);
+                        for (int c = 0; c < 8; ++c) {
+                            const double w = ((c & 1) ? ta : 1 - ta) * ((c & 2) ? tb : 1 - tb) *
+                                             ((c & 4) ? ts : 1 - ts);
+                            if (w != 0.0)
+                                depth += w * tauAt(a + (c & 1), b + ((c >> 1) & 1),
+                                                   s + ((c >> 2) & 1));
+                        }
+                    }
+                }
+                out[std::size_t((kz * ny + jy) * nx + ix)] = float(std::exp(-k * depth));
+            }
+    });
+    progress(0.9);
+    openvdb::FloatGrid::Ptr grid = openvdb::FloatGrid::create(1.0f);
+    grid->setTransform(density.transform().copy());
+    openvdb::CoordBBox bb(openvdb::Coord(box.min[0], box.min[1], box.min[2]),
+                          openvdb::Coord(box.max[0], box.max[1], box.max[2]));
+    openvdb::tools::Dense<float, openvdb::tools::LayoutXYZ> dense(bb, out.data());
+    openvdb::tools::copyFromDense(dense, *grid, 0.0f);
+    progress(1.0);
+    return makeVolume(grid, "transmittance", mImpl->units, r);
+}
+
+} // namespace hairmesh
