@@ -8,7 +8,7 @@ DEB_PACKAGES=(
     build-essential cmake ninja-build pkg-config ccache clang-14 libclang-rt-14-dev
     libtbb-dev libglm-dev catch2 libeigen3-dev
     libosd-dev
-    libopenvdb-dev libblosc-dev libboost-iostreams-dev
+    libopenvdb-dev libblosc-dev libboost-iostreams-dev libopenvdb-tools
     libopenexr-dev libimath-dev
     libembree-dev
     povray

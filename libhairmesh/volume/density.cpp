@@ -82,6 +82,13 @@ struct GridSink {
     }
 };
 
+void checkRequestedVoxelSize(double h)
+{
+    if (!std::isfinite(h) || h < 0.0)
+        throwError(ErrorCode::InvalidArgument,
+                   "volume: the voxel size must be positive and finite (0: default), not ", h);
+}
+
 void checkVoxelSize(double h)
 {
     if (!std::isfinite(h) || !(h > 0.0))
@@ -122,6 +129,7 @@ Volume Volume::fromStrands(const Strands& s, const VolumeOptions& opt)
         throw Error(ErrorCode::InvalidArgument, "volume: no strands to rasterise");
     if (s.widths.size() != P || s.offsets.size() != S + 1 || s.offsets[S] != int64_t(P))
         throw Error(ErrorCode::InvalidArgument, "volume: strand arrays of inconsistent sizes");
+    checkRequestedVoxelSize(opt.voxelSize);
     double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
     double maxR = 0.0;
     for (std::size_t p = 0; p < P; ++p) {
@@ -266,6 +274,7 @@ Volume Volume::fromMesh(const HairMesh& mesh, const GrowOptions& grow, const Vol
     for (const Vec3& p : pos)
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
             throw Error(ErrorCode::InvalidArgument, "volume: the mesh has non-finite positions");
+    checkRequestedVoxelSize(opt.voxelSize);
     const SynthesisOptions& syn = grow.synthesis;
     if (!std::isfinite(syn.rootWidth) || !std::isfinite(syn.tipWidth) || syn.rootWidth < 0 ||
         syn.tipWidth < 0)

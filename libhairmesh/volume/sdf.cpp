@@ -16,6 +16,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <utility>
 
 namespace hairmesh {
 namespace internal {
@@ -51,6 +53,45 @@ openvdb::Vec3d trilinearGradient(const openvdb::FloatGrid::ConstAccessor& acc,
     const double gy = lerp(lerp(v[2] - v[0], v[3] - v[1], fx), lerp(v[6] - v[4], v[7] - v[5], fx), fz);
     const double gz = lerp(lerp(v[4] - v[0], v[5] - v[1], fx), lerp(v[6] - v[2], v[7] - v[3], fx), fy);
     return {gx, gy, gz};
+}
+
+// Boundary loops (edges used by exactly one face, followed head to tail) each get a fan of
+// triangles from their centroid, oriented against the faces beside them.
+void capHoles(std::vector<openvdb::Vec3s>& pts, std::vector<openvdb::Vec4I>& polys)
+{
+    std::map<std::pair<uint32_t, uint32_t>, int> uses;
+    std::vector<std::pair<uint32_t, uint32_t>> directed;
+    for (const openvdb::Vec4I& f : polys) {
+        const int n = f[3] == openvdb::util::INVALID_IDX ? 3 : 4;
+        for (int c = 0; c < n; ++c) {
+            uint32_t a = f[c], b = f[(c + 1) % n];
+            ++uses[{std::min(a, b), std::max(a, b)}];
+            directed.push_back({a, b});
+        }
+    }
+    std::map<uint32_t, uint32_t> next;  // boundary edge a -> b, reversed for the cap
+    for (const auto& e : directed)
+        if (uses[{std::min(e.first, e.second), std::max(e.first, e.second)}] == 1)
+            next[e.second] = e.first;
+    while (!next.empty()) {
+        std::vector<uint32_t> loop;
+        uint32_t v = next.begin()->first;
+        while (next.count(v)) {
+            loop.push_back(v);
+            uint32_t w = next[v];
+            next.erase(v);
+            v = w;
+        }
+        if (loop.size() < 3) continue;
+        openvdb::Vec3s c(0.0f);
+        for (uint32_t i : loop) c += pts[i];
+        c /= float(loop.size());
+        const uint32_t ci = uint32_t(pts.size());
+        pts.push_back(c);
+        for (std::size_t i = 0; i < loop.size(); ++i)
+            polys.emplace_back(ci, loop[i], loop[(i + 1) % loop.size()],
+                               openvdb::util::INVALID_IDX);
+    }
 }
 
 void checkPoints(Span<const Vec3> points)
@@ -124,6 +165,7 @@ SignedDistance SignedDistance::fromMesh(Span<const Vec3> positions, Span<const i
                 polys.emplace_back(ix[0], ix[c], ix[c + 1], openvdb::util::INVALID_IDX);
         at += std::size_t(n);
     }
+    if (o.closeHoles) capHoles(pts, polys);
     openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec4I> adapter(pts, polys);
     Interrupter intr;
     intr.fn = &o.progress;

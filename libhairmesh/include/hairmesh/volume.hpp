@@ -156,6 +156,9 @@ struct SdfOptions {
     double exteriorBand = 3.0;
     // Inside: the whole interior carries distances when true, else the same band as outside.
     bool fillInterior = true;
+    // Cap every boundary loop (edges used by one face) with a fan from its centroid first, so
+    // an open surface such as the bundled head (open at the neck) has an inside.
+    bool closeHoles = true;
     double memoryLimit = 0.0;
     ProgressFn progress;
 };

@@ -1,0 +1,623 @@
+// SPDX-License-Identifier: Apache-2.0
+// volume.hpp: strand and mesh density, transmittance, signed distance. References are computed
+// here independently: frustum volumes in closed form, supersampled overlaps, a ray marcher on
+// OpenVDB's own sampler (the test, not the library, includes OpenVDB for it), the analytic
+// sphere, and Debian's vdb_print / vdb_render reading our files.
+#include <catch2/catch.hpp>
+
+#include <hairmesh/io.hpp>
+#include <hairmesh/mesh.hpp>
+#include <hairmesh/strands.hpp>
+#include <hairmesh/threads.hpp>
+#include <hairmesh/volume.hpp>
+
+#include <glm/geometric.hpp>
+#include <openvdb/io/File.h>
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Interpolation.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <string>
+#include <tuple>
+#include <vector>
+
+using namespace hairmesh;
+
+namespace {
+
+const double kPi = 3.14159265358979323846;
+
+std::string tmpPath(const std::string& name) { return std::string(HAIRMESH_TEST_TMP) + "/" + name; }
+
+// Strands from polylines with per-point widths (diameters).
+Strands makeStrands(const std::vector<std::vector<Vec3>>& lines,
+                    const std::vector<std::vector<double>>& widths)
+{
+    Strands s;
+    s.offsets.assign(1, 0);
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+        for (std::size_t q = 0; q < lines[i].size(); ++q) {
+            for (int a = 0; a < 3; ++a) s.points.push_back(float(lines[i][q][a]));
+            s.widths.push_back(float(widths[i][q]));
+        }
+        s.offsets.push_back(int64_t(s.points.size() / 3));
+    }
+    return s;
+}
+
+// A few curved strands (helix arcs) of constant or tapering width w.
+Strands smallGroom(double w, int count, double length, bool taper, const Vec3& shift = Vec3(0))
+{
+    std::vector<std::vector<Vec3>> lines;
+    std::vector<std::vector<double>> widths;
+    for (int i = 0; i < count; ++i) {
+        std::vector<Vec3> l;
+        std::vector<double> ws;
+        const int n = 9;
+        for (int q = 0; q < n; ++q) {
+            const double t = double(q) / (n - 1);
+            const double ang = 1.3 * t + 0.7 * i;
+            l.push_back(shift + Vec3(0.013 * i + 0.2 * length * std::cos(ang),
+                                     length * t + 0.0031 * i,
+                                     0.2 * length * std::sin(ang) - 0.0017 * i));
+            ws.push_back(taper ? w * (1.0 - 0.6 * t) : w);
+        }
+        lines.push_back(l);
+        widths.push_back(ws);
+    }
+    return makeStrands(lines, widths);
+}
+
+// Sum over segments of pi L (r0^2 + r0 r1 + r1^2) / 3: the exact hair volume.
+double frustumVolume(const Strands& s)
+{
+    double v = 0.0;
+    for (std::size_t i = 0; i < s.strandCount(); ++i)
+        for (int64_t q = s.offsets[i]; q + 1 < s.offsets[i + 1]; ++q) {
+            Vec3 a(s.points[3 * q], s.points[3 * q + 1], s.points[3 * q + 2]);
+            Vec3 b(s.points[3 * q + 3], s.points[3 * q + 4], s.points[3 * q + 5]);
+            double r0 = 0.5 * s.widths[q], r1 = 0.5 * s.widths[q + 1];
+            v += kPi * glm::length(b - a) * (r0 * r0 + r0 * r1 + r1 * r1) / 3.0;
+        }
+    return v;
+}
+
+std::vector<float> dense(const Volume& v, IndexBox& box)
+{
+    box = v.indexBox();
+    std::vector<float> d(std::size_t(box.voxelCount()));
+    v.readDense(box, Span<float>(d.data(), d.size()));
+    return d;
+}
+
+// Values of a volume by voxel index.
+std::map<std::tuple<int, int, int>, double> voxelMap(const Volume& v)
+{
+    IndexBox b;
+    std::vector<float> d = dense(v, b);
+    auto dim = b.dims();
+    std::map<std::tuple<int, int, int>, double> m;
+    for (int64_t k = 0; k < dim[2]; ++k)
+        for (int64_t j = 0; j < dim[1]; ++j)
+            for (int64_t i = 0; i < dim[0]; ++i) {
+                float x = d[std::size_t((k * dim[1] + j) * dim[0] + i)];
+                if (x != 0.0f)
+                    m[{int(b.min[0] + i), int(b.min[1] + j), int(b.min[2] + k)}] = x;
+            }
+    return m;
+}
+
+double l1(const std::map<std::tuple<int, int, int>, double>& a,
+          const std::map<std::tuple<int, int, int>, double>& b)
+{
+    double s = 0.0;
+    for (const auto& kv : a) {
+        auto it = b.find(kv.first);
+        s += std::abs(kv.second - (it == b.end() ? 0.0 : it->second));
+    }
+    for (const auto& kv : b)
+        if (!a.count(kv.first)) s += std::abs(kv.second);
+    return s;
+}
+
+double total(const std::map<std::tuple<int, int, int>, double>& a)
+{
+    double s = 0.0;
+    for (const auto& kv : a) s += kv.second;
+    return s;
+}
+
+struct Seg {
+    Vec3 p0, p1;
+    double r0, r1;
+};
+std::vector<Seg> segments(const Strands& s)
+{
+    std::vector<Seg> out;
+    for (std::size_t i = 0; i < s.strandCount(); ++i)
+        for (int64_t q = s.offsets[i]; q + 1 < s.offsets[i + 1]; ++q)
+            out.push_back({Vec3(s.points[3 * q], s.points[3 * q + 1], s.points[3 * q + 2]),
+                           Vec3(s.points[3 * q + 3], s.points[3 * q + 4], s.points[3 * q + 5]),
+                           0.5 * s.widths[q], 0.5 * s.widths[q + 1]});
+    return out;
+}
+
+HairMesh headMesh()
+{
+    HairMesh m = readObj(std::string(HAIRMESH_TEST_DATA) + "/head.obj", ObjOptions{{"scalp"}});
+    ExtrudeOptions ex;
+    ex.distance = 1.0;
+    for (int i = 0; i < 9; ++i) m.extrudeAll(ex);
+    m.setUnits(Units::Centimetres);
+    return m;
+}
+
+openvdb::FloatGrid::Ptr readGrid(const std::string& path, const std::string& name)
+{
+    openvdb::initialize();
+    openvdb::io::File f(path);
+    f.open();
+    auto g = openvdb::gridPtrCast<openvdb::FloatGrid>(f.readGrid(name));
+    f.close();
+    return g;
+}
+
+std::string run(const std::string& cmd)
+{
+    std::string out;
+    FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+    if (!p) return out;
+    char buf[4096];
+    std::size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+    pclose(p);
+    return out;
+}
+
+} // namespace
+
+TEST_CASE("density conserves the hair volume at voxel sizes from 0.25x to 8x the width")
+{
+    const double w = 0.01;
+    for (double f : {0.25, 1.0, 8.0}) {
+        Strands s = smallGroom(w, f < 1.0 ? 2 : 6, f < 1.0 ? 0.08 : 0.6, true);
+        VolumeOptions o;
+        o.voxelSize = f * w;
+        Volume v = Volume::fromStrands(s, o);
+        const double h = v.voxelSize();
+        const double want = frustumVolume(s);
+        const double got = v.sum() * h * h * h;
+        INFO("voxel = " << f << " x width: " << got << " vs " << want);
+        CHECK(std::abs(got - want) <= 0.005 * want);
+        CHECK(v.minValue() >= 0.0f);
+        CHECK(v.name() == "density");
+    }
+}
+
+TEST_CASE("thick strands: density is the supersampled overlap of cones and voxels")
+{
+    // Radius 2 voxels: the true-overlap path. Reference: 12^3 points a voxel, each tested
+    // against every segment's truncated cone (no caps), counted with multiplicity.
+    const double w = 0.02, h = 0.005;
+    Strands s = smallGroom(w, 2, 0.04, false);
+    VolumeOptions o;
+    o.voxelSize = h;
+    Volume v = Volume::fromStrands(s, o);
+    auto got = voxelMap(v);
+    std::vector<Seg> segs = segments(s);
+    IndexBox b = v.indexBox();
+    std::map<std::tuple<int, int, int>, double> ref;
+    const int n = 12;
+    for (int k = b.min[2]; k <= b.max[2]; ++k)
+        for (int j = b.min[1]; j <= b.max[1]; ++j)
+            for (int i = b.min[0]; i <= b.max[0]; ++i) {
+                const Vec3 c = h * Vec3(i, j, k);
+                std::vector<const Seg*> near;
+                for (const Seg& g : segs) {
+                    Vec3 d = g.p1 - g.p0;
+                    double t = std::clamp(glm::dot(c - g.p0, d) / glm::dot(d, d), 0.0, 1.0);
+                    if (glm::length(c - (g.p0 + t * d)) < std::max(g.r0, g.r1) + h) near.push_back(&g);
+                }
+                if (near.empty()) continue;
+                int hits = 0;
+                for (int a = 0; a < n; ++a)
+                    for (int bb = 0; bb < n; ++bb)
+                        for (int cc = 0; cc < n; ++cc) {
+                            Vec3 x = c + h * (Vec3(a, bb, cc) + 0.5) / double(n) - 0.5 * h;
+                            for (const Seg* g : near) {
+                                Vec3 d = g->p1 - g->p0;
+                                double t = glm::dot(x - g->p0, d) / glm::dot(d, d);
+                                if (t < 0 || t > 1) continue;
+                                double r = g->r0 + (g->r1 - g->r0) * t;
+                                if (glm::length(x - (g->p0 + t * d)) <= r) ++hits;
+                            }
+                        }
+                if (hits) ref[{i, j, k}] = double(hits) / (n * n * n);
+            }
+    double maxErr = 0.0;
+    for (const auto& kv : ref) {
+        auto it = got.find(kv.first);
+        double e = std::abs(kv.second - (it == got.end() ? 0.0 : it->second));
+        maxErr = std::max(maxErr, e);
+    }
+    for (const auto& kv : got)
+        if (!ref.count(kv.first)) maxErr = std::max(maxErr, std::abs(kv.second));
+    const double rel = l1(got, ref) / total(ref);
+    WARN("thick: L1 " << rel << " of the mass, max |error| " << maxErr << " (values up to 1)");
+    CHECK(rel < 0.01);
+    CHECK(maxErr < 0.03);
+}
+
+TEST_CASE("thin strands: density is the strand widened by a one-voxel box")
+{
+    // Radius 0.2 voxel: the box-filter path, whose definition is the overlap with each voxel
+    // of the strand's axis widened to a square of one voxel (the cross-section replaced by the
+    // box). Reference: 4000 points a segment along the axis, each carrying pi r^2 dL, and the
+    // overlap of its one-voxel cube with each voxel as a product of interval overlaps.
+    const double w = 0.004, h = 0.01;
+    Strands s = smallGroom(w, 3, 0.1, true);
+    VolumeOptions o;
+    o.voxelSize = h;
+    auto got = voxelMap(Volume::fromStrands(s, o));
+    std::map<std::tuple<int, int, int>, double> ref;
+    auto overlap = [](double lo, double hi, double a, double b) {
+        return std::max(0.0, std::min(hi, b) - std::max(lo, a));
+    };
+    for (const Seg& g : segments(s)) {
+        Vec3 d = g.p1 - g.p0;
+        double L = glm::length(d);
+        const int nt = 4000;
+        for (int it = 0; it < nt; ++it) {
+            double t = (it + 0.5) / nt;
+            double r = g.r0 + (g.r1 - g.r0) * t;
+            double mass = kPi * r * r * L / nt / (h * h * h);
+            Vec3 x = (g.p0 + t * d) / h;  // index space: voxel i covers [i - 1/2, i + 1/2]
+            Vec3 f = glm::floor(x + 0.5);
+            for (int i = -1; i <= 1; ++i)
+                for (int j = -1; j <= 1; ++j)
+                    for (int k = -1; k <= 1; ++k) {
+                        Vec3 v = f + Vec3(i, j, k);
+                        double wt = overlap(v.x - 0.5, v.x + 0.5, x.x - 0.5, x.x + 0.5) *
+                                    overlap(v.y - 0.5, v.y + 0.5, x.y - 0.5, x.y + 0.5) *
+                                    overlap(v.z - 0.5, v.z + 0.5, x.z - 0.5, x.z + 0.5);
+                        if (wt > 0) ref[{int(v.x), int(v.y), int(v.z)}] += mass * wt;
+                    }
+        }
+    }
+    double maxRef = 0.0, maxErr = 0.0;
+    for (const auto& kv : ref) maxRef = std::max(maxRef, kv.second);
+    for (const auto& kv : ref) {
+        auto it = got.find(kv.first);
+        maxErr = std::max(maxErr, std::abs(kv.second - (it == got.end() ? 0.0 : it->second)));
+    }
+    const double rel = l1(got, ref) / total(ref);
+    WARN("thin: L1 " << rel << " of the mass, max |error| " << maxErr / maxRef
+                     << " of the largest value");
+    CHECK(rel < 0.002);
+    CHECK(maxErr < 0.002 * maxRef);
+}
+
+TEST_CASE("no popping: a 0.1-voxel shift keeps the mass and moves the field smoothly")
+{
+    const double w = 0.004, h = 0.01;
+    VolumeOptions o;
+    o.voxelSize = h;
+    Strands a = smallGroom(w, 6, 0.2, true);
+    Strands b = smallGroom(w, 6, 0.2, true, Vec3(0.1 * h, 0.0, 0.0));
+    Volume va = Volume::fromStrands(a, o), vb = Volume::fromStrands(b, o);
+    CHECK(std::abs(va.sum() - vb.sum()) <= 0.001 * va.sum());
+    // With tent weights a shift by 0.1 voxel along x changes each deposit's x weights by 0.1
+    // on each side: the L1 change is at most 2 x 0.1 of the mass.
+    const double rel = l1(voxelMap(va), voxelMap(vb)) / va.sum();
+    WARN("L1 change under a 0.1-voxel shift: " << rel << " of the mass (bound 0.2)");
+    CHECK(rel <= 0.2);
+}
+
+TEST_CASE("density from the mesh alone matches the grown strands' density")
+{
+    HairMesh mesh = headMesh();
+    GrowOptions g;
+    g.count = 100000;
+    g.seed = 7;
+    g.synthesis.pointsPerStrand = 32;
+    Strands s = grow(mesh, g);
+    for (double h : {1.0, 0.5}) {
+        VolumeOptions o;
+        o.voxelSize = h;
+        auto fromS = voxelMap(Volume::fromStrands(s, o));
+        Volume vm = Volume::fromMesh(mesh, g, o);
+        auto fromM = voxelMap(vm);
+        const double rel = l1(fromM, fromS) / total(fromS);
+        WARN("mesh-only vs 100k strands at " << h << " cm voxels: L1 " << rel);
+        if (h == 1.0) CHECK(rel <= 0.05);
+        CHECK(std::abs(total(fromM) - total(fromS)) <= 0.02 * total(fromS));
+        CHECK(vm.units() == Units::Centimetres);
+    }
+}
+
+TEST_CASE("transmittance matches a ray marcher on OpenVDB's sampler")
+{
+    HairMesh mesh = loadMesh(std::string(HAIRMESH_TEST_DATA) + "/short_cut.hmesh");
+    GrowOptions g;
+    g.count = 3000;
+    g.seed = 3;
+    Strands s = grow(mesh, g);
+    VolumeOptions o;
+    o.voxelSize = 0.4;
+    Volume dens = Volume::fromStrands(s, o);
+    const std::string path = tmpPath("volume_shadow.vdb");
+    for (Light light : {Light{Light::Type::Directional, Vec3(0.3, -1.0, 0.2)},
+                        Light{Light::Type::Point, Vec3(5.0, 40.0, -8.0)}}) {
+        ShadowOptions so;
+        so.light = light;
+        so.extinctionScale = 0.1;  // spreads T over (0, 1): a sharper test than opaque hair
+        Volume tr = dens.transmittance(so);
+        Volume::writeAll({&dens, &tr}, path);
+        auto grid = readGrid(path, "density");
+        REQUIRE(grid);
+        const double k = so.extinctionScale / (2.0 * dens.meanFibreRadius());
+        // Reference: march from x toward the light in steps of h / 8 until leaving the box.
+        openvdb::CoordBBox bb = grid->evalActiveVoxelBoundingBox();
+        const double h = o.voxelSize;
+        Vec3 lo = h * Vec3(bb.min().x() - 2.5, bb.min().y() - 2.5, bb.min().z() - 2.5);
+        Vec3 hi = h * Vec3(bb.max().x() + 2.5, bb.max().y() + 2.5, bb.max().z() + 2.5);
+        auto acc = grid->getConstAccessor();
+        openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler>
+            smp(acc, grid->transform());
+        std::vector<Vec3> pts;
+        uint64_t state = 12345;
+        auto rnd = [&] {
+            state = state * 6364136223846793005ull + 1442695040888963407ull;
+            return double(state >> 11) / double(1ull << 53);
+        };
+        while (pts.size() < 2000) {
+            Vec3 x = lo + (hi - lo) * Vec3(rnd(), rnd(), rnd());
+            if (smp.wsSample(openvdb::Vec3d(x.x, x.y, x.z)) > 0.0 || pts.size() % 4 == 0)
+                pts.push_back(x);
+        }
+        std::vector<float> T(pts.size());
+        tr.sample(Span<const Vec3>(pts.data(), pts.size()), Span<float>(T.data(), T.size()));
+        double sumErr = 0.0, maxErr = 0.0;
+        int mid = 0;
+        for (std::size_t i = 0; i < pts.size(); ++i) {
+            Vec3 dir = light.type == Light::Type::Directional
+                           ? -glm::normalize(light.vector)
+                           : glm::normalize(light.vector - pts[i]);
+            double maxS = light.type == Light::Type::Directional ? 1e300
+                                                                 : glm::length(light.vector - pts[i]);
+            double tau = 0.0, step = h / 8.0;
+            double prev = smp.wsSample(openvdb::Vec3d(pts[i].x, pts[i].y, pts[i].z));
+            for (double sp = step; sp < maxS; sp += step) {
+                Vec3 p = pts[i] + sp * dir;
+                if (glm::any(glm::lessThan(p, lo)) || glm::any(glm::greaterThan(p, hi))) break;
+                double rho = smp.wsSample(openvdb::Vec3d(p.x, p.y, p.z));
+                tau += 0.5 * step * (prev + rho);
+                prev = rho;
+            }
+            double ref = std::exp(-k * tau);
+            if (ref > 0.2 && ref < 0.8) ++mid;
+            double e = std::abs(ref - T[i]);
+            sumErr += e;
+            maxErr = std::max(maxErr, e);
+        }
+        const double mean = sumErr / pts.size();
+        WARN((light.type == Light::Type::Point ? "point" : "directional")
+             << " light: mean |dT| " << mean << ", max " << maxErr << ", " << mid
+             << " of " << pts.size() << " points with T in (0.2, 0.8)");
+        CHECK(mid > 100);
+        CHECK(mean <= 0.02);
+        CHECK(maxErr <= 0.1);
+        CHECK(tr.maxValue() <= 1.0f);
+        CHECK(tr.minValue() >= 0.0f);
+        CHECK(tr.background() == 1.0f);
+    }
+}
+
+TEST_CASE("sampling, dense reads, files and metadata")
+{
+    Strands s = smallGroom(0.004, 4, 0.2, false);
+    VolumeOptions o;
+    o.voxelSize = 0.01;
+    o.units = Units::Centimetres;
+    Volume v = Volume::fromStrands(s, o);
+    IndexBox b;
+    std::vector<float> d = dense(v, b);
+    // Sampling at a voxel centre gives the voxel's value (trilinear at a lattice point).
+    auto dim = b.dims();
+    std::size_t idx = std::size_t(std::max_element(d.begin(), d.end()) - d.begin());
+    int i = int(idx % dim[0]), j = int((idx / dim[0]) % dim[1]), k = int(idx / (dim[0] * dim[1]));
+    std::vector<Vec3> p{0.01 * Vec3(b.min[0] + i, b.min[1] + j, b.min[2] + k)};
+    float val = 0;
+    v.sample(Span<const Vec3>(p.data(), 1), Span<float>(&val, 1));
+    CHECK(val == Approx(d[idx]).epsilon(1e-5));
+    const std::string path = tmpPath("volume_meta.vdb");
+    v.write(path);
+    Volume r = Volume::read(path);
+    CHECK(r.name() == "density");
+    CHECK(r.units() == Units::Centimetres);
+    CHECK(r.sum() == Approx(v.sum()).epsilon(1e-9));
+    CHECK(r.meanFibreRadius() == Approx(0.002).epsilon(1e-5));
+    auto g = readGrid(path, "density");
+    CHECK(g->getGridClass() == openvdb::GRID_FOG_VOLUME);
+    CHECK(g->background() == 0.0f);
+    CHECK(g->metaValue<std::string>("units") == "cm");
+    CHECK(!g->metaValue<std::string>("hairmesh_version").empty());
+}
+
+TEST_CASE("same bits at any thread count")
+{
+    Strands s = grow(loadMesh(std::string(HAIRMESH_TEST_DATA) + "/short_cut.hmesh"),
+                     GrowOptions{20000, 0.0, 5});
+    VolumeOptions o;
+    o.voxelSize = 0.3;
+    setMaxThreads(1);
+    Volume a = Volume::fromStrands(s, o);
+    setMaxThreads(0);
+    Volume b = Volume::fromStrands(s, o);
+    IndexBox ba, bb;
+    std::vector<float> da = dense(a, ba), db = dense(b, bb);
+    CHECK(ba.min == bb.min);
+    CHECK(da == db);
+}
+
+TEST_CASE("bad input is refused with a clear error")
+{
+    VolumeOptions o;
+    CHECK_THROWS_WITH(Volume::fromStrands(Strands{}, o), Catch::Contains("no strands"));
+    Strands s = smallGroom(0.004, 2, 0.2, false);
+    Strands bad = s;
+    bad.points[4] = std::nanf("");
+    CHECK_THROWS_WITH(Volume::fromStrands(bad, o), Catch::Contains("not finite"));
+    o.voxelSize = -1;
+    CHECK_THROWS_WITH(Volume::fromStrands(s, o), Catch::Contains("voxel size"));
+    // A voxel size that would need about 100 GB is refused with the figure, before allocating.
+    Strands big = smallGroom(0.004, 100, 30.0, false);
+    o.voxelSize = 2e-4;
+    o.memoryLimit = 16.0 * (1ull << 30);
+    CHECK_THROWS_WITH(Volume::fromStrands(big, o), Catch::Contains("GiB"));
+    Volume empty;
+    CHECK_THROWS_AS(empty.transmittance(ShadowOptions{}), Error);
+    CHECK_THROWS_AS(parseLight("sun:1,2,3"), Error);
+    CHECK_THROWS_AS(parseLight("dir:0,0,0"), Error);
+    CHECK(parseLight("point:1,2,3.5").vector.z == 3.5);
+}
+
+TEST_CASE("signed distance of an analytic sphere: sign, distance, gradient, closest point")
+{
+    // A UV sphere of radius 1 (quads and triangle caps), voxel 0.04.
+    PolygonMesh m;
+    const int nu = 96, nv = 48;
+    m.positions.push_back(Vec3(0, 0, 1));
+    for (int j = 1; j < nv; ++j)
+        for (int i = 0; i < nu; ++i) {
+            double th = kPi * j / nv, ph = 2 * kPi * i / nu;
+            m.positions.push_back(Vec3(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)));
+        }
+    m.positions.push_back(Vec3(0, 0, -1));
+    auto vid = [&](int j, int i) { return 1 + (j - 1) * nu + (i % nu); };
+    for (int i = 0; i < nu; ++i) {
+        m.faceSizes.push_back(3);
+        m.indices.insert(m.indices.end(), {0, vid(1, i), vid(1, i + 1)});
+    }
+    for (int j = 1; j + 1 < nv; ++j)
+        for (int i = 0; i < nu; ++i) {
+            m.faceSizes.push_back(4);
+            m.indices.insert(m.indices.end(), {vid(j, i), vid(j + 1, i), vid(j + 1, i + 1), vid(j, i + 1)});
+        }
+    const int south = int(m.positions.size()) - 1;
+    for (int i = 0; i < nu; ++i) {
+        m.faceSizes.push_back(3);
+        m.indices.insert(m.indices.end(), {south, vid(nv - 1, i + 1), vid(nv - 1, i)});
+    }
+    SdfOptions so;
+    so.voxelSize = 0.04;
+    SignedDistance sdf = SignedDistance::fromMesh(m, so);
+    std::vector<Vec3> pts;
+    uint64_t state = 99;
+    auto rnd = [&] {
+        state = state * 6364136223846793005ull + 1442695040888963407ull;
+        return double(state >> 11) / double(1ull << 53);
+    };
+    while (pts.size() < 3000) {
+        Vec3 x(2 * rnd() - 1, 2 * rnd() - 1, 2 * rnd() - 1);
+        double r = glm::length(x);
+        if (r < 0.05 || r > 1.0) continue;
+        pts.push_back(x / r * (0.02 + 1.08 * rnd()));  // radii 0.02 .. 1.1 (band 0.12)
+    }
+    std::vector<double> d(pts.size());
+    std::vector<Vec3> gr(pts.size()), cp(pts.size());
+    sdf.distance(Span<const Vec3>(pts.data(), pts.size()), Span<double>(d.data(), d.size()));
+    sdf.gradient(Span<const Vec3>(pts.data(), pts.size()), Span<Vec3>(gr.data(), gr.size()));
+    sdf.closestPoint(Span<const Vec3>(pts.data(), pts.size()), Span<Vec3>(cp.data(), cp.size()));
+    double maxErr = 0.0, maxCp = 0.0, maxAng = 0.0;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+        double r = glm::length(pts[i]);
+        double exact = r - 1.0;
+        if (std::abs(exact) > 0.06) CHECK((d[i] < 0) == (exact < 0));
+        if (std::abs(exact) < 0.06) {  // 1.5 voxels: trilinear cells inside the band
+            maxErr = std::max(maxErr, std::abs(d[i] - exact));
+            maxCp = std::max(maxCp, std::abs(glm::length(cp[i]) - 1.0));
+            if (r > 0.2)
+                maxAng = std::max(maxAng, std::acos(std::clamp(
+                                              glm::dot(glm::normalize(gr[i]), pts[i] / r), -1.0, 1.0)));
+        }
+    }
+    WARN("sphere: max |d - (|x| - 1)| " << maxErr << ", closest point off the sphere by " << maxCp
+                                        << ", gradient off the normal by " << maxAng << " rad");
+    CHECK(maxErr < 0.25 * so.voxelSize);
+    CHECK(maxCp < 0.25 * so.voxelSize);
+    CHECK(maxAng < 0.1);
+    PolygonMesh back = sdf.toMesh();
+    REQUIRE(!back.faceSizes.empty());
+    double worst = 0.0;
+    for (const Vec3& p : back.positions) worst = std::max(worst, std::abs(glm::length(p) - 1.0));
+    CHECK(worst < 0.25 * so.voxelSize);
+}
+
+TEST_CASE("signed distance of the bundled head: inside and outside")
+{
+    SdfOptions so;
+    so.voxelSize = 0.25;
+    SignedDistance sdf = SignedDistance::fromObj(std::string(HAIRMESH_TEST_DATA) + "/head.obj", so);
+    HairMesh head = readObj(std::string(HAIRMESH_TEST_DATA) + "/head.obj");
+    Vec3 lo(1e9), hi(-1e9);
+    for (const Vec3& p : head.positions()) {
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    }
+    std::vector<Vec3> pts{0.5 * (lo + hi), hi + Vec3(1.0), lo - Vec3(0.5)};
+    std::vector<double> d(3);
+    sdf.distance(Span<const Vec3>(pts.data(), 3), Span<double>(d.data(), 3));
+    CHECK(d[0] < -1.0);
+    CHECK(d[1] > 0.0);
+    CHECK(d[2] > 0.0);
+    PolygonMesh back = sdf.toMesh();
+    CHECK(back.faceSizes.size() > 100);
+}
+
+TEST_CASE("Debian's vdb_print and vdb_render read our file")
+{
+    HairMesh mesh = loadMesh(std::string(HAIRMESH_TEST_DATA) + "/short_cut.hmesh");
+    GrowOptions g;
+    g.count = 2000;
+    VolumeOptions o;
+    o.voxelSize = 0.3;
+    o.units = Units::Centimetres;
+    Volume v = Volume::fromStrands(grow(mesh, g), o);
+    const std::string path = tmpPath("volume_readers.vdb");
+    v.write(path);
+    std::string info = run("vdb_print -l -m " + path);
+    INFO(info);
+    CHECK(info.find("density") != std::string::npos);
+    CHECK(info.find("fog volume") != std::string::npos);
+    CHECK(info.find("units: cm") != std::string::npos);
+    // The printed value range: "min: X" and "max: Y" with X >= 0 and Y = our max.
+    auto number = [&](const std::string& key) {
+        std::size_t at = info.find(key);
+        return at == std::string::npos ? -1.0 : std::atof(info.c_str() + at + key.size());
+    };
+    CHECK(number("Min value: ") >= 0.0);
+    CHECK(number("Max value: ") == Approx(v.maxValue()).epsilon(1e-3));
+    const std::string img = tmpPath("volume_render.ppm");
+    std::remove(img.c_str());
+    // Hair fills a small fraction of a voxel: large coefficients and no density cutoff.
+    run("vdb_render " + path + " " + img +
+        " -res 96x72 -cpus 1 -translate 0,9,45 -absorb 1000,1000,1000 -scatter 1000,1000,1000"
+        " -cutoff 0");
+    std::ifstream f(img, std::ios::binary);
+    REQUIRE(f.good());
+    std::string magic;
+    int wdt = 0, hgt = 0, mx = 0;
+    f >> magic >> wdt >> hgt >> mx;
+    f.get();
+    REQUIRE(magic == "P6");
+    std::vector<unsigned char> px(std::size_t(wdt) * hgt * 3);
+    f.read(reinterpret_cast<char*>(px.data()), std::streamsize(px.size()));
+    auto mm = std::minmax_element(px.begin(), px.end());
+    CHECK(int(*mm.second) - int(*mm.first) > 20);  // not blank
+}
+
