@@ -5,11 +5,12 @@
 // unit of density holds 1 / (pi r^2) of fibre length per unit volume).
 //
 // The light's rays form a lattice: parallel rays one voxel apart for a directional light, a
-// frustum of rays from a point light (one voxel apart at the far side of the box). Each ray is
-// marched once through the density (trilinear samples, half-voxel trapezoid steps) and keeps
+// frustum of rays from a point light (half a voxel apart at the far side of the box, by
+// default). Each ray is marched once through the density (trilinear samples, trapezoid steps
+// of the same length) and keeps
 // its optical depth at every step; a voxel's transmittance interpolates the lattice
-// trilinearly. Cost: about two density samples per voxel of the box, against a ray marcher's
-// one march per voxel.
+// trilinearly. Cost: about eight density samples per voxel of the box at the default spacing,
+// against a ray marcher's one march per voxel.
 #include "volume/volume_impl.hpp"
 
 #include "util/error.hpp"
@@ -122,6 +123,9 @@ Volume Volume::transmittance(const ShadowOptions& o) const
     if (!std::isfinite(lv.x) || !std::isfinite(lv.y) || !std::isfinite(lv.z) ||
         (o.light.type == Light::Type::Directional && glm::length(lv) == 0.0))
         throw Error(ErrorCode::InvalidArgument, "transmittance: the light is not finite or zero");
+    if (!std::isfinite(o.raySpacing) || o.raySpacing < 0.05 || o.raySpacing > 4.0)
+        throw Error(ErrorCode::InvalidArgument,
+                    "transmittance: the ray spacing must be in [0.05, 4] voxels");
     const double k = o.extinctionScale / (2.0 * r);
     const double h = voxelSize();
 
@@ -139,7 +143,8 @@ Volume Volume::transmittance(const ShadowOptions& o) const
                                    (c & 4) ? box.max[2] + 0.5 : box.min[2] - 0.5));
 
     RayLattice lat;
-    lat.ds = 0.5 * h;
+    const double sp = o.raySpacing * h;
+    lat.ds = sp;
     bool direct = false;  // a point light inside the box: march from every voxel instead
     if (o.light.type == Light::Type::Directional) {
         lat.n = glm::normalize(lv);
@@ -155,9 +160,9 @@ Volume Volume::transmittance(const ShadowOptions& o) const
         lat.a0 = lo[0];
         lat.b0 = lo[1];
         lat.s0 = lo[2];
-        lat.da = lat.db = h;
-        lat.na = int64_t(std::ceil((hi[0] - lo[0]) / h)) + 2;
-        lat.nb = int64_t(std::ceil((hi[1] - lo[1]) / h)) + 2;
+        lat.da = lat.db = sp;
+        lat.na = int64_t(std::ceil((hi[0] - lo[0]) / sp)) + 2;
+        lat.nb = int64_t(std::ceil((hi[1] - lo[1]) / sp)) + 2;
         lat.ns = int64_t(std::ceil((hi[2] - lo[2]) / lat.ds)) + 2;
     } else {
         lat.point = true;
@@ -184,7 +189,7 @@ Volume Volume::transmittance(const ShadowOptions& o) const
             Vec3 lo = corners[0], hi = corners[7];
             Vec3 near = glm::clamp(lv, lo, hi);
             lat.s0 = std::max(0.0, glm::length(near - lv) - h);
-            lat.da = lat.db = h / sFar;
+            lat.da = lat.db = sp / sFar;
             if (!direct) {
                 lat.a0 = amin;
                 lat.b0 = bmin;

@@ -70,6 +70,9 @@ struct ShadowOptions {
     // volume of randomly oriented fibres (docs/volume.md). fibreRadius 0 takes the density's.
     double extinctionScale = 1.0;
     double fibreRadius = 0.0;
+    // Spacing of the light's rays in voxels (at the far side of the box for a point light)
+    // and their step along the light; smaller is closer to marching from every voxel.
+    double raySpacing = 0.5;
     double memoryLimit = 0.0;  // as in VolumeOptions
     ProgressFn progress;
 };
