@@ -1684,6 +1684,100 @@ static void testGarbageHandles(HMContext c)
           strstr(hmGetLastErrorMessage(), "context") != NULL);
 }
 
+static void testVolumes(HMContext c)
+{
+    HMMesh m = makeColumn(c);
+    HMGrowArguments g;
+    HMVolumeArguments va;
+    HMShadowArguments sa;
+    HMSignedDistanceArguments da;
+    HMVolume v, t, back, pair[2];
+    HMVolumeInfo info, tinfo;
+    HMStrands s;
+    HMSignedDistance sdf;
+    float* dense;
+    float samples[2];
+    double pts[6] = {0.5, 1.0, 0.5, 0.5, 5.0, 0.5}, dist[2], grad[6], cp[6], total = 0.0;
+    /* A unit cube, six quads, for the signed distance. */
+    double cube[24] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1};
+    int32_t sizes[6] = {4, 4, 4, 4, 4, 4};
+    int32_t quads[24] = {0, 3, 2, 1, 4, 5, 6, 7, 0, 1, 5, 4, 2, 3, 7, 6, 1, 2, 6, 5, 0, 4, 7, 3};
+    double q[6] = {0.5, 0.5, 0.5, 1.05, 0.5, 0.5};
+    size_t n, i;
+    char path[1024];
+
+    hmInitGrowArguments(&g);
+    g.count = 200;
+    s = hmGrowStrands(m, &g);
+    CHECK(s != NULL);
+    hmInitVolumeArguments(&va);
+    va.voxelSize = 0.05;
+    v = hmNewVolumeFromStrands(s, &va);
+    CHECK(v != NULL);
+    hmInitVolumeInfo(&info);
+    OK(hmGetVolumeInfo(v, &info));
+    CHECK(strcmp(info.name, "density") == 0 && info.activeVoxelCount > 0 && info.sum > 0.0);
+    CHECK(info.minValue >= 0.0f && info.background == 0.0f);
+    n = (size_t)(info.boxMax[0] - info.boxMin[0] + 1) *
+        (size_t)(info.boxMax[1] - info.boxMin[1] + 1) *
+        (size_t)(info.boxMax[2] - info.boxMin[2] + 1);
+    dense = (float*)malloc(n * sizeof(float));
+    OK(hmReadVolumeDense(v, info.boxMin, info.boxMax, dense, n));
+    for (i = 0; i < n; ++i) total += dense[i];
+    CHECK(fabs(total - info.sum) <= 1e-4 * info.sum);
+    EXPECT_CODE(hmReadVolumeDense(v, info.boxMin, info.boxMax, dense, n - 1),
+                HM_ERROR_INVALID_ARGUMENT);
+    free(dense);
+    OK(hmSampleVolume(v, pts, 2, samples));
+    CHECK(samples[0] > 0.0f && samples[1] == 0.0f);
+    /* From the mesh alone: the same mass within a few percent. */
+    back = hmNewVolumeFromMesh(m, &g, &va);
+    CHECK(back != NULL);
+    hmInitVolumeInfo(&tinfo);
+    OK(hmGetVolumeInfo(back, &tinfo));
+    CHECK(fabs(tinfo.sum - info.sum) <= 0.05 * info.sum);
+    OK(hmReleaseVolume(back));
+    hmInitShadowArguments(&sa);
+    t = hmNewVolumeTransmittance(v, &sa);
+    CHECK(t != NULL);
+    hmInitVolumeInfo(&tinfo);
+    OK(hmGetVolumeInfo(t, &tinfo));
+    CHECK(strcmp(tinfo.name, "transmittance") == 0 && tinfo.minValue < 1.0f &&
+          tinfo.maxValue <= 1.0f && tinfo.background == 1.0f);
+    sa.light = (HMLightType)7;
+    EXPECT_NULL(hmNewVolumeTransmittance(v, &sa), HM_ERROR_INVALID_ARGUMENT);
+    pair[0] = v;
+    pair[1] = t;
+    OK(hmWriteVolumes(pair, 2, joinPath(path, sizeof path, gTmp, "capi_volume.vdb")));
+    back = hmReadVolume(c, path, "transmittance");
+    CHECK(back != NULL);
+    OK(hmReleaseVolume(back));
+    EXPECT_NULL(hmReadVolume(c, path, "nothing"), HM_ERROR_PARSE);
+    va.voxelSize = NAN;
+    EXPECT_NULL(hmNewVolumeFromStrands(s, &va), HM_ERROR_INVALID_ARGUMENT);
+    va.voxelSize = 0.05;
+    va.progress = cancelAt;
+    EXPECT_NULL(hmNewVolumeFromStrands(s, &va), HM_ERROR_CANCELLED);
+    EXPECT_NULL(hmNewVolumeFromStrands((HMStrands)m, NULL), HM_ERROR_INVALID_HANDLE);
+    OK(hmReleaseVolume(t));
+    OK(hmReleaseVolume(v));
+    EXPECT_CODE(hmReleaseVolume(v), HM_ERROR_INVALID_HANDLE);
+
+    hmInitSignedDistanceArguments(&da);
+    da.voxelSize = 0.05;
+    sdf = hmNewSignedDistance(c, cube, 8, sizes, 6, quads, 24, &da);
+    CHECK(sdf != NULL);
+    OK(hmQuerySignedDistance(sdf, q, 2, dist, grad, cp));
+    CHECK(fabs(dist[0] + 0.5) < 0.03 && dist[1] > 0.0);
+    CHECK(fabs(cp[3] - 1.0) < 0.03 && grad[3] > 0.9);
+    quads[3] = 99;
+    EXPECT_NULL(hmNewSignedDistance(c, cube, 8, sizes, 6, quads, 24, &da),
+                HM_ERROR_INVALID_ARGUMENT);
+    OK(hmReleaseSignedDistance(sdf));
+    OK(hmReleaseStrands(s));
+    OK(hmReleaseMesh(m));
+}
+
 int main(int argc, char** argv)
 {
     HMContextArguments a;
@@ -1709,6 +1803,7 @@ int main(int argc, char** argv)
     testExportAndPlugins(c);
     testTopology(c);
     testSubdivSolveStyle(c);
+    testVolumes(c);
     testGarbageHandles(c);
     OK(hmReleaseContext(c));
     badContext(c, HM_ERROR_INVALID_HANDLE);

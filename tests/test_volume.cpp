@@ -31,7 +31,10 @@ namespace {
 
 const double kPi = 3.14159265358979323846;
 
-std::string tmpPath(const std::string& name) { return std::string(HAIRMESH_TEST_TMP) + "/" + name; }
+std::string tmpPath(const std::string& name)
+{
+    return std::string(HAIRMESH_TEST_TMP) + "/" + name;
+}
 
 // Strands from polylines with per-point widths (diameters).
 Strands makeStrands(const std::vector<std::vector<Vec3>>& lines,
@@ -41,7 +44,8 @@ Strands makeStrands(const std::vector<std::vector<Vec3>>& lines,
     s.offsets.assign(1, 0);
     for (std::size_t i = 0; i < lines.size(); ++i) {
         for (std::size_t q = 0; q < lines[i].size(); ++q) {
-            for (int a = 0; a < 3; ++a) s.points.push_back(float(lines[i][q][a]));
+            for (int a = 0; a < 3; ++a)
+                s.points.push_back(float(lines[i][q][a]));
             s.widths.push_back(float(widths[i][q]));
         }
         s.offsets.push_back(int64_t(s.points.size() / 3));
@@ -105,8 +109,7 @@ std::map<std::tuple<int, int, int>, double> voxelMap(const Volume& v)
         for (int64_t j = 0; j < dim[1]; ++j)
             for (int64_t i = 0; i < dim[0]; ++i) {
                 float x = d[std::size_t((k * dim[1] + j) * dim[0] + i)];
-                if (x != 0.0f)
-                    m[{int(b.min[0] + i), int(b.min[1] + j), int(b.min[2] + k)}] = x;
+                if (x != 0.0f) m[{int(b.min[0] + i), int(b.min[1] + j), int(b.min[2] + k)}] = x;
             }
     return m;
 }
@@ -127,7 +130,8 @@ double l1(const std::map<std::tuple<int, int, int>, double>& a,
 double total(const std::map<std::tuple<int, int, int>, double>& a)
 {
     double s = 0.0;
-    for (const auto& kv : a) s += kv.second;
+    for (const auto& kv : a)
+        s += kv.second;
     return s;
 }
 
@@ -151,7 +155,8 @@ HairMesh headMesh()
     HairMesh m = readObj(std::string(HAIRMESH_TEST_DATA) + "/head.obj", ObjOptions{{"scalp"}});
     ExtrudeOptions ex;
     ex.distance = 1.0;
-    for (int i = 0; i < 9; ++i) m.extrudeAll(ex);
+    for (int i = 0; i < 9; ++i)
+        m.extrudeAll(ex);
     m.setUnits(Units::Centimetres);
     return m;
 }
@@ -173,7 +178,8 @@ std::string run(const std::string& cmd)
     if (!p) return out;
     char buf[4096];
     std::size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0)
+        out.append(buf, n);
     pclose(p);
     return out;
 }
@@ -220,7 +226,8 @@ TEST_CASE("thick strands: density is the supersampled overlap of cones and voxel
                 for (const Seg& g : segs) {
                     Vec3 d = g.p1 - g.p0;
                     double t = std::clamp(glm::dot(c - g.p0, d) / glm::dot(d, d), 0.0, 1.0);
-                    if (glm::length(c - (g.p0 + t * d)) < std::max(g.r0, g.r1) + h) near.push_back(&g);
+                    if (glm::length(c - (g.p0 + t * d)) < std::max(g.r0, g.r1) + h)
+                        near.push_back(&g);
                 }
                 if (near.empty()) continue;
                 int hits = 0;
@@ -275,7 +282,7 @@ TEST_CASE("thin strands: density is the strand widened by a one-voxel box")
             double t = (it + 0.5) / nt;
             double r = g.r0 + (g.r1 - g.r0) * t;
             double mass = kPi * r * r * L / nt / (h * h * h);
-            Vec3 x = (g.p0 + t * d) / h;  // index space: voxel i covers [i - 1/2, i + 1/2]
+            Vec3 x = (g.p0 + t * d) / h; // index space: voxel i covers [i - 1/2, i + 1/2]
             Vec3 f = glm::floor(x + 0.5);
             for (int i = -1; i <= 1; ++i)
                 for (int j = -1; j <= 1; ++j)
@@ -289,7 +296,8 @@ TEST_CASE("thin strands: density is the strand widened by a one-voxel box")
         }
     }
     double maxRef = 0.0, maxErr = 0.0;
-    for (const auto& kv : ref) maxRef = std::max(maxRef, kv.second);
+    for (const auto& kv : ref)
+        maxRef = std::max(maxRef, kv.second);
     for (const auto& kv : ref) {
         auto it = got.find(kv.first);
         maxErr = std::max(maxErr, std::abs(kv.second - (it == got.end() ? 0.0 : it->second)));
@@ -354,7 +362,7 @@ TEST_CASE("transmittance matches a ray marcher on OpenVDB's sampler")
                         Light{Light::Type::Point, Vec3(5.0, 40.0, -8.0)}}) {
         ShadowOptions so;
         so.light = light;
-        so.extinctionScale = 4.0;  // spreads T over (0, 1) for this sparse groom
+        so.extinctionScale = 4.0; // spreads T over (0, 1) for this sparse groom
         Volume tr = dens.transmittance(so);
         Volume::writeAll({&dens, &tr}, path);
         auto grid = readGrid(path, "density");
@@ -389,8 +397,8 @@ TEST_CASE("transmittance matches a ray marcher on OpenVDB's sampler")
             Vec3 dir = light.type == Light::Type::Directional
                            ? -glm::normalize(light.vector)
                            : glm::normalize(light.vector - pts[i]);
-            double maxS = light.type == Light::Type::Directional ? 1e300
-                                                                 : glm::length(light.vector - pts[i]);
+            double maxS =
+                light.type == Light::Type::Directional ? 1e300 : glm::length(light.vector - pts[i]);
             double tau = 0.0, step = h / 8.0;
             double prev = smp.wsSample(openvdb::Vec3d(pts[i].x, pts[i].y, pts[i].z));
             for (double sp = step; sp < maxS; sp += step) {
@@ -408,8 +416,8 @@ TEST_CASE("transmittance matches a ray marcher on OpenVDB's sampler")
         }
         const double mean = sumErr / pts.size();
         WARN((light.type == Light::Type::Point ? "point" : "directional")
-             << " light: mean |dT| " << mean << ", max " << maxErr << ", " << mid
-             << " of " << pts.size() << " points with T in (0.1, 0.9)");
+             << " light: mean |dT| " << mean << ", max " << maxErr << ", " << mid << " of "
+             << pts.size() << " points with T in (0.1, 0.9)");
         CHECK(mid > 100);
         CHECK(mean <= 0.02);
         CHECK(maxErr <= 0.1);
@@ -497,7 +505,8 @@ TEST_CASE("signed distance of an analytic sphere: sign, distance, gradient, clos
     for (int j = 1; j < nv; ++j)
         for (int i = 0; i < nu; ++i) {
             double th = kPi * j / nv, ph = 2 * kPi * i / nu;
-            m.positions.push_back(Vec3(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)));
+            m.positions.push_back(
+                Vec3(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)));
         }
     m.positions.push_back(Vec3(0, 0, -1));
     auto vid = [&](int j, int i) { return 1 + (j - 1) * nu + (i % nu); };
@@ -508,7 +517,8 @@ TEST_CASE("signed distance of an analytic sphere: sign, distance, gradient, clos
     for (int j = 1; j + 1 < nv; ++j)
         for (int i = 0; i < nu; ++i) {
             m.faceSizes.push_back(4);
-            m.indices.insert(m.indices.end(), {vid(j, i), vid(j + 1, i), vid(j + 1, i + 1), vid(j, i + 1)});
+            m.indices.insert(m.indices.end(),
+                             {vid(j, i), vid(j + 1, i), vid(j + 1, i + 1), vid(j, i + 1)});
         }
     const int south = int(m.positions.size()) - 1;
     for (int i = 0; i < nu; ++i) {
@@ -528,7 +538,7 @@ TEST_CASE("signed distance of an analytic sphere: sign, distance, gradient, clos
         Vec3 x(2 * rnd() - 1, 2 * rnd() - 1, 2 * rnd() - 1);
         double r = glm::length(x);
         if (r < 0.05 || r > 1.0) continue;
-        pts.push_back(x / r * (0.02 + 1.08 * rnd()));  // radii 0.02 .. 1.1 (band 0.12)
+        pts.push_back(x / r * (0.02 + 1.08 * rnd())); // radii 0.02 .. 1.1 (band 0.12)
     }
     std::vector<double> d(pts.size());
     std::vector<Vec3> gr(pts.size()), cp(pts.size());
@@ -540,12 +550,13 @@ TEST_CASE("signed distance of an analytic sphere: sign, distance, gradient, clos
         double r = glm::length(pts[i]);
         double exact = r - 1.0;
         if (std::abs(exact) > 0.06) CHECK((d[i] < 0) == (exact < 0));
-        if (std::abs(exact) < 0.06) {  // 1.5 voxels: trilinear cells inside the band
+        if (std::abs(exact) < 0.06) { // 1.5 voxels: trilinear cells inside the band
             maxErr = std::max(maxErr, std::abs(d[i] - exact));
             maxCp = std::max(maxCp, std::abs(glm::length(cp[i]) - 1.0));
             if (r > 0.2)
-                maxAng = std::max(maxAng, std::acos(std::clamp(
-                                              glm::dot(glm::normalize(gr[i]), pts[i] / r), -1.0, 1.0)));
+                maxAng = std::max(
+                    maxAng,
+                    std::acos(std::clamp(glm::dot(glm::normalize(gr[i]), pts[i] / r), -1.0, 1.0)));
         }
     }
     WARN("sphere: max |d - (|x| - 1)| " << maxErr << ", closest point off the sphere by " << maxCp
@@ -556,7 +567,8 @@ TEST_CASE("signed distance of an analytic sphere: sign, distance, gradient, clos
     PolygonMesh back = sdf.toMesh();
     REQUIRE(!back.faceSizes.empty());
     double worst = 0.0;
-    for (const Vec3& p : back.positions) worst = std::max(worst, std::abs(glm::length(p) - 1.0));
+    for (const Vec3& p : back.positions)
+        worst = std::max(worst, std::abs(glm::length(p) - 1.0));
     CHECK(worst < 0.25 * so.voxelSize);
 }
 
@@ -620,6 +632,38 @@ TEST_CASE("Debian's vdb_print and vdb_render read our file")
     std::vector<unsigned char> px(std::size_t(wdt) * hgt * 3);
     f.read(reinterpret_cast<char*>(px.data()), std::streamsize(px.size()));
     auto mm = std::minmax_element(px.begin(), px.end());
-    CHECK(int(*mm.second) - int(*mm.first) > 20);  // not blank
+    CHECK(int(*mm.second) - int(*mm.first) > 20); // not blank
 }
 
+TEST_CASE("hairmesh volume: density and shadows to .vdb, refusals with one-line errors")
+{
+    const std::string mesh = std::string(HAIRMESH_TEST_DATA) + "/short_cut.hmesh";
+    const std::string out = tmpPath("volume_cli.vdb");
+    std::remove(out.c_str());
+    std::string log = run(std::string(HAIRMESH_CLI) + " volume " + mesh +
+                          " --count 2000 --voxel-size 0.3 --density-from mesh"
+                          " --light 'dir:0,-1,0;point:0,40,30' -o " +
+                          out);
+    INFO(log);
+    CHECK(log.find("2 transmittance grid(s)") != std::string::npos);
+    auto d = readGrid(out, "density");
+    REQUIRE(d);
+    CHECK(d->getGridClass() == openvdb::GRID_FOG_VOLUME);
+    openvdb::initialize();
+    openvdb::io::File f(out);
+    f.open();
+    auto grids = f.getGrids();
+    f.close();
+    CHECK(grids->size() == 3);
+    // A voxel size needing far more than the memory limit: refused with the figure.
+    std::string big = run(std::string(HAIRMESH_CLI) + " volume " + mesh +
+                          " --count 2000 --voxel-size 0.00001 -o " + tmpPath("volume_big.vdb"));
+    CHECK(big.find("GiB") != std::string::npos);
+    CHECK(std::ifstream(tmpPath("volume_big.vdb")).good() == false);
+    CHECK(run(std::string(HAIRMESH_CLI) + " volume " + mesh + " --count 10 --light sun:1,2,3 -o " +
+              out)
+              .find("dir:X,Y,Z") != std::string::npos);
+    CHECK(run(std::string(HAIRMESH_CLI) + " volume " + mesh + " --voxel-size nan --count 10 -o " +
+              out)
+              .find("voxel size") != std::string::npos);
+}

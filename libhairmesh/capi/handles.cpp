@@ -95,6 +95,10 @@ const char* kindName(Kind k)
         return "plugin";
     case Kind::Style:
         return "style";
+    case Kind::Volume:
+        return "volume";
+    case Kind::SignedDistance:
+        return "signed distance";
     }
     return "unknown";
 }

@@ -31,6 +31,8 @@ enum class Kind : uint32_t {
     EditResult = 0x48454454,
     Plugin = 0x48504c47,
     Style = 0x48535459,
+    Volume = 0x48564f4c,          // 'HVOL'
+    SignedDistance = 0x48534446,  // 'HSDF'
 };
 const char* kindName(Kind k);
 

@@ -31,7 +31,7 @@ using openvdb::FloatGrid;
 // One chunk's result.
 struct ChunkOut {
     FloatGrid::Ptr grid;
-    double r2L = 0.0, rL = 0.0;  // sums for the mean fibre radius
+    double r2L = 0.0, rL = 0.0; // sums for the mean fibre radius
 };
 
 // Chunks [0, chunkCount) in waves of 16 (a fixed number, not the thread count), each wave in
@@ -52,7 +52,8 @@ FloatGrid::Ptr rasterizeChunks(std::size_t chunkCount, double h,
         });
         for (std::size_t step = 1; step < n; step *= 2) {
             std::vector<std::size_t> lefts;
-            for (std::size_t i = 0; i + step < n; i += 2 * step) lefts.push_back(i);
+            for (std::size_t i = 0; i + step < n; i += 2 * step)
+                lefts.push_back(i);
             tbb::parallel_for(std::size_t(0), lefts.size(), [&](std::size_t k) {
                 std::size_t i = lefts[k];
                 openvdb::tools::compSum(outs[i].grid->tree(), outs[i + step].grid->tree());
@@ -92,13 +93,15 @@ void checkRequestedVoxelSize(double h)
 void checkVoxelSize(double h)
 {
     if (!std::isfinite(h) || !(h > 0.0))
-        throwError(ErrorCode::InvalidArgument, "volume: the voxel size must be positive and finite, not ", h);
+        throwError(ErrorCode::InvalidArgument,
+                   "volume: the voxel size must be positive and finite, not ", h);
 }
 
 double boxVoxels(const double lo[3], const double hi[3], double h)
 {
     double n = 1.0;
-    for (int a = 0; a < 3; ++a) n *= std::floor(hi[a] / h + 1.5) - std::floor(lo[a] / h - 1.5) + 1.0;
+    for (int a = 0; a < 3; ++a)
+        n *= std::floor(hi[a] / h + 1.5) - std::floor(lo[a] / h - 1.5) + 1.0;
     return n;
 }
 
@@ -136,7 +139,8 @@ Volume Volume::fromStrands(const Strands& s, const VolumeOptions& opt)
         for (int a = 0; a < 3; ++a) {
             const double x = s.points[3 * p + a];
             if (!std::isfinite(x))
-                throwError(ErrorCode::InvalidArgument, "volume: strand point ", p, " is not finite");
+                throwError(ErrorCode::InvalidArgument, "volume: strand point ", p,
+                           " is not finite");
             lo[a] = std::min(lo[a], x);
             hi[a] = std::max(hi[a], x);
         }
@@ -150,10 +154,9 @@ Volume Volume::fromStrands(const Strands& s, const VolumeOptions& opt)
         lo[a] -= maxR;
         hi[a] += maxR;
     }
-    const double h = opt.voxelSize > 0.0
-                         ? opt.voxelSize
-                         : defaultVoxelSize(opt.units, Vec3(lo[0], lo[1], lo[2]),
-                                            Vec3(hi[0], hi[1], hi[2]));
+    const double h = opt.voxelSize > 0.0 ? opt.voxelSize
+                                         : defaultVoxelSize(opt.units, Vec3(lo[0], lo[1], lo[2]),
+                                                            Vec3(hi[0], hi[1], hi[2]));
     checkVoxelSize(h);
 
     auto segment = [&](std::size_t q, SegmentIn& g) {
@@ -203,8 +206,7 @@ Volume Volume::fromStrands(const Strands& s, const VolumeOptions& opt)
                     SegmentIn g;
                     segment(std::size_t(q), g);
                     depositSegment(g, h, sink);
-                    double dx = g.p1[0] - g.p0[0], dy = g.p1[1] - g.p0[1],
-                           dz = g.p1[2] - g.p0[2];
+                    double dx = g.p1[0] - g.p0[0], dy = g.p1[1] - g.p0[1], dz = g.p1[2] - g.p0[2];
                     double L = std::sqrt(dx * dx + dy * dy + dz * dz);
                     double r = 0.5 * (g.r0 + g.r1);
                     out.r2L += r * r * L;
@@ -232,10 +234,12 @@ struct BundleSampler {
         Span<const int32_t> f = mesh.bundleFace(b, 0);
         const Span<const Vec3> pos = mesh.positions();
         corners.resize(f.size());
-        for (std::size_t i = 0; i < f.size(); ++i) corners[i] = pos[f[i]];
+        for (std::size_t i = 0; i < f.size(); ++i)
+            corners[i] = pos[f[i]];
         PolygonPlane pl = polygonPlane(corners.data(), corners.size());
         flat.resize(f.size());
-        for (std::size_t i = 0; i < f.size(); ++i) flat[i] = pl.project(corners[i]);
+        for (std::size_t i = 0; i < f.size(); ++i)
+            flat[i] = pl.project(corners[i]);
         triangulatePolygon(tris, flat.data(), flat.size());
         cdf.clear();
         area = 0.0;
@@ -249,7 +253,7 @@ struct BundleSampler {
 
     Vec3 root(std::size_t s) const
     {
-        const double a1 = 0.7548776662466927, a2 = 0.5698402909980532;  // R2 sequence
+        const double a1 = 0.7548776662466927, a2 = 0.5698402909980532; // R2 sequence
         double x = std::fmod(0.5 + double(s) * a1, 1.0) * area;
         double y = std::fmod(0.5 + double(s) * a2, 1.0);
         std::size_t k = std::size_t(std::upper_bound(cdf.begin(), cdf.end(), x) - cdf.begin());
@@ -314,10 +318,9 @@ Volume Volume::fromMesh(const HairMesh& mesh, const GrowOptions& grow, const Vol
         throw Error(ErrorCode::InvalidArgument,
                     "volume: the mesh grows no hair (no bundle with layers and area, or no count)");
     const Units units = opt.units != Units::None ? opt.units : mesh.units();
-    const double h = opt.voxelSize > 0.0
-                         ? opt.voxelSize
-                         : defaultVoxelSize(units, Vec3(lo[0], lo[1], lo[2]),
-                                            Vec3(hi[0], hi[1], hi[2]));
+    const double h = opt.voxelSize > 0.0 ? opt.voxelSize
+                                         : defaultVoxelSize(units, Vec3(lo[0], lo[1], lo[2]),
+                                                            Vec3(hi[0], hi[1], hi[2]));
     checkVoxelSize(h);
     const double rootR = 0.5 * syn.rootWidth, tipR = 0.5 * syn.tipWidth;
     if (!(std::max(rootR, tipR) > 0.0))
@@ -368,7 +371,8 @@ Volume Volume::fromMesh(const HairMesh& mesh, const GrowOptions& grow, const Vol
                     for (int32_t k = 0; k <= tip; ++k) {
                         Span<const int32_t> f = mesh.bundleFace(b, k);
                         Vec3 p(0.0);
-                        for (std::size_t i = 0; i < f.size(); ++i) p += w[i] * pos[f[i]];
+                        for (std::size_t i = 0; i < f.size(); ++i)
+                            p += w[i] * pos[f[i]];
                         layer[std::size_t(k)] = p;
                     }
                     cr.build(layer.data(), layer.size(), syn.spline);
@@ -380,8 +384,8 @@ Volume Volume::fromMesh(const HairMesh& mesh, const GrowOptions& grow, const Vol
                             Vec3 p = q == steps ? layer[std::size_t(k) + 1]
                                                 : cr.evaluate(std::size_t(k), double(q) / steps);
                             const double r = rootR + (tipR - rootR) * t;
-                            SegmentIn g{{prev.x, prev.y, prev.z}, {p.x, p.y, p.z}, rPrev, r,
-                                        weight};
+                            SegmentIn g{
+                                {prev.x, prev.y, prev.z}, {p.x, p.y, p.z}, rPrev, r, weight};
                             depositSegment(g, h, sink);
                             const double L = glm::length(p - prev);
                             const double rm = 0.5 * (rPrev + r);

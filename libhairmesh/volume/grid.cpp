@@ -48,9 +48,12 @@ Volume makeVolume(openvdb::FloatGrid::Ptr grid, const std::string& name, Units u
     Volume v;
     Volume::Impl& im = VolumeAccess::impl(v);
     grid->setName(name);
-    if (name == "density") grid->setGridClass(openvdb::GRID_FOG_VOLUME);
-    else if (name == "sdf") grid->setGridClass(openvdb::GRID_LEVEL_SET);
-    else grid->setGridClass(openvdb::GRID_UNKNOWN);
+    if (name == "density")
+        grid->setGridClass(openvdb::GRID_FOG_VOLUME);
+    else if (name == "sdf")
+        grid->setGridClass(openvdb::GRID_LEVEL_SET);
+    else
+        grid->setGridClass(openvdb::GRID_UNKNOWN);
     grid->insertMeta("units", openvdb::StringMetadata(unitsName(units)));
     grid->insertMeta("hairmesh_version", openvdb::StringMetadata(HM_VERSION_STRING));
     grid->insertMeta("voxel_size", openvdb::DoubleMetadata(grid->voxelSize()[0]));
@@ -91,13 +94,34 @@ Volume& Volume::operator=(Volume&& o) noexcept
     return *this;
 }
 
-bool Volume::empty() const { return mImpl->grid->activeVoxelCount() == 0; }
-const std::string& Volume::name() const { return mImpl->name; }
-double Volume::voxelSize() const { return mImpl->grid->voxelSize()[0]; }
-Units Volume::units() const { return mImpl->units; }
-double Volume::meanFibreRadius() const { return mImpl->meanRadius; }
-std::size_t Volume::activeVoxelCount() const { return mImpl->grid->activeVoxelCount(); }
-float Volume::background() const { return mImpl->grid->background(); }
+bool Volume::empty() const
+{
+    return mImpl->grid->activeVoxelCount() == 0;
+}
+const std::string& Volume::name() const
+{
+    return mImpl->name;
+}
+double Volume::voxelSize() const
+{
+    return mImpl->grid->voxelSize()[0];
+}
+Units Volume::units() const
+{
+    return mImpl->units;
+}
+double Volume::meanFibreRadius() const
+{
+    return mImpl->meanRadius;
+}
+std::size_t Volume::activeVoxelCount() const
+{
+    return mImpl->grid->activeVoxelCount();
+}
+float Volume::background() const
+{
+    return mImpl->grid->background();
+}
 
 IndexBox Volume::indexBox() const
 {
@@ -159,8 +183,8 @@ void Volume::sample(Span<const Vec3> points, Span<float> values) const
                                                       openvdb::tools::BoxSampler>
                               s(acc, g.transform());
                           for (std::size_t i = r.begin(); i < r.end(); ++i)
-                              values[i] = s.wsSample(
-                                  openvdb::Vec3d(points[i].x, points[i].y, points[i].z));
+                              values[i] =
+                                  s.wsSample(openvdb::Vec3d(points[i].x, points[i].y, points[i].z));
                       });
 }
 
@@ -172,8 +196,8 @@ void Volume::readDense(const IndexBox& box, Span<float> values) const
         return;
     }
     if (uint64_t(box.voxelCount()) != values.size())
-        internal::throwError(ErrorCode::InvalidArgument, "volume: the box has ",
-                             box.voxelCount(), " voxels but the buffer ", values.size());
+        internal::throwError(ErrorCode::InvalidArgument, "volume: the box has ", box.voxelCount(),
+                             " voxels but the buffer ", values.size());
     openvdb::CoordBBox bb(openvdb::Coord(box.min[0], box.min[1], box.min[2]),
                           openvdb::Coord(box.max[0], box.max[1], box.max[2]));
     openvdb::tools::Dense<float, openvdb::tools::LayoutXYZ> dense(bb, values.data());
@@ -201,7 +225,10 @@ void Volume::writeAll(const std::vector<const Volume*>& volumes, const std::stri
     f.commit();
 }
 
-void Volume::write(const std::string& path) const { writeAll({this}, path); }
+void Volume::write(const std::string& path) const
+{
+    writeAll({this}, path);
+}
 
 Volume Volume::read(const std::string& path, const std::string& gridName)
 {
@@ -226,8 +253,7 @@ Volume Volume::read(const std::string& path, const std::string& gridName)
             } catch (const Error&) {
             }
         }
-        if (auto m = fg->getMetadata<openvdb::DoubleMetadata>("mean_fibre_radius"))
-            r = m->value();
+        if (auto m = fg->getMetadata<openvdb::DoubleMetadata>("mean_fibre_radius")) r = m->value();
         if (!fg->transform().isLinear() || !fg->hasUniformVoxels())
             internal::throwError(ErrorCode::Parse, "volume: ", path, ": grid ", fg->getName(),
                                  " has a non-uniform transform");

@@ -22,9 +22,9 @@ namespace hairmesh {
 namespace internal {
 
 struct SegmentIn {
-    double p0[3], p1[3];  // end points, world units
-    double r0, r1;        // end radii, world units
-    double weight;        // strands this segment stands for (1 for real strands)
+    double p0[3], p1[3]; // end points, world units
+    double r0, r1;       // end radii, world units
+    double weight;       // strands this segment stands for (1 for real strands)
 };
 
 // Parameters t in (0, 1) where coordinate a of p0 + t (p1 - p0) crosses offset + integer,
@@ -52,7 +52,8 @@ void forEachPiece(const double q0[3], const double q1[3], double offset, Piece&&
     double* heap = nullptr;
     if (need > 256) ts = heap = new double[std::size_t(need)];
     int n = 0;
-    for (int a = 0; a < 3; ++a) planeCrossings(q0[a], q1[a], offset, ts, n, need);
+    for (int a = 0; a < 3; ++a)
+        planeCrossings(q0[a], q1[a], offset, ts, n, need);
     std::sort(ts, ts + n);
     double ta = 0.0;
     for (int i = 0; i <= n; ++i) {
@@ -64,8 +65,7 @@ void forEachPiece(const double q0[3], const double q1[3], double offset, Piece&&
 }
 
 // Deposit one segment; h is the voxel edge, sink(i, j, k, volume).
-template <typename Sink>
-void depositSegment(const SegmentIn& s, double h, Sink&& sink)
+template <typename Sink> void depositSegment(const SegmentIn& s, double h, Sink&& sink)
 {
     const double inv = 1.0 / h;
     double d[3] = {s.p1[0] - s.p0[0], s.p1[1] - s.p0[1], s.p1[2] - s.p0[2]};
@@ -75,7 +75,9 @@ void depositSegment(const SegmentIn& s, double h, Sink&& sink)
     const double dr = s.r1 - s.r0;
     // Integral over [ta, tb] of pi r(t)^2 L (times the weight).
     auto areaIntegral = [&](double ta, double tb) {
-        auto F = [&](double t) { return s.r0 * s.r0 * t + s.r0 * dr * t * t + dr * dr * t * t * t / 3.0; };
+        auto F = [&](double t) {
+            return s.r0 * s.r0 * t + s.r0 * dr * t * t + dr * dr * t * t * t / 3.0;
+        };
         return pi * L * s.weight * (F(tb) - F(ta));
     };
     if (std::max(s.r0, s.r1) < h) {
@@ -120,12 +122,17 @@ void depositSegment(const SegmentIn& s, double h, Sink&& sink)
     double u[3] = {d[0] / L, d[1] / L, d[2] / L};
     double e1[3];
     if (std::abs(u[0]) < 0.6) {
-        e1[0] = 0.0; e1[1] = u[2]; e1[2] = -u[1];
+        e1[0] = 0.0;
+        e1[1] = u[2];
+        e1[2] = -u[1];
     } else {
-        e1[0] = -u[2]; e1[1] = 0.0; e1[2] = u[0];
+        e1[0] = -u[2];
+        e1[1] = 0.0;
+        e1[2] = u[0];
     }
     double n1 = std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
-    for (double& x : e1) x /= n1;
+    for (double& x : e1)
+        x /= n1;
     double e2[3] = {u[1] * e1[2] - u[2] * e1[1], u[2] * e1[0] - u[0] * e1[2],
                     u[0] * e1[1] - u[1] * e1[0]};
     const double rmax = std::max(s.r0, s.r1);

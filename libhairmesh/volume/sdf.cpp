@@ -23,8 +23,8 @@ namespace hairmesh {
 namespace internal {
 namespace {
 
-using Sampler = openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor,
-                                            openvdb::tools::BoxSampler>;
+using Sampler =
+    openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler>;
 
 // Progress and cancel through OpenVDB's interrupter.
 struct Interrupter : openvdb::util::NullInterrupter {
@@ -41,17 +41,19 @@ struct Interrupter : openvdb::util::NullInterrupter {
 openvdb::Vec3d trilinearGradient(const openvdb::FloatGrid::ConstAccessor& acc,
                                  const openvdb::Vec3d& q)
 {
-    const openvdb::Coord c(int(std::floor(q.x())), int(std::floor(q.y())),
-                           int(std::floor(q.z())));
+    const openvdb::Coord c(int(std::floor(q.x())), int(std::floor(q.y())), int(std::floor(q.z())));
     const double fx = q.x() - c.x(), fy = q.y() - c.y(), fz = q.z() - c.z();
     double v[8];
     for (int i = 0; i < 8; ++i)
         v[i] = acc.getValue(c.offsetBy(i & 1, (i >> 1) & 1, (i >> 2) & 1));
     auto lerp = [](double a, double b, double t) { return a + (b - a) * t; };
     // d/dx: difference of the x-faces, bilinear in y and z; likewise for y and z.
-    const double gx = lerp(lerp(v[1] - v[0], v[3] - v[2], fy), lerp(v[5] - v[4], v[7] - v[6], fy), fz);
-    const double gy = lerp(lerp(v[2] - v[0], v[3] - v[1], fx), lerp(v[6] - v[4], v[7] - v[5], fx), fz);
-    const double gz = lerp(lerp(v[4] - v[0], v[5] - v[1], fx), lerp(v[6] - v[2], v[7] - v[3], fx), fy);
+    const double gx =
+        lerp(lerp(v[1] - v[0], v[3] - v[2], fy), lerp(v[5] - v[4], v[7] - v[6], fy), fz);
+    const double gy =
+        lerp(lerp(v[2] - v[0], v[3] - v[1], fx), lerp(v[6] - v[4], v[7] - v[5], fx), fz);
+    const double gz =
+        lerp(lerp(v[4] - v[0], v[5] - v[1], fx), lerp(v[6] - v[2], v[7] - v[3], fx), fy);
     return {gx, gy, gz};
 }
 
@@ -69,7 +71,7 @@ void capHoles(std::vector<openvdb::Vec3s>& pts, std::vector<openvdb::Vec4I>& pol
             directed.push_back({a, b});
         }
     }
-    std::map<uint32_t, uint32_t> next;  // boundary edge a -> b, reversed for the cap
+    std::map<uint32_t, uint32_t> next; // boundary edge a -> b, reversed for the cap
     for (const auto& e : directed)
         if (uses[{std::min(e.first, e.second), std::max(e.first, e.second)}] == 1)
             next[e.second] = e.first;
@@ -84,7 +86,8 @@ void capHoles(std::vector<openvdb::Vec3s>& pts, std::vector<openvdb::Vec4I>& pol
         }
         if (loop.size() < 3) continue;
         openvdb::Vec3s c(0.0f);
-        for (uint32_t i : loop) c += pts[i];
+        for (uint32_t i : loop)
+            c += pts[i];
         c /= float(loop.size());
         const uint32_t ci = uint32_t(pts.size());
         pts.push_back(c);
@@ -126,23 +129,24 @@ SignedDistance SignedDistance::fromMesh(Span<const Vec3> positions, Span<const i
         lo = glm::min(lo, p);
         hi = glm::max(hi, p);
     }
-    const double h = o.voxelSize > 0.0 ? o.voxelSize
-                                       : std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z}) / 128.0;
+    const double h =
+        o.voxelSize > 0.0 ? o.voxelSize : std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z}) / 128.0;
     if (!std::isfinite(h) || !(h > 0.0))
         throwError(ErrorCode::InvalidArgument, "signed distance: bad voxel size ", h);
     if (!std::isfinite(o.exteriorBand) || o.exteriorBand < 1.0 || o.exteriorBand > 1e6)
-        throwError(ErrorCode::InvalidArgument, "signed distance: the band must be in [1, 1e6] voxels, not ",
-                   o.exteriorBand);
+        throwError(ErrorCode::InvalidArgument,
+                   "signed distance: the band must be in [1, 1e6] voxels, not ", o.exteriorBand);
     // The box (with the band) is an upper bound of what the grid fills inside and near.
     double voxels = 1.0;
-    for (int a = 0; a < 3; ++a) voxels *= (hi[a] - lo[a]) / h + 2.0 * o.exteriorBand + 2.0;
+    for (int a = 0; a < 3; ++a)
+        voxels *= (hi[a] - lo[a]) / h + 2.0 * o.exteriorBand + 2.0;
     checkMemory("signed distance", voxels * 4.0 * 3.0, memoryLimit(o.memoryLimit));
 
     const openvdb::math::Transform::Ptr xf = openvdb::math::Transform::createLinearTransform(h);
     std::vector<openvdb::Vec3s> pts(positions.size());
     for (std::size_t i = 0; i < positions.size(); ++i) {
-        openvdb::Vec3d q = xf->worldToIndex(
-            openvdb::Vec3d(positions[i].x, positions[i].y, positions[i].z));
+        openvdb::Vec3d q =
+            xf->worldToIndex(openvdb::Vec3d(positions[i].x, positions[i].y, positions[i].z));
         pts[i] = openvdb::Vec3s(float(q.x()), float(q.y()), float(q.z()));
     }
     std::vector<openvdb::Vec4I> polys;
@@ -155,13 +159,13 @@ SignedDistance SignedDistance::fromMesh(Span<const Vec3> positions, Span<const i
                        " corners or runs past the index array");
         for (int32_t c = 0; c < n; ++c)
             if (indices[at + c] < 0 || indices[at + c] >= nv)
-                throwError(ErrorCode::InvalidArgument, "signed distance: face ", f,
-                           " uses vertex ", indices[at + c], " of ", nv);
+                throwError(ErrorCode::InvalidArgument, "signed distance: face ", f, " uses vertex ",
+                           indices[at + c], " of ", nv);
         const int32_t* ix = indices.data() + at;
         if (n == 4)
             polys.emplace_back(ix[0], ix[1], ix[2], ix[3]);
         else
-            for (int32_t c = 1; c + 1 < n; ++c)  // triangles (fans of larger polygons)
+            for (int32_t c = 1; c + 1 < n; ++c) // triangles (fans of larger polygons)
                 polys.emplace_back(ix[0], ix[c], ix[c + 1], openvdb::util::INVALID_IDX);
         at += std::size_t(n);
     }
@@ -196,8 +200,14 @@ SignedDistance SignedDistance::fromObj(const std::string& path, const SdfOptions
     return fromMesh(m.positions(), Span<const int32_t>(sizes.data(), sizes.size()), m.corners(), o);
 }
 
-double SignedDistance::voxelSize() const { return mImpl->grid ? mImpl->grid->voxelSize()[0] : 0.0; }
-double SignedDistance::exteriorBand() const { return mImpl->band; }
+double SignedDistance::voxelSize() const
+{
+    return mImpl->grid ? mImpl->grid->voxelSize()[0] : 0.0;
+}
+double SignedDistance::exteriorBand() const
+{
+    return mImpl->band;
+}
 
 static void requireGrid(const SignedDistance::Impl& im)
 {
@@ -216,8 +226,8 @@ void SignedDistance::distance(Span<const Vec3> points, Span<double> out) const
                           auto acc = g.getConstAccessor();
                           internal::Sampler s(acc, g.transform());
                           for (std::size_t i = r.begin(); i < r.end(); ++i)
-                              out[i] = s.wsSample(
-                                  openvdb::Vec3d(points[i].x, points[i].y, points[i].z));
+                              out[i] =
+                                  s.wsSample(openvdb::Vec3d(points[i].x, points[i].y, points[i].z));
                       });
 }
 
@@ -249,24 +259,24 @@ void SignedDistance::closestPoint(Span<const Vec3> points, Span<Vec3> out) const
     internal::checkPoints(points);
     const openvdb::FloatGrid& g = *mImpl->grid;
     const double inv = 1.0 / voxelSize();
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1024),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                          auto acc = g.getConstAccessor();
-                          internal::Sampler s(acc, g.transform());
-                          for (std::size_t i = r.begin(); i < r.end(); ++i) {
-                              openvdb::Vec3d p(points[i].x, points[i].y, points[i].z);
-                              for (int it = 0; it < 4; ++it) {
-                                  const double d = s.wsSample(p);
-                                  openvdb::Vec3d gr = internal::trilinearGradient(
-                                                          acc, g.transform().worldToIndex(p)) *
-                                                      inv;
-                                  const double len = gr.length();
-                                  if (!(len > 1e-12) || std::abs(d) < 1e-7 * voxelSize()) break;
-                                  p -= gr * (d / len / len);
-                              }
-                              out[i] = Vec3(p.x(), p.y(), p.z());
-                          }
-                      });
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, points.size(), 1024),
+        [&](const tbb::blocked_range<std::size_t>& r) {
+            auto acc = g.getConstAccessor();
+            internal::Sampler s(acc, g.transform());
+            for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                openvdb::Vec3d p(points[i].x, points[i].y, points[i].z);
+                for (int it = 0; it < 4; ++it) {
+                    const double d = s.wsSample(p);
+                    openvdb::Vec3d gr =
+                        internal::trilinearGradient(acc, g.transform().worldToIndex(p)) * inv;
+                    const double len = gr.length();
+                    if (!(len > 1e-12) || std::abs(d) < 1e-7 * voxelSize()) break;
+                    p -= gr * (d / len / len);
+                }
+                out[i] = Vec3(p.x(), p.y(), p.z());
+            }
+        });
 }
 
 PolygonMesh SignedDistance::toMesh(double isovalue, double adaptivity) const
@@ -281,14 +291,17 @@ PolygonMesh SignedDistance::toMesh(double isovalue, double adaptivity) const
     openvdb::tools::volumeToMesh(*mImpl->grid, pts, tris, quads, isovalue, adaptivity);
     PolygonMesh m;
     m.positions.reserve(pts.size());
-    for (const auto& p : pts) m.positions.emplace_back(p.x(), p.y(), p.z());
+    for (const auto& p : pts)
+        m.positions.emplace_back(p.x(), p.y(), p.z());
     for (const auto& q : quads) {
         m.faceSizes.push_back(4);
-        for (int c = 0; c < 4; ++c) m.indices.push_back(int32_t(q[c]));
+        for (int c = 0; c < 4; ++c)
+            m.indices.push_back(int32_t(q[c]));
     }
     for (const auto& t : tris) {
         m.faceSizes.push_back(3);
-        for (int c = 0; c < 3; ++c) m.indices.push_back(int32_t(t[c]));
+        for (int c = 0; c < 3; ++c)
+            m.indices.push_back(int32_t(t[c]));
     }
     return m;
 }

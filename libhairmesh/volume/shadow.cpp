@@ -32,8 +32,8 @@ namespace hairmesh {
 namespace internal {
 namespace {
 
-using Sampler = openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor,
-                                            openvdb::tools::BoxSampler>;
+using Sampler =
+    openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler>;
 
 struct RayLattice {
     bool point = false;
@@ -82,8 +82,10 @@ Light parseLight(const std::string& text)
 {
     Light l;
     std::string kind = text.substr(0, text.find(':'));
-    if (kind == "dir" || kind == "directional") l.type = Light::Type::Directional;
-    else if (kind == "point") l.type = Light::Type::Point;
+    if (kind == "dir" || kind == "directional")
+        l.type = Light::Type::Directional;
+    else if (kind == "point")
+        l.type = Light::Type::Point;
     else
         internal::throwError(ErrorCode::InvalidArgument, "light '", text,
                              "': expected dir:X,Y,Z or point:X,Y,Z");
@@ -145,7 +147,7 @@ Volume Volume::transmittance(const ShadowOptions& o) const
     RayLattice lat;
     const double sp = o.raySpacing * h;
     lat.ds = sp;
-    bool direct = false;  // a point light inside the box: march from every voxel instead
+    bool direct = false; // a point light inside the box: march from every voxel instead
     if (o.light.type == Light::Type::Directional) {
         lat.n = glm::normalize(lv);
         frame(lat.n, lat.u, lat.v);
@@ -168,9 +170,11 @@ Volume Volume::transmittance(const ShadowOptions& o) const
         lat.point = true;
         lat.L = lv;
         Vec3 centre(0.0);
-        for (const Vec3& c : corners) centre += c / 8.0;
+        for (const Vec3& c : corners)
+            centre += c / 8.0;
         const Vec3 toBox = centre - lv;
-        if (glm::length(toBox) == 0.0) direct = true;
+        if (glm::length(toBox) == 0.0)
+            direct = true;
         else {
             lat.n = glm::normalize(toBox);
             frame(lat.n, lat.u, lat.v);
@@ -186,8 +190,7 @@ Volume Volume::transmittance(const ShadowOptions& o) const
                 sFar = std::max(sFar, glm::length(rel));
             }
             // Nearest point of the box to the light.
-            Vec3 lo = corners[0], hi = corners[7];
-            Vec3 near = glm::clamp(lv, lo, hi);
+            Vec3 near = glm::clamp(lv, corners[0], corners[7]);
             lat.s0 = std::max(0.0, glm::length(near - lv) - h);
             lat.da = lat.db = sp / sFar;
             if (!direct) {
@@ -203,6 +206,7 @@ Volume Volume::transmittance(const ShadowOptions& o) const
     const double latBytes = direct ? 0.0 : double(lat.na) * double(lat.nb) * double(lat.ns) * 4.0;
     checkMemory("transmittance", outBytes + latBytes, memoryLimit(o.memoryLimit));
 
+    const Vec3 lo = corners[0], hi = corners[7];
     // Pass 1: optical depth (integral of density) along every lattice ray.
     std::vector<float> tau(std::size_t(direct ? 0 : lat.na * lat.nb * lat.ns));
     auto progress = [&](double f) {
@@ -212,24 +216,46 @@ Volume Volume::transmittance(const ShadowOptions& o) const
     const int64_t rays = direct ? 0 : lat.na * lat.nb;
     const int64_t wave = std::max<int64_t>(1, (rays + 15) / 16);
     for (int64_t w0 = 0; w0 < rays; w0 += wave) {
-        tbb::parallel_for(
-            tbb::blocked_range<int64_t>(w0, std::min(rays, w0 + wave), 64),
-            [&](const tbb::blocked_range<int64_t>& rg) {
-                auto acc = density.getConstAccessor();
-                Sampler smp(acc, density.transform());
-                for (int64_t ray = rg.begin(); ray < rg.end(); ++ray) {
-                    const int64_t i = ray % lat.na, j = ray / lat.na;
-                    float* t = tau.data() + std::size_t(ray * lat.ns);
-                    double prev = 0.0, acc2 = 0.0;
-                    for (int64_t s = 0; s < lat.ns; ++s) {
-                        const Vec3 x = lat.at(i, j, lat.s0 + double(s) * lat.ds);
-                        const double rho = smp.wsSample(openvdb::Vec3d(x.x, x.y, x.z));
-                        if (s > 0) acc2 += 0.5 * lat.ds * (prev + rho);
-                        prev = rho;
-                        t[s] = float(acc2);
-                    }
-                }
-            });
+        tbb::parallel_for(tbb::blocked_range<int64_t>(w0, std::min(rays, w0 + wave), 64),
+                          [&](const tbb::blocked_range<int64_t>& rg) {
+                              auto acc = density.getConstAccessor();
+                              Sampler smp(acc, density.transform());
+                              for (int64_t ray = rg.begin(); ray < rg.end(); ++ray) {
+                                  const int64_t i = ray % lat.na, j = ray / lat.na;
+                                  float* t = tau.data() + std::size_t(ray * lat.ns);
+                                  // March only where the ray is inside the box (slab test): 0
+                                  // before it, constant after it.
+                                  const Vec3 o = lat.at(i, j, lat.s0);
+                                  const Vec3 e = lat.at(i, j, lat.s0 + lat.ds) - o; // one step
+                                  double in = 0.0, outS = double(lat.ns - 1);
+                                  for (int a = 0; a < 3; ++a) {
+                                      if (std::abs(e[a]) < 1e-300) {
+                                          if (o[a] < lo[a] || o[a] > hi[a]) in = outS + 1.0;
+                                          continue;
+                                      }
+                                      double t0 = (lo[a] - o[a]) / e[a], t1 = (hi[a] - o[a]) / e[a];
+                                      in = std::max(in, std::min(t0, t1));
+                                      outS = std::min(outS, std::max(t0, t1));
+                                  }
+                                  const int64_t first =
+                                      std::max<int64_t>(0, int64_t(std::floor(in)) - 1);
+                                  const int64_t last =
+                                      std::min<int64_t>(lat.ns - 1, int64_t(std::ceil(outS)) + 1);
+                                  double prev = 0.0, acc2 = 0.0;
+                                  for (int64_t s = 0; s < std::min(first, lat.ns); ++s)
+                                      t[s] = 0.0f;
+                                  for (int64_t s = first; s <= last; ++s) {
+                                      const Vec3 x = lat.at(i, j, lat.s0 + double(s) * lat.ds);
+                                      const double rho =
+                                          smp.wsSample(openvdb::Vec3d(x.x, x.y, x.z));
+                                      if (s > first) acc2 += 0.5 * lat.ds * (prev + rho);
+                                      prev = rho;
+                                      t[s] = float(acc2);
+                                  }
+                                  for (int64_t s = std::max(first, last + 1); s < lat.ns; ++s)
+                                      t[s] = float(acc2);
+                              }
+                          });
         progress(0.6 * double(std::min(rays, w0 + wave)) / double(rays));
     }
 
@@ -242,7 +268,6 @@ Volume Volume::transmittance(const ShadowOptions& o) const
         s = std::min(std::max<int64_t>(s, 0), lat.ns - 1);
         return double(tau[std::size_t((j * lat.na + i) * lat.ns + s)]);
     };
-    const Vec3 lo = corners[0], hi = corners[7];
     tbb::parallel_for(int64_t(0), nz, [&](int64_t kz) {
         auto acc = density.getConstAccessor();
         Sampler smp(acc, density.transform());
@@ -270,16 +295,15 @@ Volume Volume::transmittance(const ShadowOptions& o) const
                     double fa, fb, fs;
                     lat.locate(x, fa, fb, fs);
                     if (fs > 0.0) {
-                        const double ia = std::floor(fa), ib = std::floor(fb),
-                                     is = std::floor(fs);
+                        const double ia = std::floor(fa), ib = std::floor(fb), is = std::floor(fs);
                         const double ta = fa - ia, tb = fb - ib, ts = fs - is;
                         const int64_t a = int64_t(ia), b = int64_t(ib), s = int64_t(is);
                         for (int c = 0; c < 8; ++c) {
                             const double w = ((c & 1) ? ta : 1 - ta) * ((c & 2) ? tb : 1 - tb) *
                                              ((c & 4) ? ts : 1 - ts);
                             if (w != 0.0)
-                                depth += w * tauAt(a + (c & 1), b + ((c >> 1) & 1),
-                                                   s + ((c >> 2) & 1));
+                                depth +=
+                                    w * tauAt(a + (c & 1), b + ((c >> 1) & 1), s + ((c >> 2) & 1));
                         }
                     }
                 }

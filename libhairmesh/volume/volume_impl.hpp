@@ -20,7 +20,7 @@ struct Volume::Impl {
 
 struct SignedDistance::Impl {
     openvdb::FloatGrid::Ptr grid;
-    double band = 0.0;  // exterior band in mesh units
+    double band = 0.0; // exterior band in mesh units
 };
 
 namespace internal {

@@ -550,3 +550,85 @@ def plugin_folder() -> str:
 
 def load_plugin(path: PathLike) -> Dict[str, Any]:
     """Load one exporter plugin."""
+
+class Volume:
+    """One OpenVDB float grid ('density' or 'transmittance'); values() as numpy."""
+
+    @staticmethod
+    def from_strands(strands: Strands, *, voxel_size: float = 0.0, progress: Progress = None) -> "Volume":
+        """Density of strands (truncated cones, mass conserved)."""
+    @staticmethod
+    def from_mesh(
+        mesh: HairMesh, *, count: int = 0, density: float = 0.0, root_width: float = 0.008,
+        tip_width: float = 0.002, points_per_strand: int = 0, voxel_size: float = 0.0,
+        progress: Progress = None,
+    ) -> "Volume":
+        """Density of the hair the mesh would grow, without growing it."""
+    @staticmethod
+    def read(path: PathLike, grid: str = "") -> "Volume":
+        """The first (or the named) float grid of a .vdb file."""
+    def transmittance(
+        self, *, direction: Optional[Sequence[float]] = None, point: Optional[Sequence[float]] = None,
+        extinction_scale: float = 1.0, fibre_radius: float = 0.0, ray_spacing: float = 0.5,
+        progress: Progress = None,
+    ) -> "Volume":
+        """Transmittance toward a directional or point light."""
+    @property
+    def name(self) -> str:
+        """'density', 'transmittance' or 'sdf'."""
+    @property
+    def voxel_size(self) -> float:
+        """Voxel edge in mesh units."""
+    @property
+    def mean_fibre_radius(self) -> float:
+        """sum(r^2 L) / sum(r L) of the hair."""
+    @property
+    def active_voxel_count(self) -> int:
+        """Active voxels."""
+    @property
+    def background(self) -> float:
+        """0 for density, 1 for transmittance."""
+    @property
+    def box(self) -> Tuple[Tuple[int, int, int], Tuple[int, int, int]]:
+        """Inclusive index box of the active voxels."""
+    def sum(self) -> float:
+        """Sum of the active values."""
+    def min(self) -> float:
+        """Smallest active value."""
+    def max(self) -> float:
+        """Largest active value."""
+    def values(self) -> npt.NDArray[np.float32]:
+        """(nz, ny, nx) values of the active box."""
+    def sample(self, points: npt.ArrayLike) -> npt.NDArray[np.float32]:
+        """Trilinear samples at (N, 3) points."""
+    def write(self, path: PathLike) -> None:
+        """Write a .vdb file atomically."""
+    @staticmethod
+    def write_all(volumes: Sequence["Volume"], path: PathLike) -> None:
+        """Several volumes in one .vdb file."""
+
+class SignedDistance:
+    """Signed distance to a closed polygon mesh (negative inside)."""
+
+    @staticmethod
+    def from_mesh(
+        positions: npt.ArrayLike, face_sizes: Sequence[int], indices: Sequence[int], *,
+        voxel_size: float = 0.0, band: float = 3.0, fill_interior: bool = True, close_holes: bool = True,
+    ) -> "SignedDistance":
+        """From polygons (faces of face_sizes[i] corners)."""
+    @staticmethod
+    def from_obj(path: PathLike, *, voxel_size: float = 0.0) -> "SignedDistance":
+        """From every face of an OBJ."""
+    @property
+    def voxel_size(self) -> float:
+        """Voxel edge."""
+    def distance(self, points: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        """Signed distances at (N, 3) points."""
+    def gradient(self, points: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        """Gradients (N, 3)."""
+    def closest_point(self, points: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        """Nearest surface points (N, 3)."""
+    def to_mesh(self, isovalue: float = 0.0, adaptivity: float = 0.0) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.int32], npt.NDArray[np.int32]]:
+        """(positions, face_sizes, indices) of the isosurface."""
+    def volume(self) -> Volume:
+        """The level set grid as a Volume."""

@@ -122,7 +122,8 @@ PYBIND11_MODULE(_hairmesh, m)
     m.attr("version") = HM_VERSION_STRING;
     m.attr("version_info") = py::make_tuple(HM_VERSION_MAJOR, HM_VERSION_MINOR, HM_VERSION_PATCH);
     // Every build binds every module; the tuple stays for scripts that read it.
-    m.attr("features") = py::make_tuple("topology", "subdiv", "solve", "plugin", "style");
+    m.attr("features") =
+        py::make_tuple("topology", "subdiv", "solve", "plugin", "style", "volume");
     exportErrors(m);
     exportThreads(m);
     exportViews(m);
@@ -133,4 +134,5 @@ PYBIND11_MODULE(_hairmesh, m)
     exportStrands(m);
     exportStyle(m);
     exportPlugins(m);
+    exportVolume(m);
 }

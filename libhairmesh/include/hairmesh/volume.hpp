@@ -22,7 +22,7 @@ namespace hairmesh {
 struct Strands;
 struct GrowOptions;
 namespace internal {
-struct VolumeAccess;  // libhairmesh/volume/ reaches the grids through it
+struct VolumeAccess; // libhairmesh/volume/ reaches the grids through it
 } // namespace internal
 
 // An inclusive box of voxel indices; empty when any max < min.
@@ -73,7 +73,7 @@ struct ShadowOptions {
     // Spacing of the light's rays in voxels (at the far side of the box for a point light)
     // and their step along the light; smaller is closer to marching from every voxel.
     double raySpacing = 0.5;
-    double memoryLimit = 0.0;  // as in VolumeOptions
+    double memoryLimit = 0.0; // as in VolumeOptions
     ProgressFn progress;
 };
 
@@ -110,19 +110,19 @@ public:
     // them; 1 outside that box. Only for a density volume.
     Volume transmittance(const ShadowOptions& options) const;
 
-    bool empty() const;                 // no active voxel
+    bool empty() const; // no active voxel
     const std::string& name() const;
     double voxelSize() const;
     Units units() const;
     // The area-weighted mean fibre radius of the hair, sum(r^2 L) / sum(r L), in mesh units
     // (0 when unknown): the radius the extinction formula uses.
     double meanFibreRadius() const;
-    IndexBox indexBox() const;          // of the active voxels
+    IndexBox indexBox() const; // of the active voxels
     std::size_t activeVoxelCount() const;
-    double sum() const;                 // of the values of active voxels
+    double sum() const; // of the values of active voxels
     float minValue() const;
     float maxValue() const;
-    float background() const;           // 0 for density, 1 for transmittance
+    float background() const; // 0 for density, 1 for transmittance
 
     // Trilinear samples at world points (values.size() == points.size(), else InvalidArgument).
     void sample(Span<const Vec3> points, Span<float> values) const;
@@ -184,7 +184,7 @@ public:
     static SignedDistance fromObj(const std::string& path, const SdfOptions& options = {});
 
     double voxelSize() const;
-    double exteriorBand() const;        // in mesh units
+    double exteriorBand() const; // in mesh units
     // Batch queries at world points; each output has points.size() entries.
     void distance(Span<const Vec3> points, Span<double> out) const;
     // The gradient of the trilinear field (unit length near the surface).
