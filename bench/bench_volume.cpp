@@ -10,7 +10,7 @@
 //   give a maximum of per-point weights, not a density);
 // - a ray marcher (written here, OpenVDB's BoxSampler): from each voxel of the box toward the
 //   light in half-voxel steps; timed on a sample of voxels and scaled to the box.
-// Usage: bench_volume [strands] [voxel size in cm] (default 100000 0.1).
+// Usage: bench_volume [strands] [voxel size in cm] [repetitions] (default 100000 0.1 3).
 #include <hairmesh/hairmesh.hpp>
 
 #include <glm/geometric.hpp>
@@ -55,8 +55,8 @@ static double msSince(Clock::time_point t0)
 
 struct Measure {
     double ms = -1;
-    long addedKiB = -1;  // peak RSS above the RSS the child started with
-    double extra = 0;    // a figure the body reports (voxels, ...)
+    long addedKiB = -1; // peak RSS above the RSS the child started with
+    double extra = 0;   // a figure the body reports (voxels, ...)
 };
 
 template <typename F> static Measure inChild(F f)
@@ -86,12 +86,13 @@ static HairMesh makeMesh()
     HairMesh m = readObj(std::string(HAIRMESH_BENCH_DATA) + "/head.obj", ObjOptions{{"scalp"}});
     ExtrudeOptions ex;
     ex.distance = 1.0;
-    for (int i = 0; i < 9; ++i) m.extrudeAll(ex);  // layers 0..9, as bench_grow
+    for (int i = 0; i < 9; ++i)
+        m.extrudeAll(ex); // layers 0..9, as bench_grow
     m.setUnits(Units::Centimetres);
     return m;
 }
 
-struct PointList {  // tools::createPointMask's point-list interface
+struct PointList { // tools::createPointMask's point-list interface
     const std::vector<openvdb::Vec3R>* p;
     std::size_t size() const { return p->size(); }
     void getPos(std::size_t i, openvdb::Vec3R& x) const { x = (*p)[i]; }
@@ -121,7 +122,7 @@ int main(int argc, char** argv)
 {
     const std::size_t N = argc > 1 ? std::size_t(std::atoll(argv[1])) : 100000;
     const double h = argc > 2 ? std::atof(argv[2]) : 0.1;
-    const int reps = 3;
+    const int reps = argc > 3 ? std::max(1, std::atoi(argv[3])) : 3;
     openvdb::initialize();
     HairMesh mesh = makeMesh();
     GrowOptions g;
@@ -140,8 +141,8 @@ int main(int argc, char** argv)
     VolumeOptions vo;
     vo.voxelSize = h;
 
-    std::printf("%zu strands x 32 points (%zu points), voxel %g cm, median of %d (min-max)\n\n",
-                N, pts.size(), h, reps);
+    std::printf("%zu strands x 32 points (%zu points), voxel %g cm, median of %d (min-max)\n\n", N,
+                pts.size(), h, reps);
     std::printf("| threads | case | ms | min-max | added peak RSS (MiB) | note |\n");
     std::printf("|---:|---|---:|---:|---:|---|\n");
     for (int threads : {1, 2}) {
@@ -165,15 +166,15 @@ int main(int argc, char** argv)
             }));
             frustum.add(inChild([&](double& extra) {
                 auto t0 = Clock::now();
-                auto pdg = openvdb::points::createPointDataGrid<openvdb::points::NullCodec,
-                                                                 openvdb::points::PointDataGrid>(
-                    ptsF, *xf);
+                auto pdg =
+                    openvdb::points::createPointDataGrid<openvdb::points::NullCodec,
+                                                         openvdb::points::PointDataGrid>(ptsF, *xf);
                 openvdb::points::FrustumRasterizerSettings st(*xf);
                 st.scaleByVoxelVolume = true;
                 openvdb::points::FrustumRasterizer<openvdb::points::PointDataGrid> fr(st);
                 fr.addPoints(pdg, false);
-                auto d = fr.rasterizeUniformDensity(openvdb::points::RasterMode::ACCUMULATE,
-                                                    false, 1.0f);
+                auto d = fr.rasterizeUniformDensity(openvdb::points::RasterMode::ACCUMULATE, false,
+                                                    1.0f);
                 double ms = msSince(t0);
                 extra = double(d->activeVoxelCount());
                 return ms;

@@ -207,6 +207,39 @@ Volume Volume::transmittance(const ShadowOptions& o) const
     checkMemory("transmittance", outBytes + latBytes, memoryLimit(o.memoryLimit));
 
     const Vec3 lo = corners[0], hi = corners[7];
+    // Which 8^3 blocks of the box hold density (dilated by one block, so every trilinear
+    // sample near hair sees it): the marches skip the sampler in empty space.
+    int64_t bmin[3], bdim[3];
+    for (int a = 0; a < 3; ++a) {
+        bmin[a] = int64_t(std::floor(box.min[a] / 8.0)) - 1;
+        bdim[a] = int64_t(std::floor(box.max[a] / 8.0)) + 2 - bmin[a];
+    }
+    std::vector<uint8_t> occupied(std::size_t(bdim[0] * bdim[1] * bdim[2]), 0);
+    for (auto leaf = density.tree().cbeginLeaf(); leaf; ++leaf) {
+        const openvdb::Coord c = leaf->origin();
+        const int64_t b[3] = {int64_t(std::floor(c.x() / 8.0)) - bmin[0],
+                              int64_t(std::floor(c.y() / 8.0)) - bmin[1],
+                              int64_t(std::floor(c.z() / 8.0)) - bmin[2]};
+        for (int dz = -1; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const int64_t x = b[0] + dx, y = b[1] + dy, z = b[2] + dz;
+                    if (x >= 0 && y >= 0 && z >= 0 && x < bdim[0] && y < bdim[1] && z < bdim[2])
+                        occupied[std::size_t((z * bdim[1] + y) * bdim[0] + x)] = 1;
+                }
+    }
+    const double invBlock = 1.0 / (8.0 * h);
+    auto hasDensity = [&](const Vec3& x) {
+        const int64_t bx = int64_t(std::floor(x.x * invBlock)) - bmin[0];
+        const int64_t by = int64_t(std::floor(x.y * invBlock)) - bmin[1];
+        const int64_t bz = int64_t(std::floor(x.z * invBlock)) - bmin[2];
+        return bx >= 0 && by >= 0 && bz >= 0 && bx < bdim[0] && by < bdim[1] && bz < bdim[2] &&
+               occupied[std::size_t((bz * bdim[1] + by) * bdim[0] + bx)];
+    };
+    // Tiles (a constant over a whole 8^3 block or more) are not expected in a density built
+    // here; one read from a file may hold them, so then every sample goes to the sampler.
+    const bool anyTiles = density.tree().activeTileCount() > 0;
+
     // Pass 1: optical depth (integral of density) along every lattice ray.
     std::vector<float> tau(std::size_t(direct ? 0 : lat.na * lat.nb * lat.ns));
     auto progress = [&](double f) {
@@ -247,7 +280,9 @@ Volume Volume::transmittance(const ShadowOptions& o) const
                                   for (int64_t s = first; s <= last; ++s) {
                                       const Vec3 x = lat.at(i, j, lat.s0 + double(s) * lat.ds);
                                       const double rho =
-                                          smp.wsSample(openvdb::Vec3d(x.x, x.y, x.z));
+                                          anyTiles || hasDensity(x)
+                                              ? smp.wsSample(openvdb::Vec3d(x.x, x.y, x.z))
+                                              : 0.0;
                                       if (s > first) acc2 += 0.5 * lat.ds * (prev + rho);
                                       prev = rho;
                                       t[s] = float(acc2);

@@ -82,7 +82,7 @@ def test_every_public_name_has_a_docstring():
 
 def test_features_name_every_module():
     # A fixed tuple kept for scripts that read it: every build binds every module.
-    assert hairmesh.features == ("topology", "subdiv", "solve", "plugin", "style")
+    assert hairmesh.features == ("topology", "subdiv", "solve", "plugin", "style", "volume")
 
 
 def test_version():
