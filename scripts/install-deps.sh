@@ -9,7 +9,7 @@ DEB_PACKAGES=(
     llvm-14
     libtbb-dev libglm-dev catch2 libeigen3-dev
     libosd-dev
-    libopenvdb-dev libblosc-dev libboost-iostreams-dev
+    libopenvdb-dev libblosc-dev libboost-iostreams-dev libopenvdb-tools
     libopenexr-dev libimath-dev
     libembree-dev
     povray
