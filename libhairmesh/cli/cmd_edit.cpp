@@ -3,6 +3,7 @@
 // applied in command-line order. The syntax is in docs/topology.md. An operation is one entry
 // of the table in editOps(): a name, a usage line, its key=value options and a function.
 #include "cli/cli.hpp"
+#include "cli/modeling_args.hpp"
 
 #include <hairmesh/solve.hpp>
 #include <hairmesh/subdiv.hpp>
@@ -135,6 +136,7 @@ struct EditOp {
     const char* usage;
     std::vector<std::string> keys;  // allowed key=value options
     ApplyFn apply;
+    bool ownLine = false;  // prints its own report line (no vertex/face count line)
 };
 
 EditResult applyExtrude(HairMesh& m, const OpArgs& a)
@@ -243,6 +245,159 @@ EditResult applyRelax(HairMesh& m, const OpArgs& a)
     return {};
 }
 
+// ---- The modeler's tools (docs/modeling.md): selections, soft transforms, mirror, keep-out,
+// extrude along a path, scalp orientation. Not topology edits except extrude-path; each prints
+// its own line. The key=value parsing is shared with `hairmesh info` (cli/modeling_args.hpp).
+
+std::vector<std::string> modelingKeys(std::vector<std::string> extra, bool transform = true)
+{
+    for (const auto& k : selectionKeys()) extra.push_back(k);
+    if (transform)
+        for (const auto& k : transformKeys()) extra.push_back(k);
+    return extra;
+}
+
+// Runs f, turning a Usage thrown by the shared parsers into one that says where it was written.
+template <typename F> void atOp(const OpArgs& a, F&& f)
+{
+    try {
+        f();
+    } catch (const Usage& e) {
+        a.usage(e.what());
+    }
+}
+
+std::vector<int32_t> opVertices(const HairMesh& m, const OpArgs& a)
+{
+    if (a.items.empty() && !hasSelection(a.opts))
+        throw Usage(a.name + " needs a selection: vertex ids or vertices=, faces=, layer=, "
+                             "group=, sphere=, box=, class=");
+    std::vector<int32_t> v = selectedVertices(m, a.opts, a.items);
+    if (v.empty()) throw Usage("the selection is empty");
+    return v;
+}
+
+void printTransform(const OpArgs& a, std::size_t selected, const TransformResult& r)
+{
+    std::printf("%s: %zu selected, %zu vertices moved", a.where.c_str(), selected, r.moved.size());
+    if (r.solve.freeVertices)
+        std::printf(", %zu internal placed in %d iterations", r.solve.freeVertices,
+                    r.solve.state.iterations);
+    if (!r.pushed.empty()) std::printf(", %zu pushed out by keep-out", r.pushed.size());
+    std::printf("\n");
+}
+
+// pivot=X,Y,Z or pivot=centroid (the default): the selection's centroid.
+Vec3 opPivot(const HairMesh& m, const OpArgs& a, const std::vector<int32_t>& sel)
+{
+    if (!a.opts.count("pivot") || a.opts.at("pivot") == "centroid")
+        return selectionCentroid(m, {sel.data(), sel.size()});
+    return parseVec3("pivot", a.opts.at("pivot"));
+}
+
+EditResult applyMove(HairMesh& m, const OpArgs& a)
+{
+    atOp(a, [&] {
+        if (!a.opts.count("offset")) throw Usage("move needs offset=X,Y,Z");
+        const Vec3 offset = parseVec3("offset", a.opts.at("offset"));
+        const auto sel = opVertices(m, a);
+        const auto r = moveVertices(m, {sel.data(), sel.size()}, offset,
+                                    parseTransformOptions(a.opts));
+        printTransform(a, sel.size(), r);
+    });
+    return {};
+}
+
+EditResult applyRotate(HairMesh& m, const OpArgs& a)
+{
+    atOp(a, [&] {
+        if (!a.opts.count("angle") || !a.opts.count("axis"))
+            throw Usage("rotate needs angle=DEGREES and axis=X,Y,Z");
+        const double angle = parseNumber("angle", a.opts.at("angle")) * M_PI / 180.0;
+        const Vec3 axis = parseVec3("axis", a.opts.at("axis"));
+        const auto sel = opVertices(m, a);
+        const auto r = rotateVertices(m, {sel.data(), sel.size()}, opPivot(m, a, sel), axis,
+                                      angle, parseTransformOptions(a.opts));
+        printTransform(a, sel.size(), r);
+    });
+    return {};
+}
+
+EditResult applyScale(HairMesh& m, const OpArgs& a)
+{
+    atOp(a, [&] {
+        if (!a.opts.count("factor")) throw Usage("scale needs factor=S or factor=X,Y,Z");
+        const std::string& f = a.opts.at("factor");
+        const Vec3 factor = f.find(',') == std::string::npos ? Vec3(parseNumber("factor", f))
+                                                             : parseVec3("factor", f);
+        const auto sel = opVertices(m, a);
+        const auto r = scaleVertices(m, {sel.data(), sel.size()}, opPivot(m, a, sel), factor,
+                                     parseTransformOptions(a.opts));
+        printTransform(a, sel.size(), r);
+    });
+    return {};
+}
+
+// keep-out sphere:X,Y,Z,R [margin=M]: push every non-root vertex out of the sphere.
+EditResult applyKeepOut(HairMesh& m, const OpArgs& a)
+{
+    atOp(a, [&] {
+        std::string spec;
+        for (const auto& i : a.items) spec += (spec.empty() ? "" : ",") + i;
+        KeyValues kv = a.opts;
+        kv["keep-out"] = spec;
+        const auto pushed = keepOut(m, parseKeepOut(kv));
+        std::printf("%s: %zu vertices pushed out\n", a.where.c_str(), pushed.size());
+    });
+    return {};
+}
+
+EditResult applyExtrudePath(HairMesh& m, const OpArgs& a)
+{
+    EditResult result;
+    atOp(a, [&] {
+        if (!a.opts.count("path")) throw Usage("extrude-path needs path=X,Y,Z,X,Y,Z[,...]");
+        const auto flat = splitList(a.opts.at("path"));
+        if (flat.size() < 6 || flat.size() % 3)
+            throw Usage("path= expects at least two points X,Y,Z,X,Y,Z,...");
+        PathExtrudeOptions o;
+        for (std::size_t i = 0; i < flat.size(); i += 3)
+            o.path.push_back(Vec3(parseNumber("path", flat[i]), parseNumber("path", flat[i + 1]),
+                                  parseNumber("path", flat[i + 2])));
+        if (a.opts.count("layers")) o.layers = parseInteger("layers", a.opts.at("layers"));
+        if (a.opts.count("twist"))
+            o.twist = parseNumber("twist", a.opts.at("twist")) * M_PI / 180.0;
+        if (a.opts.count("scale")) o.scaleEnd = parseNumber("scale", a.opts.at("scale"));
+        if (a.opts.count("taper")) o.taper = parseNumber("taper", a.opts.at("taper"));
+        o.smooth = parseYesNo(a.opts, "smooth", true);
+        o.anchor = parseYesNo(a.opts, "anchor", true);
+        o.relax = parseYesNo(a.opts, "relax", true);
+        if (a.opts.count("tolerance"))
+            o.solve.tolerance = parseNumber("tolerance", a.opts.at("tolerance"));
+        if (a.items.empty() && !hasSelection(a.opts))
+            throw Usage("extrude-path needs tip faces: FACES, all, or faces=, group=, ...");
+        const auto faces = selectedFaces(m, a.opts, a.items);
+        if (faces.empty()) throw Usage("the face selection is empty");
+        result = extrudeAlongPath(m, {faces.data(), faces.size()}, o);
+    });
+    return result;
+}
+
+// orient [outward|keep]: fix mixed winding of the root faces, then turn them outward (or warn).
+EditResult applyOrient(HairMesh& m, const OpArgs& a)
+{
+    a.count(0, 1, "outward or keep");
+    const std::string mode = a.items.empty() ? "outward" : a.items[0];
+    OrientOptions o;
+    if (mode == "keep") o.mode = OrientMode::Keep;
+    else if (mode != "outward") a.usage("orient takes outward or keep, not '" + mode + "'");
+    const OrientReport r = orientScalp(m, o);
+    for (const auto& w : r.warnings) std::fprintf(stderr, "%s: %s\n", a.where.c_str(), w.c_str());
+    std::printf("%s: %zu faces flipped for winding, %zu to face outward\n", a.where.c_str(),
+                r.flippedWinding.size(), r.flippedOutward.size());
+    return {};
+}
+
 const std::vector<EditOp>& editOps()
 {
     static const std::vector<EditOp> ops = {
@@ -272,6 +427,31 @@ const std::vector<EditOp>& editOps()
          "                             (place the internal vertices, docs/solver.md)",
          {"tolerance", "max-iterations", "preconditioner", "anchor"},
          applyRelax},
+        {"move",
+         "move [V...] SELECTION offset=X,Y,Z [SOFT] (docs/modeling.md)",
+         modelingKeys({"offset"}),
+         applyMove,
+         true},
+        {"rotate",
+         "rotate [V...] SELECTION axis=X,Y,Z angle=DEG [pivot=X,Y,Z|centroid] [SOFT]",
+         modelingKeys({"axis", "angle", "pivot"}),
+         applyRotate,
+         true},
+        {"scale",
+         "scale [V...] SELECTION factor=S|X,Y,Z [pivot=X,Y,Z|centroid] [SOFT]",
+         modelingKeys({"factor", "pivot"}),
+         applyScale,
+         true},
+        {"keep-out", "keep-out sphere:X,Y,Z,R [margin=M]", {"margin"}, applyKeepOut, true},
+        {"extrude-path",
+         "extrude-path FACES|all path=X,Y,Z,X,Y,Z... [layers=N] [twist=DEG] [scale=S]\n"
+         "                             [taper=E] [smooth=yes|no] [anchor=yes|no] [relax=yes|no]",
+         modelingKeys({"path", "layers", "twist", "scale", "taper", "smooth", "anchor", "relax",
+                       "tolerance"},
+                      false),
+         applyExtrudePath},
+        {"orient", "orient [outward|keep]      (root winding, docs/modeling.md)", {}, applyOrient,
+         true},
     };
     return ops;
 }
@@ -342,6 +522,11 @@ void printHelp()
         "written.\n\noperations:\n");
     for (const auto& op : editOps()) std::printf("  %s\n", op.usage);
     std::printf("\nFACES: ids, BUNDLE:LAYER or BUNDLE:tip. See docs/topology.md.\n");
+    std::printf("SELECTION: vertices=V,.. faces=FACES layer=L,.. group=G,.. sphere=X,Y,Z,R\n"
+                "  box=X0,Y0,Z0,X1,Y1,Z1 class=root|external|internal|tip grow=N (N < 0 "
+                "shrinks)\n"
+                "SOFT: radius=R falloff=smooth|blender|linear|sharp|constant mirror=x|y|z|P,N\n"
+                "  keep-out=sphere:X,Y,Z,R margin=M relax=yes|no. See docs/modeling.md.\n");
 }
 
 int cmdEdit(int argc, char** argv)
@@ -380,7 +565,7 @@ int cmdEdit(int argc, char** argv)
         } catch (const Error& e) {
             throw Error(e.code(), p.args.where + ": " + e.what());
         }
-        if (p.op->apply == applyRelax) continue;  // it printed its own line
+        if (p.op->apply == applyRelax || p.op->ownLine) continue;  // it printed its own line
         std::printf("%s: %zu -> %zu vertices, %zu -> %zu faces\n", p.args.where.c_str(), v0,
                     m.vertexCount(), f0, m.faceCount());
     }

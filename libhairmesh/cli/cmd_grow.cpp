@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "cli/cli.hpp"
 
+#include <hairmesh/scalp.hpp>
+
 #include <hairmesh/hairmesh_plugin.h>
 #include <hairmesh/plugins.hpp>
 #include <hairmesh/style.hpp>
@@ -55,7 +57,7 @@ int cmdGrow(int argc, char** argv)
             "  --samples-per-segment M   points per layer span (default 4)\n"
             "  --points-per-strand P     exactly P points a strand instead\n"
             "  --spline TYPE             centripetal (default), uniform or chordal\n"
-            "  --root-width W, --tip-width W   diameters in mesh units (0.008, 0.002)\n"
+            "  --root-width W, --tip-width W   diameters (0.008, 0.002 cm in mesh units)\n"
             "  --threads T               worker threads (default: all cores)\n"
             "  --style FILE.json         style, hair groups, wisps or cylinders "
             "(docs/styling.md)\n");
@@ -104,6 +106,9 @@ int cmdGrow(int argc, char** argv)
         throw Usage("exporter '" + exporter.info().id + "' does not write strands");
 
     HairMesh m = openMesh(a.positional[0]);
+    // The width defaults are centimetres: in the mesh's units (docs/modeling.md).
+    if (!a.has("root-width")) g.synthesis.rootWidth = float(defaultLength(m.units(), 0.008));
+    if (!a.has("tip-width")) g.synthesis.tipWidth = float(defaultLength(m.units(), 0.002));
     auto t0 = std::chrono::steady_clock::now();
     // Read the style before growing, so a bad file fails fast.
     StyleDocument doc;

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "cli/cli.hpp"
 
+#include <hairmesh/scalp.hpp>
+
 #include <glm/common.hpp>
 
 #include <chrono>
@@ -10,20 +12,35 @@ using namespace hairmesh::cli;
 
 namespace {
 
+// Winding, outward normals and size against the units, before anything grows from the scalp.
+void checkScalp(HairMesh& m, OrientMode mode)
+{
+    OrientOptions o;
+    o.mode = mode;
+    for (const std::string& w : orientScalp(m, o).warnings)
+        std::fprintf(stderr, "warning: %s\n", w.c_str());
+    const std::string size = scalpSizeWarning(m);
+    if (!size.empty()) std::fprintf(stderr, "warning: %s\n", size.c_str());
+}
+
 int cmdNew(int argc, char** argv)
 {
-    Args a = parse(argc, argv, 2, {}, {"group", "extrude", "distance", "units", "output"});
+    Args a = parse(argc, argv, 2, {}, {"group", "extrude", "distance", "units", "output", "orient"});
     if (a.has("help")) {
         std::printf(
             "usage: hairmesh new SCALP.obj [--group NAME] [--extrude LAYERS] [--distance D]\n"
-            "                    [--units none|mm|cm|m|in] -o OUT.hmesh\n"
+            "                    [--units none|mm|cm|m|in] [--orient outward|keep] -o OUT.hmesh\n"
             "  Root layer from the OBJ's faces (in group NAME only, if given), then LAYERS "
             "extrusions\n"
             "  of every tip face by D (default 1) along the vertex normals. --units records the "
             "unit\n"
             "  of the OBJ's coordinates on the mesh (nothing is scaled). The OBJ's face groups "
             "are\n"
-            "  kept as the mesh's groups.\n");
+            "  kept as the mesh's groups.\n"
+            "  Scalp checks (docs/modeling.md): root faces wound against their neighbours are\n"
+            "  flipped; normals pointing into the scalp's own volume are flipped (--orient\n"
+            "  outward, the default) or kept with a warning (keep). D defaults to 1 cm in the\n"
+            "  given units; a scalp whose size does not fit its units gets a warning.\n");
         return 0;
     }
     if (a.positional.size() != 1 || !a.has("output")) throw Usage("new needs SCALP.obj and -o OUT");
@@ -36,11 +53,15 @@ int cmdNew(int argc, char** argv)
             throw Usage(std::string("--units: ") + e.what());
         }
     }
+    const std::string orient = a.str("orient", "outward");
+    if (orient != "outward" && orient != "keep")
+        throw Usage("--orient must be outward or keep, not '" + orient + "'");
     HairMesh m = readObj(a.positional[0], o);
     long long layers = a.integer("extrude", 0);
     if (layers < 0 || layers > 10000) throw Usage("--extrude must be in [0, 10000]");
     ExtrudeOptions ex;
-    ex.distance = a.num("distance", 1.0);
+    ex.distance = a.num("distance", defaultLength(m.units(), 1.0));
+    checkScalp(m, orient == "keep" ? OrientMode::Keep : OrientMode::Outward);
     for (long long i = 0; i < layers; ++i) m.extrudeAll(ex);
     saveMesh(m, a.str("output"));
     std::printf("wrote %s: %zu vertices, %zu bundles, %d layers\n", a.str("output").c_str(),
