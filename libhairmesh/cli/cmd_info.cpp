@@ -25,7 +25,8 @@ int listElements(const HairMesh& m, const Args& a)
     std::string tok;
     while (sel >> tok) {
         const auto eq = tok.find('=');
-        if (eq == std::string::npos) throw Usage("--select expects KEY=VALUE words, not '" + tok + "'");
+        if (eq == std::string::npos)
+            throw Usage("--select expects KEY=VALUE words, not '" + tok + "'");
         const std::string k = tok.substr(0, eq);
         if (std::find(selectionKeys().begin(), selectionKeys().end(), k) == selectionKeys().end())
             throw Usage("--select: unknown key '" + k + "=' (vertices, faces, layer, group, "
@@ -106,7 +107,8 @@ int cmdInfo(int argc, char** argv)
     HairMesh m = openMesh(a.positional[0], a.has("group") ? std::vector<std::string>{a.str("group")}
                                                           : std::vector<std::string>{});
     if (a.has("vertices") || a.has("faces")) return listElements(m, a);
-    if (a.has("json") || a.has("select")) throw Usage("--json and --select go with --vertices or --faces");
+    if (a.has("json") || a.has("select"))
+        throw Usage("--json and --select go with --vertices or --faces");
     auto cls = m.classifyVertices();
     std::size_t root = 0, ext = 0, in = 0;
     for (auto c : cls) (c == VertexClass::Root ? root : c == VertexClass::External ? ext : in)++;

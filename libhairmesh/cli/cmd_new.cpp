@@ -25,7 +25,8 @@ void checkScalp(HairMesh& m, OrientMode mode)
 
 int cmdNew(int argc, char** argv)
 {
-    Args a = parse(argc, argv, 2, {}, {"group", "extrude", "distance", "units", "output", "orient"});
+    Args a = parse(argc, argv, 2, {},
+                   {"group", "extrude", "distance", "units", "output", "orient"});
     if (a.has("help")) {
         std::printf(
             "usage: hairmesh new SCALP.obj [--group NAME] [--extrude LAYERS] [--distance D]\n"
