@@ -6,7 +6,10 @@
 #include <hairmesh/geometry.hpp>
 #include <hairmesh/io.hpp>
 #include <hairmesh/mesh.hpp>
+#include <hairmesh/modeling.hpp>
 #include <hairmesh/plugins.hpp>
+#include <hairmesh/scalp.hpp>
+#include <hairmesh/select.hpp>
 #include <hairmesh/solve.hpp>
 #include <hairmesh/strands.hpp>
 #include <hairmesh/style.hpp>
