@@ -448,6 +448,84 @@ class HairMesh:
     # feature plugin
     def export(self, path: PathLike, plugin: Optional[str] = None, *, options: Optional[Mapping[str, Any]] = None) -> None:
         """Export the mesh through the exporter registry."""
+    # feature modeling (docs/modeling.md)
+    def select_vertices(
+        self, *, ids: Optional[IndexArray] = None, layers: Optional[IndexArray] = None,
+        groups: Union[str, Sequence[str], None] = None,
+        sphere: Optional[Tuple[npt.ArrayLike, float]] = None,
+        box: Optional[Tuple[npt.ArrayLike, npt.ArrayLike]] = None,
+        classes: Union[str, Sequence[str], None] = None,
+    ) -> npt.NDArray[np.int32]:
+        """Ascending vertex ids matching every criterion given."""
+    def select_faces(
+        self, *, ids: Optional[IndexArray] = None, layers: Optional[IndexArray] = None,
+        groups: Union[str, Sequence[str], None] = None,
+        sphere: Optional[Tuple[npt.ArrayLike, float]] = None,
+        box: Optional[Tuple[npt.ArrayLike, npt.ArrayLike]] = None,
+        classes: Union[str, Sequence[str], None] = None,
+    ) -> npt.NDArray[np.int32]:
+        """Ascending face ids matching every criterion given (classes 'root' or 'tip')."""
+    def grow_vertex_selection(self, ids: IndexArray, steps: int = 1) -> npt.NDArray[np.int32]:
+        """Grow (steps > 0) or shrink (steps < 0) a vertex selection along the mesh's edges."""
+    def grow_face_selection(self, ids: IndexArray, steps: int = 1) -> npt.NDArray[np.int32]:
+        """Grow or shrink a face selection (shared vertices, consecutive faces of a bundle)."""
+    def face_vertices(self, faces: IndexArray) -> npt.NDArray[np.int32]:
+        """The corners of the faces, ascending without repeats."""
+    def soft_weights(
+        self, ids: IndexArray, radius: float, falloff: str = "smooth", affect_root: bool = False
+    ) -> npt.NDArray[np.float64]:
+        """Per vertex the soft-selection weight."""
+    def mirror_vertices(
+        self, point: npt.ArrayLike, normal: npt.ArrayLike, tolerance: float = 1e-9
+    ) -> npt.NDArray[np.int32]:
+        """Per vertex its mirror image across the plane, -1 when none."""
+    def move_vertices(
+        self, ids: IndexArray, offset: npt.ArrayLike, *, radius: float = 0.0, falloff: str = "smooth",
+        affect_root: bool = False, mirror: Optional[Tuple[npt.ArrayLike, npt.ArrayLike]] = None,
+        relax: bool = True, tolerance: float = 1e-8,
+        keep_out: Optional[Callable[[float, float, float], float]] = None,
+        keep_out_gradient: Optional[Callable[[float, float, float], npt.ArrayLike]] = None,
+        margin: float = 0.0, keep_out_tolerance: float = 1e-6,
+    ) -> Dict[str, Any]:
+        """Move the vertices with soft falloff; the internal vertices are placed again."""
+    def rotate_vertices(
+        self, ids: IndexArray, axis: npt.ArrayLike, angle: float, pivot: Optional[npt.ArrayLike] = None, *,
+        radius: float = 0.0, falloff: str = "smooth", affect_root: bool = False,
+        mirror: Optional[Tuple[npt.ArrayLike, npt.ArrayLike]] = None, relax: bool = True,
+        tolerance: float = 1e-8, keep_out: Optional[Callable[[float, float, float], float]] = None,
+        keep_out_gradient: Optional[Callable[[float, float, float], npt.ArrayLike]] = None,
+        margin: float = 0.0, keep_out_tolerance: float = 1e-6,
+    ) -> Dict[str, Any]:
+        """Rotate the vertices (radians) about axis through pivot, with soft falloff."""
+    def scale_vertices(
+        self, ids: IndexArray, factor: Union[float, npt.ArrayLike], pivot: Optional[npt.ArrayLike] = None, *,
+        radius: float = 0.0, falloff: str = "smooth", affect_root: bool = False,
+        mirror: Optional[Tuple[npt.ArrayLike, npt.ArrayLike]] = None, relax: bool = True,
+        tolerance: float = 1e-8, keep_out: Optional[Callable[[float, float, float], float]] = None,
+        keep_out_gradient: Optional[Callable[[float, float, float], npt.ArrayLike]] = None,
+        margin: float = 0.0, keep_out_tolerance: float = 1e-6,
+    ) -> Dict[str, Any]:
+        """Scale the vertices about pivot, with soft falloff."""
+    def keep_out(
+        self, distance: Callable[[float, float, float], float], *,
+        gradient: Optional[Callable[[float, float, float], npt.ArrayLike]] = None,
+        margin: float = 0.0, tolerance: float = 1e-6,
+    ) -> npt.NDArray[np.int32]:
+        """Push every non-root vertex out of a signed distance."""
+    def extrude_along_path(
+        self, faces: IndexArray, path: npt.ArrayLike, *, layers: int = 0, smooth: bool = True,
+        anchor: bool = True, twist: float = 0.0, scale_end: float = 1.0, taper: float = 1.0,
+        relax: bool = True,
+    ) -> EditResult:
+        """Extrude tip faces along a curve with a rotation-minimising frame."""
+    def orient_scalp(
+        self, mode: str = "outward", *, fix: bool = True, inside: Optional[npt.ArrayLike] = None
+    ) -> Dict[str, Any]:
+        """Fix mixed winding of the root faces and turn them outward (or report)."""
+    def scalp_size_cm(self) -> float:
+        """The root layer's bounding-box diagonal in centimetres."""
+    def scalp_size_warning(self) -> str:
+        """A warning when the scalp's size does not fit its units ('' when it fits)."""
 
 class Strands:
     """Strands in CSR form with their embedding; arrays are views on the strands' memory."""
@@ -535,6 +613,17 @@ def compose_edits(first: EditResult, second: EditResult) -> EditResult:
     """One EditResult equivalent to first, then second."""
 
 # feature solve
+def falloff_weight(curve: str, distance: float, radius: float) -> float:
+    """The soft-selection weight of a falloff curve at distance for radius."""
+
+def default_length(units: str, centimetres: float) -> float:
+    """A default given in centimetres in the units ('none' reads as centimetres)."""
+
+def rotation_minimising_frames(
+    points: npt.ArrayLike, first_normal: Optional[npt.ArrayLike] = None
+) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """Tangents, normals and arc lengths of a polyline (double reflection)."""
+
 def release_solver_cache() -> None:
     """Free the solver's cached systems."""
 
