@@ -10,6 +10,7 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <climits>
 #include <functional>
 #include <set>
 
@@ -179,4 +180,13 @@ TEST_CASE("select: grow and shrink by adjacency", "[select]")
     CHECK(growFaceSelection(m, {f0, 1}, 1) == want);
     CHECK(growFaceSelection(m, {want.data(), want.size()}, -1) == std::vector<int32_t>{f0[0]});
     CHECK(faceVertices(m, {f0, 1}) == std::vector<int32_t>{0, 1, 4, 5});
+}
+
+TEST_CASE("select: a huge step count stops once nothing changes", "[select]")
+{
+    const HairMesh m = grid(3, 2, 2);
+    const int32_t one[] = {0};
+    const auto every = growVertexSelection(m, {one, 1}, INT32_MAX);
+    CHECK(every.size() == m.vertexCount());
+    CHECK(growVertexSelection(m, {one, 1}, INT32_MIN).empty());
 }

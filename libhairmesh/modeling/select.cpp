@@ -96,11 +96,12 @@ std::vector<int32_t> grow(const internal::Adjacency& adj, Span<const int32_t> id
                        " does not exist (the mesh has ", n, ")");
         in[std::size_t(i)] = 1;
     }
-    for (int s = 0; s < std::abs(steps); ++s) {
+    // Stops early once a step changes nothing (a huge step count costs no more than needed).
+    const int64_t count = steps < 0 ? -int64_t(steps) : int64_t(steps);
+    for (int64_t s = 0; s < count; ++s) {
         std::vector<uint8_t> next = in;
         for (std::size_t v = 0; v < n; ++v) {
-            if (steps > 0 && !in[v]) continue;
-            if (steps < 0 && !in[v]) continue;
+            if (!in[v]) continue;
             for (int64_t e = adj.offsets[v]; e < adj.offsets[v + 1]; ++e) {
                 const int32_t u = adj.neighbours[std::size_t(e)];
                 if (steps > 0)
@@ -109,6 +110,7 @@ std::vector<int32_t> grow(const internal::Adjacency& adj, Span<const int32_t> id
                     next[v] = 0;
             }
         }
+        if (next == in) break;
         in.swap(next);
     }
     std::vector<int32_t> out;
