@@ -203,6 +203,14 @@ TEST_CASE("cli modeling: new fixes winding, orients outward, scales defaults", "
     CHECK(r.err.find("flipped to point outward") != std::string::npos);
     CHECK(checkScalpOrientation(loadMesh(out)).flippedOutward.empty());
     CHECK(run("new " + inward + " --orient sideways -o " + out).status != 0);
+    // info reports the checks: a kept inward scalp says so, a fixed one does not.
+    REQUIRE(run("new " + inward + " --orient keep -o " + out).status == 0);
+    CHECK(run("info " + out).out.find("normals:   inward") != std::string::npos);
+    REQUIRE(run("new " + mixed + " -o " + out).status == 0);
+    r = run("info " + out);
+    CHECK(r.out.find("winding:   consistent") != std::string::npos);
+    CHECK(r.out.find("normals:   outward") != std::string::npos);
+    CHECK(run("info " + out + " --faces --select vertices=1").status != 0);
 
     // A 25 cm dome in metres: 1 cm default extrusion is 0.01 m, and the size is fine.
     const std::string metres = domeObj("metres.obj", 6, {}, 0.03);

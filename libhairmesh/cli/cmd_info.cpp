@@ -92,6 +92,25 @@ int listElements(const HairMesh& m, const Args& a)
     return 0;
 }
 
+// The scalp checks (docs/modeling.md) as report lines: winding, orientation, size vs units.
+void printScalpChecks(const HairMesh& m)
+{
+    const OrientReport r = checkScalpOrientation(m);
+    std::printf("winding:   %s\n",
+                r.flippedWinding.empty()
+                    ? "consistent"
+                    : (std::to_string(r.flippedWinding.size()) +
+                       " root faces disagree with their neighbours (hairmesh edit --orient "
+                       "outward fixes it)")
+                          .c_str());
+    std::printf("normals:   %s\n", !r.flippedOutward.empty() ? "inward (hair would grow into "
+                                                                 "the scalp)"
+                                    : r.flatComponents == r.components ? "undetermined (flat)"
+                                                                       : "outward");
+    const std::string size = scalpSizeWarning(m);
+    if (!size.empty()) std::printf("size:      %s\n", size.c_str());
+}
+
 int cmdInfo(int argc, char** argv)
 {
     Args a = parse(argc, argv, 2, {"vertices", "faces", "json"}, {"group", "select"});
@@ -129,6 +148,7 @@ int cmdInfo(int argc, char** argv)
     if (m.vertexCount())
         std::printf("bounds:    (%g, %g, %g) - (%g, %g, %g)\n", lo.x, lo.y, lo.z, hi.x, hi.y, hi.z);
     std::printf("valid:     %s\n", m.validate().empty() ? "yes" : "no");
+    printScalpChecks(m);
     return 0;
 }
 

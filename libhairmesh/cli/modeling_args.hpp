@@ -188,6 +188,7 @@ inline std::vector<int32_t> selectedVertices(const HairMesh& m, const KeyValues&
 inline std::vector<int32_t> selectedFaces(const HairMesh& m, const KeyValues& kv,
                                           const std::vector<std::string>& items = {})
 {
+    if (kv.count("vertices")) throw Usage("vertices= selects vertices, not faces (use faces=)");
     SelectQuery q = parseQuery(kv, true);
     std::vector<int32_t> ids;
     for (const auto& s : items) {
