@@ -308,3 +308,53 @@ TEST_CASE("modeling: path twist and the rotation-minimising frame", "[modeling]"
     std::vector<int32_t> inner = {m.faceId(0, 1)};
     CHECK_THROWS_AS(extrudeAlongPath(m, {inner.data(), 1}, o), Error);
 }
+
+TEST_CASE("modeling: connected soft weights follow the edges", "[modeling]")
+{
+    // On the unit grid the shortest path along edges is the Manhattan distance.
+    const HairMesh m = grid(5, 5, 3);
+    const int32_t sel[] = {gridVertex(5, 5, 2, 2, 3)};
+    SoftSelection soft;
+    soft.radius = 2.5;
+    soft.connected = true;
+    soft.curve = Falloff::Linear;
+    const auto w = softWeights(m, {sel, 1}, soft);
+    const Vec3 c = m.positions()[std::size_t(sel[0])];
+    for (std::size_t v = 0; v < m.vertexCount(); ++v) {
+        const Vec3 d = glm::abs(m.positions()[v] - c);
+        const double manhattan = d.x + d.y + d.z;
+        const double want = m.vertexLayers()[v] == 0 && manhattan > 0 ? 0.0
+                                                                      : formula(Falloff::Linear,
+                                                                                manhattan / 2.5);
+        CHECK(w[v] == Approx(want).margin(1e-14));
+    }
+
+    // Two locks 0.5 apart: the straight falloff reaches across the gap, the connected one not.
+    fixtures::GridPolygons a = fixtures::gridPolygons(1, 1, [](int i, int j) {
+        return Vec3(i, j, 0);
+    });
+    std::vector<Vec3> pos = a.positions;
+    std::vector<int32_t> sizes = {4, 4}, corners = a.corners;
+    for (int32_t k = 0; k < 4; ++k) {
+        pos.push_back(a.positions[std::size_t(k)] + Vec3(1.5, 0, 0));
+        corners.push_back(a.corners[std::size_t(k)] + 4);
+    }
+    HairMesh two = HairMesh::fromPolygons(pos, sizes, corners);
+    fixtures::extrudeTranslated(two, 1, Vec3(0, 0, 1));
+    SelectQuery q;
+    q.layers = std::vector<int32_t>{1};
+    q.box = SelectBox{Vec3(0.9, -1, -1), Vec3(1.1, 5, 5)};
+    const auto edge = selectVertices(two, q);  // the first lock's top edge at x = 1
+    REQUIRE(edge.size() == 2);
+    SoftSelection s2;
+    s2.radius = 1.0;
+    const auto straight = softWeights(two, {edge.data(), edge.size()}, s2);
+    s2.connected = true;
+    const auto along = softWeights(two, {edge.data(), edge.size()}, s2);
+    for (std::size_t v = 0; v < two.vertexCount(); ++v) {
+        const double x = two.positions()[v].x;  // the second lock's near edge
+        if (x < 1.2 || x > 1.8 || two.vertexLayers()[v] == 0) continue;
+        CHECK(straight[v] > 0);  // 0.5 across the gap
+        CHECK(along[v] == 0);
+    }
+}

@@ -131,6 +131,7 @@ HM_API HMError hmTransformMeshVertices(HMMesh mesh, const int32_t* ids, size_t i
     o.soft.radius = a->softRadius;
     o.soft.curve = falloff(enumValue(a->falloff), what);
     o.soft.affectRoot = a->affectRoot != 0;
+    o.soft.connected = a->connected != 0;
     if (a->mirror) o.mirror = Plane{vec(a->mirrorPoint), vec(a->mirrorNormal)};
     o.mirrorTolerance = a->mirrorTolerance;
     o.relax = a->relax != 0;

@@ -269,6 +269,7 @@ inline TransformOptions parseTransformOptions(const KeyValues& kv)
     if (o.soft.radius < 0) throw Usage("radius= must be >= 0");
     if (kv.count("falloff")) o.soft.curve = parseFalloff(kv.at("falloff"));
     o.soft.affectRoot = parseYesNo(kv, "affect-root", false);
+    o.soft.connected = parseYesNo(kv, "connected", false);
     if (kv.count("mirror")) o.mirror = parsePlane(kv.at("mirror"));
     if (kv.count("keep-out"))
         o.keepOut = parseKeepOut(kv);

@@ -5,7 +5,9 @@
 #include "util/error.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <limits>
+#include <queue>
 
 namespace hairmesh {
 
@@ -77,11 +79,41 @@ std::vector<double> softWeights(const HairMesh& m, Span<const int32_t> vertices,
     if (soft.radius == 0.0 || vertices.empty()) return w;
 
     const auto pos = m.positions();
+    const auto layers = m.vertexLayers();
+    if (soft.connected) {
+        // Multi-source Dijkstra along the edges, cut at the radius.
+        const internal::Adjacency adj = internal::vertexAdjacency(m);
+        std::vector<double> dist(w.size(), std::numeric_limits<double>::infinity());
+        using Item = std::pair<double, int32_t>;
+        std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+        for (int32_t v : vertices) {
+            dist[std::size_t(v)] = 0.0;
+            queue.push({0.0, v});
+        }
+        while (!queue.empty()) {
+            const auto [d, v] = queue.top();
+            queue.pop();
+            if (d > dist[std::size_t(v)]) continue;
+            for (int64_t e = adj.offsets[std::size_t(v)]; e < adj.offsets[std::size_t(v) + 1];
+                 ++e) {
+                const int32_t u = adj.neighbours[std::size_t(e)];
+                const double du = d + glm::distance(pos[std::size_t(v)], pos[std::size_t(u)]);
+                if (du < dist[std::size_t(u)] && du < soft.radius) {
+                    dist[std::size_t(u)] = du;
+                    queue.push({du, u});
+                }
+            }
+        }
+        for (std::size_t v = 0; v < w.size(); ++v) {
+            if (w[v] == 1.0 || (layers[v] == 0 && !soft.affectRoot)) continue;
+            if (dist[v] < soft.radius) w[v] = falloffWeight(soft.curve, dist[v], soft.radius);
+        }
+        return w;
+    }
     std::vector<Vec3> selected;
     for (int32_t v : vertices)
         selected.push_back(pos[std::size_t(v)]);
     const internal::PointGrid grid({selected.data(), selected.size()}, soft.radius);
-    const auto layers = m.vertexLayers();
     const double r2 = soft.radius * soft.radius;
     for (std::size_t v = 0; v < w.size(); ++v) {
         if (w[v] == 1.0 || (layers[v] == 0 && !soft.affectRoot)) continue;

@@ -472,7 +472,8 @@ class HairMesh:
     def face_vertices(self, faces: IndexArray) -> npt.NDArray[np.int32]:
         """The corners of the faces, ascending without repeats."""
     def soft_weights(
-        self, ids: IndexArray, radius: float, falloff: str = "smooth", affect_root: bool = False
+        self, ids: IndexArray, radius: float, falloff: str = "smooth", affect_root: bool = False,
+        connected: bool = False,
     ) -> npt.NDArray[np.float64]:
         """Per vertex the soft-selection weight."""
     def mirror_vertices(
@@ -481,7 +482,7 @@ class HairMesh:
         """Per vertex its mirror image across the plane, -1 when none."""
     def move_vertices(
         self, ids: IndexArray, offset: npt.ArrayLike, *, radius: float = 0.0, falloff: str = "smooth",
-        affect_root: bool = False, mirror: Optional[Tuple[npt.ArrayLike, npt.ArrayLike]] = None,
+        affect_root: bool = False, connected: bool = False, mirror: Optional[Tuple[npt.ArrayLike, npt.ArrayLike]] = None,
         relax: bool = True, tolerance: float = 1e-8,
         keep_out: Optional[Callable[[float, float, float], float]] = None,
         keep_out_gradient: Optional[Callable[[float, float, float], npt.ArrayLike]] = None,
@@ -490,7 +491,7 @@ class HairMesh:
         """Move the vertices with soft falloff; the internal vertices are placed again."""
     def rotate_vertices(
         self, ids: IndexArray, axis: npt.ArrayLike, angle: float, pivot: Optional[npt.ArrayLike] = None, *,
-        radius: float = 0.0, falloff: str = "smooth", affect_root: bool = False,
+        radius: float = 0.0, falloff: str = "smooth", affect_root: bool = False, connected: bool = False,
         mirror: Optional[Tuple[npt.ArrayLike, npt.ArrayLike]] = None, relax: bool = True,
         tolerance: float = 1e-8, keep_out: Optional[Callable[[float, float, float], float]] = None,
         keep_out_gradient: Optional[Callable[[float, float, float], npt.ArrayLike]] = None,
@@ -499,7 +500,7 @@ class HairMesh:
         """Rotate the vertices (radians) about axis through pivot, with soft falloff."""
     def scale_vertices(
         self, ids: IndexArray, factor: Union[float, npt.ArrayLike], pivot: Optional[npt.ArrayLike] = None, *,
-        radius: float = 0.0, falloff: str = "smooth", affect_root: bool = False,
+        radius: float = 0.0, falloff: str = "smooth", affect_root: bool = False, connected: bool = False,
         mirror: Optional[Tuple[npt.ArrayLike, npt.ArrayLike]] = None, relax: bool = True,
         tolerance: float = 1e-8, keep_out: Optional[Callable[[float, float, float], float]] = None,
         keep_out_gradient: Optional[Callable[[float, float, float], npt.ArrayLike]] = None,

@@ -26,14 +26,20 @@ Vec3 vec3(py::handle obj, const char* what)
 uint32_t classFlags(py::handle obj)
 {
     std::vector<std::string> names;
-    if (py::isinstance<py::str>(obj)) names.push_back(obj.cast<std::string>());
-    else names = obj.cast<std::vector<std::string>>();
+    if (py::isinstance<py::str>(obj))
+        names.push_back(obj.cast<std::string>());
+    else
+        names = obj.cast<std::vector<std::string>>();
     uint32_t f = 0;
     for (const auto& n : names) {
-        if (n == "root") f |= SelectRoot;
-        else if (n == "external") f |= SelectExternal;
-        else if (n == "internal") f |= SelectInternal;
-        else if (n == "tip") f |= SelectTip;
+        if (n == "root")
+            f |= SelectRoot;
+        else if (n == "external")
+            f |= SelectExternal;
+        else if (n == "internal")
+            f |= SelectInternal;
+        else if (n == "tip")
+            f |= SelectTip;
         else
             throw py::value_error("classes must be 'root', 'external', 'internal' or 'tip', not '" +
                                   n + "'");
@@ -48,8 +54,10 @@ SelectQuery query(py::object ids, py::object layers, py::object groups, py::obje
     if (!ids.is_none()) q.ids = toIndexList(ids, "ids");
     if (!layers.is_none()) q.layers = toIndexList(layers, "layers");
     if (!groups.is_none()) {
-        if (py::isinstance<py::str>(groups)) q.groups = {groups.cast<std::string>()};
-        else q.groups = groups.cast<std::vector<std::string>>();
+        if (py::isinstance<py::str>(groups))
+            q.groups = {groups.cast<std::string>()};
+        else
+            q.groups = groups.cast<std::vector<std::string>>();
     }
     if (!sphere.is_none()) {
         auto t = sphere.cast<py::tuple>();
@@ -73,7 +81,8 @@ Falloff falloffOf(const std::string& s)
     if (s == "sharp") return Falloff::Sharp;
     if (s == "constant") return Falloff::Constant;
     throw py::value_error("falloff must be 'smooth', 'blender', 'linear', 'sharp' or 'constant', "
-                          "not '" + s + "'");
+                          "not '" +
+                          s + "'");
 }
 
 std::optional<KeepOutOptions> keepOutOf(py::object distance, py::object gradient, double margin,
@@ -81,9 +90,7 @@ std::optional<KeepOutOptions> keepOutOf(py::object distance, py::object gradient
 {
     if (distance.is_none()) return std::nullopt;
     KeepOutOptions k;
-    k.sdf.distance = [distance](const Vec3& p) {
-        return distance(p.x, p.y, p.z).cast<double>();
-    };
+    k.sdf.distance = [distance](const Vec3& p) { return distance(p.x, p.y, p.z).cast<double>(); };
     if (!gradient.is_none())
         k.sdf.gradient = [gradient](const Vec3& p) {
             return vec3(gradient(p.x, p.y, p.z), "gradient");
@@ -106,7 +113,8 @@ py::dict transformDict(const TransformResult& r)
 const char* kTransformDoc =
     "radius: soft-selection radius (0: only the selection); falloff 'smooth' (1-x^2)^2 | "
     "'blender' 3t^2-2t^3, t=1-x | 'linear' | 'sharp' (1-x)^2 | 'constant', x = d / radius; "
-    "affect_root: let the falloff move root vertices; mirror=(point, normal): apply the edit "
+    "affect_root: let the falloff move root vertices; connected: distance along the mesh's "
+    "edges; mirror=(point, normal): apply the edit "
     "mirrored too (pairs end as exact reflections); relax: place the internal vertices again "
     "(selected internal vertices are held); tolerance: the solver's; keep_out=f(x, y, z) -> "
     "signed distance (negative inside), keep_out_gradient, margin, keep_out_tolerance: push "
@@ -114,8 +122,8 @@ const char* kTransformDoc =
     "'relative_error'}.";
 
 py::dict transform(PyMesh& s, py::object ids, const Transform& t, double radius,
-                   const std::string& falloff, bool affectRoot, py::object mirror, bool relax,
-                   double tolerance, py::object keepOutFn, py::object keepOutGradient,
+                   const std::string& falloff, bool affectRoot, bool connected, py::object mirror,
+                   bool relax, double tolerance, py::object keepOutFn, py::object keepOutGradient,
                    double margin, double keepOutTolerance, const char* what)
 {
     WriteGuard g(s.busy, what);
@@ -124,6 +132,7 @@ py::dict transform(PyMesh& s, py::object ids, const Transform& t, double radius,
     o.soft.radius = radius;
     o.soft.curve = falloffOf(falloff);
     o.soft.affectRoot = affectRoot;
+    o.soft.connected = connected;
     if (!mirror.is_none()) {
         auto tp = mirror.cast<py::tuple>();
         if (tp.size() != 2) throw py::value_error("mirror must be (point, normal)");
@@ -132,16 +141,18 @@ py::dict transform(PyMesh& s, py::object ids, const Transform& t, double radius,
     o.relax = relax;
     o.solve.tolerance = tolerance;
     o.keepOut = keepOutOf(keepOutFn, keepOutGradient, margin, keepOutTolerance);
-    return transformDict(
-        editMesh(s, [&] { return transformVertices(s.mesh, {v.data(), v.size()}, t, o); }));
+    return transformDict(editMesh(s, [&] {
+        return transformVertices(s.mesh, {v.data(), v.size()}, t, o);
+    }));
 }
 
 #define HM_TRANSFORM_ARGS                                                                          \
     py::kw_only(), py::arg("radius") = 0.0, py::arg("falloff") = "smooth",                         \
-        py::arg("affect_root") = false, py::arg("mirror") = py::none(), py::arg("relax") = true,   \
-        py::arg("tolerance") = 1e-8, py::arg("keep_out") = py::none(),                            \
-        py::arg("keep_out_gradient") = py::none(), py::arg("margin") = 0.0,                        \
-        py::arg("keep_out_tolerance") = 1e-6
+                   py::arg("affect_root") = false, py::arg("connected") = false,                   \
+                   py::arg("mirror") = py::none(), py::arg("relax") = true,                        \
+                   py::arg("tolerance") = 1e-8, py::arg("keep_out") = py::none(),                  \
+                   py::arg("keep_out_gradient") = py::none(), py::arg("margin") = 0.0,             \
+                   py::arg("keep_out_tolerance") = 1e-6
 
 void defineSelections(MeshClass& mesh)
 {
@@ -150,8 +161,8 @@ void defineSelections(MeshClass& mesh)
                       "'internal', 'tip' or a list; faces: 'root' or 'tip'). docs/modeling.md.";
     mesh.def(
             "select_vertices",
-            [](PyMesh& s, py::object ids, py::object layers, py::object groups,
-               py::object sphere, py::object box, py::object classes) {
+            [](PyMesh& s, py::object ids, py::object layers, py::object groups, py::object sphere,
+               py::object box, py::object classes) {
                 ReadGuard g(s.busy, "HairMesh.select_vertices");
                 return indexArray(
                     selectVertices(s.mesh, query(ids, layers, groups, sphere, box, classes)));
@@ -161,8 +172,8 @@ void defineSelections(MeshClass& mesh)
             py::arg("box") = py::none(), py::arg("classes") = py::none(), doc)
         .def(
             "select_faces",
-            [](PyMesh& s, py::object ids, py::object layers, py::object groups,
-               py::object sphere, py::object box, py::object classes) {
+            [](PyMesh& s, py::object ids, py::object layers, py::object groups, py::object sphere,
+               py::object box, py::object classes) {
                 ReadGuard g(s.busy, "HairMesh.select_faces");
                 return indexArray(
                     selectFaces(s.mesh, query(ids, layers, groups, sphere, box, classes)));
@@ -201,15 +212,15 @@ void defineSelections(MeshClass& mesh)
         .def(
             "soft_weights",
             [](PyMesh& s, py::object ids, double radius, const std::string& falloff,
-               bool affectRoot) {
+               bool affectRoot, bool connected) {
                 ReadGuard g(s.busy, "HairMesh.soft_weights");
                 auto v = toIndexList(ids, "ids");
-                SoftSelection soft{radius, falloffOf(falloff), affectRoot};
+                SoftSelection soft{radius, falloffOf(falloff), affectRoot, connected};
                 auto w = softWeights(s.mesh, {v.data(), v.size()}, soft);
                 return copyArray(w.data(), w.size());
             },
             py::arg("ids"), py::arg("radius"), py::arg("falloff") = "smooth",
-            py::arg("affect_root") = false,
+            py::arg("affect_root") = false, py::arg("connected") = false,
             "Per vertex the soft-selection weight: 1 on the selection, the falloff of the "
             "distance to the nearest selected vertex within radius, 0 beyond.")
         .def(
@@ -229,11 +240,12 @@ void defineTransforms(MeshClass& mesh)
     mesh.def(
             "move_vertices",
             [](PyMesh& s, py::object ids, py::object offset, double radius,
-               const std::string& falloff, bool affectRoot, py::object mirror, bool relax,
-               double tolerance, py::object ko, py::object kg, double margin, double kt) {
+               const std::string& falloff, bool affectRoot, bool connected, py::object mirror,
+               bool relax, double tolerance, py::object ko, py::object kg, double margin,
+               double kt) {
                 Transform t;
                 t.translation = vec3(offset, "offset");
-                return transform(s, ids, t, radius, falloff, affectRoot, mirror, relax,
+                return transform(s, ids, t, radius, falloff, affectRoot, connected, mirror, relax,
                                  tolerance, ko, kg, margin, kt, "HairMesh.move_vertices");
             },
             py::arg("ids"), py::arg("offset"), HM_TRANSFORM_ARGS,
@@ -241,16 +253,16 @@ void defineTransforms(MeshClass& mesh)
         .def(
             "rotate_vertices",
             [](PyMesh& s, py::object ids, py::object axis, double angle, py::object pivot,
-               double radius, const std::string& falloff, bool affectRoot, py::object mirror,
-               bool relax, double tolerance, py::object ko, py::object kg, double margin,
-               double kt) {
+               double radius, const std::string& falloff, bool affectRoot, bool connected,
+               py::object mirror, bool relax, double tolerance, py::object ko, py::object kg,
+               double margin, double kt) {
                 Transform t;
                 t.axis = vec3(axis, "axis");
                 t.angle = angle;
                 auto v = toIndexList(ids, "ids");
                 t.pivot = pivot.is_none() ? selectionCentroid(s.mesh, {v.data(), v.size()})
                                           : vec3(pivot, "pivot");
-                return transform(s, ids, t, radius, falloff, affectRoot, mirror, relax,
+                return transform(s, ids, t, radius, falloff, affectRoot, connected, mirror, relax,
                                  tolerance, ko, kg, margin, kt, "HairMesh.rotate_vertices");
             },
             py::arg("ids"), py::arg("axis"), py::arg("angle"), py::arg("pivot") = py::none(),
@@ -262,8 +274,9 @@ void defineTransforms(MeshClass& mesh)
         .def(
             "scale_vertices",
             [](PyMesh& s, py::object ids, py::object factor, py::object pivot, double radius,
-               const std::string& falloff, bool affectRoot, py::object mirror, bool relax,
-               double tolerance, py::object ko, py::object kg, double margin, double kt) {
+               const std::string& falloff, bool affectRoot, bool connected, py::object mirror,
+               bool relax, double tolerance, py::object ko, py::object kg, double margin,
+               double kt) {
                 Transform t;
                 t.scale = py::isinstance<py::float_>(factor) || py::isinstance<py::int_>(factor)
                               ? Vec3(factor.cast<double>())
@@ -271,7 +284,7 @@ void defineTransforms(MeshClass& mesh)
                 auto v = toIndexList(ids, "ids");
                 t.pivot = pivot.is_none() ? selectionCentroid(s.mesh, {v.data(), v.size()})
                                           : vec3(pivot, "pivot");
-                return transform(s, ids, t, radius, falloff, affectRoot, mirror, relax,
+                return transform(s, ids, t, radius, falloff, affectRoot, connected, mirror, relax,
                                  tolerance, ko, kg, margin, kt, "HairMesh.scale_vertices");
             },
             py::arg("ids"), py::arg("factor"), py::arg("pivot") = py::none(), HM_TRANSFORM_ARGS,
@@ -295,8 +308,8 @@ void defineTransforms(MeshClass& mesh)
             "vertices. Returns the vertices moved. Transactional.")
         .def(
             "extrude_along_path",
-            [](PyMesh& s, py::object faces, py::object path, int layers, bool smooth,
-               bool anchor, double twist, double scaleEnd, double taper, bool relax) {
+            [](PyMesh& s, py::object faces, py::object path, int layers, bool smooth, bool anchor,
+               double twist, double scaleEnd, double taper, bool relax) {
                 auto f = toIndexList(faces, "faces");
                 PathExtrudeOptions o;
                 o.path = toVec3List(path, "path");
@@ -322,7 +335,8 @@ void defineTransforms(MeshClass& mesh)
             "orient_scalp",
             [](PyMesh& s, const std::string& mode, bool fix, py::object inside) {
                 OrientOptions o;
-                if (mode == "keep") o.mode = OrientMode::Keep;
+                if (mode == "keep")
+                    o.mode = OrientMode::Keep;
                 else if (mode != "outward")
                     throw py::value_error("mode must be 'outward' or 'keep', not '" + mode + "'");
                 if (!inside.is_none()) o.inside = vec3(inside, "inside");
@@ -348,18 +362,20 @@ void defineTransforms(MeshClass& mesh)
             "most faces have wins), then normals pointing into the mesh's own volume (or toward "
             "inside=) are flipped ('outward') or reported ('keep'). fix=False only reports. "
             "Returns a dict with the flipped bundles and one-line warnings.")
-        .def("scalp_size_cm",
-             [](PyMesh& s) {
-                 ReadGuard g(s.busy, "HairMesh.scalp_size_cm");
-                 return scalpSizeCentimetres(s.mesh);
-             },
-             "The root layer's bounding-box diagonal in centimetres.")
-        .def("scalp_size_warning",
-             [](PyMesh& s) {
-                 ReadGuard g(s.busy, "HairMesh.scalp_size_warning");
-                 return scalpSizeWarning(s.mesh);
-             },
-             "A warning when the root layer's size does not fit the units ('' when it fits).");
+        .def(
+            "scalp_size_cm",
+            [](PyMesh& s) {
+                ReadGuard g(s.busy, "HairMesh.scalp_size_cm");
+                return scalpSizeCentimetres(s.mesh);
+            },
+            "The root layer's bounding-box diagonal in centimetres.")
+        .def(
+            "scalp_size_warning",
+            [](PyMesh& s) {
+                ReadGuard g(s.busy, "HairMesh.scalp_size_warning");
+                return scalpSizeWarning(s.mesh);
+            },
+            "A warning when the root layer's size does not fit the units ('' when it fits).");
 }
 
 } // namespace

@@ -56,6 +56,12 @@ def test_soft_weights_follow_the_formula():
     want[mesh.vertex_layer == 0] = 0.0  # the falloff leaves the scalp alone
     np.testing.assert_allclose(w, want, atol=1e-14)
     assert hairmesh.falloff_weight("blender", 0.5, 1.0) == pytest.approx(0.5)
+    # Along the edges of the unit grid the distance is the Manhattan distance.
+    wc = mesh.soft_weights(top, 2.0, "linear", connected=True)
+    manhattan = np.abs(mesh.positions - mesh.positions[top[0]]).sum(axis=1)
+    want = np.maximum(0.0, 1 - manhattan / 2.0)
+    want[(mesh.vertex_layer == 0) & (manhattan > 0)] = 0.0
+    np.testing.assert_allclose(wc, want, atol=1e-14)
 
 
 def test_mirrored_move_is_symmetric_and_views_follow():

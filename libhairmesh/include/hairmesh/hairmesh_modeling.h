@@ -109,6 +109,7 @@ typedef struct HMTransformArguments {
     void* keepOutUserData;
     double keepOutMargin;
     double keepOutTolerance; /* 1e-6 */
+    int connected;           /* measure the falloff distance along the mesh's edges (0) */
 } HMTransformArguments;
 
 HM_INLINE void hmInitTransformArguments(HMTransformArguments* a)
@@ -135,6 +136,7 @@ HM_INLINE void hmInitTransformArguments(HMTransformArguments* a)
     a->keepOutUserData = NULL;
     a->keepOutMargin = 0.0;
     a->keepOutTolerance = 1e-6;
+    a->connected = 0;
 }
 
 /* Transforms the selected vertices (args may not be NULL); movedCount / pushedCount (may be

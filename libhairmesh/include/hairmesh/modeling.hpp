@@ -34,6 +34,10 @@ struct SoftSelection {
     // Root vertices lie on the scalp: the falloff leaves them where they are unless true
     // (a root vertex in the selection itself always moves).
     bool affectRoot = false;
+    // Measure d along the mesh's edges (shortest paths over face edges and parent edges, as
+    // Blender's "connected only") instead of straight: a separated lock is not reached across
+    // the gap.
+    bool connected = false;
 };
 
 // Per vertex, the weight of the soft selection: 1 on the selected vertices, the falloff of
