@@ -211,6 +211,12 @@ TEST_CASE("cli modeling: new fixes winding, orients outward, scales defaults", "
     CHECK(r.out.find("winding:   consistent") != std::string::npos);
     CHECK(r.out.find("normals:   outward") != std::string::npos);
     CHECK(run("info " + out + " --faces --select vertices=1").status != 0);
+    // edit on the OBJ itself warns, and its orient op fixes it.
+    r = run("edit " + mixed + " --extrude all -o " + out);
+    CHECK(r.err.find("wound against their neighbours") != std::string::npos);
+    r = run("edit " + mixed + " --orient outward --extrude all -o " + out);
+    REQUIRE(r.status == 0);
+    CHECK(checkScalpOrientation(loadMesh(out)).flippedWinding.empty());
 
     // A 25 cm dome in metres: 1 cm default extrusion is 0.01 m, and the size is fine.
     const std::string metres = domeObj("metres.obj", 6, {}, 0.03);

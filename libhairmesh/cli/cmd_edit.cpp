@@ -558,6 +558,11 @@ int cmdEdit(int argc, char** argv)
     if (ops.empty()) throw Usage("edit needs at least one operation (--help lists them)");
 
     HairMesh m = openMesh(positional[0]);
+    // A scalp straight from an OBJ has had no scalp checks (hairmesh new runs them): say what
+    // an extrusion along its normals would meet (docs/modeling.md; the orient op fixes it).
+    if (endsWith(positional[0], ".obj") || endsWith(positional[0], ".OBJ"))
+        for (const auto& w : checkScalpOrientation(m).warnings)
+            std::fprintf(stderr, "warning: %s (add --orient outward)\n", w.c_str());
     for (auto& p : ops) {
         const std::size_t v0 = m.vertexCount(), f0 = m.faceCount();
         try {

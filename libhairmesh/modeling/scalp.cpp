@@ -24,7 +24,8 @@ struct Orientation {
     std::vector<uint8_t> flip; // per bundle
 };
 
-Orientation orient(const HairMesh& m, const OrientOptions& o)
+// apply: the flips will be made (the warnings say so) or only reported.
+Orientation orient(const HairMesh& m, const OrientOptions& o, bool apply)
 {
     if (o.inside && !internal::finite(*o.inside))
         throwError(ErrorCode::InvalidArgument, "orient: the inside point is not finite");
@@ -159,13 +160,16 @@ Orientation orient(const HairMesh& m, const OrientOptions& o)
     if (!rep.flippedWinding.empty()) {
         w << "scalp: " << rep.flippedWinding.size() << " of " << B
           << " root faces were wound against their neighbours";
-        w << (o.fixWinding ? " and were flipped" : "");
+        w << (!o.fixWinding ? "" : apply ? " and were flipped" : " (orienting flips them)");
         rep.warnings.push_back(w.str());
     }
     if (!rep.flippedOutward.empty())
-        rep.warnings.push_back("scalp: the normals pointed inward; " +
+        rep.warnings.push_back(std::string(apply ? "scalp: the normals pointed inward; "
+                                                 : "scalp: the normals point "
+                                                   "inward; ") +
                                std::to_string(rep.flippedOutward.size()) +
-                               " root faces were flipped to point outward");
+                               (apply ? " root faces were flipped to point outward"
+                                      : " root faces would be flipped to point outward"));
     if (rep.inwardComponents)
         rep.warnings.push_back("scalp: the normals of " + std::to_string(rep.inwardComponents) +
                                " component(s) point inward (hair would grow into the head); "
@@ -183,12 +187,12 @@ Orientation orient(const HairMesh& m, const OrientOptions& o)
 
 OrientReport checkScalpOrientation(const HairMesh& m, const OrientOptions& o)
 {
-    return orient(m, o).report;
+    return orient(m, o, false).report;
 }
 
 OrientReport orientScalp(HairMesh& m, const OrientOptions& o)
 {
-    Orientation r = orient(m, o);
+    Orientation r = orient(m, o, true);
     if (std::find(r.flip.begin(), r.flip.end(), 1) == r.flip.end()) return r.report;
     MeshDescriptor d = m.descriptor();
     std::size_t at = 0;
