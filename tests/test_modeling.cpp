@@ -358,3 +358,29 @@ TEST_CASE("modeling: connected soft weights follow the edges", "[modeling]")
         CHECK(along[v] == 0);
     }
 }
+
+TEST_CASE("modeling: a path into a sphere with keep-out ends outside it", "[modeling]")
+{
+    HairMesh m = grid(2, 2, 0);
+    PathExtrudeOptions o;
+    o.path = {Vec3(1, 1, 0), Vec3(1, 1, 2), Vec3(1, 1, 4), Vec3(1, 1, 6)};
+    o.smooth = false;
+    const Vec3 c(1.3, 1.0, 3.0);
+    KeepOutOptions ko;
+    ko.sdf.distance = [&](const Vec3& p) { return glm::distance(p, c) - 1.2; };
+    o.keepOut = ko;
+    auto faces = m.tipFaces();
+    extrudeAlongPath(m, {faces.data(), faces.size()}, o);
+    CHECK(m.validate().empty());
+    CHECK(m.layerCount() == 4);
+    for (std::size_t v = 0; v < m.vertexCount(); ++v)
+        if (m.vertexLayers()[v] > 0) CHECK(ko.sdf.distance(m.positions()[v]) >= -ko.tolerance);
+    // Without it some vertex is inside (the path runs through the sphere).
+    HairMesh plain = grid(2, 2, 0);
+    o.keepOut.reset();
+    extrudeAlongPath(plain, {faces.data(), faces.size()}, o);
+    std::size_t inside = 0;
+    for (std::size_t v = 0; v < plain.vertexCount(); ++v)
+        inside += ko.sdf.distance(plain.positions()[v]) < 0;
+    CHECK(inside > 0);
+}

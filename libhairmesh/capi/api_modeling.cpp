@@ -13,7 +13,10 @@ using namespace hairmesh::capi;
 
 namespace {
 
-Vec3 vec(const double* p) { return {p[0], p[1], p[2]}; }
+Vec3 vec(const double* p)
+{
+    return {p[0], p[1], p[2]};
+}
 
 SelectQuery selectQuery(const HMSelectArguments* a, const char* what)
 {
@@ -101,8 +104,7 @@ HM_API HMError hmGrowMeshVertexSelection(HMMesh mesh, const int32_t* ids, size_t
 }
 
 HM_API HMError hmGrowMeshFaceSelection(HMMesh mesh, const int32_t* ids, size_t idCount,
-                                       int32_t steps, int32_t* out, size_t capacity,
-                                       size_t* count)
+                                       int32_t steps, int32_t* out, size_t capacity, size_t* count)
 {
     return selection(mesh, out, capacity, count, "hmGrowMeshFaceSelection", [&](HairMesh& m) {
         needIds(ids, idCount, "hmGrowMeshFaceSelection: ids");
@@ -173,9 +175,8 @@ HM_API HMError hmKeepMeshOut(HMMesh mesh, HMSignedDistanceFunction distance, voi
     return HM_FAILED_CODE;
 }
 
-HM_API HMError hmGetMeshSoftWeights(HMMesh mesh, const int32_t* ids, size_t idCount,
-                                    double radius, HMFalloff curve, double* weights,
-                                    size_t capacity)
+HM_API HMError hmGetMeshSoftWeights(HMMesh mesh, const int32_t* ids, size_t idCount, double radius,
+                                    HMFalloff curve, double* weights, size_t capacity)
 {
     HM_CATCH_BEGIN
     Use<HMMeshTy> m(mesh, "hmGetMeshSoftWeights: mesh");
@@ -209,7 +210,8 @@ HM_API HMError hmExtrudeMeshAlongPath(HMMesh mesh, const int32_t* tipFaces, size
              " is too large");
     if (a->pointCount) needPointer(a->path, "hmExtrudeMeshAlongPath: path");
     PathExtrudeOptions o;
-    for (std::size_t i = 0; i < a->pointCount; ++i) o.path.push_back(vec(a->path + 3 * i));
+    for (std::size_t i = 0; i < a->pointCount; ++i)
+        o.path.push_back(vec(a->path + 3 * i));
     o.layers = a->layers;
     o.smooth = a->smooth != 0;
     o.anchor = a->anchor != 0;
@@ -217,6 +219,12 @@ HM_API HMError hmExtrudeMeshAlongPath(HMMesh mesh, const int32_t* tipFaces, size
     o.scaleEnd = a->scaleEnd;
     o.taper = a->taper;
     o.relax = a->relax != 0;
+    if (a->keepOut) {
+        KeepOutOptions k;
+        k.sdf = signedDistance(a->keepOut, a->keepOutUserData);
+        k.margin = a->keepOutMargin;
+        o.keepOut = k;
+    }
     EditResult r = extrudeAlongPath(m->mesh, {tipFaces, faceCount}, o);
     publishEdit(m->context, std::move(r), result);
     return HM_ERROR_NONE;

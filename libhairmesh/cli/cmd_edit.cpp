@@ -374,6 +374,7 @@ EditResult applyExtrudePath(HairMesh& m, const OpArgs& a)
         o.relax = parseYesNo(a.opts, "relax", true);
         if (a.opts.count("tolerance"))
             o.solve.tolerance = parseNumber("tolerance", a.opts.at("tolerance"));
+        if (a.opts.count("keep-out")) o.keepOut = parseKeepOut(a.opts);
         if (a.items.empty() && !hasSelection(a.opts))
             throw Usage("extrude-path needs tip faces: FACES, all, or faces=, group=, ...");
         const auto faces = selectedFaces(m, a.opts, a.items);
@@ -445,9 +446,10 @@ const std::vector<EditOp>& editOps()
         {"keep-out", "keep-out sphere:X,Y,Z,R [margin=M]", {"margin"}, applyKeepOut, true},
         {"extrude-path",
          "extrude-path FACES|all path=X,Y,Z,X,Y,Z... [layers=N] [twist=DEG] [scale=S]\n"
-         "                             [taper=E] [smooth=yes|no] [anchor=yes|no] [relax=yes|no]",
+         "                             [taper=E] [smooth=yes|no] [anchor=yes|no] [relax=yes|no]\n"
+         "                             [keep-out=sphere:X,Y,Z,R [margin=M]]",
          modelingKeys({"path", "layers", "twist", "scale", "taper", "smooth", "anchor", "relax",
-                       "tolerance"},
+                       "tolerance", "keep-out", "margin"},
                       false),
          applyExtrudePath},
         {"orient", "orient [outward|keep]      (root winding, docs/modeling.md)", {}, applyOrient,

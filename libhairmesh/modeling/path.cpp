@@ -217,6 +217,7 @@ EditResult extrudeAlongPath(HairMesh& mesh, Span<const int32_t> tipFaces,
         first = false;
     }
     if (o.relax) internal::relaxAfterEdit(work, o.solve, {}, what);
+    if (o.keepOut) keepOut(work, *o.keepOut, o.solve);
     total.topologyRevision = work.topologyRevision();
     mesh = std::move(work);
     return total;

@@ -516,7 +516,8 @@ class HairMesh:
     def extrude_along_path(
         self, faces: IndexArray, path: npt.ArrayLike, *, layers: int = 0, smooth: bool = True,
         anchor: bool = True, twist: float = 0.0, scale_end: float = 1.0, taper: float = 1.0,
-        relax: bool = True,
+        relax: bool = True, keep_out: Optional[Callable[[float, float, float], float]] = None,
+        margin: float = 0.0,
     ) -> EditResult:
         """Extrude tip faces along a curve with a rotation-minimising frame."""
     def orient_scalp(

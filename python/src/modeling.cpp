@@ -309,7 +309,8 @@ void defineTransforms(MeshClass& mesh)
         .def(
             "extrude_along_path",
             [](PyMesh& s, py::object faces, py::object path, int layers, bool smooth, bool anchor,
-               double twist, double scaleEnd, double taper, bool relax) {
+               double twist, double scaleEnd, double taper, bool relax, py::object keepOutFn,
+               double margin) {
                 auto f = toIndexList(faces, "faces");
                 PathExtrudeOptions o;
                 o.path = toVec3List(path, "path");
@@ -320,6 +321,14 @@ void defineTransforms(MeshClass& mesh)
                 o.scaleEnd = scaleEnd;
                 o.taper = taper;
                 o.relax = relax;
+                o.keepOut = keepOutOf(keepOutFn, py::none(), margin, 1e-6);
+                if (o.keepOut) {
+                    // The callback runs Python: keep the GIL.
+                    WriteGuard g(s.busy, "HairMesh.extrude_along_path");
+                    return editMesh(s, [&] {
+                        return extrudeAlongPath(s.mesh, {f.data(), f.size()}, o);
+                    });
+                }
                 return topologyEdit(s, "HairMesh.extrude_along_path", [&] {
                     return extrudeAlongPath(s.mesh, {f.data(), f.size()}, o);
                 });
@@ -327,6 +336,7 @@ void defineTransforms(MeshClass& mesh)
             py::arg("faces"), py::arg("path"), py::kw_only(), py::arg("layers") = 0,
             py::arg("smooth") = true, py::arg("anchor") = true, py::arg("twist") = 0.0,
             py::arg("scale_end") = 1.0, py::arg("taper") = 1.0, py::arg("relax") = true,
+            py::arg("keep_out") = py::none(), py::arg("margin") = 0.0,
             "Extrude tip faces along a path ((n, 3) points) for buns, knots and braids: layer k "
             "is the cross-section carried by a rotation-minimising frame to the path's sample k, "
             "twisted (radians, start to end) and scaled (1 + (scale_end - 1) t^taper). Returns "

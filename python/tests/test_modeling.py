@@ -110,6 +110,14 @@ def test_extrude_along_path_follows_the_curve():
     for k in range(1, n + 1):
         np.testing.assert_allclose(p[layer == k].mean(axis=0), path[k], atol=1e-12)
     assert mesh.validate() == []
+    # With keep-out the extrusion ends outside a sphere it runs through.
+    sphere = grid(2, 2, 0)
+    c = np.array([1.3, 1.0, 3.0])
+    straight = np.array([[1, 1, 0], [1, 1, 2], [1, 1, 4], [1, 1, 6]], dtype=float)
+    sphere.extrude_along_path(sphere.tip_faces(), straight, smooth=False,
+                              keep_out=lambda x, y, z: float(np.linalg.norm((x, y, z) - c) - 1.2))
+    d = np.linalg.norm(sphere.positions - c, axis=1) - 1.2
+    assert np.all(d[sphere.vertex_layer > 0] >= -1e-6)
 
 
 def test_orient_scalp_and_units():

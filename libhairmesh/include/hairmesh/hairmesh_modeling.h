@@ -163,6 +163,9 @@ typedef struct HMPathExtrudeArguments {
     double scaleEnd;    /* 1 */
     double taper;       /* exponent of the scale ramp (1: linear) */
     int relax;          /* 1 */
+    HMSignedDistanceFunction keepOut; /* NULL: none; else vertices are pushed out afterwards */
+    void* keepOutUserData;
+    double keepOutMargin;
 } HMPathExtrudeArguments;
 
 HM_INLINE void hmInitPathExtrudeArguments(HMPathExtrudeArguments* a)
@@ -177,6 +180,9 @@ HM_INLINE void hmInitPathExtrudeArguments(HMPathExtrudeArguments* a)
     a->scaleEnd = 1.0;
     a->taper = 1.0;
     a->relax = 1;
+    a->keepOut = NULL;
+    a->keepOutUserData = NULL;
+    a->keepOutMargin = 0.0;
 }
 
 /* Extrudes the tip faces along the path with a rotation-minimising frame (result may be NULL). */

@@ -154,6 +154,7 @@ struct PathExtrudeOptions {
                            // [0, 1] (> 0; 1: linear)
     bool relax = true;     // place the internal vertices afterwards
     SolveOptions solve;
+    std::optional<KeepOutOptions> keepOut;  // after the extrusion and its relax
 };
 
 // Extrudes the tip faces along a curve (buns, knots, braids): layer k's vertices are the tip
