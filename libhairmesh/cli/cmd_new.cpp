@@ -60,7 +60,8 @@ int cmdNew(int argc, char** argv)
             "  Scalp checks (docs/modeling.md): root faces wound against their neighbours are\n"
             "  flipped; normals pointing into the scalp's own volume are flipped (--orient\n"
             "  outward, the default) or kept with a warning (keep). D defaults to 1 cm in the\n"
-            "  mesh's units; a scalp whose size does not fit its units gets a warning.\n");
+            "  mesh's units; a scalp whose size does not fit its units gets a warning. A --layered\n"
+            "  cage is only checked (kept as it is) unless --orient is given.\n");
         return 0;
     }
     if (a.positional.size() != 1 || !a.has("output")) throw Usage("new needs SCALP.obj and -o OUT");
@@ -79,7 +80,13 @@ int cmdNew(int argc, char** argv)
     if (layers < 0 || layers > 10000) throw Usage("--extrude must be in [0, 10000]");
     ExtrudeOptions ex;
     ex.distance = a.num("distance", defaultLength(m.units(), 1.0));
-    checkScalp(m, orient == "keep" ? OrientMode::Keep : OrientMode::Outward);
+    // A layered cage is a finished hair mesh: it round-trips as it is unless --orient is given.
+    if (a.has("layered") && !a.has("orient")) {
+        for (const std::string& w : checkScalpOrientation(m).warnings)
+            std::fprintf(stderr, "warning: %s (--orient outward fixes it)\n", w.c_str());
+    } else {
+        checkScalp(m, orient == "keep" ? OrientMode::Keep : OrientMode::Outward);
+    }
     for (long long i = 0; i < layers; ++i) m.extrudeAll(ex);
     saveMesh(m, a.str("output"));
     std::printf("wrote %s: %zu vertices, %zu bundles, %d layers\n", a.str("output").c_str(),
