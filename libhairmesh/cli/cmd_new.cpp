@@ -60,8 +60,8 @@ int cmdNew(int argc, char** argv)
             "  Scalp checks (docs/modeling.md): root faces wound against their neighbours are\n"
             "  flipped; normals pointing into the scalp's own volume are flipped (--orient\n"
             "  outward, the default) or kept with a warning (keep). D defaults to 1 cm in the\n"
-            "  mesh's units; a scalp whose size does not fit its units gets a warning. A --layered\n"
-            "  cage is only checked (kept as it is) unless --orient is given.\n");
+            "  mesh's units; a scalp whose size does not fit its units gets a warning.\n"
+            "  A --layered cage is only checked (kept as it is) unless --orient is given.\n");
         return 0;
     }
     if (a.positional.size() != 1 || !a.has("output")) throw Usage("new needs SCALP.obj and -o OUT");
