@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "cli/cli.hpp"
 
+#include <hairmesh/scalp.hpp>
+
 #include <glm/common.hpp>
 
 #include <chrono>
@@ -9,6 +11,17 @@ using namespace hairmesh;
 using namespace hairmesh::cli;
 
 namespace {
+
+// Winding, outward normals and size against the units, before anything grows from the scalp.
+void checkScalp(HairMesh& m, OrientMode mode)
+{
+    OrientOptions o;
+    o.mode = mode;
+    for (const std::string& w : orientScalp(m, o).warnings)
+        std::fprintf(stderr, "warning: %s\n", w.c_str());
+    const std::string size = scalpSizeWarning(m);
+    if (!size.empty()) std::fprintf(stderr, "warning: %s\n", size.c_str());
+}
 
 ObjOptions objOptions(const Args& a)
 {
@@ -26,11 +39,12 @@ ObjOptions objOptions(const Args& a)
 
 int cmdNew(int argc, char** argv)
 {
-    Args a = parse(argc, argv, 2, {"layered"}, {"group", "extrude", "distance", "units", "output"});
+    Args a = parse(argc, argv, 2, {"layered"},
+                   {"group", "extrude", "distance", "units", "output", "orient"});
     if (a.has("help")) {
         std::printf(
             "usage: hairmesh new SCALP.obj [--group NAME] [--extrude LAYERS] [--distance D]\n"
-            "                    [--units none|mm|cm|m|in] -o OUT.hmesh\n"
+            "                    [--units none|mm|cm|m|in] [--orient outward|keep] -o OUT.hmesh\n"
             "       hairmesh new --layered CAGE.obj [--extrude LAYERS] [--distance D] "
             "-o OUT.hmesh\n"
             "  Root layer from the OBJ's faces (in group NAME only, if given), then LAYERS "
@@ -42,10 +56,18 @@ int cmdNew(int argc, char** argv)
             "  kept as the mesh's groups.\n"
             "  --layered reads a layered OBJ cage (what 'hairmesh cage' writes: a 'g layer_K' "
             "group\n"
-            "  per layer) back to the whole hair mesh, with its units and groups, validated.\n");
+            "  per layer) back to the whole hair mesh, with its units and groups, validated.\n"
+            "  Scalp checks (docs/modeling.md): root faces wound against their neighbours are\n"
+            "  flipped; normals pointing into the scalp's own volume are flipped (--orient\n"
+            "  outward, the default) or kept with a warning (keep). D defaults to 1 cm in the\n"
+            "  mesh's units; a scalp whose size does not fit its units gets a warning.\n"
+            "  A --layered cage is only checked (kept as it is) unless --orient is given.\n");
         return 0;
     }
     if (a.positional.size() != 1 || !a.has("output")) throw Usage("new needs SCALP.obj and -o OUT");
+    const std::string orient = a.str("orient", "outward");
+    if (orient != "outward" && orient != "keep")
+        throw Usage("--orient must be outward or keep, not '" + orient + "'");
     HairMesh m;
     if (a.has("layered")) {
         if (a.has("group") || a.has("units"))
@@ -57,7 +79,14 @@ int cmdNew(int argc, char** argv)
     long long layers = a.integer("extrude", 0);
     if (layers < 0 || layers > 10000) throw Usage("--extrude must be in [0, 10000]");
     ExtrudeOptions ex;
-    ex.distance = a.num("distance", 1.0);
+    ex.distance = a.num("distance", defaultLength(m.units(), 1.0));
+    // A layered cage is a finished hair mesh: it round-trips as it is unless --orient is given.
+    if (a.has("layered") && !a.has("orient")) {
+        for (const std::string& w : checkScalpOrientation(m).warnings)
+            std::fprintf(stderr, "warning: %s (--orient outward fixes it)\n", w.c_str());
+    } else {
+        checkScalp(m, orient == "keep" ? OrientMode::Keep : OrientMode::Outward);
+    }
     for (long long i = 0; i < layers; ++i) m.extrudeAll(ex);
     saveMesh(m, a.str("output"));
     std::printf("wrote %s: %zu vertices, %zu bundles, %d layers\n", a.str("output").c_str(),
