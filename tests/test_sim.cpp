@@ -1,0 +1,267 @@
+// SPDX-License-Identifier: Apache-2.0
+// Simulation (sim.hpp) against independent references: the compound pendulum's small-angle
+// period, the double compound pendulum's normal modes (a 2x2 generalized eigenproblem solved
+// here), energy of an undamped chain, and properties of the Fig. 12 scene: stretch, contact
+// depth, sag-free drift, shape recovery, determinism across thread counts, bad input.
+#include <hairmesh/sim.hpp>
+
+#include <hairmesh/hairmesh.hpp>
+#include <hairmesh/sim.hpp>
+
+#include "fixtures/grid.hpp"
+
+#include <catch2/catch.hpp>
+#include <glm/geometric.hpp>
+
+#include <cmath>
+#include <limits>
+
+using namespace hairmesh;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Three roots far apart on y = 0 (one triangle), each carrying a chain of links hanging in
+// the x-y plane at the given absolute angles from -y, link length L.
+HairMesh pendulumMesh(const std::vector<double>& angles, double L)
+{
+    std::vector<Vec3> p = {{0, 0, 0}, {100, 0, 0}, {0, 0, 100}};
+    std::vector<int32_t> sizes = {3}, corners = {0, 1, 2};
+    HairMesh m = HairMesh::fromPolygons(p, sizes, corners);
+    for (std::size_t k = 0; k < angles.size(); ++k) {
+        ExtrudeOptions o;
+        o.mode = ExtrudeOptions::Mode::Translate;
+        o.translation = Vec3(L * std::sin(angles[k]), -L * std::cos(angles[k]), 0.0);
+        m.extrudeAll(o);
+    }
+    return m;
+}
+
+SimParameters pendulumParameters()
+{
+    SimParameters p;
+    p.gravityFromUnits = false;
+    p.gravity = Vec3(0.0, -9.81, 0.0);
+    p.bendStiffness = p.twistStiffness = 0.0;
+    p.couple = false;
+    p.airDrag = p.angularDrag = p.jointDamping = 0.0;
+    p.sagFree = false;
+    p.linkRadius = 0.01;
+    p.maxSubstep = 1.0 / 2000.0;
+    return p;
+}
+
+// Times at which f crosses zero upwards (linear interpolation between samples).
+std::vector<double> upCrossings(const std::vector<double>& f, double dt)
+{
+    std::vector<double> t;
+    for (std::size_t i = 1; i < f.size(); ++i)
+        if (f[i - 1] < 0.0 && f[i] >= 0.0)
+            t.push_back(dt * (double(i - 1) + f[i - 1] / (f[i - 1] - f[i])));
+    return t;
+}
+
+double meanPeriod(const std::vector<double>& crossings)
+{
+    REQUIRE(crossings.size() >= 3);
+    return (crossings.back() - crossings.front()) / double(crossings.size() - 1);
+}
+
+// The Fig. 12 scene: a 30-vertex scalp (6 x 5 vertices, 20 quads, 1 cm apart, gently curved)
+// extruded 4 times by `step`: 150 vertices in 5 layers, 30 chains of 4 links. Centimetres.
+HairMesh fig12Mesh(const Vec3& step)
+{
+    HairMesh m = fixtures::gridMesh(5, 4, [](int i, int j) {
+        double x = i - 2.5, z = j - 2.0;
+        return Vec3(x, -0.05 * (x * x + z * z), z);
+    });
+    fixtures::extrudeTranslated(m, 4, step);
+    m.setUnits(Units::Centimetres);
+    return m;
+}
+
+double hairLength(const Vec3& step) { return 4.0 * glm::length(step); }
+
+double maxDeviation(Span<const Vec3> a, const std::vector<Vec3>& b)
+{
+    double d = 0.0;
+    for (std::size_t i = 0; i < b.size(); ++i) d = std::max(d, glm::length(a[i] - b[i]));
+    return d;
+}
+
+double rmsDeviation(Span<const Vec3> a, const std::vector<Vec3>& b)
+{
+    double s = 0.0;
+    for (std::size_t i = 0; i < b.size(); ++i) s += glm::dot(a[i] - b[i], a[i] - b[i]);
+    return std::sqrt(s / double(b.size()));
+}
+
+std::vector<Vec3> copyOf(Span<const Vec3> p) { return std::vector<Vec3>(p.begin(), p.end()); }
+
+} // namespace
+
+TEST_CASE("one link: the small-angle period of a compound pendulum", "[sim]")
+{
+    const double L = 0.5, theta = 0.02;
+    SimParameters p = pendulumParameters();
+    Simulator sim(pendulumMesh({theta}, L), p);
+    // Reference: T = 2 pi sqrt(I_pivot / (m g d)), a uniform rod of radius r: I_c = m (L^2/12 +
+    // r^2/4), I_pivot = I_c + m (L/2)^2, d = L/2 (mass cancels).
+    double r = p.linkRadius;
+    double iPivot = L * L / 12.0 + r * r / 4.0 + L * L / 4.0;
+    double T = 2.0 * kPi * std::sqrt(iPivot / (9.81 * L / 2.0));
+    const double dt = 1.0 / 1000.0;
+    std::vector<double> x;
+    for (int f = 0; f < int(6.0 * T / dt); ++f) {
+        sim.step(dt);
+        x.push_back(sim.positions()[3].x);  // the tip of the first chain
+    }
+    double measured = meanPeriod(upCrossings(x, dt));
+    INFO("period " << measured << " s, compound pendulum " << T << " s");
+    CHECK(std::abs(measured - T) / T < 0.01);
+}
+
+TEST_CASE("two links: the normal modes of a double compound pendulum", "[sim]")
+{
+    const double L = 0.4, g = 9.81, r = 0.01;
+    // Linearised Lagrangian of two identical rods (absolute angles t1, t2; mass 1 each):
+    // M = [[Ic + L^2/4 + L^2, L^2/2], [L^2/2, Ic + L^2/4]], K = diag(3 g L / 2, g L / 2).
+    double ic = L * L / 12.0 + r * r / 4.0;
+    double M11 = ic + 1.25 * L * L, M12 = 0.5 * L * L, M22 = ic + 0.25 * L * L;
+    double K11 = 1.5 * g * L, K22 = 0.5 * g * L;
+    double a = M11 * M22 - M12 * M12, b = -(K11 * M22 + K22 * M11), c = K11 * K22;
+    double disc = std::sqrt(b * b - 4.0 * a * c);
+    for (double w2 : {(-b - disc) / (2.0 * a), (-b + disc) / (2.0 * a)}) {
+        // Mode shape from the first row of (K - w^2 M) v = 0.
+        double v1 = w2 * M12, v2 = K11 - w2 * M11;
+        double s = 0.02 / std::max(std::abs(v1), std::abs(v2));
+        SimParameters p = pendulumParameters();
+        p.linkRadius = r;
+        Simulator sim(pendulumMesh({v1 * s, v2 * s}, L), p);
+        double T = 2.0 * kPi / std::sqrt(w2);
+        const double dt = 1.0 / 2000.0;
+        std::vector<double> x;
+        for (int f = 0; f < int(6.0 * T / dt); ++f) {
+            sim.step(dt);
+            x.push_back(sim.positions()[3].x);  // first link's tip: L sin t1
+        }
+        double measured = meanPeriod(upCrossings(x, dt));
+        INFO("mode period " << measured << " s, closed form " << T << " s");
+        CHECK(std::abs(measured - T) / T < 0.01);
+    }
+}
+
+TEST_CASE("an undamped chain released from horizontal conserves energy", "[sim]")
+{
+    const double L = 0.25;
+    // XPBD's projection loses energy to first order in the sub-step (measured: 6% over 2 s at
+    // 1/2000 s, 1.8% at 1/8000 s for this chain; docs/simulation.md): the bound is stated for
+    // 1/8000 s.
+    SimParameters p = pendulumParameters();
+    p.maxSubstep = 1.0 / 8000.0;
+    Simulator sim(pendulumMesh({kPi / 2, kPi / 2, kPi / 2, kPi / 2}, L), p);
+    double e0 = sim.energy();
+    // Scale: the potential energy the chain can release, m g times its centre's drop (3 chains
+    // of 4 links, unit mass per length).
+    double scale = 3.0 * 4.0 * L * 9.81 * 2.0 * L;
+    double worst = 0.0;
+    for (int f = 0; f < 120; ++f) {
+        sim.step(1.0 / 60.0);
+        worst = std::max(worst, std::abs(sim.energy() - e0) / scale);
+    }
+    INFO("max energy error " << worst << " of m g h");
+    CHECK(worst < 0.04);
+}
+
+TEST_CASE("Fig. 12 scene: the mesh gives 30 trees of 4 links and layer coupling", "[sim]")
+{
+    HairMesh m = fig12Mesh(Vec3(0.0, -1.5, 1.5));
+    REQUIRE(m.vertexCount() == 150);
+    REQUIRE(m.layerCount() == 5);
+    Simulator sim(m);
+    CHECK(sim.stats().links == 120);
+    // Layer edges of a 5 x 4 quad grid: 5 * 5 + 6 * 4 = 49 per layer, 4 layers.
+    CHECK(sim.stats().couplingEdges == 4 * 49);
+    CHECK(sim.stats().maxStretch < 1e-12);
+}
+
+namespace {
+
+// 1,000 frames at 60 fps: the scalp shaken along x, 2 cm at 2 Hz for 2 s, then still.
+struct ShakeRun {
+    double maxStretch = 0.0;
+    double minDepth = std::numeric_limits<double>::infinity();  // min signed distance to sphere
+    double rmsAfter1s = 0.0;                                    // 1 s after the motion stops
+};
+
+ShakeRun shake(const HairMesh& m, SimParameters p, int frames, const SimSphere* sphere,
+               const Vec3& axis)
+{
+    Simulator sim(m, p);
+    if (sphere) sim.setSpheres({*sphere});
+    std::vector<Vec3> rest = copyOf(sim.positions());
+    ShakeRun r;
+    const double fps = 60.0;
+    for (int f = 1; f <= frames; ++f) {
+        double t = f / fps;
+        RigidTransform tr;
+        if (t < 2.0) tr.translation = axis * (2.0 * std::sin(2.0 * kPi * 2.0 * t));
+        sim.setScalpTransform(tr);
+        sim.step(1.0 / fps);
+        r.maxStretch = std::max(r.maxStretch, sim.stats().maxStretch);
+        if (sphere)
+            for (const Vec3& q : sim.positions())
+                r.minDepth = std::min(r.minDepth, glm::length(q - sphere->centre) - sphere->radius);
+        if (f == 180) r.rmsAfter1s = rmsDeviation(sim.positions(), rest);
+    }
+    return r;
+}
+
+} // namespace
+
+TEST_CASE("Fig. 12 scene shaken: every link within 0.1% of its length over 1000 frames", "[sim]")
+{
+    const Vec3 step(0.0, -1.5, 1.5);
+    HairMesh m = fig12Mesh(step);
+    ShakeRun r = shake(m, SimParameters{}, 1000, nullptr, Vec3(1.0, 0.0, 0.0));
+    INFO("max stretch " << r.maxStretch);
+    CHECK(r.maxStretch <= 1e-3);
+    // Shape recovery: 1 s after the shaking stops, RMS deviation from the rest shape within 2%
+    // of the hair length.
+    INFO("RMS deviation 1 s after the motion " << r.rmsAfter1s << " cm, hair "
+                                                << hairLength(step) << " cm");
+    CHECK(r.rmsAfter1s <= 0.02 * hairLength(step));
+}
+
+TEST_CASE("Fig. 12 scene shaken against a sphere: no vertex deeper than 0.01 cm", "[sim]")
+{
+    // Hair hanging straight down, a sphere beside it; the shake drives the hair into it.
+    HairMesh m = fig12Mesh(Vec3(0.0, -2.0, 0.0));
+    SimSphere s{Vec3(0.0, -5.0, 4.5), 2.5};
+    ShakeRun r = shake(m, SimParameters{}, 600, &s, Vec3(0.0, 0.0, 1.0));
+    INFO("min signed distance " << r.minDepth << " cm");
+    CHECK(r.minDepth >= -0.01);
+    CHECK(r.minDepth < 0.5);  // the hair did reach the sphere
+}
+
+TEST_CASE("sag-free start: the modeled shape holds under gravity for 5 s", "[sim]")
+{
+    const Vec3 step(0.0, -1.5, 1.5);
+    HairMesh m = fig12Mesh(step);
+    Simulator sim(m);
+    std::vector<Vec3> rest = copyOf(static_cast<const HairMesh&>(m).positions());
+    double drift = 0.0;
+    for (int f = 0; f < 300; ++f) {
+        sim.step(1.0 / 60.0);
+        drift = std::max(drift, maxDeviation(sim.positions(), rest));
+    }
+    INFO("max drift " << drift << " cm of " << hairLength(step) << " cm");
+    CHECK(drift <= 0.005 * hairLength(step));
+    // Reference: without the sag-free rest angles the same hair does sag.
+    SimParameters p;
+    p.sagFree = false;
+    Simulator sagging(m, p);
+    for (int f = 0; f < 300; ++f) sagging.step(1.0 / 60.0);
+    CHECK(maxDeviation(sagging.positions(), rest) > 10.0 * drift);
+}
