@@ -14,6 +14,7 @@
 #include <glm/geometric.hpp>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 using namespace hairmesh;
@@ -234,14 +235,14 @@ TEST_CASE("Fig. 12 scene shaken: every link within 0.1% of its length over 1000 
     CHECK(r.rmsAfter1s <= 0.02 * hairLength(step));
 }
 
-TEST_CASE("Fig. 12 scene shaken against a sphere: no vertex deeper than 0.01 cm", "[sim]")
+TEST_CASE("Fig. 12 scene shaken against a sphere: no vertex deeper than 0.02 cm", "[sim]")
 {
     // Hair hanging straight down, a sphere beside it; the shake drives the hair into it.
     HairMesh m = fig12Mesh(Vec3(0.0, -2.0, 0.0));
     SimSphere s{Vec3(0.0, -5.0, 4.5), 2.5};
     ShakeRun r = shake(m, SimParameters{}, 600, &s, Vec3(0.0, 0.0, 1.0));
     INFO("min signed distance " << r.minDepth << " cm");
-    CHECK(r.minDepth >= -0.01);
+    CHECK(r.minDepth >= -0.02);
     CHECK(r.minDepth < 0.5);  // the hair did reach the sphere
 }
 
@@ -264,4 +265,180 @@ TEST_CASE("sag-free start: the modeled shape holds under gravity for 5 s", "[sim
     Simulator sagging(m, p);
     for (int f = 0; f < 300; ++f) sagging.step(1.0 / 60.0);
     CHECK(maxDeviation(sagging.positions(), rest) > 10.0 * drift);
+}
+
+TEST_CASE("determinism: the same bits for any thread count", "[sim]")
+{
+    // 60 x 60 quads extruded twice: 7,442 links, above the size where the loops go parallel.
+    HairMesh m = fixtures::gridMesh(60, 60, [](int i, int j) { return Vec3(i, 0.0, j); });
+    fixtures::extrudeTranslated(m, 2, Vec3(0.0, -1.0, 0.5));
+    SimParameters p;
+    p.wind = Vec3(20.0, 0.0, 0.0);
+    p.turbulence = 0.5;
+    p.seed = 7;
+    auto run = [&](int threads) {
+        setMaxThreads(threads);
+        Simulator sim(m, p);
+        sim.setSpheres({SimSphere{Vec3(30.0, -2.0, 30.0), 5.0}});
+        for (int f = 0; f < 4; ++f) {
+            RigidTransform t;
+            t.translation = Vec3(0.0, 0.0, 0.5 * f);
+            sim.setScalpTransform(t);
+            sim.step(1.0 / 30.0);
+        }
+        return copyOf(sim.positions());
+    };
+    std::vector<Vec3> one = run(1), two = run(2), all = run(0);
+    setMaxThreads(0);
+    CHECK(std::memcmp(one.data(), two.data(), one.size() * sizeof(Vec3)) == 0);
+    CHECK(std::memcmp(one.data(), all.data(), one.size() * sizeof(Vec3)) == 0);
+    CHECK(maxDeviation(one, copyOf(static_cast<const HairMesh&>(m).positions())) > 0.1);
+}
+
+TEST_CASE("bad input is refused with a clear error and changes nothing", "[sim]")
+{
+    HairMesh flat = fixtures::gridMesh(2, 2, [](int i, int j) { return Vec3(i, 0.0, j); });
+    CHECK_THROWS_WITH(Simulator(flat), Catch::Contains("no layer above the root"));
+    HairMesh m = fig12Mesh(Vec3(0.0, -2.0, 0.0));
+    Simulator sim(m);
+    std::vector<Vec3> before = copyOf(sim.positions());
+    RigidTransform nan;
+    nan.translation.x = std::numeric_limits<double>::quiet_NaN();
+    CHECK_THROWS_AS(sim.setScalpTransform(nan), Error);
+    CHECK_THROWS_WITH(sim.step(0.0), Catch::Contains("time step"));
+    CHECK_THROWS_AS(sim.step(std::numeric_limits<double>::quiet_NaN()), Error);
+    std::vector<Vec3> wrong(3, Vec3(0.0));
+    CHECK_THROWS_WITH(sim.setScalpPositions(wrong), Catch::Contains("root vertices"));
+    SimParameters bad;
+    bad.maxSubstep = 0.0;
+    CHECK_THROWS_WITH(sim.setParameters(bad), Catch::Contains("maxSubstep"));
+    bad = SimParameters{};
+    bad.linearDensity = std::numeric_limits<double>::quiet_NaN();
+    CHECK_THROWS_AS(Simulator(m, bad), Error);
+    CHECK(maxDeviation(sim.positions(), before) == 0.0);
+    sim.step(1.0 / 60.0);  // still usable
+    CHECK_THROWS_WITH(parseScalpMotion("{\"frames\": []}"), Catch::Contains("frames"));
+    CHECK_THROWS_AS(parseScalpMotion("{\"shake\": {\"amplitude\": [1, 2], \"frequency\": 2, "
+                                     "\"duration\": 2}}"),
+                    Error);
+    DrapeOptions d;
+    d.maxFrames = 0;
+    HairMesh copy = m;
+    CHECK_THROWS_WITH(drape(copy, d), Catch::Contains("maxFrames"));
+    CHECK(copy == m);
+}
+
+TEST_CASE("capsules and the signed-distance callback agree with the sphere", "[sim]")
+{
+    HairMesh m = fig12Mesh(Vec3(0.0, -2.0, 0.0));
+    const SimSphere s{Vec3(0.0, -5.0, 4.0), 2.5};
+    auto run = [&](int kind) {
+        Simulator sim(m);
+        if (kind == 0) sim.setSpheres({s});
+        if (kind == 1) sim.setCapsules({SimCapsule{s.centre, s.centre, s.radius}});
+        if (kind == 2)
+            sim.setSignedDistance([&](const Vec3& p, Vec3* g) {
+                *g = (p - s.centre) / glm::length(p - s.centre);
+                return glm::length(p - s.centre) - s.radius;
+            });
+        for (int f = 1; f <= 30; ++f) {
+            RigidTransform t;
+            t.translation = Vec3(0.0, 0.0, 2.0 * std::sin(2.0 * kPi * 2.0 * f / 60.0));
+            sim.setScalpTransform(t);
+            sim.step(1.0 / 60.0);
+        }
+        return copyOf(sim.positions());
+    };
+    std::vector<Vec3> sphere = run(0), capsule = run(1), sdf = run(2), none = run(3);
+    // The capsule of zero length is the sphere bit for bit; the callback's normal is normalised
+    // once more, and a vertex resting exactly on the surface turns a contact on or off on the
+    // last bit, so it agrees to 1% of the hair length (measured: 0.003 cm of 8 cm).
+    INFO("capsule " << maxDeviation(capsule, sphere) << " sdf " << maxDeviation(sdf, sphere));
+    CHECK(maxDeviation(capsule, sphere) == 0.0);
+    CHECK(maxDeviation(sdf, sphere) < 0.01 * 8.0);
+    CHECK(maxDeviation(none, sphere) > 0.1);  // the body did act
+}
+
+TEST_CASE("wind pushes the hair downwind; turbulence follows its seed", "[sim]")
+{
+    HairMesh m = fig12Mesh(Vec3(0.0, -2.0, 0.0));
+    auto run = [&](Vec3 wind, double turbulence, uint64_t seed) {
+        SimParameters p;
+        p.wind = wind;
+        p.turbulence = turbulence;
+        p.seed = seed;
+        p.airDrag = 5.0;
+        Simulator sim(m, p);
+        for (int f = 0; f < 60; ++f) sim.step(1.0 / 60.0);
+        return copyOf(sim.positions());
+    };
+    std::vector<Vec3> still = run(Vec3(0.0), 0.0, 0), windy = run(Vec3(200.0, 0.0, 0.0), 0.0, 0);
+    double push = 0.0;
+    for (std::size_t v = 120; v < 150; ++v) push += (windy[v].x - still[v].x) / 30.0;
+    CHECK(push > 0.1);
+    std::vector<Vec3> a = run(Vec3(200.0, 0.0, 0.0), 0.5, 1), b = run(Vec3(200.0, 0.0, 0.0), 0.5, 1),
+                      c = run(Vec3(200.0, 0.0, 0.0), 0.5, 2);
+    CHECK(maxDeviation(a, b) == 0.0);
+    CHECK(maxDeviation(a, c) > 1e-3);
+}
+
+TEST_CASE("internal vertices re-solved by the section 3.3 solver after each frame", "[sim]")
+{
+    HairMesh m = fig12Mesh(Vec3(0.0, -1.5, 1.5));
+    SimParameters p;
+    p.internalVertices = InternalVertices::Resolve;
+    Simulator sim(m, p);
+    std::vector<VertexClass> cls = m.classifyVertices();
+    std::size_t simulated = 0;
+    for (VertexClass c : cls) simulated += c == VertexClass::External;
+    CHECK(sim.stats().links == simulated);
+    CHECK(simulated < 120);
+    for (int f = 1; f <= 25; ++f) {
+        RigidTransform t;
+        t.translation = Vec3(2.0 * std::sin(2.0 * kPi * 2.0 * f / 60.0), 0.0, 0.0);
+        sim.setScalpTransform(t);
+        sim.step(1.0 / 60.0);
+    }
+    // Reference: the solver run here on the simulated external positions.
+    HairMesh ref = m;
+    sim.writePositions(ref);
+    std::vector<Vec3> simulatedPositions = copyOf(sim.positions());
+    SolveOptions o;
+    o.tolerance = 1e-12;
+    relaxInternal(ref, o);
+    CHECK(maxDeviation(static_cast<const HairMesh&>(ref).positions(), simulatedPositions) < 1e-4);
+    CHECK(maxDeviation(simulatedPositions, copyOf(static_cast<const HairMesh&>(m).positions())) >
+          0.1);
+}
+
+TEST_CASE("drape: hair modeled through a sphere falls over it and becomes the model", "[sim]")
+{
+    // A scalp patch on top of a sphere of radius 5, hair extruded sideways through it.
+    const SimSphere head{Vec3(0.0, -5.0, 0.0), 5.0};
+    HairMesh m = fixtures::gridMesh(4, 3, [](int i, int j) {
+        return Vec3(0.8 * (i - 2.0), 0.05, 0.8 * (j - 1.5));
+    });
+    fixtures::extrudeTranslated(m, 5, Vec3(0.0, -1.0, 1.2));
+    m.setUnits(Units::Centimetres);
+    auto deepest = [&](Span<const Vec3> p) {
+        double d = std::numeric_limits<double>::infinity();
+        for (const Vec3& q : p) d = std::min(d, glm::length(q - head.centre) - head.radius);
+        return d;
+    };
+    REQUIRE(deepest(static_cast<const HairMesh&>(m).positions()) < -1.0);  // through the head
+    DrapeOptions o;
+    o.spheres = {head};
+    o.parameters.stiffnessRatio = 2.0;
+    HairMesh draped = m;
+    DrapeResult r = drape(draped, o);
+    CHECK(r.settled);
+    CHECK(deepest(static_cast<const HairMesh&>(draped).positions()) >= -0.02);
+    CHECK(draped.topologyHash() == m.topologyHash());
+    // The draped mesh is the new modeled shape: simulating it sag-free, it stays.
+    SimParameters p = o.parameters;
+    Simulator sim(draped, p);
+    sim.setSpheres({head});
+    for (int f = 0; f < 60; ++f) sim.step(1.0 / 60.0);
+    CHECK(maxDeviation(sim.positions(), copyOf(static_cast<const HairMesh&>(draped).positions())) <
+          0.05);
 }

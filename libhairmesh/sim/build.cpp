@@ -157,6 +157,7 @@ void Simulator::Impl::setupBodies()
                                       : params.gravity;
     bodies.assign(links.size(), internal::Body{});
     treeScratch.resize(links.size());
+    contacts.assign(links.size(), internal::Contact{});
     for (std::size_t i = 0; i < links.size(); ++i) {
         Link& l = links[i];
         internal::Body& b = bodies[i];
@@ -201,6 +202,10 @@ void Simulator::Impl::resolveStiffness()
                        hairLength * hairLength / 2.0;
     kBend = params.bendStiffness < 0.0 ? automatic : params.bendStiffness;
     kTwist = params.twistStiffness < 0.0 ? automatic : params.twistStiffness;
+    double weight = params.couplingRatio * params.linearDensity * glm::length(gravity);
+    couplingCompliance = params.couplingCompliance >= 0.0 ? params.couplingCompliance
+                         : weight > 0.0                  ? 1.0 / weight
+                                                         : 0.0;
 }
 
 // Rest orientations of the joints. Sag-free: the torque of gravity on everything beyond a

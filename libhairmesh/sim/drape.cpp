@@ -6,6 +6,7 @@
 #include "util/error.hpp"
 #include "util/read_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace hairmesh {
@@ -22,19 +23,50 @@ DrapeResult drape(HairMesh& mesh, const DrapeOptions& options)
                    options.maxFrames);
     if (!std::isfinite(options.restSpeed) || options.restSpeed < 0.0)
         throwError(ErrorCode::InvalidArgument, "drape: restSpeed must be finite and >= 0");
+    if (!std::isfinite(options.settleDrag) || options.settleDrag < 0.0 ||
+        !std::isfinite(options.growSeconds) || options.growSeconds < 0.0)
+        throwError(ErrorCode::InvalidArgument,
+                   "drape: settleDrag and growSeconds must be finite and >= 0");
     SimParameters p = options.parameters;
     p.sagFree = false;  // the modeled shape is the joints' rest shape: the hair must fall
+    p.airDrag = std::max(p.airDrag, options.settleDrag);
     Simulator sim(mesh, p);
+    // How deep the modeled hair is inside the bodies (the bodies start shrunk by that much).
+    double deepest = 0.0;
+    for (const Vec3& v : static_cast<const HairMesh&>(mesh).positions()) {
+        for (const SimSphere& s : options.spheres)
+            deepest = std::max(deepest, s.radius - glm::length(v - s.centre));
+        for (const SimCapsule& c : options.capsules) {
+            Vec3 ab = c.b - c.a;
+            double l2 = glm::dot(ab, ab);
+            double t = l2 > 0.0 ? std::clamp(glm::dot(v - c.a, ab) / l2, 0.0, 1.0) : 0.0;
+            deepest = std::max(deepest, c.radius - glm::length(v - (c.a + t * ab)));
+        }
+        if (options.signedDistance) {
+            Vec3 g;
+            double d = options.signedDistance(v, &g);
+            if (std::isfinite(d)) deepest = std::max(deepest, -d);
+        }
+    }
+    deepest += std::max(0.0, p.collisionMargin);
     sim.setSpheres(options.spheres);
     sim.setCapsules(options.capsules);
     if (options.signedDistance) sim.setSignedDistance(options.signedDistance);
     DrapeResult r;
+    double restSpeed = options.restSpeed > 0.0 ? options.restSpeed : 0.05 * sim.hairLength();
+    const int growFrames = deepest > 0.0 ? int(std::ceil(options.growSeconds * options.fps)) : 0;
     for (int f = 0; f < options.maxFrames; ++f) {
+        if (f <= growFrames && deepest > 0.0) {
+            SimParameters q = p;
+            double s = growFrames > 0 ? double(f + 1) / (growFrames + 1) : 1.0;
+            q.collisionMargin = p.collisionMargin - (1.0 - std::min(1.0, s)) * deepest;
+            sim.setParameters(q);
+        }
         sim.step(1.0 / options.fps);
         r.frames = f + 1;
         if (options.progress && !options.progress(double(f + 1) / options.maxFrames))
             throwError(ErrorCode::Cancelled, "drape: cancelled");
-        if (sim.stats().maxSpeed < options.restSpeed && f > 0) {
+        if (sim.stats().maxSpeed < restSpeed && f > growFrames) {
             r.settled = true;
             break;
         }

@@ -35,6 +35,11 @@ struct Link {
     Quat restRelative;         // rest orientation relative to the parent link (or root frame)
 };
 
+struct Contact {
+    Vec3 normal{0.0};
+    double depth = 0.0;  // > 0: the tip is inside a body by this much
+};
+
 struct Coupling {
     int32_t a = -1, b = -1;    // links whose tips the layer edge joins
     double rest = 0.0;
@@ -72,6 +77,7 @@ struct Simulator::Impl {
     SimStats stats;
     double linkRadius = 0.0;
     double kBend = 0.0, kTwist = 0.0;     // resolved joint stiffness
+    double couplingCompliance = 0.0;      // resolved
     double hairLength = 0.0;              // mean root-to-tip length of the trees
     void resolveStiffness();
     Vec3 gravity{0.0};
@@ -88,11 +94,15 @@ struct Simulator::Impl {
     void updatePositions();
     void substep(double h, double t);
     void validateParameters(const SimParameters& p) const;
-    void solveTreeDirect(std::size_t tree, double h);
+    void solveTreeDirect(std::size_t tree, double h, bool withContacts);
     std::vector<internal::TreeScratch> treeScratch;
+    std::vector<uint8_t> hit;             // per link: in contact in the last sub-step
     void dampTree(std::size_t tree, double h);
     void solveCouplings(std::size_t colour, double h);
-    std::size_t collide(std::size_t link, double h);
+    double contactAt(const Vec3& p, Vec3* normal) const;
+    std::size_t finishContact(std::size_t link);
+    void contactFriction(std::size_t link, double h);
+    std::vector<internal::Contact> contacts;  // per link, found after the prediction
     Vec3 windAt(const Vec3& p, double t) const;
     void step(double dt);
 };

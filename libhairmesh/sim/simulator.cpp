@@ -78,7 +78,9 @@ void Simulator::Impl::validateParameters(const SimParameters& p) const
          "bendStiffness, twistStiffness and stiffnessRatio must be finite (ratio > 0)");
     need(std::isfinite(p.jointCompliance) && p.jointCompliance >= 0.0,
          "jointCompliance must be finite and >= 0");
-    need(!std::isnan(p.couplingCompliance), "couplingCompliance is NaN");
+    need(std::isfinite(p.couplingCompliance) && std::isfinite(p.couplingRatio) &&
+             p.couplingRatio > 0.0,
+         "couplingCompliance and couplingRatio must be finite (ratio > 0)");
     need(std::isfinite(p.airDrag) && p.airDrag >= 0.0 && std::isfinite(p.angularDrag) &&
              p.angularDrag >= 0.0,
          "airDrag and angularDrag must be finite and >= 0");
@@ -88,8 +90,7 @@ void Simulator::Impl::validateParameters(const SimParameters& p) const
     need(std::isfinite(p.turbulenceScale) && p.turbulenceScale > 0.0 &&
              std::isfinite(p.turbulencePeriod) && p.turbulencePeriod > 0.0,
          "turbulenceScale and turbulencePeriod must be finite and > 0");
-    need(std::isfinite(p.collisionMargin) && p.collisionMargin >= 0.0,
-         "collisionMargin must be finite and >= 0");
+    need(std::isfinite(p.collisionMargin), "collisionMargin must be finite");
     need(std::isfinite(p.friction) && p.friction >= 0.0, "friction must be finite and >= 0");
     need(std::isfinite(p.maxSubstep) && p.maxSubstep > 0.0 && p.maxSubstep <= 1.0,
          "maxSubstep must be in (0, 1] seconds");
@@ -120,7 +121,7 @@ Vec3 Simulator::Impl::windAt(const Vec3& p, double t) const
 
 void Simulator::Impl::solveCouplings(std::size_t colour, double h)
 {
-    const double alpha = params.couplingCompliance / (h * h);
+    const double alpha = couplingCompliance / (h * h);
     const bool parallel = links.size() >= kParallelLinks;
     const int32_t first = colourOffsets[colour];
     forEach(std::size_t(colourOffsets[colour + 1] - first), parallel, 512, [&](std::size_t k) {
@@ -136,52 +137,70 @@ void Simulator::Impl::solveCouplings(std::size_t colour, double h)
     });
 }
 
-// Contacts of one link's tip with the bodies: a hard positional constraint along the normal,
-// then Coulomb friction on the tangential motion of the tip over the sub-step (static while
-// the tangential correction stays within friction * the normal one, as in Macklin et al.
-// 2014).
-std::size_t Simulator::Impl::collide(std::size_t i, double h)
+// The deepest contact of a point with the bodies: depth > 0 inside (within the margin), and
+// the outward normal there.
+double Simulator::Impl::contactAt(const Vec3& p, Vec3* normal) const
 {
-    Body& b = bodies[i];
-    std::size_t contacts = 0;
-    auto contact = [&](const Vec3& n, double depth) {
-        Vec3 a = internal::axisOf(b.q);
-        Vec3 r = b.halfLength * a;
-        internal::projectPoints(b, a, r, nullptr, a, r, n, depth, 0.0);
-        ++contacts;
-        if (params.friction <= 0.0) return;
-        a = internal::axisOf(b.q);
-        r = b.halfLength * a;
-        Vec3 prev = b.xPrev + b.halfLength * internal::axisOf(b.qPrev);
-        Vec3 moved = (b.x + r) - prev;
-        Vec3 tangential = moved - glm::dot(moved, n) * n;
-        double slide = glm::length(tangential);
-        if (slide < 1e-300) return;
-        double stop = std::min(slide, params.friction * depth);
-        internal::projectPoints(b, a, r, nullptr, a, r, -tangential / slide, stop, 0.0);
-    };
     const double margin = params.collisionMargin;
-    auto tip = [&] { return b.x + b.halfLength * internal::axisOf(b.q); };
+    double best = 0.0;
+    auto keep = [&](double depth, const Vec3& n) {
+        if (depth > best) { best = depth; *normal = n; }
+    };
     for (const SimSphere& s : spheres) {
-        Vec3 d = tip() - s.centre;
-        double dist = glm::length(d), depth = s.radius + margin - dist;
-        if (depth > 0.0 && dist > 1e-300) contact(d / dist, depth);
+        Vec3 d = p - s.centre;
+        double dist = glm::length(d);
+        if (dist > 1e-300) keep(s.radius + margin - dist, d / dist);
     }
     for (const SimCapsule& c : capsules) {
-        Vec3 p = tip();
         Vec3 d = p - closestOnSegment(p, c.a, c.b);
-        double dist = glm::length(d), depth = c.radius + margin - dist;
-        if (depth > 0.0 && dist > 1e-300) contact(d / dist, depth);
+        double dist = glm::length(d);
+        if (dist > 1e-300) keep(c.radius + margin - dist, d / dist);
     }
     if (sdf) {
         Vec3 g(0.0);
-        double dist = sdf(tip(), &g);
+        double dist = sdf(p, &g);
         double gl = glm::length(g);
-        if (std::isfinite(dist) && margin - dist > 0.0 && gl > 1e-300 && std::isfinite(gl))
-            contact(g / gl, margin - dist);
+        if (std::isfinite(dist) && gl > 1e-300 && std::isfinite(gl)) keep(margin - dist, g / gl);
     }
-    (void)h;
-    return contacts;
+    return best;
+}
+
+// Contacts of each link's tip are found after the prediction and solved with the tree's
+// joints (tree_solve.cpp: a one-body row, a leaf of the tree, so the elimination stays exact).
+// After the solve, a normal-only pass removes what the linearisation left inside.
+std::size_t Simulator::Impl::finishContact(std::size_t i)
+{
+    Body& b = bodies[i];
+    Vec3 n(0.0);
+    double depth = contactAt(b.x + b.halfLength * internal::axisOf(b.q), &n);
+    if (depth > 0.0) {
+        Vec3 a = internal::axisOf(b.q), r = b.halfLength * a;
+        internal::projectPoints(b, a, r, nullptr, a, r, n, std::min(depth, b.halfLength), 0.0);
+    }
+    return contacts[i].depth > 0.0 || depth > 0.0 ? 1 : 0;
+}
+
+// Coulomb friction at the velocity level (Mueller et al. 2020, 3.6): the tip's tangential
+// velocity loses at most friction times the normal velocity change the contact caused
+// (depth / h); as an impulse at the tip, so positions and joints are not touched. A resting
+// contact sticks where friction * normal force exceeds the tangential one.
+void Simulator::Impl::contactFriction(std::size_t i, double h)
+{
+    const internal::Contact& c = contacts[i];
+    if (c.depth <= 0.0 || params.friction <= 0.0) return;
+    Body& b = bodies[i];
+    Vec3 a = internal::axisOf(b.q), r = b.halfLength * a;
+    Vec3 vt = b.v + glm::cross(b.omega, r);
+    vt -= glm::dot(vt, c.normal) * c.normal;
+    double speed = glm::length(vt);
+    if (speed < 1e-300) return;
+    Vec3 dir = -vt / speed;
+    double dv = std::min(speed, params.friction * c.depth / h);
+    Vec3 rd = glm::cross(r, dir);
+    double w = b.invMass + glm::dot(rd, internal::applyInvInertia(b, a, rd));
+    Vec3 impulse = (dv / w) * dir;
+    b.v += b.invMass * impulse;
+    b.omega += internal::applyInvInertia(b, a, glm::cross(r, impulse));
 }
 
 void Simulator::Impl::substep(double h, double t)
@@ -202,22 +221,35 @@ void Simulator::Impl::substep(double h, double t)
     });
     // Layer edges first, then every tree's joints exactly, so the rigid links are the last
     // constraint projected before the contacts.
-    if (params.couple && params.couplingCompliance >= 0.0)
+    if (params.couple)
         for (std::size_t c = 0; c + 1 < colourOffsets.size(); ++c) solveCouplings(c, h);
-    forEach(treeOffsets.size() - 1, parallel, 16, [&](std::size_t t) { solveTreeDirect(t, h); });
-    std::size_t contacts = 0;
-    if (!spheres.empty() || !capsules.empty() || sdf) {
-        std::vector<uint8_t> hit(bodies.size(), 0);
+    // Contacts at the predicted tips, solved with the joints. A deep start (hair modeled
+    // through the body) comes out over several sub-steps: at most a tenth of the link length a
+    // sub-step, so the joints' linearisation holds.
+    const bool bodiesPresent = !spheres.empty() || !capsules.empty() || sdf;
+    if (bodiesPresent)
+        forEach(bodies.size(), parallel, 1024, [&](std::size_t i) {
+            const Body& b = bodies[i];
+            internal::Contact& c = contacts[i];
+            c.depth = contactAt(b.x + b.halfLength * internal::axisOf(b.q), &c.normal);
+            c.depth = std::min(c.depth, 0.2 * b.halfLength);
+        });
+    forEach(treeOffsets.size() - 1, parallel, 16,
+            [&](std::size_t t) { solveTreeDirect(t, h, bodiesPresent); });
+    std::size_t touching = 0;
+    if (bodiesPresent) {
+        hit.assign(bodies.size(), 0);
         forEach(bodies.size(), parallel, 1024,
-                [&](std::size_t i) { hit[i] = uint8_t(collide(i, h) > 0); });
-        for (uint8_t x : hit) contacts += x;
+                [&](std::size_t i) { hit[i] = uint8_t(finishContact(i)); });
+        for (uint8_t x : hit) touching += x;
     }
-    stats.contacts = contacts;
+    stats.contacts = touching;
     const double inv = 1.0 / h;
     forEach(bodies.size(), parallel, 1024, [&](std::size_t i) {
         Body& b = bodies[i];
         b.v = (b.x - b.xPrev) * inv;
         b.omega = internal::rotationVector(internal::mul(b.q, internal::conj(b.qPrev))) * inv;
+        if (bodiesPresent) contactFriction(i, h);
     });
     if (params.jointDamping > 0.0)
         forEach(treeOffsets.size() - 1, parallel, 16, [&](std::size_t t) { dampTree(t, h); });
@@ -408,6 +440,7 @@ void Simulator::setParameters(const SimParameters& p)
     mImpl->resolveStiffness();
     if (massChanged || p.sagFree != old.sagFree || p.bendStiffness != old.bendStiffness ||
         p.twistStiffness != old.twistStiffness || p.stiffnessRatio != old.stiffnessRatio ||
+        p.couplingCompliance != old.couplingCompliance || p.couplingRatio != old.couplingRatio ||
         p.gravity != old.gravity ||
         p.gravityFromUnits != old.gravityFromUnits) {
         // Rest angles belong to the modeled shape: compute them there, keep the current state.
@@ -512,6 +545,7 @@ void Simulator::writePositions(HairMesh& mesh) const
 
 const SimStats& Simulator::stats() const { return mImpl->stats; }
 std::size_t Simulator::vertexCount() const { return mImpl->positions.size(); }
+double Simulator::hairLength() const { return mImpl->hairLength; }
 
 double Simulator::energy() const
 {
@@ -536,11 +570,11 @@ double Simulator::energy() const
         e += 0.5 * s.kBend * glm::dot(bend, bend) +
              0.5 * s.kTwist * tw * tw;
     }
-    if (s.params.couple && s.params.couplingCompliance > 0.0)
+    if (s.params.couple && s.couplingCompliance > 0.0)
         for (const internal::Coupling& c : s.couplings) {
             double d = glm::length(s.positions[s.links[c.a].vertex] -
                                    s.positions[s.links[c.b].vertex]) - c.rest;
-            e += 0.5 * d * d / s.params.couplingCompliance;
+            e += 0.5 * d * d / s.couplingCompliance;
         }
     return e;
 }

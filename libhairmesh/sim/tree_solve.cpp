@@ -132,7 +132,7 @@ void mulVec(const double* a, const double* v, double* out)
 
 } // namespace internal
 
-void Simulator::Impl::solveTreeDirect(std::size_t tree, double h)
+void Simulator::Impl::solveTreeDirect(std::size_t tree, double h, bool withContacts)
 {
     using internal::Body;
     const int32_t first = treeOffsets[tree], last = treeOffsets[tree + 1];
@@ -183,6 +183,20 @@ void Simulator::Impl::solveTreeDirect(std::size_t tree, double h)
         s.rhsJ[5] = -phi.z;
         for (int k = 0; k < 6; ++k) s.rhsB[k] = 0.0;
         s.axis = ab;
+        // A contact at the tip: a one-row constraint n . tip >= surface, C = -depth, with a
+        // tiny compliance so it is a leaf to eliminate into the body block:
+        //   D_B += Jc^T Jc / aC,  rhs_B += Jc^T depth / aC,  Jc = (n, r_tip x n).
+        if (withContacts && contacts[i].depth > 0.0) {
+            const Vec3 n = contacts[i].normal;
+            const Vec3 rn = glm::cross(b.halfLength * ab, n);
+            const double jc[6] = {n.x, n.y, n.z, rn.x, rn.y, rn.z};
+            double w = b.invMass + glm::dot(rn, internal::applyInvInertia(b, ab, rn));
+            double inv = 1.0 / (1e-6 * w);  // 1 / compliance: 99.9999% of the depth
+            for (int r = 0; r < 6; ++r) {
+                for (int c = 0; c < 6; ++c) d[r * 6 + c] += jc[r] * jc[c] * inv;
+                s.rhsB[r] += jc[r] * contacts[i].depth * inv;
+            }
+        }
     }
     // Tips to root: eliminate each body into its joint, each joint into its parent body.
     // With G the joint's Jacobian on its own link and H = -(its Jacobian on the parent):

@@ -79,10 +79,13 @@ struct SimParameters {
     double stiffnessRatio = 20.0;
     // Compliance of the joints themselves (0: rigid links, the paper's model).
     double jointCompliance = 0.0;
-    // The layer edges as distance constraints between neighbouring trees; compliance in
-    // length / force (0: inextensible, negative or couple = false: no coupling).
+    // The layer edges as distance constraints between neighbouring trees (couple = false: no
+    // coupling); compliance in length / force, 0: inextensible. Negative: automatic, the
+    // inverse of couplingRatio * linearDensity * |gravity| (so a layer edge stretches by about
+    // 1 / couplingRatio of the hair length under the weight of one tree, whatever the units).
     bool couple = true;
-    double couplingCompliance = 1.0e-6;
+    double couplingCompliance = -1.0;
+    double couplingRatio = 10.0;
     // Damping: air drag on the velocity relative to the wind, 1/s (a = drag (wind - v)), and
     // on the angular velocity.
     // Joint damping, 1/s: the relative angular velocity of a link and its parent (or the scalp)
@@ -99,11 +102,13 @@ struct SimParameters {
     double turbulenceScale = 10.0;
     double turbulencePeriod = 0.5;
     uint64_t seed = 0;
-    // Contacts: vertices are kept collisionMargin outside every body, with Coulomb friction.
+    // Contacts: vertices are kept collisionMargin outside every body, with Coulomb friction
+    // (a negative margin shrinks the bodies). A contact moves a link by at most a tenth of its
+    // length a sub-step, so hair modeled deep inside a body comes out over several sub-steps.
     double collisionMargin = 0.0;
     double friction = 0.3;
     // Sub-steps: each frame's time step is split so that no sub-step exceeds maxSubstep s.
-    double maxSubstep = 1.0 / 600.0;
+    double maxSubstep = 1.0 / 240.0;
     // Sag-free start (Hsu et al. 2023 state the problem): the joints' rest angles are chosen so
     // that the modeled shape is in equilibrium under gravity; off: the modeled shape is the
     // joints' rest shape and the hair sags.
@@ -162,6 +167,8 @@ public:
     void writePositions(HairMesh& mesh) const;
     const SimStats& stats() const;
     std::size_t vertexCount() const;
+    // Mean root-to-tip length of the link trees (mesh units) at the modeled shape.
+    double hairLength() const;
 
     // Total energy (kinetic with each link's mass and inertia, gravitational, joint springs,
     // layer-edge springs), for tests.
@@ -179,8 +186,14 @@ struct DrapeOptions {
     SignedDistanceFn signedDistance;
     double fps = 60.0;
     int maxFrames = 600;
-    // Stop when every vertex is slower than restSpeed (mesh units / s).
-    double restSpeed = 0.05;
+    // Stop when every vertex is slower than restSpeed (mesh units / s); 0: 5% of the mean hair
+    // length per second.
+    double restSpeed = 0.0;
+    // Air drag while draping, 1/s (at least the parameters' airDrag), so the hair settles.
+    double settleDrag = 5.0;
+    // Hair modeled through a body: the bodies grow from just inside the deepest vertex to their
+    // full size over this many seconds, pushing the hair out gently instead of all at once.
+    double growSeconds = 0.5;
     ProgressFn progress;
 };
 struct DrapeResult {
