@@ -44,9 +44,9 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 # The CLI and the Python bindings sit on top of the graph: public headers only.
 hairmesh_graph_node(cli
-    DEPENDS util geometry core topology subdiv solve strands style io plugin)
+    DEPENDS util geometry core topology subdiv solve strands style io plugin sim)
 hairmesh_graph_node(python
-    DEPENDS util geometry core topology subdiv solve strands style io plugin
+    DEPENDS util geometry core topology subdiv solve strands style io plugin sim
     EXTERNAL pybind11/)
 hairmesh_write_module_graph(${PROJECT_BINARY_DIR}/module_graph.cmake)
 

@@ -1642,6 +1642,82 @@ static void testSubdivSolveStyle(HMContext c)
     OK(hmReleaseMesh(pony));
 }
 
+static double planeDistance(void* user, const double* p, double* g)
+{
+    double h = *(const double*)user;
+    g[0] = 0.0;
+    g[1] = 1.0;
+    g[2] = 0.0;
+    return p[1] - h;
+}
+
+/* The simulator (hairmesh_sim.h): a column of 2 layers standing up, sag-free, moved. */
+static void testSim(HMContext c)
+{
+    HMMesh m = makeColumn(c), flat;
+    HMSimulator s;
+    HMSimStats st;
+    HMSimArguments a;
+    const void* data;
+    size_t count = 0, stride = 0, i;
+    double xyz[36], t[3] = {1.0, 0.0, 0.0}, nanT[3] = {0.0, 0.0, 0.0}, sphere[4] = {0, 5, 0, 0.5};
+    double floorY = -100.0, p[12] = {0, 0, 0, 1, 0, 0, 1, 0, 1, 0, 0, 1}, worst = 0.0;
+    int32_t sizes[1] = {4}, idx[4] = {0, 1, 2, 3};
+    const double* model;
+
+    s = hmNewSimulator(m, NULL);
+    CHECK(s != NULL);
+    memset(&st, 0, sizeof(st));
+    st.byteSize = sizeof(st);
+    OK(hmGetSimulatorStats(s, &st));
+    CHECK(st.links == 8);
+    CHECK(st.couplingEdges == 8);
+    OK(hmStepSimulator(s, 30, 60.0, NULL, NULL));
+    OK(hmGetSimulatorPositions(s, xyz, 12, &count));
+    CHECK(count == 12);
+    OK(hmGetMeshBuffer(m, HM_MESH_BUFFER_POSITIONS, &data, &count, &stride));
+    model = (const double*)data;
+    for (i = 0; i < 36; ++i)
+        if (fabs(xyz[i] - model[i]) > worst) worst = fabs(xyz[i] - model[i]);
+    CHECK(worst < 1e-3); /* sag-free: the modeled shape holds */
+    /* Scalp translated by +1 in x: the roots follow exactly. */
+    OK(hmSetSimulatorScalpTransform(s, NULL, t));
+    OK(hmStepSimulator(s, 10, 60.0, NULL, NULL));
+    OK(hmGetSimulatorPositions(s, xyz, 12, &count));
+    CHECK(fabs(xyz[0] - (model[0] + 1.0)) < 1e-12 && fabs(xyz[9] - (model[9] + 1.0)) < 1e-12);
+    OK(hmGetSimulatorStats(s, &st));
+    CHECK(st.maxStretch < 1e-3);
+    CHECK(fabs(st.time - 40.0 / 60.0) < 1e-9);
+    /* Bodies and the callback are accepted; cancel; bad input. */
+    OK(hmSetSimulatorSpheres(s, sphere, 1));
+    OK(hmSetSimulatorSignedDistance(s, planeDistance, &floorY));
+    EXPECT_CODE(hmStepSimulator(s, 8, 60.0, cancelAt, NULL), HM_ERROR_CANCELLED);
+    EXPECT_CODE(hmStepSimulator(s, 0, 60.0, NULL, NULL), HM_ERROR_INVALID_ARGUMENT);
+    nanT[1] = NAN;
+    EXPECT_CODE(hmSetSimulatorScalpTransform(s, NULL, nanT), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmSetSimulatorScalpPositions(s, xyz, 3), HM_ERROR_INVALID_ARGUMENT);
+    hmInitSimArguments(&a);
+    a.maxSubstep = -1.0;
+    EXPECT_CODE(hmSetSimulatorArguments(s, &a), HM_ERROR_INVALID_ARGUMENT);
+    OK(hmResetSimulator(s));
+    OK(hmWriteSimulatorPositions(s, m));
+    OK(hmReleaseSimulator(s));
+    EXPECT_CODE(hmReleaseSimulator(s), HM_ERROR_INVALID_HANDLE);
+    /* A mesh without layers has nothing to simulate. */
+    flat = hmNewMeshFromPolygons(c, p, 4, sizes, 1, idx, 4);
+    EXPECT_NULL(hmNewSimulator(flat, NULL), HM_ERROR_INVALID_OPERATION);
+    /* Drape under a slanted gravity: the standing column bends over (sag-free is off). */
+    hmInitSimArguments(&a);
+    a.stiffnessRatio = 0.5;
+    a.gravityFromUnits = 0;
+    a.gravity[0] = 300.0;
+    OK(hmDrapeMesh(m, &a, NULL, 0, 120, 60.0, NULL, NULL));
+    OK(hmGetMeshBuffer(m, HM_MESH_BUFFER_POSITIONS, &data, &count, &stride));
+    CHECK(((const double*)data)[3 * 11 + 1] < 2.0 - 0.1);
+    OK(hmReleaseMesh(flat));
+    OK(hmReleaseMesh(m));
+}
+
 static void testGarbageHandles(HMContext c)
 {
     /* Never dereferenced: addresses that are not live handles, a stack buffer dressed as one. */
@@ -1709,6 +1785,7 @@ int main(int argc, char** argv)
     testExportAndPlugins(c);
     testTopology(c);
     testSubdivSolveStyle(c);
+    testSim(c);
     testGarbageHandles(c);
     OK(hmReleaseContext(c));
     badContext(c, HM_ERROR_INVALID_HANDLE);

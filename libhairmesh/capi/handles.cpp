@@ -95,6 +95,8 @@ const char* kindName(Kind k)
         return "plugin";
     case Kind::Style:
         return "style";
+    case Kind::Simulator:
+        return "simulator";
     }
     return "unknown";
 }

@@ -31,6 +31,7 @@ enum class Kind : uint32_t {
     EditResult = 0x48454454,
     Plugin = 0x48504c47,
     Style = 0x48535459,
+    Simulator = 0x4853494d, // 'HSIM'
 };
 const char* kindName(Kind k);
 

@@ -34,5 +34,6 @@
 #include <hairmesh/hairmesh_strands.h>
 #include <hairmesh/hairmesh_style.h>
 #include <hairmesh/hairmesh_export.h>
+#include <hairmesh/hairmesh_sim.h>
 
 #endif /* HAIRMESH_H */
