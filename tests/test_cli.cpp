@@ -201,3 +201,44 @@ TEST_CASE("examples: the committed meshes are what the generator makes", "[examp
         }
     CHECK(loadMesh(data("ponytail.hmesh")).layerCount() == 13);
 }
+
+TEST_CASE("cli: simulate writes numbered frames, drape writes the rested mesh", "[cli][sim]")
+{
+    std::string motion = tmp("sim_motion.json");
+    {
+        std::ofstream f(motion);
+        f << "{\"shake\": {\"amplitude\": [2, 0, 0], \"frequency\": 2, \"duration\": 0.5}}";
+    }
+    Run r = run("simulate " + data("two_locks.hmesh") + " --frames 5 --fps 30 --scalp-motion " +
+                motion + " --wind 50,0,0 --turbulence 0.5 --seed 3 -o '" + tmp("sim_%03d.hmesh") +
+                "'");
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    HairMesh model = loadMesh(data("two_locks.hmesh"));
+    for (int f = 1; f <= 5; ++f) {
+        char name[64];
+        std::snprintf(name, sizeof name, "sim_%03d.hmesh", f);
+        HairMesh frame = loadMesh(tmp(name));
+        CHECK(frame.topologyHash() == model.topologyHash());
+        CHECK(frame != model);  // it moved
+    }
+    // Bad input: zero frames, a pattern without %d, a motion file with a NaN-like value.
+    CHECK(run("simulate " + data("two_locks.hmesh") + " --frames 0 --fps 30 -o '" +
+              tmp("x_%d.hmesh") + "'").status != 0);
+    CHECK(run("simulate " + data("two_locks.hmesh") + " --frames 2 --fps 30 -o " +
+              tmp("x.hmesh")).status != 0);
+    {
+        std::ofstream f(motion);
+        f << "{\"frames\": [{\"translate\": [1e999, 0, 0]}]}";
+    }
+    Run bad = run("simulate " + data("two_locks.hmesh") + " --frames 2 --fps 30 --scalp-motion " +
+                  motion + " -o '" + tmp("x_%d.hmesh") + "'");
+    CHECK(bad.status != 0);
+    CHECK(bad.err.find("scalp motion") != std::string::npos);
+    Run d = run("drape " + data("two_locks.hmesh") + " --max-frames 240 -o " +
+                tmp("draped.hmesh"));
+    INFO(d.err << d.out);
+    CHECK((d.status == 0 || d.status == 1));
+    HairMesh draped = loadMesh(tmp("draped.hmesh"));
+    CHECK(draped.topologyHash() == model.topologyHash());
+}

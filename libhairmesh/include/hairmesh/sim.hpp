@@ -27,7 +27,7 @@
 namespace hairmesh {
 
 // A rigid transform x -> rotation * x + translation (rotation: a unit quaternion w, x, y, z).
-struct RigidTransform {
+struct HAIRMESH_API RigidTransform {
     double rotation[4] = {1.0, 0.0, 0.0, 0.0};
     Vec3 translation{0.0};
     Vec3 apply(const Vec3& p) const;
@@ -209,7 +209,7 @@ HAIRMESH_API DrapeResult drape(HairMesh& mesh, const DrapeOptions& options = {})
 // last transform. Read from JSON {"fps": F, "frames": [{"translate": [x,y,z],
 // "rotate": [w,x,y,z]}, ...]} or {"shake": {"amplitude": [x,y,z], "frequency": f,
 // "duration": s}} (a sinusoidal translation, then still).
-struct ScalpMotion {
+struct HAIRMESH_API ScalpMotion {
     std::vector<RigidTransform> frames;
     double fps = 24.0;               // of frames ("fps" in the JSON)
     Vec3 shakeAmplitude{0.0};

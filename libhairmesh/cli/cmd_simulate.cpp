@@ -1,0 +1,257 @@
+// SPDX-License-Identifier: Apache-2.0
+// hairmesh simulate / drape: the section 4 simulation from the command line (docs/simulation.md).
+#include "cli/cli.hpp"
+
+#include <hairmesh/sim.hpp>
+
+#include <cmath>
+#include <sstream>
+
+using namespace hairmesh;
+using namespace hairmesh::cli;
+
+namespace {
+
+// "x,y,z" or more numbers, comma-separated; exactly n of them.
+std::vector<double> numbers(const std::string& text, std::size_t n, const std::string& what)
+{
+    std::vector<double> v;
+    std::stringstream ss(text);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+        char* end = nullptr;
+        double x = std::strtod(item.c_str(), &end);
+        if (item.empty() || *end != '\0' || !std::isfinite(x))
+            throw Usage(what + " expects " + std::to_string(n) + " comma-separated numbers, not '" +
+                        text + "'");
+        v.push_back(x);
+    }
+    if (v.size() != n)
+        throw Usage(what + " expects " + std::to_string(n) + " comma-separated numbers, not '" +
+                    text + "'");
+    return v;
+}
+
+// Items separated by ';' (several spheres in one option).
+std::vector<std::string> items(const std::string& text)
+{
+    std::vector<std::string> out;
+    std::stringstream ss(text);
+    std::string item;
+    while (std::getline(ss, item, ';'))
+        if (!item.empty()) out.push_back(item);
+    return out;
+}
+
+// A file name pattern with one printf integer directive (%d or %0Nd); %% is a percent sign.
+std::string frameName(const std::string& pattern, long long frame)
+{
+    std::string out;
+    int directives = 0;
+    for (std::size_t i = 0; i < pattern.size(); ++i) {
+        if (pattern[i] != '%') { out += pattern[i]; continue; }
+        if (i + 1 < pattern.size() && pattern[i + 1] == '%') { out += '%'; ++i; continue; }
+        std::size_t j = i + 1;
+        int width = 0;
+        bool zero = j < pattern.size() && pattern[j] == '0';
+        while (j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j])))
+            width = width * 10 + (pattern[j++] - '0');
+        if (j >= pattern.size() || pattern[j] != 'd' || width > 12)
+            throw Usage("the frame pattern '" + pattern + "' takes one %d or %0Nd (N <= 12)");
+        std::string digits = std::to_string(frame);
+        if (int(digits.size()) < width) digits.insert(0, std::size_t(width) - digits.size(),
+                                                      zero ? '0' : ' ');
+        out += digits;
+        ++directives;
+        i = j;
+    }
+    if (directives != 1)
+        throw Usage("the frame pattern '" + pattern + "' needs exactly one %d or %0Nd");
+    return out;
+}
+
+void bodiesFromArgs(const Args& a, std::vector<SimSphere>& spheres,
+                    std::vector<SimCapsule>& capsules)
+{
+    for (const std::string& s : items(a.str("sphere"))) {
+        std::vector<double> v = numbers(s, 4, "--sphere");
+        spheres.push_back(SimSphere{Vec3(v[0], v[1], v[2]), v[3]});
+    }
+    for (const std::string& s : items(a.str("capsule"))) {
+        std::vector<double> v = numbers(s, 7, "--capsule");
+        capsules.push_back(SimCapsule{Vec3(v[0], v[1], v[2]), Vec3(v[3], v[4], v[5]), v[6]});
+    }
+}
+
+SimParameters parametersFromArgs(const Args& a)
+{
+    SimParameters p;
+    if (a.has("gravity")) {
+        std::vector<double> g = numbers(a.str("gravity"), 3, "--gravity");
+        p.gravityFromUnits = false;
+        p.gravity = Vec3(g[0], g[1], g[2]);
+    }
+    if (a.has("wind")) {
+        std::vector<double> w = numbers(a.str("wind"), 3, "--wind");
+        p.wind = Vec3(w[0], w[1], w[2]);
+    }
+    p.turbulence = a.num("turbulence", p.turbulence);
+    long long seed = a.integer("seed", 0);
+    if (seed < 0) throw Usage("--seed must be >= 0");
+    p.seed = uint64_t(seed);
+    p.stiffnessRatio = a.num("stiffness-ratio", p.stiffnessRatio);
+    p.airDrag = a.num("drag", p.airDrag);
+    p.friction = a.num("friction", p.friction);
+    p.collisionMargin = a.num("margin", p.collisionMargin);
+    p.maxSubstep = a.num("substep", p.maxSubstep);
+    if (a.has("no-coupling")) p.couple = false;
+    if (a.has("no-sag-free")) p.sagFree = false;
+    if (a.has("resolve-internal")) p.internalVertices = InternalVertices::Resolve;
+    long long threads = a.integer("threads", 0);
+    if (threads < 0) throw Usage("--threads must be >= 0");
+    if (threads > 0) setMaxThreads(int(threads));
+    return p;
+}
+
+const char* kCommonHelp =
+    "  --sphere X,Y,Z,R[;...]     spheres the hair collides with (mesh units)\n"
+    "  --capsule AX,AY,AZ,BX,BY,BZ,R[;...]  capsules\n"
+    "  --gravity X,Y,Z            mesh units/s^2 (default 9.81 m/s^2 along -y in the mesh's\n"
+    "                             units, centimetres when it has none)\n"
+    "  --stiffness-ratio R        joint stiffness: a horizontal strand sags ~1/R rad (20)\n"
+    "  --drag D                   air drag, 1/s (0.5)\n"
+    "  --friction MU              contact friction (0.3)\n"
+    "  --margin M                 keep vertices M outside the bodies (0)\n"
+    "  --substep S                longest sub-step, seconds (1/240)\n"
+    "  --no-coupling              no layer-edge coupling between neighbouring chains\n"
+    "  --resolve-internal         simulate root/external vertices, place internal ones by the\n"
+    "                             section 3.3 solver every frame\n"
+    "  --threads T                worker threads (default: all cores; results are the same)\n";
+
+int cmdSimulate(int argc, char** argv)
+{
+    Args a = parse(argc, argv, 2, {"no-coupling", "no-sag-free", "resolve-internal"},
+                   {"frames", "fps", "scalp-motion", "wind", "turbulence", "seed", "sphere",
+                    "capsule", "gravity", "stiffness-ratio", "drag", "friction", "margin",
+                    "substep", "threads", "output", "strands", "hair"});
+    if (a.has("help")) {
+        std::printf(
+            "usage: hairmesh simulate MESH --frames N --fps F [options] -o 'frames/%%04d.hmesh'\n"
+            "  Simulates the hair mesh (paper section 4): rigid links on the inter-layer edges,\n"
+            "  the layer edges coupling neighbouring chains, the root layer on the scalp. Writes\n"
+            "  one .hmesh per frame, numbered 1..N (the pattern's %%d), the topology of MESH with\n"
+            "  that frame's positions; the first frame is the state after 1 / F seconds.\n"
+            "  --frames N                 frames to simulate (> 0)\n"
+            "  --fps F                    frames per second (> 0)\n"
+            "  --scalp-motion FILE.json   rigid scalp motion: {\"fps\": F, \"frames\":\n"
+            "                             [{\"translate\": [x,y,z], \"rotate\": [w,x,y,z]}, ...]}\n"
+            "                             or {\"shake\": {\"amplitude\": [x,y,z],\n"
+            "                             \"frequency\": f, \"duration\": s}}\n"
+            "  --wind X,Y,Z               constant wind, mesh units/s\n"
+            "  --turbulence T --seed S    seeded turbulence, T times |wind| (or absolute)\n"
+            "  --no-sag-free              the modeled shape is the unloaded rest shape (it sags)\n"
+            "  --strands N --hair PATTERN also grow N strands once and write them re-synthesised\n"
+            "                             (same roots and embedding) per frame as .hair\n"
+            "%s",
+            kCommonHelp);
+        return 0;
+    }
+    if (a.positional.size() != 1 || !a.has("output"))
+        throw Usage("simulate needs MESH and -o 'frames/%04d.hmesh'");
+    long long frames = a.integer("frames", 0);
+    if (frames <= 0 || frames > 100000000) throw Usage("--frames must be between 1 and 10^8");
+    double fps = a.num("fps", 0.0);
+    if (!std::isfinite(fps) || fps <= 0.0) throw Usage("--fps must be a number > 0");
+    std::string pattern = a.str("output");
+    if (!endsWith(pattern, ".hmesh")) throw Usage("the output pattern must end in .hmesh");
+    frameName(pattern, 1);  // checks the pattern before any work
+    std::string hairPattern = a.str("hair");
+    long long strandCount = a.integer("strands", 0);
+    if (!hairPattern.empty()) {
+        frameName(hairPattern, 1);
+        if (!endsWith(hairPattern, ".hair")) throw Usage("--hair's pattern must end in .hair");
+        if (strandCount <= 0) throw Usage("--hair needs --strands N (N > 0)");
+    }
+    SimParameters p = parametersFromArgs(a);
+    std::vector<SimSphere> spheres;
+    std::vector<SimCapsule> capsules;
+    bodiesFromArgs(a, spheres, capsules);
+    ScalpMotion motion;
+    bool moving = a.has("scalp-motion");
+    if (moving) motion = readScalpMotion(a.str("scalp-motion"));
+
+    HairMesh mesh = openMesh(a.positional[0]);
+    Simulator sim(mesh, p);
+    sim.setSpheres(spheres);
+    sim.setCapsules(capsules);
+    Strands strands;
+    if (!hairPattern.empty()) {
+        GrowOptions g;
+        g.count = strandCount;
+        g.seed = p.seed;
+        strands = grow(mesh, g);
+    }
+    ProgressFn progress = terminalProgress("simulate");
+    double worstStretch = 0.0;
+    for (long long f = 1; f <= frames; ++f) {
+        if (moving) sim.setScalpTransform(motion.at(double(f) / fps));
+        sim.step(1.0 / fps);
+        worstStretch = std::max(worstStretch, sim.stats().maxStretch);
+        sim.writePositions(mesh);
+        saveMesh(mesh, frameName(pattern, f));
+        if (!hairPattern.empty()) {
+            resynthesize(strands, mesh);
+            writeHair(strands, frameName(hairPattern, f));
+        }
+        if (progress) progress(double(f) / double(frames));
+    }
+    std::printf("wrote %lld frames (%s ...): %zu links, %zu coupling edges, %d sub-steps a frame, "
+                "max stretch %.2g\n",
+                frames, frameName(pattern, 1).c_str(), sim.stats().links,
+                sim.stats().couplingEdges, sim.stats().substeps, worstStretch);
+    return 0;
+}
+
+int cmdDrape(int argc, char** argv)
+{
+    Args a = parse(argc, argv, 2, {"no-coupling", "no-sag-free", "resolve-internal"},
+                   {"sphere", "capsule", "gravity", "stiffness-ratio", "drag", "friction",
+                    "margin", "substep", "threads", "output", "max-frames", "fps"});
+    if (a.has("help")) {
+        std::printf("usage: hairmesh drape MESH [options] -o OUT.hmesh\n"
+                    "  Runs the hair to rest under gravity with the bodies (hair modeled through\n"
+                    "  a body is pushed out gently) and writes the result as the new modeled\n"
+                    "  shape (same topology).\n"
+                    "  --max-frames N             give up after N frames (600)\n"
+                    "  --fps F                    frame rate of the run (60)\n"
+                    "%s",
+                    kCommonHelp);
+        return 0;
+    }
+    if (a.positional.size() != 1 || !a.has("output")) throw Usage("drape needs MESH and -o OUT");
+    std::string out = a.str("output");
+    if (!endsWith(out, ".hmesh")) throw Usage("the output must be a .hmesh file");
+    DrapeOptions o;
+    o.parameters = parametersFromArgs(a);
+    bodiesFromArgs(a, o.spheres, o.capsules);
+    long long maxFrames = a.integer("max-frames", 600);
+    if (maxFrames <= 0 || maxFrames > 100000000)
+        throw Usage("--max-frames must be between 1 and 10^8");
+    o.maxFrames = int(maxFrames);
+    o.fps = a.num("fps", 60.0);
+    o.progress = terminalProgress("drape");
+    HairMesh mesh = openMesh(a.positional[0]);
+    DrapeResult r = drape(mesh, o);
+    saveMesh(mesh, out);
+    std::printf("wrote %s: %s after %d frames, vertices moved up to %.4g\n", out.c_str(),
+                r.settled ? "at rest" : "NOT at rest", r.frames, r.maxDisplacement);
+    return r.settled ? 0 : 1;
+}
+
+Command simulateRegistration("simulate",
+                             "simulate the hair mesh (paper 4), write numbered .hmesh frames",
+                             cmdSimulate);
+Command drapeRegistration("drape", "run the hair to rest on the bodies, write it as the model",
+                          cmdDrape);
+
+} // namespace
