@@ -449,6 +449,61 @@ class HairMesh:
     def export(self, path: PathLike, plugin: Optional[str] = None, *, options: Optional[Mapping[str, Any]] = None) -> None:
         """Export the mesh through the exporter registry."""
 
+class Simulator:
+    """Simulation on the hair mesh (paper section 4, feature sim): rigid links on the
+    inter-layer edges, the layer edges coupling neighbouring trees, the root layer on the
+    scalp. Keyword parameters are SimParameters' in snake_case (docs/simulation.md):
+    gravity, linear_density, link_radius, bend_stiffness, twist_stiffness, stiffness_ratio,
+    joint_compliance, couple, coupling_compliance, coupling_ratio, air_drag, angular_drag,
+    joint_damping, wind, turbulence, turbulence_scale, turbulence_period, seed,
+    collision_margin, friction, max_substep, sag_free, internal_vertices ('simulate' |
+    'resolve'), gravity_from_units."""
+
+    def __init__(self, mesh: "HairMesh", **parameters: Any) -> None:
+        """A simulator of the mesh at rest in its current positions (the mesh is copied)."""
+    @property
+    def parameters(self) -> Dict[str, Any]:
+        """The parameters as a dict."""
+    def set_parameters(self, **parameters: Any) -> None:
+        """Change parameters between steps."""
+    def set_scalp_transform(self, translation: Optional[Sequence[float]] = None,
+                            rotation: Optional[Sequence[float]] = None) -> None:
+        """Where the scalp is at the end of the next step (rotation (w, x, y, z))."""
+    def set_scalp_positions(self, positions: npt.ArrayLike) -> None:
+        """New root-layer positions (vertex id order) for a deforming scalp."""
+    def set_bodies(self, spheres: Optional[Sequence[Sequence[float]]] = None,
+                   capsules: Optional[Sequence[Sequence[float]]] = None,
+                   signed_distance: Optional[Callable[[Tuple[float, float, float]],
+                                                      Tuple[float, Sequence[float]]]] = None
+                   ) -> None:
+        """Spheres (x, y, z, r), capsules (ax, ay, az, bx, by, bz, r), a signed distance."""
+    def step(self, dt: float) -> None:
+        """Advance dt seconds."""
+    def run(self, frames: int, fps: float,
+            motion: Optional[Callable[[float], Sequence[float]]] = None,
+            progress: Progress = None) -> npt.NDArray[np.float64]:
+        """Simulate frames at fps; positions of every frame, shape (frames, V, 3)."""
+    def reset(self) -> None:
+        """Back to the modeled shape at rest."""
+    @property
+    def positions(self) -> npt.NDArray[np.float64]:
+        """Current vertex positions (V, 3), a copy."""
+    @property
+    def velocities(self) -> npt.NDArray[np.float64]:
+        """Current vertex velocities (V, 3), a copy."""
+    def write_positions(self, mesh: "HairMesh") -> None:
+        """Copy the current positions into a mesh of the simulated topology."""
+    @property
+    def stats(self) -> Dict[str, Any]:
+        """links, coupling_edges, substeps, max_stretch, max_speed, contacts, time."""
+    def energy(self) -> float:
+        """Total energy (kinetic, gravitational, springs)."""
+
+def drape(mesh: "HairMesh", spheres: Optional[Sequence[Sequence[float]]] = None,
+          capsules: Optional[Sequence[Sequence[float]]] = None, max_frames: int = 600,
+          fps: float = 60.0, progress: Progress = None, **parameters: Any) -> Dict[str, Any]:
+    """Run the hair to rest on the bodies and make it the mesh's modeled shape (feature sim)."""
+
 class Strands:
     """Strands in CSR form with their embedding; arrays are views on the strands' memory."""
 

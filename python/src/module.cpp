@@ -133,4 +133,5 @@ PYBIND11_MODULE(_hairmesh, m)
     exportStrands(m);
     exportStyle(m);
     exportPlugins(m);
+    exportSim(m);
 }

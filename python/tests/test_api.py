@@ -7,7 +7,7 @@ from pathlib import Path
 
 import hairmesh
 
-CONSTRUCTIBLE = {"HairMesh", "Strands", "Style"}
+CONSTRUCTIBLE = {"HairMesh", "Strands", "Style", "Simulator"}
 TYPING_HELPERS = {"PathLike", "Progress", "IndexArray", "StyleSpec"}
 
 
@@ -39,7 +39,8 @@ def runtime_names():
                 if not member.startswith("_") or member in ("__len__", "__bool__"):
                     names.add(f"{name}.{member}")
     # Constructible classes (the others refuse construction from Python).
-    names.update({"HairMesh.__init__", "Strands.__init__", "HairMesh.__eq__", "Style.__init__"})
+    names.update({"HairMesh.__init__", "Strands.__init__", "HairMesh.__eq__", "Style.__init__",
+                  "Simulator.__init__"})
     return names
 
 
