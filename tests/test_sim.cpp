@@ -431,6 +431,7 @@ TEST_CASE("drape: hair modeled through a sphere falls over it and becomes the mo
     o.parameters.stiffnessRatio = 2.0;
     HairMesh draped = m;
     DrapeResult r = drape(draped, o);
+    INFO("drape frames " << r.frames << " moved " << r.maxDisplacement);
     CHECK(r.settled);
     CHECK(deepest(static_cast<const HairMesh&>(draped).positions()) >= -0.02);
     CHECK(draped.topologyHash() == m.topologyHash());

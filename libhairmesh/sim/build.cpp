@@ -183,25 +183,27 @@ void Simulator::Impl::setupBodies()
 }
 
 // Automatic joint stiffness: stiffnessRatio times the weight torque at the root of a
-// horizontal tree of the mean hair length H, so a horizontal tree modeled without the sag-free
-// start sags by about 1 / stiffnessRatio radians at its root whatever the units.
+// horizontal tree of the mean hair length H (linearDensity * |g| * H^2 / 2), the same at every
+// joint, so a tree modeled horizontally sags about 1 / stiffnessRatio rad at its root without
+// the sag-free start, whatever the units. (Kept per link so a later rule can vary it.)
 void Simulator::Impl::resolveStiffness()
 {
-    std::vector<double> reach(links.size(), 0.0);
-    std::vector<uint8_t> hasChild(links.size(), 0);
-    for (std::size_t i = 0; i < links.size(); ++i) {
+    const std::size_t n = links.size();
+    std::vector<double> reach(n, 0.0);
+    std::vector<uint8_t> hasChild(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
         int32_t p = links[i].parentLink;
         reach[i] = links[i].length + (p >= 0 ? reach[p] : 0.0);
         if (p >= 0) hasChild[p] = 1;
     }
     double sum = 0.0, count = 0.0;
-    for (std::size_t i = 0; i < links.size(); ++i)
+    for (std::size_t i = 0; i < n; ++i)
         if (!hasChild[i]) { sum += reach[i]; count += 1.0; }
     hairLength = count > 0.0 ? sum / count : 0.0;
     double automatic = params.stiffnessRatio * params.linearDensity * glm::length(gravity) *
                        hairLength * hairLength / 2.0;
-    kBend = params.bendStiffness < 0.0 ? automatic : params.bendStiffness;
-    kTwist = params.twistStiffness < 0.0 ? automatic : params.twistStiffness;
+    kBend.assign(n, params.bendStiffness < 0.0 ? automatic : params.bendStiffness);
+    kTwist.assign(n, params.twistStiffness < 0.0 ? automatic : params.twistStiffness);
     double weight = params.couplingRatio * params.linearDensity * glm::length(gravity);
     couplingCompliance = params.couplingCompliance >= 0.0 ? params.couplingCompliance
                          : weight > 0.0                  ? 1.0 / weight
@@ -234,8 +236,8 @@ void Simulator::Impl::computeRestRelatives()
             Vec3 a = internal::axisOf(b.q);
             Vec3 twist = glm::dot(torque, a) * a, bend = torque - twist;
             Vec3 phi(0.0);
-            if (kBend > 0.0) phi -= bend / kBend;
-            if (kTwist > 0.0) phi -= twist / kTwist;
+            if (kBend[i] > 0.0) phi -= bend / kBend[i];
+            if (kTwist[i] > 0.0) phi -= twist / kTwist[i];
             double len = glm::length(phi);
             if (len > 1.9) phi *= 1.9 / len;  // a joint far too soft to hold the shape
             target = internal::mul(internal::fromRotationVector(phi), b.q);

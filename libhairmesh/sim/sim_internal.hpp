@@ -76,7 +76,7 @@ struct Simulator::Impl {
     SignedDistanceFn sdf;
     SimStats stats;
     double linkRadius = 0.0;
-    double kBend = 0.0, kTwist = 0.0;     // resolved joint stiffness
+    std::vector<double> kBend, kTwist;    // resolved joint stiffness, per link
     double couplingCompliance = 0.0;      // resolved
     double hairLength = 0.0;              // mean root-to-tip length of the trees
     void resolveStiffness();

@@ -298,7 +298,8 @@ void Simulator::Impl::updatePositions()
     double stretch = 0.0;
     for (const internal::Link& l : links) {
         double len = glm::length(positions[l.vertex] - positions[l.base]);
-        stretch = std::max(stretch, std::abs(len - l.length) / l.length);
+        double e = std::abs(len - l.length) / l.length;
+        stretch = e > stretch || std::isnan(e) ? e : stretch;  // a NaN stays visible
     }
     stats.maxStretch = stretch;
 }
@@ -373,13 +374,16 @@ void Simulator::Impl::step(double dt)
     stats.substeps = n;
     updatePositions();
     double speed = 0.0;
+    bool finiteState = std::isfinite(stats.maxStretch);
     for (std::size_t i = 0; i < bodies.size(); ++i) {
         const Body& b = bodies[i];
         Vec3 tipV = b.v + glm::cross(b.omega, b.halfLength * internal::axisOf(b.q));
-        speed = std::max(speed, glm::length(tipV));
+        double sp = glm::length(tipV);
+        finiteState = finiteState && std::isfinite(sp) && finite(b.x);
+        speed = std::max(speed, sp);
     }
     stats.maxSpeed = speed;
-    if (!std::isfinite(speed) || !std::isfinite(stats.maxStretch))
+    if (!finiteState)
         throwError(ErrorCode::InvalidOperation,
                    "simulate: the simulation diverged (non-finite state); lower maxSubstep or "
                    "raise the compliances");
@@ -567,8 +571,7 @@ double Simulator::energy() const
             internal::mul(internal::mul(frame, l.restRelative), internal::conj(b.q)));
         double tw = glm::dot(phi, a);
         Vec3 bend = phi - tw * a;
-        e += 0.5 * s.kBend * glm::dot(bend, bend) +
-             0.5 * s.kTwist * tw * tw;
+        e += 0.5 * s.kBend[i] * glm::dot(bend, bend) + 0.5 * s.kTwist[i] * tw * tw;
     }
     if (s.params.couple && s.couplingCompliance > 0.0)
         for (const internal::Coupling& c : s.couplings) {

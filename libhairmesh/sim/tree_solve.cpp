@@ -137,11 +137,7 @@ void Simulator::Impl::solveTreeDirect(std::size_t tree, double h, bool withConta
     using internal::Body;
     const int32_t first = treeOffsets[tree], last = treeOffsets[tree + 1];
     const double ih2 = 1.0 / (h * h);
-    // A free direction (stiffness 0) gets a compliance so large its multiplier vanishes.
-    const double freeAlpha = 1e30;
     const double aJoint = params.jointCompliance * ih2;
-    const double aBend = (kBend > 0.0 ? 1.0 / kBend : freeAlpha) * ih2;
-    const double aTwist = (kTwist > 0.0 ? 1.0 / kTwist : freeAlpha) * ih2;
 
     // Blocks and right-hand sides.
     for (int32_t i = first; i < last; ++i) {
@@ -209,6 +205,12 @@ void Simulator::Impl::solveTreeDirect(std::size_t tree, double h, bool withConta
         double neg[36], u[6], w[6];
         internal::congruence(s.rSelf, s.bodyInv, neg, false);
         const double av[3] = {s.axis.x, s.axis.y, s.axis.z};
+        // A free direction (stiffness 0) gets a compliance a million times the link's largest
+        // inverse inertia: its torque is 1e-6 of the motion's, and the block stays well
+        // conditioned (an infinite one would swamp the other directions' digits).
+        const double freeAlpha = 1e6 * bodies[i].invIAxis;
+        const double aBend = kBend[i] > 0.0 ? ih2 / kBend[i] : freeAlpha;
+        const double aTwist = kTwist[i] > 0.0 ? ih2 / kTwist[i] : freeAlpha;
         for (int k = 0; k < 3; ++k) neg[k * 6 + k] += aJoint;
         for (int r = 0; r < 3; ++r)
             for (int c = 0; c < 3; ++c)

@@ -108,6 +108,9 @@ struct SimParameters {
     double collisionMargin = 0.0;
     double friction = 0.3;
     // Sub-steps: each frame's time step is split so that no sub-step exceeds maxSubstep s.
+    // Limit: a link should turn less than ~0.3 rad in one sub-step (the joints' one Newton step
+    // is linear); long chains of short links whipping need smaller sub-steps (measured: 30
+    // links of 0.5 cm shaken 2 cm at 2 Hz diverge at 1/240 s and run at 1/960 s).
     double maxSubstep = 1.0 / 240.0;
     // Sag-free start (Hsu et al. 2023 state the problem): the joints' rest angles are chosen so
     // that the modeled shape is in equilibrium under gravity; off: the modeled shape is the
