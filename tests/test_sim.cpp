@@ -376,8 +376,8 @@ TEST_CASE("wind pushes the hair downwind; turbulence follows its seed", "[sim]")
     double push = 0.0;
     for (std::size_t v = 120; v < 150; ++v) push += (windy[v].x - still[v].x) / 30.0;
     CHECK(push > 0.1);
-    std::vector<Vec3> a = run(Vec3(200.0, 0.0, 0.0), 0.5, 1), b = run(Vec3(200.0, 0.0, 0.0), 0.5, 1),
-                      c = run(Vec3(200.0, 0.0, 0.0), 0.5, 2);
+    const Vec3 w(200.0, 0.0, 0.0);
+    std::vector<Vec3> a = run(w, 0.5, 1), b = run(w, 0.5, 1), c = run(w, 0.5, 2);
     CHECK(maxDeviation(a, b) == 0.0);
     CHECK(maxDeviation(a, c) > 1e-3);
 }

@@ -156,7 +156,6 @@ void Simulator::Impl::setupBodies()
     gravity = params.gravityFromUnits ? Vec3(0.0, -9.81 / (mpu > 0.0 ? mpu : 0.01), 0.0)
                                       : params.gravity;
     bodies.assign(links.size(), internal::Body{});
-    treeScratch.resize(links.size());
     contacts.assign(links.size(), internal::Contact{});
     for (std::size_t i = 0; i < links.size(); ++i) {
         Link& l = links[i];

@@ -95,7 +95,6 @@ struct Simulator::Impl {
     void substep(double h, double t);
     void validateParameters(const SimParameters& p) const;
     void solveTreeDirect(std::size_t tree, double h, bool withContacts);
-    std::vector<internal::TreeScratch> treeScratch;
     std::vector<uint8_t> hit;             // per link: in contact in the last sub-step
     void dampTree(std::size_t tree, double h);
     void solveCouplings(std::size_t colour, double h);

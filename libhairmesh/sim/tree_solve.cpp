@@ -137,13 +137,18 @@ void Simulator::Impl::solveTreeDirect(std::size_t tree, double h, bool withConta
     using internal::Body;
     const int32_t first = treeOffsets[tree], last = treeOffsets[tree + 1];
     const double ih2 = 1.0 / (h * h);
+    // Scratch for this tree only, per thread: ~1 KB a link stays in cache (one array for all
+    // links measured 4x slower per link on 7,500 links).
+    thread_local std::vector<internal::TreeScratch> local;
+    if (local.size() < std::size_t(last - first)) local.resize(std::size_t(last - first));
+    auto at = [&](int32_t link) -> internal::TreeScratch& { return local[link - first]; };
     const double aJoint = params.jointCompliance * ih2;
 
     // Blocks and right-hand sides.
     for (int32_t i = first; i < last; ++i) {
         const internal::Link& l = links[i];
         const Body& b = bodies[i];
-        internal::TreeScratch& s = treeScratch[i];
+        internal::TreeScratch& s = at(i);
         const Body* p = l.parentLink >= 0 ? &bodies[l.parentLink] : nullptr;
         Vec3 ab = internal::axisOf(b.q);
         s.rSelf = -b.halfLength * ab;
@@ -199,7 +204,7 @@ void Simulator::Impl::solveTreeDirect(std::size_t tree, double h, bool withConta
     //   joint block  -(aT + G inv(D_B) G^T),   rhs_J += G inv(D_B) rhs_B
     //   parent block D_P += H^T inv(-D_J) H,    rhs_P += H^T inv(-D_J) rhs_J
     for (int32_t i = last; i-- > first;) {
-        internal::TreeScratch& s = treeScratch[i];
+        internal::TreeScratch& s = at(i);
         const internal::Link& l = links[i];
         internal::invertSpd(s.bodyD, s.bodyInv);
         double neg[36], u[6], w[6];
@@ -221,7 +226,7 @@ void Simulator::Impl::solveTreeDirect(std::size_t tree, double h, bool withConta
         for (int k = 0; k < 6; ++k) s.rhsJ[k] += w[k];
         internal::invertSpd(neg, s.jointInv);
         if (l.parentLink >= 0) {
-            internal::TreeScratch& ps = treeScratch[l.parentLink];
+            internal::TreeScratch& ps = at(l.parentLink);
             double add[36];
             internal::congruence(s.rParent, s.jointInv, add, true);
             for (int k = 0; k < 36; ++k) ps.bodyD[k] += add[k];
@@ -232,12 +237,12 @@ void Simulator::Impl::solveTreeDirect(std::size_t tree, double h, bool withConta
     }
     // Root to tips: lambda = -inv(-D_J) (rhs_J - H x_P), x = inv(D_B) (rhs_B + G^T lambda).
     for (int32_t i = first; i < last; ++i) {
-        internal::TreeScratch& s = treeScratch[i];
+        internal::TreeScratch& s = at(i);
         const internal::Link& l = links[i];
         double r[6], u[6];
         for (int k = 0; k < 6; ++k) r[k] = s.rhsJ[k];
         if (l.parentLink >= 0) {
-            internal::applyG(s.rParent, treeScratch[l.parentLink].solB, u);
+            internal::applyG(s.rParent, at(l.parentLink).solB, u);
             for (int k = 0; k < 6; ++k) r[k] -= u[k];
         }
         internal::mulVec(s.jointInv, r, u);
@@ -247,7 +252,7 @@ void Simulator::Impl::solveTreeDirect(std::size_t tree, double h, bool withConta
         internal::mulVec(s.bodyInv, r, s.solB);
     }
     for (int32_t i = first; i < last; ++i) {
-        const internal::TreeScratch& s = treeScratch[i];
+        const internal::TreeScratch& s = at(i);
         Body& b = bodies[i];
         b.x += Vec3(s.solB[0], s.solB[1], s.solB[2]);
         b.q = internal::addRotation(b.q, Vec3(s.solB[3], s.solB[4], s.solB[5]));
