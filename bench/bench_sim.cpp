@@ -239,7 +239,8 @@ void compareWithBullet(const char* name, const HairMesh& mesh, int frames, int r
                 (1.0 / tc.median) / 92.0);
 }
 
-// Seconds per frame (wall) of a mesh with a sphere under it, shaken, on `threads` threads.
+// Seconds per frame of a mesh with a sphere under it, shaken, on `threads` threads: thread CPU
+// time on one thread (immune to the shared machine's time slicing), wall time on more.
 Spread timeMesh(const HairMesh& mesh, int threads, int frames, int repeats,
                 InternalVertices internal = InternalVertices::Simulate)
 {
@@ -255,13 +256,14 @@ Spread timeMesh(const HairMesh& mesh, int threads, int frames, int repeats,
     std::vector<double> t;
     for (int r = 0; r < repeats; ++r) {
         auto t0 = Clock::now();
+        double c0 = threadCpu();
         for (int f = 0; f < frames; ++f) {
             RigidTransform tr;
             tr.translation = shake(f / 60.0);
             sim.setScalpTransform(tr);
             sim.step(1.0 / 60.0);
         }
-        t.push_back(since(t0) / frames);
+        t.push_back((threads == 1 ? threadCpu() - c0 : since(t0)) / frames);
     }
     setMaxThreads(0);
     return spread(t);
@@ -287,7 +289,7 @@ int main()
                       quick ? 10 : 60, repeats, 1.0 / 960.0);
     setMaxThreads(0);
 
-    std::printf("\nInternal vertices (Fig. 12 scene and 10k mesh), one thread, wall ms a frame:\n\n"
+    std::printf("\nInternal vertices (Fig. 12 scene and 10k mesh), one thread, CPU ms a frame:\n\n"
                 "| mesh | simulated | re-solved by 3.3 |\n|---|---|---|\n");
     for (int q : {0, 1}) {
         HairMesh m = q == 0 ? fig12() : gridHair(49, 49, 3, Vec3(0.0, -1.0, 0.3));
@@ -298,7 +300,8 @@ int main()
                     b.high * 1e3);
     }
 
-    std::printf("\nWith a sphere body, shaken, wall time a frame (60 fps), median (min-max):\n\n"
+    std::printf("\nWith a sphere body, shaken, a frame at 60 fps (1 thread: thread CPU time; 2 "
+                "threads: wall time), median (min-max):\n\n"
                 "| vertices | links | 1 thread ms | fps | 2 threads ms | fps | us per 1k vertices "
                 "(1 thread) |\n|---|---|---|---|---|---|---|\n");
     for (int n : {16, 50, 100, 158}) {
