@@ -99,6 +99,8 @@ const char* kindName(Kind k)
         return "volume";
     case Kind::SignedDistance:
         return "signed distance";
+    case Kind::Simulator:
+        return "simulator";
     }
     return "unknown";
 }

@@ -33,6 +33,7 @@ enum class Kind : uint32_t {
     Style = 0x48535459,
     Volume = 0x48564f4c,          // 'HVOL'
     SignedDistance = 0x48534446,  // 'HSDF'
+    Simulator = 0x4853494d, // 'HSIM'
 };
 const char* kindName(Kind k);
 

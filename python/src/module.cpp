@@ -134,5 +134,5 @@ PYBIND11_MODULE(_hairmesh, m)
     exportStrands(m);
     exportStyle(m);
     exportPlugins(m);
-    exportVolume(m); exportModeling(m);
+    exportVolume(m); exportModeling(m); exportSim(m);
 }

@@ -35,5 +35,6 @@
 #include <hairmesh/hairmesh_style.h>
 #include <hairmesh/hairmesh_export.h>
 #include <hairmesh/hairmesh_volume.h> <hairmesh/hairmesh_modeling.h>
+#include <hairmesh/hairmesh_sim.h>
 
 #endif /* HAIRMESH_H */

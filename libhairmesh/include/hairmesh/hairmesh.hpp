@@ -10,6 +10,7 @@
 #include <hairmesh/plugins.hpp>
 #include <hairmesh/scalp.hpp>
 #include <hairmesh/select.hpp>
+#include <hairmesh/sim.hpp>
 #include <hairmesh/solve.hpp>
 #include <hairmesh/strands.hpp>
 #include <hairmesh/style.hpp>
