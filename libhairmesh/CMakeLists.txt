@@ -44,7 +44,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 # The CLI and the Python bindings sit on top of the graph: public headers only.
 hairmesh_graph_node(cli
-    DEPENDS util geometry core topology subdiv solve strands style io plugin)
+    DEPENDS util geometry core topology subdiv solve strands style io plugin render)
 hairmesh_graph_node(python
     DEPENDS util geometry core topology subdiv solve strands style io plugin
     EXTERNAL pybind11/)

@@ -7,6 +7,7 @@
 #include <hairmesh/io.hpp>
 #include <hairmesh/mesh.hpp>
 #include <hairmesh/plugins.hpp>
+#include <hairmesh/render.hpp>
 #include <hairmesh/solve.hpp>
 #include <hairmesh/strands.hpp>
 #include <hairmesh/style.hpp>

@@ -1,0 +1,12 @@
+# SPDX-License-Identifier: Apache-2.0
+# Ray queries on hair and the preview renderer (docs/render.md): the only module that includes
+# Embree. Images: libpng for PNG, OpenEXR for EXR (docs/render.md says why).
+find_package(embree 3 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(OpenEXR CONFIG REQUIRED)
+hairmesh_module(render
+    SOURCES scene.cpp cage.cpp hair_bsdf.cpp renderer.cpp image_io.cpp
+    DEPENDS util geometry core strands io
+    HEADERS render.hpp
+    LINK embree PNG::PNG OpenEXR::OpenEXR TBB::tbb
+    EXTERNAL embree3/ OpenEXR/ Imath/)
