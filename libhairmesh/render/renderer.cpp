@@ -185,6 +185,7 @@ private:
         ctx.base.filter = transmittanceFilter;
         ctx.scene = &mImpl;
         ctx.transmittance = 1.0f;
+        ctx.seenCount = 0;
         rtcOccluded1(mImpl.scene, &ctx.base, &r);
         return r.tfar < 0.0f ? 0.0f : ctx.transmittance;
     }

@@ -20,6 +20,7 @@
 #include <glm/geometric.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <mutex>
@@ -123,6 +124,14 @@ void transmittanceFilter(const RTCFilterFunctionNArguments* args)
         unsigned geom = RTCHitN_geomID(args->hit, args->N, i);
         HitKind kind = ctx->scene->geomKind[geom];
         if (kind == HitKind::Hair) {
+            uint32_t strand = ctx->scene->segmentStrand[RTCHitN_primID(args->hit, args->N, i)];
+            bool counted = false;
+            for (int k = 0; k < ctx->seenCount && !counted; ++k) counted = ctx->seen[k] == strand;
+            if (counted) {
+                args->valid[i] = 0;
+                continue;
+            }
+            if (ctx->seenCount < TransmittanceContext::kSeen) ctx->seen[ctx->seenCount++] = strand;
             ctx->transmittance *= 1.0f - ctx->scene->options.strandOpacity;
             if (ctx->transmittance > 1e-3f) args->valid[i] = 0;
             else ctx->transmittance = 0.0f;
@@ -231,6 +240,7 @@ RayScene::RayScene(const RaySceneOptions& options) : mImpl(std::make_unique<Impl
     RTCDevice dev = embreeDevice();
     mImpl->scene = rtcNewScene(dev);
     mImpl->bodyScene = rtcNewScene(dev);
+    if (std::getenv("HM_LOWQ")) rtcSetSceneBuildQuality(mImpl->scene, RTC_BUILD_QUALITY_LOW);
     rtcSetSceneFlags(mImpl->scene, RTCSceneFlags((options.dynamic ? RTC_SCENE_FLAG_DYNAMIC : 0) |
                                                  RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION));
     checkEmbree("creating a scene");
@@ -520,6 +530,7 @@ float RayScene::transmittance(const Ray& ray) const
     ctx.base.filter = transmittanceFilter;
     ctx.scene = mImpl.get();
     ctx.transmittance = 1.0f;
+    ctx.seenCount = 0;
     RTCRay r;
     toEmbreeRay(ray, r);
     rtcOccluded1(mImpl->scene, &ctx.base, &r);

@@ -35,10 +35,16 @@ private:
 };
 
 // An intersection context that carries the transmittance accumulated by the occlusion filter.
+// Embree reports a round curve where the ray enters and where it leaves it, and both
+// neighbouring segments near a joint: each strand attenuates once per ray (the strands it
+// already counted are kept here; past kSeen of them the transmittance is ~0 anyway).
 struct TransmittanceContext {
+    static constexpr int kSeen = 48;
     RTCIntersectContext base;   // first member: Embree passes &base to the filter
     const RayScene::Impl* scene;
     float transmittance;
+    int seenCount;
+    uint32_t seen[kSeen];
 };
 
 // The occlusion filter that accumulates hair transmittance in a TransmittanceContext.
