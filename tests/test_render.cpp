@@ -537,9 +537,9 @@ TEST_CASE("render: hair shadows darken the hair and the skin under it", "[render
     // A provider of full transmittance gives the unshadowed picture back (no body shadow
     // here: the floor is below everything), one of zero gives no key light at all.
     o.shadows = ShadowMode::Provider;
-    o.transmittance = [](const glm::vec3&) { return 1.0f; };
+    o.transmittance = [](const glm::vec3&, int) { return 1.0f; };
     double providerLit = luminance(render(scene, o));
-    o.transmittance = [](const glm::vec3&) { return 0.0f; };
+    o.transmittance = [](const glm::vec3&, int) { return 0.0f; };
     double providerDark = luminance(render(scene, o));
     WARN("shadowed / unshadowed mean luminance " << shadowed / unshadowed);
     CHECK(shadowed < 0.9 * unshadowed);

@@ -43,12 +43,12 @@ std::string frameName(const std::string& out, int frame, int frames)
 
 int cmdRender(int argc, char** argv)
 {
-    Args a = parse(argc, argv, 2, {"no-scalp", "quiet"},
+    Args a = parse(argc, argv, 2, {"no-scalp", "quiet", "world-light"},
                    {"strands", "count", "density", "seed", "style", "root-width", "tip-width",
                     "samples-per-segment", "head", "camera", "azimuth", "elevation", "fov",
                     "size", "spp", "melanin", "pheomelanin", "beta-m", "beta-n", "bounces",
                     "shadows", "width-scale", "show", "frames", "threads", "output",
-                    "light", "exposure", "opacity"});
+                    "light", "exposure", "opacity", "head-offset", "head-scale"});
     if (a.has("help")) {
         std::printf(
             "usage: hairmesh render MESH [--strands S.hair | grow options] [options] -o OUT\n"
@@ -60,21 +60,24 @@ int cmdRender(int argc, char** argv)
             "  --root-width W --tip-width W   strand diameters, mesh units (0.008, 0.002)\n"
             "  --samples-per-segment M   strand points per layer span (default 4)\n"
             "  --head HEAD.obj           a body mesh under the hair (diffuse skin)\n"
+            "  --head-offset X,Y,Z --head-scale S   place the head (scaled, then moved)\n"
             "  --no-scalp                do not draw the mesh's root layer as skin\n"
             "  --camera PX,PY,PZ,TX,TY,TZ   camera position and target (default: framed)\n"
             "  --azimuth A --elevation E degrees around the up axis for the framed camera\n"
             "  --fov F                   vertical field of view, degrees (30)\n"
             "  --size WxH                image size (640x480)\n"
             "  --spp N                   samples per pixel (16; square numbers stratify)\n"
-            "  --melanin M               eumelanin concentration (1.3: brown; 0.2 blond, 8 "
+            "  --melanin M               eumelanin concentration (0.8: brown; 0.2 blond, 8 "
             "black)\n"
-            "  --pheomelanin P           pheomelanin concentration (0.2; 2+ for red)\n"
+            "  --pheomelanin P           pheomelanin concentration (0.4; 2+ for red)\n"
             "  --beta-m B --beta-n B     longitudinal / azimuthal roughness (0.3, 0.3)\n"
             "  --bounces N               scattering events after the first (2)\n"
             "  --shadows rays|none       hair self-shadowing by occlusion rays (rays)\n"
             "  --opacity O               shadow opacity of one fiber crossing (0.5)\n"
             "  --width-scale K           multiply the strand widths (1: true coverage)\n"
-            "  --light X,Y,Z             direction towards the key light\n"
+            "  --light X,Y,Z             direction towards the key light, camera space (x right,\n"
+            "                            y up, z to the viewer; default -0.55,0.45,0.7)\n"
+            "  --world-light             --light is in world space\n"
             "  --exposure E              image scale before sRGB (1)\n"
             "  --show hair|cage|both     the hair, the hair mesh's cage, or both\n"
             "  --frames N                turntable of N frames around the up axis "
@@ -97,8 +100,8 @@ int cmdRender(int argc, char** argv)
     ro.spp = int(a.integer("spp", 16));
     ro.seed = uint64_t(a.integer("seed", 0));
     ro.bounces = int(a.integer("bounces", 2));
-    ro.hair.eumelanin = float(a.num("melanin", 1.3));
-    ro.hair.pheomelanin = float(a.num("pheomelanin", 0.2));
+    ro.hair.eumelanin = float(a.num("melanin", 0.8));
+    ro.hair.pheomelanin = float(a.num("pheomelanin", 0.4));
     ro.hair.betaM = float(a.num("beta-m", 0.3));
     ro.hair.betaN = float(a.num("beta-n", 0.3));
     ro.exposure = float(a.num("exposure", 1.0));
@@ -116,6 +119,7 @@ int cmdRender(int argc, char** argv)
         if (l.size() != 3) throw Usage("--light expects X,Y,Z");
         ro.lightDirection = {l[0], l[1], l[2]};
     }
+    ro.lightInCameraSpace = !a.has("world-light");
     ro.camera.fovY = float(a.num("fov", 30.0));
     ro.camera.azimuth = float(a.num("azimuth", 0.0));
     ro.camera.elevation = float(a.num("elevation", 10.0));
@@ -163,7 +167,19 @@ int cmdRender(int argc, char** argv)
         scene.setCage(mesh, float(glm::length(hi - lo)) * 0.0012f);
     }
     if (!a.has("no-scalp")) scene.addBody(scalpBody(mesh));
-    if (a.has("head")) scene.addBody(readBodyObj(a.str("head")));
+    if (a.has("head")) {
+        BodyMesh head = readBodyObj(a.str("head"));
+        float scale = float(a.num("head-scale", 1.0));
+        if (!(scale > 0.0f)) throw Usage("--head-scale must be > 0");
+        glm::vec3 offset(0.0f);
+        if (a.has("head-offset")) {
+            auto o = parseFloats(a.str("head-offset"), "--head-offset");
+            if (o.size() != 3) throw Usage("--head-offset expects X,Y,Z");
+            offset = {o[0], o[1], o[2]};
+        }
+        for (auto& p : head.positions) p = p * scale + offset;
+        scene.addBody(head);
+    }
     scene.commit();
     auto t1 = std::chrono::steady_clock::now();
     for (int f = 0; f < int(frames); ++f) {

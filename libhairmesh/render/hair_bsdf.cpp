@@ -208,6 +208,14 @@ std::array<Rgb, 4> HairBsdf::attenuation(float cosThetaO, const Rgb& T) const
     return ap;
 }
 
+Rgb HairBsdf::lobeAttenuation(int p, float cosThetaO) const
+{
+    cosThetaO = std::clamp(cosThetaO, 0.0f, 1.0f);
+    float sinThetaO = safeSqrt(1.0f - sqr(cosThetaO));
+    Internal in = internalPath(sinThetaO, cosThetaO, mEta, mH, mSigmaA);
+    return attenuation(cosThetaO, in.T)[std::size_t(std::clamp(p, 0, kPMax))];
+}
+
 void HairBsdf::tilt(int p, float sinThetaO, float cosThetaO, float& sinOp, float& cosOp) const
 {
     if (p == 0) {   // R: -2 alpha

@@ -56,6 +56,22 @@ struct Frame {
     glm::vec3 toWorld(const glm::vec3& w) const { return w.x * x + w.y * y + w.z * z; }
 };
 
+// The light one fiber crossing lets through, for shadow rays: its TT lobe (narrow and
+// forward, so treated as transmission, the way deep opacity maps treat hair) averaged over
+// the offset h at normal incidence: the mean of (1 - F)^2 T over h, from the BSDF's own
+// attenuation (the R, TRT and residual lobes scatter the light elsewhere).
+glm::vec3 fiberTransmittance(const HairMaterial& m)
+{
+    glm::vec3 sum(0.0f);
+    const int n = 32;
+    for (int i = 0; i < n; ++i) {
+        float h = -1.0f + (float(i) + 0.5f) * 2.0f / float(n);
+        HairBsdf b(h, m);
+        sum += b.lobeAttenuation(1, 1.0f);
+    }
+    return sum / float(n);
+}
+
 Frame frameAround(const glm::vec3& n)
 {
     glm::vec3 a = std::abs(n.x) > 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
@@ -74,7 +90,17 @@ public:
         mOrigin = cam.position;
         mTanHalf = std::tan(0.5f * cam.fovY * kPi / 180.0f);
         mAspect = float(o.width) / float(o.height);
-        mLight = glm::normalize(o.lightDirection);
+        auto place = [&](const glm::vec3& l) {
+            return glm::normalize(o.lightInCameraSpace ? l.x * mRight + l.y * mUp - l.z * mForward
+                                                       : l);
+        };
+        mLights[0] = place(o.lightDirection);
+        mLights[1] = place(o.rimDirection);
+        mLightColours[0] = o.lightColour;
+        mLightColours[1] = o.rimColour;
+        mLightCount = o.rimColour == Rgb(0.0f) ? 1 : 2;
+        mFiberTransmittance = o.fiberTransmittance.x >= 0.0f ? o.fiberTransmittance
+                                                             : fiberTransmittance(o.hair);
         mSkyUp = glm::normalize(cam.up);
         auto b = scene.bounds();
         float extent = b[0].x <= b[1].x ? glm::length(b[1] - b[0]) : 1.0f;
@@ -159,13 +185,15 @@ private:
         return glm::vec3(0.30f, 0.30f, 0.32f) + glm::vec3(0.42f, 0.44f, 0.48f) * t;
     }
 
-    // Transmittance of the key light to x (leaving along the light direction after tnear).
-    float shadow(const glm::vec3& x, float tnear) const
+    // Transmittance of light `light` to x (leaving along the light direction after tnear),
+    // not counting the strand `self` the point is on (its own lobes are the BSDF's).
+    glm::vec3 shadow(const glm::vec3& x, float tnear, int light, int64_t self) const
     {
-        if (mO.shadows == ShadowMode::None) return 1.0f;
+        if (mO.shadows == ShadowMode::None) return glm::vec3(1.0f);
+        const glm::vec3& d = mLights[light];
         RTCRay r;
         r.org_x = x.x; r.org_y = x.y; r.org_z = x.z;
-        r.dir_x = mLight.x; r.dir_y = mLight.y; r.dir_z = mLight.z;
+        r.dir_x = d.x; r.dir_y = d.y; r.dir_z = d.z;
         r.tnear = tnear;
         r.tfar = std::numeric_limits<float>::infinity();
         r.time = 0.0f;
@@ -177,17 +205,19 @@ private:
             RTCIntersectContext ctx;
             rtcInitIntersectContext(&ctx);
             rtcOccluded1(mImpl.bodyScene, &ctx, &r);
-            if (r.tfar < 0.0f) return 0.0f;
-            return std::clamp(mO.transmittance(x), 0.0f, 1.0f);
+            if (r.tfar < 0.0f) return glm::vec3(0.0f);
+            return glm::vec3(std::clamp(mO.transmittance(x, light), 0.0f, 1.0f));
         }
         TransmittanceContext ctx;
         rtcInitIntersectContext(&ctx.base);
         ctx.base.filter = transmittanceFilter;
         ctx.scene = &mImpl;
-        ctx.transmittance = 1.0f;
+        ctx.perCrossing = mFiberTransmittance;
+        ctx.transmittance = glm::vec3(1.0f);
         ctx.seenCount = 0;
+        if (self >= 0) ctx.seen[ctx.seenCount++] = uint32_t(self);
         rtcOccluded1(mImpl.scene, &ctx.base, &r);
-        return r.tfar < 0.0f ? 0.0f : ctx.transmittance;
+        return r.tfar < 0.0f ? glm::vec3(0.0f) : ctx.transmittance;
     }
 
     glm::vec3 cageColour(const RayHit& h) const
@@ -267,23 +297,28 @@ private:
                 HairBsdf bsdf(std::clamp(h, -1.0f, 1.0f), mO.hair);
                 tnear = std::max(width * 1.01f, mEps);
                 glm::vec3 woL = f.toLocal(wo);
-                float tr = shadow(x, tnear);
-                if (tr > 0.0f)
-                    out.colour += beta * bsdf.evalCos(woL, f.toLocal(mLight)) * mO.lightColour * tr;
+                for (int l = 0; l < mLightCount; ++l) {
+                    glm::vec3 tr = shadow(x, tnear, l, hit.object);
+                    if (tr != glm::vec3(0.0f))
+                        out.colour += beta * bsdf.evalCos(woL, f.toLocal(mLights[l])) *
+                                      mLightColours[l] * tr;
+                }
                 if (bounce >= mO.bounces) break;
                 HairSample s = bsdf.sample(woL, {rng(dim), rng(dim + 1), rng(dim + 2),
                                                  rng(dim + 3)});
                 if (!(s.pdf > 0.0f)) break;
                 beta *= s.f / s.pdf;
+                if (!survives(beta, bounce, rng(dim + 4))) break;
                 wi = f.toWorld(s.wi);
             } else {   // a body: Lambertian skin
                 const BodyMesh& body = *mImpl.bodies[std::size_t(hit.object)];
                 glm::vec3 n = glm::dot(hit.normal, wo) < 0.0f ? -hit.normal : hit.normal;
                 tnear = mEps * 4.0f;
-                float cosL = glm::dot(n, mLight);
-                if (cosL > 0.0f) {
-                    float tr = shadow(x + n * mEps, tnear);
-                    out.colour += beta * body.albedo / kPi * cosL * mO.lightColour * tr;
+                for (int l = 0; l < mLightCount; ++l) {
+                    float cosL = glm::dot(n, mLights[l]);
+                    if (cosL <= 0.0f) continue;
+                    glm::vec3 tr = shadow(x + n * mEps, tnear, l, -1);
+                    out.colour += beta * body.albedo / kPi * cosL * mLightColours[l] * tr;
                 }
                 if (bounce >= mO.bounces) break;
                 // Cosine-weighted hemisphere: the weight is the albedo.
@@ -292,6 +327,7 @@ private:
                 glm::vec3 l(r * std::cos(phi), r * std::sin(phi), std::sqrt(1.0f - u1));
                 wi = frameAround(n).toWorld(l);
                 beta *= body.albedo;
+                if (!survives(beta, bounce, rng(dim + 4))) break;
                 ray.org = x + n * mEps;
                 ray.dir = wi;
                 ray.tnear = tnear;
@@ -316,6 +352,17 @@ private:
         return out;
     }
 
+    // Russian roulette after two bounces: light inside a hair volume scatters many times, so
+    // the path goes on with probability min(0.95, max throughput), unbiased by the division.
+    static bool survives(glm::vec3& beta, int bounce, float u)
+    {
+        if (bounce < 2) return true;
+        float q = std::min(0.95f, std::max(beta.x, std::max(beta.y, beta.z)));
+        if (u >= q) return false;
+        beta /= q;
+        return true;
+    }
+
     // The next surface that scatters light (the cage is not part of the lit world).
     RayHit nextHit(Ray ray) const
     {
@@ -332,7 +379,9 @@ private:
     const RayScene& mScene;
     const RayScene::Impl& mImpl;
     const RenderOptions& mO;
-    glm::vec3 mForward, mRight, mUp, mOrigin, mLight, mSkyUp;
+    glm::vec3 mForward, mRight, mUp, mOrigin, mSkyUp;
+    glm::vec3 mLights[2], mLightColours[2], mFiberTransmittance;
+    int mLightCount;
     float mTanHalf, mAspect, mEps;
     int mStrata;
 };
@@ -351,6 +400,7 @@ void validateOptions(const RenderOptions& o)
               std::isfinite(c.fovY) && c.fovY > 0.0f && c.fovY < 179.0f &&
               std::isfinite(c.azimuth) && std::isfinite(c.elevation) && c.fill > 0.0f &&
               c.fill <= 1.0f && finite3(o.lightDirection) && o.lightDirection != glm::vec3(0) &&
+              finite3(o.rimDirection) && o.rimDirection != glm::vec3(0) && finite3(o.rimColour) && finite3(o.fiberTransmittance) &&
               finite3(o.lightColour) && finite3(o.skyZenith) && finite3(o.skyHorizon) &&
               finite3(o.ground) && finite3(o.background) && std::isfinite(o.exposure) &&
               std::isfinite(o.cageOpacity) && o.cageOpacity >= 0.0f && o.cageOpacity <= 1.0f;

@@ -132,11 +132,12 @@ void transmittanceFilter(const RTCFilterFunctionNArguments* args)
                 continue;
             }
             if (ctx->seenCount < TransmittanceContext::kSeen) ctx->seen[ctx->seenCount++] = strand;
-            ctx->transmittance *= 1.0f - ctx->scene->options.strandOpacity;
-            if (ctx->transmittance > 1e-3f) args->valid[i] = 0;
-            else ctx->transmittance = 0.0f;
+            ctx->transmittance *= ctx->perCrossing;
+            const glm::vec3& t = ctx->transmittance;
+            if (std::max(t.x, std::max(t.y, t.z)) > 1e-3f) args->valid[i] = 0;
+            else ctx->transmittance = glm::vec3(0.0f);
         } else if (kind == HitKind::Body) {
-            ctx->transmittance = 0.0f;
+            ctx->transmittance = glm::vec3(0.0f);
         } else {
             args->valid[i] = 0;
         }
@@ -529,12 +530,13 @@ float RayScene::transmittance(const Ray& ray) const
     rtcInitIntersectContext(&ctx.base);
     ctx.base.filter = transmittanceFilter;
     ctx.scene = mImpl.get();
-    ctx.transmittance = 1.0f;
+    ctx.perCrossing = glm::vec3(1.0f - mImpl->options.strandOpacity);
+    ctx.transmittance = glm::vec3(1.0f);
     ctx.seenCount = 0;
     RTCRay r;
     toEmbreeRay(ray, r);
     rtcOccluded1(mImpl->scene, &ctx.base, &r);
-    return r.tfar < 0.0f ? 0.0f : ctx.transmittance;
+    return r.tfar < 0.0f ? 0.0f : ctx.transmittance.x;
 }
 
 ClosestPoint RayScene::closestPoint(const glm::vec3& p, float maxDistance) const

@@ -42,7 +42,8 @@ struct TransmittanceContext {
     static constexpr int kSeen = 48;
     RTCIntersectContext base;   // first member: Embree passes &base to the filter
     const RayScene::Impl* scene;
-    float transmittance;
+    glm::vec3 perCrossing;     // transmittance of one fiber crossing
+    glm::vec3 transmittance;   // accumulated
     int seenCount;
     uint32_t seen[kSeen];
 };

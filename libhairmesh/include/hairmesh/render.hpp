@@ -149,10 +149,10 @@ private:
 using Rgb = glm::vec3;
 
 struct HairMaterial {
-    // Melanin concentrations (pbrt's eumelanin / pheomelanin); 0 is white hair, ~1.3 brown,
-    // ~8 black. sigmaA, when set (>= 0 in every channel), is used instead.
-    float eumelanin = 1.3f;
-    float pheomelanin = 0.2f;
+    // Melanin concentrations (pbrt's eumelanin / pheomelanin); 0 is white hair, ~0.3 blond,
+    // ~0.8 to 1.3 brown, ~8 black. sigmaA, when set (>= 0 in every channel), is used instead.
+    float eumelanin = 0.8f;
+    float pheomelanin = 0.4f;
     Rgb sigmaA{-1.0f};
     float betaM = 0.3f;    // longitudinal roughness in [0, 1]
     float betaN = 0.3f;    // azimuthal roughness in [0, 1]
@@ -182,6 +182,8 @@ public:
     // f(wo, wi) itself.
     Rgb eval(const glm::vec3& wo, const glm::vec3& wi) const;
     float pdf(const glm::vec3& wo, const glm::vec3& wi) const;
+    // The attenuation A_p of lobe p (0 R, 1 TT, 2 TRT, 3 residual) for a given cos theta_o.
+    Rgb lobeAttenuation(int p, float cosThetaO) const;
     // Sample wi from u (4 numbers in [0, 1)): lobe choice, the lobe's azimuth, longitude.
     HairSample sample(const glm::vec3& wo, const std::array<float, 4>& u) const;
 
@@ -222,9 +224,10 @@ struct RenderCamera {
 enum class ShadowMode : int32_t { None = 0, Rays = 1, Provider = 2 };
 enum class ShowMode : int32_t { Hair = 0, Cage = 1, Both = 2 };
 
-// Transmittance from the key light to a point x (in [0, 1]); how the volume module's
-// transmittance grids plug in (ShadowMode::Provider). Called from several threads at once.
-using TransmittanceFn = std::function<float(const glm::vec3& x)>;
+// Transmittance through the hair from light `light` (0 key, 1 rim) to a point x, in [0, 1]:
+// how the volume module's transmittance grids plug in (ShadowMode::Provider; the bodies still
+// shadow by rays). Called from several threads at once.
+using TransmittanceFn = std::function<float(const glm::vec3& x, int light)>;
 
 struct RenderOptions {
     int width = 640;
@@ -232,9 +235,17 @@ struct RenderOptions {
     int spp = 16;            // samples per pixel (a square number gives stratified strata)
     uint64_t seed = 0;
     RenderCamera camera;
-    // Key light: direction towards the light, irradiance (linear RGB).
-    glm::vec3 lightDirection{0.45f, 0.75f, 0.55f};
-    Rgb lightColour{3.2f, 3.0f, 2.8f};
+    // Key light: direction towards the light, irradiance (linear RGB). In camera space (x
+    // right, y up, z towards the viewer) when lightInCameraSpace, so a framed camera keeps
+    // its studio lighting from any side (the default: above, left and in front, low enough to
+    // put highlights on hanging hair); in world space otherwise.
+    glm::vec3 lightDirection{-0.55f, 0.45f, 0.7f};
+    bool lightInCameraSpace = true;
+    // A rim light from behind (same space as the key): hair glows against it through its
+    // TT lobe, which is much of what makes hair read as hair. Colour 0 turns it off.
+    glm::vec3 rimDirection{0.35f, 0.5f, -0.8f};
+    Rgb rimColour{3.0f, 2.9f, 2.8f};
+    Rgb lightColour{4.5f, 4.2f, 3.9f};
     // Environment: a gradient from ground through horizon to zenith (radiance).
     Rgb skyZenith{0.35f, 0.45f, 0.65f};
     Rgb skyHorizon{0.75f, 0.75f, 0.75f};
@@ -244,6 +255,9 @@ struct RenderOptions {
     HairMaterial hair;
     int bounces = 2;         // scattering events after the first (0: direct light only)
     ShadowMode shadows = ShadowMode::Rays;
+    // What one fiber crossing lets through along a shadow ray (RGB); < 0: the hair
+    // material's mean TT attenuation (light hair passes more, and redder, than dark hair).
+    Rgb fiberTransmittance{-1.0f};
     TransmittanceFn transmittance;
     ShowMode show = ShowMode::Hair;
     float cageOpacity = 0.25f;
