@@ -46,7 +46,7 @@ endif()
 hairmesh_graph_node(cli
     DEPENDS util geometry core topology subdiv solve strands style io plugin render)
 hairmesh_graph_node(python
-    DEPENDS util geometry core topology subdiv solve strands style io plugin
+    DEPENDS util geometry core topology subdiv solve strands style io plugin render
     EXTERNAL pybind11/)
 hairmesh_write_module_graph(${PROJECT_BINARY_DIR}/module_graph.cmake)
 

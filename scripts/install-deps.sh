@@ -10,7 +10,7 @@ DEB_PACKAGES=(
     libosd-dev
     libopenvdb-dev libblosc-dev libboost-iostreams-dev
     libopenexr-dev libimath-dev
-    libembree-dev
+    libembree-dev libpng-dev
     povray
 )
 PY_PACKAGES=(numpy pytest scikit-build-core pybind11)

@@ -550,3 +550,14 @@ def plugin_folder() -> str:
 
 def load_plugin(path: PathLike) -> Dict[str, Any]:
     """Load one exporter plugin."""
+
+def render(
+    mesh: HairMesh, strands: Optional[Strands] = None, head: Optional[PathLike] = None, *,
+    width: int = 640, height: int = 480, spp: int = 16, seed: int = 0, melanin: float = 0.8,
+    pheomelanin: float = 0.4, show: str = "hair", azimuth: float = 0.0,
+    elevation: float = 10.0, fov: float = 30.0,
+    camera: Optional[Tuple[float, float, float, float, float, float]] = None,
+    shadows: str = "rays", bounces: int = 2, width_scale: float = 1.0, scalp: bool = True,
+    output: Optional[PathLike] = None, progress: Progress = None,
+) -> npt.NDArray[np.float32]:
+    """Preview render (docs/render.md): linear RGBA, shape (height, width, 4)."""

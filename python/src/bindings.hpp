@@ -256,6 +256,7 @@ void exportSolve(py::module_& m);
 void exportStrands(py::module_& m); // strands, with the io module's .hair files
 void exportStyle(py::module_& m);
 void exportPlugins(py::module_& m);
+void exportRender(py::module_& m);
 // grow(), or growStyled() when style is not None (style.cpp converts it with the GIL held);
 // the returned function runs without the GIL.
 std::function<Strands()> prepareGrow(const HairMesh& mesh, const GrowOptions& options,

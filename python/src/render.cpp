@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: Apache-2.0
+// hairmesh.render(): the preview renderer (render.hpp) returning a numpy image.
+#include "bindings.hpp"
+
+#include <hairmesh/io.hpp>
+#include <hairmesh/render.hpp>
+
+namespace hairmesh {
+namespace python {
+
+void exportRender(py::module_& m)
+{
+    m.def(
+        "render",
+        [](PyMesh& mesh, py::object strands, py::object head, int width, int height, int spp,
+           uint64_t seed, float melanin, float pheomelanin, const std::string& show,
+           float azimuth, float elevation, float fov, py::object camera,
+           const std::string& shadows, int bounces, float widthScale, bool scalp,
+           py::object output, py::object progress) {
+            ReadGuard mg(mesh.busy, "render");
+            RenderOptions o;
+            o.width = width;
+            o.height = height;
+            o.spp = spp;
+            o.seed = seed;
+            o.hair.eumelanin = melanin;
+            o.hair.pheomelanin = pheomelanin;
+            o.bounces = bounces;
+            o.camera.azimuth = azimuth;
+            o.camera.elevation = elevation;
+            o.camera.fovY = fov;
+            if (!camera.is_none()) {
+                auto c = camera.cast<std::vector<float>>();
+                if (c.size() != 6)
+                    throw Error(ErrorCode::InvalidArgument,
+                                "camera must be (px, py, pz, tx, ty, tz)");
+                o.camera.automatic = false;
+                o.camera.position = {c[0], c[1], c[2]};
+                o.camera.target = {c[3], c[4], c[5]};
+            }
+            if (show == "hair") o.show = ShowMode::Hair;
+            else if (show == "cage") o.show = ShowMode::Cage;
+            else if (show == "both") o.show = ShowMode::Both;
+            else throw Error(ErrorCode::InvalidArgument, "show must be hair, cage or both");
+            if (shadows == "rays") o.shadows = ShadowMode::Rays;
+            else if (shadows == "none") o.shadows = ShadowMode::None;
+            else throw Error(ErrorCode::InvalidArgument, "shadows must be rays or none");
+            RaySceneOptions so;
+            so.widthScale = widthScale;
+            RayScene scene(so);
+            if (o.show != ShowMode::Cage) {
+                if (strands.is_none())
+                    throw Error(ErrorCode::InvalidArgument,
+                                "render: strands are needed unless show='cage'");
+                PyStrands& s = strands.cast<PyStrands&>();
+                ReadGuard sg(s.busy, "render");
+                scene.setStrands(s.strands);
+            }
+            if (o.show != ShowMode::Hair) {
+                auto b = Vec3(1e300), e = Vec3(-1e300);
+                for (const Vec3& p : mesh.mesh.positions()) {
+                    b = glm::min(b, p);
+                    e = glm::max(e, p);
+                }
+                scene.setCage(mesh.mesh, float(glm::length(e - b)) * 0.0012f);
+            }
+            if (scalp) scene.addBody(scalpBody(mesh.mesh));
+            if (!head.is_none()) scene.addBody(readBodyObj(pathString(head)));
+            scene.commit();
+            Progress p(progress);
+            o.progress = p.fn();
+            RenderImage img = withoutGil(p, [&] { return render(scene, o); });
+            if (!output.is_none()) writeImage(img, pathString(output));
+            py::array_t<float> a({py::ssize_t(img.height), py::ssize_t(img.width),
+                                  py::ssize_t(4)});
+            std::memcpy(a.mutable_data(), img.rgba.data(), img.rgba.size() * sizeof(float));
+            return a;
+        },
+        py::arg("mesh"), py::arg("strands") = py::none(), py::arg("head") = py::none(),
+        py::arg("width") = 640, py::arg("height") = 480, py::arg("spp") = 16,
+        py::arg("seed") = 0, py::arg("melanin") = 0.8f, py::arg("pheomelanin") = 0.4f,
+        py::arg("show") = "hair", py::arg("azimuth") = 0.0f, py::arg("elevation") = 10.0f,
+        py::arg("fov") = 30.0f, py::arg("camera") = py::none(), py::arg("shadows") = "rays",
+        py::arg("bounces") = 2, py::arg("width_scale") = 1.0f, py::arg("scalp") = true,
+        py::arg("output") = py::none(), py::arg("progress") = py::none(),
+        "Render the strands (and the scalp, a head OBJ, or the mesh's cage with show='cage' "
+        "or 'both') with the preview renderer (docs/render.md). Returns the linear RGBA image "
+        "as a float32 array of shape (height, width, 4), rows from the top; output='x.png' or "
+        "'x.exr' also writes it. Same seed, same pixels, any thread count. The GIL is "
+        "released while rendering; progress(f) may cancel by returning False.");
+}
+
+} // namespace python
+} // namespace hairmesh
