@@ -160,12 +160,7 @@ int cmdRender(int argc, char** argv)
         strandCount = s.strandCount();
         scene.setStrands(s);
     }
-    if (ro.show != ShowMode::Hair) {
-        auto p = mesh.positions();
-        Vec3 lo(1e300), hi(-1e300);
-        for (const Vec3& v : p) { lo = glm::min(lo, v); hi = glm::max(hi, v); }
-        scene.setCage(mesh, float(glm::length(hi - lo)) * 0.0012f);
-    }
+    if (ro.show != ShowMode::Hair) scene.setCage(mesh, 0.0f);
     if (!a.has("no-scalp")) scene.addBody(scalpBody(mesh));
     if (a.has("head")) {
         BodyMesh head = readBodyObj(a.str("head"));

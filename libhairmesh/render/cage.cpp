@@ -10,6 +10,9 @@
 
 #include <hairmesh/mesh.hpp>
 
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -76,12 +79,17 @@ CageGeometry buildCage(const HairMesh& mesh)
 
 void RayScene::setCage(const HairMesh& mesh, float edgeRadius)
 {
-    if (!(edgeRadius > 0.0f) || !std::isfinite(edgeRadius))
-        throwError(ErrorCode::InvalidArgument, "setCage: edgeRadius must be > 0");
+    if (!(edgeRadius >= 0.0f) || !std::isfinite(edgeRadius))
+        throwError(ErrorCode::InvalidArgument, "setCage: edgeRadius must be >= 0");
     if (mesh.bundleCount() == 0) throwError(ErrorCode::InvalidArgument, "setCage: empty mesh");
-    for (const Vec3& p : mesh.positions())
+    Vec3 lo(1e300), hi(-1e300);
+    for (const Vec3& p : mesh.positions()) {
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
             throwError(ErrorCode::InvalidArgument, "setCage: a vertex is NaN or infinite");
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    }
+    if (edgeRadius == 0.0f) edgeRadius = std::max(1e-6f, 0.0012f * float(glm::length(hi - lo)));
     Impl& m = *mImpl;
     if (m.cageFaceGeom != RTC_INVALID_GEOMETRY_ID)
         throwError(ErrorCode::InvalidOperation, "setCage: the scene has a cage already");

@@ -56,14 +56,7 @@ void exportRender(py::module_& m)
                 ReadGuard sg(s.busy, "render");
                 scene.setStrands(s.strands);
             }
-            if (o.show != ShowMode::Hair) {
-                auto b = Vec3(1e300), e = Vec3(-1e300);
-                for (const Vec3& p : mesh.mesh.positions()) {
-                    b = glm::min(b, p);
-                    e = glm::max(e, p);
-                }
-                scene.setCage(mesh.mesh, float(glm::length(e - b)) * 0.0012f);
-            }
+            if (o.show != ShowMode::Hair) scene.setCage(mesh.mesh, 0.0f);
             if (scalp) scene.addBody(scalpBody(mesh.mesh));
             if (!head.is_none()) scene.addBody(readBodyObj(pathString(head)));
             scene.commit();

@@ -107,7 +107,7 @@ public:
     // A body mesh; returns its index. Error(InvalidArgument) on NaN or bad indices.
     int32_t addBody(const BodyMesh& body);
     // The hair mesh drawn as its cage: faces (translucent in render()), edges as tubes of
-    // edgeRadius, vertices as spheres of 2 x edgeRadius.
+    // edgeRadius (0: 0.12% of the mesh's bounding diagonal), vertices as spheres of twice that.
     void setCage(const HairMesh& mesh, float edgeRadius);
     // Build (or refit) the acceleration structures. Queries before commit() throw.
     void commit();
