@@ -218,7 +218,8 @@ int main(int argc, char** argv)
                 e.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
             }
             rtcIntersect1M(bare.scene, &ctx, eh.data(), unsigned(n), sizeof(RTCRayHit));
-            for (std::size_t i = 0; i < n; ++i) bareHits += eh[i].hit.geomID != RTC_INVALID_GEOMETRY_ID;
+            for (std::size_t i = 0; i < n; ++i)
+                bareHits += eh[i].hit.geomID != RTC_INVALID_GEOMETRY_ID;
         }
         auto t2 = Clock::now();
         oursRays.push_back(ms(t0, t1));
@@ -227,7 +228,8 @@ int main(int argc, char** argv)
         for (auto& h : hits) oursHits += h.kind == HitKind::Hair;
     }
 
-    std::printf("\n| measure | ours (median of %d, ms) | bare Embree (ms) | ratio | runs ours / bare |\n"
+    std::printf("\n| measure | ours (median of %d, ms) | bare Embree (ms) | ratio "
+                "| runs ours / bare |\n"
                 "|---|---|---|---|---|\n", reps);
     auto row = [&](const char* what, const std::vector<double>& a, const std::vector<double>& b) {
         std::string ra, rb;
@@ -238,7 +240,9 @@ int main(int argc, char** argv)
     };
     row("BVH build (static)", oursBuild, bareBuild);
     row("refit after re-synthesis", oursRefit, bareRefit);
-    row(("primary rays " + std::to_string(W) + "x" + std::to_string(H) + ", 1 thread stream").c_str(),
+    std::string raysRow =
+        "primary rays " + std::to_string(W) + "x" + std::to_string(H) + ", 1 thread stream";
+    row(raysRow.c_str(),
         oursRays, bareRays);
     std::printf("| refit / full dynamic build (ours) | %.1f | %.1f | %.2fx | |\n",
                 median(oursRefit), median(dynBuild), median(oursRefit) / median(dynBuild));

@@ -234,7 +234,8 @@ TEST_CASE("hair BSDF: melanin to absorption follows pbrt's coefficients", "[rend
     CHECK(a.z == Approx(1.37f));
     CHECK(b.y == Approx(0.8f));
     // Chiang eq. 9 inverts to the colour's log: a darker colour absorbs more.
-    Rgb dark = sigmaAFromReflectance(Rgb(0.1f), 0.3f), light = sigmaAFromReflectance(Rgb(0.6f), 0.3f);
+    Rgb dark = sigmaAFromReflectance(Rgb(0.1f), 0.3f);
+    Rgb light = sigmaAFromReflectance(Rgb(0.6f), 0.3f);
     CHECK(dark.x > light.x);
 }
 

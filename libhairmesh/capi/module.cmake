@@ -6,7 +6,7 @@ file(GLOB HAIRMESH_CAPI_SOURCES CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_LIST_
      ${CMAKE_CURRENT_LIST_DIR}/*.cpp)
 hairmesh_module(capi
     SOURCES ${HAIRMESH_CAPI_SOURCES}
-    DEPENDS util geometry core topology subdiv solve strands style io plugin
+    DEPENDS util geometry core topology subdiv solve strands style io plugin render
     HEADERS hairmesh.h hairmesh_core.h hairmesh_geometry.h hairmesh_mesh.h hairmesh_edit.h
             hairmesh_topology.h hairmesh_subdiv.h hairmesh_solve.h hairmesh_strands.h
             hairmesh_style.h hairmesh_export.h)

@@ -9,4 +9,4 @@ hairmesh_module(render
     DEPENDS util geometry core strands io
     HEADERS render.hpp
     LINK embree PNG::PNG OpenEXR::OpenEXR TBB::tbb
-    EXTERNAL embree3/ OpenEXR/ Imath/)
+    EXTERNAL embree3/ embree3 OpenEXR/ Imath/)

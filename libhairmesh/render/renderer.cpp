@@ -400,7 +400,8 @@ void validateOptions(const RenderOptions& o)
               std::isfinite(c.fovY) && c.fovY > 0.0f && c.fovY < 179.0f &&
               std::isfinite(c.azimuth) && std::isfinite(c.elevation) && c.fill > 0.0f &&
               c.fill <= 1.0f && finite3(o.lightDirection) && o.lightDirection != glm::vec3(0) &&
-              finite3(o.rimDirection) && o.rimDirection != glm::vec3(0) && finite3(o.rimColour) && finite3(o.fiberTransmittance) &&
+              finite3(o.rimDirection) && o.rimDirection != glm::vec3(0) && finite3(o.rimColour) &&
+              finite3(o.fiberTransmittance) &&
               finite3(o.lightColour) && finite3(o.skyZenith) && finite3(o.skyHorizon) &&
               finite3(o.ground) && finite3(o.background) && std::isfinite(o.exposure) &&
               std::isfinite(o.cageOpacity) && o.cageOpacity >= 0.0f && o.cageOpacity <= 1.0f;
