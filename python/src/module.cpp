@@ -122,7 +122,7 @@ PYBIND11_MODULE(_hairmesh, m)
     m.attr("version") = HM_VERSION_STRING;
     m.attr("version_info") = py::make_tuple(HM_VERSION_MAJOR, HM_VERSION_MINOR, HM_VERSION_PATCH);
     // Every build binds every module; the tuple stays for scripts that read it.
-    m.attr("features") = py::make_tuple("topology", "subdiv", "solve", "plugin", "style", "render");
+    m.attr("features") = py::make_tuple("topology", "subdiv", "solve", "plugin", "style");
     exportErrors(m);
     exportThreads(m);
     exportViews(m);
