@@ -11,7 +11,7 @@ DEB_PACKAGES=(
     libosd-dev
     libopenvdb-dev libblosc-dev libboost-iostreams-dev libopenvdb-tools
     libopenexr-dev libimath-dev
-    libembree-dev
+    libembree-dev libpng-dev
     povray
 )
 # PIP-NAME or PIP-NAME:IMPORT-NAME where the module is imported under another name. bpy

@@ -258,6 +258,7 @@ void exportStyle(py::module_& m);
 void exportPlugins(py::module_& m);
 void exportVolume(py::module_& m); // volume: density, shadows, signed distance exportModeling(py::module_& selections, soft transforms, scalp checks
 void exportSim(py::module_& m);
+void exportRender(py::module_& m);
 // grow(), or growStyled() when style is not None (style.cpp converts it with the GIL held);
 // the returned function runs without the GIL.
 std::function<Strands()> prepareGrow(const HairMesh& mesh, const GrowOptions& options,

@@ -11,6 +11,7 @@
 #include <hairmesh/scalp.hpp>
 #include <hairmesh/select.hpp>
 #include <hairmesh/sim.hpp>
+#include <hairmesh/render.hpp>
 #include <hairmesh/solve.hpp>
 #include <hairmesh/strands.hpp>
 #include <hairmesh/style.hpp>
