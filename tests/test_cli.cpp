@@ -10,6 +10,7 @@
 #include <fstream>
 #include <string>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -171,6 +172,164 @@ TEST_CASE("cli: an operations or style file that is not a regular file is an err
         CHECK(g.status == 1);
         CHECK(g.err.find(p + ": not a regular file") != std::string::npos);
     }
+}
+
+namespace {
+
+std::string freshDir()
+{
+    std::string dir = tmp("outputs.XXXXXX");
+    REQUIRE(mkdtemp(&dir[0]) != nullptr);
+    return dir;
+}
+
+std::string fileBytes(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+void copyFile(const std::string& from, const std::string& to)
+{
+    std::ofstream out(to, std::ios::binary);
+    out << fileBytes(from);
+}
+
+} // namespace
+
+TEST_CASE("cli: an output that is the same file as an input is refused, the input kept", "[cli]")
+{
+    // Issue 13: -o equal to the input replaced it for new, edit, relax, subdivide and grow.
+    const std::string dir = freshDir();
+    const std::string mesh = dir + "/mesh.hmesh", obj = dir + "/scalp.obj";
+    copyFile(data("short_cut.hmesh"), mesh);
+    copyFile(data("head.obj"), obj);
+    const std::string meshBytes = fileBytes(mesh), objBytes = fileBytes(obj);
+    // Another spelling, a hard link and a symbolic link of the input are the same file too.
+    REQUIRE(link(mesh.c_str(), (dir + "/hard.hmesh").c_str()) == 0);
+    REQUIRE(symlink("mesh.hmesh", (dir + "/soft.hmesh").c_str()) == 0);
+    REQUIRE(link(mesh.c_str(), (dir + "/hard.hair").c_str()) == 0);
+    REQUIRE(link(obj.c_str(), (dir + "/scalp.hmesh").c_str()) == 0);
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"new " + obj + " -o " + dir + "/scalp.hmesh", "scalp.hmesh"},
+        {"edit " + mesh + " --extrude all -o " + dir + "/./mesh.hmesh", "mesh.hmesh"},
+        {"relax " + mesh + " -o " + dir + "/hard.hmesh", "hard.hmesh"},
+        {"subdivide " + mesh + " --scheme catmull-clark -o " + dir + "/soft.hmesh", "soft.hmesh"},
+        {"grow " + mesh + " --count 10 -o " + dir + "/hard.hair", "hard.hair"},
+    };
+    for (const auto& c : cases) {
+        Run r = run(c.first);
+        CHECK(r.status == 1);
+        CHECK(lines(r.err) == 1);
+        CHECK(r.err.find("refusing to overwrite an input") != std::string::npos);
+        CHECK(r.err.find(c.second) != std::string::npos);
+        CHECK(fileBytes(mesh) == meshBytes);
+        CHECK(fileBytes(obj) == objBytes);
+    }
+    // The ops file and the style file are inputs too.
+    {
+        std::ofstream f(dir + "/ops.hmesh");
+        f << "extrude all\n";
+    }
+    Run e = run("edit " + mesh + " --ops " + dir + "/ops.hmesh -o " + dir + "/ops.hmesh");
+    CHECK(e.status == 1);
+    CHECK(e.err.find("same file as " + dir + "/ops.hmesh") != std::string::npos);
+    copyFile(data("../styles/wisps.json"), dir + "/wisps.hair");
+    Run g = run("grow " + mesh + " --style " + dir + "/wisps.hair -o " + dir + "/wisps.hair");
+    CHECK(g.status == 1);
+    CHECK(g.err.find("refusing to overwrite an input") != std::string::npos);
+}
+
+TEST_CASE("cli: special files are never replaced, a symbolic link is written through", "[cli]")
+{
+    // Issue 13: as root, grow -o /dev/null replaced the device node with a regular file. The
+    // special files here are made inside the test's own folder.
+    const std::string dir = freshDir();
+    const std::string mesh = data("short_cut.hmesh");
+    REQUIRE(mkfifo((dir + "/fifo.hair").c_str(), 0600) == 0);
+    REQUIRE(mkdir((dir + "/folder.hmesh").c_str(), 0755) == 0);
+    Run f = run("grow " + mesh + " --count 10 -o " + dir + "/fifo.hair");
+    CHECK(f.status == 1);
+    CHECK(f.err.find("it is a FIFO, not a regular file") != std::string::npos);
+    Run d = run("relax " + mesh + " -o " + dir + "/folder.hmesh");
+    CHECK(d.status == 1);
+    CHECK(d.err.find("it is a directory, not a regular file") != std::string::npos);
+    struct stat st;
+    REQUIRE(lstat((dir + "/fifo.hair").c_str(), &st) == 0);
+    CHECK(S_ISFIFO(st.st_mode));
+    const std::string node = dir + "/null.hair";
+    if (geteuid() == 0 && mknod(node.c_str(), S_IFCHR | 0600, makedev(1, 3)) == 0) {
+        Run n = run("grow " + mesh + " --count 10 -o " + node);
+        CHECK(n.status == 1);
+        CHECK(n.err.find("it is a character device, not a regular file") != std::string::npos);
+        REQUIRE(lstat(node.c_str(), &st) == 0);
+        CHECK(S_ISCHR(st.st_mode));
+        CHECK(st.st_rdev == makedev(1, 3));
+    } else {
+        WARN("mknod needs root: the device-node case is not run");
+    }
+    // Through a symbolic link: the file it points to is replaced, the link stays a link.
+    copyFile(mesh, dir + "/real.hmesh");
+    REQUIRE(symlink("real.hmesh", (dir + "/link.hmesh").c_str()) == 0);
+    Run l = run("edit " + mesh + " --extrude all -o " + dir + "/link.hmesh");
+    REQUIRE(l.status == 0);
+    REQUIRE(lstat((dir + "/link.hmesh").c_str(), &st) == 0);
+    CHECK(S_ISLNK(st.st_mode));
+    CHECK(loadMesh(dir + "/real.hmesh").layerCount() == loadMesh(mesh).layerCount() + 1);
+    REQUIRE(symlink("nowhere.hmesh", (dir + "/dangling.hmesh").c_str()) == 0);
+    Run n = run("edit " + mesh + " --extrude all -o " + dir + "/dangling.hmesh");
+    CHECK(n.status == 1);
+    CHECK(n.err.find("a symbolic link to nothing") != std::string::npos);
+}
+
+TEST_CASE("cli: every command that writes a mesh wants .hmesh", "[cli]")
+{
+    // Issue 13: edit and new accepted any extension while relax and subdivide refused.
+    const std::string dir = freshDir();
+    const std::string mesh = data("short_cut.hmesh");
+    for (const std::string& c :
+         {"new " + data("head.obj") + " -o " + dir + "/x.obj",
+          "edit " + mesh + " --extrude all -o " + dir + "/x.txt",
+          "relax " + mesh + " -o " + dir + "/x.hair",
+          "subdivide " + mesh + " --scheme loop -o " + dir + "/x.mesh"}) {
+        Run r = run(c);
+        CHECK(r.status == 2);
+        CHECK(r.err.find("the output must be a .hmesh file, not '" + dir + "/x.") !=
+              std::string::npos);
+    }
+}
+
+TEST_CASE("cli: conflicting or ignored flags are errors, stray tokens are named", "[cli]")
+{
+    const std::string dir = freshDir();
+    const std::string mesh = data("short_cut.hmesh"), out = " -o " + dir + "/x.hair";
+    auto usage = [](const Run& r, const std::string& text) {
+        CHECK(r.status == 2);
+        CHECK(lines(r.err) == 1);
+        CHECK(r.err.find(text) != std::string::npos);
+    };
+    usage(run("grow " + mesh + " --count 10 --density 3" + out),
+          "give --count or --density, not both");
+    usage(run("grow " + mesh + " --count 10 --poisson-radius 0.1" + out),
+          "--poisson-radius needs --poisson");
+    const std::string styles = std::string(HAIRMESH_TEST_DATA) + "/../styles/";
+    usage(run("grow " + mesh + " --count 10 --style " + styles + "wisps.json" + out),
+          "--count is not used with a wisps style");
+    usage(run("grow " + mesh + " --density 10 --style " + styles + "cylinders.json" + out),
+          "--density is not used with a cylinders style");
+    // A group document whose groups all set their count.
+    {
+        std::ofstream f(dir + "/groups.json");
+        f << R"({"groups": [{"id": 1, "count": 20}, {"id": 2, "density": 4}]})";
+    }
+    usage(run("grow " + mesh + " --count 10 --style " + dir + "/groups.json" + out),
+          "every group of " + dir + "/groups.json sets its own count or density");
+    // Without --count the same document grows.
+    CHECK(run("grow " + mesh + " --style " + dir + "/groups.json" + out).status == 0);
+    usage(run("edit " + mesh + " --extrude all distance=2 -o " + dir + "/x.hmesh"),
+          "unexpected argument 'distance=2'");
+    usage(run("relax " + mesh + " extra.hmesh -o " + dir + "/x.hmesh"),
+          "unexpected argument 'extra.hmesh'");
 }
 
 TEST_CASE("examples: the committed meshes are what the generator makes", "[examples]")

@@ -7,7 +7,9 @@
 
 #include <hairmesh/plugin_sdk.hpp>
 
+#include <algorithm>
 #include <cerrno>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -20,6 +22,8 @@
 #include <string>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
+#include <sys/time.h>
+#include <sys/wait.h>
 #include <unistd.h>
 #include <vector>
 
@@ -142,7 +146,7 @@ TEST_CASE("sdk atomic write: a device node is refused and left untouched (root o
     CHECK(entries(dir) == std::vector<std::string>{"device.pov"});
 }
 
-TEST_CASE("sdk atomic write: directories and symbolic links are refused", "[sdk]")
+TEST_CASE("sdk atomic write: directories are refused, symbolic links written through", "[sdk]")
 {
     const std::string dir = freshDir();
     const std::string sub = dir + "/sub";
@@ -150,16 +154,174 @@ TEST_CASE("sdk atomic write: directories and symbolic links are refused", "[sdk]
     std::string error;
     CHECK_FALSE(writeAtomically(sub, "data", &error));
     CHECK(error.find("it is a directory, not a regular file") != std::string::npos);
-    const std::string target = dir + "/target.txt", link = dir + "/link.txt";
-    REQUIRE(writeAtomically(target, "kept\n", nullptr));
-    REQUIRE(symlink("target.txt", link.c_str()) == 0);
-    CHECK_FALSE(writeAtomically(link, "data", &error));
-    CHECK(error.find("it is a symbolic link, not a regular file") != std::string::npos);
+    // Issue 13: a link at the output was replaced by a regular file. Now the file it points to
+    // (here in another folder) is replaced, its temporary made beside it, and the link kept.
+    const std::string target = sub + "/target.txt", link = dir + "/link.txt";
+    REQUIRE(writeAtomically(target, "old\n", nullptr));
+    REQUIRE(symlink("sub/target.txt", link.c_str()) == 0);
+    {
+        sdk::AtomicWriter w;
+        REQUIRE(w.open(link));
+        CHECK(w.temporary().compare(0, target.size() + 5, target + ".tmp.") == 0);
+        REQUIRE(w.write("new\n", 4));
+        REQUIRE(w.commit());
+    }
     struct stat st;
     REQUIRE(lstat(link.c_str(), &st) == 0);
     CHECK(S_ISLNK(st.st_mode));
-    CHECK(readText(target) == "kept\n");
-    CHECK(entries(dir).size() == 3);
+    CHECK(readText(target) == "new\n");
+    CHECK(entries(dir).size() == 2);
+    CHECK(entries(sub) == std::vector<std::string>{"target.txt"});
+    // A link to nothing, or to something that is not a regular file, is refused.
+    REQUIRE(symlink("missing.txt", (dir + "/dangling.txt").c_str()) == 0);
+    CHECK_FALSE(writeAtomically(dir + "/dangling.txt", "data", &error));
+    CHECK(error.find("it is a symbolic link to nothing") != std::string::npos);
+    REQUIRE(symlink("sub", (dir + "/tofolder.txt").c_str()) == 0);
+    CHECK_FALSE(writeAtomically(dir + "/tofolder.txt", "data", &error));
+    CHECK(error.find("a symbolic link to something that is not a regular file") !=
+          std::string::npos);
+    REQUIRE(lstat((dir + "/dangling.txt").c_str(), &st) == 0);
+    CHECK(S_ISLNK(st.st_mode));
+}
+
+TEST_CASE("sdk atomic write: an output that is an input is found by device and inode", "[sdk]")
+{
+    const std::string dir = freshDir();
+    const std::string in = dir + "/in.hmesh";
+    REQUIRE(writeAtomically(in, "input", nullptr));
+    REQUIRE(link(in.c_str(), (dir + "/hard.hmesh").c_str()) == 0);
+    REQUIRE(symlink("in.hmesh", (dir + "/soft.hmesh").c_str()) == 0);
+    for (const char* name : {"/in.hmesh", "/./in.hmesh", "/hard.hmesh", "/soft.hmesh"}) {
+        std::string why = sdk::checkNotInput(dir + name, {dir + "/other.obj", in});
+        CHECK(why == dir + name + ": refusing to overwrite an input (it is the same file as " +
+                         in + ")");
+    }
+    REQUIRE(writeAtomically(dir + "/copy.hmesh", "input", nullptr));
+    CHECK(sdk::checkNotInput(dir + "/copy.hmesh", {in}).empty());
+    CHECK(sdk::checkNotInput(dir + "/new.hmesh", {in}).empty());
+}
+
+namespace {
+
+// A pid that has just ended (forked, exited, reaped).
+long deadPid()
+{
+    pid_t p = fork();
+    if (p == 0) _exit(0);
+    int st;
+    waitpid(p, &st, 0);
+    return long(p);
+}
+
+void makeTemporary(const std::string& path, long ageSeconds)
+{
+    std::ofstream(path) << "partial";
+    struct timeval times[2];
+    gettimeofday(&times[0], nullptr);
+    times[0].tv_sec -= ageSeconds;
+    times[1] = times[0];
+    REQUIRE(utimes(path.c_str(), times) == 0);
+}
+
+} // namespace
+
+TEST_CASE("sdk atomic write: the stale rule removes dead writers' old temporaries only", "[sdk]")
+{
+    const std::string dir = freshDir();
+    const long dead = deadPid(), age = sdk::kStaleTemporarySeconds;
+    const std::string deadOld = "a.hair.tmp." + std::to_string(dead) + ".Ab3xYz";
+    const std::string deadYoung = "b.pov.tmp." + std::to_string(dead) + ".q1w2e3";
+    // pid 1 is alive (init), so its temporary is kept however old it is.
+    const std::string liveOld = "c.hmesh.tmp.1.zzzzzz";
+    const std::string unrelated = "notes.tmp.12345.txt", shortSuffix = "d.tmp." +
+                                                                      std::to_string(dead) + ".ab";
+    makeTemporary(dir + "/" + deadOld, age + 60);
+    makeTemporary(dir + "/" + deadYoung, age - 60);
+    makeTemporary(dir + "/" + liveOld, 100 * age);
+    makeTemporary(dir + "/" + unrelated, 100 * age);
+    makeTemporary(dir + "/" + shortSuffix, 100 * age);
+    CHECK(sdk::detail::temporaryPid(deadOld.c_str()) == dead);
+    CHECK(sdk::detail::temporaryPid(unrelated.c_str()) == -1);
+    CHECK(sdk::detail::temporaryPid(shortSuffix.c_str()) == -1);
+    // The next save into the folder applies the rule.
+    REQUIRE(writeAtomically(dir + "/out.hair", "x", nullptr));
+    auto e = entries(dir);
+    std::sort(e.begin(), e.end());
+    std::vector<std::string> expected = {deadYoung, liveOld, shortSuffix, unrelated, "out.hair"};
+    std::sort(expected.begin(), expected.end());
+    CHECK(e == expected);
+    // Aged past the limit, the dead writer's second temporary goes too.
+    makeTemporary(dir + "/" + deadYoung, age + 1);
+    CHECK(sdk::removeStaleTemporaries(dir) == 1);
+    CHECK(entries(dir).size() == 4);
+}
+
+namespace {
+
+// A child that opens a writer on path, writes, says so through the pipe and waits for a
+// signal; with hostHandler it first installs a SIGTERM handler of its own that lets it go on
+// and commit.
+pid_t writerChild(const std::string& path, bool hostHandler, int fds[2])
+{
+    REQUIRE(pipe(fds) == 0);
+    pid_t p = fork();
+    if (p != 0) return p;
+    static volatile sig_atomic_t got = 0;
+    // A plain program's dispositions (the test framework has handlers of its own).
+    signal(SIGINT, SIG_DFL);
+    signal(SIGTERM, SIG_DFL);
+    if (hostHandler) {
+        struct sigaction a;
+        std::memset(&a, 0, sizeof a);
+        a.sa_handler = [](int) { got = 1; };
+        sigaction(SIGTERM, &a, nullptr);
+    }
+    sdk::AtomicWriter w;
+    if (!w.open(path) || !w.write("new contents", 12)) _exit(3);
+    char c = 'r';
+    if (write(fds[1], &c, 1) != 1) _exit(4);
+    while (!got) pause();
+    _exit(w.commit() ? 0 : 5);
+}
+
+} // namespace
+
+TEST_CASE("sdk atomic write: SIGINT and SIGTERM remove the temporary", "[sdk]")
+{
+    // Issue 13: a signal during a large export left a temporary of tens of MB.
+    for (int sig : {SIGINT, SIGTERM}) {
+        const std::string dir = freshDir();
+        const std::string path = dir + "/big.pov";
+        REQUIRE(writeAtomically(path, "old", nullptr));
+        int fds[2];
+        pid_t child = writerChild(path, false, fds);
+        char c;
+        REQUIRE(read(fds[0], &c, 1) == 1);
+        CHECK(entries(dir).size() == 2); // the target and the child's temporary
+        REQUIRE(kill(child, sig) == 0);
+        int st = 0;
+        REQUIRE(waitpid(child, &st, 0) == child);
+        close(fds[0]);
+        close(fds[1]);
+        CHECK(WIFSIGNALED(st));
+        CHECK(WTERMSIG(st) == sig);
+        CHECK(entries(dir) == std::vector<std::string>{"big.pov"});
+        CHECK(readText(path) == "old");
+    }
+    // A host that handles SIGTERM itself and goes on keeps its save.
+    const std::string dir = freshDir();
+    int fds[2];
+    pid_t child = writerChild(dir + "/kept.pov", true, fds);
+    char c;
+    REQUIRE(read(fds[0], &c, 1) == 1);
+    REQUIRE(kill(child, SIGTERM) == 0);
+    int st = 0;
+    REQUIRE(waitpid(child, &st, 0) == child);
+    close(fds[0]);
+    close(fds[1]);
+    CHECK(WIFEXITED(st));
+    CHECK(WEXITSTATUS(st) == 0);
+    CHECK(readText(dir + "/kept.pov") == "new contents");
 }
 
 TEST_CASE("sdk atomic write: a FIFO made while writing is found before the rename", "[sdk]")

@@ -83,9 +83,33 @@ inline Args parse(int argc, char** argv, int first, const std::vector<std::strin
     return a;
 }
 
+// A command that takes one input: a second positional argument is named in the error (a
+// forgotten quote, "--extrude all distance=2", would otherwise read as a missing MESH).
+inline void checkPositionals(const std::vector<std::string>& positional, const std::string& what)
+{
+    if (positional.size() <= 1) return;
+    const std::string& extra = positional[1];
+    std::string hint = extra.find('=') != std::string::npos
+                           ? "; an operation's options belong in its one argument, quoted: "
+                             "--extrude 'all distance=2'"
+                           : "";
+    throw Usage("unexpected argument '" + extra + "' (" + what + " takes one input: '" +
+                positional[0] + "')" + hint);
+}
+
 inline bool endsWith(const std::string& s, const std::string& e)
 {
     return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
+}
+
+// The output rule of every command that writes a mesh: the name ends in .hmesh, and (as for
+// every output) it is none of the inputs and nothing a save refuses to replace; checked before
+// the command does any work.
+inline void checkMeshOutput(const std::string& out, const std::vector<std::string>& inputs)
+{
+    if (!endsWith(out, ".hmesh"))
+        throw Usage("the output must be a .hmesh file, not '" + out + "'");
+    checkOutputPath(out, inputs);
 }
 
 inline HairMesh openMesh(const std::string& path, const std::vector<std::string>& groups = {})

@@ -347,7 +347,7 @@ void printHelp()
 int cmdEdit(int argc, char** argv)
 {
     std::vector<Planned> ops;
-    std::vector<std::string> positional;
+    std::vector<std::string> positional, opsFiles;
     std::string output;
     for (int i = 2; i < argc; ++i) {
         std::string s = argv[i];
@@ -366,12 +366,18 @@ int cmdEdit(int argc, char** argv)
             value = argv[++i];
         }
         if (key == "output") output = value;
-        else if (key == "ops") readOpsFile(value, ops);
+        else if (key == "ops") {
+            readOpsFile(value, ops);
+            opsFiles.push_back(value);
+        }
         else ops.push_back(plan(key, value, "op " + std::to_string(ops.size() + 1)));
     }
+    checkPositionals(positional, "edit");
     if (positional.size() != 1 || output.empty()) throw Usage("edit needs MESH and -o OUT.hmesh");
     if (ops.empty()) throw Usage("edit needs at least one operation (--help lists them)");
 
+    opsFiles.push_back(positional[0]);
+    checkMeshOutput(output, opsFiles);
     HairMesh m = openMesh(positional[0]);
     for (auto& p : ops) {
         const std::size_t v0 = m.vertexCount(), f0 = m.faceCount();

@@ -33,6 +33,29 @@ std::vector<std::pair<std::string, std::string>> parseExportOptions(const std::s
     return out;
 }
 
+// --count and --density are used by a plain style and by the groups that set neither; where the
+// style file decides the number of strands they would be ignored, which is an error.
+void checkCountFlags(const Args& a, const StyleDocument& doc)
+{
+    const char* flag = a.has("count") ? "--count" : a.has("density") ? "--density" : nullptr;
+    if (!flag) return;
+    const std::string style = a.str("style");
+    if (doc.kind == StyleDocument::Kind::Wisps)
+        throw Usage(std::string(flag) + " is not used with a wisps style (" + style +
+                    " sets wispCount and strandsPerWisp)");
+    if (doc.kind == StyleDocument::Kind::Cylinders)
+        throw Usage(std::string(flag) + " is not used with a cylinders style (" + style +
+                    " sets count and strandsPerLeaf)");
+    if (doc.kind == StyleDocument::Kind::Groups) {
+        bool used = false;
+        for (std::size_t k = 0; k < doc.groups.size(); ++k)
+            used = used || k >= doc.groupHasCount.size() || !doc.groupHasCount[k];
+        if (!used)
+            throw Usage(std::string(flag) + " is not used: every group of " + style +
+                        " sets its own count or density");
+    }
+}
+
 int cmdGrow(int argc, char** argv)
 {
     Args a = parse(argc, argv, 2, {"poisson"},
@@ -61,9 +84,14 @@ int cmdGrow(int argc, char** argv)
             "(docs/styling.md)\n");
         return 0;
     }
+    checkPositionals(a.positional, "grow");
     if (a.positional.size() != 1 || !a.has("output")) throw Usage("grow needs MESH and -o OUT");
     if (!a.has("count") && !a.has("density") && !a.has("style"))
         throw Usage("grow needs --count or --density");
+    if (a.has("count") && a.has("density"))
+        throw Usage("give --count or --density, not both");
+    if (a.has("poisson-radius") && !a.has("poisson"))
+        throw Usage("--poisson-radius needs --poisson (it sets the spacing of Poisson-disk roots)");
     GrowOptions g;
     g.count = a.integer("count", 0);
     g.density = a.num("density", 0.0);
@@ -103,11 +131,17 @@ int cmdGrow(int argc, char** argv)
     if (!(exporter.info().flags & HM_PLUGIN_FLAG_NEEDS_STRANDS))
         throw Usage("exporter '" + exporter.info().id + "' does not write strands");
 
+    std::vector<std::string> inputs{a.positional[0]};
+    if (a.has("style")) inputs.push_back(a.str("style"));
+    checkOutputPath(out, inputs);
     HairMesh m = openMesh(a.positional[0]);
     auto t0 = std::chrono::steady_clock::now();
     // Read the style before growing, so a bad file fails fast.
     StyleDocument doc;
-    if (a.has("style")) doc = readStyleDocument(a.str("style"));
+    if (a.has("style")) {
+        doc = readStyleDocument(a.str("style"));
+        checkCountFlags(a, doc);
+    }
     Strands s = a.has("style") ? growWithDocument(m, doc, g) : grow(m, g);
     auto t1 = std::chrono::steady_clock::now();
     if (s.strandCount() == 0)

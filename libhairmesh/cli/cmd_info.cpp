@@ -18,6 +18,7 @@ int cmdInfo(int argc, char** argv)
                     "vertex classes.\n");
         return 0;
     }
+    checkPositionals(a.positional, "info");
     if (a.positional.size() != 1) throw Usage("info needs one MESH");
     HairMesh m = openMesh(a.positional[0], a.has("group") ? std::vector<std::string>{a.str("group")}
                                                           : std::vector<std::string>{});

@@ -26,7 +26,8 @@ int cmdNew(int argc, char** argv)
             "  kept as the mesh's groups.\n");
         return 0;
     }
-    if (a.positional.size() != 1 || !a.has("output")) throw Usage("new needs SCALP.obj and -o OUT");
+    checkPositionals(a.positional, "new");
+    if (a.positional.size() != 1 || !a.has("output")) throw Usage("new needs SCALP.obj and -o OUT.hmesh");
     ObjOptions o;
     if (a.has("group")) o.groups.push_back(a.str("group"));
     if (a.has("units")) {
@@ -36,6 +37,7 @@ int cmdNew(int argc, char** argv)
             throw Usage(std::string("--units: ") + e.what());
         }
     }
+    checkMeshOutput(a.str("output"), {a.positional[0]});
     HairMesh m = readObj(a.positional[0], o);
     long long layers = a.integer("extrude", 0);
     if (layers < 0 || layers > 10000) throw Usage("--extrude must be in [0, 10000]");

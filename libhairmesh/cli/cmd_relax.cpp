@@ -56,10 +56,11 @@ int cmdRelax(int argc, char** argv)
             "  Exit status 1 when the tolerance was not reached (the file is still written).\n");
         return 0;
     }
+    checkPositionals(a.positional, "relax");
     if (a.positional.size() != 1 || !a.has("output"))
         throw Usage("relax needs MESH and -o OUT.hmesh");
     std::string out = a.str("output");
-    if (!endsWith(out, ".hmesh")) throw Usage("the output must be a .hmesh file");
+    checkMeshOutput(out, {a.positional[0]});
     SolveOptions o;
     o.tolerance = a.num("tolerance", 1e-8);
     long long it = a.integer("max-iterations", 5000);

@@ -41,6 +41,7 @@ int cmdSubdivide(int argc, char** argv)
             "                  the new edge vertices (docs/subdivision.md)\n");
         return 0;
     }
+    checkPositionals(a.positional, "subdivide");
     if (a.positional.size() != 1 || !a.has("output"))
         throw Usage("subdivide needs MESH and -o OUT.hmesh");
     if (!a.has("scheme")) throw Usage("subdivide needs --scheme catmull-clark or --scheme loop");
@@ -48,7 +49,7 @@ int cmdSubdivide(int argc, char** argv)
     const long long levels = a.integer("levels", 1);
     if (levels < 1 || levels > 6) throw Usage("--levels must be between 1 and 6");
     const std::string out = a.str("output");
-    if (!endsWith(out, ".hmesh")) throw Usage("the output must be a .hmesh file");
+    checkMeshOutput(out, {a.positional[0]});
 
     HairMesh m = openMesh(a.positional[0]);
     const std::size_t bundlesBefore = m.bundleCount();

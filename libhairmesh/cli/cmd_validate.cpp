@@ -18,6 +18,7 @@ int cmdValidate(int argc, char** argv)
                     "constraints; exit status 1 if any.\n");
         return 0;
     }
+    checkPositionals(a.positional, "validate");
     if (a.positional.size() != 1) throw Usage("validate needs one MESH");
     // The loaders validate and refuse an invalid mesh with its violations listed.
     std::vector<std::string> errs;

@@ -3,6 +3,7 @@
 #include "util/error.hpp"
 
 #include <hairmesh/common.hpp>
+#include <hairmesh/io.hpp>
 
 #include <cerrno>
 #include <cstring>
@@ -29,4 +30,12 @@ void AtomicFile::commit()
 }
 
 } // namespace internal
+
+void checkOutputPath(const std::string& output, const std::vector<std::string>& inputs)
+{
+    std::string why = sdk::checkReplaceable(output);
+    if (why.empty()) why = sdk::checkNotInput(output, inputs);
+    if (!why.empty()) throw Error(ErrorCode::Io, why);
+}
+
 } // namespace hairmesh

@@ -13,9 +13,10 @@
 namespace hairmesh {
 namespace internal {
 
-// The plugin SDK's atomic write (sdk/atomic_write.hpp: regular files only, a temporary beside
-// the target named with the pid, fsync before the rename) with its failures thrown as
-// Error(Io). Without commit() the temporary is removed.
+// The plugin SDK's atomic write (sdk/atomic_write.hpp: regular files or links to one only, a
+// temporary beside the target named with the pid and a random suffix, removed on SIGINT and
+// SIGTERM, stale ones of dead writers removed, fsync before the rename) with its failures
+// thrown as Error(Io). Without commit() the temporary is removed.
 class AtomicFile {
 public:
     explicit AtomicFile(const std::string& path);
@@ -26,6 +27,5 @@ private:
     sdk::AtomicWriter mWriter;
 };
 
-// The whole file, refusing files larger than maxBytes. Throws Error(Io).
 } // namespace internal
 } // namespace hairmesh

@@ -33,6 +33,13 @@ HAIRMESH_API HairMesh parseObj(const std::string& text, const std::string& name,
 // before anything is read.
 HAIRMESH_API std::string readTextFile(const std::string& path, std::size_t maxBytes);
 
+// The safe-output rules of every save, checked before a command does its work: Error(Io) when
+// output is the same file as one of inputs (by device and inode: hard links, symbolic links and
+// other spellings included) or is something a save would refuse to replace (a directory, FIFO,
+// device, socket, or a symbolic link to nothing or to such a file). docs/reliability.md.
+HAIRMESH_API void checkOutputPath(const std::string& output,
+                                  const std::vector<std::string>& inputs = {});
+
 // Native format (.hmesh): exact round trip of topology and positions.
 HAIRMESH_API HairMesh loadMesh(const std::string& path);
 HAIRMESH_API void saveMesh(const HairMesh& mesh, const std::string& path);
