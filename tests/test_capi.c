@@ -1684,6 +1684,58 @@ static void testGarbageHandles(HMContext c)
           strstr(hmGetLastErrorMessage(), "context") != NULL);
 }
 
+/* Issue 13: the read limits of a context bound every reader; NULL restores the defaults. */
+static void testReadLimits(void)
+{
+    HMContextArguments a;
+    HMContext c;
+    HMReadLimits l;
+    HMMesh m;
+    HMMeshInfo info;
+    char path[1024];
+    size_t vertices;
+    hmInitContextArguments(&a);
+    a.flags = HM_CONTEXT_FLAG_NO_DEFAULT_PLUGINS;
+    c = hmNewContext(&a);
+    CHECK(c != NULL);
+    joinPath(path, sizeof(path), gData, "two_locks.hmesh");
+    m = hmLoadMesh(c, path);
+    CHECK(m != NULL);
+    hmInitMeshInfo(&info);
+    OK(hmGetMeshInfo(m, &info));
+    vertices = info.vertexCount;
+    OK(hmReleaseMesh(m));
+    hmInitReadLimits(&l);
+    CHECK(l.byteSize == sizeof(HMReadLimits));
+    CHECK(l.maxDepth == 64 && l.maxValues == ((uint64_t)1 << 20));
+    l.maxVertices = vertices;
+    OK(hmSetContextReadLimits(c, &l));
+    m = hmLoadMesh(c, path);
+    CHECK(m != NULL);
+    OK(hmReleaseMesh(m));
+    l.maxVertices = vertices - 1;
+    OK(hmSetContextReadLimits(c, &l));
+    EXPECT_NULL(hmLoadMesh(c, path), HM_ERROR_PARSE);
+    CHECK(strstr(hmGetLastErrorMessage(), "vertices exceed the limit of") != NULL);
+    hmInitReadLimits(&l);
+    l.maxTextBytes = 10;
+    OK(hmSetContextReadLimits(c, &l));
+    EXPECT_NULL(hmNewStyleFromJson(c, "{\"seed\": 12345}", 15, "s"), HM_ERROR_PARSE);
+    CHECK(strstr(hmGetLastErrorMessage(), "more than the limit of 10") != NULL);
+    hmInitReadLimits(&l);
+    l.maxDepth = 0;
+    OK(hmSetContextReadLimits(c, &l));
+    EXPECT_NULL(hmNewStyleFromJson(c, "{\"seed\": 1}", 11, "s"), HM_ERROR_PARSE);
+    l.byteSize = 0;
+    EXPECT_CODE(hmSetContextReadLimits(c, &l), HM_ERROR_INVALID_ARGUMENT);
+    OK(hmSetContextReadLimits(c, NULL));
+    m = hmLoadMesh(c, path);
+    CHECK(m != NULL);
+    OK(hmReleaseMesh(m));
+    EXPECT_CODE(hmSetContextReadLimits(NULL, NULL), HM_ERROR_INVALID_HANDLE);
+    OK(hmReleaseContext(c));
+}
+
 int main(int argc, char** argv)
 {
     HMContextArguments a;
@@ -1700,6 +1752,7 @@ int main(int argc, char** argv)
     testVersionAndErrors();
     testGeometry();
     testContexts();
+    testReadLimits();
     hmInitContextArguments(&a);
     a.flags = HM_CONTEXT_FLAG_NO_DEFAULT_PLUGINS;
     c = hmNewContext(&a);

@@ -596,3 +596,139 @@ TEST_CASE("native format 1.1: units and groups, read by 1.0 readers, 1.0 files s
     cut.insert(cut.end(), b.begin() + hsize, b.end());
     CHECK(decodeError(cut).find("metadata block of 8 bytes is truncated") != std::string::npos);
 }
+
+namespace {
+
+// The message of the Error a call throws, with its code checked.
+template <typename F> std::string errorOf(F&& f, ErrorCode code)
+{
+    try {
+        f();
+    } catch (const Error& e) {
+        CHECK(e.code() == code);
+        return e.what();
+    }
+    return "(no error)";
+}
+
+bool contains(const std::string& s, const std::string& part)
+{
+    return s.find(part) != std::string::npos;
+}
+
+} // namespace
+
+TEST_CASE("read limits: every bound of the .hmesh, OBJ and .hair readers, at and past it",
+          "[io][limits]")
+{
+    // Each bound set to the file's own figure reads it; one less refuses it with the figure.
+    const std::string path = data("two_locks.hmesh");
+    const HairMesh m = loadMesh(path);
+    const auto bytes = readBytes(path);
+    const uint64_t V = m.vertexCount(), B = m.bundleCount(), C = m.corners().size();
+    REQUIRE(V > 0);
+    REQUIRE(C > 0);
+    ReadLimits exact;
+    exact.maxFileBytes = bytes.size();
+    exact.maxVertices = V;
+    exact.maxFaces = B;
+    exact.maxCorners = C;
+    CHECK(loadMesh(path, exact).vertexCount() == V);
+    CHECK(decodeMesh(bytes.data(), bytes.size(), "m", exact).vertexCount() == V);
+    auto under = [&](uint64_t ReadLimits::*field) {
+        ReadLimits l = exact;
+        l.*field -= 1;
+        return l;
+    };
+    CHECK(contains(errorOf([&] { loadMesh(path, under(&ReadLimits::maxFileBytes)); },
+                           ErrorCode::Io),
+                   "more than the " + std::to_string(bytes.size() - 1)));
+    CHECK(contains(errorOf([&] { loadMesh(path, under(&ReadLimits::maxVertices)); },
+                           ErrorCode::Parse),
+                   std::to_string(V) + " vertices exceed the limit of " + std::to_string(V - 1)));
+    CHECK(contains(errorOf([&] { loadMesh(path, under(&ReadLimits::maxFaces)); },
+                           ErrorCode::Parse),
+                   std::to_string(B) + " bundles exceed the limit of " + std::to_string(B - 1)));
+    CHECK(contains(errorOf([&] { loadMesh(path, under(&ReadLimits::maxCorners)); },
+                           ErrorCode::Parse),
+                   std::to_string(C) + " corners exceed the limit of " + std::to_string(C - 1)));
+    CHECK(contains(errorOf(
+                       [&] {
+                           decodeMesh(bytes.data(), bytes.size(), "m",
+                                      under(&ReadLimits::maxFileBytes));
+                       },
+                       ErrorCode::Parse),
+                   "more than the limit of"));
+
+    // OBJ: 4 vertices, 2 faces, 6 corners.
+    const std::string obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 3 4\n";
+    writeText(tmp("limits.obj"), obj);
+    ReadLimits o;
+    o.maxFileBytes = obj.size();
+    o.maxVertices = 4;
+    o.maxFaces = 2;
+    o.maxCorners = 6;
+    CHECK(readObj(tmp("limits.obj"), {}, o).bundleCount() == 2);
+    auto objUnder = [&](uint64_t ReadLimits::*field) {
+        ReadLimits l = o;
+        l.*field -= 1;
+        return l;
+    };
+    CHECK(contains(errorOf([&] { readObj(tmp("limits.obj"), {}, objUnder(&ReadLimits::maxFileBytes)); },
+                           ErrorCode::Io),
+                   "bytes, more than the"));
+    CHECK(contains(errorOf([&] { parseObj(obj, "s.obj", {}, objUnder(&ReadLimits::maxFileBytes)); },
+                           ErrorCode::Parse),
+                   "more than the limit of " + std::to_string(obj.size() - 1)));
+    CHECK(errorOf([&] { parseObj(obj, "s.obj", {}, objUnder(&ReadLimits::maxVertices)); },
+                  ErrorCode::Parse) == "s.obj:4: more vertices than the limit of 3");
+    CHECK(errorOf([&] { parseObj(obj, "s.obj", {}, objUnder(&ReadLimits::maxFaces)); },
+                  ErrorCode::Parse) == "s.obj:6: more faces than the limit of 1");
+    CHECK(errorOf([&] { parseObj(obj, "s.obj", {}, objUnder(&ReadLimits::maxCorners)); },
+                  ErrorCode::Parse) == "s.obj:6: more corners than the limit of 5");
+
+    // .hair: 3 strands, 12 points.
+    Strands s;
+    s.offsets = {0, 4, 8, 12};
+    s.points.assign(36, 0.5f);
+    s.widths.assign(12, 0.1f);
+    writeHair(s, tmp("limits.hair"));
+    ReadLimits h;
+    h.maxFileBytes = readBytes(tmp("limits.hair")).size();
+    h.maxStrands = 3;
+    h.maxPoints = 12;
+    CHECK(readHair(tmp("limits.hair"), h).strandCount() == 3);
+    auto hairUnder = [&](uint64_t ReadLimits::*field) {
+        ReadLimits l = h;
+        l.*field -= 1;
+        return l;
+    };
+    CHECK(contains(errorOf([&] { readHair(tmp("limits.hair"), hairUnder(&ReadLimits::maxFileBytes)); },
+                           ErrorCode::Io),
+                   "bytes, more than the"));
+    CHECK(contains(errorOf([&] { readHair(tmp("limits.hair"), hairUnder(&ReadLimits::maxStrands)); },
+                           ErrorCode::Parse),
+                   "3 strands exceed the limit of 2"));
+    CHECK(contains(errorOf([&] { readHair(tmp("limits.hair"), hairUnder(&ReadLimits::maxPoints)); },
+                           ErrorCode::Parse),
+                   "12 points exceed the limit of 11"));
+}
+
+TEST_CASE("read limits: a header's counts are refused before anything is allocated",
+          "[io][limits]")
+{
+    // A .hair header claiming 2^32 - 1 strands and points with a 1000-strand bound: the
+    // bound refuses it from the 128 header bytes alone (without the bound the file-size check
+    // does, as before).
+    std::vector<unsigned char> h(128, 0);
+    std::memcpy(h.data(), "HAIR", 4);
+    const uint32_t huge = 0xFFFFFFFFu, flags = 2;
+    std::memcpy(h.data() + 4, &huge, 4);
+    std::memcpy(h.data() + 8, &huge, 4);
+    std::memcpy(h.data() + 12, &flags, 4);
+    writeBytes(tmp("huge_header.hair"), h);
+    ReadLimits l;
+    l.maxStrands = 1000;
+    CHECK(contains(errorOf([&] { readHair(tmp("huge_header.hair"), l); }, ErrorCode::Parse),
+                   "4294967295 strands exceed the limit of 1000"));
+}

@@ -1315,3 +1315,60 @@ TEST_CASE("style: bend keeps segment lengths and roots on any strand, and is mas
     CHECK(sameStrands(out[0], out[1]));
     CHECK(sameStrands(out[0], out[2]));
 }
+
+TEST_CASE("style files: the read limits (bytes, nesting depth, values) at and past them",
+          "[style][limits]")
+{
+    auto errorOf = [](const std::string& text, const ReadLimits& l) -> std::string {
+        try {
+            parseStyleDocument(text, "s.json", l);
+        } catch (const Error& e) {
+            CHECK(e.code() == ErrorCode::Parse);
+            return e.what();
+        }
+        return "(no error)";
+    };
+    // {"seed": 1, "operations": [{"type": "frizz", "amplitude": 0.1}]}: 6 values, depth 3.
+    const std::string text = R"({"seed": 1, "operations": [{"type": "frizz", "amplitude": 0.1}]})";
+    ReadLimits exact;
+    exact.maxTextBytes = text.size();
+    exact.maxDepth = 3; // the root object is depth 0, the members of the inner object 3
+    exact.maxValues = 6;
+    CHECK(errorOf(text, exact) == "(no error)");
+    ReadLimits l = exact;
+    l.maxTextBytes -= 1;
+    CHECK(errorOf(text, l) == "s.json: the text is " + std::to_string(text.size()) +
+                                  " bytes, more than the limit of " +
+                                  std::to_string(text.size() - 1));
+    l = exact;
+    l.maxDepth -= 1;
+    CHECK(errorOf(text, l).find("nesting deeper than the limit of 2 levels") !=
+          std::string::npos);
+    l = exact;
+    l.maxValues -= 1;
+    CHECK(errorOf(text, l).find("more than the limit of 5 values") != std::string::npos);
+    // The defaults refuse deep nesting and a flood of values long before memory runs out.
+    CHECK(errorOf(std::string(100, '[') + std::string(100, ']'), ReadLimits())
+              .find("nesting deeper than the limit of 64") != std::string::npos);
+    std::string flood = "[";
+    for (int i = 0; i < (1 << 20) + 10; ++i) flood += "0,";
+    flood += "0]";
+    CHECK(errorOf(flood, ReadLimits()).find("more than the limit of 1048576 values") !=
+          std::string::npos);
+    // readStyleDocument takes the byte bound from the same structure.
+    const std::string path = std::string(HAIRMESH_TEST_TMP) + "/limits_style.json";
+    {
+        std::ofstream f(path);
+        f << text;
+    }
+    l = exact;
+    l.maxTextBytes -= 1;
+    try {
+        readStyleDocument(path, l);
+        FAIL("no error");
+    } catch (const Error& e) {
+        CHECK(e.code() == ErrorCode::Io);
+        CHECK(std::string(e.what()).find("more than the") != std::string::npos);
+    }
+    CHECK(readStyleDocument(path, exact).kind == StyleDocument::Kind::Style);
+}

@@ -81,6 +81,34 @@ HM_API HMContext hmNewContext(const HMContextArguments* args)
     return nullptr;
 }
 
+HM_API HMError hmSetContextReadLimits(HMContext context, const HMReadLimits* limits)
+{
+    HM_CATCH_BEGIN
+    Use<HMContextTy> c(context, "hmSetContextReadLimits: context");
+    HM_SET_CONTEXT(c.get());
+    HMReadLimits l;
+    hmInitReadLimits(&l);
+    if (limits) {
+        needArguments(limits, sizeof(HMReadLimits), "hmSetContextReadLimits: limits");
+        l = *limits;
+    }
+    ReadLimits r;
+    r.maxFileBytes = l.maxFileBytes;
+    r.maxTextBytes = l.maxTextBytes;
+    r.maxVertices = l.maxVertices;
+    r.maxFaces = l.maxFaces;
+    r.maxCorners = l.maxCorners;
+    r.maxStrands = l.maxStrands;
+    r.maxPoints = l.maxPoints;
+    r.maxValues = l.maxValues;
+    r.maxDepth = l.maxDepth;
+    std::lock_guard<std::mutex> g(c->mutex);
+    c->limits = r;
+    return HM_ERROR_NONE;
+    HM_CATCH_END
+    return HM_FAILED_CODE;
+}
+
 HM_API HMError hmRetainContext(HMContext context)
 {
     HM_CATCH_BEGIN

@@ -174,7 +174,7 @@ HM_API HMMesh hmReadMeshObj(HMContext context, const char* path, const HMObjArgu
             o.groups.emplace_back(args->groups[i]);
         }
     }
-    return wrapMesh(c.get(), readObj(path, o));
+    return wrapMesh(c.get(), readObj(path, o, c->readLimits()));
     HM_CATCH_END
     return nullptr;
 }
@@ -185,7 +185,7 @@ HM_API HMMesh hmLoadMesh(HMContext context, const char* path)
     Use<HMContextTy> c(context, "hmLoadMesh: context");
     HM_SET_CONTEXT(c.get());
     needString(path, "hmLoadMesh: path");
-    return wrapMesh(c.get(), loadMesh(path));
+    return wrapMesh(c.get(), loadMesh(path, c->readLimits()));
     HM_CATCH_END
     return nullptr;
 }

@@ -98,7 +98,7 @@ HM_API HMStrands hmReadHair(HMContext context, const char* path)
     Use<HMContextTy> c(context, "hmReadHair: context");
     HM_SET_CONTEXT(c.get());
     needString(path, "hmReadHair: path");
-    return wrapStrands(c.get(), readHair(path));
+    return wrapStrands(c.get(), readHair(path, c->readLimits()));
     HM_CATCH_END
     return nullptr;
 }

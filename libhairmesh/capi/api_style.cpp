@@ -46,7 +46,13 @@ HM_API HMStyle hmNewStyleFromJson(HMContext context, const char* text, size_t le
     if (length > (std::size_t(1) << 30))
         fail(HM_ERROR_INVALID_ARGUMENT, std::string("hmNewStyleFromJson: length "), length,
              " is absurd");
-    return wrapStyle(c.get(), parseStyleDocument(std::string(text, length), name ? name : "style"));
+    const ReadLimits limits = c->readLimits();
+    // Before the text is copied.
+    if (length > limits.maxTextBytes)
+        fail(HM_ERROR_PARSE, "hmNewStyleFromJson: the text is ", length,
+             " bytes, more than the limit of ", limits.maxTextBytes);
+    return wrapStyle(c.get(),
+                     parseStyleDocument(std::string(text, length), name ? name : "style", limits));
     HM_CATCH_END
     return nullptr;
 }
@@ -57,7 +63,7 @@ HM_API HMStyle hmReadStyle(HMContext context, const char* path)
     Use<HMContextTy> c(context, "hmReadStyle: context");
     HM_SET_CONTEXT(c.get());
     needString(path, "hmReadStyle: path");
-    return wrapStyle(c.get(), readStyleDocument(path));
+    return wrapStyle(c.get(), readStyleDocument(path, c->readLimits()));
     HM_CATCH_END
     return nullptr;
 }

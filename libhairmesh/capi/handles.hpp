@@ -168,6 +168,12 @@ struct HMContextTy : hairmesh::capi::Object {
     void* errorUserData = nullptr;
     hairmesh::PluginRegistry registry;
     std::deque<std::string> rejections; // a deque: returned c_str()s must not move
+    hairmesh::ReadLimits limits;         // under mutex; readers take a copy (readLimits())
+    hairmesh::ReadLimits readLimits()
+    {
+        std::lock_guard<std::mutex> g(mutex);
+        return limits;
+    }
 };
 
 struct HMMeshTy : hairmesh::capi::Object {

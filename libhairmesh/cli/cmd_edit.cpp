@@ -316,11 +316,15 @@ Planned plan(const std::string& name, const std::string& text, const std::string
 
 void readOpsFile(const std::string& path, std::vector<Planned>& out)
 {
-    // A regular file of at most 16 MiB: a directory or /dev/zero is an error, not nothing or an
-    // endless line.
-    std::istringstream f(readTextFile(path, std::size_t(16) << 20));
+    // A regular file within the read limits (maxTextBytes, maxValues lines): a directory or
+    // /dev/zero is an error, not nothing or an endless line.
+    const ReadLimits limits;
+    std::istringstream f(readTextFile(path, limits.maxTextBytes));
     std::string line;
-    for (int n = 1; std::getline(f, line); ++n) {
+    for (uint64_t n = 1; std::getline(f, line); ++n) {
+        if (n > limits.maxValues)
+            throw Error(ErrorCode::Parse, path + ": more than the limit of " +
+                                              std::to_string(limits.maxValues) + " lines");
         auto hash = line.find('#');
         if (hash != std::string::npos) line.resize(hash);
         std::stringstream s(line);

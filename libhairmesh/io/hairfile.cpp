@@ -56,9 +56,9 @@ void writeHair(const Strands& s, const std::string& path)
     f.commit();
 }
 
-Strands readHair(const std::string& path)
+Strands readHair(const std::string& path, const ReadLimits& limits)
 {
-    auto bytes = internal::readFile(path, std::size_t(1) << 40);
+    auto bytes = internal::readFile(path, limits.maxFileBytes);
     const unsigned char* d = bytes.data();
     const std::size_t size = bytes.size();
     auto fail = [&](const auto&... what) {
@@ -73,6 +73,8 @@ Strands readHair(const std::string& path)
     std::memcpy(&flags, d + 12, 4);
     std::memcpy(&dseg, d + 16, 4);
     std::memcpy(&dthick, d + 20, 4);
+    if (N > limits.maxStrands) fail(N, " strands exceed the limit of ", limits.maxStrands);
+    if (P > limits.maxPoints) fail(P, " points exceed the limit of ", limits.maxPoints);
     if (flags & ~31u) fail("unknown array flags ", flags);
     if (!(flags & kPoints)) fail("the file has no points array");
     // Expected length from the counts, before allocating anything.

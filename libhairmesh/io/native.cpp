@@ -154,11 +154,14 @@ std::vector<unsigned char> encodeMesh(const HairMesh& mesh)
     return out;
 }
 
-HairMesh decodeMesh(const unsigned char* d, std::size_t size, const std::string& name)
+HairMesh decodeMesh(const unsigned char* d, std::size_t size, const std::string& name,
+                    const ReadLimits& limits)
 {
     auto fail = [&](const auto&... what) {
         internal::throwError(ErrorCode::Parse, name, ": ", what...);
     };
+    if (size > limits.maxFileBytes)
+        fail("the data are ", size, " bytes, more than the limit of ", limits.maxFileBytes);
     if (size < kHeaderSize) fail("truncated header (", size, " of 64 bytes)");
     if (std::memcmp(d, kMagic, 8) != 0) fail("not a hair-mesh file (bad signature at byte 0)");
     uint32_t major = get<uint32_t>(d + 8), minor = get<uint32_t>(d + 12);
@@ -171,7 +174,10 @@ HairMesh decodeMesh(const unsigned char* d, std::size_t size, const std::string&
         fail("header size ", headerSize, " is invalid");
     const uint64_t V = get<uint64_t>(d + 24), B = get<uint64_t>(d + 32), C = get<uint64_t>(d + 40);
     const uint64_t payload = get<uint64_t>(d + 48);
-    // Check the counts against the file's size before allocating anything.
+    // Check the counts against the limits and the file's size before allocating anything.
+    if (V > limits.maxVertices) fail(V, " vertices exceed the limit of ", limits.maxVertices);
+    if (B > limits.maxFaces) fail(B, " bundles exceed the limit of ", limits.maxFaces);
+    if (C > limits.maxCorners) fail(C, " corners exceed the limit of ", limits.maxCorners);
     const uint64_t avail = size - headerSize;
     if (V > avail / 28 || B > avail / 8 || C > avail / 4)
         fail("counts exceed the file's size (truncated or corrupt)");
@@ -209,10 +215,10 @@ HairMesh decodeMesh(const unsigned char* d, std::size_t size, const std::string&
     }
 }
 
-HairMesh loadMesh(const std::string& path)
+HairMesh loadMesh(const std::string& path, const ReadLimits& limits)
 {
-    auto bytes = internal::readFile(path, std::size_t(1) << 40);
-    return decodeMesh(bytes.data(), bytes.size(), path);
+    auto bytes = internal::readFile(path, limits.maxFileBytes);
+    return decodeMesh(bytes.data(), bytes.size(), path, limits);
 }
 
 void saveMesh(const HairMesh& mesh, const std::string& path)

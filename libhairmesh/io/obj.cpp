@@ -14,7 +14,6 @@ namespace hairmesh {
 
 namespace {
 
-constexpr std::size_t kMaxObjBytes = std::size_t(4) << 30;  // 4 GiB
 constexpr std::size_t kMaxFaceCorners = 65536;
 
 struct ObjParser {
@@ -90,9 +89,14 @@ HairMesh scalpMesh(const std::vector<Vec3>& positions, const std::vector<int32_t
 
 } // namespace
 
-HairMesh parseObj(const std::string& text, const std::string& name, const ObjOptions& opt)
+HairMesh parseObj(const std::string& text, const std::string& name, const ObjOptions& opt,
+                  const ReadLimits& limits)
 {
     ObjParser P{name};
+    if (text.size() > limits.maxFileBytes)
+        internal::throwError(ErrorCode::Parse, name, ": the text is ", text.size(),
+                             " bytes, more than the limit of ", limits.maxFileBytes);
+    const uint64_t maxVertices = std::min<uint64_t>(limits.maxVertices, INT32_MAX);
     std::vector<Vec3> positions;
     std::vector<int32_t> faceSizes, faceIndices;
     std::vector<std::size_t> faceLines;
@@ -144,7 +148,8 @@ HairMesh parseObj(const std::string& text, const std::string& name, const ObjOpt
         const std::size_t saveLine = P.line;
         P.line = startLine;
         if (kw == "v") {
-            if (positions.size() >= std::size_t(INT32_MAX)) P.fail("too many vertices");
+            if (positions.size() >= maxVertices)
+                P.fail("more vertices than the limit of ", maxVertices);
             Vec3 p;
             p.x = P.number(ObjParser::token(rest), "x coordinate");
             p.y = P.number(ObjParser::token(rest), "y coordinate");
@@ -169,9 +174,13 @@ HairMesh parseObj(const std::string& text, const std::string& name, const ObjOpt
                 if (resolved >= INT32_MAX) P.fail("vertex index ", v, " is out of range");
                 if (++count > int32_t(kMaxFaceCorners))
                     P.fail("a face with more than 65536 corners");
+                if (active && faceIndices.size() >= limits.maxCorners)
+                    P.fail("more corners than the limit of ", limits.maxCorners);
                 if (active) faceIndices.push_back(int32_t(resolved));
             }
             if (count < 3) P.fail("a face needs at least 3 vertices, this one has ", count);
+            if (active && faceSizes.size() >= limits.maxFaces)
+                P.fail("more faces than the limit of ", limits.maxFaces);
             if (active) {
                 faceSizes.push_back(count);
                 faceLines.push_back(P.line);
@@ -219,13 +228,13 @@ std::string readTextFile(const std::string& path, std::size_t maxBytes)
     return std::string(bytes.begin(), bytes.end());
 }
 
-HairMesh readObj(const std::string& path, const ObjOptions& opt)
+HairMesh readObj(const std::string& path, const ObjOptions& opt, const ReadLimits& limits)
 {
-    auto bytes = internal::readFile(path, kMaxObjBytes);
+    auto bytes = internal::readFile(path, limits.maxFileBytes);
     std::string text(bytes.begin(), bytes.end());
     bytes.clear();
     bytes.shrink_to_fit();
-    return parseObj(text, path, opt);
+    return parseObj(text, path, opt, limits);
 }
 
 } // namespace hairmesh

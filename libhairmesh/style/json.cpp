@@ -36,10 +36,16 @@ namespace {
 
 class Parser {
 public:
-    Parser(const std::string& text, const std::string& name) : mText(text), mName(name) {}
+    Parser(const std::string& text, const std::string& name, const ReadLimits& limits)
+        : mText(text), mName(name), mLimits(limits)
+    {
+    }
 
     JsonValue document()
     {
+        if (mText.size() > mLimits.maxTextBytes)
+            internal::throwError(ErrorCode::Parse, mName, ": the text is ", mText.size(),
+                                 " bytes, more than the limit of ", mLimits.maxTextBytes);
         skipSpace();
         JsonValue v = value(0);
         skipSpace();
@@ -50,6 +56,8 @@ public:
 private:
     const std::string& mText;
     const std::string& mName;
+    const ReadLimits& mLimits;
+    uint64_t mValues = 0;
     std::size_t mPos = 0;
     int mLine = 1;
     std::size_t mLineStart = 0;
@@ -90,7 +98,11 @@ private:
 
     JsonValue value(int depth)
     {
-        if (depth > 64) fail("nesting deeper than 64 levels");
+        if (uint32_t(depth) > mLimits.maxDepth)
+            fail("nesting deeper than the limit of " + std::to_string(mLimits.maxDepth) +
+                 " levels");
+        if (++mValues > mLimits.maxValues)
+            fail("more than the limit of " + std::to_string(mLimits.maxValues) + " values");
         JsonValue v;
         v.line = mLine;
         v.column = column();
@@ -313,9 +325,9 @@ private:
 
 }  // namespace
 
-JsonValue parseJson(const std::string& text, const std::string& name)
+JsonValue parseJson(const std::string& text, const std::string& name, const ReadLimits& limits)
 {
-    return Parser(text, name).document();
+    return Parser(text, name, limits).document();
 }
 
 }  // namespace internal

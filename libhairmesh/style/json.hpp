@@ -3,6 +3,8 @@
 // and column where it starts so that later checks can point at the offending value.
 #pragma once
 
+#include <hairmesh/common.hpp>
+
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -30,8 +32,10 @@ struct JsonValue {
 };
 
 // Parse a whole document; throws Error(Parse) "name:line:column: message". Duplicate keys,
-// trailing commas, comments and text after the value are errors; nesting is limited to 64.
-JsonValue parseJson(const std::string& text, const std::string& name);
+// trailing commas, comments and text after the value are errors; the text's size, the nesting
+// and the number of values are bounded by limits (maxTextBytes, maxDepth, maxValues).
+JsonValue parseJson(const std::string& text, const std::string& name,
+                    const ReadLimits& limits = {});
 
 }  // namespace internal
 }  // namespace hairmesh

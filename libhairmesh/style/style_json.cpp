@@ -297,9 +297,10 @@ private:
 
 }  // namespace
 
-StyleDocument parseStyleDocument(const std::string& text, const std::string& name)
+StyleDocument parseStyleDocument(const std::string& text, const std::string& name,
+                                 const ReadLimits& limits)
 {
-    JsonValue root = internal::parseJson(text, name);
+    JsonValue root = internal::parseJson(text, name, limits);
     Reader r(name);
     r.expect(root, Type::Object, "a style file");
     StyleDocument d;
@@ -328,11 +329,11 @@ StyleDocument parseStyleDocument(const std::string& text, const std::string& nam
     return d;
 }
 
-StyleDocument readStyleDocument(const std::string& path)
+StyleDocument readStyleDocument(const std::string& path, const ReadLimits& limits)
 {
-    // A regular file of at most 16 MiB (a style is a few kilobytes; /dev/zero never ends).
-    const std::vector<unsigned char> bytes = internal::readFile(path, std::size_t(16) << 20);
-    return parseStyleDocument(std::string(bytes.begin(), bytes.end()), path);
+    // A regular file of at most maxTextBytes (a style is a few kilobytes; /dev/zero never ends).
+    const std::vector<unsigned char> bytes = internal::readFile(path, limits.maxTextBytes);
+    return parseStyleDocument(std::string(bytes.begin(), bytes.end()), path, limits);
 }
 
 Style parseStyle(const std::string& text, const std::string& name)

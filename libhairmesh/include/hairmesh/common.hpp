@@ -69,4 +69,22 @@ private:
 // then throws Error(Cancelled) and leaves every input untouched.
 using ProgressFn = std::function<bool(double fraction)>;
 
+// The bounds every reader of untrusted input checks before it allocates (.hmesh, OBJ, .hair,
+// style JSON, operations files; docs/reliability.md). A count in a header is checked against
+// its bound and against the file's size before any array is sized; a file larger than its
+// byte bound is refused before it is read. Exceeding a bound is Error(Parse) naming the bound
+// (Error(Io) for the file size). The defaults admit everything the library writes at
+// production sizes; a fuzzer or a service lowers them.
+struct ReadLimits {
+    uint64_t maxFileBytes = uint64_t(1) << 40;  // a .hmesh, .hair or OBJ file (1 TiB)
+    uint64_t maxTextBytes = uint64_t(16) << 20; // a style or operations file (16 MiB)
+    uint64_t maxVertices = INT32_MAX;           // vertices of a mesh (.hmesh, OBJ)
+    uint64_t maxFaces = INT32_MAX;              // bundles of a .hmesh, faces of an OBJ
+    uint64_t maxCorners = INT32_MAX;            // corner references of a mesh
+    uint64_t maxStrands = UINT32_MAX;           // strands of a .hair file
+    uint64_t maxPoints = UINT32_MAX;            // points of a .hair file
+    uint32_t maxDepth = 64;                     // nesting of a style's JSON
+    uint64_t maxValues = uint64_t(1) << 20;     // JSON values of a style, lines of an ops file
+};
+
 } // namespace hairmesh

@@ -109,6 +109,40 @@ HM_API HMError hmReleaseContext(HMContext context);
 HM_API HMError hmSetContextErrorFunction(HMContext context, HMErrorFunction function,
                                          void* userData);
 
+/* The bounds every reader of a context checks before it allocates: hmReadMeshObj, hmLoadMesh,
+ * hmReadHair, hmReadStyle and hmNewStyleFromJson (docs/reliability.md). A count over its bound
+ * is HM_ERROR_PARSE, a file over its byte bound HM_ERROR_IO, each naming the bound. The
+ * defaults (hmInitReadLimits) are those of the C++ hairmesh::ReadLimits. */
+typedef struct HMReadLimits {
+    size_t byteSize;
+    uint64_t maxFileBytes; /* a .hmesh, .hair or OBJ file (default 2^40) */
+    uint64_t maxTextBytes; /* a style's JSON (default 16 MiB) */
+    uint64_t maxVertices;  /* vertices of a mesh (default 2^31 - 1) */
+    uint64_t maxFaces;     /* bundles of a .hmesh, faces of an OBJ (default 2^31 - 1) */
+    uint64_t maxCorners;   /* corner references of a mesh (default 2^31 - 1) */
+    uint64_t maxStrands;   /* strands of a .hair file (default 2^32 - 1) */
+    uint64_t maxPoints;    /* points of a .hair file (default 2^32 - 1) */
+    uint64_t maxValues;    /* JSON values of a style (default 2^20) */
+    uint32_t maxDepth;     /* nesting of a style's JSON (default 64) */
+} HMReadLimits;
+
+HM_INLINE void hmInitReadLimits(HMReadLimits* l)
+{
+    l->byteSize = sizeof(HMReadLimits);
+    l->maxFileBytes = (uint64_t)1 << 40;
+    l->maxTextBytes = (uint64_t)16 << 20;
+    l->maxVertices = 2147483647u;
+    l->maxFaces = 2147483647u;
+    l->maxCorners = 2147483647u;
+    l->maxStrands = 4294967295u;
+    l->maxPoints = 4294967295u;
+    l->maxValues = (uint64_t)1 << 20;
+    l->maxDepth = 64;
+}
+
+/* Sets the read limits of the context (NULL: the defaults again). */
+HM_API HMError hmSetContextReadLimits(HMContext context, const HMReadLimits* limits);
+
 #ifdef __cplusplus
 }
 #endif

@@ -23,10 +23,12 @@ struct ObjOptions {
 // texture/normal indices ignored. Each root face keeps the first name of the 'g' group it is in
 // as its mesh group (HairMesh::groupNames; 'o' objects are not groups). Errors name the file
 // and line.
-HAIRMESH_API HairMesh readObj(const std::string& path, const ObjOptions& options = {});
+// Bounded by limits (ReadLimits, common.hpp: maxFileBytes, maxVertices, maxFaces, maxCorners).
+HAIRMESH_API HairMesh readObj(const std::string& path, const ObjOptions& options = {},
+                              const ReadLimits& limits = {});
 // The same from text in memory (name is used in messages).
 HAIRMESH_API HairMesh parseObj(const std::string& text, const std::string& name,
-                               const ObjOptions& options = {});
+                               const ObjOptions& options = {}, const ReadLimits& limits = {});
 
 // A whole regular file as text (an operations file, a style): Error(Io) for what is not a
 // regular file (a directory, a FIFO, a device such as /dev/zero) or is over maxBytes, checked
@@ -40,16 +42,19 @@ HAIRMESH_API std::string readTextFile(const std::string& path, std::size_t maxBy
 HAIRMESH_API void checkOutputPath(const std::string& output,
                                   const std::vector<std::string>& inputs = {});
 
-// Native format (.hmesh): exact round trip of topology and positions.
-HAIRMESH_API HairMesh loadMesh(const std::string& path);
+// Native format (.hmesh): exact round trip of topology and positions. Reading is bounded by
+// limits (maxFileBytes, maxVertices, maxFaces for the bundles, maxCorners), checked on the
+// header's counts before anything is allocated.
+HAIRMESH_API HairMesh loadMesh(const std::string& path, const ReadLimits& limits = {});
 HAIRMESH_API void saveMesh(const HairMesh& mesh, const std::string& path);
 HAIRMESH_API std::vector<unsigned char> encodeMesh(const HairMesh& mesh);
 HAIRMESH_API HairMesh decodeMesh(const unsigned char* data, std::size_t size,
-                                 const std::string& name);
+                                 const std::string& name, const ReadLimits& limits = {});
 
 // .hair: points and per-point thickness (the strand widths). Reading gives strands without an
 // embedding. Strands with more than 65,536 points or more than 2^32 points in all are refused.
+// Reading is bounded by limits (maxFileBytes, maxStrands, maxPoints).
 HAIRMESH_API void writeHair(const Strands& strands, const std::string& path);
-HAIRMESH_API Strands readHair(const std::string& path);
+HAIRMESH_API Strands readHair(const std::string& path, const ReadLimits& limits = {});
 
 } // namespace hairmesh

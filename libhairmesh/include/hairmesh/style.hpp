@@ -243,9 +243,12 @@ struct StyleDocument {
 HAIRMESH_API Strands growWithDocument(const HairMesh& mesh, const StyleDocument& document,
                                       const GrowOptions& defaults);
 
-// Parse JSON text. Errors are Error(Parse) as "name:line:column: message".
-HAIRMESH_API StyleDocument parseStyleDocument(const std::string& text, const std::string& name);
-HAIRMESH_API StyleDocument readStyleDocument(const std::string& path);
+// Parse JSON text. Errors are Error(Parse) as "name:line:column: message"; the text's size, its
+// nesting and its number of values are bounded by limits (ReadLimits, common.hpp).
+HAIRMESH_API StyleDocument parseStyleDocument(const std::string& text, const std::string& name,
+                                              const ReadLimits& limits = {});
+HAIRMESH_API StyleDocument readStyleDocument(const std::string& path,
+                                             const ReadLimits& limits = {});
 // The same, requiring a plain style.
 HAIRMESH_API Style parseStyle(const std::string& text, const std::string& name = "style");
 
