@@ -174,13 +174,13 @@ HairMesh decodeMesh(const unsigned char* d, std::size_t size, const std::string&
         fail("header size ", headerSize, " is invalid");
     const uint64_t V = get<uint64_t>(d + 24), B = get<uint64_t>(d + 32), C = get<uint64_t>(d + 40);
     const uint64_t payload = get<uint64_t>(d + 48);
-    // Check the counts against the limits and the file's size before allocating anything.
-    if (V > limits.maxVertices) fail(V, " vertices exceed the limit of ", limits.maxVertices);
-    if (B > limits.maxFaces) fail(B, " bundles exceed the limit of ", limits.maxFaces);
-    if (C > limits.maxCorners) fail(C, " corners exceed the limit of ", limits.maxCorners);
+    // Check the counts against the file's size and the limits before allocating anything.
     const uint64_t avail = size - headerSize;
     if (V > avail / 28 || B > avail / 8 || C > avail / 4)
         fail("counts exceed the file's size (truncated or corrupt)");
+    if (V > limits.maxVertices) fail(V, " vertices exceed the limit of ", limits.maxVertices);
+    if (B > limits.maxFaces) fail(B, " bundles exceed the limit of ", limits.maxFaces);
+    if (C > limits.maxCorners) fail(C, " corners exceed the limit of ", limits.maxCorners);
     const uint64_t expect = V * 24 + V * 4 + B * 8 + C * 4;
     if (payload != expect)
         fail("payload size ", payload, " does not match the counts (", expect, ")");
