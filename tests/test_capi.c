@@ -91,6 +91,13 @@ static int cancelAt(void* user, double fraction)
     return fraction < 0.25;
 }
 
+static int cancelAlways(void* user, double fraction)
+{
+    (void)user;
+    (void)fraction;
+    return 0;
+}
+
 static int gProgressCalls = 0;
 static int countProgress(void* user, double fraction)
 {
@@ -805,6 +812,10 @@ static void testStrands(HMContext c)
         b.poisson = 1;
         b.poissonRadius = nan("");
         EXPECT_NULL(hmGrowStrands(m, &b), HM_ERROR_INVALID_ARGUMENT);
+        /* Issue 13: 1e-300 overflowed the int64 cell indices of the Poisson grid. */
+        b.poissonRadius = 1e-300;
+        EXPECT_NULL(hmGrowStrands(m, &b), HM_ERROR_INVALID_ARGUMENT);
+        CHECK(strstr(hmGetLastErrorMessage(), "too small") != NULL);
         b = g;
         b.rootWidth = nanf("");
         EXPECT_NULL(hmGrowStrands(m, &b), HM_ERROR_INVALID_ARGUMENT);
@@ -875,6 +886,21 @@ static void testStrands(HMContext c)
     /* .hair export through the registry and back. */
     joinPath(path, sizeof(path), gTmp, "capi_strands.hair");
     OK(hmExport(c, path, s, NULL, NULL));
+    /* Issue 13: a progress callback that cancels gave HM_ERROR_NONE; now the export is
+     * cancelled and writes nothing. */
+    {
+        HMExportArguments ea;
+        char cancelled[1024];
+        FILE* f;
+        hmInitExportArguments(&ea);
+        ea.progress = cancelAlways;
+        joinPath(cancelled, sizeof(cancelled), gTmp, "capi_cancelled.hair");
+        remove(cancelled);
+        EXPECT_CODE(hmExport(c, cancelled, s, NULL, &ea), HM_ERROR_CANCELLED);
+        f = fopen(cancelled, "rb");
+        CHECK(f == NULL);
+        if (f) fclose(f);
+    }
     {
         HMStrands back = hmReadHair(c, path);
         const void* bd;
@@ -1169,6 +1195,10 @@ static void testTopology(HMContext c)
 
     /* Layer insert below layer 1 at t = 0.25: four new vertices at y = 0.25. */
     EXPECT_CODE(hmInsertMeshLayer(m, &mid, 1, nan(""), &r2), HM_ERROR_INVALID_ARGUMENT);
+    /* Issue 13: the header says 0 < t < 1; 0, 1 and subnormals were accepted. */
+    EXPECT_CODE(hmInsertMeshLayer(m, &mid, 1, 0.0, &r2), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmInsertMeshLayer(m, &mid, 1, 1.0, &r2), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmInsertMeshLayer(m, &mid, 1, 4.9e-324, &r2), HM_ERROR_INVALID_ARGUMENT);
     CHECK(hmInsertMeshLayer(m, &root, 1, 0.5, &r2) != HM_ERROR_NONE); /* layer 0 */
     OK(hmInsertMeshLayer(m, &mid, 1, 0.25, &r2));
     CHECK(countOf(m, 3) == 3 && countOf(m, 0) == 12 && isValid(m));
@@ -1268,6 +1298,17 @@ static void testTopology(HMContext c)
                 HM_ERROR_INVALID_ARGUMENT);
             EXPECT_CODE(hmWeldMeshVertexSets(two, NULL, offsets, 2, HM_WELD_POSITION_MEAN, NULL),
                         HM_ERROR_INVALID_ARGUMENT);
+            /* Issue 13: a huge setCount allocated that many sets (48 GB) before the offsets
+             * were read; the bad second offset is found first now. */
+            {
+                size_t bad[3] = {0, 2, 1};
+                EXPECT_CODE(hmWeldMeshVertexSets(two, sets, bad, 2147483646u,
+                                                 HM_WELD_POSITION_MEAN, NULL),
+                            HM_ERROR_INVALID_ARGUMENT);
+                bad[1] = 1; /* a set of one vertex */
+                EXPECT_CODE(hmWeldMeshVertexSets(two, sets, bad, 1, HM_WELD_POSITION_MEAN, NULL),
+                            HM_ERROR_INVALID_ARGUMENT);
+            }
             CHECK(countOf(two, 0) == 14);
             OK(hmWeldMeshVertexSets(two, sets, offsets, 2, HM_WELD_POSITION_MEAN, NULL));
             CHECK(countOf(two, 0) == 12 && isValid(two));

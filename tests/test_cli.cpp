@@ -332,6 +332,39 @@ TEST_CASE("cli: conflicting or ignored flags are errors, stray tokens are named"
           "unexpected argument 'extra.hmesh'");
 }
 
+TEST_CASE("cli: requests too large for memory say how much, no raw bad_alloc", "[cli][memory]")
+{
+    // Issue 13: wisps of count 1e8 and --count 2147483647 died with std::bad_alloc.
+    const std::string dir = freshDir();
+    const std::string mesh = data("short_cut.hmesh");
+    auto outOfMemory = [](const Run& r, const std::string& what) {
+        CHECK(r.status == 1);
+        CHECK(lines(r.err) == 1);
+        CHECK(r.err.find("hairmesh: error: " + what + " would need ") == 0);
+        CHECK(r.err.find("more than the memory budget of") != std::string::npos);
+    };
+    outOfMemory(run("grow " + mesh + " --count 2147483647 -o " + dir + "/x.hair"),
+                "grow: 2147483647 strands");
+    {
+        std::ofstream f(dir + "/wisps.json");
+        f << R"({"wisps": {"count": 100000000, "strandsPerWisp": 1000}})";
+    }
+    Run w = run("grow " + mesh + " --style " + dir + "/wisps.json -o " + dir + "/x.hair");
+    CHECK(w.status == 1);
+    CHECK(lines(w.err) == 1);
+    CHECK(w.err.find("more than 2^31 member strands") != std::string::npos);
+    {
+        std::ofstream f(dir + "/wisps2.json");
+        f << R"({"wisps": {"count": 100000000, "strandsPerWisp": 20}})";
+    }
+    outOfMemory(run("grow " + mesh + " --style " + dir + "/wisps2.json -o " + dir + "/x.hair"),
+                "wisps: 100000000 wisps of 20 strands");
+    Run p = run("grow " + mesh + " --count 10 --poisson --poisson-radius 1e-300 -o " + dir +
+                "/x.hair");
+    CHECK(p.status == 1);
+    CHECK(p.err.find("the Poisson radius 1e-300 is too small") != std::string::npos);
+}
+
 TEST_CASE("examples: the committed meshes are what the generator makes", "[examples]")
 {
     std::string dir = std::string(HAIRMESH_TEST_TMP) + "/examples";

@@ -310,6 +310,36 @@ TEST_CASE("plugin export: a progress callback can cancel a plugin's export", "[p
     CHECK_FALSE(exists(pov + ".tmp"));
 }
 
+TEST_CASE("plugin export: a cancel is honoured by small exports and by the built-in .hair",
+          "[plugin]")
+{
+    // Issue 13: an export whose progress callback cancelled still succeeded: the .hair
+    // exporter never asked, and the POV-Ray plugin asked only every 1024 strands.
+    HairMesh m;
+    Strands s = someStrands(&m, 100);
+    PluginRegistry reg;
+    reg.load(std::string(HM_PLUGIN_DIR) + "/povray.so");
+    ExportOptions o;
+    int calls = 0;
+    o.progress = [&](double) {
+        ++calls;
+        return false;
+    };
+    for (const std::string& name : {"small_cancel.pov", "small_cancel.hair"}) {
+        const std::string path = tmp(name);
+        std::remove(path.c_str());
+        calls = 0;
+        try {
+            reg.exportFile(path, &s, &m, o);
+            FAIL("not cancelled: " << name);
+        } catch (const Error& e) {
+            CHECK(e.code() == ErrorCode::Cancelled);
+        }
+        CHECK(calls == 1);
+        CHECK_FALSE(exists(path));
+    }
+}
+
 TEST_CASE("plugin CLI: hairmesh plugins lists exporters and refusals", "[plugin][cli]")
 {
     std::string out = tmp("plugin_cli.txt");

@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <set>
 
@@ -1371,4 +1372,78 @@ TEST_CASE("style files: the read limits (bytes, nesting depth, values) at and pa
         CHECK(std::string(e.what()).find("more than the") != std::string::npos);
     }
     CHECK(readStyleDocument(path, exact).kind == StyleDocument::Kind::Style);
+}
+
+namespace {
+
+// The figure of an OutOfMemory error ("... would need 37.2 GB, ...") in bytes.
+double neededBytesOf(const std::function<void()>& f, const std::string& prefix)
+{
+    std::string message;
+    try {
+        f();
+    } catch (const Error& e) {
+        CHECK(e.code() == ErrorCode::OutOfMemory);
+        message = e.what();
+    }
+    CHECK(message.find(prefix) == 0);
+    const std::string key = "would need ";
+    const auto at = message.find(key);
+    REQUIRE(at != std::string::npos);
+    std::size_t used = 0;
+    const double value = std::stod(message.substr(at + key.size()), &used);
+    const std::string unit = message.substr(at + key.size() + used + 1, 2);
+    return value * (unit == "kB"   ? 1e3
+                    : unit == "MB" ? 1e6
+                    : unit == "GB" ? 1e9
+                    : unit == "TB" ? 1e12
+                    : unit == "PB" ? 1e15
+                                   : 1.0);
+}
+
+double bytesOf(const Strands& s)
+{
+    return 8.0 * s.offsets.size() + 4.0 * (s.points.size() + s.widths.size()) +
+           4.0 * (s.bundleIds.size() + s.groupIds.size()) + 8.0 * s.weightOffsets.size() +
+           8.0 * (s.weights.size() + s.rootPoints.size());
+}
+
+} // namespace
+
+TEST_CASE("style: wisps and cylinders estimate their output and refuse past the budget",
+          "[style][memory]")
+{
+    // Issue 13: wisps with count 1e8 ran 13 s to 3.5 GB and died with a raw std::bad_alloc.
+    const HairMesh m = shortCut();
+    WispOptions w;
+    w.wispCount = 300;
+    w.strandsPerWisp = 20;
+    const Wisps made = generateWisps(m, w);
+    const double actual = bytesOf(made.strands) + bytesOf(made.curves) +
+                          4.0 * made.wispOfStrand.size();
+    setMemoryBudget(1);
+    const double estimate = neededBytesOf([&] { generateWisps(m, w); },
+                                          "wisps: 300 wisps of 20 strands would need");
+    setMemoryBudget(0);
+    CHECK(estimate >= 0.8 * actual);
+    CHECK(estimate <= 1.5 * actual);
+    w.wispCount = 100000000;
+    w.strandsPerWisp = 1;
+    setMemoryBudget(uint64_t(8) << 30);
+    neededBytesOf([&] { generateWisps(m, w); }, "wisps: 100000000 wisps of 1 strands");
+    setMemoryBudget(0);
+
+    CylinderOptions c;
+    c.levels = {CylinderLevel{4, 0.4, 0.6}, CylinderLevel{3, 0.4, 0.6}};
+    c.strandsPerLeaf = 10;
+    const CylinderHierarchy h = generateCylinders(m, c);
+    const double samples = double(h.centres.size());
+    const double hierarchy = samples * (3 * 24 + 8) + 8.0 * h.sampleOffsets.size() +
+                             12.0 * h.cylinderCount();
+    const double cylActual = hierarchy + bytesOf(h.strands) + 4.0 * h.leafOfStrand.size();
+    setMemoryBudget(1);
+    const double cylEstimate = neededBytesOf([&] { generateCylinders(m, c); }, "cylinders: ");
+    setMemoryBudget(0);
+    CHECK(cylEstimate >= 0.8 * cylActual);
+    CHECK(cylEstimate <= 1.5 * cylActual);
 }

@@ -6,6 +6,7 @@
 #include <fixtures/grid.hpp>
 #include <hairmesh/hairmesh.hpp>
 #include <hairmesh/subdiv.hpp>
+#include <hairmesh/threads.hpp>
 #include <hairmesh/topology.hpp>
 
 #include <cmath>
@@ -855,4 +856,29 @@ TEST_CASE("subdivision keeps the units and gives each bundle's group to its chil
             for (int32_t c = map.offsets[b]; c < map.offsets[b + 1]; ++c)
                 REQUIRE(m.bundleGroups()[c] == ids[b]);
     }
+}
+
+TEST_CASE("subdivide: the memory of many levels is estimated first and refused past the budget",
+          "[subdiv][memory]")
+{
+    // 20 x 20 quads, 3 layers: 6 levels would be 4^6 = 4096 times the corners. With a budget
+    // below the estimate the call refuses with the figure and leaves the mesh as it was.
+    HairMesh m = fixtures::gridMesh(20, 20, [](int i, int j) { return Vec3{double(i), double(j), 0}; });
+    fixtures::extrudeTranslated(m, 3, Vec3{0, 0, 1});
+    const uint64_t before = m.hash();
+    const double corners = double(m.corners().size()) * std::pow(4.0, 6);
+    setMemoryBudget(uint64_t(corners * 16.0)); // less than the corners alone, twice over
+    try {
+        subdivideAll(m, SubdivScheme::CatmullClark, 6);
+        FAIL("no error");
+    } catch (const Error& e) {
+        CHECK(e.code() == ErrorCode::OutOfMemory);
+        CHECK(std::string(e.what()).find("subdivide: 6 levels of 400 bundles would need ") == 0);
+    }
+    setMemoryBudget(0);
+    CHECK(m.hash() == before);
+    // One level fits the default budget and gives 4 times the corners of each face.
+    const std::size_t c0 = m.corners().size();
+    subdivideAll(m, SubdivScheme::CatmullClark, 1);
+    CHECK(m.corners().size() == 4 * c0);
 }

@@ -203,11 +203,14 @@ TEST_CASE("layer insert adds a layer below the selection on the connected faces"
         bad.t = std::nan("");
         requireRefused(
             m, [&](HairMesh& x) { layerInsert(x, sp({1}), bad); }, EC::InvalidArgument,
-            "t must be in [0, 1]");
-        bad.t = 1.5;
-        requireRefused(
-            m, [&](HairMesh& x) { layerInsert(x, sp({1}), bad); }, EC::InvalidArgument,
-            "t must be in [0, 1]");
+            "t must be a normal number strictly between 0");
+        // Issue 13: 0, 1 and subnormals were accepted though the C header says 0 < t < 1.
+        for (double t : {1.5, 0.0, 1.0, -0.0, 4.9e-324, 1e-310}) {
+            bad.t = t;
+            requireRefused(
+                m, [&](HairMesh& x) { layerInsert(x, sp({1}), bad); }, EC::InvalidArgument,
+                "t must be a normal number strictly between 0");
+        }
         requireRefused(
             m, [](HairMesh& x) { layerInsert(x, sp({99})); }, EC::InvalidArgument,
             "face 99 does not exist");

@@ -163,15 +163,17 @@ HM_API HMError hmWeldMeshVertexSets(HMMesh mesh, const int32_t* vertices, const 
                 "hmWeldMeshVertexSets: setOffsets");
         if (setCount == SIZE_MAX || !setOffsets || setOffsets[0] != 0)
             fail(HM_ERROR_INVALID_ARGUMENT, "hmWeldMeshVertexSets: setOffsets must start at 0");
-        std::vector<std::vector<int32_t>> sets(setCount);
+        // Every offset checked before the sets are allocated (a bad setCount asked for 48 GB);
+        // a weld set has at least two vertices, so the sets are at most half the vertices.
         for (std::size_t i = 0; i < setCount; ++i) {
-            if (setOffsets[i + 1] < setOffsets[i] || setOffsets[i + 1] > std::size_t(INT32_MAX))
+            if (setOffsets[i + 1] < setOffsets[i] + 2 || setOffsets[i + 1] > std::size_t(INT32_MAX))
                 fail(HM_ERROR_INVALID_ARGUMENT,
-                     std::string(
-                         "hmWeldMeshVertexSets: setOffsets decrease or are too large at set "),
+                     std::string("hmWeldMeshVertexSets: setOffsets must grow by at least 2 (a "
+                                 "set welds two or more vertices) and stay below 2^31 at set "),
                      i);
         }
         needIds(vertices, setOffsets[setCount], "hmWeldMeshVertexSets: vertices");
+        std::vector<std::vector<int32_t>> sets(setCount);
         for (std::size_t i = 0; i < setCount; ++i)
             sets[i].assign(vertices + setOffsets[i], vertices + setOffsets[i + 1]);
         return vertexWeldSets(m, sets, weldPosition(enumValue(position), "hmWeldMeshVertexSets"));

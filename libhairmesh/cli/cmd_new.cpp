@@ -41,6 +41,12 @@ int cmdNew(int argc, char** argv)
     HairMesh m = readObj(a.positional[0], o);
     long long layers = a.integer("extrude", 0);
     if (layers < 0 || layers > 10000) throw Usage("--extrude must be in [0, 10000]");
+    // Each extrusion adds a layer of the root's size: vertices (position, parent, layer) and
+    // corners, estimated before the first one.
+    checkMemory(double(layers + 1) * (double(m.vertexCount()) * 48.0 +
+                                      double(m.corners().size()) * 16.0),
+                "new: " + std::to_string(layers) + " extrusions of " +
+                    std::to_string(m.bundleCount()) + " faces");
     ExtrudeOptions ex;
     ex.distance = a.num("distance", 1.0);
     for (long long i = 0; i < layers; ++i) m.extrudeAll(ex);

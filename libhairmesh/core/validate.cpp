@@ -64,6 +64,10 @@ void checkPositions(Report& r, const MeshData& m)
         const Vec3& p = m.positions[v];
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
             r.add("vertex ", v, " has a non-finite position (", p.x, ", ", p.y, ", ", p.z, ")");
+        else if (std::abs(p.x) > kMaxCoordinate || std::abs(p.y) > kMaxCoordinate ||
+                 std::abs(p.z) > kMaxCoordinate)
+            r.add("vertex ", v, " has a coordinate beyond +-", kMaxCoordinate, " (", p.x, ", ",
+                  p.y, ", ", p.z, "): strands are float and would overflow");
     }
 }
 

@@ -40,7 +40,12 @@ int exportHair(const HMExportRequest* r, char* message, std::size_t size)
                         3 * sizeof(float));
             if (v.widths) s.widths[i] = *sdk::element<float>(v.widths, v.widthStride, i);
         }
+        // Before the file is written: a cancelled export leaves nothing (issue 13: this
+        // exporter never asked, so a cancel returned success).
+        if (r->progress && !r->progress(r->progressData, 0.5))
+            throw sdk::Failure(HM_PLUGIN_ERROR_CANCELLED, "cancelled");
         writeHair(s, r->path);
+        if (r->progress) r->progress(r->progressData, 1.0);
     });
 }
 

@@ -456,15 +456,25 @@ void exportFile(const PluginRef& ref, const std::string& path, const Strands* st
     req.mesh = mesh ? &mv : nullptr;
     req.options = opts.data();
     req.optionCount = opts.size();
+    // The caller's callback, and whether it ever asked to cancel: an exporter that goes on
+    // and returns success after a cancel is reported as cancelled all the same.
+    struct Progress {
+        const ProgressFn* fn;
+        bool cancelled;
+    } progress{&options.progress, false};
     if (options.progress) {
         req.progress = [](void* data, double f) -> int {
+            Progress* p = static_cast<Progress*>(data);
+            bool go = false;
             try {
-                return (*static_cast<const ProgressFn*>(data))(f) ? 1 : 0;
+                go = (*p->fn)(f);
             } catch (...) {
-                return 0; // a throwing callback cancels; nothing may unwind through the plugin
+                // a throwing callback cancels; nothing may unwind through the plugin
             }
+            if (!go) p->cancelled = true;
+            return go ? 1 : 0;
         };
-        req.progressData = const_cast<ProgressFn*>(&options.progress);
+        req.progressData = &progress;
     }
     char message[1024] = {};
     int rc;
@@ -480,6 +490,10 @@ void exportFile(const PluginRef& ref, const std::string& path, const Strands* st
         throw Error(code, who + " failed to write " + path +
                               (message[0] ? std::string(": ") + message : std::string()));
     }
+    if (progress.cancelled)
+        throw Error(ErrorCode::Cancelled,
+                    who + ": the export of " + path +
+                        " was cancelled, but the exporter finished the file anyway");
 }
 
 void exportFile(const std::string& path, const Strands* strands, const HairMesh* mesh,

@@ -6,6 +6,7 @@
 #include "util/error.hpp"
 
 #include <hairmesh/mesh.hpp>
+#include <hairmesh/threads.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -119,7 +120,8 @@ std::vector<uint64_t> poissonSelect(const std::vector<Vec3>& cand, uint64_t want
     const double cell = radius;
     const double r2 = radius * radius;
     auto cellKey = [&](int64_t x, int64_t y, int64_t z) {
-        return uint64_t(x * 73856093) ^ uint64_t(y * 19349663) ^ uint64_t(z * 83492791);
+        // Unsigned products: they wrap (a hash), where signed ones would overflow.
+        return uint64_t(x) * 73856093u ^ uint64_t(y) * 19349663u ^ uint64_t(z) * 83492791u;
     };
     std::unordered_map<uint64_t, std::vector<uint32_t>> grid;
     grid.reserve(std::size_t(want) * 2);
@@ -157,6 +159,56 @@ std::vector<uint64_t> poissonSelect(const std::vector<Vec3>& cand, uint64_t want
 }
 
 } // namespace
+// The grid of the dart throwing has cells of the radius, indexed by int64: the mesh's extent
+// over the radius must stay far inside that range (2^40 cells from the origin), so a radius
+// such as 1e-300 is refused instead of overflowing the cell indices.
+void checkPoissonRadius(const MeshData& m, double radius)
+{
+    double extent = 0.0;
+    for (const Vec3& p : m.positions)
+        extent = std::max({extent, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+    const double smallest = extent / double(uint64_t(1) << 40);
+    if (!(radius >= smallest) || !(radius > 0.0))
+        internal::throwError(ErrorCode::InvalidArgument, "grow: the Poisson radius ", radius,
+                             " is too small for this mesh (coordinates up to ", extent,
+                             "; the smallest radius is ", smallest, ")");
+}
+
+double meanStrandPoints(const MeshData& m, const SynthesisOptions& o)
+{
+    const int32_t sps = std::max(1, o.samplesPerSegment);
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (int32_t tip : m.tip) {
+        if (tip < 1) continue;
+        sum += o.pointsPerStrand > 0 ? double(o.pointsPerStrand) : double(tip) * sps + 1.0;
+        ++n;
+    }
+    return n ? sum / double(n) : 0.0;
+}
+
+// The bytes grow() allocates for N strands: per strand its root (bundle id, point, weights
+// offset and mean value weights, group id), offsets, and its points (float x, y, z and width),
+// with the points and the arity averaged over the root faces by area as the roots fall; the
+// Poisson candidates (8 per strand) on top.
+double growBytes(const MeshData& m, const FaceSampler& fs, uint64_t N, const GrowOptions& opt)
+{
+    const int32_t sps = std::max(1, opt.synthesis.samplesPerSegment);
+    double points = 0.0, arity = 0.0, before = 0.0;
+    for (std::size_t i = 0; i < fs.bundles.size(); ++i) {
+        const int32_t b = fs.bundles[i];
+        const double share = fs.cdf[i] - before;
+        before = fs.cdf[i];
+        points += share * (opt.synthesis.pointsPerStrand > 0
+                               ? double(opt.synthesis.pointsPerStrand)
+                               : double(m.tip[b]) * sps + 1.0);
+        arity += share * double(m.arity[b]);
+    }
+    const double perStrand = 4 + 24 + 8 + 8 * arity + 4 + 2 * 8 + 16 * points;
+    const double poisson = opt.poisson ? 8.0 * (24 + 4) : 0.0;
+    return double(N) * (perStrand + poisson);
+}
+
 } // namespace internal
 
 Strands grow(const HairMesh& mesh, const GrowOptions& opt)
@@ -172,10 +224,16 @@ Strands grow(const HairMesh& mesh, const GrowOptions& opt)
     if (opt.poisson && (!std::isfinite(opt.poissonRadius) || opt.poissonRadius < 0.0))
         throw Error(ErrorCode::InvalidArgument,
                     "grow: the Poisson radius must be finite and non-negative");
-    for (const Vec3& p : m.positions)
+    for (const Vec3& p : m.positions) {
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
             throw Error(ErrorCode::InvalidArgument,
                         "grow: the mesh has non-finite vertex positions");
+        if (std::abs(p.x) > kMaxCoordinate || std::abs(p.y) > kMaxCoordinate ||
+            std::abs(p.z) > kMaxCoordinate)
+            internal::throwError(ErrorCode::InvalidArgument,
+                                 "grow: the mesh has coordinates beyond +-", kMaxCoordinate,
+                                 " (strands are float and would overflow)");
+    }
 
     FaceSampler fs;
     fs.build(m);
@@ -191,6 +249,7 @@ Strands grow(const HairMesh& mesh, const GrowOptions& opt)
     if (N > (uint64_t(1) << 31) || (perStrand && N * perStrand > (uint64_t(1) << 36)))
         internal::throwError(ErrorCode::InvalidArgument, "grow: ", N,
                              " strands is more than this library grows in one call");
+    checkMemory(growBytes(m, fs, N, opt), "grow: " + std::to_string(N) + " strands");
 
     st.bundleIds.resize(N);
     st.rootPoints.resize(3 * N);
@@ -215,6 +274,7 @@ Strands grow(const HairMesh& mesh, const GrowOptions& opt)
         // Random sequential packing jams near 0.55 coverage; 0.75 sqrt(A/N) leaves margin.
         double radius = opt.poissonRadius > 0.0 ? opt.poissonRadius
                                                 : 0.75 * std::sqrt(fs.totalArea / double(N));
+        checkPoissonRadius(m, radius);
         auto pick = poissonSelect(cand, N, radius, opt.seed);
         for (std::size_t s = 0; s < N; ++s) {
             st.bundleIds[s] = candBundle[pick[s]];

@@ -27,5 +27,8 @@ void parallelChunks(std::size_t n, std::size_t grain, const ProgressFn& progress
 namespace hairmesh {
 namespace internal {
 void checkSynthesisOptions(const SynthesisOptions& o);
+// The points of a strand synthesised with o, averaged over the bundles that grow strands (for
+// the estimates of wisps and cylinders before they allocate).
+double meanStrandPoints(const MeshData& m, const SynthesisOptions& o);
 } // namespace internal
 } // namespace hairmesh

@@ -10,6 +10,7 @@
 #include "util/error.hpp"
 
 #include <hairmesh/mesh.hpp>
+#include <hairmesh/threads.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -236,6 +237,16 @@ CylinderHierarchy generateCylinders(const HairMesh& mesh, const CylinderOptions&
     checkCylinderOptions(o, m);
     const Strands base = levelZeroCurves(mesh, o);
     const Layout layout = layoutOf(o, base.strandCount());
+    // Every cylinder's samples (centre, normal, binormal, radius) and the leaves' strands
+    // (points as float x, y, z and width; offsets, bundle, group and leaf ids), at the level-0
+    // curves' mean sample count.
+    const double samples =
+        base.strandCount() ? double(base.pointCount()) / double(base.strandCount()) : 0.0;
+    const double strands = double(layout.leaves()) * double(o.strandsPerLeaf);
+    checkMemory(double(layout.total()) * (samples * (3 * 24 + 8) + 24) +
+                    strands * (16.0 * samples + 8 + 4 + 4 + 4),
+                "cylinders: " + std::to_string(layout.total()) + " cylinders, " +
+                    std::to_string(uint64_t(strands)) + " strands");
     CylinderHierarchy h;
     numberCylinders(h, layout, o, base);
     sampleLevelZero(h, base, m, o);

@@ -9,6 +9,7 @@
 #include "util/random.hpp"
 
 #include <hairmesh/mesh.hpp>
+#include <hairmesh/threads.hpp>
 
 #include <glm/geometric.hpp>
 
@@ -171,6 +172,14 @@ Strands populateWisps(const Strands& curves, const HairMesh& mesh, const WispOpt
 Wisps generateWisps(const HairMesh& mesh, const WispOptions& o)
 {
     checkWispOptions(o);
+    // The members (points as float x, y, z and width; offsets, bundle, group and wisp ids) and
+    // the wisp curves with their roots, before the curves are grown.
+    const double points = internal::meanStrandPoints(internal::meshData(mesh), o.synthesis);
+    const double members = double(o.wispCount) * double(o.strandsPerWisp);
+    checkMemory(members * (16.0 * points + 8 + 4 + 4 + 4) +
+                    double(o.wispCount) * (16.0 * points + 120),
+                "wisps: " + std::to_string(o.wispCount) + " wisps of " +
+                    std::to_string(o.strandsPerWisp) + " strands");
     Wisps w;
     GrowOptions g;
     g.count = o.wispCount;

@@ -10,7 +10,9 @@
 #include "subdiv/maps.hpp"
 
 #include <hairmesh/subdiv.hpp>
+#include <hairmesh/threads.hpp>
 
+#include <cmath>
 #include <memory>
 #include <new>
 #include <string>
@@ -20,6 +22,25 @@ namespace hairmesh {
 
 using internal::MeshData;
 namespace subdiv = internal::subdiv;
+
+namespace {
+
+// About the memory of the last level: each level turns a selected face of n corners into n
+// quads (Catmull-Clark) or a triangle into 4 (Loop), so the selected corners grow 4 times a
+// level, with about one new vertex per 4 corners; per vertex its position, parent and layer
+// and the composed maps, per corner its id and map entries; two levels are alive at once.
+double subdivisionBytes(const MeshData& m, const std::vector<uint8_t>& sel, int32_t levels)
+{
+    double selected = 0.0;
+    for (std::size_t b = 0; b < sel.size(); ++b)
+        if (sel[b]) selected += double(m.cornerOffset[b + 1] - m.cornerOffset[b]);
+    const double growth = std::pow(4.0, double(levels)) - 1.0;
+    const double corners = double(m.corners.size()) + selected * growth;
+    const double vertices = double(m.positions.size()) + selected * growth / 4.0;
+    return 2.0 * (vertices * 48.0 + corners * 16.0);
+}
+
+} // namespace
 
 EditResult subdivide(HairMesh& mesh, SubdivScheme scheme, Span<const int32_t> bundles,
                      int32_t levels, SubdivBundleMap* bundleMap)
@@ -44,6 +65,10 @@ EditResult subdivide(HairMesh& mesh, SubdivScheme scheme, Span<const int32_t> bu
                         "subdivide: bundle " + std::to_string(b) + " is selected twice");
         sel[b] = 1;
     }
+
+    checkMemory(subdivisionBytes(m0, sel, levels),
+                "subdivide: " + std::to_string(levels) + " levels of " +
+                    std::to_string(bundles.size()) + " bundles");
 
     // Compose the levels on private copies; the mesh is replaced only at the end. The maps are
     // composed (and, after the last level, the EditResult built) while OpenSubdiv refines.

@@ -35,8 +35,12 @@ EditResult layerInsert(HairMesh& mesh, Span<const int32_t> faces, const LayerIns
     const std::vector<uint8_t> in = layerSelection(
         m, faces, op,
         "; a layer is inserted below the selected layer, and nothing can go below the root", k);
-    if (!std::isfinite(options.t) || options.t < 0.0 || options.t > 1.0)
-        failArg(op, "t must be in [0, 1] (0: on the layer below, 1: on the selected layer), not ",
+    // Strictly inside: t = 0 or 1 puts the new vertices on an existing layer (zero-length
+    // edges), a subnormal t as good as on it.
+    if (!(options.t > 0.0 && options.t < 1.0) || !std::isnormal(options.t))
+        failArg(op,
+                "t must be a normal number strictly between 0 (the layer below) and 1 (the "
+                "selected layer), not ",
                 options.t);
     const double t = options.t;
     const std::size_t B = m.arity.size();

@@ -353,6 +353,10 @@ int exportPov(const HMExportRequest* r, char* msg, std::size_t msgSize)
         if (mesh) out.printf("object { HM_Scalp }\n");
     }
     if (!out.flush()) return setError(msg, msgSize, HM_PLUGIN_ERROR_IO, out.error());
+    // Once more before the rename, so a cancel of a small export (under 1024 strands, where
+    // the loop never asked) is honoured too.
+    if (r->progress && !r->progress(r->progressData, 1.0))
+        return abandon(HM_PLUGIN_ERROR_CANCELLED, "cancelled");
     if (!file.commit()) return setError(msg, msgSize, HM_PLUGIN_ERROR_IO, file.error());
     return HM_PLUGIN_OK;
 }

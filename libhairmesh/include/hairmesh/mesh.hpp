@@ -35,6 +35,12 @@ HAIRMESH_API Units parseUnits(const std::string& name);
 // Metres per mesh unit: 0.001, 0.01, 1, 0.0254; 0 for None.
 HAIRMESH_API double metresPerUnit(Units units);
 
+// The largest coordinate magnitude validate() accepts (and grow() grows from). Strands are
+// float32 (largest finite value 3.4e38) and their synthesis squares differences of points:
+// (2 x 1e15)^2 x 3 = 1.2e31 stays far inside float range, so no strand grown from a valid mesh
+// becomes inf (1e300 passed before and gave inf strands that readHair refused).
+constexpr double kMaxCoordinate = 1e15;
+
 struct FaceRef {
     int32_t bundle = -1;
     int32_t layer = -1;

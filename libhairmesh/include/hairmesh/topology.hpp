@@ -52,7 +52,8 @@ HAIRMESH_API std::vector<int32_t> connectedLayerFaces(const HairMesh& mesh,
                                                       Span<const int32_t> faces);
 
 struct LayerInsertOptions {
-    // Where the new vertices go between the layer below (0) and the selected layer (1).
+    // Where the new vertices go between the layer below (0) and the selected layer (1): a
+    // normal number strictly inside (0, 1).
     double t = 0.5;
 };
 // Layer Insert: a new layer before (below) the selected layer k >= 1, on every face connected
