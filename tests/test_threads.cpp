@@ -49,21 +49,21 @@ TEST_CASE("memory budget: set, reset, the figure in the error, decimal units", "
     const uint64_t physical = uint64_t(sysconf(_SC_PHYS_PAGES)) * uint64_t(sysconf(_SC_PAGESIZE));
     CHECK(memoryBudget() > 0);
     CHECK(memoryBudget() <= physical);
-    setMemoryBudget(1000);
-    CHECK(memoryBudget() == 1000);
-    CHECK_NOTHROW(checkMemory(1000, "x"));
+    setMemoryBudget(900);
+    CHECK(memoryBudget() == 900);
+    CHECK_NOTHROW(checkMemory(900, "x"));
     try {
         checkMemory(1001, "grow: 7 strands");
         FAIL("no error");
     } catch (const Error& e) {
         CHECK(e.code() == ErrorCode::OutOfMemory);
         CHECK(std::string(e.what()) ==
-              "grow: 7 strands would need 1.00 kB, more than the memory budget of 1000 bytes");
+              "grow: 7 strands would need 1.00 kB, more than the memory budget of 900 bytes");
     }
     // NaN and infinity are over any budget.
     CHECK_THROWS_AS(checkMemory(std::nan(""), "x"), Error);
     CHECK_THROWS_AS(checkMemory(HUGE_VAL, "x"), Error);
     setMemoryBudget(0);
     CHECK(memoryBudget() <= physical);
-    CHECK(memoryBudget() > 1000);
+    CHECK(memoryBudget() > 900);
 }
