@@ -261,8 +261,16 @@ class HairMesh:
     def __init__(self) -> None:
         """An empty mesh."""
     @staticmethod
-    def from_obj(path: PathLike, group: Union[None, str, Sequence[str]] = None, units: str = "none") -> "HairMesh":
-        """A root-layer mesh from a polygon OBJ scalp (faces of `group`, or all); `units` is recorded, the 'g' groups kept."""
+    def from_obj(path: PathLike, group: Union[None, str, Sequence[str]] = None, units: str = "none", *, layers: bool = False) -> "HairMesh":
+        """A root-layer mesh from a polygon OBJ scalp (faces of `group`, or all); `units` is recorded, the 'g' groups kept.
+        layers=True: the whole mesh from a layered OBJ cage (what save_obj writes)."""
+    @staticmethod
+    def parse_layered_obj(text: str, name: str = "<string>") -> "HairMesh":
+        """from_obj(..., layers=True) from text."""
+    def save_obj(self, path: PathLike, *, outer: bool = False, progress: Optional[Callable[[float], bool]] = None) -> None:
+        """The whole mesh as a layered OBJ cage (outer=True: the outer surface only, for viewing)."""
+    def obj_text(self, *, outer: bool = False) -> str:
+        """What save_obj writes."""
     @staticmethod
     def parse_obj(text: str, name: str = "<string>", group: Union[None, str, Sequence[str]] = None, units: str = "none") -> "HairMesh":
         """The same from OBJ text in memory."""
@@ -400,6 +408,13 @@ class HairMesh:
         style: Optional[StyleSpec] = None, progress: Progress = None,
     ) -> "Strands":
         """Sample roots and trace strands (GIL released, cancellable)."""
+    def grow_into(
+        self, strands: "Strands", *, count: int = 0, density: float = 0.0, seed: int = 0,
+        samples_per_segment: int = 4, points_per_strand: int = 0, spline: str = "centripetal",
+        root_width: float = 0.008, tip_width: float = 0.002, poisson: bool = False,
+        poisson_radius: float = 0.0, progress: Progress = None,
+    ) -> None:
+        """grow() into existing strands, their memory reused (always in place)."""
     # feature topology
     def face_extrude(self, faces: IndexArray, distance: float = 1.0) -> EditResult:
         """Face Extrude with the maps of an EditResult."""
@@ -517,8 +532,25 @@ class Strands:
         """Points per layer span used."""
     def strand(self, index: int) -> npt.NDArray[np.float32]:
         """Points of one strand, a view."""
-    def resynthesize(self, mesh: HairMesh, progress: Progress = None) -> None:
-        """Re-trace after the mesh moved (same topology)."""
+    def resynthesize(
+        self, mesh: HairMesh, progress: Progress = None, *, in_place: bool = False
+    ) -> None:
+        """Re-trace after the mesh moved (same topology); in_place: the per-frame mode."""
+    @property
+    def valid(self) -> bool:
+        """False after an in-place re-synthesis was cancelled part way."""
+    @property
+    def lod_order(self) -> npt.NDArray[np.int32]:
+        """Level-of-detail order fixed by grow (a copy)."""
+    def lod_level(
+        self,
+        mesh: HairMesh,
+        level: int,
+        *,
+        strand_fraction: float = 0.5,
+        point_fraction: float = 0.5,
+    ) -> "Strands":
+        """Level of detail as new strands (nested, widths scaled, layer points kept)."""
     def layer_points(self, strand: int, mesh: HairMesh) -> npt.NDArray[np.float64]:
         """A strand's points on the layers of its bundle."""
     def copy(self) -> "Strands":

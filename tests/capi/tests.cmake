@@ -31,6 +31,11 @@ if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
     target_compile_options(test_capi_c PRIVATE -Wall -Wextra -pedantic-errors -Werror)
 endif()
 target_link_libraries(test_capi_c PRIVATE hairmesh m)
+if(HAIRMESH_SANITIZE AND CMAKE_C_COMPILER_ID MATCHES "Clang")
+    # On the instrumented C++ library the C program is linked by the C++ driver, which adds the
+    # C++ halves of the sanitizer runtimes and libstdc++. The source stays C99.
+    set_target_properties(test_capi_c PROPERTIES LINKER_LANGUAGE CXX)
+endif()
 # The plugins of this build (the registry hairmesh_add_plugin() fills; the POV-Ray one today).
 get_property(HM_PLUGIN_TARGETS GLOBAL PROPERTY HAIRMESH_PLUGIN_TARGETS)
 add_dependencies(test_capi_c ${HM_FIXTURE_TARGETS} ${HM_PLUGIN_TARGETS})
@@ -43,7 +48,7 @@ add_test(NAME capi:exports
             -DHEADER=${PROJECT_SOURCE_DIR}/libhairmesh/include/hairmesh/hairmesh.h
             -P ${CMAKE_CURRENT_LIST_DIR}/check_exports.cmake)
 
-foreach(t test_plugin test_povray)
+foreach(t test_plugin test_povray test_exchange_plugins)
     if(TARGET ${t})
         target_compile_definitions(${t} PRIVATE
             HM_FIXTURE_DIR="${HM_FIXTURE_DIR}" HM_PLUGIN_DIR="${HM_PLUGIN_DIR}" HM_POVRAY="/usr/bin/povray")
@@ -51,13 +56,14 @@ foreach(t test_plugin test_povray)
     endif()
 endforeach()
 
-# ASan + UBSan (sanitize.cmake): by default a small separate build (sanitize/CMakeLists.txt) of the
-# C boundary instrumented (C API, plugin loader, POV-Ray plugin, fixtures, test_capi.c) over the
-# regular library: about a minute on 2 cores. HAIRMESH_SANITIZE_FULL=1 instruments the whole
-# library instead (configures this source tree again: ~15 minutes on 2 cores). The inner full
-# build does not register itself again (HAIRMESH_SANITIZE_INNER). Skip with HAIRMESH_SKIP_SANITIZE=1.
-option(HAIRMESH_SANITIZE_INNER "Inside the sanitizer test's own build" OFF)
-if(NOT HAIRMESH_SANITIZE_INNER AND CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+# ASan + UBSan (sanitize.cmake): a small separate build (sanitize/CMakeLists.txt) of the C
+# boundary instrumented (C API, plugin loader, POV-Ray plugin, fixtures, test_capi.c) over the
+# regular library, for a GCC-only machine: opt-in (HAIRMESH_CAPI_SANITIZE_TEST=ON), about a
+# minute on 2 cores. CI instead runs the whole library instrumented, the clang-14 tree of
+# scripts/build-clang.sh (HAIRMESH_SANITIZE=ON), where every test, test_capi_c included, runs
+# under the sanitizers. Skip with HAIRMESH_SKIP_SANITIZE=1.
+option(HAIRMESH_CAPI_SANITIZE_TEST "Register capi:sanitizers (a small ASan build of the C API)" OFF)
+if(HAIRMESH_CAPI_SANITIZE_TEST AND NOT HAIRMESH_SANITIZE AND CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
     # The small build compiles the registry's plugins again: "name=src,src|name=src" (no ';',
     # which add_test would split).
     set(HM_SANITIZE_PLUGINS "")
