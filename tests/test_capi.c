@@ -91,6 +91,13 @@ static int cancelAt(void* user, double fraction)
     return fraction < 0.25;
 }
 
+static int cancelAlways(void* user, double fraction)
+{
+    (void)user;
+    (void)fraction;
+    return 0;
+}
+
 static int gProgressCalls = 0;
 static int countProgress(void* user, double fraction)
 {
@@ -902,6 +909,10 @@ static void testStrands(HMContext c)
         b.poisson = 1;
         b.poissonRadius = nan("");
         EXPECT_NULL(hmGrowStrands(m, &b), HM_ERROR_INVALID_ARGUMENT);
+        /* Issue 13: 1e-300 overflowed the int64 cell indices of the Poisson grid. */
+        b.poissonRadius = 1e-300;
+        EXPECT_NULL(hmGrowStrands(m, &b), HM_ERROR_INVALID_ARGUMENT);
+        CHECK(strstr(hmGetLastErrorMessage(), "too small") != NULL);
         b = g;
         b.rootWidth = nanf("");
         EXPECT_NULL(hmGrowStrands(m, &b), HM_ERROR_INVALID_ARGUMENT);
@@ -972,6 +983,21 @@ static void testStrands(HMContext c)
     /* .hair export through the registry and back. */
     joinPath(path, sizeof(path), gTmp, "capi_strands.hair");
     OK(hmExport(c, path, s, NULL, NULL));
+    /* Issue 13: a progress callback that cancels gave HM_ERROR_NONE; now the export is
+     * cancelled and writes nothing. */
+    {
+        HMExportArguments ea;
+        char cancelled[1024];
+        FILE* f;
+        hmInitExportArguments(&ea);
+        ea.progress = cancelAlways;
+        joinPath(cancelled, sizeof(cancelled), gTmp, "capi_cancelled.hair");
+        remove(cancelled);
+        EXPECT_CODE(hmExport(c, cancelled, s, NULL, &ea), HM_ERROR_CANCELLED);
+        f = fopen(cancelled, "rb");
+        CHECK(f == NULL);
+        if (f) fclose(f);
+    }
     {
         HMStrands back = hmReadHair(c, path);
         const void* bd;
@@ -1267,6 +1293,10 @@ static void testTopology(HMContext c)
 
     /* Layer insert below layer 1 at t = 0.25: four new vertices at y = 0.25. */
     EXPECT_CODE(hmInsertMeshLayer(m, &mid, 1, nan(""), &r2), HM_ERROR_INVALID_ARGUMENT);
+    /* Issue 13: the header says 0 < t < 1; 0, 1 and subnormals were accepted. */
+    EXPECT_CODE(hmInsertMeshLayer(m, &mid, 1, 0.0, &r2), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmInsertMeshLayer(m, &mid, 1, 1.0, &r2), HM_ERROR_INVALID_ARGUMENT);
+    EXPECT_CODE(hmInsertMeshLayer(m, &mid, 1, 4.9e-324, &r2), HM_ERROR_INVALID_ARGUMENT);
     CHECK(hmInsertMeshLayer(m, &root, 1, 0.5, &r2) != HM_ERROR_NONE); /* layer 0 */
     OK(hmInsertMeshLayer(m, &mid, 1, 0.25, &r2));
     CHECK(countOf(m, 3) == 3 && countOf(m, 0) == 12 && isValid(m));
@@ -1366,6 +1396,17 @@ static void testTopology(HMContext c)
                 HM_ERROR_INVALID_ARGUMENT);
             EXPECT_CODE(hmWeldMeshVertexSets(two, NULL, offsets, 2, HM_WELD_POSITION_MEAN, NULL),
                         HM_ERROR_INVALID_ARGUMENT);
+            /* Issue 13: a huge setCount allocated that many sets (48 GB) before the offsets
+             * were read; the bad second offset is found first now. */
+            {
+                size_t bad[3] = {0, 2, 1};
+                EXPECT_CODE(hmWeldMeshVertexSets(two, sets, bad, 2147483646u,
+                                                 HM_WELD_POSITION_MEAN, NULL),
+                            HM_ERROR_INVALID_ARGUMENT);
+                bad[1] = 1; /* a set of one vertex */
+                EXPECT_CODE(hmWeldMeshVertexSets(two, sets, bad, 1, HM_WELD_POSITION_MEAN, NULL),
+                            HM_ERROR_INVALID_ARGUMENT);
+            }
             CHECK(countOf(two, 0) == 14);
             OK(hmWeldMeshVertexSets(two, sets, offsets, 2, HM_WELD_POSITION_MEAN, NULL));
             CHECK(countOf(two, 0) == 12 && isValid(two));
@@ -1950,6 +1991,56 @@ static void testVolumes(HMContext c)
     OK(hmReleaseSignedDistance(sdf));
     OK(hmReleaseStrands(s));
     OK(hmReleaseMesh(m));
+/* Issue 13: the read limits of a context bound every reader; NULL restores the defaults. */
+static void testReadLimits(void)
+{
+    HMContextArguments a;
+    HMContext c;
+    HMReadLimits l;
+    HMMesh m;
+    HMMeshInfo info;
+    char path[1024];
+    size_t vertices;
+    hmInitContextArguments(&a);
+    a.flags = HM_CONTEXT_FLAG_NO_DEFAULT_PLUGINS;
+    c = hmNewContext(&a);
+    CHECK(c != NULL);
+    joinPath(path, sizeof(path), gData, "two_locks.hmesh");
+    m = hmLoadMesh(c, path);
+    CHECK(m != NULL);
+    hmInitMeshInfo(&info);
+    OK(hmGetMeshInfo(m, &info));
+    vertices = info.vertexCount;
+    OK(hmReleaseMesh(m));
+    hmInitReadLimits(&l);
+    CHECK(l.byteSize == sizeof(HMReadLimits));
+    CHECK(l.maxDepth == 64 && l.maxValues == ((uint64_t)1 << 20));
+    l.maxVertices = vertices;
+    OK(hmSetContextReadLimits(c, &l));
+    m = hmLoadMesh(c, path);
+    CHECK(m != NULL);
+    OK(hmReleaseMesh(m));
+    l.maxVertices = vertices - 1;
+    OK(hmSetContextReadLimits(c, &l));
+    EXPECT_NULL(hmLoadMesh(c, path), HM_ERROR_PARSE);
+    CHECK(strstr(hmGetLastErrorMessage(), "vertices exceed the limit of") != NULL);
+    hmInitReadLimits(&l);
+    l.maxTextBytes = 10;
+    OK(hmSetContextReadLimits(c, &l));
+    EXPECT_NULL(hmNewStyleFromJson(c, "{\"seed\": 12345}", 15, "s"), HM_ERROR_PARSE);
+    CHECK(strstr(hmGetLastErrorMessage(), "more than the limit of 10") != NULL);
+    hmInitReadLimits(&l);
+    l.maxDepth = 0;
+    OK(hmSetContextReadLimits(c, &l));
+    EXPECT_NULL(hmNewStyleFromJson(c, "{\"seed\": 1}", 11, "s"), HM_ERROR_PARSE);
+    l.byteSize = 0;
+    EXPECT_CODE(hmSetContextReadLimits(c, &l), HM_ERROR_INVALID_ARGUMENT);
+    OK(hmSetContextReadLimits(c, NULL));
+    m = hmLoadMesh(c, path);
+    CHECK(m != NULL);
+    OK(hmReleaseMesh(m));
+    EXPECT_CODE(hmSetContextReadLimits(NULL, NULL), HM_ERROR_INVALID_HANDLE);
+    OK(hmReleaseContext(c));
 }
 
 int main(int argc, char** argv)
@@ -1968,6 +2059,7 @@ int main(int argc, char** argv)
     testVersionAndErrors();
     testGeometry();
     testContexts();
+    testReadLimits();
     hmInitContextArguments(&a);
     a.flags = HM_CONTEXT_FLAG_NO_DEFAULT_PLUGINS;
     c = hmNewContext(&a);
@@ -1978,7 +2070,8 @@ int main(int argc, char** argv)
     testExportAndPlugins(c);
     testTopology(c);
     testSubdivSolveStyle(c);
-    testVolumes(c); testSim(c);
+    testVolumes(c);
+    testSim(c);
     testGarbageHandles(c);
     OK(hmReleaseContext(c));
     badContext(c, HM_ERROR_INVALID_HANDLE);

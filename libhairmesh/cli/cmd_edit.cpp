@@ -491,10 +491,16 @@ Planned plan(const EditScriptStep& step, const std::string& where)
 
 void readOpsFile(const std::string& path, std::vector<Planned>& out)
 {
-    // A regular file of at most 16 MiB: a directory or /dev/zero is an error, not nothing or an
-    // endless line.
-    for (const auto& step : parseEditScript(readTextFile(path, std::size_t(16) << 20), path))
+    // A regular file within the read limits (maxTextBytes, maxValues operations): a
+    // directory or /dev/zero is an error, not nothing or an endless line.
+    const ReadLimits limits;
+    uint64_t count = 0;
+    for (const auto& step : parseEditScript(readTextFile(path, limits.maxTextBytes), path)) {
+        if (++count > limits.maxValues)
+            throw Error(ErrorCode::Parse, path + ": more than the limit of " +
+                                              std::to_string(limits.maxValues) + " operations");
         out.push_back(plan(step, path + ":" + std::to_string(step.line)));
+    }
 }
 
 void printHelp()
@@ -518,7 +524,7 @@ void printHelp()
 int cmdEdit(int argc, char** argv)
 {
     std::vector<Planned> ops;
-    std::vector<std::string> positional;
+    std::vector<std::string> positional, opsFiles;
     std::string output;
     for (int i = 2; i < argc; ++i) {
         std::string s = argv[i];
@@ -537,13 +543,19 @@ int cmdEdit(int argc, char** argv)
             value = argv[++i];
         }
         if (key == "output") output = value;
-        else if (key == "ops") readOpsFile(value, ops);
+        else if (key == "ops") {
+            readOpsFile(value, ops);
+            opsFiles.push_back(value);
+        }
         else
             ops.push_back(plan(parseEditStep(key, value), "op " + std::to_string(ops.size() + 1)));
     }
+    checkPositionals(positional, "edit");
     if (positional.size() != 1 || output.empty()) throw Usage("edit needs MESH and -o OUT.hmesh");
     if (ops.empty()) throw Usage("edit needs at least one operation (--help lists them)");
 
+    opsFiles.push_back(positional[0]);
+    checkMeshOutput(output, opsFiles);
     HairMesh m = openMesh(positional[0]);
     // A scalp straight from an OBJ has had no scalp checks (hairmesh new runs them): say what
     // an extrusion along its normals would meet (docs/modeling.md; the orient op fixes it).

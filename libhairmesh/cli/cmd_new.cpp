@@ -64,7 +64,10 @@ int cmdNew(int argc, char** argv)
             "  A --layered cage is only checked (kept as it is) unless --orient is given.\n");
         return 0;
     }
-    if (a.positional.size() != 1 || !a.has("output")) throw Usage("new needs SCALP.obj and -o OUT");
+    checkPositionals(a.positional, "new");
+    if (a.positional.size() != 1 || !a.has("output"))
+        throw Usage("new needs SCALP.obj and -o OUT.hmesh");
+    checkMeshOutput(a.str("output"), {a.positional[0]});
     const std::string orient = a.str("orient", "outward");
     if (orient != "outward" && orient != "keep")
         throw Usage("--orient must be outward or keep, not '" + orient + "'");
@@ -78,6 +81,12 @@ int cmdNew(int argc, char** argv)
     }
     long long layers = a.integer("extrude", 0);
     if (layers < 0 || layers > 10000) throw Usage("--extrude must be in [0, 10000]");
+    // Each extrusion adds a layer of the root's size: vertices (position, parent, layer) and
+    // corners, estimated before the first one.
+    checkMemory(double(layers + 1) * (double(m.vertexCount()) * 48.0 +
+                                      double(m.corners().size()) * 16.0),
+                "new: " + std::to_string(layers) + " extrusions of " +
+                    std::to_string(m.bundleCount()) + " faces");
     ExtrudeOptions ex;
     ex.distance = a.num("distance", defaultLength(m.units(), 1.0));
     // A layered cage is a finished hair mesh: it round-trips as it is unless --orient is given.

@@ -134,5 +134,8 @@ PYBIND11_MODULE(_hairmesh, m)
     exportStrands(m);
     exportStyle(m);
     exportPlugins(m);
-    exportVolume(m); exportModeling(m); exportSim(m); exportRender(m);
+    exportVolume(m);
+    exportModeling(m);
+    exportSim(m);
+    exportRender(m);
 }
