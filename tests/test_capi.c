@@ -1991,6 +1991,8 @@ static void testVolumes(HMContext c)
     OK(hmReleaseSignedDistance(sdf));
     OK(hmReleaseStrands(s));
     OK(hmReleaseMesh(m));
+}
+
 /* Issue 13: the read limits of a context bound every reader; NULL restores the defaults. */
 static void testReadLimits(void)
 {

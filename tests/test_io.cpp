@@ -29,8 +29,14 @@ std::string tmpDir()
     mkdir(d.c_str(), 0755);
     return d;
 }
-std::string tmp(const std::string& name) { return tmpDir() + "/" + name; }
-std::string data(const std::string& name) { return std::string(HAIRMESH_TEST_DATA) + "/" + name; }
+std::string tmp(const std::string& name)
+{
+    return tmpDir() + "/" + name;
+}
+std::string data(const std::string& name)
+{
+    return std::string(HAIRMESH_TEST_DATA) + "/" + name;
+}
 
 void writeText(const std::string& path, const std::string& text)
 {
@@ -54,7 +60,8 @@ uint32_t crc32Ref(const unsigned char* p, std::size_t n)
     uint32_t c = 0xFFFFFFFFu;
     for (std::size_t i = 0; i < n; ++i) {
         c ^= p[i];
-        for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+        for (int k = 0; k < 8; ++k)
+            c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
     }
     return ~c;
 }
@@ -85,19 +92,18 @@ int tempFilesIn(const std::string& dir)
 
 TEST_CASE("OBJ: n-gons, groups, relative indices, texture/normal indices", "[io][obj]")
 {
-    const std::string text =
-        "# a scalp\n"
-        "mtllib x.mtl\n"
-        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
-        "vt 0 0\nvn 0 0 1\n"
-        "g scalp top\n"
-        "f 1/1/1 2/1/1 3/1/1 4/1/1\n"
-        "g face\n"
-        "f 2//1 5//1 6//1 \\\n  3//1\n"
-        "v 3 0 0\nv 3 1 0\n"
-        "g scalp\n"
-        "f -4 -2 -1 6 # a quad by relative indices: 5 7 8 6\n"
-        "s off\nusemtl hair\n";
+    const std::string text = "# a scalp\n"
+                             "mtllib x.mtl\n"
+                             "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
+                             "vt 0 0\nvn 0 0 1\n"
+                             "g scalp top\n"
+                             "f 1/1/1 2/1/1 3/1/1 4/1/1\n"
+                             "g face\n"
+                             "f 2//1 5//1 6//1 \\\n  3//1\n"
+                             "v 3 0 0\nv 3 1 0\n"
+                             "g scalp\n"
+                             "f -4 -2 -1 6 # a quad by relative indices: 5 7 8 6\n"
+                             "s off\nusemtl hair\n";
     HairMesh all = parseObj(text, "scalp.obj");
     CHECK(all.bundleCount() == 3);
     CHECK(all.vertexCount() == 8);
@@ -105,7 +111,7 @@ TEST_CASE("OBJ: n-gons, groups, relative indices, texture/normal indices", "[io]
     o.groups = {"scalp"};
     HairMesh scalp = parseObj(text, "scalp.obj", o);
     CHECK(scalp.bundleCount() == 2);
-    CHECK(scalp.vertexCount() == 8);  // faces 1 2 3 4 and 5 7 8 6 use every vertex
+    CHECK(scalp.vertexCount() == 8); // faces 1 2 3 4 and 5 7 8 6 use every vertex
     auto f = scalp.bundleFace(1, 0);
     CHECK(scalp.positions()[f[0]] == Vec3(2, 0, 0));
     CHECK(scalp.positions()[f[1]] == Vec3(3, 0, 0));
@@ -116,7 +122,7 @@ TEST_CASE("OBJ: n-gons, groups, relative indices, texture/normal indices", "[io]
     o.groups = {"face"};
     HairMesh face = parseObj(text, "scalp.obj", o);
     CHECK(face.bundleCount() == 1);
-    CHECK(face.bundleArity(0) == 4);  // the continuation line joined
+    CHECK(face.bundleArity(0) == 4); // the continuation line joined
     o.groups = {"nothere"};
     CHECK(objError(text, o).find("no faces in groups nothere") != std::string::npos);
     // The file reader gives the same as parsing the text.
@@ -144,7 +150,8 @@ TEST_CASE("OBJ: malformed input is an error naming file and line", "[io][obj]")
     CHECK(objError(v + "f 1 2 99999999999\n")
               .find("scalp.obj:4: vertex index 99999999999 is out of range") == 0);
     std::string huge = v + "f";
-    for (int i = 0; i < 70000; ++i) huge += " 1";
+    for (int i = 0; i < 70000; ++i)
+        huge += " 1";
     CHECK(objError(huge + "\n").find("scalp.obj:4: a face with more than 65536 corners") == 0);
     CHECK(objError("# nothing\n").find("scalp.obj: no faces") == 0);
     CHECK(objError(v + "f 1 2 2\n").find("repeated") != std::string::npos);
@@ -161,7 +168,7 @@ TEST_CASE("native format: exact round trip and atomic save", "[io][native]")
         HairMesh back = loadMesh(tmp(name));
         CHECK(back == m);
         CHECK(back.hash() == m.hash());
-        CHECK(readBytes(tmp(name)) == readBytes(data(name)));  // the encoding is canonical
+        CHECK(readBytes(tmp(name)) == readBytes(data(name))); // the encoding is canonical
     }
     CHECK(tempFilesIn(tmpDir()) == 0);
     // Saving over a file replaces it whole; a failed save leaves the old file as it was.
@@ -195,8 +202,7 @@ TEST_CASE("atomic save: a FIFO at the path is refused and left as it was", "[io]
     CHECK(tempFilesIn(dir) == 0);
 }
 
-TEST_CASE("readers refuse what is not a regular file, at once, and files over their limit",
-          "[io]")
+TEST_CASE("readers refuse what is not a regular file, at once, and files over their limit", "[io]")
 {
     // Issue 13: a directory read as nothing, /dev/zero as an endless line; a FIFO made a reader
     // wait for a writer. All in a folder of this test's own (never real system files).
@@ -211,7 +217,7 @@ TEST_CASE("readers refuse what is not a regular file, at once, and files over th
         CHECK_THROWS_WITH(readObj(p), p + ": not a regular file");
         CHECK_THROWS_WITH(readHair(p), p + ": not a regular file");
     }
-    if (geteuid() == 0) {  // a character device like /dev/zero, made here
+    if (geteuid() == 0) { // a character device like /dev/zero, made here
         const std::string zero = dir + "/zero";
         REQUIRE(mknod(zero.c_str(), S_IFCHR | 0600, makedev(1, 5)) == 0);
         CHECK_THROWS_WITH(readTextFile(zero, 1 << 20), zero + ": not a regular file");
@@ -252,7 +258,7 @@ TEST_CASE("native format: the layout documented in docs/native-format.md", "[io]
     CHECK(pcrc == crc32Ref(b.data() + 64, payload));
     CHECK(hcrc == crc32Ref(b.data(), 60));
     double x;
-    std::memcpy(&x, &b[64 + 24 * 5], 8);  // vertex 5's x
+    std::memcpy(&x, &b[64 + 24 * 5], 8); // vertex 5's x
     CHECK(x == m.positions()[5].x);
     int32_t parent;
     std::memcpy(&parent, &b[64 + 24 * V + 4 * (V - 1)], 4);
@@ -432,9 +438,9 @@ TEST_CASE("OBJ: face groups become the mesh's groups, units are the caller's", "
 {
     const std::string text =
         "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\nv 3 0 0\nv 3 1 0\n"
-        "f 1 2 3 4\n"               // before any group: in none
-        "g scalp top\nf 2 5 6 3\n"  // the first name counts
-        "o thing\nf 5 7 8 6\n"      // 'o' names an object, not a group
+        "f 1 2 3 4\n"              // before any group: in none
+        "g scalp top\nf 2 5 6 3\n" // the first name counts
+        "o thing\nf 5 7 8 6\n"     // 'o' names an object, not a group
         "g nape\nf 1 2 3\n"
         "g scalp\nf 2 5 6\n";
     HairMesh all = parseObj(text, "groups.obj");
@@ -513,7 +519,8 @@ TEST_CASE("native format 1.1: units and groups, read by 1.0 readers, 1.0 files s
 
     const int32_t B = int32_t(m.bundleCount());
     std::vector<int32_t> ids(B, -1);
-    for (int32_t b = 0; b < B; b += 2) ids[b] = (b / 2) % 2;
+    for (int32_t b = 0; b < B; b += 2)
+        ids[b] = (b / 2) % 2;
     m.setUnits(Units::Centimetres);
     m.setGroups({"crown", "fringe \xc3\xa9"}, ids);
     const std::vector<unsigned char> b = encodeMesh(m);
@@ -548,7 +555,7 @@ TEST_CASE("native format 1.1: units and groups, read by 1.0 readers, 1.0 files s
     CHECK(back.units() == Units::Centimetres);
     CHECK(back.groupNames() == m.groupNames());
     CHECK(std::vector<int32_t>(back.bundleGroups().begin(), back.bundleGroups().end()) == ids);
-    CHECK(encodeMesh(back) == b);  // canonical
+    CHECK(encodeMesh(back) == b); // canonical
     saveMesh(m, tmp("meta.hmesh"));
     CHECK(readBytes(tmp("meta.hmesh")) == b);
     // Units alone need no groups table.
@@ -569,7 +576,7 @@ TEST_CASE("native format 1.1: units and groups, read by 1.0 readers, 1.0 files s
         return std::string();
     };
     std::vector<unsigned char> flip = b;
-    flip[82] ^= 0x20;  // inside a name
+    flip[82] ^= 0x20; // inside a name
     CHECK(decodeError(flip).find("metadata checksum mismatch") != std::string::npos);
     std::vector<unsigned char> many = b;
     const uint32_t huge = 1u << 30;
@@ -608,12 +615,6 @@ template <typename F> std::string errorOf(F&& f, ErrorCode code)
         f();
     } catch (const Error& e) {
         CHECK(e.code() == code);
-std::string layeredError(const std::string& text)
-{
-    try {
-        parseLayeredObj(text, "cage.obj");
-    } catch (const Error& e) {
-        CHECK(e.code() == ErrorCode::Parse);
         return e.what();
     }
     return "(no error)";
@@ -622,21 +623,6 @@ std::string layeredError(const std::string& text)
 bool contains(const std::string& s, const std::string& part)
 {
     return s.find(part) != std::string::npos;
-bool sameMetadata(const HairMesh& a, const HairMesh& b)
-{
-    return a.units() == b.units() && a.groupNames() == b.groupNames() &&
-           std::equal(a.bundleGroups().begin(), a.bundleGroups().end(), b.bundleGroups().begin(),
-                      b.bundleGroups().end());
-}
-
-// The file without its '#hm' lines: what a modeler that drops comments writes back.
-std::string withoutComments(const std::string& text)
-{
-    std::istringstream in(text);
-    std::string out, line;
-    while (std::getline(in, line))
-        if (line.rfind("#", 0) != 0) out += line + "\n";
-    return out;
 }
 
 } // namespace
@@ -663,25 +649,22 @@ TEST_CASE("read limits: every bound of the .hmesh, OBJ and .hair readers, at and
         l.*field -= 1;
         return l;
     };
-    CHECK(contains(errorOf([&] { loadMesh(path, under(&ReadLimits::maxFileBytes)); },
-                           ErrorCode::Io),
-                   "more than the " + std::to_string(bytes.size() - 1)));
-    CHECK(contains(errorOf([&] { loadMesh(path, under(&ReadLimits::maxVertices)); },
-                           ErrorCode::Parse),
-                   std::to_string(V) + " vertices exceed the limit of " + std::to_string(V - 1)));
-    CHECK(contains(errorOf([&] { loadMesh(path, under(&ReadLimits::maxFaces)); },
-                           ErrorCode::Parse),
+    CHECK(
+        contains(errorOf([&] { loadMesh(path, under(&ReadLimits::maxFileBytes)); }, ErrorCode::Io),
+                 "more than the " + std::to_string(bytes.size() - 1)));
+    CHECK(contains(
+        errorOf([&] { loadMesh(path, under(&ReadLimits::maxVertices)); }, ErrorCode::Parse),
+        std::to_string(V) + " vertices exceed the limit of " + std::to_string(V - 1)));
+    CHECK(contains(errorOf([&] { loadMesh(path, under(&ReadLimits::maxFaces)); }, ErrorCode::Parse),
                    std::to_string(B) + " bundles exceed the limit of " + std::to_string(B - 1)));
-    CHECK(contains(errorOf([&] { loadMesh(path, under(&ReadLimits::maxCorners)); },
-                           ErrorCode::Parse),
-                   std::to_string(C) + " corners exceed the limit of " + std::to_string(C - 1)));
-    CHECK(contains(errorOf(
-                       [&] {
-                           decodeMesh(bytes.data(), bytes.size(), "m",
-                                      under(&ReadLimits::maxFileBytes));
-                       },
-                       ErrorCode::Parse),
-                   "more than the limit of"));
+    CHECK(
+        contains(errorOf([&] { loadMesh(path, under(&ReadLimits::maxCorners)); }, ErrorCode::Parse),
+                 std::to_string(C) + " corners exceed the limit of " + std::to_string(C - 1)));
+    CHECK(contains(
+        errorOf(
+            [&] { decodeMesh(bytes.data(), bytes.size(), "m", under(&ReadLimits::maxFileBytes)); },
+            ErrorCode::Parse),
+        "more than the limit of"));
 
     // OBJ: 4 vertices, 2 faces, 6 corners.
     const std::string obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 3 4\n";
@@ -697,9 +680,10 @@ TEST_CASE("read limits: every bound of the .hmesh, OBJ and .hair readers, at and
         l.*field -= 1;
         return l;
     };
-    CHECK(contains(errorOf([&] { readObj(tmp("limits.obj"), {}, objUnder(&ReadLimits::maxFileBytes)); },
-                           ErrorCode::Io),
-                   "bytes, more than the"));
+    CHECK(contains(
+        errorOf([&] { readObj(tmp("limits.obj"), {}, objUnder(&ReadLimits::maxFileBytes)); },
+                ErrorCode::Io),
+        "bytes, more than the"));
     CHECK(contains(errorOf([&] { parseObj(obj, "s.obj", {}, objUnder(&ReadLimits::maxFileBytes)); },
                            ErrorCode::Parse),
                    "more than the limit of " + std::to_string(obj.size() - 1)));
@@ -726,19 +710,20 @@ TEST_CASE("read limits: every bound of the .hmesh, OBJ and .hair readers, at and
         l.*field -= 1;
         return l;
     };
-    CHECK(contains(errorOf([&] { readHair(tmp("limits.hair"), hairUnder(&ReadLimits::maxFileBytes)); },
-                           ErrorCode::Io),
-                   "bytes, more than the"));
-    CHECK(contains(errorOf([&] { readHair(tmp("limits.hair"), hairUnder(&ReadLimits::maxStrands)); },
-                           ErrorCode::Parse),
-                   "3 strands exceed the limit of 2"));
+    CHECK(contains(
+        errorOf([&] { readHair(tmp("limits.hair"), hairUnder(&ReadLimits::maxFileBytes)); },
+                ErrorCode::Io),
+        "bytes, more than the"));
+    CHECK(
+        contains(errorOf([&] { readHair(tmp("limits.hair"), hairUnder(&ReadLimits::maxStrands)); },
+                         ErrorCode::Parse),
+                 "3 strands exceed the limit of 2"));
     CHECK(contains(errorOf([&] { readHair(tmp("limits.hair"), hairUnder(&ReadLimits::maxPoints)); },
                            ErrorCode::Parse),
                    "12 points exceed the limit of 11"));
 }
 
-TEST_CASE("read limits: a header's counts are refused before anything is allocated",
-          "[io][limits]")
+TEST_CASE("read limits: a header's counts are refused before anything is allocated", "[io][limits]")
 {
     // A .hair header claiming 2^32 - 1 strands and points with a 1000-strand bound: the
     // bound refuses it from the 128 header bytes alone (without the bound the file-size check
@@ -754,6 +739,40 @@ TEST_CASE("read limits: a header's counts are refused before anything is allocat
     l.maxStrands = 1000;
     CHECK(contains(errorOf([&] { readHair(tmp("huge_header.hair"), l); }, ErrorCode::Parse),
                    "4294967295 strands exceed the limit of 1000"));
+}
+
+namespace {
+
+std::string layeredError(const std::string& text)
+{
+    try {
+        parseLayeredObj(text, "cage.obj");
+    } catch (const Error& e) {
+        CHECK(e.code() == ErrorCode::Parse);
+        return e.what();
+    }
+    return "(no error)";
+}
+
+bool sameMetadata(const HairMesh& a, const HairMesh& b)
+{
+    return a.units() == b.units() && a.groupNames() == b.groupNames() &&
+           std::equal(a.bundleGroups().begin(), a.bundleGroups().end(), b.bundleGroups().begin(),
+                      b.bundleGroups().end());
+}
+
+// The file without its '#hm' lines: what a modeler that drops comments writes back.
+std::string withoutComments(const std::string& text)
+{
+    std::istringstream in(text);
+    std::string out, line;
+    while (std::getline(in, line))
+        if (line.rfind("#", 0) != 0) out += line + "\n";
+    return out;
+}
+
+} // namespace
+
 TEST_CASE("layered OBJ: every example mesh round-trips equal, with and without '#hm' lines",
           "[io][layered-obj]")
 {
@@ -767,8 +786,8 @@ TEST_CASE("layered OBJ: every example mesh round-trips equal, with and without '
         CHECK(sameMetadata(back, m));
         CHECK(back.validate().empty());
         // Re-derived bundles (no tips in the file) give the same topology and positions.
-        const HairMesh derived = parseLayeredObj(withoutComments(readTextFile(path, 1u << 30)),
-                                                 "derived.obj");
+        const HairMesh derived =
+            parseLayeredObj(withoutComments(readTextFile(path, 1u << 30)), "derived.obj");
         CHECK(derived == m);
     }
 }
@@ -800,7 +819,8 @@ TEST_CASE("layered OBJ: the layout is one group per layer, faces in bundle order
             layer = std::stoi(g.substr(6));
         } else if (kw == "f") {
             std::vector<int32_t> f;
-            for (int32_t i; ls >> i;) f.push_back(i - 1);
+            for (int32_t i; ls >> i;)
+                f.push_back(i - 1);
             faces[std::size_t(layer)].push_back(f);
         }
     }
@@ -817,13 +837,13 @@ TEST_CASE("layered OBJ: the layout is one group per layer, faces in bundle order
     }
 }
 
-TEST_CASE("layered OBJ: metadata, the outer surface, atomic write and cancel",
-          "[io][layered-obj]")
+TEST_CASE("layered OBJ: metadata, the outer surface, atomic write and cancel", "[io][layered-obj]")
 {
     HairMesh m = loadMesh(data("short_cut.hmesh"));
     m.setUnits(Units::Centimetres);
     std::vector<int32_t> groups(m.bundleCount());
-    for (std::size_t b = 0; b < groups.size(); ++b) groups[b] = b % 3 == 0 ? -1 : int32_t(b % 2);
+    for (std::size_t b = 0; b < groups.size(); ++b)
+        groups[b] = b % 3 == 0 ? -1 : int32_t(b % 2);
     m.setGroups({"left side", "100%_right" + std::string(300, 'z')}, groups); // long
     const HairMesh back = parseLayeredObj(formatLayeredObj(m), "meta.obj");
     CHECK(back == m);
@@ -845,11 +865,14 @@ TEST_CASE("layered OBJ: metadata, the outer surface, atomic write and cancel",
             }
         }
     std::size_t unshared = 0, tipFaces = 0;
-    for (auto& s : sides) unshared += s.second == 1;
-    for (int32_t b = 0; b < int32_t(m.bundleCount()); ++b) tipFaces += m.bundleTip(b) > 0;
+    for (auto& s : sides)
+        unshared += s.second == 1;
+    for (int32_t b = 0; b < int32_t(m.bundleCount()); ++b)
+        tipFaces += m.bundleTip(b) > 0;
     std::size_t fLines = 0;
     std::istringstream in(text);
-    for (std::string line; std::getline(in, line);) fLines += line.rfind("f ", 0) == 0;
+    for (std::string line; std::getline(in, line);)
+        fLines += line.rfind("f ", 0) == 0;
     CHECK(unshared > 0);
     CHECK(fLines == m.bundleCount() + tipFaces + unshared);
     CHECK(layeredError(text).find("outer surface") != std::string::npos);
@@ -860,9 +883,9 @@ TEST_CASE("layered OBJ: metadata, the outer surface, atomic write and cancel",
     LayeredObjOptions cancel;
     int calls = 0;
     cancel.progress = [&](double) { return ++calls < 2; };
-    CHECK_THROWS_MATCHES(writeLayeredObj(loadMesh(data("ponytail.hmesh")), path, cancel), Error,
-                         Catch::Predicate<Error>(
-                             [](const Error& e) { return e.code() == ErrorCode::Cancelled; }));
+    CHECK_THROWS_MATCHES(
+        writeLayeredObj(loadMesh(data("ponytail.hmesh")), path, cancel), Error,
+        Catch::Predicate<Error>([](const Error& e) { return e.code() == ErrorCode::Cancelled; }));
     CHECK(readTextFile(path, 100) == "before");
     CHECK(tempFilesIn(tmpDir()) == 0);
     double last = 0;
@@ -887,8 +910,8 @@ TEST_CASE("layered OBJ: malformed files are refused with file:line", "[io][layer
     CHECK(m.layerCount() == 2);
     CHECK(m.vertexParents()[4] == 1);
     CHECK(layeredError(v + "f 1 2 3\n") == "cage.obj:7: a face outside a layer_K group");
-    CHECK(layeredError(v + "g scalp\nf 1 2 3\n")
-              .find("cage.obj:7: group 'scalp' is not a layer") == 0);
+    CHECK(layeredError(v + "g scalp\nf 1 2 3\n").find("cage.obj:7: group 'scalp' is not a layer") ==
+          0);
     CHECK(layeredError(v + "g layer_0\nf 1 2 3\ng layer_2\nf 4 5 6\n")
               .find("cage.obj: layer 1 has no faces") == 0);
     CHECK(layeredError(v + "g layer_0\nf 1 2 3\ng layer_1\nf 4 5 6 1\n")
@@ -897,8 +920,7 @@ TEST_CASE("layered OBJ: malformed files are refused with file:line", "[io][layer
               .find("cage.obj:10: vertex index 9 is out of range") == 0);
     CHECK(layeredError(v + "g layer_0\nf 1 2 3\ng layer_1\nf 4 5 3\n")
               .find("cage.obj:10: vertex 3 is on layer 1 here and on layer 0") == 0);
-    CHECK(layeredError(v + "g layer_0\nf 1 2 3\n").find("cage.obj: vertex 4 is in no layer") ==
-          0);
+    CHECK(layeredError(v + "g layer_0\nf 1 2 3\n").find("cage.obj: vertex 4 is in no layer") == 0);
     CHECK(layeredError("v 0 0 nan\n").find("cage.obj:1: z coordinate is not finite") == 0);
     CHECK(layeredError("#hm tips 0 1 x\n").find("cage.obj:1: 'x' is not an integer") == 0);
     CHECK(layeredError("#hm tips 0\n" + good)

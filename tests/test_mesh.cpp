@@ -126,6 +126,23 @@ TEST_CASE("mesh: extrude along normals and explicit positions", "[mesh][extrude]
     CHECK(m.validate().empty());
 }
 
+TEST_CASE("mesh: an extrusion past the coordinate bound is refused, the mesh unchanged",
+          "[mesh][extrude]")
+{
+    // The C API fuzz target found a translation of -7.6e307 accepted: the mesh then failed
+    // its own validate() (strands are float).
+    HairMesh m = grid(3, 2);
+    const HairMesh before = m;
+    ExtrudeOptions o;
+    o.mode = ExtrudeOptions::Mode::Translate;
+    o.translation = Vec3(0, 0, -7.6e307);
+    CHECK_THROWS_AS(m.extrudeAll(o), Error);
+    CHECK(m == before);
+    o.translation = Vec3(0, 0, 0.5 * kMaxCoordinate);
+    m.extrudeAll(o);
+    CHECK(m.validate().empty());
+}
+
 TEST_CASE("mesh: extruding faces one at a time connects to neighbours like extruding together",
           "[mesh][extrude]")
 {

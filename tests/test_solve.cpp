@@ -556,6 +556,16 @@ TEST_CASE("solve: bad input is refused and leaves the mesh unchanged", "[solve]"
         CHECK(errorOf([&] {
                   moveExternalVertices(m, {ids, 2}, {to, 2});
               }) == ErrorCode::InvalidArgument);
+        // Past the coordinate bound validate() holds meshes to (the C API fuzz target found
+        // a move to 2e307 leaving a mesh its own reader refuses).
+        to[1] = Vec3(0.0, 2.2e307, 0.0);
+        ids[1] = ext;
+        CHECK(errorOf(
+                  [&] {
+                      moveExternalVertices(m, {ids, 2}, {to, 2});
+                  },
+                  &msg) == ErrorCode::InvalidArgument);
+        CHECK(msg.find("beyond") != std::string::npos);
         ids[1] = int32_t(m.vertexCount());
         to[1] = Vec3(0.0);
         CHECK(errorOf([&] {

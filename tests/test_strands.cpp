@@ -499,6 +499,75 @@ double strandBytes(const Strands& s)
     return 8.0 * s.offsets.size() + 4.0 * (s.points.size() + s.widths.size()) +
            4.0 * (s.bundleIds.size() + s.groupIds.size()) + 8.0 * s.weightOffsets.size() +
            8.0 * (s.weights.size() + s.rootPoints.size());
+}
+
+} // namespace
+
+TEST_CASE("strands: grow estimates its output before allocating and refuses past the budget",
+          "[strands][memory]")
+{
+    // Issue 13: --count 2147483647 died with a raw std::bad_alloc. The estimate is checked
+    // against what a real grow allocates, then a budget below it refuses with the figure.
+    const HairMesh m = loadMesh(std::string(HAIRMESH_TEST_DATA) + "/two_locks.hmesh");
+    for (bool poisson : {false, true}) {
+        GrowOptions o;
+        o.count = 20000;
+        o.poisson = poisson;
+        const Strands s = grow(m, o);
+        const double actual = strandBytes(s);
+        setMemoryBudget(1);
+        const double estimate = neededBytes(outOfMemoryMessage([&] { grow(m, o); }));
+        setMemoryBudget(0);
+        // The output's arrays plus the Poisson candidates (8 per strand, 28 bytes each).
+        const double candidates = poisson ? 8.0 * 28.0 * double(o.count) : 0.0;
+        CHECK(estimate >= 0.95 * (actual + candidates));
+        CHECK(estimate <= 1.2 * (actual + candidates));
+        setMemoryBudget(uint64_t(estimate * 1.01));
+        CHECK(grow(m, o).strandCount() == 20000);
+        setMemoryBudget(0);
+    }
+    GrowOptions huge;
+    huge.count = 2147483647;
+    setMemoryBudget(uint64_t(4) << 30);
+    const std::string msg = outOfMemoryMessage([&] { grow(m, huge); });
+    setMemoryBudget(0);
+    CHECK(msg.find("grow: 2147483647 strands would need ") == 0);
+    CHECK(msg.find("more than the memory budget of 4.29 GB") != std::string::npos);
+}
+
+TEST_CASE("strands: a tiny Poisson radius and coordinates beyond the float bound are refused",
+          "[strands]")
+{
+    // Issue 13: poissonRadius = 1e-300 overflowed the int64 cell indices.
+    const HairMesh m = loadMesh(std::string(HAIRMESH_TEST_DATA) + "/two_locks.hmesh");
+    GrowOptions o;
+    o.count = 100;
+    o.poisson = true;
+    for (double r : {1e-300, 1e-20, 5e-324}) {
+        o.poissonRadius = r;
+        try {
+            grow(m, o);
+            FAIL("no error for radius " << r);
+        } catch (const Error& e) {
+            CHECK(e.code() == ErrorCode::InvalidArgument);
+            CHECK(std::string(e.what()).find("is too small for this mesh") != std::string::npos);
+        }
+    }
+    o.poissonRadius = 1e-6;  // small but fine: every candidate far enough apart is taken
+    CHECK(grow(m, o).strandCount() == 100);
+    // Positions: 1e300 passed and gave inf strands; the bound is kMaxCoordinate.
+    HairMesh far = m;
+    Span<Vec3> p = far.positions();
+    p[0].x = 2 * kMaxCoordinate;
+    CHECK_FALSE(far.validate().empty());
+    CHECK(far.validate()[0].find("beyond +-1e+15") != std::string::npos);
+    GrowOptions g;
+    g.count = 10;
+    CHECK_THROWS_WITH(grow(far, g), Catch::Contains("coordinates beyond +-1e+15"));
+    p[0].x = kMaxCoordinate;
+    for (const std::string& e : far.validate()) CHECK(e.find("beyond") == std::string::npos);
+}
+
 // ---- Real-time re-synthesis (issue 14) --------------------------------------------------------
 
 namespace {
@@ -594,69 +663,6 @@ void deform(HairMesh& m, int frame, bool roots)
 
 } // namespace
 
-TEST_CASE("strands: grow estimates its output before allocating and refuses past the budget",
-          "[strands][memory]")
-{
-    // Issue 13: --count 2147483647 died with a raw std::bad_alloc. The estimate is checked
-    // against what a real grow allocates, then a budget below it refuses with the figure.
-    const HairMesh m = loadMesh(std::string(HAIRMESH_TEST_DATA) + "/two_locks.hmesh");
-    for (bool poisson : {false, true}) {
-        GrowOptions o;
-        o.count = 20000;
-        o.poisson = poisson;
-        const Strands s = grow(m, o);
-        const double actual = strandBytes(s);
-        setMemoryBudget(1);
-        const double estimate = neededBytes(outOfMemoryMessage([&] { grow(m, o); }));
-        setMemoryBudget(0);
-        // The output's arrays plus the Poisson candidates (8 per strand, 28 bytes each).
-        const double candidates = poisson ? 8.0 * 28.0 * double(o.count) : 0.0;
-        CHECK(estimate >= 0.95 * (actual + candidates));
-        CHECK(estimate <= 1.2 * (actual + candidates));
-        setMemoryBudget(uint64_t(estimate * 1.01));
-        CHECK(grow(m, o).strandCount() == 20000);
-        setMemoryBudget(0);
-    }
-    GrowOptions huge;
-    huge.count = 2147483647;
-    setMemoryBudget(uint64_t(4) << 30);
-    const std::string msg = outOfMemoryMessage([&] { grow(m, huge); });
-    setMemoryBudget(0);
-    CHECK(msg.find("grow: 2147483647 strands would need ") == 0);
-    CHECK(msg.find("more than the memory budget of 4.29 GB") != std::string::npos);
-}
-
-TEST_CASE("strands: a tiny Poisson radius and coordinates beyond the float bound are refused",
-          "[strands]")
-{
-    // Issue 13: poissonRadius = 1e-300 overflowed the int64 cell indices.
-    const HairMesh m = loadMesh(std::string(HAIRMESH_TEST_DATA) + "/two_locks.hmesh");
-    GrowOptions o;
-    o.count = 100;
-    o.poisson = true;
-    for (double r : {1e-300, 1e-20, 5e-324}) {
-        o.poissonRadius = r;
-        try {
-            grow(m, o);
-            FAIL("no error for radius " << r);
-        } catch (const Error& e) {
-            CHECK(e.code() == ErrorCode::InvalidArgument);
-            CHECK(std::string(e.what()).find("is too small for this mesh") != std::string::npos);
-        }
-    }
-    o.poissonRadius = 1e-6;  // small but fine: every candidate far enough apart is taken
-    CHECK(grow(m, o).strandCount() == 100);
-    // Positions: 1e300 passed and gave inf strands; the bound is kMaxCoordinate.
-    HairMesh far = m;
-    Span<Vec3> p = far.positions();
-    p[0].x = 2 * kMaxCoordinate;
-    CHECK_FALSE(far.validate().empty());
-    CHECK(far.validate()[0].find("beyond +-1e+15") != std::string::npos);
-    GrowOptions g;
-    g.count = 10;
-    CHECK_THROWS_WITH(grow(far, g), Catch::Contains("coordinates beyond +-1e+15"));
-    p[0].x = kMaxCoordinate;
-    for (const std::string& e : far.validate()) CHECK(e.find("beyond") == std::string::npos);
 TEST_CASE("strands: re-synthesis into reused buffers equals a fresh synthesis on every path",
           "[strands][realtime]")
 {

@@ -843,7 +843,8 @@ TEST_CASE("subdivision keeps the units and gives each bundle's group to its chil
         addLayers(m, 1);
         const int32_t B = int32_t(m.bundleCount());
         std::vector<int32_t> ids(B);
-        for (int32_t b = 0; b < B; ++b) ids[b] = b % 3 - 1;  // -1, 0, 1, -1, ...
+        for (int32_t b = 0; b < B; ++b)
+            ids[b] = b % 3 - 1; // -1, 0, 1, -1, ...
         m.setGroups({"front", "back"}, ids);
         m.setUnits(Units::Inches);
         SubdivBundleMap map;
@@ -863,7 +864,9 @@ TEST_CASE("subdivide: the memory of many levels is estimated first and refused p
 {
     // 20 x 20 quads, 3 layers: 6 levels would be 4^6 = 4096 times the corners. With a budget
     // below the estimate the call refuses with the figure and leaves the mesh as it was.
-    HairMesh m = fixtures::gridMesh(20, 20, [](int i, int j) { return Vec3{double(i), double(j), 0}; });
+    HairMesh m = fixtures::gridMesh(20, 20, [](int i, int j) {
+        return Vec3{double(i), double(j), 0};
+    });
     fixtures::extrudeTranslated(m, 3, Vec3{0, 0, 1});
     const uint64_t before = m.hash();
     const double corners = double(m.corners().size()) * std::pow(4.0, 6);

@@ -2,6 +2,7 @@
 // C API: meshes (construction, files, queries, validation, classification) and Face Extrude.
 #include "capi/handles.hpp"
 
+#include <cmath>
 #include <cstddef>
 #include <cstring>
 
@@ -40,6 +41,12 @@ std::vector<Vec3> readPositions(const double* p, std::size_t n, std::size_t stri
         std::memcpy(xyz, reinterpret_cast<const char*>(p) + i * stride, sizeof(xyz));
         if (!finite3(xyz))
             fail(HM_ERROR_INVALID_ARGUMENT, std::string(what), ": position ", i, " is not finite");
+        // validate()'s bound (strands are float): refused here so no call makes a mesh that
+        // the library's own readers refuse (the C API fuzz target found 2e307 accepted).
+        if (std::abs(xyz[0]) > kMaxCoordinate || std::abs(xyz[1]) > kMaxCoordinate ||
+            std::abs(xyz[2]) > kMaxCoordinate)
+            fail(HM_ERROR_INVALID_ARGUMENT, std::string(what), ": position ", i,
+                 " has a coordinate beyond +-", kMaxCoordinate);
         out[i] = Vec3(xyz[0], xyz[1], xyz[2]);
     }
     return out;

@@ -49,12 +49,19 @@ Falloff falloff(int f, const char* what)
     return Falloff(f);
 }
 
-SignedDistance signedDistance(HMSignedDistanceFunction f, void* user)
+DistanceField signedDistance(HMSignedDistanceFunction f, void* user)
 {
-    SignedDistance s;
+    DistanceField s;
     s.distance = [f, user](const Vec3& p) {
         const double x[3] = {p.x, p.y, p.z};
-        return f(user, x);
+        double g[3] = {0.0, 0.0, 0.0};
+        return f(user, x, g);
+    };
+    s.gradient = [f, user](const Vec3& p) {
+        const double x[3] = {p.x, p.y, p.z};
+        double g[3] = {0.0, 0.0, 0.0};
+        f(user, x, g);
+        return Vec3(g[0], g[1], g[2]);
     };
     return s;
 }

@@ -117,6 +117,15 @@ ExtrudeResult HairMesh::extrude(Span<const int32_t> faceIds, const ExtrudeOption
     default:
         throw Error(ErrorCode::InvalidArgument, "extrude: unknown mode");
     }
+    // validate()'s coordinate bound (strands are float), so no extrusion makes a mesh that the
+    // library's readers refuse (the C API fuzz target found a translation of -7.6e307).
+    for (std::size_t i = 0; i < newCount; ++i) {
+        const Vec3& p = d->positions[V + i];
+        if (std::abs(p.x) > kMaxCoordinate || std::abs(p.y) > kMaxCoordinate ||
+            std::abs(p.z) > kMaxCoordinate)
+            internal::throwError(ErrorCode::InvalidArgument, "extrude: new vertex ", V + i,
+                                 " would have a coordinate beyond +-", kMaxCoordinate);
+    }
 
     // Rebuild the corner array with one more layer on the selected bundles.
     std::vector<int32_t> corners;

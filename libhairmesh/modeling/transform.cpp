@@ -62,7 +62,7 @@ void checkTransform(const Transform& t)
         throwError(ErrorCode::InvalidArgument, "transform: a rotation needs a non-zero axis");
 }
 
-Vec3 gradientAt(const SignedDistance& sdf, const Vec3& p)
+Vec3 gradientAt(const DistanceField& sdf, const Vec3& p)
 {
     if (sdf.gradient) return sdf.gradient(p);
     Vec3 g;

@@ -220,6 +220,13 @@ SolveResult moveThenRelax(HairMesh& mesh, Span<const int32_t> ids, Span<const Ve
             internal::throwError(ErrorCode::InvalidArgument,
                                  "moveExternalVertices: the position for vertex ", ids[i],
                                  " is not finite");
+        // The bound validate() holds every mesh to (strands are float): a move past it would
+        // leave a mesh that its own reader refuses.
+        if (std::abs(p.x) > kMaxCoordinate || std::abs(p.y) > kMaxCoordinate ||
+            std::abs(p.z) > kMaxCoordinate)
+            internal::throwError(ErrorCode::InvalidArgument,
+                                 "moveExternalVertices: the position for vertex ", ids[i],
+                                 " has a coordinate beyond +-", kMaxCoordinate);
         // Free rows are ascending vertex ids: a binary search, no per-vertex mask to build.
         if (sys && std::binary_search(sys->freeVertices.begin(), sys->freeVertices.end(), ids[i]))
             internal::throwError(

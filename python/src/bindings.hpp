@@ -256,7 +256,8 @@ void exportSolve(py::module_& m);
 void exportStrands(py::module_& m); // strands, with the io module's .hair files
 void exportStyle(py::module_& m);
 void exportPlugins(py::module_& m);
-void exportVolume(py::module_& m); // volume: density, shadows, signed distance exportModeling(py::module_& selections, soft transforms, scalp checks
+void exportVolume(py::module_& m); // volume: density, shadows, signed distance
+void exportModeling(py::module_& m); // selections, soft transforms, scalp checks
 void exportSim(py::module_& m);
 void exportRender(py::module_& m);
 // grow(), or growStyled() when style is not None (style.cpp converts it with the GIL held);

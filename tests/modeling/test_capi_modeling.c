@@ -71,11 +71,15 @@ static int32_t vertexAt(HMMesh m, double x, double y, double z)
     return -1;
 }
 
-static double sphereDistance(void* user, const double p[3])
+static double sphereDistance(void* user, const double* p, double* g)
 {
     const double* s = (const double*)user;
     const double dx = p[0] - s[0], dy = p[1] - s[1], dz = p[2] - s[2];
-    return sqrt(dx * dx + dy * dy + dz * dz) - s[3];
+    const double r = sqrt(dx * dx + dy * dy + dz * dz);
+    g[0] = r > 0.0 ? dx / r : 1.0;
+    g[1] = r > 0.0 ? dy / r : 0.0;
+    g[2] = r > 0.0 ? dz / r : 0.0;
+    return r - s[3];
 }
 
 static void testSelections(HMMesh m)
@@ -133,7 +137,7 @@ static void testTransforms(HMContext c)
     int32_t image[PLANE * (LAYERS + 1)];
     int internal[PLANE * (LAYERS + 1)];
     double weights[PLANE * (LAYERS + 1)];
-    double sphere[4] = {2.0, 1.5, 2.0, 1.2};
+    double sphere[4] = {2.0, 1.5, 2.0, 1.2}, g[3];
     HMMeshInfo before, after;
 
     CHECK(hmGetMeshSoftWeights(m, sel, 1, 1.5, HM_FALLOFF_LINEAR, weights,
@@ -181,7 +185,7 @@ static void testTransforms(HMContext c)
     CHECK(hmKeepMeshOut(m, sphereDistance, sphere, 0.0, 1e-7, &pushed) == HM_ERROR_NONE);
     CHECK(pushed > 0);
     p = positions(m, &n);
-    for (v = PLANE; v < n; ++v) CHECK(sphereDistance(sphere, p + 3 * v) >= -1e-7);
+    for (v = PLANE; v < n; ++v) CHECK(sphereDistance(sphere, p + 3 * v, g) >= -1e-7);
     hmReleaseMesh(m);
 }
 

@@ -34,7 +34,8 @@
 #include <hairmesh/hairmesh_strands.h>
 #include <hairmesh/hairmesh_style.h>
 #include <hairmesh/hairmesh_export.h>
-#include <hairmesh/hairmesh_volume.h> <hairmesh/hairmesh_modeling.h>
+#include <hairmesh/hairmesh_volume.h>
 #include <hairmesh/hairmesh_sim.h>
+#include <hairmesh/hairmesh_modeling.h>
 
 #endif /* HAIRMESH_H */

@@ -8,6 +8,7 @@
 
 #include <hairmesh/hairmesh_edit.h>
 #include <hairmesh/hairmesh_mesh.h>
+#include <hairmesh/hairmesh_sim.h>
 
 #ifdef __cplusplus
 extern "C" {
@@ -84,8 +85,8 @@ typedef enum HMFalloff {
     HM_FALLOFF_CONSTANT = 4 /* 1 */
 } HMFalloff;
 
-/* A signed distance, negative inside the body the hair must keep out of. */
-typedef double (*HMSignedDistanceFunction)(void* userData, const double point[3]);
+/* The keep-out callbacks are HMSignedDistanceFunction (hairmesh_sim.h): the signed distance,
+ * negative inside the body the hair must keep out of, and its gradient. */
 
 typedef struct HMTransformArguments {
     size_t byteSize;

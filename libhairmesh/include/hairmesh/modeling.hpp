@@ -59,14 +59,14 @@ HAIRMESH_API std::vector<int32_t> mirrorVertices(const HairMesh& mesh, const Pla
 // A signed distance supplied by the caller (negative inside the body the hair must not enter;
 // the volume module's signed distance plugs in here). gradient is optional: without it the
 // gradient is taken by central differences of step `step` (mesh units).
-struct SignedDistance {
+struct DistanceField {
     std::function<double(const Vec3&)> distance;
     std::function<Vec3(const Vec3&)> gradient;
     double step = 1e-4;
 };
 
 struct KeepOutOptions {
-    SignedDistance sdf;
+    DistanceField sdf;
     double margin = 0.0;     // vertices end at a signed distance >= margin
     double tolerance = 1e-6; // accepted shortfall below margin (mesh units)
     int maxSteps = 20;       // projection steps along the gradient per vertex
