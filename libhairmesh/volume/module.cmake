@@ -14,3 +14,11 @@ hairmesh_module(volume
     HEADERS volume.hpp
     LINK OpenVDB::openvdb TBB::tbb
     EXTERNAL openvdb/)
+# OpenVDB's tree keeps its accessors in oneTBB's concurrent_hash_map, whose inlined code casts a
+# sentinel pointer (0x3) to a node by design: UBSan's alignment check would stop every volume
+# call in the clang ASan+UBSan tree. That check is off for TBB's headers only, here and in
+# test_volume (cmake/sanitize-ignore.txt).
+if(HAIRMESH_SANITIZE AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    target_compile_options(hairmesh_volume PRIVATE
+        -fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/cmake/sanitize-ignore.txt)
+endif()

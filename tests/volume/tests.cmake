@@ -8,3 +8,7 @@ if(NOT TARGET OpenVDB::openvdb)
     find_package(OpenVDB REQUIRED)
 endif()
 target_link_libraries(test_volume PRIVATE OpenVDB::openvdb)
+if(HAIRMESH_SANITIZE AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    target_compile_options(test_volume PRIVATE
+        -fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/cmake/sanitize-ignore.txt)
+endif()
