@@ -478,6 +478,11 @@ HairMesh buildMesh(const CageText& c, const std::string& name)
     d.parents.assign(V, -1);
     std::vector<int32_t> layerOf(V, -1);
     for (std::size_t b = 0; b < B; ++b) {
+        // The tips ('#hm tips' or re-derived) may claim a layer no face of the file fills.
+        for (std::size_t k = 0; k < faces[b].size(); ++k)
+            if (!faces[b][k])
+                P.fail("bundle ", b, " has no face on layer ", k, " (its tip is layer ",
+                       tips[b], ")");
         const int32_t a = faces[b][0]->arity;
         d.bundleArity.push_back(a);
         d.bundleTip.push_back(tips[b]);
